@@ -1,0 +1,235 @@
+//! Everything the paper computes at one configuration, on the general path (any n, m).
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::available_torque::{gamma_max_speed, gamma_zero, AvailableTorque};
+use crate::design::Arm;
+use crate::dynamics::gravity_torque;
+use crate::error::DesignError;
+use crate::kinematics::{forward, jdot_qdot, Chain};
+use crate::operational::{coriolis_centrifugal, operational_model, weights, CoriolisCentrifugal, OperationalModel};
+use crate::polytope::{inscribed_ball, zonotope_vertices_2d, zonotope_vertices_3d, InscribedBall};
+use crate::transmission::{local_cost, Transmission};
+use crate::workspace::relaxation_weight;
+
+/// The full analysis of one configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Analysis {
+    /// Joint angles q (rad).
+    pub q: Vec<f64>,
+    /// Joint velocities q̇ used for `jdot_qdot` (rad/s).
+    pub qd: Vec<f64>,
+    /// Joint and tool positions.
+    pub chain: Chain,
+    /// J, A, A⁻¹, E, Λ.
+    pub model: OperationalModel,
+    /// g(q) (N·m).
+    pub gravity_torque: DVector<f64>,
+    /// h = J̇q̇ at `qd` (m/s², rad/s² for φ).
+    pub jdot_qdot: DVector<f64>,
+    /// B̃ and C̃, `None` at a singular configuration.
+    pub coriolis_centrifugal: Option<CoriolisCentrifugal>,
+    /// γ0, eq. 17.
+    pub gamma_zero: AvailableTorque,
+    /// γv, eqs. 23 and 24; `None` at a singular configuration.
+    pub gamma_max_speed: Option<AvailableTorque>,
+    /// E0 = W E N0 (eq. 22).
+    pub e_zero: DMatrix<f64>,
+    /// Ev = W E Nv (eq. 26); `None` at a singular configuration.
+    pub e_max_speed: Option<DMatrix<f64>>,
+    /// r0 and its touching direction.
+    pub iso_accel_zero: InscribedBall,
+    /// rv and its touching direction (radius 0 at a singular configuration).
+    pub iso_accel_max_speed: InscribedBall,
+    /// ‖E0‖, κ(E0).
+    pub transmission_zero: Transmission,
+    /// ‖Ev‖, κ(Ev); `None` at a singular configuration.
+    pub transmission_max_speed: Option<Transmission>,
+    /// C(q, η), eq. 28 (s²/m).
+    pub local_cost: f64,
+    /// w(q) of eq. 27 at this configuration (dimensionless, in [0, 1]).
+    pub weight: f64,
+}
+
+/// E N: the columns of `e` scaled by `gamma`, then the rows by W.
+fn weighted_scaled(e: &DMatrix<f64>, w: &DVector<f64>, gamma: &[f64]) -> DMatrix<f64> {
+    DMatrix::from_fn(e.nrows(), e.ncols(), |r, c| w[r] * e[(r, c)] * gamma[c])
+}
+
+/// Analyses one configuration `q` (rad); `qd` (rad/s, may be empty for zero) only enters
+/// `jdot_qdot`. The max-speed quantities use the actuators' maximum operating speeds.
+///
+/// # Errors
+/// [`DesignError::Length`] or [`DesignError::NotFinite`] for a bad `q` or `qd`; the errors of
+/// [`operational_model`].
+///
+/// # Examples
+/// ```
+/// let arm = opspace::Arm::try_new(&opspace::preset("khatib-burdick-1986-initial").unwrap()).unwrap();
+/// let a = opspace::analyze(&arm, &[0.3, 1.2], &[]).unwrap();
+/// assert!((a.iso_accel_zero.radius - 40.87983827957162).abs() < 1e-9);
+/// ```
+pub fn analyze(arm: &Arm, q: &[f64], qd: &[f64]) -> Result<Analysis, DesignError> {
+    arm.check_joint_vector("q", q)?;
+    let qd: Vec<f64> = if qd.is_empty() {
+        vec![0.0; arm.dof()]
+    } else {
+        arm.check_joint_vector("qd", qd)?;
+        qd.to_vec()
+    };
+    let chain = forward(arm, q);
+    let model = operational_model(arm, &chain)?;
+    let g = gravity_torque(arm, &chain);
+    let h = jdot_qdot(arm, &chain, &qd);
+    let cc = coriolis_centrifugal(arm, &chain, &model);
+    let gamma0 = gamma_zero(arm, &g);
+    let gammav = cc.as_ref().map(|cc| gamma_max_speed(arm, &g, cc));
+    let w = weights(arm);
+    let e_zero = weighted_scaled(&model.e, &w, &gamma0.gamma);
+    let e_max_speed = gammav
+        .as_ref()
+        .map(|gv| weighted_scaled(&model.e, &w, &gv.gamma));
+    let iso_accel_zero = inscribed_ball(&e_zero);
+    let iso_accel_max_speed = e_max_speed.as_ref().map_or_else(
+        || inscribed_ball(&DMatrix::zeros(arm.task_dim(), arm.dof())),
+        inscribed_ball,
+    );
+    let transmission_zero = Transmission::of(&e_zero);
+    let transmission_max_speed = e_max_speed.as_ref().map(Transmission::of);
+    let local_cost = local_cost(
+        &arm.cost_weights(),
+        &transmission_zero,
+        transmission_max_speed.as_ref(),
+    );
+    let weight = relaxation_weight(arm, q, model.kinematic_isotropy);
+    Ok(Analysis {
+        q: q.to_vec(),
+        qd,
+        chain,
+        model,
+        gravity_torque: g,
+        jdot_qdot: h,
+        coriolis_centrifugal: cc,
+        gamma_zero: gamma0,
+        gamma_max_speed: gammav,
+        e_zero,
+        e_max_speed,
+        iso_accel_zero,
+        iso_accel_max_speed,
+        transmission_zero,
+        transmission_max_speed,
+        local_cost,
+        weight,
+    })
+}
+
+impl Analysis {
+    /// Vertices of D_a0 = E0·[−1, 1]ⁿ about the origin: counter-clockwise for m = 2,
+    /// unordered for m = 3 (m/s²).
+    #[must_use]
+    pub fn polytope_zero(&self) -> Vec<Vec<f64>> {
+        vertices(&self.e_zero)
+    }
+
+    /// Vertices of D_av = Ev·[−1, 1]ⁿ; empty at a singular configuration.
+    #[must_use]
+    pub fn polytope_max_speed(&self) -> Vec<Vec<f64>> {
+        self.e_max_speed.as_ref().map(vertices).unwrap_or_default()
+    }
+
+    /// The true gravity-biased acceleration set of Fig. 3, W E·([Γ̲0 − g, Γ̄0 − g]), for
+    /// m = 2 (counter-clockwise); for m = 3 its unordered vertices (m/s²).
+    #[must_use]
+    pub fn polytope_gravity_biased(&self, arm: &Arm) -> Vec<Vec<f64>> {
+        let w = weights(arm);
+        let half: Vec<f64> = arm
+            .links()
+            .iter()
+            .map(|l| 0.5 * (l.limits_zero.max - l.limits_zero.min))
+            .collect();
+        let mid = DVector::from_iterator(
+            arm.dof(),
+            arm.links()
+                .iter()
+                .zip(self.gravity_torque.iter())
+                .map(|(l, g)| 0.5 * (l.limits_zero.max + l.limits_zero.min) - g),
+        );
+        let gens = weighted_scaled(&self.model.e, &w, &half);
+        let center = (&self.model.e * mid).component_mul(&w);
+        if arm.task_dim() == 2 {
+            zonotope_vertices_2d(&gens, [center[0], center[1]])
+                .into_iter()
+                .map(|p| p.to_vec())
+                .collect()
+        } else {
+            zonotope_vertices_3d(&gens)
+                .into_iter()
+                .map(|p| vec![p[0] + center[0], p[1] + center[1], p[2] + center[2]])
+                .collect()
+        }
+    }
+}
+
+fn vertices(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    if m.nrows() == 2 {
+        zonotope_vertices_2d(m, [0.0, 0.0])
+            .into_iter()
+            .map(|p| p.to_vec())
+            .collect()
+    } else {
+        zonotope_vertices_3d(m).into_iter().map(|p| p.to_vec()).collect()
+    }
+}
+
+/// The scalar figures of one configuration, as a workspace map holds them.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sample {
+    /// r0: minimum available isotropic acceleration at zero velocity (m/s²).
+    pub iso_accel_zero: f64,
+    /// rv: the same at the maximum operating velocities (m/s²).
+    pub iso_accel_max_speed: f64,
+    /// ‖E0‖ (m/s²).
+    pub norm_e_zero: f64,
+    /// κ(E0), infinite where E0 has rank < m.
+    pub cond_e_zero: f64,
+    /// ‖Ev‖ (m/s²), 0 at a singular configuration.
+    pub norm_e_max_speed: f64,
+    /// κ(Ev), infinite where Ev has rank < m.
+    pub cond_e_max_speed: f64,
+    /// C(q, η), eq. 28 (s²/m).
+    pub local_cost: f64,
+    /// w(q) of eq. 27.
+    pub weight: f64,
+    /// Bit i set: joint i saturated at zero velocity.
+    pub saturated_zero: u16,
+    /// Bit i set: joint i saturated at max speed (all bits at a singular configuration).
+    pub saturated_max_speed: u16,
+}
+
+fn mask(t: &AvailableTorque) -> u16 {
+    t.saturated.iter().fold(0, |m, &i| m | (1 << i))
+}
+
+impl From<&Analysis> for Sample {
+    fn from(a: &Analysis) -> Self {
+        let tv = a.transmission_max_speed.unwrap_or(Transmission {
+            norm: 0.0,
+            condition: f64::INFINITY,
+        });
+        Self {
+            iso_accel_zero: a.iso_accel_zero.radius,
+            iso_accel_max_speed: a.iso_accel_max_speed.radius,
+            norm_e_zero: a.transmission_zero.norm,
+            cond_e_zero: a.transmission_zero.condition,
+            norm_e_max_speed: tv.norm,
+            cond_e_max_speed: tv.condition,
+            local_cost: a.local_cost,
+            weight: a.weight,
+            saturated_zero: mask(&a.gamma_zero),
+            saturated_max_speed: a
+                .gamma_max_speed
+                .as_ref()
+                .map_or((1u16 << a.q.len()) - 1, mask),
+        }
+    }
+}

@@ -1,0 +1,88 @@
+//! Minimum available joint torques: γ0 (eq. 17) at zero velocity and γv (eqs. 23, 24)
+//! at the maximum operating velocities.
+
+use nalgebra::DVector;
+use serde::Serialize;
+
+use crate::design::{Arm, TorqueLimits};
+use crate::operational::{velocity_pairs, CoriolisCentrifugal};
+
+/// The torque each joint has left to accelerate the end-effector, in both directions.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AvailableTorque {
+    /// γ_i (N·m), one per joint, never negative.
+    pub gamma: Vec<f64>,
+    /// The joints (0-based) whose limits cannot even hold the static and velocity loads:
+    /// their γ is 0.
+    pub saturated: Vec<usize>,
+}
+
+/// The margin left on both sides of a load inside `[lo, hi]`: min(−lo, hi) when
+/// lo < 0 < hi, and `None` when the actuator is saturated.
+#[must_use]
+pub fn margin(lo: f64, hi: f64) -> Option<f64> {
+    (lo < 0.0 && hi > 0.0).then(|| (-lo).min(hi))
+}
+
+fn collect(margins: impl Iterator<Item = Option<f64>>) -> AvailableTorque {
+    let mut gamma = Vec::new();
+    let mut saturated = Vec::new();
+    for (i, m) in margins.enumerate() {
+        if let Some(v) = m {
+            gamma.push(v);
+        } else {
+            gamma.push(0.0);
+            saturated.push(i);
+        }
+    }
+    AvailableTorque { gamma, saturated }
+}
+
+/// γ0 (eq. 17): γ0_i = min(|Γ̲0_i − g_i|, |Γ̄0_i − g_i|), and 0 (saturated) when g_i lies
+/// outside [Γ̲0_i, Γ̄0_i].
+#[must_use]
+pub fn gamma_zero(arm: &Arm, gravity_torque: &DVector<f64>) -> AvailableTorque {
+    collect(arm.links().iter().zip(gravity_torque.iter()).map(|(l, &g)| {
+        let TorqueLimits { min, max } = l.limits_zero;
+        margin(min - g, max - g)
+    }))
+}
+
+/// γv (eqs. 23, 24): with σ̲ = Γ̲v − g − C̃[q̇̄²], σ̄ = Γ̄v − g − C̃[q̇̄²] and the worst-case
+/// Coriolis torque ν = |B̃| [q̇̄q̇̄], γv_i = min(|σ̲_i − sign(σ̲_i)ν_i|, |σ̄_i − sign(σ̄_i)ν_i|),
+/// and 0 (saturated) when σ̲_i + ν_i ≥ 0 or σ̄_i − ν_i ≤ 0.
+#[must_use]
+pub fn gamma_max_speed(
+    arm: &Arm,
+    gravity_torque: &DVector<f64>,
+    cc: &CoriolisCentrifugal,
+) -> AvailableTorque {
+    let speeds: Vec<f64> = arm.links().iter().map(|l| l.max_speed).collect();
+    let squares = DVector::from_iterator(speeds.len(), speeds.iter().map(|v| v * v));
+    let pairs = DVector::from_iterator(
+        cc.coriolis.ncols(),
+        velocity_pairs(speeds.len())
+            .into_iter()
+            .map(|(i, j)| speeds[i] * speeds[j]),
+    );
+    let centrifugal = &cc.centrifugal * squares;
+    let nu = cc.coriolis.abs() * pairs;
+    collect(arm.links().iter().enumerate().map(|(i, l)| {
+        let TorqueLimits { min, max } = l.limits_max_speed;
+        let load = gravity_torque[i] + centrifugal[i];
+        margin(min - load + nu[i], max - load - nu[i])
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn margin_is_the_smaller_side_and_none_when_saturated() {
+        assert_eq!(margin(-3.0, 5.0), Some(3.0));
+        assert_eq!(margin(-7.0, 5.0), Some(5.0));
+        assert_eq!(margin(1.0, 5.0), None);
+        assert_eq!(margin(-1.0, 0.0), None);
+    }
+}

@@ -1,0 +1,557 @@
+//! The design file (what a user writes) and the validated arm (what the analysis uses).
+//!
+//! [`Design`] mirrors the JSON format field for field and may hold any numbers;
+//! [`Arm::try_new`] checks it once and returns an arm that cannot be invalid.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{finite, non_negative, positive, DesignError};
+
+/// Largest number of joints the analysis supports.
+pub const MAX_JOINTS: usize = 8;
+
+/// A robot-arm design as written in a design file. All units SI.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Design {
+    /// A human-readable name.
+    #[serde(default)]
+    pub name: String,
+    /// Magnitude of gravity along −y of the base frame (m/s²); 0 for a horizontal arm.
+    pub gravity: f64,
+    /// The links from base to tip, one revolute joint each.
+    pub links: Vec<LinkSpec>,
+    /// The operational coordinates.
+    #[serde(default)]
+    pub task: TaskSpec,
+    /// The joint-space region the workspace figures are taken over.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub workspace: Option<WorkspaceSpec>,
+    /// The weights of the local cost, eq. 28.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cost: Option<CostWeights>,
+}
+
+/// One link and the actuator that drives its joint.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkSpec {
+    /// Joint-to-joint length l (m).
+    pub length: f64,
+    /// Mass m, actuator included (kg).
+    pub mass: f64,
+    /// Centre of mass (r_x, r_y) in the link frame, x along the link (m).
+    pub com: [f64; 2],
+    /// Moment of inertia about the centre of mass, I (kg·m²).
+    pub inertia: f64,
+    /// The joint's actuator.
+    pub actuator: ActuatorSpec,
+}
+
+/// A joint actuator with symmetric torque limits (the paper's Γ̄ = −Γ̲).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorSpec {
+    /// Peak torque at zero speed, Γ̄0 (N·m).
+    pub peak_torque: f64,
+    /// Torque available at the maximum operating speed, Γ̄v (N·m).
+    pub torque_at_max_speed: f64,
+    /// Maximum operating joint speed q̇̄ (rad/s).
+    pub max_speed: f64,
+}
+
+/// Which operational coordinates the end-effector task uses.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskSpec {
+    /// `false`: x = (x, y), m = 2. `true`: x = (x, y, φ), m = 3.
+    #[serde(default)]
+    pub orientation: bool,
+    /// The metric-homogeneity weight w of eq. 20 (m per rad), applied to φ̈.
+    #[serde(default = "one")]
+    pub angular_weight: f64,
+}
+
+impl Default for TaskSpec {
+    fn default() -> Self {
+        Self {
+            orientation: false,
+            angular_weight: 1.0,
+        }
+    }
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// The joint-space box the workspace figures are taken over, and how eq. 27's
+/// weight w(q) relaxes near its edges and near singularities.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WorkspaceSpec {
+    /// Per joint `[min, max]` (rad). Empty means `[−π, π]` for every joint.
+    /// A range spanning a full turn is periodic and has no edge.
+    pub joint_ranges: Vec<[f64; 2]>,
+    /// Width of the band at a range edge over which w rises from 0 to 1 (rad).
+    pub edge_margin: f64,
+    /// Kinematic isotropy σ_min/σ_max(WJ) below which w falls to 0 (dimensionless, in (0, 1]).
+    pub singularity_margin: f64,
+}
+
+impl Default for WorkspaceSpec {
+    fn default() -> Self {
+        Self {
+            joint_ranges: Vec::new(),
+            edge_margin: 0.1,
+            singularity_margin: 0.1,
+        }
+    }
+}
+
+/// The weights of the local cost C(q, η), eq. 28.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CostWeights {
+    /// α0: weight of κ(E0) against 1/‖E0‖ (s²/m).
+    pub alpha_zero: f64,
+    /// αv: weight of κ(Ev) against 1/‖Ev‖ (s²/m).
+    pub alpha_max_speed: f64,
+    /// wv: weight of the max-speed term against the zero-speed one (dimensionless).
+    pub weight_max_speed: f64,
+}
+
+impl Default for CostWeights {
+    fn default() -> Self {
+        Self {
+            alpha_zero: 0.002,
+            alpha_max_speed: 0.002,
+            weight_max_speed: 1.0,
+        }
+    }
+}
+
+impl Design {
+    /// Parses a design from JSON text.
+    ///
+    /// # Errors
+    /// [`DesignError::Parse`] with the path of the offending field for malformed JSON,
+    /// unknown or missing fields and wrong types; the errors of [`Arm::try_new`] otherwise
+    /// (this also validates).
+    pub fn from_json(text: &str) -> Result<Self, DesignError> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let design: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            DesignError::Parse {
+                field: path,
+                message: e.into_inner().to_string(),
+            }
+        })?;
+        de.end().map_err(|e| DesignError::Parse {
+            field: ".".to_owned(),
+            message: e.to_string(),
+        })?;
+        Arm::try_new(&design)?;
+        Ok(design)
+    }
+
+    /// The design as pretty-printed JSON.
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        // Serialising plain structs of numbers and strings cannot fail.
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// The sum of the actuators' peak torques Σ Γ̄0_i (N·m).
+    #[must_use]
+    pub fn sum_peak_torque(&self) -> f64 {
+        self.links.iter().map(|l| l.actuator.peak_torque).sum()
+    }
+}
+
+/// Lower and upper torque bound of one actuator (N·m), `min ≤ max`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorqueLimits {
+    /// Lower bound Γ̲ (N·m).
+    pub min: f64,
+    /// Upper bound Γ̄ (N·m).
+    pub max: f64,
+}
+
+impl TorqueLimits {
+    /// Symmetric limits `[−peak, peak]`.
+    #[must_use]
+    pub fn symmetric(peak: f64) -> Self {
+        Self {
+            min: -peak,
+            max: peak,
+        }
+    }
+}
+
+/// One validated link: every number finite, lengths, masses and speeds positive.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Link {
+    /// l (m).
+    pub length: f64,
+    /// m (kg).
+    pub mass: f64,
+    /// (r_x, r_y) in the link frame (m).
+    pub com: [f64; 2],
+    /// I about the centre of mass (kg·m²).
+    pub inertia: f64,
+    /// Torque limits at zero speed, [Γ̲0, Γ̄0] (N·m).
+    pub limits_zero: TorqueLimits,
+    /// Torque limits at the maximum operating speed, [Γ̲v, Γ̄v] (N·m).
+    pub limits_max_speed: TorqueLimits,
+    /// q̇̄ (rad/s).
+    pub max_speed: f64,
+}
+
+/// A joint range and whether it wraps around.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointRange {
+    /// Lower end (rad).
+    pub min: f64,
+    /// Upper end (rad).
+    pub max: f64,
+}
+
+impl JointRange {
+    /// A range that spans a full turn has no edge.
+    #[must_use]
+    pub fn is_periodic(&self) -> bool {
+        self.max - self.min >= std::f64::consts::TAU - 1e-9
+    }
+}
+
+/// A validated arm, ready for analysis. Built only by [`Arm::try_new`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Arm {
+    links: Vec<Link>,
+    gravity: f64,
+    orientation: bool,
+    angular_weight: f64,
+    ranges: Vec<JointRange>,
+    edge_margin: f64,
+    singularity_margin: f64,
+    cost: CostWeights,
+}
+
+impl Arm {
+    /// Validates a design.
+    ///
+    /// # Errors
+    /// A [`DesignError`] naming the first offending field: non-finite numbers, non-positive
+    /// length, mass or speed, negative inertia, peak torque or gravity, torque at max speed
+    /// above peak, 0 or more than [`MAX_JOINTS`] links, joint ranges of the wrong count or
+    /// empty, margins or weights out of range.
+    pub fn try_new(design: &Design) -> Result<Self, DesignError> {
+        let n = design.links.len();
+        if n == 0 || n > MAX_JOINTS {
+            return Err(DesignError::LinkCount {
+                count: n,
+                max: MAX_JOINTS,
+            });
+        }
+        let gravity = non_negative(|| "gravity".to_owned(), design.gravity)?;
+        let mut links = Vec::with_capacity(n);
+        for (i, l) in design.links.iter().enumerate() {
+            let f = |name: &'static str| move || format!("links[{i}].{name}");
+            let length = positive(f("length"), l.length)?;
+            let mass = positive(f("mass"), l.mass)?;
+            let rx = finite(f("com[0]"), l.com[0])?;
+            let ry = finite(f("com[1]"), l.com[1])?;
+            let inertia = non_negative(f("inertia"), l.inertia)?;
+            let a = &l.actuator;
+            let peak = non_negative(f("actuator.peak_torque"), a.peak_torque)?;
+            let at_speed = non_negative(f("actuator.torque_at_max_speed"), a.torque_at_max_speed)?;
+            if at_speed > peak {
+                return Err(DesignError::TorqueAboveStall {
+                    field: f("actuator.torque_at_max_speed")(),
+                    torque_at_max_speed: at_speed,
+                    peak_torque: peak,
+                });
+            }
+            let max_speed = positive(f("actuator.max_speed"), a.max_speed)?;
+            // A link with no inertia about its own joint would make A(q) singular.
+            let about_joint = inertia + mass * (rx * rx + ry * ry);
+            if about_joint <= 0.0 {
+                return Err(DesignError::NonPositive {
+                    field: format!("links[{i}].inertia (about the joint, I + m·|com|²)"),
+                    value: about_joint,
+                });
+            }
+            links.push(Link {
+                length,
+                mass,
+                com: [rx, ry],
+                inertia,
+                limits_zero: TorqueLimits::symmetric(peak),
+                limits_max_speed: TorqueLimits::symmetric(at_speed),
+                max_speed,
+            });
+        }
+        let angular_weight = positive(
+            || "task.angular_weight".to_owned(),
+            design.task.angular_weight,
+        )?;
+        let ws = design.workspace.clone().unwrap_or_default();
+        let ranges = if ws.joint_ranges.is_empty() {
+            vec![
+                JointRange {
+                    min: -std::f64::consts::PI,
+                    max: std::f64::consts::PI,
+                };
+                n
+            ]
+        } else {
+            if ws.joint_ranges.len() != n {
+                return Err(DesignError::Length {
+                    field: "workspace.joint_ranges".to_owned(),
+                    expected: n,
+                    found: ws.joint_ranges.len(),
+                });
+            }
+            let mut out = Vec::with_capacity(n);
+            for (i, r) in ws.joint_ranges.iter().enumerate() {
+                let field = || format!("workspace.joint_ranges[{i}]");
+                let min = finite(field, r[0])?;
+                let max = finite(field, r[1])?;
+                if min >= max || max - min > std::f64::consts::TAU + 1e-9 {
+                    return Err(DesignError::EmptyRange {
+                        field: field(),
+                        min,
+                        max,
+                    });
+                }
+                out.push(JointRange { min, max });
+            }
+            out
+        };
+        let edge_margin = non_negative(|| "workspace.edge_margin".to_owned(), ws.edge_margin)?;
+        let singularity_margin = positive(
+            || "workspace.singularity_margin".to_owned(),
+            ws.singularity_margin,
+        )?;
+        if singularity_margin > 1.0 {
+            return Err(DesignError::OutOfRange {
+                field: "workspace.singularity_margin".to_owned(),
+                value: singularity_margin,
+                min: 0.0,
+                max: 1.0,
+            });
+        }
+        let cost = design.cost.unwrap_or_default();
+        non_negative(|| "cost.alpha_zero".to_owned(), cost.alpha_zero)?;
+        non_negative(|| "cost.alpha_max_speed".to_owned(), cost.alpha_max_speed)?;
+        non_negative(|| "cost.weight_max_speed".to_owned(), cost.weight_max_speed)?;
+        Ok(Self {
+            links,
+            gravity,
+            orientation: design.task.orientation,
+            angular_weight,
+            ranges,
+            edge_margin,
+            singularity_margin,
+            cost,
+        })
+    }
+
+    /// Number of joints n.
+    #[must_use]
+    pub fn dof(&self) -> usize {
+        self.links.len()
+    }
+
+    /// Number of operational coordinates m (2, or 3 with orientation).
+    #[must_use]
+    pub fn task_dim(&self) -> usize {
+        if self.orientation {
+            3
+        } else {
+            2
+        }
+    }
+
+    /// The links, base to tip.
+    #[must_use]
+    pub fn links(&self) -> &[Link] {
+        &self.links
+    }
+
+    /// Gravity magnitude along −y (m/s²).
+    #[must_use]
+    pub fn gravity(&self) -> f64 {
+        self.gravity
+    }
+
+    /// Whether φ is an operational coordinate.
+    #[must_use]
+    pub fn has_orientation(&self) -> bool {
+        self.orientation
+    }
+
+    /// w of eq. 20 (m/rad).
+    #[must_use]
+    pub fn angular_weight(&self) -> f64 {
+        self.angular_weight
+    }
+
+    /// The joint ranges of the workspace box.
+    #[must_use]
+    pub fn joint_ranges(&self) -> &[JointRange] {
+        &self.ranges
+    }
+
+    /// Band width at range edges for w(q) (rad).
+    #[must_use]
+    pub fn edge_margin(&self) -> f64 {
+        self.edge_margin
+    }
+
+    /// Kinematic isotropy below which w(q) falls to 0.
+    #[must_use]
+    pub fn singularity_margin(&self) -> f64 {
+        self.singularity_margin
+    }
+
+    /// The weights of eq. 28.
+    #[must_use]
+    pub fn cost_weights(&self) -> CostWeights {
+        self.cost
+    }
+
+    /// Full reach Σ l_i (m).
+    #[must_use]
+    pub fn reach(&self) -> f64 {
+        self.links.iter().map(|l| l.length).sum()
+    }
+
+    /// Checks that `q` has one finite value per joint.
+    ///
+    /// # Errors
+    /// [`DesignError::Length`] or [`DesignError::NotFinite`] naming `field`.
+    pub fn check_joint_vector(&self, field: &str, q: &[f64]) -> Result<(), DesignError> {
+        if q.len() != self.dof() {
+            return Err(DesignError::Length {
+                field: field.to_owned(),
+                expected: self.dof(),
+                found: q.len(),
+            });
+        }
+        for (i, &v) in q.iter().enumerate() {
+            finite(|| format!("{field}[{i}]"), v)?;
+        }
+        Ok(())
+    }
+}
+
+/// The names of the built-in designs.
+pub const PRESET_NAMES: [&str; 3] = [
+    "khatib-burdick-1986-initial",
+    "khatib-burdick-1986-optimized",
+    "planar-3r-orientation",
+];
+
+/// A built-in design by name, or `None`.
+///
+/// - `khatib-burdick-1986-initial`: the paper's Fig. 5 design.
+/// - `khatib-burdick-1986-optimized`: the paper's Fig. 6 design.
+/// - `planar-3r-orientation`: a 3R arm with an (x, y, φ) task, m = 3.
+#[must_use]
+pub fn preset(name: &str) -> Option<Design> {
+    let link = |length, mass, rx, inertia, peak, at_speed| LinkSpec {
+        length,
+        mass,
+        com: [rx, 0.0],
+        inertia,
+        actuator: ActuatorSpec {
+            peak_torque: peak,
+            torque_at_max_speed: at_speed,
+            max_speed: 2.0,
+        },
+    };
+    let planar = |name: &str, links| Design {
+        name: name.to_owned(),
+        gravity: 9.81,
+        links,
+        task: TaskSpec::default(),
+        workspace: None,
+        cost: None,
+    };
+    match name {
+        "khatib-burdick-1986-initial" => Some(planar(
+            "Khatib & Burdick 1986, initial design (Fig. 5)",
+            vec![
+                link(0.5, 12.5, 0.25, 1.602, 500.0, 350.0),
+                link(0.5, 9.5, 0.25, 0.664, 200.0, 140.0),
+            ],
+        )),
+        "khatib-burdick-1986-optimized" => Some(planar(
+            "Khatib & Burdick 1986, optimized design (Fig. 6)",
+            vec![
+                link(0.6, 16.92, 0.20, 1.93, 612.0, 428.0),
+                link(0.4, 6.09, 0.21, 0.39, 130.0, 91.0),
+            ],
+        )),
+        "planar-3r-orientation" => {
+            let mut d = planar(
+                "Planar 3R arm with an (x, y, φ) task",
+                vec![
+                    link(0.45, 9.0, 0.2, 0.25, 320.0, 224.0),
+                    link(0.35, 5.5, 0.16, 0.09, 140.0, 98.0),
+                    link(0.15, 1.8, 0.07, 0.008, 40.0, 28.0),
+                ],
+            );
+            d.task = TaskSpec {
+                orientation: true,
+                angular_weight: 0.3,
+            };
+            Some(d)
+        }
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_are_valid_and_round_trip() {
+        for name in PRESET_NAMES {
+            let d = preset(name).expect("preset exists");
+            let back = Design::from_json(&d.to_json()).expect("valid");
+            assert_eq!(d, back, "{name}");
+        }
+        assert!(preset("nope").is_none());
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        let mut d = preset("khatib-burdick-1986-initial").unwrap();
+        d.links[1].mass = -1.0;
+        let e = Arm::try_new(&d).unwrap_err();
+        assert_eq!(e.field(), "links[1].mass");
+        d.links[1].mass = f64::NAN;
+        assert!(matches!(Arm::try_new(&d), Err(DesignError::NotFinite { .. })));
+        d.links[1].mass = 1.0;
+        d.links[0].actuator.torque_at_max_speed = 600.0;
+        assert!(matches!(
+            Arm::try_new(&d),
+            Err(DesignError::TorqueAboveStall { .. })
+        ));
+    }
+
+    #[test]
+    fn parse_errors_carry_a_path() {
+        let text = r#"{"gravity": 9.81, "links": [{"length": 0.5, "mass": 1, "com": [0,0], "inertia": 0.1,
+            "actuator": {"peak_torque": 1, "torque_at_max_speed": 1, "max_speed": 1, "colour": 3}}]}"#;
+        let e = Design::from_json(text).unwrap_err();
+        assert_eq!(e.field(), "links[0].actuator.colour", "{e}");
+        assert!(e.to_string().contains("colour"), "{e}");
+        let e = Design::from_json(r#"{"gravity": 9.81, "links": [{"length": 0.5}]}"#).unwrap_err();
+        assert!(e.to_string().contains("mass"), "{e}");
+    }
+}

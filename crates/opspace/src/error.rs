@@ -1,0 +1,157 @@
+//! Typed errors for everything a user can get wrong.
+
+/// What is wrong with a design, a configuration or a request.
+///
+/// Every variant names the offending field with a path such as `links[1].mass`
+/// so that a user can find it in the file or the panel.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum DesignError {
+    /// The text is not a well-formed design file (syntax, unknown or missing field, wrong type).
+    #[error("{field}: {message}")]
+    Parse {
+        /// Path of the field where parsing stopped (`.` for the document itself).
+        field: String,
+        /// What the parser said.
+        message: String,
+    },
+    /// A value that must be finite is NaN or infinite.
+    #[error("{field} must be a finite number, got {value}")]
+    NotFinite {
+        /// Path of the field.
+        field: String,
+        /// The value given.
+        value: f64,
+    },
+    /// A value that must be strictly positive is not.
+    #[error("{field} must be positive, got {value}")]
+    NonPositive {
+        /// Path of the field.
+        field: String,
+        /// The value given.
+        value: f64,
+    },
+    /// A value that must not be negative is.
+    #[error("{field} must not be negative, got {value}")]
+    Negative {
+        /// Path of the field.
+        field: String,
+        /// The value given.
+        value: f64,
+    },
+    /// The torque an actuator delivers at its maximum speed exceeds its peak torque.
+    #[error("{field} = {torque_at_max_speed} N·m exceeds the peak torque {peak_torque} N·m")]
+    TorqueAboveStall {
+        /// Path of the field.
+        field: String,
+        /// Torque at max speed (N·m).
+        torque_at_max_speed: f64,
+        /// Peak torque (N·m).
+        peak_torque: f64,
+    },
+    /// The arm has too few or too many links.
+    #[error("links: an arm needs 1 to {max} links, got {count}")]
+    LinkCount {
+        /// Number of links given.
+        count: usize,
+        /// Largest number supported.
+        max: usize,
+    },
+    /// A list has the wrong number of entries (one per joint expected).
+    #[error("{field}: expected {expected} values (one per joint), got {found}")]
+    Length {
+        /// Path of the field or argument.
+        field: String,
+        /// Entries expected.
+        expected: usize,
+        /// Entries given.
+        found: usize,
+    },
+    /// An interval whose lower end is not below its upper end.
+    #[error("{field}: lower bound {min} must be below upper bound {max}")]
+    EmptyRange {
+        /// Path of the field.
+        field: String,
+        /// Lower end.
+        min: f64,
+        /// Upper end.
+        max: f64,
+    },
+    /// A value outside the range the model supports.
+    #[error("{field} = {value} is outside [{min}, {max}]")]
+    OutOfRange {
+        /// Path of the field.
+        field: String,
+        /// The value given.
+        value: f64,
+        /// Smallest allowed value.
+        min: f64,
+        /// Largest allowed value.
+        max: f64,
+    },
+    /// A request the model cannot serve for this arm (for example Cartesian sampling for n ≠ 2).
+    #[error("{field}: {reason}")]
+    Unsupported {
+        /// Path of the field or argument.
+        field: String,
+        /// Why.
+        reason: String,
+    },
+}
+
+impl DesignError {
+    /// The path of the field this error is about.
+    #[must_use]
+    pub fn field(&self) -> &str {
+        match self {
+            Self::Parse { field, .. }
+            | Self::NotFinite { field, .. }
+            | Self::NonPositive { field, .. }
+            | Self::Negative { field, .. }
+            | Self::TorqueAboveStall { field, .. }
+            | Self::Length { field, .. }
+            | Self::EmptyRange { field, .. }
+            | Self::OutOfRange { field, .. }
+            | Self::Unsupported { field, .. } => field,
+            Self::LinkCount { .. } => "links",
+        }
+    }
+}
+
+/// Checks that `value` is finite.
+pub(crate) fn finite(field: impl FnOnce() -> String, value: f64) -> Result<f64, DesignError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(DesignError::NotFinite {
+            field: field(),
+            value,
+        })
+    }
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn positive(field: impl Fn() -> String, value: f64) -> Result<f64, DesignError> {
+    finite(&field, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(DesignError::NonPositive {
+            field: field(),
+            value,
+        })
+    }
+}
+
+/// Checks that `value` is finite and not negative.
+pub(crate) fn non_negative(field: impl Fn() -> String, value: f64) -> Result<f64, DesignError> {
+    finite(&field, value)?;
+    if value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(DesignError::Negative {
+            field: field(),
+            value,
+        })
+    }
+}

@@ -1,0 +1,222 @@
+//! Planar forward kinematics, the Jacobian J (eq. 29 for n = 2), h = J̇q̇ (eq. 10)
+//! and the two-link inverse kinematics.
+//!
+//! Conventions (the paper's section 6): joint i turns link i by q_i counter-clockwise
+//! relative to link i − 1; q_1 is measured from the base x axis; θ_i = q_1 + … + q_i is
+//! the absolute angle of link i. The operational coordinates are the tool position
+//! (x, y) in the base frame (m) and, for m = 3, the tool orientation φ = θ_n (rad).
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::design::Arm;
+
+/// Joint and tool positions in the base frame, and the absolute link angles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chain {
+    /// Origin of joint i for i = 0..n, then the tool point: n + 1 points (m).
+    pub points_in_base: Vec<[f64; 2]>,
+    /// Absolute angle θ_i of each link (rad).
+    pub angles: Vec<f64>,
+}
+
+impl Chain {
+    /// The tool point in the base frame (m).
+    #[must_use]
+    pub fn tool_in_base(&self) -> [f64; 2] {
+        // A chain always has its base point, so `last` exists.
+        self.points_in_base.last().copied().unwrap_or([0.0, 0.0])
+    }
+}
+
+/// Forward kinematics: p_0 = 0, p_{i+1} = p_i + l_i (cos θ_i, sin θ_i).
+///
+/// `q` must hold one angle per joint (rad); extra entries are ignored, missing ones read 0.
+#[must_use]
+pub fn forward(arm: &Arm, q: &[f64]) -> Chain {
+    let n = arm.dof();
+    let mut points = Vec::with_capacity(n + 1);
+    let mut angles = Vec::with_capacity(n);
+    let (mut x, mut y, mut theta) = (0.0, 0.0, 0.0);
+    points.push([x, y]);
+    for (i, link) in arm.links().iter().enumerate() {
+        theta += q.get(i).copied().unwrap_or(0.0);
+        x += link.length * theta.cos();
+        y += link.length * theta.sin();
+        angles.push(theta);
+        points.push([x, y]);
+    }
+    Chain {
+        points_in_base: points,
+        angles,
+    }
+}
+
+/// The Jacobian J = ∂x/∂q (m × n, unweighted): column j is (−(y_t − y_j), x_t − x_j)
+/// for the position rows and 1 for the φ row. For n = 2 this is eq. 29.
+#[must_use]
+pub fn jacobian(arm: &Arm, chain: &Chain) -> DMatrix<f64> {
+    let n = arm.dof();
+    let m = arm.task_dim();
+    let tool = chain.tool_in_base();
+    let mut j = DMatrix::zeros(m, n);
+    for col in 0..n {
+        let p = chain.points_in_base[col];
+        j[(0, col)] = -(tool[1] - p[1]);
+        j[(1, col)] = tool[0] - p[0];
+        if m == 3 {
+            j[(2, col)] = 1.0;
+        }
+    }
+    j
+}
+
+/// h = J̇q̇ (eq. 10), the tool acceleration at q̈ = 0 (m/s², and rad/s² for φ):
+/// h = −Σ_i l_i θ̇_i² (cos θ_i, sin θ_i), and 0 for φ.
+#[must_use]
+pub fn jdot_qdot(arm: &Arm, chain: &Chain, qd: &[f64]) -> DVector<f64> {
+    let m = arm.task_dim();
+    let mut h = DVector::zeros(m);
+    let mut omega = 0.0;
+    for (i, link) in arm.links().iter().enumerate() {
+        omega += qd.get(i).copied().unwrap_or(0.0);
+        let theta = chain.angles[i];
+        h[0] -= link.length * omega * omega * theta.cos();
+        h[1] -= link.length * omega * omega * theta.sin();
+    }
+    h
+}
+
+/// Which of the two two-link solutions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Elbow {
+    /// q_2 ≥ 0 (counter-clockwise elbow).
+    Positive,
+    /// q_2 ≤ 0.
+    Negative,
+}
+
+/// Inverse kinematics of a two-link arm with lengths `l1`, `l2` (m): the joint angles
+/// (rad) that put the tool at `tool_in_base`, for the chosen elbow, or `None` when the
+/// point is out of reach. q_2 = ±acos((r² − l1² − l2²)/(2 l1 l2)),
+/// q_1 = atan2(y, x) − atan2(l2 sin q_2, l1 + l2 cos q_2).
+///
+/// # Examples
+/// ```
+/// use opspace::kinematics::{inverse_two_link, Elbow};
+/// let q = inverse_two_link(0.5, 0.5, [0.5, 0.5], Elbow::Positive).unwrap();
+/// assert!((q[0] - 0.0).abs() < 1e-12 && (q[1] - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+/// ```
+#[must_use]
+pub fn inverse_two_link(l1: f64, l2: f64, tool_in_base: [f64; 2], elbow: Elbow) -> Option<[f64; 2]> {
+    let [x, y] = tool_in_base;
+    let r2 = x * x + y * y;
+    let c2 = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+    if !c2.is_finite() || !(-1.0 - 1e-12..=1.0 + 1e-12).contains(&c2) {
+        return None;
+    }
+    let c2 = c2.clamp(-1.0, 1.0);
+    let s2 = match elbow {
+        Elbow::Positive => (1.0 - c2 * c2).sqrt(),
+        Elbow::Negative => -(1.0 - c2 * c2).sqrt(),
+    };
+    let q2 = s2.atan2(c2);
+    let q1 = y.atan2(x) - (l2 * s2).atan2(l1 + l2 * c2);
+    Some([wrap_angle(q1), q2])
+}
+
+/// Wraps an angle into (−π, π].
+#[must_use]
+pub fn wrap_angle(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    let mut w = a.rem_euclid(t);
+    if w > std::f64::consts::PI {
+        w -= t;
+    }
+    w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::preset;
+
+    fn arm(name: &str) -> Arm {
+        Arm::try_new(&preset(name).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn jacobian_matches_eq_29_and_reference() {
+        let a = arm("khatib-burdick-1986-initial");
+        let q = [0.3, 1.2];
+        let j = jacobian(&a, &forward(&a, &q));
+        let (s1, c1, s12, c12) = (0.3f64.sin(), 0.3f64.cos(), 1.5f64.sin(), 1.5f64.cos());
+        let eq29 = [[-0.5 * s1 - 0.5 * s12, -0.5 * s12], [0.5 * c1 + 0.5 * c12, 0.5 * c12]];
+        let reference = [
+            [-0.646507596632697, -0.4987474933020272],
+            [0.5130368453966544, 0.03536860083385145],
+        ];
+        for r in 0..2 {
+            for c in 0..2 {
+                assert!((j[(r, c)] - eq29[r][c]).abs() < 1e-15);
+                assert!((j[(r, c)] - reference[r][c]).abs() < 1e-14);
+            }
+        }
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences_for_3r() {
+        let a = arm("planar-3r-orientation");
+        let q = [0.4, -0.9, 1.3];
+        let j = jacobian(&a, &forward(&a, &q));
+        let x = |q: &[f64]| {
+            let c = forward(&a, q);
+            let t = c.tool_in_base();
+            [t[0], t[1], c.angles[2]]
+        };
+        let h = 1e-6;
+        for col in 0..3 {
+            let mut qp = q;
+            let mut qm = q;
+            qp[col] += h;
+            qm[col] -= h;
+            let (xp, xm) = (x(&qp), x(&qm));
+            for row in 0..3 {
+                let fd = (xp[row] - xm[row]) / (2.0 * h);
+                assert!((j[(row, col)] - fd).abs() < 1e-8, "J[{row},{col}]");
+            }
+        }
+    }
+
+    #[test]
+    fn jdot_qdot_matches_finite_differences_of_j() {
+        let a = arm("planar-3r-orientation");
+        let q = [0.4, -0.9, 1.3];
+        let qd = [1.1, -0.7, 2.0];
+        let h_analytic = jdot_qdot(&a, &forward(&a, &q), &qd);
+        // J̇q̇ = d/dt (J(q(t))) q̇ with q(t) = q + t q̇.
+        let dt = 1e-6;
+        let at = |t: f64| {
+            let qt: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a + t * b).collect();
+            jacobian(&a, &forward(&a, &qt))
+        };
+        let jdot = (at(dt) - at(-dt)) / (2.0 * dt);
+        let fd = jdot * DVector::from_row_slice(&qd);
+        for r in 0..3 {
+            assert!((h_analytic[r] - fd[r]).abs() < 1e-7, "row {r}: {} vs {}", h_analytic[r], fd[r]);
+        }
+    }
+
+    #[test]
+    fn inverse_kinematics_round_trips_both_elbows() {
+        let a = arm("khatib-burdick-1986-optimized");
+        for (q1, q2) in [(0.3, 1.2), (-2.0, -0.4), (2.9, 2.5)] {
+            let tool = forward(&a, &[q1, q2]).tool_in_base();
+            let elbow = if q2 >= 0.0 { Elbow::Positive } else { Elbow::Negative };
+            let q = inverse_two_link(0.6, 0.4, tool, elbow).unwrap();
+            assert!((q[0] - q1).abs() < 1e-10 && (q[1] - q2).abs() < 1e-10, "{q:?}");
+        }
+        assert!(inverse_two_link(0.6, 0.4, [1.1, 0.0], Elbow::Positive).is_none());
+        assert!(inverse_two_link(0.6, 0.4, [0.1, 0.0], Elbow::Positive).is_none());
+    }
+}

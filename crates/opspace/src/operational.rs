@@ -1,0 +1,251 @@
+//! The operational-space model: Λ (eq. 3), E = J A⁻¹ (eq. 14), b̃ (eq. 9) and its
+//! quadratic-form matrices B̃ and C̃ (eq. 11).
+//!
+//! With ẍ = J q̈ + h and q̈ = A⁻¹(Γ − b − g), the identity E Jᵀ Λ = I gives
+//! ẍ = E (Γ − b̃ − g) with b̃ = b − JᵀΛh, for n = m and for redundant arms (n > m) alike.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::design::Arm;
+use crate::dynamics::{coriolis_torque, mass_matrix};
+use crate::error::DesignError;
+use crate::kinematics::{jacobian, jdot_qdot, Chain};
+
+/// Kinematic isotropy σ_min/σ_max of WJ below which a configuration is treated as singular
+/// (Λ, b̃, B̃ and C̃ do not exist there).
+pub const SINGULAR_ISOTROPY: f64 = 1e-9;
+
+/// The configuration-dependent operational-space quantities at one q.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OperationalModel {
+    /// J (m × n, unweighted).
+    pub jacobian: DMatrix<f64>,
+    /// A(q) (n × n, kg·m²).
+    pub mass_matrix: DMatrix<f64>,
+    /// A⁻¹ (n × n, 1/(kg·m²)).
+    pub mass_matrix_inverse: DMatrix<f64>,
+    /// E = J A⁻¹ (m × n; m/s² per N·m, and rad/s² per N·m for φ), eq. 14.
+    pub e: DMatrix<f64>,
+    /// Λ = (J A⁻¹ Jᵀ)⁻¹ (m × m, kg), eq. 3; `None` at a singular configuration.
+    pub lambda: Option<DMatrix<f64>>,
+    /// σ_min/σ_max of WJ (dimensionless): 0 at a singularity, 1 when isotropic.
+    pub kinematic_isotropy: f64,
+}
+
+/// B̃ and C̃ of eq. 11: b̃(q, q̇) = B̃ [q̇q̇] + C̃ [q̇²].
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoriolisCentrifugal {
+    /// B̃ (n × n(n−1)/2, kg·m²): columns in the paper's order q̇1q̇2, q̇1q̇3, …, q̇(n−1)q̇n.
+    pub coriolis: DMatrix<f64>,
+    /// C̃ (n × n, kg·m²): column i multiplies q̇i².
+    pub centrifugal: DMatrix<f64>,
+}
+
+/// The joint pairs (i, j), i < j, in the paper's [q̇q̇] order.
+#[must_use]
+pub fn velocity_pairs(n: usize) -> Vec<(usize, usize)> {
+    (0..n)
+        .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+        .collect()
+}
+
+/// The weighting W of eq. 20 as a diagonal: 1 for x and y, w for φ.
+#[must_use]
+pub fn weights(arm: &Arm) -> DVector<f64> {
+    let mut w = DVector::from_element(arm.task_dim(), 1.0);
+    if arm.has_orientation() {
+        w[2] = arm.angular_weight();
+    }
+    w
+}
+
+/// σ_min/σ_max of a matrix with at most 3 rows, from the eigenvalues of M Mᵀ.
+fn isotropy(m: &DMatrix<f64>) -> f64 {
+    let sv = crate::transmission::singular_values(m);
+    let max = sv.first().copied().unwrap_or(0.0);
+    let min = sv.last().copied().unwrap_or(0.0);
+    if max > 0.0 {
+        min / max
+    } else {
+        0.0
+    }
+}
+
+/// Builds the operational model at the configuration `chain`.
+///
+/// # Errors
+/// [`DesignError::Unsupported`] if A(q) is numerically singular (a validated design has a
+/// positive-definite A, so this only happens with extreme numbers).
+pub fn operational_model(arm: &Arm, chain: &Chain) -> Result<OperationalModel, DesignError> {
+    let j = jacobian(arm, chain);
+    let a = mass_matrix(arm, chain);
+    let a_inv = a
+        .clone()
+        .cholesky()
+        .map(|c| c.inverse())
+        .ok_or_else(|| DesignError::Unsupported {
+            field: "links".to_owned(),
+            reason: "the joint-space mass matrix A(q) is numerically singular".to_owned(),
+        })?;
+    let e = &j * &a_inv;
+    let w = weights(arm);
+    let wj = DMatrix::from_fn(j.nrows(), j.ncols(), |r, c| w[r] * j[(r, c)]);
+    let kinematic_isotropy = isotropy(&wj);
+    let lambda = if kinematic_isotropy > SINGULAR_ISOTROPY {
+        let lambda_inv = &e * j.transpose();
+        lambda_inv.cholesky().map(|c| c.inverse())
+    } else {
+        None
+    };
+    Ok(OperationalModel {
+        jacobian: j,
+        mass_matrix: a,
+        mass_matrix_inverse: a_inv,
+        e,
+        lambda,
+        kinematic_isotropy,
+    })
+}
+
+/// b̃(q, q̇) = b − JᵀΛh (N·m), eq. 9; `None` where Λ does not exist.
+#[must_use]
+pub fn b_tilde(
+    arm: &Arm,
+    chain: &Chain,
+    model: &OperationalModel,
+    qd: &[f64],
+) -> Option<DVector<f64>> {
+    let lambda = model.lambda.as_ref()?;
+    let b = coriolis_torque(arm, chain, qd);
+    let h = jdot_qdot(arm, chain, qd);
+    Some(b - model.jacobian.transpose() * (lambda * h))
+}
+
+/// B̃ and C̃ (eq. 11), extracted exactly from the quadratic form b̃: C̃'s column i is
+/// b̃(e_i) and B̃'s column for (i, j) is b̃(e_i + e_j) − b̃(e_i) − b̃(e_j).
+/// `None` where Λ does not exist.
+#[must_use]
+pub fn coriolis_centrifugal(
+    arm: &Arm,
+    chain: &Chain,
+    model: &OperationalModel,
+) -> Option<CoriolisCentrifugal> {
+    let n = arm.dof();
+    let mut unit = vec![0.0; n];
+    let mut centrifugal = DMatrix::zeros(n, n);
+    for i in 0..n {
+        unit[i] = 1.0;
+        centrifugal.set_column(i, &b_tilde(arm, chain, model, &unit)?);
+        unit[i] = 0.0;
+    }
+    let pairs = velocity_pairs(n);
+    let mut coriolis = DMatrix::zeros(n, pairs.len());
+    for (col, &(i, j)) in pairs.iter().enumerate() {
+        unit[i] = 1.0;
+        unit[j] = 1.0;
+        let both = b_tilde(arm, chain, model, &unit)?;
+        unit[i] = 0.0;
+        unit[j] = 0.0;
+        coriolis.set_column(col, &(both - centrifugal.column(i) - centrifugal.column(j)));
+    }
+    Some(CoriolisCentrifugal {
+        coriolis,
+        centrifugal,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::preset;
+    use crate::kinematics::forward;
+
+    fn arm(name: &str) -> Arm {
+        Arm::try_new(&preset(name).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn lambda_and_e_match_reference() {
+        let a = arm("khatib-burdick-1986-initial");
+        let model = operational_model(&a, &forward(&a, &[0.3, 1.2])).unwrap();
+        let lambda = model.lambda.unwrap();
+        let want = [
+            [5.127494446410576, 1.251461652412931],
+            [1.251461652412931, 21.13784765160999],
+        ];
+        for r in 0..2 {
+            for c in 0..2 {
+                assert!((lambda[(r, c)] - want[r][c]).abs() < 1e-11);
+            }
+        }
+        // A = Jᵀ Λ J, eq. 3.
+        let back = model.jacobian.transpose() * lambda * &model.jacobian;
+        assert!((back - &model.mass_matrix).abs().max() < 1e-12);
+    }
+
+    #[test]
+    fn coriolis_centrifugal_match_reference() {
+        let a = arm("khatib-burdick-1986-initial");
+        let chain = forward(&a, &[0.3, 1.2]);
+        let model = operational_model(&a, &chain).unwrap();
+        let cc = coriolis_centrifugal(&a, &chain, &model).unwrap();
+        assert!((cc.coriolis[(0, 0)] - 7.607608781919007).abs() < 1e-10);
+        assert!((cc.coriolis[(1, 0)] - -0.054623529496233045).abs() < 1e-10);
+        let c = [
+            [5.116666662746899, 3.8038043909595007],
+            [-0.10268414028223627, -0.027311764748116373],
+        ];
+        for r in 0..2 {
+            for k in 0..2 {
+                assert!((cc.centrifugal[(r, k)] - c[r][k]).abs() < 1e-10, "C[{r},{k}]");
+            }
+        }
+    }
+
+    #[test]
+    fn quadratic_form_reconstructs_b_tilde_for_redundant_arm() {
+        // A 3R arm with an (x, y) task is redundant: n = 3 > m = 2.
+        let mut d = preset("planar-3r-orientation").unwrap();
+        d.task.orientation = false;
+        let a = Arm::try_new(&d).unwrap();
+        let chain = forward(&a, &[0.2, 1.1, -0.6]);
+        let model = operational_model(&a, &chain).unwrap();
+        let cc = coriolis_centrifugal(&a, &chain, &model).unwrap();
+        for qd in [[1.0, -2.0, 0.5], [0.3, 0.7, -1.9]] {
+            let direct = b_tilde(&a, &chain, &model, &qd).unwrap();
+            let pairs: Vec<f64> = velocity_pairs(3).iter().map(|&(i, j)| qd[i] * qd[j]).collect();
+            let squares: Vec<f64> = qd.iter().map(|v| v * v).collect();
+            let rebuilt = &cc.coriolis * DVector::from_vec(pairs)
+                + &cc.centrifugal * DVector::from_vec(squares);
+            assert!((direct - rebuilt).abs().max() < 1e-10);
+        }
+    }
+
+    #[test]
+    fn acceleration_identity_holds_for_redundant_arm() {
+        // ẍ = J q̈ + h must equal E (Γ − b̃ − g) for any torque Γ.
+        let mut d = preset("planar-3r-orientation").unwrap();
+        d.task.orientation = false;
+        let a = Arm::try_new(&d).unwrap();
+        let chain = forward(&a, &[0.2, 1.1, -0.6]);
+        let model = operational_model(&a, &chain).unwrap();
+        let qd = [0.8, -1.2, 0.4];
+        let tau = DVector::from_vec(vec![30.0, -12.0, 5.0]);
+        let g = crate::dynamics::gravity_torque(&a, &chain);
+        let b = coriolis_torque(&a, &chain, &qd);
+        let qdd = &model.mass_matrix_inverse * (&tau - &b - &g);
+        let xdd = &model.jacobian * qdd + jdot_qdot(&a, &chain, &qd);
+        let bt = b_tilde(&a, &chain, &model, &qd).unwrap();
+        let via_e = &model.e * (tau - bt - g);
+        assert!((xdd - via_e).abs().max() < 1e-10);
+    }
+
+    #[test]
+    fn singular_configuration_has_no_lambda() {
+        let a = arm("khatib-burdick-1986-initial");
+        let chain = forward(&a, &[0.3, 0.0]);
+        let model = operational_model(&a, &chain).unwrap();
+        assert!(model.lambda.is_none());
+        assert!(coriolis_centrifugal(&a, &chain, &model).is_none());
+    }
+}

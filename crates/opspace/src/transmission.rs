@@ -1,0 +1,153 @@
+//! Magnitude and isotropy of a transmission matrix E0 or Ev (section 5): ‖E‖₂, κ(E),
+//! and the local cost C(q, η) of eq. 28.
+
+use nalgebra::DMatrix;
+
+use crate::design::CostWeights;
+
+/// κ above which the local cost treats a configuration as singular: eq. 28's κ is
+/// clamped here so that eq. 27's integral stays finite (dimensionless).
+pub const CONDITION_CAP: f64 = 1e4;
+
+/// Relative size below which a singular value is numerically zero: rounding in E = J A⁻¹
+/// leaves about 1e-16·σ_max at an exact singularity.
+pub const RANK_TOLERANCE: f64 = 1e-12;
+
+/// ‖E‖ below which eq. 28's 1/‖E‖ is clamped (m/s²): an arm that cannot accelerate.
+pub const NORM_FLOOR: f64 = 1e-3;
+
+/// The singular values of a matrix with 2 or 3 rows, largest first (its m singular values).
+///
+/// For two rows they are exact closed forms of the 2 × 2 Gram matrix M Mᵀ: σ₁² is its
+/// larger eigenvalue and σ₂ = √det(M Mᵀ)/σ₁ (det by Cauchy–Binet, so σ₂ keeps its
+/// relative precision at large κ). For other sizes nalgebra's SVD.
+#[must_use]
+pub fn singular_values(m: &DMatrix<f64>) -> Vec<f64> {
+    if m.nrows() == 2 {
+        let (mut p, mut q, mut r) = (0.0, 0.0, 0.0);
+        let mut det = 0.0;
+        for i in 0..m.ncols() {
+            let (a, b) = (m[(0, i)], m[(1, i)]);
+            p += a * a;
+            q += a * b;
+            r += b * b;
+            for k in i + 1..m.ncols() {
+                let minor = a * m[(1, k)] - b * m[(0, k)];
+                det += minor * minor;
+            }
+        }
+        let (s1, s2) = two_by_two(p, q, r, det);
+        return vec![s1, s2];
+    }
+    let mut sv: Vec<f64> = m.clone().svd(false, false).singular_values.iter().copied().collect();
+    sv.sort_by(|a, b| b.total_cmp(a));
+    sv.truncate(m.nrows());
+    while sv.len() < m.nrows() {
+        sv.push(0.0);
+    }
+    sv
+}
+
+/// Singular values (σ₁ ≥ σ₂) of a 2 × n matrix from its Gram matrix [[p, q], [q, r]] and
+/// det = p r − q² computed without cancellation.
+#[must_use]
+pub(crate) fn two_by_two(p: f64, q: f64, r: f64, det: f64) -> (f64, f64) {
+    let half_trace = 0.5 * (p + r);
+    let disc = (0.25 * (p - r) * (p - r) + q * q).sqrt();
+    let s1 = (half_trace + disc).sqrt();
+    let s2 = if s1 > 0.0 { det.max(0.0).sqrt() / s1 } else { 0.0 };
+    (s1, s2)
+}
+
+/// ‖E‖₂ and κ(E) of one transmission matrix.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transmission {
+    /// Largest singular value ‖E‖₂ (m/s² for a normalised joint force of 1).
+    pub norm: f64,
+    /// κ(E) = σ_max/σ_min (dimensionless); infinite where E has rank < m, that is
+    /// σ_min ≤ [`RANK_TOLERANCE`]·σ_max.
+    pub condition: f64,
+}
+
+impl Transmission {
+    /// ‖E‖₂ and κ(E) from the singular values.
+    #[must_use]
+    pub fn of(e: &DMatrix<f64>) -> Self {
+        let sv = singular_values(e);
+        Self::from_extremes(
+            sv.first().copied().unwrap_or(0.0),
+            sv.last().copied().unwrap_or(0.0),
+        )
+    }
+
+    /// From the largest and smallest singular value.
+    #[must_use]
+    pub fn from_extremes(max: f64, min: f64) -> Self {
+        let condition = if min > RANK_TOLERANCE * max && max > 0.0 {
+            max / min
+        } else {
+            f64::INFINITY
+        };
+        Self {
+            norm: max,
+            condition,
+        }
+    }
+
+    /// One bracket of eq. 28, 1/‖E‖ + α κ(E), with ‖E‖ floored at [`NORM_FLOOR`] and κ
+    /// clamped at [`CONDITION_CAP`] (s²/m).
+    #[must_use]
+    pub fn cost_term(&self, alpha: f64) -> f64 {
+        1.0 / self.norm.max(NORM_FLOOR) + alpha * self.condition.min(CONDITION_CAP)
+    }
+}
+
+/// The local cost of eq. 28:
+/// C = [1/‖E0‖ + α0 κ(E0)] + wv [1/‖Ev‖ + αv κ(Ev)] (s²/m, with the clamps of
+/// [`Transmission::cost_term`]). A missing Ev (singular configuration) counts as Ev = 0.
+#[must_use]
+pub fn local_cost(w: &CostWeights, zero: &Transmission, max_speed: Option<&Transmission>) -> f64 {
+    let singular = Transmission {
+        norm: 0.0,
+        condition: f64::INFINITY,
+    };
+    zero.cost_term(w.alpha_zero)
+        + w.weight_max_speed * max_speed.unwrap_or(&singular).cost_term(w.alpha_max_speed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closed_form_singular_values_match_nalgebra_svd() {
+        let m = DMatrix::from_row_slice(2, 3, &[1.0, -2.0, 0.5, 3.0, 0.25, -1.5]);
+        let ours = singular_values(&m);
+        let mut svd: Vec<f64> = m.clone().svd(false, false).singular_values.iter().copied().collect();
+        svd.sort_by(|a, b| b.total_cmp(a));
+        for (a, b) in ours.iter().zip(&svd) {
+            assert!((a - b).abs() < 1e-12 * b.max(1.0), "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn small_singular_value_keeps_relative_precision() {
+        // σ ≈ (1, 1e-9): an eigenvalue formula alone would lose it entirely.
+        let m = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 0.0, 2e-9]);
+        let sv = singular_values(&m);
+        let det = 2e-9;
+        assert!((sv[0] * sv[1] - det).abs() < 1e-12 * det);
+    }
+
+    #[test]
+    fn reference_norm_and_condition() {
+        let e0 = DMatrix::from_row_slice(
+            2,
+            2,
+            &[2.10576241935217, -79.97476945857703, 42.8659010969189, -21.301162945618373],
+        );
+        let t = Transmission::of(&e0);
+        assert!((t.norm - 84.10283237834972).abs() < 1e-10);
+        assert!((t.condition - 2.0906252681742625).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,365 @@
+//! The closed-form fast path for the paper's two-link arm (n = m = 2), eqs. 29 to 33.
+//!
+//! The kernel rests on one exact observation: turning joint 1 rotates the whole arm, so
+//! J(q1, q2) = R(q1) J(0, q2) and A, A⁻¹, B̃ and C̃ depend on q2 alone. Then
+//! E(q1, q2) = R(q1) E(0, q2), and since a rotation changes neither singular values nor
+//! the inscribed radius, every figure at (q1, q2) follows from per-q2 constants and the
+//! gravity torque g(q1, q2), which sets γ0 and γv. A workspace map therefore pays for
+//! the operational model once per q2 row and only a few dozen flops per cell.
+
+use crate::analysis::Sample;
+use crate::available_torque::margin;
+use crate::design::{Arm, CostWeights};
+use crate::operational::SINGULAR_ISOTROPY;
+use crate::transmission::{two_by_two, Transmission};
+
+/// Closed-form joint-space dynamics and operational-space constants of a 2R arm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TwoLink {
+    l1: f64,
+    l2: f64,
+    m1: f64,
+    m2: f64,
+    r1: [f64; 2],
+    r2: [f64; 2],
+    /// Ĩ_i = I_i + m_i (r_x² + r_y²), inertia about the joint (kg·m²).
+    i1_joint: f64,
+    i2_joint: f64,
+    gravity: f64,
+    peak: [[f64; 2]; 2],
+    at_speed: [[f64; 2]; 2],
+    speed: [f64; 2],
+    cost: CostWeights,
+}
+
+/// The per-q2 constants of the kernel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Column {
+    c2: f64,
+    s2: f64,
+    /// |e1|², |e2|², e1·e2 and det E for E = J(0, q2) A⁻¹.
+    e11: f64,
+    e22: f64,
+    e12: f64,
+    det_e: f64,
+    /// C̃ [q̇̄²] (N·m) and ν = |B̃| [q̇̄q̇̄] (N·m); zero when `singular`.
+    centrifugal: [f64; 2],
+    nu: [f64; 2],
+    singular: bool,
+    /// σ_min/σ_max of J (dimensionless).
+    isotropy: f64,
+}
+
+impl TwoLink {
+    /// The closed form for `arm`, or `None` unless n = 2 and m = 2.
+    #[must_use]
+    pub fn new(arm: &Arm) -> Option<Self> {
+        if arm.dof() != 2 || arm.has_orientation() {
+            return None;
+        }
+        let [a, b] = [arm.links()[0], arm.links()[1]];
+        let lim = |l: crate::design::TorqueLimits| [l.min, l.max];
+        Some(Self {
+            l1: a.length,
+            l2: b.length,
+            m1: a.mass,
+            m2: b.mass,
+            r1: a.com,
+            r2: b.com,
+            i1_joint: a.inertia + a.mass * (a.com[0] * a.com[0] + a.com[1] * a.com[1]),
+            i2_joint: b.inertia + b.mass * (b.com[0] * b.com[0] + b.com[1] * b.com[1]),
+            gravity: arm.gravity(),
+            peak: [lim(a.limits_zero), lim(b.limits_zero)],
+            at_speed: [lim(a.limits_max_speed), lim(b.limits_max_speed)],
+            speed: [a.max_speed, b.max_speed],
+            cost: arm.cost_weights(),
+        })
+    }
+
+    /// k1 = m2 l1 (r_x2 c2 − r_y2 s2) and k2 = m2 l1 (r_x2 s2 + r_y2 c2) of eqs. 30 and 31.
+    fn k(&self, c2: f64, s2: f64) -> (f64, f64) {
+        let ml = self.m2 * self.l1;
+        (ml * (self.r2[0] * c2 - self.r2[1] * s2), ml * (self.r2[0] * s2 + self.r2[1] * c2))
+    }
+
+    /// A(q2) = [[Ĩ1 + Ĩ2 + m2 l1² + 2k1, Ĩ2 + k1], [Ĩ2 + k1, Ĩ2]] (kg·m²).
+    #[must_use]
+    pub fn mass_matrix(&self, q2: f64) -> [[f64; 2]; 2] {
+        let (k1, _) = self.k(q2.cos(), q2.sin());
+        let a11 = self.i1_joint + self.i2_joint + self.m2 * self.l1 * self.l1 + 2.0 * k1;
+        let a12 = self.i2_joint + k1;
+        [[a11, a12], [a12, self.i2_joint]]
+    }
+
+    /// b(q, q̇) = (−2k2 q̇1q̇2 − k2 q̇2², k2 q̇1²) (N·m).
+    #[must_use]
+    pub fn coriolis_torque(&self, q2: f64, qd: [f64; 2]) -> [f64; 2] {
+        let (_, k2) = self.k(q2.cos(), q2.sin());
+        [-2.0 * k2 * qd[0] * qd[1] - k2 * qd[1] * qd[1], k2 * qd[0] * qd[0]]
+    }
+
+    /// g(q), eq. 33 (N·m).
+    #[must_use]
+    pub fn gravity_torque(&self, q: [f64; 2]) -> [f64; 2] {
+        let (s1, c1) = q[0].sin_cos();
+        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        self.gravity_from_trig(c1, s1, c12, s12)
+    }
+
+    fn gravity_from_trig(&self, c1: f64, s1: f64, c12: f64, s12: f64) -> [f64; 2] {
+        let g2 = self.m2 * (self.r2[0] * c12 - self.r2[1] * s12) * self.gravity;
+        let g1 = g2
+            + self.m1 * (self.r1[0] * c1 - self.r1[1] * s1) * self.gravity
+            + self.m2 * self.l1 * c1 * self.gravity;
+        [g1, g2]
+    }
+
+    /// Λ by eq. 30 (kg), expressed in the frame of link 2 (x along the link; the paper's
+    /// printed form), or `None` where s2 = 0. In the base frame Λ = R(q1+q2) Λ₂ R(q1+q2)ᵀ.
+    #[must_use]
+    pub fn lambda(&self, q2: f64) -> Option<[[f64; 2]; 2]> {
+        let (s2, c2) = q2.sin_cos();
+        if s2 == 0.0 {
+            return None;
+        }
+        let (k1, _) = self.k(c2, s2);
+        let (l1, l2, i1, i2) = (self.l1, self.l2, self.i1_joint, self.i2_joint);
+        // λ11 as derived from J⁻ᵀ A J⁻¹ in this frame. The OCR of eq. 30 prints
+        // [(Ĩ1 − Ĩ2 + m2 l1²) l2² − 2(Ĩ2 + k1) l1 l2 c2 + Ĩ2 l1² s2²]/(l1 l2 s2)², which is
+        // not positive definite (it goes negative at q2 = 0.4 for the Fig. 5 arm); λ12 and
+        // λ22 are as printed.
+        let l11 = ((i1 + self.m2 * l1 * l1) * l2 * l2 - 2.0 * k1 * l1 * l2 * c2
+            + i2 * l1 * l1 * c2 * c2)
+            / (l1 * l2 * s2).powi(2);
+        let l12 = (k1 * l2 - i2 * l1 * c2) / (l1 * l2 * l2 * s2);
+        let l22 = i2 / (l2 * l2);
+        // Eq. 30 has no q1: it is Λ expressed in the frame of link 2 (x along link 2).
+        Some([[l11, l12], [l12, l22]])
+    }
+
+    /// The per-q2 constants; `c2`, `s2` are cos q2 and sin q2.
+    #[must_use]
+    pub fn column(&self, c2: f64, s2: f64) -> Column {
+        let (k1, k2) = self.k(c2, s2);
+        let (l1, l2) = (self.l1, self.l2);
+        let a11 = self.i1_joint + self.i2_joint + self.m2 * l1 * l1 + 2.0 * k1;
+        let a12 = self.i2_joint + k1;
+        let a22 = self.i2_joint;
+        let det_a = a11 * a22 - a12 * a12;
+        // J at q1 = 0.
+        let (j11, j12, j21, j22) = (-l2 * s2, -l2 * s2, l1 + l2 * c2, l2 * c2);
+        let det_j = l1 * l2 * s2;
+        // E = J A⁻¹ with A⁻¹ = [[a22, −a12], [−a12, a11]] / det A.
+        let e = [
+            [(j11 * a22 - j12 * a12) / det_a, (-j11 * a12 + j12 * a11) / det_a],
+            [(j21 * a22 - j22 * a12) / det_a, (-j21 * a12 + j22 * a11) / det_a],
+        ];
+        let e11 = e[0][0] * e[0][0] + e[1][0] * e[1][0];
+        let e22 = e[0][1] * e[0][1] + e[1][1] * e[1][1];
+        let e12 = e[0][0] * e[0][1] + e[1][0] * e[1][1];
+        let det_e = det_j / det_a;
+        let jp = j11 * j11 + j21 * j21 + j12 * j12 + j22 * j22;
+        let (js1, js2) = two_by_two(
+            j11 * j11 + j12 * j12,
+            j11 * j21 + j12 * j22,
+            j21 * j21 + j22 * j22,
+            det_j * det_j,
+        );
+        let isotropy = if jp > 0.0 { js2 / js1 } else { 0.0 };
+        let singular = isotropy <= SINGULAR_ISOTROPY;
+        let (mut centrifugal, mut nu) = ([0.0; 2], [0.0; 2]);
+        if !singular {
+            // A J⁻¹ v for the h coefficient vectors; J⁻¹ = [[j22, −j12], [−j21, j11]] / det J.
+            let a_jinv = |v: [f64; 2]| {
+                let w = [(j22 * v[0] - j12 * v[1]) / det_j, (-j21 * v[0] + j11 * v[1]) / det_j];
+                [a11 * w[0] + a12 * w[1], a12 * w[0] + a22 * w[1]]
+            };
+            // h = h11 q̇1² + h12 q̇1q̇2 + h22 q̇2² at q1 = 0; b likewise.
+            let h11 = a_jinv([-(l1 + l2 * c2), -l2 * s2]);
+            let h12 = a_jinv([-2.0 * l2 * c2, -2.0 * l2 * s2]);
+            let h22 = a_jinv([-l2 * c2, -l2 * s2]);
+            let c_col1 = [-h11[0], k2 - h11[1]];
+            let c_col2 = [-k2 - h22[0], -h22[1]];
+            let b_col = [-2.0 * k2 - h12[0], -h12[1]];
+            let (v1, v2) = (self.speed[0] * self.speed[0], self.speed[1] * self.speed[1]);
+            let v12 = self.speed[0] * self.speed[1];
+            centrifugal = [c_col1[0] * v1 + c_col2[0] * v2, c_col1[1] * v1 + c_col2[1] * v2];
+            nu = [b_col[0].abs() * v12, b_col[1].abs() * v12];
+        }
+        Column {
+            c2,
+            s2,
+            e11,
+            e22,
+            e12,
+            det_e,
+            centrifugal,
+            nu,
+            singular,
+            isotropy,
+        }
+    }
+
+    /// The map figures at (q1, q2) from the column constants, cos q1, sin q1 and the
+    /// joint-range part of w(q) (`edge_weight`).
+    #[must_use]
+    pub fn sample(&self, col: &Column, c1: f64, s1: f64, edge_weight: f64, singularity_margin: f64) -> Sample {
+        let c12 = c1 * col.c2 - s1 * col.s2;
+        let s12 = s1 * col.c2 + c1 * col.s2;
+        let g = self.gravity_from_trig(c1, s1, c12, s12);
+        let mut saturated_zero = 0u16;
+        let mut gamma0 = [0.0; 2];
+        for i in 0..2 {
+            match margin(self.peak[i][0] - g[i], self.peak[i][1] - g[i]) {
+                Some(v) => gamma0[i] = v,
+                None => saturated_zero |= 1 << i,
+            }
+        }
+        let (r0, t0) = self.scaled(col, gamma0);
+        let mut saturated_max_speed = 0u16;
+        let mut gammav = [0.0; 2];
+        if col.singular {
+            saturated_max_speed = 0b11;
+        } else {
+            for i in 0..2 {
+                let load = g[i] + col.centrifugal[i];
+                match margin(
+                    self.at_speed[i][0] - load + col.nu[i],
+                    self.at_speed[i][1] - load - col.nu[i],
+                ) {
+                    Some(v) => gammav[i] = v,
+                    None => saturated_max_speed |= 1 << i,
+                }
+            }
+        }
+        let (rv, tv) = self.scaled(col, gammav);
+        let weight = edge_weight * crate::workspace::smoothstep(col.isotropy / singularity_margin);
+        Sample {
+            iso_accel_zero: r0,
+            iso_accel_max_speed: rv,
+            norm_e_zero: t0.norm,
+            cond_e_zero: t0.condition,
+            norm_e_max_speed: tv.norm,
+            cond_e_max_speed: tv.condition,
+            local_cost: t0.cost_term(self.cost.alpha_zero)
+                + self.cost.weight_max_speed * tv.cost_term(self.cost.alpha_max_speed),
+            weight,
+            saturated_zero,
+            saturated_max_speed,
+        }
+    }
+
+    /// Inscribed radius and transmission of E diag(γ).
+    fn scaled(&self, col: &Column, gamma: [f64; 2]) -> (f64, Transmission) {
+        let (g1, g2) = (gamma[0], gamma[1]);
+        let det = g1 * g2 * col.det_e;
+        let (p, r) = (g1 * g1 * col.e11, g2 * g2 * col.e22);
+        let (s1, s2) = two_by_two(p, g1 * g2 * col.e12, r, det * det);
+        let longest = p.max(r).sqrt();
+        let radius = if longest > 0.0 { det.abs() / longest } else { 0.0 };
+        (radius, Transmission::from_extremes(s1, s2))
+    }
+
+    /// The map figures at one configuration (rad).
+    #[must_use]
+    pub fn sample_at(&self, q: [f64; 2], edge_weight: f64, singularity_margin: f64) -> Sample {
+        let (s2, c2) = q[1].sin_cos();
+        let (s1, c1) = q[0].sin_cos();
+        self.sample(&self.column(c2, s2), c1, s1, edge_weight, singularity_margin)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::{analyze, Sample};
+    use crate::design::preset;
+    use crate::dynamics::{coriolis_torque, gravity_torque, mass_matrix};
+    use crate::kinematics::forward;
+    use crate::workspace::edge_weight;
+
+    fn close(a: f64, b: f64, rel: f64) -> bool {
+        if a.is_infinite() || b.is_infinite() {
+            return a == b;
+        }
+        (a - b).abs() <= rel * a.abs().max(b.abs()).max(1.0)
+    }
+
+    fn assert_samples_agree(fast: &Sample, general: &Sample, rel: f64) {
+        let pairs = [
+            ("r0", fast.iso_accel_zero, general.iso_accel_zero),
+            ("rv", fast.iso_accel_max_speed, general.iso_accel_max_speed),
+            ("|E0|", fast.norm_e_zero, general.norm_e_zero),
+            ("k(E0)", fast.cond_e_zero, general.cond_e_zero),
+            ("|Ev|", fast.norm_e_max_speed, general.norm_e_max_speed),
+            ("k(Ev)", fast.cond_e_max_speed, general.cond_e_max_speed),
+            ("cost", fast.local_cost, general.local_cost),
+            ("w", fast.weight, general.weight),
+        ];
+        for (name, a, b) in pairs {
+            assert!(close(a, b, rel), "{name}: fast {a} vs general {b}");
+        }
+        assert_eq!(fast.saturated_zero, general.saturated_zero);
+        assert_eq!(fast.saturated_max_speed, general.saturated_max_speed);
+    }
+
+    #[test]
+    fn closed_form_agrees_with_general_algorithm() {
+        for name in ["khatib-burdick-1986-initial", "khatib-burdick-1986-optimized"] {
+            let mut d = preset(name).unwrap();
+            d.links[1].com[1] = 0.03; // exercise the r_y terms too
+            let arm = Arm::try_new(&d).unwrap();
+            let tl = TwoLink::new(&arm).unwrap();
+            for &(q1, q2) in &[(0.3, 1.2), (-2.1, -0.7), (1.0, 2.9), (3.0, 0.05), (-0.4, -2.6)] {
+                let chain = forward(&arm, &[q1, q2]);
+                let a = mass_matrix(&arm, &chain);
+                let a_cf = tl.mass_matrix(q2);
+                let b = coriolis_torque(&arm, &chain, &[1.3, -0.8]);
+                let b_cf = tl.coriolis_torque(q2, [1.3, -0.8]);
+                let g = gravity_torque(&arm, &chain);
+                let g_cf = tl.gravity_torque([q1, q2]);
+                for i in 0..2 {
+                    for j in 0..2 {
+                        assert!((a[(i, j)] - a_cf[i][j]).abs() < 1e-12);
+                    }
+                    assert!((b[i] - b_cf[i]).abs() < 1e-12);
+                    assert!((g[i] - g_cf[i]).abs() < 1e-12);
+                }
+                let full = analyze(&arm, &[q1, q2], &[]).unwrap();
+                let ew = edge_weight(&arm, &[q1, q2]);
+                let fast = tl.sample_at([q1, q2], ew, arm.singularity_margin());
+                assert_samples_agree(&fast, &Sample::from(&full), 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn eq_30_lambda_is_the_general_lambda_in_the_frame_of_link_2() {
+        let arm = Arm::try_new(&preset("khatib-burdick-1986-initial").unwrap()).unwrap();
+        let tl = TwoLink::new(&arm).unwrap();
+        for (q1, q2) in [(0.0, 0.4), (0.3, 1.2), (-1.0, -2.0)] {
+            let full = analyze(&arm, &[q1, q2], &[]).unwrap();
+            let lambda = full.model.lambda.unwrap();
+            let rot = nalgebra::Rotation2::new(q1 + q2).into_inner();
+            let in_link2 = rot.transpose() * lambda.fixed_view::<2, 2>(0, 0) * rot;
+            let eq30 = tl.lambda(q2).unwrap();
+            for i in 0..2 {
+                for j in 0..2 {
+                    let d = (in_link2[(i, j)] - eq30[i][j]).abs();
+                    assert!(d < 1e-12 * lambda.abs().max(), "Λ[{i},{j}]: {} vs {}", in_link2[(i, j)], eq30[i][j]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn singular_elbow_is_radius_zero_on_both_paths() {
+        let arm = Arm::try_new(&preset("khatib-burdick-1986-initial").unwrap()).unwrap();
+        let tl = TwoLink::new(&arm).unwrap();
+        let fast = tl.sample_at([0.7, 0.0], 1.0, arm.singularity_margin());
+        let full = Sample::from(&analyze(&arm, &[0.7, 0.0], &[]).unwrap());
+        assert_eq!(fast.iso_accel_zero, 0.0);
+        assert_eq!(fast.iso_accel_max_speed, 0.0);
+        assert_samples_agree(&fast, &full, 1e-12);
+    }
+}

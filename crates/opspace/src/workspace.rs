@@ -1,0 +1,470 @@
+//! Workspace maps and averages: the figures of one configuration over a joint-space
+//! grid or a Cartesian grid, the workspace averages ā0 and āv (section 6) and the
+//! global cost of eq. 27.
+//!
+//! # The weight w(q) of eq. 27
+//! w(q) = S(ι(q)/ι₀) · Π_i S((q_i − q_i,min)/δ) · S((q_i,max − q_i)/δ), where
+//! S(t) = 3t² − 2t³ on [0, 1] (0 below, 1 above) is the C¹ smoothstep, ι(q) = σ_min/σ_max
+//! of WJ is the kinematic isotropy (0 at a singularity), ι₀ is
+//! `workspace.singularity_margin` and δ is `workspace.edge_margin` (rad). Periodic
+//! ranges (a full turn) have no edge factor.
+//!
+//! # The global cost
+//! `global_cost` = Σ_k C(q_k) w(q_k) / Σ_k w(q_k) over the midpoints q_k of a uniform
+//! joint-space grid: the midpoint rule for eq. 27's ∫ C w dq, divided by ∫ w dq so that it
+//! reads in the units of C (s²/m) whatever the box size.
+
+use serde::Serialize;
+
+use crate::analysis::{analyze, Sample};
+use crate::design::{Arm, JointRange};
+use crate::error::DesignError;
+use crate::kinematics::{forward, inverse_two_link, Elbow};
+use crate::two_link::TwoLink;
+
+/// The C¹ smoothstep S(t) = 3t² − 2t³ clamped to [0, 1].
+#[must_use]
+pub fn smoothstep(t: f64) -> f64 {
+    if t <= 0.0 {
+        0.0
+    } else if t >= 1.0 {
+        1.0
+    } else {
+        t * t * (3.0 - 2.0 * t)
+    }
+}
+
+/// The joint-range part of w(q): Π_i S((q_i − min_i)/δ) S((max_i − q_i)/δ).
+#[must_use]
+pub fn edge_weight(arm: &Arm, q: &[f64]) -> f64 {
+    let delta = arm.edge_margin();
+    arm.joint_ranges()
+        .iter()
+        .zip(q)
+        .map(|(r, &qi)| range_weight(r, qi, delta))
+        .product()
+}
+
+fn range_weight(r: &JointRange, q: f64, delta: f64) -> f64 {
+    if r.is_periodic() {
+        return 1.0;
+    }
+    if q < r.min || q > r.max {
+        return 0.0;
+    }
+    if delta == 0.0 {
+        return 1.0;
+    }
+    smoothstep((q - r.min) / delta) * smoothstep((r.max - q) / delta)
+}
+
+/// w(q) of eq. 27, given the kinematic isotropy ι(q) at q.
+#[must_use]
+pub fn relaxation_weight(arm: &Arm, q: &[f64], kinematic_isotropy: f64) -> f64 {
+    edge_weight(arm, q) * smoothstep(kinematic_isotropy / arm.singularity_margin())
+}
+
+/// Where a map samples the arm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Space {
+    /// A grid over two joints of the workspace box, the others held fixed.
+    Joint,
+    /// A grid over the tool's (x, y) square of side 2·reach (n = 2 only).
+    Cartesian,
+}
+
+/// What to map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapRequest {
+    /// Joint or Cartesian grid.
+    pub space: Space,
+    /// Cells along x and y.
+    pub resolution: [usize; 2],
+    /// For joint maps: the two joints on the x and y axes (0-based).
+    pub axes: [usize; 2],
+    /// For joint maps: the values of the other joints (rad); empty means 0.
+    pub base_q: Vec<f64>,
+    /// For Cartesian maps: which two-link solution each cell shows.
+    pub elbow: Elbow,
+}
+
+impl MapRequest {
+    /// A joint-space map over joints 0 and 1.
+    #[must_use]
+    pub fn joint(nx: usize, ny: usize) -> Self {
+        Self {
+            space: Space::Joint,
+            resolution: [nx, ny],
+            axes: [0, 1],
+            base_q: Vec::new(),
+            elbow: Elbow::Positive,
+        }
+    }
+
+    /// A Cartesian map with the given elbow.
+    #[must_use]
+    pub fn cartesian(nx: usize, ny: usize, elbow: Elbow) -> Self {
+        Self {
+            space: Space::Cartesian,
+            resolution: [nx, ny],
+            axes: [0, 1],
+            base_q: Vec::new(),
+            elbow,
+        }
+    }
+}
+
+/// A grid of samples. Cell (ix, iy) is `samples[iy * nx + ix]`, at `x[ix]`, `y[iy]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Map {
+    /// How it was sampled.
+    pub space: Space,
+    /// Cell centres along x: joint angle (rad) or tool x (m).
+    pub x: Vec<f64>,
+    /// Cell centres along y: joint angle (rad) or tool y (m).
+    pub y: Vec<f64>,
+    /// One sample per cell; `None` where the point is out of reach or outside the box.
+    pub samples: Vec<Option<Sample>>,
+    /// The configuration of each cell (rad); empty where `samples` is `None`.
+    pub configurations: Vec<Vec<f64>>,
+}
+
+/// Largest cell count of one map axis.
+pub const MAX_RESOLUTION: usize = 4096;
+
+fn midpoints(min: f64, max: f64, n: usize) -> Vec<f64> {
+    let step = (max - min) / n as f64;
+    (0..n).map(|k| min + (k as f64 + 0.5) * step).collect()
+}
+
+fn check_resolution(res: [usize; 2]) -> Result<(), DesignError> {
+    for (axis, &r) in ["x", "y"].iter().zip(&res) {
+        if r == 0 || r > MAX_RESOLUTION {
+            return Err(DesignError::OutOfRange {
+                field: format!("grid.{axis}"),
+                value: r as f64,
+                min: 1.0,
+                max: MAX_RESOLUTION as f64,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Runs `f` for every row index, in parallel on native builds with the `parallel` feature.
+fn rows<T: Send>(ny: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    {
+        use rayon::prelude::*;
+        (0..ny).into_par_iter().map(f).collect()
+    }
+    #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
+    {
+        (0..ny).map(f).collect()
+    }
+}
+
+/// The figures of one configuration, on the two-link fast path where it applies.
+///
+/// # Errors
+/// As [`analyze`].
+pub fn sample(arm: &Arm, q: &[f64]) -> Result<Sample, DesignError> {
+    if let (Some(tl), [q1, q2]) = (TwoLink::new(arm), q) {
+        arm.check_joint_vector("q", q)?;
+        return Ok(tl.sample_at([*q1, *q2], edge_weight(arm, q), arm.singularity_margin()));
+    }
+    analyze(arm, q, &[]).map(|a| Sample::from(&a))
+}
+
+/// Computes a map.
+///
+/// # Errors
+/// [`DesignError::OutOfRange`] for a resolution of 0 or above [`MAX_RESOLUTION`], or a joint
+/// axis that does not exist; [`DesignError::Unsupported`] for a Cartesian map with n ≠ 2;
+/// [`DesignError::Length`] for a `base_q` of the wrong length; the errors of [`analyze`].
+pub fn map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
+    check_resolution(req.resolution)?;
+    match req.space {
+        Space::Joint => joint_map(arm, req),
+        Space::Cartesian => cartesian_map(arm, req),
+    }
+}
+
+fn joint_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
+    let n = arm.dof();
+    let [nx, ny] = req.resolution;
+    let mut base = if req.base_q.is_empty() {
+        vec![0.0; n]
+    } else {
+        arm.check_joint_vector("base_q", &req.base_q)?;
+        req.base_q.clone()
+    };
+    let ax = req.axes[0];
+    let ay = if n == 1 { 0 } else { req.axes[1] };
+    for (name, &a) in [("axes[0]", &ax), ("axes[1]", &ay)] {
+        if a >= n {
+            return Err(DesignError::OutOfRange {
+                field: name.to_owned(),
+                value: a as f64,
+                min: 0.0,
+                max: (n - 1) as f64,
+            });
+        }
+    }
+    if n > 1 && ax == ay {
+        return Err(DesignError::Unsupported {
+            field: "axes".to_owned(),
+            reason: "the two map axes must be different joints".to_owned(),
+        });
+    }
+    let ranges = arm.joint_ranges();
+    let x = midpoints(ranges[ax].min, ranges[ax].max, nx);
+    let y = if n == 1 {
+        vec![base[0]]
+    } else {
+        midpoints(ranges[ay].min, ranges[ay].max, ny)
+    };
+    let ny = y.len();
+    let fast = TwoLink::new(arm).filter(|_| ax == 0 && ay == 1);
+    let result: Result<Vec<Vec<Sample>>, DesignError> = rows(ny, |iy| {
+        if let Some(tl) = &fast {
+            let (s2, c2) = y[iy].sin_cos();
+            let col = tl.column(c2, s2);
+            let wy = range_weight(&ranges[1], y[iy], arm.edge_margin());
+            Ok(x
+                .iter()
+                .map(|&q1| {
+                    let (s1, c1) = q1.sin_cos();
+                    let wx = range_weight(&ranges[0], q1, arm.edge_margin());
+                    tl.sample(&col, c1, s1, wx * wy, arm.singularity_margin())
+                })
+                .collect())
+        } else {
+            let mut q = base.clone();
+            x.iter()
+                .map(|&qx| {
+                    q[ax] = qx;
+                    if n > 1 {
+                        q[ay] = y[iy];
+                    }
+                    analyze(arm, &q, &[]).map(|a| Sample::from(&a))
+                })
+                .collect()
+        }
+    })
+    .into_iter()
+    .collect();
+    let mut samples = Vec::with_capacity(nx * ny);
+    let mut configurations = Vec::with_capacity(nx * ny);
+    for (iy, row) in result?.into_iter().enumerate() {
+        for (ix, s) in row.into_iter().enumerate() {
+            samples.push(Some(s));
+            base[ax] = x[ix];
+            if n > 1 {
+                base[ay] = y[iy];
+            }
+            configurations.push(base.clone());
+        }
+    }
+    Ok(Map {
+        space: Space::Joint,
+        x,
+        y,
+        samples,
+        configurations,
+    })
+}
+
+fn require_two_link(arm: &Arm) -> Result<(TwoLink, f64, f64), DesignError> {
+    let tl = TwoLink::new(arm).ok_or_else(|| DesignError::Unsupported {
+        field: "space".to_owned(),
+        reason: "Cartesian sampling needs a two-link arm with an (x, y) task".to_owned(),
+    })?;
+    Ok((tl, arm.links()[0].length, arm.links()[1].length))
+}
+
+fn inside_box(arm: &Arm, q: &[f64]) -> bool {
+    arm.joint_ranges()
+        .iter()
+        .zip(q)
+        .all(|(r, &v)| r.is_periodic() || (v >= r.min && v <= r.max))
+}
+
+fn cartesian_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
+    let (tl, l1, l2) = require_two_link(arm)?;
+    let reach = l1 + l2;
+    let [nx, ny] = req.resolution;
+    let x = midpoints(-reach, reach, nx);
+    let y = midpoints(-reach, reach, ny);
+    let per_row = rows(ny, |iy| {
+        x.iter()
+            .map(|&px| {
+                let q = inverse_two_link(l1, l2, [px, y[iy]], req.elbow)?;
+                inside_box(arm, &q).then(|| {
+                    (
+                        tl.sample_at(q, edge_weight(arm, &q), arm.singularity_margin()),
+                        q.to_vec(),
+                    )
+                })
+            })
+            .collect::<Vec<_>>()
+    });
+    let mut samples = Vec::with_capacity(nx * ny);
+    let mut configurations = Vec::with_capacity(nx * ny);
+    for cell in per_row.into_iter().flatten() {
+        match cell {
+            Some((s, q)) => {
+                samples.push(Some(s));
+                configurations.push(q);
+            }
+            None => {
+                samples.push(None);
+                configurations.push(Vec::new());
+            }
+        }
+    }
+    Ok(Map {
+        space: Space::Cartesian,
+        x,
+        y,
+        samples,
+        configurations,
+    })
+}
+
+/// Workspace averages and the global cost.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Summary {
+    /// ā0: mean of r0 over the samples (m/s²).
+    pub mean_iso_accel_zero: f64,
+    /// āv: mean of rv over the samples (m/s²).
+    pub mean_iso_accel_max_speed: f64,
+    /// Σ C w / Σ w (s²/m); `None` when every sample has w = 0.
+    pub global_cost: Option<f64>,
+    /// Number of configurations averaged.
+    pub samples: usize,
+}
+
+/// Summarises samples: plain means of r0 and rv, w-weighted mean of C.
+#[must_use]
+pub fn summarize<'a>(samples: impl IntoIterator<Item = &'a Sample>) -> Summary {
+    let (mut n, mut r0, mut rv, mut cw, mut w) = (0usize, 0.0, 0.0, 0.0, 0.0);
+    for s in samples {
+        n += 1;
+        r0 += s.iso_accel_zero;
+        rv += s.iso_accel_max_speed;
+        if s.weight > 0.0 {
+            cw += s.local_cost * s.weight;
+            w += s.weight;
+        }
+    }
+    let count = n.max(1) as f64;
+    Summary {
+        mean_iso_accel_zero: r0 / count,
+        mean_iso_accel_max_speed: rv / count,
+        global_cost: (w > 0.0).then(|| cw / w),
+        samples: n,
+    }
+}
+
+/// The workspace summary over a joint grid (every configuration of the box) or a
+/// Cartesian grid (every reachable grid point, both elbows where they lie in the box).
+///
+/// # Errors
+/// As [`map`].
+pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summary, DesignError> {
+    match space {
+        Space::Joint => {
+            let m = map(arm, &MapRequest::joint(resolution[0], resolution[1]))?;
+            Ok(summarize(m.samples.iter().flatten()))
+        }
+        Space::Cartesian => {
+            check_resolution(resolution)?;
+            let mut all = Vec::new();
+            for elbow in [Elbow::Positive, Elbow::Negative] {
+                let m = cartesian_map(arm, &MapRequest::cartesian(resolution[0], resolution[1], elbow))?;
+                all.extend(m.samples.into_iter().flatten());
+            }
+            Ok(summarize(all.iter()))
+        }
+    }
+}
+
+/// The tool position of every cell's configuration (m), for drawing polytopes over the
+/// workspace (Figs. 2, 5, 6): `None` where the cell has no configuration.
+#[must_use]
+pub fn tool_points(arm: &Arm, m: &Map) -> Vec<Option<[f64; 2]>> {
+    m.configurations
+        .iter()
+        .map(|q| (!q.is_empty()).then(|| forward(arm, q).tool_in_base()))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::preset;
+
+    fn arm(name: &str) -> Arm {
+        Arm::try_new(&preset(name).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn fast_joint_map_equals_general_path_cell_by_cell() {
+        let a = arm("khatib-burdick-1986-optimized");
+        let m = map(&a, &MapRequest::joint(9, 7)).unwrap();
+        for (s, q) in m.samples.iter().zip(&m.configurations) {
+            let general = Sample::from(&analyze(&a, q, &[]).unwrap());
+            let s = s.unwrap();
+            assert!((s.iso_accel_zero - general.iso_accel_zero).abs() < 1e-10);
+            assert!((s.iso_accel_max_speed - general.iso_accel_max_speed).abs() < 1e-10);
+            assert!((s.local_cost - general.local_cost).abs() < 1e-10);
+        }
+    }
+
+    #[test]
+    fn cartesian_cells_hold_their_point() {
+        let a = arm("khatib-burdick-1986-initial");
+        let m = map(&a, &MapRequest::cartesian(12, 12, Elbow::Negative)).unwrap();
+        let pts = tool_points(&a, &m);
+        for (iy, y) in m.y.iter().enumerate() {
+            for (ix, x) in m.x.iter().enumerate() {
+                let k = iy * 12 + ix;
+                let r = x.hypot(*y);
+                assert_eq!(m.samples[k].is_some(), r <= 1.0, "({x}, {y})");
+                if let Some(p) = pts[k] {
+                    assert!((p[0] - x).abs() < 1e-9 && (p[1] - y).abs() < 1e-9);
+                    assert!(m.configurations[k][1] <= 0.0);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn weight_is_zero_at_singularity_and_edges() {
+        let mut d = preset("khatib-burdick-1986-initial").unwrap();
+        d.workspace = Some(crate::design::WorkspaceSpec {
+            joint_ranges: vec![[-1.0, 1.0], [-2.0, 2.0]],
+            ..Default::default()
+        });
+        let a = Arm::try_new(&d).unwrap();
+        assert_eq!(sample(&a, &[0.2, 0.0]).unwrap().weight, 0.0);
+        assert_eq!(sample(&a, &[-1.0, 1.0]).unwrap().weight, 0.0);
+        assert!((sample(&a, &[0.0, 1.5]).unwrap().weight - 1.0).abs() < 1e-15);
+        let mid = sample(&a, &[0.95, 1.5]).unwrap().weight;
+        assert!(mid > 0.0 && mid < 1.0);
+    }
+
+    #[test]
+    fn bad_requests_are_errors() {
+        let a = arm("planar-3r-orientation");
+        assert!(map(&a, &MapRequest::joint(0, 4)).is_err());
+        assert!(map(&a, &MapRequest::cartesian(4, 4, Elbow::Positive)).is_err());
+        let mut r = MapRequest::joint(4, 4);
+        r.axes = [1, 1];
+        assert!(map(&a, &r).is_err());
+        r.axes = [0, 5];
+        assert!(map(&a, &r).is_err());
+    }
+}
