@@ -472,12 +472,21 @@ pub fn preset(name: &str) -> Option<Design> {
             max_speed: 2.0,
         },
     };
+    // The paper's arms work in front of the shoulder on one elbow branch:
+    // q1 ∈ [−90°, 90°], q2 ∈ [0, 180°] (the README's reproduction section says why).
+    let paper_box = WorkspaceSpec {
+        joint_ranges: vec![
+            [-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2],
+            [0.0, std::f64::consts::PI],
+        ],
+        ..WorkspaceSpec::default()
+    };
     let planar = |name: &str, links| Design {
         name: name.to_owned(),
         gravity: 9.81,
         links,
         task: TaskSpec::default(),
-        workspace: None,
+        workspace: Some(paper_box.clone()),
         cost: None,
     };
     match name {
@@ -508,6 +517,7 @@ pub fn preset(name: &str) -> Option<Design> {
                 orientation: true,
                 angular_weight: 0.3,
             };
+            d.workspace = None;
             Some(d)
         }
         _ => None,

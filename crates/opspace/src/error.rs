@@ -89,6 +89,14 @@ pub enum DesignError {
         /// Largest allowed value.
         max: f64,
     },
+    /// Constraints that no design can satisfy.
+    #[error("{field}: infeasible: {reason}")]
+    Infeasible {
+        /// Path of the constraint.
+        field: String,
+        /// Why no design satisfies it.
+        reason: String,
+    },
     /// A request the model cannot serve for this arm (for example Cartesian sampling for n ≠ 2).
     #[error("{field}: {reason}")]
     Unsupported {
@@ -112,6 +120,7 @@ impl DesignError {
             | Self::Length { field, .. }
             | Self::EmptyRange { field, .. }
             | Self::OutOfRange { field, .. }
+            | Self::Infeasible { field, .. }
             | Self::Unsupported { field, .. } => field,
             Self::LinkCount { .. } => "links",
         }

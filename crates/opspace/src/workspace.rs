@@ -425,7 +425,9 @@ mod tests {
 
     #[test]
     fn cartesian_cells_hold_their_point() {
-        let a = arm("khatib-burdick-1986-initial");
+        let mut d = preset("khatib-burdick-1986-initial").unwrap();
+        d.workspace = None; // the full turn of both joints: every reachable point
+        let a = Arm::try_new(&d).unwrap();
         let m = map(&a, &MapRequest::cartesian(12, 12, Elbow::Negative)).unwrap();
         let pts = tool_points(&a, &m);
         for (iy, y) in m.y.iter().enumerate() {

@@ -1,0 +1,3 @@
+//! OpSpace Explorer.
+mod app;
+pub use app::ExplorerApp;

@@ -1,0 +1,680 @@
+//! Design optimization (paper sections 5 and 6): find link lengths, centre-of-mass
+//! offsets and actuator sizes that maximise the end-effector's available isotropic
+//! acceleration, or minimise the global cost of eq. 27.
+//!
+//! # Method
+//! A generalised pattern search (GPS) in the box-normalised design variables, polled
+//! along ±e_k and, for the peak torques, along e_i − e_j (the directions that trade
+//! torque between joints along an active budget). Poll points are projected onto the
+//! box and the torque budget; other constraints (the length of the last link for
+//! n > 2) act as an extreme barrier. The step halves after a failed poll and the run
+//! stops when it falls below `min_step`. Pattern search needs no gradient, so the kinks
+//! of the cost (the min() of eqs. 17, 23 and of the inscribed radius) do not stall it,
+//! and it only ever moves to a strictly better feasible point: the result is never
+//! worse than where it started. Each poll is one [`Optimizer::step`], so a UI can run
+//! a few per frame. Multi-start from deterministic pseudo-random points (seeded).
+
+mod constraints;
+
+pub use constraints::{Constraints, StructureModel};
+
+use crate::design::Design;
+use crate::error::DesignError;
+use crate::workspace::{summary, Space, Summary};
+use crate::Arm;
+
+/// What the optimizer minimises.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Objective {
+    /// The global cost of eq. 27 (joint-space grid; s²/m).
+    PaperCost,
+    /// −(ā0 + wv·āv): maximise the workspace averages of the isotropic accelerations
+    /// (m/s²), over a Cartesian grid for two-link arms and a joint grid otherwise.
+    IsoAccel {
+        /// Weight of āv against ā0.
+        weight_max_speed: f64,
+    },
+}
+
+impl Objective {
+    /// [`Objective::IsoAccel`] with equal weights.
+    #[must_use]
+    pub fn default_iso_accel() -> Self {
+        Self::IsoAccel {
+            weight_max_speed: 1.0,
+        }
+    }
+
+    /// A short name for reports.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::PaperCost => "paper-cost",
+            Self::IsoAccel { .. } => "iso-accel",
+        }
+    }
+}
+
+/// Options of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OptimizeOptions {
+    /// What to minimise.
+    pub objective: Objective,
+    /// Grid cells per axis while optimising.
+    pub resolution: usize,
+    /// Grid cells per axis for the before/after report.
+    pub report_resolution: usize,
+    /// Seed of the multi-start points.
+    pub seed: u64,
+    /// Extra starts after the given design.
+    pub restarts: usize,
+    /// Limit on polls over all starts.
+    pub max_iterations: usize,
+    /// First step, as a fraction of each variable's range.
+    pub initial_step: f64,
+    /// A run ends when its step falls below this.
+    pub min_step: f64,
+}
+
+impl Default for OptimizeOptions {
+    fn default() -> Self {
+        Self {
+            objective: Objective::default_iso_accel(),
+            resolution: 40,
+            report_resolution: 256,
+            seed: 1,
+            restarts: 1,
+            max_iterations: 400,
+            initial_step: 0.125,
+            min_step: 2e-3,
+        }
+    }
+}
+
+/// One design's figures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// The objective value (lower is better).
+    pub objective: f64,
+    /// Workspace averages and global cost at the report resolution.
+    pub summary: Summary,
+}
+
+/// The outcome of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    /// The best design found (the start itself if nothing better was).
+    pub design: Design,
+    /// Polls made.
+    pub iterations: usize,
+    /// Objective evaluations made.
+    pub evaluations: usize,
+    /// [`Objective::name`].
+    pub objective_name: &'static str,
+    /// The start, as given.
+    pub before: Evaluation,
+    /// The result.
+    pub after: Evaluation,
+    /// [`Constraints::violation`] of the result (0 when feasible).
+    pub constraint_violation: f64,
+    /// Whether every start ran to `min_step` (rather than hitting `max_iterations`).
+    pub converged: bool,
+    /// Best objective after each poll.
+    pub history: Vec<f64>,
+}
+
+/// A small deterministic generator (SplitMix64): the multi-start needs a few
+/// reproducible numbers on native and wasm alike, not a dependency.
+#[derive(Debug, Clone)]
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Var {
+    Length(usize),
+    Com(usize),
+    Torque(usize),
+}
+
+/// The design study: variables, bounds and the map from variables to a design.
+#[derive(Debug, Clone)]
+struct Problem {
+    start: Design,
+    constraints: Constraints,
+    vars: Vec<Var>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    objective: Objective,
+    space: Space,
+    resolution: usize,
+}
+
+impl Problem {
+    fn new(start: &Design, c: &Constraints, opts: &OptimizeOptions) -> Result<Self, DesignError> {
+        c.validate(start)?;
+        Arm::try_new(start)?;
+        if !(opts.resolution >= 4 && opts.report_resolution >= 4) {
+            return Err(DesignError::OutOfRange {
+                field: "resolution".to_owned(),
+                value: opts.resolution.min(opts.report_resolution) as f64,
+                min: 4.0,
+                max: crate::workspace::MAX_RESOLUTION as f64,
+            });
+        }
+        if let Objective::IsoAccel { weight_max_speed } = opts.objective {
+            crate::error::non_negative(|| "objective.weight_max_speed".to_owned(), weight_max_speed)?;
+        }
+        let n = start.links.len();
+        let (mut vars, mut lo, mut hi) = (Vec::new(), Vec::new(), Vec::new());
+        let [l_lo, l_hi] = c.length_bounds;
+        if c.free_lengths && n > 1 {
+            // l_n = S − Σ others must stay in [l_lo, l_hi]: tighten each free length.
+            let rest = (n - 2) as f64;
+            let min = l_lo.max(c.length_sum - l_hi - rest * l_hi);
+            let max = l_hi.min(c.length_sum - l_lo - rest * l_lo);
+            for i in 0..n - 1 {
+                vars.push(Var::Length(i));
+                lo.push(min);
+                hi.push(max);
+            }
+        }
+        if c.free_com {
+            for i in 0..n {
+                vars.push(Var::Com(i));
+                lo.push(c.com_bounds[0]);
+                hi.push(c.com_bounds[1]);
+            }
+        }
+        if c.free_torques {
+            for i in 0..n {
+                vars.push(Var::Torque(i));
+                lo.push(c.torque_bounds[0]);
+                hi.push(c.torque_bounds[1]);
+            }
+        }
+        let arm = Arm::try_new(start)?;
+        let space = match opts.objective {
+            Objective::IsoAccel { .. } if crate::two_link::TwoLink::new(&arm).is_some() => Space::Cartesian,
+            _ => Space::Joint,
+        };
+        Ok(Self {
+            start: start.clone(),
+            constraints: c.clone(),
+            vars,
+            lo,
+            hi,
+            objective: opts.objective,
+            space,
+            resolution: opts.resolution,
+        })
+    }
+
+    fn dim(&self) -> usize {
+        self.vars.len()
+    }
+
+    /// The normalised variables of `d`, clamped into the box and onto the budget.
+    fn encode(&self, d: &Design) -> Vec<f64> {
+        let u: Vec<f64> = self
+            .vars
+            .iter()
+            .zip(self.lo.iter().zip(&self.hi))
+            .map(|(v, (&lo, &hi))| {
+                let x = match *v {
+                    Var::Length(i) => d.links[i].length,
+                    Var::Com(i) => d.links[i].com[0] / d.links[i].length,
+                    Var::Torque(i) => d.links[i].actuator.peak_torque,
+                };
+                if hi > lo {
+                    ((x - lo) / (hi - lo)).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        self.project(u)
+    }
+
+    fn value(&self, u: &[f64], k: usize) -> f64 {
+        self.lo[k] + u[k] * (self.hi[k] - self.lo[k])
+    }
+
+    /// Projects onto the box and, if set, onto Σ Γ̄0 ≤ budget (Euclidean in N·m).
+    fn project(&self, mut u: Vec<f64>) -> Vec<f64> {
+        for x in &mut u {
+            *x = x.clamp(0.0, 1.0);
+        }
+        let Some(budget) = self.constraints.torque_budget else {
+            return u;
+        };
+        let torque_vars: Vec<usize> = (0..self.dim())
+            .filter(|&k| matches!(self.vars[k], Var::Torque(_)))
+            .collect();
+        if torque_vars.is_empty() {
+            return u;
+        }
+        let fixed: f64 = self
+            .start
+            .links
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !self.vars.contains(&Var::Torque(*i)))
+            .map(|(_, l)| l.actuator.peak_torque)
+            .sum();
+        let total = |shift: f64, u: &[f64]| -> f64 {
+            torque_vars
+                .iter()
+                .map(|&k| (self.value(u, k) - shift).clamp(self.lo[k], self.hi[k]))
+                .sum::<f64>()
+                + fixed
+        };
+        if total(0.0, &u) <= budget {
+            return u;
+        }
+        // Bisection on the shift λ of the projection Γ_i ← clamp(Γ_i − λ).
+        let (mut a, mut b) = (0.0, self.hi.iter().copied().fold(0.0, f64::max));
+        for _ in 0..80 {
+            let m = 0.5 * (a + b);
+            if total(m, &u) > budget {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        for &k in &torque_vars {
+            let g = (self.value(&u, k) - b).clamp(self.lo[k], self.hi[k]);
+            u[k] = if self.hi[k] > self.lo[k] {
+                (g - self.lo[k]) / (self.hi[k] - self.lo[k])
+            } else {
+                0.0
+            };
+        }
+        u
+    }
+
+    /// The design for normalised variables `u`, masses and inertias derived at their
+    /// bounds; `None` where the last link's length leaves its bounds.
+    fn decode(&self, u: &[f64]) -> Option<Design> {
+        let c = &self.constraints;
+        let mut d = self.start.clone();
+        let n = d.links.len();
+        for (k, v) in self.vars.iter().enumerate() {
+            let x = self.value(u, k);
+            match *v {
+                Var::Length(i) => d.links[i].length = x,
+                Var::Com(_) | Var::Torque(_) => {}
+            }
+        }
+        if c.free_lengths {
+            if n == 1 {
+                d.links[0].length = c.length_sum;
+            } else {
+                let others: f64 = d.links[..n - 1].iter().map(|l| l.length).sum();
+                let last = c.length_sum - others;
+                if last < c.length_bounds[0] - 1e-12 || last > c.length_bounds[1] + 1e-12 {
+                    return None;
+                }
+                d.links[n - 1].length = last;
+            }
+        }
+        for (k, v) in self.vars.iter().enumerate() {
+            let x = self.value(u, k);
+            match *v {
+                Var::Com(i) => d.links[i].com[0] = x * d.links[i].length,
+                Var::Torque(i) => d.links[i].actuator.peak_torque = x,
+                Var::Length(_) => {}
+            }
+        }
+        for l in &mut d.links {
+            let peak = l.actuator.peak_torque;
+            l.mass = c.mass_bound(l.length, peak);
+            l.inertia = c.inertia_bound(l.length, l.com[0], peak);
+            l.actuator.torque_at_max_speed = c.torque_ratio_at_max_speed * peak;
+            l.actuator.max_speed = c.max_speed;
+        }
+        Some(d)
+    }
+
+    fn evaluate_design(&self, d: &Design, resolution: usize) -> Result<(f64, Summary), DesignError> {
+        let arm = Arm::try_new(d)?;
+        let s = summary(&arm, self.space, [resolution, resolution])?;
+        let value = match self.objective {
+            Objective::PaperCost => {
+                let joint = if self.space == Space::Joint {
+                    s
+                } else {
+                    summary(&arm, Space::Joint, [resolution, resolution])?
+                };
+                joint.global_cost.ok_or_else(|| DesignError::Unsupported {
+                    field: "workspace".to_owned(),
+                    reason: "w(q) is 0 everywhere: the global cost is undefined".to_owned(),
+                })?
+            }
+            Objective::IsoAccel { weight_max_speed } => {
+                -(s.mean_iso_accel_zero + weight_max_speed * s.mean_iso_accel_max_speed)
+            }
+        };
+        if !value.is_finite() {
+            return Err(DesignError::NotFinite {
+                field: "objective".to_owned(),
+                value,
+            });
+        }
+        Ok((value, s))
+    }
+}
+
+/// A run in progress: create with [`Optimizer::new`], call [`Optimizer::step`] until it
+/// returns `false`, then [`Optimizer::finish`].
+#[derive(Debug, Clone)]
+pub struct Optimizer {
+    problem: Problem,
+    options: OptimizeOptions,
+    rng: SplitMix64,
+    directions: Vec<Vec<f64>>,
+    /// The current start's point, value and step.
+    current: Vec<f64>,
+    current_value: f64,
+    step: f64,
+    starts_left: usize,
+    best: Vec<f64>,
+    best_value: f64,
+    iterations: usize,
+    evaluations: usize,
+    history: Vec<f64>,
+    hit_limit: bool,
+    done: bool,
+}
+
+impl Optimizer {
+    /// Prepares a run from `start` under `constraints`.
+    ///
+    /// # Errors
+    /// The errors of [`Constraints::validate`] (infeasible or malformed constraints) and of
+    /// evaluating the start (an invalid design, or a non-finite objective).
+    pub fn new(start: &Design, constraints: &Constraints, options: &OptimizeOptions) -> Result<Self, DesignError> {
+        let problem = Problem::new(start, constraints, options)?;
+        let d = problem.dim();
+        let mut directions = Vec::new();
+        for k in 0..d {
+            for s in [1.0, -1.0] {
+                let mut v = vec![0.0; d];
+                v[k] = s;
+                directions.push(v);
+            }
+        }
+        let torques: Vec<usize> = (0..d)
+            .filter(|&k| matches!(problem.vars[k], Var::Torque(_)))
+            .collect();
+        for (a, &i) in torques.iter().enumerate() {
+            for &j in &torques[a + 1..] {
+                for s in [1.0, -1.0] {
+                    let mut v = vec![0.0; d];
+                    v[i] = s;
+                    v[j] = -s;
+                    directions.push(v);
+                }
+            }
+        }
+        let u0 = problem.encode(start);
+        let d0 = problem.decode(&u0).ok_or_else(|| DesignError::Infeasible {
+            field: "constraints.length_bounds".to_owned(),
+            reason: "the start's lengths cannot be brought inside the bounds".to_owned(),
+        })?;
+        let (v0, _) = problem.evaluate_design(&d0, problem.resolution)?;
+        Ok(Self {
+            problem,
+            options: options.clone(),
+            rng: SplitMix64(options.seed),
+            directions,
+            current: u0.clone(),
+            current_value: v0,
+            step: options.initial_step,
+            starts_left: options.restarts,
+            best: u0,
+            best_value: v0,
+            iterations: 0,
+            evaluations: 1,
+            history: vec![v0],
+            hit_limit: false,
+            done: d == 0,
+        })
+    }
+
+    /// One poll. Returns `Ok(true)` while there is more to do.
+    ///
+    /// # Errors
+    /// A design on the way evaluates to a non-finite objective or is rejected by the core.
+    pub fn step(&mut self) -> Result<bool, DesignError> {
+        if self.done {
+            return Ok(false);
+        }
+        if self.iterations >= self.options.max_iterations {
+            self.hit_limit = true;
+            self.done = true;
+            return Ok(false);
+        }
+        self.iterations += 1;
+        let mut best_here: Option<(Vec<f64>, f64)> = None;
+        for dir in &self.directions {
+            let trial: Vec<f64> = self
+                .current
+                .iter()
+                .zip(dir)
+                .map(|(x, d)| x + self.step * d)
+                .collect();
+            let trial = self.problem.project(trial);
+            if trial == self.current {
+                continue;
+            }
+            let Some(design) = self.problem.decode(&trial) else {
+                continue;
+            };
+            let (v, _) = self.problem.evaluate_design(&design, self.problem.resolution)?;
+            self.evaluations += 1;
+            if v < best_here.as_ref().map_or(self.current_value, |b| b.1) {
+                best_here = Some((trial, v));
+            }
+        }
+        match best_here {
+            Some((u, v)) => {
+                self.current = u;
+                self.current_value = v;
+            }
+            None => self.step *= 0.5,
+        }
+        if self.current_value < self.best_value {
+            self.best_value = self.current_value;
+            self.best.clone_from(&self.current);
+        }
+        self.history.push(self.best_value);
+        if self.step < self.options.min_step {
+            if self.starts_left == 0 {
+                self.done = true;
+                return Ok(false);
+            }
+            self.starts_left -= 1;
+            let u: Vec<f64> = (0..self.problem.dim()).map(|_| self.rng.next_f64()).collect();
+            self.current = self.problem.project(u);
+            self.step = self.options.initial_step;
+            self.current_value = match self.problem.decode(&self.current) {
+                Some(d) => {
+                    self.evaluations += 1;
+                    self.problem.evaluate_design(&d, self.problem.resolution)?.0
+                }
+                None => f64::INFINITY,
+            };
+        }
+        Ok(true)
+    }
+
+    /// Best objective after each poll so far.
+    #[must_use]
+    pub fn history(&self) -> &[f64] {
+        &self.history
+    }
+
+    /// Polls made so far.
+    #[must_use]
+    pub fn iterations(&self) -> usize {
+        self.iterations
+    }
+
+    /// A rough progress fraction in [0, 1] (iterations against the limit, or 1 when done).
+    #[must_use]
+    pub fn progress(&self) -> f64 {
+        if self.done {
+            1.0
+        } else {
+            (self.iterations as f64 / self.options.max_iterations as f64).min(1.0)
+        }
+    }
+
+    /// Whether the run has ended.
+    #[must_use]
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
+
+    /// The best design so far.
+    #[must_use]
+    pub fn best_design(&self) -> Design {
+        self.problem
+            .decode(&self.best)
+            .unwrap_or_else(|| self.problem.start.clone())
+    }
+
+    /// Ends the run and reports (before/after at the report resolution).
+    ///
+    /// # Errors
+    /// As [`Optimizer::step`].
+    pub fn finish(self) -> Result<Report, DesignError> {
+        let p = &self.problem;
+        let r = self.options.report_resolution;
+        let (v_before, s_before) = p.evaluate_design(&p.start, r)?;
+        let mut design = self.best_design();
+        let (mut v_after, mut s_after) = p.evaluate_design(&design, r)?;
+        if v_after > v_before {
+            // The start as given beats every derived design: keep it.
+            design = p.start.clone();
+            (v_after, s_after) = (v_before, s_before);
+        }
+        design.name = if design == p.start {
+            p.start.name.clone()
+        } else {
+            format!("{} (optimized, {})", p.start.name, p.objective.name())
+        };
+        Ok(Report {
+            constraint_violation: p.constraints.violation(&design),
+            design,
+            iterations: self.iterations,
+            evaluations: self.evaluations,
+            objective_name: p.objective.name(),
+            before: Evaluation {
+                objective: v_before,
+                summary: s_before,
+            },
+            after: Evaluation {
+                objective: v_after,
+                summary: s_after,
+            },
+            converged: !self.hit_limit,
+            history: self.history,
+        })
+    }
+}
+
+/// Runs an optimization to the end.
+///
+/// # Errors
+/// As [`Optimizer::new`] and [`Optimizer::step`].
+pub fn optimize(start: &Design, constraints: &Constraints, options: &OptimizeOptions) -> Result<Report, DesignError> {
+    let mut opt = Optimizer::new(start, constraints, options)?;
+    while opt.step()? {}
+    opt.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::preset;
+
+    fn quick() -> OptimizeOptions {
+        OptimizeOptions {
+            resolution: 16,
+            report_resolution: 32,
+            restarts: 0,
+            max_iterations: 60,
+            min_step: 1e-2,
+            ..OptimizeOptions::default()
+        }
+    }
+
+    #[test]
+    fn result_is_feasible_better_and_deterministic() {
+        let start = preset("khatib-burdick-1986-initial").unwrap();
+        let c = Constraints {
+            torque_budget: Some(742.0),
+            ..Constraints::default()
+        };
+        let a = optimize(&start, &c, &quick()).unwrap();
+        let b = optimize(&start, &c, &quick()).unwrap();
+        assert_eq!(a.design, b.design, "same seed, same result");
+        assert!(a.after.objective <= a.before.objective);
+        assert!(a.constraint_violation <= 1e-9, "{}", a.constraint_violation);
+        assert!(a.design.sum_peak_torque() <= 742.0 + 1e-6);
+        let total: f64 = a.design.links.iter().map(|l| l.length).sum();
+        assert!((total - 1.0).abs() < 1e-12);
+        assert!(a.history.windows(2).all(|w| w[1] <= w[0]), "history never worsens");
+    }
+
+    #[test]
+    fn paper_cost_objective_runs_and_does_not_worsen() {
+        let start = preset("khatib-burdick-1986-initial").unwrap();
+        let opts = OptimizeOptions {
+            objective: Objective::PaperCost,
+            ..quick()
+        };
+        let r = optimize(&start, &Constraints::default(), &opts).unwrap();
+        assert!(r.after.objective <= r.before.objective);
+    }
+
+    #[test]
+    fn projection_meets_the_budget() {
+        let start = preset("khatib-burdick-1986-initial").unwrap();
+        let c = Constraints {
+            torque_budget: Some(300.0),
+            ..Constraints::default()
+        };
+        let p = Problem::new(&start, &c, &quick()).unwrap();
+        let d = p.decode(&p.encode(&start)).unwrap();
+        assert!((d.sum_peak_torque() - 300.0).abs() < 1e-6, "{}", d.sum_peak_torque());
+    }
+
+    #[test]
+    fn bad_inputs_are_errors_not_loops() {
+        let start = preset("khatib-burdick-1986-initial").unwrap();
+        let c = Constraints {
+            length_sum: 5.0,
+            ..Constraints::default()
+        };
+        assert!(matches!(optimize(&start, &c, &quick()), Err(DesignError::Infeasible { .. })));
+        let mut nan = start.clone();
+        nan.links[0].mass = f64::NAN;
+        assert!(matches!(
+            optimize(&nan, &Constraints::default(), &quick()),
+            Err(DesignError::NotFinite { .. })
+        ));
+    }
+}
