@@ -278,15 +278,14 @@ fn map_command(
             ElbowArg::Negative => Elbow::Negative,
         },
     };
-    let m = map(&arm, &req).map_err(|e| match e {
-        DesignError::OutOfRange { field, .. } if field.starts_with("grid") => {
-            Failure(format!("--grid: {e}"))
-        }
-        DesignError::OutOfRange { field, .. } if field.starts_with("axes") => {
-            Failure(format!("--axes: {e}"))
-        }
-        DesignError::Length { .. } => Failure(format!("--base-q: {e}")),
-        other => Failure(other.to_string()),
+    let m = map(&arm, &req).map_err(|e| {
+        let arg = match e.field() {
+            f if f.starts_with("grid") => "--grid: ",
+            f if f.starts_with("axes") => "--axes: ",
+            "base_q" => "--base-q: ",
+            _ => "",
+        };
+        Failure(format!("{arg}{e}"))
     })?;
     let nx = m.x.len();
     Ok(match format {

@@ -1,0 +1,103 @@
+//! Invariants that hold for every design and configuration (proptest).
+
+use nalgebra::DMatrix;
+use opspace::polytope::{inscribed_ball, support, zonotope_vertices_2d};
+use opspace::{analyze, preset, Arm, Design};
+use proptest::prelude::*;
+
+fn design(l1: f64, l2: f64, m1: f64, m2: f64, t1: f64, t2: f64, gravity: f64) -> Design {
+    let mut d = preset("khatib-burdick-1986-initial").unwrap();
+    d.gravity = gravity;
+    d.workspace = None;
+    for (link, (l, m, t)) in d.links.iter_mut().zip([(l1, m1, t1), (l2, m2, t2)]) {
+        link.length = l;
+        link.mass = m;
+        link.com[0] = 0.5 * l;
+        link.inertia = m * l * l / 12.0;
+        link.actuator.peak_torque = t;
+        link.actuator.torque_at_max_speed = 0.7 * t;
+    }
+    d
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The inscribed ball lies inside the polytope (every vertex direction reaches at
+    /// least r) and touches it: h(u*) = r along the reported direction.
+    #[test]
+    fn inscribed_ball_lies_inside_and_touches(entries in prop::collection::vec(-50.0f64..50.0, 6)) {
+        let m = DMatrix::from_row_slice(2, 3, &entries);
+        let ball = inscribed_ball(&m);
+        for k in 0..72 {
+            let a = k as f64 * std::f64::consts::TAU / 72.0;
+            prop_assert!(support(&m, &[a.cos(), a.sin()]) >= ball.radius - 1e-9);
+        }
+        if ball.radius > 0.0 {
+            prop_assert!((support(&m, &ball.direction) - ball.radius).abs() < 1e-9);
+        }
+        // Each edge of the ordered polygon is at least r from the origin.
+        let v = zonotope_vertices_2d(&m, [0.0, 0.0]);
+        if v.len() > 2 {
+            for i in 0..v.len() {
+                let (p, q) = (v[i], v[(i + 1) % v.len()]);
+                let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+                let dist = (p[0] * dy - p[1] * dx).abs() / dx.hypot(dy);
+                prop_assert!(dist >= ball.radius - 1e-9 * (1.0 + ball.radius));
+                // Counter-clockwise: the origin is on the left of every edge.
+                prop_assert!(p[0] * dy - p[1] * dx >= -1e-9);
+            }
+        }
+    }
+
+    /// For n = m the support-function radius equals min_i 1/‖row_i(E⁻¹)‖.
+    #[test]
+    fn square_radius_equals_inverse_row_norm_form(entries in prop::collection::vec(-50.0f64..50.0, 4)) {
+        let m = DMatrix::from_row_slice(2, 2, &entries);
+        prop_assume!(m.determinant().abs() > 1e-3);
+        let inv = m.clone().try_inverse().unwrap();
+        let want = (0..2).map(|i| 1.0 / inv.row(i).norm()).fold(f64::INFINITY, f64::min);
+        prop_assert!((inscribed_ball(&m).radius - want).abs() < 1e-9 * want.max(1.0));
+    }
+
+    /// With gravity 0, scaling every torque limit by s scales r0 by s (rv is not linear:
+    /// the velocity terms do not scale).
+    #[test]
+    fn torque_scaling_scales_r0(l1 in 0.2f64..1.0, l2 in 0.2f64..1.0, q1 in -3.0f64..3.0, q2 in 0.1f64..3.0, s in 0.1f64..10.0) {
+        let d = design(l1, l2, 5.0, 3.0, 200.0, 80.0, 0.0);
+        let mut scaled = d.clone();
+        for l in &mut scaled.links {
+            l.actuator.peak_torque *= s;
+            l.actuator.torque_at_max_speed *= s;
+        }
+        let r = analyze(&Arm::try_new(&d).unwrap(), &[q1, q2], &[]).unwrap().iso_accel_zero.radius;
+        let rs = analyze(&Arm::try_new(&scaled).unwrap(), &[q1, q2], &[]).unwrap().iso_accel_zero.radius;
+        prop_assert!((rs - s * r).abs() <= 1e-9 * rs.max(1.0));
+    }
+
+    /// Radius 0 at the stretched-out singularity q2 = 0, whatever the design.
+    #[test]
+    fn singular_configuration_has_zero_radius(l1 in 0.2f64..1.0, l2 in 0.2f64..1.0, m1 in 1.0f64..20.0, q1 in -3.0f64..3.0) {
+        let d = design(l1, l2, m1, 3.0, 500.0, 200.0, 9.81);
+        let a = analyze(&Arm::try_new(&d).unwrap(), &[q1, 0.0], &[]).unwrap();
+        prop_assert_eq!(a.iso_accel_zero.radius, 0.0);
+        prop_assert_eq!(a.iso_accel_max_speed.radius, 0.0);
+    }
+
+    /// Available torque never exceeds the limits, rv ≤ r0 needs γv ≤ γ0, and an arm
+    /// whose actuators cannot hold it names the saturated joint.
+    #[test]
+    fn available_torques_are_bounded(q1 in -3.0f64..3.0, q2 in 0.05f64..3.1, t1 in 1.0f64..600.0) {
+        let d = design(0.5, 0.5, 12.5, 9.5, t1, 200.0, 9.81);
+        let a = analyze(&Arm::try_new(&d).unwrap(), &[q1, q2], &[]).unwrap();
+        prop_assert!(a.gamma_zero.gamma[0] <= t1 + 1e-12);
+        for (i, g) in a.gamma_zero.gamma.iter().enumerate() {
+            prop_assert!(*g >= 0.0);
+            prop_assert_eq!(*g == 0.0, a.gamma_zero.saturated.contains(&i));
+        }
+        if a.gravity_torque[0].abs() >= t1 {
+            prop_assert!(a.gamma_zero.saturated.contains(&0));
+            prop_assert_eq!(a.iso_accel_zero.radius, 0.0);
+        }
+    }
+}
