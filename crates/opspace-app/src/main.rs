@@ -1,4 +1,48 @@
-//! Native entry.
+//! Entry points of OpSpace Explorer: the native `main` and the wasm32 start.
+
+#![cfg_attr(not(debug_assertions), windows_subsystem = "windows")]
+
+#[cfg(not(target_arch = "wasm32"))]
 fn main() -> eframe::Result {
-    eframe::run_native("OpSpace Explorer", eframe::NativeOptions::default(), Box::new(|_cc| Ok(Box::new(opspace_app::ExplorerApp::default()))))
+    env_logger::init();
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size([1440.0, 900.0])
+            .with_title("OpSpace Explorer"),
+        ..Default::default()
+    };
+    eframe::run_native(
+        "OpSpace Explorer",
+        options,
+        Box::new(|cc| Ok(Box::new(opspace_app::ExplorerApp::new(cc)))),
+    )
+}
+
+#[cfg(target_arch = "wasm32")]
+fn main() {
+    use eframe::wasm_bindgen::JsCast as _;
+    eframe::WebLogger::init(log::LevelFilter::Warn).ok();
+    wasm_bindgen_futures::spawn_local(async {
+        let document = web_sys::window().and_then(|w| w.document());
+        let Some(document) = document else { return };
+        let Some(canvas) = document
+            .get_element_by_id("the_canvas_id")
+            .and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok())
+        else {
+            return;
+        };
+        let start = eframe::WebRunner::new()
+            .start(
+                canvas,
+                eframe::WebOptions::default(),
+                Box::new(|cc| Ok(Box::new(opspace_app::ExplorerApp::new(cc)))),
+            )
+            .await;
+        if let Some(loading) = document.get_element_by_id("loading_text") {
+            match start {
+                Ok(()) => loading.remove(),
+                Err(e) => loading.set_inner_html(&format!("<p>The app has crashed: {e:?}</p>")),
+            }
+        }
+    });
 }

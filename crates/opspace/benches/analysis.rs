@@ -1,1 +1,32 @@
-fn main() {}
+//! Criterion benchmarks: one configuration on the two-link fast path and on the general
+//! path, and a 256 × 256 joint-space map (per-configuration time = total / 65 536).
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
+use opspace::two_link::TwoLink;
+use opspace::{analyze, map, preset, Arm, MapRequest};
+
+fn benches(c: &mut Criterion) {
+    let arm = Arm::try_new(&preset("khatib-burdick-1986-initial").unwrap()).unwrap();
+    let tl = TwoLink::new(&arm).unwrap();
+    c.bench_function("two_link_fast_path_one_configuration", |b| {
+        b.iter(|| tl.sample_at(black_box([0.3, 1.2]), 1.0, 0.1));
+    });
+    c.bench_function("general_path_one_configuration_n2", |b| {
+        b.iter(|| analyze(&arm, black_box(&[0.3, 1.2]), &[]).unwrap());
+    });
+    let three = Arm::try_new(&preset("planar-3r-orientation").unwrap()).unwrap();
+    c.bench_function("general_path_one_configuration_n3_m3", |b| {
+        b.iter(|| analyze(&three, black_box(&[0.3, 1.2, -0.5]), &[]).unwrap());
+    });
+    let mut group = c.benchmark_group("map_256x256");
+    group.throughput(Throughput::Elements(256 * 256));
+    group.sample_size(20);
+    group.bench_function("two_link_joint_space", |b| {
+        b.iter(|| map(&arm, black_box(&MapRequest::joint(256, 256))).unwrap());
+    });
+    group.finish();
+}
+
+criterion_group!(analysis, benches);
+criterion_main!(analysis);

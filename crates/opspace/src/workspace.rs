@@ -126,8 +126,31 @@ pub struct Map {
     pub y: Vec<f64>,
     /// One sample per cell; `None` where the point is out of reach or outside the box.
     pub samples: Vec<Option<Sample>>,
-    /// The configuration of each cell (rad); empty where `samples` is `None`.
-    pub configurations: Vec<Vec<f64>>,
+    /// Joint maps: the configuration the axes vary (rad) and the two joints on x and y.
+    base_q: Vec<f64>,
+    axes: [usize; 2],
+    /// Cartesian maps: the two-link solution of each cell (rad).
+    cartesian_q: Vec<[f64; 2]>,
+}
+
+impl Map {
+    /// The configuration of cell `k` (rad), or `None` where the cell has no sample.
+    #[must_use]
+    pub fn configuration(&self, k: usize) -> Option<Vec<f64>> {
+        self.samples.get(k)?.as_ref()?;
+        match self.space {
+            Space::Joint => {
+                let nx = self.x.len();
+                let mut q = self.base_q.clone();
+                q[self.axes[0]] = self.x[k % nx];
+                if q.len() > 1 {
+                    q[self.axes[1]] = self.y[k / nx];
+                }
+                Some(q)
+            }
+            Space::Cartesian => self.cartesian_q.get(k).map(|q| q.to_vec()),
+        }
+    }
 }
 
 /// Largest cell count of one map axis.
@@ -227,18 +250,23 @@ fn joint_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
     };
     let ny = y.len();
     let fast = TwoLink::new(arm).filter(|_| ax == 0 && ay == 1);
+    // Per-column trigonometry and edge weights, shared by every row.
+    let x_trig: Vec<(f64, f64, f64)> = x
+        .iter()
+        .map(|&q1| {
+            let (s1, c1) = q1.sin_cos();
+            (c1, s1, range_weight(&ranges[ax], q1, arm.edge_margin()))
+        })
+        .collect();
     let result: Result<Vec<Vec<Sample>>, DesignError> = rows(ny, |iy| {
         if let Some(tl) = &fast {
             let (s2, c2) = y[iy].sin_cos();
             let col = tl.column(c2, s2);
             let wy = range_weight(&ranges[1], y[iy], arm.edge_margin());
-            Ok(x
+            let margin = arm.singularity_margin();
+            Ok(x_trig
                 .iter()
-                .map(|&q1| {
-                    let (s1, c1) = q1.sin_cos();
-                    let wx = range_weight(&ranges[0], q1, arm.edge_margin());
-                    tl.sample(&col, c1, s1, wx * wy, arm.singularity_margin())
-                })
+                .map(|&(c1, s1, wx)| tl.sample(&col, c1, s1, wx * wy, margin))
                 .collect())
         } else {
             let mut q = base.clone();
@@ -255,24 +283,16 @@ fn joint_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
     })
     .into_iter()
     .collect();
-    let mut samples = Vec::with_capacity(nx * ny);
-    let mut configurations = Vec::with_capacity(nx * ny);
-    for (iy, row) in result?.into_iter().enumerate() {
-        for (ix, s) in row.into_iter().enumerate() {
-            samples.push(Some(s));
-            base[ax] = x[ix];
-            if n > 1 {
-                base[ay] = y[iy];
-            }
-            configurations.push(base.clone());
-        }
-    }
+    let samples: Vec<Option<Sample>> = result?.into_iter().flatten().map(Some).collect();
+    base[ax] = x[0];
     Ok(Map {
         space: Space::Joint,
         x,
         y,
         samples,
-        configurations,
+        base_q: base,
+        axes: [ax, ay],
+        cartesian_q: Vec::new(),
     })
 }
 
@@ -304,32 +324,27 @@ fn cartesian_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
                 inside_box(arm, &q).then(|| {
                     (
                         tl.sample_at(q, edge_weight(arm, &q), arm.singularity_margin()),
-                        q.to_vec(),
+                        q,
                     )
                 })
             })
             .collect::<Vec<_>>()
     });
     let mut samples = Vec::with_capacity(nx * ny);
-    let mut configurations = Vec::with_capacity(nx * ny);
+    let mut cartesian_q = Vec::with_capacity(nx * ny);
     for cell in per_row.into_iter().flatten() {
-        match cell {
-            Some((s, q)) => {
-                samples.push(Some(s));
-                configurations.push(q);
-            }
-            None => {
-                samples.push(None);
-                configurations.push(Vec::new());
-            }
-        }
+        let (s, q) = cell.map_or((None, [0.0; 2]), |(s, q)| (Some(s), q));
+        samples.push(s);
+        cartesian_q.push(q);
     }
     Ok(Map {
         space: Space::Cartesian,
         x,
         y,
         samples,
-        configurations,
+        base_q: Vec::new(),
+        axes: [0, 1],
+        cartesian_q,
     })
 }
 
@@ -395,9 +410,8 @@ pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summar
 /// workspace (Figs. 2, 5, 6): `None` where the cell has no configuration.
 #[must_use]
 pub fn tool_points(arm: &Arm, m: &Map) -> Vec<Option<[f64; 2]>> {
-    m.configurations
-        .iter()
-        .map(|q| (!q.is_empty()).then(|| forward(arm, q).tool_in_base()))
+    (0..m.samples.len())
+        .map(|k| m.configuration(k).map(|q| forward(arm, &q).tool_in_base()))
         .collect()
 }
 
@@ -414,8 +428,9 @@ mod tests {
     fn fast_joint_map_equals_general_path_cell_by_cell() {
         let a = arm("khatib-burdick-1986-optimized");
         let m = map(&a, &MapRequest::joint(9, 7)).unwrap();
-        for (s, q) in m.samples.iter().zip(&m.configurations) {
-            let general = Sample::from(&analyze(&a, q, &[]).unwrap());
+        for (k, s) in m.samples.iter().enumerate() {
+            let q = m.configuration(k).unwrap();
+            let general = Sample::from(&analyze(&a, &q, &[]).unwrap());
             let s = s.unwrap();
             assert!((s.iso_accel_zero - general.iso_accel_zero).abs() < 1e-10);
             assert!((s.iso_accel_max_speed - general.iso_accel_max_speed).abs() < 1e-10);
@@ -437,7 +452,7 @@ mod tests {
                 assert_eq!(m.samples[k].is_some(), r <= 1.0, "({x}, {y})");
                 if let Some(p) = pts[k] {
                     assert!((p[0] - x).abs() < 1e-9 && (p[1] - y).abs() < 1e-9);
-                    assert!(m.configurations[k][1] <= 0.0);
+                    assert!(m.configuration(k).unwrap()[1] <= 0.0);
                 }
             }
         }

@@ -1,0 +1,106 @@
+//! egui_kittest tests of the real explorer: no GPU, no display.
+
+use egui::accesskit::Role;
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use opspace_app::ExplorerApp;
+
+fn harness() -> Harness<'static, ExplorerApp> {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .build_eframe(|_cc| ExplorerApp::default());
+    h.run_steps(3);
+    h
+}
+
+#[test]
+fn opens_on_the_paper_design_with_its_reference_numbers() {
+    let h = harness();
+    let app = h.state();
+    assert!(app.design().name.contains("Fig. 5"));
+    let a = app.analysis().unwrap();
+    assert!((a.iso_accel_zero.radius - 40.87983827957162).abs() < 1e-9);
+    // The metrics panel shows them.
+    h.get_by_label("40.88");
+    h.get_by_label("20.07");
+}
+
+#[test]
+fn moving_a_slider_changes_the_displayed_metrics() {
+    let mut h = harness();
+    let before = h.state().analysis().unwrap().iso_accel_zero.radius;
+    h.get_by_role_and_label(Role::Slider, "link 2 peak torque (N·m)")
+        .set_value_accesskit(150.0);
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.design().links[1].actuator.peak_torque, 150.0);
+    let after = app.analysis().unwrap().iso_accel_zero.radius;
+    assert!(after < before, "{after} vs {before}");
+    h.get_by_label(&format!("{after:.2}"));
+}
+
+#[test]
+fn presets_show_their_published_workspace_averages() {
+    let mut h = harness();
+    for (name, a0, av) in [
+        ("khatib-burdick-1986-initial", 38.3, 19.0),
+        ("khatib-burdick-1986-optimized", 59.7, 35.1),
+    ] {
+        h.get_by_label("Presets").click();
+        h.run_steps(2);
+        h.get_by_label(name).click();
+        h.run_steps(3);
+        let s = h.state().summary().unwrap();
+        assert!((s.mean_iso_accel_zero - a0).abs() < 0.15 * a0, "{name}: {}", s.mean_iso_accel_zero);
+        assert!((s.mean_iso_accel_max_speed - av).abs() < 0.15 * av, "{name}: {}", s.mean_iso_accel_max_speed);
+        h.get_by_label(&format!("{:.2}", s.mean_iso_accel_zero));
+    }
+}
+
+#[test]
+fn malformed_import_shows_the_error_and_keeps_the_design() {
+    let mut h = harness();
+    let before = h.state().design().clone();
+    h.state_mut().import_text = r#"{"gravity": 9.81, "links": [{"length": -1}]}"#.to_owned();
+    h.get_by_label("Import").click();
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.design(), &before);
+    let err = app.import_error.clone().unwrap();
+    assert!(err.contains("links[0]"), "{err}");
+    h.get_by_label_contains("import failed, design kept");
+}
+
+#[test]
+fn invalid_slider_value_is_reported_next_to_the_field_and_undo_restores() {
+    let mut h = harness();
+    let original = h.state().design().clone();
+    h.get_by_role_and_label(Role::Slider, "link 1 torque at max speed (N·m)")
+        .set_value_accesskit(900.0);
+    h.run_steps(3);
+    assert!(h.state().design_error.as_deref().unwrap_or("").contains("links[0].actuator.torque_at_max_speed"));
+    assert_eq!(h.state().design(), &original, "the last valid design survives");
+    h.get_by_role_and_label(Role::Slider, "link 1 torque at max speed (N·m)")
+        .set_value_accesskit(300.0);
+    h.run_steps(3);
+    assert_eq!(h.state().design().links[0].actuator.torque_at_max_speed, 300.0);
+    h.get_by_label("Undo").click();
+    h.run_steps(3);
+    assert_eq!(h.state().design(), &original);
+}
+
+#[test]
+fn optimizer_runs_in_steps_and_applies_a_better_design() {
+    let mut h = harness();
+    let before = h.state().summary().unwrap();
+    h.get_by_label("Run").click();
+    h.run_steps(2);
+    h.state_mut().run_optimizer_to_end();
+    h.run_steps(2);
+    h.get_by_label("Apply").click();
+    h.run_steps(3);
+    let after = h.state().summary().unwrap();
+    assert!(after.mean_iso_accel_zero > before.mean_iso_accel_zero);
+    assert!(h.state().design().sum_peak_torque() <= 742.0 + 1e-6);
+    assert!(h.state().state.reference.is_some(), "the start is pinned for comparison");
+}
