@@ -4,6 +4,7 @@
 //! Sampling (README, "Reproduction"): a uniform 256 × 256 Cartesian grid over the square
 //! of side 2·reach, every reachable point whose two-link solution lies in the presets'
 //! joint box q1 ∈ [−90°, 90°], q2 ∈ [0°, 180°].
+#![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
 use opspace::optimize::{optimize, Constraints, OptimizeOptions};
 use opspace::{preset, summary, Arm, Space, Summary};
@@ -27,12 +28,22 @@ fn published_averages_within_15_percent_and_improvements_within_15_points() {
         ("Fig. 6 ā0", optimized.mean_iso_accel_zero, 59.7),
         ("Fig. 6 āv", optimized.mean_iso_accel_max_speed, 35.1),
     ] {
-        assert!(within(got, printed, 0.15), "{what}: {got:.2} m/s² vs printed {printed}");
+        assert!(
+            within(got, printed, 0.15),
+            "{what}: {got:.2} m/s² vs printed {printed}"
+        );
     }
     let gain0 = 100.0 * (optimized.mean_iso_accel_zero / initial.mean_iso_accel_zero - 1.0);
-    let gainv = 100.0 * (optimized.mean_iso_accel_max_speed / initial.mean_iso_accel_max_speed - 1.0);
-    assert!((gain0 - 56.0).abs() <= 15.0, "ā0 gain {gain0:.1} % vs printed 56 %");
-    assert!((gainv - 85.0).abs() <= 15.0, "āv gain {gainv:.1} % vs printed 85 %");
+    let gainv =
+        100.0 * (optimized.mean_iso_accel_max_speed / initial.mean_iso_accel_max_speed - 1.0);
+    assert!(
+        (gain0 - 56.0).abs() <= 15.0,
+        "ā0 gain {gain0:.1} % vs printed 56 %"
+    );
+    assert!(
+        (gainv - 85.0).abs() <= 15.0,
+        "āv gain {gainv:.1} % vs printed 85 %"
+    );
 }
 
 #[test]
@@ -45,7 +56,12 @@ fn design_study_beats_the_printed_optimum_under_the_same_constraints() {
     let report = optimize(&start, &constraints, &OptimizeOptions::default()).unwrap();
     assert_eq!(report.constraint_violation, 0.0, "every constraint holds");
     assert!(report.design.sum_peak_torque() <= 742.0 + 1e-9);
-    let ours = summary(&Arm::try_new(&report.design).unwrap(), Space::Cartesian, [256, 256]).unwrap();
+    let ours = summary(
+        &Arm::try_new(&report.design).unwrap(),
+        Space::Cartesian,
+        [256, 256],
+    )
+    .unwrap();
     let paper = averages("khatib-burdick-1986-optimized");
     assert!(
         ours.mean_iso_accel_zero > paper.mean_iso_accel_zero,

@@ -6,8 +6,13 @@ use std::collections::VecDeque;
 use egui::{Color32, ColorImage, Stroke, TextureHandle, TextureOptions};
 use egui_plot::{Line, LineStyle, Plot, PlotImage, PlotPoint, PlotPoints, Points, Polygon};
 use opspace::kinematics::{forward, inverse_two_link, jacobian, Elbow};
-use opspace::optimize::{Constraints, Objective, OptimizeOptions, Optimizer, Report, StructureModel};
-use opspace::{analyze, map, preset, summary, Analysis, Arm, Design, Map, MapRequest, Space, Summary, PRESET_NAMES};
+use opspace::optimize::{
+    Constraints, Objective, OptimizeOptions, Optimizer, Report, StructureModel,
+};
+use opspace::{
+    analyze, map, preset, summary, Analysis, Arm, Design, Map, MapRequest, Space, Summary,
+    PRESET_NAMES,
+};
 use serde::{Deserialize, Serialize};
 use web_time::Instant;
 
@@ -150,6 +155,7 @@ pub struct ExplorerApp {
     pub import_text: String,
     /// Why the last import failed.
     pub import_error: Option<String>,
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     file_path: String,
     run: Option<OptimizeRun>,
     settings: OptimizeSettings,
@@ -387,11 +393,30 @@ impl ExplorerApp {
     }
 
     fn ensure_heatmap(&mut self, ctx: &egui::Context) {
-        let general = !(self.arm.dof() == 2 && !self.arm.has_orientation());
-        let space = if general { Space::Joint } else { self.state.heatmap_space };
-        let res = if general { self.state.resolution.min(48) } else { self.state.resolution };
-        let base = if self.arm.dof() > 2 { self.state.q.clone() } else { Vec::new() };
-        let key = (self.valid_design.clone(), self.state.metric, space, res, self.state.axes, base.clone());
+        let general = self.arm.dof() != 2 || self.arm.has_orientation();
+        let space = if general {
+            Space::Joint
+        } else {
+            self.state.heatmap_space
+        };
+        let res = if general {
+            self.state.resolution.min(48)
+        } else {
+            self.state.resolution
+        };
+        let base = if self.arm.dof() > 2 {
+            self.state.q.clone()
+        } else {
+            Vec::new()
+        };
+        let key = (
+            self.valid_design.clone(),
+            self.state.metric,
+            space,
+            res,
+            self.state.axes,
+            base.clone(),
+        );
         if self.heatmap.as_ref().is_some_and(|h| h.key == key) {
             return;
         }
@@ -414,13 +439,22 @@ impl ExplorerApp {
         let values: Vec<Option<f64>> = m
             .samples
             .iter()
-            .map(|s| s.map(|s| self.state.metric.of(&s)).filter(|v| v.is_finite()))
+            .map(|s| {
+                s.map(|s| self.state.metric.of(&s))
+                    .filter(|v| v.is_finite())
+            })
             .collect();
         let (lo, hi) = values
             .iter()
             .flatten()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-        let (lo, hi) = if lo.is_finite() { (lo, hi.max(lo + 1e-12)) } else { (0.0, 1.0) };
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        let (lo, hi) = if lo.is_finite() {
+            (lo, hi.max(lo + 1e-12))
+        } else {
+            (0.0, 1.0)
+        };
         let (nx, ny) = (m.x.len(), m.y.len());
         let mut image = ColorImage::filled([nx, ny], Color32::TRANSPARENT);
         for iy in 0..ny {
@@ -451,7 +485,9 @@ impl ExplorerApp {
         if run.paused {
             return;
         }
-        let Some(opt) = run.optimizer.as_mut() else { return };
+        let Some(opt) = run.optimizer.as_mut() else {
+            return;
+        };
         // A budget per frame keeps the UI live, on wasm too.
         let t0 = Instant::now();
         let mut more = true;
@@ -551,11 +587,17 @@ fn hull(points: &[Vec<f64>]) -> Vec<Vec<f64>> {
     if p.len() < 3 {
         return p.iter().map(|v| v.to_vec()).collect();
     }
-    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
     let mut h: Vec<[f64; 2]> = Vec::new();
     for pass in 0..2 {
         let start = h.len();
-        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
+        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
+            Box::new(p.iter())
+        } else {
+            Box::new(p.iter().rev())
+        };
         for &q in iter {
             while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
                 h.pop();
@@ -600,23 +642,36 @@ impl ExplorerApp {
                     if ui.button(name).clicked() {
                         if let Some(d) = preset(name) {
                             let _ = self.set_design(d);
-                            self.state.q = if name.contains("3r") { vec![0.3, 0.9, -0.6] } else { vec![0.3, 1.2] };
+                            self.state.q = if name.contains("3r") {
+                                vec![0.3, 0.9, -0.6]
+                            } else {
+                                vec![0.3, 1.2]
+                            };
                             self.refresh_analysis();
                         }
                         ui.close();
                     }
                 }
             });
-            if ui.add_enabled(!self.undo.is_empty(), egui::Button::new("Undo")).clicked() {
+            if ui
+                .add_enabled(!self.undo.is_empty(), egui::Button::new("Undo"))
+                .clicked()
+            {
                 self.undo();
             }
-            if ui.add_enabled(!self.redo.is_empty(), egui::Button::new("Redo")).clicked() {
+            if ui
+                .add_enabled(!self.redo.is_empty(), egui::Button::new("Redo"))
+                .clicked()
+            {
                 self.redo();
             }
         });
         ui.label(egui::RichText::new(&self.valid_design.name).strong());
         if let Some(e) = &self.design_error {
-            ui.colored_label(Color32::from_rgb(220, 60, 60), format!("Error: {e} (showing the last valid design)"));
+            ui.colored_label(
+                Color32::from_rgb(220, 60, 60),
+                format!("Error: {e} (showing the last valid design)"),
+            );
         }
         let error_field = self.design_error.clone().unwrap_or_default();
         let d = &mut self.state.design;
@@ -625,15 +680,24 @@ impl ExplorerApp {
             .changed();
         if d.task.orientation {
             changed |= ui
-                .add(egui::Slider::new(&mut d.task.angular_weight, 0.01..=2.0).text("angular weight w (m)"))
+                .add(
+                    egui::Slider::new(&mut d.task.angular_weight, 0.01..=2.0)
+                        .text("angular weight w (m)"),
+                )
                 .changed();
         }
         let mut cost = d.cost.unwrap_or_default();
         let mut cost_changed = false;
         ui.collapsing("Cost weights (eq. 28)", |ui| {
-            cost_changed |= ui.add(egui::Slider::new(&mut cost.alpha_zero, 0.0..=0.05).text("α0 (s²/m)")).changed();
-            cost_changed |= ui.add(egui::Slider::new(&mut cost.alpha_max_speed, 0.0..=0.05).text("αv (s²/m)")).changed();
-            cost_changed |= ui.add(egui::Slider::new(&mut cost.weight_max_speed, 0.0..=5.0).text("wv")).changed();
+            cost_changed |= ui
+                .add(egui::Slider::new(&mut cost.alpha_zero, 0.0..=0.05).text("α0 (s²/m)"))
+                .changed();
+            cost_changed |= ui
+                .add(egui::Slider::new(&mut cost.alpha_max_speed, 0.0..=0.05).text("αv (s²/m)"))
+                .changed();
+            cost_changed |= ui
+                .add(egui::Slider::new(&mut cost.weight_max_speed, 0.0..=5.0).text("wv"))
+                .changed();
         });
         if cost_changed {
             d.cost = Some(cost);
@@ -646,20 +710,71 @@ impl ExplorerApp {
             egui::CollapsingHeader::new(format!("Link {k}"))
                 .default_open(i < 2)
                 .show(ui, |ui| {
-                    let s = |ui: &mut egui::Ui, v: &mut f64, r: std::ops::RangeInclusive<f64>, text: String| {
-                        ui.add(egui::Slider::new(v, r).text(text).clamping(egui::SliderClamping::Never)).changed()
+                    let s = |ui: &mut egui::Ui,
+                             v: &mut f64,
+                             r: std::ops::RangeInclusive<f64>,
+                             text: String| {
+                        ui.add(
+                            egui::Slider::new(v, r)
+                                .text(text)
+                                .clamping(egui::SliderClamping::Never),
+                        )
+                        .changed()
                     };
-                    changed |= s(ui, &mut link.length, 0.05..=2.0, format!("link {k} length (m)"));
-                    changed |= s(ui, &mut link.mass, 0.1..=50.0, format!("link {k} mass (kg)"));
-                    changed |= s(ui, &mut link.com[0], -1.0..=2.0, format!("link {k} com x (m)"));
-                    changed |= s(ui, &mut link.com[1], -0.5..=0.5, format!("link {k} com y (m)"));
-                    changed |= s(ui, &mut link.inertia, 0.0..=5.0, format!("link {k} inertia (kg·m²)"));
+                    changed |= s(
+                        ui,
+                        &mut link.length,
+                        0.05..=2.0,
+                        format!("link {k} length (m)"),
+                    );
+                    changed |= s(
+                        ui,
+                        &mut link.mass,
+                        0.1..=50.0,
+                        format!("link {k} mass (kg)"),
+                    );
+                    changed |= s(
+                        ui,
+                        &mut link.com[0],
+                        -1.0..=2.0,
+                        format!("link {k} com x (m)"),
+                    );
+                    changed |= s(
+                        ui,
+                        &mut link.com[1],
+                        -0.5..=0.5,
+                        format!("link {k} com y (m)"),
+                    );
+                    changed |= s(
+                        ui,
+                        &mut link.inertia,
+                        0.0..=5.0,
+                        format!("link {k} inertia (kg·m²)"),
+                    );
                     let a = &mut link.actuator;
-                    changed |= s(ui, &mut a.peak_torque, 0.0..=1500.0, format!("link {k} peak torque (N·m)"));
-                    changed |= s(ui, &mut a.torque_at_max_speed, 0.0..=1500.0, format!("link {k} torque at max speed (N·m)"));
-                    changed |= s(ui, &mut a.max_speed, 0.1..=10.0, format!("link {k} max speed (rad/s)"));
+                    changed |= s(
+                        ui,
+                        &mut a.peak_torque,
+                        0.0..=1500.0,
+                        format!("link {k} peak torque (N·m)"),
+                    );
+                    changed |= s(
+                        ui,
+                        &mut a.torque_at_max_speed,
+                        0.0..=1500.0,
+                        format!("link {k} torque at max speed (N·m)"),
+                    );
+                    changed |= s(
+                        ui,
+                        &mut a.max_speed,
+                        0.1..=10.0,
+                        format!("link {k} max speed (rad/s)"),
+                    );
                     if error_field.contains(&format!("links[{i}]")) {
-                        ui.colored_label(Color32::from_rgb(220, 60, 60), format!("Error: {error_field}"));
+                        ui.colored_label(
+                            Color32::from_rgb(220, 60, 60),
+                            format!("Error: {error_field}"),
+                        );
                     }
                     if n > 1 && ui.small_button(format!("Remove link {k}")).clicked() {
                         remove = Some(i);
@@ -672,7 +787,11 @@ impl ExplorerApp {
             changed = true;
         }
         if n < opspace::design::MAX_JOINTS && ui.button("Add link").clicked() {
-            let mut l = d.links.last().cloned().unwrap_or_else(|| paper_initial().links[1].clone());
+            let mut l = d
+                .links
+                .last()
+                .cloned()
+                .unwrap_or_else(|| paper_initial().links[1].clone());
             l.length *= 0.7;
             l.mass *= 0.5;
             l.com[0] *= 0.7;
@@ -691,7 +810,10 @@ impl ExplorerApp {
         let mut moved = false;
         for (i, v) in q.iter_mut().enumerate() {
             moved |= ui
-                .add(egui::Slider::new(v, -std::f64::consts::PI..=std::f64::consts::PI).text(format!("q{} (rad)", i + 1)))
+                .add(
+                    egui::Slider::new(v, -std::f64::consts::PI..=std::f64::consts::PI)
+                        .text(format!("q{} (rad)", i + 1)),
+                )
                 .changed();
         }
         if moved {
@@ -709,14 +831,29 @@ impl ExplorerApp {
             row(ui, "|E0| (m/s²)", fmt(a.transmission_zero.norm));
             row(ui, "κ(E0)", fmt(a.transmission_zero.condition));
             let tv = a.transmission_max_speed;
-            row(ui, "|Ev| (m/s²)", tv.map_or("singular".to_owned(), |t| fmt(t.norm)));
-            row(ui, "κ(Ev)", tv.map_or("singular".to_owned(), |t| fmt(t.condition)));
+            row(
+                ui,
+                "|Ev| (m/s²)",
+                tv.map_or("singular".to_owned(), |t| fmt(t.norm)),
+            );
+            row(
+                ui,
+                "κ(Ev)",
+                tv.map_or("singular".to_owned(), |t| fmt(t.condition)),
+            );
             row(ui, "local cost C (s²/m)", fmt(a.local_cost));
             let g0: Vec<String> = a.gamma_zero.gamma.iter().map(|g| fmt(*g)).collect();
             row(ui, "γ0 (N·m)", g0.join(", "));
-            let gv = a.gamma_max_speed.as_ref().map_or("singular".to_owned(), |g| {
-                g.gamma.iter().map(|v| fmt(*v)).collect::<Vec<_>>().join(", ")
-            });
+            let gv = a
+                .gamma_max_speed
+                .as_ref()
+                .map_or("singular".to_owned(), |g| {
+                    g.gamma
+                        .iter()
+                        .map(|v| fmt(*v))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                });
             row(ui, "γv (N·m)", gv);
             let mut limits = Vec::new();
             for &j in &a.gamma_zero.saturated {
@@ -737,7 +874,10 @@ impl ExplorerApp {
                     .iter()
                     .zip(self.arm.links())
                     .enumerate()
-                    .min_by(|x, y| (x.1 .0 / x.1 .1.limits_zero.max).total_cmp(&(y.1 .0 / y.1 .1.limits_zero.max)))
+                    .min_by(|x, y| {
+                        (x.1 .0 / x.1 .1.limits_zero.max)
+                            .total_cmp(&(y.1 .0 / y.1 .1.limits_zero.max))
+                    })
                     .map_or(0, |(j, _)| j);
                 limits.push(format!("joint {} has the least margin", j + 1));
             }
@@ -746,15 +886,24 @@ impl ExplorerApp {
     }
 
     fn arm_view_ui(&mut self, ui: &mut egui::Ui) {
-        let Some(a) = self.analysis.clone() else { return };
+        let Some(a) = self.analysis.clone() else {
+            return;
+        };
         let reach = self.arm.reach();
         let tool = a.chain.tool_in_base();
         let p0 = planar(&self.arm, a.polytope_zero());
         let pv = planar(&self.arm, a.polytope_max_speed());
         let pg = planar(&self.arm, a.polytope_gravity_biased(&self.arm));
-        let biggest = p0.iter().chain(&pg).map(|p| p[0].hypot(p[1])).fold(1e-9, f64::max);
+        let biggest = p0
+            .iter()
+            .chain(&pg)
+            .map(|p| p[0].hypot(p[1]))
+            .fold(1e-9, f64::max);
         let scale = 0.6 * reach / biggest;
-        ui.label(format!("Polytopes at the tool: 1 m on the plot = {:.1} m/s²; drag the tool to move the arm", 1.0 / scale));
+        ui.label(format!(
+            "Polytopes at the tool: 1 m on the plot = {:.1} m/s²; drag the tool to move the arm",
+            1.0 / scale
+        ));
         let resp = Plot::new("arm")
             .data_aspect(1.0)
             .allow_drag(false)
@@ -768,37 +917,67 @@ impl ExplorerApp {
             .legend(egui_plot::Legend::default().position(egui_plot::Corner::LeftBottom))
             .show(ui, |plot| {
                 let pts: Vec<[f64; 2]> = a.chain.points_in_base.clone();
-                plot.line(Line::new("arm", PlotPoints::from(pts.clone())).width(4.0).color(Color32::GRAY));
-                plot.points(Points::new("joints", PlotPoints::from(pts)).radius(4.0).color(Color32::WHITE));
+                plot.line(
+                    Line::new("arm", PlotPoints::from(pts.clone()))
+                        .width(4.0)
+                        .color(Color32::GRAY),
+                );
+                plot.points(
+                    Points::new("joints", PlotPoints::from(pts))
+                        .radius(4.0)
+                        .color(Color32::WHITE),
+                );
                 plot.polygon(
-                    Polygon::new("D_a0 (zero velocity)", PlotPoints::from(closed(&p0, tool, scale)))
-                        .fill_color(Color32::from_rgba_unmultiplied(80, 160, 255, 40))
-                        .stroke(Stroke::new(1.5, Color32::from_rgb(80, 160, 255))),
+                    Polygon::new(
+                        "D_a0 (zero velocity)",
+                        PlotPoints::from(closed(&p0, tool, scale)),
+                    )
+                    .fill_color(Color32::from_rgba_unmultiplied(80, 160, 255, 40))
+                    .stroke(Stroke::new(1.5, Color32::from_rgb(80, 160, 255))),
                 );
                 if !pv.is_empty() {
                     plot.polygon(
-                        Polygon::new("D_av (max velocity)", PlotPoints::from(closed(&pv, tool, scale)))
-                            .fill_color(Color32::from_rgba_unmultiplied(255, 150, 60, 40))
-                            .stroke(Stroke::new(1.5, Color32::from_rgb(255, 150, 60))),
+                        Polygon::new(
+                            "D_av (max velocity)",
+                            PlotPoints::from(closed(&pv, tool, scale)),
+                        )
+                        .fill_color(Color32::from_rgba_unmultiplied(255, 150, 60, 40))
+                        .stroke(Stroke::new(1.5, Color32::from_rgb(255, 150, 60))),
                     );
                 }
                 plot.line(
-                    Line::new("gravity-biased (Fig. 3)", PlotPoints::from(closed(&pg, tool, scale)))
-                        .style(LineStyle::dashed_loose())
-                        .color(Color32::LIGHT_GRAY),
+                    Line::new(
+                        "gravity-biased (Fig. 3)",
+                        PlotPoints::from(closed(&pg, tool, scale)),
+                    )
+                    .style(LineStyle::dashed_loose())
+                    .color(Color32::LIGHT_GRAY),
                 );
                 let r0 = a.iso_accel_zero.radius * scale;
                 let rv = a.iso_accel_max_speed.radius * scale;
-                plot.line(Line::new("r0 circle", PlotPoints::from(circle(tool, r0))).color(Color32::from_rgb(80, 160, 255)));
-                plot.line(Line::new("rv circle", PlotPoints::from(circle(tool, rv))).color(Color32::from_rgb(255, 150, 60)));
+                plot.line(
+                    Line::new("r0 circle", PlotPoints::from(circle(tool, r0)))
+                        .color(Color32::from_rgb(80, 160, 255)),
+                );
+                plot.line(
+                    Line::new("rv circle", PlotPoints::from(circle(tool, rv)))
+                        .color(Color32::from_rgb(255, 150, 60)),
+                );
                 let u = &a.iso_accel_zero.direction;
                 plot.line(
-                    Line::new("touching direction", PlotPoints::from(vec![tool, [tool[0] + r0 * u[0], tool[1] + r0 * u[1]]]))
-                        .color(Color32::YELLOW),
+                    Line::new(
+                        "touching direction",
+                        PlotPoints::from(vec![tool, [tool[0] + r0 * u[0], tool[1] + r0 * u[1]]]),
+                    )
+                    .color(Color32::YELLOW),
                 );
             });
         if resp.response.dragged() {
-            if let Some(p) = resp.transform.value_from_position(resp.response.interact_pointer_pos().unwrap_or_default()).into() {
+            if let Some(p) = resp
+                .transform
+                .value_from_position(resp.response.interact_pointer_pos().unwrap_or_default())
+                .into()
+            {
                 let p: PlotPoint = p;
                 self.drag_tool_to([p.x, p.y]);
             }
@@ -810,7 +989,11 @@ impl ExplorerApp {
     fn drag_tool_to(&mut self, target: [f64; 2]) {
         let links = self.arm.links();
         if links.len() == 2 {
-            let elbow = if self.state.q[1] >= 0.0 { Elbow::Positive } else { Elbow::Negative };
+            let elbow = if self.state.q[1] >= 0.0 {
+                Elbow::Positive
+            } else {
+                Elbow::Negative
+            };
             if let Some(q) = inverse_two_link(links[0].length, links[1].length, target, elbow) {
                 self.set_q(&q);
             }
@@ -844,27 +1027,39 @@ impl ExplorerApp {
                 let x = -reach + (ix as f64 + 0.5) * 2.0 * reach / k as f64;
                 let y = -reach + (iy as f64 + 0.5) * 2.0 * reach / k as f64;
                 if two {
-                    let elbow = if self.state.q[1] >= 0.0 { Elbow::Positive } else { Elbow::Negative };
+                    let elbow = if self.state.q[1] >= 0.0 {
+                        Elbow::Positive
+                    } else {
+                        Elbow::Negative
+                    };
                     let l = self.arm.links();
                     if let Some(q) = inverse_two_link(l[0].length, l[1].length, [x, y], elbow) {
                         configs.push(q.to_vec());
                     }
                 } else {
                     let mut q = self.state.q.clone();
-                    q[0] = -std::f64::consts::PI + (ix as f64 + 0.5) * std::f64::consts::TAU / k as f64;
-                    q[1] = -std::f64::consts::PI + (iy as f64 + 0.5) * std::f64::consts::TAU / k as f64;
+                    q[0] = -std::f64::consts::PI
+                        + (ix as f64 + 0.5) * std::f64::consts::TAU / k as f64;
+                    q[1] = -std::f64::consts::PI
+                        + (iy as f64 + 0.5) * std::f64::consts::TAU / k as f64;
                     configs.push(q);
                 }
             }
         }
-        let analyses: Vec<Analysis> = configs.iter().filter_map(|q| analyze(&self.arm, q, &[]).ok()).collect();
+        let analyses: Vec<Analysis> = configs
+            .iter()
+            .filter_map(|q| analyze(&self.arm, q, &[]).ok())
+            .collect();
         let biggest = analyses
             .iter()
             .flat_map(|a| a.polytope_zero())
             .map(|p| p[0].hypot(p[1]))
             .fold(1e-9, f64::max);
         let scale = 0.9 * reach / k as f64 / biggest;
-        ui.label(format!("D_a0 and r0 over the workspace (Figs. 2, 5, 6): 1 m = {:.0} m/s²", 1.0 / scale));
+        ui.label(format!(
+            "D_a0 and r0 over the workspace (Figs. 2, 5, 6): 1 m = {:.0} m/s²",
+            1.0 / scale
+        ));
         Plot::new("workspace")
             .data_aspect(1.0)
             .include_x(-reach * 1.1)
@@ -881,7 +1076,13 @@ impl ExplorerApp {
                             .fill_color(Color32::from_rgba_unmultiplied(80, 160, 255, 30))
                             .stroke(Stroke::new(1.0, Color32::from_rgb(80, 160, 255))),
                     );
-                    plot.line(Line::new("r0", PlotPoints::from(circle(t, a.iso_accel_zero.radius * scale))).color(Color32::YELLOW));
+                    plot.line(
+                        Line::new(
+                            "r0",
+                            PlotPoints::from(circle(t, a.iso_accel_zero.radius * scale)),
+                        )
+                        .color(Color32::YELLOW),
+                    );
                 }
             });
     }
@@ -905,7 +1106,11 @@ impl ExplorerApp {
                         .selected_text(format!("q{}", self.state.axes[axis] + 1))
                         .show_ui(ui, |ui| {
                             for j in 0..n {
-                                ui.selectable_value(&mut self.state.axes[axis], j, format!("q{}", j + 1));
+                                ui.selectable_value(
+                                    &mut self.state.axes[axis],
+                                    j,
+                                    format!("q{}", j + 1),
+                                );
                             }
                         });
                 }
@@ -919,8 +1124,16 @@ impl ExplorerApp {
         };
         let (x0, x1) = (h.map.x[0], h.map.x[h.map.x.len() - 1]);
         let (y0, y1) = (h.map.y[0], h.map.y[h.map.y.len() - 1]);
-        let dx = if h.map.x.len() > 1 { (x1 - x0) / (h.map.x.len() - 1) as f64 } else { 1.0 };
-        let dy = if h.map.y.len() > 1 { (y1 - y0) / (h.map.y.len() - 1) as f64 } else { 1.0 };
+        let dx = if h.map.x.len() > 1 {
+            (x1 - x0) / (h.map.x.len() - 1) as f64
+        } else {
+            1.0
+        };
+        let dy = if h.map.y.len() > 1 {
+            (y1 - y0) / (h.map.y.len() - 1) as f64
+        } else {
+            1.0
+        };
         let size = egui::vec2((x1 - x0 + dx) as f32, (y1 - y0 + dy) as f32);
         let center = PlotPoint::new(0.5 * (x0 + x1), 0.5 * (y0 + y1));
         let (lo, hi) = h.range;
@@ -938,23 +1151,36 @@ impl ExplorerApp {
             ui.label(fmt(hi));
         });
         let marker = if h.map.space == Space::Joint {
-            [self.state.q[self.state.axes[0]], self.state.q.get(self.state.axes[1]).copied().unwrap_or(0.0)]
+            [
+                self.state.q[self.state.axes[0]],
+                self.state.q.get(self.state.axes[1]).copied().unwrap_or(0.0),
+            ]
         } else {
-            self.analysis.as_ref().map_or([0.0, 0.0], |a| a.chain.tool_in_base())
+            self.analysis
+                .as_ref()
+                .map_or([0.0, 0.0], |a| a.chain.tool_in_base())
         };
         let texture = h.texture.as_ref().map(|t| t.id());
         let resp = Plot::new("heatmap")
-            .data_aspect(if h.map.space == Space::Joint { 1.0 } else { 1.0 })
+            .data_aspect(1.0)
             .allow_drag(false)
             .allow_zoom(false)
             .allow_scroll(false)
             .height(ui.available_height().min(360.0))
-            .x_axis_label(if h.map.space == Space::Joint { format!("q{} (rad)", self.state.axes[0] + 1) } else { "x (m)".to_owned() })
+            .x_axis_label(if h.map.space == Space::Joint {
+                format!("q{} (rad)", self.state.axes[0] + 1)
+            } else {
+                "x (m)".to_owned()
+            })
             .show(ui, |plot| {
                 if let Some(t) = texture {
                     plot.image(PlotImage::new("map", t, center, size));
                 }
-                plot.points(Points::new("arm", PlotPoints::from(vec![marker])).radius(5.0).color(Color32::RED));
+                plot.points(
+                    Points::new("arm", PlotPoints::from(vec![marker]))
+                        .radius(5.0)
+                        .color(Color32::RED),
+                );
             });
         let nx = h.map.x.len();
         let cell_at = |p: PlotPoint| -> Option<usize> {
@@ -967,8 +1193,11 @@ impl ExplorerApp {
         if let Some(pos) = resp.response.hover_pos() {
             let p = resp.transform.value_from_position(pos);
             if let Some(k) = cell_at(p) {
-                let text = h.map.samples[k].map_or("out of reach".to_owned(), |s| fmt(self.state.metric.of(&s)));
-                resp.response.clone().on_hover_text_at_pointer(format!("{} = {text}", self.state.metric.label()));
+                let text = h.map.samples[k]
+                    .map_or("out of reach".to_owned(), |s| fmt(self.state.metric.of(&s)));
+                resp.response
+                    .clone()
+                    .on_hover_text_at_pointer(format!("{} = {text}", self.state.metric.label()));
                 if resp.response.clicked() {
                     jump = h.map.configuration(k);
                 }
@@ -981,7 +1210,9 @@ impl ExplorerApp {
 
     fn summary_ui(&mut self, ui: &mut egui::Ui) {
         self.ensure_summaries();
-        let Some((_, own, reference)) = self.summaries.clone() else { return };
+        let Some((_, own, reference)) = self.summaries.clone() else {
+            return;
+        };
         let torque = self.valid_design.sum_peak_torque();
         let ref_torque = self.state.reference.as_ref().map(Design::sum_peak_torque);
         egui::Grid::new("summary").striped(true).show(ui, |ui| {
@@ -1001,10 +1232,30 @@ impl ExplorerApp {
                 }
                 ui.end_row();
             };
-            row(ui, "ā0 (m/s²)", own.mean_iso_accel_zero, reference.map(|r| r.mean_iso_accel_zero));
-            row(ui, "āv (m/s²)", own.mean_iso_accel_max_speed, reference.map(|r| r.mean_iso_accel_max_speed));
-            row(ui, "global cost (s²/m)", own.global_cost.unwrap_or(f64::NAN), reference.and_then(|r| r.global_cost));
-            row(ui, "Σ peak torque (N·m)", torque, ref_torque.filter(|_| reference.is_some()));
+            row(
+                ui,
+                "ā0 (m/s²)",
+                own.mean_iso_accel_zero,
+                reference.map(|r| r.mean_iso_accel_zero),
+            );
+            row(
+                ui,
+                "āv (m/s²)",
+                own.mean_iso_accel_max_speed,
+                reference.map(|r| r.mean_iso_accel_max_speed),
+            );
+            row(
+                ui,
+                "global cost (s²/m)",
+                own.global_cost.unwrap_or(f64::NAN),
+                reference.and_then(|r| r.global_cost),
+            );
+            row(
+                ui,
+                "Σ peak torque (N·m)",
+                torque,
+                ref_torque.filter(|_| reference.is_some()),
+            );
         });
         ui.horizontal(|ui| {
             if ui.button("Pin as reference").clicked() {
@@ -1055,15 +1306,22 @@ impl ExplorerApp {
         if let Some(text) = crate::web::take_upload() {
             self.import(&text);
         }
-        let label = ui.label("Paste a design (JSON), or drop a file on the window:");
-        ui.add(egui::TextEdit::multiline(&mut self.import_text).desired_rows(3).desired_width(f32::INFINITY))
-            .labelled_by(label.id);
+        let label = ui.label("Paste a design (JSON) here, or drop a file on the window (native):");
+        ui.add(
+            egui::TextEdit::multiline(&mut self.import_text)
+                .desired_rows(3)
+                .desired_width(f32::INFINITY),
+        )
+        .labelled_by(label.id);
         if ui.button("Import").clicked() {
             let text = self.import_text.clone();
             self.import(&text);
         }
         if let Some(e) = &self.import_error {
-            ui.colored_label(Color32::from_rgb(220, 60, 60), format!("Error: import failed, design kept: {e}"));
+            ui.colored_label(
+                Color32::from_rgb(220, 60, 60),
+                format!("Error: import failed, design kept: {e}"),
+            );
         }
     }
 
@@ -1071,7 +1329,11 @@ impl ExplorerApp {
         let s = &mut self.settings;
         ui.horizontal(|ui| {
             ui.radio_value(&mut s.objective_paper_cost, false, "maximize ā0 + āv");
-            ui.radio_value(&mut s.objective_paper_cost, true, "paper's global cost (eq. 27)");
+            ui.radio_value(
+                &mut s.objective_paper_cost,
+                true,
+                "paper's global cost (eq. 27)",
+            );
         });
         ui.horizontal(|ui| {
             ui.radio_value(&mut s.eq35, false, "fitted masses (paper)");
@@ -1086,8 +1348,11 @@ impl ExplorerApp {
         let mut budget = s.budget.unwrap_or(742.0);
         ui.horizontal(|ui| {
             let label = ui.checkbox(&mut budget_on, "torque budget (N·m)");
-            ui.add_enabled(budget_on, egui::DragValue::new(&mut budget).range(1.0..=10_000.0))
-                .labelled_by(label.id);
+            ui.add_enabled(
+                budget_on,
+                egui::DragValue::new(&mut budget).range(1.0..=10_000.0),
+            )
+            .labelled_by(label.id);
         });
         s.budget = budget_on.then_some(budget);
         let running = self.run.as_ref().is_some_and(|r| r.optimizer.is_some());
@@ -1117,10 +1382,17 @@ impl ExplorerApp {
             _ => (0.0, Vec::new()),
         };
         ui.add(egui::ProgressBar::new(progress as f32).show_percentage());
-        let pts: Vec<[f64; 2]> = history.iter().enumerate().map(|(i, v)| [i as f64, *v]).collect();
-        Plot::new("cost").height(120.0).x_axis_label("iteration").show(ui, |plot| {
-            plot.line(Line::new("objective", PlotPoints::from(pts)));
-        });
+        let pts: Vec<[f64; 2]> = history
+            .iter()
+            .enumerate()
+            .map(|(i, v)| [i as f64, *v])
+            .collect();
+        Plot::new("cost")
+            .height(120.0)
+            .x_axis_label("iteration")
+            .show(ui, |plot| {
+                plot.line(Line::new("objective", PlotPoints::from(pts)));
+            });
         if let Some(r) = &run.report {
             ui.label(format!(
                 "{} iterations: ā0 {} -> {} m/s², āv {} -> {} m/s², Σ torque {} N·m, violation {:.1e}",
@@ -1147,7 +1419,11 @@ impl ExplorerApp {
     pub fn start_run(&mut self) {
         let start = self.valid_design.clone();
         let s = &self.settings;
-        let base = if s.eq35 { Constraints::paper_eq35(&start) } else { Constraints::paper(&start) };
+        let base = if s.eq35 {
+            Constraints::paper_eq35(&start)
+        } else {
+            Constraints::paper(&start)
+        };
         let result = base.and_then(|mut c| {
             c.torque_budget = s.budget;
             c.free_lengths = s.free_lengths;
@@ -1157,15 +1433,31 @@ impl ExplorerApp {
                 c.structure = StructureModel::Eq35;
             }
             let options = OptimizeOptions {
-                objective: if s.objective_paper_cost { Objective::PaperCost } else { Objective::default_iso_accel() },
+                objective: if s.objective_paper_cost {
+                    Objective::PaperCost
+                } else {
+                    Objective::default_iso_accel()
+                },
                 report_resolution: 128,
                 ..OptimizeOptions::default()
             };
             Optimizer::new(&start, &c, &options)
         });
         self.run = Some(match result {
-            Ok(o) => OptimizeRun { optimizer: Some(o), start, paused: false, report: None, error: None },
-            Err(e) => OptimizeRun { optimizer: None, start, paused: false, report: None, error: Some(e.to_string()) },
+            Ok(o) => OptimizeRun {
+                optimizer: Some(o),
+                start,
+                paused: false,
+                report: None,
+                error: None,
+            },
+            Err(e) => OptimizeRun {
+                optimizer: None,
+                start,
+                paused: false,
+                report: None,
+                error: Some(e.to_string()),
+            },
         });
     }
 
@@ -1208,9 +1500,12 @@ impl ExplorerApp {
             .anchor(egui::Align2::RIGHT_BOTTOM, egui::vec2(-8.0, -8.0))
             .show(ctx, |ui| {
                 ui.label(
-                    egui::RichText::new(format!("update {:.1} ms · frame {:.1} ms (worst {:.1})", self.ui_ms, mean, worst))
-                        .monospace()
-                        .small(),
+                    egui::RichText::new(format!(
+                        "update {:.1} ms · frame {:.1} ms (worst {:.1})",
+                        self.ui_ms, mean, worst
+                    ))
+                    .monospace()
+                    .small(),
                 );
             });
     }
@@ -1225,46 +1520,55 @@ impl eframe::App for ExplorerApp {
         if self.frame_ms.len() > 120 {
             self.frame_ms.pop_front();
         }
-        let dropped: Vec<String> = ctx.input(|i| {
-            i.raw
-                .dropped_files
-                .iter()
-                .filter_map(|f| {
-                    f.bytes()
-                        .ok()
-                        .map(|b| String::from_utf8_lossy(&b).into_owned())
-                        .or_else(|| std::fs::read_to_string(f.path()).ok())
-                })
-                .collect()
-        });
-        for text in dropped {
-            self.import(&text);
+        // Files dropped on the window (native; the browser uses the Upload button).
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let dropped: Vec<String> = ctx.input(|i| {
+                i.raw
+                    .dropped_files
+                    .iter()
+                    .filter_map(|f| {
+                        f.bytes()
+                            .ok()
+                            .map(|b| String::from_utf8_lossy(&b).into_owned())
+                    })
+                    .collect()
+            });
+            for text in dropped {
+                self.import(&text);
+            }
         }
         self.drive_optimizer();
         let mut changed = false;
-        egui::Panel::left("design").resizable(true).default_size(330.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                ui.heading("Design");
-                changed = self.design_ui(ui);
-                ui.separator();
-                ui.heading("Configuration");
-                self.configuration_ui(ui);
+        egui::Panel::left("design")
+            .resizable(true)
+            .default_size(330.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    ui.heading("Design");
+                    changed = self.design_ui(ui);
+                    ui.separator();
+                    ui.heading("Configuration");
+                    self.configuration_ui(ui);
+                });
             });
-        });
         self.commit_edits(changed);
-        egui::Panel::right("summary").resizable(true).default_size(360.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                ui.heading("Workspace summary");
-                self.summary_ui(ui);
-                ui.separator();
-                ui.heading("File");
-                self.file_ui(ui);
-                ui.separator();
-                ui.heading("Optimize");
-                self.optimize_ui(ui);
-                ui.checkbox(&mut self.state.show_frame_time, "frame-time overlay");
+        egui::Panel::right("summary")
+            .resizable(true)
+            .default_size(360.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    ui.heading("Workspace summary");
+                    self.summary_ui(ui);
+                    ui.separator();
+                    ui.heading("File");
+                    self.file_ui(ui);
+                    ui.separator();
+                    ui.heading("Optimize");
+                    self.optimize_ui(ui);
+                    ui.checkbox(&mut self.state.show_frame_time, "frame-time overlay");
+                });
             });
-        });
         egui::CentralPanel::default().show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 ui.columns(2, |cols| {
@@ -1280,7 +1584,11 @@ impl eframe::App for ExplorerApp {
         self.frame_time_ui(&ctx);
         self.ui_ms = t0.elapsed().as_secs_f32() * 1000.0;
         crate::publish_snapshot(self.snapshot());
-        if self.run.as_ref().is_some_and(|r| r.optimizer.is_some() && !r.paused) {
+        if self
+            .run
+            .as_ref()
+            .is_some_and(|r| r.optimizer.is_some() && !r.paused)
+        {
             ctx.request_repaint();
         }
     }

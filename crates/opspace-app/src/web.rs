@@ -26,7 +26,9 @@ pub fn design_from_url() -> Option<String> {
 /// A link to this page with the design in its fragment.
 #[must_use]
 pub fn share_link(json: &str) -> String {
-    let Some(window) = web_sys::window() else { return String::new() };
+    let Some(window) = web_sys::window() else {
+        return String::new();
+    };
     let loc = window.location();
     let base = format!(
         "{}{}",
@@ -34,9 +36,11 @@ pub fn share_link(json: &str) -> String {
         loc.pathname().unwrap_or_default()
     );
     let compact = serde_json::from_str::<serde_json::Value>(json)
-        .map(|v| v.to_string())
-        .unwrap_or_else(|_| json.to_owned());
-    let link = format!("{base}#design={}", String::from(js_sys::encode_uri_component(&compact)));
+        .map_or_else(|_| json.to_owned(), |v| v.to_string());
+    let link = format!(
+        "{base}#design={}",
+        String::from(js_sys::encode_uri_component(&compact))
+    );
     // Keep the address bar in step, so a reload shows the same design.
     if let Ok(history) = window.history() {
         let _ = history.replace_state_with_url(&JsValue::NULL, "", Some(&link));
@@ -46,12 +50,18 @@ pub fn share_link(json: &str) -> String {
 
 /// Offers `text` as a file download.
 pub fn download(name: &str, text: &str) {
-    let Some(document) = web_sys::window().and_then(|w| w.document()) else { return };
+    let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+        return;
+    };
     let parts = js_sys::Array::of1(&JsValue::from_str(text));
     let opts = web_sys::BlobPropertyBag::new();
     opts.set_type("application/json");
-    let Ok(blob) = web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts) else { return };
-    let Ok(url) = web_sys::Url::create_object_url_with_blob(&blob) else { return };
+    let Ok(blob) = web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts) else {
+        return;
+    };
+    let Ok(url) = web_sys::Url::create_object_url_with_blob(&blob) else {
+        return;
+    };
     if let Ok(a) = document.create_element("a") {
         if let Ok(a) = a.dyn_into::<web_sys::HtmlAnchorElement>() {
             a.set_href(&url);
@@ -64,14 +74,22 @@ pub fn download(name: &str, text: &str) {
 
 /// Opens a file chooser; the chosen file's text arrives through [`take_upload`].
 pub fn upload() {
-    let Some(document) = web_sys::window().and_then(|w| w.document()) else { return };
-    let Ok(input) = document.create_element("input") else { return };
-    let Ok(input) = input.dyn_into::<web_sys::HtmlInputElement>() else { return };
+    let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+        return;
+    };
+    let Ok(input) = document.create_element("input") else {
+        return;
+    };
+    let Ok(input) = input.dyn_into::<web_sys::HtmlInputElement>() else {
+        return;
+    };
     input.set_type("file");
     input.set_accept(".json,application/json");
     let chooser = input.clone();
     let on_change = Closure::<dyn FnMut()>::new(move || {
-        let Some(file) = chooser.files().and_then(|f| f.get(0)) else { return };
+        let Some(file) = chooser.files().and_then(|f| f.get(0)) else {
+            return;
+        };
         let promise = file.text();
         wasm_bindgen_futures::spawn_local(async move {
             if let Ok(text) = wasm_bindgen_futures::JsFuture::from(promise).await {

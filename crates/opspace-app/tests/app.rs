@@ -1,4 +1,5 @@
 //! egui_kittest tests of the real explorer: no GPU, no display.
+#![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
 use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable;
@@ -51,8 +52,16 @@ fn presets_show_their_published_workspace_averages() {
         h.get_by_label(name).click();
         h.run_steps(3);
         let s = h.state().summary().unwrap();
-        assert!((s.mean_iso_accel_zero - a0).abs() < 0.15 * a0, "{name}: {}", s.mean_iso_accel_zero);
-        assert!((s.mean_iso_accel_max_speed - av).abs() < 0.15 * av, "{name}: {}", s.mean_iso_accel_max_speed);
+        assert!(
+            (s.mean_iso_accel_zero - a0).abs() < 0.15 * a0,
+            "{name}: {}",
+            s.mean_iso_accel_zero
+        );
+        assert!(
+            (s.mean_iso_accel_max_speed - av).abs() < 0.15 * av,
+            "{name}: {}",
+            s.mean_iso_accel_max_speed
+        );
         h.get_by_label(&format!("{:.2}", s.mean_iso_accel_zero));
     }
 }
@@ -78,12 +87,24 @@ fn invalid_slider_value_is_reported_next_to_the_field_and_undo_restores() {
     h.get_by_role_and_label(Role::Slider, "link 1 torque at max speed (N·m)")
         .set_value_accesskit(900.0);
     h.run_steps(3);
-    assert!(h.state().design_error.as_deref().unwrap_or("").contains("links[0].actuator.torque_at_max_speed"));
-    assert_eq!(h.state().design(), &original, "the last valid design survives");
+    assert!(h
+        .state()
+        .design_error
+        .as_deref()
+        .unwrap_or("")
+        .contains("links[0].actuator.torque_at_max_speed"));
+    assert_eq!(
+        h.state().design(),
+        &original,
+        "the last valid design survives"
+    );
     h.get_by_role_and_label(Role::Slider, "link 1 torque at max speed (N·m)")
         .set_value_accesskit(300.0);
     h.run_steps(3);
-    assert_eq!(h.state().design().links[0].actuator.torque_at_max_speed, 300.0);
+    assert_eq!(
+        h.state().design().links[0].actuator.torque_at_max_speed,
+        300.0
+    );
     h.get_by_label("Undo").click();
     h.run_steps(3);
     assert_eq!(h.state().design(), &original);
@@ -102,5 +123,8 @@ fn optimizer_runs_in_steps_and_applies_a_better_design() {
     let after = h.state().summary().unwrap();
     assert!(after.mean_iso_accel_zero > before.mean_iso_accel_zero);
     assert!(h.state().design().sum_peak_torque() <= 742.0 + 1e-6);
-    assert!(h.state().state.reference.is_some(), "the start is pinned for comparison");
+    assert!(
+        h.state().state.reference.is_some(),
+        "the start is pinned for comparison"
+    );
 }

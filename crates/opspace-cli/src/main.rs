@@ -7,16 +7,22 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use render::{matrix, number, vector};
 use opspace::kinematics::Elbow;
 use opspace::optimize::{self, Constraints, Objective, OptimizeOptions};
-use opspace::{analyze, map, preset, summary, Arm, Design, DesignError, MapRequest, Space, PRESET_NAMES};
+use opspace::{
+    analyze, map, preset, summary, Arm, Design, DesignError, MapRequest, Space, PRESET_NAMES,
+};
+use render::{matrix, number, vector};
 use serde_json::{json, Value};
 
 mod render;
 
 #[derive(Parser)]
-#[command(name = "opspace", version, about = "Operational-space dynamic performance of planar robot arms (Khatib & Burdick 1986)")]
+#[command(
+    name = "opspace",
+    version,
+    about = "Operational-space dynamic performance of planar robot arms (Khatib & Burdick 1986)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -155,24 +161,45 @@ fn parse_list(arg: &str, text: &str) -> Result<Vec<f64>, Failure> {
 }
 
 fn parse_grid(text: &str) -> Result<[usize; 2], Failure> {
-    let bad = || Failure(format!("--grid: expected NXxNY such as 128x128, got {text:?}"));
+    let bad = || {
+        Failure(format!(
+            "--grid: expected NXxNY such as 128x128, got {text:?}"
+        ))
+    };
     let (a, b) = text.split_once(['x', 'X']).ok_or_else(bad)?;
-    Ok([a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?])
+    Ok([
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    ])
 }
 
 fn parse_axes(text: &str) -> Result<[usize; 2], Failure> {
-    let bad = || Failure(format!("--axes: expected two joint indices such as 0,1, got {text:?}"));
+    let bad = || {
+        Failure(format!(
+            "--axes: expected two joint indices such as 0,1, got {text:?}"
+        ))
+    };
     let (a, b) = text.split_once(',').ok_or_else(bad)?;
-    Ok([a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?])
+    Ok([
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    ])
 }
 
 fn eval(design: &str, q: &str, qd: Option<&str>) -> Result<Value, Failure> {
     let design = read_design(design)?;
     let arm = Arm::try_new(&design)?;
     let q = parse_list("--q", q)?;
-    let qd = qd.map(|t| parse_list("--qd", t)).transpose()?.unwrap_or_default();
+    let qd = qd
+        .map(|t| parse_list("--qd", t))
+        .transpose()?
+        .unwrap_or_default();
     let a = analyze(&arm, &q, &qd).map_err(|e| match e {
-        DesignError::Length { expected, found, field } => Failure(format!(
+        DesignError::Length {
+            expected,
+            found,
+            field,
+        } => Failure(format!(
             "--{field}: expected {expected} values (one per joint), got {found}"
         )),
         other => other.into(),
@@ -272,7 +299,10 @@ fn map_command(
         space,
         resolution,
         axes: parse_axes(axes)?,
-        base_q: base_q.map(|t| parse_list("--base-q", t)).transpose()?.unwrap_or_default(),
+        base_q: base_q
+            .map(|t| parse_list("--base-q", t))
+            .transpose()?
+            .unwrap_or_default(),
         elbow: match elbow {
             ElbowArg::Positive => Elbow::Positive,
             ElbowArg::Negative => Elbow::Negative,
@@ -296,7 +326,11 @@ fn map_command(
                     .samples
                     .chunks(nx)
                     .map(|row| {
-                        Value::Array(row.iter().map(|s| s.map_or(Value::Null, |s| number(metric(&s, k)))).collect())
+                        Value::Array(
+                            row.iter()
+                                .map(|s| s.map_or(Value::Null, |s| number(metric(&s, k))))
+                                .collect(),
+                        )
                     })
                     .collect();
                 metrics.insert((*name).to_owned(), Value::Array(rows));
@@ -355,7 +389,9 @@ fn optimize_command(
     };
     if let Some(b) = torque_budget {
         if !(b.is_finite() && b > 0.0) {
-            return Err(Failure(format!("--torque-budget must be a positive number, got {b}")));
+            return Err(Failure(format!(
+                "--torque-budget must be a positive number, got {b}"
+            )));
         }
         cons.torque_budget = Some(b);
     }
@@ -413,7 +449,16 @@ fn run(cli: Cli) -> Result<String, Failure> {
             elbow,
             axes,
             base_q,
-        } => map_command(&design, &grid, space, summary, format, elbow, &axes, base_q.as_deref()),
+        } => map_command(
+            &design,
+            &grid,
+            space,
+            summary,
+            format,
+            elbow,
+            &axes,
+            base_q.as_deref(),
+        ),
         Command::Optimize {
             design,
             out,
@@ -422,8 +467,16 @@ fn run(cli: Cli) -> Result<String, Failure> {
             torque_budget,
             seed,
             max_iterations,
-        } => optimize_command(&design, &out, &constraints, objective, torque_budget, seed, max_iterations)
-            .map(|v| pretty(&v)),
+        } => optimize_command(
+            &design,
+            &out,
+            &constraints,
+            objective,
+            torque_budget,
+            seed,
+            max_iterations,
+        )
+        .map(|v| pretty(&v)),
     }
 }
 

@@ -1,4 +1,5 @@
 //! End-to-end tests of the `opspace` binary: JSON out, clear errors in.
+#![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
 use std::process::Command;
 
@@ -38,19 +39,51 @@ fn presets_round_trip_through_files() {
         let (code, text, _) = opspace(&["preset", name]);
         assert_eq!(code, 0);
         let path = temp_file(&format!("{name}.json"), &text);
-        let (code, _, err) = opspace(&["eval", &path, "--q", if name.contains("3r") { "0.1,0.5,-0.3" } else { "0.3,1.2" }]);
+        let (code, _, err) = opspace(&[
+            "eval",
+            &path,
+            "--q",
+            if name.contains("3r") {
+                "0.1,0.5,-0.3"
+            } else {
+                "0.3,1.2"
+            },
+        ]);
         assert_eq!(code, 0, "{name}: {err}");
     }
 }
 
 #[test]
 fn eval_prints_every_documented_key_with_reference_values() {
-    let v = ok_json(&["eval", "preset:khatib-burdick-1986-initial", "--q", "0.3,1.2", "--qd", "1,-1"]);
+    let v = ok_json(&[
+        "eval",
+        "preset:khatib-burdick-1986-initial",
+        "--q",
+        "0.3,1.2",
+        "--qd",
+        "1,-1",
+    ]);
     for key in [
-        "jacobian", "mass_matrix", "gravity_torque", "lambda", "jdot_qdot", "b_tilde_coriolis",
-        "c_tilde_centrifugal", "gamma_zero", "gamma_max_speed", "e_zero", "e_max_speed",
-        "iso_accel_zero", "iso_accel_max_speed", "norm_e_zero", "cond_e_zero", "norm_e_max_speed",
-        "cond_e_max_speed", "local_cost", "polytope_zero", "polytope_max_speed",
+        "jacobian",
+        "mass_matrix",
+        "gravity_torque",
+        "lambda",
+        "jdot_qdot",
+        "b_tilde_coriolis",
+        "c_tilde_centrifugal",
+        "gamma_zero",
+        "gamma_max_speed",
+        "e_zero",
+        "e_max_speed",
+        "iso_accel_zero",
+        "iso_accel_max_speed",
+        "norm_e_zero",
+        "cond_e_zero",
+        "norm_e_max_speed",
+        "cond_e_max_speed",
+        "local_cost",
+        "polytope_zero",
+        "polytope_max_speed",
     ] {
         assert!(!v[key].is_null(), "{key} missing");
     }
@@ -76,25 +109,72 @@ fn map_json_csv_and_summary() {
     let r0 = v["metrics"]["iso_accel_zero"].as_array().unwrap();
     assert_eq!(r0.len(), 6);
     assert_eq!(r0[0].as_array().unwrap().len(), 8);
-    let (code, csv, _) = opspace(&["map", "preset:khatib-burdick-1986-initial", "--grid", "4x3", "--format", "csv"]);
+    let (code, csv, _) = opspace(&[
+        "map",
+        "preset:khatib-burdick-1986-initial",
+        "--grid",
+        "4x3",
+        "--format",
+        "csv",
+    ]);
     assert_eq!(code, 0);
     assert_eq!(csv.lines().count(), 1 + 12);
     assert!(csv.starts_with("ix,iy,x,y,iso_accel_zero"));
-    let s = ok_json(&["map", "preset:khatib-burdick-1986-initial", "--grid", "64x64", "--space", "cartesian", "--summary"]);
-    for key in ["mean_iso_accel_zero", "mean_iso_accel_max_speed", "global_cost", "samples"] {
+    let s = ok_json(&[
+        "map",
+        "preset:khatib-burdick-1986-initial",
+        "--grid",
+        "64x64",
+        "--space",
+        "cartesian",
+        "--summary",
+    ]);
+    for key in [
+        "mean_iso_accel_zero",
+        "mean_iso_accel_max_speed",
+        "global_cost",
+        "samples",
+    ] {
         assert!(!s[key].is_null(), "{key}");
     }
-    let c = ok_json(&["map", "preset:khatib-burdick-1986-initial", "--grid", "10x10", "--space", "cartesian"]);
-    assert!(c["metrics"]["iso_accel_zero"][0][0].is_null(), "a corner is out of reach");
+    let c = ok_json(&[
+        "map",
+        "preset:khatib-burdick-1986-initial",
+        "--grid",
+        "10x10",
+        "--space",
+        "cartesian",
+    ]);
+    assert!(
+        c["metrics"]["iso_accel_zero"][0][0].is_null(),
+        "a corner is out of reach"
+    );
 }
 
 #[test]
 fn optimize_writes_a_feasible_better_design() {
     let out = std::env::temp_dir().join(format!("opspace-opt-{}.json", std::process::id()));
     let out_s = out.display().to_string();
-    let v = ok_json(&["optimize", "preset:khatib-burdick-1986-initial", "--out", &out_s, "--torque-budget", "742"]);
-    for key in ["iterations", "cost_before", "cost_after", "mean_iso_accel_zero_before", "mean_iso_accel_zero_after",
-        "mean_iso_accel_max_speed_before", "mean_iso_accel_max_speed_after", "sum_peak_torque", "constraint_violation", "seconds"] {
+    let v = ok_json(&[
+        "optimize",
+        "preset:khatib-burdick-1986-initial",
+        "--out",
+        &out_s,
+        "--torque-budget",
+        "742",
+    ]);
+    for key in [
+        "iterations",
+        "cost_before",
+        "cost_after",
+        "mean_iso_accel_zero_before",
+        "mean_iso_accel_zero_after",
+        "mean_iso_accel_max_speed_before",
+        "mean_iso_accel_max_speed_after",
+        "sum_peak_torque",
+        "constraint_violation",
+        "seconds",
+    ] {
         assert!(!v[key].is_null(), "{key}");
     }
     assert!(v["cost_after"].as_f64().unwrap() < v["cost_before"].as_f64().unwrap());
@@ -110,13 +190,35 @@ fn bad_input_exits_nonzero_with_one_message_naming_the_field() {
     let good = opspace(&["preset", "khatib-burdick-1986-initial"]).1;
     let cases: Vec<(String, &str)> = vec![
         ("{ not json".to_owned(), "line 1"),
-        (good.replacen("\"mass\"", "\"colour\": 1, \"mass\"", 1), "colour"),
+        (
+            good.replacen("\"mass\"", "\"colour\": 1, \"mass\"", 1),
+            "colour",
+        ),
         (good.replacen("\"mass\": 12.5,", "", 1), "mass"),
-        (good.replacen("\"mass\": 12.5", "\"mass\": NaN", 1), "links[0].mass"),
-        (good.replacen("\"length\": 0.5", "\"length\": -0.5", 1), "links[0].length"),
-        (good.replacen("\"mass\": 9.5", "\"mass\": 0", 1), "links[1].mass"),
-        (good.replacen("\"inertia\": 1.602", "\"inertia\": -1", 1), "links[0].inertia"),
-        (good.replacen("\"torque_at_max_speed\": 350.0", "\"torque_at_max_speed\": 600.0", 1), "links[0].actuator.torque_at_max_speed"),
+        (
+            good.replacen("\"mass\": 12.5", "\"mass\": NaN", 1),
+            "links[0].mass",
+        ),
+        (
+            good.replacen("\"length\": 0.5", "\"length\": -0.5", 1),
+            "links[0].length",
+        ),
+        (
+            good.replacen("\"mass\": 9.5", "\"mass\": 0", 1),
+            "links[1].mass",
+        ),
+        (
+            good.replacen("\"inertia\": 1.602", "\"inertia\": -1", 1),
+            "links[0].inertia",
+        ),
+        (
+            good.replacen(
+                "\"torque_at_max_speed\": 350.0",
+                "\"torque_at_max_speed\": 600.0",
+                1,
+            ),
+            "links[0].actuator.torque_at_max_speed",
+        ),
     ];
     for (i, (text, needle)) in cases.iter().enumerate() {
         let path = temp_file(&format!("bad-{i}.json"), text);
@@ -124,25 +226,50 @@ fn bad_input_exits_nonzero_with_one_message_naming_the_field() {
         assert_ne!(code, 0, "case {i} accepted");
         assert!(out.is_empty(), "case {i} printed {out}");
         assert_eq!(err.trim().lines().count(), 1, "case {i}: {err}");
-        assert!(err.contains(needle), "case {i}: {err:?} should name {needle}");
+        assert!(
+            err.contains(needle),
+            "case {i}: {err:?} should name {needle}"
+        );
         assert!(!err.contains("panicked"), "case {i}: {err}");
     }
     let (code, _, err) = opspace(&["eval", "preset:khatib-burdick-1986-initial", "--q", "0.3"]);
     assert_ne!(code, 0);
     assert!(err.contains("--q") && err.contains("expected 2"), "{err}");
-    let (code, _, err) = opspace(&["eval", "preset:khatib-burdick-1986-initial", "--q", "0.3,abc"]);
+    let (code, _, err) = opspace(&[
+        "eval",
+        "preset:khatib-burdick-1986-initial",
+        "--q",
+        "0.3,abc",
+    ]);
     assert_ne!(code, 0);
     assert!(err.contains("--q"), "{err}");
     let (code, _, err) = opspace(&["map", "preset:khatib-burdick-1986-initial", "--grid", "0x5"]);
     assert_ne!(code, 0);
     assert!(err.contains("--grid"), "{err}");
-    let (code, _, err) = opspace(&["map", "preset:planar-3r-orientation", "--space", "cartesian", "--grid", "4x4"]);
+    let (code, _, err) = opspace(&[
+        "map",
+        "preset:planar-3r-orientation",
+        "--space",
+        "cartesian",
+        "--grid",
+        "4x4",
+    ]);
     assert_ne!(code, 0);
     assert!(err.contains("space"), "{err}");
     let (code, _, err) = opspace(&["preset", "nope"]);
     assert_ne!(code, 0);
     assert!(err.contains("khatib-burdick-1986-initial"), "{err}");
-    let (code, _, err) = opspace(&["optimize", "preset:khatib-burdick-1986-initial", "--out", "/tmp/x.json", "--torque-budget", "10"]);
+    let (code, _, err) = opspace(&[
+        "optimize",
+        "preset:khatib-burdick-1986-initial",
+        "--out",
+        "/tmp/x.json",
+        "--torque-budget",
+        "10",
+    ]);
     assert_ne!(code, 0);
-    assert!(err.contains("torque_budget") && err.contains("infeasible"), "{err}");
+    assert!(
+        err.contains("torque_budget") && err.contains("infeasible"),
+        "{err}"
+    );
 }

@@ -7,7 +7,9 @@ use crate::design::Arm;
 use crate::dynamics::gravity_torque;
 use crate::error::DesignError;
 use crate::kinematics::{forward, jdot_qdot, Chain};
-use crate::operational::{coriolis_centrifugal, operational_model, weights, CoriolisCentrifugal, OperationalModel};
+use crate::operational::{
+    coriolis_centrifugal, operational_model, weights, CoriolisCentrifugal, OperationalModel,
+};
 use crate::polytope::{inscribed_ball, zonotope_vertices_2d, zonotope_vertices_3d, InscribedBall};
 use crate::transmission::{local_cost, Transmission};
 use crate::workspace::relaxation_weight;
@@ -177,7 +179,10 @@ fn vertices(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
             .map(|p| p.to_vec())
             .collect()
     } else {
-        zonotope_vertices_3d(m).into_iter().map(|p| p.to_vec()).collect()
+        zonotope_vertices_3d(m)
+            .into_iter()
+            .map(|p| p.to_vec())
+            .collect()
     }
 }
 

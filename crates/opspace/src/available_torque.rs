@@ -42,10 +42,15 @@ fn collect(margins: impl Iterator<Item = Option<f64>>) -> AvailableTorque {
 /// outside [Γ̲0_i, Γ̄0_i].
 #[must_use]
 pub fn gamma_zero(arm: &Arm, gravity_torque: &DVector<f64>) -> AvailableTorque {
-    collect(arm.links().iter().zip(gravity_torque.iter()).map(|(l, &g)| {
-        let TorqueLimits { min, max } = l.limits_zero;
-        margin(min - g, max - g)
-    }))
+    collect(
+        arm.links()
+            .iter()
+            .zip(gravity_torque.iter())
+            .map(|(l, &g)| {
+                let TorqueLimits { min, max } = l.limits_zero;
+                margin(min - g, max - g)
+            }),
+    )
 }
 
 /// γv (eqs. 23, 24): with σ̲ = Γ̲v − g − C̃[q̇̄²], σ̄ = Γ̄v − g − C̃[q̇̄²] and the worst-case

@@ -545,7 +545,10 @@ mod tests {
         let e = Arm::try_new(&d).unwrap_err();
         assert_eq!(e.field(), "links[1].mass");
         d.links[1].mass = f64::NAN;
-        assert!(matches!(Arm::try_new(&d), Err(DesignError::NotFinite { .. })));
+        assert!(matches!(
+            Arm::try_new(&d),
+            Err(DesignError::NotFinite { .. })
+        ));
         d.links[1].mass = 1.0;
         d.links[0].actuator.torque_at_max_speed = 600.0;
         assert!(matches!(

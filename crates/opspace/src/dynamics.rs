@@ -81,7 +81,10 @@ pub fn inverse_dynamics(
         alpha += qdd.get(i).copied().unwrap_or(0.0);
         let (s, c) = chain.angles[i].sin_cos();
         let link = &links[i];
-        let r = [c * link.com[0] - s * link.com[1], s * link.com[0] + c * link.com[1]];
+        let r = [
+            c * link.com[0] - s * link.com[1],
+            s * link.com[0] + c * link.com[1],
+        ];
         let u = [link.length * c, link.length * s];
         let w2 = omega * omega;
         let ac = [
@@ -92,7 +95,10 @@ pub fn inverse_dynamics(
         com_arm[i] = r;
         link_vec[i] = u;
         alphas[i] = alpha;
-        acc = [acc[0] - alpha * u[1] - w2 * u[0], acc[1] + alpha * u[0] - w2 * u[1]];
+        acc = [
+            acc[0] - alpha * u[1] - w2 * u[0],
+            acc[1] + alpha * u[0] - w2 * u[1],
+        ];
     }
     // Backward pass: forces and moments about each joint.
     let mut tau = DVector::zeros(n);
@@ -139,10 +145,17 @@ mod tests {
         let a = arm("khatib-burdick-1986-initial");
         let chain = forward(&a, &[0.3, 1.2]);
         let m = mass_matrix(&a, &chain);
-        let want = [[6.8765996668821, 1.68804983344105], [1.68804983344105, 1.25775]];
+        let want = [
+            [6.8765996668821, 1.68804983344105],
+            [1.68804983344105, 1.25775],
+        ];
         for r in 0..2 {
             for c in 0..2 {
-                assert!((m[(r, c)] - want[r][c]).abs() < 1e-13, "A[{r},{c}] = {}", m[(r, c)]);
+                assert!(
+                    (m[(r, c)] - want[r][c]).abs() < 1e-13,
+                    "A[{r},{c}] = {}",
+                    m[(r, c)]
+                );
             }
         }
         let g = gravity_torque(&a, &chain);

@@ -108,7 +108,12 @@ pub enum Elbow {
 /// assert!((q[0] - 0.0).abs() < 1e-12 && (q[1] - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
 /// ```
 #[must_use]
-pub fn inverse_two_link(l1: f64, l2: f64, tool_in_base: [f64; 2], elbow: Elbow) -> Option<[f64; 2]> {
+pub fn inverse_two_link(
+    l1: f64,
+    l2: f64,
+    tool_in_base: [f64; 2],
+    elbow: Elbow,
+) -> Option<[f64; 2]> {
     let [x, y] = tool_in_base;
     let r2 = x * x + y * y;
     let c2 = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
@@ -151,7 +156,10 @@ mod tests {
         let q = [0.3, 1.2];
         let j = jacobian(&a, &forward(&a, &q));
         let (s1, c1, s12, c12) = (0.3f64.sin(), 0.3f64.cos(), 1.5f64.sin(), 1.5f64.cos());
-        let eq29 = [[-0.5 * s1 - 0.5 * s12, -0.5 * s12], [0.5 * c1 + 0.5 * c12, 0.5 * c12]];
+        let eq29 = [
+            [-0.5 * s1 - 0.5 * s12, -0.5 * s12],
+            [0.5 * c1 + 0.5 * c12, 0.5 * c12],
+        ];
         let reference = [
             [-0.646507596632697, -0.4987474933020272],
             [0.5130368453966544, 0.03536860083385145],
@@ -203,7 +211,12 @@ mod tests {
         let jdot = (at(dt) - at(-dt)) / (2.0 * dt);
         let fd = jdot * DVector::from_row_slice(&qd);
         for r in 0..3 {
-            assert!((h_analytic[r] - fd[r]).abs() < 1e-7, "row {r}: {} vs {}", h_analytic[r], fd[r]);
+            assert!(
+                (h_analytic[r] - fd[r]).abs() < 1e-7,
+                "row {r}: {} vs {}",
+                h_analytic[r],
+                fd[r]
+            );
         }
     }
 
@@ -212,9 +225,16 @@ mod tests {
         let a = arm("khatib-burdick-1986-optimized");
         for (q1, q2) in [(0.3, 1.2), (-2.0, -0.4), (2.9, 2.5)] {
             let tool = forward(&a, &[q1, q2]).tool_in_base();
-            let elbow = if q2 >= 0.0 { Elbow::Positive } else { Elbow::Negative };
+            let elbow = if q2 >= 0.0 {
+                Elbow::Positive
+            } else {
+                Elbow::Negative
+            };
             let q = inverse_two_link(0.6, 0.4, tool, elbow).unwrap();
-            assert!((q[0] - q1).abs() < 1e-10 && (q[1] - q2).abs() < 1e-10, "{q:?}");
+            assert!(
+                (q[0] - q1).abs() < 1e-10 && (q[1] - q2).abs() < 1e-10,
+                "{q:?}"
+            );
         }
         assert!(inverse_two_link(0.6, 0.4, [1.1, 0.0], Elbow::Positive).is_none());
         assert!(inverse_two_link(0.6, 0.4, [0.1, 0.0], Elbow::Positive).is_none());

@@ -16,5 +16,5 @@ pub mod workspace;
 pub use analysis::{analyze, Analysis, Sample};
 pub use design::{preset, Arm, Design, PRESET_NAMES};
 pub use error::DesignError;
-pub use workspace::{map, summary, Map, MapRequest, Space, Summary};
 pub use nalgebra;
+pub use workspace::{map, summary, Map, MapRequest, Space, Summary};

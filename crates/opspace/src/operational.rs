@@ -79,14 +79,14 @@ fn isotropy(m: &DMatrix<f64>) -> f64 {
 pub fn operational_model(arm: &Arm, chain: &Chain) -> Result<OperationalModel, DesignError> {
     let j = jacobian(arm, chain);
     let a = mass_matrix(arm, chain);
-    let a_inv = a
-        .clone()
-        .cholesky()
-        .map(|c| c.inverse())
-        .ok_or_else(|| DesignError::Unsupported {
-            field: "links".to_owned(),
-            reason: "the joint-space mass matrix A(q) is numerically singular".to_owned(),
-        })?;
+    let a_inv =
+        a.clone()
+            .cholesky()
+            .map(|c| c.inverse())
+            .ok_or_else(|| DesignError::Unsupported {
+                field: "links".to_owned(),
+                reason: "the joint-space mass matrix A(q) is numerically singular".to_owned(),
+            })?;
     let e = &j * &a_inv;
     let w = weights(arm);
     let wj = DMatrix::from_fn(j.nrows(), j.ncols(), |r, c| w[r] * j[(r, c)]);
@@ -197,7 +197,10 @@ mod tests {
         ];
         for r in 0..2 {
             for k in 0..2 {
-                assert!((cc.centrifugal[(r, k)] - c[r][k]).abs() < 1e-10, "C[{r},{k}]");
+                assert!(
+                    (cc.centrifugal[(r, k)] - c[r][k]).abs() < 1e-10,
+                    "C[{r},{k}]"
+                );
             }
         }
     }
@@ -213,7 +216,10 @@ mod tests {
         let cc = coriolis_centrifugal(&a, &chain, &model).unwrap();
         for qd in [[1.0, -2.0, 0.5], [0.3, 0.7, -1.9]] {
             let direct = b_tilde(&a, &chain, &model, &qd).unwrap();
-            let pairs: Vec<f64> = velocity_pairs(3).iter().map(|&(i, j)| qd[i] * qd[j]).collect();
+            let pairs: Vec<f64> = velocity_pairs(3)
+                .iter()
+                .map(|&(i, j)| qd[i] * qd[j])
+                .collect();
             let squares: Vec<f64> = qd.iter().map(|v| v * v).collect();
             let rebuilt = &cc.coriolis * DVector::from_vec(pairs)
                 + &cc.centrifugal * DVector::from_vec(squares);

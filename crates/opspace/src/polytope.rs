@@ -145,10 +145,7 @@ pub fn zonotope_vertices_2d(m: &DMatrix<f64>, center: [f64; 2]) -> Vec<[f64; 2]>
             y = -y;
         }
         let angle = y.atan2(x);
-        if let Some(g) = gens
-            .iter_mut()
-            .find(|(a, _)| (a - angle).abs() < 1e-12)
-        {
+        if let Some(g) = gens.iter_mut().find(|(a, _)| (a - angle).abs() < 1e-12) {
             g.1 = [g.1[0] + x, g.1[1] + y];
         } else {
             gens.push((angle, [x, y]));
@@ -187,10 +184,9 @@ pub fn zonotope_vertices_3d(m: &DMatrix<f64>) -> Vec<[f64; 3]> {
     let mut out: Vec<[f64; 3]> = Vec::new();
     let push = |out: &mut Vec<[f64; 3]>, p: [f64; 3]| {
         let tol = 1e-9 * scale.max(1e-300);
-        if !out
-            .iter()
-            .any(|q| (q[0] - p[0]).abs() < tol && (q[1] - p[1]).abs() < tol && (q[2] - p[2]).abs() < tol)
-        {
+        if !out.iter().any(|q| {
+            (q[0] - p[0]).abs() < tol && (q[1] - p[1]).abs() < tol && (q[2] - p[2]).abs() < tol
+        }) {
             out.push(p);
         }
     };
@@ -237,7 +233,12 @@ mod tests {
         DMatrix::from_row_slice(
             2,
             2,
-            &[2.10576241935217, -79.97476945857703, 42.8659010969189, -21.301162945618373],
+            &[
+                2.10576241935217,
+                -79.97476945857703,
+                42.8659010969189,
+                -21.301162945618373,
+            ],
         )
     }
 
@@ -255,7 +256,8 @@ mod tests {
         ];
         for w in want {
             assert!(
-                v.iter().any(|p| (p[0] - w[0]).abs() < 1e-5 && (p[1] - w[1]).abs() < 1e-5),
+                v.iter()
+                    .any(|p| (p[0] - w[0]).abs() < 1e-5 && (p[1] - w[1]).abs() < 1e-5),
                 "{w:?} not in {v:?}"
             );
         }

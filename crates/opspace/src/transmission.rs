@@ -39,7 +39,13 @@ pub fn singular_values(m: &DMatrix<f64>) -> Vec<f64> {
         let (s1, s2) = two_by_two(p, q, r, det);
         return vec![s1, s2];
     }
-    let mut sv: Vec<f64> = m.clone().svd(false, false).singular_values.iter().copied().collect();
+    let mut sv: Vec<f64> = m
+        .clone()
+        .svd(false, false)
+        .singular_values
+        .iter()
+        .copied()
+        .collect();
     sv.sort_by(|a, b| b.total_cmp(a));
     sv.truncate(m.nrows());
     while sv.len() < m.nrows() {
@@ -55,7 +61,11 @@ pub(crate) fn two_by_two(p: f64, q: f64, r: f64, det: f64) -> (f64, f64) {
     let half_trace = 0.5 * (p + r);
     let disc = (0.25 * (p - r) * (p - r) + q * q).sqrt();
     let s1 = (half_trace + disc).sqrt();
-    let s2 = if s1 > 0.0 { det.max(0.0).sqrt() / s1 } else { 0.0 };
+    let s2 = if s1 > 0.0 {
+        det.max(0.0).sqrt() / s1
+    } else {
+        0.0
+    };
     (s1, s2)
 }
 
@@ -123,7 +133,13 @@ mod tests {
     fn closed_form_singular_values_match_nalgebra_svd() {
         let m = DMatrix::from_row_slice(2, 3, &[1.0, -2.0, 0.5, 3.0, 0.25, -1.5]);
         let ours = singular_values(&m);
-        let mut svd: Vec<f64> = m.clone().svd(false, false).singular_values.iter().copied().collect();
+        let mut svd: Vec<f64> = m
+            .clone()
+            .svd(false, false)
+            .singular_values
+            .iter()
+            .copied()
+            .collect();
         svd.sort_by(|a, b| b.total_cmp(a));
         for (a, b) in ours.iter().zip(&svd) {
             assert!((a - b).abs() < 1e-12 * b.max(1.0), "{a} vs {b}");
@@ -144,7 +160,12 @@ mod tests {
         let e0 = DMatrix::from_row_slice(
             2,
             2,
-            &[2.10576241935217, -79.97476945857703, 42.8659010969189, -21.301162945618373],
+            &[
+                2.10576241935217,
+                -79.97476945857703,
+                42.8659010969189,
+                -21.301162945618373,
+            ],
         );
         let t = Transmission::of(&e0);
         assert!((t.norm - 84.10283237834972).abs() < 1e-10);

@@ -79,7 +79,10 @@ impl TwoLink {
     /// k1 = m2 l1 (r_x2 c2 − r_y2 s2) and k2 = m2 l1 (r_x2 s2 + r_y2 c2) of eqs. 30 and 31.
     fn k(&self, c2: f64, s2: f64) -> (f64, f64) {
         let ml = self.m2 * self.l1;
-        (ml * (self.r2[0] * c2 - self.r2[1] * s2), ml * (self.r2[0] * s2 + self.r2[1] * c2))
+        (
+            ml * (self.r2[0] * c2 - self.r2[1] * s2),
+            ml * (self.r2[0] * s2 + self.r2[1] * c2),
+        )
     }
 
     /// A(q2) = [[Ĩ1 + Ĩ2 + m2 l1² + 2k1, Ĩ2 + k1], [Ĩ2 + k1, Ĩ2]] (kg·m²).
@@ -95,7 +98,10 @@ impl TwoLink {
     #[must_use]
     pub fn coriolis_torque(&self, q2: f64, qd: [f64; 2]) -> [f64; 2] {
         let (_, k2) = self.k(q2.cos(), q2.sin());
-        [-2.0 * k2 * qd[0] * qd[1] - k2 * qd[1] * qd[1], k2 * qd[0] * qd[0]]
+        [
+            -2.0 * k2 * qd[0] * qd[1] - k2 * qd[1] * qd[1],
+            k2 * qd[0] * qd[0],
+        ]
     }
 
     /// g(q), eq. 33 (N·m).
@@ -151,8 +157,14 @@ impl TwoLink {
         let det_j = l1 * l2 * s2;
         // E = J A⁻¹ with A⁻¹ = [[a22, −a12], [−a12, a11]] / det A.
         let e = [
-            [(j11 * a22 - j12 * a12) / det_a, (-j11 * a12 + j12 * a11) / det_a],
-            [(j21 * a22 - j22 * a12) / det_a, (-j21 * a12 + j22 * a11) / det_a],
+            [
+                (j11 * a22 - j12 * a12) / det_a,
+                (-j11 * a12 + j12 * a11) / det_a,
+            ],
+            [
+                (j21 * a22 - j22 * a12) / det_a,
+                (-j21 * a12 + j22 * a11) / det_a,
+            ],
         ];
         let e11 = e[0][0] * e[0][0] + e[1][0] * e[1][0];
         let e22 = e[0][1] * e[0][1] + e[1][1] * e[1][1];
@@ -171,7 +183,10 @@ impl TwoLink {
         if !singular {
             // A J⁻¹ v for the h coefficient vectors; J⁻¹ = [[j22, −j12], [−j21, j11]] / det J.
             let a_jinv = |v: [f64; 2]| {
-                let w = [(j22 * v[0] - j12 * v[1]) / det_j, (-j21 * v[0] + j11 * v[1]) / det_j];
+                let w = [
+                    (j22 * v[0] - j12 * v[1]) / det_j,
+                    (-j21 * v[0] + j11 * v[1]) / det_j,
+                ];
                 [a11 * w[0] + a12 * w[1], a12 * w[0] + a22 * w[1]]
             };
             // h = h11 q̇1² + h12 q̇1q̇2 + h22 q̇2² at q1 = 0; b likewise.
@@ -183,7 +198,10 @@ impl TwoLink {
             let b_col = [-2.0 * k2 - h12[0], -h12[1]];
             let (v1, v2) = (self.speed[0] * self.speed[0], self.speed[1] * self.speed[1]);
             let v12 = self.speed[0] * self.speed[1];
-            centrifugal = [c_col1[0] * v1 + c_col2[0] * v2, c_col1[1] * v1 + c_col2[1] * v2];
+            centrifugal = [
+                c_col1[0] * v1 + c_col2[0] * v2,
+                c_col1[1] * v1 + c_col2[1] * v2,
+            ];
             nu = [b_col[0].abs() * v12, b_col[1].abs() * v12];
         }
         Column {
@@ -203,7 +221,14 @@ impl TwoLink {
     /// The map figures at (q1, q2) from the column constants, cos q1, sin q1 and the
     /// joint-range part of w(q) (`edge_weight`).
     #[must_use]
-    pub fn sample(&self, col: &Column, c1: f64, s1: f64, edge_weight: f64, singularity_margin: f64) -> Sample {
+    pub fn sample(
+        &self,
+        col: &Column,
+        c1: f64,
+        s1: f64,
+        edge_weight: f64,
+        singularity_margin: f64,
+    ) -> Sample {
         let c12 = c1 * col.c2 - s1 * col.s2;
         let s12 = s1 * col.c2 + c1 * col.s2;
         let g = self.gravity_from_trig(c1, s1, c12, s12);
@@ -256,7 +281,11 @@ impl TwoLink {
         let (p, r) = (g1 * g1 * col.e11, g2 * g2 * col.e22);
         let (s1, s2) = two_by_two(p, g1 * g2 * col.e12, r, det * det);
         let longest = p.max(r).sqrt();
-        let radius = if longest > 0.0 { det.abs() / longest } else { 0.0 };
+        let radius = if longest > 0.0 {
+            det.abs() / longest
+        } else {
+            0.0
+        };
         (radius, Transmission::from_extremes(s1, s2))
     }
 
@@ -265,7 +294,13 @@ impl TwoLink {
     pub fn sample_at(&self, q: [f64; 2], edge_weight: f64, singularity_margin: f64) -> Sample {
         let (s2, c2) = q[1].sin_cos();
         let (s1, c1) = q[0].sin_cos();
-        self.sample(&self.column(c2, s2), c1, s1, edge_weight, singularity_margin)
+        self.sample(
+            &self.column(c2, s2),
+            c1,
+            s1,
+            edge_weight,
+            singularity_margin,
+        )
     }
 }
 
@@ -305,12 +340,21 @@ mod tests {
 
     #[test]
     fn closed_form_agrees_with_general_algorithm() {
-        for name in ["khatib-burdick-1986-initial", "khatib-burdick-1986-optimized"] {
+        for name in [
+            "khatib-burdick-1986-initial",
+            "khatib-burdick-1986-optimized",
+        ] {
             let mut d = preset(name).unwrap();
             d.links[1].com[1] = 0.03; // exercise the r_y terms too
             let arm = Arm::try_new(&d).unwrap();
             let tl = TwoLink::new(&arm).unwrap();
-            for &(q1, q2) in &[(0.3, 1.2), (-2.1, -0.7), (1.0, 2.9), (3.0, 0.05), (-0.4, -2.6)] {
+            for &(q1, q2) in &[
+                (0.3, 1.2),
+                (-2.1, -0.7),
+                (1.0, 2.9),
+                (3.0, 0.05),
+                (-0.4, -2.6),
+            ] {
                 let chain = forward(&arm, &[q1, q2]);
                 let a = mass_matrix(&arm, &chain);
                 let a_cf = tl.mass_matrix(q2);
@@ -346,7 +390,12 @@ mod tests {
             for i in 0..2 {
                 for j in 0..2 {
                     let d = (in_link2[(i, j)] - eq30[i][j]).abs();
-                    assert!(d < 1e-12 * lambda.abs().max(), "Λ[{i},{j}]: {} vs {}", in_link2[(i, j)], eq30[i][j]);
+                    assert!(
+                        d < 1e-12 * lambda.abs().max(),
+                        "Λ[{i},{j}]: {} vs {}",
+                        in_link2[(i, j)],
+                        eq30[i][j]
+                    );
                 }
             }
         }

@@ -398,7 +398,10 @@ pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summar
             check_resolution(resolution)?;
             let mut all = Vec::new();
             for elbow in [Elbow::Positive, Elbow::Negative] {
-                let m = cartesian_map(arm, &MapRequest::cartesian(resolution[0], resolution[1], elbow))?;
+                let m = cartesian_map(
+                    arm,
+                    &MapRequest::cartesian(resolution[0], resolution[1], elbow),
+                )?;
                 all.extend(m.samples.into_iter().flatten());
             }
             Ok(summarize(all.iter()))

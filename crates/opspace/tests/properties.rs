@@ -1,4 +1,5 @@
 //! Invariants that hold for every design and configuration (proptest).
+#![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
 use nalgebra::DMatrix;
 use opspace::polytope::{inscribed_ball, support, zonotope_vertices_2d};

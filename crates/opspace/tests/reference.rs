@@ -1,5 +1,6 @@
 //! The values of `shared/reference/paper-notes.md` (Fig. 5 design at q = (0.3, 1.2) rad),
 //! which were cross-checked there against independent dynamics and capacity libraries.
+#![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
 use nalgebra::DMatrix;
 use opspace::{analyze, preset, Arm};
@@ -24,12 +25,22 @@ fn matrix(v: &Value) -> Vec<Vec<f64>> {
     v.as_array()
         .unwrap()
         .iter()
-        .map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect())
+        .map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
         .collect()
 }
 
 fn vector(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
 }
 
 fn check_matrix(got: &DMatrix<f64>, want: &Value, tol: f64, what: &str) {
@@ -48,7 +59,8 @@ fn check_vertices(got: &[Vec<f64>], want: &Value, tol: f64, what: &str) {
     assert_eq!(got.len(), want.len(), "{what}: vertex count");
     for w in &want {
         assert!(
-            got.iter().any(|p| (p[0] - w[0]).abs() < tol && (p[1] - w[1]).abs() < tol),
+            got.iter()
+                .any(|p| (p[0] - w[0]).abs() < tol && (p[1] - w[1]).abs() < tol),
             "{what}: {w:?} not among {got:?}"
         );
     }
@@ -74,10 +86,30 @@ fn fig5_reference_values() {
     // Vertices are printed to 6 decimals.
     check_vertices(&a.polytope_zero(), &r["polytope_zero"], 2e-6, "D_a0");
     let biased = a.polytope_gravity_biased(&arm);
-    check_vertices(&biased, &r["polytope_gravity_biased"], 2e-6, "gravity-biased");
-    assert_close!(a.iso_accel_zero.radius, r["iso_accel_zero"].as_f64().unwrap(), 1e-12, "r0");
-    assert_close!(a.transmission_zero.norm, r["norm_e_zero"].as_f64().unwrap(), 1e-12, "‖E0‖");
-    assert_close!(a.transmission_zero.condition, r["cond_e_zero"].as_f64().unwrap(), 1e-12, "κ(E0)");
+    check_vertices(
+        &biased,
+        &r["polytope_gravity_biased"],
+        2e-6,
+        "gravity-biased",
+    );
+    assert_close!(
+        a.iso_accel_zero.radius,
+        r["iso_accel_zero"].as_f64().unwrap(),
+        1e-12,
+        "r0"
+    );
+    assert_close!(
+        a.transmission_zero.norm,
+        r["norm_e_zero"].as_f64().unwrap(),
+        1e-12,
+        "‖E0‖"
+    );
+    assert_close!(
+        a.transmission_zero.condition,
+        r["cond_e_zero"].as_f64().unwrap(),
+        1e-12,
+        "κ(E0)"
+    );
 
     let cc = a.coriolis_centrifugal.as_ref().unwrap();
     // B̃ and C̃ come from an implementation whose last digits differ at ~1e-9.
@@ -87,11 +119,31 @@ fn fig5_reference_values() {
     for (i, w) in vector(&r["gamma_max_speed"]).iter().enumerate() {
         assert_close!(gv.gamma[i], *w, 1e-10, format!("γv[{i}]"));
     }
-    check_matrix(a.e_max_speed.as_ref().unwrap(), &r["e_max_speed"], 1e-10, "Ev");
+    check_matrix(
+        a.e_max_speed.as_ref().unwrap(),
+        &r["e_max_speed"],
+        1e-10,
+        "Ev",
+    );
     let tv = a.transmission_max_speed.unwrap();
-    assert_close!(a.iso_accel_max_speed.radius, r["iso_accel_max_speed"].as_f64().unwrap(), 1e-10, "rv");
-    assert_close!(tv.norm, r["norm_e_max_speed"].as_f64().unwrap(), 1e-10, "‖Ev‖");
-    assert_close!(tv.condition, r["cond_e_max_speed"].as_f64().unwrap(), 1e-10, "κ(Ev)");
+    assert_close!(
+        a.iso_accel_max_speed.radius,
+        r["iso_accel_max_speed"].as_f64().unwrap(),
+        1e-10,
+        "rv"
+    );
+    assert_close!(
+        tv.norm,
+        r["norm_e_max_speed"].as_f64().unwrap(),
+        1e-10,
+        "‖Ev‖"
+    );
+    assert_close!(
+        tv.condition,
+        r["cond_e_max_speed"].as_f64().unwrap(),
+        1e-10,
+        "κ(Ev)"
+    );
 }
 
 #[test]
@@ -108,6 +160,9 @@ fn gravity_biased_polytope_is_counter_clockwise_in_print_order() {
         .unwrap();
     for (k, w) in want.iter().enumerate() {
         let p = &got[(start + k) % got.len()];
-        assert!((p[0] - w[0]).abs() < 2e-6 && (p[1] - w[1]).abs() < 2e-6, "vertex {k}");
+        assert!(
+            (p[0] - w[0]).abs() < 2e-6 && (p[1] - w[1]).abs() < 2e-6,
+            "vertex {k}"
+        );
     }
 }

@@ -116,10 +116,11 @@ impl Constraints {
     /// [`DesignError::Parse`] naming the field; the errors of [`Constraints::validate`].
     pub fn from_json(text: &str, start: &Design) -> Result<Self, DesignError> {
         let mut de = serde_json::Deserializer::from_str(text);
-        let c: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| DesignError::Parse {
-            field: format!("constraints.{}", e.path()),
-            message: e.into_inner().to_string(),
-        })?;
+        let c: Self =
+            serde_path_to_error::deserialize(&mut de).map_err(|e| DesignError::Parse {
+                field: format!("constraints.{}", e.path()),
+                message: e.into_inner().to_string(),
+            })?;
         c.validate(start)?;
         Ok(c)
     }
@@ -127,7 +128,8 @@ impl Constraints {
     /// The structural constant k = ρ (4 f_max / (π ζ))^(2/3) of eq. 35 (kg·m^(−5/3)).
     #[must_use]
     pub fn eq35_k(&self) -> f64 {
-        self.density * (4.0 * self.max_load / (std::f64::consts::PI * self.allowable_stress)).powf(2.0 / 3.0)
+        self.density
+            * (4.0 * self.max_load / (std::f64::consts::PI * self.allowable_stress)).powf(2.0 / 3.0)
     }
 
     /// The lower bound on a link's mass (kg) for length `l` (m) and peak torque `peak` (N·m).
@@ -182,7 +184,10 @@ impl Constraints {
         }
         for (name, v) in [
             ("actuator_mass_per_torque", self.actuator_mass_per_torque),
-            ("actuator_inertia_per_torque", self.actuator_inertia_per_torque),
+            (
+                "actuator_inertia_per_torque",
+                self.actuator_inertia_per_torque,
+            ),
             ("print_tolerance", self.print_tolerance),
         ] {
             crate::error::non_negative(|| format!("constraints.{name}"), v)?;
@@ -258,7 +263,11 @@ impl Constraints {
             short(peak, self.torque_bounds[1], peak);
             let tol = 1.0 - self.print_tolerance;
             short(tol * self.mass_bound(l.length, peak), l.mass, l.mass);
-            short(tol * self.inertia_bound(l.length, l.com[0], peak), l.inertia, l.inertia);
+            short(
+                tol * self.inertia_bound(l.length, l.com[0], peak),
+                l.inertia,
+                l.inertia,
+            );
         }
         if let Some(b) = self.torque_budget {
             short(design.sum_peak_torque(), b, b);
@@ -277,7 +286,10 @@ mod tests {
         let c = Constraints::default();
         assert!((c.eq35_k() - 4.133).abs() < 1e-3, "{}", c.eq35_k());
         // Eq. 35's mass bound for the Fig. 5 link 1 is 6.30 kg (notes), the fit 12.5 kg.
-        let eq35 = Constraints { structure: StructureModel::Eq35, ..c.clone() };
+        let eq35 = Constraints {
+            structure: StructureModel::Eq35,
+            ..c.clone()
+        };
         assert!((eq35.mass_bound(0.5, 500.0) - 6.30).abs() < 0.01);
         assert!((c.mass_bound(0.5, 500.0) - 12.5).abs() < 1e-12);
         // Inertia bounds 1.590, 0.652, 1.845, 0.394 (notes).
@@ -293,12 +305,18 @@ mod tests {
             torque_budget: Some(742.0),
             ..Constraints::default()
         };
-        for name in ["khatib-burdick-1986-initial", "khatib-burdick-1986-optimized"] {
+        for name in [
+            "khatib-burdick-1986-initial",
+            "khatib-burdick-1986-optimized",
+        ] {
             let v = c.violation(&preset(name).unwrap());
             assert!(v <= 0.0, "{name}: violation {v}");
         }
         // Under eq. 35 literally they are feasible too (they are heavier than needed)…
-        let eq35 = Constraints { structure: StructureModel::Eq35, ..c.clone() };
+        let eq35 = Constraints {
+            structure: StructureModel::Eq35,
+            ..c.clone()
+        };
         assert!(eq35.violation(&preset("khatib-burdick-1986-initial").unwrap()) <= 0.0);
         // …and a design 10 % under the mass bound is not.
         let mut d = preset("khatib-burdick-1986-initial").unwrap();
@@ -309,12 +327,30 @@ mod tests {
     #[test]
     fn infeasible_sets_are_errors() {
         let d = preset("khatib-burdick-1986-initial").unwrap();
-        let c = Constraints { length_sum: 2.0, ..Constraints::default() };
-        assert!(matches!(c.validate(&d), Err(DesignError::Infeasible { .. })));
-        let c = Constraints { torque_budget: Some(10.0), ..Constraints::default() };
-        assert!(matches!(c.validate(&d), Err(DesignError::Infeasible { .. })));
-        let c = Constraints { length_bounds: [0.6, 0.4], ..Constraints::default() };
-        assert!(matches!(c.validate(&d), Err(DesignError::EmptyRange { .. })));
+        let c = Constraints {
+            length_sum: 2.0,
+            ..Constraints::default()
+        };
+        assert!(matches!(
+            c.validate(&d),
+            Err(DesignError::Infeasible { .. })
+        ));
+        let c = Constraints {
+            torque_budget: Some(10.0),
+            ..Constraints::default()
+        };
+        assert!(matches!(
+            c.validate(&d),
+            Err(DesignError::Infeasible { .. })
+        ));
+        let c = Constraints {
+            length_bounds: [0.6, 0.4],
+            ..Constraints::default()
+        };
+        assert!(matches!(
+            c.validate(&d),
+            Err(DesignError::EmptyRange { .. })
+        ));
         assert!(Constraints::from_json(r#"{"length_sum": -1}"#, &d).is_err());
         let e = Constraints::from_json(r#"{"lenght_sum": 1}"#, &d).unwrap_err();
         assert!(e.to_string().contains("lenght_sum"));

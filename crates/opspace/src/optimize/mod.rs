@@ -173,7 +173,10 @@ impl Problem {
             });
         }
         if let Objective::IsoAccel { weight_max_speed } = opts.objective {
-            crate::error::non_negative(|| "objective.weight_max_speed".to_owned(), weight_max_speed)?;
+            crate::error::non_negative(
+                || "objective.weight_max_speed".to_owned(),
+                weight_max_speed,
+            )?;
         }
         let n = start.links.len();
         let (mut vars, mut lo, mut hi) = (Vec::new(), Vec::new(), Vec::new());
@@ -205,7 +208,9 @@ impl Problem {
         }
         let arm = Arm::try_new(start)?;
         let space = match opts.objective {
-            Objective::IsoAccel { .. } if crate::two_link::TwoLink::new(&arm).is_some() => Space::Cartesian,
+            Objective::IsoAccel { .. } if crate::two_link::TwoLink::new(&arm).is_some() => {
+                Space::Cartesian
+            }
             _ => Space::Joint,
         };
         Ok(Self {
@@ -346,7 +351,11 @@ impl Problem {
         Some(d)
     }
 
-    fn evaluate_design(&self, d: &Design, resolution: usize) -> Result<(f64, Summary), DesignError> {
+    fn evaluate_design(
+        &self,
+        d: &Design,
+        resolution: usize,
+    ) -> Result<(f64, Summary), DesignError> {
         let arm = Arm::try_new(d)?;
         let s = summary(&arm, self.space, [resolution, resolution])?;
         let value = match self.objective {
@@ -403,7 +412,11 @@ impl Optimizer {
     /// # Errors
     /// The errors of [`Constraints::validate`] (infeasible or malformed constraints) and of
     /// evaluating the start (an invalid design, or a non-finite objective).
-    pub fn new(start: &Design, constraints: &Constraints, options: &OptimizeOptions) -> Result<Self, DesignError> {
+    pub fn new(
+        start: &Design,
+        constraints: &Constraints,
+        options: &OptimizeOptions,
+    ) -> Result<Self, DesignError> {
         let problem = Problem::new(start, constraints, options)?;
         let d = problem.dim();
         let mut directions = Vec::new();
@@ -481,7 +494,9 @@ impl Optimizer {
             let Some(design) = self.problem.decode(&trial) else {
                 continue;
             };
-            let (v, _) = self.problem.evaluate_design(&design, self.problem.resolution)?;
+            let (v, _) = self
+                .problem
+                .evaluate_design(&design, self.problem.resolution)?;
             self.evaluations += 1;
             if v < best_here.as_ref().map_or(self.current_value, |b| b.1) {
                 best_here = Some((trial, v));
@@ -505,7 +520,9 @@ impl Optimizer {
                 return Ok(false);
             }
             self.starts_left -= 1;
-            let u: Vec<f64> = (0..self.problem.dim()).map(|_| self.rng.next_f64()).collect();
+            let u: Vec<f64> = (0..self.problem.dim())
+                .map(|_| self.rng.next_f64())
+                .collect();
             self.current = self.problem.project(u);
             self.step = self.options.initial_step;
             self.current_value = match self.problem.decode(&self.current) {
@@ -599,7 +616,11 @@ impl Optimizer {
 ///
 /// # Errors
 /// As [`Optimizer::new`] and [`Optimizer::step`].
-pub fn optimize(start: &Design, constraints: &Constraints, options: &OptimizeOptions) -> Result<Report, DesignError> {
+pub fn optimize(
+    start: &Design,
+    constraints: &Constraints,
+    options: &OptimizeOptions,
+) -> Result<Report, DesignError> {
     let mut opt = Optimizer::new(start, constraints, options)?;
     while opt.step()? {}
     opt.finish()
@@ -636,7 +657,10 @@ mod tests {
         assert!(a.design.sum_peak_torque() <= 742.0 + 1e-6);
         let total: f64 = a.design.links.iter().map(|l| l.length).sum();
         assert!((total - 1.0).abs() < 1e-12);
-        assert!(a.history.windows(2).all(|w| w[1] <= w[0]), "history never worsens");
+        assert!(
+            a.history.windows(2).all(|w| w[1] <= w[0]),
+            "history never worsens"
+        );
     }
 
     #[test]
@@ -659,7 +683,11 @@ mod tests {
         };
         let p = Problem::new(&start, &c, &quick()).unwrap();
         let d = p.decode(&p.encode(&start)).unwrap();
-        assert!((d.sum_peak_torque() - 300.0).abs() < 1e-6, "{}", d.sum_peak_torque());
+        assert!(
+            (d.sum_peak_torque() - 300.0).abs() < 1e-6,
+            "{}",
+            d.sum_peak_torque()
+        );
     }
 
     #[test]
@@ -669,7 +697,10 @@ mod tests {
             length_sum: 5.0,
             ..Constraints::default()
         };
-        assert!(matches!(optimize(&start, &c, &quick()), Err(DesignError::Infeasible { .. })));
+        assert!(matches!(
+            optimize(&start, &c, &quick()),
+            Err(DesignError::Infeasible { .. })
+        ));
         let mut nan = start.clone();
         nan.links[0].mass = f64::NAN;
         assert!(matches!(

@@ -1,0 +1,88 @@
+// End-to-end test of the Trunk build in Debian's headless Chromium (playwright-core).
+// Run by scripts/check.sh after `trunk build`; DIST points at the built page.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+import { execFileSync } from 'node:child_process';
+import { chromium } from 'playwright-core';
+
+const dist = process.env.DIST ?? path.resolve(import.meta.dirname, '../../dist');
+const shots = process.env.SHOTS ?? '/tmp';
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.svg': 'image/svg+xml' };
+
+function serve() {
+  const server = http.createServer((req, res) => {
+    const url = new URL(req.url, 'http://127.0.0.1');
+    const file = path.join(dist, url.pathname === '/' ? 'index.html' : decodeURIComponent(url.pathname));
+    if (!file.startsWith(dist) || !fs.existsSync(file)) { res.writeHead(404); res.end(); return; }
+    res.writeHead(200, { 'content-type': types[path.extname(file)] ?? 'application/octet-stream' });
+    fs.createReadStream(file).pipe(res);
+  });
+  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve(server)));
+}
+
+async function state(page) {
+  return JSON.parse(await page.evaluate(() => window.wasmBindings.opspace_state()));
+}
+
+function colours(png) {
+  return Number(execFileSync('convert', [png, '-colors', '16', '-format', '%k', 'info:']).toString());
+}
+
+test('the explorer loads a design from the URL, renders it and follows a drag', async () => {
+  const server = await serve();
+  const port = server.address().port;
+  const browser = await chromium.launch({
+    executablePath: '/usr/bin/chromium',
+    headless: true,
+    args: ['--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
+      '--disable-component-update', '--disable-sync', '--use-gl=angle', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+  });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+    const errors = [];
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+    page.on('pageerror', (e) => errors.push(String(e)));
+
+    const design = JSON.parse(fs.readFileSync(path.resolve(import.meta.dirname, '../fixtures/url-design.json'), 'utf8'));
+    const url = `http://127.0.0.1:${port}/#design=${encodeURIComponent(JSON.stringify(design))}`;
+    await page.goto(url);
+    await page.waitForSelector('#loading_text', { state: 'detached', timeout: 60_000 });
+    await page.waitForFunction(() => window.wasmBindings && window.wasmBindings.opspace_state().length > 0, null, { timeout: 30_000 });
+    await page.waitForTimeout(1500);
+
+    const first = await state(page);
+    assert.equal(first.design.name, design.name, 'the URL design is the one shown');
+    assert.equal(first.design.gravity, design.gravity);
+    assert.equal(first.design.links[1].actuator.peak_torque, design.links[1].actuator.peak_torque);
+    assert.ok(first.iso_accel_zero > 0, 'metrics computed');
+
+    const shot = path.join(shots, 'opspace-web.png');
+    await page.screenshot({ path: shot });
+    assert.ok(colours(shot) > 4, 'the canvas is not blank');
+
+    // Drag the gravity slider's handle to the right: the design must change.
+    const frames = [];
+    const start = { x: 57, y: 77 };
+    await page.mouse.move(start.x, start.y);
+    await page.mouse.down();
+    for (let k = 1; k <= 20; k++) {
+      await page.mouse.move(start.x + 2 * k, start.y);
+      await page.waitForTimeout(30);
+      frames.push((await state(page)).ui_ms);
+    }
+    await page.mouse.up();
+    await page.waitForTimeout(500);
+    const after = await state(page);
+    assert.notEqual(after.design.gravity, first.design.gravity, 'a drag on the canvas changed the design');
+    const worst = Math.max(...frames);
+    const mean = frames.reduce((a, b) => a + b, 0) / frames.length;
+    console.log(`browser update time while dragging (128x128 heatmap): mean ${mean.toFixed(2)} ms, worst ${worst.toFixed(2)} ms; frame ${after.frame_ms?.toFixed?.(1)} ms`);
+    assert.deepEqual(errors, [], 'no console errors');
+  } finally {
+    await browser.close();
+    server.close();
+  }
+});
