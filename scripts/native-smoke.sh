@@ -12,7 +12,7 @@ cleanup() { kill "$app" "$xvfb" 2>/dev/null || true; rm -rf "$home"; }
 trap cleanup EXIT
 sleep 1
 # A fresh HOME: no stored session, so the window opens on the paper's initial design.
-HOME="$home" XDG_DATA_HOME="$home" DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 "$bin" >/tmp/opspace-native.log 2>&1 &
+HOME="$home" XDG_DATA_HOME="$home" DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 "$bin" --preset khatib-burdick-1986-initial >/tmp/opspace-native.log 2>&1 &
 app=$!
 sleep 8
 kill -0 "$app" || { echo "native app exited early:"; cat /tmp/opspace-native.log; exit 1; }

@@ -5,6 +5,22 @@
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> eframe::Result {
     env_logger::init();
+    // `--preset NAME` opens on a built-in design instead of the last session's.
+    let args: Vec<String> = std::env::args().collect();
+    let preset = args
+        .iter()
+        .position(|a| a == "--preset")
+        .and_then(|i| args.get(i + 1))
+        .cloned();
+    if let Some(name) = &preset {
+        if opspace::preset(name).is_none() {
+            eprintln!(
+                "error: --preset: unknown name {name:?}; known: {}",
+                opspace::PRESET_NAMES.join(", ")
+            );
+            std::process::exit(2);
+        }
+    }
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1440.0, 900.0])
@@ -14,7 +30,14 @@ fn main() -> eframe::Result {
     eframe::run_native(
         "OpSpace Explorer",
         options,
-        Box::new(|cc| Ok(Box::new(opspace_app::ExplorerApp::new(cc)))),
+        Box::new(move |cc| {
+            let mut app = opspace_app::ExplorerApp::new(cc);
+            if let Some(design) = preset.as_deref().and_then(opspace::preset) {
+                // Valid by construction; an error would leave the restored design in place.
+                let _ = app.set_design(design);
+            }
+            Ok(Box::new(app))
+        }),
     )
 }
 
