@@ -80,6 +80,17 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     const worst = Math.max(...frames);
     const mean = frames.reduce((a, b) => a + b, 0) / frames.length;
     console.log(`browser update time while dragging (128x128 heatmap): mean ${mean.toFixed(2)} ms, worst ${worst.toFixed(2)} ms; frame ${after.frame_ms?.toFixed?.(1)} ms`);
+
+    // Run the optimizer from the page: it must converge without freezing the UI.
+    await page.mouse.click(1107, 462);
+    await page.waitForFunction(() => {
+      const s = JSON.parse(window.wasmBindings.opspace_state());
+      return s.optimizer && (s.optimizer.done || s.optimizer.error);
+    }, null, { timeout: 120_000, polling: 250 });
+    const opt = (await state(page)).optimizer;
+    assert.equal(opt.error, null, 'the optimizer ran');
+    assert.ok(opt.mean_iso_accel_zero_after > after.mean_iso_accel_zero, 'and improved ā0');
+    console.log(`browser optimizer: ${opt.iterations} iterations, slowest update ${opt.worst_ui_ms.toFixed(1)} ms`);
     assert.deepEqual(errors, [], 'no console errors');
   } finally {
     await browser.close();

@@ -120,6 +120,8 @@ struct Heatmap {
 /// An optimization in progress or finished.
 struct OptimizeRun {
     optimizer: Option<Optimizer>,
+    /// The slowest update (ms) while it ran.
+    worst_ui_ms: f32,
     start: Design,
     paused: bool,
     report: Option<Report>,
@@ -148,6 +150,8 @@ pub struct ExplorerApp {
     analysis: Option<Analysis>,
     summaries: Option<(Design, Summary, Option<Summary>)>,
     heatmap: Option<Heatmap>,
+    /// The workspace view's analyses, for the design and elbow (or base q) they were made for.
+    workspace: Option<((Design, Vec<f64>), Vec<Analysis>)>,
     undo: Vec<Design>,
     redo: Vec<Design>,
     editing: bool,
@@ -192,6 +196,7 @@ impl ExplorerApp {
             analysis: None,
             summaries: None,
             heatmap: None,
+            workspace: None,
             undo: Vec::new(),
             redo: Vec::new(),
             editing: false,
@@ -357,6 +362,15 @@ impl ExplorerApp {
             "mean_iso_accel_max_speed": s.map(|s| s.mean_iso_accel_max_speed),
             "frame_ms": self.frame_ms.back(),
             "ui_ms": self.ui_ms,
+            "optimizer": self.run.as_ref().map(|r| serde_json::json!({
+                "running": r.optimizer.is_some(),
+                "done": r.report.is_some(),
+                "error": r.error,
+                "iterations": r.report.as_ref().map(|rep| rep.iterations)
+                    .or_else(|| r.optimizer.as_ref().map(Optimizer::iterations)),
+                "mean_iso_accel_zero_after": r.report.as_ref().map(|rep| rep.after.summary.mean_iso_accel_zero),
+                "worst_ui_ms": r.worst_ui_ms,
+            })),
         })
         .to_string()
     }
@@ -1019,37 +1033,51 @@ impl ExplorerApp {
 
     fn workspace_view_ui(&mut self, ui: &mut egui::Ui) {
         let reach = self.arm.reach();
-        let mut configs = Vec::new();
-        let two = self.arm.dof() == 2;
         let k = 7;
-        for iy in 0..k {
-            for ix in 0..k {
-                let x = -reach + (ix as f64 + 0.5) * 2.0 * reach / k as f64;
-                let y = -reach + (iy as f64 + 0.5) * 2.0 * reach / k as f64;
-                if two {
-                    let elbow = if self.state.q[1] >= 0.0 {
-                        Elbow::Positive
+        let two = self.arm.dof() == 2;
+        let elbow = if self.state.q.get(1).copied().unwrap_or(0.0) >= 0.0 {
+            Elbow::Positive
+        } else {
+            Elbow::Negative
+        };
+        // Two links: the grid is Cartesian and only the elbow matters; otherwise the grid
+        // turns q1 and q2 about the current configuration.
+        let key = (
+            self.valid_design.clone(),
+            if two {
+                vec![f64::from(u8::from(elbow == Elbow::Positive))]
+            } else {
+                self.state.q.clone()
+            },
+        );
+        if self.workspace.as_ref().is_none_or(|(k0, _)| k0 != &key) {
+            let mut configs = Vec::new();
+            for iy in 0..k {
+                for ix in 0..k {
+                    let x = -reach + (ix as f64 + 0.5) * 2.0 * reach / k as f64;
+                    let y = -reach + (iy as f64 + 0.5) * 2.0 * reach / k as f64;
+                    if two {
+                        let l = self.arm.links();
+                        if let Some(q) = inverse_two_link(l[0].length, l[1].length, [x, y], elbow) {
+                            configs.push(q.to_vec());
+                        }
                     } else {
-                        Elbow::Negative
-                    };
-                    let l = self.arm.links();
-                    if let Some(q) = inverse_two_link(l[0].length, l[1].length, [x, y], elbow) {
-                        configs.push(q.to_vec());
+                        let mut q = self.state.q.clone();
+                        q[0] = -std::f64::consts::PI
+                            + (ix as f64 + 0.5) * std::f64::consts::TAU / k as f64;
+                        q[1] = -std::f64::consts::PI
+                            + (iy as f64 + 0.5) * std::f64::consts::TAU / k as f64;
+                        configs.push(q);
                     }
-                } else {
-                    let mut q = self.state.q.clone();
-                    q[0] = -std::f64::consts::PI
-                        + (ix as f64 + 0.5) * std::f64::consts::TAU / k as f64;
-                    q[1] = -std::f64::consts::PI
-                        + (iy as f64 + 0.5) * std::f64::consts::TAU / k as f64;
-                    configs.push(q);
                 }
             }
+            let analyses = configs
+                .iter()
+                .filter_map(|q| analyze(&self.arm, q, &[]).ok())
+                .collect();
+            self.workspace = Some((key, analyses));
         }
-        let analyses: Vec<Analysis> = configs
-            .iter()
-            .filter_map(|q| analyze(&self.arm, q, &[]).ok())
-            .collect();
+        let analyses: &[Analysis] = self.workspace.as_ref().map_or(&[], |w| &w.1);
         let biggest = analyses
             .iter()
             .flat_map(|a| a.polytope_zero())
@@ -1068,7 +1096,7 @@ impl ExplorerApp {
             .include_y(reach * 1.1)
             .height(ui.available_height().min(420.0))
             .show(ui, |plot| {
-                for a in &analyses {
+                for a in analyses {
                     let t = a.chain.tool_in_base();
                     let p = planar(&self.arm, a.polytope_zero());
                     plot.polygon(
@@ -1448,6 +1476,7 @@ impl ExplorerApp {
                 optimizer: Some(o),
                 start,
                 paused: false,
+                worst_ui_ms: 0.0,
                 report: None,
                 error: None,
             },
@@ -1455,6 +1484,7 @@ impl ExplorerApp {
                 optimizer: None,
                 start,
                 paused: false,
+                worst_ui_ms: 0.0,
                 report: None,
                 error: Some(e.to_string()),
             },
@@ -1583,6 +1613,9 @@ impl eframe::App for ExplorerApp {
         });
         self.frame_time_ui(&ctx);
         self.ui_ms = t0.elapsed().as_secs_f32() * 1000.0;
+        if let Some(run) = self.run.as_mut().filter(|r| r.optimizer.is_some()) {
+            run.worst_ui_ms = run.worst_ui_ms.max(self.ui_ms);
+        }
         crate::publish_snapshot(self.snapshot());
         if self
             .run

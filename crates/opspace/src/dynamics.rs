@@ -5,7 +5,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::design::Arm;
+use crate::design::{Arm, MAX_JOINTS};
 use crate::kinematics::Chain;
 
 fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
@@ -72,10 +72,11 @@ pub fn inverse_dynamics(
     // Forward pass: accelerations; gravity enters as an upward base acceleration.
     let mut acc = [0.0, gravity];
     let (mut omega, mut alpha) = (0.0, 0.0);
-    let mut com_force = vec![[0.0; 2]; n];
-    let mut com_arm = vec![[0.0; 2]; n];
-    let mut link_vec = vec![[0.0; 2]; n];
-    let mut alphas = vec![0.0; n];
+    // Fixed-size scratch (n ≤ MAX_JOINTS): this runs several times per configuration.
+    let mut com_force = [[0.0; 2]; MAX_JOINTS];
+    let mut com_arm = [[0.0; 2]; MAX_JOINTS];
+    let mut link_vec = [[0.0; 2]; MAX_JOINTS];
+    let mut alphas = [0.0; MAX_JOINTS];
     for i in 0..n {
         omega += qd.get(i).copied().unwrap_or(0.0);
         alpha += qdd.get(i).copied().unwrap_or(0.0);

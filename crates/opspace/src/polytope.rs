@@ -23,8 +23,10 @@ pub struct InscribedBall {
 /// Relative size below which a generator or facet normal counts as zero.
 const TINY: f64 = 1e-12;
 
-fn column(m: &DMatrix<f64>, i: usize) -> Vec<f64> {
-    m.column(i).iter().copied().collect()
+/// Column i of M as a slice (nalgebra stores matrices column by column).
+fn column(m: &DMatrix<f64>, i: usize) -> &[f64] {
+    let rows = m.nrows();
+    &m.as_slice()[i * rows..(i + 1) * rows]
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -73,7 +75,7 @@ fn facet_normals(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
 /// The support function h(u) = Σ_i |uᵀ m_i| of M·[−1, 1]ⁿ.
 #[must_use]
 pub fn support(m: &DMatrix<f64>, u: &[f64]) -> f64 {
-    (0..m.ncols()).map(|i| dot(u, &column(m, i)).abs()).sum()
+    (0..m.ncols()).map(|i| dot(u, column(m, i)).abs()).sum()
 }
 
 /// The radius and touching direction of the largest origin-centred ball inside
@@ -205,7 +207,7 @@ pub fn zonotope_vertices_3d(m: &DMatrix<f64>) -> Vec<[f64; 3]> {
                 let mut base = [0.0; 3];
                 for k in (0..n).filter(|&k| k != i && k != j) {
                     let e = column(m, k);
-                    let s = side * dot(&u, &e);
+                    let s = side * dot(&u, e);
                     let sign = if s > 0.0 { 1.0 } else { -1.0 };
                     for r in 0..3 {
                         base[r] += sign * e[r];

@@ -36,7 +36,7 @@ pub fn singular_values(m: &DMatrix<f64>) -> Vec<f64> {
                 det += minor * minor;
             }
         }
-        let (s1, s2) = two_by_two(p, q, r, det);
+        let (s1, s2) = two_by_two(p, q, r, det.max(0.0).sqrt());
         return vec![s1, s2];
     }
     let mut sv: Vec<f64> = m
@@ -55,17 +55,14 @@ pub fn singular_values(m: &DMatrix<f64>) -> Vec<f64> {
 }
 
 /// Singular values (σ₁ ≥ σ₂) of a 2 × n matrix from its Gram matrix [[p, q], [q, r]] and
-/// det = p r − q² computed without cancellation.
+/// `root_det` = √(p r − q²) = σ₁σ₂, computed without cancellation by the caller (for a
+/// square matrix it is |det M|).
 #[must_use]
-pub(crate) fn two_by_two(p: f64, q: f64, r: f64, det: f64) -> (f64, f64) {
+pub(crate) fn two_by_two(p: f64, q: f64, r: f64, root_det: f64) -> (f64, f64) {
     let half_trace = 0.5 * (p + r);
     let disc = (0.25 * (p - r) * (p - r) + q * q).sqrt();
     let s1 = (half_trace + disc).sqrt();
-    let s2 = if s1 > 0.0 {
-        det.max(0.0).sqrt() / s1
-    } else {
-        0.0
-    };
+    let s2 = if s1 > 0.0 { root_det / s1 } else { 0.0 };
     (s1, s2)
 }
 

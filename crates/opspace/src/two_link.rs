@@ -175,7 +175,7 @@ impl TwoLink {
             j11 * j11 + j12 * j12,
             j11 * j21 + j12 * j22,
             j21 * j21 + j22 * j22,
-            det_j * det_j,
+            det_j.abs(),
         );
         let isotropy = if jp > 0.0 { js2 / js1 } else { 0.0 };
         let singular = isotropy <= SINGULAR_ISOTROPY;
@@ -279,7 +279,7 @@ impl TwoLink {
         let (g1, g2) = (gamma[0], gamma[1]);
         let det = g1 * g2 * col.det_e;
         let (p, r) = (g1 * g1 * col.e11, g2 * g2 * col.e22);
-        let (s1, s2) = two_by_two(p, g1 * g2 * col.e12, r, det * det);
+        let (s1, s2) = two_by_two(p, g1 * g2 * col.e12, r, det.abs());
         let longest = p.max(r).sqrt();
         let radius = if longest > 0.0 {
             det.abs() / longest

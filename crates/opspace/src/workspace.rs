@@ -188,6 +188,24 @@ fn rows<T: Send>(ny: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
     }
 }
 
+/// Runs `f(iy, row)` for every row of `out` (rows of `nx` cells), in parallel on native
+/// builds with the `parallel` feature.
+fn fill_rows<T: Send>(out: &mut [T], nx: usize, f: impl Fn(usize, &mut [T]) + Sync + Send) {
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    {
+        use rayon::prelude::*;
+        out.par_chunks_mut(nx)
+            .enumerate()
+            .for_each(|(iy, row)| f(iy, row));
+    }
+    #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
+    {
+        for (iy, row) in out.chunks_mut(nx).enumerate() {
+            f(iy, row);
+        }
+    }
+}
+
 /// The figures of one configuration, on the two-link fast path where it applies.
 ///
 /// # Errors
@@ -258,17 +276,21 @@ fn joint_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
             (c1, s1, range_weight(&ranges[ax], q1, arm.edge_margin()))
         })
         .collect();
-    let result: Result<Vec<Vec<Sample>>, DesignError> = rows(ny, |iy| {
-        if let Some(tl) = &fast {
+    let samples: Vec<Option<Sample>> = if let Some(tl) = &fast {
+        // The fast path cannot fail: fill the output in place, row by row.
+        let mut out = vec![None; nx * ny];
+        let margin = arm.singularity_margin();
+        fill_rows(&mut out, nx, |iy, row| {
             let (s2, c2) = y[iy].sin_cos();
             let col = tl.column(c2, s2);
             let wy = range_weight(&ranges[1], y[iy], arm.edge_margin());
-            let margin = arm.singularity_margin();
-            Ok(x_trig
-                .iter()
-                .map(|&(c1, s1, wx)| tl.sample(&col, c1, s1, wx * wy, margin))
-                .collect())
-        } else {
+            for (cell, &(c1, s1, wx)) in row.iter_mut().zip(&x_trig) {
+                *cell = Some(tl.sample(&col, c1, s1, wx * wy, margin));
+            }
+        });
+        out
+    } else {
+        let rows_out: Result<Vec<Vec<Sample>>, DesignError> = rows(ny, |iy| {
             let mut q = base.clone();
             x.iter()
                 .map(|&qx| {
@@ -279,11 +301,11 @@ fn joint_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
                     analyze(arm, &q, &[]).map(|a| Sample::from(&a))
                 })
                 .collect()
-        }
-    })
-    .into_iter()
-    .collect();
-    let samples: Vec<Option<Sample>> = result?.into_iter().flatten().map(Some).collect();
+        })
+        .into_iter()
+        .collect();
+        rows_out?.into_iter().flatten().map(Some).collect()
+    };
     base[ax] = x[0];
     Ok(Map {
         space: Space::Joint,
