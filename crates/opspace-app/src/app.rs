@@ -724,66 +724,30 @@ impl ExplorerApp {
             egui::CollapsingHeader::new(format!("Link {k}"))
                 .default_open(i < 2)
                 .show(ui, |ui| {
-                    let s = |ui: &mut egui::Ui,
-                             v: &mut f64,
-                             r: std::ops::RangeInclusive<f64>,
-                             text: String| {
-                        ui.add(
-                            egui::Slider::new(v, r)
-                                .text(text)
-                                .clamping(egui::SliderClamping::Never),
-                        )
-                        .changed()
-                    };
-                    changed |= s(
-                        ui,
-                        &mut link.length,
-                        0.05..=2.0,
-                        format!("link {k} length (m)"),
-                    );
-                    changed |= s(
-                        ui,
-                        &mut link.mass,
-                        0.1..=50.0,
-                        format!("link {k} mass (kg)"),
-                    );
-                    changed |= s(
-                        ui,
-                        &mut link.com[0],
-                        -1.0..=2.0,
-                        format!("link {k} com x (m)"),
-                    );
-                    changed |= s(
-                        ui,
-                        &mut link.com[1],
-                        -0.5..=0.5,
-                        format!("link {k} com y (m)"),
-                    );
-                    changed |= s(
-                        ui,
-                        &mut link.inertia,
-                        0.0..=5.0,
-                        format!("link {k} inertia (kg·m²)"),
-                    );
                     let a = &mut link.actuator;
-                    changed |= s(
-                        ui,
-                        &mut a.peak_torque,
-                        0.0..=1500.0,
-                        format!("link {k} peak torque (N·m)"),
-                    );
-                    changed |= s(
-                        ui,
-                        &mut a.torque_at_max_speed,
-                        0.0..=1500.0,
-                        format!("link {k} torque at max speed (N·m)"),
-                    );
-                    changed |= s(
-                        ui,
-                        &mut a.max_speed,
-                        0.1..=10.0,
-                        format!("link {k} max speed (rad/s)"),
-                    );
+                    let [com_x, com_y] = &mut link.com;
+                    let fields: [(&mut f64, std::ops::RangeInclusive<f64>, &str); 8] = [
+                        (&mut link.length, 0.05..=2.0, "length (m)"),
+                        (&mut link.mass, 0.1..=50.0, "mass (kg)"),
+                        (com_x, -1.0..=2.0, "com x (m)"),
+                        (com_y, -0.5..=0.5, "com y (m)"),
+                        (&mut link.inertia, 0.0..=5.0, "inertia (kg·m²)"),
+                        (&mut a.peak_torque, 0.0..=1500.0, "peak torque (N·m)"),
+                        (
+                            &mut a.torque_at_max_speed,
+                            0.0..=1500.0,
+                            "torque at max speed (N·m)",
+                        ),
+                        (&mut a.max_speed, 0.1..=10.0, "max speed (rad/s)"),
+                    ];
+                    for (value, range, name) in fields {
+                        // Unclamped: a typed value may leave the slider's range, and the
+                        // core (not the widget) decides whether it is valid.
+                        let slider = egui::Slider::new(value, range)
+                            .text(format!("link {k} {name}"))
+                            .clamping(egui::SliderClamping::Never);
+                        changed |= ui.add(slider).changed();
+                    }
                     if error_field.contains(&format!("links[{i}]")) {
                         ui.colored_label(
                             Color32::from_rgb(220, 60, 60),
