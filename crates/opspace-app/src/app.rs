@@ -1261,37 +1261,64 @@ impl ExplorerApp {
         });
     }
 
-    fn file_ui(&mut self, ui: &mut egui::Ui) {
+    /// Open/save dialogs, and a typed path for scripted use.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn native_file_ui(&mut self, ui: &mut egui::Ui) {
+        let mut load: Option<std::path::PathBuf> = None;
+        let mut save: Option<std::path::PathBuf> = None;
         ui.horizontal(|ui| {
-            #[cfg(not(target_arch = "wasm32"))]
-            {
-                let label = ui.label("path");
-                ui.add(egui::TextEdit::singleline(&mut self.file_path).desired_width(140.0))
-                    .labelled_by(label.id);
-                if ui.button("Save").clicked() {
-                    if let Err(e) = std::fs::write(&self.file_path, self.valid_design.to_json()) {
-                        self.import_error = Some(format!("{}: {e}", self.file_path));
-                    }
-                }
-                if ui.button("Load").clicked() {
-                    match std::fs::read_to_string(&self.file_path) {
-                        Ok(text) => self.import(&text),
-                        Err(e) => self.import_error = Some(format!("{}: {e}", self.file_path)),
-                    }
-                }
+            if ui.button("Open…").clicked() {
+                load = rfd::FileDialog::new()
+                    .add_filter("design", &["json"])
+                    .pick_file();
             }
-            #[cfg(target_arch = "wasm32")]
-            {
-                if ui.button("Download JSON").clicked() {
-                    crate::web::download("design.json", &self.valid_design.to_json());
-                }
-                if ui.button("Upload JSON").clicked() {
-                    crate::web::upload();
-                }
-                if ui.button("Copy share link").clicked() {
-                    let link = crate::web::share_link(&self.valid_design.to_json());
-                    ui.ctx().copy_text(link);
-                }
+            if ui.button("Save as…").clicked() {
+                save = rfd::FileDialog::new()
+                    .add_filter("design", &["json"])
+                    .set_file_name("design.json")
+                    .save_file();
+            }
+        });
+        ui.horizontal(|ui| {
+            let label = ui.label("path");
+            ui.add(egui::TextEdit::singleline(&mut self.file_path).desired_width(140.0))
+                .labelled_by(label.id);
+            if ui.button("Save").clicked() {
+                save = Some(self.file_path.clone().into());
+            }
+            if ui.button("Load").clicked() {
+                load = Some(self.file_path.clone().into());
+            }
+        });
+        if let Some(path) = save {
+            self.file_path = path.display().to_string();
+            if let Err(e) = std::fs::write(&path, self.valid_design.to_json()) {
+                self.import_error = Some(format!("{}: {e}", path.display()));
+            }
+        }
+        if let Some(path) = load {
+            self.file_path = path.display().to_string();
+            match std::fs::read_to_string(&path) {
+                Ok(text) => self.import(&text),
+                Err(e) => self.import_error = Some(format!("{}: {e}", path.display())),
+            }
+        }
+    }
+
+    fn file_ui(&mut self, ui: &mut egui::Ui) {
+        #[cfg(not(target_arch = "wasm32"))]
+        self.native_file_ui(ui);
+        #[cfg(target_arch = "wasm32")]
+        ui.horizontal(|ui| {
+            if ui.button("Download JSON").clicked() {
+                crate::web::download("design.json", &self.valid_design.to_json());
+            }
+            if ui.button("Upload JSON").clicked() {
+                crate::web::upload();
+            }
+            if ui.button("Copy share link").clicked() {
+                let link = crate::web::share_link(&self.valid_design.to_json());
+                ui.ctx().copy_text(link);
             }
         });
         #[cfg(target_arch = "wasm32")]
