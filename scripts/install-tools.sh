@@ -39,8 +39,8 @@ if [ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen ${WASM_BIN
   cargo install wasm-bindgen-cli --version "${WASM_BINDGEN_VERSION}"
 fi
 
-if [ ! -d "${root}/tests/browser/node_modules/playwright-core" ]; then
-  log "npm ci in tests/browser (playwright-core; the browser is Debian's chromium)"
+if [ ! -d "${root}/tests/browser/node_modules/playwright-core" ] || [ ! -x "${root}/tests/browser/node_modules/.bin/wasm-opt" ]; then
+  log "npm ci in tests/browser (playwright-core, no browser download; binaryen's wasm-opt)"
   (cd "${root}/tests/browser" && npm ci --no-audit --no-fund)
 fi
 log "tools ready"

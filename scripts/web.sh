@@ -5,7 +5,9 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$HOME/.cache/opspace-target}"
-command -v trunk >/dev/null || bash scripts/install-tools.sh
+[ -x tests/browser/node_modules/.bin/wasm-opt ] && command -v trunk >/dev/null || bash scripts/install-tools.sh
+# Trunk finds wasm-opt (npm's binaryen, pinned in Trunk.toml) on PATH.
+export PATH="$root/tests/browser/node_modules/.bin:$PATH"
 # Trunk runs cargo with --offline: make sure every crate is in the local registry.
 cargo fetch --target wasm32-unknown-unknown >/dev/null
 trunk build --release
