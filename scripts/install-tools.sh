@@ -22,6 +22,10 @@ apt_packages=()
 command -v chromium >/dev/null || apt_packages+=(chromium)
 command -v Xvfb >/dev/null || apt_packages+=(xvfb)
 [ -x /usr/bin/import ] || apt_packages+=(imagemagick)
+# OpenGL and X libraries for the native window under Xvfb (Mesa llvmpipe).
+for pkg in libgl1-mesa-dri libegl1 libxkbcommon-x11-0 libxcursor1 libxi6 libxrandr2; do
+  dpkg -s "$pkg" >/dev/null 2>&1 || apt_packages+=("$pkg")
+done
 if [ ${#apt_packages[@]} -gt 0 ]; then
   log "apt-get install ${apt_packages[*]}"
   apt-get update -qq
