@@ -4,13 +4,14 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use opspace::two_link::TwoLink;
+use opspace::workspace::map_into;
 use opspace::{analyze, map, preset, Arm, MapRequest};
 
 fn benches(c: &mut Criterion) {
     let arm = Arm::try_new(&preset("khatib-burdick-1986-initial").unwrap()).unwrap();
     let tl = TwoLink::new(&arm).unwrap();
     c.bench_function("two_link_fast_path_one_configuration", |b| {
-        b.iter(|| tl.sample_at(black_box([0.3, 1.2]), 1.0, 0.1));
+        b.iter(|| tl.sample_at(black_box([0.3, 1.2]), 1.0));
     });
     c.bench_function("general_path_one_configuration_n2", |b| {
         b.iter(|| analyze(&arm, black_box(&[0.3, 1.2]), &[]).unwrap());
@@ -24,6 +25,10 @@ fn benches(c: &mut Criterion) {
     group.sample_size(20);
     group.bench_function("two_link_joint_space", |b| {
         b.iter(|| map(&arm, black_box(&MapRequest::joint(256, 256))).unwrap());
+    });
+    let mut reused = map(&arm, &MapRequest::joint(256, 256)).unwrap();
+    group.bench_function("two_link_joint_space_into_reused_storage", |b| {
+        b.iter(|| map_into(&arm, black_box(&MapRequest::joint(256, 256)), &mut reused).unwrap());
     });
     group.finish();
 }

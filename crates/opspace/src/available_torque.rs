@@ -20,6 +20,7 @@ pub struct AvailableTorque {
 /// The margin left on both sides of a load inside `[lo, hi]`: min(−lo, hi) when
 /// lo < 0 < hi, and `None` when the actuator is saturated.
 #[must_use]
+#[inline]
 pub fn margin(lo: f64, hi: f64) -> Option<f64> {
     (lo < 0.0 && hi > 0.0).then(|| (-lo).min(hi))
 }
@@ -62,20 +63,23 @@ pub fn gamma_max_speed(
     gravity_torque: &DVector<f64>,
     cc: &CoriolisCentrifugal,
 ) -> AvailableTorque {
-    let speeds: Vec<f64> = arm.links().iter().map(|l| l.max_speed).collect();
-    let squares = DVector::from_iterator(speeds.len(), speeds.iter().map(|v| v * v));
-    let pairs = DVector::from_iterator(
-        cc.coriolis.ncols(),
-        velocity_pairs(speeds.len())
+    let links = arm.links();
+    let n = links.len();
+    collect(links.iter().enumerate().map(|(i, l)| {
+        // C̃[q̇̄²] and ν = |B̃|[q̇̄q̇̄] for row i, columns in the paper's pair order.
+        let centrifugal: f64 = (0..n)
+            .map(|k| cc.centrifugal[(i, k)] * links[k].max_speed * links[k].max_speed)
+            .sum();
+        let nu: f64 = velocity_pairs(n)
             .into_iter()
-            .map(|(i, j)| speeds[i] * speeds[j]),
-    );
-    let centrifugal = &cc.centrifugal * squares;
-    let nu = cc.coriolis.abs() * pairs;
-    collect(arm.links().iter().enumerate().map(|(i, l)| {
+            .enumerate()
+            .map(|(col, (a, b))| {
+                cc.coriolis[(i, col)].abs() * links[a].max_speed * links[b].max_speed
+            })
+            .sum();
         let TorqueLimits { min, max } = l.limits_max_speed;
-        let load = gravity_torque[i] + centrifugal[i];
-        margin(min - load + nu[i], max - load - nu[i])
+        let load = gravity_torque[i] + centrifugal;
+        margin(min - load + nu, max - load - nu)
     }))
 }
 

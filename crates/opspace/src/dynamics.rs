@@ -19,7 +19,7 @@ pub fn centres_of_mass(arm: &Arm, chain: &Chain) -> Vec<[f64; 2]> {
         .iter()
         .enumerate()
         .map(|(i, link)| {
-            let (s, c) = chain.angles[i].sin_cos();
+            let (s, c) = chain.sin_cos[i];
             let p = chain.points_in_base[i];
             [
                 p[0] + c * link.com[0] - s * link.com[1],
@@ -80,7 +80,7 @@ pub fn inverse_dynamics(
     for i in 0..n {
         omega += qd.get(i).copied().unwrap_or(0.0);
         alpha += qdd.get(i).copied().unwrap_or(0.0);
-        let (s, c) = chain.angles[i].sin_cos();
+        let (s, c) = chain.sin_cos[i];
         let link = &links[i];
         let r = [
             c * link.com[0] - s * link.com[1],

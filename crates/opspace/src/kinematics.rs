@@ -17,6 +17,8 @@ pub struct Chain {
     pub points_in_base: Vec<[f64; 2]>,
     /// Absolute angle θ_i of each link (rad).
     pub angles: Vec<f64>,
+    /// (sin θ_i, cos θ_i) of each link, computed once for every user of the chain.
+    pub sin_cos: Vec<(f64, f64)>,
 }
 
 impl Chain {
@@ -36,18 +38,22 @@ pub fn forward(arm: &Arm, q: &[f64]) -> Chain {
     let n = arm.dof();
     let mut points = Vec::with_capacity(n + 1);
     let mut angles = Vec::with_capacity(n);
+    let mut sin_cos = Vec::with_capacity(n);
     let (mut x, mut y, mut theta) = (0.0, 0.0, 0.0);
     points.push([x, y]);
     for (i, link) in arm.links().iter().enumerate() {
         theta += q.get(i).copied().unwrap_or(0.0);
-        x += link.length * theta.cos();
-        y += link.length * theta.sin();
+        let (s, c) = theta.sin_cos();
+        x += link.length * c;
+        y += link.length * s;
         angles.push(theta);
+        sin_cos.push((s, c));
         points.push([x, y]);
     }
     Chain {
         points_in_base: points,
         angles,
+        sin_cos,
     }
 }
 
@@ -79,9 +85,9 @@ pub fn jdot_qdot(arm: &Arm, chain: &Chain, qd: &[f64]) -> DVector<f64> {
     let mut omega = 0.0;
     for (i, link) in arm.links().iter().enumerate() {
         omega += qd.get(i).copied().unwrap_or(0.0);
-        let theta = chain.angles[i];
-        h[0] -= link.length * omega * omega * theta.cos();
-        h[1] -= link.length * omega * omega * theta.sin();
+        let (s, c) = chain.sin_cos[i];
+        h[0] -= link.length * omega * omega * c;
+        h[1] -= link.length * omega * omega * s;
     }
     h
 }

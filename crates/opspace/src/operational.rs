@@ -42,11 +42,8 @@ pub struct CoriolisCentrifugal {
 }
 
 /// The joint pairs (i, j), i < j, in the paper's [q̇q̇] order.
-#[must_use]
-pub fn velocity_pairs(n: usize) -> Vec<(usize, usize)> {
-    (0..n)
-        .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
-        .collect()
+pub fn velocity_pairs(n: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..n).flat_map(move |i| (i + 1..n).map(move |j| (i, j)))
 }
 
 /// The weighting W of eq. 20 as a diagonal: 1 for x and y, w for φ.
@@ -61,9 +58,7 @@ pub fn weights(arm: &Arm) -> DVector<f64> {
 
 /// σ_min/σ_max of a matrix with at most 3 rows, from the eigenvalues of M Mᵀ.
 fn isotropy(m: &DMatrix<f64>) -> f64 {
-    let sv = crate::transmission::singular_values(m);
-    let max = sv.first().copied().unwrap_or(0.0);
-    let min = sv.last().copied().unwrap_or(0.0);
+    let (max, min) = crate::transmission::extreme_singular_values(m);
     if max > 0.0 {
         min / max
     } else {
@@ -88,9 +83,14 @@ pub fn operational_model(arm: &Arm, chain: &Chain) -> Result<OperationalModel, D
                 reason: "the joint-space mass matrix A(q) is numerically singular".to_owned(),
             })?;
     let e = &j * &a_inv;
-    let w = weights(arm);
-    let wj = DMatrix::from_fn(j.nrows(), j.ncols(), |r, c| w[r] * j[(r, c)]);
-    let kinematic_isotropy = isotropy(&wj);
+    let kinematic_isotropy = if arm.has_orientation() {
+        let w = weights(arm);
+        isotropy(&DMatrix::from_fn(j.nrows(), j.ncols(), |r, c| {
+            w[r] * j[(r, c)]
+        }))
+    } else {
+        isotropy(&j)
+    };
     let lambda = if kinematic_isotropy > SINGULAR_ISOTROPY {
         let lambda_inv = &e * j.transpose();
         lambda_inv.cholesky().map(|c| c.inverse())
@@ -118,7 +118,7 @@ pub fn b_tilde(
     let lambda = model.lambda.as_ref()?;
     let b = coriolis_torque(arm, chain, qd);
     let h = jdot_qdot(arm, chain, qd);
-    Some(b - model.jacobian.transpose() * (lambda * h))
+    Some(b - model.jacobian.tr_mul(&(lambda * h)))
 }
 
 /// B̃ and C̃ (eq. 11), extracted exactly from the quadratic form b̃: C̃'s column i is
@@ -131,19 +131,22 @@ pub fn coriolis_centrifugal(
     model: &OperationalModel,
 ) -> Option<CoriolisCentrifugal> {
     let n = arm.dof();
+    // JᵀΛ once; then b̃(q̇) = b(q̇) − JᵀΛ h(q̇) for each unit velocity (as `b_tilde`).
+    let jt_lambda = model.jacobian.tr_mul(model.lambda.as_ref()?);
+    let b_tilde_at =
+        |qd: &[f64]| coriolis_torque(arm, chain, qd) - &jt_lambda * jdot_qdot(arm, chain, qd);
     let mut unit = vec![0.0; n];
     let mut centrifugal = DMatrix::zeros(n, n);
     for i in 0..n {
         unit[i] = 1.0;
-        centrifugal.set_column(i, &b_tilde(arm, chain, model, &unit)?);
+        centrifugal.set_column(i, &b_tilde_at(&unit));
         unit[i] = 0.0;
     }
-    let pairs = velocity_pairs(n);
-    let mut coriolis = DMatrix::zeros(n, pairs.len());
-    for (col, &(i, j)) in pairs.iter().enumerate() {
+    let mut coriolis = DMatrix::zeros(n, n * n.saturating_sub(1) / 2);
+    for (col, (i, j)) in velocity_pairs(n).enumerate() {
         unit[i] = 1.0;
         unit[j] = 1.0;
-        let both = b_tilde(arm, chain, model, &unit)?;
+        let both = b_tilde_at(&unit);
         unit[i] = 0.0;
         unit[j] = 0.0;
         coriolis.set_column(col, &(both - centrifugal.column(i) - centrifugal.column(j)));
@@ -216,10 +219,7 @@ mod tests {
         let cc = coriolis_centrifugal(&a, &chain, &model).unwrap();
         for qd in [[1.0, -2.0, 0.5], [0.3, 0.7, -1.9]] {
             let direct = b_tilde(&a, &chain, &model, &qd).unwrap();
-            let pairs: Vec<f64> = velocity_pairs(3)
-                .iter()
-                .map(|&(i, j)| qd[i] * qd[j])
-                .collect();
+            let pairs: Vec<f64> = velocity_pairs(3).map(|(i, j)| qd[i] * qd[j]).collect();
             let squares: Vec<f64> = qd.iter().map(|v| v * v).collect();
             let rebuilt = &cc.coriolis * DVector::from_vec(pairs)
                 + &cc.centrifugal * DVector::from_vec(squares);

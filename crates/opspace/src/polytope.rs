@@ -33,21 +33,22 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-fn facet_normals(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+/// Calls `f` with each unit facet normal of M·[−1, 1]ⁿ (m entries), without allocating:
+/// this runs twice for every configuration of a map.
+fn for_each_facet_normal(m: &DMatrix<f64>, mut f: impl FnMut(&[f64])) {
     let scale = (0..m.ncols())
         .map(|i| m.column(i).norm())
         .fold(0.0, f64::max);
     if scale == 0.0 {
-        return Vec::new();
+        return;
     }
-    let mut normals = Vec::new();
     match m.nrows() {
         2 => {
             for i in 0..m.ncols() {
                 let e = column(m, i);
                 let len = (e[0] * e[0] + e[1] * e[1]).sqrt();
                 if len > TINY * scale {
-                    normals.push(vec![-e[1] / len, e[0] / len]);
+                    f(&[-e[1] / len, e[0] / len]);
                 }
             }
         }
@@ -62,14 +63,13 @@ fn facet_normals(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
                     ];
                     let len = dot(&c, &c).sqrt();
                     if len > TINY * scale * scale {
-                        normals.push(c.iter().map(|v| v / len).collect());
+                        f(&[c[0] / len, c[1] / len, c[2] / len]);
                     }
                 }
             }
         }
         _ => {}
     }
-    normals
 }
 
 /// The support function h(u) = Σ_i |uᵀ m_i| of M·[−1, 1]ⁿ.
@@ -94,37 +94,26 @@ pub fn support(m: &DMatrix<f64>, u: &[f64]) -> f64 {
 #[must_use]
 pub fn inscribed_ball(m: &DMatrix<f64>) -> InscribedBall {
     let dim = m.nrows();
-    let mut best = InscribedBall {
-        radius: 0.0,
-        direction: {
-            let mut d = vec![0.0; dim];
-            if let Some(first) = d.first_mut() {
-                *first = 1.0;
-            }
-            d
-        },
-    };
-    let normals = facet_normals(m);
-    if normals.is_empty() {
-        return best;
-    }
-    best.radius = f64::INFINITY;
-    for u in normals {
-        let h = support(m, &u);
-        if h < best.radius {
-            best.radius = h;
-            best.direction = u;
+    let mut radius = f64::INFINITY;
+    let mut best = [1.0, 0.0, 0.0];
+    for_each_facet_normal(m, |u| {
+        let h = support(m, u);
+        if h < radius {
+            radius = h;
+            best[..u.len()].copy_from_slice(u);
         }
-    }
-    // With rank < m every facet normal is orthogonal to all generators and h = 0 up to
-    // rounding: report an exact 0.
+    });
     let scale = (0..m.ncols())
         .map(|i| m.column(i).norm())
         .fold(0.0, f64::max);
-    if best.radius <= 1e-12 * scale {
-        best.radius = 0.0;
+    // No facet (all generators zero), or rank < m: every facet normal is orthogonal to
+    // all generators and h = 0 up to rounding. Report an exact 0.
+    if !radius.is_finite() || radius <= 1e-12 * scale {
+        radius = 0.0;
     }
-    best
+    let mut direction = best[..dim.min(3)].to_vec();
+    direction.resize(dim, 0.0);
+    InscribedBall { radius, direction }
 }
 
 /// The vertices of the planar zonotope `center` + M·[−1, 1]ⁿ (M is 2 × n), counter-clockwise,

@@ -24,19 +24,7 @@ pub const NORM_FLOOR: f64 = 1e-3;
 #[must_use]
 pub fn singular_values(m: &DMatrix<f64>) -> Vec<f64> {
     if m.nrows() == 2 {
-        let (mut p, mut q, mut r) = (0.0, 0.0, 0.0);
-        let mut det = 0.0;
-        for i in 0..m.ncols() {
-            let (a, b) = (m[(0, i)], m[(1, i)]);
-            p += a * a;
-            q += a * b;
-            r += b * b;
-            for k in i + 1..m.ncols() {
-                let minor = a * m[(1, k)] - b * m[(0, k)];
-                det += minor * minor;
-            }
-        }
-        let (s1, s2) = two_by_two(p, q, r, det.max(0.0).sqrt());
+        let (s1, s2) = two_row_extremes(m);
         return vec![s1, s2];
     }
     let mut sv: Vec<f64> = m
@@ -52,6 +40,36 @@ pub fn singular_values(m: &DMatrix<f64>) -> Vec<f64> {
         sv.push(0.0);
     }
     sv
+}
+
+/// The largest and smallest of the m singular values (see [`singular_values`]),
+/// without allocating for two rows.
+#[must_use]
+pub fn extreme_singular_values(m: &DMatrix<f64>) -> (f64, f64) {
+    if m.nrows() == 2 {
+        return two_row_extremes(m);
+    }
+    let sv = singular_values(m);
+    (
+        sv.first().copied().unwrap_or(0.0),
+        sv.last().copied().unwrap_or(0.0),
+    )
+}
+
+fn two_row_extremes(m: &DMatrix<f64>) -> (f64, f64) {
+    let (mut p, mut q, mut r) = (0.0, 0.0, 0.0);
+    let mut det = 0.0;
+    for i in 0..m.ncols() {
+        let (a, b) = (m[(0, i)], m[(1, i)]);
+        p += a * a;
+        q += a * b;
+        r += b * b;
+        for k in i + 1..m.ncols() {
+            let minor = a * m[(1, k)] - b * m[(0, k)];
+            det += minor * minor;
+        }
+    }
+    two_by_two(p, q, r, det.max(0.0).sqrt())
 }
 
 /// Singular values (σ₁ ≥ σ₂) of a 2 × n matrix from its Gram matrix [[p, q], [q, r]] and
@@ -80,11 +98,8 @@ impl Transmission {
     /// ‖E‖₂ and κ(E) from the singular values.
     #[must_use]
     pub fn of(e: &DMatrix<f64>) -> Self {
-        let sv = singular_values(e);
-        Self::from_extremes(
-            sv.first().copied().unwrap_or(0.0),
-            sv.last().copied().unwrap_or(0.0),
-        )
+        let (max, min) = extreme_singular_values(e);
+        Self::from_extremes(max, min)
     }
 
     /// From the largest and smallest singular value.
@@ -104,6 +119,7 @@ impl Transmission {
     /// One bracket of eq. 28, 1/‖E‖ + α κ(E), with ‖E‖ floored at [`NORM_FLOOR`] and κ
     /// clamped at [`CONDITION_CAP`] (s²/m).
     #[must_use]
+    #[inline]
     pub fn cost_term(&self, alpha: f64) -> f64 {
         1.0 / self.norm.max(NORM_FLOOR) + alpha * self.condition.min(CONDITION_CAP)
     }

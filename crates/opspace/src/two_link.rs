@@ -11,7 +11,7 @@ use crate::analysis::Sample;
 use crate::available_torque::margin;
 use crate::design::{Arm, CostWeights};
 use crate::operational::SINGULAR_ISOTROPY;
-use crate::transmission::{two_by_two, Transmission};
+use crate::transmission::{two_by_two, Transmission, RANK_TOLERANCE};
 
 /// Closed-form joint-space dynamics and operational-space constants of a 2R arm.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,6 +30,10 @@ pub struct TwoLink {
     at_speed: [[f64; 2]; 2],
     speed: [f64; 2],
     cost: CostWeights,
+    /// ι₀ of w(q).
+    singularity_margin: f64,
+    /// g(q) = (g2 + c c1 + d s1, g2) with g2 = a c12 + b s12 (N·m): eq. 33's constants.
+    gravity_coeff: [f64; 4],
 }
 
 /// The per-q2 constants of the kernel.
@@ -48,6 +52,11 @@ pub struct Column {
     singular: bool,
     /// σ_min/σ_max of J (dimensionless).
     isotropy: f64,
+    /// The singularity factor S(ι/ι₀) of w(q).
+    singular_weight: f64,
+    /// g2 = g2c c1 + g2s s1 at this q2 (N·m).
+    g2c: f64,
+    g2s: f64,
 }
 
 impl TwoLink {
@@ -73,6 +82,13 @@ impl TwoLink {
             at_speed: [lim(a.limits_max_speed), lim(b.limits_max_speed)],
             speed: [a.max_speed, b.max_speed],
             cost: arm.cost_weights(),
+            singularity_margin: arm.singularity_margin(),
+            gravity_coeff: [
+                b.mass * b.com[0] * arm.gravity(),
+                -b.mass * b.com[1] * arm.gravity(),
+                (a.mass * a.com[0] + b.mass * a.length) * arm.gravity(),
+                -a.mass * a.com[1] * arm.gravity(),
+            ],
         })
     }
 
@@ -204,9 +220,13 @@ impl TwoLink {
             ];
             nu = [b_col[0].abs() * v12, b_col[1].abs() * v12];
         }
+        let [ga, gb, _, _] = self.gravity_coeff;
         Column {
             c2,
             s2,
+            singular_weight: crate::workspace::smoothstep(isotropy / self.singularity_margin),
+            g2c: ga * c2 + gb * s2,
+            g2s: gb * c2 - ga * s2,
             e11,
             e22,
             e12,
@@ -221,17 +241,14 @@ impl TwoLink {
     /// The map figures at (q1, q2) from the column constants, cos q1, sin q1 and the
     /// joint-range part of w(q) (`edge_weight`).
     #[must_use]
-    pub fn sample(
-        &self,
-        col: &Column,
-        c1: f64,
-        s1: f64,
-        edge_weight: f64,
-        singularity_margin: f64,
-    ) -> Sample {
-        let c12 = c1 * col.c2 - s1 * col.s2;
-        let s12 = s1 * col.c2 + c1 * col.s2;
-        let g = self.gravity_from_trig(c1, s1, c12, s12);
+    #[inline]
+    pub fn sample(&self, col: &Column, c1: f64, s1: f64, edge_weight: f64) -> Sample {
+        // Eq. 33 with c12, s12 expanded: g2 = a c12 + b s12 = g2c c1 + g2s s1.
+        let g2 = col.g2c * c1 + col.g2s * s1;
+        let g = [
+            g2 + self.gravity_coeff[2] * c1 + self.gravity_coeff[3] * s1,
+            g2,
+        ];
         let mut saturated_zero = 0u16;
         let mut gamma0 = [0.0; 2];
         for i in 0..2 {
@@ -240,7 +257,7 @@ impl TwoLink {
                 None => saturated_zero |= 1 << i,
             }
         }
-        let (r0, t0) = self.scaled(col, gamma0);
+        let (r0, t0) = Self::scaled(col, gamma0);
         let mut saturated_max_speed = 0u16;
         let mut gammav = [0.0; 2];
         if col.singular {
@@ -257,8 +274,7 @@ impl TwoLink {
                 }
             }
         }
-        let (rv, tv) = self.scaled(col, gammav);
-        let weight = edge_weight * crate::workspace::smoothstep(col.isotropy / singularity_margin);
+        let (rv, tv) = Self::scaled(col, gammav);
         Sample {
             iso_accel_zero: r0,
             iso_accel_max_speed: rv,
@@ -268,39 +284,40 @@ impl TwoLink {
             cond_e_max_speed: tv.condition,
             local_cost: t0.cost_term(self.cost.alpha_zero)
                 + self.cost.weight_max_speed * tv.cost_term(self.cost.alpha_max_speed),
-            weight,
+            weight: edge_weight * col.singular_weight,
             saturated_zero,
             saturated_max_speed,
         }
     }
 
-    /// Inscribed radius and transmission of E diag(γ).
-    fn scaled(&self, col: &Column, gamma: [f64; 2]) -> (f64, Transmission) {
+    /// Inscribed radius, ‖M‖ and κ(M) of M = E diag(γ): with Gram entries p, q, r and
+    /// |det M| = γ1 γ2 |det E|, σ1² = (p + r)/2 + √((p − r)²/4 + q²), κ = σ1²/|det M|,
+    /// radius = |det M|/max(|m1|, |m2|).
+    #[inline]
+    fn scaled(col: &Column, gamma: [f64; 2]) -> (f64, Transmission) {
         let (g1, g2) = (gamma[0], gamma[1]);
-        let det = g1 * g2 * col.det_e;
+        let det = (g1 * g2 * col.det_e).abs();
         let (p, r) = (g1 * g1 * col.e11, g2 * g2 * col.e22);
-        let (s1, s2) = two_by_two(p, g1 * g2 * col.e12, r, det.abs());
+        let q = g1 * g2 * col.e12;
+        let s1_sq = 0.5 * (p + r) + (0.25 * (p - r) * (p - r) + q * q).sqrt();
+        let norm = s1_sq.sqrt();
         let longest = p.max(r).sqrt();
-        let radius = if longest > 0.0 {
-            det.abs() / longest
+        let radius = if longest > 0.0 { det / longest } else { 0.0 };
+        // κ = σ1/σ2 with σ2 = |det|/σ1; rank-deficient as in `Transmission::from_extremes`.
+        let condition = if det > RANK_TOLERANCE * s1_sq && norm > 0.0 {
+            s1_sq / det
         } else {
-            0.0
+            f64::INFINITY
         };
-        (radius, Transmission::from_extremes(s1, s2))
+        (radius, Transmission { norm, condition })
     }
 
     /// The map figures at one configuration (rad).
     #[must_use]
-    pub fn sample_at(&self, q: [f64; 2], edge_weight: f64, singularity_margin: f64) -> Sample {
+    pub fn sample_at(&self, q: [f64; 2], edge_weight: f64) -> Sample {
         let (s2, c2) = q[1].sin_cos();
         let (s1, c1) = q[0].sin_cos();
-        self.sample(
-            &self.column(c2, s2),
-            c1,
-            s1,
-            edge_weight,
-            singularity_margin,
-        )
+        self.sample(&self.column(c2, s2), c1, s1, edge_weight)
     }
 }
 
@@ -371,7 +388,7 @@ mod tests {
                 }
                 let full = analyze(&arm, &[q1, q2], &[]).unwrap();
                 let ew = edge_weight(&arm, &[q1, q2]);
-                let fast = tl.sample_at([q1, q2], ew, arm.singularity_margin());
+                let fast = tl.sample_at([q1, q2], ew);
                 assert_samples_agree(&fast, &Sample::from(&full), 1e-12);
             }
         }
@@ -405,7 +422,7 @@ mod tests {
     fn singular_elbow_is_radius_zero_on_both_paths() {
         let arm = Arm::try_new(&preset("khatib-burdick-1986-initial").unwrap()).unwrap();
         let tl = TwoLink::new(&arm).unwrap();
-        let fast = tl.sample_at([0.7, 0.0], 1.0, arm.singularity_margin());
+        let fast = tl.sample_at([0.7, 0.0], 1.0);
         let full = Sample::from(&analyze(&arm, &[0.7, 0.0], &[]).unwrap());
         assert_eq!(fast.iso_accel_zero, 0.0);
         assert_eq!(fast.iso_accel_max_speed, 0.0);

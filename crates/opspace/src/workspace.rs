@@ -188,21 +188,21 @@ fn rows<T: Send>(ny: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
     }
 }
 
-/// Runs `f(iy, row)` for every row of `out` (rows of `nx` cells), in parallel on native
-/// builds with the `parallel` feature.
-fn fill_rows<T: Send>(out: &mut [T], nx: usize, f: impl Fn(usize, &mut [T]) + Sync + Send) {
+/// Appends `f(k)` for k = 0..len to the empty `out`, in parallel on native builds with the
+/// `parallel` feature; each cell is written once, in place.
+fn fill_cells<T: Send>(out: &mut Vec<T>, len: usize, f: impl Fn(usize) -> T + Sync + Send) {
     #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
     {
         use rayon::prelude::*;
-        out.par_chunks_mut(nx)
-            .enumerate()
-            .for_each(|(iy, row)| f(iy, row));
+        (0..len)
+            .into_par_iter()
+            .with_min_len(1024)
+            .map(f)
+            .collect_into_vec(out);
     }
     #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
     {
-        for (iy, row) in out.chunks_mut(nx).enumerate() {
-            f(iy, row);
-        }
+        out.extend((0..len).map(f));
     }
 }
 
@@ -213,7 +213,7 @@ fn fill_rows<T: Send>(out: &mut [T], nx: usize, f: impl Fn(usize, &mut [T]) + Sy
 pub fn sample(arm: &Arm, q: &[f64]) -> Result<Sample, DesignError> {
     if let (Some(tl), [q1, q2]) = (TwoLink::new(arm), q) {
         arm.check_joint_vector("q", q)?;
-        return Ok(tl.sample_at([*q1, *q2], edge_weight(arm, q), arm.singularity_margin()));
+        return Ok(tl.sample_at([*q1, *q2], edge_weight(arm, q)));
     }
     analyze(arm, q, &[]).map(|a| Sample::from(&a))
 }
@@ -227,12 +227,38 @@ pub fn sample(arm: &Arm, q: &[f64]) -> Result<Sample, DesignError> {
 pub fn map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
     check_resolution(req.resolution)?;
     match req.space {
-        Space::Joint => joint_map(arm, req),
+        Space::Joint => joint_map(arm, req, &mut Vec::new()),
         Space::Cartesian => cartesian_map(arm, req),
     }
 }
 
-fn joint_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
+/// [`map`], reusing the sample storage of `previous` (a live heatmap redraws into the
+/// same memory every frame). On error `previous` is left as it was.
+///
+/// # Errors
+/// As [`map`].
+pub fn map_into(arm: &Arm, req: &MapRequest, previous: &mut Map) -> Result<(), DesignError> {
+    check_resolution(req.resolution)?;
+    let next = match req.space {
+        Space::Joint => {
+            let mut storage = std::mem::take(&mut previous.samples);
+            let result = joint_map(arm, req, &mut storage);
+            if result.is_err() {
+                previous.samples = storage;
+            }
+            result?
+        }
+        Space::Cartesian => cartesian_map(arm, req)?,
+    };
+    *previous = next;
+    Ok(())
+}
+
+fn joint_map(
+    arm: &Arm,
+    req: &MapRequest,
+    reuse: &mut Vec<Option<Sample>>,
+) -> Result<Map, DesignError> {
     let n = arm.dof();
     let [nx, ny] = req.resolution;
     let mut base = if req.base_q.is_empty() {
@@ -277,17 +303,26 @@ fn joint_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
         })
         .collect();
     let samples: Vec<Option<Sample>> = if let Some(tl) = &fast {
-        // The fast path cannot fail: fill the output in place, row by row.
-        let mut out = vec![None; nx * ny];
-        let margin = arm.singularity_margin();
-        fill_rows(&mut out, nx, |iy, row| {
-            let (s2, c2) = y[iy].sin_cos();
-            let col = tl.column(c2, s2);
-            let wy = range_weight(&ranges[1], y[iy], arm.edge_margin());
-            for (cell, &(c1, s1, wx)) in row.iter_mut().zip(&x_trig) {
-                *cell = Some(tl.sample(&col, c1, s1, wx * wy, margin));
-            }
-        });
+        // The fast path cannot fail. Per-row constants first, then every cell is written
+        // once, straight into the reused storage.
+        let columns: Vec<(crate::two_link::Column, f64)> = y
+            .iter()
+            .map(|&q2| {
+                let (s2, c2) = q2.sin_cos();
+                (
+                    tl.column(c2, s2),
+                    range_weight(&ranges[1], q2, arm.edge_margin()),
+                )
+            })
+            .collect();
+        let cell = |k: usize| {
+            let (col, wy) = &columns[k / nx];
+            let (c1, s1, wx) = x_trig[k % nx];
+            Some(tl.sample(col, c1, s1, wx * wy))
+        };
+        let mut out = std::mem::take(reuse);
+        out.clear();
+        fill_cells(&mut out, nx * ny, cell);
         out
     } else {
         let rows_out: Result<Vec<Vec<Sample>>, DesignError> = rows(ny, |iy| {
@@ -343,12 +378,7 @@ fn cartesian_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
         x.iter()
             .map(|&px| {
                 let q = inverse_two_link(l1, l2, [px, y[iy]], req.elbow)?;
-                inside_box(arm, &q).then(|| {
-                    (
-                        tl.sample_at(q, edge_weight(arm, &q), arm.singularity_margin()),
-                        q,
-                    )
-                })
+                inside_box(arm, &q).then(|| (tl.sample_at(q, edge_weight(arm, &q)), q))
             })
             .collect::<Vec<_>>()
     });
