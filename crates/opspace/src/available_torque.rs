@@ -71,7 +71,6 @@ pub fn gamma_max_speed(
             .map(|k| cc.centrifugal[(i, k)] * links[k].max_speed * links[k].max_speed)
             .sum();
         let nu: f64 = velocity_pairs(n)
-            .into_iter()
             .enumerate()
             .map(|(col, (a, b))| {
                 cc.coriolis[(i, col)].abs() * links[a].max_speed * links[b].max_speed
