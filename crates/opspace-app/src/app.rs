@@ -117,6 +117,10 @@ struct Heatmap {
     range: (f64, f64),
 }
 
+/// What the workspace view's grid depends on: the design, and the elbow (two links) or
+/// the configuration the grid turns about (more links).
+type WorkspaceKey = (Design, Vec<f64>);
+
 /// An optimization in progress or finished.
 struct OptimizeRun {
     optimizer: Option<Optimizer>,
@@ -151,7 +155,7 @@ pub struct ExplorerApp {
     summaries: Option<(Design, Summary, Option<Summary>)>,
     heatmap: Option<Heatmap>,
     /// The workspace view's analyses, for the design and elbow (or base q) they were made for.
-    workspace: Option<((Design, Vec<f64>), Vec<Analysis>)>,
+    workspace: Option<(WorkspaceKey, Vec<Analysis>)>,
     undo: Vec<Design>,
     redo: Vec<Design>,
     editing: bool,
