@@ -16,9 +16,9 @@ use opspace::kinematics::{forward, inverse_two_link, jacobian, Elbow};
 use opspace::optimize::{
     Constraints, Objective, OptimizeOptions, Optimizer, Report, StructureModel,
 };
+use opspace::workspace::map_into;
 use opspace::{
-    analyze, map, preset, summary, Analysis, Arm, Design, Map, MapRequest, Space, Summary,
-    PRESET_NAMES,
+    analyze, preset, summary, Analysis, Arm, Design, Map, MapRequest, Space, Summary, PRESET_NAMES,
 };
 use serde::{Deserialize, Serialize};
 use web_time::Instant;
@@ -457,10 +457,17 @@ impl ExplorerApp {
             base_q: base,
             elbow,
         };
-        let Ok(m) = map(&self.arm, &req) else {
+        // Redraw into last frame's storage: a dragged slider recomputes the map every frame.
+        let mut previous = self.heatmap.take();
+        let mut m = match previous.as_mut() {
+            Some(h) => std::mem::replace(&mut h.map, Map::default()),
+            None => Map::default(),
+        };
+        if map_into(&self.arm, &req, &mut m).is_err() {
             self.heatmap = None;
             return;
-        };
+        }
+        self.heatmap = previous;
         let values: Vec<Option<f64>> = m
             .samples
             .iter()
@@ -596,20 +603,20 @@ impl eframe::App for ExplorerApp {
             }
         }
         self.drive_optimizer();
-        let mut changed = false;
+        let mut action = design_panel::DesignAction::None;
         egui::Panel::left("design")
             .resizable(true)
             .default_size(330.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     ui.heading("Design");
-                    changed = self.design_ui(ui);
+                    action = self.design_ui(ui);
                     ui.separator();
                     ui.heading("Configuration");
                     self.configuration_ui(ui);
                 });
             });
-        self.commit_edits(changed);
+        self.apply_design_action(action);
         egui::Panel::right("summary")
             .resizable(true)
             .default_size(360.0)

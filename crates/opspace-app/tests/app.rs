@@ -128,3 +128,34 @@ fn optimizer_runs_in_steps_and_applies_a_better_design() {
         "the start is pinned for comparison"
     );
 }
+
+#[test]
+fn a_stored_session_with_an_invalid_design_falls_back_and_says_why() {
+    let mut state = opspace_app::State::default();
+    state.design.links[0].mass = -3.0;
+    let app = ExplorerApp::with_state(state);
+    assert!(app.design().name.contains("Fig. 5"));
+    assert!(app
+        .design_error
+        .as_deref()
+        .unwrap_or("")
+        .contains("links[0].mass"));
+    // And a valid stored session comes back as it was.
+    let mut state = opspace_app::State::default();
+    state.design = opspace::preset("khatib-burdick-1986-optimized").unwrap();
+    let json = serde_json::to_string(&state).unwrap();
+    let back: opspace_app::State = serde_json::from_str(&json).unwrap();
+    assert_eq!(ExplorerApp::with_state(back).design(), &state.design);
+}
+
+#[test]
+fn switching_the_heatmap_to_cartesian_space_and_another_metric_keeps_the_numbers() {
+    let mut h = harness();
+    h.get_by_label("Cartesian").click();
+    h.run_steps(3);
+    assert_eq!(h.state().state.heatmap_space, opspace::Space::Cartesian);
+    h.state_mut().state.metric = opspace_app::Metric::LocalCost;
+    h.run_steps(3);
+    // The configuration's metrics are unchanged by what the heatmap shows.
+    h.get_by_label("40.88");
+}

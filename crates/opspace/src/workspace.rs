@@ -116,6 +116,7 @@ impl MapRequest {
 }
 
 /// A grid of samples. Cell (ix, iy) is `samples[iy * nx + ix]`, at `x[ix]`, `y[iy]`.
+/// The default is an empty map, storage for [`map_into`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Map {
     /// How it was sampled.
@@ -131,6 +132,20 @@ pub struct Map {
     axes: [usize; 2],
     /// Cartesian maps: the two-link solution of each cell (rad).
     cartesian_q: Vec<[f64; 2]>,
+}
+
+impl Default for Map {
+    fn default() -> Self {
+        Self {
+            space: Space::Joint,
+            x: Vec::new(),
+            y: Vec::new(),
+            samples: Vec::new(),
+            base_q: Vec::new(),
+            axes: [0, 1],
+            cartesian_q: Vec::new(),
+        }
+    }
 }
 
 impl Map {

@@ -2,22 +2,33 @@
 
 use super::*;
 
+/// What the design panel asks for, carried out by [`ExplorerApp::apply_design_action`].
+#[must_use]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum DesignAction {
+    /// Nothing this frame.
+    None,
+    /// Fields of the edited design changed.
+    Edited,
+    /// Load a built-in design.
+    Preset(&'static str),
+    /// Step back.
+    Undo,
+    /// Step forward.
+    Redo,
+}
+
 impl ExplorerApp {
-    pub(super) fn design_ui(&mut self, ui: &mut egui::Ui) -> bool {
+    /// The design panel: presets, undo/redo and every field of the design. It edits
+    /// `state.design` in place and reports what else it wants done.
+    pub(super) fn design_ui(&mut self, ui: &mut egui::Ui) -> DesignAction {
+        let mut action = DesignAction::None;
         let mut changed = false;
         ui.horizontal(|ui| {
             ui.menu_button("Presets", |ui| {
                 for name in PRESET_NAMES {
                     if ui.button(name).clicked() {
-                        if let Some(d) = preset(name) {
-                            let _ = self.set_design(d);
-                            self.state.q = if name.contains("3r") {
-                                vec![0.3, 0.9, -0.6]
-                            } else {
-                                vec![0.3, 1.2]
-                            };
-                            self.refresh_analysis();
-                        }
+                        action = DesignAction::Preset(name);
                         ui.close();
                     }
                 }
@@ -26,13 +37,13 @@ impl ExplorerApp {
                 .add_enabled(!self.undo.is_empty(), egui::Button::new("Undo"))
                 .clicked()
             {
-                self.undo();
+                action = DesignAction::Undo;
             }
             if ui
                 .add_enabled(!self.redo.is_empty(), egui::Button::new("Redo"))
                 .clicked()
             {
-                self.redo();
+                action = DesignAction::Redo;
             }
         });
         ui.label(egui::RichText::new(&self.valid_design.name).strong());
@@ -135,7 +146,32 @@ impl ExplorerApp {
             d.workspace = None;
             changed = true;
         }
-        changed
+        if changed && action == DesignAction::None {
+            action = DesignAction::Edited;
+        }
+        action
+    }
+
+    /// Carries out the design panel's request.
+    pub(super) fn apply_design_action(&mut self, action: DesignAction) {
+        match action {
+            DesignAction::Preset(name) => {
+                if let Some(d) = preset(name) {
+                    // Built-in designs are valid by construction (tested in the core).
+                    let _ = self.set_design(d);
+                    let q = if name.contains("3r") {
+                        vec![0.3, 0.9, -0.6]
+                    } else {
+                        vec![0.3, 1.2]
+                    };
+                    self.set_q(&q);
+                }
+            }
+            DesignAction::Undo => self.undo(),
+            DesignAction::Redo => self.redo(),
+            DesignAction::Edited | DesignAction::None => {}
+        }
+        self.commit_edits(action == DesignAction::Edited);
     }
 
     pub(super) fn configuration_ui(&mut self, ui: &mut egui::Ui) {
