@@ -460,7 +460,7 @@ impl ExplorerApp {
         // Redraw into last frame's storage: a dragged slider recomputes the map every frame.
         let mut previous = self.heatmap.take();
         let mut m = match previous.as_mut() {
-            Some(h) => std::mem::replace(&mut h.map, Map::default()),
+            Some(h) => std::mem::take(&mut h.map),
             None => Map::default(),
         };
         if map_into(&self.arm, &req, &mut m).is_err() {
