@@ -141,8 +141,10 @@ fn a_stored_session_with_an_invalid_design_falls_back_and_says_why() {
         .unwrap_or("")
         .contains("links[0].mass"));
     // And a valid stored session comes back as it was.
-    let mut state = opspace_app::State::default();
-    state.design = opspace::preset("khatib-burdick-1986-optimized").unwrap();
+    let state = opspace_app::State {
+        design: opspace::preset("khatib-burdick-1986-optimized").unwrap(),
+        ..Default::default()
+    };
     let json = serde_json::to_string(&state).unwrap();
     let back: opspace_app::State = serde_json::from_str(&json).unwrap();
     assert_eq!(ExplorerApp::with_state(back).design(), &state.design);
