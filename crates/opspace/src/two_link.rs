@@ -41,9 +41,11 @@ pub struct TwoLink {
 pub struct Column {
     c2: f64,
     s2: f64,
-    /// |e1|², |e2|², e1·e2 and det E for E = J(0, q2) A⁻¹.
+    /// |e1|², |e2|², e1·e2 and det E for E = J(0, q2) A⁻¹, and |e1|, |e2|.
     e11: f64,
     e22: f64,
+    e1_len: f64,
+    e2_len: f64,
     e12: f64,
     det_e: f64,
     /// C̃ [q̇̄²] (N·m) and ν = |B̃| [q̇̄q̇̄] (N·m); zero when `singular`.
@@ -229,6 +231,8 @@ impl TwoLink {
             g2s: gb * c2 - ga * s2,
             e11,
             e22,
+            e1_len: e11.sqrt(),
+            e2_len: e22.sqrt(),
             e12,
             det_e,
             centrifugal,
@@ -241,7 +245,7 @@ impl TwoLink {
     /// The map figures at (q1, q2) from the column constants, cos q1, sin q1 and the
     /// joint-range part of w(q) (`edge_weight`).
     #[must_use]
-    #[inline]
+    #[inline(always)]
     pub fn sample(&self, col: &Column, c1: f64, s1: f64, edge_weight: f64) -> Sample {
         // Eq. 33 with c12, s12 expanded: g2 = a c12 + b s12 = g2c c1 + g2s s1.
         let g2 = col.g2c * c1 + col.g2s * s1;
@@ -293,7 +297,7 @@ impl TwoLink {
     /// Inscribed radius, ‖M‖ and κ(M) of M = E diag(γ): with Gram entries p, q, r and
     /// |det M| = γ1 γ2 |det E|, σ1² = (p + r)/2 + √((p − r)²/4 + q²), κ = σ1²/|det M|,
     /// radius = |det M|/max(|m1|, |m2|).
-    #[inline]
+    #[inline(always)]
     fn scaled(col: &Column, gamma: [f64; 2]) -> (f64, Transmission) {
         let (g1, g2) = (gamma[0], gamma[1]);
         let det = (g1 * g2 * col.det_e).abs();
@@ -301,7 +305,8 @@ impl TwoLink {
         let q = g1 * g2 * col.e12;
         let s1_sq = 0.5 * (p + r) + (0.25 * (p - r) * (p - r) + q * q).sqrt();
         let norm = s1_sq.sqrt();
-        let longest = p.max(r).sqrt();
+        // max(|m1|, |m2|) = max(γ1 |e1|, γ2 |e2|): no square root per cell.
+        let longest = (g1 * col.e1_len).max(g2 * col.e2_len);
         let radius = if longest > 0.0 { det / longest } else { 0.0 };
         // κ = σ1/σ2 with σ2 = |det|/σ1; rank-deficient as in `Transmission::from_extremes`.
         let condition = if det > RANK_TOLERANCE * s1_sq && norm > 0.0 {

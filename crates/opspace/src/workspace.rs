@@ -221,6 +221,24 @@ fn fill_cells<T: Send>(out: &mut Vec<T>, len: usize, f: impl Fn(usize) -> T + Sy
     }
 }
 
+/// Overwrites `out[k]` with `f(k)`, in parallel on native builds with the `parallel` feature.
+fn fill_in_place<T: Send>(out: &mut [T], f: impl Fn(usize) -> T + Sync + Send) {
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    {
+        use rayon::prelude::*;
+        out.par_iter_mut()
+            .with_min_len(1024)
+            .enumerate()
+            .for_each(|(k, slot)| *slot = f(k));
+    }
+    #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
+    {
+        for (k, slot) in out.iter_mut().enumerate() {
+            *slot = f(k);
+        }
+    }
+}
+
 /// The figures of one configuration, on the two-link fast path where it applies.
 ///
 /// # Errors
@@ -336,8 +354,13 @@ fn joint_map(
             Some(tl.sample(col, c1, s1, wx * wy))
         };
         let mut out = std::mem::take(reuse);
-        out.clear();
-        fill_cells(&mut out, nx * ny, cell);
+        if out.len() == nx * ny {
+            // Same size as last time: overwrite in place, no allocation, one write per cell.
+            fill_in_place(&mut out, cell);
+        } else {
+            out.clear();
+            fill_cells(&mut out, nx * ny, cell);
+        }
         out
     } else {
         let rows_out: Result<Vec<Vec<Sample>>, DesignError> = rows(ny, |iy| {
