@@ -1,22 +1,44 @@
 #!/usr/bin/env bash
-# Opens the native app under Xvfb on the paper's arm, takes a screenshot and checks that
-# the window drew something (not one flat colour). Usage: native-smoke.sh BIN [OUT.png]
+# Opens the native app under Xvfb on the paper's arm, checks that the window drew
+# something (not one flat colour), drags the gravity slider with xdotool and checks from
+# the app's JSON snapshot that the design changed; prints the frame CPU times it saw and
+# keeps a screenshot. Usage: native-smoke.sh BIN [OUT.png]
 set -euo pipefail
 bin=$1
 out=${2:-/tmp/opspace-native.png}
 display=:97
+home=$(mktemp -d)
+snapshot="$home/snapshot.json"
 Xvfb "$display" -screen 0 1440x900x24 -nolisten tcp >/dev/null 2>&1 &
 xvfb=$!
-home=$(mktemp -d)
-cleanup() { kill "$app" "$xvfb" 2>/dev/null || true; rm -rf "$home"; }
+app=""
+cleanup() { [ -n "$app" ] && kill "$app" 2>/dev/null; kill "$xvfb" 2>/dev/null || true; rm -rf "$home"; }
 trap cleanup EXIT
 sleep 1
 # A fresh HOME: no stored session, so the window opens on the paper's initial design.
-HOME="$home" XDG_DATA_HOME="$home" DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 "$bin" --preset khatib-burdick-1986-initial >/tmp/opspace-native.log 2>&1 &
+HOME="$home" XDG_DATA_HOME="$home" DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 OPSPACE_SNAPSHOT="$snapshot" \
+  "$bin" --preset khatib-burdick-1986-initial >"$home/app.log" 2>&1 &
 app=$!
-sleep 8
-kill -0 "$app" || { echo "native app exited early:"; cat /tmp/opspace-native.log; exit 1; }
+for _ in $(seq 1 30); do [ -s "$snapshot" ] && break; sleep 0.5; done
+kill -0 "$app" || { echo "native app exited early:"; cat "$home/app.log"; exit 1; }
+[ -s "$snapshot" ] || { echo "native app wrote no snapshot"; exit 1; }
+sleep 2
 DISPLAY="$display" import -window root "$out"
 colours=$(convert "$out" -colors 16 -format '%k' info:)
 echo "native smoke: screenshot $out with $colours colours"
 [ "$colours" -gt 4 ] || { echo "native window looks blank"; exit 1; }
+gravity() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["design"]["gravity"])' "$snapshot"; }
+before=$(gravity)
+# The gravity slider's handle sits at (57, 77) in a 1440 × 900 window.
+DISPLAY="$display" xdotool mousemove 57 77 mousedown 1
+for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((57 + k)) 77; sleep 0.03; done
+DISPLAY="$display" xdotool mouseup 1
+sleep 1.5
+after=$(gravity)
+python3 - "$snapshot" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+print(f"native smoke: frame CPU mean {s['frame_cpu_ms_mean']:.1f} ms, worst {s['frame_cpu_ms_worst']:.1f} ms over the last frames; app update {s['ui_ms']:.1f} ms")
+PY
+echo "native smoke: gravity $before -> $after m/s^2 after the drag"
+[ "$before" != "$after" ] || { echo "the drag did not change the design"; exit 1; }

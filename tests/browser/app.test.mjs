@@ -64,22 +64,29 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     assert.ok(colours(shot) > 4, 'the canvas is not blank');
 
     // Drag the gravity slider's handle to the right: the design must change.
-    const frames = [];
+    const updates = [];
+    const cpu = [];
+    const presented = [];
     const start = { x: 57, y: 77 };
     await page.mouse.move(start.x, start.y);
     await page.mouse.down();
     for (let k = 1; k <= 20; k++) {
       await page.mouse.move(start.x + 2 * k, start.y);
-      await page.waitForTimeout(30);
-      frames.push((await state(page)).ui_ms);
+      // From the move to the second animation frame after it: the frame that shows it.
+      presented.push(await page.evaluate(() => new Promise((done) => {
+        const t0 = performance.now();
+        requestAnimationFrame(() => requestAnimationFrame(() => done(performance.now() - t0)));
+      })));
+      const s = await state(page);
+      updates.push(s.ui_ms);
+      if (s.frame_cpu_ms != null) cpu.push(s.frame_cpu_ms);
     }
     await page.mouse.up();
     await page.waitForTimeout(500);
     const after = await state(page);
     assert.notEqual(after.design.gravity, first.design.gravity, 'a drag on the canvas changed the design');
-    const worst = Math.max(...frames);
-    const mean = frames.reduce((a, b) => a + b, 0) / frames.length;
-    console.log(`browser update time while dragging (128x128 heatmap): mean ${mean.toFixed(2)} ms, worst ${worst.toFixed(2)} ms; frame ${after.frame_ms?.toFixed?.(1)} ms`);
+    const stats = (xs) => `mean ${(xs.reduce((a, b) => a + b, 0) / xs.length).toFixed(1)} ms, worst ${Math.max(...xs).toFixed(1)} ms`;
+    console.log(`browser, 20 drag frames, 128x128 heatmap: app update ${stats(updates)}; frame CPU ${stats(cpu)}; move-to-second-rAF ${stats(presented)}`);
 
     // Run the optimizer from the page: it must converge without freezing the UI.
     await page.mouse.click(1107, 462);

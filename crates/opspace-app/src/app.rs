@@ -174,8 +174,12 @@ pub struct ExplorerApp {
     file_path: String,
     run: Option<OptimizeRun>,
     settings: OptimizeSettings,
+    /// CPU time of recent whole frames (ms).
     frame_ms: VecDeque<f32>,
+    /// Time of this app's own update in the last frame (ms).
     ui_ms: f32,
+    /// Where to write [`ExplorerApp::snapshot`] after each frame (native smoke test).
+    snapshot_path: Option<std::path::PathBuf>,
 }
 
 impl Default for ExplorerApp {
@@ -225,6 +229,7 @@ impl ExplorerApp {
             },
             frame_ms: VecDeque::new(),
             ui_ms: 0.0,
+            snapshot_path: None,
         };
         app.refresh_analysis();
         app
@@ -244,6 +249,11 @@ impl ExplorerApp {
             app.import(&text);
         }
         app
+    }
+
+    /// Writes the JSON snapshot to `path` after every frame (for scripted tests).
+    pub fn write_snapshots_to(&mut self, path: std::path::PathBuf) {
+        self.snapshot_path = Some(path);
     }
 
     /// The design on display (valid).
@@ -371,7 +381,10 @@ impl ExplorerApp {
             "iso_accel_max_speed": a.map(|a| a.iso_accel_max_speed.radius),
             "mean_iso_accel_zero": s.map(|s| s.mean_iso_accel_zero),
             "mean_iso_accel_max_speed": s.map(|s| s.mean_iso_accel_max_speed),
-            "frame_ms": self.frame_ms.back(),
+            "frame_cpu_ms": self.frame_ms.back(),
+            "frame_cpu_ms_mean": (!self.frame_ms.is_empty())
+                .then(|| self.frame_ms.iter().sum::<f32>() / self.frame_ms.len() as f32),
+            "frame_cpu_ms_worst": self.frame_ms.iter().copied().reduce(f32::max),
             "ui_ms": self.ui_ms,
             "optimizer": self.run.as_ref().map(|r| serde_json::json!({
                 "running": r.optimizer.is_some(),
@@ -576,11 +589,13 @@ fn unreachable_arm() -> Arm {
 }
 
 impl eframe::App for ExplorerApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let t0 = Instant::now();
         let ctx = ui.ctx().clone();
-        let dt = ctx.input(|i| i.unstable_dt) * 1000.0;
-        self.frame_ms.push_back(dt);
+        // eframe's CPU time of the previous frame: update, tessellation and painting.
+        if let Some(cpu) = frame.info().cpu_usage {
+            self.frame_ms.push_back(cpu * 1000.0);
+        }
         if self.frame_ms.len() > 120 {
             self.frame_ms.pop_front();
         }
@@ -650,7 +665,12 @@ impl eframe::App for ExplorerApp {
         if let Some(run) = self.run.as_mut().filter(|r| r.optimizer.is_some()) {
             run.worst_ui_ms = run.worst_ui_ms.max(self.ui_ms);
         }
-        crate::publish_snapshot(self.snapshot());
+        let snapshot = self.snapshot();
+        if let Some(path) = &self.snapshot_path {
+            // A diagnostic for scripts: failing to write it must not disturb the user.
+            let _ = std::fs::write(path, &snapshot);
+        }
+        crate::publish_snapshot(snapshot);
         if self
             .run
             .as_ref()

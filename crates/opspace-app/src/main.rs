@@ -32,6 +32,9 @@ fn main() -> eframe::Result {
         options,
         Box::new(move |cc| {
             let mut app = opspace_app::ExplorerApp::new(cc);
+            if let Some(path) = std::env::var_os("OPSPACE_SNAPSHOT") {
+                app.write_snapshots_to(path.into());
+            }
             if let Some(design) = preset.as_deref().and_then(opspace::preset) {
                 // Valid by construction; an error would leave the restored design in place.
                 let _ = app.set_design(design);

@@ -325,7 +325,7 @@ impl ExplorerApp {
             .show(ctx, |ui| {
                 ui.label(
                     egui::RichText::new(format!(
-                        "update {:.1} ms · frame {:.1} ms (worst {:.1})",
+                        "update {:.1} ms · frame CPU {:.1} ms (worst {:.1})",
                         self.ui_ms, mean, worst
                     ))
                     .monospace()
