@@ -133,6 +133,8 @@ struct OptimizeRun {
     optimizer: Option<Optimizer>,
     /// The slowest update (ms) while it ran.
     worst_ui_ms: f32,
+    /// The reference pinned before the run, restored by Discard.
+    prior_reference: Option<Design>,
     start: Design,
     paused: bool,
     report: Option<Report>,
@@ -549,7 +551,12 @@ impl ExplorerApp {
         if !more {
             if let Some(opt) = run.optimizer.take() {
                 match opt.finish() {
-                    Ok(r) => run.report = Some(r),
+                    Ok(r) => {
+                        run.report = Some(r);
+                        // Pin the start beside the result, so the summary shows the change.
+                        run.prior_reference = self.state.reference.replace(run.start.clone());
+                        self.summaries = None;
+                    }
                     Err(e) => run.error = Some(e.to_string()),
                 }
             }

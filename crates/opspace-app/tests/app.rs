@@ -161,3 +161,25 @@ fn switching_the_heatmap_to_cartesian_space_and_another_metric_keeps_the_numbers
     // The configuration's metrics are unchanged by what the heatmap shows.
     h.get_by_label("40.88");
 }
+
+#[test]
+fn a_finished_run_is_pinned_beside_its_start_and_discard_restores_both() {
+    let mut h = harness();
+    let start = h.state().design().clone();
+    h.get_by_label("Run").click();
+    h.run_steps(2);
+    h.state_mut().run_optimizer_to_end();
+    h.run_steps(3);
+    assert_eq!(
+        h.state().state.reference.as_ref(),
+        Some(&start),
+        "start pinned as reference"
+    );
+    assert_ne!(h.state().design(), &start, "the result is on display");
+    // The summary shows both, with the change.
+    h.get_by_label("reference");
+    h.get_by_label("Discard").click();
+    h.run_steps(3);
+    assert_eq!(h.state().design(), &start);
+    assert!(h.state().state.reference.is_none());
+}

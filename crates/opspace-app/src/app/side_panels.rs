@@ -271,6 +271,7 @@ impl ExplorerApp {
                 start,
                 paused: false,
                 worst_ui_ms: 0.0,
+                prior_reference: None,
                 report: None,
                 error: None,
             },
@@ -279,6 +280,7 @@ impl ExplorerApp {
                 start,
                 paused: false,
                 worst_ui_ms: 0.0,
+                prior_reference: None,
                 report: None,
                 error: Some(e.to_string()),
             },
@@ -300,6 +302,10 @@ impl ExplorerApp {
     /// Drops the run and returns to the start.
     pub fn discard_run(&mut self) {
         if let Some(run) = self.run.take() {
+            if run.report.is_some() {
+                self.state.reference = run.prior_reference;
+                self.summaries = None;
+            }
             if let Ok(arm) = Arm::try_new(&run.start) {
                 self.accept(run.start, arm);
             }
