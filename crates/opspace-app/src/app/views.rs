@@ -23,6 +23,7 @@ impl ExplorerApp {
             1.0 / scale
         ));
         let resp = Plot::new("arm")
+            .width(ui.available_width())
             .data_aspect(1.0)
             .allow_drag(false)
             .allow_zoom(false)
@@ -193,6 +194,7 @@ impl ExplorerApp {
             1.0 / scale
         ));
         Plot::new("workspace")
+            .width(ui.available_width())
             .data_aspect(1.0)
             .include_x(-reach * 1.1)
             .include_x(reach * 1.1)
@@ -220,7 +222,8 @@ impl ExplorerApp {
     }
 
     pub(super) fn heatmap_ui(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
+        // Wrapped, so the controls never widen the column beyond the window.
+        ui.horizontal_wrapped(|ui| {
             egui::ComboBox::from_label("metric")
                 .selected_text(self.state.metric.label())
                 .show_ui(ui, |ui| {
@@ -294,6 +297,7 @@ impl ExplorerApp {
         };
         let texture = h.texture.as_ref().map(|t| t.id());
         let resp = Plot::new("heatmap")
+            .width(ui.available_width())
             .data_aspect(1.0)
             .allow_drag(false)
             .allow_zoom(false)
