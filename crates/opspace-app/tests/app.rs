@@ -183,3 +183,26 @@ fn a_finished_run_is_pinned_beside_its_start_and_discard_restores_both() {
     assert_eq!(h.state().design(), &start);
     assert!(h.state().state.reference.is_none());
 }
+
+#[test]
+fn every_link_count_from_one_to_eight_draws_without_panicking() {
+    let mut h = harness();
+    for _ in 0..6 {
+        h.get_by_label("Add link").click();
+        h.run_steps(2);
+    }
+    assert_eq!(h.state().design().links.len(), 8);
+    assert!(h.state().analysis().is_some());
+    h.state_mut().state.heatmap_space = opspace::Space::Cartesian; // ignored for n ≠ 2
+    h.run_steps(2);
+    for n in (1..8).rev() {
+        // Links 1 and 2 are the ones expanded by default.
+        h.get_by_label("Remove link 2").click();
+        h.run_steps(2);
+        assert_eq!(h.state().design().links.len(), n);
+        let a = h.state().analysis().unwrap();
+        assert!(a.iso_accel_zero.radius.is_finite());
+    }
+    // One link cannot span the plane: its polytope is a segment, radius 0.
+    assert_eq!(h.state().analysis().unwrap().iso_accel_zero.radius, 0.0);
+}

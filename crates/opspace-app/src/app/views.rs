@@ -170,8 +170,13 @@ impl ExplorerApp {
                         let mut q = self.state.q.clone();
                         q[0] = -std::f64::consts::PI
                             + (ix as f64 + 0.5) * std::f64::consts::TAU / k as f64;
-                        q[1] = -std::f64::consts::PI
-                            + (iy as f64 + 0.5) * std::f64::consts::TAU / k as f64;
+                        if let Some(q2) = q.get_mut(1) {
+                            *q2 = -std::f64::consts::PI
+                                + (iy as f64 + 0.5) * std::f64::consts::TAU / k as f64;
+                        } else if iy > 0 {
+                            // One joint: a single ring of configurations.
+                            continue;
+                        }
                         configs.push(q);
                     }
                 }
