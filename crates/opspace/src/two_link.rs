@@ -10,6 +10,7 @@
 use crate::analysis::Sample;
 use crate::available_torque::margin;
 use crate::design::{Arm, CostWeights};
+use crate::error::DesignError;
 use crate::operational::SINGULAR_ISOTROPY;
 use crate::transmission::{two_by_two, Transmission, RANK_TOLERANCE};
 
@@ -52,6 +53,8 @@ pub struct Column {
     centrifugal: [f64; 2],
     nu: [f64; 2],
     singular: bool,
+    /// A(q2) is not positive definite in f64 (the general path's Cholesky fails there).
+    mass_singular: bool,
     /// σ_min/σ_max of J (dimensionless).
     isotropy: f64,
     /// The singularity factor S(ι/ι₀) of w(q).
@@ -59,6 +62,24 @@ pub struct Column {
     /// g2 = g2c c1 + g2s s1 at this q2 (N·m).
     g2c: f64,
     g2s: f64,
+}
+
+impl Column {
+    /// The error the general path reports where A(q2) is numerically singular (its
+    /// figures would be NaN): extreme designs only, a validated A is positive definite.
+    ///
+    /// # Errors
+    /// [`DesignError::Unsupported`] naming `links`.
+    pub fn check(&self) -> Result<(), DesignError> {
+        if self.mass_singular {
+            Err(DesignError::Unsupported {
+                field: "links".to_owned(),
+                reason: "the joint-space mass matrix A(q) is numerically singular".to_owned(),
+            })
+        } else {
+            Ok(())
+        }
+    }
 }
 
 impl TwoLink {
@@ -170,6 +191,7 @@ impl TwoLink {
         let a12 = self.i2_joint + k1;
         let a22 = self.i2_joint;
         let det_a = a11 * a22 - a12 * a12;
+        let mass_singular = !(a11 > 0.0 && det_a > 0.0);
         // J at q1 = 0.
         let (j11, j12, j21, j22) = (-l2 * s2, -l2 * s2, l1 + l2 * c2, l2 * c2);
         let det_j = l1 * l2 * s2;
@@ -224,6 +246,7 @@ impl TwoLink {
         }
         let [ga, gb, _, _] = self.gravity_coeff;
         Column {
+            mass_singular,
             c2,
             s2,
             singular_weight: crate::workspace::smoothstep(isotropy / self.singularity_margin),
@@ -319,10 +342,15 @@ impl TwoLink {
 
     /// The map figures at one configuration (rad).
     #[must_use]
-    pub fn sample_at(&self, q: [f64; 2], edge_weight: f64) -> Sample {
+    ///
+    /// # Errors
+    /// As [`Column::check`].
+    pub fn sample_at(&self, q: [f64; 2], edge_weight: f64) -> Result<Sample, DesignError> {
         let (s2, c2) = q[1].sin_cos();
         let (s1, c1) = q[0].sin_cos();
-        self.sample(&self.column(c2, s2), c1, s1, edge_weight)
+        let col = self.column(c2, s2);
+        col.check()?;
+        Ok(self.sample(&col, c1, s1, edge_weight))
     }
 }
 
@@ -393,7 +421,7 @@ mod tests {
                 }
                 let full = analyze(&arm, &[q1, q2], &[]).unwrap();
                 let ew = edge_weight(&arm, &[q1, q2]);
-                let fast = tl.sample_at([q1, q2], ew);
+                let fast = tl.sample_at([q1, q2], ew).unwrap();
                 assert_samples_agree(&fast, &Sample::from(&full), 1e-12);
             }
         }
@@ -427,7 +455,7 @@ mod tests {
     fn singular_elbow_is_radius_zero_on_both_paths() {
         let arm = Arm::try_new(&preset("khatib-burdick-1986-initial").unwrap()).unwrap();
         let tl = TwoLink::new(&arm).unwrap();
-        let fast = tl.sample_at([0.7, 0.0], 1.0);
+        let fast = tl.sample_at([0.7, 0.0], 1.0).unwrap();
         let full = Sample::from(&analyze(&arm, &[0.7, 0.0], &[]).unwrap());
         assert_eq!(fast.iso_accel_zero, 0.0);
         assert_eq!(fast.iso_accel_max_speed, 0.0);

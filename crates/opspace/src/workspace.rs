@@ -246,7 +246,7 @@ fn fill_in_place<T: Send>(out: &mut [T], f: impl Fn(usize) -> T + Sync + Send) {
 pub fn sample(arm: &Arm, q: &[f64]) -> Result<Sample, DesignError> {
     if let (Some(tl), [q1, q2]) = (TwoLink::new(arm), q) {
         arm.check_joint_vector("q", q)?;
-        return Ok(tl.sample_at([*q1, *q2], edge_weight(arm, q)));
+        return tl.sample_at([*q1, *q2], edge_weight(arm, q));
     }
     analyze(arm, q, &[]).map(|a| Sample::from(&a))
 }
@@ -348,6 +348,9 @@ fn joint_map(
                 )
             })
             .collect();
+        for (col, _) in &columns {
+            col.check()?;
+        }
         let cell = |k: usize| {
             let (col, wy) = &columns[k / nx];
             let (c1, s1, wx) = x_trig[k % nx];
@@ -423,9 +426,16 @@ fn cartesian_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
     let mut samples = Vec::with_capacity(nx * ny);
     let mut cartesian_q = Vec::with_capacity(nx * ny);
     for cell in per_row.into_iter().flatten() {
-        let (s, q) = cell.map_or((None, [0.0; 2]), |(s, q)| (Some(s), q));
-        samples.push(s);
-        cartesian_q.push(q);
+        match cell {
+            Some((s, q)) => {
+                samples.push(Some(s?));
+                cartesian_q.push(q);
+            }
+            None => {
+                samples.push(None);
+                cartesian_q.push([0.0; 2]);
+            }
+        }
     }
     Ok(Map {
         space: Space::Cartesian,

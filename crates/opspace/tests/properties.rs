@@ -102,3 +102,101 @@ proptest! {
         }
     }
 }
+
+fn any_number() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        4 => -5.0f64..5.0,
+        2 => 0.0f64..1000.0,
+        1 => Just(0.0),
+        1 => Just(f64::NAN),
+        1 => Just(f64::INFINITY),
+        1 => Just(-1e300),
+        1 => Just(1e-300),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// No panic on user data: any numbers in any field either fail validation with an
+    /// error naming a field, or give an arm whose analysis and map cell are finite.
+    #[test]
+    fn any_design_is_rejected_cleanly_or_analysed_finitely(
+        values in prop::collection::vec(any_number(), 18),
+        q in prop::collection::vec(-7.0f64..7.0, 2),
+    ) {
+        let mut d = preset("khatib-burdick-1986-initial").unwrap();
+        d.gravity = values[0];
+        for (k, link) in d.links.iter_mut().enumerate() {
+            let v = &values[1 + 8 * k..9 + 8 * k];
+            link.length = v[0];
+            link.mass = v[1];
+            link.com = [v[2], v[3]];
+            link.inertia = v[4];
+            link.actuator.peak_torque = v[5];
+            link.actuator.torque_at_max_speed = v[6];
+            link.actuator.max_speed = v[7];
+        }
+        d.task.angular_weight = values[17];
+        match Arm::try_new(&d) {
+            Err(e) => prop_assert!(!e.field().is_empty()),
+            Ok(arm) => {
+                if let Ok(a) = analyze(&arm, &q, &[]) {
+                    prop_assert!(a.iso_accel_zero.radius.is_finite() && a.iso_accel_zero.radius >= 0.0);
+                    prop_assert!(a.iso_accel_max_speed.radius.is_finite() && a.iso_accel_max_speed.radius >= 0.0);
+                    prop_assert!(!a.local_cost.is_nan());
+                }
+                let s = opspace::workspace::sample(&arm, &q);
+                if let Ok(s) = s {
+                    prop_assert!(s.iso_accel_zero.is_finite() && !s.local_cost.is_nan());
+                }
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// Valid designs of wildly different scales (lengths from micrometres to kilometres,
+    /// masses from milligrams to tonnes) give finite, non-negative figures everywhere.
+    #[test]
+    fn valid_designs_of_any_scale_give_finite_figures(
+        exps in prop::collection::vec(-6.0f64..6.0, 12),
+        ratio in 0.0f64..1.0,
+        q in prop::collection::vec(-7.0f64..7.0, 2),
+    ) {
+        let p = |i: usize| 10f64.powf(exps[i]);
+        let mut d = preset("khatib-burdick-1986-initial").unwrap();
+        d.workspace = None;
+        d.gravity = p(0).min(100.0);
+        for (k, link) in d.links.iter_mut().enumerate() {
+            let o = 1 + 5 * k;
+            link.length = p(o);
+            link.mass = p(o + 1);
+            link.com = [0.5 * link.length, 0.0];
+            link.inertia = p(o + 2);
+            link.actuator.peak_torque = p(o + 3);
+            link.actuator.torque_at_max_speed = ratio * link.actuator.peak_torque;
+            link.actuator.max_speed = p(o + 4);
+        }
+        let arm = Arm::try_new(&d).unwrap();
+        // Twelve orders of magnitude between links can make A(q) singular in f64: that
+        // must be a clean error, never a NaN.
+        match analyze(&arm, &q, &[]) {
+            Ok(a) => {
+                for r in [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius] {
+                    prop_assert!(r.is_finite() && r >= 0.0, "radius {r}");
+                }
+                prop_assert!(!a.local_cost.is_nan());
+            }
+            Err(e) => prop_assert!(matches!(e, opspace::DesignError::Unsupported { .. }), "{e}"),
+        }
+        if let Ok(s) = opspace::workspace::sample(&arm, &q) {
+            for v in [s.iso_accel_zero, s.iso_accel_max_speed, s.norm_e_zero, s.norm_e_max_speed] {
+                prop_assert!(v.is_finite() && v >= 0.0, "{s:?}");
+            }
+            prop_assert!(!s.local_cost.is_nan() && !s.cond_e_zero.is_nan(), "{s:?}");
+        }
+    }
+}
