@@ -341,7 +341,6 @@ impl TwoLink {
     }
 
     /// The map figures at one configuration (rad).
-    #[must_use]
     ///
     /// # Errors
     /// As [`Column::check`].
