@@ -317,6 +317,78 @@ impl TwoLink {
         }
     }
 
+    /// The figures of a row of cells at one q2: `cells[k]` = (cos q1, sin q1, the q1 part of
+    /// the edge weight), `wy` the q2 part; `out[k]` receives what [`TwoLink::sample`] gives
+    /// for that cell, bit for bit (the same operations in the same order). The work runs in
+    /// stages over blocks of cells, branch-free, so that the compiler can vectorize it.
+    pub fn fill_row(
+        &self,
+        col: &Column,
+        cells: &[(f64, f64, f64)],
+        wy: f64,
+        out: &mut [Option<Sample>],
+    ) {
+        const BLOCK: usize = 32;
+        for (block, slots) in cells.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
+            let n = block.len();
+            let mut gamma0 = [[0.0; 2]; BLOCK];
+            let mut gammav = [[0.0; 2]; BLOCK];
+            let mut sat0 = [0u16; BLOCK];
+            let mut satv = [0u16; BLOCK];
+            for k in 0..n {
+                let (c1, s1, _) = block[k];
+                let g2 = col.g2c * c1 + col.g2s * s1;
+                let g = [
+                    g2 + self.gravity_coeff[2] * c1 + self.gravity_coeff[3] * s1,
+                    g2,
+                ];
+                for i in 0..2 {
+                    let (lo, hi) = (self.peak[i][0] - g[i], self.peak[i][1] - g[i]);
+                    let ok = lo < 0.0 && hi > 0.0;
+                    gamma0[k][i] = if ok { (-lo).min(hi) } else { 0.0 };
+                    sat0[k] |= u16::from(!ok) << i;
+                    let load = g[i] + col.centrifugal[i];
+                    let lo = self.at_speed[i][0] - load + col.nu[i];
+                    let hi = self.at_speed[i][1] - load - col.nu[i];
+                    let ok = lo < 0.0 && hi > 0.0 && !col.singular;
+                    gammav[k][i] = if ok { (-lo).min(hi) } else { 0.0 };
+                    satv[k] |= u16::from(!ok) << i;
+                }
+            }
+            let mut zero = [(0.0, 0.0, 0.0); BLOCK];
+            let mut max_speed = [(0.0, 0.0, 0.0); BLOCK];
+            for k in 0..n {
+                let (r, t) = Self::scaled(col, gamma0[k]);
+                zero[k] = (r, t.norm, t.condition);
+                let (r, t) = Self::scaled(col, gammav[k]);
+                max_speed[k] = (r, t.norm, t.condition);
+            }
+            for k in 0..n {
+                let t0 = Transmission {
+                    norm: zero[k].1,
+                    condition: zero[k].2,
+                };
+                let tv = Transmission {
+                    norm: max_speed[k].1,
+                    condition: max_speed[k].2,
+                };
+                slots[k] = Some(Sample {
+                    iso_accel_zero: zero[k].0,
+                    iso_accel_max_speed: max_speed[k].0,
+                    norm_e_zero: t0.norm,
+                    cond_e_zero: t0.condition,
+                    norm_e_max_speed: tv.norm,
+                    cond_e_max_speed: tv.condition,
+                    local_cost: t0.cost_term(self.cost.alpha_zero)
+                        + self.cost.weight_max_speed * tv.cost_term(self.cost.alpha_max_speed),
+                    weight: block[k].2 * wy * col.singular_weight,
+                    saturated_zero: sat0[k],
+                    saturated_max_speed: satv[k],
+                });
+            }
+        }
+    }
+
     /// Inscribed radius, ‖M‖ and κ(M) of M = E diag(γ): with Gram entries p, q, r and
     /// |det M| = γ1 γ2 |det E|, σ1² = (p + r)/2 + √((p − r)²/4 + q²), κ = σ1²/|det M|,
     /// radius = |det M|/max(|m1|, |m2|).
@@ -424,6 +496,51 @@ mod tests {
                 assert_samples_agree(&fast, &Sample::from(&full), 1e-12);
             }
         }
+    }
+
+    #[test]
+    fn row_kernel_equals_cell_kernel_bit_for_bit() {
+        let mut d = preset("khatib-burdick-1986-initial").unwrap();
+        // Weak motors so that some cells saturate, at rest and at speed.
+        d.links[0].actuator.peak_torque = 90.0;
+        d.links[0].actuator.torque_at_max_speed = 80.0;
+        let arm = Arm::try_new(&d).unwrap();
+        let tl = TwoLink::new(&arm).unwrap();
+        let cells: Vec<(f64, f64, f64)> = (0..77)
+            .map(|k| {
+                let (s1, c1) = (-3.0 + 0.08 * k as f64).sin_cos();
+                (c1, s1, 0.25 + 0.01 * k as f64)
+            })
+            .collect();
+        let mut saturated = 0;
+        for q2 in [0.0f64, 0.3, 1.2, 2.9] {
+            let col = tl.column(q2.cos(), q2.sin());
+            let mut row = vec![None; cells.len()];
+            tl.fill_row(&col, &cells, 0.7, &mut row);
+            for (&(c1, s1, wx), got) in cells.iter().zip(&row) {
+                let want = tl.sample(&col, c1, s1, wx * 0.7);
+                let got = got.unwrap();
+                // Bit for bit, NaN-free: compare the representations.
+                let bits = |s: &Sample| {
+                    [
+                        s.iso_accel_zero,
+                        s.iso_accel_max_speed,
+                        s.norm_e_zero,
+                        s.cond_e_zero,
+                        s.norm_e_max_speed,
+                        s.cond_e_max_speed,
+                        s.local_cost,
+                        s.weight,
+                    ]
+                    .map(f64::to_bits)
+                };
+                assert_eq!(bits(&got), bits(&want));
+                assert_eq!(got.saturated_zero, want.saturated_zero);
+                assert_eq!(got.saturated_max_speed, want.saturated_max_speed);
+                saturated += usize::from(got.saturated_zero != 0);
+            }
+        }
+        assert!(saturated > 0, "the test must cover saturated cells");
     }
 
     #[test]

@@ -203,39 +203,21 @@ fn rows<T: Send>(ny: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
     }
 }
 
-/// Appends `f(k)` for k = 0..len to the empty `out`, in parallel on native builds with the
-/// `parallel` feature; each cell is written once, in place.
-fn fill_cells<T: Send>(out: &mut Vec<T>, len: usize, f: impl Fn(usize) -> T + Sync + Send) {
+/// Runs `f(iy, row)` for every row of `out` (rows of `nx` cells), in parallel on native
+/// builds with the `parallel` feature.
+fn fill_rows<T: Send>(out: &mut [T], nx: usize, f: impl Fn(usize, &mut [T]) + Sync + Send) {
     #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
-    {
+    if rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
-        (0..len)
-            .into_par_iter()
-            .with_min_len(1024)
-            .map(f)
-            .collect_into_vec(out);
-    }
-    #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
-    {
-        out.extend((0..len).map(f));
-    }
-}
-
-/// Overwrites `out[k]` with `f(k)`, in parallel on native builds with the `parallel` feature.
-fn fill_in_place<T: Send>(out: &mut [T], f: impl Fn(usize) -> T + Sync + Send) {
-    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
-    {
-        use rayon::prelude::*;
-        out.par_iter_mut()
-            .with_min_len(1024)
+        // Several rows per task: one row is too little work to be worth a steal.
+        out.par_chunks_mut(nx)
+            .with_min_len(8)
             .enumerate()
-            .for_each(|(k, slot)| *slot = f(k));
+            .for_each(|(iy, row)| f(iy, row));
+        return;
     }
-    #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
-    {
-        for (k, slot) in out.iter_mut().enumerate() {
-            *slot = f(k);
-        }
+    for (iy, row) in out.chunks_mut(nx).enumerate() {
+        f(iy, row);
     }
 }
 
@@ -351,19 +333,16 @@ fn joint_map(
         for (col, _) in &columns {
             col.check()?;
         }
-        let cell = |k: usize| {
-            let (col, wy) = &columns[k / nx];
-            let (c1, s1, wx) = x_trig[k % nx];
-            Some(tl.sample(col, c1, s1, wx * wy))
-        };
         let mut out = std::mem::take(reuse);
-        if out.len() == nx * ny {
-            // Same size as last time: overwrite in place, no allocation, one write per cell.
-            fill_in_place(&mut out, cell);
-        } else {
+        if out.len() != nx * ny {
             out.clear();
-            fill_cells(&mut out, nx * ny, cell);
+            out.resize(nx * ny, None);
         }
+        // Overwrite in place, row by row: no allocation when the size is unchanged.
+        fill_rows(&mut out, nx, |iy, row| {
+            let (col, wy) = &columns[iy];
+            tl.fill_row(col, &x_trig, *wy, row);
+        });
         out
     } else {
         let rows_out: Result<Vec<Vec<Sample>>, DesignError> = rows(ny, |iy| {
