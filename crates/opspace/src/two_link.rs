@@ -328,8 +328,25 @@ impl TwoLink {
         wy: f64,
         out: &mut [Option<Sample>],
     ) {
+        let mut slots = out.iter_mut();
+        self.row_with(col, cells, wy, |sample| {
+            if let Some(slot) = slots.next() {
+                *slot = Some(sample);
+            }
+        });
+    }
+
+    /// [`TwoLink::fill_row`], handing each cell's figures to `emit` in order (appending
+    /// to fresh storage writes each cell once).
+    pub fn row_with(
+        &self,
+        col: &Column,
+        cells: &[(f64, f64, f64)],
+        wy: f64,
+        mut emit: impl FnMut(Sample),
+    ) {
         const BLOCK: usize = 32;
-        for (block, slots) in cells.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
+        for block in cells.chunks(BLOCK) {
             let n = block.len();
             let mut gamma0 = [[0.0; 2]; BLOCK];
             let mut gammav = [[0.0; 2]; BLOCK];
@@ -372,7 +389,7 @@ impl TwoLink {
                     norm: max_speed[k].1,
                     condition: max_speed[k].2,
                 };
-                slots[k] = Some(Sample {
+                emit(Sample {
                     iso_accel_zero: zero[k].0,
                     iso_accel_max_speed: max_speed[k].0,
                     norm_e_zero: t0.norm,

@@ -203,11 +203,24 @@ fn rows<T: Send>(ny: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
     }
 }
 
-/// Runs `f(iy, row)` for every row of `out` (rows of `nx` cells), in parallel on native
-/// builds with the `parallel` feature.
+/// Whether maps run on several threads (native builds with the `parallel` feature and
+/// more than one rayon thread).
+fn parallel() -> bool {
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    {
+        rayon::current_num_threads() > 1
+    }
+    #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
+    {
+        false
+    }
+}
+
+/// Runs `f(iy, row)` for every row of `out` (rows of `nx` cells), in parallel when
+/// [`parallel`] says so.
 fn fill_rows<T: Send>(out: &mut [T], nx: usize, f: impl Fn(usize, &mut [T]) + Sync + Send) {
     #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
-    if rayon::current_num_threads() > 1 {
+    if parallel() {
         use rayon::prelude::*;
         // Several rows per task: one row is too little work to be worth a steal.
         out.par_chunks_mut(nx)
@@ -334,15 +347,21 @@ fn joint_map(
             col.check()?;
         }
         let mut out = std::mem::take(reuse);
-        if out.len() != nx * ny {
-            out.clear();
+        if out.len() == nx * ny || parallel() {
+            // Overwrite in place, row by row: no allocation when the size is unchanged.
             out.resize(nx * ny, None);
+            fill_rows(&mut out, nx, |iy, row| {
+                let (col, wy) = &columns[iy];
+                tl.fill_row(col, &x_trig, *wy, row);
+            });
+        } else {
+            // Fresh storage on one thread: append, so each cell is written once.
+            out.clear();
+            out.reserve_exact(nx * ny);
+            for (col, wy) in &columns {
+                tl.row_with(col, &x_trig, *wy, |s| out.push(Some(s)));
+            }
         }
-        // Overwrite in place, row by row: no allocation when the size is unchanged.
-        fill_rows(&mut out, nx, |iy, row| {
-            let (col, wy) = &columns[iy];
-            tl.fill_row(col, &x_trig, *wy, row);
-        });
         out
     } else {
         let rows_out: Result<Vec<Vec<Sample>>, DesignError> = rows(ny, |iy| {
@@ -518,6 +537,27 @@ mod tests {
             assert!((s.iso_accel_max_speed - general.iso_accel_max_speed).abs() < 1e-10);
             assert!((s.local_cost - general.local_cost).abs() < 1e-10);
         }
+    }
+
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    #[test]
+    fn one_thread_and_many_threads_give_the_same_map() {
+        let a = arm("khatib-burdick-1986-initial");
+        let req = MapRequest::joint(37, 23);
+        let many = map(&a, &req).unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let one = pool.install(|| map(&a, &req)).unwrap();
+        assert_eq!(one, many);
+        // Reused storage, both ways round.
+        let mut reused = one.clone();
+        map_into(&a, &MapRequest::joint(37, 23), &mut reused).unwrap();
+        assert_eq!(reused, many);
+        pool.install(|| map_into(&a, &MapRequest::joint(37, 23), &mut reused))
+            .unwrap();
+        assert_eq!(reused, many);
     }
 
     #[test]
