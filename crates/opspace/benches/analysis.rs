@@ -20,6 +20,14 @@ fn benches(c: &mut Criterion) {
     c.bench_function("general_path_one_configuration_n3_m3", |b| {
         b.iter(|| analyze(&three, black_box(&[0.3, 1.2, -0.5]), &[]).unwrap());
     });
+    // The closed-form 2-row singular values against nalgebra's SVD (README's claim).
+    let e0 = opspace::nalgebra::DMatrix::from_row_slice(2, 2, &[2.1, -80.0, 42.9, -21.3]);
+    c.bench_function("singular_values_2x2_closed_form", |b| {
+        b.iter(|| opspace::transmission::extreme_singular_values(black_box(&e0)));
+    });
+    c.bench_function("singular_values_2x2_nalgebra_svd", |b| {
+        b.iter(|| black_box(&e0).clone().svd(false, false).singular_values);
+    });
     let mut group = c.benchmark_group("map_256x256");
     group.throughput(Throughput::Elements(256 * 256));
     group.sample_size(20);
