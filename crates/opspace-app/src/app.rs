@@ -625,20 +625,6 @@ impl eframe::App for ExplorerApp {
             }
         }
         self.drive_optimizer();
-        let mut action = design_panel::DesignAction::None;
-        egui::Panel::left("design")
-            .resizable(true)
-            .default_size(330.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    ui.heading("Design");
-                    action = self.design_ui(ui);
-                    ui.separator();
-                    ui.heading("Configuration");
-                    self.configuration_ui(ui);
-                });
-            });
-        self.apply_design_action(action);
         egui::Panel::right("summary")
             .resizable(true)
             .default_size(360.0)
@@ -655,13 +641,35 @@ impl eframe::App for ExplorerApp {
                     ui.checkbox(&mut self.state.show_frame_time, "frame-time overlay");
                 });
             });
+        let mut action = design_panel::DesignAction::None;
+        egui::Panel::left("design")
+            .resizable(true)
+            .default_size(330.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    ui.heading("Design");
+                    action = self.design_ui(ui);
+                    ui.separator();
+                    ui.heading("Configuration");
+                    self.configuration_ui(ui);
+                });
+            });
+        self.apply_design_action(action);
         egui::CentralPanel::default().show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
-                ui.columns(2, |cols| {
-                    cols[0].heading("Arm and acceleration polytopes");
-                    self.arm_view_ui(&mut cols[0]);
-                    cols[1].heading("Heatmap");
-                    self.heatmap_ui(&mut cols[1]);
+                // Two columns of a fixed width each: a plot's own bounds never widen them.
+                let column = (ui.available_width() - ui.spacing().item_spacing.x) / 2.0;
+                ui.horizontal_top(|ui| {
+                    ui.vertical(|ui| {
+                        ui.set_width(column);
+                        ui.heading("Arm and acceleration polytopes");
+                        self.arm_view_ui(ui);
+                    });
+                    ui.vertical(|ui| {
+                        ui.set_width(column);
+                        ui.heading("Heatmap");
+                        self.heatmap_ui(ui);
+                    });
                 });
                 ui.heading("Polytopes over the workspace");
                 self.workspace_view_ui(ui);

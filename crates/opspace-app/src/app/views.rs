@@ -255,8 +255,10 @@ impl ExplorerApp {
                         });
                 }
             }
-            ui.add(egui::Slider::new(&mut self.state.resolution, 16..=256).text("cells"));
         });
+        // On its own row: a slider does not wrap, and an overflowing row would widen the
+        // column (and every plot laid out after it) past the visible area.
+        ui.add(egui::Slider::new(&mut self.state.resolution, 16..=256).text("cells per axis"));
         self.ensure_heatmap(ui.ctx());
         let Some(h) = &self.heatmap else {
             ui.label("no map for this selection");
