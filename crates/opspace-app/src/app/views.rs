@@ -88,7 +88,7 @@ impl ExplorerApp {
                         "touching direction",
                         PlotPoints::from(vec![tool, [tool[0] + r0 * u[0], tool[1] + r0 * u[1]]]),
                     )
-                    .color(Color32::YELLOW),
+                    .color(Color32::from_rgb(230, 150, 0)),
                 );
             });
         if resp.response.dragged() {
@@ -220,7 +220,7 @@ impl ExplorerApp {
                             "r0",
                             PlotPoints::from(circle(t, a.iso_accel_zero.radius * scale)),
                         )
-                        .color(Color32::YELLOW),
+                        .color(Color32::from_rgb(230, 150, 0)),
                     );
                 }
             });
