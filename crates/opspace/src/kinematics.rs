@@ -136,6 +136,52 @@ pub fn inverse_two_link(
     Some([wrap_angle(q1), q2])
 }
 
+/// A two-link solution with the cosines and sines of its angles, which follow from the
+/// geometry without trigonometric calls: cos q1 = (x(l1 + l2 c2) + y l2 s2)/r² and
+/// sin q1 = (y(l1 + l2 c2) − x l2 s2)/r².
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TwoLinkSolution {
+    /// (q1, q2) (rad).
+    pub q: [f64; 2],
+    /// (cos q1, sin q1).
+    pub c1_s1: (f64, f64),
+    /// (cos q2, sin q2).
+    pub c2_s2: (f64, f64),
+}
+
+/// [`inverse_two_link`] with the trigonometric values of the solution.
+#[must_use]
+pub fn inverse_two_link_with_trig(
+    l1: f64,
+    l2: f64,
+    tool_in_base: [f64; 2],
+    elbow: Elbow,
+) -> Option<TwoLinkSolution> {
+    let q = inverse_two_link(l1, l2, tool_in_base, elbow)?;
+    let [x, y] = tool_in_base;
+    let r2 = x * x + y * y;
+    let c2 = ((r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
+    let s2 = match elbow {
+        Elbow::Positive => (1.0 - c2 * c2).sqrt(),
+        Elbow::Negative => -(1.0 - c2 * c2).sqrt(),
+    };
+    if r2 == 0.0 {
+        // The tool at the base (l1 = l2, folded): q1 is free; use the solution's.
+        let (s1, c1) = q[0].sin_cos();
+        return Some(TwoLinkSolution {
+            q,
+            c1_s1: (c1, s1),
+            c2_s2: (c2, s2),
+        });
+    }
+    let (a, b) = (l1 + l2 * c2, l2 * s2);
+    Some(TwoLinkSolution {
+        q,
+        c1_s1: ((x * a + y * b) / r2, (y * a - x * b) / r2),
+        c2_s2: (c2, s2),
+    })
+}
+
 /// Wraps an angle into (−π, π].
 #[must_use]
 pub fn wrap_angle(a: f64) -> f64 {
@@ -223,6 +269,19 @@ mod tests {
                 h_analytic[r],
                 fd[r]
             );
+        }
+    }
+
+    #[test]
+    fn trig_of_the_two_link_solution_matches_its_angles() {
+        for (x, y) in [(0.5, 0.5), (-0.3, 0.7), (0.9, -0.1), (-0.2, -0.25)] {
+            for elbow in [Elbow::Positive, Elbow::Negative] {
+                let s = inverse_two_link_with_trig(0.6, 0.4, [x, y], elbow).unwrap();
+                let (c1, s1) = s.c1_s1;
+                let (c2, s2) = s.c2_s2;
+                assert!((c1 - s.q[0].cos()).abs() < 1e-12 && (s1 - s.q[0].sin()).abs() < 1e-12);
+                assert!((c2 - s.q[1].cos()).abs() < 1e-12 && (s2 - s.q[1].sin()).abs() < 1e-12);
+            }
         }
     }
 

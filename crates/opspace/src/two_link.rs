@@ -195,21 +195,23 @@ impl TwoLink {
         // J at q1 = 0.
         let (j11, j12, j21, j22) = (-l2 * s2, -l2 * s2, l1 + l2 * c2, l2 * c2);
         let det_j = l1 * l2 * s2;
-        // E = J A⁻¹ with A⁻¹ = [[a22, −a12], [−a12, a11]] / det A.
+        // E = J A⁻¹ with A⁻¹ = [[a22, −a12], [−a12, a11]] / det A (one division: the
+        // Cartesian map builds a column for every cell).
+        let inv_det_a = 1.0 / det_a;
         let e = [
             [
-                (j11 * a22 - j12 * a12) / det_a,
-                (-j11 * a12 + j12 * a11) / det_a,
+                (j11 * a22 - j12 * a12) * inv_det_a,
+                (-j11 * a12 + j12 * a11) * inv_det_a,
             ],
             [
-                (j21 * a22 - j22 * a12) / det_a,
-                (-j21 * a12 + j22 * a11) / det_a,
+                (j21 * a22 - j22 * a12) * inv_det_a,
+                (-j21 * a12 + j22 * a11) * inv_det_a,
             ],
         ];
         let e11 = e[0][0] * e[0][0] + e[1][0] * e[1][0];
         let e22 = e[0][1] * e[0][1] + e[1][1] * e[1][1];
         let e12 = e[0][0] * e[0][1] + e[1][0] * e[1][1];
-        let det_e = det_j / det_a;
+        let det_e = det_j * inv_det_a;
         let jp = j11 * j11 + j21 * j21 + j12 * j12 + j22 * j22;
         let (js1, js2) = two_by_two(
             j11 * j11 + j12 * j12,
@@ -222,10 +224,11 @@ impl TwoLink {
         let (mut centrifugal, mut nu) = ([0.0; 2], [0.0; 2]);
         if !singular {
             // A J⁻¹ v for the h coefficient vectors; J⁻¹ = [[j22, −j12], [−j21, j11]] / det J.
+            let inv_det_j = 1.0 / det_j;
             let a_jinv = |v: [f64; 2]| {
                 let w = [
-                    (j22 * v[0] - j12 * v[1]) / det_j,
-                    (-j21 * v[0] + j11 * v[1]) / det_j,
+                    (j22 * v[0] - j12 * v[1]) * inv_det_j,
+                    (-j21 * v[0] + j11 * v[1]) * inv_det_j,
                 ];
                 [a11 * w[0] + a12 * w[1], a12 * w[0] + a22 * w[1]]
             };

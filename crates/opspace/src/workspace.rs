@@ -19,7 +19,7 @@ use serde::Serialize;
 use crate::analysis::{analyze, Sample};
 use crate::design::{Arm, JointRange};
 use crate::error::DesignError;
-use crate::kinematics::{forward, inverse_two_link, Elbow};
+use crate::kinematics::{forward, inverse_two_link_with_trig, Elbow};
 use crate::two_link::TwoLink;
 
 /// The C¹ smoothstep S(t) = 3t² − 2t³ clamped to [0, 1].
@@ -416,8 +416,16 @@ fn cartesian_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
     let per_row = rows(ny, |iy| {
         x.iter()
             .map(|&px| {
-                let q = inverse_two_link(l1, l2, [px, y[iy]], req.elbow)?;
-                inside_box(arm, &q).then(|| (tl.sample_at(q, edge_weight(arm, &q)), q))
+                let sol = inverse_two_link_with_trig(l1, l2, [px, y[iy]], req.elbow)?;
+                let q = sol.q;
+                inside_box(arm, &q).then(|| {
+                    let col = tl.column(sol.c2_s2.0, sol.c2_s2.1);
+                    let (c1, s1) = sol.c1_s1;
+                    let sample = col
+                        .check()
+                        .map(|()| tl.sample(&col, c1, s1, edge_weight(arm, &q)));
+                    (sample, q)
+                })
             })
             .collect::<Vec<_>>()
     });
@@ -574,7 +582,18 @@ mod tests {
                 assert_eq!(m.samples[k].is_some(), r <= 1.0, "({x}, {y})");
                 if let Some(p) = pts[k] {
                     assert!((p[0] - x).abs() < 1e-9 && (p[1] - y).abs() < 1e-9);
-                    assert!(m.configuration(k).unwrap()[1] <= 0.0);
+                    let q = m.configuration(k).unwrap();
+                    assert!(q[1] <= 0.0);
+                    // The trig-free kernel agrees with the general path at that configuration.
+                    let fast = m.samples[k].unwrap();
+                    let general = Sample::from(&analyze(&a, &q, &[]).unwrap());
+                    for (f, g) in [
+                        (fast.iso_accel_zero, general.iso_accel_zero),
+                        (fast.iso_accel_max_speed, general.iso_accel_max_speed),
+                        (fast.local_cost, general.local_cost),
+                    ] {
+                        assert!((f - g).abs() <= 1e-9 * g.abs().max(1.0), "{f} vs {g}");
+                    }
                 }
             }
         }
