@@ -243,30 +243,6 @@ fn eval(design: &str, q: &str, qd: Option<&str>) -> Result<Value, Failure> {
     }))
 }
 
-const METRICS: [&str; 8] = [
-    "iso_accel_zero",
-    "iso_accel_max_speed",
-    "norm_e_zero",
-    "cond_e_zero",
-    "norm_e_max_speed",
-    "cond_e_max_speed",
-    "local_cost",
-    "weight",
-];
-
-fn metric(s: &opspace::Sample, k: usize) -> f64 {
-    [
-        s.iso_accel_zero,
-        s.iso_accel_max_speed,
-        s.norm_e_zero,
-        s.cond_e_zero,
-        s.norm_e_max_speed,
-        s.cond_e_max_speed,
-        s.local_cost,
-        s.weight,
-    ][k]
-}
-
 #[allow(clippy::too_many_arguments)]
 fn map_command(
     design: &str,
@@ -321,14 +297,14 @@ fn map_command(
     Ok(match format {
         FormatArg::Json => {
             let mut metrics = serde_json::Map::new();
-            for (k, name) in METRICS.iter().enumerate() {
+            for (k, name) in opspace::Sample::FIGURE_NAMES.iter().enumerate() {
                 let rows: Vec<Value> = m
                     .samples
                     .chunks(nx)
                     .map(|row| {
                         Value::Array(
                             row.iter()
-                                .map(|s| s.map_or(Value::Null, |s| number(metric(&s, k))))
+                                .map(|s| s.map_or(Value::Null, |s| number(s.figures()[k])))
                                 .collect(),
                         )
                     })
@@ -347,7 +323,7 @@ fn map_command(
         }
         FormatArg::Csv => {
             let mut out = String::from("ix,iy,x,y");
-            for name in METRICS {
+            for name in opspace::Sample::FIGURE_NAMES {
                 out.push(',');
                 out.push_str(name);
             }
@@ -355,10 +331,11 @@ fn map_command(
             for (k, s) in m.samples.iter().enumerate() {
                 let (ix, iy) = (k % nx, k / nx);
                 out.push_str(&format!("{ix},{iy},{},{}", m.x[ix], m.y[iy]));
-                for j in 0..METRICS.len() {
+                let figures = s.map(|s| s.figures());
+                for j in 0..opspace::Sample::FIGURE_NAMES.len() {
                     out.push(',');
-                    if let Some(s) = s {
-                        out.push_str(&metric(s, j).to_string());
+                    if let Some(f) = figures {
+                        out.push_str(&f[j].to_string());
                     }
                 }
                 out.push('\n');

@@ -211,6 +211,35 @@ pub struct Sample {
     pub saturated_max_speed: u16,
 }
 
+impl Sample {
+    /// The names of [`Sample::figures`], in order (the CLI's map output uses them).
+    pub const FIGURE_NAMES: [&'static str; 8] = [
+        "iso_accel_zero",
+        "iso_accel_max_speed",
+        "norm_e_zero",
+        "cond_e_zero",
+        "norm_e_max_speed",
+        "cond_e_max_speed",
+        "local_cost",
+        "weight",
+    ];
+
+    /// The scalar figures in the order of [`Sample::FIGURE_NAMES`].
+    #[must_use]
+    pub fn figures(&self) -> [f64; 8] {
+        [
+            self.iso_accel_zero,
+            self.iso_accel_max_speed,
+            self.norm_e_zero,
+            self.cond_e_zero,
+            self.norm_e_max_speed,
+            self.cond_e_max_speed,
+            self.local_cost,
+            self.weight,
+        ]
+    }
+}
+
 fn mask(t: &AvailableTorque) -> u16 {
     t.saturated.iter().fold(0, |m, &i| m | (1 << i))
 }

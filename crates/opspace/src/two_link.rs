@@ -305,6 +305,24 @@ impl TwoLink {
             }
         }
         let (rv, tv) = Self::scaled(col, gammav);
+        self.assemble(
+            (r0, t0),
+            (rv, tv),
+            edge_weight * col.singular_weight,
+            [saturated_zero, saturated_max_speed],
+        )
+    }
+
+    /// A cell's [`Sample`] from its two scaled transmissions (radius, ‖·‖ and κ), its weight
+    /// and saturation masks; eq. 28 for the local cost.
+    #[inline(always)]
+    fn assemble(
+        &self,
+        (r0, t0): (f64, Transmission),
+        (rv, tv): (f64, Transmission),
+        weight: f64,
+        [saturated_zero, saturated_max_speed]: [u16; 2],
+    ) -> Sample {
         Sample {
             iso_accel_zero: r0,
             iso_accel_max_speed: rv,
@@ -314,7 +332,7 @@ impl TwoLink {
             cond_e_max_speed: tv.condition,
             local_cost: t0.cost_term(self.cost.alpha_zero)
                 + self.cost.weight_max_speed * tv.cost_term(self.cost.alpha_max_speed),
-            weight: edge_weight * col.singular_weight,
+            weight,
             saturated_zero,
             saturated_max_speed,
         }
@@ -392,19 +410,12 @@ impl TwoLink {
                     norm: max_speed[k].1,
                     condition: max_speed[k].2,
                 };
-                emit(Sample {
-                    iso_accel_zero: zero[k].0,
-                    iso_accel_max_speed: max_speed[k].0,
-                    norm_e_zero: t0.norm,
-                    cond_e_zero: t0.condition,
-                    norm_e_max_speed: tv.norm,
-                    cond_e_max_speed: tv.condition,
-                    local_cost: t0.cost_term(self.cost.alpha_zero)
-                        + self.cost.weight_max_speed * tv.cost_term(self.cost.alpha_max_speed),
-                    weight: block[k].2 * wy * col.singular_weight,
-                    saturated_zero: sat0[k],
-                    saturated_max_speed: satv[k],
-                });
+                emit(self.assemble(
+                    (zero[k].0, t0),
+                    (max_speed[k].0, tv),
+                    block[k].2 * wy * col.singular_weight,
+                    [sat0[k], satv[k]],
+                ));
             }
         }
     }
@@ -541,19 +552,7 @@ mod tests {
                 let want = tl.sample(&col, c1, s1, wx * 0.7);
                 let got = got.unwrap();
                 // Bit for bit, NaN-free: compare the representations.
-                let bits = |s: &Sample| {
-                    [
-                        s.iso_accel_zero,
-                        s.iso_accel_max_speed,
-                        s.norm_e_zero,
-                        s.cond_e_zero,
-                        s.norm_e_max_speed,
-                        s.cond_e_max_speed,
-                        s.local_cost,
-                        s.weight,
-                    ]
-                    .map(f64::to_bits)
-                };
+                let bits = |s: &Sample| s.figures().map(f64::to_bits);
                 assert_eq!(bits(&got), bits(&want));
                 assert_eq!(got.saturated_zero, want.saturated_zero);
                 assert_eq!(got.saturated_max_speed, want.saturated_max_speed);
