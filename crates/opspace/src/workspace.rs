@@ -515,6 +515,42 @@ pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summar
     }
 }
 
+/// The averages of [`summary`]`(arm, Space::Cartesian, …)` by a change of variables:
+/// over each elbow branch dA = l1 l2 |sin q2| dq1 dq2, so the area averages of r0, rv and
+/// of C w are the |sin q2|-weighted means over a joint grid of the box. It is the same
+/// integral as the Cartesian grid's (they differ by discretisation only) at the joint
+/// kernel's speed: the explorer shows it while a slider is being dragged.
+///
+/// # Errors
+/// As [`map`]; [`DesignError::Unsupported`] unless the arm has two links and an (x, y) task.
+pub fn cartesian_summary_by_joint_quadrature(
+    arm: &Arm,
+    resolution: [usize; 2],
+) -> Result<Summary, DesignError> {
+    require_two_link(arm)?;
+    let m = map(arm, &MapRequest::joint(resolution[0], resolution[1]))?;
+    let nx = m.x.len();
+    let (mut area, mut r0, mut rv, mut cw, mut w) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (k, s) in m.samples.iter().enumerate() {
+        let Some(s) = s else { continue };
+        let da = m.y[k / nx].sin().abs();
+        area += da;
+        r0 += s.iso_accel_zero * da;
+        rv += s.iso_accel_max_speed * da;
+        if s.weight > 0.0 {
+            cw += s.local_cost * s.weight * da;
+            w += s.weight * da;
+        }
+    }
+    let area = if area > 0.0 { area } else { 1.0 };
+    Ok(Summary {
+        mean_iso_accel_zero: r0 / area,
+        mean_iso_accel_max_speed: rv / area,
+        global_cost: (w > 0.0).then(|| cw / w),
+        samples: m.samples.len(),
+    })
+}
+
 /// The tool position of every cell's configuration (m), for drawing polytopes over the
 /// workspace (Figs. 2, 5, 6): `None` where the cell has no configuration.
 #[must_use]
@@ -596,6 +632,34 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    #[test]
+    fn joint_quadrature_agrees_with_the_cartesian_grid() {
+        for name in [
+            "khatib-burdick-1986-initial",
+            "khatib-burdick-1986-optimized",
+        ] {
+            let a = arm(name);
+            let grid = summary(&a, Space::Cartesian, [256, 256]).unwrap();
+            let quad = cartesian_summary_by_joint_quadrature(&a, [128, 128]).unwrap();
+            let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
+            // Two discretisations of one integral: the averages agree to 0.01 % here (1e-3
+            // asserted); the cost's integrand is steep where w(q) rises from the singular
+            // band, so there they differ by a few per cent (5 % asserted).
+            assert!(
+                rel(quad.mean_iso_accel_zero, grid.mean_iso_accel_zero) < 1e-3,
+                "{name}"
+            );
+            assert!(
+                rel(quad.mean_iso_accel_max_speed, grid.mean_iso_accel_max_speed) < 1e-3,
+                "{name}"
+            );
+            assert!(
+                rel(quad.global_cost.unwrap(), grid.global_cost.unwrap()) < 0.05,
+                "{name}"
+            );
         }
     }
 

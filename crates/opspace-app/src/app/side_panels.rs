@@ -5,7 +5,7 @@ use super::*;
 impl ExplorerApp {
     pub(super) fn summary_ui(&mut self, ui: &mut egui::Ui) {
         self.ensure_summaries();
-        let Some((_, own, reference)) = self.summaries.clone() else {
+        let Some((own, reference)) = self.summaries.as_ref().map(|s| (s.own, s.reference)) else {
             return;
         };
         let torque = self.valid_design.sum_peak_torque();
