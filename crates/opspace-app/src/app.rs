@@ -193,6 +193,8 @@ pub struct ExplorerApp {
     undo: Vec<Design>,
     redo: Vec<Design>,
     editing: bool,
+    /// A pointer button is held (a drag may be in progress).
+    pointer_down: bool,
     /// Text of the import box.
     pub import_text: String,
     /// Why the last import failed.
@@ -242,6 +244,7 @@ impl ExplorerApp {
             undo: Vec::new(),
             redo: Vec::new(),
             editing: false,
+            pointer_down: false,
             import_text: String::new(),
             import_error: None,
             file_path: "design.json".to_owned(),
@@ -431,7 +434,7 @@ impl ExplorerApp {
     /// figures come from the joint-grid quadrature of the same integral (about 10× cheaper,
     /// averages within 0.01 %); the Cartesian grid replaces them when the drag ends.
     fn ensure_summaries(&mut self) {
-        let live = self.editing;
+        let live = self.editing || self.pointer_down;
         let fresh = self
             .summaries
             .as_ref()
@@ -636,6 +639,7 @@ impl eframe::App for ExplorerApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let t0 = Instant::now();
         let ctx = ui.ctx().clone();
+        self.pointer_down = ctx.input(|i| i.pointer.any_down());
         // eframe's CPU time of the previous frame: update, tessellation and painting.
         if let Some(cpu) = frame.info().cpu_usage {
             self.frame_ms.push_back(cpu * 1000.0);
