@@ -28,6 +28,18 @@ fn benches(c: &mut Criterion) {
     c.bench_function("singular_values_2x2_nalgebra_svd", |b| {
         b.iter(|| black_box(&e0).clone().svd(false, false).singular_values);
     });
+    // The explorer's workspace summary: the exact Cartesian grid and its live quadrature.
+    c.bench_function("summary_cartesian_128x128_both_elbows", |b| {
+        b.iter(|| {
+            opspace::summary(&arm, opspace::Space::Cartesian, black_box([128, 128])).unwrap()
+        });
+    });
+    c.bench_function("summary_joint_quadrature_96x96", |b| {
+        b.iter(|| {
+            opspace::workspace::cartesian_summary_by_joint_quadrature(&arm, black_box([96, 96]))
+                .unwrap()
+        });
+    });
     let mut group = c.benchmark_group("map_256x256");
     group.throughput(Throughput::Elements(256 * 256));
     group.sample_size(20);
