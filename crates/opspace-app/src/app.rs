@@ -149,6 +149,13 @@ fn workspace_summary(arm: &Arm, live: bool) -> Result<Summary, opspace::DesignEr
     }
 }
 
+/// One polytope of the workspace view: where, its outline (m/s²) and r0 (m/s²).
+struct WorkspaceCell {
+    tool: [f64; 2],
+    polytope: Vec<Vec<f64>>,
+    radius: f64,
+}
+
 /// What the workspace view's grid depends on: the design, and the elbow (two links) or
 /// the configuration the grid turns about (more links).
 type WorkspaceKey = (Design, Vec<f64>);
@@ -189,7 +196,7 @@ pub struct ExplorerApp {
     summaries: Option<Summaries>,
     heatmap: Option<Heatmap>,
     /// The workspace view's analyses, for the design and elbow (or base q) they were made for.
-    workspace: Option<(WorkspaceKey, Vec<Analysis>)>,
+    workspace: Option<(WorkspaceKey, Vec<WorkspaceCell>)>,
     undo: Vec<Design>,
     redo: Vec<Design>,
     editing: bool,

@@ -29,10 +29,10 @@ pub(super) fn closed(points: &[Vec<f64>], center: [f64; 2], scale: f64) -> Vec<[
     out
 }
 
-pub(super) fn circle(center: [f64; 2], r: f64) -> Vec<[f64; 2]> {
-    (0..=64)
+pub(super) fn circle(center: [f64; 2], r: f64, segments: usize) -> Vec<[f64; 2]> {
+    (0..=segments)
         .map(|k| {
-            let a = k as f64 * std::f64::consts::TAU / 64.0;
+            let a = k as f64 * std::f64::consts::TAU / segments as f64;
             [center[0] + r * a.cos(), center[1] + r * a.sin()]
         })
         .collect()

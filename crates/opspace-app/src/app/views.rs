@@ -75,11 +75,11 @@ impl ExplorerApp {
                 let r0 = a.iso_accel_zero.radius * scale;
                 let rv = a.iso_accel_max_speed.radius * scale;
                 plot.line(
-                    Line::new("r0 circle", PlotPoints::from(circle(tool, r0)))
+                    Line::new("r0 circle", PlotPoints::from(circle(tool, r0, 64)))
                         .color(Color32::from_rgb(80, 160, 255)),
                 );
                 plot.line(
-                    Line::new("rv circle", PlotPoints::from(circle(tool, rv)))
+                    Line::new("rv circle", PlotPoints::from(circle(tool, rv, 64)))
                         .color(Color32::from_rgb(255, 150, 60)),
                 );
                 let u = &a.iso_accel_zero.direction;
@@ -181,16 +181,22 @@ impl ExplorerApp {
                     }
                 }
             }
-            let analyses = configs
+            // What the view draws, computed once per design (not per frame).
+            let cells = configs
                 .iter()
                 .filter_map(|q| analyze(&self.arm, q, &[]).ok())
+                .map(|a| WorkspaceCell {
+                    tool: a.chain.tool_in_base(),
+                    polytope: planar(&self.arm, a.polytope_zero()),
+                    radius: a.iso_accel_zero.radius,
+                })
                 .collect();
-            self.workspace = Some((key, analyses));
+            self.workspace = Some((key, cells));
         }
-        let analyses: &[Analysis] = self.workspace.as_ref().map_or(&[], |w| &w.1);
-        let biggest = analyses
+        let cells: &[WorkspaceCell] = self.workspace.as_ref().map_or(&[], |w| &w.1);
+        let biggest = cells
             .iter()
-            .flat_map(|a| a.polytope_zero())
+            .flat_map(|c| &c.polytope)
             .map(|p| p[0].hypot(p[1]))
             .fold(1e-9, f64::max);
         let scale = 0.9 * reach / k as f64 / biggest;
@@ -207,20 +213,16 @@ impl ExplorerApp {
             .include_y(reach * 1.1)
             .height(ui.available_height().min(420.0))
             .show(ui, |plot| {
-                for a in analyses {
-                    let t = a.chain.tool_in_base();
-                    let p = planar(&self.arm, a.polytope_zero());
+                for c in cells {
+                    let t = c.tool;
                     plot.polygon(
-                        Polygon::new("D_a0", PlotPoints::from(closed(&p, t, scale)))
+                        Polygon::new("D_a0", PlotPoints::from(closed(&c.polytope, t, scale)))
                             .fill_color(Color32::from_rgba_unmultiplied(80, 160, 255, 30))
                             .stroke(Stroke::new(1.0, Color32::from_rgb(80, 160, 255))),
                     );
                     plot.line(
-                        Line::new(
-                            "r0",
-                            PlotPoints::from(circle(t, a.iso_accel_zero.radius * scale)),
-                        )
-                        .color(Color32::from_rgb(230, 150, 0)),
+                        Line::new("r0", PlotPoints::from(circle(t, c.radius * scale, 24)))
+                            .color(Color32::from_rgb(230, 150, 0)),
                     );
                 }
             });
