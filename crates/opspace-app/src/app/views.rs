@@ -4,7 +4,8 @@ use super::*;
 
 impl ExplorerApp {
     pub(super) fn arm_view_ui(&mut self, ui: &mut egui::Ui) {
-        let Some(a) = self.analysis.clone() else {
+        // Borrow what the plot draws; no per-frame copy of the whole analysis.
+        let Some(a) = self.analysis.as_ref() else {
             return;
         };
         let reach = self.arm.reach();
@@ -92,12 +93,8 @@ impl ExplorerApp {
                 );
             });
         if resp.response.dragged() {
-            if let Some(p) = resp
-                .transform
-                .value_from_position(resp.response.interact_pointer_pos().unwrap_or_default())
-                .into()
-            {
-                let p: PlotPoint = p;
+            if let Some(pos) = resp.response.interact_pointer_pos() {
+                let p = resp.transform.value_from_position(pos);
                 self.drag_tool_to([p.x, p.y]);
             }
         }
