@@ -9,7 +9,7 @@ use opspace_app::ExplorerApp;
 fn harness() -> Harness<'static, ExplorerApp> {
     let mut h = Harness::builder()
         .with_size(egui::vec2(1440.0, 900.0))
-        .build_eframe(|_cc| ExplorerApp::default());
+        .build_eframe(|cc| ExplorerApp::new(cc));
     h.run_steps(3);
     h
 }
@@ -205,4 +205,47 @@ fn every_link_count_from_one_to_eight_draws_without_panicking() {
     }
     // One link cannot span the plane: its polytope is a segment, radius 0.
     assert_eq!(h.state().analysis().unwrap().iso_accel_zero.radius, 0.0);
+}
+
+/// Every vertex egui would send to the GPU this frame, as (x, y).
+fn tessellated_positions(h: &Harness<'static, ExplorerApp>) -> Vec<(f32, f32)> {
+    let out = h.output();
+    h.ctx
+        .tessellate(out.shapes.clone(), out.pixels_per_point)
+        .iter()
+        .flat_map(|p| match &p.primitive {
+            egui::epaint::Primitive::Mesh(m) => {
+                m.vertices.iter().map(|v| (v.pos.x, v.pos.y)).collect()
+            }
+            egui::epaint::Primitive::Callback(_) => Vec::new(),
+        })
+        .collect()
+}
+
+#[test]
+fn singular_configurations_are_drawn_as_such_without_nan_geometry() {
+    let mut h = harness();
+    // The arm stretched out (q2 = 0): the polytopes flatten to segments and r0 = 0. The
+    // workspace view's grid also holds the base (q2 = π) and near-singular cells.
+    h.state_mut().set_q(&[0.3, 0.0]);
+    h.run_steps(3);
+    let a = h.state().analysis().unwrap();
+    assert_eq!(a.iso_accel_zero.radius, 0.0);
+    h.get_by_label("singular configuration");
+    let positions = tessellated_positions(&h);
+    assert!(
+        positions.len() > 1000,
+        "the frame drew {} vertices",
+        positions.len()
+    );
+    let bad = positions
+        .iter()
+        .filter(|(x, y)| !x.is_finite() || !y.is_finite())
+        .count();
+    assert_eq!(
+        bad,
+        0,
+        "{bad} of {} vertices are not finite",
+        positions.len()
+    );
 }

@@ -18,15 +18,120 @@ pub(super) fn colormap(t: f64) -> Color32 {
     Color32::from_rgb(c(0), c(1), c(2))
 }
 
-pub(super) fn closed(points: &[Vec<f64>], center: [f64; 2], scale: f64) -> Vec<[f64; 2]> {
-    let mut out: Vec<[f64; 2]> = points
-        .iter()
-        .map(|p| [center[0] + scale * p[0], center[1] + scale * p[1]])
-        .collect();
-    if let Some(&first) = out.first() {
-        out.push(first);
+/// A polytope as it is drawn. A singular configuration flattens the polytope to a
+/// segment (or a point); epaint turns the reversing or zero-length edges of such a
+/// polygon into NaN vertices, so it is drawn as the segment it is.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) enum Outline {
+    /// Vertices (counter-clockwise), not repeating the first.
+    Polygon(Vec<[f64; 2]>),
+    /// The two extreme points of a flat polytope.
+    Segment([[f64; 2]; 2]),
+    /// A polytope of no extent.
+    Point([f64; 2]),
+}
+
+impl Outline {
+    /// `points` (m/s²) scaled by `scale` and moved to `center`; `tol` (plot units) is the
+    /// smallest width or edge that counts.
+    pub(super) fn new(points: &[Vec<f64>], center: [f64; 2], scale: f64, tol: f64) -> Self {
+        let p: Vec<[f64; 2]> = points
+            .iter()
+            .map(|v| [center[0] + scale * v[0], center[1] + scale * v[1]])
+            .filter(|v| v[0].is_finite() && v[1].is_finite())
+            .collect();
+        let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+        let mut far = ([center, center], 0.0);
+        for (i, &a) in p.iter().enumerate() {
+            for &b in &p[i + 1..] {
+                if dist(a, b) > far.1 {
+                    far = ([a, b], dist(a, b));
+                }
+            }
+        }
+        let (ends, length) = far;
+        if length <= tol {
+            return Self::Point(p.first().copied().unwrap_or(center));
+        }
+        let twice_area: f64 = (0..p.len())
+            .map(|i| {
+                let (a, b) = (p[i], p[(i + 1) % p.len()]);
+                a[0] * b[1] - a[1] * b[0]
+            })
+            .sum();
+        // Width of the polytope across its longest chord.
+        if twice_area.abs() / length <= tol {
+            return Self::Segment(ends);
+        }
+        let mut out: Vec<[f64; 2]> = Vec::with_capacity(p.len());
+        for q in p {
+            if out.last().is_none_or(|&l| dist(l, q) > tol) {
+                out.push(q);
+            }
+        }
+        while out.len() > 3 && dist(out[0], out[out.len() - 1]) <= tol {
+            out.pop();
+        }
+        Self::Polygon(out)
     }
-    out
+
+    /// The closed outline as a polyline (for dashed lines).
+    pub(super) fn closed_line(&self) -> Vec<[f64; 2]> {
+        match self {
+            Self::Polygon(p) => p.iter().chain(p.first()).copied().collect(),
+            Self::Segment(s) => s.to_vec(),
+            Self::Point(p) => vec![*p],
+        }
+    }
+}
+
+/// Adds `outline` to a plot: a filled polygon, or the segment or point it flattened to.
+pub(super) fn plot_outline(
+    plot: &mut egui_plot::PlotUi<'_>,
+    name: &str,
+    outline: Outline,
+    fill: Color32,
+    stroke: Stroke,
+) {
+    match outline {
+        Outline::Polygon(p) => plot.polygon(
+            Polygon::new(name, PlotPoints::from(p))
+                .fill_color(fill)
+                .stroke(stroke),
+        ),
+        Outline::Segment(s) => plot.line(
+            Line::new(name, PlotPoints::from(s.to_vec()))
+                .width(stroke.width)
+                .color(stroke.color),
+        ),
+        Outline::Point(p) => plot.points(
+            Points::new(name, PlotPoints::from(vec![p]))
+                .radius(stroke.width + 1.0)
+                .color(stroke.color),
+        ),
+    }
+}
+
+/// Adds a circle of radius `r` about `center` to a plot; a circle of radius at most `tol`
+/// (a singular or saturated configuration's r = 0) is drawn as a point.
+pub(super) fn plot_circle(
+    plot: &mut egui_plot::PlotUi<'_>,
+    name: &str,
+    center: [f64; 2],
+    r: f64,
+    segments: usize,
+    tol: f64,
+    color: Color32,
+) {
+    if r.is_finite() && r > tol {
+        plot.line(Line::new(name, PlotPoints::from(circle(center, r, segments))).color(color));
+    } else {
+        plot.points(
+            Points::new(name, PlotPoints::from(vec![center]))
+                .radius(2.5)
+                .color(color),
+        );
+    }
 }
 
 pub(super) fn circle(center: [f64; 2], r: f64, segments: usize) -> Vec<[f64; 2]> {
@@ -89,5 +194,72 @@ pub(super) fn pct(new: f64, old: f64) -> String {
         format!("{:+.1} %", 100.0 * (new / old - 1.0))
     } else {
         "-".to_owned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outlines_keep_area_and_flatten_singular_polytopes() {
+        let square = vec![
+            vec![1.0, 1.0],
+            vec![-1.0, 1.0],
+            vec![-1.0, -1.0],
+            vec![1.0, -1.0],
+        ];
+        assert_eq!(
+            Outline::new(&square, [10.0, 0.0], 2.0, 1e-6),
+            Outline::Polygon(vec![[12.0, 2.0], [8.0, 2.0], [8.0, -2.0], [12.0, -2.0]])
+        );
+        // A rank-one zonotope: two vertices back and forth along one line.
+        let flat = vec![
+            vec![1.0, 2.0],
+            vec![-1.0, -2.0],
+            vec![1.0, 2.0],
+            vec![-1.0, -2.0],
+        ];
+        assert_eq!(
+            Outline::new(&flat, [0.0, 0.0], 1.0, 1e-6),
+            Outline::Segment([[1.0, 2.0], [-1.0, -2.0]])
+        );
+        // Width below the tolerance is flat too; a repeated closing vertex is dropped.
+        let thin = vec![
+            vec![1.0, 0.0],
+            vec![0.0, 1e-9],
+            vec![-1.0, 0.0],
+            vec![1.0, 0.0],
+        ];
+        assert!(matches!(
+            Outline::new(&thin, [0.0, 0.0], 1.0, 1e-6),
+            Outline::Segment(_)
+        ));
+        let closed = vec![
+            vec![1.0, 0.0],
+            vec![0.0, 1.0],
+            vec![-1.0, 0.0],
+            vec![1.0, 0.0],
+        ];
+        assert_eq!(
+            Outline::new(&closed, [0.0, 0.0], 1.0, 1e-6),
+            Outline::Polygon(vec![[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]])
+        );
+        let point = vec![vec![0.0, 0.0]; 4];
+        assert_eq!(
+            Outline::new(&point, [3.0, 4.0], 1.0, 1e-6),
+            Outline::Point([3.0, 4.0])
+        );
+        // Non-finite vertices are left out, never drawn.
+        assert_eq!(
+            Outline::new(&[vec![f64::NAN, 0.0]], [3.0, 4.0], 1.0, 1e-6),
+            Outline::Point([3.0, 4.0])
+        );
+        assert_eq!(
+            Outline::Polygon(vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+                .closed_line()
+                .len(),
+            4
+        );
     }
 }

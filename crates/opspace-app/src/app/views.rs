@@ -47,50 +47,50 @@ impl ExplorerApp {
                         .radius(4.0)
                         .color(Color32::WHITE),
                 );
-                plot.polygon(
-                    Polygon::new(
-                        "D_a0 (zero velocity)",
-                        PlotPoints::from(closed(&p0, tool, scale)),
-                    )
-                    .fill_color(Color32::from_rgba_unmultiplied(80, 160, 255, 40))
-                    .stroke(Stroke::new(1.5, Color32::from_rgb(80, 160, 255))),
+                let tol = 1e-4 * reach;
+                let blue = Color32::from_rgb(80, 160, 255);
+                let orange = Color32::from_rgb(255, 150, 60);
+                plot_outline(
+                    plot,
+                    "D_a0 (zero velocity)",
+                    Outline::new(&p0, tool, scale, tol),
+                    Color32::from_rgba_unmultiplied(80, 160, 255, 40),
+                    Stroke::new(1.5, blue),
                 );
                 if !pv.is_empty() {
-                    plot.polygon(
-                        Polygon::new(
-                            "D_av (max velocity)",
-                            PlotPoints::from(closed(&pv, tool, scale)),
-                        )
-                        .fill_color(Color32::from_rgba_unmultiplied(255, 150, 60, 40))
-                        .stroke(Stroke::new(1.5, Color32::from_rgb(255, 150, 60))),
+                    plot_outline(
+                        plot,
+                        "D_av (max velocity)",
+                        Outline::new(&pv, tool, scale, tol),
+                        Color32::from_rgba_unmultiplied(255, 150, 60, 40),
+                        Stroke::new(1.5, orange),
                     );
                 }
-                plot.line(
-                    Line::new(
-                        "gravity-biased (Fig. 3)",
-                        PlotPoints::from(closed(&pg, tool, scale)),
-                    )
-                    .style(LineStyle::dashed_loose())
-                    .color(Color32::LIGHT_GRAY),
-                );
+                let biased = Outline::new(&pg, tool, scale, tol).closed_line();
+                if biased.len() > 1 {
+                    plot.line(
+                        Line::new("gravity-biased (Fig. 3)", PlotPoints::from(biased))
+                            .style(LineStyle::dashed_loose())
+                            .color(Color32::LIGHT_GRAY),
+                    );
+                }
                 let r0 = a.iso_accel_zero.radius * scale;
                 let rv = a.iso_accel_max_speed.radius * scale;
-                plot.line(
-                    Line::new("r0 circle", PlotPoints::from(circle(tool, r0, 64)))
-                        .color(Color32::from_rgb(80, 160, 255)),
-                );
-                plot.line(
-                    Line::new("rv circle", PlotPoints::from(circle(tool, rv, 64)))
-                        .color(Color32::from_rgb(255, 150, 60)),
-                );
+                plot_circle(plot, "r0 circle", tool, r0, 64, tol, blue);
+                plot_circle(plot, "rv circle", tool, rv, 64, tol, orange);
                 let u = &a.iso_accel_zero.direction;
-                plot.line(
-                    Line::new(
-                        "touching direction",
-                        PlotPoints::from(vec![tool, [tool[0] + r0 * u[0], tool[1] + r0 * u[1]]]),
-                    )
-                    .color(Color32::from_rgb(230, 150, 0)),
-                );
+                if r0 > tol {
+                    plot.line(
+                        Line::new(
+                            "touching direction",
+                            PlotPoints::from(vec![
+                                tool,
+                                [tool[0] + r0 * u[0], tool[1] + r0 * u[1]],
+                            ]),
+                        )
+                        .color(Color32::from_rgb(230, 150, 0)),
+                    );
+                }
             });
         if resp.response.dragged() {
             if let Some(pos) = resp.response.interact_pointer_pos() {
@@ -210,17 +210,18 @@ impl ExplorerApp {
             .include_y(reach * 1.1)
             .height(ui.available_height().min(420.0))
             .show(ui, |plot| {
+                let tol = 1e-4 * reach;
                 for c in cells {
                     let t = c.tool;
-                    plot.polygon(
-                        Polygon::new("D_a0", PlotPoints::from(closed(&c.polytope, t, scale)))
-                            .fill_color(Color32::from_rgba_unmultiplied(80, 160, 255, 30))
-                            .stroke(Stroke::new(1.0, Color32::from_rgb(80, 160, 255))),
+                    plot_outline(
+                        plot,
+                        "D_a0",
+                        Outline::new(&c.polytope, t, scale, tol),
+                        Color32::from_rgba_unmultiplied(80, 160, 255, 30),
+                        Stroke::new(1.0, Color32::from_rgb(80, 160, 255)),
                     );
-                    plot.line(
-                        Line::new("r0", PlotPoints::from(circle(t, c.radius * scale, 24)))
-                            .color(Color32::from_rgb(230, 150, 0)),
-                    );
+                    let orange = Color32::from_rgb(230, 150, 0);
+                    plot_circle(plot, "r0", t, c.radius * scale, 24, tol, orange);
                 }
             });
     }
