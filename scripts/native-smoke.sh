@@ -27,18 +27,28 @@ DISPLAY="$display" import -window root "$out"
 colours=$(convert "$out" -colors 16 -format '%k' info:)
 echo "native smoke: screenshot $out with $colours colours"
 [ "$colours" -gt 4 ] || { echo "native window looks blank"; exit 1; }
-gravity() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["design"]["gravity"])' "$snapshot"; }
-before=$(gravity)
+field() { python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); print(s["design"]["gravity"] if sys.argv[2]=="gravity" else s[sys.argv[2]])' "$snapshot" "$1"; }
+before=$(field gravity)
+frames_before=$(field frames_measured)
+updates_before=$(field updates)
 # The gravity slider's handle sits at (57, 77) in a 1440 × 900 window.
 DISPLAY="$display" xdotool mousemove 57 77 mousedown 1
 for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((57 + k)) 77; sleep 0.03; done
 DISPLAY="$display" xdotool mouseup 1
 sleep 1.5
-after=$(gravity)
-python3 - "$snapshot" <<'PY'
+after=$(field gravity)
+# The frames of the drag: those measured after the press (the history keeps the last 120).
+python3 - "$snapshot" "$frames_before" "$updates_before" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
-print(f"native smoke: frame CPU mean {s['frame_cpu_ms_mean']:.1f} ms, worst {s['frame_cpu_ms_worst']:.1f} ms over the last frames; app update {s['ui_ms']:.1f} ms")
+def stats(history, total, before):
+    xs = history[max(0, len(history) - (total - before)):]
+    xs_sorted = sorted(xs)
+    p95 = xs_sorted[min(len(xs) - 1, int(0.95 * len(xs)))]
+    return f"{len(xs)} frames: mean {sum(xs) / len(xs):.1f} ms, 95th percentile {p95:.1f} ms, worst {max(xs):.1f} ms"
+print("native smoke, drag with a 128x128 heatmap: frame CPU",
+      stats(s["frame_cpu_ms_history"], s["frames_measured"], int(sys.argv[2])))
+print("native smoke, drag: app update", stats(s["ui_ms_history"], s["updates"], int(sys.argv[3])))
 PY
 echo "native smoke: gravity $before -> $after m/s^2 after the drag"
 [ "$before" != "$after" ] || { echo "the drag did not change the design"; exit 1; }

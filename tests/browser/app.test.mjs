@@ -64,29 +64,37 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     assert.ok(colours(shot) > 4, 'the canvas is not blank');
 
     // Drag the gravity slider's handle to the right: the design must change.
-    const updates = [];
-    const cpu = [];
+    const before = await state(page);
     const presented = [];
     const start = { x: 57, y: 77 };
     await page.mouse.move(start.x, start.y);
     await page.mouse.down();
-    for (let k = 1; k <= 20; k++) {
+    for (let k = 1; k <= 30; k++) {
       await page.mouse.move(start.x + 2 * k, start.y);
       // From the move to the second animation frame after it: the frame that shows it.
       presented.push(await page.evaluate(() => new Promise((done) => {
         const t0 = performance.now();
         requestAnimationFrame(() => requestAnimationFrame(() => done(performance.now() - t0)));
       })));
-      const s = await state(page);
-      updates.push(s.ui_ms);
-      if (s.frame_cpu_ms != null) cpu.push(s.frame_cpu_ms);
     }
     await page.mouse.up();
+    const during = await state(page);
     await page.waitForTimeout(500);
     const after = await state(page);
     assert.notEqual(after.design.gravity, first.design.gravity, 'a drag on the canvas changed the design');
-    const stats = (xs) => `mean ${(xs.reduce((a, b) => a + b, 0) / xs.length).toFixed(1)} ms, worst ${Math.max(...xs).toFixed(1)} ms`;
-    console.log(`browser, 20 drag frames, 128x128 heatmap: app update ${stats(updates)}; frame CPU ${stats(cpu)}; move-to-second-rAF ${stats(presented)}`);
+    // The frames of the drag: those measured after the press (the history keeps 120).
+    const since = (history, total, from) => history.slice(Math.max(0, history.length - (total - from)));
+    const cpu = since(during.frame_cpu_ms_history, during.frames_measured, before.frames_measured);
+    const updates = since(during.ui_ms_history, during.updates, before.updates);
+    assert.ok(cpu.length > 0 && updates.length > 0, 'frames were measured during the drag');
+    const stats = (xs) => {
+      const sorted = [...xs].sort((a, b) => a - b);
+      const p95 = sorted[Math.min(xs.length - 1, Math.floor(0.95 * xs.length))];
+      return `${xs.length} frames: mean ${(xs.reduce((a, b) => a + b, 0) / xs.length).toFixed(1)} ms, 95th percentile ${p95.toFixed(1)} ms, worst ${sorted[xs.length - 1].toFixed(1)} ms`;
+    };
+    console.log(`browser, drag with a 128x128 heatmap: frame CPU ${stats(cpu)}`);
+    console.log(`browser, drag: app update ${stats(updates)}`);
+    console.log(`browser, drag: move to the second animation frame (on screen, SwiftShader) ${stats(presented)}`);
 
     // Run the optimizer from the page: it must converge without freezing the UI.
     await page.mouse.click(1107, 462);

@@ -6,7 +6,7 @@ mod draw;
 mod side_panels;
 mod views;
 
-use draw::{circle, closed, colormap, fmt, pct, planar};
+use draw::{colormap, fmt, pct, planar, plot_circle, plot_outline, Outline};
 
 use std::collections::VecDeque;
 
@@ -210,8 +210,14 @@ pub struct ExplorerApp {
     file_path: String,
     run: Option<OptimizeRun>,
     settings: OptimizeSettings,
-    /// CPU time of recent whole frames (ms).
+    /// CPU time of the last [`HISTORY`] whole frames (ms).
     frame_ms: VecDeque<f32>,
+    /// The last frame CPU time read from eframe (s), and how many were read.
+    last_cpu: Option<f32>,
+    frames_measured: u64,
+    /// This app's update time of the last [`HISTORY`] frames (ms), and how many updates ran.
+    ui_ms_history: VecDeque<f32>,
+    updates: u64,
     /// Time of this app's own update in the last frame (ms).
     ui_ms: f32,
     /// Where to write [`ExplorerApp::snapshot`] after each frame (native smoke test).
@@ -265,6 +271,10 @@ impl ExplorerApp {
                 free_torques: true,
             },
             frame_ms: VecDeque::new(),
+            last_cpu: None,
+            frames_measured: 0,
+            ui_ms_history: VecDeque::new(),
+            updates: 0,
             ui_ms: 0.0,
             snapshot_path: None,
         };
@@ -279,6 +289,7 @@ impl ExplorerApp {
             .storage
             .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
             .unwrap_or_default();
+        apply_style(&cc.egui_ctx);
         #[allow(unused_mut)]
         let mut app = Self::with_state(state);
         #[cfg(target_arch = "wasm32")]
@@ -423,6 +434,12 @@ impl ExplorerApp {
                 .then(|| self.frame_ms.iter().sum::<f32>() / self.frame_ms.len() as f32),
             "frame_cpu_ms_worst": self.frame_ms.iter().copied().reduce(f32::max),
             "ui_ms": self.ui_ms,
+            // For scripted measurements: the last HISTORY values and how many there were
+            // in all, so a script can pick out the frames of a gesture.
+            "frames_measured": self.frames_measured,
+            "frame_cpu_ms_history": self.frame_ms,
+            "updates": self.updates,
+            "ui_ms_history": self.ui_ms_history,
             "optimizer": self.run.as_ref().map(|r| serde_json::json!({
                 "running": r.optimizer.is_some(),
                 "done": r.report.is_some(),
@@ -619,6 +636,37 @@ impl ExplorerApp {
     }
 }
 
+/// egui's look with square corners. A rounded widget is tessellated into about 80
+/// triangles, a square one into about 10, and triangles are what a software rasteriser
+/// (headless Chromium's SwiftShader, Mesa's llvmpipe) spends its frame on: this halves
+/// the explorer's triangle count.
+pub fn apply_style(ctx: &egui::Context) {
+    ctx.all_styles_mut(|style| {
+        let v = &mut style.visuals;
+        for w in [
+            &mut v.widgets.noninteractive,
+            &mut v.widgets.inactive,
+            &mut v.widgets.hovered,
+            &mut v.widgets.active,
+            &mut v.widgets.open,
+        ] {
+            w.corner_radius = egui::CornerRadius::ZERO;
+        }
+        v.window_corner_radius = egui::CornerRadius::ZERO;
+        v.menu_corner_radius = egui::CornerRadius::ZERO;
+    });
+}
+
+/// How many recent frames the frame-time overlay and the snapshot keep.
+const HISTORY: usize = 120;
+
+fn push_bounded(history: &mut VecDeque<f32>, value: f32) {
+    if history.len() == HISTORY {
+        history.pop_front();
+    }
+    history.push_back(value);
+}
+
 fn unreachable_arm() -> Arm {
     // Only reached if the built-in preset were invalid, which the core's tests rule out.
     let d = Design {
@@ -647,12 +695,15 @@ impl eframe::App for ExplorerApp {
         let t0 = Instant::now();
         let ctx = ui.ctx().clone();
         self.pointer_down = ctx.input(|i| i.pointer.any_down());
-        // eframe's CPU time of the previous frame: update, tessellation and painting.
+        // eframe's CPU time of the previous frame: update, tessellation and painting. The
+        // browser reports it only for frames painted from an animation frame, so a value
+        // seen again is the same frame's.
         if let Some(cpu) = frame.info().cpu_usage {
-            self.frame_ms.push_back(cpu * 1000.0);
-        }
-        if self.frame_ms.len() > 120 {
-            self.frame_ms.pop_front();
+            if self.last_cpu != Some(cpu) {
+                self.last_cpu = Some(cpu);
+                self.frames_measured += 1;
+                push_bounded(&mut self.frame_ms, cpu * 1000.0);
+            }
         }
         // Files dropped on the window (native; the browser uses the Upload button).
         #[cfg(not(target_arch = "wasm32"))]
@@ -673,7 +724,13 @@ impl eframe::App for ExplorerApp {
             }
         }
         self.drive_optimizer();
+        // The panels draw no background of their own: the canvas is cleared to the panel
+        // colour (`clear_color`), which saves the software rasteriser a whole screen of fill
+        // per frame.
+        let side = egui::Frame::side_top_panel(ui.style()).fill(Color32::TRANSPARENT);
+        let central = egui::Frame::central_panel(ui.style()).fill(Color32::TRANSPARENT);
         egui::Panel::right("summary")
+            .frame(side)
             .resizable(true)
             .default_size(360.0)
             .show(ui, |ui| {
@@ -691,6 +748,7 @@ impl eframe::App for ExplorerApp {
             });
         let mut action = design_panel::DesignAction::None;
         egui::Panel::left("design")
+            .frame(side)
             .resizable(true)
             .default_size(330.0)
             .show(ui, |ui| {
@@ -703,7 +761,7 @@ impl eframe::App for ExplorerApp {
                 });
             });
         self.apply_design_action(action);
-        egui::CentralPanel::default().show(ui, |ui| {
+        egui::CentralPanel::default().frame(central).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 // Two columns of a fixed width each: a plot's own bounds never widen them.
                 let column = (ui.available_width() - ui.spacing().item_spacing.x) / 2.0;
@@ -725,6 +783,8 @@ impl eframe::App for ExplorerApp {
         });
         self.frame_time_ui(&ctx);
         self.ui_ms = t0.elapsed().as_secs_f32() * 1000.0;
+        self.updates += 1;
+        push_bounded(&mut self.ui_ms_history, self.ui_ms);
         if let Some(run) = self.run.as_mut().filter(|r| r.optimizer.is_some()) {
             run.worst_ui_ms = run.worst_ui_ms.max(self.ui_ms);
         }
@@ -741,6 +801,10 @@ impl eframe::App for ExplorerApp {
         {
             ctx.request_repaint();
         }
+    }
+
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

@@ -5,7 +5,7 @@ mod app;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
-pub use app::{ExplorerApp, Metric, State};
+pub use app::{apply_style, ExplorerApp, Metric, State};
 
 use std::cell::RefCell;
 
