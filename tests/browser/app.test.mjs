@@ -31,15 +31,17 @@ function colours(png) {
   return Number(execFileSync('convert', [png, '-colors', '16', '-format', '%k', 'info:']).toString());
 }
 
+const launchOptions = {
+  executablePath: '/usr/bin/chromium',
+  headless: true,
+  args: ['--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
+    '--disable-component-update', '--disable-sync', '--use-gl=angle', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+};
+
 test('the explorer loads a design from the URL, renders it and follows a drag', async () => {
   const server = await serve();
   const port = server.address().port;
-  const browser = await chromium.launch({
-    executablePath: '/usr/bin/chromium',
-    headless: true,
-    args: ['--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
-      '--disable-component-update', '--disable-sync', '--use-gl=angle', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-  });
+  const browser = await chromium.launch(launchOptions);
   try {
     const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
     const errors = [];
@@ -107,6 +109,55 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     assert.ok(opt.mean_iso_accel_zero_after > after.mean_iso_accel_zero, 'and improved ā0');
     console.log(`browser optimizer: ${opt.iterations} iterations, slowest update ${opt.worst_ui_ms.toFixed(1)} ms`);
     assert.deepEqual(errors, [], 'no console errors');
+  } finally {
+    await browser.close();
+    server.close();
+  }
+});
+
+// What this machine's headless Chromium can present at all: a page with no egui in it that
+// clears a 1440 × 900 WebGL2 canvas (no MSAA, as the explorer's) and draws as many
+// triangles per frame as the explorer does (about 14 000). The figures are the floor under
+// the explorer's on-screen frame time here; they are printed, not asserted.
+test('baseline: a bare WebGL2 page in the same browser', async () => {
+  const html = `<html><body style="margin:0"><canvas id=c width=1440 height=900></canvas><script>
+const g = document.getElementById('c').getContext('webgl2', { antialias: false });
+window.frames = (n, triangles) => new Promise((done) => {
+  const sh = (type, src) => { const s = g.createShader(type); g.shaderSource(s, src); g.compileShader(s); return s; };
+  const p = g.createProgram();
+  g.attachShader(p, sh(g.VERTEX_SHADER, '#version 300 es\\nin vec2 v; void main() { gl_Position = vec4(v, 0, 1); }'));
+  g.attachShader(p, sh(g.FRAGMENT_SHADER, '#version 300 es\\nprecision mediump float; out vec4 o; void main() { o = vec4(0.3, 0.6, 1, 0.5); }'));
+  g.linkProgram(p); g.useProgram(p);
+  const xy = new Float32Array(6 * triangles);
+  for (let i = 0; i < triangles; i++) {
+    const x = (i % 120) / 60 - 1, y = Math.floor(i / 120) / 60 - 1;
+    xy.set([x, y, x + 0.01, y, x, y + 0.01], 6 * i);
+  }
+  g.bindBuffer(g.ARRAY_BUFFER, g.createBuffer()); g.bufferData(g.ARRAY_BUFFER, xy, g.STREAM_DRAW);
+  g.enableVertexAttribArray(0); g.vertexAttribPointer(0, 2, g.FLOAT, false, 0, 0);
+  g.enable(g.BLEND); g.blendFunc(g.ONE, g.ONE_MINUS_SRC_ALPHA);
+  const t = [];
+  const frame = (now) => {
+    t.push(now);
+    g.clearColor(t.length % 2, 0, 0, 1); g.clear(g.COLOR_BUFFER_BIT);
+    if (triangles > 0) g.drawArrays(g.TRIANGLES, 0, 3 * triangles);
+    if (t.length < n) requestAnimationFrame(frame); else done(t.slice(1).map((x, i) => x - t[i]));
+  };
+  requestAnimationFrame(frame);
+});
+</script></body></html>`;
+  const server = http.createServer((req, res) => { res.writeHead(200, { 'content-type': 'text/html' }); res.end(html); });
+  await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
+  const browser = await chromium.launch(launchOptions);
+  try {
+    const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+    await page.goto(`http://127.0.0.1:${server.address().port}/`);
+    assert.ok(await page.evaluate(() => document.getElementById('c').getContext('webgl2') !== null), 'WebGL2 is available');
+    for (const triangles of [0, 14000]) {
+      const xs = (await page.evaluate((n) => window.frames(40, n), triangles)).sort((a, b) => a - b);
+      assert.equal(xs.length, 39, 'the page presented its frames');
+      console.log(`baseline WebGL2 page, clear + ${triangles} triangles: frame interval median ${xs[19].toFixed(1)} ms, worst ${xs[38].toFixed(1)} ms`);
+    }
   } finally {
     await browser.close();
     server.close();

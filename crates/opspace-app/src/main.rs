@@ -57,10 +57,22 @@ fn main() {
         else {
             return;
         };
+        // egui anti-aliases its own geometry (feathering): the browser's default 4× MSAA
+        // framebuffer would only multiply the rasteriser's work and add a resolve per frame.
+        // eframe asks the canvas for "webgl2" without attributes and gets this context.
+        let attributes = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(&attributes, &"antialias".into(), &false.into());
+        let _ = canvas.get_context_with_context_options("webgl2", &attributes);
+        let options = eframe::WebOptions {
+            // Dithering hides banding in smooth gradients; the explorer has none worth it
+            // and the rasteriser pays for it on every pixel.
+            dithering: false,
+            ..eframe::WebOptions::default()
+        };
         let start = eframe::WebRunner::new()
             .start(
                 canvas,
-                eframe::WebOptions::default(),
+                options,
                 Box::new(|cc| Ok(Box::new(opspace_app::ExplorerApp::new(cc)))),
             )
             .await;

@@ -23,6 +23,14 @@ impl ExplorerApp {
             "Polytopes at the tool: 1 m on the plot = {:.1} m/s²; drag the tool to move the arm",
             1.0 / scale
         ));
+        // Colours that read on both themes (the browser follows the system's light theme).
+        let dark = ui.visuals().dark_mode;
+        let joint_colour = if dark { Color32::WHITE } else { Color32::BLACK };
+        let biased_colour = if dark {
+            Color32::LIGHT_GRAY
+        } else {
+            Color32::DARK_GRAY
+        };
         let resp = Plot::new("arm")
             .width(ui.available_width())
             .data_aspect(1.0)
@@ -45,7 +53,7 @@ impl ExplorerApp {
                 plot.points(
                     Points::new("joints", PlotPoints::from(pts))
                         .radius(4.0)
-                        .color(Color32::WHITE),
+                        .color(joint_colour),
                 );
                 let tol = 1e-4 * reach;
                 let blue = Color32::from_rgb(80, 160, 255);
@@ -71,7 +79,7 @@ impl ExplorerApp {
                     plot.line(
                         Line::new("gravity-biased (Fig. 3)", PlotPoints::from(biased))
                             .style(LineStyle::dashed_loose())
-                            .color(Color32::LIGHT_GRAY),
+                            .color(biased_colour),
                     );
                 }
                 let r0 = a.iso_accel_zero.radius * scale;
@@ -221,7 +229,7 @@ impl ExplorerApp {
                         Stroke::new(1.0, Color32::from_rgb(80, 160, 255)),
                     );
                     let orange = Color32::from_rgb(230, 150, 0);
-                    plot_circle(plot, "r0", t, c.radius * scale, 24, tol, orange);
+                    plot_circle(plot, "r0", t, c.radius * scale, 16, tol, orange);
                 }
             });
     }
