@@ -49,6 +49,8 @@ def stats(history, total, before):
 print("native smoke, drag with a 128x128 heatmap: frame CPU",
       stats(s["frame_cpu_ms_history"], s["frames_measured"], int(sys.argv[2])))
 print("native smoke, drag: app update", stats(s["ui_ms_history"], s["updates"], int(sys.argv[3])))
+print("native smoke, drag: of which the core's computations",
+      stats(s["compute_ms_history"], s["updates"], int(sys.argv[3])))
 PY
 echo "native smoke: gravity $before -> $after m/s^2 after the drag"
 [ "$before" != "$after" ] || { echo "the drag did not change the design"; exit 1; }

@@ -88,6 +88,7 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     const since = (history, total, from) => history.slice(Math.max(0, history.length - (total - from)));
     const cpu = since(during.frame_cpu_ms_history, during.frames_measured, before.frames_measured);
     const updates = since(during.ui_ms_history, during.updates, before.updates);
+    const compute = since(during.compute_ms_history, during.updates, before.updates);
     assert.ok(cpu.length > 0 && updates.length > 0, 'frames were measured during the drag');
     const stats = (xs) => {
       const sorted = [...xs].sort((a, b) => a - b);
@@ -96,6 +97,7 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     };
     console.log(`browser, drag with a 128x128 heatmap: frame CPU ${stats(cpu)}`);
     console.log(`browser, drag: app update ${stats(updates)}`);
+    console.log(`browser, drag: of which the core's computations ${stats(compute)}`);
     console.log(`browser, drag: move to the second animation frame (on screen, SwiftShader) ${stats(presented)}`);
 
     // Run the optimizer from the page: it must converge without freezing the UI.

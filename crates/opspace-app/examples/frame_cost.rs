@@ -32,11 +32,15 @@ fn main() {
         modifiers: egui::Modifiers::NONE,
     });
     h.step();
-    let frames = 60;
+    let frames: usize = std::env::var("FRAMES")
+        .ok()
+        .and_then(|f| f.parse().ok())
+        .unwrap_or(60);
     let (mut run, mut tess) = (Vec::new(), Vec::new());
     let (mut vertices, mut indices, mut meshes, mut fill) = (0, 0, 0, 0.0);
     let mut last = h.state().design().gravity;
     let mut changes = 0;
+    let (mut run_changed, mut run_same) = (Vec::new(), Vec::new());
     for k in 1..=frames {
         h.event(Event::PointerMoved(Pos2::new(
             start.x + (k % 30) as f32,
@@ -45,7 +49,13 @@ fn main() {
         let t0 = Instant::now();
         h.step();
         run.push(t0.elapsed().as_secs_f64() * 1e3);
-        changes += usize::from(h.state().design().gravity != last);
+        let changed = h.state().design().gravity != last;
+        changes += usize::from(changed);
+        if changed {
+            run_changed.push(*run.last().unwrap());
+        } else {
+            run_same.push(*run.last().unwrap());
+        }
         last = h.state().design().gravity;
         let shapes = h.output().shapes.clone();
         let ppp = h.output().pixels_per_point;
@@ -74,6 +84,11 @@ fn main() {
         "{frames} drag frames ({changes} changed the design): run {}; tessellate {}",
         stats(&run),
         stats(&tess)
+    );
+    println!(
+        "run when the design changed: {}; when it did not: {}",
+        stats(&run_changed),
+        stats(&run_same)
     );
     println!(
         "last frame: {meshes} meshes, {vertices} vertices, {indices} indices, \

@@ -6,7 +6,7 @@ mod draw;
 mod side_panels;
 mod views;
 
-use draw::{colormap, fmt, pct, planar, plot_circle, plot_outline, Outline};
+use draw::{colormap, colour_ramp, fmt, pct, planar, plot_circle, plot_outline, Outline};
 
 use std::collections::VecDeque;
 
@@ -195,6 +195,8 @@ pub struct ExplorerApp {
     analysis: Option<Analysis>,
     summaries: Option<Summaries>,
     heatmap: Option<Heatmap>,
+    /// The heatmap's metric per cell, reused from frame to frame.
+    heatmap_values: Vec<f64>,
     /// The workspace view's analyses, for the design and elbow (or base q) they were made for.
     workspace: Option<(WorkspaceKey, Vec<WorkspaceCell>)>,
     undo: Vec<Design>,
@@ -218,6 +220,10 @@ pub struct ExplorerApp {
     /// This app's update time of the last [`HISTORY`] frames (ms), and how many updates ran.
     ui_ms_history: VecDeque<f32>,
     updates: u64,
+    /// Of this frame's update, the time in the core's computations (heatmap, summary,
+    /// workspace view; ms), and its history.
+    compute_ms: f32,
+    compute_ms_history: VecDeque<f32>,
     /// Time of this app's own update in the last frame (ms).
     ui_ms: f32,
     /// Where to write [`ExplorerApp::snapshot`] after each frame (native smoke test).
@@ -253,6 +259,7 @@ impl ExplorerApp {
             analysis: None,
             summaries: None,
             heatmap: None,
+            heatmap_values: Vec::new(),
             workspace: None,
             undo: Vec::new(),
             redo: Vec::new(),
@@ -275,6 +282,8 @@ impl ExplorerApp {
             frames_measured: 0,
             ui_ms_history: VecDeque::new(),
             updates: 0,
+            compute_ms: 0.0,
+            compute_ms_history: VecDeque::new(),
             ui_ms: 0.0,
             snapshot_path: None,
         };
@@ -440,6 +449,7 @@ impl ExplorerApp {
             "frame_cpu_ms_history": self.frame_ms,
             "updates": self.updates,
             "ui_ms_history": self.ui_ms_history,
+            "compute_ms_history": self.compute_ms_history,
             "optimizer": self.run.as_ref().map(|r| serde_json::json!({
                 "running": r.optimizer.is_some(),
                 "done": r.report.is_some(),
@@ -547,36 +557,49 @@ impl ExplorerApp {
             return;
         }
         self.heatmap = previous;
-        let values: Vec<Option<f64>> = m
-            .samples
-            .iter()
-            .map(|s| {
-                s.map(|s| self.state.metric.of(&s))
-                    .filter(|v| v.is_finite())
-            })
-            .collect();
-        let (lo, hi) = values
-            .iter()
-            .flatten()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                (a.min(v), b.max(v))
-            });
+        // One pass over the samples (80 bytes each) into a reused vector of the metric
+        // (NaN where there is none) with its range, then the colours from that vector (a
+        // 256-entry ramp, as the legend's).
+        let metric = self.state.metric;
+        let values = &mut self.heatmap_values;
+        values.clear();
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        values.extend(m.samples.iter().map(|s| {
+            match s.as_ref().map(|s| metric.of(s)).filter(|v| v.is_finite()) {
+                Some(v) => {
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                    v
+                }
+                None => f64::NAN,
+            }
+        }));
         let (lo, hi) = if lo.is_finite() {
             (lo, hi.max(lo + 1e-12))
         } else {
             (0.0, 1.0)
         };
         let (nx, ny) = (m.x.len(), m.y.len());
+        let ramp = colour_ramp();
+        let to_index = 255.0 / (hi - lo);
         let mut image = ColorImage::filled([nx, ny], Color32::TRANSPARENT);
-        for iy in 0..ny {
-            for ix in 0..nx {
-                if let Some(v) = values[iy * nx + ix] {
-                    // Row 0 of the image is the top, the largest y.
-                    image.pixels[(ny - 1 - iy) * nx + ix] = colormap((v - lo) / (hi - lo));
+        for (iy, row) in values.chunks_exact(nx).enumerate().take(ny) {
+            // Row 0 of the image is the top, the largest y.
+            let out = &mut image.pixels[(ny - 1 - iy) * nx..(ny - iy) * nx];
+            for (pixel, &v) in out.iter_mut().zip(row) {
+                if !v.is_nan() {
+                    // In [0, 255] by the range above; `as` saturates.
+                    *pixel = ramp[((v - lo) * to_index).round() as usize & 255];
                 }
             }
         }
         let texture = match self.heatmap.take().and_then(|h| h.texture) {
+            // Same size: overwrite the texels in place (glTexSubImage2D) rather than
+            // reallocate the texture every frame of a drag.
+            Some(mut t) if t.size() == [nx, ny] => {
+                t.set_partial([0, 0], image, TextureOptions::NEAREST);
+                t
+            }
             Some(mut t) => {
                 t.set(image, TextureOptions::NEAREST);
                 t
@@ -693,6 +716,7 @@ fn unreachable_arm() -> Arm {
 impl eframe::App for ExplorerApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let t0 = Instant::now();
+        self.compute_ms = 0.0;
         let ctx = ui.ctx().clone();
         self.pointer_down = ctx.input(|i| i.pointer.any_down());
         // eframe's CPU time of the previous frame: update, tessellation and painting. The
@@ -785,6 +809,7 @@ impl eframe::App for ExplorerApp {
         self.ui_ms = t0.elapsed().as_secs_f32() * 1000.0;
         self.updates += 1;
         push_bounded(&mut self.ui_ms_history, self.ui_ms);
+        push_bounded(&mut self.compute_ms_history, self.compute_ms);
         if let Some(run) = self.run.as_mut().filter(|r| r.optimizer.is_some()) {
             run.worst_ui_ms = run.worst_ui_ms.max(self.ui_ms);
         }

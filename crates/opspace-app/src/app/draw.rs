@@ -18,6 +18,12 @@ pub(super) fn colormap(t: f64) -> Color32 {
     Color32::from_rgb(c(0), c(1), c(2))
 }
 
+/// [`colormap`] at 256 evenly spaced points, for colouring a heatmap's cells.
+pub(super) fn colour_ramp() -> &'static [Color32; 256] {
+    static RAMP: std::sync::OnceLock<[Color32; 256]> = std::sync::OnceLock::new();
+    RAMP.get_or_init(|| std::array::from_fn(|k| colormap(k as f64 / 255.0)))
+}
+
 /// A polytope as it is drawn. A singular configuration flattens the polytope to a
 /// segment (or a point); epaint turns the reversing or zero-length edges of such a
 /// polygon into NaN vertices, so it is drawn as the segment it is.

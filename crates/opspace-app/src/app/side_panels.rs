@@ -4,7 +4,9 @@ use super::*;
 
 impl ExplorerApp {
     pub(super) fn summary_ui(&mut self, ui: &mut egui::Ui) {
+        let t0 = Instant::now();
         self.ensure_summaries();
+        self.compute_ms += t0.elapsed().as_secs_f32() * 1000.0;
         let Some((own, reference)) = self.summaries.as_ref().map(|s| (s.own, s.reference)) else {
             return;
         };

@@ -161,6 +161,7 @@ impl ExplorerApp {
             },
         );
         if self.workspace.as_ref().is_none_or(|(k0, _)| k0 != &key) {
+            let t0 = Instant::now();
             let mut configs = Vec::new();
             for iy in 0..k {
                 for ix in 0..k {
@@ -197,6 +198,7 @@ impl ExplorerApp {
                 })
                 .collect();
             self.workspace = Some((key, cells));
+            self.compute_ms += t0.elapsed().as_secs_f32() * 1000.0;
         }
         let cells: &[WorkspaceCell] = self.workspace.as_ref().map_or(&[], |w| &w.1);
         let biggest = cells
@@ -267,7 +269,9 @@ impl ExplorerApp {
         // On its own row: a slider does not wrap, and an overflowing row would widen the
         // column (and every plot laid out after it) past the visible area.
         ui.add(egui::Slider::new(&mut self.state.resolution, 16..=256).text("cells per axis"));
+        let t0 = Instant::now();
         self.ensure_heatmap(ui.ctx());
+        self.compute_ms += t0.elapsed().as_secs_f32() * 1000.0;
         let Some(h) = &self.heatmap else {
             ui.label("no map for this selection");
             return;
