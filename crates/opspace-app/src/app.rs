@@ -6,7 +6,9 @@ mod draw;
 mod side_panels;
 mod views;
 
-use draw::{colormap, colour_ramp, fmt, pct, planar, plot_circle, plot_outline, Outline};
+use draw::{
+    colormap, colour_ramp, fmt, pct, planar, plot_circle, plot_outline, Outline, GRID_SPACING,
+};
 
 use std::collections::VecDeque;
 

@@ -118,18 +118,36 @@ pub(super) fn plot_outline(
     }
 }
 
-/// Adds a circle of radius `r` about `center` to a plot; a circle of radius at most `tol`
-/// (a singular or saturated configuration's r = 0) is drawn as a point.
+/// Grid lines closer than 24 points are left out (egui_plot's default starts at 8): a
+/// third of the grid's lines, each of which is triangles for the rasteriser.
+pub(super) const GRID_SPACING: egui::Rangef = egui::Rangef {
+    min: 24.0,
+    max: 300.0,
+};
+
+/// Segments for a circle of `radius_px` pixels whose chords stay within 0.25 px of the
+/// circle, from 8 to 64.
+pub(super) fn circle_segments(radius_px: f64) -> usize {
+    if !(radius_px.is_finite() && radius_px > 0.0) {
+        return 32;
+    }
+    let half_angle = (1.0 - (0.25 / radius_px).min(1.0)).acos();
+    ((std::f64::consts::PI / half_angle).ceil() as usize).clamp(8, 64)
+}
+
+/// Adds a circle of radius `r` about `center` to a plot, with as many segments as its
+/// size on screen needs; a circle of radius at most `tol` (a singular or saturated
+/// configuration's r = 0) is drawn as a point.
 pub(super) fn plot_circle(
     plot: &mut egui_plot::PlotUi<'_>,
     name: &str,
     center: [f64; 2],
     r: f64,
-    segments: usize,
     tol: f64,
     color: Color32,
 ) {
     if r.is_finite() && r > tol {
+        let segments = circle_segments(r * plot.transform().dpos_dvalue_x().abs());
         plot.line(Line::new(name, PlotPoints::from(circle(center, r, segments))).color(color));
     } else {
         plot.points(

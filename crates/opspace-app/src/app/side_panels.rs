@@ -212,6 +212,7 @@ impl ExplorerApp {
             .map(|(i, v)| [i as f64, *v])
             .collect();
         Plot::new("cost")
+            .grid_spacing(GRID_SPACING)
             .height(120.0)
             .x_axis_label("iteration")
             .show(ui, |plot| {

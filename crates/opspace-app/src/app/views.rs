@@ -32,6 +32,7 @@ impl ExplorerApp {
             Color32::DARK_GRAY
         };
         let resp = Plot::new("arm")
+            .grid_spacing(GRID_SPACING)
             .width(ui.available_width())
             .data_aspect(1.0)
             .allow_drag(false)
@@ -84,8 +85,8 @@ impl ExplorerApp {
                 }
                 let r0 = a.iso_accel_zero.radius * scale;
                 let rv = a.iso_accel_max_speed.radius * scale;
-                plot_circle(plot, "r0 circle", tool, r0, 64, tol, blue);
-                plot_circle(plot, "rv circle", tool, rv, 64, tol, orange);
+                plot_circle(plot, "r0 circle", tool, r0, tol, blue);
+                plot_circle(plot, "rv circle", tool, rv, tol, orange);
                 let u = &a.iso_accel_zero.direction;
                 if r0 > tol {
                     plot.line(
@@ -212,6 +213,7 @@ impl ExplorerApp {
             1.0 / scale
         ));
         Plot::new("workspace")
+            .grid_spacing(GRID_SPACING)
             .width(ui.available_width())
             .data_aspect(1.0)
             .include_x(-reach * 1.1)
@@ -231,7 +233,7 @@ impl ExplorerApp {
                         Stroke::new(1.0, Color32::from_rgb(80, 160, 255)),
                     );
                     let orange = Color32::from_rgb(230, 150, 0);
-                    plot_circle(plot, "r0", t, c.radius * scale, 16, tol, orange);
+                    plot_circle(plot, "r0", t, c.radius * scale, tol, orange);
                 }
             });
     }
@@ -316,6 +318,7 @@ impl ExplorerApp {
         };
         let texture = h.texture.as_ref().map(|t| t.id());
         let resp = Plot::new("heatmap")
+            .grid_spacing(GRID_SPACING)
             .width(ui.available_width())
             .data_aspect(1.0)
             .allow_drag(false)
