@@ -286,4 +286,22 @@ mod tests {
             4
         );
     }
+
+    #[test]
+    fn circles_get_the_segments_their_size_needs() {
+        for radius in [3.0, 10.0, 40.0, 150.0] {
+            let n = circle_segments(radius);
+            // The chord's distance from the arc, where the polygon is furthest inside.
+            let sagitta = |n: usize| radius * (1.0 - (std::f64::consts::PI / n as f64).cos());
+            assert!(
+                n == 8 || sagitta(n) <= 0.25 + 1e-12,
+                "{radius} px: {n} segments"
+            );
+            // And no more than that needs.
+            assert!(n == 8 || sagitta(n - 1) > 0.25, "{radius} px: {n} segments");
+        }
+        assert_eq!(circle_segments(10_000.0), 64);
+        assert_eq!(circle_segments(f64::NAN), 32);
+        assert_eq!(circle_segments(0.0), 32);
+    }
 }
