@@ -38,6 +38,24 @@ const launchOptions = {
     '--disable-component-update', '--disable-sync', '--use-gl=angle', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
 };
 
+// Chromium's GPU process (SwiftShader here) and its CPU time, from /proc (Linux).
+function gpuProcess() {
+  for (const pid of fs.readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
+    try {
+      const cmd = fs.readFileSync(`/proc/${pid}/cmdline`, 'utf8');
+      if (cmd.includes('chromium') && cmd.includes('--type=gpu-process')) return pid;
+    } catch { /* gone */ }
+  }
+  return null;
+}
+
+function cpuSeconds(pid) {
+  if (!pid) return NaN;
+  // Fields after the command name: utime and stime are the 12th and 13th.
+  const fields = fs.readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ');
+  return (Number(fields[11]) + Number(fields[12])) / 100;
+}
+
 test('the explorer loads a design from the URL, renders it and follows a drag', async () => {
   const server = await serve();
   const port = server.address().port;
@@ -67,6 +85,9 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
 
     // Drag the gravity slider's handle to the right: the design must change.
     const before = await state(page);
+    const gpu = gpuProcess();
+    const gpuBefore = cpuSeconds(gpu);
+    const dragStart = performance.now();
     const presented = [];
     const start = { x: 57, y: 77 };
     await page.mouse.move(start.x, start.y);
@@ -81,6 +102,7 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     }
     await page.mouse.up();
     const during = await state(page);
+    const gpuShare = (100 * (cpuSeconds(gpu) - gpuBefore)) / ((performance.now() - dragStart) / 1000);
     await page.waitForTimeout(500);
     const after = await state(page);
     assert.notEqual(after.design.gravity, first.design.gravity, 'a drag on the canvas changed the design');
@@ -99,6 +121,7 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     console.log(`browser, drag: app update ${stats(updates)}`);
     console.log(`browser, drag: of which the core's computations ${stats(compute)}`);
     console.log(`browser, drag: move to the second animation frame (on screen, SwiftShader) ${stats(presented)}`);
+    console.log(`browser, drag: the GPU process (SwiftShader) used ${gpuShare.toFixed(0)} % of one core (of 2 cores)`);
 
     // Run the optimizer from the page: it must converge without freezing the UI.
     await page.mouse.click(1107, 462);
@@ -117,33 +140,41 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
   }
 });
 
-// What this machine's headless Chromium can present at all: a page with no egui in it that
-// clears a 1440 × 900 WebGL2 canvas (no MSAA, as the explorer's) and draws as many
-// triangles per frame as the explorer does (about 14 000). The figures are the floor under
-// the explorer's on-screen frame time here; they are printed, not asserted.
-test('baseline: a bare WebGL2 page in the same browser', async () => {
+// What this machine's headless Chromium does to any page, without egui: a fixed amount of
+// script work per animation frame, timed (wall clock, as eframe times a frame) while the
+// page's WebGL2 canvas is idle and while it presents a frame every time (a clear and as
+// many triangles as the explorer draws, about 11 000), with the GPU process's share of
+// the machine's cores meanwhile. There is no GPU here: SwiftShader rasterises on the same
+// two cores as the page. The figures are printed, not asserted (timing depends on the
+// machine); the test asserts that the frames ran and the work was the same.
+test('baseline: fixed work per frame with and without WebGL presenting', async () => {
   const html = `<html><body style="margin:0"><canvas id=c width=1440 height=900></canvas><script>
 const g = document.getElementById('c').getContext('webgl2', { antialias: false });
-window.frames = (n, triangles) => new Promise((done) => {
-  const sh = (type, src) => { const s = g.createShader(type); g.shaderSource(s, src); g.compileShader(s); return s; };
-  const p = g.createProgram();
-  g.attachShader(p, sh(g.VERTEX_SHADER, '#version 300 es\\nin vec2 v; void main() { gl_Position = vec4(v, 0, 1); }'));
-  g.attachShader(p, sh(g.FRAGMENT_SHADER, '#version 300 es\\nprecision mediump float; out vec4 o; void main() { o = vec4(0.3, 0.6, 1, 0.5); }'));
-  g.linkProgram(p); g.useProgram(p);
-  const xy = new Float32Array(6 * triangles);
-  for (let i = 0; i < triangles; i++) {
-    const x = (i % 120) / 60 - 1, y = Math.floor(i / 120) / 60 - 1;
-    xy.set([x, y, x + 0.01, y, x, y + 0.01], 6 * i);
-  }
-  g.bindBuffer(g.ARRAY_BUFFER, g.createBuffer()); g.bufferData(g.ARRAY_BUFFER, xy, g.STREAM_DRAW);
-  g.enableVertexAttribArray(0); g.vertexAttribPointer(0, 2, g.FLOAT, false, 0, 0);
-  g.enable(g.BLEND); g.blendFunc(g.ONE, g.ONE_MINUS_SRC_ALPHA);
-  const t = [];
-  const frame = (now) => {
-    t.push(now);
-    g.clearColor(t.length % 2, 0, 0, 1); g.clear(g.COLOR_BUFFER_BIT);
-    if (triangles > 0) g.drawArrays(g.TRIANGLES, 0, 3 * triangles);
-    if (t.length < n) requestAnimationFrame(frame); else done(t.slice(1).map((x, i) => x - t[i]));
+const sh = (type, src) => { const s = g.createShader(type); g.shaderSource(s, src); g.compileShader(s); return s; };
+const p = g.createProgram();
+g.attachShader(p, sh(g.VERTEX_SHADER, '#version 300 es\\nin vec2 v; void main() { gl_Position = vec4(v, 0, 1); }'));
+g.attachShader(p, sh(g.FRAGMENT_SHADER, '#version 300 es\\nprecision mediump float; out vec4 o; void main() { o = vec4(0.3, 0.6, 1, 0.5); }'));
+g.linkProgram(p); g.useProgram(p);
+const triangles = 11000;
+const xy = new Float32Array(6 * triangles);
+for (let i = 0; i < triangles; i++) {
+  const x = (i % 120) / 60 - 1, y = Math.floor(i / 120) / 60 - 1;
+  xy.set([x, y, x + 0.01, y, x, y + 0.01], 6 * i);
+}
+g.bindBuffer(g.ARRAY_BUFFER, g.createBuffer()); g.bufferData(g.ARRAY_BUFFER, xy, g.STREAM_DRAW);
+g.enableVertexAttribArray(0); g.vertexAttribPointer(0, 2, g.FLOAT, false, 0, 0);
+g.enable(g.BLEND); g.blendFunc(g.ONE, g.ONE_MINUS_SRC_ALPHA);
+// A fixed, deterministic amount of work: the same loop count every frame.
+const spin = (n) => { let x = 0; for (let i = 0; i < n; i++) x = (x * 1.0000001 + i) % 1e9; return x; };
+window.frames = (n, loops, present) => new Promise((done) => {
+  const wall = []; let k = 0;
+  const frame = () => {
+    const t0 = performance.now(); spin(loops); wall.push(performance.now() - t0);
+    if (present) {
+      g.clearColor(k++ % 2, 0, 0, 1); g.clear(g.COLOR_BUFFER_BIT);
+      g.drawArrays(g.TRIANGLES, 0, 3 * triangles);
+    }
+    if (wall.length < n) requestAnimationFrame(frame); else done(wall);
   };
   requestAnimationFrame(frame);
 });
@@ -155,10 +186,18 @@ window.frames = (n, triangles) => new Promise((done) => {
     const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
     await page.goto(`http://127.0.0.1:${server.address().port}/`);
     assert.ok(await page.evaluate(() => document.getElementById('c').getContext('webgl2') !== null), 'WebGL2 is available');
-    for (const triangles of [0, 14000]) {
-      const xs = (await page.evaluate((n) => window.frames(40, n), triangles)).sort((a, b) => a - b);
-      assert.equal(xs.length, 39, 'the page presented its frames');
-      console.log(`baseline WebGL2 page, clear + ${triangles} triangles: frame interval median ${xs[19].toFixed(1)} ms, worst ${xs[38].toFixed(1)} ms`);
+    await page.evaluate(() => window.frames(60, 2e5, false)); // warm the JIT up
+    const gpu = gpuProcess();
+    for (const present of [false, true]) {
+      const before = cpuSeconds(gpu);
+      const t0 = performance.now();
+      const xs = (await page.evaluate(([p]) => window.frames(240, 2e5, p), [present])).sort((a, b) => a - b);
+      const share = gpu ? (100 * (cpuSeconds(gpu) - before)) / ((performance.now() - t0) / 1000) : NaN;
+      assert.equal(xs.length, 240, 'the page ran its frames');
+      const mean = xs.reduce((a, b) => a + b, 0) / xs.length;
+      console.log(`baseline, the same script work every frame, WebGL ${present ? 'presenting every frame' : 'idle'}: ` +
+        `mean ${mean.toFixed(1)} ms, 95th percentile ${xs[227].toFixed(1)} ms, worst ${xs[239].toFixed(1)} ms; ` +
+        `GPU process ${share.toFixed(0)} % of one core`);
     }
   } finally {
     await browser.close();

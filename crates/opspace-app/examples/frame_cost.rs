@@ -75,6 +75,16 @@ fn main() {
             })
             .sum();
     }
+    let t = Instant::now();
+    let mut bytes = 0;
+    for _ in 0..100 {
+        bytes += h.state().snapshot().len();
+    }
+    println!(
+        "snapshot: {:.3} ms each ({} bytes)",
+        t.elapsed().as_secs_f64() * 1e3 / 100.0,
+        bytes / 100
+    );
     let stats = |xs: &[f64]| {
         let mean = xs.iter().sum::<f64>() / xs.len() as f64;
         let worst = xs.iter().copied().fold(0.0, f64::max);
