@@ -17,4 +17,4 @@ pub use analysis::{analyze, Analysis, Sample};
 pub use design::{preset, Arm, Design, PRESET_NAMES};
 pub use error::DesignError;
 pub use nalgebra;
-pub use workspace::{map, summary, Map, MapRequest, Space, Summary};
+pub use workspace::{map, summary, CartesianSummary, Map, MapRequest, Space, Summary};

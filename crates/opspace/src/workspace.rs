@@ -407,6 +407,28 @@ fn inside_box(arm: &Arm, q: &[f64]) -> bool {
         .all(|(r, &v)| r.is_periodic() || (v >= r.min && v <= r.max))
 }
 
+/// The configuration that puts the tool at `p` with `elbow`, and its sample: `None` where
+/// `p` is out of reach or the configuration is outside the box.
+fn cartesian_cell(
+    arm: &Arm,
+    tl: &TwoLink,
+    l1: f64,
+    l2: f64,
+    p: [f64; 2],
+    elbow: Elbow,
+) -> Option<(Result<Sample, DesignError>, [f64; 2])> {
+    let sol = inverse_two_link_with_trig(l1, l2, p, elbow)?;
+    let q = sol.q;
+    inside_box(arm, &q).then(|| {
+        let col = tl.column(sol.c2_s2.0, sol.c2_s2.1);
+        let (c1, s1) = sol.c1_s1;
+        let sample = col
+            .check()
+            .map(|()| tl.sample(&col, c1, s1, edge_weight(arm, &q)));
+        (sample, q)
+    })
+}
+
 fn cartesian_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
     let (tl, l1, l2) = require_two_link(arm)?;
     let reach = l1 + l2;
@@ -415,18 +437,7 @@ fn cartesian_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
     let y = midpoints(-reach, reach, ny);
     let per_row = rows(ny, |iy| {
         x.iter()
-            .map(|&px| {
-                let sol = inverse_two_link_with_trig(l1, l2, [px, y[iy]], req.elbow)?;
-                let q = sol.q;
-                inside_box(arm, &q).then(|| {
-                    let col = tl.column(sol.c2_s2.0, sol.c2_s2.1);
-                    let (c1, s1) = sol.c1_s1;
-                    let sample = col
-                        .check()
-                        .map(|()| tl.sample(&col, c1, s1, edge_weight(arm, &q)));
-                    (sample, q)
-                })
-            })
+            .map(|&px| cartesian_cell(arm, &tl, l1, l2, [px, y[iy]], req.elbow))
             .collect::<Vec<_>>()
     });
     let mut samples = Vec::with_capacity(nx * ny);
@@ -467,25 +478,119 @@ pub struct Summary {
     pub samples: usize,
 }
 
+/// Running sums of [`summarize`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Sums {
+    n: usize,
+    r0: f64,
+    rv: f64,
+    cw: f64,
+    w: f64,
+}
+
+impl Sums {
+    fn add(&mut self, s: &Sample) {
+        self.n += 1;
+        self.r0 += s.iso_accel_zero;
+        self.rv += s.iso_accel_max_speed;
+        if s.weight > 0.0 {
+            self.cw += s.local_cost * s.weight;
+            self.w += s.weight;
+        }
+    }
+
+    fn summary(&self) -> Summary {
+        let count = self.n.max(1) as f64;
+        Summary {
+            mean_iso_accel_zero: self.r0 / count,
+            mean_iso_accel_max_speed: self.rv / count,
+            global_cost: (self.w > 0.0).then(|| self.cw / self.w),
+            samples: self.n,
+        }
+    }
+}
+
 /// Summarises samples: plain means of r0 and rv, w-weighted mean of C.
 #[must_use]
 pub fn summarize<'a>(samples: impl IntoIterator<Item = &'a Sample>) -> Summary {
-    let (mut n, mut r0, mut rv, mut cw, mut w) = (0usize, 0.0, 0.0, 0.0, 0.0);
+    let mut sums = Sums::default();
     for s in samples {
-        n += 1;
-        r0 += s.iso_accel_zero;
-        rv += s.iso_accel_max_speed;
-        if s.weight > 0.0 {
-            cw += s.local_cost * s.weight;
-            w += s.weight;
-        }
+        sums.add(s);
     }
-    let count = n.max(1) as f64;
-    Summary {
-        mean_iso_accel_zero: r0 / count,
-        mean_iso_accel_max_speed: rv / count,
-        global_cost: (w > 0.0).then(|| cw / w),
-        samples: n,
+    sums.summary()
+}
+
+/// [`summary`]`(arm, Space::Cartesian, resolution)` computed a few grid rows at a time, so
+/// that an interactive caller can spread it over frames. The cells, and the order their
+/// samples are summed in, are the same: the result is identical, bit for bit.
+#[derive(Debug, Clone)]
+pub struct CartesianSummary {
+    arm: Arm,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    /// Rows done: the positive elbow's `0..ny`, then the negative elbow's.
+    row: usize,
+    sums: Sums,
+}
+
+impl CartesianSummary {
+    /// Starts the summary of `arm` over a `resolution` Cartesian grid.
+    ///
+    /// # Errors
+    /// As [`summary`]: a two-link arm with an (x, y) task, a resolution in range.
+    pub fn new(arm: &Arm, resolution: [usize; 2]) -> Result<Self, DesignError> {
+        check_resolution(resolution)?;
+        let (_, l1, l2) = require_two_link(arm)?;
+        let reach = l1 + l2;
+        Ok(Self {
+            arm: arm.clone(),
+            x: midpoints(-reach, reach, resolution[0]),
+            y: midpoints(-reach, reach, resolution[1]),
+            row: 0,
+            sums: Sums::default(),
+        })
+    }
+
+    /// Computes up to `rows` more grid rows; returns whether the summary is complete.
+    ///
+    /// # Errors
+    /// As [`summary`].
+    pub fn advance(&mut self, rows: usize) -> Result<bool, DesignError> {
+        let (tl, l1, l2) = require_two_link(&self.arm)?;
+        let ny = self.y.len();
+        let end = self.row.saturating_add(rows).min(2 * ny);
+        for row in self.row..end {
+            let (elbow, py) = if row < ny {
+                (Elbow::Positive, self.y[row])
+            } else {
+                (Elbow::Negative, self.y[row - ny])
+            };
+            for &px in &self.x {
+                if let Some((sample, _)) = cartesian_cell(&self.arm, &tl, l1, l2, [px, py], elbow) {
+                    self.sums.add(&sample?);
+                }
+            }
+        }
+        self.row = end;
+        Ok(self.is_complete())
+    }
+
+    /// Whether every row is done.
+    #[must_use]
+    pub fn is_complete(&self) -> bool {
+        self.row == 2 * self.y.len()
+    }
+
+    /// The fraction of rows done, in [0, 1].
+    #[must_use]
+    pub fn progress(&self) -> f64 {
+        self.row as f64 / (2 * self.y.len()).max(1) as f64
+    }
+
+    /// The summary, once complete.
+    #[must_use]
+    pub fn summary(&self) -> Option<Summary> {
+        self.is_complete().then(|| self.sums.summary())
     }
 }
 
@@ -633,6 +738,41 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn cartesian_summary_in_steps_is_the_summary_bit_for_bit() {
+        for name in [
+            "khatib-burdick-1986-initial",
+            "khatib-burdick-1986-optimized",
+        ] {
+            let a = arm(name);
+            let whole = summary(&a, Space::Cartesian, [64, 48]).unwrap();
+            for rows in [1, 7, 48, 1000] {
+                let mut job = CartesianSummary::new(&a, [64, 48]).unwrap();
+                let mut steps = 0;
+                assert_eq!(job.summary(), None);
+                while !job.advance(rows).unwrap() {
+                    steps += 1;
+                    assert!(job.progress() < 1.0);
+                }
+                assert_eq!(
+                    steps,
+                    96_usize.div_ceil(rows) - 1,
+                    "{name}, {rows} rows a step"
+                );
+                assert_eq!(job.summary(), Some(whole), "{name}, {rows} rows a step");
+                assert_eq!(job.progress(), 1.0);
+                // Done is done: further steps change nothing.
+                assert!(job.advance(5).unwrap());
+                assert_eq!(job.summary(), Some(whole));
+            }
+        }
+        let mut three = crate::preset("planar-3r-orientation").unwrap();
+        three.task = crate::design::TaskSpec::default();
+        let three = Arm::try_new(&three).unwrap();
+        assert!(CartesianSummary::new(&three, [8, 8]).is_err());
+        assert!(CartesianSummary::new(&arm("khatib-burdick-1986-initial"), [0, 8]).is_err());
     }
 
     #[test]
