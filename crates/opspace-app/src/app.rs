@@ -129,25 +129,98 @@ struct Heatmap {
 /// The summary panel's figures and what they were computed for.
 struct Summaries {
     design: Design,
-    /// Computed by the quick quadrature during a drag.
-    live: bool,
-    own: Summary,
+    own: ShownSummary,
     reference_design: Option<Design>,
-    reference: Option<Summary>,
+    reference: Option<ShownSummary>,
 }
 
-/// The workspace summary the explorer shows: a 128² Cartesian grid for two-link arms
-/// (the README's reproduction sampling at a lower resolution), or while dragging its
-/// joint-grid quadrature; a 24² joint grid otherwise.
-fn workspace_summary(arm: &Arm, live: bool) -> Result<Summary, opspace::DesignError> {
-    if arm.dof() == 2 && !arm.has_orientation() {
-        if live {
-            opspace::workspace::cartesian_summary_by_joint_quadrature(arm, [96, 96])
+/// The explorer's grid for a two-link arm's summary: the README's reproduction sampling
+/// (a Cartesian grid, both elbows) at a lower resolution.
+const SUMMARY_GRID: [usize; 2] = [128, 128];
+
+/// Time per frame spent refining summaries (s): the rest of the frame stays the UI's.
+const REFINE_BUDGET: f64 = 0.0015;
+
+/// A workspace summary as the explorer shows it. Two links: at once the joint-grid
+/// quadrature of the Cartesian average (about 10× cheaper; averages within 0.2 %, the
+/// global cost within 8 %), then,
+/// unless a slider is held, the [`SUMMARY_GRID`] Cartesian summary, a few rows per frame
+/// within [`REFINE_BUDGET`], which replaces it when complete (so no frame pays the whole
+/// grid, 3.5 ms natively, more in the browser). Other arms: a 24² joint grid.
+struct ShownSummary {
+    value: Summary,
+    /// The value is the final one (not the quadrature's).
+    exact: bool,
+    refining: Option<opspace::CartesianSummary>,
+}
+
+impl ShownSummary {
+    fn new(arm: &Arm, refine: bool) -> Result<Self, opspace::DesignError> {
+        if arm.dof() == 2 && !arm.has_orientation() {
+            let mut shown = Self {
+                value: opspace::workspace::cartesian_summary_by_joint_quadrature(arm, [96, 96])?,
+                exact: false,
+                refining: None,
+            };
+            if refine {
+                shown.refine(arm);
+            }
+            Ok(shown)
         } else {
-            summary(arm, Space::Cartesian, [128, 128])
+            Ok(Self {
+                value: summary(arm, Space::Joint, [24, 24])?,
+                exact: true,
+                refining: None,
+            })
         }
-    } else {
-        summary(arm, Space::Joint, [24, 24])
+    }
+
+    /// Starts the Cartesian refinement, unless done or under way.
+    fn refine(&mut self, arm: &Arm) {
+        if !self.exact && self.refining.is_none() {
+            self.refining = opspace::CartesianSummary::new(arm, SUMMARY_GRID).ok();
+        }
+    }
+
+    /// Refines until `deadline` (s after `t0`); returns whether more remains.
+    fn advance(&mut self, t0: Instant, deadline: f64) -> bool {
+        let Some(job) = self.refining.as_mut() else {
+            return false;
+        };
+        loop {
+            match job.advance(4) {
+                Ok(true) => {
+                    if let Some(v) = job.summary() {
+                        self.value = v;
+                        self.exact = true;
+                    }
+                    self.refining = None;
+                    return false;
+                }
+                // The quadrature's figures stay; the grid failed where the quadrature did not.
+                Err(_) => {
+                    self.refining = None;
+                    return false;
+                }
+                Ok(false) if t0.elapsed().as_secs_f64() >= deadline => return true,
+                Ok(false) => {}
+            }
+        }
+    }
+
+    /// How the figures were computed: one line, always there, so that nothing below it
+    /// moves when the refinement completes.
+    fn note(&self, two_link: bool) -> String {
+        match (&self.refining, self.exact, two_link) {
+            (Some(job), _, _) => format!(
+                "joint-grid quadrature; {}² Cartesian grid {:.0} % done",
+                SUMMARY_GRID[0],
+                100.0 * job.progress()
+            ),
+            (None, false, _) => "joint-grid quadrature (a slider is held)".to_owned(),
+            (None, true, true) => format!("{}² Cartesian grid, both elbows", SUMMARY_GRID[0]),
+            (None, true, false) => "24² joint grid".to_owned(),
+        }
     }
 }
 
@@ -330,7 +403,7 @@ impl ExplorerApp {
     /// Workspace summary of the shown design (and of the reference, if pinned).
     #[must_use]
     pub fn summary(&self) -> Option<Summary> {
-        self.summaries.as_ref().map(|s| s.own)
+        self.summaries.as_ref().map(|s| s.own.value)
     }
 
     /// Replaces the design (an undoable step). Returns the error if it is rejected; the
@@ -466,46 +539,54 @@ impl ExplorerApp {
     }
 
     /// The workspace summaries of the shown design and of the pinned reference, each
-    /// recomputed only when its design changes. While a slider is dragged the two-link
-    /// figures come from the joint-grid quadrature of the same integral (about 10× cheaper,
-    /// averages within 0.01 %); the Cartesian grid replaces them when the drag ends.
-    fn ensure_summaries(&mut self) {
+    /// recomputed only when its design changes, and refined a little each frame (see
+    /// [`ShownSummary`]); the Cartesian refinement waits until no slider is held. Returns
+    /// whether refinement remains (the caller asks for another frame).
+    fn ensure_summaries(&mut self) -> bool {
         let live = self.editing || self.pointer_down;
-        let fresh = self
+        let reference_summary = |reference: &Option<Design>| {
+            reference
+                .as_ref()
+                .and_then(|d| Arm::try_new(d).ok())
+                .and_then(|arm| ShownSummary::new(&arm, true).ok())
+        };
+        if self
             .summaries
             .as_ref()
-            .is_some_and(|s| s.design == self.valid_design && (live || !s.live));
-        if !fresh {
-            let Ok(own) = workspace_summary(&self.arm, live) else {
-                return;
+            .is_none_or(|s| s.design != self.valid_design)
+        {
+            let Ok(own) = ShownSummary::new(&self.arm, !live) else {
+                self.summaries = None;
+                return false;
             };
             let reference = match self.summaries.take() {
                 Some(s) if s.reference_design == self.state.reference => s.reference,
-                _ => self
-                    .state
-                    .reference
-                    .as_ref()
-                    .and_then(|d| Arm::try_new(d).ok())
-                    .and_then(|arm| workspace_summary(&arm, false).ok()),
+                _ => reference_summary(&self.state.reference),
             };
             self.summaries = Some(Summaries {
                 design: self.valid_design.clone(),
-                live,
                 own,
                 reference_design: self.state.reference.clone(),
                 reference,
             });
-        } else if let Some(s) = self.summaries.as_mut() {
-            if s.reference_design != self.state.reference {
-                s.reference = self
-                    .state
-                    .reference
-                    .as_ref()
-                    .and_then(|d| Arm::try_new(d).ok())
-                    .and_then(|arm| workspace_summary(&arm, false).ok());
-                s.reference_design = self.state.reference.clone();
-            }
         }
+        let Some(s) = self.summaries.as_mut() else {
+            return false;
+        };
+        if s.reference_design != self.state.reference {
+            s.reference = reference_summary(&self.state.reference);
+            s.reference_design = self.state.reference.clone();
+        }
+        if !live {
+            s.own.refine(&self.arm);
+        }
+        let t0 = Instant::now();
+        let own = s.own.advance(t0, REFINE_BUDGET);
+        let reference = s
+            .reference
+            .as_mut()
+            .is_some_and(|r| r.advance(t0, REFINE_BUDGET));
+        own || reference
     }
 
     fn ensure_heatmap(&mut self, ctx: &egui::Context) {

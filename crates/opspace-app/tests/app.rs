@@ -249,3 +249,34 @@ fn singular_configurations_are_drawn_as_such_without_nan_geometry() {
         positions.len()
     );
 }
+
+#[test]
+fn after_an_edit_the_summary_is_refined_to_the_cartesian_grid_over_frames() {
+    let mut h = harness();
+    h.get_by_role_and_label(Role::Slider, "link 2 peak torque (N·m)")
+        .set_value_accesskit(150.0);
+    h.step();
+    let arm = opspace::Arm::try_new(h.state().design()).unwrap();
+    assert_eq!(h.state().design().links[1].actuator.peak_torque, 150.0);
+    // The summary panel is drawn before the design panel: the frame after the edit's
+    // shows the new design's quadrature...
+    h.step();
+    let quadrature =
+        opspace::workspace::cartesian_summary_by_joint_quadrature(&arm, [96, 96]).unwrap();
+    assert_eq!(h.state().summary(), Some(quadrature));
+    // ...and the following frames refine it, at least 4 of the 256 rows each, to exactly
+    // the Cartesian grid's figures.
+    let grid = opspace::summary(&arm, opspace::Space::Cartesian, [128, 128]).unwrap();
+    let mut frames = 0;
+    while h.state().summary() != Some(grid) {
+        assert!(frames < 64, "not refined after {frames} frames");
+        h.step();
+        frames += 1;
+    }
+    let relative = (quadrature.mean_iso_accel_zero / grid.mean_iso_accel_zero - 1.0).abs();
+    // Two discretisations of one integral (96² joint, 128² Cartesian): within 0.5 %.
+    assert!(relative < 5e-3, "{relative}");
+    h.step();
+    h.get_by_label("128² Cartesian grid, both elbows");
+    h.get_by_label(&format!("{:.2}", grid.mean_iso_accel_zero));
+}

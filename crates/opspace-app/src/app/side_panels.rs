@@ -5,10 +5,18 @@ use super::*;
 impl ExplorerApp {
     pub(super) fn summary_ui(&mut self, ui: &mut egui::Ui) {
         let t0 = Instant::now();
-        self.ensure_summaries();
+        if self.ensure_summaries() {
+            ui.ctx().request_repaint();
+        }
         self.compute_ms += t0.elapsed().as_secs_f32() * 1000.0;
-        let Some((own, reference)) = self.summaries.as_ref().map(|s| (s.own, s.reference)) else {
+        let Some(s) = self.summaries.as_ref() else {
             return;
+        };
+        let (own, reference) = (s.own.value, s.reference.as_ref().map(|r| r.value));
+        let two_link = self.arm.dof() == 2 && !self.arm.has_orientation();
+        let note = match &s.reference {
+            Some(r) if r.refining.is_some() => r.note(two_link),
+            _ => s.own.note(two_link),
         };
         let torque = self.valid_design.sum_peak_torque();
         let ref_torque = self.state.reference.as_ref().map(Design::sum_peak_torque);
@@ -54,6 +62,7 @@ impl ExplorerApp {
                 ref_torque.filter(|_| reference.is_some()),
             );
         });
+        ui.label(egui::RichText::new(note).small().weak());
         ui.horizontal(|ui| {
             if ui.button("Pin as reference").clicked() {
                 self.state.reference = Some(self.valid_design.clone());
