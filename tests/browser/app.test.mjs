@@ -124,7 +124,9 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     console.log(`browser, drag: the GPU process (SwiftShader) used ${gpuShare.toFixed(0)} % of one core (of 2 cores)`);
 
     // Run the optimizer from the page: it must converge without freezing the UI.
-    await page.mouse.click(1107, 462);
+    const run = (await state(page)).run_button;
+    assert.ok(run, 'the Run button is on screen');
+    await page.mouse.click(run[0], run[1]);
     await page.waitForFunction(() => {
       const s = JSON.parse(window.wasmBindings.opspace_state());
       return s.optimizer && (s.optimizer.done || s.optimizer.error);

@@ -301,6 +301,8 @@ pub struct ExplorerApp {
     compute_ms_history: VecDeque<f32>,
     /// Time of this app's own update in the last frame (ms).
     ui_ms: f32,
+    /// Where the optimizer's Run button was drawn last (points), if it was.
+    run_button: Option<egui::Pos2>,
     /// Where to write [`ExplorerApp::snapshot`] after each frame (native smoke test).
     snapshot_path: Option<std::path::PathBuf>,
 }
@@ -361,6 +363,7 @@ impl ExplorerApp {
             compute_ms_history: VecDeque::new(),
             ui_ms: 0.0,
             snapshot_path: None,
+            run_button: None,
         };
         app.refresh_analysis();
         app
@@ -525,6 +528,7 @@ impl ExplorerApp {
             "updates": self.updates,
             "ui_ms_history": self.ui_ms_history,
             "compute_ms_history": self.compute_ms_history,
+            "run_button": self.run_button.map(|p| [p.x, p.y]),
             "optimizer": self.run.as_ref().map(|r| serde_json::json!({
                 "running": r.optimizer.is_some(),
                 "done": r.report.is_some(),

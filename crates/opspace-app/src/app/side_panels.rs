@@ -190,7 +190,10 @@ impl ExplorerApp {
         s.budget = budget_on.then_some(budget);
         let running = self.run.as_ref().is_some_and(|r| r.optimizer.is_some());
         ui.horizontal(|ui| {
-            if !running && ui.button("Run").clicked() {
+            let run = (!running).then(|| ui.button("Run"));
+            // Where it is, for scripted tests that click it (the browser test).
+            self.run_button = run.as_ref().map(|r| r.rect.center());
+            if run.is_some_and(|r| r.clicked()) {
                 self.start_run();
             }
             if running {
