@@ -38,22 +38,32 @@ const launchOptions = {
     '--disable-component-update', '--disable-sync', '--use-gl=angle', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
 };
 
-// Chromium's GPU process (SwiftShader here) and its CPU time, from /proc (Linux).
-function gpuProcess() {
+// Chromium's processes of one type ('gpu-process', 'renderer') and their CPU time, from
+// /proc (Linux).
+function chromiumProcesses(type) {
+  const found = [];
   for (const pid of fs.readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
     try {
       const cmd = fs.readFileSync(`/proc/${pid}/cmdline`, 'utf8');
-      if (cmd.includes('chromium') && cmd.includes('--type=gpu-process')) return pid;
+      if (cmd.includes('chromium') && cmd.includes(`--type=${type}`)) found.push(pid);
     } catch { /* gone */ }
   }
-  return null;
+  return found;
 }
 
-function cpuSeconds(pid) {
-  if (!pid) return NaN;
-  // Fields after the command name: utime and stime are the 12th and 13th.
-  const fields = fs.readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ');
-  return (Number(fields[11]) + Number(fields[12])) / 100;
+// With `mainThread`, only each process's main thread (its task whose id is the pid): in a
+// renderer, the thread that runs the page's script, wasm and Blink.
+function cpuSeconds(pids, mainThread = false) {
+  let total = 0;
+  for (const pid of pids) {
+    try {
+      const stat = mainThread ? `/proc/${pid}/task/${pid}/stat` : `/proc/${pid}/stat`;
+      // Fields after the command name: utime and stime are the 12th and 13th.
+      const fields = fs.readFileSync(stat, 'utf8').split(') ')[1].split(' ');
+      total += (Number(fields[11]) + Number(fields[12])) / 100;
+    } catch { /* gone */ }
+  }
+  return total;
 }
 
 test('the explorer loads a design from the URL, renders it and follows a drag', async () => {
@@ -85,8 +95,10 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
 
     // Drag the gravity slider's handle to the right: the design must change.
     const before = await state(page);
-    const gpu = gpuProcess();
+    const gpu = chromiumProcesses('gpu-process');
+    const renderer = chromiumProcesses('renderer');
     const gpuBefore = cpuSeconds(gpu);
+    const rendererBefore = cpuSeconds(renderer, true);
     const dragStart = performance.now();
     const presented = [];
     const start = { x: 57, y: 77 };
@@ -103,6 +115,7 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     await page.mouse.up();
     const during = await state(page);
     const gpuShare = (100 * (cpuSeconds(gpu) - gpuBefore)) / ((performance.now() - dragStart) / 1000);
+    const rendererSeconds = cpuSeconds(renderer, true) - rendererBefore;
     await page.waitForTimeout(500);
     const after = await state(page);
     assert.notEqual(after.design.gravity, first.design.gravity, 'a drag on the canvas changed the design');
@@ -122,6 +135,9 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     console.log(`browser, drag: of which the core's computations ${stats(compute)}`);
     console.log(`browser, drag: move to the second animation frame (on screen, SwiftShader) ${stats(presented)}`);
     console.log(`browser, drag: the GPU process (SwiftShader) used ${gpuShare.toFixed(0)} % of one core (of 2 cores)`);
+    // CPU time, not wall time: what the page's main thread spent per frame of the drag
+    // (the test's own calls into the page included), from the kernel's 10 ms ticks.
+    console.log(`browser, drag: the page's main thread used ${(1000 * rendererSeconds / cpu.length).toFixed(1)} ms of CPU per frame`);
 
     // Run the optimizer from the page: it must converge without freezing the UI.
     const run = (await state(page)).run_button;
@@ -189,12 +205,12 @@ window.frames = (n, loops, present) => new Promise((done) => {
     await page.goto(`http://127.0.0.1:${server.address().port}/`);
     assert.ok(await page.evaluate(() => document.getElementById('c').getContext('webgl2') !== null), 'WebGL2 is available');
     await page.evaluate(() => window.frames(60, 2e5, false)); // warm the JIT up
-    const gpu = gpuProcess();
+    const gpu = chromiumProcesses('gpu-process');
     for (const present of [false, true]) {
       const before = cpuSeconds(gpu);
       const t0 = performance.now();
       const xs = (await page.evaluate(([p]) => window.frames(240, 2e5, p), [present])).sort((a, b) => a - b);
-      const share = gpu ? (100 * (cpuSeconds(gpu) - before)) / ((performance.now() - t0) / 1000) : NaN;
+      const share = (100 * (cpuSeconds(gpu) - before)) / ((performance.now() - t0) / 1000);
       assert.equal(xs.length, 240, 'the page ran its frames');
       const mean = xs.reduce((a, b) => a + b, 0) / xs.length;
       console.log(`baseline, the same script work every frame, WebGL ${present ? 'presenting every frame' : 'idle'}: ` +
