@@ -105,6 +105,20 @@ fn main() {
          {:.2} screens of triangle area (fill)",
         fill / (1440.0 * 900.0)
     );
+    if std::env::args().any(|a| a == "--repaints") {
+        // After one pointer move of the drag, how many frames follow, and why.
+        for k in 0..3 {
+            h.event(Event::PointerMoved(Pos2::new(start.x + 5.0 + k as f32, start.y)));
+            h.step();
+            let mut extra = 0;
+            while h.ctx.has_requested_repaint() && extra < 10 {
+                println!("  repaint requested: {:?}", h.ctx.repaint_causes());
+                h.step();
+                extra += 1;
+            }
+            println!("move {k}: {extra} more frames");
+        }
+    }
     if std::env::args().any(|a| a == "--nan") {
         for cs in &h.output().shapes {
             let prims = h.ctx.tessellate(vec![cs.clone()], 1.0);
