@@ -108,7 +108,10 @@ fn main() {
     if std::env::args().any(|a| a == "--repaints") {
         // After one pointer move of the drag, how many frames follow, and why.
         for k in 0..3 {
-            h.event(Event::PointerMoved(Pos2::new(start.x + 5.0 + k as f32, start.y)));
+            h.event(Event::PointerMoved(Pos2::new(
+                start.x + 5.0 + k as f32,
+                start.y,
+            )));
             h.step();
             let mut extra = 0;
             while h.ctx.has_requested_repaint() && extra < 10 {
