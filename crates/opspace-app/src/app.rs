@@ -544,10 +544,17 @@ impl ExplorerApp {
 
     /// The workspace summaries of the shown design and of the pinned reference, each
     /// recomputed only when its design changes, and refined a little each frame (see
-    /// [`ShownSummary`]); the Cartesian refinement waits until no slider is held. Returns
-    /// whether refinement remains (the caller asks for another frame).
+    /// [`ShownSummary`]); the Cartesian refinement waits until no slider is held and no
+    /// optimization is running. Returns whether refinement remains (the caller asks for
+    /// another frame).
     fn ensure_summaries(&mut self) -> bool {
-        let live = self.editing || self.pointer_down;
+        // A held slider, or an optimizer showing a new iterate each frame: refining a
+        // design that the next frame replaces would only spend the frame.
+        let optimizing = self
+            .run
+            .as_ref()
+            .is_some_and(|r| r.optimizer.is_some() && !r.paused);
+        let live = self.editing || self.pointer_down || optimizing;
         let reference_summary = |reference: &Option<Design>| {
             reference
                 .as_ref()
