@@ -93,7 +93,22 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     await page.screenshot({ path: shot });
     assert.ok(colours(shot) > 4, 'the canvas is not blank');
 
-    // Drag the gravity slider's handle to the right: the design must change.
+    // Drag the gravity slider's handle to the right: the design must change. First a drag
+    // there and back, timed apart: the first seconds after loading are slower (V8 runs
+    // wasm in a baseline tier first and optimizes hot functions as it goes).
+    const start = { x: 57, y: 77 };
+    const warm = [];
+    const warmBefore = await state(page);
+    await page.mouse.move(start.x, start.y);
+    await page.mouse.down();
+    for (let k = 1; k <= 30; k++) {
+      await page.mouse.move(start.x + (k <= 15 ? 2 * k : 60 - 2 * k), start.y);
+      await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
+    }
+    await page.mouse.up();
+    const warmed = await state(page);
+    warm.push(...warmed.frame_cpu_ms_history.slice(Math.max(0, warmed.frame_cpu_ms_history.length - (warmed.frames_measured - warmBefore.frames_measured))));
+    await page.waitForTimeout(1000);
     const before = await state(page);
     const gpu = chromiumProcesses('gpu-process');
     const renderer = chromiumProcesses('renderer');
@@ -101,7 +116,6 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     const rendererBefore = cpuSeconds(renderer, true);
     const dragStart = performance.now();
     const presented = [];
-    const start = { x: 57, y: 77 };
     await page.mouse.move(start.x, start.y);
     await page.mouse.down();
     for (let k = 1; k <= 30; k++) {
@@ -130,7 +144,8 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
       const p95 = sorted[Math.min(xs.length - 1, Math.floor(0.95 * xs.length))];
       return `${xs.length} frames: mean ${(xs.reduce((a, b) => a + b, 0) / xs.length).toFixed(1)} ms, 95th percentile ${p95.toFixed(1)} ms, worst ${sorted[xs.length - 1].toFixed(1)} ms`;
     };
-    console.log(`browser, drag with a 128x128 heatmap: frame CPU ${stats(cpu)}`);
+    console.log(`browser, first drag after loading, there and back: frame CPU ${stats(warm)}`);
+    console.log(`browser, second drag, with a 128x128 heatmap: frame CPU ${stats(cpu)}`);
     console.log(`browser, drag: app update ${stats(updates)}`);
     console.log(`browser, drag: of which the core's computations ${stats(compute)}`);
     console.log(`browser, drag: move to the second animation frame (on screen, SwiftShader) ${stats(presented)}`);
