@@ -96,8 +96,9 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     // Drag the gravity slider's handle to the right: the design must change. First a drag
     // there and back, timed apart: the first seconds after loading are slower (V8 runs
     // wasm in a baseline tier first and optimizes hot functions as it goes).
+    // The frames measured after `from` (the histories keep the last 120).
+    const since = (history, total, from) => history.slice(Math.max(0, history.length - (total - from)));
     const start = { x: 57, y: 77 };
-    const warm = [];
     const warmBefore = await state(page);
     await page.mouse.move(start.x, start.y);
     await page.mouse.down();
@@ -107,7 +108,7 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     }
     await page.mouse.up();
     const warmed = await state(page);
-    warm.push(...warmed.frame_cpu_ms_history.slice(Math.max(0, warmed.frame_cpu_ms_history.length - (warmed.frames_measured - warmBefore.frames_measured))));
+    const warm = since(warmed.frame_cpu_ms_history, warmed.frames_measured, warmBefore.frames_measured);
     await page.waitForTimeout(1000);
     const before = await state(page);
     const gpu = chromiumProcesses('gpu-process');
@@ -133,8 +134,7 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     await page.waitForTimeout(500);
     const after = await state(page);
     assert.notEqual(after.design.gravity, first.design.gravity, 'a drag on the canvas changed the design');
-    // The frames of the drag: those measured after the press (the history keeps 120).
-    const since = (history, total, from) => history.slice(Math.max(0, history.length - (total - from)));
+    // The frames of the drag: those measured after the press.
     const cpu = since(during.frame_cpu_ms_history, during.frames_measured, before.frames_measured);
     const updates = since(during.ui_ms_history, during.updates, before.updates);
     const compute = since(during.compute_ms_history, during.updates, before.updates);

@@ -1,7 +1,9 @@
 //! Where a drag frame's CPU time goes, without a GPU: drags the gravity slider of the
 //! real app in a 1440 × 900 egui_kittest harness and times egui's run (the app's update
 //! and layout) and tessellation per frame; prints the mesh sizes.
-//! Run: `cargo run --release -p opspace-app --example frame_cost`.
+//! Run: `cargo run --release -p opspace-app --example frame_cost`; `-- --by-clip` adds
+//! the triangles per shape kind and the fill per clip rectangle, `-- --repaints` how many
+//! frames egui runs after one pointer move, and why. `FRAMES=N` sets the frame count.
 #![allow(clippy::unwrap_used, clippy::print_stdout)]
 
 use egui::{Event, PointerButton, Pos2};
@@ -120,24 +122,6 @@ fn main() {
                 extra += 1;
             }
             println!("move {k}: {extra} more frames");
-        }
-    }
-    if std::env::args().any(|a| a == "--nan") {
-        for cs in &h.output().shapes {
-            let prims = h.ctx.tessellate(vec![cs.clone()], 1.0);
-            for p in &prims {
-                if let egui::epaint::Primitive::Mesh(m) = &p.primitive {
-                    if m.vertices
-                        .iter()
-                        .any(|v| !v.pos.x.is_finite() || !v.pos.y.is_finite())
-                    {
-                        println!(
-                            "NaN mesh from {:?}",
-                            &format!("{:?}", cs.shape)[..300.min(format!("{:?}", cs.shape).len())]
-                        );
-                    }
-                }
-            }
         }
     }
     if std::env::args().any(|a| a == "--by-clip") {

@@ -517,9 +517,6 @@ impl ExplorerApp {
             "mean_iso_accel_zero": s.map(|s| s.mean_iso_accel_zero),
             "mean_iso_accel_max_speed": s.map(|s| s.mean_iso_accel_max_speed),
             "frame_cpu_ms": self.frame_ms.back(),
-            "frame_cpu_ms_mean": (!self.frame_ms.is_empty())
-                .then(|| self.frame_ms.iter().sum::<f32>() / self.frame_ms.len() as f32),
-            "frame_cpu_ms_worst": self.frame_ms.iter().copied().reduce(f32::max),
             "ui_ms": self.ui_ms,
             // For scripted measurements: the last HISTORY values and how many there were
             // in all, so a script can pick out the frames of a gesture.
