@@ -10,7 +10,8 @@ use clap::{Parser, Subcommand, ValueEnum};
 use opspace::kinematics::Elbow;
 use opspace::optimize::{self, Constraints, Objective, OptimizeOptions};
 use opspace::{
-    analyze, map, preset, summary, Arm, Design, DesignError, MapRequest, Space, PRESET_NAMES,
+    analyze, map, preset, summary, Arm, Design, DesignError, Figure, MapRequest, Space,
+    PRESET_NAMES,
 };
 use render::{matrix, number, vector};
 use serde_json::{json, Value};
@@ -297,19 +298,19 @@ fn map_command(
     Ok(match format {
         FormatArg::Json => {
             let mut metrics = serde_json::Map::new();
-            for (k, name) in opspace::Sample::FIGURE_NAMES.iter().enumerate() {
+            for figure in Figure::ALL {
                 let rows: Vec<Value> = m
                     .samples
                     .chunks(nx)
                     .map(|row| {
                         Value::Array(
                             row.iter()
-                                .map(|s| s.map_or(Value::Null, |s| number(s.figures()[k])))
+                                .map(|s| s.map_or(Value::Null, |s| number(figure.of(&s))))
                                 .collect(),
                         )
                     })
                     .collect();
-                metrics.insert((*name).to_owned(), Value::Array(rows));
+                metrics.insert(figure.name().to_owned(), Value::Array(rows));
             }
             pretty(&json!({
                 "space": m.space,
@@ -323,16 +324,16 @@ fn map_command(
         }
         FormatArg::Csv => {
             let mut out = String::from("ix,iy,x,y");
-            for name in opspace::Sample::FIGURE_NAMES {
+            for figure in Figure::ALL {
                 out.push(',');
-                out.push_str(name);
+                out.push_str(figure.name());
             }
             out.push('\n');
             for (k, s) in m.samples.iter().enumerate() {
                 let (ix, iy) = (k % nx, k / nx);
                 out.push_str(&format!("{ix},{iy},{},{}", m.x[ix], m.y[iy]));
                 let figures = s.map(|s| s.figures());
-                for j in 0..opspace::Sample::FIGURE_NAMES.len() {
+                for j in 0..Figure::ALL.len() {
                     out.push(',');
                     if let Some(f) = figures {
                         out.push_str(&f[j].to_string());

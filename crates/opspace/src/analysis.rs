@@ -6,13 +6,14 @@ use crate::available_torque::{gamma_max_speed, gamma_zero, AvailableTorque};
 use crate::design::Arm;
 use crate::dynamics::gravity_torque;
 use crate::error::DesignError;
+use crate::figure::Sample;
 use crate::kinematics::{forward, jdot_qdot, Chain};
 use crate::operational::{
     coriolis_centrifugal, operational_model, weights, CoriolisCentrifugal, OperationalModel,
 };
 use crate::polytope::{inscribed_ball, zonotope_vertices_2d, zonotope_vertices_3d, InscribedBall};
 use crate::transmission::{local_cost, Transmission};
-use crate::workspace::relaxation_weight;
+use crate::weights::relaxation_weight;
 
 /// The full analysis of one configuration.
 #[derive(Debug, Clone, PartialEq)]
@@ -183,60 +184,6 @@ fn vertices(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
             .into_iter()
             .map(|p| p.to_vec())
             .collect()
-    }
-}
-
-/// The scalar figures of one configuration, as a workspace map holds them.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Sample {
-    /// r0: minimum available isotropic acceleration at zero velocity (m/s²).
-    pub iso_accel_zero: f64,
-    /// rv: the same at the maximum operating velocities (m/s²).
-    pub iso_accel_max_speed: f64,
-    /// ‖E0‖ (m/s²).
-    pub norm_e_zero: f64,
-    /// κ(E0), infinite where E0 has rank < m.
-    pub cond_e_zero: f64,
-    /// ‖Ev‖ (m/s²), 0 at a singular configuration.
-    pub norm_e_max_speed: f64,
-    /// κ(Ev), infinite where Ev has rank < m.
-    pub cond_e_max_speed: f64,
-    /// C(q, η), eq. 28 (s²/m).
-    pub local_cost: f64,
-    /// w(q) of eq. 27.
-    pub weight: f64,
-    /// Bit i set: joint i saturated at zero velocity.
-    pub saturated_zero: u16,
-    /// Bit i set: joint i saturated at max speed (all bits at a singular configuration).
-    pub saturated_max_speed: u16,
-}
-
-impl Sample {
-    /// The names of [`Sample::figures`], in order (the CLI's map output uses them).
-    pub const FIGURE_NAMES: [&'static str; 8] = [
-        "iso_accel_zero",
-        "iso_accel_max_speed",
-        "norm_e_zero",
-        "cond_e_zero",
-        "norm_e_max_speed",
-        "cond_e_max_speed",
-        "local_cost",
-        "weight",
-    ];
-
-    /// The scalar figures in the order of [`Sample::FIGURE_NAMES`].
-    #[must_use]
-    pub fn figures(&self) -> [f64; 8] {
-        [
-            self.iso_accel_zero,
-            self.iso_accel_max_speed,
-            self.norm_e_zero,
-            self.cond_e_zero,
-            self.norm_e_max_speed,
-            self.cond_e_max_speed,
-            self.local_cost,
-            self.weight,
-        ]
     }
 }
 

@@ -17,6 +17,23 @@ pub struct AvailableTorque {
     pub saturated: Vec<usize>,
 }
 
+impl AvailableTorque {
+    /// The joint (0-based) whose available torque is the smallest share of its peak
+    /// torque: the one that bounds the polytope first as the load grows. `None` for an
+    /// arm of no joints.
+    #[must_use]
+    pub fn least_margin(&self, arm: &Arm) -> Option<usize> {
+        self.gamma
+            .iter()
+            .zip(arm.links())
+            .enumerate()
+            .min_by(|(_, (g1, l1)), (_, (g2, l2))| {
+                (*g1 / l1.limits_zero.max).total_cmp(&(*g2 / l2.limits_zero.max))
+            })
+            .map(|(j, _)| j)
+    }
+}
+
 /// The margin left on both sides of a load inside `[lo, hi]`: min(−lo, hi) when
 /// lo < 0 < hi, and `None` when the actuator is saturated.
 #[must_use]
@@ -92,5 +109,22 @@ mod tests {
         assert_eq!(margin(-7.0, 5.0), Some(5.0));
         assert_eq!(margin(1.0, 5.0), None);
         assert_eq!(margin(-1.0, 0.0), None);
+    }
+
+    #[test]
+    fn least_margin_is_the_smallest_share_of_the_peak_not_the_smallest_torque() {
+        // Fig. 5: peaks 500 and 200 N·m. 100/500 = 0.2 < 50/200 = 0.25: joint 1 (0-based 0)
+        // although joint 2 has less torque left.
+        let arm = Arm::try_new(&crate::preset("khatib-burdick-1986-initial").unwrap()).unwrap();
+        let t = AvailableTorque {
+            gamma: vec![100.0, 50.0],
+            saturated: Vec::new(),
+        };
+        assert_eq!(t.least_margin(&arm), Some(0));
+        let t = AvailableTorque {
+            gamma: vec![100.0, 30.0],
+            saturated: Vec::new(),
+        };
+        assert_eq!(t.least_margin(&arm), Some(1));
     }
 }

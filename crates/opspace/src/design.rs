@@ -454,6 +454,18 @@ pub const PRESET_NAMES: [&str; 3] = [
     "planar-3r-orientation",
 ];
 
+/// The configuration (rad) a built-in design opens at: one the paper's figures show for
+/// the two-link arms, a bent elbow inside the box for the 3R arm. `None` for an unknown
+/// name.
+#[must_use]
+pub fn preset_home(name: &str) -> Option<Vec<f64>> {
+    match name {
+        "khatib-burdick-1986-initial" | "khatib-burdick-1986-optimized" => Some(vec![0.3, 1.2]),
+        "planar-3r-orientation" => Some(vec![0.3, 0.9, -0.6]),
+        _ => None,
+    }
+}
+
 /// A built-in design by name, or `None`.
 ///
 /// - `khatib-burdick-1986-initial`: the paper's Fig. 5 design.
@@ -536,6 +548,24 @@ mod tests {
             assert_eq!(d, back, "{name}");
         }
         assert!(preset("nope").is_none());
+    }
+
+    #[test]
+    fn every_preset_opens_inside_its_box_with_one_angle_per_joint() {
+        for name in PRESET_NAMES {
+            let arm = Arm::try_new(&preset(name).unwrap()).unwrap();
+            let q = preset_home(name).expect("a home for every preset");
+            arm.check_joint_vector("q", &q).unwrap();
+            for (r, v) in arm.joint_ranges().iter().zip(&q) {
+                assert!(
+                    r.min < *v && *v < r.max,
+                    "{name}: {v} outside [{}, {}]",
+                    r.min,
+                    r.max
+                );
+            }
+        }
+        assert!(preset_home("nope").is_none());
     }
 
     #[test]

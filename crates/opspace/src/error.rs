@@ -125,6 +125,19 @@ impl DesignError {
             Self::LinkCount { .. } => "links",
         }
     }
+
+    /// The link (0-based) the error is about and the field within it, from a path
+    /// `links[i].field` (`links[1].actuator.peak_torque` gives `(1, "actuator.peak_torque")`,
+    /// `links[0].com[1]` gives `(0, "com[1]")`); `None` for an error about no one link.
+    #[must_use]
+    pub fn link_field(&self) -> Option<(usize, &str)> {
+        let rest = self.field().strip_prefix("links[")?;
+        let (index, rest) = rest.split_once(']')?;
+        let index = index.parse().ok()?;
+        // A path may carry a note after a space: `links[0].inertia (about the joint, …)`.
+        let field = rest.strip_prefix('.').unwrap_or(rest);
+        Some((index, field.split(' ').next().unwrap_or(field)))
+    }
 }
 
 /// Checks that `value` is finite.
@@ -162,5 +175,32 @@ pub(crate) fn non_negative(field: impl Fn() -> String, value: f64) -> Result<f64
             field: field(),
             value,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn link_field_reads_the_path() {
+        let e = |field: &str| DesignError::NotFinite {
+            field: field.to_owned(),
+            value: f64::NAN,
+        };
+        assert_eq!(
+            e("links[1].actuator.peak_torque").link_field(),
+            Some((1, "actuator.peak_torque"))
+        );
+        assert_eq!(e("links[0].com[1]").link_field(), Some((0, "com[1]")));
+        assert_eq!(
+            e("links[3].inertia (about the joint, I + m·|com|²)").link_field(),
+            Some((3, "inertia"))
+        );
+        assert_eq!(e("links[2]").link_field(), Some((2, "")));
+        assert_eq!(e("gravity").link_field(), None);
+        assert_eq!(e("links[x].mass").link_field(), None);
+        let count = DesignError::LinkCount { count: 9, max: 8 };
+        assert_eq!(count.link_field(), None);
     }
 }

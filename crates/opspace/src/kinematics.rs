@@ -102,6 +102,83 @@ pub enum Elbow {
     Negative,
 }
 
+impl Elbow {
+    /// The elbow of configuration `q` (rad): positive where q_2 ≥ 0, and for an arm of one
+    /// joint.
+    #[must_use]
+    pub fn of(q: &[f64]) -> Self {
+        if q.get(1).copied().unwrap_or(0.0) >= 0.0 {
+            Self::Positive
+        } else {
+            Self::Negative
+        }
+    }
+}
+
+/// Damping λ² (m²) of [`inverse_position`]'s least-squares steps: small against a reach of
+/// about 1 m, large enough to keep a step bounded at a singular configuration.
+pub const IK_DAMPING: f64 = 1e-3;
+
+/// Iterations of [`inverse_position`]'s damped least squares: enough for a tool dragged a
+/// few centimetres a frame to follow within 1e-6 m.
+pub const IK_ITERATIONS: usize = 20;
+
+/// The largest tool step of one [`inverse_position`] iteration, as a share of the reach.
+pub const IK_STEP: f64 = 0.1;
+
+/// A configuration (rad) that moves the tool toward `target_in_base` (m) from `q`:
+/// the closed form [`inverse_two_link`] for two links, keeping the elbow of `q` (`None`
+/// where `target_in_base` is out of reach); otherwise [`IK_ITERATIONS`] damped
+/// least-squares steps Δq = Jᵀ(J Jᵀ + λ² I)⁻¹ e on the position rows of J, e the tool's
+/// error clamped to [`IK_STEP`] of the reach, which end at
+/// the nearest point the arm reaches when the target is out of reach. Only the position
+/// is tracked; the orientation (m = 3) follows.
+///
+/// # Examples
+/// ```
+/// use opspace::{kinematics::{forward, inverse_position}, preset, Arm};
+/// let arm = Arm::try_new(&preset("planar-3r-orientation").unwrap()).unwrap();
+/// let q = inverse_position(&arm, &[0.3, 0.9, -0.6], [0.5, 0.5]).unwrap();
+/// let tool = forward(&arm, &q).tool_in_base();
+/// assert!((tool[0] - 0.5).abs() < 1e-6 && (tool[1] - 0.5).abs() < 1e-6);
+/// ```
+#[must_use]
+pub fn inverse_position(arm: &Arm, q: &[f64], target_in_base: [f64; 2]) -> Option<Vec<f64>> {
+    let links = arm.links();
+    if q.len() != links.len() || !target_in_base.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    if links.len() == 2 {
+        return inverse_two_link(
+            links[0].length,
+            links[1].length,
+            target_in_base,
+            Elbow::of(q),
+        )
+        .map(|q| q.to_vec());
+    }
+    let mut q = q.to_vec();
+    for _ in 0..IK_ITERATIONS {
+        let chain = forward(arm, &q);
+        let t = chain.tool_in_base();
+        let mut e = DVector::from_vec(vec![target_in_base[0] - t[0], target_in_base[1] - t[1]]);
+        // A bounded step (Buss's error clamping): a far target pulls the arm toward it
+        // instead of flinging it past, where the linearisation no longer holds.
+        let longest = IK_STEP * arm.reach();
+        if e.norm() > longest {
+            e *= longest / e.norm();
+        }
+        let jp = jacobian(arm, &chain).rows(0, 2).into_owned();
+        let m = &jp * jp.transpose() + DMatrix::identity(2, 2) * IK_DAMPING;
+        let Some(mi) = m.try_inverse() else { break };
+        let dq = jp.transpose() * mi * e;
+        for (qi, d) in q.iter_mut().zip(dq.iter()) {
+            *qi += d;
+        }
+    }
+    q.iter().all(|v| v.is_finite()).then_some(q)
+}
+
 /// Inverse kinematics of a two-link arm with lengths `l1`, `l2` (m): the joint angles
 /// (rad) that put the tool at `tool_in_base`, for the chosen elbow, or `None` when the
 /// point is out of reach. q_2 = ±acos((r² − l1² − l2²)/(2 l1 l2)),
@@ -197,6 +274,36 @@ pub fn wrap_angle(a: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::design::preset;
+
+    #[test]
+    fn inverse_position_reaches_the_target_for_two_and_more_links() {
+        let two = Arm::try_new(&preset("khatib-burdick-1986-initial").unwrap()).unwrap();
+        for (q0, elbow) in [
+            ([0.3, 1.2], Elbow::Positive),
+            ([0.3, -1.2], Elbow::Negative),
+        ] {
+            let q = inverse_position(&two, &q0, [0.4, 0.6]).unwrap();
+            assert_eq!(Elbow::of(&q), elbow, "the elbow of the start is kept");
+            let t = forward(&two, &q).tool_in_base();
+            assert!((t[0] - 0.4).abs() < 1e-12 && (t[1] - 0.6).abs() < 1e-12);
+        }
+        assert_eq!(inverse_position(&two, &[0.3, 1.2], [2.0, 0.0]), None);
+        assert_eq!(inverse_position(&two, &[0.3], [0.5, 0.0]), None);
+        let three = Arm::try_new(&preset("planar-3r-orientation").unwrap()).unwrap();
+        let q0 = [0.3, 0.9, -0.6];
+        let start = forward(&three, &q0).tool_in_base();
+        let target = [start[0] - 0.05, start[1] + 0.04];
+        let q = inverse_position(&three, &q0, target).unwrap();
+        let t = forward(&three, &q).tool_in_base();
+        assert!((t[0] - target[0]).hypot(t[1] - target[1]) < 1e-9);
+        // Out of reach: a finite configuration, the tool nearer the target than it was.
+        let far = inverse_position(&three, &q0, [5.0, 5.0]).unwrap();
+        let t = forward(&three, &far).tool_in_base();
+        let dist = |p: [f64; 2]| (p[0] - 5.0).hypot(p[1] - 5.0);
+        assert!(dist(t) < dist(start), "{t:?} from {start:?}");
+        assert_eq!(Elbow::of(&[0.0]), Elbow::Positive);
+        assert_eq!(Elbow::of(&[0.0, -0.1, 2.0]), Elbow::Negative);
+    }
 
     fn arm(name: &str) -> Arm {
         Arm::try_new(&preset(name).unwrap()).unwrap()

@@ -7,10 +7,10 @@
 //! gravity torque g(q1, q2), which sets γ0 and γv. A workspace map therefore pays for
 //! the operational model once per q2 row and only a few dozen flops per cell.
 
-use crate::analysis::Sample;
 use crate::available_torque::margin;
 use crate::design::{Arm, CostWeights};
 use crate::error::DesignError;
+use crate::figure::Sample;
 use crate::operational::SINGULAR_ISOTROPY;
 use crate::transmission::{two_by_two, Transmission, RANK_TOLERANCE};
 
@@ -252,7 +252,7 @@ impl TwoLink {
             mass_singular,
             c2,
             s2,
-            singular_weight: crate::workspace::smoothstep(isotropy / self.singularity_margin),
+            singular_weight: crate::weights::smoothstep(isotropy / self.singularity_margin),
             g2c: ga * c2 + gb * s2,
             g2s: gb * c2 - ga * s2,
             e11,
@@ -459,11 +459,12 @@ impl TwoLink {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::{analyze, Sample};
+    use crate::analysis::analyze;
     use crate::design::preset;
     use crate::dynamics::{coriolis_torque, gravity_torque, mass_matrix};
+    use crate::figure::Sample;
     use crate::kinematics::forward;
-    use crate::workspace::edge_weight;
+    use crate::weights::edge_weight;
 
     fn close(a: f64, b: f64, rel: f64) -> bool {
         if a.is_infinite() || b.is_infinite() {

@@ -2,12 +2,7 @@
 //! grid or a Cartesian grid, the workspace averages ā0 and āv (section 6) and the
 //! global cost of eq. 27.
 //!
-//! # The weight w(q) of eq. 27
-//! w(q) = S(ι(q)/ι₀) · Π_i S((q_i − q_i,min)/δ) · S((q_i,max − q_i)/δ), where
-//! S(t) = 3t² − 2t³ on [0, 1] (0 below, 1 above) is the C¹ smoothstep, ι(q) = σ_min/σ_max
-//! of WJ is the kinematic isotropy (0 at a singularity), ι₀ is
-//! `workspace.singularity_margin` and δ is `workspace.edge_margin` (rad). Periodic
-//! ranges (a full turn) have no edge factor.
+//! The weight w(q) of eq. 27 is in [`crate::weights`].
 //!
 //! # The global cost
 //! `global_cost` = Σ_k C(q_k) w(q_k) / Σ_k w(q_k) over the midpoints q_k of a uniform
@@ -16,53 +11,13 @@
 
 use serde::Serialize;
 
-use crate::analysis::{analyze, Sample};
-use crate::design::{Arm, JointRange};
+use crate::analysis::analyze;
+use crate::design::Arm;
 use crate::error::DesignError;
-use crate::kinematics::{forward, inverse_two_link_with_trig, Elbow};
+use crate::figure::Sample;
+use crate::kinematics::{forward, inverse_two_link, inverse_two_link_with_trig, Elbow};
 use crate::two_link::TwoLink;
-
-/// The C¹ smoothstep S(t) = 3t² − 2t³ clamped to [0, 1].
-#[must_use]
-pub fn smoothstep(t: f64) -> f64 {
-    if t <= 0.0 {
-        0.0
-    } else if t >= 1.0 {
-        1.0
-    } else {
-        t * t * (3.0 - 2.0 * t)
-    }
-}
-
-/// The joint-range part of w(q): Π_i S((q_i − min_i)/δ) S((max_i − q_i)/δ).
-#[must_use]
-pub fn edge_weight(arm: &Arm, q: &[f64]) -> f64 {
-    let delta = arm.edge_margin();
-    arm.joint_ranges()
-        .iter()
-        .zip(q)
-        .map(|(r, &qi)| range_weight(r, qi, delta))
-        .product()
-}
-
-fn range_weight(r: &JointRange, q: f64, delta: f64) -> f64 {
-    if r.is_periodic() {
-        return 1.0;
-    }
-    if q < r.min || q > r.max {
-        return 0.0;
-    }
-    if delta == 0.0 {
-        return 1.0;
-    }
-    smoothstep((q - r.min) / delta) * smoothstep((r.max - q) / delta)
-}
-
-/// w(q) of eq. 27, given the kinematic isotropy ι(q) at q.
-#[must_use]
-pub fn relaxation_weight(arm: &Arm, q: &[f64], kinematic_isotropy: f64) -> f64 {
-    edge_weight(arm, q) * smoothstep(kinematic_isotropy / arm.singularity_margin())
-}
+use crate::weights::{edge_weight, range_weight};
 
 /// Where a map samples the arm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
@@ -282,67 +237,119 @@ pub fn map_into(arm: &Arm, req: &MapRequest, previous: &mut Map) -> Result<(), D
     Ok(())
 }
 
+/// A joint-space grid, validated: the two joints it turns, their cell centres, the
+/// configuration it turns them about, and the per-column constants shared by every row.
+struct JointGrid<'a> {
+    arm: &'a Arm,
+    base: Vec<f64>,
+    ax: usize,
+    ay: usize,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    /// Per column: cos q_x, sin q_x and the q_x part of the edge weight.
+    x_trig: Vec<(f64, f64, f64)>,
+    /// The two-link kernel, where the grid turns joints 0 and 1 of a planar 2R arm.
+    fast: Option<TwoLink>,
+}
+
+impl<'a> JointGrid<'a> {
+    fn new(arm: &'a Arm, req: &MapRequest) -> Result<Self, DesignError> {
+        check_resolution(req.resolution)?;
+        let n = arm.dof();
+        let [nx, ny] = req.resolution;
+        let base = if req.base_q.is_empty() {
+            vec![0.0; n]
+        } else {
+            arm.check_joint_vector("base_q", &req.base_q)?;
+            req.base_q.clone()
+        };
+        let ax = req.axes[0];
+        let ay = if n == 1 { 0 } else { req.axes[1] };
+        for (name, &a) in [("axes[0]", &ax), ("axes[1]", &ay)] {
+            if a >= n {
+                return Err(DesignError::OutOfRange {
+                    field: name.to_owned(),
+                    value: a as f64,
+                    min: 0.0,
+                    max: (n - 1) as f64,
+                });
+            }
+        }
+        if n > 1 && ax == ay {
+            return Err(DesignError::Unsupported {
+                field: "axes".to_owned(),
+                reason: "the two map axes must be different joints".to_owned(),
+            });
+        }
+        let ranges = arm.joint_ranges();
+        let x = midpoints(ranges[ax].min, ranges[ax].max, nx);
+        let y = if n == 1 {
+            vec![base[0]]
+        } else {
+            midpoints(ranges[ay].min, ranges[ay].max, ny)
+        };
+        let x_trig = x
+            .iter()
+            .map(|&q1| {
+                let (s1, c1) = q1.sin_cos();
+                (c1, s1, range_weight(&ranges[ax], q1, arm.edge_margin()))
+            })
+            .collect();
+        Ok(Self {
+            arm,
+            fast: TwoLink::new(arm).filter(|_| ax == 0 && ay == 1),
+            base,
+            ax,
+            ay,
+            x,
+            y,
+            x_trig,
+        })
+    }
+
+    /// The two-link kernel's constants of row `iy`, and the q2 part of its edge weight.
+    fn column(&self, tl: &TwoLink, iy: usize) -> (crate::two_link::Column, f64) {
+        let q2 = self.y[iy];
+        let (s2, c2) = q2.sin_cos();
+        let range = &self.arm.joint_ranges()[1];
+        (
+            tl.column(c2, s2),
+            range_weight(range, q2, self.arm.edge_margin()),
+        )
+    }
+
+    /// Hands the samples of row `iy` to `emit`, in column order.
+    fn visit_row(&self, iy: usize, mut emit: impl FnMut(Sample)) -> Result<(), DesignError> {
+        if let Some(tl) = &self.fast {
+            let (col, wy) = self.column(tl, iy);
+            col.check()?;
+            tl.row_with(&col, &self.x_trig, wy, emit);
+            return Ok(());
+        }
+        let mut q = self.base.clone();
+        for &qx in &self.x {
+            q[self.ax] = qx;
+            if q.len() > 1 {
+                q[self.ay] = self.y[iy];
+            }
+            emit(Sample::from(&analyze(self.arm, &q, &[])?));
+        }
+        Ok(())
+    }
+}
+
 fn joint_map(
     arm: &Arm,
     req: &MapRequest,
     reuse: &mut Vec<Option<Sample>>,
 ) -> Result<Map, DesignError> {
-    let n = arm.dof();
-    let [nx, ny] = req.resolution;
-    let mut base = if req.base_q.is_empty() {
-        vec![0.0; n]
-    } else {
-        arm.check_joint_vector("base_q", &req.base_q)?;
-        req.base_q.clone()
-    };
-    let ax = req.axes[0];
-    let ay = if n == 1 { 0 } else { req.axes[1] };
-    for (name, &a) in [("axes[0]", &ax), ("axes[1]", &ay)] {
-        if a >= n {
-            return Err(DesignError::OutOfRange {
-                field: name.to_owned(),
-                value: a as f64,
-                min: 0.0,
-                max: (n - 1) as f64,
-            });
-        }
-    }
-    if n > 1 && ax == ay {
-        return Err(DesignError::Unsupported {
-            field: "axes".to_owned(),
-            reason: "the two map axes must be different joints".to_owned(),
-        });
-    }
-    let ranges = arm.joint_ranges();
-    let x = midpoints(ranges[ax].min, ranges[ax].max, nx);
-    let y = if n == 1 {
-        vec![base[0]]
-    } else {
-        midpoints(ranges[ay].min, ranges[ay].max, ny)
-    };
-    let ny = y.len();
-    let fast = TwoLink::new(arm).filter(|_| ax == 0 && ay == 1);
-    // Per-column trigonometry and edge weights, shared by every row.
-    let x_trig: Vec<(f64, f64, f64)> = x
-        .iter()
-        .map(|&q1| {
-            let (s1, c1) = q1.sin_cos();
-            (c1, s1, range_weight(&ranges[ax], q1, arm.edge_margin()))
-        })
-        .collect();
-    let samples: Vec<Option<Sample>> = if let Some(tl) = &fast {
-        // The fast path cannot fail. Per-row constants first, then every cell is written
-        // once, straight into the reused storage.
-        let columns: Vec<(crate::two_link::Column, f64)> = y
-            .iter()
-            .map(|&q2| {
-                let (s2, c2) = q2.sin_cos();
-                (
-                    tl.column(c2, s2),
-                    range_weight(&ranges[1], q2, arm.edge_margin()),
-                )
-            })
-            .collect();
+    let grid = JointGrid::new(arm, req)?;
+    let (nx, ny) = (grid.x.len(), grid.y.len());
+    let samples: Vec<Option<Sample>> = if let Some(tl) = &grid.fast {
+        // The fast path cannot fail once its rows are checked. Per-row constants first,
+        // then every cell is written once, straight into the reused storage.
+        let columns: Vec<(crate::two_link::Column, f64)> =
+            (0..ny).map(|iy| grid.column(tl, iy)).collect();
         for (col, _) in &columns {
             col.check()?;
         }
@@ -352,34 +359,34 @@ fn joint_map(
             out.resize(nx * ny, None);
             fill_rows(&mut out, nx, |iy, row| {
                 let (col, wy) = &columns[iy];
-                tl.fill_row(col, &x_trig, *wy, row);
+                tl.fill_row(col, &grid.x_trig, *wy, row);
             });
         } else {
             // Fresh storage on one thread: append, so each cell is written once.
             out.clear();
             out.reserve_exact(nx * ny);
             for (col, wy) in &columns {
-                tl.row_with(col, &x_trig, *wy, |s| out.push(Some(s)));
+                tl.row_with(col, &grid.x_trig, *wy, |s| out.push(Some(s)));
             }
         }
         out
     } else {
         let rows_out: Result<Vec<Vec<Sample>>, DesignError> = rows(ny, |iy| {
-            let mut q = base.clone();
-            x.iter()
-                .map(|&qx| {
-                    q[ax] = qx;
-                    if n > 1 {
-                        q[ay] = y[iy];
-                    }
-                    analyze(arm, &q, &[]).map(|a| Sample::from(&a))
-                })
-                .collect()
+            let mut row = Vec::with_capacity(nx);
+            grid.visit_row(iy, |s| row.push(s)).map(|()| row)
         })
         .into_iter()
         .collect();
         rows_out?.into_iter().flatten().map(Some).collect()
     };
+    let JointGrid {
+        mut base,
+        ax,
+        ay,
+        x,
+        y,
+        ..
+    } = grid;
     base[ax] = x[0];
     Ok(Map {
         space: Space::Joint,
@@ -478,10 +485,13 @@ pub struct Summary {
     pub samples: usize,
 }
 
-/// Running sums of [`summarize`].
+/// Running sums of a summary: plain (or area-weighted) sums of r0 and rv, the w-weighted
+/// sum of C.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 struct Sums {
     n: usize,
+    /// Σ da: the count for a plain summary, the area for the joint-grid quadrature.
+    area: f64,
     r0: f64,
     rv: f64,
     cw: f64,
@@ -490,20 +500,35 @@ struct Sums {
 
 impl Sums {
     fn add(&mut self, s: &Sample) {
+        self.add_weighted(s, 1.0);
+    }
+
+    /// Adds `s` as a cell of area `da` (1 for a plain mean; `x · 1.0` is `x` exactly).
+    fn add_weighted(&mut self, s: &Sample, da: f64) {
         self.n += 1;
-        self.r0 += s.iso_accel_zero;
-        self.rv += s.iso_accel_max_speed;
+        self.area += da;
+        self.r0 += s.iso_accel_zero * da;
+        self.rv += s.iso_accel_max_speed * da;
         if s.weight > 0.0 {
-            self.cw += s.local_cost * s.weight;
-            self.w += s.weight;
+            self.cw += s.local_cost * s.weight * da;
+            self.w += s.weight * da;
         }
     }
 
+    fn merge(&mut self, other: &Self) {
+        self.n += other.n;
+        self.area += other.area;
+        self.r0 += other.r0;
+        self.rv += other.rv;
+        self.cw += other.cw;
+        self.w += other.w;
+    }
+
     fn summary(&self) -> Summary {
-        let count = self.n.max(1) as f64;
+        let area = if self.area > 0.0 { self.area } else { 1.0 };
         Summary {
-            mean_iso_accel_zero: self.r0 / count,
-            mean_iso_accel_max_speed: self.rv / count,
+            mean_iso_accel_zero: self.r0 / area,
+            mean_iso_accel_max_speed: self.rv / area,
             global_cost: (self.w > 0.0).then(|| self.cw / self.w),
             samples: self.n,
         }
@@ -520,17 +545,105 @@ pub fn summarize<'a>(samples: impl IntoIterator<Item = &'a Sample>) -> Summary {
     sums.summary()
 }
 
+/// Grid rows per block of a streaming summary. Each block is summed row by row, cell by
+/// cell, and the blocks' sums are added in row order: the same operations in the same
+/// order whatever the thread count or the step size of [`CartesianSummary`], so every way
+/// of computing a summary gives it bit for bit. The only storage is one [`Sums`] per
+/// block (40 bytes × rows / 8, 20 kB at 4096 rows), not one sample per cell.
+const BLOCK_ROWS: usize = 8;
+
+/// Sums `rows` grid rows in blocks of [`BLOCK_ROWS`], the blocks in parallel where
+/// [`parallel`] says so; `row(r, sums)` adds row `r`'s cells to `sums`.
+fn reduce_rows(
+    rows: usize,
+    row: impl Fn(usize, &mut Sums) -> Result<(), DesignError> + Sync + Send,
+) -> Result<Sums, DesignError> {
+    let block = |b: usize| -> Result<Sums, DesignError> {
+        let mut sums = Sums::default();
+        for r in b * BLOCK_ROWS..((b + 1) * BLOCK_ROWS).min(rows) {
+            row(r, &mut sums)?;
+        }
+        Ok(sums)
+    };
+    let blocks = rows.div_ceil(BLOCK_ROWS);
+    let mut total = Sums::default();
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    if parallel() {
+        use rayon::prelude::*;
+        let sums: Result<Vec<Sums>, DesignError> = (0..blocks).into_par_iter().map(block).collect();
+        for s in &sums? {
+            total.merge(s);
+        }
+        return Ok(total);
+    }
+    for b in 0..blocks {
+        total.merge(&block(b)?);
+    }
+    Ok(total)
+}
+
+/// The Cartesian grid of a summary: cell centres of the tool's square and the two-link
+/// kernel. Row `r` of the summary is the positive elbow's grid row `r` for `r < ny`, then
+/// the negative elbow's.
+#[derive(Debug, Clone)]
+struct CartesianGrid {
+    tl: TwoLink,
+    l1: f64,
+    l2: f64,
+    x: Vec<f64>,
+    y: Vec<f64>,
+}
+
+impl CartesianGrid {
+    fn new(arm: &Arm, resolution: [usize; 2]) -> Result<Self, DesignError> {
+        check_resolution(resolution)?;
+        let (tl, l1, l2) = require_two_link(arm)?;
+        let reach = l1 + l2;
+        Ok(Self {
+            tl,
+            l1,
+            l2,
+            x: midpoints(-reach, reach, resolution[0]),
+            y: midpoints(-reach, reach, resolution[1]),
+        })
+    }
+
+    /// Rows of the summary: both elbows.
+    fn rows(&self) -> usize {
+        2 * self.y.len()
+    }
+
+    /// Adds summary row `r`'s reachable cells inside the box to `sums`.
+    fn add_row(&self, arm: &Arm, r: usize, sums: &mut Sums) -> Result<(), DesignError> {
+        let ny = self.y.len();
+        let (elbow, py) = if r < ny {
+            (Elbow::Positive, self.y[r])
+        } else {
+            (Elbow::Negative, self.y[r - ny])
+        };
+        for &px in &self.x {
+            if let Some((sample, _)) =
+                cartesian_cell(arm, &self.tl, self.l1, self.l2, [px, py], elbow)
+            {
+                sums.add(&sample?);
+            }
+        }
+        Ok(())
+    }
+}
+
 /// [`summary`]`(arm, Space::Cartesian, resolution)` computed a few grid rows at a time, so
 /// that an interactive caller can spread it over frames. The cells, and the order their
 /// samples are summed in, are the same: the result is identical, bit for bit.
 #[derive(Debug, Clone)]
 pub struct CartesianSummary {
     arm: Arm,
-    x: Vec<f64>,
-    y: Vec<f64>,
+    grid: CartesianGrid,
     /// Rows done: the positive elbow's `0..ny`, then the negative elbow's.
     row: usize,
-    sums: Sums,
+    /// The sums of the finished blocks, and of the block under way.
+    total: Sums,
+    block: Sums,
 }
 
 impl CartesianSummary {
@@ -539,15 +652,12 @@ impl CartesianSummary {
     /// # Errors
     /// As [`summary`]: a two-link arm with an (x, y) task, a resolution in range.
     pub fn new(arm: &Arm, resolution: [usize; 2]) -> Result<Self, DesignError> {
-        check_resolution(resolution)?;
-        let (_, l1, l2) = require_two_link(arm)?;
-        let reach = l1 + l2;
         Ok(Self {
+            grid: CartesianGrid::new(arm, resolution)?,
             arm: arm.clone(),
-            x: midpoints(-reach, reach, resolution[0]),
-            y: midpoints(-reach, reach, resolution[1]),
             row: 0,
-            sums: Sums::default(),
+            total: Sums::default(),
+            block: Sums::default(),
         })
     }
 
@@ -556,66 +666,58 @@ impl CartesianSummary {
     /// # Errors
     /// As [`summary`].
     pub fn advance(&mut self, rows: usize) -> Result<bool, DesignError> {
-        let (tl, l1, l2) = require_two_link(&self.arm)?;
-        let ny = self.y.len();
-        let end = self.row.saturating_add(rows).min(2 * ny);
-        for row in self.row..end {
-            let (elbow, py) = if row < ny {
-                (Elbow::Positive, self.y[row])
-            } else {
-                (Elbow::Negative, self.y[row - ny])
-            };
-            for &px in &self.x {
-                if let Some((sample, _)) = cartesian_cell(&self.arm, &tl, l1, l2, [px, py], elbow) {
-                    self.sums.add(&sample?);
-                }
+        let all = self.grid.rows();
+        let end = self.row.saturating_add(rows).min(all);
+        for r in self.row..end {
+            self.grid.add_row(&self.arm, r, &mut self.block)?;
+            // The block ends as `reduce_rows`'s blocks do.
+            if (r + 1) % BLOCK_ROWS == 0 || r + 1 == all {
+                self.total.merge(&self.block);
+                self.block = Sums::default();
             }
+            self.row = r + 1;
         }
-        self.row = end;
         Ok(self.is_complete())
     }
 
     /// Whether every row is done.
     #[must_use]
     pub fn is_complete(&self) -> bool {
-        self.row == 2 * self.y.len()
+        self.row == self.grid.rows()
     }
 
     /// The fraction of rows done, in [0, 1].
     #[must_use]
     pub fn progress(&self) -> f64 {
-        self.row as f64 / (2 * self.y.len()).max(1) as f64
+        self.row as f64 / self.grid.rows().max(1) as f64
     }
 
     /// The summary, once complete.
     #[must_use]
     pub fn summary(&self) -> Option<Summary> {
-        self.is_complete().then(|| self.sums.summary())
+        self.is_complete().then(|| self.total.summary())
     }
 }
 
 /// The workspace summary over a joint grid (every configuration of the box) or a
 /// Cartesian grid (every reachable grid point, both elbows where they lie in the box).
+/// It reduces as it goes, in blocks of grid rows (in parallel on native builds): its
+/// memory does not grow with the grid, and no sample is stored.
 ///
 /// # Errors
 /// As [`map`].
 pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summary, DesignError> {
     match space {
         Space::Joint => {
-            let m = map(arm, &MapRequest::joint(resolution[0], resolution[1]))?;
-            Ok(summarize(m.samples.iter().flatten()))
+            let grid = JointGrid::new(arm, &MapRequest::joint(resolution[0], resolution[1]))?;
+            let sums = reduce_rows(grid.y.len(), |iy, sums| {
+                grid.visit_row(iy, |s| sums.add(&s))
+            })?;
+            Ok(sums.summary())
         }
         Space::Cartesian => {
-            check_resolution(resolution)?;
-            let mut all = Vec::new();
-            for elbow in [Elbow::Positive, Elbow::Negative] {
-                let m = cartesian_map(
-                    arm,
-                    &MapRequest::cartesian(resolution[0], resolution[1], elbow),
-                )?;
-                all.extend(m.samples.into_iter().flatten());
-            }
-            Ok(summarize(all.iter()))
+            let grid = CartesianGrid::new(arm, resolution)?;
+            Ok(reduce_rows(grid.rows(), |r, sums| grid.add_row(arm, r, sums))?.summary())
         }
     }
 }
@@ -624,7 +726,8 @@ pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summar
 /// over each elbow branch dA = l1 l2 |sin q2| dq1 dq2, so the area averages of r0, rv and
 /// of C w are the |sin q2|-weighted means over a joint grid of the box. It is the same
 /// integral as the Cartesian grid's (they differ by discretisation only) at the joint
-/// kernel's speed: the explorer shows it while a slider is being dragged.
+/// kernel's speed: the explorer shows it while a slider is being dragged. Streamed as
+/// [`summary`] is.
 ///
 /// # Errors
 /// As [`map`]; [`DesignError::Unsupported`] unless the arm has two links and an (x, y) task.
@@ -633,27 +736,51 @@ pub fn cartesian_summary_by_joint_quadrature(
     resolution: [usize; 2],
 ) -> Result<Summary, DesignError> {
     require_two_link(arm)?;
-    let m = map(arm, &MapRequest::joint(resolution[0], resolution[1]))?;
-    let nx = m.x.len();
-    let (mut area, mut r0, mut rv, mut cw, mut w) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for (k, s) in m.samples.iter().enumerate() {
-        let Some(s) = s else { continue };
-        let da = m.y[k / nx].sin().abs();
-        area += da;
-        r0 += s.iso_accel_zero * da;
-        rv += s.iso_accel_max_speed * da;
-        if s.weight > 0.0 {
-            cw += s.local_cost * s.weight * da;
-            w += s.weight * da;
+    let grid = JointGrid::new(arm, &MapRequest::joint(resolution[0], resolution[1]))?;
+    let sums = reduce_rows(grid.y.len(), |iy, sums| {
+        let da = grid.y[iy].sin().abs();
+        grid.visit_row(iy, |s| sums.add_weighted(&s, da))
+    })?;
+    Ok(sums.summary())
+}
+
+/// The configurations of a k × k overview of the workspace (the explorer's polytopes over
+/// the workspace, Figs. 2, 5, 6). Two links: the cell centres of the tool's square of side
+/// 2·reach, each reached on the elbow of `q` (cells out of reach left out). More links:
+/// q1 and q2 over a full turn, the other joints as in `q`. One joint: a ring of k angles.
+/// Rows run along y (or q2), cells along x (or q1).
+#[must_use]
+pub fn overview_configurations(arm: &Arm, k: usize, q: &[f64]) -> Vec<Vec<f64>> {
+    let reach = arm.reach();
+    let links = arm.links();
+    let elbow = Elbow::of(q);
+    let centre = |i: usize, min: f64, span: f64| min + (i as f64 + 0.5) * span / k as f64;
+    let mut configs = Vec::new();
+    for iy in 0..k {
+        for ix in 0..k {
+            if links.len() == 2 {
+                let p = [
+                    centre(ix, -reach, 2.0 * reach),
+                    centre(iy, -reach, 2.0 * reach),
+                ];
+                if let Some(q) = inverse_two_link(links[0].length, links[1].length, p, elbow) {
+                    configs.push(q.to_vec());
+                }
+                continue;
+            }
+            let mut c = q.to_vec();
+            c.resize(links.len(), 0.0);
+            let turn = |i| centre(i, -std::f64::consts::PI, std::f64::consts::TAU);
+            c[0] = turn(ix);
+            if let Some(q2) = c.get_mut(1) {
+                *q2 = turn(iy);
+            } else if iy > 0 {
+                continue;
+            }
+            configs.push(c);
         }
     }
-    let area = if area > 0.0 { area } else { 1.0 };
-    Ok(Summary {
-        mean_iso_accel_zero: r0 / area,
-        mean_iso_accel_max_speed: rv / area,
-        global_cost: (w > 0.0).then(|| cw / w),
-        samples: m.samples.len(),
-    })
+    configs
 }
 
 /// The tool position of every cell's configuration (m), for drawing polytopes over the
@@ -776,6 +903,67 @@ mod tests {
     }
 
     #[test]
+    fn streaming_summaries_equal_the_summary_of_the_materialised_map() {
+        // The reduction adds the same samples in another grouping (blocks of rows), so
+        // the sums agree to rounding (1e-12 relative asserted); the count exactly.
+        let rel = |x: f64, y: f64| (x - y).abs() / y.abs().max(1e-300);
+        for name in [
+            "khatib-burdick-1986-initial",
+            "khatib-burdick-1986-optimized",
+            "planar-3r-orientation",
+        ] {
+            let a = arm(name);
+            let streamed = summary(&a, Space::Joint, [37, 29]).unwrap();
+            let m = map(&a, &MapRequest::joint(37, 29)).unwrap();
+            let whole = summarize(m.samples.iter().flatten());
+            assert_eq!(streamed.samples, whole.samples, "{name}");
+            assert!(rel(streamed.mean_iso_accel_zero, whole.mean_iso_accel_zero) < 1e-12);
+            assert!(
+                rel(
+                    streamed.mean_iso_accel_max_speed,
+                    whole.mean_iso_accel_max_speed
+                ) < 1e-12
+            );
+            match (streamed.global_cost, whole.global_cost) {
+                (Some(s), Some(w)) => assert!(rel(s, w) < 1e-12, "{name}: {s} vs {w}"),
+                (s, w) => assert_eq!(s, w, "{name}"),
+            }
+        }
+        // Cartesian: against the samples of the two elbows' maps.
+        let a = arm("khatib-burdick-1986-initial");
+        let streamed = summary(&a, Space::Cartesian, [40, 40]).unwrap();
+        let mut all = Vec::new();
+        for elbow in [Elbow::Positive, Elbow::Negative] {
+            let m = map(&a, &MapRequest::cartesian(40, 40, elbow)).unwrap();
+            all.extend(m.samples.into_iter().flatten());
+        }
+        let whole = summarize(all.iter());
+        assert_eq!(streamed.samples, whole.samples);
+        assert!(rel(streamed.mean_iso_accel_zero, whole.mean_iso_accel_zero) < 1e-12);
+        assert!(rel(streamed.global_cost.unwrap(), whole.global_cost.unwrap()) < 1e-12);
+    }
+
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    #[test]
+    fn one_thread_and_many_threads_give_the_same_summary_bit_for_bit() {
+        let a = arm("khatib-burdick-1986-initial");
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        for space in [Space::Joint, Space::Cartesian] {
+            let many = summary(&a, space, [61, 45]).unwrap();
+            let one = pool.install(|| summary(&a, space, [61, 45])).unwrap();
+            assert_eq!(one, many, "{space:?}");
+        }
+        let many = cartesian_summary_by_joint_quadrature(&a, [33, 50]).unwrap();
+        let one = pool
+            .install(|| cartesian_summary_by_joint_quadrature(&a, [33, 50]))
+            .unwrap();
+        assert_eq!(one, many);
+    }
+
+    #[test]
     fn joint_quadrature_agrees_with_the_cartesian_grid() {
         for name in [
             "khatib-burdick-1986-initial",
@@ -801,6 +989,42 @@ mod tests {
                 "{name}"
             );
         }
+    }
+
+    #[test]
+    fn overview_configurations_cover_the_reachable_square_or_a_full_turn() {
+        let a = arm("khatib-burdick-1986-initial");
+        let configs = overview_configurations(&a, 7, &[0.3, -1.2]);
+        // Cell centres (±1/7, ±3/7, ±5/7, 0 and ±6/7 ...) inside the unit disc: 37 of 49.
+        let inside = (0..49)
+            .filter(|k| {
+                let c = |i: usize| -1.0 + (i as f64 + 0.5) * 2.0 / 7.0;
+                c(k % 7).hypot(c(k / 7)) <= 1.0
+            })
+            .count();
+        assert_eq!(configs.len(), inside);
+        for q in &configs {
+            assert!(q[1] <= 0.0, "the elbow of the given q");
+            let t = forward(&a, q).tool_in_base();
+            let on_grid = |v: f64| {
+                ((v + 1.0) * 3.5 - 0.5).fract().abs() < 1e-9
+                    || ((v + 1.0) * 3.5 - 0.5).fract().abs() > 1.0 - 1e-9
+            };
+            assert!(on_grid(t[0]) && on_grid(t[1]), "{t:?}");
+        }
+        let three = arm("planar-3r-orientation");
+        let configs = overview_configurations(&three, 5, &[0.0, 0.0, -0.6]);
+        assert_eq!(configs.len(), 25);
+        assert!(configs.iter().all(|q| q[2] == -0.6));
+        assert!(
+            (configs[6][0] - (-std::f64::consts::PI + 1.5 * std::f64::consts::TAU / 5.0)).abs()
+                < 1e-12
+        );
+        let mut one = preset("khatib-burdick-1986-initial").unwrap();
+        one.links.truncate(1);
+        one.workspace = None;
+        let one = Arm::try_new(&one).unwrap();
+        assert_eq!(overview_configurations(&one, 7, &[0.0]).len(), 7);
     }
 
     #[test]
