@@ -1,9 +1,11 @@
 //! Drawing helpers: the colour ramp, closed outlines, circles, hulls, number formats.
 
-use super::*;
+use egui::{Color32, Stroke};
+use egui_plot::{Line, PlotPoints, Points, Polygon};
+use opspace::Arm;
 
 /// A perceptual blue–green–yellow colour ramp for t in [0, 1].
-pub(super) fn colormap(t: f64) -> Color32 {
+pub(crate) fn colormap(t: f64) -> Color32 {
     const STOPS: [[f32; 3]; 5] = [
         [68.0, 1.0, 84.0],
         [59.0, 82.0, 139.0],
@@ -19,7 +21,7 @@ pub(super) fn colormap(t: f64) -> Color32 {
 }
 
 /// [`colormap`] at 256 evenly spaced points, for colouring a heatmap's cells.
-pub(super) fn colour_ramp() -> &'static [Color32; 256] {
+pub(crate) fn colour_ramp() -> &'static [Color32; 256] {
     static RAMP: std::sync::OnceLock<[Color32; 256]> = std::sync::OnceLock::new();
     RAMP.get_or_init(|| std::array::from_fn(|k| colormap(k as f64 / 255.0)))
 }
@@ -28,7 +30,7 @@ pub(super) fn colour_ramp() -> &'static [Color32; 256] {
 /// segment (or a point); epaint turns the reversing or zero-length edges of such a
 /// polygon into NaN vertices, so it is drawn as the segment it is.
 #[derive(Debug, Clone, PartialEq)]
-pub(super) enum Outline {
+pub(crate) enum Outline {
     /// Vertices (counter-clockwise), not repeating the first.
     Polygon(Vec<[f64; 2]>),
     /// The two extreme points of a flat polytope.
@@ -40,7 +42,7 @@ pub(super) enum Outline {
 impl Outline {
     /// `points` (m/s²) scaled by `scale` and moved to `center`; `tol` (plot units) is the
     /// smallest width or edge that counts.
-    pub(super) fn new(points: &[Vec<f64>], center: [f64; 2], scale: f64, tol: f64) -> Self {
+    pub(crate) fn new(points: &[Vec<f64>], center: [f64; 2], scale: f64, tol: f64) -> Self {
         let p: Vec<[f64; 2]> = points
             .iter()
             .map(|v| [center[0] + scale * v[0], center[1] + scale * v[1]])
@@ -82,7 +84,7 @@ impl Outline {
     }
 
     /// The closed outline as a polyline (for dashed lines).
-    pub(super) fn closed_line(&self) -> Vec<[f64; 2]> {
+    pub(crate) fn closed_line(&self) -> Vec<[f64; 2]> {
         match self {
             Self::Polygon(p) => p.iter().chain(p.first()).copied().collect(),
             Self::Segment(s) => s.to_vec(),
@@ -92,7 +94,7 @@ impl Outline {
 }
 
 /// Adds `outline` to a plot: a filled polygon, or the segment or point it flattened to.
-pub(super) fn plot_outline(
+pub(crate) fn plot_outline(
     plot: &mut egui_plot::PlotUi<'_>,
     name: &str,
     outline: Outline,
@@ -120,14 +122,14 @@ pub(super) fn plot_outline(
 
 /// Grid lines closer than 24 points are left out (egui_plot's default starts at 8): a
 /// third of the grid's lines, each of which is triangles for the rasteriser.
-pub(super) const GRID_SPACING: egui::Rangef = egui::Rangef {
+pub(crate) const GRID_SPACING: egui::Rangef = egui::Rangef {
     min: 24.0,
     max: 300.0,
 };
 
 /// Segments for a circle of `radius_px` pixels whose chords stay within 0.25 px of the
 /// circle, from 8 to 64.
-pub(super) fn circle_segments(radius_px: f64) -> usize {
+pub(crate) fn circle_segments(radius_px: f64) -> usize {
     if !(radius_px.is_finite() && radius_px > 0.0) {
         return 32;
     }
@@ -138,7 +140,7 @@ pub(super) fn circle_segments(radius_px: f64) -> usize {
 /// Adds a circle of radius `r` about `center` to a plot, with as many segments as its
 /// size on screen needs; a circle of radius at most `tol` (a singular or saturated
 /// configuration's r = 0) is drawn as a point.
-pub(super) fn plot_circle(
+pub(crate) fn plot_circle(
     plot: &mut egui_plot::PlotUi<'_>,
     name: &str,
     center: [f64; 2],
@@ -158,7 +160,7 @@ pub(super) fn plot_circle(
     }
 }
 
-pub(super) fn circle(center: [f64; 2], r: f64, segments: usize) -> Vec<[f64; 2]> {
+pub(crate) fn circle(center: [f64; 2], r: f64, segments: usize) -> Vec<[f64; 2]> {
     (0..=segments)
         .map(|k| {
             let a = k as f64 * std::f64::consts::TAU / segments as f64;
@@ -168,7 +170,7 @@ pub(super) fn circle(center: [f64; 2], r: f64, segments: usize) -> Vec<[f64; 2]>
 }
 
 /// Convex hull (counter-clockwise) of projected 3-D vertices, for drawing m = 3 polytopes.
-pub(super) fn hull(points: &[Vec<f64>]) -> Vec<Vec<f64>> {
+pub(crate) fn hull(points: &[Vec<f64>]) -> Vec<Vec<f64>> {
     let mut p: Vec<[f64; 2]> = points.iter().map(|v| [v[0], v[1]]).collect();
     p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
     p.dedup();
@@ -197,7 +199,7 @@ pub(super) fn hull(points: &[Vec<f64>]) -> Vec<Vec<f64>> {
     h.iter().map(|v| v.to_vec()).collect()
 }
 
-pub(super) fn planar(arm: &Arm, vertices: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
+pub(crate) fn planar(arm: &Arm, vertices: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
     if arm.task_dim() == 3 {
         hull(&vertices)
     } else {
@@ -205,7 +207,7 @@ pub(super) fn planar(arm: &Arm, vertices: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
     }
 }
 
-pub(super) fn fmt(v: f64) -> String {
+pub(crate) fn fmt(v: f64) -> String {
     if v.is_finite() {
         format!("{v:.2}")
     } else {
@@ -213,7 +215,7 @@ pub(super) fn fmt(v: f64) -> String {
     }
 }
 
-pub(super) fn pct(new: f64, old: f64) -> String {
+pub(crate) fn pct(new: f64, old: f64) -> String {
     if old.abs() > 0.0 {
         format!("{:+.1} %", 100.0 * (new / old - 1.0))
     } else {

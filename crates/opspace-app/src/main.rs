@@ -12,15 +12,19 @@ fn main() -> eframe::Result {
         .position(|a| a == "--preset")
         .and_then(|i| args.get(i + 1))
         .cloned();
-    if let Some(name) = &preset {
-        if opspace::preset(name).is_none() {
-            eprintln!(
-                "error: --preset: unknown name {name:?}; known: {}",
-                opspace::PRESET_NAMES.join(", ")
-            );
-            std::process::exit(2);
-        }
-    }
+    let preset: Option<&'static str> = match preset {
+        Some(name) => match opspace::PRESET_NAMES.iter().find(|p| **p == name) {
+            Some(p) => Some(p),
+            None => {
+                eprintln!(
+                    "error: --preset: unknown name {name:?}; known: {}",
+                    opspace::PRESET_NAMES.join(", ")
+                );
+                std::process::exit(2);
+            }
+        },
+        None => None,
+    };
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1440.0, 900.0])
@@ -35,9 +39,12 @@ fn main() -> eframe::Result {
             if let Some(path) = std::env::var_os("OPSPACE_SNAPSHOT") {
                 app.write_snapshots_to(path.into());
             }
-            if let Some(design) = preset.as_deref().and_then(opspace::preset) {
-                // Valid by construction; an error would leave the restored design in place.
-                let _ = app.set_design(design);
+            if let Some(name) = preset {
+                // Valid by construction (the core's tests); an error leaves the restored
+                // design in place, and says so.
+                if let Err(e) = app.apply(opspace_app::session::Edit::Preset(name)) {
+                    log::error!("--preset {name}: {e}");
+                }
             }
             Ok(Box::new(app))
         }),

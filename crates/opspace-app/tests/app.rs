@@ -70,12 +70,13 @@ fn presets_show_their_published_workspace_averages() {
 fn malformed_import_shows_the_error_and_keeps_the_design() {
     let mut h = harness();
     let before = h.state().design().clone();
-    h.state_mut().import_text = r#"{"gravity": 9.81, "links": [{"length": -1}]}"#.to_owned();
+    h.state_mut()
+        .set_import_text(r#"{"gravity": 9.81, "links": [{"length": -1}]}"#);
     h.get_by_label("Import").click();
     h.run_steps(3);
     let app = h.state();
     assert_eq!(app.design(), &before);
-    let err = app.import_error.clone().unwrap();
+    let err = app.import_error().unwrap();
     assert!(err.contains("links[0]"), "{err}");
     h.get_by_label_contains("import failed, design kept");
 }
@@ -89,9 +90,8 @@ fn invalid_slider_value_is_reported_next_to_the_field_and_undo_restores() {
     h.run_steps(3);
     assert!(h
         .state()
-        .design_error
-        .as_deref()
-        .unwrap_or("")
+        .design_error()
+        .unwrap_or_default()
         .contains("links[0].actuator.torque_at_max_speed"));
     assert_eq!(
         h.state().design(),
@@ -124,7 +124,7 @@ fn optimizer_runs_in_steps_and_applies_a_better_design() {
     assert!(after.mean_iso_accel_zero > before.mean_iso_accel_zero);
     assert!(h.state().design().sum_peak_torque() <= 742.0 + 1e-6);
     assert!(
-        h.state().state.reference.is_some(),
+        h.state().session().reference().is_some(),
         "the start is pinned for comparison"
     );
 }
@@ -136,9 +136,8 @@ fn a_stored_session_with_an_invalid_design_falls_back_and_says_why() {
     let app = ExplorerApp::with_state(state);
     assert!(app.design().name.contains("Fig. 5"));
     assert!(app
-        .design_error
-        .as_deref()
-        .unwrap_or("")
+        .design_error()
+        .unwrap_or_default()
         .contains("links[0].mass"));
     // And a valid stored session comes back as it was.
     let state = opspace_app::State {
@@ -155,8 +154,11 @@ fn switching_the_heatmap_to_cartesian_space_and_another_metric_keeps_the_numbers
     let mut h = harness();
     h.get_by_label("Cartesian").click();
     h.run_steps(3);
-    assert_eq!(h.state().state.heatmap_space, opspace::Space::Cartesian);
-    h.state_mut().state.metric = opspace_app::Metric::LocalCost;
+    assert_eq!(
+        h.state().heatmap_settings().space,
+        opspace::Space::Cartesian
+    );
+    h.state_mut().heatmap_settings_mut().figure = opspace::Figure::LocalCost;
     h.run_steps(3);
     // The configuration's metrics are unchanged by what the heatmap shows.
     h.get_by_label("40.88");
@@ -171,7 +173,7 @@ fn a_finished_run_is_pinned_beside_its_start_and_discard_restores_both() {
     h.state_mut().run_optimizer_to_end();
     h.run_steps(3);
     assert_eq!(
-        h.state().state.reference.as_ref(),
+        h.state().session().reference(),
         Some(&start),
         "start pinned as reference"
     );
@@ -181,7 +183,7 @@ fn a_finished_run_is_pinned_beside_its_start_and_discard_restores_both() {
     h.get_by_label("Discard").click();
     h.run_steps(3);
     assert_eq!(h.state().design(), &start);
-    assert!(h.state().state.reference.is_none());
+    assert!(h.state().session().reference().is_none());
 }
 
 #[test]
@@ -193,7 +195,7 @@ fn every_link_count_from_one_to_eight_draws_without_panicking() {
     }
     assert_eq!(h.state().design().links.len(), 8);
     assert!(h.state().analysis().is_some());
-    h.state_mut().state.heatmap_space = opspace::Space::Cartesian; // ignored for n ≠ 2
+    h.state_mut().heatmap_settings_mut().space = opspace::Space::Cartesian; // ignored for n ≠ 2
     h.run_steps(2);
     for n in (1..8).rev() {
         // Links 1 and 2 are the ones expanded by default.

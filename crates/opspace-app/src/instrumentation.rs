@@ -1,0 +1,162 @@
+//! Frame-time measurement: eframe's CPU time per frame, the app's update time and the
+//! core's share of it, kept for the overlay and for scripted measurements.
+
+use std::collections::VecDeque;
+
+use opspace::Design;
+use serde::Serialize;
+
+/// How many recent frames the overlay and the snapshot keep.
+pub const HISTORY: usize = 120;
+
+fn push_bounded(history: &mut VecDeque<f32>, value: f32) {
+    if history.len() == HISTORY {
+        history.pop_front();
+    }
+    history.push_back(value);
+}
+
+/// The frame figures a script reads: the last values and histories, and how many frames
+/// and updates there were in all, so that it can pick out the frames of a gesture.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct FrameStats {
+    /// eframe's CPU time of the last measured frame (ms).
+    frame_cpu_ms: Option<f32>,
+    /// Time of this app's own update in the last frame (ms).
+    ui_ms: f32,
+    /// How many frame CPU times were read.
+    frames_measured: u64,
+    /// CPU time of the last [`HISTORY`] whole frames (ms).
+    #[serde(rename = "frame_cpu_ms_history")]
+    frame_ms: VecDeque<f32>,
+    /// How many updates ran.
+    updates: u64,
+    /// This app's update time of the last [`HISTORY`] frames (ms).
+    ui_ms_history: VecDeque<f32>,
+    /// Of each update, the time in the core's computations (ms).
+    compute_ms_history: VecDeque<f32>,
+}
+
+/// The frame statistics and the overlay that shows them.
+#[derive(Debug, Default)]
+pub struct Instrumentation {
+    /// Show the overlay.
+    pub show_overlay: bool,
+    /// The last frame CPU time read from eframe (s).
+    last_cpu: Option<f32>,
+    /// Of this frame's update, the time in the core's computations (ms).
+    compute_ms: f32,
+    stats: FrameStats,
+}
+
+/// What the explorer shows, for scripted tests (`window.opspace_state()`, the native smoke
+/// test's file). Kept as values each frame where a script may ask; serialised only when
+/// it asks.
+#[derive(Debug, Clone, Serialize)]
+pub struct Snapshot {
+    /// The design on display.
+    pub design: Design,
+    /// The configuration (rad).
+    pub q: Vec<f64>,
+    /// Why the edited design is not the one shown.
+    pub design_error: Option<String>,
+    /// Why the last import failed.
+    pub import_error: Option<String>,
+    /// r0 and rv at q (m/s²).
+    pub iso_accel_zero: Option<f64>,
+    /// See `iso_accel_zero`.
+    pub iso_accel_max_speed: Option<f64>,
+    /// ā0 and āv of the summary on show (m/s²).
+    pub mean_iso_accel_zero: Option<f64>,
+    /// See `mean_iso_accel_zero`.
+    pub mean_iso_accel_max_speed: Option<f64>,
+    /// The frame figures.
+    #[serde(flatten)]
+    pub frames: FrameStats,
+    /// Where the optimizer's Run button is (points).
+    pub run_button: Option<[f32; 2]>,
+    /// The optimizer's run, if there is one.
+    pub optimizer: Option<serde_json::Value>,
+}
+
+impl Instrumentation {
+    /// Starts a frame: reads eframe's CPU time of the previous one. The browser reports
+    /// it only for frames painted from an animation frame, so a value seen again is the
+    /// same frame's.
+    pub fn begin_frame(&mut self, cpu_usage: Option<f32>) {
+        self.compute_ms = 0.0;
+        if let Some(cpu) = cpu_usage {
+            if self.last_cpu != Some(cpu) {
+                self.last_cpu = Some(cpu);
+                self.stats.frames_measured += 1;
+                self.stats.frame_cpu_ms = Some(cpu * 1000.0);
+                push_bounded(&mut self.stats.frame_ms, cpu * 1000.0);
+            }
+        }
+    }
+
+    /// Adds time spent in the core this frame (ms).
+    pub fn add_compute_ms(&mut self, ms: f32) {
+        self.compute_ms += ms;
+    }
+
+    /// Ends a frame whose update took `ui_ms` (ms).
+    pub fn end_frame(&mut self, ui_ms: f32) {
+        let s = &mut self.stats;
+        s.ui_ms = ui_ms;
+        s.updates += 1;
+        push_bounded(&mut s.ui_ms_history, ui_ms);
+        push_bounded(&mut s.compute_ms_history, self.compute_ms);
+    }
+
+    /// The frame figures so far.
+    #[must_use]
+    pub fn stats(&self) -> &FrameStats {
+        &self.stats
+    }
+
+    /// The overlay in the bottom right corner: update time and frame CPU (mean, worst).
+    pub fn overlay_ui(&self, ctx: &egui::Context) {
+        if !self.show_overlay {
+            return;
+        }
+        let frames = &self.stats.frame_ms;
+        let n = frames.len().max(1) as f32;
+        let mean = frames.iter().sum::<f32>() / n;
+        let worst = frames.iter().copied().fold(0.0, f32::max);
+        egui::Area::new(egui::Id::unique("frame-time"))
+            .anchor(egui::Align2::RIGHT_BOTTOM, egui::vec2(-8.0, -8.0))
+            .show(ctx, |ui| {
+                ui.label(
+                    egui::RichText::new(format!(
+                        "update {:.1} ms · frame CPU {:.1} ms (worst {:.1})",
+                        self.stats.ui_ms, mean, worst
+                    ))
+                    .monospace()
+                    .small(),
+                );
+            });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn histories_are_bounded_and_a_repeated_cpu_time_is_one_frame() {
+        let mut i = Instrumentation::default();
+        for k in 0..(HISTORY + 10) {
+            i.begin_frame(Some(k as f32 / 1000.0));
+            i.begin_frame(Some(k as f32 / 1000.0));
+            i.add_compute_ms(0.5);
+            i.end_frame(1.0);
+        }
+        let s = i.stats();
+        assert_eq!(s.frames_measured, (HISTORY + 10) as u64);
+        assert_eq!(s.frame_ms.len(), HISTORY);
+        assert_eq!(s.ui_ms_history.len(), HISTORY);
+        assert_eq!(s.compute_ms_history.back(), Some(&0.5));
+        assert_eq!(s.updates, (HISTORY + 10) as u64);
+    }
+}

@@ -1,0 +1,308 @@
+//! The heatmap: one figure of the workspace map over a joint grid or the tool's plane.
+
+use egui::{Color32, ColorImage, TextureHandle, TextureOptions};
+use egui_plot::{Plot, PlotImage, PlotPoint, PlotPoints, Points};
+use opspace::kinematics::Elbow;
+use opspace::workspace::map_into;
+use opspace::{Figure, Map, MapRequest, Space};
+
+use crate::draw::{colormap, colour_ramp, fmt, GRID_SPACING};
+use crate::session::{Edit, Session};
+
+/// The figures a heatmap offers (the others are in the CLI's maps).
+pub const HEATMAP_FIGURES: [Figure; 5] = [
+    Figure::IsoAccelZero,
+    Figure::IsoAccelMaxSpeed,
+    Figure::NormEZero,
+    Figure::CondEZero,
+    Figure::LocalCost,
+];
+
+/// Largest cells per axis on the general path (more than two links, or an orientation
+/// task), where each cell is a full analysis.
+const GENERAL_RESOLUTION: usize = 48;
+
+/// What a heatmap shows: persisted with the session.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeatmapSettings {
+    /// The figure.
+    pub figure: Figure,
+    /// Over joints or over the tool's plane.
+    pub space: Space,
+    /// Cells per axis.
+    pub resolution: usize,
+    /// The two joints of a joint-space heatmap.
+    pub axes: [usize; 2],
+}
+
+impl Default for HeatmapSettings {
+    fn default() -> Self {
+        Self {
+            figure: Figure::IsoAccelZero,
+            space: Space::Joint,
+            resolution: 128,
+            axes: [0, 1],
+        }
+    }
+}
+
+/// What the cached map was computed for.
+#[derive(Debug, Clone, PartialEq)]
+struct Key {
+    revision: u64,
+    figure: Figure,
+    space: Space,
+    resolution: usize,
+    axes: [usize; 2],
+    base: Vec<f64>,
+}
+
+/// A map and the texture drawn from it.
+struct Cached {
+    key: Key,
+    map: Map,
+    texture: Option<TextureHandle>,
+    range: (f64, f64),
+}
+
+/// The heatmap panel: its settings, the map and texture of the last refresh, and the
+/// figure per cell reused from frame to frame.
+#[derive(Default)]
+pub struct HeatmapPanel {
+    /// What it shows.
+    pub settings: HeatmapSettings,
+    cached: Option<Cached>,
+    values: Vec<f64>,
+    /// Why the last map failed, and what for (not retried until that changes).
+    error: Option<(Key, String)>,
+}
+
+impl HeatmapPanel {
+    /// The request the settings make for the session's arm: joint space and at most
+    /// [`GENERAL_RESOLUTION`] cells per axis off the two-link fast path.
+    fn key(&self, session: &Session) -> Key {
+        let arm = session.arm();
+        let general = arm.dof() != 2 || arm.has_orientation();
+        let n = arm.dof();
+        let s = &self.settings;
+        Key {
+            revision: session.revision(),
+            figure: s.figure,
+            space: if general { Space::Joint } else { s.space },
+            resolution: if general {
+                s.resolution.min(GENERAL_RESOLUTION)
+            } else {
+                s.resolution
+            },
+            axes: [s.axes[0].min(n - 1), s.axes[1].min(n.saturating_sub(1))],
+            base: if n > 2 {
+                session.q().to_vec()
+            } else {
+                Vec::new()
+            },
+        }
+    }
+
+    /// Brings the map and its texture up to date with the session and the settings;
+    /// returns whether it computed.
+    pub fn refresh(&mut self, ctx: &egui::Context, session: &Session) -> bool {
+        let key = self.key(session);
+        if self.cached.as_ref().is_some_and(|h| h.key == key)
+            || self.error.as_ref().is_some_and(|(k, _)| *k == key)
+        {
+            return false;
+        }
+        let req = MapRequest {
+            space: key.space,
+            resolution: [key.resolution, key.resolution],
+            axes: key.axes,
+            base_q: key.base.clone(),
+            elbow: Elbow::of(session.q()),
+        };
+        // Redraw into last frame's storage: a dragged slider recomputes the map every frame.
+        let mut previous = self.cached.take();
+        let mut m = match previous.as_mut() {
+            Some(h) => std::mem::take(&mut h.map),
+            None => Map::default(),
+        };
+        if let Err(e) = map_into(session.arm(), &req, &mut m) {
+            self.error = Some((key, e.to_string()));
+            return true;
+        }
+        self.error = None;
+        // One pass over the samples (80 bytes each) into a reused vector of the figure
+        // (NaN where there is none) with its range, then the colours from that vector (a
+        // 256-entry ramp, as the legend's).
+        let figure = key.figure;
+        let values = &mut self.values;
+        values.clear();
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        values.extend(m.samples.iter().map(|s| {
+            match s
+                .as_ref()
+                .map(|s| figure.plotted(s))
+                .filter(|v| v.is_finite())
+            {
+                Some(v) => {
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                    v
+                }
+                None => f64::NAN,
+            }
+        }));
+        let (lo, hi) = if lo.is_finite() {
+            (lo, hi.max(lo + 1e-12))
+        } else {
+            (0.0, 1.0)
+        };
+        let (nx, ny) = (m.x.len(), m.y.len());
+        let ramp = colour_ramp();
+        let to_index = 255.0 / (hi - lo);
+        let mut image = ColorImage::filled([nx, ny], Color32::TRANSPARENT);
+        for (iy, row) in values.chunks_exact(nx).enumerate().take(ny) {
+            // Row 0 of the image is the top, the largest y.
+            let out = &mut image.pixels[(ny - 1 - iy) * nx..(ny - iy) * nx];
+            for (pixel, &v) in out.iter_mut().zip(row) {
+                if !v.is_nan() {
+                    // In [0, 255] by the range above; `as` saturates.
+                    *pixel = ramp[((v - lo) * to_index).round() as usize & 255];
+                }
+            }
+        }
+        let texture = match previous.and_then(|h| h.texture) {
+            // Same size: overwrite the texels in place (glTexSubImage2D) rather than
+            // reallocate the texture every frame of a drag.
+            Some(mut t) if t.size() == [nx, ny] => {
+                t.set_partial([0, 0], image, TextureOptions::NEAREST);
+                t
+            }
+            Some(mut t) => {
+                t.set(image, TextureOptions::NEAREST);
+                t
+            }
+            None => ctx.load_texture("heatmap", image, TextureOptions::NEAREST),
+        };
+        self.cached = Some(Cached {
+            key,
+            map: m,
+            texture: Some(texture),
+            range: (lo, hi),
+        });
+        true
+    }
+
+    /// Draws the controls and the map as last refreshed; returns the configuration of a
+    /// clicked cell. A changed control takes effect at the next refresh.
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
+        let arm = session.arm();
+        let s = &mut self.settings;
+        // Wrapped, so the controls never widen the column beyond the window.
+        ui.horizontal_wrapped(|ui| {
+            egui::ComboBox::from_label("metric")
+                .selected_text(s.figure.label())
+                .show_ui(ui, |ui| {
+                    for f in HEATMAP_FIGURES {
+                        ui.selectable_value(&mut s.figure, f, f.label());
+                    }
+                });
+            if arm.dof() == 2 && !arm.has_orientation() {
+                ui.selectable_value(&mut s.space, Space::Joint, "joint space");
+                ui.selectable_value(&mut s.space, Space::Cartesian, "Cartesian");
+            } else {
+                let n = arm.dof();
+                for (name, axis) in ["x joint", "y joint"].iter().zip(0..2) {
+                    egui::ComboBox::from_label(*name)
+                        .selected_text(format!("q{}", s.axes[axis] + 1))
+                        .show_ui(ui, |ui| {
+                            for j in 0..n {
+                                ui.selectable_value(&mut s.axes[axis], j, format!("q{}", j + 1));
+                            }
+                        });
+                }
+            }
+        });
+        // On its own row: a slider does not wrap, and an overflowing row would widen the
+        // column (and every plot laid out after it) past the visible area.
+        ui.add(egui::Slider::new(&mut s.resolution, 16..=256).text("cells per axis"));
+        if let Some((_, e)) = &self.error {
+            ui.colored_label(crate::panels::design::ERROR_COLOUR, format!("Error: {e}"));
+        }
+        let Some(h) = &self.cached else {
+            ui.label("no map for this selection");
+            return None;
+        };
+        let figure = h.key.figure;
+        let (x0, x1) = (h.map.x[0], h.map.x[h.map.x.len() - 1]);
+        let (y0, y1) = (h.map.y[0], h.map.y[h.map.y.len() - 1]);
+        let step = |a: f64, b: f64, n: usize| if n > 1 { (b - a) / (n - 1) as f64 } else { 1.0 };
+        let dx = step(x0, x1, h.map.x.len());
+        let dy = step(y0, y1, h.map.y.len());
+        let size = egui::vec2((x1 - x0 + dx) as f32, (y1 - y0 + dy) as f32);
+        let center = PlotPoint::new(0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        let (lo, hi) = h.range;
+        ui.horizontal(|ui| {
+            ui.label(format!("{} {}", figure.label(), fmt(lo)));
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(160.0, 12.0), egui::Sense::hover());
+            for k in 0..32 {
+                let t = k as f32 / 32.0;
+                let r = egui::Rect::from_min_max(
+                    egui::pos2(rect.left() + t * rect.width(), rect.top()),
+                    egui::pos2(rect.left() + (t + 1.0 / 32.0) * rect.width(), rect.bottom()),
+                );
+                ui.painter().rect_filled(r, 0.0, colormap(f64::from(t)));
+            }
+            ui.label(fmt(hi));
+        });
+        let q = session.q();
+        let axes = h.key.axes;
+        let marker = if h.map.space == Space::Joint {
+            [q[axes[0]], q.get(axes[1]).copied().unwrap_or(0.0)]
+        } else {
+            session
+                .analysis()
+                .map_or([0.0, 0.0], |a| a.chain.tool_in_base())
+        };
+        let texture = h.texture.as_ref().map(|t| t.id());
+        let resp = Plot::new("heatmap")
+            .grid_spacing(GRID_SPACING)
+            .width(ui.available_width())
+            .data_aspect(1.0)
+            .allow_drag(false)
+            .allow_zoom(false)
+            .allow_scroll(false)
+            .height(ui.available_height().min(360.0))
+            .x_axis_label(if h.map.space == Space::Joint {
+                format!("q{} (rad)", axes[0] + 1)
+            } else {
+                "x (m)".to_owned()
+            })
+            .show(ui, |plot| {
+                if let Some(t) = texture {
+                    plot.image(PlotImage::new("map", t, center, size));
+                }
+                plot.points(
+                    Points::new("arm", PlotPoints::from(vec![marker]))
+                        .radius(5.0)
+                        .color(Color32::RED),
+                );
+            });
+        let nx = h.map.x.len();
+        let cell_at = |p: PlotPoint| -> Option<usize> {
+            let ix = ((p.x - x0 + 0.5 * dx) / dx).floor();
+            let iy = ((p.y - y0 + 0.5 * dy) / dy).floor();
+            (ix >= 0.0 && iy >= 0.0 && (ix as usize) < nx && (iy as usize) < h.map.y.len())
+                .then(|| iy as usize * nx + ix as usize)
+        };
+        let pos = resp.response.hover_pos()?;
+        let k = cell_at(resp.transform.value_from_position(pos))?;
+        let text = h.map.samples[k].map_or("out of reach".to_owned(), |s| fmt(figure.plotted(&s)));
+        resp.response
+            .clone()
+            .on_hover_text_at_pointer(format!("{} = {text}", figure.label()));
+        if resp.response.clicked() {
+            return h.map.configuration(k).map(Edit::SetQ);
+        }
+        None
+    }
+}

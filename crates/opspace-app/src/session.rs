@@ -1,0 +1,329 @@
+//! The session: the design being edited, the last valid design and its arm, the
+//! configuration, the pinned reference and the undo history. [`Session::apply`] is the
+//! only way any of them changes; panels describe what they want as an [`Edit`].
+
+use opspace::{analyze, preset, preset_home, Analysis, Arm, Design, DesignError};
+
+/// A change to the session, as a panel asks for it.
+#[derive(Debug, Clone, PartialEq)]
+#[must_use]
+pub enum Edit {
+    /// The design panel's fields changed: the whole edited design. The edits of one
+    /// gesture (a slider drag, frames in a row) make one undo step.
+    Fields(Design),
+    /// A frame without a field change: the gesture, if any, is over.
+    EndGesture,
+    /// A new design (an import, a load, the optimizer's result): one undo step.
+    Replace(Design),
+    /// A built-in design at its home configuration: one undo step.
+    Preset(&'static str),
+    /// Back one step.
+    Undo,
+    /// Forward one step.
+    Redo,
+    /// Show a design without an undo step: the optimizer's iterates, and the start
+    /// restored when a run is discarded.
+    Show(Design),
+    /// The configuration (rad).
+    SetQ(Vec<f64>),
+    /// Pin a design for comparison, or unpin.
+    Pin(Option<Design>),
+}
+
+/// The session. It always holds a valid design and its arm.
+#[derive(Debug, Clone)]
+pub struct Session {
+    /// What the fields show: the valid design, or an edit the core refused.
+    edited: Design,
+    valid: Design,
+    arm: Arm,
+    q: Vec<f64>,
+    analysis: Option<Analysis>,
+    /// Why `edited` is not the valid design, if it is not.
+    error: Option<DesignError>,
+    reference: Option<Design>,
+    undo: Vec<Design>,
+    redo: Vec<Design>,
+    /// A field gesture is under way: its edits share one undo step.
+    gesture: bool,
+    /// Counts the changes of the valid design: caches compare it, not whole designs.
+    revision: u64,
+}
+
+impl Session {
+    /// A session on `design` at `q` (resized to the arm, 0.5 rad for a missing joint).
+    ///
+    /// # Errors
+    /// The design's [`DesignError`]; nothing is created then.
+    pub fn new(
+        design: Design,
+        q: Vec<f64>,
+        reference: Option<Design>,
+    ) -> Result<Self, DesignError> {
+        let arm = Arm::try_new(&design)?;
+        let mut s = Self {
+            edited: design.clone(),
+            valid: design,
+            arm,
+            q,
+            analysis: None,
+            error: None,
+            reference,
+            undo: Vec::new(),
+            redo: Vec::new(),
+            gesture: false,
+            revision: 0,
+        };
+        s.q.resize(s.arm.dof(), 0.5);
+        s.refresh_analysis();
+        Ok(s)
+    }
+
+    /// The design on display (valid).
+    #[must_use]
+    pub fn design(&self) -> &Design {
+        &self.valid
+    }
+
+    /// The design the fields show (may be invalid while the user edits).
+    #[must_use]
+    pub fn edited(&self) -> &Design {
+        &self.edited
+    }
+
+    /// The arm of [`Session::design`].
+    #[must_use]
+    pub fn arm(&self) -> &Arm {
+        &self.arm
+    }
+
+    /// The configuration (rad), one angle per joint.
+    #[must_use]
+    pub fn q(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// The analysis at [`Session::q`], `None` where the core refuses the configuration.
+    #[must_use]
+    pub fn analysis(&self) -> Option<&Analysis> {
+        self.analysis.as_ref()
+    }
+
+    /// Why the edited design is not the one shown.
+    #[must_use]
+    pub fn error(&self) -> Option<&DesignError> {
+        self.error.as_ref()
+    }
+
+    /// The design pinned for comparison.
+    #[must_use]
+    pub fn reference(&self) -> Option<&Design> {
+        self.reference.as_ref()
+    }
+
+    /// Whether there is a step to undo / to redo.
+    #[must_use]
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    /// See [`Session::can_undo`].
+    #[must_use]
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+
+    /// A field gesture (a drag) is under way.
+    #[must_use]
+    pub fn in_gesture(&self) -> bool {
+        self.gesture
+    }
+
+    /// Changes each time the valid design does.
+    #[must_use]
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// Carries out `edit`.
+    ///
+    /// # Errors
+    /// The [`DesignError`] of a refused design (kept as [`Session::error`] for a field
+    /// edit); the valid design, its arm and q are then unchanged.
+    pub fn apply(&mut self, edit: Edit) -> Result<(), DesignError> {
+        match edit {
+            Edit::Fields(design) => {
+                if design == self.edited {
+                    return Ok(());
+                }
+                match Arm::try_new(&design) {
+                    Ok(arm) => {
+                        if !self.gesture {
+                            self.push_undo();
+                        }
+                        self.gesture = true;
+                        self.accept(design, arm);
+                    }
+                    Err(e) => {
+                        self.edited = design;
+                        self.error = Some(e.clone());
+                        return Err(e);
+                    }
+                }
+            }
+            Edit::EndGesture => self.gesture = false,
+            Edit::Replace(design) => self.replace(design)?,
+            Edit::Preset(name) => {
+                let design = preset(name).ok_or_else(|| unknown_preset(name))?;
+                self.replace(design)?;
+                if let Some(q) = preset_home(name) {
+                    self.set_q(q);
+                }
+            }
+            Edit::Undo => self.step(true),
+            Edit::Redo => self.step(false),
+            Edit::Show(design) => {
+                let arm = Arm::try_new(&design)?;
+                self.accept(design, arm);
+            }
+            Edit::SetQ(q) => self.set_q(q),
+            Edit::Pin(reference) => self.reference = reference,
+        }
+        Ok(())
+    }
+
+    fn replace(&mut self, design: Design) -> Result<(), DesignError> {
+        let arm = Arm::try_new(&design)?;
+        self.gesture = false;
+        if design != self.valid {
+            self.push_undo();
+        }
+        self.accept(design, arm);
+        Ok(())
+    }
+
+    fn push_undo(&mut self) {
+        self.undo.push(self.valid.clone());
+        self.redo.clear();
+    }
+
+    /// Undo (`back`) or redo. The history holds valid designs only.
+    fn step(&mut self, back: bool) {
+        self.gesture = false;
+        let (from, to) = if back {
+            (&mut self.undo, &mut self.redo)
+        } else {
+            (&mut self.redo, &mut self.undo)
+        };
+        let Some(design) = from.pop() else { return };
+        match Arm::try_new(&design) {
+            Ok(arm) => {
+                to.push(self.valid.clone());
+                self.accept(design, arm);
+            }
+            // Unreachable: only valid designs enter the history. Say so rather than lose it.
+            Err(e) => log::error!("undo history held an invalid design: {e}"),
+        }
+    }
+
+    fn set_q(&mut self, q: Vec<f64>) {
+        if q.len() == self.arm.dof() && q.iter().all(|v| v.is_finite()) {
+            self.q = q;
+            self.refresh_analysis();
+        }
+    }
+
+    fn accept(&mut self, design: Design, arm: Arm) {
+        self.edited = design.clone();
+        if design != self.valid {
+            self.revision += 1;
+        }
+        self.valid = design;
+        self.q.resize(arm.dof(), 0.5);
+        self.arm = arm;
+        self.error = None;
+        self.refresh_analysis();
+    }
+
+    fn refresh_analysis(&mut self) {
+        self.analysis = match analyze(&self.arm, &self.q, &[]) {
+            Ok(a) => Some(a),
+            Err(e) => {
+                log::warn!("no analysis at q = {:?}: {e}", self.q);
+                None
+            }
+        };
+    }
+}
+
+fn unknown_preset(name: &str) -> DesignError {
+    DesignError::Unsupported {
+        field: "preset".to_owned(),
+        reason: format!("unknown preset {name:?}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn session() -> Session {
+        let d = preset("khatib-burdick-1986-initial").unwrap();
+        Session::new(d, vec![0.3, 1.2], None).unwrap()
+    }
+
+    #[test]
+    fn a_gesture_is_one_undo_step_and_a_refused_edit_keeps_the_valid_design() {
+        let mut s = session();
+        let start = s.design().clone();
+        for torque in [210.0, 220.0, 230.0] {
+            let mut d = s.edited().clone();
+            d.links[1].actuator.peak_torque = torque;
+            s.apply(Edit::Fields(d)).unwrap();
+        }
+        s.apply(Edit::EndGesture).unwrap();
+        assert_eq!(s.design().links[1].actuator.peak_torque, 230.0);
+        let mut bad = s.edited().clone();
+        bad.links[0].mass = -1.0;
+        let e = s.apply(Edit::Fields(bad.clone())).unwrap_err();
+        assert_eq!(e.field(), "links[0].mass");
+        assert_eq!(s.edited(), &bad);
+        assert_eq!(s.design().links[0].mass, start.links[0].mass);
+        assert_eq!(s.error(), Some(&e));
+        s.apply(Edit::Undo).unwrap();
+        assert_eq!(s.design(), &start, "one step undoes the whole drag");
+        assert_eq!(s.error(), None);
+        assert!(!s.can_undo() && s.can_redo());
+        s.apply(Edit::Redo).unwrap();
+        assert_eq!(s.design().links[1].actuator.peak_torque, 230.0);
+    }
+
+    #[test]
+    fn shown_iterates_leave_the_history_alone_and_presets_open_at_home() {
+        let mut s = session();
+        let r = s.revision();
+        let mut d = s.design().clone();
+        d.links[0].length = 0.6;
+        s.apply(Edit::Show(d.clone())).unwrap();
+        assert_eq!(s.design(), &d);
+        assert!(!s.can_undo());
+        assert!(s.revision() > r);
+        s.apply(Edit::Preset("planar-3r-orientation")).unwrap();
+        assert_eq!(
+            s.q(),
+            preset_home("planar-3r-orientation").unwrap().as_slice()
+        );
+        assert!(s.analysis().is_some());
+        assert!(s.apply(Edit::Preset("nope")).is_err());
+        let mut bad = s.design().clone();
+        bad.gravity = f64::NAN;
+        let before = s.design().clone();
+        assert!(s.apply(Edit::Replace(bad)).is_err());
+        assert_eq!(s.design(), &before);
+        s.apply(Edit::SetQ(vec![f64::NAN, 0.0, 0.0])).unwrap();
+        assert_eq!(
+            s.q(),
+            preset_home("planar-3r-orientation").unwrap().as_slice()
+        );
+    }
+}
