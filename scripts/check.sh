@@ -5,9 +5,9 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-# Builds go to a cache outside the clone unless told otherwise: CI clones afresh each
-# time, and this keeps it incremental on the same machine (a fresh machine only waits).
-export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$HOME/.cache/opspace-target}"
+# Builds go where cargo puts them (./target, shared with the README's `cargo run`) unless
+# CARGO_TARGET_DIR says otherwise; CI sets it to a cache outside its fresh clone.
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
 export CARGO_TERM_COLOR=never
 step() { printf '\n==> %s\n' "$*"; }
 

@@ -4,7 +4,8 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$HOME/.cache/opspace-target}"
+# The same target directory as `cargo run` and scripts/check.sh (./target unless set).
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
 [ -x tests/browser/node_modules/.bin/wasm-opt ] && command -v trunk >/dev/null || bash scripts/install-tools.sh
 # Trunk finds wasm-opt (npm's binaryen, pinned in Trunk.toml) on PATH.
 export PATH="$root/tests/browser/node_modules/.bin:$PATH"

@@ -1,5 +1,6 @@
 //! Criterion benchmarks: one configuration on the two-link fast path and on the general
-//! path, and a 256 × 256 joint-space map (per-configuration time = total / 65 536).
+//! path, a 256 × 256 joint-space map (per-configuration time = total / 65 536), and the
+//! streaming summary of a 1024 × 1024 joint grid (total / 1 048 576).
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
@@ -49,6 +50,15 @@ fn benches(c: &mut Criterion) {
     let mut reused = map(&arm, &MapRequest::joint(256, 256)).unwrap();
     group.bench_function("two_link_joint_space_into_reused_storage", |b| {
         b.iter(|| map_into(&arm, black_box(&MapRequest::joint(256, 256)), &mut reused).unwrap());
+    });
+    group.finish();
+    // The streaming summary (issue: memory that does not grow with the grid), per
+    // configuration against the map kernel above: 1024² = 1 048 576 configurations.
+    let mut group = c.benchmark_group("summary_1024x1024");
+    group.throughput(Throughput::Elements(1024 * 1024));
+    group.sample_size(10);
+    group.bench_function("two_link_joint_space", |b| {
+        b.iter(|| opspace::summary(&arm, opspace::Space::Joint, black_box([1024, 1024])).unwrap());
     });
     group.finish();
 }

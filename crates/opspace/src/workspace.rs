@@ -549,7 +549,7 @@ pub fn summarize<'a>(samples: impl IntoIterator<Item = &'a Sample>) -> Summary {
 /// cell, and the blocks' sums are added in row order: the same operations in the same
 /// order whatever the thread count or the step size of [`CartesianSummary`], so every way
 /// of computing a summary gives it bit for bit. The only storage is one [`Sums`] per
-/// block (40 bytes × rows / 8, 20 kB at 4096 rows), not one sample per cell.
+/// block (48 bytes × rows / 8, 24 kB at 4096 rows), not one sample per cell.
 const BLOCK_ROWS: usize = 8;
 
 /// Sums `rows` grid rows in blocks of [`BLOCK_ROWS`], the blocks in parallel where

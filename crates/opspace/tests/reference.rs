@@ -1,4 +1,4 @@
-//! The values of `shared/reference/paper-notes.md` (Fig. 5 design at q = (0.3, 1.2) rad),
+//! The values of `docs/paper.md` (Fig. 5 design at q = (0.3, 1.2) rad),
 //! which were cross-checked there against independent dynamics and capacity libraries.
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
 

@@ -10,7 +10,7 @@ use crate::error::{positive, DesignError};
 #[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum StructureModel {
     /// m_i = c · l_i² + m_a,i: the fit of the masses printed in Figs. 5 and 6
-    /// (c = 30 kg/m²; see `shared/reference/paper-notes.md`).
+    /// (c = 30 kg/m²; see `docs/paper.md`).
     Fitted {
         /// c (kg/m²).
         mass_per_length_squared: f64,
