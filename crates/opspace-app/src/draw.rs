@@ -127,6 +127,25 @@ pub(crate) const GRID_SPACING: egui::Rangef = egui::Rangef {
     max: 300.0,
 };
 
+/// A plot as the views use it: as wide as its column, one metre (or radian) the same
+/// length on both axes, at most `max_height` points tall, and fixed (no pan or zoom)
+/// unless `movable`: a drag on the arm view moves the tool, a click on the heatmap the arm.
+pub(crate) fn view_plot(
+    id: &str,
+    ui: &egui::Ui,
+    max_height: f32,
+    movable: bool,
+) -> egui_plot::Plot<'static> {
+    egui_plot::Plot::new(id)
+        .grid_spacing(GRID_SPACING)
+        .width(ui.available_width())
+        .data_aspect(1.0)
+        .allow_drag(movable)
+        .allow_zoom(movable)
+        .allow_scroll(movable)
+        .height(ui.available_height().min(max_height))
+}
+
 /// Segments for a circle of `radius_px` pixels whose chords stay within 0.25 px of the
 /// circle, from 8 to 64.
 pub(crate) fn circle_segments(radius_px: f64) -> usize {

@@ -2,10 +2,10 @@
 //! circles and the gravity-biased set (Figs. 3 and 4), with the tool draggable.
 
 use egui::{Color32, Stroke};
-use egui_plot::{Line, LineStyle, Plot, PlotPoints, Points};
+use egui_plot::{Line, LineStyle, PlotPoints, Points};
 use opspace::kinematics::inverse_position;
 
-use crate::draw::{planar, plot_circle, plot_outline, Outline, GRID_SPACING};
+use crate::draw::{planar, plot_circle, plot_outline, view_plot, Outline};
 use crate::session::{Edit, Session};
 
 /// The arm view. It keeps nothing of its own: the analysis is the session's.
@@ -42,18 +42,11 @@ impl ArmView {
         } else {
             Color32::DARK_GRAY
         };
-        let resp = Plot::new("arm")
-            .grid_spacing(GRID_SPACING)
-            .width(ui.available_width())
-            .data_aspect(1.0)
-            .allow_drag(false)
-            .allow_zoom(false)
-            .allow_scroll(false)
+        let resp = view_plot("arm", ui, 420.0, false)
             .include_x(-reach * 1.05)
             .include_x(reach * 1.05)
             .include_y(-reach * 1.05)
             .include_y(reach * 1.05)
-            .height(ui.available_height().min(420.0))
             .legend(egui_plot::Legend::default().position(egui_plot::Corner::LeftBottom))
             .show(ui, |plot| {
                 let pts: Vec<[f64; 2]> = a.chain.points_in_base.clone();

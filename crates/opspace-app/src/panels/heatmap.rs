@@ -1,12 +1,12 @@
 //! The heatmap: one figure of the workspace map over a joint grid or the tool's plane.
 
 use egui::{Color32, ColorImage, TextureHandle, TextureOptions};
-use egui_plot::{Plot, PlotImage, PlotPoint, PlotPoints, Points};
+use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
 use opspace::kinematics::Elbow;
 use opspace::workspace::map_into;
 use opspace::{Figure, Map, MapRequest, Space};
 
-use crate::draw::{colormap, colour_ramp, fmt, GRID_SPACING};
+use crate::draw::{colormap, colour_ramp, fmt, view_plot};
 use crate::session::{Edit, Session};
 
 /// The figures a heatmap offers (the others are in the CLI's maps).
@@ -264,14 +264,7 @@ impl HeatmapPanel {
                 .map_or([0.0, 0.0], |a| a.chain.tool_in_base())
         };
         let texture = h.texture.as_ref().map(|t| t.id());
-        let resp = Plot::new("heatmap")
-            .grid_spacing(GRID_SPACING)
-            .width(ui.available_width())
-            .data_aspect(1.0)
-            .allow_drag(false)
-            .allow_zoom(false)
-            .allow_scroll(false)
-            .height(ui.available_height().min(360.0))
+        let resp = view_plot("heatmap", ui, 360.0, false)
             .x_axis_label(if h.map.space == Space::Joint {
                 format!("q{} (rad)", axes[0] + 1)
             } else {

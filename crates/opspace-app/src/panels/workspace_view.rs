@@ -2,12 +2,11 @@
 //! workspace (Figs. 2, 5, 6).
 
 use egui::{Color32, Stroke};
-use egui_plot::Plot;
 use opspace::kinematics::Elbow;
 use opspace::workspace::overview_configurations;
 use opspace::{analyze, DesignError};
 
-use crate::draw::{planar, plot_circle, plot_outline, Outline, GRID_SPACING};
+use crate::draw::{planar, plot_circle, plot_outline, view_plot, Outline};
 use crate::session::Session;
 
 /// Cells per side of the overview.
@@ -85,15 +84,11 @@ impl WorkspaceView {
             "D_a0 and r0 over the workspace (Figs. 2, 5, 6): 1 m = {:.0} m/s²",
             1.0 / scale
         ));
-        Plot::new("workspace")
-            .grid_spacing(GRID_SPACING)
-            .width(ui.available_width())
-            .data_aspect(1.0)
+        view_plot("workspace", ui, 420.0, true)
             .include_x(-reach * 1.1)
             .include_x(reach * 1.1)
             .include_y(-reach * 1.1)
             .include_y(reach * 1.1)
-            .height(ui.available_height().min(420.0))
             .show(ui, |plot| {
                 let tol = 1e-4 * reach;
                 for c in cells {
