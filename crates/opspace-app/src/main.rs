@@ -68,8 +68,13 @@ fn main() {
         // framebuffer would only multiply the rasteriser's work and add a resolve per frame.
         // eframe asks the canvas for "webgl2" without attributes and gets this context.
         let attributes = js_sys::Object::new();
-        let _ = js_sys::Reflect::set(&attributes, &"antialias".into(), &false.into());
-        let _ = canvas.get_context_with_context_options("webgl2", &attributes);
+        // Either failing only costs speed (eframe then gets the default context): say so.
+        if let Err(e) = js_sys::Reflect::set(&attributes, &"antialias".into(), &false.into()) {
+            log::warn!("WebGL attributes not set: {e:?}");
+        }
+        if let Err(e) = canvas.get_context_with_context_options("webgl2", &attributes) {
+            log::warn!("no WebGL2 context without MSAA: {e:?}");
+        }
         let options = eframe::WebOptions {
             // Dithering hides banding in smooth gradients; the explorer has none worth it
             // and the rasteriser pays for it on every pixel.

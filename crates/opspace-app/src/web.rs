@@ -43,7 +43,9 @@ pub fn share_link(json: &str) -> String {
     );
     // Keep the address bar in step, so a reload shows the same design.
     if let Ok(history) = window.history() {
-        let _ = history.replace_state_with_url(&JsValue::NULL, "", Some(&link));
+        if let Err(e) = history.replace_state_with_url(&JsValue::NULL, "", Some(&link)) {
+            log::warn!("address bar not updated: {e:?}");
+        }
     }
     link
 }
@@ -69,7 +71,9 @@ pub fn download(name: &str, text: &str) {
             a.click();
         }
     }
-    let _ = web_sys::Url::revoke_object_url(&url);
+    if let Err(e) = web_sys::Url::revoke_object_url(&url) {
+        log::warn!("download URL not revoked: {e:?}");
+    }
 }
 
 /// Opens a file chooser; the chosen file's text arrives through [`take_upload`].

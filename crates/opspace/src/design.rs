@@ -392,6 +392,13 @@ impl Arm {
         self.orientation
     }
 
+    /// The arm is a planar two-link arm with an (x, y) task: the case of the paper's
+    /// section 6, with a closed form ([`crate::two_link`]) and Cartesian maps.
+    #[must_use]
+    pub fn is_two_link(&self) -> bool {
+        self.dof() == 2 && !self.has_orientation()
+    }
+
     /// w of eq. 20 (m/rad).
     #[must_use]
     pub fn angular_weight(&self) -> f64 {

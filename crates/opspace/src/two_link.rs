@@ -86,7 +86,7 @@ impl TwoLink {
     /// The closed form for `arm`, or `None` unless n = 2 and m = 2.
     #[must_use]
     pub fn new(arm: &Arm) -> Option<Self> {
-        if arm.dof() != 2 || arm.has_orientation() {
+        if !arm.is_two_link() {
             return None;
         }
         let [a, b] = [arm.links()[0], arm.links()[1]];

@@ -82,7 +82,7 @@ impl HeatmapPanel {
     /// [`GENERAL_RESOLUTION`] cells per axis off the two-link fast path.
     fn key(&self, session: &Session) -> Key {
         let arm = session.arm();
-        let general = arm.dof() != 2 || arm.has_orientation();
+        let general = !arm.is_two_link();
         let n = arm.dof();
         let s = &self.settings;
         Key {
@@ -206,7 +206,7 @@ impl HeatmapPanel {
                         ui.selectable_value(&mut s.figure, f, f.label());
                     }
                 });
-            if arm.dof() == 2 && !arm.has_orientation() {
+            if arm.is_two_link() {
                 ui.selectable_value(&mut s.space, Space::Joint, "joint space");
                 ui.selectable_value(&mut s.space, Space::Cartesian, "Cartesian");
             } else {

@@ -30,7 +30,7 @@ struct ShownSummary {
 
 impl ShownSummary {
     fn new(arm: &Arm, refine: bool) -> Result<Self, DesignError> {
-        if arm.dof() == 2 && !arm.has_orientation() {
+        if arm.is_two_link() {
             let mut shown = Self {
                 value: cartesian_summary_by_joint_quadrature(arm, [96, 96])?,
                 exact: false,
@@ -197,7 +197,7 @@ impl SummaryPanel {
         };
         let (own, reference) = (s.own.value, s.reference.as_ref().map(|r| r.value));
         let arm = session.arm();
-        let two_link = arm.dof() == 2 && !arm.has_orientation();
+        let two_link = arm.is_two_link();
         let note = match &s.reference {
             Some(r) if r.refining.is_some() => r.note(two_link),
             _ => s.own.note(two_link),
