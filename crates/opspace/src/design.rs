@@ -393,7 +393,7 @@ impl Arm {
     }
 
     /// The arm is a planar two-link arm with an (x, y) task: the case of the paper's
-    /// section 6, with a closed form ([`crate::two_link`]) and Cartesian maps.
+    /// section 6, with a closed form (the `two_link` module) and Cartesian maps.
     #[must_use]
     pub fn is_two_link(&self) -> bool {
         self.dof() == 2 && !self.has_orientation()
