@@ -437,11 +437,8 @@ fn cartesian_cell(
 }
 
 fn cartesian_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
-    let (tl, l1, l2) = require_two_link(arm)?;
-    let reach = l1 + l2;
-    let [nx, ny] = req.resolution;
-    let x = midpoints(-reach, reach, nx);
-    let y = midpoints(-reach, reach, ny);
+    let CartesianGrid { tl, l1, l2, x, y } = CartesianGrid::new(arm, req.resolution)?;
+    let (nx, ny) = (x.len(), y.len());
     let per_row = rows(ny, |iy| {
         x.iter()
             .map(|&px| cartesian_cell(arm, &tl, l1, l2, [px, y[iy]], req.elbow))
