@@ -30,11 +30,14 @@ fn opens_on_the_paper_design_with_its_reference_numbers() {
 fn moving_a_slider_changes_the_displayed_metrics() {
     let mut h = harness();
     let before = h.state().analysis().unwrap().iso_accel_zero.radius;
-    h.get_by_role_and_label(Role::Slider, "link 2 peak torque (N·m)")
-        .set_value_accesskit(150.0);
+    // r0 = 40.88 at the home configuration is set by joint 1's margin (joint 2's facet
+    // is at 78.9 m/s²), so joint 1's torque moves it. (Joint 2's once seemed to: only
+    // through a rounding term of 1e-15 that the polytope now takes as the exact 0.)
+    h.get_by_role_and_label(Role::Slider, "link 1 peak torque (N·m)")
+        .set_value_accesskit(400.0);
     h.run_steps(3);
     let app = h.state();
-    assert_eq!(app.design().links[1].actuator.peak_torque, 150.0);
+    assert_eq!(app.design().links[0].actuator.peak_torque, 400.0);
     let after = app.analysis().unwrap().iso_accel_zero.radius;
     assert!(after < before, "{after} vs {before}");
     h.get_by_label(&format!("{after:.2}"));

@@ -73,11 +73,11 @@ fn weighted_scaled(e: &DMatrix<f64>, w: &DVector<f64>, gamma: &[f64]) -> DMatrix
 /// assert!((a.iso_accel_zero.radius - 40.87983827957162).abs() < 1e-9);
 /// ```
 pub fn analyze(arm: &Arm, q: &[f64], qd: &[f64]) -> Result<Analysis, DesignError> {
-    arm.check_joint_vector("q", q)?;
+    arm.check_joint_vector("q", q, crate::design::limits::ANGLE)?;
     let qd: Vec<f64> = if qd.is_empty() {
         vec![0.0; arm.dof()]
     } else {
-        arm.check_joint_vector("qd", qd)?;
+        arm.check_joint_vector("qd", qd, crate::design::limits::VELOCITY)?;
         qd.to_vec()
     };
     let chain = forward(arm, q);
@@ -97,14 +97,45 @@ pub fn analyze(arm: &Arm, q: &[f64], qd: &[f64]) -> Result<Analysis, DesignError
         || inscribed_ball(&DMatrix::zeros(arm.task_dim(), arm.dof())),
         inscribed_ball,
     );
-    let transmission_zero = Transmission::of(&e_zero);
-    let transmission_max_speed = e_max_speed.as_ref().map(Transmission::of);
+    let overflow = |quantity: &str| DesignError::Overflow {
+        field: "links".to_owned(),
+        quantity: quantity.to_owned(),
+    };
+    let transmission_zero = Transmission::of(&e_zero).ok_or_else(|| overflow("E0 = W E N0"))?;
+    let transmission_max_speed = match &e_max_speed {
+        Some(ev) => Some(Transmission::of(ev).ok_or_else(|| overflow("Ev = W E Nv"))?),
+        None => None,
+    };
     let local_cost = local_cost(
         &arm.cost_weights(),
         &transmission_zero,
         transmission_max_speed.as_ref(),
     );
     let weight = relaxation_weight(arm, q, model.kinematic_isotropy);
+    // The guard behind the design limits: nothing undefined leaves the analysis.
+    let all_finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    if !all_finite(g.as_slice()) {
+        return Err(overflow("the gravity torque g(q)"));
+    }
+    if !all_finite(h.as_slice()) {
+        return Err(DesignError::Overflow {
+            field: "qd".to_owned(),
+            quantity: "J̇q̇".to_owned(),
+        });
+    }
+    let cc_finite = cc
+        .as_ref()
+        .is_none_or(|c| all_finite(c.coriolis.as_slice()) && all_finite(c.centrifugal.as_slice()));
+    if !cc_finite {
+        return Err(overflow("B̃ and C̃"));
+    }
+    if !(iso_accel_zero.radius.is_finite()
+        && iso_accel_max_speed.radius.is_finite()
+        && local_cost.is_finite()
+        && weight.is_finite())
+    {
+        return Err(overflow("the inscribed radii and the local cost"));
+    }
     Ok(Analysis {
         q: q.to_vec(),
         qd,

@@ -5,10 +5,50 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{finite, non_negative, positive, DesignError};
+use crate::error::{within, DesignError, Num};
 
 /// Largest number of joints the analysis supports.
 pub const MAX_JOINTS: usize = 8;
+
+/// The range of every number a design may hold (SI units), checked by [`Arm::try_new`].
+///
+/// They are wide enough for any physical arm, from a 0.1 mm micro-manipulator to a 1 km
+/// crane, and narrow enough that every derived quantity (A(q), E = J A⁻¹, the squares and
+/// products the figures take of E's entries) stays finite in double precision: with
+/// them no analysis can overflow to infinity or NaN. `docs/design-file.md` lists them.
+pub mod limits {
+    /// Gravity (m/s²).
+    pub const GRAVITY: [f64; 2] = [0.0, 1e3];
+    /// Link length l (m).
+    pub const LENGTH: [f64; 2] = [1e-4, 1e3];
+    /// Link mass m (kg).
+    pub const MASS: [f64; 2] = [1e-6, 1e6];
+    /// Each coordinate of the centre of mass (m).
+    pub const COM: [f64; 2] = [-1e3, 1e3];
+    /// Inertia about the centre of mass I (kg·m²).
+    pub const INERTIA: [f64; 2] = [0.0, 1e9];
+    /// Smallest radius of gyration about the joint, √((I + m·|com|²)/m), as a fraction of
+    /// the link's length: a link must not be a point mass sitting on its own joint.
+    pub const GYRATION_FRACTION: f64 = 1e-4;
+    /// Peak torque and torque at maximum speed (N·m).
+    pub const TORQUE: [f64; 2] = [0.0, 1e7];
+    /// Maximum operating joint speed (rad/s).
+    pub const SPEED: [f64; 2] = [1e-6, 1e4];
+    /// The angular weight w of eq. 20 (m/rad).
+    pub const ANGULAR_WEIGHT: [f64; 2] = [1e-4, 1e4];
+    /// Each end of a joint range (rad).
+    pub const JOINT_BOUND: [f64; 2] = [-1e3, 1e3];
+    /// The edge margin of w(q) (rad).
+    pub const EDGE_MARGIN: [f64; 2] = [0.0, std::f64::consts::TAU];
+    /// The singularity margin ι₀ of w(q) (dimensionless).
+    pub const SINGULARITY_MARGIN: [f64; 2] = [1e-6, 1.0];
+    /// The cost weights α0, αv (s²/m) and wv (dimensionless) of eq. 28.
+    pub const COST_WEIGHT: [f64; 2] = [0.0, 1e6];
+    /// A joint angle of a configuration (rad).
+    pub const ANGLE: [f64; 2] = [-1e6, 1e6];
+    /// A joint velocity of a configuration (rad/s).
+    pub const VELOCITY: [f64; 2] = [-1e4, 1e4];
+}
 
 /// A robot-arm design as written in a design file. All units SI.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -254,18 +294,22 @@ impl Arm {
                 max: MAX_JOINTS,
             });
         }
-        let gravity = non_negative(|| "gravity".to_owned(), design.gravity)?;
+        let gravity = within(|| "gravity".to_owned(), design.gravity, limits::GRAVITY)?;
         let mut links = Vec::with_capacity(n);
         for (i, l) in design.links.iter().enumerate() {
             let f = |name: &'static str| move || format!("links[{i}].{name}");
-            let length = positive(f("length"), l.length)?;
-            let mass = positive(f("mass"), l.mass)?;
-            let rx = finite(f("com[0]"), l.com[0])?;
-            let ry = finite(f("com[1]"), l.com[1])?;
-            let inertia = non_negative(f("inertia"), l.inertia)?;
+            let length = within(f("length"), l.length, limits::LENGTH)?;
+            let mass = within(f("mass"), l.mass, limits::MASS)?;
+            let rx = within(f("com[0]"), l.com[0], limits::COM)?;
+            let ry = within(f("com[1]"), l.com[1], limits::COM)?;
+            let inertia = within(f("inertia"), l.inertia, limits::INERTIA)?;
             let a = &l.actuator;
-            let peak = non_negative(f("actuator.peak_torque"), a.peak_torque)?;
-            let at_speed = non_negative(f("actuator.torque_at_max_speed"), a.torque_at_max_speed)?;
+            let peak = within(f("actuator.peak_torque"), a.peak_torque, limits::TORQUE)?;
+            let at_speed = within(
+                f("actuator.torque_at_max_speed"),
+                a.torque_at_max_speed,
+                limits::TORQUE,
+            )?;
             if at_speed > peak {
                 return Err(DesignError::TorqueAboveStall {
                     field: f("actuator.torque_at_max_speed")(),
@@ -273,13 +317,20 @@ impl Arm {
                     peak_torque: peak,
                 });
             }
-            let max_speed = positive(f("actuator.max_speed"), a.max_speed)?;
-            // A link with no inertia about its own joint would make A(q) singular.
+            let max_speed = within(f("actuator.max_speed"), a.max_speed, limits::SPEED)?;
+            // A link with (almost) no inertia about its own joint makes A(q) (almost)
+            // singular: the radius of gyration about the joint has a floor.
             let about_joint = inertia + mass * (rx * rx + ry * ry);
-            if about_joint <= 0.0 {
-                return Err(DesignError::NonPositive {
-                    field: format!("links[{i}].inertia (about the joint, I + m·|com|²)"),
-                    value: about_joint,
+            let floor = mass * (limits::GYRATION_FRACTION * length).powi(2);
+            if !(about_joint >= floor) {
+                return Err(DesignError::Invalid {
+                    field: format!("links[{i}].inertia"),
+                    reason: format!(
+                        "the inertia about the joint, I + m·|com|² = {about_joint:e} kg·m², \
+                         is below {floor:e} kg·m² (a radius of gyration of {} of the length): \
+                         give the link an inertia or move its centre of mass off the joint",
+                        limits::GYRATION_FRACTION
+                    ),
                 });
             }
             links.push(Link {
@@ -292,9 +343,10 @@ impl Arm {
                 max_speed,
             });
         }
-        let angular_weight = positive(
+        let angular_weight = within(
             || "task.angular_weight".to_owned(),
             design.task.angular_weight,
+            limits::ANGULAR_WEIGHT,
         )?;
         let ws = design.workspace.clone().unwrap_or_default();
         let ranges = if ws.joint_ranges.is_empty() {
@@ -316,36 +368,49 @@ impl Arm {
             let mut out = Vec::with_capacity(n);
             for (i, r) in ws.joint_ranges.iter().enumerate() {
                 let field = || format!("workspace.joint_ranges[{i}]");
-                let min = finite(field, r[0])?;
-                let max = finite(field, r[1])?;
-                if min >= max || max - min > std::f64::consts::TAU + 1e-9 {
+                let min = within(field, r[0], limits::JOINT_BOUND)?;
+                let max = within(field, r[1], limits::JOINT_BOUND)?;
+                if min >= max {
                     return Err(DesignError::EmptyRange {
                         field: field(),
                         min,
                         max,
                     });
                 }
+                if max - min > std::f64::consts::TAU + 1e-9 {
+                    return Err(DesignError::Invalid {
+                        field: field(),
+                        reason: format!(
+                            "[{}, {}] spans {} rad, more than a full turn (2π): \
+                             a range of a full turn already covers every angle",
+                            Num(min),
+                            Num(max),
+                            Num(max - min)
+                        ),
+                    });
+                }
                 out.push(JointRange { min, max });
             }
             out
         };
-        let edge_margin = non_negative(|| "workspace.edge_margin".to_owned(), ws.edge_margin)?;
-        let singularity_margin = positive(
+        let edge_margin = within(
+            || "workspace.edge_margin".to_owned(),
+            ws.edge_margin,
+            limits::EDGE_MARGIN,
+        )?;
+        let singularity_margin = within(
             || "workspace.singularity_margin".to_owned(),
             ws.singularity_margin,
+            limits::SINGULARITY_MARGIN,
         )?;
-        if singularity_margin > 1.0 {
-            return Err(DesignError::OutOfRange {
-                field: "workspace.singularity_margin".to_owned(),
-                value: singularity_margin,
-                min: 0.0,
-                max: 1.0,
-            });
-        }
         let cost = design.cost.unwrap_or_default();
-        non_negative(|| "cost.alpha_zero".to_owned(), cost.alpha_zero)?;
-        non_negative(|| "cost.alpha_max_speed".to_owned(), cost.alpha_max_speed)?;
-        non_negative(|| "cost.weight_max_speed".to_owned(), cost.weight_max_speed)?;
+        for (name, v) in [
+            ("alpha_zero", cost.alpha_zero),
+            ("alpha_max_speed", cost.alpha_max_speed),
+            ("weight_max_speed", cost.weight_max_speed),
+        ] {
+            within(|| format!("cost.{name}"), v, limits::COST_WEIGHT)?;
+        }
         Ok(Self {
             links,
             gravity,
@@ -435,11 +500,18 @@ impl Arm {
         self.links.iter().map(|l| l.length).sum()
     }
 
-    /// Checks that `q` has one finite value per joint.
+    /// Checks that `q` has one finite value per joint, each within `range`
+    /// ([`limits::ANGLE`] for angles, [`limits::VELOCITY`] for velocities).
     ///
     /// # Errors
-    /// [`DesignError::Length`] or [`DesignError::NotFinite`] naming `field`.
-    pub fn check_joint_vector(&self, field: &str, q: &[f64]) -> Result<(), DesignError> {
+    /// [`DesignError::Length`], [`DesignError::NotFinite`] or [`DesignError::OutOfRange`]
+    /// naming `field`.
+    pub fn check_joint_vector(
+        &self,
+        field: &str,
+        q: &[f64],
+        range: [f64; 2],
+    ) -> Result<(), DesignError> {
         if q.len() != self.dof() {
             return Err(DesignError::Length {
                 field: field.to_owned(),
@@ -448,7 +520,7 @@ impl Arm {
             });
         }
         for (i, &v) in q.iter().enumerate() {
-            finite(|| format!("{field}[{i}]"), v)?;
+            within(|| format!("{field}[{i}]"), v, range)?;
         }
         Ok(())
     }
@@ -562,7 +634,7 @@ mod tests {
         for name in PRESET_NAMES {
             let arm = Arm::try_new(&preset(name).unwrap()).unwrap();
             let q = preset_home(name).expect("a home for every preset");
-            arm.check_joint_vector("q", &q).unwrap();
+            arm.check_joint_vector("q", &q, limits::ANGLE).unwrap();
             for (r, v) in arm.joint_ranges().iter().zip(&q) {
                 assert!(
                     r.min < *v && *v < r.max,

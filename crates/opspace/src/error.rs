@@ -16,7 +16,7 @@ pub enum DesignError {
         message: String,
     },
     /// A value that must be finite is NaN or infinite.
-    #[error("{field} must be a finite number, got {value}")]
+    #[error("{field}: must be a finite number, got {}", Num(*.value))]
     NotFinite {
         /// Path of the field.
         field: String,
@@ -24,7 +24,7 @@ pub enum DesignError {
         value: f64,
     },
     /// A value that must be strictly positive is not.
-    #[error("{field} must be positive, got {value}")]
+    #[error("{field}: must be positive, got {}", Num(*.value))]
     NonPositive {
         /// Path of the field.
         field: String,
@@ -32,7 +32,7 @@ pub enum DesignError {
         value: f64,
     },
     /// A value that must not be negative is.
-    #[error("{field} must not be negative, got {value}")]
+    #[error("{field}: must not be negative, got {}", Num(*.value))]
     Negative {
         /// Path of the field.
         field: String,
@@ -40,7 +40,7 @@ pub enum DesignError {
         value: f64,
     },
     /// The torque an actuator delivers at its maximum speed exceeds its peak torque.
-    #[error("{field} = {torque_at_max_speed} N·m exceeds the peak torque {peak_torque} N·m")]
+    #[error("{field}: {} N·m exceeds the peak torque {} N·m", Num(*.torque_at_max_speed), Num(*.peak_torque))]
     TorqueAboveStall {
         /// Path of the field.
         field: String,
@@ -68,7 +68,7 @@ pub enum DesignError {
         found: usize,
     },
     /// An interval whose lower end is not below its upper end.
-    #[error("{field}: lower bound {min} must be below upper bound {max}")]
+    #[error("{field}: lower bound {} must be below upper bound {}", Num(*.min), Num(*.max))]
     EmptyRange {
         /// Path of the field.
         field: String,
@@ -78,7 +78,7 @@ pub enum DesignError {
         max: f64,
     },
     /// A value outside the range the model supports.
-    #[error("{field} = {value} is outside [{min}, {max}]")]
+    #[error("{field}: {} is outside the supported range [{}, {}]", Num(*.value), Num(*.min), Num(*.max))]
     OutOfRange {
         /// Path of the field.
         field: String,
@@ -96,6 +96,24 @@ pub enum DesignError {
         field: String,
         /// Why no design satisfies it.
         reason: String,
+    },
+    /// A value that breaks a rule other than a range (the reason says which).
+    #[error("{field}: {reason}")]
+    Invalid {
+        /// Path of the field.
+        field: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A derived quantity that is not finite in double precision: the design's numbers
+    /// are beyond what the model can represent (the limits of `docs/design-file.md` keep
+    /// a validated design clear of this; it is the guard behind them).
+    #[error("{field}: {quantity} is not finite in double precision")]
+    Overflow {
+        /// Path of the field or argument the quantity derives from.
+        field: String,
+        /// The quantity (for example `E = J A⁻¹`).
+        quantity: String,
     },
     /// A request the model cannot serve for this arm (for example Cartesian sampling for n ≠ 2).
     #[error("{field}: {reason}")]
@@ -121,6 +139,8 @@ impl DesignError {
             | Self::EmptyRange { field, .. }
             | Self::OutOfRange { field, .. }
             | Self::Infeasible { field, .. }
+            | Self::Invalid { field, .. }
+            | Self::Overflow { field, .. }
             | Self::Unsupported { field, .. } => field,
             Self::LinkCount { .. } => "links",
         }
@@ -137,6 +157,22 @@ impl DesignError {
         // A path may carry a note after a space: `links[0].inertia (about the joint, …)`.
         let field = rest.strip_prefix('.').unwrap_or(rest);
         Some((index, field.split(' ').next().unwrap_or(field)))
+    }
+}
+
+/// A number as a message shows it: plain when moderate (`0.25`, `500`), in exponent form
+/// when very large or small (`1e15`, `5e-324`), so that no message prints 300 digits.
+#[derive(Debug, Clone, Copy)]
+pub struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a != 0.0 && a.is_finite() && !(1e-4..1e7).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
     }
 }
 
@@ -165,6 +201,25 @@ pub(crate) fn positive(field: impl Fn() -> String, value: f64) -> Result<f64, De
     }
 }
 
+/// Checks that `value` is finite and in `[min, max]`.
+pub(crate) fn within(
+    field: impl Fn() -> String,
+    value: f64,
+    [min, max]: [f64; 2],
+) -> Result<f64, DesignError> {
+    finite(&field, value)?;
+    if (min..=max).contains(&value) {
+        Ok(value)
+    } else {
+        Err(DesignError::OutOfRange {
+            field: field(),
+            value,
+            min,
+            max,
+        })
+    }
+}
+
 /// Checks that `value` is finite and not negative.
 pub(crate) fn non_negative(field: impl Fn() -> String, value: f64) -> Result<f64, DesignError> {
     finite(&field, value)?;
@@ -181,6 +236,17 @@ pub(crate) fn non_negative(field: impl Fn() -> String, value: f64) -> Result<f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        assert_eq!(Num(0.25).to_string(), "0.25");
+        assert_eq!(Num(500.0).to_string(), "500");
+        assert_eq!(Num(1e15).to_string(), "1e15");
+        assert_eq!(Num(f64::MAX).to_string(), "1.7976931348623157e308");
+        assert_eq!(Num(5e-324).to_string(), "5e-324");
+        assert_eq!(Num(f64::NAN).to_string(), "NaN");
+        assert_eq!(Num(-2.5e-9).to_string(), "-2.5e-9");
+    }
 
     #[test]
     fn link_field_reads_the_path() {

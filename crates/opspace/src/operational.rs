@@ -15,6 +15,27 @@ use crate::kinematics::{jacobian, jdot_qdot, Chain};
 /// (Λ, b̃, B̃ and C̃ do not exist there).
 pub const SINGULAR_ISOTROPY: f64 = 1e-9;
 
+/// Largest tr(A)·tr(A⁻¹) accepted (dimensionless). The product bounds the condition number
+/// κ(A) from above (and n²·κ(A) bounds it), and the general path builds A to an absolute
+/// accuracy of about 1e-16·‖A‖, so A⁻¹ and E = J A⁻¹ keep 6 of their 16 digits at
+/// the limit. Beyond it a configuration is refused as numerically singular. The closed
+/// form of the two-link arm tests the same product, (A₁₁ + A₂₂)²/det A, so that both
+/// paths refuse the same configurations.
+pub const MASS_CONDITION_LIMIT: f64 = 1e9;
+
+/// The error for an A(q) that fails [`MASS_CONDITION_LIMIT`] (both paths give this one).
+#[must_use]
+pub fn mass_matrix_singular() -> DesignError {
+    DesignError::Unsupported {
+        field: "links".to_owned(),
+        reason: format!(
+            "the joint-space mass matrix A(q) is numerically singular at this configuration \
+             (tr(A)·tr(A⁻¹) above {MASS_CONDITION_LIMIT:e}): a link's inertia about its \
+             joint is tiny next to the links it carries"
+        ),
+    }
+}
+
 /// The configuration-dependent operational-space quantities at one q.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OperationalModel {
@@ -56,40 +77,47 @@ pub fn weights(arm: &Arm) -> DVector<f64> {
     w
 }
 
-/// σ_min/σ_max of a matrix with at most 3 rows, from the eigenvalues of M Mᵀ.
-fn isotropy(m: &DMatrix<f64>) -> f64 {
-    let (max, min) = crate::transmission::extreme_singular_values(m);
-    if max > 0.0 {
-        min / max
-    } else {
-        0.0
-    }
+/// σ_min/σ_max of a matrix with at most 3 rows.
+fn isotropy(m: &DMatrix<f64>) -> Result<f64, DesignError> {
+    let (max, min) =
+        crate::transmission::extreme_singular_values(m).ok_or_else(|| DesignError::Overflow {
+            field: "links".to_owned(),
+            quantity: "the singular values of the weighted Jacobian WJ".to_owned(),
+        })?;
+    Ok(if max > 0.0 { min / max } else { 0.0 })
 }
 
 /// Builds the operational model at the configuration `chain`.
 ///
 /// # Errors
-/// [`DesignError::Unsupported`] if A(q) is numerically singular (a validated design has a
-/// positive-definite A, so this only happens with extreme numbers).
+/// [`mass_matrix_singular`] if A(q) fails [`MASS_CONDITION_LIMIT`] (a validated design has a
+/// positive-definite A, so this only happens with extreme numbers);
+/// [`DesignError::Overflow`] if a result is not finite.
 pub fn operational_model(arm: &Arm, chain: &Chain) -> Result<OperationalModel, DesignError> {
     let j = jacobian(arm, chain);
     let a = mass_matrix(arm, chain);
-    let a_inv =
-        a.clone()
-            .cholesky()
-            .map(|c| c.inverse())
-            .ok_or_else(|| DesignError::Unsupported {
-                field: "links".to_owned(),
-                reason: "the joint-space mass matrix A(q) is numerically singular".to_owned(),
-            })?;
+    let a_inv = a
+        .clone()
+        .cholesky()
+        .ok_or_else(mass_matrix_singular)?
+        .inverse();
+    if !(a.trace() * a_inv.trace() <= MASS_CONDITION_LIMIT) {
+        return Err(mass_matrix_singular());
+    }
     let e = &j * &a_inv;
+    if !e.iter().all(|v| v.is_finite()) {
+        return Err(DesignError::Overflow {
+            field: "links".to_owned(),
+            quantity: "E = J A⁻¹".to_owned(),
+        });
+    }
     let kinematic_isotropy = if arm.has_orientation() {
         let w = weights(arm);
         isotropy(&DMatrix::from_fn(j.nrows(), j.ncols(), |r, c| {
             w[r] * j[(r, c)]
-        }))
+        }))?
     } else {
-        isotropy(&j)
+        isotropy(&j)?
     };
     let lambda = if kinematic_isotropy > SINGULAR_ISOTROPY {
         let lambda_inv = &e * j.transpose();

@@ -20,7 +20,10 @@ pub struct InscribedBall {
     pub direction: Vec<f64>,
 }
 
-/// Relative size below which a generator or facet normal counts as zero.
+/// Relative size below which a projection or a cross product counts as zero: relative to
+/// the lengths of the generators it is made of, never to the largest generator, so that a
+/// generator 1e15 times shorter than another still bounds the polytope (rounding leaves
+/// about 1e-16 of a generator's length where the exact value is 0).
 const TINY: f64 = 1e-12;
 
 /// Column i of M as a slice (nalgebra stores matrices column by column).
@@ -33,37 +36,44 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// Calls `f` with each unit facet normal of M·[−1, 1]ⁿ (m entries), without allocating:
-/// this runs twice for every configuration of a map.
-fn for_each_facet_normal(m: &DMatrix<f64>, mut f: impl FnMut(&[f64])) {
-    let scale = (0..m.ncols())
-        .map(|i| m.column(i).norm())
-        .fold(0.0, f64::max);
-    if scale == 0.0 {
-        return;
+fn cross(a: &[f64], b: &[f64]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// The lengths of M's columns (at most [`crate::design::MAX_JOINTS`] of them, on the stack).
+fn column_lengths(m: &DMatrix<f64>) -> [f64; crate::design::MAX_JOINTS] {
+    let mut len = [0.0; crate::design::MAX_JOINTS];
+    for (i, l) in len.iter_mut().enumerate().take(m.ncols()) {
+        *l = dot(column(m, i), column(m, i)).sqrt();
     }
+    len
+}
+
+/// Calls `f` with each unit facet normal of M·[−1, 1]ⁿ (m entries), without allocating:
+/// this runs twice for every configuration of a map. A generator of length 0 has no
+/// normal; for m = 3 a pair spans a facet unless |m_i × m_j| ≤ [`TINY`]·|m_i|·|m_j|
+/// (parallel to rounding).
+fn for_each_facet_normal(m: &DMatrix<f64>, len: &[f64], mut f: impl FnMut(&[f64])) {
     match m.nrows() {
         2 => {
             for i in 0..m.ncols() {
                 let e = column(m, i);
-                let len = (e[0] * e[0] + e[1] * e[1]).sqrt();
-                if len > TINY * scale {
-                    f(&[-e[1] / len, e[0] / len]);
+                if len[i] > 0.0 {
+                    f(&[-e[1] / len[i], e[0] / len[i]]);
                 }
             }
         }
         3 => {
             for i in 0..m.ncols() {
                 for j in i + 1..m.ncols() {
-                    let (a, b) = (column(m, i), column(m, j));
-                    let c = [
-                        a[1] * b[2] - a[2] * b[1],
-                        a[2] * b[0] - a[0] * b[2],
-                        a[0] * b[1] - a[1] * b[0],
-                    ];
-                    let len = dot(&c, &c).sqrt();
-                    if len > TINY * scale * scale {
-                        f(&[c[0] / len, c[1] / len, c[2] / len]);
+                    let c = cross(column(m, i), column(m, j));
+                    let c_len = dot(&c, &c).sqrt();
+                    if c_len > TINY * len[i] * len[j] {
+                        f(&[c[0] / c_len, c[1] / c_len, c[2] / c_len]);
                     }
                 }
             }
@@ -78,8 +88,25 @@ pub fn support(m: &DMatrix<f64>, u: &[f64]) -> f64 {
     (0..m.ncols()).map(|i| dot(u, column(m, i)).abs()).sum()
 }
 
+/// h(u) for a facet normal u, with each term |uᵀm_i| ≤ [`TINY`]·|m_i| taken as the exact 0
+/// it is up to rounding (m_i lies in the facet's plane).
+fn facet_distance(m: &DMatrix<f64>, len: &[f64], u: &[f64]) -> f64 {
+    (0..m.ncols())
+        .map(|i| {
+            let t = dot(u, column(m, i)).abs();
+            if t > TINY * len[i] {
+                t
+            } else {
+                0.0
+            }
+        })
+        .sum()
+}
+
 /// The radius and touching direction of the largest origin-centred ball inside
-/// M·[−1, 1]ⁿ (M has 2 or 3 rows). Radius 0 when M has rank < m.
+/// M·[−1, 1]ⁿ (M has 2 or 3 rows). Radius 0 when M has rank < m: every facet then
+/// contains all generators, and each term of its distance is zero by the test of
+/// [`TINY`], relative to that generator's own length.
 ///
 /// # Examples
 /// ```
@@ -94,21 +121,18 @@ pub fn support(m: &DMatrix<f64>, u: &[f64]) -> f64 {
 #[must_use]
 pub fn inscribed_ball(m: &DMatrix<f64>) -> InscribedBall {
     let dim = m.nrows();
+    let len = column_lengths(m);
     let mut radius = f64::INFINITY;
     let mut best = [1.0, 0.0, 0.0];
-    for_each_facet_normal(m, |u| {
-        let h = support(m, u);
+    for_each_facet_normal(m, &len, |u| {
+        let h = facet_distance(m, &len, u);
         if h < radius {
             radius = h;
             best[..u.len()].copy_from_slice(u);
         }
     });
-    let scale = (0..m.ncols())
-        .map(|i| m.column(i).norm())
-        .fold(0.0, f64::max);
-    // No facet (all generators zero), or rank < m: every facet normal is orthogonal to
-    // all generators and h = 0 up to rounding. Report an exact 0.
-    if !radius.is_finite() || radius <= 1e-12 * scale {
+    // No facet: all generators zero (or, for m = 3, all parallel).
+    if !radius.is_finite() {
         radius = 0.0;
     }
     let mut direction = best[..dim.min(3)].to_vec();
@@ -122,13 +146,10 @@ pub fn inscribed_ball(m: &DMatrix<f64>) -> InscribedBall {
 /// its two end points (or the centre alone).
 #[must_use]
 pub fn zonotope_vertices_2d(m: &DMatrix<f64>, center: [f64; 2]) -> Vec<[f64; 2]> {
-    let scale = (0..m.ncols())
-        .map(|i| m.column(i).norm())
-        .fold(0.0, f64::max);
     let mut gens: Vec<(f64, [f64; 2])> = Vec::new();
     for i in 0..m.ncols() {
         let (mut x, mut y) = (m[(0, i)], m[(1, i)]);
-        if (x * x + y * y).sqrt() <= TINY * scale || scale == 0.0 {
+        if x == 0.0 && y == 0.0 {
             continue;
         }
         if y < 0.0 || (y == 0.0 && x < 0.0) {
@@ -171,7 +192,8 @@ pub fn zonotope_vertices_2d(m: &DMatrix<f64>, center: [f64; 2]) -> Vec<[f64; 2]>
 #[must_use]
 pub fn zonotope_vertices_3d(m: &DMatrix<f64>) -> Vec<[f64; 3]> {
     let n = m.ncols();
-    let scale = (0..n).map(|i| m.column(i).norm()).fold(0.0, f64::max);
+    let len = column_lengths(m);
+    let scale = len.iter().copied().fold(0.0, f64::max);
     let mut out: Vec<[f64; 3]> = Vec::new();
     let push = |out: &mut Vec<[f64; 3]>, p: [f64; 3]| {
         let tol = 1e-9 * scale.max(1e-300);
@@ -184,12 +206,8 @@ pub fn zonotope_vertices_3d(m: &DMatrix<f64>) -> Vec<[f64; 3]> {
     for i in 0..n {
         for j in i + 1..n {
             let (a, b) = (column(m, i), column(m, j));
-            let u = [
-                a[1] * b[2] - a[2] * b[1],
-                a[2] * b[0] - a[0] * b[2],
-                a[0] * b[1] - a[1] * b[0],
-            ];
-            if dot(&u, &u).sqrt() <= TINY * scale * scale {
+            let u = cross(a, b);
+            if dot(&u, &u).sqrt() <= TINY * len[i] * len[j] {
                 continue;
             }
             for side in [1.0, -1.0] {
@@ -277,6 +295,28 @@ mod tests {
         let m3 = DMatrix::from_row_slice(3, 3, &[1.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0]);
         assert_eq!(inscribed_ball(&m3).radius, 0.0);
         assert_eq!(inscribed_ball(&DMatrix::zeros(2, 2)).radius, 0.0);
+    }
+
+    #[test]
+    fn a_short_generator_beside_a_long_one_still_bounds_the_polytope() {
+        // Issue 9: joint 2's peak torque of 1e15 made eval report r0 = 0 (the short
+        // generator fell under a threshold relative to the long one). The radius is the
+        // short generator's distance to the long one's line: here exactly 43.
+        for ratio in [1.0, 1e6, 1e12, 1e15, 1e20] {
+            let m = DMatrix::from_row_slice(2, 2, &[30.0, ratio, 43.0, 0.0]);
+            let r = inscribed_ball(&m).radius;
+            // Facets: normal to the long one (distance 43) and to the short one
+            // (distance ratio·43/|(30, 43)|).
+            let want = f64::min(43.0, ratio * 43.0 / (30.0f64.hypot(43.0)));
+            assert!(
+                (r - want).abs() <= 1e-9 * want,
+                "ratio {ratio}: {r} vs {want}"
+            );
+            assert_eq!(zonotope_vertices_2d(&m, [0.0, 0.0]).len(), 4);
+        }
+        let m3 = DMatrix::from_row_slice(3, 3, &[1e15, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 3.0]);
+        assert!((inscribed_ball(&m3).radius - 2.0).abs() < 1e-12);
+        // (Vertices closer than 1e-9 of the longest generator merge: below any drawing.)
     }
 
     #[test]

@@ -16,44 +16,55 @@ pub const RANK_TOLERANCE: f64 = 1e-12;
 /// ‖E‖ below which eq. 28's 1/‖E‖ is clamped (m/s²): an arm that cannot accelerate.
 pub const NORM_FLOOR: f64 = 1e-3;
 
-/// The singular values of a matrix with 2 or 3 rows, largest first (its m singular values).
+/// Iteration cap of the SVD for three rows: nalgebra's Golub–Kahan iteration converges in
+/// a handful of sweeps on any finite 3 × n matrix; the cap turns a non-convergence into
+/// `None` instead of a hang.
+const SVD_ITERATIONS: usize = 200;
+
+/// The singular values of a matrix with 2 or 3 rows, largest first (its m singular values);
+/// `None` when an entry is not finite or the iteration does not converge.
 ///
 /// For two rows they are exact closed forms of the 2 × 2 Gram matrix M Mᵀ: σ₁² is its
 /// larger eigenvalue and σ₂ = √det(M Mᵀ)/σ₁ (det by Cauchy–Binet, so σ₂ keeps its
-/// relative precision at large κ). For other sizes nalgebra's SVD.
+/// relative precision at large κ). For other sizes nalgebra's SVD, with at most
+/// [`SVD_ITERATIONS`] iterations.
 #[must_use]
-pub fn singular_values(m: &DMatrix<f64>) -> Vec<f64> {
+pub fn singular_values(m: &DMatrix<f64>) -> Option<Vec<f64>> {
     if m.nrows() == 2 {
-        let (s1, s2) = two_row_extremes(m);
-        return vec![s1, s2];
+        let (s1, s2) = extreme_singular_values(m)?;
+        return Some(vec![s1, s2]);
     }
-    let mut sv: Vec<f64> = m
+    if !m.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let svd = m
         .clone()
-        .svd(false, false)
-        .singular_values
-        .iter()
-        .copied()
-        .collect();
+        .try_svd_unordered(false, false, f64::EPSILON, SVD_ITERATIONS)?;
+    let mut sv: Vec<f64> = svd.singular_values.iter().copied().collect();
+    if !sv.iter().all(|v| v.is_finite()) {
+        return None;
+    }
     sv.sort_by(|a, b| b.total_cmp(a));
     sv.truncate(m.nrows());
     while sv.len() < m.nrows() {
         sv.push(0.0);
     }
-    sv
+    Some(sv)
 }
 
 /// The largest and smallest of the m singular values (see [`singular_values`]),
-/// without allocating for two rows.
+/// without allocating for two rows; `None` as there.
 #[must_use]
-pub fn extreme_singular_values(m: &DMatrix<f64>) -> (f64, f64) {
+pub fn extreme_singular_values(m: &DMatrix<f64>) -> Option<(f64, f64)> {
     if m.nrows() == 2 {
-        return two_row_extremes(m);
+        let (s1, s2) = two_row_extremes(m);
+        return (s1.is_finite() && s2.is_finite()).then_some((s1, s2));
     }
-    let sv = singular_values(m);
-    (
+    let sv = singular_values(m)?;
+    Some((
         sv.first().copied().unwrap_or(0.0),
         sv.last().copied().unwrap_or(0.0),
-    )
+    ))
 }
 
 fn two_row_extremes(m: &DMatrix<f64>) -> (f64, f64) {
@@ -95,11 +106,11 @@ pub struct Transmission {
 }
 
 impl Transmission {
-    /// ‖E‖₂ and κ(E) from the singular values.
+    /// ‖E‖₂ and κ(E) from the singular values; `None` as [`singular_values`].
     #[must_use]
-    pub fn of(e: &DMatrix<f64>) -> Self {
-        let (max, min) = extreme_singular_values(e);
-        Self::from_extremes(max, min)
+    pub fn of(e: &DMatrix<f64>) -> Option<Self> {
+        let (max, min) = extreme_singular_values(e)?;
+        Some(Self::from_extremes(max, min))
     }
 
     /// From the largest and smallest singular value.
@@ -145,7 +156,7 @@ mod tests {
     #[test]
     fn closed_form_singular_values_match_nalgebra_svd() {
         let m = DMatrix::from_row_slice(2, 3, &[1.0, -2.0, 0.5, 3.0, 0.25, -1.5]);
-        let ours = singular_values(&m);
+        let ours = singular_values(&m).unwrap();
         let mut svd: Vec<f64> = m
             .clone()
             .svd(false, false)
@@ -163,9 +174,26 @@ mod tests {
     fn small_singular_value_keeps_relative_precision() {
         // σ ≈ (1, 1e-9): an eigenvalue formula alone would lose it entirely.
         let m = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 0.0, 2e-9]);
-        let sv = singular_values(&m);
+        let sv = singular_values(&m).unwrap();
         let det = 2e-9;
         assert!((sv[0] * sv[1] - det).abs() < 1e-12 * det);
+    }
+
+    #[test]
+    fn non_finite_input_is_none_not_a_panic_or_a_hang() {
+        // Issue 9: nalgebra's SVD panicked ("Singular value was NaN") or never returned on
+        // a 3-row matrix holding inf or NaN (a 3R arm with an angular weight of 1e306).
+        for bad in [f64::INFINITY, f64::NAN, f64::NEG_INFINITY] {
+            let m = DMatrix::from_row_slice(3, 3, &[1.0, 2.0, 3.0, bad, 1.0, 0.0, 0.5, 1e300, 2.0]);
+            assert_eq!(singular_values(&m), None);
+            assert_eq!(Transmission::of(&m), None);
+            let m2 = DMatrix::from_row_slice(2, 2, &[1.0, bad, 0.0, 1.0]);
+            assert_eq!(extreme_singular_values(&m2), None);
+        }
+        // Finite but huge entries converge.
+        let m =
+            DMatrix::from_row_slice(3, 3, &[1e150, 2.0, 3.0, 0.0, 1e-150, 0.0, 0.5, 1e100, 2.0]);
+        assert!(singular_values(&m).is_some());
     }
 
     #[test]
@@ -180,7 +208,7 @@ mod tests {
                 -21.301162945618373,
             ],
         );
-        let t = Transmission::of(&e0);
+        let t = Transmission::of(&e0).unwrap();
         assert!((t.norm - 84.10283237834972).abs() < 1e-10);
         assert!((t.condition - 2.0906252681742625).abs() < 1e-12);
     }

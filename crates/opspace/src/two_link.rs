@@ -11,7 +11,7 @@ use crate::available_torque::margin;
 use crate::design::{Arm, CostWeights};
 use crate::error::DesignError;
 use crate::figure::Sample;
-use crate::operational::SINGULAR_ISOTROPY;
+use crate::operational::{mass_matrix_singular, MASS_CONDITION_LIMIT, SINGULAR_ISOTROPY};
 use crate::transmission::{two_by_two, Transmission, RANK_TOLERANCE};
 
 /// Closed-form joint-space dynamics and operational-space constants of a 2R arm.
@@ -26,6 +26,8 @@ pub struct TwoLink {
     /// Ĩ_i = I_i + m_i (r_x² + r_y²), inertia about the joint (kg·m²).
     i1_joint: f64,
     i2_joint: f64,
+    /// I₂ about link 2's centre of mass (kg·m²), for det A without cancellation.
+    i2_com: f64,
     gravity: f64,
     peak: [[f64; 2]; 2],
     at_speed: [[f64; 2]; 2],
@@ -69,13 +71,10 @@ impl Column {
     /// figures would be NaN): extreme designs only, a validated A is positive definite.
     ///
     /// # Errors
-    /// [`DesignError::Unsupported`] naming `links`.
+    /// [`mass_matrix_singular`], naming `links`.
     pub fn check(&self) -> Result<(), DesignError> {
         if self.mass_singular {
-            Err(DesignError::Unsupported {
-                field: "links".to_owned(),
-                reason: "the joint-space mass matrix A(q) is numerically singular".to_owned(),
-            })
+            Err(mass_matrix_singular())
         } else {
             Ok(())
         }
@@ -100,6 +99,7 @@ impl TwoLink {
             r2: b.com,
             i1_joint: a.inertia + a.mass * (a.com[0] * a.com[0] + a.com[1] * a.com[1]),
             i2_joint: b.inertia + b.mass * (b.com[0] * b.com[0] + b.com[1] * b.com[1]),
+            i2_com: b.inertia,
             gravity: arm.gravity(),
             peak: [lim(a.limits_zero), lim(b.limits_zero)],
             at_speed: [lim(a.limits_max_speed), lim(b.limits_max_speed)],
@@ -190,8 +190,12 @@ impl TwoLink {
         let a11 = self.i1_joint + self.i2_joint + self.m2 * l1 * l1 + 2.0 * k1;
         let a12 = self.i2_joint + k1;
         let a22 = self.i2_joint;
-        let det_a = a11 * a22 - a12 * a12;
-        let mass_singular = !(a11 > 0.0 && det_a > 0.0);
+        // det A = A₁₁A₂₂ − A₁₂² = Ĩ1 Ĩ2 + m2 l1² I2 + k2² (with k1² + k2² = m2² l1² |r2|²):
+        // a sum of non-negative terms, exact where the difference cancels.
+        let det_a = self.i1_joint * self.i2_joint + self.m2 * l1 * l1 * self.i2_com + k2 * k2;
+        // The general path's test: tr(A)·tr(A⁻¹) = (A₁₁ + A₂₂)²/det A.
+        let trace = a11 + a22;
+        let mass_singular = !(trace * trace <= MASS_CONDITION_LIMIT * det_a);
         // J at q1 = 0.
         let (j11, j12, j21, j22) = (-l2 * s2, -l2 * s2, l1 + l2 * c2, l2 * c2);
         let det_j = l1 * l2 * s2;

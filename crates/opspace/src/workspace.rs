@@ -195,7 +195,7 @@ fn fill_rows<T: Send>(out: &mut [T], nx: usize, f: impl Fn(usize, &mut [T]) + Sy
 /// As [`analyze`].
 pub fn sample(arm: &Arm, q: &[f64]) -> Result<Sample, DesignError> {
     if let (Some(tl), [q1, q2]) = (TwoLink::new(arm), q) {
-        arm.check_joint_vector("q", q)?;
+        arm.check_joint_vector("q", q, crate::design::limits::ANGLE)?;
         return tl.sample_at([*q1, *q2], edge_weight(arm, q));
     }
     analyze(arm, q, &[]).map(|a| Sample::from(&a))
@@ -260,7 +260,7 @@ impl<'a> JointGrid<'a> {
         let base = if req.base_q.is_empty() {
             vec![0.0; n]
         } else {
-            arm.check_joint_vector("base_q", &req.base_q)?;
+            arm.check_joint_vector("base_q", &req.base_q, crate::design::limits::ANGLE)?;
             req.base_q.clone()
         };
         let ax = req.axes[0];

@@ -3,7 +3,7 @@
 
 use nalgebra::DMatrix;
 use opspace::polytope::{inscribed_ball, support, zonotope_vertices_2d};
-use opspace::{analyze, preset, Arm, Design};
+use opspace::{analyze, preset, Arm, Design, Sample};
 use proptest::prelude::*;
 
 fn design(l1: f64, l2: f64, m1: f64, m2: f64, t1: f64, t2: f64, gravity: f64) -> Design {
@@ -158,45 +158,67 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
 
-    /// Valid designs of wildly different scales (lengths from micrometres to kilometres,
-    /// masses from milligrams to tonnes) give finite, non-negative figures everywhere.
+    /// Designs of wildly different scales across the whole supported range (lengths from
+    /// 0.1 mm to 1 km, masses from milligrams to 1000 tonnes, torques up to 1e7 N·m) are
+    /// either refused at validation, naming the field, or give finite, non-negative
+    /// figures everywhere; and the closed form (maps) and the general path (eval) agree on
+    /// the same configuration, on the answer (to 1e-6) or on the refusal (issue 9).
     #[test]
-    fn valid_designs_of_any_scale_give_finite_figures(
-        exps in prop::collection::vec(-6.0f64..6.0, 12),
+    fn designs_across_the_limits_give_finite_figures_and_one_answer(
+        length in prop::collection::vec(-4.0f64..3.0, 2),
+        mass in prop::collection::vec(-6.0f64..6.0, 2),
+        inertia in prop::collection::vec(-20.0f64..9.0, 2),
+        com in prop::collection::vec(-0.5f64..1.5, 2),
+        torque in prop::collection::vec(-6.0f64..7.0, 2),
+        speed in prop::collection::vec(-6.0f64..4.0, 2),
+        gravity in 0.0f64..1000.0,
         ratio in 0.0f64..1.0,
         q in prop::collection::vec(-7.0f64..7.0, 2),
     ) {
-        let p = |i: usize| 10f64.powf(exps[i]);
+        let p = |e: f64| 10f64.powf(e);
         let mut d = preset("khatib-burdick-1986-initial").unwrap();
         d.workspace = None;
-        d.gravity = p(0).min(100.0);
+        d.gravity = gravity;
         for (k, link) in d.links.iter_mut().enumerate() {
-            let o = 1 + 5 * k;
-            link.length = p(o);
-            link.mass = p(o + 1);
-            link.com = [0.5 * link.length, 0.0];
-            link.inertia = p(o + 2);
-            link.actuator.peak_torque = p(o + 3);
+            link.length = p(length[k]);
+            link.mass = p(mass[k]);
+            link.com = [(com[k] * link.length).min(1e3), 0.0];
+            link.inertia = p(inertia[k]);
+            link.actuator.peak_torque = p(torque[k]);
             link.actuator.torque_at_max_speed = ratio * link.actuator.peak_torque;
-            link.actuator.max_speed = p(o + 4);
+            link.actuator.max_speed = p(speed[k]);
         }
-        let arm = Arm::try_new(&d).unwrap();
-        // Twelve orders of magnitude between links can make A(q) singular in f64: that
-        // must be a clean error, never a NaN.
-        match analyze(&arm, &q, &[]) {
-            Ok(a) => {
+        let arm = match Arm::try_new(&d) {
+            Ok(arm) => arm,
+            Err(e) => {
+                // Only the radius-of-gyration floor can refuse these numbers.
+                prop_assert!(e.field().ends_with(".inertia"), "{e}");
+                return Ok(());
+            }
+        };
+        let general = analyze(&arm, &q, &[]);
+        let closed = opspace::workspace::sample(&arm, &q);
+        match (&general, &closed) {
+            (Ok(a), Ok(s)) => {
                 for r in [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius] {
                     prop_assert!(r.is_finite() && r >= 0.0, "radius {r}");
                 }
-                prop_assert!(!a.local_cost.is_nan());
+                prop_assert!(a.local_cost.is_finite());
+                for v in [s.iso_accel_zero, s.iso_accel_max_speed, s.norm_e_zero, s.norm_e_max_speed] {
+                    prop_assert!(v.is_finite() && v >= 0.0, "{s:?}");
+                }
+                prop_assert!(s.local_cost.is_finite() && !s.cond_e_zero.is_nan(), "{s:?}");
+                let g = Sample::from(a);
+                // At the conditioning limit A⁻¹ keeps about 6 digits, relative to ‖E0‖.
+                let close = |x: f64, y: f64| {
+                    (x.is_infinite() && y.is_infinite())
+                        || (x - y).abs() <= 1e-6 * (x.abs().max(y.abs()) + s.norm_e_zero)
+                };
+                prop_assert!(close(g.iso_accel_zero, s.iso_accel_zero), "r0 {} vs {}", g.iso_accel_zero, s.iso_accel_zero);
+                prop_assert!(close(g.norm_e_zero, s.norm_e_zero), "{g:?} vs {s:?}");
             }
-            Err(e) => prop_assert!(matches!(e, opspace::DesignError::Unsupported { .. }), "{e}"),
-        }
-        if let Ok(s) = opspace::workspace::sample(&arm, &q) {
-            for v in [s.iso_accel_zero, s.iso_accel_max_speed, s.norm_e_zero, s.norm_e_max_speed] {
-                prop_assert!(v.is_finite() && v >= 0.0, "{s:?}");
-            }
-            prop_assert!(!s.local_cost.is_nan() && !s.cond_e_zero.is_nan(), "{s:?}");
+            (Err(a), Err(b)) => prop_assert_eq!(a, b),
+            _ => prop_assert!(false, "the paths disagree: general {general:?} vs closed form {closed:?}"),
         }
     }
 }
