@@ -171,6 +171,19 @@ impl Default for CostWeights {
     }
 }
 
+/// Refuses a document that is not a JSON object: serde would read a struct from an
+/// array of its fields in order (`[9.81, [...]]`), which no user means.
+pub(crate) fn expect_object(text: &str, what: &str) -> Result<(), DesignError> {
+    if text.trim_start().starts_with('{') {
+        Ok(())
+    } else {
+        Err(DesignError::Parse {
+            field: what.to_owned(),
+            message: "expected a JSON object `{ … }`".to_owned(),
+        })
+    }
+}
+
 impl Design {
     /// Parses a design from JSON text.
     ///
@@ -179,6 +192,7 @@ impl Design {
     /// unknown or missing fields and wrong types; the errors of [`Arm::try_new`] otherwise
     /// (this also validates).
     pub fn from_json(text: &str) -> Result<Self, DesignError> {
+        expect_object(text, ".")?;
         let mut de = serde_json::Deserializer::from_str(text);
         let design: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
@@ -645,6 +659,22 @@ mod tests {
             }
         }
         assert!(preset_home("nope").is_none());
+    }
+
+    #[test]
+    fn a_design_must_be_one_json_object() {
+        let text = preset("khatib-burdick-1986-initial").unwrap().to_json();
+        assert!(Design::from_json(&text).is_ok());
+        for bad in [
+            format!("{text} x"),
+            format!("{text}{text}"),
+            "[9.81, []]".to_owned(),
+            "[]".to_owned(),
+            String::new(),
+        ] {
+            let e = Design::from_json(&bad).unwrap_err();
+            assert!(matches!(e, DesignError::Parse { .. }), "{bad:?}: {e}");
+        }
     }
 
     #[test]

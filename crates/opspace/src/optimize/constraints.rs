@@ -2,8 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::design::Design;
-use crate::error::{positive, DesignError};
+use crate::design::{limits, Design};
+use crate::error::{positive, within, DesignError, Num};
 
 /// How link masses follow from the link length and the actuator.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -115,12 +115,17 @@ impl Constraints {
     /// # Errors
     /// [`DesignError::Parse`] naming the field; the errors of [`Constraints::validate`].
     pub fn from_json(text: &str, start: &Design) -> Result<Self, DesignError> {
+        crate::design::expect_object(text, "constraints")?;
         let mut de = serde_json::Deserializer::from_str(text);
         let c: Self =
             serde_path_to_error::deserialize(&mut de).map_err(|e| DesignError::Parse {
                 field: format!("constraints.{}", e.path()),
                 message: e.into_inner().to_string(),
             })?;
+        de.end().map_err(|e| DesignError::Parse {
+            field: "constraints".to_owned(),
+            message: e.to_string(),
+        })?;
         c.validate(start)?;
         Ok(c)
     }
@@ -227,15 +232,138 @@ impl Constraints {
                 ),
             });
         }
+        // Every design the study can derive must be one the model accepts.
+        for (name, [lo, hi], limit) in [
+            ("length_bounds", self.length_bounds, limits::LENGTH),
+            ("torque_bounds", self.torque_bounds, limits::TORQUE),
+        ] {
+            if lo < limit[0] || hi > limit[1] {
+                return Err(DesignError::OutOfRange {
+                    field: format!("constraints.{name}"),
+                    value: if lo < limit[0] { lo } else { hi },
+                    min: limit[0],
+                    max: limit[1],
+                });
+            }
+        }
+        within(
+            || "constraints.max_speed".to_owned(),
+            self.max_speed,
+            limits::SPEED,
+        )?;
+        let (l_max, t_max) = (self.length_bounds[1], self.torque_bounds[1]);
+        let heaviest = self.mass_bound(l_max, t_max);
+        if !(heaviest <= limits::MASS[1]) {
+            return Err(DesignError::Infeasible {
+                field: "constraints.structure".to_owned(),
+                reason: format!(
+                    "a link of {} m with a {} N·m actuator would weigh {} kg, above the \
+                     model's limit of {} kg",
+                    Num(l_max),
+                    Num(t_max),
+                    Num(heaviest),
+                    Num(limits::MASS[1])
+                ),
+            });
+        }
+        let largest = self.inertia_bound(l_max, self.com_bounds[1] * l_max, t_max);
+        if !(largest <= limits::INERTIA[1]) {
+            return Err(DesignError::Infeasible {
+                field: "constraints.actuator_inertia_per_torque".to_owned(),
+                reason: format!(
+                    "a link of {} m with a {} N·m actuator would have an inertia of {} kg·m², \
+                     above the model's limit of {} kg·m²",
+                    Num(l_max),
+                    Num(t_max),
+                    Num(largest),
+                    Num(limits::INERTIA[1])
+                ),
+            });
+        }
+        // What is fixed must already satisfy its bounds.
+        for (i, l) in start.links.iter().enumerate() {
+            let outside =
+                |v: f64, [lo, hi]: [f64; 2]| v < lo * (1.0 - 1e-12) || v > hi * (1.0 + 1e-12);
+            if !self.free_lengths && outside(l.length, self.length_bounds) {
+                return Err(DesignError::Infeasible {
+                    field: "constraints.length_bounds".to_owned(),
+                    reason: format!(
+                        "the lengths are fixed and link {}'s, {} m, is outside [{}, {}]",
+                        i + 1,
+                        Num(l.length),
+                        Num(self.length_bounds[0]),
+                        Num(self.length_bounds[1])
+                    ),
+                });
+            }
+            if !self.free_torques && outside(l.actuator.peak_torque, self.torque_bounds) {
+                return Err(DesignError::Infeasible {
+                    field: "constraints.torque_bounds".to_owned(),
+                    reason: format!(
+                        "the torques are fixed and joint {}'s, {} N·m, is outside [{}, {}]",
+                        i + 1,
+                        Num(l.actuator.peak_torque),
+                        Num(self.torque_bounds[0]),
+                        Num(self.torque_bounds[1])
+                    ),
+                });
+            }
+            let fraction = l.com[0] / l.length;
+            if !self.free_com
+                && !(self.com_bounds[0] - 1e-12..=self.com_bounds[1] + 1e-12).contains(&fraction)
+            {
+                return Err(DesignError::Infeasible {
+                    field: "constraints.com_bounds".to_owned(),
+                    reason: format!(
+                        "the centres of mass are fixed and link {}'s, at {} of its length, is \
+                         outside [{}, {}]",
+                        i + 1,
+                        Num(fraction),
+                        Num(self.com_bounds[0]),
+                        Num(self.com_bounds[1])
+                    ),
+                });
+            }
+        }
+        if !self.free_lengths {
+            let total: f64 = start.links.iter().map(|l| l.length).sum();
+            if (total - self.length_sum).abs() > 1e-9 * self.length_sum {
+                return Err(DesignError::Infeasible {
+                    field: "constraints.length_sum".to_owned(),
+                    reason: format!(
+                        "the lengths are fixed and add up to {} m, not {} m",
+                        Num(total),
+                        Num(self.length_sum)
+                    ),
+                });
+            }
+        }
         if let Some(b) = self.torque_budget {
             positive(|| "constraints.torque_budget".to_owned(), b)?;
-            if n * self.torque_bounds[0] > b {
+            // The least total torque: fixed actuators as given, free ones at their bound.
+            let least: f64 = if self.free_torques {
+                n * self.torque_bounds[0]
+            } else {
+                start.sum_peak_torque()
+            };
+            if least > b {
                 return Err(DesignError::Infeasible {
                     field: "constraints.torque_budget".to_owned(),
-                    reason: format!(
-                        "{n} actuators of at least {} N·m exceed the budget of {b} N·m",
-                        self.torque_bounds[0]
-                    ),
+                    reason: if self.free_torques {
+                        format!(
+                            "{n} actuators of at least {} N·m (constraints.torque_bounds) \
+                             exceed the budget of {} N·m",
+                            Num(self.torque_bounds[0]),
+                            Num(b)
+                        )
+                    } else {
+                        format!(
+                            "the torques are fixed and add up to {} N·m, above the budget of \
+                             {} N·m",
+                            Num(least),
+                            Num(b)
+                        )
+                    },
                 });
             }
         }
@@ -246,31 +374,71 @@ impl Constraints {
     /// violation (0 when feasible; mass and inertia may fall `print_tolerance` short).
     #[must_use]
     pub fn violation(&self, design: &Design) -> f64 {
-        let mut worst: f64 = 0.0;
-        let mut short = |need: f64, have: f64, scale: f64| {
-            worst = worst.max((need - have) / scale.abs().max(1e-12));
+        self.worst_violation(design).0
+    }
+
+    /// The largest relative violation and the constraint it breaks (`""` when none).
+    #[must_use]
+    pub fn worst_violation(&self, design: &Design) -> (f64, &'static str) {
+        let mut worst: (f64, &'static str) = (0.0, "");
+        let mut short = |name: &'static str, need: f64, have: f64, scale: f64| {
+            let v = (need - have) / scale.abs().max(1e-12);
+            if v > worst.0 {
+                worst = (v, name);
+            }
         };
         let total: f64 = design.links.iter().map(|l| l.length).sum();
-        short((total - self.length_sum).abs(), 0.0, self.length_sum);
+        short(
+            "constraints.length_sum",
+            (total - self.length_sum).abs(),
+            0.0,
+            self.length_sum,
+        );
         for l in &design.links {
             let peak = l.actuator.peak_torque;
-            short(self.length_bounds[0], l.length, l.length);
-            short(l.length, self.length_bounds[1], l.length);
-            let fraction = l.com[0] / l.length;
-            short(self.com_bounds[0], fraction, 1.0);
-            short(fraction, self.com_bounds[1], 1.0);
-            short(self.torque_bounds[0], peak, peak);
-            short(peak, self.torque_bounds[1], peak);
-            let tol = 1.0 - self.print_tolerance;
-            short(tol * self.mass_bound(l.length, peak), l.mass, l.mass);
             short(
+                "constraints.length_bounds",
+                self.length_bounds[0],
+                l.length,
+                l.length,
+            );
+            short(
+                "constraints.length_bounds",
+                l.length,
+                self.length_bounds[1],
+                l.length,
+            );
+            let fraction = l.com[0] / l.length;
+            short("constraints.com_bounds", self.com_bounds[0], fraction, 1.0);
+            short("constraints.com_bounds", fraction, self.com_bounds[1], 1.0);
+            short(
+                "constraints.torque_bounds",
+                self.torque_bounds[0],
+                peak,
+                peak,
+            );
+            short(
+                "constraints.torque_bounds",
+                peak,
+                self.torque_bounds[1],
+                peak,
+            );
+            let tol = 1.0 - self.print_tolerance;
+            short(
+                "constraints.structure (mass)",
+                tol * self.mass_bound(l.length, peak),
+                l.mass,
+                l.mass,
+            );
+            short(
+                "constraints.structure (inertia)",
                 tol * self.inertia_bound(l.length, l.com[0], peak),
                 l.inertia,
                 l.inertia,
             );
         }
         if let Some(b) = self.torque_budget {
-            short(design.sum_peak_torque(), b, b);
+            short("constraints.torque_budget", design.sum_peak_torque(), b, b);
         }
         worst
     }
@@ -352,6 +520,19 @@ mod tests {
             Err(DesignError::EmptyRange { .. })
         ));
         assert!(Constraints::from_json(r#"{"length_sum": -1}"#, &d).is_err());
+        // Issue 9: an array and trailing text were accepted.
+        for bad in [
+            "[]",
+            "[1.0]",
+            r#"{"length_sum": 1} x"#,
+            r#"{} {}"#,
+            "",
+            "null",
+        ] {
+            let e = Constraints::from_json(bad, &d).unwrap_err();
+            assert!(matches!(e, DesignError::Parse { .. }), "{bad:?}: {e}");
+            assert!(e.field().starts_with("constraints"), "{bad:?}: {e}");
+        }
         let e = Constraints::from_json(r#"{"lenght_sum": 1}"#, &d).unwrap_err();
         assert!(e.to_string().contains("lenght_sum"));
     }

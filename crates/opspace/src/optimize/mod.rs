@@ -582,10 +582,22 @@ impl Optimizer {
         let (v_before, s_before) = p.evaluate_design(&p.start, r)?;
         let mut design = self.best_design();
         let (mut v_after, mut s_after) = p.evaluate_design(&design, r)?;
-        if v_after > v_before {
-            // The start as given beats every derived design: keep it.
+        if v_after > v_before && p.constraints.violation(&p.start) <= FEASIBLE {
+            // The start as given beats every derived design, and meets the constraints:
+            // keep it. (An infeasible start is never kept, however well it scores.)
             design = p.start.clone();
             (v_after, s_after) = (v_before, s_before);
+        }
+        let (violation, broken) = p.constraints.worst_violation(&design);
+        if violation > FEASIBLE {
+            return Err(DesignError::Infeasible {
+                field: broken.to_owned(),
+                reason: format!(
+                    "the best design found breaks it by {} (relative): no feasible design \
+                     was reached",
+                    crate::error::Num(violation)
+                ),
+            });
         }
         design.name = if design == p.start {
             p.start.name.clone()
@@ -593,7 +605,7 @@ impl Optimizer {
             format!("{} (optimized, {})", p.start.name, p.objective.name())
         };
         Ok(Report {
-            constraint_violation: p.constraints.violation(&design),
+            constraint_violation: violation,
             design,
             iterations: self.iterations,
             evaluations: self.evaluations,
@@ -611,6 +623,9 @@ impl Optimizer {
         })
     }
 }
+
+/// Largest relative constraint violation a result may have (rounding of the projection).
+pub const FEASIBLE: f64 = 1e-9;
 
 /// Runs an optimization to the end.
 ///
@@ -688,6 +703,75 @@ mod tests {
             "{}",
             d.sum_peak_torque()
         );
+    }
+
+    #[test]
+    fn an_infeasible_start_is_never_kept_however_well_it_scores() {
+        // Issue 9: with a budget of 300 N·m the start (Σ 700 N·m) scored better than every
+        // feasible design and was written back with constraint_violation 1.33.
+        let start = preset("khatib-burdick-1986-initial").unwrap();
+        for c in [
+            Constraints {
+                torque_budget: Some(300.0),
+                ..Constraints::default()
+            },
+            Constraints {
+                torque_budget: Some(40.0),
+                ..Constraints::default()
+            },
+            Constraints {
+                torque_bounds: [100.0, 100.0],
+                ..Constraints::default()
+            },
+            Constraints {
+                length_bounds: [0.5, 0.5],
+                ..Constraints::default()
+            },
+        ] {
+            let r = optimize(&start, &c, &quick()).unwrap();
+            assert!(
+                r.constraint_violation <= FEASIBLE,
+                "{c:?}: {}",
+                r.constraint_violation
+            );
+            assert!(c.violation(&r.design) <= FEASIBLE);
+            assert_ne!(r.design, start);
+            if let Some(b) = c.torque_budget {
+                assert!(r.design.sum_peak_torque() <= b * (1.0 + 1e-9));
+            }
+        }
+    }
+
+    #[test]
+    fn infeasible_constraints_are_refused_before_any_work_naming_the_constraint() {
+        let start = preset("khatib-burdick-1986-initial").unwrap();
+        let fixed_over_budget = Constraints {
+            torque_budget: Some(300.0),
+            free_torques: false,
+            ..Constraints::default()
+        };
+        let e = Optimizer::new(&start, &fixed_over_budget, &quick()).unwrap_err();
+        assert_eq!(e.field(), "constraints.torque_budget", "{e}");
+        assert!(e.to_string().contains("700"), "{e}");
+        let below_bounds = Constraints {
+            torque_budget: Some(30.0),
+            ..Constraints::default()
+        };
+        let e = Optimizer::new(&start, &below_bounds, &quick()).unwrap_err();
+        assert_eq!(e.field(), "constraints.torque_budget", "{e}");
+        let fixed_out_of_bounds = Constraints {
+            torque_bounds: [20.0, 300.0],
+            free_torques: false,
+            ..Constraints::default()
+        };
+        let e = Optimizer::new(&start, &fixed_out_of_bounds, &quick()).unwrap_err();
+        assert_eq!(e.field(), "constraints.torque_bounds", "{e}");
+        let beyond_the_model = Constraints {
+            torque_bounds: [20.0, 1e9],
+            ..Constraints::default()
+        };
+        let e = Optimizer::new(&start, &beyond_the_model, &quick()).unwrap_err();
+        assert_eq!(e.field(), "constraints.torque_bounds", "{e}");
     }
 
     #[test]
