@@ -336,7 +336,7 @@ impl Arm {
             // singular: the radius of gyration about the joint has a floor.
             let about_joint = inertia + mass * (rx * rx + ry * ry);
             let floor = mass * (limits::GYRATION_FRACTION * length).powi(2);
-            if !(about_joint >= floor) {
+            if !crate::error::at_most(floor, about_joint) {
                 return Err(DesignError::Invalid {
                     field: format!("links[{i}].inertia"),
                     reason: format!(

@@ -176,6 +176,13 @@ impl std::fmt::Display for Num {
     }
 }
 
+/// `x ≤ limit`, and false when `x` is NaN (so that `!at_most(x, limit)` refuses NaN).
+#[must_use]
+#[inline]
+pub(crate) fn at_most(x: f64, limit: f64) -> bool {
+    x <= limit
+}
+
 /// Checks that `value` is finite.
 pub(crate) fn finite(field: impl FnOnce() -> String, value: f64) -> Result<f64, DesignError> {
     if value.is_finite() {

@@ -101,7 +101,7 @@ pub fn operational_model(arm: &Arm, chain: &Chain) -> Result<OperationalModel, D
         .cholesky()
         .ok_or_else(mass_matrix_singular)?
         .inverse();
-    if !(a.trace() * a_inv.trace() <= MASS_CONDITION_LIMIT) {
+    if !crate::error::at_most(a.trace() * a_inv.trace(), MASS_CONDITION_LIMIT) {
         return Err(mass_matrix_singular());
     }
     let e = &j * &a_inv;

@@ -195,7 +195,7 @@ impl TwoLink {
         let det_a = self.i1_joint * self.i2_joint + self.m2 * l1 * l1 * self.i2_com + k2 * k2;
         // The general path's test: tr(A)·tr(A⁻¹) = (A₁₁ + A₂₂)²/det A.
         let trace = a11 + a22;
-        let mass_singular = !(trace * trace <= MASS_CONDITION_LIMIT * det_a);
+        let mass_singular = !crate::error::at_most(trace * trace, MASS_CONDITION_LIMIT * det_a);
         // J at q1 = 0.
         let (j11, j12, j21, j22) = (-l2 * s2, -l2 * s2, l1 + l2 * c2, l2 * c2);
         let det_j = l1 * l2 * s2;

@@ -253,7 +253,7 @@ impl Constraints {
         )?;
         let (l_max, t_max) = (self.length_bounds[1], self.torque_bounds[1]);
         let heaviest = self.mass_bound(l_max, t_max);
-        if !(heaviest <= limits::MASS[1]) {
+        if !crate::error::at_most(heaviest, limits::MASS[1]) {
             return Err(DesignError::Infeasible {
                 field: "constraints.structure".to_owned(),
                 reason: format!(
@@ -267,7 +267,7 @@ impl Constraints {
             });
         }
         let largest = self.inertia_bound(l_max, self.com_bounds[1] * l_max, t_max);
-        if !(largest <= limits::INERTIA[1]) {
+        if !crate::error::at_most(largest, limits::INERTIA[1]) {
             return Err(DesignError::Infeasible {
                 field: "constraints.actuator_inertia_per_torque".to_owned(),
                 reason: format!(
