@@ -1,16 +1,19 @@
 //! `opspace`: the command-line front end of OpSpace Explorer. JSON in, JSON out.
 //!
-//! Every command prints one JSON document on stdout; any error prints one line
-//! `error: …` naming the field or argument on stderr and exits with status 2.
+//! Every command prints one JSON document (or CSV) on stdout; any error prints one line
+//! `error: <field or argument>: <what is wrong>` on stderr and exits with status 2. A write
+//! to a closed pipe (`opspace map … | head`) ends the program quietly with status 0.
 
+use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{Parser, Subcommand, ValueEnum};
 use opspace::kinematics::Elbow;
 use opspace::optimize::{self, Constraints, Objective, OptimizeOptions};
 use opspace::{
-    analyze, map, preset, summary, Arm, Design, DesignError, Figure, MapRequest, Space,
+    analyze, preset, summary, Arm, Design, DesignError, Figure, MapRequest, MapRows, Sample, Space,
     PRESET_NAMES,
 };
 use render::{matrix, number, vector};
@@ -78,7 +81,7 @@ enum Command {
         /// A design file, or `preset:NAME`.
         design: String,
         /// Cells as NXxNY, for example 128x128.
-        #[arg(long, default_value = "128x128")]
+        #[arg(long, default_value = "128x128", allow_hyphen_values = true)]
         grid: String,
         /// Joint-space grid over the workspace box, or Cartesian grid (n = 2).
         #[arg(long, value_enum, default_value = "joint")]
@@ -93,7 +96,7 @@ enum Command {
         #[arg(long, value_enum, default_value = "positive")]
         elbow: ElbowArg,
         /// The two joints of a joint-space map, for example 0,1.
-        #[arg(long, default_value = "0,1")]
+        #[arg(long, default_value = "0,1", allow_hyphen_values = true)]
         axes: String,
         /// The other joints' angles for a joint-space map (rad), comma-separated.
         #[arg(long, allow_hyphen_values = true)]
@@ -113,37 +116,76 @@ enum Command {
         #[arg(long, value_enum, default_value = "iso-accel")]
         objective: ObjectiveArg,
         /// Upper bound on the sum of peak torques (N·m).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         torque_budget: Option<f64>,
         /// Seed of the multi-start.
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
         seed: u64,
         /// Iteration limit.
-        #[arg(long, default_value_t = 400)]
+        #[arg(long, default_value_t = 400, allow_negative_numbers = true)]
         max_iterations: usize,
     },
 }
 
 /// A failure to report: the message names the field or argument.
-struct Failure(String);
+enum Failure {
+    /// One line for stderr, without the `error: ` prefix.
+    Message(String),
+    /// Stdout is a closed pipe: stop quietly.
+    ClosedPipe,
+}
 
 impl From<DesignError> for Failure {
     fn from(e: DesignError) -> Self {
-        Self(e.to_string())
+        Self::Message(e.to_string())
     }
+}
+
+fn fail(msg: impl Into<String>) -> Failure {
+    Failure::Message(msg.into())
+}
+
+/// A write error on stdout: quiet for a closed pipe, an error line otherwise (a full
+/// disk, a file-size limit).
+fn stdout_error(e: &io::Error) -> Failure {
+    if e.kind() == io::ErrorKind::BrokenPipe {
+        Failure::ClosedPipe
+    } else {
+        fail(format!("stdout: cannot write the output: {e}"))
+    }
+}
+
+/// Largest design or constraints file read (bytes): a design is a few kilobytes.
+const MAX_INPUT_BYTES: u64 = 16 << 20;
+
+/// The text of an input file, refused past [`MAX_INPUT_BYTES`] (`/dev/zero` is not read
+/// until memory runs out).
+fn read_input(arg: &str, path: &str) -> Result<String, Failure> {
+    let file =
+        std::fs::File::open(path).map_err(|e| fail(format!("{arg}: cannot read {path}: {e}")))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| fail(format!("{arg}: cannot read {path}: {e}")))?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(fail(format!(
+            "{arg}: {path} is larger than {} MiB, too large for a design study file",
+            MAX_INPUT_BYTES >> 20
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| fail(format!("{arg}: {path} is not UTF-8 text ({e})")))
 }
 
 fn read_design(arg: &str) -> Result<Design, Failure> {
     if let Some(name) = arg.strip_prefix("preset:") {
         return preset(name).ok_or_else(|| unknown_preset(name));
     }
-    let text = std::fs::read_to_string(arg)
-        .map_err(|e| Failure(format!("design: cannot read {arg}: {e}")))?;
-    Design::from_json(&text).map_err(|e| Failure(format!("{arg}: {e}")))
+    let text = read_input("design", arg)?;
+    Design::from_json(&text).map_err(|e| fail(format!("{e} (in {arg})")))
 }
 
 fn unknown_preset(name: &str) -> Failure {
-    Failure(format!(
+    fail(format!(
         "preset: unknown name {name:?}; known: {}",
         PRESET_NAMES.join(", ")
     ))
@@ -156,14 +198,14 @@ fn parse_list(arg: &str, text: &str) -> Result<Vec<f64>, Failure> {
             s.parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| Failure(format!("{arg}: {s:?} is not a finite number")))
+                .ok_or_else(|| fail(format!("{arg}: {s:?} is not a finite number")))
         })
         .collect()
 }
 
 fn parse_grid(text: &str) -> Result<[usize; 2], Failure> {
     let bad = || {
-        Failure(format!(
+        fail(format!(
             "--grid: expected NXxNY such as 128x128, got {text:?}"
         ))
     };
@@ -176,7 +218,7 @@ fn parse_grid(text: &str) -> Result<[usize; 2], Failure> {
 
 fn parse_axes(text: &str) -> Result<[usize; 2], Failure> {
     let bad = || {
-        Failure(format!(
+        fail(format!(
             "--axes: expected two joint indices such as 0,1, got {text:?}"
         ))
     };
@@ -195,16 +237,7 @@ fn eval(design: &str, q: &str, qd: Option<&str>) -> Result<Value, Failure> {
         .map(|t| parse_list("--qd", t))
         .transpose()?
         .unwrap_or_default();
-    let a = analyze(&arm, &q, &qd).map_err(|e| match e {
-        DesignError::Length {
-            expected,
-            found,
-            field,
-        } => Failure(format!(
-            "--{field}: expected {expected} values (one per joint), got {found}"
-        )),
-        other => other.into(),
-    })?;
+    let a = analyze(&arm, &q, &qd).map_err(|e| argument_error(&e))?;
     let gamma_v = a.gamma_max_speed.as_ref();
     let tv = a.transmission_max_speed;
     Ok(json!({
@@ -244,8 +277,91 @@ fn eval(design: &str, q: &str, qd: Option<&str>) -> Result<Value, Failure> {
     }))
 }
 
+/// A core error about a command-line value, named as the argument (`q[1]` becomes
+/// `--q[1]`, `base_q` `--base-q`, `grid` `--grid`); other errors as they are.
+fn argument_error(e: &DesignError) -> Failure {
+    let field = e.field();
+    let text = e.to_string();
+    for (name, arg) in [
+        ("base_q", "--base-q"),
+        ("qd", "--qd"),
+        ("q", "--q"),
+        ("grid", "--grid"),
+        ("axes", "--axes"),
+    ] {
+        if let Some(rest) = field.strip_prefix(name) {
+            if rest.is_empty() || rest.starts_with('[') || rest.starts_with('.') {
+                let what = text.strip_prefix(field).unwrap_or(&text);
+                return match rest.strip_prefix('.') {
+                    Some(part) => fail(format!("{arg} ({part}){what}")),
+                    None => fail(format!("{arg}{rest}{what}")),
+                };
+            }
+        }
+    }
+    fail(text)
+}
+
+/// Grids up to this many cells are computed once and kept (80 bytes a cell, 84 MB at the
+/// cap); larger JSON maps are computed again for each figure, so that memory stays that of
+/// one block of rows however large the grid.
+const KEEP_CELLS: usize = 1 << 20;
+
+/// Rows computed and written at a time.
+const BLOCK_ROWS: usize = 64;
+
+/// A number as a JSON value: `null` where it is undefined (an infinite κ at a singularity).
+fn json_number(v: f64) -> String {
+    serde_json::Number::from_f64(v).map_or_else(|| "null".to_owned(), |n| n.to_string())
+}
+
+/// Writes a number with serde_json's digits (the shortest that read back exactly), or
+/// `undefined` (`null` in JSON, nothing in CSV) where it is absent or not finite.
+fn put_number(w: &mut impl Write, v: Option<f64>, undefined: &[u8]) -> io::Result<()> {
+    match v.filter(|v| v.is_finite()) {
+        Some(v) => serde_json::to_writer(w, &v).map_err(io::Error::from),
+        None => w.write_all(undefined),
+    }
+}
+
+/// A number as a CSV field: the same digits as JSON, and an empty field where JSON has
+/// `null`.
+fn csv_number(v: f64) -> String {
+    serde_json::Number::from_f64(v).map_or_else(String::new, |n| n.to_string())
+}
+
+/// Rows of map cells, `None` out of reach.
+type Rows = [Vec<Option<Sample>>];
+
+/// What receives each block of rows: the index of its first row, and the rows.
+type BlockSink<'a> = dyn FnMut(usize, &Rows) -> Result<(), Failure> + 'a;
+
+/// Hands `f` the map's rows a block at a time: from `kept` when the grid was computed
+/// whole, otherwise computed now.
+fn for_each_block(
+    stream: &MapRows<'_>,
+    kept: Option<&Rows>,
+    f: &mut BlockSink<'_>,
+) -> Result<(), Failure> {
+    let ny = stream.y().len();
+    for y0 in (0..ny).step_by(BLOCK_ROWS) {
+        let range = y0..(y0 + BLOCK_ROWS).min(ny);
+        let computed;
+        let rows: &Rows = match kept {
+            Some(all) => &all[range],
+            None => {
+                computed = stream.rows(range).map_err(|e| argument_error(&e))?;
+                &computed
+            }
+        };
+        f(y0, rows)?;
+    }
+    Ok(())
+}
+
 #[allow(clippy::too_many_arguments)]
 fn map_command(
+    out: &mut dyn Write,
     design: &str,
     grid: &str,
     space: SpaceArg,
@@ -254,7 +370,7 @@ fn map_command(
     elbow: ElbowArg,
     axes: &str,
     base_q: Option<&str>,
-) -> Result<String, Failure> {
+) -> Result<(), Failure> {
     let arm = Arm::try_new(&read_design(design)?)?;
     let resolution = parse_grid(grid)?;
     let space = match space {
@@ -262,15 +378,32 @@ fn map_command(
         SpaceArg::Cartesian => Space::Cartesian,
     };
     if summary_only {
-        let s = summary(&arm, space, resolution)?;
-        return Ok(pretty(&json!({
-            "mean_iso_accel_zero": s.mean_iso_accel_zero,
-            "mean_iso_accel_max_speed": s.mean_iso_accel_max_speed,
-            "global_cost": s.global_cost,
-            "samples": s.samples,
-            "space": space,
-            "grid": resolution,
-        })));
+        let s = summary(&arm, space, resolution).map_err(|e| argument_error(&e))?;
+        let space_name = match space {
+            Space::Joint => "joint",
+            Space::Cartesian => "cartesian",
+        };
+        let text = match format {
+            FormatArg::Json => pretty(&json!({
+                "mean_iso_accel_zero": number(s.mean_iso_accel_zero),
+                "mean_iso_accel_max_speed": number(s.mean_iso_accel_max_speed),
+                "global_cost": s.global_cost.map(number),
+                "samples": s.samples,
+                "space": space,
+                "grid": resolution,
+            })),
+            FormatArg::Csv => format!(
+                "mean_iso_accel_zero,mean_iso_accel_max_speed,global_cost,samples,space,nx,ny\n\
+                 {},{},{},{},{space_name},{},{}",
+                csv_number(s.mean_iso_accel_zero),
+                csv_number(s.mean_iso_accel_max_speed),
+                s.global_cost.map(csv_number).unwrap_or_default(),
+                s.samples,
+                resolution[0],
+                resolution[1]
+            ),
+        };
+        return writeln!(out, "{text}").map_err(|e| stdout_error(&e));
     }
     let req = MapRequest {
         space,
@@ -285,65 +418,160 @@ fn map_command(
             ElbowArg::Negative => Elbow::Negative,
         },
     };
-    let m = map(&arm, &req).map_err(|e| {
-        let arg = match e.field() {
-            f if f.starts_with("grid") => "--grid: ",
-            f if f.starts_with("axes") => "--axes: ",
-            "base_q" => "--base-q: ",
-            _ => "",
-        };
-        Failure(format!("{arg}{e}"))
-    })?;
-    let nx = m.x.len();
-    Ok(match format {
+    let stream = MapRows::new(&arm, &req).map_err(|e| argument_error(&e))?;
+    let (nx, ny) = (stream.x().len(), stream.y().len());
+    // A grid that fits is computed before anything is written, so that a failing
+    // configuration leaves no partial output.
+    let kept = if nx * ny <= KEEP_CELLS {
+        Some(stream.rows(0..ny).map_err(|e| argument_error(&e))?)
+    } else {
+        None
+    };
+    let mut w = io::BufWriter::with_capacity(1 << 16, out);
+    let io = |e: io::Error| stdout_error(&e);
+    let each_block = |f: &mut BlockSink<'_>| for_each_block(&stream, kept.as_deref(), f);
+    match format {
         FormatArg::Json => {
-            let mut metrics = serde_json::Map::new();
-            for figure in Figure::ALL {
-                let rows: Vec<Value> = m
-                    .samples
-                    .chunks(nx)
-                    .map(|row| {
-                        Value::Array(
-                            row.iter()
-                                .map(|s| s.map_or(Value::Null, |s| number(figure.of(&s))))
-                                .collect(),
-                        )
-                    })
-                    .collect();
-                metrics.insert(figure.name().to_owned(), Value::Array(rows));
+            let joint = space == Space::Joint;
+            let axis = |k: usize, cartesian: &str| {
+                if joint {
+                    format!("q{}", req.axes[k] + 1)
+                } else {
+                    cartesian.to_owned()
+                }
+            };
+            let list = |v: &[f64]| {
+                v.iter()
+                    .map(|x| json_number(*x))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            write!(
+                w,
+                "{{\n  \"space\": \"{}\",\n  \"x\": [{}],\n  \"y\": [{}],\n  \"x_axis\": \"{}\",\n  \
+                 \"y_axis\": \"{}\",\n  \"units\": {{\"x\": \"{}\", \"iso_accel\": \"m/s^2\", \
+                 \"norm\": \"m/s^2\", \"cond\": \"1\", \"local_cost\": \"s^2/m\"}},\n  \"metrics\": {{",
+                if joint { "joint" } else { "cartesian" },
+                list(stream.x()),
+                list(stream.y()),
+                axis(0, "x"),
+                axis(1, "y"),
+                if joint { "rad" } else { "m" },
+            )
+            .map_err(io)?;
+            for (k, figure) in Figure::ALL.iter().enumerate() {
+                let sep = if k == 0 { "" } else { "," };
+                write!(w, "{sep}\n    \"{}\": [", figure.name()).map_err(io)?;
+                each_block(&mut |y0, rows| {
+                    for (j, row) in rows.iter().enumerate() {
+                        let sep = if y0 + j == 0 { "" } else { "," };
+                        write!(w, "{sep}\n      [").map_err(io)?;
+                        for (i, cell) in row.iter().enumerate() {
+                            if i > 0 {
+                                w.write_all(b", ").map_err(io)?;
+                            }
+                            put_number(&mut w, cell.map(|s| figure.of(&s)), b"null").map_err(io)?;
+                        }
+                        write!(w, "]").map_err(io)?;
+                    }
+                    Ok(())
+                })?;
+                write!(w, "\n    ]").map_err(io)?;
             }
-            pretty(&json!({
-                "space": m.space,
-                "x": m.x,
-                "y": m.y,
-                "x_axis": if m.space == Space::Joint { format!("q{}", req.axes[0] + 1) } else { "x".to_owned() },
-                "y_axis": if m.space == Space::Joint { format!("q{}", req.axes[1] + 1) } else { "y".to_owned() },
-                "units": {"x": if m.space == Space::Joint { "rad" } else { "m" }, "iso_accel": "m/s^2", "norm": "m/s^2", "cond": "1", "local_cost": "s^2/m"},
-                "metrics": metrics,
-            }))
+            writeln!(w, "\n  }}\n}}").map_err(io)?;
         }
         FormatArg::Csv => {
-            let mut out = String::from("ix,iy,x,y");
+            let mut header = String::from("ix,iy,x,y");
             for figure in Figure::ALL {
-                out.push(',');
-                out.push_str(figure.name());
+                header.push(',');
+                header.push_str(figure.name());
             }
-            out.push('\n');
-            for (k, s) in m.samples.iter().enumerate() {
-                let (ix, iy) = (k % nx, k / nx);
-                out.push_str(&format!("{ix},{iy},{},{}", m.x[ix], m.y[iy]));
-                let figures = s.map(|s| s.figures());
-                for j in 0..Figure::ALL.len() {
-                    out.push(',');
-                    if let Some(f) = figures {
-                        out.push_str(&f[j].to_string());
+            writeln!(w, "{header}").map_err(io)?;
+            let (x, y) = (stream.x(), stream.y());
+            each_block(&mut |y0, rows| {
+                for (j, row) in rows.iter().enumerate() {
+                    let iy = y0 + j;
+                    for (ix, cell) in row.iter().enumerate() {
+                        let mut line =
+                            format!("{ix},{iy},{},{}", csv_number(x[ix]), csv_number(y[iy]));
+                        let figures = cell.map(|s| s.figures());
+                        for j in 0..Figure::ALL.len() {
+                            line.push(',');
+                            if let Some(f) = figures {
+                                line.push_str(&csv_number(f[j]));
+                            }
+                        }
+                        writeln!(w, "{line}").map_err(io)?;
                     }
                 }
-                out.push('\n');
-            }
-            out
+                Ok(())
+            })?;
         }
-    })
+    }
+    w.flush().map_err(io)
+}
+
+/// The optimized design's destination, claimed before the run: a temporary file in the
+/// same folder (so that the final rename is atomic, and `--out` may name the input),
+/// created now so that an unwritable destination fails before any work.
+struct Destination {
+    path: PathBuf,
+    temp: PathBuf,
+}
+
+impl Destination {
+    fn claim(path: &Path) -> Result<Self, Failure> {
+        let shown = path.display();
+        if path.is_dir() {
+            return Err(fail(format!("--out: {shown} is a folder, not a file")));
+        }
+        let name = path
+            .file_name()
+            .ok_or_else(|| fail(format!("--out: {shown} does not name a file")))?;
+        let folder = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let temp = folder.join(format!(
+            ".{}.{}.tmp",
+            name.to_string_lossy(),
+            std::process::id()
+        ));
+        std::fs::File::create(&temp)
+            .map_err(|e| fail(format!("--out: cannot write in {}: {e}", folder.display())))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            temp,
+        })
+    }
+
+    /// Writes `text` to the temporary file, syncs it and renames it over the destination:
+    /// the destination holds the old file or the whole new one, never a part.
+    fn commit(self, text: &str) -> Result<(), Failure> {
+        let shown = self.path.display().to_string();
+        let result = (|| {
+            let mut f = std::fs::File::create(&self.temp)?;
+            f.write_all(text.as_bytes())?;
+            f.sync_all()?;
+            std::fs::rename(&self.temp, &self.path)
+        })();
+        result.map_err(|e| {
+            fail(format!(
+                "--out: cannot write {shown}: {e} (nothing was changed)"
+            ))
+        })
+    }
+}
+
+impl Drop for Destination {
+    fn drop(&mut self) {
+        // After a commit the temporary file is gone; after a failure it must not stay.
+        if self.temp.exists() {
+            if let Err(e) = std::fs::remove_file(&self.temp) {
+                eprintln!("warning: --out: cannot remove {}: {e}", self.temp.display());
+            }
+        }
+    }
 }
 
 fn optimize_command(
@@ -360,18 +588,27 @@ fn optimize_command(
         "paper" => Constraints::paper(&start)?,
         "paper-eq35" => Constraints::paper_eq35(&start)?,
         file => {
-            let text = std::fs::read_to_string(file)
-                .map_err(|e| Failure(format!("--constraints: cannot read {file}: {e}")))?;
-            Constraints::from_json(&text, &start).map_err(|e| Failure(format!("{file}: {e}")))?
+            let text = read_input("--constraints", file)?;
+            Constraints::from_json(&text, &start).map_err(|e| fail(format!("{e} (in {file})")))?
         }
     };
     if let Some(b) = torque_budget {
         if !(b.is_finite() && b > 0.0) {
-            return Err(Failure(format!(
-                "--torque-budget must be a positive number, got {b}"
+            return Err(fail(format!(
+                "--torque-budget: must be a positive number, got {b}"
             )));
         }
         cons.torque_budget = Some(b);
+        cons.validate(&start).map_err(|e| {
+            if e.field() == "constraints.torque_budget" {
+                fail(
+                    e.to_string()
+                        .replacen("constraints.torque_budget", "--torque-budget", 1),
+                )
+            } else {
+                e.into()
+            }
+        })?;
     }
     let options = OptimizeOptions {
         objective: match objective {
@@ -382,26 +619,27 @@ fn optimize_command(
         max_iterations,
         ..OptimizeOptions::default()
     };
+    // Everything that can be checked is checked before the run.
+    let destination = Destination::claim(out)?;
     let t0 = std::time::Instant::now();
     let report = optimize::optimize(&start, &cons, &options)?;
     let seconds = t0.elapsed().as_secs_f64();
-    std::fs::write(out, report.design.to_json() + "\n")
-        .map_err(|e| Failure(format!("--out: cannot write {}: {e}", out.display())))?;
+    destination.commit(&(report.design.to_json() + "\n"))?;
     Ok(json!({
         "out": out.display().to_string(),
         "iterations": report.iterations,
         "evaluations": report.evaluations,
         "objective": report.objective_name,
-        "cost_before": report.before.objective,
-        "cost_after": report.after.objective,
-        "global_cost_before": report.before.summary.global_cost,
-        "global_cost_after": report.after.summary.global_cost,
-        "mean_iso_accel_zero_before": report.before.summary.mean_iso_accel_zero,
-        "mean_iso_accel_zero_after": report.after.summary.mean_iso_accel_zero,
-        "mean_iso_accel_max_speed_before": report.before.summary.mean_iso_accel_max_speed,
-        "mean_iso_accel_max_speed_after": report.after.summary.mean_iso_accel_max_speed,
-        "sum_peak_torque": report.design.sum_peak_torque(),
-        "constraint_violation": report.constraint_violation,
+        "cost_before": number(report.before.objective),
+        "cost_after": number(report.after.objective),
+        "global_cost_before": report.before.summary.global_cost.map(number),
+        "global_cost_after": report.after.summary.global_cost.map(number),
+        "mean_iso_accel_zero_before": number(report.before.summary.mean_iso_accel_zero),
+        "mean_iso_accel_zero_after": number(report.after.summary.mean_iso_accel_zero),
+        "mean_iso_accel_max_speed_before": number(report.before.summary.mean_iso_accel_max_speed),
+        "mean_iso_accel_max_speed_after": number(report.after.summary.mean_iso_accel_max_speed),
+        "sum_peak_torque": number(report.design.sum_peak_torque()),
+        "constraint_violation": number(report.constraint_violation),
         "converged": report.converged,
         "seconds": seconds,
     }))
@@ -411,13 +649,21 @@ fn pretty(v: &Value) -> String {
     serde_json::to_string_pretty(v).unwrap_or_default()
 }
 
-fn run(cli: Cli) -> Result<String, Failure> {
+/// Writes one document and its newline.
+fn emit(out: &mut dyn Write, text: &str) -> Result<(), Failure> {
+    writeln!(out, "{}", text.trim_end())
+        .and_then(|()| out.flush())
+        .map_err(|e| stdout_error(&e))
+}
+
+fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
     match cli.command {
-        Command::Presets => Ok(pretty(&json!(PRESET_NAMES))),
-        Command::Preset { name } => preset(&name)
-            .map(|d| d.to_json())
-            .ok_or_else(|| unknown_preset(&name)),
-        Command::Eval { design, q, qd } => eval(&design, &q, qd.as_deref()).map(|v| pretty(&v)),
+        Command::Presets => emit(out, &pretty(&json!(PRESET_NAMES))),
+        Command::Preset { name } => {
+            let d = preset(&name).ok_or_else(|| unknown_preset(&name))?;
+            emit(out, &d.to_json())
+        }
+        Command::Eval { design, q, qd } => emit(out, &pretty(&eval(&design, &q, qd.as_deref())?)),
         Command::Map {
             design,
             grid,
@@ -428,6 +674,7 @@ fn run(cli: Cli) -> Result<String, Failure> {
             axes,
             base_q,
         } => map_command(
+            out,
             &design,
             &grid,
             space,
@@ -439,36 +686,142 @@ fn run(cli: Cli) -> Result<String, Failure> {
         ),
         Command::Optimize {
             design,
-            out,
+            out: path,
             constraints,
             objective,
             torque_budget,
             seed,
             max_iterations,
-        } => optimize_command(
-            &design,
-            &out,
-            &constraints,
-            objective,
-            torque_budget,
-            seed,
-            max_iterations,
-        )
-        .map(|v| pretty(&v)),
+        } => {
+            let v = optimize_command(
+                &design,
+                &path,
+                &constraints,
+                objective,
+                torque_budget,
+                seed,
+                max_iterations,
+            )?;
+            emit(out, &pretty(&v))
+        }
     }
 }
 
-fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match run(cli) {
-        Ok(text) => {
-            use std::io::Write;
-            let mut stdout = std::io::stdout().lock();
-            // A closed pipe (`opspace … | head`) is not an error worth a panic.
-            let _ = writeln!(stdout, "{}", text.trim_end());
-            ExitCode::SUCCESS
+/// A context value of a clap error as text.
+fn context(e: &clap::Error, kind: ContextKind) -> Option<String> {
+    match e.get(kind)? {
+        ContextValue::String(s) => Some(s.clone()),
+        ContextValue::Strings(v) => Some(v.join(", ")),
+        ContextValue::StyledStr(s) => Some(s.to_string()),
+        ContextValue::StyledStrs(v) => Some(
+            v.iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join(", "),
+        ),
+        ContextValue::Number(n) => Some(n.to_string()),
+        ContextValue::Bool(b) => Some(b.to_string()),
+        _ => None,
+    }
+}
+
+/// A usage error as one line `<argument>: <what is wrong>` (clap's own text spans 3 to 12
+/// lines with the usage and tips).
+fn usage_line(e: &clap::Error) -> String {
+    // `--q <Q>` is shown as `--q`.
+    let arg = context(e, ContextKind::InvalidArg)
+        .map(|a| a.split(" <").next().unwrap_or(&a).to_owned())
+        .or_else(|| context(e, ContextKind::InvalidSubcommand).map(|c| format!("command {c:?}")));
+    let value = context(e, ContextKind::InvalidValue);
+    let valid = context(e, ContextKind::ValidValue);
+    let suggested = context(e, ContextKind::SuggestedArg)
+        .or_else(|| context(e, ContextKind::SuggestedValue))
+        .or_else(|| context(e, ContextKind::SuggestedSubcommand));
+    // clap's first paragraph, on one line, as the fallback.
+    let rendered = e.render().to_string();
+    let first: Vec<&str> = rendered
+        .lines()
+        .take_while(|l| !l.trim().is_empty())
+        .map(str::trim)
+        .collect();
+    let fallback = first.join(" ");
+    let fallback = fallback
+        .strip_prefix("error: ")
+        .unwrap_or(&fallback)
+        .to_owned();
+    let hint = suggested
+        .map(|s| format!(" (did you mean {s}?)"))
+        .unwrap_or_default();
+    let line = match (e.kind(), arg) {
+        (ErrorKind::MissingRequiredArgument, Some(a)) => format!("{a}: required, but not given"),
+        (ErrorKind::InvalidValue, Some(a)) if value.as_deref().is_none_or(str::is_empty) => {
+            format!("{a}: needs a value")
         }
-        Err(Failure(msg)) => {
+        (ErrorKind::InvalidValue, Some(a)) => format!(
+            "{a}: invalid value {:?}{}",
+            value.unwrap_or_default(),
+            valid
+                .map(|v| format!("; expected one of: {v}"))
+                .unwrap_or_default()
+        ),
+        (ErrorKind::ValueValidation, Some(a)) => {
+            let why = std::error::Error::source(e)
+                .map(|s| format!(": {s}"))
+                .unwrap_or_default();
+            format!("{a}: invalid value {:?}{why}", value.unwrap_or_default())
+        }
+        (ErrorKind::ArgumentConflict, Some(a)) if fallback.contains("multiple times") => {
+            format!("{a}: given more than once")
+        }
+        (ErrorKind::ArgumentConflict, Some(a)) => format!("{a}: {fallback}"),
+        (ErrorKind::UnknownArgument, Some(a)) => format!("{a}: unexpected argument{hint}"),
+        (ErrorKind::InvalidSubcommand, Some(a)) => {
+            format!("{a}: unknown command{hint}; commands: presets, preset, eval, map, optimize")
+        }
+        (
+            ErrorKind::TooManyValues | ErrorKind::TooFewValues | ErrorKind::WrongNumberOfValues,
+            Some(a),
+        ) => {
+            format!("{a}: {fallback}")
+        }
+        (_, Some(a)) if !fallback.contains(&a) => format!("{a}: {fallback}"),
+        _ => fallback,
+    };
+    line
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            return match e.kind() {
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+                    // Help and version are output, not errors.
+                    match e.print() {
+                        Ok(()) => ExitCode::SUCCESS,
+                        Err(_) => ExitCode::from(2),
+                    }
+                }
+                ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+                    eprintln!(
+                        "error: command: none given; the commands are presets, preset, eval, \
+                         map, optimize (opspace --help describes them)"
+                    );
+                    ExitCode::from(2)
+                }
+                _ => {
+                    eprintln!("error: {}", usage_line(&e));
+                    ExitCode::from(2)
+                }
+            };
+        }
+    };
+    let stdout = io::stdout();
+    let mut out = stdout.lock();
+    match run(cli, &mut out) {
+        // A closed pipe ends the program as quietly as finishing does.
+        Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
+        Err(Failure::Message(msg)) => {
             eprintln!("error: {msg}");
             ExitCode::from(2)
         }

@@ -269,7 +269,7 @@ fn bad_input_exits_nonzero_with_one_message_naming_the_field() {
     ]);
     assert_ne!(code, 0);
     assert!(
-        err.contains("torque_budget") && err.contains("infeasible"),
+        err.contains("--torque-budget") && err.contains("infeasible"),
         "{err}"
     );
 }

@@ -20,7 +20,7 @@ pub use design::{preset, preset_home, Arm, Design, PRESET_NAMES};
 pub use error::DesignError;
 pub use figure::{Figure, Sample};
 pub use nalgebra;
-pub use workspace::{map, summary, CartesianSummary, Map, MapRequest, Space, Summary};
+pub use workspace::{map, summary, CartesianSummary, Map, MapRequest, MapRows, Space, Summary};
 
 #[cfg(test)]
 mod tests {

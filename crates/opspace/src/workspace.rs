@@ -399,6 +399,87 @@ fn joint_map(
     })
 }
 
+/// A map handed out a block of rows at a time, for output that streams: memory in
+/// proportion to the rows asked for, not to the grid. Row `iy` holds what [`map`] gives
+/// for it, bit for bit (the same kernels in the same order).
+pub struct MapRows<'a> {
+    grid: RowSource<'a>,
+    elbow: Elbow,
+}
+
+enum RowSource<'a> {
+    Joint(JointGrid<'a>),
+    Cartesian(&'a Arm, CartesianGrid),
+}
+
+impl<'a> MapRows<'a> {
+    /// Validates the request as [`map`] does.
+    ///
+    /// # Errors
+    /// As [`map`], for everything but a configuration that fails.
+    pub fn new(arm: &'a Arm, req: &MapRequest) -> Result<Self, DesignError> {
+        check_resolution(req.resolution)?;
+        let grid = match req.space {
+            Space::Joint => RowSource::Joint(JointGrid::new(arm, req)?),
+            Space::Cartesian => RowSource::Cartesian(arm, CartesianGrid::new(arm, req.resolution)?),
+        };
+        Ok(Self {
+            grid,
+            elbow: req.elbow,
+        })
+    }
+
+    /// The cell centres along x (rad, or m for a Cartesian map).
+    #[must_use]
+    pub fn x(&self) -> &[f64] {
+        match &self.grid {
+            RowSource::Joint(g) => &g.x,
+            RowSource::Cartesian(_, g) => &g.x,
+        }
+    }
+
+    /// The cell centres along y.
+    #[must_use]
+    pub fn y(&self) -> &[f64] {
+        match &self.grid {
+            RowSource::Joint(g) => &g.y,
+            RowSource::Cartesian(_, g) => &g.y,
+        }
+    }
+
+    /// The rows `range` (in parallel on native builds), each `x().len()` cells long;
+    /// `None` for a cell out of reach or outside the box.
+    ///
+    /// # Errors
+    /// The first row's error, as [`map`].
+    pub fn rows(
+        &self,
+        range: std::ops::Range<usize>,
+    ) -> Result<Vec<Vec<Option<Sample>>>, DesignError> {
+        let start = range.start;
+        rows(range.len(), |k| self.row(start + k))
+            .into_iter()
+            .collect()
+    }
+
+    fn row(&self, iy: usize) -> Result<Vec<Option<Sample>>, DesignError> {
+        let mut out = Vec::with_capacity(self.x().len());
+        match &self.grid {
+            RowSource::Joint(g) => g.visit_row(iy, |s| out.push(Some(s)))?,
+            RowSource::Cartesian(arm, g) => {
+                for &px in &g.x {
+                    let cell = cartesian_cell(arm, &g.tl, g.l1, g.l2, [px, g.y[iy]], self.elbow);
+                    out.push(match cell {
+                        Some((s, _)) => Some(s?),
+                        None => None,
+                    });
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
 fn require_two_link(arm: &Arm) -> Result<(TwoLink, f64, f64), DesignError> {
     let tl = TwoLink::new(arm).ok_or_else(|| DesignError::Unsupported {
         field: "space".to_owned(),
@@ -792,6 +873,30 @@ pub fn tool_points(arm: &Arm, m: &Map) -> Vec<Option<[f64; 2]>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn streamed_rows_are_the_map_bit_for_bit() {
+        let two = Arm::try_new(&preset("khatib-burdick-1986-initial").unwrap()).unwrap();
+        let three = Arm::try_new(&preset("planar-3r-orientation").unwrap()).unwrap();
+        let mut base = MapRequest::joint(9, 7);
+        base.base_q = vec![0.1, 0.7, -0.4];
+        base.axes = [1, 2];
+        for (arm, req) in [
+            (&two, MapRequest::joint(13, 11)),
+            (&two, MapRequest::cartesian(12, 10, Elbow::Negative)),
+            (&three, base),
+        ] {
+            let m = map(arm, &req).unwrap();
+            let stream = MapRows::new(arm, &req).unwrap();
+            assert_eq!(stream.x(), &m.x[..]);
+            assert_eq!(stream.y(), &m.y[..]);
+            let ny = m.y.len();
+            let mut rows = stream.rows(0..ny / 2).unwrap();
+            rows.extend(stream.rows(ny / 2..ny).unwrap());
+            let flat: Vec<Option<Sample>> = rows.into_iter().flatten().collect();
+            assert_eq!(flat, m.samples);
+        }
+    }
     use crate::design::preset;
 
     fn arm(name: &str) -> Arm {

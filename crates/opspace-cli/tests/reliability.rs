@@ -1,0 +1,561 @@
+//! Regression tests of issue 9 (reliability): one per finding, each failing on the main
+//! branch before the fix. The binary runs under a time limit (a hang is a failure, not a
+//! stuck test) and, where memory is the point, under an address-space cap.
+#![allow(clippy::unwrap_used)] // tests unwrap what must be there
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use serde_json::Value;
+
+const BIN: &str = env!("CARGO_BIN_EXE_opspace");
+
+/// Longest a run may take before it counts as hung (generous: debug builds, two cores).
+const HANG: Duration = Duration::from_secs(120);
+
+struct Run {
+    code: Option<i32>,
+    out: String,
+    err: String,
+}
+
+/// Runs `cmd` to completion or kills it at [`HANG`].
+fn finish(mut cmd: Command) -> Run {
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("runs");
+    let mut stdout = child.stdout.take().unwrap();
+    let mut stderr = child.stderr.take().unwrap();
+    let out = std::thread::spawn(move || {
+        let mut s = Vec::new();
+        stdout.read_to_end(&mut s).map(|_| s)
+    });
+    let err = std::thread::spawn(move || {
+        let mut s = Vec::new();
+        stderr.read_to_end(&mut s).map(|_| s)
+    });
+    let t0 = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if t0.elapsed() > HANG {
+            child.kill().unwrap();
+            panic!("{cmd:?} hung: still running after {HANG:?}");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    Run {
+        code: status.code(),
+        out: String::from_utf8_lossy(&out.join().unwrap().unwrap()).into_owned(),
+        err: String::from_utf8_lossy(&err.join().unwrap().unwrap()).into_owned(),
+    }
+}
+
+fn opspace(args: &[&str]) -> Run {
+    let mut cmd = Command::new(BIN);
+    cmd.args(args);
+    finish(cmd)
+}
+
+/// Runs a shell line with `$OPSPACE` set to the binary (for limits and redirections).
+fn shell(line: &str) -> Run {
+    let mut cmd = Command::new("bash");
+    cmd.arg("-c").arg(line).env("OPSPACE", BIN);
+    finish(cmd)
+}
+
+fn dir() -> PathBuf {
+    let d = std::env::temp_dir().join(format!("opspace-reliability-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn write(name: &str, text: &str) -> String {
+    let path = dir().join(name);
+    std::fs::write(&path, text).unwrap();
+    path.display().to_string()
+}
+
+fn preset(name: &str) -> Value {
+    serde_json::from_str(&opspace(&["preset", name]).out).unwrap()
+}
+
+fn save(name: &str, v: &Value) -> String {
+    write(name, &serde_json::to_string_pretty(v).unwrap())
+}
+
+/// An error run: status 2, nothing on stdout, one line on stderr naming `needle`.
+fn assert_refused(r: &Run, needle: &str) {
+    assert_eq!(r.code, Some(2), "status: {}", r.err);
+    assert!(r.out.is_empty(), "printed {}", r.out);
+    assert_eq!(r.err.trim_end().lines().count(), 1, "one line: {}", r.err);
+    assert!(r.err.starts_with("error: "), "{}", r.err);
+    assert!(r.err.contains(needle), "{:?} should name {needle}", r.err);
+    assert!(!r.err.contains("panicked"), "{}", r.err);
+}
+
+fn json(r: &Run) -> Value {
+    assert_eq!(r.code, Some(0), "{}", r.err);
+    serde_json::from_str(&r.out).unwrap_or_else(|e| panic!("{e}: {}", r.out))
+}
+
+const PAPER: &str = "khatib-burdick-1986-initial";
+
+/// An edit of a design.
+type Change = &'static dyn Fn(&mut Value);
+
+#[test]
+fn extreme_numbers_in_a_3r_design_are_refused_not_a_panic_or_a_hang() {
+    // Found: a peak torque of 1e308 or an angular weight of 1e305 panicked in nalgebra's
+    // SVD; an angular weight or a last link length of 1e306 hung for ever.
+    let cases: [(&str, Change); 5] = [
+        ("links[0].actuator.peak_torque", &|d| {
+            d["links"][0]["actuator"]["peak_torque"] = 1e308.into();
+        }),
+        ("task.angular_weight", &|d| {
+            d["task"]["angular_weight"] = 1e305.into();
+        }),
+        ("task.angular_weight", &|d| {
+            d["task"]["angular_weight"] = 1e306.into();
+        }),
+        ("links[2].length", &|d| {
+            d["links"][2]["length"] = 1e306.into();
+        }),
+        ("links[2].length", &|d| {
+            d["links"][2]["length"] = f64::MAX.into();
+        }),
+    ];
+    for (i, (field, change)) in cases.iter().enumerate() {
+        let mut d = preset("planar-3r-orientation");
+        change(&mut d);
+        let path = save(&format!("extreme-{i}.json"), &d);
+        assert_refused(&opspace(&["eval", &path, "--q", "0.1,1,0.5"]), field);
+        assert_refused(
+            &opspace(&["map", &path, "--grid", "8x8", "--summary"]),
+            field,
+        );
+    }
+}
+
+/// The closed-form inscribed radius of a parallelogram E·[−1, 1]² (n = m = 2):
+/// |det E| / max(|e1|, |e2|).
+fn parallelogram_radius(e: &Value) -> f64 {
+    let m = |r: usize, c: usize| e[r][c].as_f64().unwrap();
+    let det = (m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0)).abs();
+    let len = |c: usize| m(0, c).hypot(m(1, c));
+    det / len(0).max(len(1))
+}
+
+#[test]
+fn a_short_generator_beside_a_long_one_is_not_dropped() {
+    // Found: eval reported r0 = 0 when one generator was 1e12 times longer than the
+    // other (joint-2 peak torque 1e15); the radius is the short one's distance.
+    let mut d = preset(PAPER);
+    d["gravity"] = 0.0.into();
+    d["links"][0]["actuator"]["peak_torque"] = 1e-5.into();
+    d["links"][0]["actuator"]["torque_at_max_speed"] = 0.0.into();
+    d["links"][1]["actuator"]["peak_torque"] = 1e7.into();
+    d["links"][1]["actuator"]["torque_at_max_speed"] = 1e6.into();
+    let path = save("short-generator.json", &d);
+    let v = json(&opspace(&["eval", &path, "--q", "0,1.5707963267948966"]));
+    let r0 = v["iso_accel_zero"].as_f64().unwrap();
+    let want = parallelogram_radius(&v["e_zero"]);
+    assert!(want > 0.0);
+    assert!(
+        (r0 - want).abs() <= 1e-9 * want,
+        "eval r0 {r0}, closed form {want}"
+    );
+}
+
+#[test]
+fn eval_and_map_agree_on_the_answer_or_on_the_refusal() {
+    // Found: inertia 1e-14 with the centre of mass at the joint gave r0 = 0 in eval and
+    // 44.42 in map; at 1e-16 eval refused the design and map answered.
+    for inertia in [1e-14, 1e-16] {
+        let mut d = preset(PAPER);
+        d["links"][1]["com"] = serde_json::json!([0.0, 0.0]);
+        d["links"][1]["inertia"] = inertia.into();
+        let path = save(&format!("point-{inertia}.json"), &d);
+        let eval = opspace(&["eval", &path, "--q", "0,1.5707963267948966"]);
+        let map = opspace(&["map", &path, "--grid", "1x1"]);
+        assert_refused(&eval, "links[1].inertia");
+        assert_refused(&map, "links[1].inertia");
+        assert_eq!(eval.err, map.err);
+    }
+    // Where both answer, they answer the same: the 1 × 1 map's one cell is the centre of
+    // the box, (0, π/2), where eval runs the general path and map the closed form.
+    let mut d = preset(PAPER);
+    d["links"][1]["com"] = serde_json::json!([0.0, 0.0]);
+    d["links"][1]["inertia"] = 1e-3.into();
+    let path = save("small-inertia.json", &d);
+    let eval = json(&opspace(&["eval", &path, "--q", "0,1.5707963267948966"]));
+    let map = json(&opspace(&["map", &path, "--grid", "1x1"]));
+    for key in [
+        "iso_accel_zero",
+        "iso_accel_max_speed",
+        "norm_e_zero",
+        "cond_e_zero",
+    ] {
+        let a = eval[key].as_f64().unwrap();
+        let b = map["metrics"][key][0][0].as_f64().unwrap();
+        assert!(
+            (a - b).abs() <= 1e-9 * a.abs().max(1.0),
+            "{key}: eval {a}, map {b}"
+        );
+    }
+}
+
+#[test]
+fn no_nan_or_null_mean_reaches_the_output() {
+    // Found: a denormal inertia with the centre of mass at the joint, a centre of mass of
+    // 1e-160, a peak torque or a length at the largest f64 printed null means (JSON) and
+    // NaN (CSV); --qd 1e308 printed jdot_qdot [null, null].
+    let cases: [(&str, Change); 4] = [
+        ("links[1].inertia", &|d| {
+            d["links"][1]["com"] = serde_json::json!([0.0, 0.0]);
+            d["links"][1]["inertia"] = 5e-324.into();
+        }),
+        ("links[1].inertia", &|d| {
+            d["links"][1]["com"] = serde_json::json!([1e-160, 0.0]);
+            d["links"][1]["inertia"] = 0.0.into();
+        }),
+        ("links[0].actuator.peak_torque", &|d| {
+            d["links"][0]["actuator"]["peak_torque"] = f64::MAX.into();
+        }),
+        ("links[1].length", &|d| {
+            d["links"][1]["length"] = f64::MAX.into();
+        }),
+    ];
+    for (i, (field, change)) in cases.iter().enumerate() {
+        let mut d = preset(PAPER);
+        change(&mut d);
+        let path = save(&format!("nan-{i}.json"), &d);
+        assert_refused(
+            &opspace(&["map", &path, "--grid", "8x8", "--summary"]),
+            field,
+        );
+        assert_refused(
+            &opspace(&["map", &path, "--grid", "4x4", "--format", "csv"]),
+            field,
+        );
+    }
+    let p = format!("preset:{PAPER}");
+    assert_refused(
+        &opspace(&["eval", &p, "--q", "0.3,1.2", "--qd", "1e308,1e308"]),
+        "--qd[0]",
+    );
+    assert_refused(&opspace(&["eval", &p, "--q", "1e308,1e308"]), "--q[0]");
+}
+
+#[test]
+fn json_and_csv_print_the_same_for_an_undefined_value() {
+    // Found: κ at a singularity was null in JSON and `inf` in CSV. A box around the
+    // outstretched arm puts the 1 × 1 map's cell at q2 = 0.
+    let mut d = preset(PAPER);
+    d["workspace"]["joint_ranges"][1] = serde_json::json!([-0.1, 0.1]);
+    let path = save("singular-box.json", &d);
+    let v = json(&opspace(&["map", &path, "--grid", "1x1"]));
+    assert!(v["metrics"]["cond_e_zero"][0][0].is_null());
+    let csv = opspace(&["map", &path, "--grid", "1x1", "--format", "csv"]);
+    assert_eq!(csv.code, Some(0), "{}", csv.err);
+    let mut lines = csv.out.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header.len(), row.len());
+    let k = header.iter().position(|h| *h == "cond_e_zero").unwrap();
+    assert_eq!(row[k], "", "{}", csv.out);
+    assert!(
+        !csv.out.contains("inf") && !csv.out.contains("NaN"),
+        "{}",
+        csv.out
+    );
+    // The summary prints CSV when asked (it printed JSON).
+    let s = opspace(&[
+        "map",
+        &path,
+        "--grid",
+        "4x4",
+        "--summary",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(s.code, Some(0), "{}", s.err);
+    assert!(s.out.starts_with("mean_iso_accel_zero,"), "{}", s.out);
+    assert_eq!(s.out.lines().count(), 2, "{}", s.out);
+}
+
+#[test]
+fn optimize_never_reports_an_infeasible_design_as_a_success() {
+    // Found: a budget of 300 N·m wrote the unchanged start (Σ 700 N·m) with
+    // constraint_violation 1.33 and exit 0.
+    let out = dir().join("budget-300.json");
+    let out_s = out.display().to_string();
+    let p = format!("preset:{PAPER}");
+    let v = json(&opspace(&[
+        "optimize",
+        &p,
+        "--out",
+        &out_s,
+        "--torque-budget",
+        "300",
+        "--max-iterations",
+        "30",
+    ]));
+    assert_eq!(v["constraint_violation"].as_f64().unwrap(), 0.0);
+    assert!(
+        v["sum_peak_torque"].as_f64().unwrap() <= 300.0 + 1e-6,
+        "{v}"
+    );
+    let written: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let sum: f64 = written["links"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["actuator"]["peak_torque"].as_f64().unwrap())
+        .sum();
+    assert!(sum <= 300.0 + 1e-6, "written Σ {sum}");
+    // Fixed torques over the budget: an error before any work, naming the constraint,
+    // and nothing written.
+    let cons = write(
+        "fixed.json",
+        r#"{"free_torques": false, "torque_budget": 300}"#,
+    );
+    let never = dir().join("never.json");
+    let r = opspace(&[
+        "optimize",
+        &p,
+        "--out",
+        &never.display().to_string(),
+        "--constraints",
+        &cons,
+    ]);
+    assert_refused(&r, "constraints.torque_budget");
+    assert!(r.err.contains("700"), "{}", r.err);
+    assert!(!never.exists());
+    // The same from the command line names the argument.
+    let r = opspace(&[
+        "optimize",
+        &p,
+        "--out",
+        &never.display().to_string(),
+        "--torque-budget",
+        "30",
+    ]);
+    assert_refused(&r, "--torque-budget");
+}
+
+#[test]
+fn a_write_error_on_stdout_is_an_error() {
+    // Found: `map … > /dev/full` exited 0 with nothing written.
+    for args in [
+        "map preset:khatib-burdick-1986-initial --grid 8x8",
+        "presets",
+    ] {
+        let r = shell(&format!("\"$OPSPACE\" {args} > /dev/full"));
+        assert_eq!(r.code, Some(2), "{args}: {}", r.err);
+        assert!(r.err.starts_with("error: stdout:"), "{}", r.err);
+    }
+    // A closed pipe stops the program quietly.
+    let r = shell("\"$OPSPACE\" map preset:khatib-burdick-1986-initial --grid 512x512 | head -c 10 > /dev/null; echo ${PIPESTATUS[0]}");
+    assert_eq!(r.out.trim(), "0", "{}", r.err);
+    assert!(r.err.is_empty(), "{}", r.err);
+}
+
+#[test]
+fn constraints_files_are_read_strictly() {
+    // Found: `[]` and trailing garbage were accepted (no end-of-input check).
+    let p = format!("preset:{PAPER}");
+    let out = dir().join("strict.json").display().to_string();
+    for (i, text) in [
+        "[]",
+        "{} trailing",
+        r#"{"torque_budget": 800} {}"#,
+        "[20.0]",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let cons = write(&format!("cons-{i}.json"), text);
+        let r = opspace(&["optimize", &p, "--out", &out, "--constraints", &cons]);
+        assert_refused(&r, "constraints");
+        assert!(r.err.contains(&format!("(in {cons})")), "{}", r.err);
+    }
+}
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap()
+}
+
+#[test]
+fn out_is_written_atomically_and_checked_before_the_run() {
+    let p = format!("preset:{PAPER}");
+    // --out equal to the input: allowed, and the file is replaced by a whole design.
+    let input = dir().join("in-place.json");
+    std::fs::write(&input, opspace(&["preset", PAPER]).out).unwrap();
+    let s = input.display().to_string();
+    let v = json(&opspace(&[
+        "optimize",
+        &s,
+        "--out",
+        &s,
+        "--max-iterations",
+        "10",
+    ]));
+    assert_eq!(v["out"], Value::String(s.clone()));
+    assert_eq!(opspace(&["eval", &s, "--q", "0.3,1.2"]).code, Some(0));
+    // A write that fails (a file-size limit of 0 bytes) leaves
+    // the input as it was, not truncated.
+    std::fs::write(&input, opspace(&["preset", PAPER]).out).unwrap();
+    let before = read(&input);
+    let r = shell(&format!(
+        "trap '' XFSZ; ulimit -f 0; \"$OPSPACE\" optimize '{s}' --out '{s}' --max-iterations 10"
+    ));
+    assert_ne!(
+        r.code,
+        Some(0),
+        "the write cannot have succeeded: {}",
+        r.err
+    );
+    assert_eq!(read(&input), before, "the input was damaged");
+    assert!(r.err.contains("--out"), "{}", r.err);
+    let leftovers: Vec<_> = std::fs::read_dir(dir())
+        .unwrap()
+        .filter_map(Result::ok)
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+    // An unwritable destination fails before the run: an iteration limit no run could
+    // reach within the hang limit shows that nothing ran.
+    for bad in [
+        dir().display().to_string(),
+        "/nonexistent-dir/x.json".to_owned(),
+    ] {
+        let r = opspace(&[
+            "optimize",
+            &p,
+            "--out",
+            &bad,
+            "--max-iterations",
+            "100000000",
+        ]);
+        assert_refused(&r, "--out");
+    }
+}
+
+#[test]
+fn memory_does_not_grow_with_the_grid() {
+    // Found: a summary needed 80 B a cell (SIGABRT under a 1 GB cap at 4096²); a JSON map
+    // 12.8 GB at 4096² (SIGABRT under 4 GB). Under a 400 MB address-space cap: a 4096²
+    // summary, and JSON and CSV maps of 1.2 million cells (above what is kept whole:
+    // the old code needed about 1 GB for them).
+    let cap = "ulimit -v 400000;";
+    let r = shell(&format!(
+        "{cap} \"$OPSPACE\" map preset:khatib-burdick-1986-initial --grid 4096x4096 --summary"
+    ));
+    let v = json(&r);
+    assert_eq!(v["samples"].as_u64().unwrap(), 4096 * 4096);
+    for format in ["json", "csv"] {
+        let r = shell(&format!(
+            "{cap} \"$OPSPACE\" map preset:khatib-burdick-1986-initial --grid 1100x1100 \
+             --format {format} | wc -l"
+        ));
+        assert_eq!(r.code, Some(0), "{format}: {}", r.err);
+        assert!(r.err.is_empty(), "{format}: {}", r.err);
+        let lines: usize = r.out.trim().parse().unwrap();
+        let want = if format == "csv" {
+            1 + 1100 * 1100
+        } else {
+            8 * (1100 + 2) + 11
+        };
+        assert!(lines >= want.min(1100 * 8), "{format}: {lines} lines");
+    }
+    // An endless input is refused at a size limit instead of read until memory runs out.
+    assert_refused(
+        &opspace(&["eval", "/dev/zero", "--q", "0,0"]),
+        "larger than 16 MiB",
+    );
+}
+
+#[test]
+fn every_usage_error_is_one_line_naming_the_argument() {
+    // Found: clap's errors took 3 to 12 lines; `--seed -1` and `--torque-budget -5` were
+    // read as flags.
+    let p = format!("preset:{PAPER}");
+    let out = dir().join("usage.json").display().to_string();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["eval", &p], "--q"),
+        (vec!["eval", &p, "--q", "1,2", "--q", "1,2"], "--q"),
+        (vec!["map", &p, "--space", "polar"], "--space"),
+        (vec!["map", &p, "--format", "xml"], "--format"),
+        (
+            vec!["optimize", &p, "--out", &out, "--seed", "-1"],
+            "--seed",
+        ),
+        (
+            vec!["optimize", &p, "--out", &out, "--torque-budget", "-5"],
+            "--torque-budget",
+        ),
+        (
+            vec!["optimize", &p, "--out", &out, "--max-iterations", "many"],
+            "--max-iterations",
+        ),
+        (
+            vec!["eval", &p, "--q", "1,2", "--frobnicate"],
+            "--frobnicate",
+        ),
+        (vec!["evaluate"], "evaluate"),
+        (vec![], "command"),
+        (
+            vec!["map", &p, "--grid", "5000x5000", "--summary"],
+            "--grid",
+        ),
+    ];
+    for (args, needle) in cases {
+        let r = opspace(&args);
+        assert_refused(&r, needle);
+    }
+}
+
+#[test]
+fn design_messages_put_the_field_first_and_the_file_after() {
+    // Found: `error: FILE: links[0].length: …`, some without a colon after the field,
+    // and a joint range wider than 2π reported as "lower bound -10 must be below upper
+    // bound 10".
+    let mut d = preset(PAPER);
+    d["links"][0]["length"] = (-0.5).into();
+    let path = save("field-first.json", &d);
+    let r = opspace(&["eval", &path, "--q", "0.3,1.2"]);
+    assert_refused(&r, "links[0].length");
+    assert!(r.err.starts_with("error: links[0].length: "), "{}", r.err);
+    assert!(
+        r.err.trim_end().ends_with(&format!("(in {path})")),
+        "{}",
+        r.err
+    );
+    let mut d = preset(PAPER);
+    d["workspace"]["joint_ranges"][0] = serde_json::json!([-10.0, 10.0]);
+    let path = save("wide-range.json", &d);
+    let r = opspace(&["eval", &path, "--q", "0.3,1.2"]);
+    assert_refused(&r, "workspace.joint_ranges[0]: ");
+    assert!(r.err.contains("full turn"), "{}", r.err);
+    // A derived design that would leave the model's range names the constraint.
+    let cons = write(
+        "huge-structure.json",
+        r#"{"structure": {"model": "fitted", "mass_per_length_squared": 1e300}}"#,
+    );
+    let out = dir().join("derived.json").display().to_string();
+    let r = opspace(&[
+        "optimize",
+        &format!("preset:{PAPER}"),
+        "--out",
+        &out,
+        "--constraints",
+        &cons,
+    ]);
+    assert_refused(&r, "constraints.structure");
+}
