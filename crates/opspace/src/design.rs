@@ -662,6 +662,28 @@ mod tests {
     }
 
     #[test]
+    fn every_number_reads_back_exactly() {
+        // Found by fuzzing (issue 9): serde_json's default float parser is not correctly
+        // rounded, and 4.201734264323207e-138 read back one ulp off; `float_roundtrip` on.
+        let mut d = preset("planar-3r-orientation").unwrap();
+        for (k, v) in [
+            4.201734264323207e-138,
+            0.1 + 0.2,
+            1.0 / 3.0,
+            5e-324,
+            9.007199254740993e15,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            d.links[k % 3].inertia = v;
+            let text = d.to_json();
+            let back: Design = serde_json::from_str(&text).unwrap();
+            assert_eq!(back.links[k % 3].inertia.to_bits(), v.to_bits(), "{v:e}");
+        }
+    }
+
+    #[test]
     fn a_design_must_be_one_json_object() {
         let text = preset("khatib-burdick-1986-initial").unwrap().to_json();
         assert!(Design::from_json(&text).is_ok());
