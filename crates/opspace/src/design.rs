@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{within, DesignError, Num};
+use crate::error::{parse_error, within, DesignError, Num};
 
 /// Largest number of joints the analysis supports.
 pub const MAX_JOINTS: usize = 8;
@@ -177,10 +177,7 @@ pub(crate) fn expect_object(text: &str, what: &str) -> Result<(), DesignError> {
     if text.trim_start().starts_with('{') {
         Ok(())
     } else {
-        Err(DesignError::Parse {
-            field: what.to_owned(),
-            message: "expected a JSON object `{ … }`".to_owned(),
-        })
+        Err(parse_error(what, false, "", "expected a JSON object `{ … }`"))
     }
 }
 
@@ -192,19 +189,14 @@ impl Design {
     /// unknown or missing fields and wrong types; the errors of [`Arm::try_new`] otherwise
     /// (this also validates).
     pub fn from_json(text: &str) -> Result<Self, DesignError> {
-        expect_object(text, ".")?;
+        expect_object(text, "design")?;
         let mut de = serde_json::Deserializer::from_str(text);
         let design: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
-            DesignError::Parse {
-                field: path,
-                message: e.into_inner().to_string(),
-            }
+            parse_error("design", false, &path, &e.into_inner().to_string())
         })?;
-        de.end().map_err(|e| DesignError::Parse {
-            field: ".".to_owned(),
-            message: e.to_string(),
-        })?;
+        de.end()
+            .map_err(|e| parse_error("design", false, "", &e.to_string()))?;
         Arm::try_new(&design)?;
         Ok(design)
     }
@@ -697,6 +689,12 @@ mod tests {
             let e = Design::from_json(&bad).unwrap_err();
             assert!(matches!(e, DesignError::Parse { .. }), "{bad:?}: {e}");
         }
+        // Found by fuzzing: an unknown top-level key gave an empty field (": unknown
+        // field"), and a newline inside a key a message of two lines.
+        let e = Design::from_json(&text.replacen("\"name\"", "\"\"", 1)).unwrap_err();
+        assert_eq!(e.field(), "design", "{e}");
+        let e = Design::from_json(&text.replacen("\"name\"", "\"a\\nb\"", 1)).unwrap_err();
+        assert!(!e.to_string().contains('\n'), "{e}");
     }
 
     #[test]

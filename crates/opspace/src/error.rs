@@ -176,6 +176,36 @@ impl std::fmt::Display for Num {
     }
 }
 
+/// Text made one line: control characters (a newline inside an unknown key) escaped.
+fn one_line(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// A [`DesignError::Parse`] at `path` inside the document `root` (`design`,
+/// `constraints`): the path alone for a design (`links[0].mass`), prefixed for others
+/// (`constraints.torque_bounds`), the root itself where the path is empty; the message
+/// on one line.
+pub(crate) fn parse_error(root: &str, prefixed: bool, path: &str, message: &str) -> DesignError {
+    let path = one_line(path);
+    let field = match (path.as_str(), prefixed) {
+        ("" | ".", _) => root.to_owned(),
+        (p, true) => format!("{root}.{p}"),
+        (p, false) => p.to_owned(),
+    };
+    DesignError::Parse {
+        field,
+        message: one_line(message),
+    }
+}
+
 /// `x ≤ limit`, and false when `x` is NaN (so that `!at_most(x, limit)` refuses NaN).
 #[must_use]
 #[inline]
