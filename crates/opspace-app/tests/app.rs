@@ -85,6 +85,34 @@ fn malformed_import_shows_the_error_and_keeps_the_design() {
 }
 
 #[test]
+fn the_explorer_refuses_what_eval_and_map_refuse_and_keeps_the_design() {
+    // Issue 9: a point mass on its own joint (inertia 1e-14, centre of mass at the joint)
+    // gave r0 = 0 on one path and 44.42 on the other; an extreme value overflowed.
+    let mut h = harness();
+    let before = h.state().design().clone();
+    let mut point = before.clone();
+    point.links[1].com = [0.0, 0.0];
+    point.links[1].inertia = 1e-14;
+    h.state_mut().import(&point.to_json());
+    h.run_steps(3);
+    assert_eq!(h.state().design(), &before);
+    let err = h.state().import_error().unwrap();
+    assert!(err.contains("links[1].inertia"), "{err}");
+    h.get_by_role_and_label(Role::Slider, "link 2 peak torque (N·m)")
+        .set_value_accesskit(1e15);
+    h.run_steps(3);
+    let err = h.state().design_error().unwrap_or_default();
+    assert!(err.contains("links[1].actuator.peak_torque"), "{err}");
+    assert!(err.contains("1e15") && err.contains("[0, 1e7]"), "{err}");
+    assert_eq!(
+        h.state().design(),
+        &before,
+        "the last valid design survives"
+    );
+    assert!(h.state().analysis().unwrap().iso_accel_zero.radius > 0.0);
+}
+
+#[test]
 fn invalid_slider_value_is_reported_next_to_the_field_and_undo_restores() {
     let mut h = harness();
     let original = h.state().design().clone();
