@@ -568,7 +568,10 @@ impl Drop for Destination {
         // After a commit the temporary file is gone; after a failure it must not stay.
         if self.temp.exists() {
             if let Err(e) = std::fs::remove_file(&self.temp) {
-                eprintln!("warning: --out: cannot remove {}: {e}", self.temp.display());
+                say(&format!(
+                    "warning: --out: cannot remove {}: {e}",
+                    self.temp.display()
+                ));
             }
         }
     }
@@ -790,6 +793,14 @@ fn usage_line(e: &clap::Error) -> String {
     line
 }
 
+/// One line on stderr. (`eprintln!` panics when stderr is closed; then the exit status is
+/// all that is left to say it.)
+fn say(line: &str) {
+    if writeln!(io::stderr(), "{line}").is_err() {
+        // Nowhere to report: the status (2) still tells the caller.
+    }
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -803,14 +814,14 @@ fn main() -> ExitCode {
                     }
                 }
                 ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
-                    eprintln!(
+                    say(
                         "error: command: none given; the commands are presets, preset, eval, \
-                         map, optimize (opspace --help describes them)"
+                         map, optimize (opspace --help describes them)",
                     );
                     ExitCode::from(2)
                 }
                 _ => {
-                    eprintln!("error: {}", usage_line(&e));
+                    say(&format!("error: {}", usage_line(&e)));
                     ExitCode::from(2)
                 }
             };
@@ -822,7 +833,7 @@ fn main() -> ExitCode {
         // A closed pipe ends the program as quietly as finishing does.
         Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
         Err(Failure::Message(msg)) => {
-            eprintln!("error: {msg}");
+            say(&format!("error: {msg}"));
             ExitCode::from(2)
         }
     }

@@ -360,6 +360,9 @@ fn a_write_error_on_stdout_is_an_error() {
         assert_eq!(r.code, Some(2), "{args}: {}", r.err);
         assert!(r.err.starts_with("error: stdout:"), "{}", r.err);
     }
+    // A closed stderr: the error status still, not a panic (101).
+    let r = shell("\"$OPSPACE\" eval nothing-here.json --q 0,0 2>&-; echo $?");
+    assert_eq!(r.out.trim(), "2", "{}", r.err);
     // A closed pipe stops the program quietly.
     let r = shell("\"$OPSPACE\" map preset:khatib-burdick-1986-initial --grid 512x512 | head -c 10 > /dev/null; echo ${PIPESTATUS[0]}");
     assert_eq!(r.out.trim(), "0", "{}", r.err);
