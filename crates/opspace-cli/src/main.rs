@@ -421,8 +421,13 @@ fn map_command(
     let stream = MapRows::new(&arm, &req).map_err(|e| argument_error(&e))?;
     let (nx, ny) = (stream.x().len(), stream.y().len());
     // A grid that fits is computed before anything is written, so that a failing
-    // configuration leaves no partial output.
-    let kept = if nx * ny <= KEEP_CELLS {
+    // configuration leaves no partial output. Under a memory cap too small for it (the
+    // probe's allocation fails instead of aborting) the map streams instead.
+    let fits = nx * ny <= KEEP_CELLS && {
+        let mut probe: Vec<Option<Sample>> = Vec::new();
+        probe.try_reserve_exact(2 * nx * ny).is_ok()
+    };
+    let kept = if fits {
         Some(stream.rows(0..ny).map_err(|e| argument_error(&e))?)
     } else {
         None

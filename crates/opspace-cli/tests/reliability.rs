@@ -477,6 +477,15 @@ fn memory_does_not_grow_with_the_grid() {
         };
         assert!(lines >= want.min(1100 * 8), "{format}: {lines} lines");
     }
+    // A grid small enough to be kept whole streams instead under a cap too small to
+    // keep it (60 MB: the 1000² grid would need 80 MB).
+    let r = shell(
+        "ulimit -v 60000; \"$OPSPACE\" map preset:khatib-burdick-1986-initial --grid 1000x1000 \
+         --format csv | wc -l",
+    );
+    assert_eq!(r.code, Some(0), "{}", r.err);
+    assert!(r.err.is_empty(), "{}", r.err);
+    assert_eq!(r.out.trim(), (1 + 1000 * 1000).to_string());
     // An endless input is refused at a size limit instead of read until memory runs out.
     assert_refused(
         &opspace(&["eval", "/dev/zero", "--q", "0,0"]),
