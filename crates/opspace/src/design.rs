@@ -17,37 +17,39 @@ pub const MAX_JOINTS: usize = 8;
 /// products the figures take of E's entries) stays finite in double precision: with
 /// them no analysis can overflow to infinity or NaN. `docs/design-file.md` lists them.
 pub mod limits {
+    pub use crate::error::Bounds;
+
     /// Gravity (m/s²).
-    pub const GRAVITY: [f64; 2] = [0.0, 1e3];
+    pub const GRAVITY: Bounds = Bounds::new(0.0, 1e3);
     /// Link length l (m).
-    pub const LENGTH: [f64; 2] = [1e-4, 1e3];
+    pub const LENGTH: Bounds = Bounds::new(1e-4, 1e3);
     /// Link mass m (kg).
-    pub const MASS: [f64; 2] = [1e-6, 1e6];
+    pub const MASS: Bounds = Bounds::new(1e-6, 1e6);
     /// Each coordinate of the centre of mass (m).
-    pub const COM: [f64; 2] = [-1e3, 1e3];
+    pub const COM: Bounds = Bounds::new(-1e3, 1e3);
     /// Inertia about the centre of mass I (kg·m²).
-    pub const INERTIA: [f64; 2] = [0.0, 1e9];
+    pub const INERTIA: Bounds = Bounds::new(0.0, 1e9);
     /// Smallest radius of gyration about the joint, √((I + m·|com|²)/m), as a fraction of
     /// the link's length: a link must not be a point mass sitting on its own joint.
     pub const GYRATION_FRACTION: f64 = 1e-4;
     /// Peak torque and torque at maximum speed (N·m).
-    pub const TORQUE: [f64; 2] = [0.0, 1e7];
+    pub const TORQUE: Bounds = Bounds::new(0.0, 1e7);
     /// Maximum operating joint speed (rad/s).
-    pub const SPEED: [f64; 2] = [1e-6, 1e4];
+    pub const SPEED: Bounds = Bounds::new(1e-6, 1e4);
     /// The angular weight w of eq. 20 (m/rad).
-    pub const ANGULAR_WEIGHT: [f64; 2] = [1e-4, 1e4];
+    pub const ANGULAR_WEIGHT: Bounds = Bounds::new(1e-4, 1e4);
     /// Each end of a joint range (rad).
-    pub const JOINT_BOUND: [f64; 2] = [-1e3, 1e3];
+    pub const JOINT_BOUND: Bounds = Bounds::new(-1e3, 1e3);
     /// The edge margin of w(q) (rad).
-    pub const EDGE_MARGIN: [f64; 2] = [0.0, std::f64::consts::TAU];
+    pub const EDGE_MARGIN: Bounds = Bounds::new(0.0, std::f64::consts::TAU);
     /// The singularity margin ι₀ of w(q) (dimensionless).
-    pub const SINGULARITY_MARGIN: [f64; 2] = [1e-6, 1.0];
+    pub const SINGULARITY_MARGIN: Bounds = Bounds::new(1e-6, 1.0);
     /// The cost weights α0, αv (s²/m) and wv (dimensionless) of eq. 28.
-    pub const COST_WEIGHT: [f64; 2] = [0.0, 1e6];
+    pub const COST_WEIGHT: Bounds = Bounds::new(0.0, 1e6);
     /// A joint angle of a configuration (rad).
-    pub const ANGLE: [f64; 2] = [-1e6, 1e6];
+    pub const ANGLE: Bounds = Bounds::new(-1e6, 1e6);
     /// A joint velocity of a configuration (rad/s).
-    pub const VELOCITY: [f64; 2] = [-1e4, 1e4];
+    pub const VELOCITY: Bounds = Bounds::new(-1e4, 1e4);
 }
 
 /// A robot-arm design as written in a design file. All units SI.
@@ -177,7 +179,12 @@ pub(crate) fn expect_object(text: &str, what: &str) -> Result<(), DesignError> {
     if text.trim_start().starts_with('{') {
         Ok(())
     } else {
-        Err(parse_error(what, false, "", "expected a JSON object `{ … }`"))
+        Err(parse_error(
+            what,
+            false,
+            "",
+            "expected a JSON object `{ … }`",
+        ))
     }
 }
 
@@ -516,7 +523,7 @@ impl Arm {
         &self,
         field: &str,
         q: &[f64],
-        range: [f64; 2],
+        range: limits::Bounds,
     ) -> Result<(), DesignError> {
         if q.len() != self.dof() {
             return Err(DesignError::Length {

@@ -238,12 +238,37 @@ pub(crate) fn positive(field: impl Fn() -> String, value: f64) -> Result<f64, De
     }
 }
 
-/// Checks that `value` is finite and in `[min, max]`.
+/// The closed interval `[min, max]` a validated value must lie in (the unit is the
+/// value's own).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    /// Smallest allowed value.
+    pub min: f64,
+    /// Largest allowed value.
+    pub max: f64,
+}
+
+impl Bounds {
+    /// `[min, max]`.
+    #[must_use]
+    pub const fn new(min: f64, max: f64) -> Self {
+        Self { min, max }
+    }
+
+    /// Whether `value` lies in the interval (false for NaN).
+    #[must_use]
+    pub fn contains(&self, value: f64) -> bool {
+        (self.min..=self.max).contains(&value)
+    }
+}
+
+/// Checks that `value` is finite and in `bounds`.
 pub(crate) fn within(
     field: impl Fn() -> String,
     value: f64,
-    [min, max]: [f64; 2],
+    bounds: Bounds,
 ) -> Result<f64, DesignError> {
+    let Bounds { min, max } = bounds;
     finite(&field, value)?;
     if (min..=max).contains(&value) {
         Ok(value)

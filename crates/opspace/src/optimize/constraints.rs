@@ -117,11 +117,10 @@ impl Constraints {
     pub fn from_json(text: &str, start: &Design) -> Result<Self, DesignError> {
         crate::design::expect_object(text, "constraints")?;
         let mut de = serde_json::Deserializer::from_str(text);
-        let c: Self =
-            serde_path_to_error::deserialize(&mut de).map_err(|e| {
-                let path = e.path().to_string();
-                parse_error("constraints", true, &path, &e.into_inner().to_string())
-            })?;
+        let c: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            parse_error("constraints", true, &path, &e.into_inner().to_string())
+        })?;
         de.end()
             .map_err(|e| parse_error("constraints", true, "", &e.to_string()))?;
         c.validate(start)?;
@@ -235,12 +234,12 @@ impl Constraints {
             ("length_bounds", self.length_bounds, limits::LENGTH),
             ("torque_bounds", self.torque_bounds, limits::TORQUE),
         ] {
-            if lo < limit[0] || hi > limit[1] {
+            if lo < limit.min || hi > limit.max {
                 return Err(DesignError::OutOfRange {
                     field: format!("constraints.{name}"),
-                    value: if lo < limit[0] { lo } else { hi },
-                    min: limit[0],
-                    max: limit[1],
+                    value: if lo < limit.min { lo } else { hi },
+                    min: limit.min,
+                    max: limit.max,
                 });
             }
         }
@@ -251,7 +250,7 @@ impl Constraints {
         )?;
         let (l_max, t_max) = (self.length_bounds[1], self.torque_bounds[1]);
         let heaviest = self.mass_bound(l_max, t_max);
-        if !crate::error::at_most(heaviest, limits::MASS[1]) {
+        if !crate::error::at_most(heaviest, limits::MASS.max) {
             return Err(DesignError::Infeasible {
                 field: "constraints.structure".to_owned(),
                 reason: format!(
@@ -260,12 +259,12 @@ impl Constraints {
                     Num(l_max),
                     Num(t_max),
                     Num(heaviest),
-                    Num(limits::MASS[1])
+                    Num(limits::MASS.max)
                 ),
             });
         }
         let largest = self.inertia_bound(l_max, self.com_bounds[1] * l_max, t_max);
-        if !crate::error::at_most(largest, limits::INERTIA[1]) {
+        if !crate::error::at_most(largest, limits::INERTIA.max) {
             return Err(DesignError::Infeasible {
                 field: "constraints.actuator_inertia_per_torque".to_owned(),
                 reason: format!(
@@ -274,7 +273,7 @@ impl Constraints {
                     Num(l_max),
                     Num(t_max),
                     Num(largest),
-                    Num(limits::INERTIA[1])
+                    Num(limits::INERTIA.max)
                 ),
             });
         }
