@@ -11,6 +11,9 @@
 # (minimize with `cargo +nightly fuzz cmin --fuzz-dir crates/opspace-fuzz/fuzz TARGET`);
 # a crash lands in crates/opspace-fuzz/fuzz/artifacts: fix it, then move the input to
 # fuzz/regressions/TARGET so that the replay keeps it fixed.
+#
+# FUZZ_SANITIZER=none runs about 8 times faster than the default AddressSanitizer (the
+# project's own crates deny unsafe code; ASan watches the dependencies' unsafe code).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -26,7 +29,7 @@ fuzz_dir=crates/opspace-fuzz/fuzz
 for t in "${targets[@]}"; do
     mkdir -p "$fuzz_dir/corpus/$t"
     echo "== $t: ${seconds} s"
-    cargo +nightly fuzz run --fuzz-dir "$fuzz_dir" "$t" "$fuzz_dir/corpus/$t" "$fuzz_dir/regressions/$t" -- \
+    cargo +nightly fuzz run -s "${FUZZ_SANITIZER:-address}" --fuzz-dir "$fuzz_dir" "$t" "$fuzz_dir/corpus/$t" "$fuzz_dir/regressions/$t" -- \
         -max_total_time="$seconds" -dict="$fuzz_dir/design.dict" -max_len=8192 -timeout=10 \
         -rss_limit_mb=2048 -print_final_stats=1
 done
