@@ -173,19 +173,31 @@ impl Default for CostWeights {
     }
 }
 
-/// Refuses a document that is not a JSON object: serde would read a struct from an
-/// array of its fields in order (`[9.81, [...]]`), which no user means.
-pub(crate) fn expect_object(text: &str, what: &str) -> Result<(), DesignError> {
-    if text.trim_start().starts_with('{') {
-        Ok(())
-    } else {
-        Err(parse_error(
-            what,
-            false,
+/// Reads one JSON object of type `T` from `text`, strictly: anything but an object (serde
+/// would read a struct from an array of its fields in order, `[9.81, [...]]`, which no user
+/// means), unknown or duplicate keys and anything after the object are errors, named by
+/// their path inside the document `root` (see [`parse_error`]).
+pub(crate) fn read_object<T: serde::de::DeserializeOwned>(
+    text: &str,
+    root: &str,
+    prefixed: bool,
+) -> Result<T, DesignError> {
+    if !text.trim_start().starts_with('{') {
+        return Err(parse_error(
+            root,
+            prefixed,
             "",
             "expected a JSON object `{ … }`",
-        ))
+        ));
     }
+    let mut de = serde_json::Deserializer::from_str(text);
+    let value: T = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        parse_error(root, prefixed, &path, &e.into_inner().to_string())
+    })?;
+    de.end()
+        .map_err(|e| parse_error(root, prefixed, "", &e.to_string()))?;
+    Ok(value)
 }
 
 impl Design {
@@ -196,14 +208,7 @@ impl Design {
     /// unknown or missing fields and wrong types; the errors of [`Arm::try_new`] otherwise
     /// (this also validates).
     pub fn from_json(text: &str) -> Result<Self, DesignError> {
-        expect_object(text, "design")?;
-        let mut de = serde_json::Deserializer::from_str(text);
-        let design: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            parse_error("design", false, &path, &e.into_inner().to_string())
-        })?;
-        de.end()
-            .map_err(|e| parse_error("design", false, "", &e.to_string()))?;
+        let design: Self = read_object(text, "design", false)?;
         Arm::try_new(&design)?;
         Ok(design)
     }

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::design::{limits, Design};
-use crate::error::{parse_error, positive, within, DesignError, Num};
+use crate::error::{positive, within, DesignError, Num};
 
 /// How link masses follow from the link length and the actuator.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -115,14 +115,7 @@ impl Constraints {
     /// # Errors
     /// [`DesignError::Parse`] naming the field; the errors of [`Constraints::validate`].
     pub fn from_json(text: &str, start: &Design) -> Result<Self, DesignError> {
-        crate::design::expect_object(text, "constraints")?;
-        let mut de = serde_json::Deserializer::from_str(text);
-        let c: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            parse_error("constraints", true, &path, &e.into_inner().to_string())
-        })?;
-        de.end()
-            .map_err(|e| parse_error("constraints", true, "", &e.to_string()))?;
+        let c: Self = crate::design::read_object(text, "constraints", true)?;
         c.validate(start)?;
         Ok(c)
     }
