@@ -96,6 +96,8 @@ pub struct ExplorerApp {
     instrumentation: Instrumentation,
     /// A pointer button is held (a drag may be in progress).
     pointer_down: bool,
+    /// The keyboard-shortcut overlay (`?`) is open.
+    show_help: bool,
     /// Where to write the [`ExplorerApp::snapshot`] after each frame (native smoke test).
     snapshot_path: Option<std::path::PathBuf>,
 }
@@ -125,7 +127,7 @@ impl ExplorerApp {
         let mut app = Self {
             session,
             restore_error,
-            design: DesignPanel,
+            design: DesignPanel::default(),
             configuration: ConfigurationPanel,
             arm_view: ArmView,
             heatmap: HeatmapPanel::default(),
@@ -135,6 +137,7 @@ impl ExplorerApp {
             optimize: OptimizePanel::default(),
             instrumentation: Instrumentation::default(),
             pointer_down: false,
+            show_help: false,
             snapshot_path: None,
         };
         app.heatmap.settings = HeatmapSettings {
@@ -217,6 +220,12 @@ impl ExplorerApp {
                 .as_ref()
                 .map(|e| format!("stored design rejected: {e}"))
         })
+    }
+
+    /// Whether the keyboard-shortcut overlay is open.
+    #[must_use]
+    pub fn help_shown(&self) -> bool {
+        self.show_help
     }
 
     /// Why the last import, load or save failed.
@@ -369,6 +378,7 @@ impl ExplorerApp {
             optimize,
             instrumentation,
             pointer_down: _,
+            show_help: _,
             snapshot_path: _,
         } = self;
         let session = &*session;
@@ -398,7 +408,7 @@ impl ExplorerApp {
         egui::Panel::left("design")
             .frame(side)
             .resizable(true)
-            .default_size(330.0)
+            .default_size(390.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     ui.heading("Design");
@@ -408,7 +418,7 @@ impl ExplorerApp {
                             format!("Error: stored design rejected: {e}"),
                         );
                     }
-                    edits.push(design.ui(ui, session));
+                    edits.extend(design.ui(ui, session));
                     ui.separator();
                     ui.heading("Configuration");
                     edits.extend(configuration.ui(ui, session));
@@ -435,6 +445,68 @@ impl ExplorerApp {
             });
         });
         edits
+    }
+
+    /// The keyboard shortcuts (`?` lists them): Ctrl+Z undo, Ctrl+Shift+Z or Ctrl+Y redo,
+    /// `?` the help overlay. Not while a text box has the keyboard: there Ctrl+Z undoes
+    /// the typing.
+    fn shortcuts(&mut self, ctx: &egui::Context) -> Vec<Edit> {
+        use egui::{Key, KeyboardShortcut, Modifiers};
+        if ctx.egui_wants_keyboard_input() {
+            return Vec::new();
+        }
+        let redo_z = KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+        let redo_y = KeyboardShortcut::new(Modifiers::COMMAND, Key::Y);
+        let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+        let mut edits = Vec::new();
+        ctx.input_mut(|i| {
+            // The longer chord first: Ctrl+Shift+Z also matches Ctrl+Z's keys.
+            if i.consume_shortcut(&redo_z) || i.consume_shortcut(&redo_y) {
+                edits.push(Edit::Redo);
+            } else if i.consume_shortcut(&undo) {
+                edits.push(Edit::Undo);
+            }
+            let question = i
+                .events
+                .iter()
+                .any(|e| matches!(e, egui::Event::Text(t) if t == "?"));
+            if question {
+                self.show_help = !self.show_help;
+            }
+            if i.key_pressed(Key::Escape) {
+                self.show_help = false;
+            }
+        });
+        edits
+    }
+
+    /// The help overlay of the shortcuts.
+    fn help_ui(&mut self, ctx: &egui::Context) {
+        let mut open = self.show_help;
+        egui::Window::new("Keyboard shortcuts")
+            .open(&mut open)
+            .collapsible(false)
+            .resizable(false)
+            .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+            .show(ctx, |ui| {
+                egui::Grid::new("shortcuts").num_columns(2).show(ui, |ui| {
+                    for (keys, what) in [
+                        (
+                            "Ctrl+Z",
+                            "undo the last edit (a drag or a typed value is one)",
+                        ),
+                        ("Ctrl+Shift+Z, Ctrl+Y", "redo"),
+                        ("Enter, Tab", "apply a typed value"),
+                        ("Escape", "revert a typed value; close this window"),
+                        ("?", "show or hide this window"),
+                    ] {
+                        ui.label(egui::RichText::new(keys).monospace());
+                        ui.label(what);
+                        ui.end_row();
+                    }
+                });
+            });
+        self.show_help = open;
     }
 
     /// Applies the edits of a frame: a refused design goes back to the panel that
@@ -504,6 +576,8 @@ impl eframe::App for ExplorerApp {
                 self.import(&String::from_utf8_lossy(&bytes));
             }
         }
+        let shortcuts = self.shortcuts(&ctx);
+        self.apply_all(shortcuts);
         let iterate = self.optimize.drive(&self.session);
         self.apply_all(iterate);
         if self.refresh(&ctx) {
@@ -514,6 +588,7 @@ impl eframe::App for ExplorerApp {
             // What they changed shows in the next frame.
             ctx.request_repaint();
         }
+        self.help_ui(&ctx);
         self.instrumentation.overlay_ui(&ctx);
         let ui_ms = t0.elapsed().as_secs_f32() * 1000.0;
         self.instrumentation.end_frame(ui_ms);

@@ -112,6 +112,129 @@ fn the_explorer_refuses_what_eval_and_map_refuse_and_keeps_the_design() {
     assert!(h.state().analysis().unwrap().iso_accel_zero.radius > 0.0);
 }
 
+/// Types `text` into the field labelled `label` one character at a time, each in its
+/// own frame, without pressing Enter.
+fn type_into(h: &mut Harness<'static, ExplorerApp>, label: &str, text: &str) {
+    h.get_by_role_and_label(Role::TextInput, label).focus();
+    h.run_steps(2);
+    for c in text.chars() {
+        h.get_by_role_and_label(Role::TextInput, label)
+            .type_text(&c.to_string());
+        h.run_steps(1);
+    }
+}
+
+#[test]
+fn a_typed_value_applies_on_enter_as_one_undo_step() {
+    // Issue 10: each keystroke was applied at once ("0.55" gave 0.00 and an error).
+    let mut h = harness();
+    let start = h.state().design().clone();
+    type_into(&mut h, "link 1 length (m)", "0.55");
+    // Nothing applied while typing, and no error for the partial text.
+    assert_eq!(h.state().design(), &start);
+    assert!(h.state().design_error().is_none());
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert_eq!(h.state().design().links[0].length, 0.55);
+    h.get_by_label("Undo").click();
+    h.run_steps(3);
+    assert_eq!(
+        h.state().design(),
+        &start,
+        "one undo step for the typed value"
+    );
+    assert!(!h.state().session().can_undo());
+    // Escape reverts a typed value.
+    type_into(&mut h, "link 1 length (m)", "0.7");
+    h.key_press(egui::Key::Escape);
+    h.run_steps(3);
+    assert_eq!(h.state().design(), &start);
+}
+
+#[test]
+fn a_refused_typed_value_keeps_the_layout_and_the_focus() {
+    let mut h = harness();
+    let start = h.state().design().clone();
+    let rect = |h: &Harness<'static, ExplorerApp>, label: &str| {
+        h.get_by_role_and_label(Role::Slider, label).rect()
+    };
+    let before = [
+        rect(&h, "link 1 mass (kg)"),
+        rect(&h, "link 2 peak torque (N·m)"),
+    ];
+    // Not a number: the error in its kept place, the focus kept.
+    type_into(&mut h, "link 1 length (m)", "0.5x");
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert_eq!(h.state().design(), &start);
+    h.get_by_label_contains("is not a number");
+    assert!(h
+        .get_by_role_and_label(Role::TextInput, "link 1 length (m)")
+        .is_focused());
+    // A number the core refuses: the same.
+    type_into(&mut h, "link 1 torque at max speed (N·m)", "900");
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert_eq!(h.state().design(), &start, "the last valid design survives");
+    let err = h.state().design_error().unwrap_or_default();
+    assert!(
+        err.contains("links[0].actuator.torque_at_max_speed"),
+        "{err}"
+    );
+    assert!(h
+        .get_by_role_and_label(Role::TextInput, "link 1 torque at max speed (N·m)")
+        .is_focused());
+    let after = [
+        rect(&h, "link 1 mass (kg)"),
+        rect(&h, "link 2 peak torque (N·m)"),
+    ];
+    assert_eq!(before, after, "an error moved the fields");
+}
+
+#[test]
+fn a_slider_drag_with_pauses_is_one_undo_step_and_ctrl_z_undoes_it() {
+    // Issue 10: every pause in a slow drag started a new undo step.
+    let mut h = harness();
+    let start = h.state().design().clone();
+    let r = h
+        .get_by_role_and_label(Role::Slider, "link 2 peak torque (N·m)")
+        .rect();
+    let at = |f: f32| egui::pos2(r.left() + f * r.width(), r.center().y);
+    h.hover_at(at(0.2));
+    h.run_steps(1);
+    h.drag_at(at(0.2));
+    h.run_steps(2);
+    for f in [0.25, 0.3, 0.35] {
+        h.hover_at(at(f));
+        h.run_steps(1);
+        // A pause: frames with the button held and the pointer still.
+        h.run_steps(4);
+    }
+    h.drop_at(at(0.35));
+    h.run_steps(3);
+    assert_ne!(h.state().design(), &start, "the drag moved the torque");
+    assert!(h.state().session().can_undo());
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(3);
+    assert_eq!(
+        h.state().design(),
+        &start,
+        "one Ctrl+Z undoes the whole drag"
+    );
+    assert!(!h.state().session().can_undo());
+    h.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
+    h.run_steps(3);
+    assert_ne!(h.state().design(), &start, "Ctrl+Shift+Z redoes it");
+    // `?` opens the list of shortcuts.
+    h.event(egui::Event::Text("?".to_owned()));
+    h.run_steps(2);
+    assert!(h.state().help_shown());
+    h.get_by_label("Keyboard shortcuts");
+}
+
 #[test]
 fn invalid_slider_value_is_reported_next_to_the_field_and_undo_restores() {
     let mut h = harness();

@@ -9,15 +9,47 @@ use crate::session::{Edit, Session};
 /// The colour of an error and of the field it is about.
 pub(crate) const ERROR_COLOUR: Color32 = Color32::from_rgb(220, 60, 60);
 
-/// The design panel. It keeps nothing of its own: the fields show the session's edited
-/// design and every change comes back as an [`Edit`].
+/// The design panel. The fields show the session's edited design and every change comes
+/// back as an [`Edit`]; the panel keeps only the text of the one field being typed into.
+///
+/// A field is a slider beside a text box. The slider applies while it is dragged; the
+/// text box applies on Enter or when it loses focus, and Escape reverts it. A drag, with
+/// or without pauses, and a typed value are one undo step each: the gesture ends only
+/// when no field is held or focused. An error is shown in space kept for it, so nothing
+/// moves, and a typed value the core refuses keeps the focus.
 #[derive(Debug, Default)]
-pub struct DesignPanel;
+pub struct DesignPanel {
+    /// The field whose text box has focus (its path, `links[0].length`) and its text.
+    typing: Option<(String, String)>,
+    /// The field whose typed value was just applied: if the core refuses it, the focus
+    /// goes back to it.
+    committed: Option<String>,
+    /// A typed text that is not a number: the field and what is wrong.
+    not_a_number: Option<(String, String)>,
+}
+
+/// One numeric field of the design: its path in the file, its label and unit, the value
+/// and the slider's range (a typed value may leave it: the core decides).
+struct Field<'a> {
+    path: String,
+    label: String,
+    value: &'a mut f64,
+    range: std::ops::RangeInclusive<f64>,
+}
+
+/// What the fields did this frame.
+#[derive(Default)]
+struct FieldsOutcome {
+    changed: bool,
+    /// A slider is held or a text box has focus: the gesture goes on.
+    held: bool,
+}
 
 impl DesignPanel {
     /// Draws the panel; returns what the user asked for this frame: a preset, undo or
-    /// redo, the edited design when a field changed, and [`Edit::EndGesture`] otherwise.
-    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Edit {
+    /// redo, the edited design when a field changed, [`Edit::EndGesture`] when a gesture
+    /// is over, and nothing otherwise.
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
         let mut action = None;
         ui.horizontal(|ui| {
             ui.menu_button("Presets", |ui| {
@@ -30,12 +62,14 @@ impl DesignPanel {
             });
             if ui
                 .add_enabled(session.can_undo(), egui::Button::new("Undo"))
+                .on_hover_text("Ctrl+Z")
                 .clicked()
             {
                 action = Some(Edit::Undo);
             }
             if ui
                 .add_enabled(session.can_redo(), egui::Button::new("Redo"))
+                .on_hover_text("Ctrl+Shift+Z or Ctrl+Y")
                 .clicked()
             {
                 action = Some(Edit::Redo);
@@ -43,56 +77,76 @@ impl DesignPanel {
         });
         ui.label(egui::RichText::new(&session.design().name).strong());
         let error = session.error();
-        if let Some(e) = error {
-            ui.colored_label(
-                ERROR_COLOUR,
-                format!("Error: {e} (showing the last valid design)"),
-            );
-        }
-        // The link and field the error names, from its path (`links[1].mass`).
-        let error_at = error.and_then(opspace::DesignError::link_field);
+        // One line kept for the error, present or not, so that nothing below it moves.
+        let message = match (&self.not_a_number, error) {
+            (Some((path, why)), _) => format!("{path}: {why}"),
+            (None, Some(e)) => format!("{e} (showing the last valid design)"),
+            (None, None) => String::new(),
+        };
+        ui.add(egui::Label::new(egui::RichText::new(message).color(ERROR_COLOUR)).truncate());
+        let error_path = error.map(|e| e.field().split(' ').next().unwrap_or("").to_owned());
         let mut d = session.edited().clone();
-        let mut changed = false;
-        changed |= ui
-            .add(egui::Slider::new(&mut d.gravity, 0.0..=20.0).text("gravity (m/s²)"))
-            .changed();
+        let mut out = FieldsOutcome::default();
+        let mut globals = vec![Field {
+            path: "gravity".to_owned(),
+            label: "gravity (m/s²)".to_owned(),
+            value: &mut d.gravity,
+            range: 0.0..=20.0,
+        }];
         if d.task.orientation {
-            changed |= ui
-                .add(
-                    egui::Slider::new(&mut d.task.angular_weight, 0.01..=2.0)
-                        .text("angular weight w (m)"),
-                )
-                .changed();
+            globals.push(Field {
+                path: "task.angular_weight".to_owned(),
+                label: "angular weight w (m)".to_owned(),
+                value: &mut d.task.angular_weight,
+                range: 0.01..=2.0,
+            });
         }
+        self.fields_ui(ui, "globals", globals, error_path.as_deref(), &mut out);
         let mut cost = d.cost.unwrap_or_default();
-        let mut cost_changed = false;
+        let mut cost_out = FieldsOutcome::default();
         ui.collapsing("Cost weights (eq. 28)", |ui| {
-            cost_changed |= ui
-                .add(egui::Slider::new(&mut cost.alpha_zero, 0.0..=0.05).text("α0 (s²/m)"))
-                .changed();
-            cost_changed |= ui
-                .add(egui::Slider::new(&mut cost.alpha_max_speed, 0.0..=0.05).text("αv (s²/m)"))
-                .changed();
-            cost_changed |= ui
-                .add(egui::Slider::new(&mut cost.weight_max_speed, 0.0..=5.0).text("wv"))
-                .changed();
+            let fields = vec![
+                Field {
+                    path: "cost.alpha_zero".to_owned(),
+                    label: "α0 (s²/m)".to_owned(),
+                    value: &mut cost.alpha_zero,
+                    range: 0.0..=0.05,
+                },
+                Field {
+                    path: "cost.alpha_max_speed".to_owned(),
+                    label: "αv (s²/m)".to_owned(),
+                    value: &mut cost.alpha_max_speed,
+                    range: 0.0..=0.05,
+                },
+                Field {
+                    path: "cost.weight_max_speed".to_owned(),
+                    label: "wv".to_owned(),
+                    value: &mut cost.weight_max_speed,
+                    range: 0.0..=5.0,
+                },
+            ];
+            self.fields_ui(ui, "cost", fields, error_path.as_deref(), &mut cost_out);
         });
-        if cost_changed {
+        if cost_out.changed {
             d.cost = Some(cost);
-            changed = true;
         }
+        out.changed |= cost_out.changed;
+        out.held |= cost_out.held;
         let n = d.links.len();
         let mut remove = None;
         for (i, link) in d.links.iter_mut().enumerate() {
             let k = i + 1;
-            let field_in_error = error_at.filter(|(j, _)| *j == i).map(|(_, f)| f);
             egui::CollapsingHeader::new(format!("Link {k}"))
                 .default_open(i < 2)
                 .show(ui, |ui| {
-                    changed |= link_fields_ui(ui, link, k, field_in_error);
-                    if let (Some(_), Some(e)) = (field_in_error, error) {
-                        ui.colored_label(ERROR_COLOUR, format!("Error: {e}"));
-                    }
+                    let fields = link_fields(link, i);
+                    self.fields_ui(
+                        ui,
+                        &format!("link {k}"),
+                        fields,
+                        error_path.as_deref(),
+                        &mut out,
+                    );
                     if n > 1 && ui.small_button(format!("Remove link {k}")).clicked() {
                         remove = Some(i);
                     }
@@ -101,69 +155,217 @@ impl DesignPanel {
         if let Some(i) = remove {
             d.links.remove(i);
             d.workspace = None;
-            changed = true;
+            out.changed = true;
         }
         if n < MAX_JOINTS && ui.button("Add link").clicked() {
             d.links.push(next_link(d.links.last()));
             d.workspace = None;
-            changed = true;
+            out.changed = true;
         }
         match action {
-            Some(a) => a,
-            None if changed => Edit::Fields(d),
-            None => Edit::EndGesture,
+            Some(a) => Some(a),
+            None if out.changed => Some(Edit::Fields(d)),
+            None if out.held => None,
+            None => session.in_gesture().then_some(Edit::EndGesture),
+        }
+    }
+
+    /// A grid of fields: label, slider, text box, and a marker kept for an error.
+    /// `error_path` is the path the session's error names.
+    fn fields_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        grid: &str,
+        fields: Vec<Field<'_>>,
+        error_path: Option<&str>,
+        out: &mut FieldsOutcome,
+    ) {
+        egui::Grid::new(grid).num_columns(4).show(ui, |ui| {
+            ui.spacing_mut().slider_width = 90.0;
+            for field in fields {
+                self.field_ui(ui, grid, field, error_path, out);
+                ui.end_row();
+            }
+        });
+    }
+
+    fn field_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        prefix: &str,
+        field: Field<'_>,
+        error_path: Option<&str>,
+        out: &mut FieldsOutcome,
+    ) {
+        let Field {
+            path,
+            label,
+            value,
+            range,
+        } = field;
+        // The accessible name says which link: `link 2 peak torque (N·m)`.
+        let name = if prefix.starts_with("link") {
+            format!("{prefix} {label}")
+        } else {
+            label.clone()
+        };
+        let refused = error_path == Some(path.as_str())
+            || self.not_a_number.as_ref().is_some_and(|(p, _)| *p == path);
+        let text = if refused {
+            egui::RichText::new(&label).color(ERROR_COLOUR)
+        } else {
+            egui::RichText::new(&label)
+        };
+        ui.label(text);
+        let slider = ui.add(
+            egui::Slider::new(value, range)
+                .show_value(false)
+                .clamping(egui::SliderClamping::Never),
+        );
+        let v = *value;
+        slider.widget_info(|| egui::WidgetInfo::slider(true, v, &name));
+        out.changed |= slider.changed();
+        out.held |= slider.is_pointer_button_down_on() || slider.dragged();
+        // The text box: the typed text while it has focus, the value otherwise.
+        let id = ui.make_persistent_id(("field", &path));
+        let mut buffer = match &self.typing {
+            Some((p, t)) if *p == path => t.clone(),
+            _ => format_value(*value),
+        };
+        let before = buffer.clone();
+        // A fixed size: typing a long number scrolls inside the box, it never widens it.
+        let response = ui.add_sized(
+            [76.0, ui.spacing().interact_size.y],
+            egui::TextEdit::singleline(&mut buffer)
+                .id(id)
+                .clip_text(true),
+        );
+        response.widget_info(|| {
+            egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, &name)
+        });
+        if response.gained_focus() {
+            // Select the whole value, so that typing replaces it (as a spin box does).
+            let mut state = egui::TextEdit::load_state(ui.ctx(), id).unwrap_or_default();
+            state
+                .cursor
+                .set_char_range(Some(egui::text::CCursorRange::select_all_str(&buffer)));
+            state.store(ui.ctx(), response.id);
+        }
+        if self.committed.as_deref() == Some(path.as_str()) {
+            // Last frame's typed value: refused by the core, the field keeps the focus.
+            if error_path == Some(path.as_str()) {
+                response.request_focus();
+            }
+            self.committed = None;
+        }
+        if response.has_focus() {
+            out.held = true;
+            if buffer != before || self.typing.as_ref().is_none_or(|(p, _)| *p != path) {
+                self.typing = Some((path.clone(), buffer.clone()));
+            }
+        }
+        if response.lost_focus() {
+            let (escape, enter) = ui.input(|i| {
+                (
+                    i.key_pressed(egui::Key::Escape),
+                    i.key_pressed(egui::Key::Enter),
+                )
+            });
+            self.typing = None;
+            if escape {
+                if self.not_a_number.as_ref().is_some_and(|(p, _)| *p == path) {
+                    self.not_a_number = None;
+                }
+            } else {
+                match parse_value(&buffer) {
+                    Some(x) => {
+                        self.not_a_number = None;
+                        if x.to_bits() != value.to_bits() {
+                            *value = x;
+                            out.changed = true;
+                            // Enter keeps the field if the core refuses the value; a click
+                            // elsewhere goes where it was meant to.
+                            self.committed = enter.then(|| path.clone());
+                        }
+                    }
+                    None => {
+                        self.not_a_number =
+                            Some((path.clone(), format!("{:?} is not a number", buffer.trim())));
+                        if enter {
+                            self.typing = Some((path.clone(), buffer));
+                            response.request_focus();
+                            out.held = true;
+                        }
+                    }
+                }
+            }
+        }
+        // The marker's place is kept whether or not there is an error.
+        let marker = if refused { "!" } else { " " };
+        let m = ui.add_sized(
+            [14.0, ui.spacing().interact_size.y],
+            egui::Label::new(egui::RichText::new(marker).color(ERROR_COLOUR)),
+        );
+        if refused {
+            m.on_hover_text("this field is refused: the message is above the fields");
         }
     }
 }
 
-/// The sliders of one link; `in_error` is the field (path within the link) an error
-/// names, drawn in the error colour. Returns whether any changed.
-fn link_fields_ui(
-    ui: &mut egui::Ui,
-    link: &mut LinkSpec,
-    k: usize,
-    in_error: Option<&str>,
-) -> bool {
+/// A value as its text box shows it: the shortest text that reads back exactly.
+fn format_value(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-4..1e7).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// A typed value: a finite number, with a comma accepted as the decimal point.
+fn parse_value(text: &str) -> Option<f64> {
+    text.trim()
+        .replace(',', ".")
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+}
+
+/// The fields of link `i`, with their paths in the design file.
+fn link_fields(link: &mut LinkSpec, i: usize) -> Vec<Field<'_>> {
     let a = &mut link.actuator;
     let [com_x, com_y] = &mut link.com;
-    let fields: [(&mut f64, std::ops::RangeInclusive<f64>, &str, &str); 8] = [
-        (&mut link.length, 0.05..=2.0, "length (m)", "length"),
-        (&mut link.mass, 0.1..=50.0, "mass (kg)", "mass"),
-        (com_x, -1.0..=2.0, "com x (m)", "com[0]"),
-        (com_y, -0.5..=0.5, "com y (m)", "com[1]"),
-        (&mut link.inertia, 0.0..=5.0, "inertia (kg·m²)", "inertia"),
-        (
+    let field = |name: &str, label: &str, value, range| Field {
+        path: format!("links[{i}].{name}"),
+        label: label.to_owned(),
+        value,
+        range,
+    };
+    vec![
+        field("length", "length (m)", &mut link.length, 0.05..=2.0),
+        field("mass", "mass (kg)", &mut link.mass, 0.1..=50.0),
+        field("com[0]", "com x (m)", com_x, -1.0..=2.0),
+        field("com[1]", "com y (m)", com_y, -0.5..=0.5),
+        field("inertia", "inertia (kg·m²)", &mut link.inertia, 0.0..=5.0),
+        field(
+            "actuator.peak_torque",
+            "peak torque (N·m)",
             &mut a.peak_torque,
             0.0..=1500.0,
-            "peak torque (N·m)",
-            "actuator.peak_torque",
         ),
-        (
+        field(
+            "actuator.torque_at_max_speed",
+            "torque at max speed (N·m)",
             &mut a.torque_at_max_speed,
             0.0..=1500.0,
-            "torque at max speed (N·m)",
-            "actuator.torque_at_max_speed",
         ),
-        (
+        field(
+            "actuator.max_speed",
+            "max speed (rad/s)",
             &mut a.max_speed,
             0.1..=10.0,
-            "max speed (rad/s)",
-            "actuator.max_speed",
         ),
-    ];
-    let mut changed = false;
-    for (value, range, name, path) in fields {
-        // Unclamped: a typed value may leave the slider's range, and the core (not the
-        // widget) decides whether it is valid.
-        let mut slider = egui::Slider::new(value, range)
-            .text(format!("link {k} {name}"))
-            .clamping(egui::SliderClamping::Never);
-        if in_error == Some(path) {
-            slider = slider.text_color(ERROR_COLOUR);
-        }
-        changed |= ui.add(slider).changed();
-    }
-    changed
+    ]
 }
 
 /// The link "Add link" appends: a smaller copy of the last one (or of the paper's second
