@@ -268,10 +268,16 @@ fn invalid_slider_value_is_reported_next_to_the_field_and_undo_restores() {
 fn optimizer_runs_in_steps_and_applies_a_better_design() {
     let mut h = harness();
     let before = h.state().summary().unwrap();
+    h.get_by_label("paper's global cost (eq. 27)").click();
+    h.run_steps(1);
     h.get_by_label("Run").click();
     h.run_steps(2);
     h.state_mut().run_optimizer_to_end();
     h.run_steps(2);
+    // Issue 10: the result line's ā0 is the summary's, on the same sampling (it was the
+    // joint grid's 32.07 beside the summary's 38.43 for the paper-cost objective).
+    h.get_by_label_contains(&format!("ā0 {:.2} -> ", before.mean_iso_accel_zero));
+    h.get_by_label_contains("128² cartesian grid, as the summary");
     h.get_by_label("Apply").click();
     h.run_steps(3);
     let after = h.state().summary().unwrap();

@@ -83,9 +83,11 @@ enum Command {
         /// Cells as NXxNY, for example 128x128.
         #[arg(long, default_value = "128x128", allow_hyphen_values = true)]
         grid: String,
-        /// Joint-space grid over the workspace box, or Cartesian grid (n = 2).
-        #[arg(long, value_enum, default_value = "joint")]
-        space: SpaceArg,
+        /// Joint-space grid over the workspace box, or Cartesian grid (n = 2). Default: the
+        /// joint grid for a map; for --summary the tool's one sampling of the averages
+        /// (Cartesian for a two-link arm, joint otherwise), as the explorer and optimize use.
+        #[arg(long, value_enum)]
+        space: Option<SpaceArg>,
         /// Print only the workspace averages and the global cost.
         #[arg(long)]
         summary: bool,
@@ -364,7 +366,7 @@ fn map_command(
     out: &mut dyn Write,
     design: &str,
     grid: &str,
-    space: SpaceArg,
+    space: Option<SpaceArg>,
     summary_only: bool,
     format: FormatArg,
     elbow: ElbowArg,
@@ -373,16 +375,15 @@ fn map_command(
 ) -> Result<(), Failure> {
     let arm = Arm::try_new(&read_design(design)?)?;
     let resolution = parse_grid(grid)?;
+    // A map is over the joints unless asked; averages on the tool's one sampling.
     let space = match space {
-        SpaceArg::Joint => Space::Joint,
-        SpaceArg::Cartesian => Space::Cartesian,
+        Some(SpaceArg::Cartesian) => Space::Cartesian,
+        None if summary_only => Space::default_for(&arm),
+        Some(SpaceArg::Joint) | None => Space::Joint,
     };
     if summary_only {
         let s = summary(&arm, space, resolution).map_err(|e| argument_error(&e))?;
-        let space_name = match space {
-            Space::Joint => "joint",
-            Space::Cartesian => "cartesian",
-        };
+        let space_name = space.name();
         let text = match format {
             FormatArg::Json => pretty(&json!({
                 "mean_iso_accel_zero": number(s.mean_iso_accel_zero),
@@ -646,6 +647,8 @@ fn optimize_command(
         "mean_iso_accel_zero_after": number(report.after.summary.mean_iso_accel_zero),
         "mean_iso_accel_max_speed_before": number(report.before.summary.mean_iso_accel_max_speed),
         "mean_iso_accel_max_speed_after": number(report.after.summary.mean_iso_accel_max_speed),
+        "summary_space": report.space,
+        "summary_grid": [report.resolution, report.resolution],
         "sum_peak_torque": number(report.design.sum_peak_torque()),
         "constraint_violation": number(report.constraint_violation),
         "converged": report.converged,

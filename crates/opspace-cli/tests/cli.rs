@@ -273,3 +273,64 @@ fn bad_input_exits_nonzero_with_one_message_naming_the_field() {
         "{err}"
     );
 }
+
+#[test]
+fn every_workspace_average_uses_one_sampling_and_says_which() {
+    // Issue 10: `map --summary` said 32.07 (joint grid) where the explorer said 38.43 and
+    // the reproduction 38.5 (Cartesian grid); global_cost_before was 0.936 or 0.214 for
+    // the same design depending on the objective.
+    let s = ok_json(&[
+        "map",
+        "preset:khatib-burdick-1986-initial",
+        "--summary",
+        "--grid",
+        "256x256",
+    ]);
+    assert_eq!(s["space"], "cartesian");
+    assert_eq!(s["grid"], serde_json::json!([256, 256]));
+    // docs/reproduction.md: ā0 38.5, āv 19.5 on the 256² Cartesian grid.
+    assert!(
+        (s["mean_iso_accel_zero"].as_f64().unwrap() - 38.5).abs() < 0.05,
+        "{s}"
+    );
+    assert!(
+        (s["mean_iso_accel_max_speed"].as_f64().unwrap() - 19.5).abs() < 0.05,
+        "{s}"
+    );
+    // The joint grid is there by flag, and labelled.
+    let j = ok_json(&[
+        "map",
+        "preset:khatib-burdick-1986-initial",
+        "--summary",
+        "--space",
+        "joint",
+    ]);
+    assert_eq!(j["space"], "joint");
+    let mut before = Vec::new();
+    for objective in ["paper-cost", "iso-accel"] {
+        let out = std::env::temp_dir().join(format!(
+            "opspace-one-{objective}-{}.json",
+            std::process::id()
+        ));
+        let v = ok_json(&[
+            "optimize",
+            "preset:khatib-burdick-1986-initial",
+            "--out",
+            &out.display().to_string(),
+            "--objective",
+            objective,
+            "--max-iterations",
+            "3",
+        ]);
+        assert_eq!(v["summary_space"], "cartesian");
+        before.push((
+            v["global_cost_before"].as_f64().unwrap(),
+            v["mean_iso_accel_zero_before"].as_f64().unwrap(),
+        ));
+    }
+    assert_eq!(
+        before[0], before[1],
+        "the same design's figures, whatever the objective"
+    );
+    assert!((before[0].1 - s["mean_iso_accel_zero"].as_f64().unwrap()).abs() < 1e-12);
+}

@@ -458,7 +458,8 @@ fn memory_does_not_grow_with_the_grid() {
     // the old code needed about 1 GB for them).
     let cap = "ulimit -v 400000;";
     let r = shell(&format!(
-        "{cap} \"$OPSPACE\" map preset:khatib-burdick-1986-initial --grid 4096x4096 --summary"
+        "{cap} \"$OPSPACE\" map preset:khatib-burdick-1986-initial --grid 4096x4096 --summary \
+         --space joint"
     ));
     let v = json(&r);
     assert_eq!(v["samples"].as_u64().unwrap(), 4096 * 4096);

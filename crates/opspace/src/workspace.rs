@@ -29,6 +29,31 @@ pub enum Space {
     Cartesian,
 }
 
+impl Space {
+    /// The sampling every workspace average of the tool uses unless asked otherwise (the
+    /// explorer's summary, the optimizer's report, `opspace map --summary`): for a planar
+    /// two-link arm with an (x, y) task the Cartesian grid of the tool's plane, both
+    /// elbows (the reproduction's sampling, `docs/reproduction.md`); the joint grid over
+    /// the workspace box for every other arm.
+    #[must_use]
+    pub fn default_for(arm: &Arm) -> Self {
+        if arm.is_two_link() {
+            Self::Cartesian
+        } else {
+            Self::Joint
+        }
+    }
+
+    /// Its name in files and output (`joint`, `cartesian`).
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Joint => "joint",
+            Self::Cartesian => "cartesian",
+        }
+    }
+}
+
 /// What to map.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapRequest {

@@ -311,14 +311,17 @@ impl OptimizePanel {
             });
         if let Some(r) = &run.report {
             ui.label(format!(
-                "{} iterations: ā0 {} -> {} m/s², āv {} -> {} m/s², Σ torque {} N·m, violation {:.1e}",
+                "{} iterations: ā0 {} -> {} m/s², āv {} -> {} m/s², Σ torque {} N·m, violation \
+                 {:.1e} ({}² {} grid, as the summary)",
                 r.iterations,
                 fmt(r.before.summary.mean_iso_accel_zero),
                 fmt(r.after.summary.mean_iso_accel_zero),
                 fmt(r.before.summary.mean_iso_accel_max_speed),
                 fmt(r.after.summary.mean_iso_accel_max_speed),
                 fmt(r.design.sum_peak_torque()),
-                r.constraint_violation
+                r.constraint_violation,
+                r.resolution,
+                r.space.name()
             ));
             let (mut apply, mut discard) = (false, false);
             ui.horizontal(|ui| {

@@ -95,9 +95,11 @@ impl Default for OptimizeOptions {
 /// One design's figures.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Evaluation {
-    /// The objective value (lower is better).
+    /// The objective value (lower is better), on the objective's own sampling.
     pub objective: f64,
-    /// Workspace averages and global cost at the report resolution.
+    /// Workspace averages and global cost on the tool's one sampling
+    /// ([`Space::default_for`], [`Report::space`]) at the report resolution, whatever
+    /// the objective: the figures the explorer's summary and `map --summary` show.
     pub summary: Summary,
 }
 
@@ -112,6 +114,10 @@ pub struct Report {
     pub evaluations: usize,
     /// [`Objective::name`].
     pub objective_name: &'static str,
+    /// The sampling of the summaries in `before` and `after`, and its cells per axis.
+    pub space: Space,
+    /// See [`Report::space`].
+    pub resolution: usize,
     /// The start, as given.
     pub before: Evaluation,
     /// The result.
@@ -579,15 +585,20 @@ impl Optimizer {
     pub fn finish(self) -> Result<Report, DesignError> {
         let p = &self.problem;
         let r = self.options.report_resolution;
-        let (v_before, s_before) = p.evaluate_design(&p.start, r)?;
+        let (v_before, _) = p.evaluate_design(&p.start, r)?;
         let mut design = self.best_design();
-        let (mut v_after, mut s_after) = p.evaluate_design(&design, r)?;
+        let (mut v_after, _) = p.evaluate_design(&design, r)?;
         if v_after > v_before && p.constraints.violation(&p.start) <= FEASIBLE {
             // The start as given beats every derived design, and meets the constraints:
             // keep it. (An infeasible start is never kept, however well it scores.)
             design = p.start.clone();
-            (v_after, s_after) = (v_before, s_before);
+            v_after = v_before;
         }
+        // The report's figures on the one sampling, whatever the objective optimized.
+        let arm = Arm::try_new(&p.start)?;
+        let space = Space::default_for(&arm);
+        let s_before = summary(&arm, space, [r, r])?;
+        let s_after = summary(&Arm::try_new(&design)?, space, [r, r])?;
         let (violation, broken) = p.constraints.worst_violation(&design);
         if violation > FEASIBLE {
             return Err(DesignError::Infeasible {
@@ -610,6 +621,8 @@ impl Optimizer {
             iterations: self.iterations,
             evaluations: self.evaluations,
             objective_name: p.objective.name(),
+            space,
+            resolution: r,
             before: Evaluation {
                 objective: v_before,
                 summary: s_before,
@@ -676,6 +689,26 @@ mod tests {
             a.history.windows(2).all(|w| w[1] <= w[0]),
             "history never worsens"
         );
+    }
+
+    #[test]
+    fn the_report_uses_one_sampling_whatever_the_objective() {
+        // Issue 10: global_cost_before was 0.936 or 0.214 for the same design depending on
+        // the objective (joint grid for one, Cartesian for the other).
+        let start = preset("khatib-burdick-1986-initial").unwrap();
+        let arm = Arm::try_new(&start).unwrap();
+        let want = summary(&arm, Space::Cartesian, [32, 32]).unwrap();
+        for objective in [Objective::PaperCost, Objective::default_iso_accel()] {
+            let opts = OptimizeOptions {
+                objective,
+                max_iterations: 2,
+                ..quick()
+            };
+            let r = optimize(&start, &Constraints::default(), &opts).unwrap();
+            assert_eq!(r.space, Space::Cartesian);
+            assert_eq!(r.resolution, 32);
+            assert_eq!(r.before.summary, want, "{}", objective.name());
+        }
     }
 
     #[test]
