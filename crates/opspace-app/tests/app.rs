@@ -442,3 +442,47 @@ fn after_an_edit_the_summary_is_refined_to_the_cartesian_grid_over_frames() {
     h.get_by_label("128² Cartesian grid, both elbows");
     h.get_by_label(&format!("{:.2}", grid.mean_iso_accel_zero));
 }
+
+#[test]
+fn the_workspace_box_is_editable_and_survives_adding_and_removing_a_link() {
+    // Issue 10: Add link then Remove link reset the box to [−π, π] (āv moved by 12 %).
+    let mut h = harness();
+    let start = h.state().design().clone();
+    let ranges = |h: &Harness<'static, ExplorerApp>| {
+        h.state()
+            .design()
+            .workspace
+            .as_ref()
+            .map(|w| w.joint_ranges.clone())
+            .unwrap_or_default()
+    };
+    let box0 = ranges(&h);
+    assert_eq!(box0.len(), 2);
+    h.get_by_label("Add link").click();
+    h.run_steps(3);
+    let grown = ranges(&h);
+    assert_eq!(&grown[..2], &box0[..], "the first two ranges kept");
+    assert_eq!(grown[2], [-std::f64::consts::PI, std::f64::consts::PI]);
+    h.get_by_label("Link 3").click();
+    h.run_steps(2);
+    h.get_by_label("Remove link 3").click();
+    h.run_steps(3);
+    assert_eq!(
+        h.state().design(),
+        &start,
+        "the box came back with the design"
+    );
+    // The box is shown and editable like every field.
+    h.get_by_label("Workspace box").click();
+    h.run_steps(2);
+    type_into(&mut h, "q2 max (rad)", "2.5");
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert_eq!(ranges(&h)[1], [0.0, 2.5]);
+    // A configuration outside the box is said to be.
+    h.state_mut()
+        .apply(opspace_app::session::Edit::SetQ(vec![0.3, -0.5]))
+        .unwrap();
+    h.run_steps(2);
+    h.get_by_label_contains("outside the workspace box: q2 outside");
+}

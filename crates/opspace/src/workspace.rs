@@ -848,10 +848,11 @@ pub fn cartesian_summary_by_joint_quadrature(
 }
 
 /// The configurations of a k × k overview of the workspace (the explorer's polytopes over
-/// the workspace, Figs. 2, 5, 6). Two links: the cell centres of the tool's square of side
-/// 2·reach, each reached on the elbow of `q` (cells out of reach left out). More links:
-/// q1 and q2 over a full turn, the other joints as in `q`. One joint: a ring of k angles.
-/// Rows run along y (or q2), cells along x (or q1).
+/// the workspace, Figs. 2, 5, 6), inside the workspace box only. Two links: the cell
+/// centres of the tool's square of side 2·reach, each reached on the elbow of `q`, or on
+/// the other where that one leaves the box (cells out of reach or out of the box left out).
+/// More links: q1 and q2 over their ranges, the other joints as in `q`. One joint: a ring
+/// of k angles over its range. Rows run along y (or q2), cells along x (or q1).
 #[must_use]
 pub fn overview_configurations(arm: &Arm, k: usize, q: &[f64]) -> Vec<Vec<f64>> {
     let reach = arm.reach();
@@ -866,17 +867,26 @@ pub fn overview_configurations(arm: &Arm, k: usize, q: &[f64]) -> Vec<Vec<f64>> 
                     centre(ix, -reach, 2.0 * reach),
                     centre(iy, -reach, 2.0 * reach),
                 ];
-                if let Some(q) = inverse_two_link(links[0].length, links[1].length, p, elbow) {
+                let other = match elbow {
+                    Elbow::Positive => Elbow::Negative,
+                    Elbow::Negative => Elbow::Positive,
+                };
+                let inside = [elbow, other].into_iter().find_map(|e| {
+                    inverse_two_link(links[0].length, links[1].length, p, e)
+                        .filter(|q| inside_box(arm, q))
+                });
+                if let Some(q) = inside {
                     configs.push(q.to_vec());
                 }
                 continue;
             }
             let mut c = q.to_vec();
             c.resize(links.len(), 0.0);
-            let turn = |i| centre(i, -std::f64::consts::PI, std::f64::consts::TAU);
-            c[0] = turn(ix);
+            let ranges = arm.joint_ranges();
+            let over = |i, r: &crate::design::JointRange| centre(i, r.min, r.max - r.min);
+            c[0] = over(ix, &ranges[0]);
             if let Some(q2) = c.get_mut(1) {
-                *q2 = turn(iy);
+                *q2 = over(iy, &ranges[1]);
             } else if iy > 0 {
                 continue;
             }
@@ -1120,7 +1130,16 @@ mod tests {
 
     #[test]
     fn overview_configurations_cover_the_reachable_square_or_a_full_turn() {
-        let a = arm("khatib-burdick-1986-initial");
+        // Issue 10: the overview drew polytopes outside the workspace box. With the
+        // paper's box (q2 in [0, π]) a negative elbow is outside: the cells take the
+        // positive one, and every configuration is inside the box.
+        let paper = arm("khatib-burdick-1986-initial");
+        let boxed = overview_configurations(&paper, 7, &[0.3, -1.2]);
+        assert!(!boxed.is_empty());
+        assert!(boxed.iter().all(|q| inside_box(&paper, q)), "{boxed:?}");
+        let mut full = preset("khatib-burdick-1986-initial").unwrap();
+        full.workspace = None;
+        let a = Arm::try_new(&full).unwrap();
         let configs = overview_configurations(&a, 7, &[0.3, -1.2]);
         // Cell centres (±1/7, ±3/7, ±5/7, 0 and ±6/7 ...) inside the unit disc: 37 of 49.
         let inside = (0..49)

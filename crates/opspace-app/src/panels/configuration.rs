@@ -23,6 +23,24 @@ impl ConfigurationPanel {
                 )
                 .changed();
         }
+        // A configuration outside the workspace box is allowed (to look at it), and said.
+        let outside: Vec<String> = session
+            .q()
+            .iter()
+            .zip(session.arm().joint_ranges())
+            .enumerate()
+            .filter(|(_, (v, r))| !r.is_periodic() && !(r.min..=r.max).contains(*v))
+            .map(|(i, (_, r))| format!("q{} outside [{}, {}]", i + 1, fmt(r.min), fmt(r.max)))
+            .collect();
+        let note = if outside.is_empty() {
+            String::new()
+        } else {
+            format!("outside the workspace box: {}", outside.join(", "))
+        };
+        // The line is kept, empty or not, so that the figures below do not move.
+        ui.add(egui::Label::new(
+            egui::RichText::new(note).color(crate::panels::design::ERROR_COLOUR),
+        ));
         if let Some(a) = session.analysis() {
             metrics_ui(ui, a, session);
         }

@@ -1,5 +1,7 @@
 //! The design panel: presets, undo/redo and every field of the design.
 
+use std::f64::consts::{PI, TAU};
+
 use egui::Color32;
 use opspace::design::{LinkSpec, MAX_JOINTS};
 use opspace::{preset, PRESET_NAMES};
@@ -152,14 +154,21 @@ impl DesignPanel {
                     }
                 });
         }
+        self.workspace_ui(ui, &mut d, error_path.as_deref(), &mut out);
+        // The joint box follows the links: a removed link takes its range along, a new
+        // one gets a full turn ([−π, π], the default of a design without a box).
         if let Some(i) = remove {
             d.links.remove(i);
-            d.workspace = None;
+            if let Some(ws) = d.workspace.as_mut().filter(|w| w.joint_ranges.len() > i) {
+                ws.joint_ranges.remove(i);
+            }
             out.changed = true;
         }
         if n < MAX_JOINTS && ui.button("Add link").clicked() {
             d.links.push(next_link(d.links.last()));
-            d.workspace = None;
+            if let Some(ws) = d.workspace.as_mut().filter(|w| !w.joint_ranges.is_empty()) {
+                ws.joint_ranges.push([-PI, PI]);
+            }
             out.changed = true;
         }
         match action {
@@ -168,6 +177,63 @@ impl DesignPanel {
             None if out.held => None,
             None => session.in_gesture().then_some(Edit::EndGesture),
         }
+    }
+
+    /// The workspace box: each joint's range and the two margins of eq. 27's weight.
+    fn workspace_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        d: &mut opspace::Design,
+        error_path: Option<&str>,
+        out: &mut FieldsOutcome,
+    ) {
+        let n = d.links.len();
+        let mut ws = d.workspace.clone().unwrap_or_default();
+        if ws.joint_ranges.is_empty() {
+            ws.joint_ranges = vec![[-PI, PI]; n];
+        }
+        let mut ws_out = FieldsOutcome::default();
+        egui::CollapsingHeader::new("Workspace box")
+            .id_salt("workspace box")
+            .show(ui, |ui| {
+                ui.label(
+                    "Joint ranges (rad) the maps and averages cover; a new joint gets [−π, π].",
+                );
+                let opspace::design::WorkspaceSpec {
+                    joint_ranges,
+                    edge_margin,
+                    singularity_margin,
+                } = &mut ws;
+                let mut fields = Vec::new();
+                for (i, [lo, hi]) in joint_ranges.iter_mut().enumerate() {
+                    for (end, value, word) in [(0, lo, "min"), (1, hi, "max")] {
+                        fields.push(Field {
+                            path: format!("workspace.joint_ranges[{i}][{end}]"),
+                            label: format!("q{} {word} (rad)", i + 1),
+                            value,
+                            range: -TAU..=TAU,
+                        });
+                    }
+                }
+                fields.push(Field {
+                    path: "workspace.edge_margin".to_owned(),
+                    label: "edge margin δ (rad)".to_owned(),
+                    value: edge_margin,
+                    range: 0.0..=0.5,
+                });
+                fields.push(Field {
+                    path: "workspace.singularity_margin".to_owned(),
+                    label: "singularity margin ι₀".to_owned(),
+                    value: singularity_margin,
+                    range: 0.0..=1.0,
+                });
+                self.fields_ui(ui, "workspace", fields, error_path, &mut ws_out);
+            });
+        if ws_out.changed {
+            d.workspace = Some(ws);
+        }
+        out.changed |= ws_out.changed;
+        out.held |= ws_out.held;
     }
 
     /// A grid of fields: label, slider, text box, and a marker kept for an error.
@@ -209,7 +275,9 @@ impl DesignPanel {
         } else {
             label.clone()
         };
-        let refused = error_path == Some(path.as_str())
+        // An error names a field (`links[0].mass`) or a pair (`workspace.joint_ranges[0]`).
+        let named = |e: &str| path == e || path.strip_prefix(e).is_some_and(|r| r.starts_with('['));
+        let refused = error_path.is_some_and(named)
             || self.not_a_number.as_ref().is_some_and(|(p, _)| *p == path);
         let text = if refused {
             egui::RichText::new(&label).color(ERROR_COLOUR)
@@ -253,7 +321,7 @@ impl DesignPanel {
         }
         if self.committed.as_deref() == Some(path.as_str()) {
             // Last frame's typed value: refused by the core, the field keeps the focus.
-            if error_path == Some(path.as_str()) {
+            if error_path.is_some_and(named) {
                 response.request_focus();
             }
             self.committed = None;
