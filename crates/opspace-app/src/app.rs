@@ -222,6 +222,12 @@ impl ExplorerApp {
         })
     }
 
+    /// What the file panel's status line says of the last action that worked.
+    #[must_use]
+    pub fn file_status(&self) -> Option<&str> {
+        self.file.done.as_deref()
+    }
+
     /// Whether the keyboard-shortcut overlay is open.
     #[must_use]
     pub fn help_shown(&self) -> bool {
@@ -273,7 +279,7 @@ impl ExplorerApp {
     pub fn import(&mut self, text: &str) {
         if let Some(edit) = self.file.import(text) {
             if let Err(e) = self.apply(edit) {
-                self.file.error = Some(FileError::Design(e));
+                self.file.failed(FileError::Design(e));
             }
         }
     }
@@ -519,7 +525,7 @@ impl ExplorerApp {
             changed |= !matches!(edit, Edit::EndGesture);
             match self.apply(edit) {
                 Ok(()) => {}
-                Err(e) if from_file => self.file.error = Some(FileError::Design(e)),
+                Err(e) if from_file => self.file.failed(FileError::Design(e)),
                 // The session keeps a field edit's error and the panel shows it there.
                 Err(_) if from_fields => {}
                 Err(e) => log::warn!("edit refused, design kept: {e}"),

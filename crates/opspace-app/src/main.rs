@@ -7,6 +7,35 @@ fn main() -> eframe::Result {
     env_logger::init();
     // `--preset NAME` opens on a built-in design instead of the last session's.
     let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        print(&format!(
+            "OpSpace Explorer {}: the dynamic performance of planar robot arms \
+             (Khatib & Burdick 1986)\n\n\
+             Usage: opspace-app [--preset NAME]\n\n\
+             Options:\n  --preset NAME  open on a built-in design ({}) instead of the last session\n  \
+             -h, --help     print this help\n  -V, --version  print the version\n\n\
+             Press ? in the window for the keyboard shortcuts.",
+            env!("CARGO_PKG_VERSION"),
+            opspace::PRESET_NAMES.join(", ")
+        ));
+        return Ok(());
+    }
+    if args.iter().any(|a| a == "--version" || a == "-V") {
+        print(&format!("opspace-app {}", env!("CARGO_PKG_VERSION")));
+        return Ok(());
+    }
+    if let Some(unknown) = args
+        .iter()
+        .skip(1)
+        .enumerate()
+        .find(|(k, a)| {
+            a.starts_with('-') && *a != "--preset" && !(*k > 0 && args[*k] == "--preset")
+        })
+        .map(|(_, a)| a)
+    {
+        eprintln!("error: {unknown}: unexpected argument (opspace-app --help lists them)");
+        std::process::exit(2);
+    }
     let preset = args
         .iter()
         .position(|a| a == "--preset")
@@ -49,6 +78,15 @@ fn main() -> eframe::Result {
             Ok(Box::new(app))
         }),
     )
+}
+
+/// Help and version text on stdout (a closed stdout leaves nothing to tell).
+#[cfg(not(target_arch = "wasm32"))]
+fn print(text: &str) {
+    use std::io::Write;
+    if writeln!(std::io::stdout(), "{text}").is_err() {
+        // Nowhere to write: the exit status is still 0, as for any help request.
+    }
 }
 
 #[cfg(target_arch = "wasm32")]

@@ -486,3 +486,55 @@ fn the_workspace_box_is_editable_and_survives_adding_and_removing_a_link() {
     h.run_steps(2);
     h.get_by_label_contains("outside the workspace box: q2 outside");
 }
+
+#[test]
+fn the_name_is_editable_and_errors_and_successes_are_said_in_the_panels_words() {
+    let mut h = harness();
+    // The name, typed and applied on Enter, is the download's file name.
+    h.get_by_role_and_label(Role::TextInput, "design name")
+        .focus();
+    h.run_steps(2);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.get_by_role_and_label(Role::TextInput, "design name")
+        .type_text("My arm, v2");
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert_eq!(h.state().design().name, "My arm, v2");
+    assert_eq!(
+        opspace_app::panels::file::file_name(h.state().design()),
+        "my-arm-v2.json"
+    );
+    // An error names the link as the panel does, the file's path beside it.
+    type_into(&mut h, "link 2 mass (kg)", "-1");
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    h.get_by_label_contains("Link 2 mass: -1 is outside");
+    // A save says it worked, and a later failure replaces the message.
+    let dir = std::env::temp_dir().join(format!("opspace-app-status-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("saved.json");
+    h.get_by_role_and_label(Role::TextInput, "path").focus();
+    h.run_steps(1);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.get_by_role_and_label(Role::TextInput, "path")
+        .type_text(&path.display().to_string());
+    h.run_steps(1);
+    h.get_by_label("Save").click();
+    h.run_steps(3);
+    assert!(h
+        .state()
+        .file_status()
+        .unwrap_or_default()
+        .starts_with("saved"));
+    h.get_by_label_contains("saved");
+    let saved = opspace::Design::from_json(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(saved.name, "My arm, v2");
+    h.state_mut().import("{ not json");
+    h.run_steps(2);
+    assert!(
+        h.state().file_status().is_none(),
+        "the error replaced the success"
+    );
+    assert!(h.state().import_error().is_some());
+}

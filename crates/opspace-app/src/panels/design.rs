@@ -77,18 +77,18 @@ impl DesignPanel {
                 action = Some(Edit::Redo);
             }
         });
-        ui.label(egui::RichText::new(&session.design().name).strong());
+        let mut d = session.edited().clone();
+        let mut out = FieldsOutcome::default();
+        self.name_ui(ui, &mut d, &mut out);
         let error = session.error();
         // One line kept for the error, present or not, so that nothing below it moves.
         let message = match (&self.not_a_number, error) {
             (Some((path, why)), _) => format!("{path}: {why}"),
-            (None, Some(e)) => format!("{e} (showing the last valid design)"),
+            (None, Some(e)) => format!("{} (showing the last valid design)", in_panel_words(e)),
             (None, None) => String::new(),
         };
         ui.add(egui::Label::new(egui::RichText::new(message).color(ERROR_COLOUR)).truncate());
         let error_path = error.map(|e| e.field().split(' ').next().unwrap_or("").to_owned());
-        let mut d = session.edited().clone();
-        let mut out = FieldsOutcome::default();
         let mut globals = vec![Field {
             path: "gravity".to_owned(),
             label: "gravity (m/s²)".to_owned(),
@@ -176,6 +176,37 @@ impl DesignPanel {
             None if out.changed => Some(Edit::Fields(d)),
             None if out.held => None,
             None => session.in_gesture().then_some(Edit::EndGesture),
+        }
+    }
+
+    /// The design's name, edited like a field: applied on Enter or focus loss.
+    fn name_ui(&mut self, ui: &mut egui::Ui, d: &mut opspace::Design, out: &mut FieldsOutcome) {
+        const KEY: &str = "name";
+        let id = ui.make_persistent_id("design name");
+        let mut name = match &self.typing {
+            Some((p, t)) if p == KEY => t.clone(),
+            _ => d.name.clone(),
+        };
+        let response = ui.add(
+            egui::TextEdit::singleline(&mut name)
+                .id(id)
+                .desired_width(f32::INFINITY)
+                .hint_text("design name (the file name of a download)"),
+        );
+        response.widget_info(|| {
+            egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, "design name")
+        });
+        if response.has_focus() {
+            out.held = true;
+            self.typing = Some((KEY.to_owned(), name.clone()));
+        }
+        if response.lost_focus() {
+            self.typing = None;
+            let escape = ui.input(|i| i.key_pressed(egui::Key::Escape));
+            if !escape && name != d.name {
+                d.name = name;
+                out.changed = true;
+            }
         }
     }
 
@@ -378,6 +409,26 @@ impl DesignPanel {
             m.on_hover_text("this field is refused: the message is above the fields");
         }
     }
+}
+
+/// An error in the panel's words: `Link 2 peak torque: …` where the file's path is
+/// `links[1].actuator.peak_torque` (kept in brackets, for the file).
+fn in_panel_words(e: &opspace::DesignError) -> String {
+    let text = e.to_string();
+    let Some((i, field)) = e.link_field() else {
+        return text;
+    };
+    let label = match field {
+        "com[0]" => "com x",
+        "com[1]" => "com y",
+        "actuator.peak_torque" => "peak torque",
+        "actuator.torque_at_max_speed" => "torque at max speed",
+        "actuator.max_speed" => "max speed",
+        other => other,
+    };
+    let path = e.field();
+    let rest = text.strip_prefix(path).unwrap_or(&text);
+    format!("Link {} {label}{rest} [{path}]", i + 1)
 }
 
 /// A value as its text box shows it: the shortest text that reads back exactly.

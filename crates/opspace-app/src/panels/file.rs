@@ -4,6 +4,29 @@
 use opspace::{Design, DesignError};
 
 use crate::panels::design::ERROR_COLOUR;
+
+/// The colour of a status line that says an action worked.
+const DONE_COLOUR: egui::Color32 = egui::Color32::from_rgb(90, 180, 110);
+
+/// A file name for `design` ("Khatib & Burdick 1986, initial design (Fig. 5)" gives
+/// `khatib-burdick-1986-initial-design-fig-5.json`).
+#[must_use]
+pub fn file_name(design: &Design) -> String {
+    let mut slug = String::new();
+    for c in design.name.chars() {
+        if c.is_ascii_alphanumeric() {
+            slug.push(c.to_ascii_lowercase());
+        } else if !slug.ends_with('-') && !slug.is_empty() {
+            slug.push('-');
+        }
+    }
+    let slug = slug.trim_end_matches('-');
+    if slug.is_empty() {
+        "design.json".to_owned()
+    } else {
+        format!("{slug}.json")
+    }
+}
 use crate::session::{Edit, Session};
 
 /// Why a load, an import or a save failed.
@@ -29,13 +52,16 @@ impl std::fmt::Display for FileError {
     }
 }
 
-/// The file panel: the paste box, the typed path and the last error.
+/// The file panel: the paste box, the typed path, the last error and the last success.
 #[derive(Debug)]
 pub struct FilePanel {
     /// Text of the import box.
     pub import_text: String,
     /// Why the last import, load or save failed.
     pub error: Option<FileError>,
+    /// What the last action that worked did ("saved design.json"); an error clears it,
+    /// and the next success replaces it.
+    pub done: Option<String>,
     #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     path: String,
 }
@@ -45,21 +71,34 @@ impl Default for FilePanel {
         Self {
             import_text: String::new(),
             error: None,
+            done: None,
             path: "design.json".to_owned(),
         }
     }
 }
 
 impl FilePanel {
+    /// Records a success: the status line says it, and an old error goes.
+    pub fn succeeded(&mut self, what: String) {
+        self.error = None;
+        self.done = Some(what);
+    }
+
+    /// Records a failure: the status line says it.
+    pub fn failed(&mut self, e: FileError) {
+        self.done = None;
+        self.error = Some(e);
+    }
+
     /// The design in `text`, as an edit, or `None` with the error kept.
     pub fn import(&mut self, text: &str) -> Option<Edit> {
         match Design::from_json(text) {
             Ok(d) => {
-                self.error = None;
+                self.succeeded(format!("opened {:?}", d.name));
                 Some(Edit::Replace(d))
             }
             Err(e) => {
-                self.error = Some(FileError::Design(e));
+                self.failed(FileError::Design(e));
                 None
             }
         }
@@ -82,11 +121,14 @@ impl FilePanel {
             let text = self.import_text.clone();
             edit = self.import(&text).or(edit);
         }
+        // The status line: the last error, or what the last action did.
         if let Some(e) = &self.error {
             ui.colored_label(
                 ERROR_COLOUR,
                 format!("Error: import failed, design kept: {e}"),
             );
+        } else if let Some(done) = &self.done {
+            ui.colored_label(DONE_COLOUR, done);
         }
         edit
     }
@@ -96,13 +138,16 @@ impl FilePanel {
     fn web_ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
         ui.horizontal(|ui| {
             if ui.button("Download JSON").clicked() {
-                crate::web::download("design.json", &session.design().to_json());
+                let name = file_name(session.design());
+                crate::web::download(&name, &session.design().to_json());
+                self.succeeded(format!("downloaded {name}"));
             }
             if ui.button("Upload JSON").clicked() {
                 crate::web::upload();
             }
             if ui.button("Copy share link").clicked() {
                 let link = crate::web::share_link(&session.design().to_json());
+                self.succeeded(format!("copied the share link ({} characters)", link.len()));
                 ui.ctx().copy_text(link);
             }
         });
@@ -116,16 +161,26 @@ impl FilePanel {
         let mut load: Option<std::path::PathBuf> = None;
         let mut save: Option<std::path::PathBuf> = None;
         ui.horizontal(|ui| {
+            // Without a desktop portal no dialog opens and nothing comes back: say what to
+            // do instead (a cancelled dialog reads the same, and the hint does no harm).
+            let nothing = "no file chosen: if no dialog opened, type a path below and press \
+                           Load or Save";
             if ui.button("Open…").clicked() {
                 load = rfd::FileDialog::new()
                     .add_filter("design", &["json"])
                     .pick_file();
+                if load.is_none() {
+                    self.done = Some(nothing.to_owned());
+                }
             }
             if ui.button("Save as…").clicked() {
                 save = rfd::FileDialog::new()
                     .add_filter("design", &["json"])
-                    .set_file_name("design.json")
+                    .set_file_name(file_name(session.design()))
                     .save_file();
+                if save.is_none() {
+                    self.done = Some(nothing.to_owned());
+                }
             }
         });
         ui.horizontal(|ui| {
@@ -145,16 +200,23 @@ impl FilePanel {
         };
         if let Some(path) = save {
             self.path = path.display().to_string();
-            self.error = std::fs::write(&path, session.design().to_json())
-                .err()
-                .map(|e| io(&path, e));
+            match std::fs::write(&path, session.design().to_json() + "\n") {
+                Ok(()) => self.succeeded(format!("saved {}", path.display())),
+                Err(e) => self.failed(io(&path, e)),
+            }
         }
         let path = load?;
         self.path = path.display().to_string();
         match std::fs::read_to_string(&path) {
-            Ok(text) => self.import(&text),
+            Ok(text) => {
+                let edit = self.import(&text);
+                if edit.is_some() {
+                    self.succeeded(format!("loaded {}", path.display()));
+                }
+                edit
+            }
             Err(e) => {
-                self.error = Some(io(&path, e));
+                self.failed(io(&path, e));
                 None
             }
         }
