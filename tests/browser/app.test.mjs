@@ -166,6 +166,28 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     assert.equal(opt.error, null, 'the optimizer ran');
     assert.ok(opt.mean_iso_accel_zero_after > after.mean_iso_accel_zero, 'and improved ā0');
     console.log(`browser optimizer: ${opt.iterations} iterations, slowest update ${opt.worst_ui_ms.toFixed(1)} ms`);
+
+    // The URL is the session (issue 10): the fragment follows the accepted edits, a reload
+    // keeps them, a link pasted into the open tab loads its design, a broken one keeps it.
+    await page.waitForTimeout(1500);
+    const edited = await state(page);
+    const inUrl = JSON.parse(decodeURIComponent(new URL(page.url()).hash.slice('#design='.length)));
+    assert.equal(inUrl.gravity, edited.design.gravity, 'the fragment holds the design shown');
+    assert.notEqual(inUrl.gravity, design.gravity, 'and it is the edited one');
+    await page.reload();
+    await page.waitForSelector('#loading_text', { state: 'detached', timeout: 60_000 });
+    await page.waitForFunction(() => window.wasmBindings && window.wasmBindings.opspace_state().length > 0, null, { timeout: 30_000 });
+    await page.waitForTimeout(1500);
+    const reloaded = await state(page);
+    assert.equal(reloaded.design.gravity, edited.design.gravity, 'the edit survived a reload');
+    const other = { ...design, name: 'pasted link', gravity: 5 };
+    await page.evaluate((h) => { window.location.hash = h; }, `#design=${encodeURIComponent(JSON.stringify(other))}`);
+    await page.waitForFunction(() => JSON.parse(window.wasmBindings.opspace_state()).design.name === 'pasted link', null, { timeout: 15_000, polling: 200 });
+    await page.evaluate(() => { window.location.hash = '#design=%7Bbroken'; });
+    await page.waitForTimeout(1000);
+    const kept = await state(page);
+    assert.equal(kept.design.name, 'pasted link', 'a broken link keeps the design');
+    assert.equal(kept.design.gravity, 5);
     assert.deepEqual(errors, [], 'no console errors');
   } finally {
     await browser.close();

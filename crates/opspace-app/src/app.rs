@@ -98,6 +98,10 @@ pub struct ExplorerApp {
     pointer_down: bool,
     /// The keyboard-shortcut overlay (`?`) is open.
     show_help: bool,
+    /// The session revision the page URL's fragment holds, and when the next write is
+    /// due (seconds of egui's clock): the fragment follows every accepted edit, debounced.
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    url: (u64, Option<f64>),
     /// Where to write the [`ExplorerApp::snapshot`] after each frame (native smoke test).
     snapshot_path: Option<std::path::PathBuf>,
 }
@@ -138,6 +142,7 @@ impl ExplorerApp {
             instrumentation: Instrumentation::default(),
             pointer_down: false,
             show_help: false,
+            url: (0, None),
             snapshot_path: None,
         };
         app.heatmap.settings = HeatmapSettings {
@@ -161,8 +166,13 @@ impl ExplorerApp {
         #[allow(unused_mut)]
         let mut app = Self::with_state(state);
         #[cfg(target_arch = "wasm32")]
-        if let Some(text) = crate::web::design_from_url() {
-            app.import(&text);
+        {
+            // The URL wins on load; from then on the fragment follows the session.
+            if let Some(text) = crate::web::design_from_url() {
+                app.import(&text);
+            }
+            app.url.0 = app.session.revision();
+            crate::web::watch_hash();
         }
         app
     }
@@ -340,6 +350,8 @@ impl ExplorerApp {
             mean_iso_accel_zero: s.map(|s| s.mean_iso_accel_zero),
             mean_iso_accel_max_speed: s.map(|s| s.mean_iso_accel_max_speed),
             frames: self.instrumentation.stats().clone(),
+            revision: self.session.revision(),
+            in_gesture: self.session.in_gesture(),
             run_button: self.optimize.run_button().map(|p| [p.x, p.y]),
             optimizer: self.optimize.snapshot(),
         }
@@ -385,6 +397,7 @@ impl ExplorerApp {
             instrumentation,
             pointer_down: _,
             show_help: _,
+            url: _,
             snapshot_path: _,
         } = self;
         let session = &*session;
@@ -451,6 +464,39 @@ impl ExplorerApp {
             });
         });
         edits
+    }
+
+    /// The page URL as the session: a link pasted into the address bar loads its design
+    /// (a broken one is said, and the design kept), and the fragment follows every
+    /// accepted edit half a second after the last (not during a drag).
+    #[cfg(target_arch = "wasm32")]
+    fn follow_url(&mut self, ctx: &egui::Context) {
+        const DEBOUNCE_S: f64 = 0.5;
+        match crate::web::take_hash_design() {
+            Some(Ok(text)) => self.import(&text),
+            Some(Err(why)) => self.file.failed(FileError::Io {
+                path: "the link".to_owned(),
+                message: why,
+            }),
+            None => {}
+        }
+        let now = ctx.input(|i| i.time);
+        let revision = self.session.revision();
+        let (written, due) = self.url;
+        if revision == written || self.session.in_gesture() {
+            return;
+        }
+        match due {
+            None => {
+                self.url.1 = Some(now + DEBOUNCE_S);
+                ctx.request_repaint_after(std::time::Duration::from_secs_f64(DEBOUNCE_S));
+            }
+            Some(t) if now >= t => {
+                crate::web::set_url_design(&self.session.design().to_json());
+                self.url = (revision, None);
+            }
+            Some(t) => ctx.request_repaint_after(std::time::Duration::from_secs_f64(t - now)),
+        }
     }
 
     /// The keyboard shortcuts (`?` lists them): Ctrl+Z undo, Ctrl+Shift+Z or Ctrl+Y redo,
@@ -582,6 +628,8 @@ impl eframe::App for ExplorerApp {
                 self.import(&String::from_utf8_lossy(&bytes));
             }
         }
+        #[cfg(target_arch = "wasm32")]
+        self.follow_url(&ctx);
         let shortcuts = self.shortcuts(&ctx);
         self.apply_all(shortcuts);
         let iterate = self.optimize.drive(&self.session);

@@ -73,6 +73,11 @@ pub struct Snapshot {
     /// The frame figures.
     #[serde(flatten)]
     pub frames: FrameStats,
+    /// The session's revision (counts changes of the design shown) and whether a field
+    /// gesture (a drag) is under way.
+    pub revision: u64,
+    /// See `revision`.
+    pub in_gesture: bool,
     /// Where the optimizer's Run button is (points).
     pub run_button: Option<[f32; 2]>,
     /// The optimizer's run, if there is one.

@@ -7,6 +7,69 @@ use wasm_bindgen::JsCast;
 
 thread_local! {
     static UPLOADED: RefCell<Option<String>> = const { RefCell::new(None) };
+    /// The fragment a `hashchange` brought (a link pasted into the address bar).
+    static NEW_HASH: RefCell<Option<String>> = const { RefCell::new(None) };
+}
+
+/// Listens for `hashchange`: a link pasted into an open tab changes only the fragment,
+/// and the page must load its design. (`history.replaceState`, which the session uses to
+/// keep the fragment in step, fires no `hashchange`.)
+pub fn watch_hash() {
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let on_change = Closure::<dyn FnMut()>::new(move || {
+        let hash = web_sys::window().and_then(|w| w.location().hash().ok());
+        NEW_HASH.with(|h| *h.borrow_mut() = hash);
+    });
+    if let Err(e) =
+        window.add_event_listener_with_callback("hashchange", on_change.as_ref().unchecked_ref())
+    {
+        log::warn!("hashchange not watched: {e:?}");
+    }
+    on_change.forget();
+}
+
+/// The design of a fragment that arrived since the last call: `Some(Ok(text))` for
+/// `#design=…`, `Some(Err(why))` for a fragment that cannot be decoded.
+#[must_use]
+pub fn take_hash_design() -> Option<Result<String, String>> {
+    let hash = NEW_HASH.with(|h| h.borrow_mut().take())?;
+    let encoded = hash.strip_prefix("#design=")?;
+    Some(
+        js_sys::decode_uri_component(encoded)
+            .map(String::from)
+            .map_err(|_| "the link's design is not valid URI encoding".to_owned()),
+    )
+}
+
+/// Puts the design in the address bar's fragment without a new history entry, so that a
+/// reload or a bookmark shows it.
+pub fn set_url_design(json: &str) {
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let link = link_to(&window, json);
+    if let Ok(history) = window.history() {
+        if let Err(e) = history.replace_state_with_url(&JsValue::NULL, "", Some(&link)) {
+            log::warn!("address bar not updated: {e:?}");
+        }
+    }
+}
+
+fn link_to(window: &web_sys::Window, json: &str) -> String {
+    let loc = window.location();
+    let base = format!(
+        "{}{}",
+        loc.origin().unwrap_or_default(),
+        loc.pathname().unwrap_or_default()
+    );
+    let compact = serde_json::from_str::<serde_json::Value>(json)
+        .map_or_else(|_| json.to_owned(), |v| v.to_string());
+    format!(
+        "{base}#design={}",
+        String::from(js_sys::encode_uri_component(&compact))
+    )
 }
 
 /// `window.opspace_state()`: the current design and metrics as JSON.
@@ -29,25 +92,9 @@ pub fn share_link(json: &str) -> String {
     let Some(window) = web_sys::window() else {
         return String::new();
     };
-    let loc = window.location();
-    let base = format!(
-        "{}{}",
-        loc.origin().unwrap_or_default(),
-        loc.pathname().unwrap_or_default()
-    );
-    let compact = serde_json::from_str::<serde_json::Value>(json)
-        .map_or_else(|_| json.to_owned(), |v| v.to_string());
-    let link = format!(
-        "{base}#design={}",
-        String::from(js_sys::encode_uri_component(&compact))
-    );
     // Keep the address bar in step, so a reload shows the same design.
-    if let Ok(history) = window.history() {
-        if let Err(e) = history.replace_state_with_url(&JsValue::NULL, "", Some(&link)) {
-            log::warn!("address bar not updated: {e:?}");
-        }
-    }
-    link
+    set_url_design(json);
+    link_to(&window, json)
 }
 
 /// Offers `text` as a file download.

@@ -147,7 +147,7 @@ impl FilePanel {
             }
             if ui.button("Copy share link").clicked() {
                 let link = crate::web::share_link(&session.design().to_json());
-                self.succeeded(format!("copied the share link ({} characters)", link.len()));
+                self.succeeded(format!("copied the share link: {link}"));
                 ui.ctx().copy_text(link);
             }
         });
