@@ -31,9 +31,9 @@ field() { python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); print(s["
 before=$(field gravity)
 frames_before=$(field frames_measured)
 updates_before=$(field updates)
-# The gravity slider's handle sits at (134, 94) in a 1440 × 900 window.
-DISPLAY="$display" xdotool mousemove 134 94 mousedown 1
-for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((134 + k)) 94; sleep 0.03; done
+# The gravity slider's handle sits at (137, 100) in a 1440 × 900 window.
+DISPLAY="$display" xdotool mousemove 137 100 mousedown 1
+for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((137 + k)) 100; sleep 0.03; done
 DISPLAY="$display" xdotool mouseup 1
 sleep 1.5
 after=$(field gravity)

@@ -98,7 +98,7 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     // wasm in a baseline tier first and optimizes hot functions as it goes).
     // The frames measured after `from` (the histories keep the last 120).
     const since = (history, total, from) => history.slice(Math.max(0, history.length - (total - from)));
-    const start = { x: 134, y: 94 };
+    const start = { x: 137, y: 100 };
     const warmBefore = await state(page);
     await page.mouse.move(start.x, start.y);
     await page.mouse.down();

@@ -122,6 +122,24 @@ pub(crate) fn plot_outline(
 
 /// Grid lines closer than 24 points are left out (egui_plot's default starts at 8): a
 /// third of the grid's lines, each of which is triangles for the rasteriser.
+/// One colour per quantity, the same in every view (and in the README's tour): the
+/// zero-velocity set D_a0 and its circle r0 blue, the max-velocity set D_av and rv orange,
+/// the direction where r0's circle touches green.
+pub(crate) mod palette {
+    use egui::Color32;
+    /// D_a0, r0.
+    pub const ZERO: Color32 = Color32::from_rgb(80, 160, 255);
+    /// D_av, rv.
+    pub const MAX_SPEED: Color32 = Color32::from_rgb(255, 150, 60);
+    /// The touching direction of r0.
+    pub const TOUCH: Color32 = Color32::from_rgb(80, 200, 120);
+    /// A fill of `c`, light enough to see the arm through it but not lost on a light theme.
+    #[must_use]
+    pub fn fill(c: Color32, dark: bool) -> Color32 {
+        Color32::from_rgba_unmultiplied(c.r(), c.g(), c.b(), if dark { 40 } else { 70 })
+    }
+}
+
 pub(crate) const GRID_SPACING: egui::Rangef = egui::Rangef {
     min: 24.0,
     max: 300.0,
@@ -138,6 +156,8 @@ pub(crate) fn view_plot(
 ) -> egui_plot::Plot<'static> {
     egui_plot::Plot::new(id)
         .grid_spacing(GRID_SPACING)
+        .x_axis_label("x (m)")
+        .y_axis_label("y (m)")
         .width(ui.available_width())
         .data_aspect(1.0)
         .allow_drag(movable)

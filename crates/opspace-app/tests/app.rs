@@ -538,3 +538,55 @@ fn the_name_is_editable_and_errors_and_successes_are_said_in_the_panels_words() 
     );
     assert!(h.state().import_error().is_some());
 }
+
+#[test]
+fn a_pinned_reference_shares_the_polytope_scale_and_is_drawn_as_an_outline() {
+    // Issue 10: the polytope scale reset for every design, so the initial and optimized
+    // polytopes looked the same size.
+    let mut h = harness();
+    let biggest = |d: &opspace::Design, q: &[f64], gravity_biased: bool| {
+        let arm = opspace::Arm::try_new(d).unwrap();
+        let a = opspace::analyze(&arm, q, &[]).unwrap();
+        let mut pts = a.polytope_zero();
+        if gravity_biased {
+            pts.extend(a.polytope_gravity_biased(&arm));
+        }
+        pts.iter().map(|p| p[0].hypot(p[1])).fold(1e-9, f64::max)
+    };
+    // A strong reference (1400 N·m at joint 1, 600 at joint 2), then back to Fig. 5.
+    for (label, v) in [
+        ("link 1 peak torque (N·m)", 1400.0),
+        ("link 2 peak torque (N·m)", 600.0),
+    ] {
+        h.get_by_role_and_label(Role::Slider, label)
+            .set_value_accesskit(v);
+        h.run_steps(3);
+    }
+    let reference = h.state().design().clone();
+    let q = h.state().session().q().to_vec();
+    h.get_by_label("Pin as reference").click();
+    h.run_steps(2);
+    for (label, v) in [
+        ("link 1 peak torque (N·m)", 500.0),
+        ("link 2 peak torque (N·m)", 200.0),
+    ] {
+        h.get_by_role_and_label(Role::Slider, label)
+            .set_value_accesskit(v);
+        h.run_steps(3);
+    }
+    let current = h.state().design().clone();
+    assert_eq!(current.links[0].actuator.peak_torque, 500.0);
+    assert_eq!(reference.links[0].actuator.peak_torque, 1400.0);
+    let shared = biggest(&current, &q, true).max(biggest(&reference, &q, false));
+    let reach: f64 = current.links.iter().map(|l| l.length).sum();
+    h.get_by_label_contains(&format!(
+        "1 m on the plot = {:.1} m/s² (scale shared with the reference)",
+        shared / (0.6 * reach)
+    ));
+    h.get_by_label("reference D_a0 (dotted)");
+    // Without the reference the scale is the current design's own.
+    assert!(
+        biggest(&current, &q, true) < shared,
+        "the test needs the reference to be larger"
+    );
+}

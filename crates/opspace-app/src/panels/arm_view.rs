@@ -5,7 +5,7 @@ use egui::{Color32, Stroke};
 use egui_plot::{Line, LineStyle, PlotPoints, Points};
 use opspace::kinematics::inverse_position;
 
-use crate::draw::{planar, plot_circle, plot_outline, view_plot, Outline};
+use crate::draw::{palette, planar, plot_circle, plot_outline, view_plot, Outline};
 use crate::session::{Edit, Session};
 
 /// The arm view. It keeps nothing of its own: the analysis is the session's.
@@ -24,15 +24,33 @@ impl ArmView {
         let p0 = planar(arm, a.polytope_zero());
         let pv = planar(arm, a.polytope_max_speed());
         let pg = planar(arm, a.polytope_gravity_biased(arm));
+        // The pinned reference at the same configuration: its D_a0 as an outline, and one
+        // acceleration scale for both, so that a larger polytope looks larger.
+        let reference: Vec<Vec<f64>> = session
+            .reference()
+            .and_then(|d| opspace::Arm::try_new(d).ok())
+            .filter(|r| r.dof() == arm.dof())
+            .and_then(|r| {
+                opspace::analyze(&r, session.q(), &[])
+                    .ok()
+                    .map(|ra| planar(&r, ra.polytope_zero()))
+            })
+            .unwrap_or_default();
         let biggest = p0
             .iter()
             .chain(&pg)
+            .chain(&reference)
             .map(|p| p[0].hypot(p[1]))
             .fold(1e-9, f64::max);
         let scale = 0.6 * reach / biggest;
         ui.label(format!(
-            "Polytopes at the tool: 1 m on the plot = {:.1} m/s²; drag the tool to move the arm",
-            1.0 / scale
+            "Polytopes at the tool: 1 m on the plot = {:.1} m/s²{}; drag the tool to move the arm",
+            1.0 / scale,
+            if reference.is_empty() {
+                ""
+            } else {
+                " (scale shared with the reference)"
+            }
         ));
         // Colours that read on both themes (the browser follows the system's light theme).
         let dark = ui.visuals().dark_mode;
@@ -47,7 +65,6 @@ impl ArmView {
             .include_x(reach * 1.05)
             .include_y(-reach * 1.05)
             .include_y(reach * 1.05)
-            .legend(egui_plot::Legend::default().position(egui_plot::Corner::LeftBottom))
             .show(ui, |plot| {
                 let pts: Vec<[f64; 2]> = a.chain.points_in_base.clone();
                 plot.line(
@@ -61,13 +78,12 @@ impl ArmView {
                         .color(joint_colour),
                 );
                 let tol = 1e-4 * reach;
-                let blue = Color32::from_rgb(80, 160, 255);
-                let orange = Color32::from_rgb(255, 150, 60);
+                let (blue, orange) = (palette::ZERO, palette::MAX_SPEED);
                 plot_outline(
                     plot,
                     "D_a0 (zero velocity)",
                     Outline::new(&p0, tool, scale, tol),
-                    Color32::from_rgba_unmultiplied(80, 160, 255, 40),
+                    palette::fill(blue, dark),
                     Stroke::new(1.5, blue),
                 );
                 if !pv.is_empty() {
@@ -75,8 +91,17 @@ impl ArmView {
                         plot,
                         "D_av (max velocity)",
                         Outline::new(&pv, tool, scale, tol),
-                        Color32::from_rgba_unmultiplied(255, 150, 60, 40),
+                        palette::fill(orange, dark),
                         Stroke::new(1.5, orange),
+                    );
+                }
+                let outline = Outline::new(&reference, tool, scale, tol).closed_line();
+                if outline.len() > 1 {
+                    plot.line(
+                        Line::new("reference D_a0", PlotPoints::from(outline))
+                            .style(LineStyle::dotted_dense())
+                            .width(1.5)
+                            .color(joint_colour),
                     );
                 }
                 let biased = Outline::new(&pg, tool, scale, tol).closed_line();
@@ -101,10 +126,27 @@ impl ArmView {
                                 [tool[0] + r0 * u[0], tool[1] + r0 * u[1]],
                             ]),
                         )
-                        .color(Color32::from_rgb(230, 150, 0)),
+                        .width(2.0)
+                        .color(palette::TOUCH),
                     );
                 }
             });
+        // The legend below the plot, where it covers nothing.
+        ui.horizontal_wrapped(|ui| {
+            let key = |ui: &mut egui::Ui, c: Color32, text: &str| {
+                let (rect, _) =
+                    ui.allocate_exact_size(egui::vec2(10.0, 10.0), egui::Sense::hover());
+                ui.painter().rect_filled(rect, 0.0, c);
+                ui.label(text);
+            };
+            key(ui, palette::ZERO, "D_a0 and r0 (zero velocity)");
+            key(ui, palette::MAX_SPEED, "D_av and rv (max velocity)");
+            key(ui, palette::TOUCH, "r0 touches");
+            key(ui, biased_colour, "gravity-biased set (Fig. 3, dashed)");
+            if !reference.is_empty() {
+                key(ui, joint_colour, "reference D_a0 (dotted)");
+            }
+        });
         if !resp.response.dragged() {
             return None;
         }

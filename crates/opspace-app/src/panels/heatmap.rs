@@ -224,7 +224,16 @@ impl HeatmapPanel {
         });
         // On its own row: a slider does not wrap, and an overflowing row would widen the
         // column (and every plot laid out after it) past the visible area.
-        ui.add(egui::Slider::new(&mut s.resolution, 16..=256).text("cells per axis"));
+        ui.horizontal(|ui| {
+            ui.add(egui::Slider::new(&mut s.resolution, 16..=256).text("cells per axis"));
+            // The general path (each cell a full analysis) is capped: say what is drawn.
+            if let Some(h) = &self.cached {
+                let drawn = h.map.x.len();
+                if drawn != s.resolution {
+                    ui.label(format!("({drawn} × {} computed)", h.map.y.len()));
+                }
+            }
+        });
         if let Some((_, e)) = &self.error {
             ui.colored_label(crate::panels::design::ERROR_COLOUR, format!("Error: {e}"));
         }
@@ -264,11 +273,17 @@ impl HeatmapPanel {
                 .map_or([0.0, 0.0], |a| a.chain.tool_in_base())
         };
         let texture = h.texture.as_ref().map(|t| t.id());
+        let joint = h.map.space == Space::Joint;
         let resp = view_plot("heatmap", ui, 360.0, false)
-            .x_axis_label(if h.map.space == Space::Joint {
+            .x_axis_label(if joint {
                 format!("q{} (rad)", axes[0] + 1)
             } else {
                 "x (m)".to_owned()
+            })
+            .y_axis_label(if joint {
+                format!("q{} (rad)", axes[1] + 1)
+            } else {
+                "y (m)".to_owned()
             })
             .show(ui, |plot| {
                 if let Some(t) = texture {
@@ -290,9 +305,20 @@ impl HeatmapPanel {
         let pos = resp.response.hover_pos()?;
         let k = cell_at(resp.transform.value_from_position(pos))?;
         let text = h.map.samples[k].map_or("out of reach".to_owned(), |s| fmt(figure.plotted(&s)));
+        // Where: the cell's configuration, and for a Cartesian cell its tool position.
+        let (ix, iy) = (k % nx, k / nx);
+        let q = h.map.configuration(k).map_or_else(String::new, |q| {
+            let list: Vec<String> = q.iter().map(|v| fmt(*v)).collect();
+            format!("q = ({}) rad", list.join(", "))
+        });
+        let place = if joint {
+            q
+        } else {
+            format!("x, y = ({}, {}) m; {q}", fmt(h.map.x[ix]), fmt(h.map.y[iy]))
+        };
         resp.response
             .clone()
-            .on_hover_text_at_pointer(format!("{} = {text}", figure.label()));
+            .on_hover_text_at_pointer(format!("{} = {text} at {place}", figure.label()));
         if resp.response.clicked() {
             return h.map.configuration(k).map(Edit::SetQ);
         }

@@ -50,6 +50,8 @@ struct OptimizeRun {
     paused: bool,
     report: Option<Report>,
     error: Option<String>,
+    /// The run minimises the paper's global cost (else −(ā0 + āv)).
+    paper_cost: bool,
 }
 
 impl OptimizeRun {
@@ -179,6 +181,7 @@ impl OptimizePanel {
             Err(e) => (None, Some(e.to_string())),
         };
         self.run = Some(OptimizeRun {
+            paper_cost: self.settings.objective_paper_cost,
             optimizer,
             start,
             paused: false,
@@ -306,6 +309,11 @@ impl OptimizePanel {
             .grid_spacing(GRID_SPACING)
             .height(120.0)
             .x_axis_label("iteration")
+            .y_axis_label(if run.paper_cost {
+                "global cost (s²/m)"
+            } else {
+                "−(ā0 + āv) (m/s²)"
+            })
             .show(ui, |plot| {
                 plot.line(Line::new("objective", PlotPoints::from(pts)));
             });

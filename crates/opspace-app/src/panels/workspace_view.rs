@@ -1,12 +1,12 @@
 //! The workspace view: D_a0 and its inscribed circle at a k × k overview of the
 //! workspace (Figs. 2, 5, 6).
 
-use egui::{Color32, Stroke};
+use egui::Stroke;
 use opspace::kinematics::Elbow;
 use opspace::workspace::overview_configurations;
 use opspace::{analyze, DesignError};
 
-use crate::draw::{planar, plot_circle, plot_outline, view_plot, Outline};
+use crate::draw::{palette, planar, plot_circle, plot_outline, view_plot, Outline};
 use crate::session::Session;
 
 /// Cells per side of the overview.
@@ -84,6 +84,7 @@ impl WorkspaceView {
             "D_a0 and r0 over the workspace (Figs. 2, 5, 6): 1 m = {:.0} m/s²",
             1.0 / scale
         ));
+        let dark = ui.visuals().dark_mode;
         view_plot("workspace", ui, 420.0, true)
             .include_x(-reach * 1.1)
             .include_x(reach * 1.1)
@@ -97,11 +98,11 @@ impl WorkspaceView {
                         plot,
                         "D_a0",
                         Outline::new(&c.polytope, t, scale, tol),
-                        Color32::from_rgba_unmultiplied(80, 160, 255, 30),
-                        Stroke::new(1.0, Color32::from_rgb(80, 160, 255)),
+                        palette::fill(palette::ZERO, dark),
+                        Stroke::new(1.0, palette::ZERO),
                     );
-                    let orange = Color32::from_rgb(230, 150, 0);
-                    plot_circle(plot, "r0", t, c.radius * scale, tol, orange);
+                    // r0 in the colour of its set, as in the arm view; drawn thicker.
+                    plot_circle(plot, "r0", t, c.radius * scale, tol, palette::ZERO);
                 }
             });
     }
