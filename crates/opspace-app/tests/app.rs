@@ -590,3 +590,31 @@ fn a_pinned_reference_shares_the_polytope_scale_and_is_drawn_as_an_outline() {
         "the test needs the reference to be larger"
     );
 }
+
+#[test]
+fn the_structural_model_switch_moves_mass_and_inertia_with_a_length() {
+    // Issue 10: lengthening a link kept its mass and inertia; the paper's structural model
+    // lived only inside the optimizer. On for the paper's design, off by a click.
+    let mut h = harness();
+    let model = opspace::optimize::Constraints::default();
+    type_into(&mut h, "link 1 length (m)", "0.6");
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    let l = h.state().design().links[0].clone();
+    assert_eq!(l.length, 0.6);
+    assert!(
+        (l.mass - model.mass_bound(0.6, 500.0)).abs() < 1e-12,
+        "{}",
+        l.mass
+    );
+    assert!((l.inertia - model.inertia_bound(0.6, 0.25, 500.0)).abs() < 1e-12);
+    assert!((l.actuator.torque_at_max_speed - 350.0).abs() < 1e-9);
+    h.get_by_label("follow the structural model").click();
+    h.run_steps(2);
+    type_into(&mut h, "link 1 length (m)", "0.5");
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    let off = &h.state().design().links[0];
+    assert_eq!(off.length, 0.5);
+    assert_eq!(off.mass, l.mass, "off: the mass stays");
+}

@@ -28,6 +28,10 @@ pub struct DesignPanel {
     committed: Option<String>,
     /// A typed text that is not a number: the field and what is wrong.
     not_a_number: Option<(String, String)>,
+    /// Lengths and torques carry the structural model (the optimizer's: mass and inertia
+    /// from length and torque, Γ̄v = 0.7 Γ̄0). `None` until decided: on for the paper's
+    /// designs, off for any other.
+    follow_model: Option<bool>,
 }
 
 /// One numeric field of the design: its path in the file, its label and unit, the value
@@ -89,6 +93,19 @@ impl DesignPanel {
         };
         ui.add(egui::Label::new(egui::RichText::new(message).color(ERROR_COLOUR)).truncate());
         let error_path = error.map(|e| e.field().split(' ').next().unwrap_or("").to_owned());
+        let mut follow = *self
+            .follow_model
+            .get_or_insert_with(|| session.design().name.starts_with("Khatib & Burdick 1986"));
+        if ui
+            .checkbox(&mut follow, "follow the structural model")
+            .on_hover_text(
+                "a length, centre of mass or peak torque sets the link's mass and inertia \
+                 (fitted model, m = 30 l² + 0.01 Γ̄0) and Γ̄v = 0.7 Γ̄0, as in the optimizer",
+            )
+            .changed()
+        {
+            self.follow_model = Some(follow);
+        }
         let mut globals = vec![Field {
             path: "gravity".to_owned(),
             label: "gravity (m/s²)".to_owned(),
@@ -155,6 +172,27 @@ impl DesignPanel {
                 });
         }
         self.workspace_ui(ui, &mut d, error_path.as_deref(), &mut out);
+        // Before the links are added or removed: the model follows a changed field of a
+        // link that is still there.
+        if follow && out.changed {
+            // A link whose length, centre of mass or torque changed follows the model;
+            // a mass or inertia typed by hand stays until one of those changes.
+            let model = opspace::optimize::Constraints::default();
+            let mut derived = d.clone();
+            for (link, before) in derived.links.iter_mut().zip(&session.edited().links) {
+                let moved = link.length != before.length
+                    || link.com[0] != before.com[0]
+                    || link.actuator.peak_torque != before.actuator.peak_torque;
+                if moved {
+                    model.derive_link(link);
+                }
+            }
+            // Where both are refused the error names the field the user changed (a torque
+            // of 1e15), not a mass derived from it.
+            if opspace::Arm::try_new(&derived).is_ok() || opspace::Arm::try_new(&d).is_ok() {
+                d = derived;
+            }
+        }
         // The joint box follows the links: a removed link takes its range along, a new
         // one gets a full turn ([−π, π], the default of a design without a box).
         if let Some(i) = remove {
@@ -172,7 +210,12 @@ impl DesignPanel {
             out.changed = true;
         }
         match action {
-            Some(a) => Some(a),
+            Some(a) => {
+                if let Edit::Preset(name) = a {
+                    self.follow_model = Some(name.starts_with("khatib-burdick-1986"));
+                }
+                Some(a)
+            }
             None if out.changed => Some(Edit::Fields(d)),
             None if out.held => None,
             None => session.in_gesture().then_some(Edit::EndGesture),

@@ -151,6 +151,16 @@ impl Constraints {
             + ma * rx * rx
     }
 
+    /// Makes `link` follow the structural model from its length, centre of mass and peak
+    /// torque: the mass and inertia at their bounds ([`Constraints::mass_bound`],
+    /// [`Constraints::inertia_bound`]) and Γ̄v = ratio · Γ̄0, as the optimizer's designs do.
+    pub fn derive_link(&self, link: &mut crate::design::LinkSpec) {
+        let (l, peak) = (link.length, link.actuator.peak_torque);
+        link.mass = self.mass_bound(l, peak);
+        link.inertia = self.inertia_bound(l, link.com[0], peak);
+        link.actuator.torque_at_max_speed = self.torque_ratio_at_max_speed * peak;
+    }
+
     /// Checks the constraints themselves and that some design satisfies them.
     ///
     /// # Errors
@@ -438,6 +448,22 @@ impl Constraints {
 mod tests {
     use super::*;
     use crate::design::preset;
+
+    #[test]
+    fn derived_links_reproduce_the_printed_masses() {
+        // Fig. 5's printed masses 12.5 and 9.5 kg follow the fitted model.
+        let c = Constraints::default();
+        let mut d = preset("khatib-burdick-1986-initial").unwrap();
+        for (link, mass) in d.links.iter_mut().zip([12.5, 9.5]) {
+            c.derive_link(link);
+            assert!((link.mass - mass).abs() < 1e-9, "{}", link.mass);
+            assert!(
+                (link.actuator.torque_at_max_speed - 0.7 * link.actuator.peak_torque).abs() < 1e-9
+            );
+            assert!(link.inertia > 0.0);
+        }
+        assert!(c.violation(&d) <= 1e-9);
+    }
 
     #[test]
     fn eq35_constant_matches_the_notes() {
