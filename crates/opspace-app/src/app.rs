@@ -32,6 +32,8 @@ pub struct State {
     pub resolution: usize,
     /// The two joints of a joint-space heatmap.
     pub axes: [usize; 2],
+    /// A log colour scale for κ and the local cost.
+    pub log_colour: bool,
     /// A design pinned for comparison.
     pub reference: Option<Design>,
     /// Show the frame-time overlay.
@@ -48,6 +50,7 @@ impl Default for State {
             heatmap_space: heatmap.space,
             resolution: heatmap.resolution,
             axes: heatmap.axes,
+            log_colour: heatmap.log_colour,
             reference: None,
             show_frame_time: true,
         }
@@ -150,6 +153,7 @@ impl ExplorerApp {
             space: state.heatmap_space,
             resolution: state.resolution,
             axes: state.axes,
+            log_colour: state.log_colour,
         };
         app.instrumentation.show_overlay = state.show_frame_time;
         app
@@ -188,6 +192,7 @@ impl ExplorerApp {
             heatmap_space: h.space,
             resolution: h.resolution,
             axes: h.axes,
+            log_colour: h.log_colour,
             reference: self.session.reference().cloned(),
             show_frame_time: self.instrumentation.show_overlay,
         }

@@ -618,3 +618,20 @@ fn the_structural_model_switch_moves_mass_and_inertia_with_a_length() {
     assert_eq!(off.length, 0.5);
     assert_eq!(off.mass, l.mass, "off: the mass stays");
 }
+
+#[test]
+fn kappa_and_cost_maps_take_a_log_colour_scale_that_can_be_turned_off() {
+    // Issue 10: a linear colour scale left κ and cost maps one colour.
+    let mut h = harness();
+    h.state_mut().heatmap_settings_mut().figure = opspace::Figure::CondEZero;
+    h.run_steps(3);
+    h.get_by_label_contains("κ(E0) (log scale)");
+    h.get_by_label("log colour scale").click();
+    h.run_steps(3);
+    assert!(!h.state().heatmap_settings().log_colour);
+    assert!(h.query_by_label_contains("(log scale)").is_none());
+    // r0 is never log-scaled, and has no such switch.
+    h.state_mut().heatmap_settings_mut().figure = opspace::Figure::IsoAccelZero;
+    h.run_steps(3);
+    assert!(h.query_by_label("log colour scale").is_none());
+}

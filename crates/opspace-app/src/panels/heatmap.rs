@@ -33,6 +33,18 @@ pub struct HeatmapSettings {
     pub resolution: usize,
     /// The two joints of a joint-space heatmap.
     pub axes: [usize; 2],
+    /// A logarithmic colour scale for the heavy-tailed figures (κ and the local cost),
+    /// which a linear one leaves nearly one colour.
+    pub log_colour: bool,
+}
+
+/// Whether `figure` is heavy-tailed and positive: κ (≥ 1) and the local cost (> 0).
+#[must_use]
+pub fn log_scaled(figure: Figure) -> bool {
+    matches!(
+        figure,
+        Figure::CondEZero | Figure::CondEMaxSpeed | Figure::LocalCost
+    )
 }
 
 impl Default for HeatmapSettings {
@@ -42,6 +54,7 @@ impl Default for HeatmapSettings {
             space: Space::Joint,
             resolution: 128,
             axes: [0, 1],
+            log_colour: true,
         }
     }
 }
@@ -55,6 +68,8 @@ struct Key {
     resolution: usize,
     axes: [usize; 2],
     base: Vec<f64>,
+    /// The colours are of ln(value).
+    log: bool,
 }
 
 /// A map and the texture drawn from it.
@@ -100,6 +115,7 @@ impl HeatmapPanel {
             } else {
                 Vec::new()
             },
+            log: s.log_colour && log_scaled(s.figure),
         }
     }
 
@@ -134,13 +150,21 @@ impl HeatmapPanel {
         // (NaN where there is none) with its range, then the colours from that vector (a
         // 256-entry ramp, as the legend's).
         let figure = key.figure;
+        // On a log scale the colours are of ln(value) (κ ≥ 1 and the cost > 0).
+        let scaled = |v: f64| {
+            if key.log {
+                v.max(f64::MIN_POSITIVE).ln()
+            } else {
+                v
+            }
+        };
         let values = &mut self.values;
         values.clear();
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         values.extend(m.samples.iter().map(|s| {
             match s
                 .as_ref()
-                .map(|s| figure.plotted(s))
+                .map(|s| scaled(figure.plotted(s)))
                 .filter(|v| v.is_finite())
             {
                 Some(v) => {
@@ -224,6 +248,9 @@ impl HeatmapPanel {
         });
         // On its own row: a slider does not wrap, and an overflowing row would widen the
         // column (and every plot laid out after it) past the visible area.
+        if log_scaled(s.figure) {
+            ui.checkbox(&mut s.log_colour, "log colour scale");
+        }
         ui.horizontal(|ui| {
             ui.add(egui::Slider::new(&mut s.resolution, 16..=256).text("cells per axis"));
             // The general path (each cell a full analysis) is capped: say what is drawn.
@@ -249,9 +276,14 @@ impl HeatmapPanel {
         let dy = step(y0, y1, h.map.y.len());
         let size = egui::vec2((x1 - x0 + dx) as f32, (y1 - y0 + dy) as f32);
         let center = PlotPoint::new(0.5 * (x0 + x1), 0.5 * (y0 + y1));
-        let (lo, hi) = h.range;
+        let (lo, hi) = if h.key.log {
+            (h.range.0.exp(), h.range.1.exp())
+        } else {
+            h.range
+        };
         ui.horizontal(|ui| {
-            ui.label(format!("{} {}", figure.label(), fmt(lo)));
+            let scale = if h.key.log { " (log scale)" } else { "" };
+            ui.label(format!("{}{scale} {}", figure.label(), fmt(lo)));
             let (rect, _) = ui.allocate_exact_size(egui::vec2(160.0, 12.0), egui::Sense::hover());
             for k in 0..32 {
                 let t = k as f32 / 32.0;
