@@ -154,6 +154,7 @@ impl ExplorerApp {
             resolution: state.resolution,
             axes: state.axes,
             log_colour: state.log_colour,
+            ..HeatmapSettings::default()
         };
         app.instrumentation.show_overlay = state.show_frame_time;
         app

@@ -635,3 +635,46 @@ fn kappa_and_cost_maps_take_a_log_colour_scale_that_can_be_turned_off() {
     h.run_steps(3);
     assert!(h.query_by_label("log colour scale").is_none());
 }
+
+#[test]
+fn the_heatmap_colours_are_shared_with_a_pinned_reference() {
+    // Issue 10: the colour range reset for every design.
+    let mut h = harness();
+    let range = |name: &str| {
+        let arm = opspace::Arm::try_new(&opspace::preset(name).unwrap()).unwrap();
+        let m = opspace::map(&arm, &opspace::MapRequest::joint(128, 128)).unwrap();
+        m.samples
+            .iter()
+            .flatten()
+            .map(|s| s.iso_accel_zero)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            })
+    };
+    let (lo_i, hi_i) = range("khatib-burdick-1986-initial");
+    let (lo_o, hi_o) = range("khatib-burdick-1986-optimized");
+    assert!(
+        hi_o > hi_i,
+        "the test needs the optimized design's r0 to reach higher"
+    );
+    h.state_mut()
+        .apply(opspace_app::session::Edit::Preset(
+            "khatib-burdick-1986-optimized",
+        ))
+        .unwrap();
+    h.run_steps(2);
+    h.get_by_label("Pin as reference").click();
+    h.run_steps(2);
+    h.state_mut()
+        .apply(opspace_app::session::Edit::Preset(
+            "khatib-burdick-1986-initial",
+        ))
+        .unwrap();
+    h.run_steps(3);
+    // The legend's ends span both designs.
+    h.get_by_label(&format!("{:.2}", hi_o.max(hi_i)));
+    h.get_by_label_contains(&format!("r0 (m/s²) {:.2}", lo_i.min(lo_o)));
+    h.get_by_label("colours shared with the reference").click();
+    h.run_steps(3);
+    h.get_by_label(&format!("{hi_i:.2}"));
+}

@@ -4,7 +4,7 @@ use egui::{Color32, ColorImage, TextureHandle, TextureOptions};
 use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
 use opspace::kinematics::Elbow;
 use opspace::workspace::map_into;
-use opspace::{Figure, Map, MapRequest, Space};
+use opspace::{Design, Figure, Map, MapRequest, Space};
 
 use crate::draw::{colormap, colour_ramp, fmt, view_plot};
 use crate::session::{Edit, Session};
@@ -36,6 +36,9 @@ pub struct HeatmapSettings {
     /// A logarithmic colour scale for the heavy-tailed figures (κ and the local cost),
     /// which a linear one leaves nearly one colour.
     pub log_colour: bool,
+    /// With a reference pinned, one colour range for both designs, so that the same
+    /// colour is the same value when switching between them.
+    pub lock_to_reference: bool,
 }
 
 /// Whether `figure` is heavy-tailed and positive: κ (≥ 1) and the local cost (> 0).
@@ -55,6 +58,7 @@ impl Default for HeatmapSettings {
             resolution: 128,
             axes: [0, 1],
             log_colour: true,
+            lock_to_reference: true,
         }
     }
 }
@@ -70,6 +74,8 @@ struct Key {
     base: Vec<f64>,
     /// The colours are of ln(value).
     log: bool,
+    /// The colour range includes the pinned reference's.
+    locked: bool,
 }
 
 /// A map and the texture drawn from it.
@@ -90,6 +96,9 @@ pub struct HeatmapPanel {
     values: Vec<f64>,
     /// Why the last map failed, and what for (not retried until that changes).
     error: Option<(Key, String)>,
+    /// The pinned reference's range of the figure on the same grid, and what it was
+    /// computed for (the reference design and the key without the revision).
+    reference_range: Option<(Design, Key, (f64, f64))>,
 }
 
 impl HeatmapPanel {
@@ -116,7 +125,49 @@ impl HeatmapPanel {
                 Vec::new()
             },
             log: s.log_colour && log_scaled(s.figure),
+            locked: s.lock_to_reference && session.reference().is_some(),
         }
+    }
+
+    /// The pinned reference's range of the figure (scaled as the colours are) on the grid
+    /// of `req`, computed once per reference and grid; `None` where it has no map.
+    fn reference_range(
+        &mut self,
+        session: &Session,
+        key: &Key,
+        req: &MapRequest,
+    ) -> Option<(f64, f64)> {
+        let reference = session.reference()?;
+        let grid_key = Key {
+            revision: 0,
+            ..key.clone()
+        };
+        if let Some((d, k, range)) = &self.reference_range {
+            if d == reference && *k == grid_key {
+                return Some(*range);
+            }
+        }
+        let arm = opspace::Arm::try_new(reference).ok()?;
+        if arm.dof() != session.arm().dof() {
+            return None;
+        }
+        let m = opspace::map(&arm, req).ok()?;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for s in m.samples.iter().flatten() {
+            let v = key.figure.plotted(s);
+            let v = if key.log {
+                v.max(f64::MIN_POSITIVE).ln()
+            } else {
+                v
+            };
+            if v.is_finite() {
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        }
+        let range = lo.is_finite().then_some((lo, hi))?;
+        self.reference_range = Some((reference.clone(), grid_key, range));
+        Some(range)
     }
 
     /// Brings the map and its texture up to date with the session and the settings;
@@ -150,6 +201,11 @@ impl HeatmapPanel {
         // (NaN where there is none) with its range, then the colours from that vector (a
         // 256-entry ramp, as the legend's).
         let figure = key.figure;
+        let reference = if key.locked {
+            self.reference_range(session, &key, &req)
+        } else {
+            None
+        };
         // On a log scale the colours are of ln(value) (κ ≥ 1 and the cost > 0).
         let scaled = |v: f64| {
             if key.log {
@@ -175,6 +231,10 @@ impl HeatmapPanel {
                 None => f64::NAN,
             }
         }));
+        if let Some((rlo, rhi)) = reference {
+            lo = lo.min(rlo);
+            hi = hi.max(rhi);
+        }
         let (lo, hi) = if lo.is_finite() {
             (lo, hi.max(lo + 1e-12))
         } else {
@@ -248,9 +308,17 @@ impl HeatmapPanel {
         });
         // On its own row: a slider does not wrap, and an overflowing row would widen the
         // column (and every plot laid out after it) past the visible area.
-        if log_scaled(s.figure) {
-            ui.checkbox(&mut s.log_colour, "log colour scale");
-        }
+        ui.horizontal(|ui| {
+            if log_scaled(s.figure) {
+                ui.checkbox(&mut s.log_colour, "log colour scale");
+            }
+            if session.reference().is_some() {
+                ui.checkbox(
+                    &mut s.lock_to_reference,
+                    "colours shared with the reference",
+                );
+            }
+        });
         ui.horizontal(|ui| {
             ui.add(egui::Slider::new(&mut s.resolution, 16..=256).text("cells per axis"));
             // The general path (each cell a full analysis) is capped: say what is drawn.
