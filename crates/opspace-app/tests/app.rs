@@ -678,3 +678,48 @@ fn the_heatmap_colours_are_shared_with_a_pinned_reference() {
     h.run_steps(3);
     h.get_by_label(&format!("{hi_i:.2}"));
 }
+
+#[test]
+fn the_workspace_view_draws_the_reference_side_by_side_on_one_scale() {
+    // Issue 10: a side-by-side mode, initial / optimized, as the paper's Figs. 5 and 6.
+    let mut h = harness();
+    h.state_mut()
+        .apply(opspace_app::session::Edit::Preset(
+            "khatib-burdick-1986-optimized",
+        ))
+        .unwrap();
+    h.run_steps(2);
+    h.get_by_label("Pin as reference").click();
+    h.run_steps(2);
+    h.state_mut()
+        .apply(opspace_app::session::Edit::Preset(
+            "khatib-burdick-1986-initial",
+        ))
+        .unwrap();
+    h.run_steps(2);
+    // The label's m/s² per metre: the largest vertex over the cells, 7 cells across.
+    let biggest = |name: &str| {
+        let arm = opspace::Arm::try_new(&opspace::preset(name).unwrap()).unwrap();
+        opspace::workspace::overview_configurations(&arm, 7, &[0.3, 1.2])
+            .iter()
+            .flat_map(|q| opspace::analyze(&arm, q, &[]).unwrap().polytope_zero())
+            .map(|p| p[0].hypot(p[1]))
+            .fold(1e-9, f64::max)
+    };
+    let per_metre = |b: f64| b * 7.0 / 0.9;
+    let alone = per_metre(biggest("khatib-burdick-1986-initial"));
+    let both = per_metre(
+        biggest("khatib-burdick-1986-initial").max(biggest("khatib-burdick-1986-optimized")),
+    );
+    assert!(
+        both > alone + 1.0,
+        "the test needs the reference's polytopes to be larger"
+    );
+    h.get_by_label_contains(&format!("1 m = {alone:.0} m/s²"));
+    h.get_by_label("side by side with the reference (Figs. 5 and 6)")
+        .click();
+    h.run_steps(3);
+    h.get_by_label("D_a0 of this design");
+    h.get_by_label("D_a0 of the reference");
+    h.get_by_label_contains(&format!("1 m = {both:.0} m/s²"));
+}

@@ -4,7 +4,7 @@
 use egui::Stroke;
 use opspace::kinematics::Elbow;
 use opspace::workspace::overview_configurations;
-use opspace::{analyze, DesignError};
+use opspace::{analyze, Arm, Design, DesignError};
 
 use crate::draw::{palette, planar, plot_circle, plot_outline, view_plot, Outline};
 use crate::session::Session;
@@ -27,10 +27,39 @@ enum OverviewKey {
     About(u64, Vec<f64>),
 }
 
-/// The workspace view and its cache of analyses (made once per design, not per frame).
+/// The workspace view and its caches of analyses (made once per design, not per frame):
+/// the design's, and the pinned reference's for the side-by-side mode (Figs. 5 and 6).
 #[derive(Default)]
 pub struct WorkspaceView {
     cache: Option<(OverviewKey, Vec<WorkspaceCell>)>,
+    reference: Option<(Design, OverviewKey, Vec<WorkspaceCell>)>,
+    /// Draw the pinned reference beside the design, on one scale.
+    pub side_by_side: bool,
+}
+
+/// The overview's cells for `arm` about `q`.
+fn overview_cells(arm: &Arm, q: &[f64]) -> Vec<WorkspaceCell> {
+    let configs = overview_configurations(arm, OVERVIEW_CELLS, q);
+    let mut refused: Option<DesignError> = None;
+    let cells = configs
+        .iter()
+        .filter_map(|q| match analyze(arm, q, &[]) {
+            Ok(a) => Some(a),
+            Err(e) => {
+                refused.get_or_insert(e);
+                None
+            }
+        })
+        .map(|a| WorkspaceCell {
+            tool: a.chain.tool_in_base(),
+            polytope: planar(arm, a.polytope_zero()),
+            radius: a.iso_accel_zero.radius,
+        })
+        .collect();
+    if let Some(e) = refused {
+        log::warn!("workspace view: cells left out where the core refused them: {e}");
+    }
+    cells
 }
 
 impl WorkspaceView {
@@ -42,40 +71,53 @@ impl WorkspaceView {
         } else {
             OverviewKey::About(session.revision(), session.q().to_vec())
         };
-        if self.cache.as_ref().is_some_and(|(k, _)| *k == key) {
-            return false;
+        let mut computed = false;
+        if self.cache.as_ref().is_none_or(|(k, _)| *k != key) {
+            self.cache = Some((key.clone(), overview_cells(arm, session.q())));
+            computed = true;
         }
-        let configs = overview_configurations(arm, OVERVIEW_CELLS, session.q());
-        let mut refused: Option<DesignError> = None;
-        let cells = configs
-            .iter()
-            .filter_map(|q| match analyze(arm, q, &[]) {
-                Ok(a) => Some(a),
-                Err(e) => {
-                    refused.get_or_insert(e);
-                    None
+        // The reference at the same elbow or configuration, when it is to be drawn.
+        let wanted = session
+            .reference()
+            .filter(|_| self.side_by_side)
+            .and_then(|d| Arm::try_new(d).ok().map(|a| (d, a)))
+            .filter(|(_, a)| a.dof() == arm.dof());
+        match wanted {
+            Some((d, reference_arm)) => {
+                let stale = self
+                    .reference
+                    .as_ref()
+                    .is_none_or(|(rd, k, _)| rd != d || *k != key);
+                if stale {
+                    let cells = overview_cells(&reference_arm, session.q());
+                    self.reference = Some((d.clone(), key, cells));
+                    computed = true;
                 }
-            })
-            .map(|a| WorkspaceCell {
-                tool: a.chain.tool_in_base(),
-                polytope: planar(arm, a.polytope_zero()),
-                radius: a.iso_accel_zero.radius,
-            })
-            .collect();
-        if let Some(e) = refused {
-            log::warn!("workspace view: cells left out where the core refused them: {e}");
+            }
+            None => self.reference = None,
         }
-        self.cache = Some((key, cells));
-        true
+        computed
     }
 
-    /// Draws the overview as last refreshed.
-    pub fn ui(&self, ui: &mut egui::Ui, session: &Session) {
+    /// Draws the overview as last refreshed (beside the reference's in side-by-side mode).
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) {
+        if session.reference().is_some() {
+            ui.checkbox(
+                &mut self.side_by_side,
+                "side by side with the reference (Figs. 5 and 6)",
+            );
+        }
         let cells: &[WorkspaceCell] = self.cache.as_ref().map_or(&[], |(_, c)| c);
+        let reference: &[WorkspaceCell] = match (&self.reference, self.side_by_side) {
+            (Some((_, _, c)), true) => c,
+            _ => &[],
+        };
         let reach = session.arm().reach();
         let k = OVERVIEW_CELLS;
+        // One scale for both, so that the larger polytopes look larger.
         let biggest = cells
             .iter()
+            .chain(reference)
             .flat_map(|c| &c.polytope)
             .map(|p| p[0].hypot(p[1]))
             .fold(1e-9, f64::max);
@@ -84,26 +126,46 @@ impl WorkspaceView {
             "D_a0 and r0 over the workspace (Figs. 2, 5, 6): 1 m = {:.0} m/s²",
             1.0 / scale
         ));
-        let dark = ui.visuals().dark_mode;
-        view_plot("workspace", ui, 420.0, true)
-            .include_x(-reach * 1.1)
-            .include_x(reach * 1.1)
-            .include_y(-reach * 1.1)
-            .include_y(reach * 1.1)
-            .show(ui, |plot| {
-                let tol = 1e-4 * reach;
-                for c in cells {
-                    let t = c.tool;
-                    plot_outline(
-                        plot,
-                        "D_a0",
-                        Outline::new(&c.polytope, t, scale, tol),
-                        palette::fill(palette::ZERO, dark),
-                        Stroke::new(1.0, palette::ZERO),
-                    );
-                    // r0 in the colour of its set, as in the arm view; drawn thicker.
-                    plot_circle(plot, "r0", t, c.radius * scale, tol, palette::ZERO);
-                }
-            });
+        if reference.is_empty() {
+            overview_plot(ui, "workspace", cells, reach, scale);
+            return;
+        }
+        let column = (ui.available_width() - ui.spacing().item_spacing.x) / 2.0;
+        ui.horizontal_top(|ui| {
+            for (id, title, set) in [
+                ("workspace", "D_a0 of this design", cells),
+                ("workspace reference", "D_a0 of the reference", reference),
+            ] {
+                ui.vertical(|ui| {
+                    ui.set_width(column);
+                    ui.label(title);
+                    overview_plot(ui, id, set, reach, scale);
+                });
+            }
+        });
     }
+}
+
+/// One overview plot: D_a0 and r0 at every cell, at `scale` (m on the plot per m/s²).
+fn overview_plot(ui: &mut egui::Ui, id: &str, cells: &[WorkspaceCell], reach: f64, scale: f64) {
+    let dark = ui.visuals().dark_mode;
+    view_plot(id, ui, 420.0, true)
+        .include_x(-reach * 1.1)
+        .include_x(reach * 1.1)
+        .include_y(-reach * 1.1)
+        .include_y(reach * 1.1)
+        .show(ui, |plot| {
+            let tol = 1e-4 * reach;
+            for c in cells {
+                let t = c.tool;
+                plot_outline(
+                    plot,
+                    "D_a0",
+                    Outline::new(&c.polytope, t, scale, tol),
+                    palette::fill(palette::ZERO, dark),
+                    Stroke::new(1.0, palette::ZERO),
+                );
+                plot_circle(plot, "r0", t, c.radius * scale, tol, palette::ZERO);
+            }
+        });
 }
