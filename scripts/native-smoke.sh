@@ -31,9 +31,10 @@ field() { python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); print(s["
 before=$(field gravity)
 frames_before=$(field frames_measured)
 updates_before=$(field updates)
-# The gravity slider's handle sits at (137, 100) in a 1440 × 900 window.
-DISPLAY="$display" xdotool mousemove 137 100 mousedown 1
-for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((137 + k)) 100; sleep 0.03; done
+# Where the gravity slider is, as the app reports it (points = pixels at scale 1).
+read -r gx gy < <(python3 -c 'import json,sys; p=json.load(open(sys.argv[1]))["gravity_slider"]; print(round(p[0]), round(p[1]))' "$snapshot")
+DISPLAY="$display" xdotool mousemove "$gx" "$gy" mousedown 1
+for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((gx + k)) "$gy"; sleep 0.03; done
 DISPLAY="$display" xdotool mouseup 1
 sleep 1.5
 after=$(field gravity)

@@ -98,7 +98,7 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     // wasm in a baseline tier first and optimizes hot functions as it goes).
     // The frames measured after `from` (the histories keep the last 120).
     const since = (history, total, from) => history.slice(Math.max(0, history.length - (total - from)));
-    const start = { x: 137, y: 100 };
+    const start = { x: first.gravity_slider[0], y: first.gravity_slider[1] };
     const warmBefore = await state(page);
     await page.mouse.move(start.x, start.y);
     await page.mouse.down();
@@ -188,6 +188,17 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     const kept = await state(page);
     assert.equal(kept.design.name, 'pasted link', 'a broken link keeps the design');
     assert.equal(kept.design.gravity, 5);
+    // Copy share link puts on the clipboard a link that opens the same design.
+    await page.context().grantPermissions(['clipboard-read', 'clipboard-write'], { origin: `http://127.0.0.1:${port}` });
+    const share = kept.share_button;
+    assert.ok(share, 'the Copy share link button is on screen');
+    await page.mouse.click(share[0], share[1]);
+    await page.waitForTimeout(1000);
+    const copied = await page.evaluate(() => navigator.clipboard.readText());
+    assert.ok(copied.startsWith(`http://127.0.0.1:${port}/#design=`), `a link: ${copied.slice(0, 80)}`);
+    const linked = JSON.parse(decodeURIComponent(new URL(copied).hash.slice('#design='.length)));
+    assert.equal(linked.name, 'pasted link');
+    assert.equal(linked.gravity, 5);
     assert.deepEqual(errors, [], 'no console errors');
   } finally {
     await browser.close();

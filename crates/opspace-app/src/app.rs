@@ -280,7 +280,13 @@ impl ExplorerApp {
         if matches!(edit, Edit::Fields(_) | Edit::Replace(_) | Edit::Preset(_)) {
             self.restore_error = None;
         }
-        self.session.apply(edit)
+        let preset = matches!(edit, Edit::Preset(_));
+        let result = self.session.apply(edit);
+        if preset && result.is_ok() {
+            // A new design from the menu: an old file error is no longer about it.
+            self.file.error = None;
+        }
+        result
     }
 
     /// Replaces the design (an undoable step).
@@ -320,6 +326,8 @@ impl ExplorerApp {
     pub fn apply_run(&mut self) {
         let edits = self.optimize.apply();
         self.apply_all(edits);
+        // The optimizer's design replaces what any old file error was about.
+        self.file.error = None;
     }
 
     /// Drops the run and returns to the start.
@@ -359,6 +367,8 @@ impl ExplorerApp {
             revision: self.session.revision(),
             in_gesture: self.session.in_gesture(),
             run_button: self.optimize.run_button().map(|p| [p.x, p.y]),
+            share_button: self.file.share_button.map(|p| [p.x, p.y]),
+            gravity_slider: self.design.gravity_slider.map(|p| [p.x, p.y]),
             optimizer: self.optimize.snapshot(),
         }
     }

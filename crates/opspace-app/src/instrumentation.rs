@@ -80,6 +80,10 @@ pub struct Snapshot {
     pub in_gesture: bool,
     /// Where the optimizer's Run button is (points).
     pub run_button: Option<[f32; 2]>,
+    /// Where the gravity slider is (points).
+    pub gravity_slider: Option<[f32; 2]>,
+    /// Where the "Copy share link" button is (points; the browser only).
+    pub share_button: Option<[f32; 2]>,
     /// The optimizer's run, if there is one.
     pub optimizer: Option<serde_json::Value>,
 }

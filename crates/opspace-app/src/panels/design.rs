@@ -32,6 +32,8 @@ pub struct DesignPanel {
     /// from length and torque, Γ̄v = 0.7 Γ̄0). `None` until decided: on for the paper's
     /// designs, off for any other.
     follow_model: Option<bool>,
+    /// The centre of the gravity slider (points), for the smoke and browser tests.
+    pub gravity_slider: Option<egui::Pos2>,
 }
 
 /// One numeric field of the design: its path in the file, its label and unit, the value
@@ -366,6 +368,9 @@ impl DesignPanel {
         );
         let v = *value;
         slider.widget_info(|| egui::WidgetInfo::slider(true, v, &name));
+        if path == "gravity" {
+            self.gravity_slider = Some(slider.rect.center());
+        }
         out.changed |= slider.changed();
         out.held |= slider.is_pointer_button_down_on() || slider.dragged();
         // The text box: the typed text while it has focus, the value otherwise.

@@ -62,6 +62,8 @@ pub struct FilePanel {
     /// What the last action that worked did ("saved design.json"); an error clears it,
     /// and the next success replaces it.
     pub done: Option<String>,
+    /// Where the "Copy share link" button is (points), for the browser test.
+    pub share_button: Option<egui::Pos2>,
     #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     path: String,
 }
@@ -72,6 +74,7 @@ impl Default for FilePanel {
             import_text: String::new(),
             error: None,
             done: None,
+            share_button: None,
             path: "design.json".to_owned(),
         }
     }
@@ -145,7 +148,9 @@ impl FilePanel {
             if ui.button("Upload JSON").clicked() {
                 crate::web::upload();
             }
-            if ui.button("Copy share link").clicked() {
+            let share = ui.button("Copy share link");
+            self.share_button = Some(share.rect.center());
+            if share.clicked() {
                 let link = crate::web::share_link(&session.design().to_json());
                 self.succeeded(format!("copied the share link: {link}"));
                 ui.ctx().copy_text(link);
