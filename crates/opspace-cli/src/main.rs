@@ -80,9 +80,10 @@ enum Command {
     Map {
         /// A design file, or `preset:NAME`.
         design: String,
-        /// Cells as NXxNY, for example 128x128.
-        #[arg(long, default_value = "128x128", allow_hyphen_values = true)]
-        grid: String,
+        /// Cells as NXxNY, for example 128x128. Default: 128x128 for a map, 256x256 (the
+        /// reproduction's grid, docs/reproduction.md) for --summary.
+        #[arg(long, allow_hyphen_values = true)]
+        grid: Option<String>,
         /// Joint-space grid over the workspace box, or Cartesian grid (n = 2). Default: the
         /// joint grid for a map; for --summary the tool's one sampling of the averages
         /// (Cartesian for a two-link arm, joint otherwise), as the explorer and optimize use.
@@ -365,7 +366,7 @@ fn for_each_block(
 fn map_command(
     out: &mut dyn Write,
     design: &str,
-    grid: &str,
+    grid: Option<&str>,
     space: Option<SpaceArg>,
     summary_only: bool,
     format: FormatArg,
@@ -374,7 +375,7 @@ fn map_command(
     base_q: Option<&str>,
 ) -> Result<(), Failure> {
     let arm = Arm::try_new(&read_design(design)?)?;
-    let resolution = parse_grid(grid)?;
+    let resolution = parse_grid(grid.unwrap_or(if summary_only { "256x256" } else { "128x128" }))?;
     // A map is over the joints unless asked; averages on the tool's one sampling.
     let space = match space {
         Some(SpaceArg::Cartesian) => Space::Cartesian,
@@ -687,7 +688,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
         } => map_command(
             out,
             &design,
-            &grid,
+            grid.as_deref(),
             space,
             summary,
             format,

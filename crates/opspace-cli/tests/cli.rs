@@ -279,13 +279,8 @@ fn every_workspace_average_uses_one_sampling_and_says_which() {
     // Issue 10: `map --summary` said 32.07 (joint grid) where the explorer said 38.43 and
     // the reproduction 38.5 (Cartesian grid); global_cost_before was 0.936 or 0.214 for
     // the same design depending on the objective.
-    let s = ok_json(&[
-        "map",
-        "preset:khatib-burdick-1986-initial",
-        "--summary",
-        "--grid",
-        "256x256",
-    ]);
+    // With no other flag: the reproduction's sampling and grid.
+    let s = ok_json(&["map", "preset:khatib-burdick-1986-initial", "--summary"]);
     assert_eq!(s["space"], "cartesian");
     assert_eq!(s["grid"], serde_json::json!([256, 256]));
     // docs/reproduction.md: ā0 38.5, āv 19.5 on the 256² Cartesian grid.

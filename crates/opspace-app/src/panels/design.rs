@@ -447,14 +447,17 @@ impl DesignPanel {
                 }
             }
         }
-        // The marker's place is kept whether or not there is an error.
-        let marker = if refused { "!" } else { " " };
-        let m = ui.add_sized(
-            [14.0, ui.spacing().interact_size.y],
-            egui::Label::new(egui::RichText::new(marker).color(ERROR_COLOUR)),
-        );
+        // The marker's place is kept whether or not there is an error (empty space costs
+        // no text layout).
+        let size = egui::vec2(14.0, ui.spacing().interact_size.y);
         if refused {
-            m.on_hover_text("this field is refused: the message is above the fields");
+            ui.add_sized(
+                size,
+                egui::Label::new(egui::RichText::new("!").color(ERROR_COLOUR)),
+            )
+            .on_hover_text("this field is refused: the message is above the fields");
+        } else {
+            ui.allocate_exact_size(size, egui::Sense::hover());
         }
     }
 }
