@@ -636,6 +636,23 @@ fn kappa_and_cost_maps_take_a_log_colour_scale_that_can_be_turned_off() {
     assert!(h.query_by_label("log colour scale").is_none());
 }
 
+/// Pins the paper's optimized design as the reference, then opens the initial one.
+fn pin_the_optimized_design_and_open_the_initial(h: &mut Harness<'static, ExplorerApp>) {
+    h.state_mut()
+        .apply(opspace_app::session::Edit::Preset(
+            "khatib-burdick-1986-optimized",
+        ))
+        .unwrap();
+    h.run_steps(2);
+    h.get_by_label("Pin as reference").click();
+    h.run_steps(2);
+    h.state_mut()
+        .apply(opspace_app::session::Edit::Preset(
+            "khatib-burdick-1986-initial",
+        ))
+        .unwrap();
+}
+
 #[test]
 fn the_heatmap_colours_are_shared_with_a_pinned_reference() {
     // Issue 10: the colour range reset for every design.
@@ -657,19 +674,7 @@ fn the_heatmap_colours_are_shared_with_a_pinned_reference() {
         hi_o > hi_i,
         "the test needs the optimized design's r0 to reach higher"
     );
-    h.state_mut()
-        .apply(opspace_app::session::Edit::Preset(
-            "khatib-burdick-1986-optimized",
-        ))
-        .unwrap();
-    h.run_steps(2);
-    h.get_by_label("Pin as reference").click();
-    h.run_steps(2);
-    h.state_mut()
-        .apply(opspace_app::session::Edit::Preset(
-            "khatib-burdick-1986-initial",
-        ))
-        .unwrap();
+    pin_the_optimized_design_and_open_the_initial(&mut h);
     h.run_steps(3);
     // The legend's ends span both designs.
     h.get_by_label(&format!("{:.2}", hi_o.max(hi_i)));
@@ -683,19 +688,7 @@ fn the_heatmap_colours_are_shared_with_a_pinned_reference() {
 fn the_workspace_view_draws_the_reference_side_by_side_on_one_scale() {
     // Issue 10: a side-by-side mode, initial / optimized, as the paper's Figs. 5 and 6.
     let mut h = harness();
-    h.state_mut()
-        .apply(opspace_app::session::Edit::Preset(
-            "khatib-burdick-1986-optimized",
-        ))
-        .unwrap();
-    h.run_steps(2);
-    h.get_by_label("Pin as reference").click();
-    h.run_steps(2);
-    h.state_mut()
-        .apply(opspace_app::session::Edit::Preset(
-            "khatib-burdick-1986-initial",
-        ))
-        .unwrap();
+    pin_the_optimized_design_and_open_the_initial(&mut h);
     h.run_steps(2);
     // The label's m/s² per metre: the largest vertex over the cells, 7 cells across.
     let biggest = |name: &str| {
