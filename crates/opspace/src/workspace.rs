@@ -896,6 +896,39 @@ pub fn overview_configurations(arm: &Arm, k: usize, q: &[f64]) -> Vec<Vec<f64>> 
     configs
 }
 
+/// The edges of a two-link arm's workspace box in the tool's plane (m): each edge of the
+/// joint box (q1 or q2 at one end of its range, the other joint across its range) mapped
+/// by the forward kinematics, `samples` points each. A joint whose range is a full turn has
+/// no edge. Empty unless the arm is a two-link arm.
+#[must_use]
+pub fn box_outline(arm: &Arm, samples: usize) -> Vec<Vec<[f64; 2]>> {
+    if arm.dof() != 2 || samples < 2 {
+        return Vec::new();
+    }
+    let r = arm.joint_ranges();
+    let along = |range: &crate::design::JointRange, k: usize| {
+        range.min + (range.max - range.min) * k as f64 / (samples - 1) as f64
+    };
+    let mut edges = Vec::new();
+    for (fixed, moving) in [(0, 1), (1, 0)] {
+        if r[fixed].is_periodic() {
+            continue;
+        }
+        for end in [r[fixed].min, r[fixed].max] {
+            let edge = (0..samples)
+                .map(|k| {
+                    let mut q = [0.0; 2];
+                    q[fixed] = end;
+                    q[moving] = along(&r[moving], k);
+                    forward(arm, &q).tool_in_base()
+                })
+                .collect();
+            edges.push(edge);
+        }
+    }
+    edges
+}
+
 /// The tool position of every cell's configuration (m), for drawing polytopes over the
 /// workspace (Figs. 2, 5, 6): `None` where the cell has no configuration.
 #[must_use]
@@ -1126,6 +1159,31 @@ mod tests {
                 "{name}"
             );
         }
+    }
+
+    #[test]
+    fn the_box_outline_is_the_image_of_the_box_edges() {
+        // The paper's box: q1 in [−π/2, π/2], q2 in [0, π], unit links of 0.5 m.
+        let a = arm("khatib-burdick-1986-initial");
+        let edges = box_outline(&a, 33);
+        assert_eq!(edges.len(), 4);
+        // q1 = −π/2, q2 = 0: the arm straight down, the tool at (0, −1).
+        let p = edges[0][0];
+        assert!(p[0].abs() < 1e-12 && (p[1] + 1.0).abs() < 1e-12, "{p:?}");
+        // Corners meet: the end of a q1 edge is the start or end of a q2 edge.
+        for e in &edges[..2] {
+            for corner in [e[0], e[32]] {
+                assert!(edges[2..].iter().any(|f| [f[0], f[32]]
+                    .iter()
+                    .any(|c| (c[0] - corner[0]).hypot(c[1] - corner[1]) < 1e-12)));
+            }
+        }
+        let mut full = preset("khatib-burdick-1986-initial").unwrap();
+        full.workspace = None;
+        assert!(
+            box_outline(&Arm::try_new(&full).unwrap(), 33).is_empty(),
+            "full turns have no edge"
+        );
     }
 
     #[test]

@@ -373,7 +373,19 @@ impl HeatmapPanel {
                 .map_or([0.0, 0.0], |a| a.chain.tool_in_base())
         };
         let texture = h.texture.as_ref().map(|t| t.id());
+
         let joint = h.map.space == Space::Joint;
+        // On the tool's plane, the workspace box's edges (the joint heatmap's axes are it).
+        let outline = if joint {
+            Vec::new()
+        } else {
+            opspace::workspace::box_outline(arm, 64)
+        };
+        let edge_colour = if ui.visuals().dark_mode {
+            Color32::WHITE
+        } else {
+            Color32::BLACK
+        };
         let resp = view_plot("heatmap", ui, 360.0, false)
             .x_axis_label(if joint {
                 format!("q{} (rad)", axes[0] + 1)
@@ -388,6 +400,13 @@ impl HeatmapPanel {
             .show(ui, |plot| {
                 if let Some(t) = texture {
                     plot.image(PlotImage::new("map", t, center, size));
+                }
+                for edge in outline {
+                    plot.line(
+                        egui_plot::Line::new("workspace box", PlotPoints::from(edge))
+                            .style(egui_plot::LineStyle::dashed_dense())
+                            .color(edge_colour),
+                    );
                 }
                 plot.points(
                     Points::new("arm", PlotPoints::from(vec![marker]))
