@@ -93,7 +93,10 @@ fn the_explorer_refuses_what_eval_and_map_refuse_and_keeps_the_design() {
     let mut point = before.clone();
     point.links[1].com = [0.0, 0.0];
     point.links[1].inertia = 1e-14;
-    h.state_mut().import(&point.to_json());
+    // Pasted as a user would (a long pretty-printed file), then the Import button.
+    h.state_mut().set_import_text(&point.to_json());
+    h.run_steps(2);
+    h.get_by_label("Import").click();
     h.run_steps(3);
     assert_eq!(h.state().design(), &before);
     let err = h.state().import_error().unwrap();

@@ -114,12 +114,19 @@ impl FilePanel {
         #[cfg(target_arch = "wasm32")]
         let mut edit = self.web_ui(ui, session);
         let label = ui.label("Paste a design (JSON) here, or drop a file on the window (native):");
-        ui.add(
-            egui::TextEdit::multiline(&mut self.import_text)
-                .desired_rows(3)
-                .desired_width(f32::INFINITY),
-        )
-        .labelled_by(label.id);
+        // A pasted design is dozens of lines: the box scrolls inside a fixed height, so the
+        // Import button below it stays in place.
+        egui::ScrollArea::vertical()
+            .id_salt("import box")
+            .max_height(80.0)
+            .show(ui, |ui| {
+                ui.add(
+                    egui::TextEdit::multiline(&mut self.import_text)
+                        .desired_rows(3)
+                        .desired_width(f32::INFINITY),
+                )
+                .labelled_by(label.id);
+            });
         if ui.button("Import").clicked() {
             let text = self.import_text.clone();
             edit = self.import(&text).or(edit);
