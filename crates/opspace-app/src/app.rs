@@ -136,7 +136,7 @@ impl ExplorerApp {
             restore_error,
             design: DesignPanel::default(),
             configuration: ConfigurationPanel,
-            arm_view: ArmView,
+            arm_view: ArmView::default(),
             heatmap: HeatmapPanel::default(),
             workspace_view: WorkspaceView::default(),
             summary: SummaryPanel::default(),

@@ -8,9 +8,12 @@ use opspace::kinematics::inverse_position;
 use crate::draw::{palette, planar, plot_circle, plot_outline, view_plot, Outline};
 use crate::session::{Edit, Session};
 
-/// The arm view. It keeps nothing of its own: the analysis is the session's.
+/// The arm view. The analysis is the session's; the view keeps only the pinned
+/// reference's D_a0 at the configuration it was computed for (not redone every frame).
 #[derive(Debug, Default)]
-pub struct ArmView;
+pub struct ArmView {
+    reference: Option<(opspace::Design, Vec<f64>, Vec<Vec<f64>>)>,
+}
 
 impl ArmView {
     /// Draws the arm and its polytopes; returns the configuration that puts the tool
@@ -26,20 +29,33 @@ impl ArmView {
         let pg = planar(arm, a.polytope_gravity_biased(arm));
         // The pinned reference at the same configuration: its D_a0 as an outline, and one
         // acceleration scale for both, so that a larger polytope looks larger.
-        let reference: Vec<Vec<f64>> = session
-            .reference()
-            .and_then(|d| opspace::Arm::try_new(d).ok())
-            .filter(|r| r.dof() == arm.dof())
-            .and_then(|r| {
-                opspace::analyze(&r, session.q(), &[])
+        let fresh = match (session.reference(), &self.reference) {
+            (Some(d), Some((rd, rq, _))) => rd != d || rq.as_slice() != session.q(),
+            (Some(_), None) => true,
+            (None, _) => false,
+        };
+        if fresh {
+            self.reference = session.reference().map(|d| {
+                let outline = opspace::Arm::try_new(d)
                     .ok()
-                    .map(|ra| planar(&r, ra.polytope_zero()))
-            })
-            .unwrap_or_default();
+                    .filter(|r| r.dof() == arm.dof())
+                    .and_then(|r| {
+                        opspace::analyze(&r, session.q(), &[])
+                            .ok()
+                            .map(|ra| planar(&r, ra.polytope_zero()))
+                    })
+                    .unwrap_or_default();
+                (d.clone(), session.q().to_vec(), outline)
+            });
+        }
+        if session.reference().is_none() {
+            self.reference = None;
+        }
+        let reference: &[Vec<f64>] = self.reference.as_ref().map_or(&[], |(_, _, r)| r);
         let biggest = p0
             .iter()
             .chain(&pg)
-            .chain(&reference)
+            .chain(reference)
             .map(|p| p[0].hypot(p[1]))
             .fold(1e-9, f64::max);
         let scale = 0.6 * reach / biggest;
@@ -95,7 +111,7 @@ impl ArmView {
                         Stroke::new(1.5, orange),
                     );
                 }
-                let outline = Outline::new(&reference, tool, scale, tol).closed_line();
+                let outline = Outline::new(reference, tool, scale, tol).closed_line();
                 if outline.len() > 1 {
                     plot.line(
                         Line::new("reference D_a0", PlotPoints::from(outline))

@@ -84,6 +84,8 @@ struct Cached {
     map: Map,
     texture: Option<TextureHandle>,
     range: (f64, f64),
+    /// The workspace box's edges in the tool plane (Cartesian maps; empty otherwise).
+    outline: Vec<Vec<[f64; 2]>>,
 }
 
 /// The heatmap panel: its settings, the map and texture of the last refresh, and the
@@ -267,11 +269,18 @@ impl HeatmapPanel {
             }
             None => ctx.load_texture("heatmap", image, TextureOptions::NEAREST),
         };
+        // The box's edges change with the design, not per frame: made with the map.
+        let outline = if key.space == Space::Cartesian {
+            opspace::workspace::box_outline(session.arm(), 64)
+        } else {
+            Vec::new()
+        };
         self.cached = Some(Cached {
             key,
             map: m,
             texture: Some(texture),
             range: (lo, hi),
+            outline,
         });
         true
     }
@@ -376,11 +385,6 @@ impl HeatmapPanel {
 
         let joint = h.map.space == Space::Joint;
         // On the tool's plane, the workspace box's edges (the joint heatmap's axes are it).
-        let outline = if joint {
-            Vec::new()
-        } else {
-            opspace::workspace::box_outline(arm, 64)
-        };
         let edge_colour = if ui.visuals().dark_mode {
             Color32::WHITE
         } else {
@@ -401,9 +405,9 @@ impl HeatmapPanel {
                 if let Some(t) = texture {
                     plot.image(PlotImage::new("map", t, center, size));
                 }
-                for edge in outline {
+                for edge in &h.outline {
                     plot.line(
-                        egui_plot::Line::new("workspace box", PlotPoints::from(edge))
+                        egui_plot::Line::new("workspace box", PlotPoints::from(edge.clone()))
                             .style(egui_plot::LineStyle::dashed_dense())
                             .color(edge_colour),
                     );
