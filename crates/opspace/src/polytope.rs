@@ -380,6 +380,94 @@ fn scaled_minima_3d(m: &Columns<'_>, scalings: [&[f64]; 2]) -> [(f64, [f64; MAX_
     })
 }
 
+/// For a three-row M and two scalings γ: the inscribed radii of M N_γ ([`inscribed_radii_scaled`])
+/// and what [`crate::transmission::three_row_extremes_from`] needs of each M N_γ (its Gram
+/// matrix and the Cauchy–Binet invariants), from one set of pair cross products
+/// c = m_i × m_j and minors cᵀm_k: the radii's facet normals and the Gram invariants are the
+/// same numbers, scaled by products of γ.
+#[must_use]
+pub fn three_row_scaled(m: &Columns<'_>, scalings: [&[f64]; 2]) -> ThreeRowScaled {
+    debug_assert_eq!(m.nrows(), 3);
+    let n = m.ncols();
+    let len = column_lengths(m);
+    let [g0, g1] = scalings;
+    let mut out = ThreeRowScaled {
+        radii: [f64::INFINITY; 2],
+        gram: [[0.0; 6]; 2],
+        pair_minors: [0.0; 2],
+        det: [0.0; 2],
+    };
+    let mut t = [0.0; crate::design::MAX_JOINTS];
+    for i in 0..n {
+        let a = column(m, i);
+        let outer = [
+            a[0] * a[0],
+            a[0] * a[1],
+            a[0] * a[2],
+            a[1] * a[1],
+            a[1] * a[2],
+            a[2] * a[2],
+        ];
+        for (gram, g) in out.gram.iter_mut().zip([g0, g1]) {
+            let s = g[i] * g[i];
+            for (x, o) in gram.iter_mut().zip(outer) {
+                *x += s * o;
+            }
+        }
+        for j in i + 1..n {
+            let c = cross(a, column(m, j));
+            let c2 = dot(&c, &c);
+            let c_len = c2.sqrt();
+            let (s0, s1) = (g0[i] * g0[j], g1[i] * g1[j]);
+            out.pair_minors[0] += c2 * s0 * s0;
+            out.pair_minors[1] += c2 * s1 * s1;
+            let (mut h0, mut h1) = (0.0, 0.0);
+            for (k, tk) in t.iter_mut().enumerate().take(n) {
+                let v = dot(&c, column(m, k));
+                *tk = v;
+                let abs = v.abs();
+                if abs > TINY * c_len * len[k] {
+                    h0 += g0[k] * abs;
+                    h1 += g1[k] * abs;
+                }
+            }
+            for (k, tk) in t.iter().enumerate().take(n).skip(j + 1) {
+                let (v0, v1) = (tk * s0 * g0[k], tk * s1 * g1[k]);
+                out.det[0] += v0 * v0;
+                out.det[1] += v1 * v1;
+            }
+            if c_len <= TINY * len[i] * len[j] {
+                continue;
+            }
+            for (r, (h, g)) in out.radii.iter_mut().zip([(h0, g0), (h1, g1)]) {
+                // A pair with a zero-scaled generator spans no facet of that zonotope.
+                if g[i] > 0.0 && g[j] > 0.0 && h / c_len < *r {
+                    *r = h / c_len;
+                }
+            }
+        }
+    }
+    for r in &mut out.radii {
+        if !r.is_finite() {
+            *r = 0.0;
+        }
+    }
+    out
+}
+
+/// What [`three_row_scaled`] gives for each of its two scalings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThreeRowScaled {
+    /// The origin-centred inscribed radii.
+    pub radii: [f64; 2],
+    /// The Gram matrices (M N)(M N)ᵀ: g00 g01 g02 g11 g12 g22.
+    pub gram: [[f64; 6]; 2],
+    /// Σ over column pairs of |(M N)_i × (M N)_j|².
+    pub pair_minors: [f64; 2],
+    /// Σ over column triples of det((M N)_i, (M N)_j, (M N)_k)².
+    pub det: [f64; 2],
+}
+
 /// The vertices of the planar zonotope `center` + M·[−1, 1]ⁿ (M is 2 × n), counter-clockwise,
 /// starting from the vertex with all generators (turned into the upper half-plane) at −1.
 /// Parallel generators are merged, so no vertex is repeated; a degenerate zonotope gives
@@ -714,6 +802,55 @@ mod tests {
                     (support(&scaled, &ball.direction) - ball.radius).abs()
                         <= 1e-12 * (1.0 + want.radius)
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn three_row_minors_give_the_radii_and_singular_values_of_the_scaled_matrices() {
+        let mut state = 11u64;
+        let mut rand = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for trial in 0..60 {
+            let cols = 3 + trial % 6;
+            let mut m = DMatrix::from_fn(3, cols, |_, _| rand());
+            if trial % 3 == 1 {
+                // Three coplanar generators (and a repeated one): degenerate pairs and minors.
+                for r in 0..3 {
+                    m[(r, 2)] = 0.3 * m[(r, 0)] - 1.7 * m[(r, 1)];
+                    m[(r, cols - 1)] = m[(r, 0)];
+                }
+            }
+            let g1: Vec<f64> = (0..cols).map(|_| 10.0 * (rand() + 1.0)).collect();
+            let mut g2: Vec<f64> = (0..cols).map(|_| 5.0 * (rand() + 1.0)).collect();
+            if trial % 2 == 0 {
+                g2[trial % cols] = 0.0; // a saturated joint
+            }
+            let got = three_row_scaled(&Columns::of(&m), [&g1, &g2]);
+            for (s, g) in [&g1, &g2].into_iter().enumerate() {
+                let scaled = DMatrix::from_fn(3, cols, |r, c| m[(r, c)] * g[c]);
+                let want = inscribed_ball(&scaled).radius;
+                assert!(
+                    (got.radii[s] - want).abs() <= 1e-12 * (1.0 + want),
+                    "{trial}: {} vs {want}",
+                    got.radii[s]
+                );
+                let (max, min) =
+                    crate::transmission::extreme_singular_values(&scaled).unwrap_or((0.0, 0.0));
+                let (fmax, fmin) = crate::transmission::three_row_extremes_from(
+                    &got.gram[s],
+                    got.pair_minors[s],
+                    got.det[s],
+                );
+                assert!(
+                    (fmax - max).abs() <= 1e-12 * max,
+                    "{trial}: {fmax} vs {max}"
+                );
+                assert!((fmin - min).abs() <= 1e-9 * max, "{trial}: {fmin} vs {min}");
             }
         }
     }

@@ -208,6 +208,17 @@ fn three_row_extremes(m: &Columns<'_>) -> (f64, f64) {
             }
         }
     }
+    three_row_extremes_from(&g, e2, det)
+}
+
+/// The extreme singular values of a three-row matrix M from its Gram matrix G = M Mᵀ
+/// (`g` = g00 g01 g02 g11 g12 g22) and two invariants computed by Cauchy–Binet from M's
+/// minors: `e2`, the sum of G's principal 2 × 2 minors (= Σ over column pairs of
+/// |m_i × m_j|²), and `det` = det G (= Σ over column triples of det(m_i, m_j, m_k)²). λ₁ by
+/// Smith's closed form, λ₂λ₃ = det/λ₁ and λ₂ + λ₃ from e2, so a small λ₃ keeps its relative
+/// precision.
+#[must_use]
+pub fn three_row_extremes_from(g: &[f64; 6], e2: f64, det: f64) -> (f64, f64) {
     let trace = g[0] + g[3] + g[5];
     // Smith (1961): the eigenvalues of a symmetric 3 × 3 matrix, the largest first.
     let p1 = g[1] * g[1] + g[2] * g[2] + g[4] * g[4];

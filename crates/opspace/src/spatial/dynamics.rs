@@ -229,13 +229,33 @@ pub fn velocity_products_stack(k: &Kinematics) -> StackProducts {
             f[m][x] = composite[m].apply(s[x]);
         }
     }
-    // X[a][b] = S_a × S_b (antisymmetric; X[a][a] = 0).
+    // X[a][b] = S_a × S_b for a < b.
     let mut x = [[Motion::default(); MAX_JOINTS]; MAX_JOINTS];
     for a in 0..n {
         for b in a + 1..n {
-            let c = s[a].cross(s[b]);
-            x[a][b] = c;
-            x[b][a] = c.scaled(-1.0);
+            x[a][b] = s[a].cross(s[b]);
+        }
+    }
+    // ∂A_ij/∂q_k for i ≤ j is nonzero only for k > i (joints up to i move all three
+    // factors of S_iᵀ I^c_j S_j rigidly): f[j][j]·X[i][k] for i < k ≤ j (S_j and I^c_j turn
+    // with joint k), f[k][j]·X[i][k] + f[k][i]·X[j][k] for j < k (only I^c_k of I^c_j
+    // turns). Stored twice, with the index the sums below run over innermost:
+    // t[k][y][l] = ∂A_ly/∂q_k and u[i][j][k] = ∂A_ij/∂q_k (i ≤ j); only those entries are
+    // read.
+    let mut t = [[[0.0; MAX_JOINTS]; MAX_JOINTS]; MAX_JOINTS];
+    let mut u = [[[0.0; MAX_JOINTS]; MAX_JOINTS]; MAX_JOINTS];
+    for i in 0..n {
+        for j in i..n {
+            for kk in i + 1..n {
+                let v = if kk <= j {
+                    f[j][j].dot(x[i][kk])
+                } else {
+                    f[kk][j].dot(x[i][kk]) + f[kk][i].dot(x[j][kk])
+                };
+                t[kk][j][i] = v;
+                t[kk][i][j] = v;
+                u[i][j][kk] = v;
+            }
         }
     }
     let mut out = StackProducts {
@@ -252,19 +272,27 @@ pub fn velocity_products_stack(k: &Kinematics) -> StackProducts {
     for b in 0..n {
         for a in 0..=b {
             if a == b {
-                for l in 0..n {
-                    let m = l.max(a);
-                    out.b_squares[a][l] = f[m][a].dot(x[l][a]);
+                // Γ_l,aa = ∂A_la/∂q_a − ½ ∂A_aa/∂q_l: the first term is zero unless l < a,
+                // the second unless l > a.
+                let beta = &mut out.b_squares[a];
+                beta[..a].copy_from_slice(&t[a][a][..a]);
+                for l in a + 1..n {
+                    beta[l] = -0.5 * u[a][a][l];
                 }
                 let lin = cols[a].1.cross(cols[a].0);
                 out.h_squares[a][..3].copy_from_slice(&lin.to_array());
             } else {
                 let col = pair_column(n, a, b);
                 let xab = x[a][b];
-                for l in 0..n {
-                    let m = l.max(b);
-                    out.b_products[col][l] =
-                        f[m][l].dot(xab) + f[m][b].dot(x[l][a]) + f[m][a].dot(x[l][b]);
+                // 2Γ_l,ab = ∂A_la/∂q_b + ∂A_lb/∂q_a − ∂A_ab/∂q_l: the second term is zero
+                // unless l < a, the third unless l > a.
+                let beta = &mut out.b_products[col];
+                for l in 0..a {
+                    beta[l] = t[b][a][l] + t[a][b][l];
+                }
+                beta[a] = t[b][a][a];
+                for l in a + 1..n {
+                    beta[l] = t[b][a][l] - u[a][b][l];
                 }
                 let lin = xab.at_point(p) + cols[a].1.cross(cols[b].0) + cols[b].1.cross(cols[a].0);
                 out.h_products[col][..3].copy_from_slice(&lin.to_array());

@@ -12,11 +12,11 @@ use crate::design::{limits, MAX_JOINTS};
 use crate::error::DesignError;
 use crate::figure::Sample;
 use crate::operational::{mass_matrix_singular, MASS_CONDITION_LIMIT, SINGULAR_ISOTROPY};
-use crate::polytope::{inscribed_radii_scaled, MAX_TASK};
+use crate::polytope::{inscribed_radii_scaled, three_row_scaled, MAX_TASK};
 use crate::spatial::analysis::chain_weight;
 use crate::spatial::dynamics::{pair_column, velocity_products_stack, Kinematics};
 use crate::spatial::model::SerialChain;
-use crate::transmission::{gram_extremes_of, local_cost, Transmission};
+use crate::transmission::{gram_extremes_of, local_cost, three_row_extremes_from, Transmission};
 
 const N: usize = MAX_JOINTS;
 
@@ -187,36 +187,52 @@ pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignErr
     if let Some(lam) = &lambda {
         saturated_max_speed = 0;
         let vp = velocity_products_stack(&k);
-        // JᵀΛ (n × m) and the task's rows of η.
-        let mut jtl = [[0.0; MAX_TASK]; N];
-        for i in 0..n {
-            for c in 0..m {
-                jtl[i][c] = (0..m).map(|r| jt[r][i] * lam[r][c]).sum();
+        // (JᵀΛ)ᵀ = ΛJ (m × n), so that the sums over joints run along rows.
+        let mut lj = [[0.0; N]; MAX_TASK];
+        for c in 0..m {
+            for i in 0..n {
+                lj[c][i] = (0..m).map(|r| lam[c][r] * jt[r][i]).sum();
             }
         }
         let mut task_row = [0usize; MAX_TASK];
         for (r, c) in chain.coordinates().iter().enumerate() {
             task_row[r] = c.row();
         }
-        let tilde = |beta: &[f64; N], eta: &[f64; 6], i: usize| {
-            beta[i] - (0..m).map(|c| jtl[i][c] * eta[task_row[c]]).sum::<f64>()
-        };
-        for i in 0..n {
-            let lim = joints[i].limits_max_speed;
-            let mut centrifugal = 0.0;
-            for kk in 0..n {
-                let s = joints[kk].max_speed;
-                centrifugal += tilde(&vp.b_squares[kk], &vp.h_squares[kk], i) * s * s;
-            }
-            let mut nu = 0.0;
-            for aa in 0..n {
-                for bb in aa + 1..n {
-                    let col = pair_column(n, aa, bb);
-                    nu += tilde(&vp.b_products[col], &vp.h_products[col], i).abs()
-                        * joints[aa].max_speed
-                        * joints[bb].max_speed;
+        // B̃ and C̃ column by column (β − JᵀΛη), weighed by the joints' top speeds: the
+        // centrifugal load Σ_k C̃_ik s_k² and the worst Coriolis load Σ_{j<k} |B̃_i,jk| s_j s_k.
+        let tilde = |beta: &[f64; N], eta: &[f64; 6]| {
+            let mut v = *beta;
+            for c in 0..m {
+                let h = eta[task_row[c]];
+                // All N entries (zero past n): a fixed length the compiler vectorises.
+                for (x, l) in v.iter_mut().zip(&lj[c]) {
+                    *x -= l * h;
                 }
             }
+            v
+        };
+        let mut centrifugal = [0.0; N];
+        let mut nu = [0.0; N];
+        for kk in 0..n {
+            let s = joints[kk].max_speed;
+            let v = tilde(&vp.b_squares[kk], &vp.h_squares[kk]);
+            for (x, vi) in centrifugal.iter_mut().zip(v) {
+                *x += vi * s * s;
+            }
+        }
+        for aa in 0..n {
+            for bb in aa + 1..n {
+                let col = pair_column(n, aa, bb);
+                let s = joints[aa].max_speed * joints[bb].max_speed;
+                let v = tilde(&vp.b_products[col], &vp.h_products[col]);
+                for (x, vi) in nu.iter_mut().zip(v) {
+                    *x += vi.abs() * s;
+                }
+            }
+        }
+        for i in 0..n {
+            let lim = joints[i].limits_max_speed;
+            let (centrifugal, nu) = (centrifugal[i], nu[i]);
             let load = g[i] + centrifugal;
             match crate::available_torque::margin(lim.min - load + nu, lim.max - load - nu) {
                 Some(v) => gammav[i] = v,
@@ -227,22 +243,39 @@ pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignErr
     // E0 = W E N0 and Ev = W E Nv, their radii (one set of facet normals) and ‖·‖, κ.
     column_major(&mut buf, &|r, c| w[r] * e[r][c]);
     let we = Columns::new(&buf, m, n);
-    let [r0, rv] = inscribed_radii_scaled(&we, [&gamma0[..n], &gammav[..n]]);
-    let mut scaled = [0.0; MAX_TASK * N];
-    let transmission = |scaled: &mut [f64; MAX_TASK * N], gamma: &[f64; N]| {
-        column_major(scaled, &|r, c| w[r] * e[r][c] * gamma[c]);
-        gram_extremes_of(&Columns::new(&scaled[..], m, n))
-            .map(|(x, y)| Transmission::from_extremes(x, y))
-    };
-    let t0 = transmission(&mut scaled, &gamma0).ok_or_else(|| overflow("E0 = W E N0"))?;
-    let tv = if lambda.is_some() {
-        Some(transmission(&mut scaled, &gammav).ok_or_else(|| overflow("Ev = W E Nv"))?)
+    let (r0, rv, t0, tv) = if m == 3 {
+        // The position task: radii and singular values from one set of minors.
+        let f = three_row_scaled(&we, [&gamma0[..n], &gammav[..n]]);
+        let t = |s: usize| {
+            let (max, min) = three_row_extremes_from(&f.gram[s], f.pair_minors[s], f.det[s]);
+            Transmission::from_extremes(max, min)
+        };
+        (f.radii[0], f.radii[1], t(0), lambda.is_some().then(|| t(1)))
     } else {
-        None
+        let [r0, rv] = inscribed_radii_scaled(&we, [&gamma0[..n], &gammav[..n]]);
+        let mut scaled = [0.0; MAX_TASK * N];
+        let transmission = |scaled: &mut [f64; MAX_TASK * N], gamma: &[f64; N]| {
+            column_major(scaled, &|r, c| w[r] * e[r][c] * gamma[c]);
+            gram_extremes_of(&Columns::new(&scaled[..], m, n))
+                .map(|(x, y)| Transmission::from_extremes(x, y))
+        };
+        let t0 = transmission(&mut scaled, &gamma0).ok_or_else(|| overflow("E0 = W E N0"))?;
+        let tv = if lambda.is_some() {
+            Some(transmission(&mut scaled, &gammav).ok_or_else(|| overflow("Ev = W E Nv"))?)
+        } else {
+            None
+        };
+        (r0, rv, t0, tv)
     };
     let cost = local_cost(&chain.cost_weights(), &t0, tv.as_ref());
     let weight = chain_weight(chain, q, isotropy);
-    if !(r0.is_finite() && rv.is_finite() && cost.is_finite() && weight.is_finite()) {
+    let norms = [t0.norm, tv.as_ref().map_or(0.0, |t| t.norm)];
+    if !(r0.is_finite()
+        && rv.is_finite()
+        && cost.is_finite()
+        && weight.is_finite()
+        && norms.iter().all(|v| v.is_finite()))
+    {
         return Err(overflow("the inscribed radii and the local cost"));
     }
     Ok(sample_of(
