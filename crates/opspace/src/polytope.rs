@@ -526,7 +526,7 @@ pub fn zonotope_faces_3d(m: &DMatrix<f64>) -> Vec<Vec<[f64; 3]>> {
     let m = &Columns::of(m);
     let n = m.ncols();
     let len = column_lengths(m);
-    let mut normals: Vec<([f64; 3], usize)> = Vec::new();
+    let mut normals: Vec<([f64; 3], usize, usize)> = Vec::new();
     for i in 0..n {
         for j in i + 1..n {
             let c = cross(column(m, i), column(m, j));
@@ -536,17 +536,17 @@ pub fn zonotope_faces_3d(m: &DMatrix<f64>) -> Vec<Vec<[f64; 3]>> {
             }
             let u = [c[0] / c_len, c[1] / c_len, c[2] / c_len];
             // The same plane from another pair (coplanar generators): once.
-            if normals.iter().any(|(v, _)| {
+            if normals.iter().any(|(v, _, _)| {
                 let x = cross(&u, v);
                 dot(&x, &x).sqrt() < 1e-9
             }) {
                 continue;
             }
-            normals.push((u, i));
+            normals.push((u, i, j));
         }
     }
     let mut faces = Vec::with_capacity(2 * normals.len());
-    for (u0, first) in normals {
+    for (u0, first, second) in normals {
         let g = column(m, first);
         let e1 = [g[0] / len[first], g[1] / len[first], g[2] / len[first]];
         for side in [1.0, -1.0] {
@@ -557,7 +557,9 @@ pub fn zonotope_faces_3d(m: &DMatrix<f64>) -> Vec<Vec<[f64; 3]>> {
             for k in 0..n {
                 let e = column(m, k);
                 let t = dot(&u, e);
-                if t.abs() > TINY * len[k] {
+                // The pair that spans the plane is in it whatever the rounding of u: for a
+                // nearly parallel pair, uᵀm_i carries an error of about ε/sin(angle)·|m_i|.
+                if k != first && k != second && t.abs() > TINY * len[k] {
                     let sign = t.signum();
                     for r in 0..3 {
                         centre[r] += sign * e[r];

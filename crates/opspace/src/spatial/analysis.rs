@@ -336,6 +336,74 @@ impl ChainAnalysis {
     }
 }
 
+/// The acceleration sets of one configuration as 3-D polytopes for drawing: faces (polygons
+/// counter-clockwise from outside, m/s² in the root frame) of D_a0, D_av and the
+/// gravity-biased set. For a task with all three of x, y, z and more (the pose task) these
+/// are the translational parts: the projections of the m-dimensional zonotopes onto x, y, z,
+/// which are the zonotopes of the generators' x, y, z rows and contain the projection of the
+/// inscribed m-ball, a 3-ball of the same radius.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DrawnPolytopes {
+    /// D_a0.
+    pub zero: Vec<Vec<[f64; 3]>>,
+    /// D_av (empty at a singular configuration).
+    pub max_speed: Vec<Vec<[f64; 3]>>,
+    /// W E·([Γ̲0 − g, Γ̄0 − g]), the set of accelerations at rest under gravity.
+    pub gravity_biased: Vec<Vec<[f64; 3]>>,
+    /// The task has coordinates beyond x, y, z: these are projections.
+    pub projected: bool,
+}
+
+/// [`DrawnPolytopes`] of `a`; empty (with `projected` false) unless the task has x, y and z.
+#[must_use]
+pub fn drawn_polytopes(chain: &SerialChain, a: &ChainAnalysis) -> DrawnPolytopes {
+    use crate::spatial::model::Coordinate;
+    let coordinates = chain.coordinates();
+    let row_of = |c: Coordinate| coordinates.iter().position(|&x| x == c);
+    let (Some(x), Some(y), Some(z)) = (
+        row_of(Coordinate::X),
+        row_of(Coordinate::Y),
+        row_of(Coordinate::Z),
+    ) else {
+        return DrawnPolytopes::default();
+    };
+    let rows = [x, y, z];
+    let translational = |m: &DMatrix<f64>| DMatrix::from_fn(3, m.ncols(), |r, c| m[(rows[r], c)]);
+    let joints = chain.joints();
+    let half: Vec<f64> = joints
+        .iter()
+        .map(|j| 0.5 * (j.limits_zero.max - j.limits_zero.min))
+        .collect();
+    let mid = DVector::from_iterator(
+        chain.dof(),
+        joints
+            .iter()
+            .zip(a.gravity_torque.iter())
+            .map(|(j, g)| 0.5 * (j.limits_zero.max + j.limits_zero.min) - g),
+    );
+    // Linear rows carry weight 1: W is the identity on them.
+    let e = translational(&a.model.e);
+    let centre = &e * mid;
+    let gens = weighted_scaled(&e, &DVector::from_element(3, 1.0), &half);
+    DrawnPolytopes {
+        zero: zonotope_faces_3d(&translational(&a.e_zero)),
+        max_speed: a
+            .e_max_speed
+            .as_ref()
+            .map(|m| zonotope_faces_3d(&translational(m)))
+            .unwrap_or_default(),
+        gravity_biased: zonotope_faces_3d(&gens)
+            .into_iter()
+            .map(|f| {
+                f.into_iter()
+                    .map(|p| [p[0] + centre[0], p[1] + centre[1], p[2] + centre[2]])
+                    .collect()
+            })
+            .collect(),
+        projected: coordinates.len() > 3,
+    }
+}
+
 impl From<&ChainAnalysis> for Sample {
     fn from(a: &ChainAnalysis) -> Self {
         sample_of(
@@ -345,5 +413,88 @@ impl From<&ChainAnalysis> for Sample {
             [a.local_cost, a.weight],
             saturation_masks(&a.gamma_zero, a.gamma_max_speed.as_ref(), a.q.len()),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::{chain_preset, ChainTaskSpec};
+
+    /// The distance of a face's plane from the origin along its outward normal (Newell's),
+    /// and the face's area.
+    fn plane_distance(face: &[[f64; 3]]) -> (f64, f64) {
+        let v = |p: [f64; 3]| glam::DVec3::from_array(p);
+        let mut n = glam::DVec3::ZERO;
+        for (i, p) in face.iter().enumerate() {
+            n += v(*p).cross(v(face[(i + 1) % face.len()]));
+        }
+        let centroid = face.iter().map(|p| v(*p)).sum::<glam::DVec3>() / face.len() as f64;
+        (n.normalize().dot(centroid), 0.5 * n.length())
+    }
+
+    #[test]
+    fn drawn_polytopes_hold_the_inscribed_ball_and_the_position_task_draws_d_a0_itself() {
+        for name in crate::spatial::CHAIN_PRESET_NAMES {
+            for task in [ChainTaskSpec::position(), ChainTaskSpec::pose()] {
+                let mut d = chain_preset(name).unwrap();
+                d.task = task.clone();
+                let chain = SerialChain::try_new(&d).unwrap();
+                let q = crate::spatial::presets::chain_preset_home(name).unwrap();
+                let a = analyze_chain(&chain, &q, &[]).unwrap();
+                let drawn = drawn_polytopes(&chain, &a);
+                assert_eq!(drawn.projected, task.coordinates.len() > 3);
+                assert!(!drawn.zero.is_empty() && !drawn.max_speed.is_empty());
+                let r0 = a.iso_accel_zero.radius;
+                for f in drawn
+                    .zero
+                    .iter()
+                    .chain(&drawn.max_speed)
+                    .chain(&drawn.gravity_biased)
+                {
+                    assert!(f.len() >= 3, "{name}: a face of {} corners", f.len());
+                }
+                // Faces are counter-clockwise from outside: each plane is at least r0 out.
+                let nearest = drawn
+                    .zero
+                    .iter()
+                    .map(|f| plane_distance(f))
+                    // A sliver's normal is rounding (the PUMA's wrist generator is 10⁻⁶ of
+                    // the others): only faces of some area have a plane to test.
+                    .filter(|(_, area)| *area > 1e-9 * r0 * r0)
+                    .map(|(d, _)| d)
+                    .fold(f64::INFINITY, f64::min);
+                assert!(nearest >= r0 * (1.0 - 1e-9), "{name}: {nearest} < {r0}");
+                if !drawn.projected {
+                    assert_eq!(drawn.zero, a.polytope_zero_faces());
+                    assert!(
+                        (nearest - r0).abs() <= 1e-9 * r0,
+                        "{name}: {nearest} vs {r0}"
+                    );
+                }
+                let rv = a.iso_accel_max_speed.radius;
+                let nearest_v = drawn
+                    .max_speed
+                    .iter()
+                    .map(|f| plane_distance(f))
+                    // A sliver's normal is rounding (the PUMA's wrist generator is 10⁻⁶ of
+                    // the others): only faces of some area have a plane to test.
+                    .filter(|(_, area)| *area > 1e-9 * r0 * r0)
+                    .map(|(d, _)| d)
+                    .fold(f64::INFINITY, f64::min);
+                assert!(nearest_v >= rv * (1.0 - 1e-9), "{name}: {nearest_v} < {rv}");
+                if !drawn.projected {
+                    // The gravity-biased set's vertices are its faces' corners.
+                    let corners: Vec<[f64; 3]> =
+                        drawn.gravity_biased.iter().flatten().copied().collect();
+                    for v in a.polytope_gravity_biased(&chain) {
+                        assert!(corners
+                            .iter()
+                            .any(|c| (0..3)
+                                .all(|i| (c[i] - v[i]).abs() <= 1e-9 * (1.0 + v[i].abs()))));
+                    }
+                }
+            }
+        }
     }
 }
