@@ -9,10 +9,11 @@ use opspace::{preset, Analysis, Design, DesignError, Figure, Space, Summary};
 use serde::{Deserialize, Serialize};
 use web_time::Instant;
 
+use crate::chain_session::{ChainEdit, ChainSession};
 use crate::instrumentation::{Instrumentation, Snapshot};
 use crate::panels::{
-    ArmView, ConfigurationPanel, DesignPanel, FileError, FilePanel, HeatmapPanel, HeatmapSettings,
-    OptimizePanel, SummaryPanel, WorkspaceView,
+    ArmView, ChainView, ConfigurationPanel, DesignPanel, FileError, FilePanel, HeatmapPanel,
+    HeatmapSettings, OptimizePanel, PresetChoice, RobotPanel, SummaryPanel, WorkspaceView,
 };
 use crate::session::{Edit, Session};
 
@@ -83,9 +84,18 @@ fn paper_session() -> Session {
     }
 }
 
+/// A spatial arm on display: its session and 3-D view.
+struct ChainMode {
+    session: ChainSession,
+    view: ChainView,
+}
+
 /// The explorer application.
 pub struct ExplorerApp {
     session: Session,
+    /// A spatial arm, when one is shown (the planar session waits underneath).
+    chain: Option<ChainMode>,
+    robot: RobotPanel,
     /// Why the stored session was not restored, if it was not.
     restore_error: Option<DesignError>,
     design: DesignPanel,
@@ -133,6 +143,8 @@ impl ExplorerApp {
             };
         let mut app = Self {
             session,
+            chain: None,
+            robot: RobotPanel::default(),
             restore_error,
             design: DesignPanel::default(),
             configuration: ConfigurationPanel,
@@ -176,6 +188,9 @@ impl ExplorerApp {
             if let Some(text) = crate::web::design_from_url() {
                 app.import(&text);
             }
+            if let Some(name) = crate::web::preset_from_url() {
+                app.open_preset_named(&name);
+            }
             app.url.0 = app.session.revision();
             crate::web::watch_hash();
         }
@@ -197,6 +212,92 @@ impl ExplorerApp {
             reference: self.session.reference().cloned(),
             show_frame_time: self.instrumentation.show_overlay,
         }
+    }
+
+    /// The spatial arm on display, if one is.
+    #[must_use]
+    pub fn chain_session(&self) -> Option<&ChainSession> {
+        self.chain.as_ref().map(|c| &c.session)
+    }
+
+    /// The 3-D view's camera (after the first frame of a spatial arm).
+    #[must_use]
+    pub fn camera(&self) -> Option<crate::panels::chain_view::Camera> {
+        self.chain.as_ref().and_then(|c| c.view.camera())
+    }
+
+    /// Why the last robot import or edit was refused.
+    #[must_use]
+    pub fn robot_error(&self) -> Option<&str> {
+        self.robot.error.as_deref()
+    }
+
+    /// Opens a built-in design by name: a planar preset or a spatial robot. Unknown names
+    /// are said in the robot panel and change nothing.
+    pub fn open_preset_named(&mut self, name: &str) {
+        if let Some(&p) = opspace::PRESET_NAMES.iter().find(|p| **p == name) {
+            self.open_preset(PresetChoice::Planar(p));
+        } else if let Some(&p) = opspace::spatial::CHAIN_PRESET_NAMES
+            .iter()
+            .find(|p| **p == name)
+        {
+            self.open_preset(PresetChoice::Robot(p));
+        } else {
+            self.robot.error = Some(format!("preset: {name} is no built-in design"));
+        }
+    }
+
+    /// Opens a built-in design.
+    pub fn open_preset(&mut self, choice: PresetChoice) {
+        match choice {
+            PresetChoice::Planar(name) => {
+                self.chain = None;
+                self.apply_logged(Edit::Preset(name));
+            }
+            PresetChoice::Robot(name) => match ChainSession::preset(name) {
+                Ok(session) => self.show_chain(session),
+                Err(e) => self.robot.error = Some(e.to_string()),
+            },
+        }
+    }
+
+    /// Imports a URDF (`label` names it in the panel) to the core's default tip; a URDF
+    /// the core refuses leaves the shown design and says why in one line.
+    pub fn import_urdf(&mut self, text: &str, label: &str) {
+        match ChainSession::urdf(text, label, None) {
+            Ok(session) => self.show_chain(session),
+            Err(e) => {
+                let why = format!("{label}: {e}");
+                if self.chain.is_some() {
+                    self.robot.error = Some(why);
+                } else {
+                    self.file.failed(FileError::Io {
+                        path: label.to_owned(),
+                        message: e.to_string(),
+                    });
+                    self.robot.error = Some(why);
+                }
+            }
+        }
+    }
+
+    /// Carries out an edit of the spatial arm; a refused one is said in the robot panel.
+    pub fn apply_chain(&mut self, edit: ChainEdit) {
+        let Some(c) = self.chain.as_mut() else {
+            return;
+        };
+        match c.session.apply(edit) {
+            Ok(()) => self.robot.error = None,
+            Err(e) => self.robot.error = Some(e.to_string()),
+        }
+    }
+
+    fn show_chain(&mut self, session: ChainSession) {
+        self.chain = Some(ChainMode {
+            session,
+            view: ChainView::default(),
+        });
+        self.robot.error = None;
     }
 
     /// Writes the JSON snapshot to `path` after every frame (for scripted tests).
@@ -297,8 +398,13 @@ impl ExplorerApp {
         self.apply(Edit::Replace(design))
     }
 
-    /// Imports a design from JSON text; on error keeps the design and records why.
+    /// Imports a design from JSON text (or a URDF, by its leading `<`); on error keeps the
+    /// design and records why.
     pub fn import(&mut self, text: &str) {
+        if text.trim_start().starts_with('<') {
+            self.import_urdf(text, "the URDF");
+            return;
+        }
         if let Some(edit) = self.file.import(text) {
             if let Err(e) = self.apply(edit) {
                 self.file.failed(FileError::Design(e));
@@ -354,7 +460,21 @@ impl ExplorerApp {
     pub fn snapshot_values(&self) -> Snapshot {
         let a = self.session.analysis();
         let s = self.summary.value();
+        let chain = self.chain.as_ref().map(|c| {
+            let s = &c.session;
+            crate::instrumentation::ChainSnapshot {
+                name: s.chain_design().name.clone(),
+                joints: s.chain().dof(),
+                task_dim: s.chain().task_dim(),
+                tip: s.tip().map(str::to_owned),
+                q: s.q().to_vec(),
+                iso_accel_zero: s.analysis().map(|a| a.iso_accel_zero.radius),
+                iso_accel_max_speed: s.analysis().map(|a| a.iso_accel_max_speed.radius),
+                error: self.robot.error.clone(),
+            }
+        });
         Snapshot {
+            chain,
             design: self.session.design().clone(),
             q: self.session.q().to_vec(),
             design_error: self.design_error(),
@@ -388,6 +508,10 @@ impl ExplorerApp {
         let t0 = Instant::now();
         // A held slider, or an optimizer showing a new iterate each frame: the summary
         // shows its quick figures and refines once the design holds still.
+        if self.chain.is_some() {
+            // The planar panels are hidden: nothing of theirs to refine.
+            return false;
+        }
         let live = self.session.in_gesture() || self.pointer_down || self.optimize.is_stepping();
         let more = self.summary.refresh(&self.session, live);
         self.heatmap.refresh(ctx, &self.session);
@@ -401,6 +525,8 @@ impl ExplorerApp {
     fn panels_ui(&mut self, ui: &mut egui::Ui) -> Vec<Edit> {
         let Self {
             session,
+            chain: _,
+            robot: _,
             restore_error,
             design,
             configuration,
@@ -480,6 +606,46 @@ impl ExplorerApp {
             });
         });
         edits
+    }
+
+    /// The panels of a spatial arm: the robot panel on the left, the 3-D view in the centre.
+    fn chain_ui(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+        let Some(mode) = self.chain.as_mut() else {
+            return;
+        };
+        let side = egui::Frame::side_top_panel(ui.style()).fill(Color32::TRANSPARENT);
+        let central = egui::Frame::central_panel(ui.style()).fill(Color32::TRANSPARENT);
+        let mut edits = Vec::new();
+        let mut choice = None;
+        let robot = &mut self.robot;
+        egui::Panel::left("robot")
+            .frame(side)
+            .resizable(true)
+            .default_size(390.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    ui.heading("Robot");
+                    let (e, c) = robot.ui(ui, &mode.session);
+                    edits = e;
+                    choice = c;
+                    ui.checkbox(&mut self.instrumentation.show_overlay, "frame-time overlay");
+                });
+            });
+        egui::CentralPanel::default().frame(central).show(ui, |ui| {
+            ui.heading("Arm and acceleration polytopes (3-D)");
+            ui.label("drag to turn, scroll to zoom, double-click to reset the view");
+            mode.view.ui(ui, &mode.session);
+        });
+        let changed = !edits.is_empty() || choice.is_some();
+        for edit in edits {
+            self.apply_chain(edit);
+        }
+        if let Some(c) = choice {
+            self.open_preset(c);
+        }
+        if changed {
+            ctx.request_repaint();
+        }
     }
 
     /// The page URL as the session: a link pasted into the address bar loads its design
@@ -653,10 +819,18 @@ impl eframe::App for ExplorerApp {
         if self.refresh(&ctx) {
             ctx.request_repaint();
         }
-        let edits = self.panels_ui(ui);
-        if self.apply_frame_edits(edits) {
-            // What they changed shows in the next frame.
-            ctx.request_repaint();
+        if self.chain.is_some() {
+            self.chain_ui(ui, &ctx);
+        } else {
+            let edits = self.panels_ui(ui);
+            if let Some(name) = self.design.robot.take() {
+                self.open_preset(PresetChoice::Robot(name));
+                ctx.request_repaint();
+            }
+            if self.apply_frame_edits(edits) {
+                // What they changed shows in the next frame.
+                ctx.request_repaint();
+            }
         }
         self.help_ui(&ctx);
         self.instrumentation.overlay_ui(&ctx);

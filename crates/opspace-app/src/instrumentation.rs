@@ -54,6 +54,9 @@ pub struct Instrumentation {
 /// it asks.
 #[derive(Debug, Clone, Serialize)]
 pub struct Snapshot {
+    /// The spatial arm on display, if one is (the planar fields below are then the
+    /// planar session's, hidden).
+    pub chain: Option<ChainSnapshot>,
     /// The design on display.
     pub design: Design,
     /// The configuration (rad).
@@ -86,6 +89,27 @@ pub struct Snapshot {
     pub share_button: Option<[f32; 2]>,
     /// The optimizer's run, if there is one.
     pub optimizer: Option<serde_json::Value>,
+}
+
+/// What a test needs of a spatial arm on display.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ChainSnapshot {
+    /// The design's name.
+    pub name: String,
+    /// n.
+    pub joints: usize,
+    /// m, the task's coordinates.
+    pub task_dim: usize,
+    /// The tip link of a URDF's chain.
+    pub tip: Option<String>,
+    /// The configuration.
+    pub q: Vec<f64>,
+    /// r0 and rv at q.
+    pub iso_accel_zero: Option<f64>,
+    /// See `iso_accel_zero`.
+    pub iso_accel_max_speed: Option<f64>,
+    /// Why the last robot import or edit was refused.
+    pub error: Option<String>,
 }
 
 impl Instrumentation {

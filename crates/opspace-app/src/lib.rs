@@ -6,6 +6,7 @@
 //! ([`panels`]) that owns its settings and caches and returns [`session::Edit`]s.
 
 mod app;
+pub mod chain_session;
 mod draw;
 pub mod instrumentation;
 pub mod panels;

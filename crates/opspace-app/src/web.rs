@@ -86,6 +86,13 @@ pub fn design_from_url() -> Option<String> {
     js_sys::decode_uri_component(encoded).ok().map(String::from)
 }
 
+/// The built-in design named in the page URL (`#preset=<name>`), if any.
+#[must_use]
+pub fn preset_from_url() -> Option<String> {
+    let hash = web_sys::window()?.location().hash().ok()?;
+    hash.strip_prefix("#preset=").map(str::to_owned)
+}
+
 /// A link to this page with the design in its fragment.
 #[must_use]
 pub fn share_link(json: &str) -> String {

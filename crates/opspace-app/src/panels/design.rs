@@ -4,7 +4,9 @@ use std::f64::consts::{PI, TAU};
 
 use egui::Color32;
 use opspace::design::{LinkSpec, MAX_JOINTS};
-use opspace::{preset, PRESET_NAMES};
+use opspace::preset;
+
+use crate::panels::robot::PresetChoice;
 
 use crate::session::{Edit, Session};
 
@@ -34,6 +36,8 @@ pub struct DesignPanel {
     follow_model: Option<bool>,
     /// The centre of the gravity slider (points), for the smoke and browser tests.
     pub gravity_slider: Option<egui::Pos2>,
+    /// A spatial robot picked from the presets menu (the app opens it).
+    pub robot: Option<&'static str>,
 }
 
 /// One numeric field of the design: its path in the file, its label and unit, the value
@@ -60,14 +64,11 @@ impl DesignPanel {
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
         let mut action = None;
         ui.horizontal(|ui| {
-            ui.menu_button("Presets", |ui| {
-                for name in PRESET_NAMES {
-                    if ui.button(name).clicked() {
-                        action = Some(Edit::Preset(name));
-                        ui.close();
-                    }
-                }
-            });
+            match crate::panels::robot::presets_menu(ui) {
+                Some(PresetChoice::Planar(name)) => action = Some(Edit::Preset(name)),
+                Some(PresetChoice::Robot(name)) => self.robot = Some(name),
+                None => {}
+            }
             if ui
                 .add_enabled(session.can_undo(), egui::Button::new("Undo"))
                 .on_hover_text("Ctrl+Z")

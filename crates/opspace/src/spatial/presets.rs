@@ -18,6 +18,17 @@ pub const PANDA_URDF: &str = include_str!("../../../../assets/robots/panda/panda
 /// The UR5's URDF (example-robot-data 6.0.0, BSD).
 pub const UR5_URDF: &str = include_str!("../../../../assets/robots/ur5/ur5_robot.urdf");
 
+/// The URDF a built-in robot is imported from (`None` for the PUMA, built from its DH
+/// parameters, and for unknown names): what the explorer re-imports to change the tip.
+#[must_use]
+pub fn chain_preset_urdf(name: &str) -> Option<&'static str> {
+    match name {
+        "franka-panda" => Some(PANDA_URDF),
+        "ur5" => Some(UR5_URDF),
+        _ => None,
+    }
+}
+
 /// A built-in spatial robot with the position task, `None` for an unknown name.
 #[must_use]
 pub fn chain_preset(name: &str) -> Option<ChainDesign> {

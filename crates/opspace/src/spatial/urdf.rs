@@ -267,6 +267,18 @@ pub fn import(text: &str, tip: Option<&str>, task: ChainTaskSpec) -> Result<Impo
     import_with_actuators(text, tip, task, &Actuators::new())
 }
 
+/// The names of a URDF's links in file order (the candidates for the tip).
+///
+/// # Errors
+/// [`DesignError::Parse`] (field `urdf`) for text that is not a URDF.
+pub fn link_names(text: &str) -> Result<Vec<String>, DesignError> {
+    let robot = urdf_rs::read_from_string(text).map_err(|e| DesignError::Parse {
+        field: "urdf".to_owned(),
+        message: format!("not a readable URDF: {}", one_line(&e.to_string())),
+    })?;
+    Ok(robot.links.into_iter().map(|l| l.name).collect())
+}
+
 /// Actuators given by the design, by joint name: they replace the URDF's `<limit effort
 /// velocity>` (and so let a joint without them be imported).
 pub type Actuators = std::collections::BTreeMap<String, ActuatorSpec>;
@@ -652,6 +664,10 @@ mod tests {
 
     #[test]
     fn the_panda_imports_to_its_hand_with_the_fingers_lumped() {
+        let links = link_names(PANDA).unwrap();
+        assert_eq!(links.len(), 13, "{links:?}");
+        assert!(links.iter().any(|l| l == "panda_hand_tcp"));
+        assert!(link_names("<robot").is_err());
         let got = import(PANDA, None, ChainTaskSpec::position()).unwrap();
         assert_eq!(got.tip, "panda_hand_tcp");
         assert!(got.default_tip);

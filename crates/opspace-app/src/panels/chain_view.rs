@@ -1,0 +1,439 @@
+//! The 3-D view of a spatial arm: an orbit camera (drag to turn, scroll to zoom,
+//! double-click to reset), the arm drawn from its frames (links between joint origins,
+//! joint axes, the tool frame, the floor grid and the base), and at the tool D_a0 and D_av
+//! as translucent shaded zonotopes with their edges, depth-sorted so that they read from
+//! any side, the inscribed spheres (outline and touching direction) and the
+//! gravity-biased set as an outline.
+
+use egui::{Color32, Mesh, Pos2, Rect, Sense, Shape, Stroke};
+use glam::{DMat4, DVec3, DVec4};
+
+use crate::chain_session::ChainSession;
+
+/// An orbit camera about `target`, z up: yaw about z, pitch above the floor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    /// Turn about the vertical (rad).
+    pub yaw: f64,
+    /// Elevation above the floor (rad, within ±85°).
+    pub pitch: f64,
+    /// Distance from the target (m).
+    pub distance: f64,
+    /// The point looked at (m, root frame).
+    pub target: DVec3,
+}
+
+const PITCH_LIMIT: f64 = 85.0 * std::f64::consts::PI / 180.0;
+const FIELD_OF_VIEW: f64 = 40.0 * std::f64::consts::PI / 180.0;
+
+impl Camera {
+    /// The view that frames an arm of reach `reach` (m) standing on the origin.
+    #[must_use]
+    pub fn framing(reach: f64) -> Self {
+        let reach = if reach.is_finite() && reach > 0.0 {
+            reach
+        } else {
+            1.0
+        };
+        Self {
+            yaw: 0.9,
+            pitch: 0.45,
+            distance: 3.2 * reach,
+            target: DVec3::new(0.0, 0.0, 0.4 * reach),
+        }
+    }
+
+    /// The eye's position (m).
+    #[must_use]
+    pub fn eye(&self) -> DVec3 {
+        let (sy, cy) = self.yaw.sin_cos();
+        let (sp, cp) = self.pitch.sin_cos();
+        self.target + self.distance * DVec3::new(cp * cy, cp * sy, sp)
+    }
+
+    /// Turns the camera by a pointer drag of `dx`, `dy` points.
+    pub fn orbit(&mut self, dx: f64, dy: f64) {
+        self.yaw -= 0.01 * dx;
+        self.pitch = (self.pitch + 0.01 * dy).clamp(-PITCH_LIMIT, PITCH_LIMIT);
+    }
+
+    /// Zooms by a scroll of `dy` points (up is closer).
+    pub fn zoom(&mut self, dy: f64, reach: f64) {
+        let factor = (-0.002 * dy).exp();
+        self.distance = (self.distance * factor).clamp(0.2 * reach, 20.0 * reach);
+    }
+
+    fn projector(&self, rect: Rect) -> Projector {
+        let aspect = f64::from(rect.width() / rect.height().max(1.0));
+        let view = DMat4::look_at_rh(self.eye(), self.target, DVec3::Z);
+        let near = 0.01 * self.distance;
+        let projection =
+            DMat4::perspective_rh_gl(FIELD_OF_VIEW, aspect, near, 100.0 * self.distance);
+        Projector {
+            view_projection: projection * view,
+            rect,
+            eye: self.eye(),
+        }
+    }
+}
+
+/// World points to screen points.
+struct Projector {
+    view_projection: DMat4,
+    rect: Rect,
+    eye: DVec3,
+}
+
+impl Projector {
+    /// The screen point of `p` and its depth (distance along the view), `None` behind the
+    /// eye.
+    fn project(&self, p: DVec3) -> Option<(Pos2, f64)> {
+        let c: DVec4 = self.view_projection * p.extend(1.0);
+        if !c.is_finite() || c.w <= 1e-9 {
+            return None;
+        }
+        let (x, y) = (c.x / c.w, c.y / c.w);
+        let centre = self.rect.center();
+        let pos = Pos2::new(
+            centre.x + (x as f32) * 0.5 * self.rect.width(),
+            centre.y - (y as f32) * 0.5 * self.rect.height(),
+        );
+        Some((pos, c.w))
+    }
+
+    fn point(&self, p: DVec3) -> Option<Pos2> {
+        self.project(p).map(|(q, _)| q)
+    }
+
+    fn segment(&self, shapes: &mut Vec<Shape>, a: DVec3, b: DVec3, stroke: Stroke) {
+        if let (Some(a), Some(b)) = (self.point(a), self.point(b)) {
+            shapes.push(Shape::line_segment([a, b], stroke));
+        }
+    }
+}
+
+/// D_a0's fill, D_av's, and the gravity-biased set's outline.
+const ZERO_COLOUR: Color32 = Color32::from_rgb(70, 130, 220);
+const MAX_SPEED_COLOUR: Color32 = Color32::from_rgb(235, 140, 40);
+const GRAVITY_COLOUR: Color32 = Color32::from_rgb(60, 170, 90);
+
+/// The 3-D view: its camera, and the acceleration scale (metres of the drawing per m/s²),
+/// fixed per design so that polytopes compare across configurations.
+#[derive(Debug, Clone, Default)]
+pub struct ChainView {
+    camera: Option<Camera>,
+    /// (design revision, scale).
+    scale: Option<(u64, f64)>,
+    /// The chain's reach the camera was framed for.
+    framed_for: Option<(String, f64)>,
+}
+
+impl ChainView {
+    /// The camera (after the first frame).
+    #[must_use]
+    pub fn camera(&self) -> Option<Camera> {
+        self.camera
+    }
+
+    /// Forgets the camera and the scale (a new robot).
+    pub fn reset(&mut self) {
+        *self = Self::default();
+    }
+
+    /// Draws the view (it changes only the camera).
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &ChainSession) {
+        let k = session.kinematics();
+        let n = k.dof;
+        let reach = reach_of(session);
+        let key = (session.chain_design().name.clone(), reach);
+        if self.framed_for.as_ref() != Some(&key) {
+            self.camera = Some(Camera::framing(reach));
+            self.framed_for = Some(key);
+        }
+        let mut camera = self.camera.unwrap_or_else(|| Camera::framing(reach));
+        let width = ui.available_width().max(200.0);
+        let size = egui::vec2(width, (0.75 * width).clamp(240.0, 620.0));
+        let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
+        if response.double_clicked() {
+            camera = Camera::framing(reach);
+        } else if response.dragged() {
+            let d = response.drag_delta();
+            camera.orbit(f64::from(d.x), f64::from(d.y));
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                camera.zoom(-f64::from(scroll), reach);
+            }
+        }
+        self.camera = Some(camera);
+        let proj = camera.projector(rect);
+        let painter = ui.painter_at(rect);
+        let mut shapes = Vec::new();
+        let visuals = ui.visuals().clone();
+        let visuals = &visuals;
+        shapes.push(Shape::rect_filled(rect, 0.0, visuals.extreme_bg_color));
+        // The floor grid, 10 cells across the reach each way, and the base.
+        let grid = Stroke::new(1.0, visuals.weak_text_color().gamma_multiply(0.35));
+        let half = reach.max(0.1);
+        for i in -10..=10 {
+            let t = half * f64::from(i) / 10.0;
+            proj.segment(
+                &mut shapes,
+                DVec3::new(t, -half, 0.0),
+                DVec3::new(t, half, 0.0),
+                grid,
+            );
+            proj.segment(
+                &mut shapes,
+                DVec3::new(-half, t, 0.0),
+                DVec3::new(half, t, 0.0),
+                grid,
+            );
+        }
+        let base = 0.08 * reach;
+        for (a, b) in [
+            (DVec3::new(-base, -base, 0.0), DVec3::new(base, -base, 0.0)),
+            (DVec3::new(base, -base, 0.0), DVec3::new(base, base, 0.0)),
+            (DVec3::new(base, base, 0.0), DVec3::new(-base, base, 0.0)),
+            (DVec3::new(-base, base, 0.0), DVec3::new(-base, -base, 0.0)),
+        ] {
+            proj.segment(&mut shapes, a, b, Stroke::new(2.0, visuals.text_color()));
+        }
+        // The links between joint origins, then to the tool; joint axes; the tool frame.
+        let link = Stroke::new(5.0, Color32::from_gray(150));
+        let mut points: Vec<DVec3> = vec![DVec3::ZERO];
+        points.extend(k.joint_origins[..n].iter().copied());
+        points.push(k.tool_in_base);
+        for w in points.windows(2) {
+            proj.segment(&mut shapes, w[0], w[1], link);
+        }
+        let axis_len = 0.07 * reach;
+        for i in 0..n {
+            let s = k.axes[i];
+            let dir = if s.angular.length_squared() > 0.0 {
+                s.angular
+            } else {
+                s.linear
+            };
+            let o = k.joint_origins[i];
+            proj.segment(
+                &mut shapes,
+                o - axis_len * dir,
+                o + axis_len * dir,
+                Stroke::new(3.0, Color32::from_rgb(220, 190, 40)),
+            );
+            if let Some(p) = proj.point(o) {
+                shapes.push(Shape::circle_filled(p, 3.5, visuals.text_color()));
+            }
+        }
+        let tool = k.tool_in_base;
+        for (c, colour) in [
+            (k.tool_rotation.x_axis, Color32::from_rgb(220, 60, 60)),
+            (k.tool_rotation.y_axis, Color32::from_rgb(60, 180, 60)),
+            (k.tool_rotation.z_axis, Color32::from_rgb(60, 90, 230)),
+        ] {
+            proj.segment(
+                &mut shapes,
+                tool,
+                tool + 0.06 * reach * c,
+                Stroke::new(2.0, colour),
+            );
+        }
+        painter.extend(shapes);
+        let Some(a) = session.analysis() else {
+            let why = session.analysis_error().unwrap_or("no analysis");
+            painter.text(
+                rect.left_top() + egui::vec2(8.0, 8.0),
+                egui::Align2::LEFT_TOP,
+                format!("no polytopes here: {why}"),
+                egui::FontId::proportional(13.0),
+                visuals.error_fg_color,
+            );
+            return;
+        };
+        let drawn = session.drawn();
+        // One acceleration scale per design: D_a0's farthest corner at a third of the reach
+        // where the design was first drawn.
+        let scale = match self.scale {
+            Some((rev, s)) if rev == session.revision() => s,
+            _ => {
+                let far = drawn
+                    .zero
+                    .iter()
+                    .flatten()
+                    .map(|p| DVec3::from_array(*p).length())
+                    .fold(0.0, f64::max);
+                let s = if far > 0.0 && far.is_finite() {
+                    0.33 * reach / far
+                } else {
+                    1e-3
+                };
+                self.scale = Some((session.revision(), s));
+                s
+            }
+        };
+        let at = |p: [f64; 3]| tool + scale * DVec3::from_array(p);
+        let mut faces: Vec<(f64, Vec<DVec3>, Color32, bool)> = Vec::new();
+        for (set, colour, fill) in [
+            (&drawn.zero, ZERO_COLOUR, true),
+            (&drawn.max_speed, MAX_SPEED_COLOUR, true),
+            (&drawn.gravity_biased, GRAVITY_COLOUR, false),
+        ] {
+            for f in set {
+                let world: Vec<DVec3> = f.iter().map(|p| at(*p)).collect();
+                let centroid = world.iter().copied().sum::<DVec3>() / world.len().max(1) as f64;
+                let depth = (centroid - proj.eye).length();
+                faces.push((depth, world, colour, fill));
+            }
+        }
+        // Far faces first: translucent faces over each other read correctly from any side.
+        faces.sort_by(|x, y| y.0.total_cmp(&x.0));
+        let mut mesh = Mesh::default();
+        let mut edges = Vec::new();
+        for (_, world, colour, fill) in &faces {
+            let Some(screen) = world
+                .iter()
+                .map(|p| proj.point(*p))
+                .collect::<Option<Vec<Pos2>>>()
+            else {
+                continue;
+            };
+            let normal = newell(world);
+            let centroid = world.iter().copied().sum::<DVec3>() / world.len() as f64;
+            let toward = (proj.eye - centroid).normalize_or_zero();
+            let facing = normal.dot(toward);
+            if *fill {
+                // Lambert shading with the light at the eye; back faces dimmer.
+                let light = 0.45 + 0.55 * facing.abs();
+                let alpha = if facing > 0.0 { 70 } else { 40 };
+                let c = shade(*colour, light, alpha);
+                let first = mesh.vertices.len() as u32;
+                for p in &screen {
+                    mesh.colored_vertex(*p, c);
+                }
+                for i in 1..screen.len().saturating_sub(1) {
+                    mesh.add_triangle(first, first + i as u32, first + i as u32 + 1);
+                }
+            }
+            let width = if facing > 0.0 { 1.2 } else { 0.6 };
+            let edge = Stroke::new(width, colour.gamma_multiply(0.9));
+            for i in 0..screen.len() {
+                edges.push(Shape::line_segment(
+                    [screen[i], screen[(i + 1) % screen.len()]],
+                    edge,
+                ));
+            }
+        }
+        painter.add(Shape::mesh(mesh));
+        painter.extend(edges);
+        // The inscribed spheres: outline (the projected radius) and the touching direction.
+        let right = (proj.eye - camera.target)
+            .cross(DVec3::Z)
+            .normalize_or_zero();
+        for (ball, colour) in [
+            (&a.iso_accel_zero, ZERO_COLOUR),
+            (&a.iso_accel_max_speed, MAX_SPEED_COLOUR),
+        ] {
+            let r = ball.radius * scale;
+            if r.is_nan() || r <= 0.0 {
+                continue;
+            }
+            let (Some(c), Some(edge)) = (proj.point(tool), proj.point(tool + r * right)) else {
+                continue;
+            };
+            let screen_r = (edge - c).length();
+            painter.circle_stroke(c, screen_r, Stroke::new(1.5, colour));
+            let d = &ball.direction;
+            if d.len() >= 3 {
+                let dir = DVec3::new(d[0], d[1], d[2]);
+                if let (Some(p), true) = (proj.point(tool + r * dir), dir.is_finite()) {
+                    painter.line_segment([c, p], Stroke::new(1.5, colour));
+                    painter.circle_filled(p, 3.0, colour);
+                }
+            }
+        }
+        let mut legend = format!(
+            "D_a0 (blue), D_av (orange), gravity-biased set (green outline); 1 m/s² = {:.1} mm",
+            1000.0 * scale
+        );
+        if drawn.projected {
+            legend.push_str("; translational part");
+            ui.label(
+                "The drawing shows the translational part of the 6-D polytopes (their \
+                 projections onto x, y, z); r0 and rv in the metrics are the 6-D radii.",
+            );
+        }
+        painter.text(
+            rect.left_top() + egui::vec2(8.0, 8.0),
+            egui::Align2::LEFT_TOP,
+            legend,
+            egui::FontId::proportional(12.0),
+            visuals.text_color(),
+        );
+    }
+}
+
+/// The arm's reach: the path from the base through the joint origins to the tool at q (m),
+/// at least 0.1 m.
+fn reach_of(session: &ChainSession) -> f64 {
+    let chain = session.chain();
+    let k = opspace::spatial::dynamics::Kinematics::of(chain, &vec![0.0; chain.dof()]);
+    let mut points = vec![DVec3::ZERO];
+    points.extend(k.joint_origins[..k.dof].iter().copied());
+    points.push(k.tool_in_base);
+    let length: f64 = points.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+    if length.is_finite() {
+        length.max(0.1)
+    } else {
+        1.0
+    }
+}
+
+/// A polygon's normal by Newell's method (unnormalised sums, robust for slivers).
+fn newell(points: &[DVec3]) -> DVec3 {
+    let mut n = DVec3::ZERO;
+    for (i, p) in points.iter().enumerate() {
+        n += p.cross(points[(i + 1) % points.len()]);
+    }
+    n.normalize_or_zero()
+}
+
+fn shade(c: Color32, light: f64, alpha: u8) -> Color32 {
+    let f = |x: u8| (f64::from(x) * light).clamp(0.0, 255.0) as u8;
+    Color32::from_rgba_unmultiplied(f(c.r()), f(c.g()), f(c.b()), alpha)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_camera_orbits_about_its_target_and_keeps_its_distance() {
+        let mut c = Camera::framing(1.0);
+        let before = c.eye();
+        c.orbit(50.0, -20.0);
+        let after = c.eye();
+        assert!((before - c.target).length() - (after - c.target).length() < 1e-12);
+        assert!((before - after).length() > 0.1);
+        c.orbit(0.0, 1e6);
+        assert!(c.pitch <= PITCH_LIMIT);
+        let d = c.distance;
+        c.zoom(100.0, 1.0);
+        assert!(c.distance < d);
+        c.zoom(-1e6, 1.0);
+        assert!(c.distance <= 20.0);
+    }
+
+    #[test]
+    fn the_target_projects_to_the_centre_and_points_behind_the_eye_do_not_project() {
+        let c = Camera::framing(1.0);
+        let rect = Rect::from_min_size(Pos2::new(10.0, 20.0), egui::vec2(400.0, 300.0));
+        let p = c.projector(rect);
+        let (centre, depth) = p.project(c.target).unwrap();
+        assert!((centre - rect.center()).length() < 1e-3);
+        assert!((depth - c.distance).abs() < 1e-9);
+        let behind = c.eye() + (c.eye() - c.target);
+        assert!(p.project(behind).is_none());
+    }
+}

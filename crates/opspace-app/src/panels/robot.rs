@@ -1,0 +1,184 @@
+//! The robot panel of a spatial arm: where it came from, the tip link, the task, a slider
+//! per joint, and the metrics at the shown configuration.
+
+use opspace::spatial::ChainTaskSpec;
+
+use crate::chain_session::{ChainEdit, ChainSession, ChainSource};
+
+/// A built-in design picked from a presets menu: a planar arm or a spatial robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PresetChoice {
+    /// One of [`opspace::PRESET_NAMES`].
+    Planar(&'static str),
+    /// One of [`opspace::spatial::CHAIN_PRESET_NAMES`].
+    Robot(&'static str),
+}
+
+/// The entries of a presets menu: the paper's planar arms, then the robots.
+pub fn presets_menu(ui: &mut egui::Ui) -> Option<PresetChoice> {
+    let mut choice = None;
+    ui.menu_button("Presets", |ui| {
+        for name in opspace::PRESET_NAMES {
+            if ui.button(name).clicked() {
+                choice = Some(PresetChoice::Planar(name));
+                ui.close();
+            }
+        }
+        ui.separator();
+        for name in opspace::spatial::CHAIN_PRESET_NAMES {
+            if ui.button(name).clicked() {
+                choice = Some(PresetChoice::Robot(name));
+                ui.close();
+            }
+        }
+    });
+    choice
+}
+
+/// The robot panel. It keeps the error of the last refused edit.
+#[derive(Debug, Default)]
+pub struct RobotPanel {
+    /// Why the last import or edit was refused (the design shown is the last valid one).
+    pub error: Option<String>,
+}
+
+impl RobotPanel {
+    /// Draws the panel; returns the edits the user asked for and a preset picked.
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        session: &ChainSession,
+    ) -> (Vec<ChainEdit>, Option<PresetChoice>) {
+        let mut edits = Vec::new();
+        let choice = presets_menu(ui);
+        let source = match session.source() {
+            ChainSource::Preset(name) => format!("built-in robot {name}"),
+            ChainSource::Urdf { label, .. } => format!("URDF {label}"),
+            ChainSource::Design => "design file".to_owned(),
+        };
+        ui.label(format!("{} ({source})", session.chain_design().name));
+        let message = self.error.clone().unwrap_or_default();
+        ui.add(
+            egui::Label::new(
+                egui::RichText::new(message).color(crate::panels::design::ERROR_COLOUR),
+            )
+            .truncate(),
+        );
+        if let Some(tip) = session.tip() {
+            let mut picked = None;
+            egui::ComboBox::from_label("tip link")
+                .selected_text(tip)
+                .show_ui(ui, |ui| {
+                    for l in session.links() {
+                        if ui.selectable_label(l == tip, l).clicked() && l != tip {
+                            picked = Some(l.clone());
+                        }
+                    }
+                });
+            if let Some(l) = picked {
+                edits.push(ChainEdit::Tip(l));
+            }
+        }
+        let task = &session.chain_design().task;
+        let pose = task.coordinates.len() == 6;
+        ui.horizontal(|ui| {
+            ui.label("task");
+            if ui.radio(!pose, "position (x, y, z)").clicked() && pose {
+                edits.push(ChainEdit::Task(ChainTaskSpec {
+                    angular_weight: task.angular_weight,
+                    ..ChainTaskSpec::position()
+                }));
+            }
+            if ui.radio(pose, "pose (all six)").clicked() && !pose {
+                edits.push(ChainEdit::Task(ChainTaskSpec {
+                    angular_weight: task.angular_weight,
+                    ..ChainTaskSpec::pose()
+                }));
+            }
+        });
+        if pose {
+            let mut w = task.angular_weight;
+            if ui
+                .add(egui::Slider::new(&mut w, 0.01..=2.0).text("angular weight (m)"))
+                .changed()
+            {
+                edits.push(ChainEdit::Task(ChainTaskSpec {
+                    angular_weight: w,
+                    ..task.clone()
+                }));
+            }
+        }
+        ui.separator();
+        ui.heading("Configuration");
+        let chain = session.chain();
+        let mut q = session.q().to_vec();
+        let mut moved = false;
+        for (i, (j, r)) in chain.joints().iter().zip(chain.joint_ranges()).enumerate() {
+            let unit = if matches!(j.kind, opspace::spatial::JointKind::Prismatic) {
+                "m"
+            } else {
+                "rad"
+            };
+            let label = format!("joint {} {} ({unit})", i + 1, j.name);
+            moved |= ui
+                .add(egui::Slider::new(&mut q[i], r.min..=r.max).text(label))
+                .changed();
+        }
+        if moved {
+            edits.push(ChainEdit::SetQ(q));
+        }
+        ui.separator();
+        ui.heading("At this configuration");
+        metrics_ui(ui, session);
+        (edits, choice)
+    }
+}
+
+fn metrics_ui(ui: &mut egui::Ui, session: &ChainSession) {
+    let Some(a) = session.analysis() else {
+        ui.colored_label(
+            crate::panels::design::ERROR_COLOUR,
+            session.analysis_error().unwrap_or("no analysis"),
+        );
+        return;
+    };
+    let chain = session.chain();
+    let m = chain.task_dim();
+    let units = if m > 3 { "weighted m/s²" } else { "m/s²" };
+    egui::Grid::new("chain metrics")
+        .num_columns(2)
+        .show(ui, |ui| {
+            let mut row = |name: &str, value: String| {
+                ui.label(name);
+                ui.label(value);
+                ui.end_row();
+            };
+            row("joints n", chain.dof().to_string());
+            row("task coordinates m", m.to_string());
+            row(
+                &format!("r0, at rest ({units})"),
+                format!("{:.2}", a.iso_accel_zero.radius),
+            );
+            row(
+                &format!("rv, at top speed ({units})"),
+                format!("{:.2}", a.iso_accel_max_speed.radius),
+            );
+            use opspace::Figure;
+            row(
+                &Figure::NormEZero.label(),
+                format!("{:.3}", a.transmission_zero.norm),
+            );
+            row(
+                &Figure::CondEZero.label(),
+                format!("{:.3}", a.transmission_zero.condition),
+            );
+            if let Some(t) = a.transmission_max_speed {
+                row(&Figure::NormEMaxSpeed.label(), format!("{:.3}", t.norm));
+                row(
+                    &Figure::CondEMaxSpeed.label(),
+                    format!("{:.3}", t.condition),
+                );
+            }
+            row(&Figure::LocalCost.label(), format!("{:.4}", a.local_cost));
+        });
+}

@@ -1,0 +1,187 @@
+//! egui_kittest tests of the explorer on spatial arms (issue 12): no GPU, no display.
+#![allow(clippy::unwrap_used)] // tests unwrap what must be there
+
+use egui::accesskit::Role;
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use opspace::spatial::presets::chain_preset_home;
+use opspace::spatial::{analyze_chain, chain_preset, SerialChain};
+use opspace_app::chain_session::ChainEdit;
+use opspace_app::ExplorerApp;
+
+fn panda() -> Harness<'static, ExplorerApp> {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        // Frames 1/20 s apart, so that two clicks a frame apart are a double-click.
+        .with_step_dt(0.05)
+        .build_eframe(|cc| ExplorerApp::new(cc));
+    h.run_steps(2);
+    h.get_by_label("Presets").click();
+    h.run_steps(2);
+    h.get_by_label("franka-panda").click();
+    h.run_steps(3);
+    h
+}
+
+fn r0(h: &Harness<'static, ExplorerApp>) -> f64 {
+    h.state()
+        .chain_session()
+        .unwrap()
+        .analysis()
+        .unwrap()
+        .iso_accel_zero
+        .radius
+}
+
+#[test]
+fn the_panda_preset_opens_in_3d_with_the_cores_r0_at_home() {
+    let h = panda();
+    let s = h.state().chain_session().unwrap();
+    assert_eq!(s.chain().dof(), 7);
+    assert_eq!(s.tip(), Some("panda_hand_tcp"));
+    let home = chain_preset_home("franka-panda").unwrap();
+    assert_eq!(s.q(), home.as_slice());
+    let chain = SerialChain::try_new(&chain_preset("franka-panda").unwrap()).unwrap();
+    let want = analyze_chain(&chain, &home, &[])
+        .unwrap()
+        .iso_accel_zero
+        .radius;
+    assert!(
+        (r0(&h) - want).abs() <= 1e-12 * want,
+        "{} vs {want}",
+        r0(&h)
+    );
+    // The metrics panel shows it, and the view draws the polytopes.
+    h.get_by_label(&format!("{want:.2}"));
+    assert!(!s.drawn().zero.is_empty() && !s.drawn().max_speed.is_empty());
+    let snapshot: serde_json::Value = serde_json::from_str(&h.state().snapshot()).unwrap();
+    assert_eq!(snapshot["chain"]["joints"], 7);
+    assert_eq!(snapshot["chain"]["tip"], "panda_hand_tcp");
+}
+
+#[test]
+fn an_orbit_drag_turns_the_camera_and_leaves_the_design() {
+    let mut h = panda();
+    let before = h.state().camera().unwrap();
+    let design = h.state().chain_session().unwrap().chain_design().clone();
+    let q = h.state().chain_session().unwrap().q().to_vec();
+    let (a, b) = (egui::pos2(900.0, 420.0), egui::pos2(1010.0, 470.0));
+    h.hover_at(a);
+    h.run_steps(1);
+    h.drag_at(a);
+    h.run_steps(1);
+    for f in [0.3, 0.6, 1.0] {
+        h.hover_at(a + f * (b - a));
+        h.run_steps(1);
+    }
+    h.drop_at(b);
+    h.run_steps(2);
+    let after = h.state().camera().unwrap();
+    assert!(
+        (after.yaw - before.yaw).abs() > 0.3,
+        "{before:?} → {after:?}"
+    );
+    assert!((after.pitch - before.pitch).abs() > 0.1);
+    let s = h.state().chain_session().unwrap();
+    assert_eq!(s.chain_design(), &design);
+    assert_eq!(s.q(), q.as_slice());
+    // A double-click puts the camera back.
+    h.hover_at(a);
+    h.run_steps(1);
+    for pressed in [true, false, true, false] {
+        h.event(egui::Event::PointerButton {
+            pos: a,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+        h.run_steps(1);
+    }
+    h.run_steps(1);
+    assert_eq!(h.state().camera().unwrap(), before);
+}
+
+#[test]
+fn a_joint_slider_moves_the_arm_and_changes_the_metrics() {
+    let mut h = panda();
+    let before = r0(&h);
+    h.get_by_role_and_label(Role::Slider, "joint 2 panda_joint2 (rad)")
+        .set_value_accesskit(0.4);
+    h.run_steps(3);
+    let s = h.state().chain_session().unwrap();
+    assert!((s.q()[1] - 0.4).abs() < 1e-9, "{:?}", s.q());
+    let after = r0(&h);
+    assert!(
+        (after - before).abs() > 1e-3 * before,
+        "{after} vs {before}"
+    );
+    h.get_by_label(&format!("{after:.2}"));
+}
+
+#[test]
+fn a_broken_urdf_is_refused_in_one_line_and_the_panda_stays() {
+    let mut h = panda();
+    let design = h.state().chain_session().unwrap().chain_design().clone();
+    let broken = r#"<robot name="broken"><link name="a"/>
+        <joint name="elbow" type="revolute"><parent link="a"/><child link="nowhere"/>
+        <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+        </robot>"#;
+    h.state_mut().import_urdf(broken, "broken.urdf");
+    h.run_steps(2);
+    let why = h.state().robot_error().unwrap().to_owned();
+    assert!(why.starts_with("broken.urdf: "), "{why}");
+    assert!(!why.contains('\n'), "{why}");
+    assert_eq!(
+        h.state().chain_session().unwrap().chain_design(),
+        &design,
+        "the last valid design stays"
+    );
+    h.get_by_label(&why);
+}
+
+#[test]
+fn another_tip_link_changes_n_and_the_metrics() {
+    let mut h = panda();
+    let before = r0(&h);
+    h.state_mut()
+        .apply_chain(ChainEdit::Tip("panda_link5".to_owned()));
+    h.run_steps(3);
+    let s = h.state().chain_session().unwrap();
+    assert_eq!(s.chain().dof(), 5);
+    assert_eq!(s.tip(), Some("panda_link5"));
+    assert_eq!(s.q().len(), 5);
+    assert!((r0(&h) - before).abs() > 1e-3 * before);
+    // An unknown tip is refused and changes nothing.
+    h.state_mut()
+        .apply_chain(ChainEdit::Tip("no_such_link".to_owned()));
+    h.run_steps(2);
+    assert_eq!(h.state().chain_session().unwrap().chain().dof(), 5);
+    assert!(h.state().robot_error().unwrap().contains("no_such_link"));
+    // The planar presets are still there: the paper's arm comes back.
+    h.get_by_label("Presets").click();
+    h.run_steps(2);
+    h.get_by_label("khatib-burdick-1986-initial").click();
+    h.run_steps(3);
+    assert!(h.state().chain_session().is_none());
+    assert!(h.state().design().name.contains("Fig. 5"));
+}
+
+#[test]
+fn every_robot_and_the_pose_task_draw_without_panicking() {
+    let mut h = panda();
+    for name in opspace::spatial::CHAIN_PRESET_NAMES {
+        h.state_mut().open_preset_named(name);
+        h.run_steps(2);
+        assert_eq!(
+            h.state().chain_session().unwrap().chain_design().name,
+            chain_preset(name).unwrap().name
+        );
+        h.state_mut()
+            .apply_chain(ChainEdit::Task(opspace::spatial::ChainTaskSpec::pose()));
+        h.run_steps(2);
+        let s = h.state().chain_session().unwrap();
+        assert_eq!(s.chain().task_dim(), 6);
+        assert!(s.drawn().projected && !s.drawn().zero.is_empty(), "{name}");
+        h.get_by_label_contains("translational part");
+    }
+}
