@@ -32,7 +32,8 @@ step "trunk build (offline)"
 bash scripts/web.sh --build-only
 
 step "browser end-to-end test (headless Chromium)"
-(cd tests/browser && DIST="$root/dist" SHOTS="${SHOTS:-/tmp}" node --test)
+cargo build --release -p opspace-cli
+(cd tests/browser && DIST="$root/dist" SHOTS="${SHOTS:-/tmp}" OPSPACE_CLI="$CARGO_TARGET_DIR/release/opspace" node --test)
 
 step "native smoke test under Xvfb"
 cargo build --release -p opspace-app

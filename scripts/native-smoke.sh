@@ -2,7 +2,8 @@
 # Opens the native app under Xvfb on the paper's arm, checks that the window drew
 # something (not one flat colour), drags the gravity slider with xdotool and checks from
 # the app's JSON snapshot that the design changed; prints the frame CPU times it saw and
-# keeps a screenshot. Usage: native-smoke.sh BIN [OUT.png]
+# keeps a screenshot. Then the same on the Franka Panda in 3-D, dragging joint 1's slider
+# (screenshot OUT-panda.png). Usage: native-smoke.sh BIN [OUT.png]
 set -euo pipefail
 bin=$1
 out=${2:-/tmp/opspace-native.png}
@@ -55,3 +56,44 @@ print("native smoke, drag: of which the core's computations",
 PY
 echo "native smoke: gravity $before -> $after m/s^2 after the drag"
 [ "$before" != "$after" ] || { echo "the drag did not change the design"; exit 1; }
+
+# The Franka Panda in 3-D: a fresh window on the preset, a drag of joint 1's slider.
+kill "$app" 2>/dev/null || true
+wait "$app" 2>/dev/null || true
+rm -f "$snapshot"
+out_panda="${out%.png}-panda.png"
+HOME="$home" XDG_DATA_HOME="$home" DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 OPSPACE_SNAPSHOT="$snapshot" \
+  "$bin" --preset franka-panda >"$home/app-panda.log" 2>&1 &
+app=$!
+for _ in $(seq 1 30); do [ -s "$snapshot" ] && break; sleep 0.5; done
+kill -0 "$app" || { echo "native app exited early on the Panda:"; cat "$home/app-panda.log"; exit 1; }
+sleep 2
+DISPLAY="$display" import -window root "$out_panda"
+colours=$(convert "$out_panda" -colors 16 -format '%k' info:)
+echo "native smoke: Panda screenshot $out_panda with $colours colours"
+[ "$colours" -gt 4 ] || { echo "native window looks blank on the Panda"; exit 1; }
+chain() { python3 -c 'import json,sys; c=json.load(open(sys.argv[1]))["chain"]; print(json.dumps(c[sys.argv[2]]))' "$snapshot" "$1"; }
+[ "$(chain joints)" = 7 ] || { echo "the Panda preset shows $(chain joints) joints"; exit 1; }
+q_before=$(chain q)
+frames_before=$(field frames_measured)
+updates_before=$(field updates)
+read -r jx jy < <(python3 -c 'import json,sys; p=json.load(open(sys.argv[1]))["chain"]["joint_slider"]; print(round(p[0]), round(p[1]))' "$snapshot")
+DISPLAY="$display" xdotool mousemove "$jx" "$jy" mousedown 1
+for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((jx + 2 * k)) "$jy"; sleep 0.03; done
+DISPLAY="$display" xdotool mouseup 1
+sleep 1.5
+q_after=$(chain q)
+python3 - "$snapshot" "$frames_before" "$updates_before" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+def stats(history, total, before):
+    xs = history[max(0, len(history) - (total - before)):]
+    xs_sorted = sorted(xs)
+    p95 = xs_sorted[min(len(xs) - 1, int(0.95 * len(xs)))]
+    return f"{len(xs)} frames: mean {sum(xs) / len(xs):.1f} ms, 95th percentile {p95:.1f} ms, worst {max(xs):.1f} ms"
+print("native smoke, Panda joint drag: frame CPU",
+      stats(s["frame_cpu_ms_history"], s["frames_measured"], int(sys.argv[2])))
+print("native smoke, Panda joint drag: app update", stats(s["ui_ms_history"], s["updates"], int(sys.argv[3])))
+PY
+echo "native smoke: Panda q $q_before -> $q_after after the drag"
+[ "$q_before" != "$q_after" ] || { echo "the drag did not move the Panda"; exit 1; }

@@ -206,6 +206,88 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
   }
 });
 
+test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and takes an uploaded URDF', async () => {
+  const server = await serve();
+  const port = server.address().port;
+  const browser = await chromium.launch(launchOptions);
+  try {
+    const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+    const errors = [];
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+    page.on('pageerror', (e) => errors.push(String(e)));
+    await page.goto(`http://127.0.0.1:${port}/#preset=franka-panda`);
+    await page.waitForSelector('#loading_text', { state: 'detached', timeout: 60_000 });
+    await page.waitForFunction(() => window.wasmBindings && window.wasmBindings.opspace_state().length > 0
+      && JSON.parse(window.wasmBindings.opspace_state()).chain, null, { timeout: 30_000, polling: 200 });
+    await page.waitForTimeout(1500);
+    const first = await state(page);
+    assert.equal(first.chain.joints, 7, 'the Panda has 7 joints');
+    assert.equal(first.chain.tip, 'panda_hand_tcp');
+    // r0 at the shown configuration is the native CLI's (another build of the core).
+    const cli = process.env.OPSPACE_CLI;
+    if (cli) {
+      const evaluated = JSON.parse(execFileSync(cli, ['eval', 'preset:franka-panda', '--q', first.chain.q.join(',')]).toString());
+      assert.ok(Math.abs(first.chain.iso_accel_zero - evaluated.iso_accel_zero) <= 1e-9 * evaluated.iso_accel_zero,
+        `r0 ${first.chain.iso_accel_zero} against the CLI's ${evaluated.iso_accel_zero}`);
+    } else {
+      assert.ok(first.chain.iso_accel_zero > 0, 'r0 computed');
+    }
+    const shot = path.join(shots, 'opspace-web-panda.png');
+    await page.screenshot({ path: shot });
+    assert.ok(colours(shot) > 4, 'the 3-D view is not blank');
+
+    // A drag of joint 1's slider, there and back (a warm-up), then the measured one.
+    const since = (history, total, from) => history.slice(Math.max(0, history.length - (total - from)));
+    const start = { x: first.chain.joint_slider[0], y: first.chain.joint_slider[1] };
+    const drag = async (measure) => {
+      await page.mouse.move(start.x, start.y);
+      await page.mouse.down();
+      for (let k = 1; k <= 30; k++) {
+        await page.mouse.move(start.x + (measure ? k : (k <= 15 ? k : 30 - k)), start.y);
+        await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
+      }
+      await page.mouse.up();
+    };
+    await drag(false);
+    await page.waitForTimeout(1000);
+    const before = await state(page);
+    const renderer = chromiumProcesses('renderer');
+    const rendererBefore = cpuSeconds(renderer, true);
+    await drag(true);
+    const during = await state(page);
+    const rendererSeconds = cpuSeconds(renderer, true) - rendererBefore;
+    assert.notDeepEqual(during.chain.q, first.chain.q, 'the drag moved the arm');
+    const cpu = since(during.frame_cpu_ms_history, during.frames_measured, before.frames_measured);
+    const updates = since(during.ui_ms_history, during.updates, before.updates);
+    assert.ok(cpu.length > 0, 'frames were measured during the drag');
+    const stats = (xs) => {
+      const sorted = [...xs].sort((a, b) => a - b);
+      const p95 = sorted[Math.min(xs.length - 1, Math.floor(0.95 * xs.length))];
+      return `${xs.length} frames: mean ${(xs.reduce((a, b) => a + b, 0) / xs.length).toFixed(1)} ms, 95th percentile ${p95.toFixed(1)} ms, worst ${sorted[xs.length - 1].toFixed(1)} ms`;
+    };
+    console.log(`browser, Panda joint drag: frame CPU ${stats(cpu)}`);
+    console.log(`browser, Panda joint drag: app update ${stats(updates)}`);
+    console.log(`browser, Panda joint drag: the page's main thread used ${(1000 * rendererSeconds / cpu.length).toFixed(1)} ms of CPU per frame`);
+
+    // A URDF uploaded through the page's file input is the design shown.
+    const button = during.chain.file_button;
+    assert.ok(button, 'the upload button is on screen');
+    const [chooser] = await Promise.all([
+      page.waitForEvent('filechooser', { timeout: 15_000 }),
+      page.mouse.click(button[0], button[1]),
+    ]);
+    await chooser.setFiles(path.resolve(import.meta.dirname, '../../assets/robots/ur5/ur5_robot.urdf'));
+    await page.waitForFunction(() => JSON.parse(window.wasmBindings.opspace_state()).chain.joints === 6, null, { timeout: 15_000, polling: 200 });
+    const uploaded = await state(page);
+    assert.equal(uploaded.chain.error, null);
+    assert.ok(uploaded.chain.iso_accel_zero > 0, 'the UR5 is analysed');
+    assert.deepEqual(errors, [], 'no console errors');
+  } finally {
+    await browser.close();
+    server.close();
+  }
+});
+
 // What this machine's headless Chromium does to any page, without egui: a fixed amount of
 // script work per animation frame, timed (wall clock, as eframe times a frame) while the
 // page's WebGL2 canvas is idle and while it presents a frame every time (a clear and as

@@ -401,14 +401,25 @@ impl ExplorerApp {
     /// Imports a design from JSON text (or a URDF, by its leading `<`); on error keeps the
     /// design and records why.
     pub fn import(&mut self, text: &str) {
-        if text.trim_start().starts_with('<') {
-            self.import_urdf(text, "the URDF");
-            return;
-        }
         if let Some(edit) = self.file.import(text) {
             if let Err(e) = self.apply(edit) {
                 self.file.failed(FileError::Design(e));
             }
+        }
+        self.take_robot_import();
+    }
+
+    /// Shows the spatial arm the file panel opened, if it opened one.
+    fn take_robot_import(&mut self) {
+        match self.file.robot.take() {
+            Some(crate::panels::file::RobotImport::Urdf { text, label }) => {
+                self.import_urdf(&text, &label);
+            }
+            Some(crate::panels::file::RobotImport::Chain(d)) => match ChainSession::design(d) {
+                Ok(session) => self.show_chain(session),
+                Err(e) => self.file.failed(FileError::Design(e)),
+            },
+            None => {}
         }
     }
 
@@ -471,6 +482,8 @@ impl ExplorerApp {
                 iso_accel_zero: s.analysis().map(|a| a.iso_accel_zero.radius),
                 iso_accel_max_speed: s.analysis().map(|a| a.iso_accel_max_speed.radius),
                 error: self.robot.error.clone(),
+                joint_slider: self.robot.joint_slider.map(|p| [p.x, p.y]),
+                file_button: self.robot.file_button.map(|p| [p.x, p.y]),
             }
         });
         Snapshot {
@@ -636,9 +649,20 @@ impl ExplorerApp {
             ui.label("drag to turn, scroll to zoom, double-click to reset the view");
             mode.view.ui(ui, &mode.session);
         });
-        let changed = !edits.is_empty() || choice.is_some();
+        let loaded = self.robot.loaded.take();
+        let changed = !edits.is_empty() || choice.is_some() || loaded.is_some();
         for edit in edits {
             self.apply_chain(edit);
+        }
+        if let Some((text, label)) = loaded {
+            if text.trim_start().starts_with('<') {
+                self.import_urdf(&text, &label);
+            } else {
+                self.import(&text);
+                if let Some(e) = self.file.error.take() {
+                    self.robot.error = Some(format!("{label}: {e}"));
+                }
+            }
         }
         if let Some(c) = choice {
             self.open_preset(c);
@@ -823,6 +847,7 @@ impl eframe::App for ExplorerApp {
             self.chain_ui(ui, &ctx);
         } else {
             let edits = self.panels_ui(ui);
+            self.take_robot_import();
             if let Some(name) = self.design.robot.take() {
                 self.open_preset(PresetChoice::Robot(name));
                 ctx.request_repaint();

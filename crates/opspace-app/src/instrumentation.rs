@@ -110,6 +110,10 @@ pub struct ChainSnapshot {
     pub iso_accel_max_speed: Option<f64>,
     /// Why the last robot import or edit was refused.
     pub error: Option<String>,
+    /// Where joint 1's slider is (points).
+    pub joint_slider: Option<[f32; 2]>,
+    /// Where the robot panel's open or upload button is (points).
+    pub file_button: Option<[f32; 2]>,
 }
 
 impl Instrumentation {

@@ -9,14 +9,14 @@ fn main() -> eframe::Result {
     let args: Vec<String> = std::env::args().collect();
     if args.iter().any(|a| a == "--help" || a == "-h") {
         print(&format!(
-            "OpSpace Explorer {}: the dynamic performance of planar robot arms \
-             (Khatib & Burdick 1986)\n\n\
+            "OpSpace Explorer {}: the dynamic performance of robot arms, planar and \
+             spatial (Khatib & Burdick 1986)\n\n\
              Usage: opspace-app [--preset NAME]\n\n\
              Options:\n  --preset NAME  open on a built-in design ({}) instead of the last session\n  \
              -h, --help     print this help\n  -V, --version  print the version\n\n\
              Press ? in the window for the keyboard shortcuts.",
             env!("CARGO_PKG_VERSION"),
-            opspace::PRESET_NAMES.join(", ")
+            opspace::spatial::all_preset_names().join(", ")
         ));
         return Ok(());
     }
@@ -41,13 +41,14 @@ fn main() -> eframe::Result {
         .position(|a| a == "--preset")
         .and_then(|i| args.get(i + 1))
         .cloned();
+    let known = opspace::spatial::all_preset_names();
     let preset: Option<&'static str> = match preset {
-        Some(name) => match opspace::PRESET_NAMES.iter().find(|p| **p == name) {
+        Some(name) => match known.iter().find(|p| **p == name) {
             Some(p) => Some(p),
             None => {
                 eprintln!(
                     "error: --preset: unknown name {name:?}; known: {}",
-                    opspace::PRESET_NAMES.join(", ")
+                    known.join(", ")
                 );
                 std::process::exit(2);
             }
@@ -70,10 +71,8 @@ fn main() -> eframe::Result {
             }
             if let Some(name) = preset {
                 // Valid by construction (the core's tests); an error leaves the restored
-                // design in place, and says so.
-                if let Err(e) = app.apply(opspace_app::session::Edit::Preset(name)) {
-                    log::error!("--preset {name}: {e}");
-                }
+                // design in place, and says so in the panel.
+                app.open_preset_named(name);
             }
             Ok(Box::new(app))
         }),

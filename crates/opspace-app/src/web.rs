@@ -142,7 +142,7 @@ pub fn upload() {
         return;
     };
     input.set_type("file");
-    input.set_accept(".json,application/json");
+    input.set_accept(".json,.urdf,.xml,application/json");
     let chooser = input.clone();
     let on_change = Closure::<dyn FnMut()>::new(move || {
         let Some(file) = chooser.files().and_then(|f| f.get(0)) else {

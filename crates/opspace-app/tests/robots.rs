@@ -185,3 +185,27 @@ fn every_robot_and_the_pose_task_draw_without_panicking() {
         h.get_by_label_contains("translational part");
     }
 }
+
+#[test]
+fn a_dropped_urdf_or_chain_design_is_the_design_shown() {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .build_eframe(|cc| ExplorerApp::new(cc));
+    h.run_steps(2);
+    // What a file dropped on the window goes through.
+    h.state_mut().import(opspace::spatial::presets::UR5_URDF);
+    h.run_steps(2);
+    let s = h.state().chain_session().unwrap();
+    assert_eq!(s.chain().dof(), 6);
+    assert!(s.tip().is_some());
+    // A chain design file (the `joints` form) too.
+    let puma = chain_preset("puma-560").unwrap();
+    h.state_mut().import(&puma.to_json());
+    h.run_steps(2);
+    assert_eq!(h.state().chain_session().unwrap().chain_design(), &puma);
+    // A broken one keeps the PUMA and says why.
+    h.state_mut().import("<robot name=\"x\"><link name=\"a\"/>");
+    h.run_steps(2);
+    assert_eq!(h.state().chain_session().unwrap().chain_design(), &puma);
+    assert!(h.state().robot_error().unwrap().contains("urdf"));
+}

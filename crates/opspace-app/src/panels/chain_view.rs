@@ -38,8 +38,8 @@ impl Camera {
         Self {
             yaw: 0.9,
             pitch: 0.45,
-            distance: 3.2 * reach,
-            target: DVec3::new(0.0, 0.0, 0.4 * reach),
+            distance: 2.2 * reach,
+            target: DVec3::new(0.0, 0.0, 0.3 * reach),
         }
     }
 
@@ -265,7 +265,7 @@ impl ChainView {
                     .map(|p| DVec3::from_array(*p).length())
                     .fold(0.0, f64::max);
                 let s = if far > 0.0 && far.is_finite() {
-                    0.33 * reach / far
+                    0.2 * reach / far
                 } else {
                     1e-3
                 };

@@ -64,8 +64,25 @@ pub struct FilePanel {
     pub done: Option<String>,
     /// Where the "Copy share link" button is (points), for the browser test.
     pub share_button: Option<egui::Pos2>,
+    /// A spatial arm the user opened (a URDF, or a design in the `joints` form): the app
+    /// shows it.
+    pub robot: Option<RobotImport>,
     #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     path: String,
+}
+
+/// A spatial arm opened through the file panel.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RobotImport {
+    /// A URDF's text and what to call it.
+    Urdf {
+        /// The file's text.
+        text: String,
+        /// Its name in messages.
+        label: String,
+    },
+    /// A design in the `joints` form.
+    Chain(opspace::spatial::ChainDesign),
 }
 
 impl Default for FilePanel {
@@ -75,6 +92,7 @@ impl Default for FilePanel {
             error: None,
             done: None,
             share_button: None,
+            robot: None,
             path: "design.json".to_owned(),
         }
     }
@@ -95,10 +113,22 @@ impl FilePanel {
 
     /// The design in `text`, as an edit, or `None` with the error kept.
     pub fn import(&mut self, text: &str) -> Option<Edit> {
-        match Design::from_json(text) {
-            Ok(d) => {
+        if text.trim_start().starts_with('<') {
+            self.robot = Some(RobotImport::Urdf {
+                text: text.to_owned(),
+                label: "the URDF".to_owned(),
+            });
+            return None;
+        }
+        match opspace::spatial::AnyDesign::from_json(text) {
+            Ok(opspace::spatial::AnyDesign::Planar(d)) => {
                 self.succeeded(format!("opened {:?}", d.name));
                 Some(Edit::Replace(d))
+            }
+            Ok(opspace::spatial::AnyDesign::Chain(d)) => {
+                self.succeeded(format!("opened {:?}", d.name));
+                self.robot = Some(RobotImport::Chain(d));
+                None
             }
             Err(e) => {
                 self.failed(FileError::Design(e));
@@ -152,7 +182,7 @@ impl FilePanel {
                 crate::web::download(&name, &session.design().to_json());
                 self.succeeded(format!("downloaded {name}"));
             }
-            if ui.button("Upload JSON").clicked() {
+            if ui.button("Upload JSON or URDF").clicked() {
                 crate::web::upload();
             }
             let share = ui.button("Copy share link");
@@ -179,7 +209,7 @@ impl FilePanel {
                            Load or Save";
             if ui.button("Open…").clicked() {
                 load = rfd::FileDialog::new()
-                    .add_filter("design", &["json"])
+                    .add_filter("design or URDF", &["json", "urdf", "xml"])
                     .pick_file();
                 if load.is_none() {
                     self.done = Some(nothing.to_owned());

@@ -40,6 +40,15 @@ pub fn presets_menu(ui: &mut egui::Ui) -> Option<PresetChoice> {
 pub struct RobotPanel {
     /// Why the last import or edit was refused (the design shown is the last valid one).
     pub error: Option<String>,
+    /// The centre of joint 1's slider (points), for the smoke test.
+    pub joint_slider: Option<egui::Pos2>,
+    /// The centre of the open (native) or upload (browser) button, for the tests.
+    pub file_button: Option<egui::Pos2>,
+    /// The text of a file the user opened here (a URDF or a design): the app imports it.
+    pub loaded: Option<(String, String)>,
+    /// The path box (native).
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+    path: String,
 }
 
 impl RobotPanel {
@@ -50,7 +59,11 @@ impl RobotPanel {
         session: &ChainSession,
     ) -> (Vec<ChainEdit>, Option<PresetChoice>) {
         let mut edits = Vec::new();
-        let choice = presets_menu(ui);
+        let mut choice = None;
+        ui.horizontal(|ui| {
+            choice = presets_menu(ui);
+            self.file_ui(ui);
+        });
         let source = match session.source() {
             ChainSource::Preset(name) => format!("built-in robot {name}"),
             ChainSource::Urdf { label, .. } => format!("URDF {label}"),
@@ -120,9 +133,11 @@ impl RobotPanel {
                 "rad"
             };
             let label = format!("joint {} {} ({unit})", i + 1, j.name);
-            moved |= ui
-                .add(egui::Slider::new(&mut q[i], r.min..=r.max).text(label))
-                .changed();
+            let response = ui.add(egui::Slider::new(&mut q[i], r.min..=r.max).text(label));
+            if i == 0 {
+                self.joint_slider = Some(response.rect.center());
+            }
+            moved |= response.changed();
         }
         if moved {
             edits.push(ChainEdit::SetQ(q));
@@ -131,6 +146,50 @@ impl RobotPanel {
         ui.heading("At this configuration");
         metrics_ui(ui, session);
         (edits, choice)
+    }
+}
+
+impl RobotPanel {
+    /// Open a URDF or a design: a dialog or a typed path (native).
+    #[cfg(not(target_arch = "wasm32"))]
+    fn file_ui(&mut self, ui: &mut egui::Ui) {
+        let mut load = None;
+        let open = ui.button("Open URDF or design…");
+        self.file_button = Some(open.rect.center());
+        if open.clicked() {
+            load = rfd::FileDialog::new()
+                .add_filter("URDF or design", &["urdf", "xml", "json"])
+                .pick_file();
+        }
+        let label = ui.label("path");
+        let typed = ui
+            .add(egui::TextEdit::singleline(&mut self.path).desired_width(120.0))
+            .labelled_by(label.id);
+        if typed.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
+            load = Some(self.path.clone().into());
+        }
+        let Some(path) = load else {
+            return;
+        };
+        let path: std::path::PathBuf = path;
+        self.path = path.display().to_string();
+        match std::fs::read_to_string(&path) {
+            Ok(text) => self.loaded = Some((text, path.display().to_string())),
+            Err(e) => self.error = Some(format!("{}: {e}", path.display())),
+        }
+    }
+
+    /// Upload a URDF or a design (browser).
+    #[cfg(target_arch = "wasm32")]
+    fn file_ui(&mut self, ui: &mut egui::Ui) {
+        let upload = ui.button("Upload URDF or design");
+        self.file_button = Some(upload.rect.center());
+        if upload.clicked() {
+            crate::web::upload();
+        }
+        if let Some(text) = crate::web::take_upload() {
+            self.loaded = Some((text, "the uploaded file".to_owned()));
+        }
     }
 }
 
