@@ -415,7 +415,7 @@ impl ExplorerApp {
             Some(crate::panels::file::RobotImport::Urdf { text, label }) => {
                 self.import_urdf(&text, &label);
             }
-            Some(crate::panels::file::RobotImport::Chain(d)) => match ChainSession::design(d) {
+            Some(crate::panels::file::RobotImport::Chain(d)) => match ChainSession::design(*d) {
                 Ok(session) => self.show_chain(session),
                 Err(e) => self.file.failed(FileError::Design(e)),
             },

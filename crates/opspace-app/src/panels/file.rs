@@ -82,7 +82,7 @@ pub enum RobotImport {
         label: String,
     },
     /// A design in the `joints` form.
-    Chain(opspace::spatial::ChainDesign),
+    Chain(Box<opspace::spatial::ChainDesign>),
 }
 
 impl Default for FilePanel {
@@ -127,7 +127,7 @@ impl FilePanel {
             }
             Ok(opspace::spatial::AnyDesign::Chain(d)) => {
                 self.succeeded(format!("opened {:?}", d.name));
-                self.robot = Some(RobotImport::Chain(d));
+                self.robot = Some(RobotImport::Chain(Box::new(d)));
                 None
             }
             Err(e) => {
