@@ -12,8 +12,9 @@ use web_time::Instant;
 use crate::chain_session::{ChainEdit, ChainSession};
 use crate::instrumentation::{Instrumentation, Snapshot};
 use crate::panels::{
-    ArmView, ChainView, ConfigurationPanel, DesignPanel, FileError, FilePanel, HeatmapPanel,
-    HeatmapSettings, OptimizePanel, PresetChoice, RobotPanel, SummaryPanel, WorkspaceView,
+    ArmView, ChainDesignPanel, ChainView, ConfigurationPanel, DesignPanel, FileError, FilePanel,
+    HeatmapPanel, HeatmapSettings, OptimizePanel, PresetChoice, RobotPanel, SummaryPanel,
+    WorkspaceView,
 };
 use crate::session::{Edit, Session};
 
@@ -88,6 +89,7 @@ fn paper_session() -> Session {
 struct ChainMode {
     session: ChainSession,
     view: ChainView,
+    design: ChainDesignPanel,
 }
 
 /// The explorer application.
@@ -286,8 +288,13 @@ impl ExplorerApp {
         let Some(c) = self.chain.as_mut() else {
             return;
         };
+        let quiet = matches!(edit, ChainEdit::EndGesture);
+        let fields = matches!(edit, ChainEdit::Fields(_));
         match c.session.apply(edit) {
+            Ok(()) if quiet => {}
             Ok(()) => self.robot.error = None,
+            // The session keeps a field edit's error; the design panel shows it.
+            Err(_) if fields => {}
             Err(e) => self.robot.error = Some(e.to_string()),
         }
     }
@@ -296,6 +303,7 @@ impl ExplorerApp {
         self.chain = Some(ChainMode {
             session,
             view: ChainView::default(),
+            design: ChainDesignPanel::default(),
         });
         self.robot.error = None;
     }
@@ -641,6 +649,12 @@ impl ExplorerApp {
                     let (e, c) = robot.ui(ui, &mode.session);
                     edits = e;
                     choice = c;
+                    ui.separator();
+                    egui::CollapsingHeader::new("Design")
+                        .default_open(true)
+                        .show(ui, |ui| {
+                            edits.extend(mode.design.ui(ui, &mode.session));
+                        });
                     ui.checkbox(&mut self.instrumentation.show_overlay, "frame-time overlay");
                 });
             });
@@ -650,7 +664,9 @@ impl ExplorerApp {
             mode.view.ui(ui, &mode.session);
         });
         let loaded = self.robot.loaded.take();
-        let changed = !edits.is_empty() || choice.is_some() || loaded.is_some();
+        let changed = edits.iter().any(|e| !matches!(e, ChainEdit::EndGesture))
+            || choice.is_some()
+            || loaded.is_some();
         for edit in edits {
             self.apply_chain(edit);
         }

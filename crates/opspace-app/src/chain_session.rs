@@ -18,8 +18,20 @@ pub enum ChainEdit {
     SetQ(Vec<f64>),
     /// The task: position (x, y, z) or pose (all six), and the angular weight.
     Task(ChainTaskSpec),
-    /// Import the chain again to another tip link (a URDF source only).
+    /// Import the chain again to another tip link (a URDF source only). The undo history
+    /// starts again: the joints are others.
     Tip(String),
+    /// The design panel's fields changed: the whole edited design. The edits of one
+    /// gesture (a slider drag) make one undo step.
+    Fields(Box<ChainDesign>),
+    /// A frame without a field change: the gesture, if any, is over.
+    EndGesture,
+    /// Back to the design as loaded (the URDF's values): one undo step.
+    Reset,
+    /// Back one step.
+    Undo,
+    /// Forward one step.
+    Redo,
 }
 
 /// Where the chain came from.
@@ -47,6 +59,15 @@ pub struct ChainSession {
     /// The tip link (a URDF source only).
     tip: Option<String>,
     design: ChainDesign,
+    /// What the fields show: the valid design, or an edit the core refused.
+    edited: ChainDesign,
+    /// Why `edited` is not the valid design.
+    error: Option<DesignError>,
+    /// The design as loaded, for Reset.
+    original: ChainDesign,
+    undo: Vec<ChainDesign>,
+    redo: Vec<ChainDesign>,
+    gesture: bool,
     chain: SerialChain,
     q: Vec<f64>,
     kinematics: Kinematics,
@@ -116,6 +137,12 @@ impl ChainSession {
             source,
             links,
             tip,
+            edited: design.clone(),
+            error: None,
+            original: design.clone(),
+            undo: Vec::new(),
+            redo: Vec::new(),
+            gesture: false,
             design,
             chain,
             q,
@@ -162,10 +189,9 @@ impl ChainSession {
                 let mut design = self.design.clone();
                 design.task = task;
                 let chain = SerialChain::try_new(&design)?;
-                self.design = design;
-                self.chain = chain;
-                self.revision += 1;
-                self.refresh();
+                self.undo.push(self.design.clone());
+                self.redo.clear();
+                self.set_valid(design, chain);
             }
             ChainEdit::Tip(tip) => {
                 let text = match &self.source {
@@ -185,14 +211,104 @@ impl ChainSession {
                 let mut q = self.q.clone();
                 q.truncate(chain.dof());
                 self.q = fit_q(&chain, q);
+                self.original = got.design.clone();
+                self.edited = got.design.clone();
                 self.design = got.design;
                 self.chain = chain;
                 self.tip = Some(got.tip);
+                self.error = None;
+                self.undo.clear();
+                self.redo.clear();
+                self.gesture = false;
                 self.revision += 1;
                 self.refresh();
             }
+            ChainEdit::Fields(design) => {
+                let design = *design;
+                self.edited = design.clone();
+                match SerialChain::try_new(&design) {
+                    Ok(chain) => {
+                        if !self.gesture {
+                            self.undo.push(self.design.clone());
+                            self.redo.clear();
+                        }
+                        self.gesture = true;
+                        self.set_valid(design, chain);
+                    }
+                    Err(e) => {
+                        self.error = Some(e.clone());
+                        return Err(e);
+                    }
+                }
+            }
+            ChainEdit::EndGesture => self.gesture = false,
+            ChainEdit::Reset => {
+                if self.design != self.original {
+                    let chain = SerialChain::try_new(&self.original)?;
+                    self.undo.push(self.design.clone());
+                    self.redo.clear();
+                    self.set_valid(self.original.clone(), chain);
+                }
+            }
+            ChainEdit::Undo => {
+                if let Some(d) = self.undo.pop() {
+                    let chain = SerialChain::try_new(&d)?;
+                    self.redo.push(self.design.clone());
+                    self.set_valid(d, chain);
+                }
+                self.gesture = false;
+            }
+            ChainEdit::Redo => {
+                if let Some(d) = self.redo.pop() {
+                    let chain = SerialChain::try_new(&d)?;
+                    self.undo.push(self.design.clone());
+                    self.set_valid(d, chain);
+                }
+                self.gesture = false;
+            }
         }
         Ok(())
+    }
+
+    /// Shows `design` (valid: `chain` is its chain), keeping q where it fits.
+    fn set_valid(&mut self, design: ChainDesign, chain: SerialChain) {
+        self.q = fit_q(&chain, std::mem::take(&mut self.q));
+        self.edited = design.clone();
+        self.design = design;
+        self.chain = chain;
+        self.error = None;
+        self.revision += 1;
+        self.refresh();
+    }
+
+    /// The design the fields show (may be one the core refused).
+    #[must_use]
+    pub fn edited(&self) -> &ChainDesign {
+        &self.edited
+    }
+
+    /// Why the edited design is not the one shown.
+    #[must_use]
+    pub fn error(&self) -> Option<&DesignError> {
+        self.error.as_ref()
+    }
+
+    /// The design as loaded (what Reset returns to).
+    #[must_use]
+    pub fn original(&self) -> &ChainDesign {
+        &self.original
+    }
+
+    /// Whether there is a step to undo / to redo.
+    #[must_use]
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    /// See [`ChainSession::can_undo`].
+    #[must_use]
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
     }
 
     /// Where the chain came from.

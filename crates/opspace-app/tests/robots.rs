@@ -209,3 +209,79 @@ fn a_dropped_urdf_or_chain_design_is_the_design_shown() {
     assert_eq!(h.state().chain_session().unwrap().chain_design(), &puma);
     assert!(h.state().robot_error().unwrap().contains("urdf"));
 }
+
+#[test]
+fn the_design_panel_edits_torques_masses_and_lengths_with_undo_and_reset() {
+    let mut h = panda();
+    let loaded = h.state().chain_session().unwrap().chain_design().clone();
+    let before = r0(&h);
+    // Joint 1's peak torque limits r0 at home? Whichever joint it is, halving them all
+    // lowers it: take joint 2's, the shoulder's.
+    h.get_by_label("joint 2 panda_joint2").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "joint 2 peak torque (N·m)")
+        .set_value_accesskit(20.0);
+    h.run_steps(3);
+    let s = h.state().chain_session().unwrap();
+    assert_eq!(s.chain_design().joints[1].actuator.peak_torque, 20.0);
+    assert_eq!(
+        s.chain_design().joints[1].actuator.torque_at_max_speed,
+        20.0
+    );
+    assert!(s.can_undo());
+    let weaker = r0(&h);
+    assert!(weaker < before, "{weaker} vs {before}");
+    // A length scale stretches the joint's origin offset.
+    h.get_by_role_and_label(Role::Slider, "joint 2 mass and inertia scale (×)")
+        .set_value_accesskit(2.0);
+    h.run_steps(3);
+    let s = h.state().chain_session().unwrap();
+    let link = &s.chain_design().joints[1].link;
+    assert!((link.mass - 2.0 * loaded.joints[1].link.mass).abs() < 1e-12);
+    assert!((link.inertia.ixx - 2.0 * loaded.joints[1].link.inertia.ixx).abs() < 1e-12);
+    // A value the core refuses is said, and the last valid design stays.
+    let valid = s.chain_design().clone();
+    h.get_by_role_and_label(Role::Slider, "joint 2 link mass (kg)")
+        .set_value_accesskit(-1.0);
+    h.run_steps(3);
+    let s = h.state().chain_session().unwrap();
+    assert_eq!(s.chain_design(), &valid);
+    let why = s.error().unwrap().to_string();
+    assert!(why.contains("mass"), "{why}");
+    // Undo goes back a step, Reset to the URDF's values.
+    h.get_by_label("Undo").click();
+    h.run_steps(3);
+    let s = h.state().chain_session().unwrap();
+    assert_eq!(
+        s.chain_design().joints[1].link.mass,
+        loaded.joints[1].link.mass
+    );
+    assert_eq!(s.chain_design().joints[1].actuator.peak_torque, 20.0);
+    h.get_by_label("Reset to the loaded values").click();
+    h.run_steps(3);
+    assert_eq!(h.state().chain_session().unwrap().chain_design(), &loaded);
+    assert!((r0(&h) - before).abs() <= 1e-12 * before);
+}
+
+#[test]
+fn a_length_scale_stretches_the_joints_offset_and_moves_the_tool() {
+    let mut h = panda();
+    let loaded = h.state().chain_session().unwrap().chain_design().clone();
+    let tool = h.state().chain_session().unwrap().kinematics().tool_in_base;
+    h.get_by_label("joint 4 panda_joint4").click();
+    h.run_steps(2);
+    let offset = glam::DVec3::from_array(loaded.joints[3].origin.xyz).length();
+    h.get_by_role_and_label(
+        Role::Slider,
+        &format!("joint 4 length scale (× the offset {offset:.3} m)"),
+    )
+    .set_value_accesskit(1.5);
+    h.run_steps(3);
+    let s = h.state().chain_session().unwrap();
+    let xyz = s.chain_design().joints[3].origin.xyz;
+    for k in 0..3 {
+        assert!((xyz[k] - 1.5 * loaded.joints[3].origin.xyz[k]).abs() < 1e-12);
+    }
+    // Half the 8 cm offset more: the tool moves by about 4 cm.
+    assert!((s.kinematics().tool_in_base - tool).length() > 0.03);
+}

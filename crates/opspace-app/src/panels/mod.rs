@@ -2,6 +2,7 @@
 //! session read-only, and returns the [`Edit`](crate::session::Edit)s the user asked for.
 
 pub mod arm_view;
+pub mod chain_design;
 pub mod chain_view;
 pub mod configuration;
 pub mod design;
@@ -13,6 +14,7 @@ pub mod summary;
 pub mod workspace_view;
 
 pub use arm_view::ArmView;
+pub use chain_design::ChainDesignPanel;
 pub use chain_view::ChainView;
 pub use configuration::ConfigurationPanel;
 pub use design::DesignPanel;
