@@ -97,3 +97,31 @@ print("native smoke, Panda joint drag: app update", stats(s["ui_ms_history"], s[
 PY
 echo "native smoke: Panda q $q_before -> $q_after after the drag"
 [ "$q_before" != "$q_after" ] || { echo "the drag did not move the Panda"; exit 1; }
+
+# A design slider (gravity) dragged on the Panda: every frame restarts the workspace
+# summary, which refines within its budget.
+frames_before=$(field frames_measured)
+updates_before=$(field updates)
+g_before=$(chain gravity)
+read -r gx gy < <(python3 -c 'import json,sys; p=json.load(open(sys.argv[1]))["chain"]["gravity_slider"]; print(round(p[0]), round(p[1]))' "$snapshot")
+DISPLAY="$display" xdotool mousemove "$gx" "$gy" mousedown 1
+for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((gx + k)) "$gy"; sleep 0.03; done
+DISPLAY="$display" xdotool mouseup 1
+sleep 1.5
+python3 - "$snapshot" "$frames_before" "$updates_before" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+def stats(history, total, before):
+    xs = history[max(0, len(history) - (total - before)):]
+    xs_sorted = sorted(xs)
+    p95 = xs_sorted[min(len(xs) - 1, int(0.95 * len(xs)))]
+    return f"{len(xs)} frames: mean {sum(xs) / len(xs):.1f} ms, 95th percentile {p95:.1f} ms, worst {max(xs):.1f} ms"
+print("native smoke, Panda gravity drag (summary refining): frame CPU",
+      stats(s["frame_cpu_ms_history"], s["frames_measured"], int(sys.argv[2])))
+print("native smoke, Panda gravity drag: app update", stats(s["ui_ms_history"], s["updates"], int(sys.argv[3])))
+print("native smoke, Panda gravity drag: of which the core's computations",
+      stats(s["compute_ms_history"], s["updates"], int(sys.argv[3])))
+PY
+g_after=$(chain gravity)
+echo "native smoke: Panda gravity $g_before -> $g_after after the drag"
+[ "$g_before" != "$g_after" ] || { echo "the drag did not change the Panda's gravity"; exit 1; }

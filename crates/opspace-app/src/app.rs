@@ -12,9 +12,9 @@ use web_time::Instant;
 use crate::chain_session::{ChainEdit, ChainSession};
 use crate::instrumentation::{Instrumentation, Snapshot};
 use crate::panels::{
-    ArmView, ChainDesignPanel, ChainView, ConfigurationPanel, DesignPanel, FileError, FilePanel,
-    HeatmapPanel, HeatmapSettings, OptimizePanel, PresetChoice, RobotPanel, SummaryPanel,
-    WorkspaceView,
+    ArmView, ChainDesignPanel, ChainSummaryPanel, ChainView, ConfigurationPanel, DesignPanel,
+    FileError, FilePanel, HeatmapPanel, HeatmapSettings, OptimizePanel, PresetChoice, RobotPanel,
+    SummaryPanel, WorkspaceView,
 };
 use crate::session::{Edit, Session};
 
@@ -98,6 +98,10 @@ pub struct ExplorerApp {
     /// A spatial arm, when one is shown (the planar session waits underneath).
     chain: Option<ChainMode>,
     robot: RobotPanel,
+    /// The workspace summary of the spatial arm (kept across robots: its reference).
+    chain_summary: ChainSummaryPanel,
+    /// Counts the spatial arms opened: the summary's key.
+    robot_id: u64,
     /// Why the stored session was not restored, if it was not.
     restore_error: Option<DesignError>,
     design: DesignPanel,
@@ -147,6 +151,8 @@ impl ExplorerApp {
             session,
             chain: None,
             robot: RobotPanel::default(),
+            chain_summary: ChainSummaryPanel::default(),
+            robot_id: 0,
             restore_error,
             design: DesignPanel::default(),
             configuration: ConfigurationPanel,
@@ -228,6 +234,12 @@ impl ExplorerApp {
         self.chain.as_ref().and_then(|c| c.view.camera())
     }
 
+    /// The spatial arm's workspace summary so far.
+    #[must_use]
+    pub fn chain_summary(&self) -> Option<opspace::spatial::workspace::BoxSummary> {
+        self.chain.as_ref().and(self.chain_summary.value())
+    }
+
     /// Why the last robot import or edit was refused.
     #[must_use]
     pub fn robot_error(&self) -> Option<&str> {
@@ -305,6 +317,7 @@ impl ExplorerApp {
             view: ChainView::default(),
             design: ChainDesignPanel::default(),
         });
+        self.robot_id += 1;
         self.robot.error = None;
     }
 
@@ -492,6 +505,9 @@ impl ExplorerApp {
                 error: self.robot.error.clone(),
                 joint_slider: self.robot.joint_slider.map(|p| [p.x, p.y]),
                 file_button: self.robot.file_button.map(|p| [p.x, p.y]),
+                summary: self.chain_summary.value(),
+                gravity_slider: c.design.gravity_slider.map(|p| [p.x, p.y]),
+                gravity: s.chain_design().gravity,
             }
         });
         Snapshot {
@@ -529,9 +545,12 @@ impl ExplorerApp {
         let t0 = Instant::now();
         // A held slider, or an optimizer showing a new iterate each frame: the summary
         // shows its quick figures and refines once the design holds still.
-        if self.chain.is_some() {
-            // The planar panels are hidden: nothing of theirs to refine.
-            return false;
+        if let Some(c) = &self.chain {
+            // The planar panels are hidden: only the chain's summary refines.
+            let more = self.chain_summary.refresh(self.robot_id, &c.session);
+            self.instrumentation
+                .add_compute_ms(t0.elapsed().as_secs_f32() * 1000.0);
+            return more;
         }
         let live = self.session.in_gesture() || self.pointer_down || self.optimize.is_stepping();
         let more = self.summary.refresh(&self.session, live);
@@ -548,6 +567,8 @@ impl ExplorerApp {
             session,
             chain: _,
             robot: _,
+            chain_summary: _,
+            robot_id: _,
             restore_error,
             design,
             configuration,
@@ -658,10 +679,21 @@ impl ExplorerApp {
                     ui.checkbox(&mut self.instrumentation.show_overlay, "frame-time overlay");
                 });
             });
+        let summary = &mut self.chain_summary;
+        egui::Panel::right("chain summary")
+            .frame(side)
+            .resizable(true)
+            .default_size(330.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    ui.heading("Workspace summary");
+                    summary.ui(ui, &mode.session);
+                });
+            });
         egui::CentralPanel::default().frame(central).show(ui, |ui| {
             ui.heading("Arm and acceleration polytopes (3-D)");
             ui.label("drag to turn, scroll to zoom, double-click to reset the view");
-            mode.view.ui(ui, &mode.session);
+            mode.view.ui(ui, &mode.session, summary.cloud());
         });
         let loaded = self.robot.loaded.take();
         let changed = edits.iter().any(|e| !matches!(e, ChainEdit::EndGesture))

@@ -285,3 +285,35 @@ fn a_length_scale_stretches_the_joints_offset_and_moves_the_tool() {
     // Half the 8 cm offset more: the tool moves by about 4 cm.
     assert!((s.kinematics().tool_in_base - tool).length() > 0.03);
 }
+
+#[test]
+fn the_summary_refines_over_frames_to_the_cores_figures_and_compares_with_a_pin() {
+    let mut h = panda();
+    h.run_steps(4);
+    let first = h.state().chain_summary().unwrap();
+    h.run_steps(20);
+    let later = h.state().chain_summary().unwrap();
+    assert!(later.samples > first.samples, "{first:?} → {later:?}");
+    assert!(later.standard_error[0] > 0.0);
+    // The same numbers as the core's summary of as many samples (the CLI's seed).
+    let chain = SerialChain::try_new(&chain_preset("franka-panda").unwrap()).unwrap();
+    let core = opspace::spatial::workspace::chain_summary(&chain, later.samples, 1).unwrap();
+    assert_eq!(later, core);
+    h.get_by_label(&format!(
+        "{:.2} ± {:.2}",
+        later.mean_iso_accel_zero, later.standard_error[0]
+    ));
+    // Pin it, weaken the shoulder: the change is shown in per cent.
+    h.get_by_label("Pin as reference").click();
+    h.run_steps(2);
+    h.get_by_label("joint 2 panda_joint2").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "joint 2 peak torque (N·m)")
+        .set_value_accesskit(20.0);
+    h.run_steps(10);
+    let weaker = h.state().chain_summary().unwrap();
+    assert!(weaker.mean_iso_accel_zero < later.mean_iso_accel_zero);
+    let pinned = later.mean_iso_accel_zero;
+    let change = 100.0 * (weaker.mean_iso_accel_zero - pinned) / pinned;
+    h.get_by_label(&format!("{change:+.1} %"));
+}

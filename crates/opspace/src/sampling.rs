@@ -105,6 +105,136 @@ fn mean_and_error(values: &[f64]) -> (f64, f64) {
     (mean, (var / r).sqrt())
 }
 
+/// The Cranley–Patterson shifts of the [`REPLICATES`] rotations for `n` joints.
+fn shifts_of(n: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut state = seed;
+    (0..REPLICATES)
+        .map(|_| (0..n).map(|_| split_mix(&mut state)).collect())
+        .collect()
+}
+
+/// Point `i` of the rotation `shift`, scaled to the box.
+fn point(ranges: &[JointRange], shift: &[f64], i: usize, q: &mut [f64]) {
+    for (j, qj) in q.iter_mut().enumerate() {
+        // Index i + 1: the Halton point 0 is the box's corner in every base.
+        let u = (radical_inverse(i as u64 + 1, PRIMES[j]) + shift[j]).fract();
+        *qj = ranges[j].min + u * (ranges[j].max - ranges[j].min);
+    }
+}
+
+fn summary_of(all: &[Sums], per: usize, seed: u64) -> BoxSummary {
+    let (r0, r0_err) = mean_and_error(&all.iter().map(|s| s.r0 / s.n).collect::<Vec<_>>());
+    let (rv, rv_err) = mean_and_error(&all.iter().map(|s| s.rv / s.n).collect::<Vec<_>>());
+    let costs: Vec<f64> = all
+        .iter()
+        .filter(|s| s.w > 0.0)
+        .map(|s| s.cw / s.w)
+        .collect();
+    let (cost, cost_err) = mean_and_error(&costs);
+    BoxSummary {
+        mean_iso_accel_zero: r0,
+        mean_iso_accel_max_speed: rv,
+        global_cost: (!costs.is_empty()).then_some(cost),
+        standard_error: [r0_err, rv_err, cost_err],
+        samples: per * REPLICATES,
+        seed,
+    }
+}
+
+/// [`box_summary`] a few configurations at a time, for a display that refines over frames:
+/// the configurations go round the replicates (point i of each, then point i + 1), so that
+/// after every whole round the summary is [`box_summary`]'s for that many samples, bit for
+/// bit.
+#[derive(Debug, Clone)]
+pub struct BoxSampler {
+    ranges: Vec<JointRange>,
+    shifts: Vec<Vec<f64>>,
+    seed: u64,
+    sums: [Sums; REPLICATES],
+    /// The next configuration: point `next / REPLICATES` of replicate `next % REPLICATES`.
+    next: usize,
+}
+
+impl BoxSampler {
+    /// A sampler of the box `ranges` with the rotations seeded by `seed`.
+    #[must_use]
+    pub fn new(ranges: &[JointRange], seed: u64) -> Self {
+        Self {
+            ranges: ranges.to_vec(),
+            shifts: shifts_of(ranges.len(), seed),
+            seed,
+            sums: [Sums::default(); REPLICATES],
+            next: 0,
+        }
+    }
+
+    /// Writes the next configuration into `q` (one entry per joint); `None` past
+    /// [`MAX_SAMPLES`].
+    fn next_point(&self, q: &mut [f64]) -> Option<()> {
+        if self.next >= MAX_SAMPLES {
+            return None;
+        }
+        let (i, r) = (self.next / REPLICATES, self.next % REPLICATES);
+        point(&self.ranges, &self.shifts[r], i, q);
+        Some(())
+    }
+
+    /// Counts the sample of the configuration `next_point` gave.
+    fn add(&mut self, sample: &Sample) {
+        self.sums[self.next % REPLICATES].add(sample);
+        self.next += 1;
+    }
+
+    /// Configurations counted.
+    #[must_use]
+    pub fn count(&self) -> usize {
+        self.next
+    }
+
+    /// The summary of the whole rounds so far (`None` before the first).
+    #[must_use]
+    pub fn summary(&self) -> Option<BoxSummary> {
+        let per = self.next / REPLICATES;
+        if per == 0 {
+            return None;
+        }
+        // [`BoxSampler::step`] stops only after whole rounds.
+        Some(summary_of(&self.sums, per, self.seed))
+    }
+
+    /// Evaluates `sample` on whole rounds of configurations until `more()` says stop
+    /// (checked after each round) or [`MAX_SAMPLES`]; returns the first error.
+    ///
+    /// # Errors
+    /// The first error of `sample`; the sampler then stays where it was before that round.
+    pub fn step(
+        &mut self,
+        mut more: impl FnMut() -> bool,
+        mut sample: impl FnMut(&[f64]) -> Result<Sample, DesignError>,
+    ) -> Result<(), DesignError> {
+        let mut q = vec![0.0; self.ranges.len()];
+        while self.next + REPLICATES <= MAX_SAMPLES {
+            let saved = (self.sums, self.next);
+            for _ in 0..REPLICATES {
+                if self.next_point(&mut q).is_none() {
+                    break;
+                }
+                match sample(&q) {
+                    Ok(s) => self.add(&s),
+                    Err(e) => {
+                        (self.sums, self.next) = saved;
+                        return Err(e);
+                    }
+                }
+            }
+            if !more() {
+                break;
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The summary of `sample` over the box `ranges` with `samples` configurations (rounded up
 /// to a multiple of [`REPLICATES`]) and the rotations seeded by `seed`.
 ///
@@ -125,19 +255,12 @@ pub fn box_summary(
     }
     let n = ranges.len();
     let per = samples.div_ceil(REPLICATES);
-    let mut state = seed;
-    let shifts: Vec<Vec<f64>> = (0..REPLICATES)
-        .map(|_| (0..n).map(|_| split_mix(&mut state)).collect())
-        .collect();
+    let shifts = shifts_of(n, seed);
     let replicate = |r: usize| -> Result<Sums, DesignError> {
         let mut sums = Sums::default();
         let mut q = vec![0.0; n];
         for i in 0..per {
-            for (j, qj) in q.iter_mut().enumerate() {
-                // Index i + 1: the Halton point 0 is the box's corner in every base.
-                let u = (radical_inverse(i as u64 + 1, PRIMES[j]) + shifts[r][j]).fract();
-                *qj = ranges[j].min + u * (ranges[j].max - ranges[j].min);
-            }
+            point(ranges, &shifts[r], i, &mut q);
             sums.add(&sample(&q)?);
         }
         Ok(sums)
@@ -152,22 +275,7 @@ pub fn box_summary(
     };
     #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
     let all: Vec<Sums> = (0..REPLICATES).map(replicate).collect::<Result<_, _>>()?;
-    let (r0, r0_err) = mean_and_error(&all.iter().map(|s| s.r0 / s.n).collect::<Vec<_>>());
-    let (rv, rv_err) = mean_and_error(&all.iter().map(|s| s.rv / s.n).collect::<Vec<_>>());
-    let costs: Vec<f64> = all
-        .iter()
-        .filter(|s| s.w > 0.0)
-        .map(|s| s.cw / s.w)
-        .collect();
-    let (cost, cost_err) = mean_and_error(&costs);
-    Ok(BoxSummary {
-        mean_iso_accel_zero: r0,
-        mean_iso_accel_max_speed: rv,
-        global_cost: (!costs.is_empty()).then_some(cost),
-        standard_error: [r0_err, rv_err, cost_err],
-        samples: per * REPLICATES,
-        seed,
-    })
+    Ok(summary_of(&all, per, seed))
 }
 
 #[cfg(test)]
@@ -222,5 +330,56 @@ mod tests {
         // Σ q0 q2 / Σ q2 → E[q0] = 1 (independent coordinates).
         assert!((s.global_cost.unwrap() - 1.0).abs() < 4.0 * s.standard_error[2] + 1e-3);
         assert_eq!(s.samples, 4096);
+    }
+
+    #[test]
+    fn the_sampler_gives_the_summary_of_as_many_samples_bit_for_bit() {
+        let ranges = [
+            JointRange { min: 0.0, max: 2.0 },
+            JointRange {
+                min: -1.0,
+                max: 1.0,
+            },
+        ];
+        let f = |q: &[f64]| {
+            Ok(Sample {
+                iso_accel_zero: q[0] * q[1].cos(),
+                iso_accel_max_speed: q[1] * q[1],
+                norm_e_zero: 0.0,
+                cond_e_zero: 1.0,
+                norm_e_max_speed: 0.0,
+                cond_e_max_speed: 1.0,
+                local_cost: q[0],
+                weight: q[1].abs(),
+                saturated_zero: 0,
+                saturated_max_speed: 0,
+            })
+        };
+        let mut sampler = BoxSampler::new(&ranges, 5);
+        assert_eq!(sampler.summary(), None);
+        let mut rounds = 0;
+        sampler
+            .step(
+                || {
+                    rounds += 1;
+                    rounds < 64
+                },
+                f,
+            )
+            .unwrap();
+        assert_eq!(sampler.count(), 512);
+        assert_eq!(
+            sampler.summary(),
+            Some(box_summary(&ranges, 512, 5, f).unwrap())
+        );
+        // An error leaves the sampler where it was.
+        let failing = |_: &[f64]| -> Result<Sample, DesignError> {
+            Err(DesignError::Invalid {
+                field: "q".to_owned(),
+                reason: "no".to_owned(),
+            })
+        };
+        assert!(sampler.step(|| true, failing).is_err());
+        assert_eq!(sampler.count(), 512);
     }
 }

@@ -13,6 +13,8 @@ use crate::panels::design::ERROR_COLOUR;
 pub struct ChainDesignPanel {
     /// What the last export did, or why it failed.
     pub status: Option<String>,
+    /// The centre of the gravity slider (points), for the smoke test.
+    pub gravity_slider: Option<egui::Pos2>,
 }
 
 /// One slider: label with unit, value, range.
@@ -23,13 +25,24 @@ fn slider(
     range: std::ops::RangeInclusive<f64>,
     held: &mut bool,
 ) -> bool {
+    slider_at(ui, label, value, range, held).0
+}
+
+/// [`slider`], and where it is.
+fn slider_at(
+    ui: &mut egui::Ui,
+    label: &str,
+    value: &mut f64,
+    range: std::ops::RangeInclusive<f64>,
+    held: &mut bool,
+) -> (bool, egui::Pos2) {
     let r = ui.add(
         egui::Slider::new(value, range)
             .text(label)
             .clamping(egui::SliderClamping::Never),
     );
     *held |= r.dragged() || r.has_focus();
-    r.changed()
+    (r.changed(), r.rect.left_center() + egui::vec2(40.0, 0.0))
 }
 
 /// A range from 0 to three times `v` (at least `floor`).
@@ -82,7 +95,9 @@ impl ChainDesignPanel {
         // Gravity: its magnitude along the loaded direction.
         let g0 = glam::DVec3::from_array(original.gravity);
         let mut g = glam::DVec3::from_array(d.gravity).length();
-        if slider(ui, "gravity (m/s²)", &mut g, 0.0..=20.0, &mut held) {
+        let (moved, at) = slider_at(ui, "gravity (m/s²)", &mut g, 0.0..=20.0, &mut held);
+        self.gravity_slider = Some(at);
+        if moved {
             let dir = if g0.length() > 0.0 {
                 g0.normalize()
             } else {

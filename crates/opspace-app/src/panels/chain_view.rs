@@ -8,7 +8,10 @@
 use egui::{Color32, Mesh, Pos2, Rect, Sense, Shape, Stroke};
 use glam::{DMat4, DVec3, DVec4};
 
+use opspace::Figure;
+
 use crate::chain_session::ChainSession;
+use crate::panels::chain_summary::CloudPoint;
 
 /// An orbit camera about `target`, z up: yaw about z, pitch above the floor.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,8 +143,14 @@ impl ChainView {
         *self = Self::default();
     }
 
-    /// Draws the view (it changes only the camera).
-    pub fn ui(&mut self, ui: &mut egui::Ui, session: &ChainSession) {
+    /// Draws the view (it changes only the camera), with the workspace samples `cloud` (tool
+    /// positions coloured by a figure) if given.
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        session: &ChainSession,
+        cloud: Option<(&[CloudPoint], Figure)>,
+    ) {
         let k = session.kinematics();
         let n = k.dof;
         let reach = reach_of(session);
@@ -241,6 +250,9 @@ impl ChainView {
             );
         }
         painter.extend(shapes);
+        if let Some((points, figure)) = cloud {
+            cloud_ui(&painter, &proj, rect, points, figure, visuals);
+        }
         let Some(a) = session.analysis() else {
             let why = session.analysis_error().unwrap_or("no analysis");
             painter.text(
@@ -372,6 +384,76 @@ impl ChainView {
             visuals.text_color(),
         );
     }
+}
+
+/// The workspace samples as small squares at their tool positions, coloured by `figure`
+/// over its range in the cloud, with a colour bar and the range in the bottom left.
+fn cloud_ui(
+    painter: &egui::Painter,
+    proj: &Projector,
+    rect: Rect,
+    points: &[CloudPoint],
+    figure: Figure,
+    visuals: &egui::Visuals,
+) {
+    let values: Vec<f64> = points.iter().map(|(_, s)| figure.plotted(s)).collect();
+    let (lo, hi) = values
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    if !(lo.is_finite() && hi.is_finite()) {
+        return;
+    }
+    let span = if hi > lo { hi - lo } else { 1.0 };
+    let mut mesh = Mesh::default();
+    let half = 1.6;
+    for ((p, _), v) in points.iter().zip(&values) {
+        let Some(c) = proj.point(*p) else {
+            continue;
+        };
+        if !v.is_finite() || !rect.contains(c) {
+            continue;
+        }
+        let colour = crate::draw::colormap((v - lo) / span);
+        mesh.add_colored_rect(
+            Rect::from_center_size(c, egui::vec2(2.0 * half, 2.0 * half)),
+            colour,
+        );
+    }
+    painter.add(Shape::mesh(mesh));
+    // The legend: a colour bar from lo to hi.
+    let bar = Rect::from_min_size(
+        rect.left_bottom() + egui::vec2(8.0, -26.0),
+        egui::vec2(160.0, 10.0),
+    );
+    let mut legend = Mesh::default();
+    for k in 0..32 {
+        let t = f64::from(k) / 31.0;
+        let x0 = bar.left() + bar.width() * (k as f32) / 32.0;
+        legend.add_colored_rect(
+            Rect::from_min_max(
+                egui::pos2(x0, bar.top()),
+                egui::pos2(x0 + bar.width() / 32.0 + 0.5, bar.bottom()),
+            ),
+            crate::draw::colormap(t),
+        );
+    }
+    painter.add(Shape::mesh(legend));
+    painter.text(
+        bar.right_center() + egui::vec2(6.0, 0.0),
+        egui::Align2::LEFT_CENTER,
+        format!(
+            "{} of {} workspace samples: {} … {}",
+            figure.label(),
+            points.len(),
+            crate::draw::fmt(lo),
+            crate::draw::fmt(hi)
+        ),
+        egui::FontId::proportional(12.0),
+        visuals.text_color(),
+    );
 }
 
 /// The arm's reach: the path from the base through the joint origins to the tool at q (m),

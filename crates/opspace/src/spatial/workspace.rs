@@ -4,7 +4,7 @@
 
 use crate::error::DesignError;
 use crate::figure::Sample;
-pub use crate::sampling::{box_summary, BoxSummary, DEFAULT_SAMPLES, REPLICATES};
+pub use crate::sampling::{box_summary, BoxSampler, BoxSummary, DEFAULT_SAMPLES, REPLICATES};
 use crate::spatial::model::SerialChain;
 
 /// One configuration's figures for a chain (the full analysis at q̇ = 0, on the stack:

@@ -1,0 +1,205 @@
+//! The workspace summary of a spatial arm: ā0, āv and the global cost over the whole joint
+//! box by randomised quasi-Monte Carlo, with the sample count and standard error, refined
+//! over frames within a budget; the first samples' tool positions and figures for the 3-D
+//! view's point cloud; a pinned reference to compare with.
+
+use glam::DVec3;
+use opspace::figure::Sample;
+use opspace::spatial::dynamics::Kinematics;
+use opspace::spatial::figures::chain_figures;
+use opspace::spatial::workspace::{BoxSampler, BoxSummary};
+use opspace::Figure;
+use web_time::Instant;
+
+use crate::chain_session::ChainSession;
+
+/// Time a frame may spend refining (ms).
+pub const REFINE_BUDGET_MS: f64 = 3.0;
+/// The summary stops refining at this many configurations.
+pub const TARGET_SAMPLES: usize = 1 << 16;
+/// Samples kept for the point cloud.
+pub const CLOUD_POINTS: usize = 2048;
+/// The seed of the summary's rotations (the CLI's default, so the figures match
+/// `opspace map --summary --samples N`).
+pub const SEED: u64 = 1;
+
+/// One sample of the cloud: the tool's position (m) and the figures there.
+pub type CloudPoint = (DVec3, Sample);
+
+/// The summary panel of a spatial arm.
+#[derive(Debug)]
+pub struct ChainSummaryPanel {
+    /// (robot, design revision) the sampler is for.
+    key: Option<(u64, u64)>,
+    sampler: Option<BoxSampler>,
+    cloud: Vec<CloudPoint>,
+    error: Option<String>,
+    reference: Option<(String, BoxSummary)>,
+    /// Draw the cloud in the 3-D view.
+    pub show_cloud: bool,
+    /// The figure the cloud is coloured by.
+    pub cloud_figure: Figure,
+}
+
+impl Default for ChainSummaryPanel {
+    fn default() -> Self {
+        Self {
+            key: None,
+            sampler: None,
+            cloud: Vec::new(),
+            error: None,
+            reference: None,
+            show_cloud: true,
+            cloud_figure: Figure::IsoAccelZero,
+        }
+    }
+}
+
+impl ChainSummaryPanel {
+    /// Refines the summary of `session`'s design (robot `robot`) within the frame budget;
+    /// returns whether refinement remains.
+    pub fn refresh(&mut self, robot: u64, session: &ChainSession) -> bool {
+        let key = (robot, session.revision());
+        if self.key != Some(key) {
+            self.key = Some(key);
+            self.sampler = Some(BoxSampler::new(session.chain().joint_ranges(), SEED));
+            self.cloud.clear();
+            self.error = None;
+        }
+        let Some(sampler) = self.sampler.as_mut() else {
+            return false;
+        };
+        if self.error.is_some() || sampler.count() >= TARGET_SAMPLES {
+            return false;
+        }
+        let chain = session.chain();
+        let start = Instant::now();
+        let cloud = &mut self.cloud;
+        let result = sampler.step(
+            || start.elapsed().as_secs_f64() * 1000.0 < REFINE_BUDGET_MS,
+            |q| {
+                let s = chain_figures(chain, q)?;
+                if cloud.len() < CLOUD_POINTS {
+                    cloud.push((Kinematics::of(chain, q).tool_in_base, s));
+                }
+                Ok(s)
+            },
+        );
+        if let Err(e) = result {
+            self.error = Some(e.to_string());
+            return false;
+        }
+        sampler.count() < TARGET_SAMPLES
+    }
+
+    /// The summary so far.
+    #[must_use]
+    pub fn value(&self) -> Option<BoxSummary> {
+        self.sampler.as_ref().and_then(BoxSampler::summary)
+    }
+
+    /// The cloud's samples, if it is shown.
+    #[must_use]
+    pub fn cloud(&self) -> Option<(&[CloudPoint], Figure)> {
+        self.show_cloud
+            .then_some((self.cloud.as_slice(), self.cloud_figure))
+    }
+
+    /// The pinned reference (its name and summary).
+    #[must_use]
+    pub fn reference(&self) -> Option<&(String, BoxSummary)> {
+        self.reference.as_ref()
+    }
+
+    /// Pins the current summary as the reference (or unpins with `None`).
+    pub fn pin(&mut self, name: Option<String>) {
+        self.reference = name.and_then(|n| self.value().map(|s| (n, s)));
+    }
+
+    /// Draws the panel.
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &ChainSession) {
+        if let Some(e) = &self.error {
+            ui.colored_label(crate::panels::design::ERROR_COLOUR, e);
+        }
+        let Some(s) = self.value() else {
+            ui.label("sampling the joint box…");
+            return;
+        };
+        let reference = self.reference.as_ref().map(|(_, r)| r);
+        let change = |own: f64, other: Option<f64>| match other {
+            Some(o) if o != 0.0 => format!("{:+.1} %", 100.0 * (own - o) / o.abs()),
+            _ => String::new(),
+        };
+        egui::Grid::new("chain summary")
+            .num_columns(3)
+            .show(ui, |ui| {
+                let units = if session.chain().task_dim() > 3 {
+                    "weighted m/s²"
+                } else {
+                    "m/s²"
+                };
+                let rows = [
+                    (
+                        format!("ā0 ({units})"),
+                        s.mean_iso_accel_zero,
+                        s.standard_error[0],
+                        reference.map(|r| r.mean_iso_accel_zero),
+                    ),
+                    (
+                        format!("āv ({units})"),
+                        s.mean_iso_accel_max_speed,
+                        s.standard_error[1],
+                        reference.map(|r| r.mean_iso_accel_max_speed),
+                    ),
+                ];
+                for (name, v, e, r) in rows {
+                    ui.label(name);
+                    ui.label(format!("{v:.2} ± {e:.2}"));
+                    ui.label(change(v, r));
+                    ui.end_row();
+                }
+                ui.label("global cost (s²/m)");
+                match s.global_cost {
+                    Some(c) => ui.label(format!("{c:.4} ± {:.4}", s.standard_error[2])),
+                    None => ui.label("no weight anywhere"),
+                };
+                ui.label(
+                    match (s.global_cost, reference.and_then(|r| r.global_cost)) {
+                        (Some(c), Some(r)) => change(c, Some(r)),
+                        _ => String::new(),
+                    },
+                );
+                ui.end_row();
+            });
+        let done = s.samples >= TARGET_SAMPLES;
+        ui.label(format!(
+            "{} configurations of the joint box (quasi-random, 8 replicates; ± one standard \
+             error){}",
+            s.samples,
+            if done { "" } else { ", refining" }
+        ));
+        ui.horizontal(|ui| match &self.reference {
+            Some((name, _)) => {
+                ui.label(format!("reference: {name}"));
+                if ui.button("Unpin").clicked() {
+                    self.reference = None;
+                }
+            }
+            None => {
+                if ui.button("Pin as reference").clicked() {
+                    self.pin(Some(session.chain_design().name.clone()));
+                }
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut self.show_cloud, "samples in the view, coloured by");
+            egui::ComboBox::from_id_salt("cloud figure")
+                .selected_text(self.cloud_figure.label())
+                .show_ui(ui, |ui| {
+                    for f in Figure::ALL {
+                        ui.selectable_value(&mut self.cloud_figure, f, f.label());
+                    }
+                });
+        });
+    }
+}
