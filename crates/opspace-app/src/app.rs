@@ -234,6 +234,12 @@ impl ExplorerApp {
         self.chain.as_ref().and_then(|c| c.view.camera())
     }
 
+    /// Where the 3-D view drew the tool (points).
+    #[must_use]
+    pub fn tool_on_screen(&self) -> Option<egui::Pos2> {
+        self.chain.as_ref().and_then(|c| c.view.tool_on_screen)
+    }
+
     /// The spatial arm's workspace summary so far.
     #[must_use]
     pub fn chain_summary(&self) -> Option<opspace::spatial::workspace::BoxSummary> {
@@ -693,7 +699,7 @@ impl ExplorerApp {
         egui::CentralPanel::default().frame(central).show(ui, |ui| {
             ui.heading("Arm and acceleration polytopes (3-D)");
             ui.label("drag to turn, scroll to zoom, double-click to reset the view");
-            mode.view.ui(ui, &mode.session, summary.cloud());
+            edits.extend(mode.view.ui(ui, &mode.session, summary.cloud()));
         });
         let loaded = self.robot.loaded.take();
         let changed = edits.iter().any(|e| !matches!(e, ChainEdit::EndGesture))

@@ -317,3 +317,30 @@ fn the_summary_refines_over_frames_to_the_cores_figures_and_compares_with_a_pin(
     let change = 100.0 * (weaker.mean_iso_accel_zero - pinned) / pinned;
     h.get_by_label(&format!("{change:+.1} %"));
 }
+
+#[test]
+fn dragging_the_tool_moves_the_arm_by_inverse_kinematics_and_not_the_camera() {
+    let mut h = panda();
+    let camera = h.state().camera().unwrap();
+    let start = h.state().tool_on_screen().unwrap();
+    let tool = h.state().chain_session().unwrap().kinematics().tool_in_base;
+    h.hover_at(start);
+    h.run_steps(1);
+    h.drag_at(start);
+    h.run_steps(1);
+    for k in 1..=6 {
+        h.hover_at(start + egui::vec2(6.0 * k as f32, 0.0));
+        h.run_steps(1);
+    }
+    h.drop_at(start + egui::vec2(36.0, 0.0));
+    h.run_steps(2);
+    assert_eq!(h.state().camera().unwrap(), camera, "the camera stays");
+    let moved = h.state().chain_session().unwrap().kinematics().tool_in_base;
+    assert!((moved - tool).length() > 0.01, "{tool} → {moved}");
+    // The tool follows the pointer: it is drawn to the right of where it was.
+    let now = h.state().tool_on_screen().unwrap();
+    assert!(
+        now.x - start.x > 20.0 && (now.y - start.y).abs() < 10.0,
+        "{start:?} → {now:?}"
+    );
+}

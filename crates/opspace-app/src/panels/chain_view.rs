@@ -10,7 +10,7 @@ use glam::{DMat4, DVec3, DVec4};
 
 use opspace::Figure;
 
-use crate::chain_session::ChainSession;
+use crate::chain_session::{ChainEdit, ChainSession};
 use crate::panels::chain_summary::CloudPoint;
 
 /// An orbit camera about `target`, z up: yaw about z, pitch above the floor.
@@ -28,6 +28,8 @@ pub struct Camera {
 
 const PITCH_LIMIT: f64 = 85.0 * std::f64::consts::PI / 180.0;
 const FIELD_OF_VIEW: f64 = 40.0 * std::f64::consts::PI / 180.0;
+/// The tool handle's radius (points): a drag that starts within it moves the tool.
+const TOOL_HANDLE: f32 = 12.0;
 
 impl Camera {
     /// The view that frames an arm of reach `reach` (m) standing on the origin.
@@ -129,6 +131,10 @@ pub struct ChainView {
     scale: Option<(u64, f64)>,
     /// The chain's reach the camera was framed for.
     framed_for: Option<(String, f64)>,
+    /// While the tool is dragged: where the pointer wants it (m, root frame).
+    tool_target: Option<DVec3>,
+    /// Where the tool was drawn (points), for the tests.
+    pub tool_on_screen: Option<Pos2>,
 }
 
 impl ChainView {
@@ -143,14 +149,17 @@ impl ChainView {
         *self = Self::default();
     }
 
-    /// Draws the view (it changes only the camera), with the workspace samples `cloud` (tool
-    /// positions coloured by a figure) if given.
+    /// Draws the view, with the workspace samples `cloud` (tool positions coloured by a
+    /// figure) if given; returns the configuration that puts the tool where the user dragged
+    /// it (damped least squares from the core). A drag that starts on the tool moves it in
+    /// the plane facing the camera; any other drag turns the camera.
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
         session: &ChainSession,
         cloud: Option<(&[CloudPoint], Figure)>,
-    ) {
+    ) -> Option<ChainEdit> {
+        let mut edit = None;
         let k = session.kinematics();
         let n = k.dof;
         let reach = reach_of(session);
@@ -163,8 +172,37 @@ impl ChainView {
         let width = ui.available_width().max(200.0);
         let size = egui::vec2(width, (0.75 * width).clamp(240.0, 620.0));
         let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
+        let tool = k.tool_in_base;
+        if response.drag_started() {
+            let on_tool = response.interact_pointer_pos().is_some_and(|p| {
+                camera
+                    .projector(rect)
+                    .point(tool)
+                    .is_some_and(|t| (t - p).length() <= TOOL_HANDLE)
+            });
+            self.tool_target = on_tool.then_some(tool);
+        }
+        if !response.dragged() {
+            self.tool_target = None;
+        }
         if response.double_clicked() {
             camera = Camera::framing(reach);
+        } else if let (Some(target), true) = (self.tool_target, response.dragged()) {
+            let d = response.drag_delta();
+            let forward = (camera.target - camera.eye()).normalize_or_zero();
+            let right = forward.cross(DVec3::Z).normalize_or_zero();
+            let up = right.cross(forward);
+            let depth = (tool - camera.eye()).dot(forward).max(1e-6);
+            let per_point = 2.0 * depth * (0.5 * FIELD_OF_VIEW).tan() / f64::from(rect.height());
+            let moved = target + per_point * (f64::from(d.x) * right - f64::from(d.y) * up);
+            self.tool_target = Some(moved);
+            if d != egui::Vec2::ZERO {
+                if let Some(r) =
+                    opspace::spatial::ik::reach_position(session.chain(), session.q(), moved)
+                {
+                    edit = Some(ChainEdit::SetQ(r.q));
+                }
+            }
         } else if response.dragged() {
             let d = response.drag_delta();
             camera.orbit(f64::from(d.x), f64::from(d.y));
@@ -236,7 +274,15 @@ impl ChainView {
                 shapes.push(Shape::circle_filled(p, 3.5, visuals.text_color()));
             }
         }
-        let tool = k.tool_in_base;
+        self.tool_on_screen = proj.point(tool);
+        if let Some(p) = self.tool_on_screen {
+            // The handle: a drag from here moves the tool.
+            shapes.push(Shape::circle_stroke(
+                p,
+                TOOL_HANDLE,
+                Stroke::new(1.5, visuals.strong_text_color()),
+            ));
+        }
         for (c, colour) in [
             (k.tool_rotation.x_axis, Color32::from_rgb(220, 60, 60)),
             (k.tool_rotation.y_axis, Color32::from_rgb(60, 180, 60)),
@@ -262,7 +308,7 @@ impl ChainView {
                 egui::FontId::proportional(13.0),
                 visuals.error_fg_color,
             );
-            return;
+            return edit;
         };
         let drawn = session.drawn();
         // One acceleration scale per design: D_a0's farthest corner at a third of the reach
@@ -383,6 +429,7 @@ impl ChainView {
             egui::FontId::proportional(12.0),
             visuals.text_color(),
         );
+        edit
     }
 }
 

@@ -9,11 +9,13 @@
 //! | [`analysis`] | Λ, E, B̃, C̃, γ0, γv, E0, Ev, the radii, ‖E‖, κ for any m ≤ 6 | eqs. 3–26 |
 //! | [`planar`] | a planar design written as a chain | section 6 |
 //! | [`urdf`] | URDF import (urdf-rs) | — |
+//! | [`ik`] | the tool point's inverse kinematics (damped least squares) | — |
 
 pub mod algebra;
 pub mod analysis;
 pub mod dynamics;
 pub mod figures;
+pub mod ik;
 pub mod model;
 pub mod planar;
 pub mod urdf;
