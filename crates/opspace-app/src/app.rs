@@ -12,9 +12,9 @@ use web_time::Instant;
 use crate::chain_session::{ChainEdit, ChainSession};
 use crate::instrumentation::{Instrumentation, Snapshot};
 use crate::panels::{
-    ArmView, ChainDesignPanel, ChainSummaryPanel, ChainView, ConfigurationPanel, DesignPanel,
-    FileError, FilePanel, HeatmapPanel, HeatmapSettings, OptimizePanel, PresetChoice, RobotPanel,
-    SummaryPanel, WorkspaceView,
+    ArmView, ChainDesignPanel, ChainHeatmapPanel, ChainSummaryPanel, ChainView, ConfigurationPanel,
+    DesignPanel, FileError, FilePanel, HeatmapPanel, HeatmapSettings, OptimizePanel, PresetChoice,
+    RobotPanel, SummaryPanel, WorkspaceView,
 };
 use crate::session::{Edit, Session};
 
@@ -100,6 +100,8 @@ pub struct ExplorerApp {
     robot: RobotPanel,
     /// The workspace summary of the spatial arm (kept across robots: its reference).
     chain_summary: ChainSummaryPanel,
+    /// The spatial arm's heatmap over a pair of joints.
+    chain_heatmap: ChainHeatmapPanel,
     /// Counts the spatial arms opened: the summary's key.
     robot_id: u64,
     /// Why the stored session was not restored, if it was not.
@@ -152,6 +154,7 @@ impl ExplorerApp {
             chain: None,
             robot: RobotPanel::default(),
             chain_summary: ChainSummaryPanel::default(),
+            chain_heatmap: ChainHeatmapPanel::default(),
             robot_id: 0,
             restore_error,
             design: DesignPanel::default(),
@@ -232,6 +235,18 @@ impl ExplorerApp {
     #[must_use]
     pub fn camera(&self) -> Option<crate::panels::chain_view::Camera> {
         self.chain.as_ref().and_then(|c| c.view.camera())
+    }
+
+    /// The spatial arm's summary panel (its pinned reference).
+    #[must_use]
+    pub fn chain_summary_panel(&self) -> &ChainSummaryPanel {
+        &self.chain_summary
+    }
+
+    /// The spatial arm's heatmap.
+    #[must_use]
+    pub fn chain_heatmap(&self) -> &ChainHeatmapPanel {
+        &self.chain_heatmap
     }
 
     /// Where the 3-D view drew the tool (points).
@@ -554,6 +569,7 @@ impl ExplorerApp {
         if let Some(c) = &self.chain {
             // The planar panels are hidden: only the chain's summary refines.
             let more = self.chain_summary.refresh(self.robot_id, &c.session);
+            let more = self.chain_heatmap.refresh(self.robot_id, &c.session) || more;
             self.instrumentation
                 .add_compute_ms(t0.elapsed().as_secs_f32() * 1000.0);
             return more;
@@ -574,6 +590,7 @@ impl ExplorerApp {
             chain: _,
             robot: _,
             chain_summary: _,
+            chain_heatmap: _,
             robot_id: _,
             restore_error,
             design,
@@ -686,6 +703,7 @@ impl ExplorerApp {
                 });
             });
         let summary = &mut self.chain_summary;
+        let heatmap = &mut self.chain_heatmap;
         egui::Panel::right("chain summary")
             .frame(side)
             .resizable(true)
@@ -694,6 +712,9 @@ impl ExplorerApp {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     ui.heading("Workspace summary");
                     summary.ui(ui, &mode.session);
+                    ui.separator();
+                    ui.heading("Heatmap");
+                    edits.extend(heatmap.ui(ui, &mode.session));
                 });
             });
         egui::CentralPanel::default().frame(central).show(ui, |ui| {

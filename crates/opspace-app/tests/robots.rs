@@ -313,7 +313,9 @@ fn the_summary_refines_over_frames_to_the_cores_figures_and_compares_with_a_pin(
     h.run_steps(10);
     let weaker = h.state().chain_summary().unwrap();
     assert!(weaker.mean_iso_accel_zero < later.mean_iso_accel_zero);
-    let pinned = later.mean_iso_accel_zero;
+    let pinned = h.state().chain_summary_panel().reference().unwrap().1;
+    assert!(pinned.samples >= later.samples);
+    let pinned = pinned.mean_iso_accel_zero;
     let change = 100.0 * (weaker.mean_iso_accel_zero - pinned) / pinned;
     h.get_by_label(&format!("{change:+.1} %"));
 }
@@ -343,4 +345,55 @@ fn dragging_the_tool_moves_the_arm_by_inverse_kinematics_and_not_the_camera() {
         now.x - start.x > 20.0 && (now.y - start.y).abs() < 10.0,
         "{start:?} → {now:?}"
     );
+}
+
+#[test]
+fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
+    let mut h = panda();
+    // Coarse first, then finer over frames, to 128 × 128.
+    let mut seen = Vec::new();
+    for _ in 0..3000 {
+        if let Some((cells, refining)) = h.state().chain_heatmap().resolution() {
+            if seen.last() != Some(&cells) {
+                seen.push(cells);
+            }
+            if !refining {
+                break;
+            }
+        }
+        h.run_steps(1);
+    }
+    assert_eq!(seen.last(), Some(&128), "{seen:?}");
+    assert!(seen.windows(2).all(|w| w[0] < w[1]), "{seen:?}");
+    let cells = 128;
+    // The same cells as the core's map over joints 2 and 3 with the others held.
+    let chain = SerialChain::try_new(&chain_preset("franka-panda").unwrap()).unwrap();
+    let q = h.state().chain_session().unwrap().q().to_vec();
+    let map =
+        opspace::spatial::workspace::chain_map(&chain, [1, 2], Some(&q), [cells, cells]).unwrap();
+    for (ix, iy) in [(0, 0), (cells / 2, cells / 3), (cells - 1, cells - 1)] {
+        let want = map.samples[iy * cells + ix].map(|s| s.iso_accel_zero);
+        assert_eq!(
+            h.state().chain_heatmap().cell(ix, iy),
+            want,
+            "cell {ix},{iy}"
+        );
+    }
+    h.get_by_label("Heatmap");
+    h.get_by_label_contains(&format!("{cells} × {cells} cells"));
+    // A click moves joints 2 and 3 to the cell's centre.
+    let rect = h.state().chain_heatmap().rect.unwrap();
+    let at = rect.left_bottom() + egui::vec2(0.25 * rect.width(), -0.75 * rect.height());
+    h.hover_at(at);
+    h.run_steps(1);
+    h.drag_at(at);
+    h.run_steps(1);
+    h.drop_at(at);
+    h.run_steps(2);
+    let moved = h.state().chain_session().unwrap().q().to_vec();
+    let ranges = chain.joint_ranges();
+    let frac = |j: usize| (moved[j] - ranges[j].min) / (ranges[j].max - ranges[j].min);
+    assert!((frac(1) - 0.25).abs() < 0.05, "{moved:?}");
+    assert!((frac(2) - 0.75).abs() < 0.05, "{moved:?}");
+    assert_eq!(moved[0], q[0]);
 }

@@ -3,6 +3,7 @@
 
 pub mod arm_view;
 pub mod chain_design;
+pub mod chain_heatmap;
 pub mod chain_summary;
 pub mod chain_view;
 pub mod configuration;
@@ -16,6 +17,7 @@ pub mod workspace_view;
 
 pub use arm_view::ArmView;
 pub use chain_design::ChainDesignPanel;
+pub use chain_heatmap::ChainHeatmapPanel;
 pub use chain_summary::ChainSummaryPanel;
 pub use chain_view::ChainView;
 pub use configuration::ConfigurationPanel;

@@ -50,6 +50,18 @@ pub struct JointMap {
 /// Largest number of cells of one joint map.
 pub const MAX_MAP_CELLS: usize = 1 << 22;
 
+/// The centres of `cells` equal cells across joint `joint`'s range (rad or m): the axis of a
+/// [`JointMap`]. Empty for a joint out of range.
+#[must_use]
+pub fn cell_centres(chain: &SerialChain, joint: usize, cells: usize) -> Vec<f64> {
+    let Some(r) = chain.joint_ranges().get(joint) else {
+        return Vec::new();
+    };
+    (0..cells)
+        .map(|i| r.min + (i as f64 + 0.5) * (r.max - r.min) / cells as f64)
+        .collect()
+}
+
 /// The map of a chain over a pair of joints.
 ///
 /// # Errors
@@ -85,13 +97,10 @@ pub fn chain_map(
         }
         None => chain.home().to_vec(),
     };
-    let axis = |j: usize, cells: usize| {
-        let r = chain.joint_ranges()[j];
-        (0..cells)
-            .map(|i| r.min + (i as f64 + 0.5) * (r.max - r.min) / cells as f64)
-            .collect::<Vec<f64>>()
-    };
-    let (x, y) = (axis(joints[0], nx), axis(joints[1], ny));
+    let (x, y) = (
+        cell_centres(chain, joints[0], nx),
+        cell_centres(chain, joints[1], ny),
+    );
     let cell = |k: usize| {
         let mut q = at.clone();
         q[joints[0]] = x[k % nx];
