@@ -253,9 +253,25 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
     const before = await state(page);
     const renderer = chromiumProcesses('renderer');
     const rendererBefore = cpuSeconds(renderer, true);
+    // Chromium's trace gives each animation frame's callback (eframe's update and paint)
+    // with its thread CPU time (`tdur`, µs): the main thread's CPU per frame, not wall time.
+    await browser.startTracing(page, { categories: ['devtools.timeline'] });
     await drag(true);
+    const trace = JSON.parse((await browser.stopTracing()).toString());
     const during = await state(page);
     const rendererSeconds = cpuSeconds(renderer, true) - rendererBefore;
+    // The callbacks of one animation frame (eframe's, and the test's own two that wait for
+    // it) run back to back: summed per frame.
+    const callbacks = (trace.traceEvents ?? trace)
+      .filter((e) => e.name === 'FireAnimationFrame' && e.ph === 'X' && typeof e.tdur === 'number')
+      .sort((a, b) => a.ts - b.ts);
+    const frameCpu = [];
+    let end = -Infinity;
+    for (const e of callbacks) {
+      if (e.ts > end + 1000) frameCpu.push(0);
+      frameCpu[frameCpu.length - 1] += e.tdur / 1000;
+      end = Math.max(end, e.ts + e.dur);
+    }
     assert.notDeepEqual(during.chain.q, first.chain.q, 'the drag moved the arm');
     const cpu = since(during.frame_cpu_ms_history, during.frames_measured, before.frames_measured);
     const updates = since(during.ui_ms_history, during.updates, before.updates);
@@ -268,14 +284,25 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
     console.log(`browser, Panda joint drag: frame CPU ${stats(cpu)}`);
     console.log(`browser, Panda joint drag: app update ${stats(updates)}`);
     console.log(`browser, Panda joint drag: the page's main thread used ${(1000 * rendererSeconds / cpu.length).toFixed(1)} ms of CPU per frame`);
+    assert.ok(frameCpu.length > 0, 'the trace has the animation frames');
+    console.log(`browser, Panda joint drag: main-thread CPU of each animation frame (trace, thread time) ${stats(frameCpu)}`);
 
     // A URDF uploaded through the page's file input is the design shown.
     const button = during.chain.file_button;
     assert.ok(button, 'the upload button is on screen');
-    const [chooser] = await Promise.all([
-      page.waitForEvent('filechooser', { timeout: 15_000 }),
-      page.mouse.click(button[0], button[1]),
-    ]);
+    // The page opens the chooser from its next frame after the click; on a loaded machine
+    // a click can land while a frame is still being drawn, so try again if none came.
+    let chooser = null;
+    let clicks = 0;
+    for (; clicks < 4 && !chooser; clicks++) {
+      await page.waitForTimeout(500);
+      [chooser] = await Promise.all([
+        page.waitForEvent('filechooser', { timeout: 5_000 }).catch(() => null),
+        page.mouse.click(button[0], button[1]),
+      ]);
+    }
+    assert.ok(chooser, 'the upload button opened a file chooser');
+    console.log(`browser, upload: the file chooser opened after ${clicks} click(s)`);
     await chooser.setFiles(path.resolve(import.meta.dirname, '../../assets/robots/ur5/ur5_robot.urdf'));
     await page.waitForFunction(() => JSON.parse(window.wasmBindings.opspace_state()).chain.joints === 6, null, { timeout: 15_000, polling: 200 });
     const uploaded = await state(page);

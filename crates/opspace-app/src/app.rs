@@ -568,8 +568,19 @@ impl ExplorerApp {
         // shows its quick figures and refines once the design holds still.
         if let Some(c) = &self.chain {
             // The planar panels are hidden: only the chain's summary refines.
-            let more = self.chain_summary.refresh(self.robot_id, &c.session);
-            let more = self.chain_heatmap.refresh(self.robot_id, &c.session) || more;
+            // A third of the budgets while the pointer is held: the frame of a drag first.
+            let share = if self.pointer_down { 1.0 / 3.0 } else { 1.0 };
+            use crate::panels::{chain_heatmap, chain_summary};
+            let more = self.chain_summary.refresh(
+                self.robot_id,
+                &c.session,
+                share * chain_summary::REFINE_BUDGET_MS,
+            );
+            let more = self.chain_heatmap.refresh(
+                self.robot_id,
+                &c.session,
+                share * chain_heatmap::REFINE_BUDGET_MS,
+            ) || more;
             self.instrumentation
                 .add_compute_ms(t0.elapsed().as_secs_f32() * 1000.0);
             return more;

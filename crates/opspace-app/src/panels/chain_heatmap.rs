@@ -11,7 +11,7 @@ use web_time::Instant;
 use crate::chain_session::{ChainEdit, ChainSession};
 
 /// Time a frame may spend refining the map (ms).
-pub const REFINE_BUDGET_MS: f64 = 2.0;
+pub const REFINE_BUDGET_MS: f64 = 1.5;
 /// The resolutions, coarse to fine (cells per axis).
 pub const LEVELS: [usize; 5] = [8, 16, 32, 64, 128];
 
@@ -55,8 +55,8 @@ impl Default for ChainHeatmapPanel {
 }
 
 impl ChainHeatmapPanel {
-    /// Refines the map within the budget; returns whether refinement remains.
-    pub fn refresh(&mut self, robot: u64, session: &ChainSession) -> bool {
+    /// Refines the map for about `budget_ms`; returns whether refinement remains.
+    pub fn refresh(&mut self, robot: u64, session: &ChainSession, budget_ms: f64) -> bool {
         let chain = session.chain();
         let n = chain.dof();
         if n < 2 {
@@ -89,7 +89,7 @@ impl ChainHeatmapPanel {
                 q[a] = level.x[k % level.cells];
                 q[b] = level.y[k / level.cells];
                 level.samples.push(chain_sample(chain, &q).ok());
-                if k % 16 == 15 && start.elapsed().as_secs_f64() * 1000.0 > REFINE_BUDGET_MS {
+                if k % 16 == 15 && start.elapsed().as_secs_f64() * 1000.0 > budget_ms {
                     return true;
                 }
             }
@@ -99,7 +99,7 @@ impl ChainHeatmapPanel {
             if let Some(&finer) = LEVELS.iter().find(|&&c| c > done) {
                 self.next = Some(self.level(session, finer));
             }
-            if start.elapsed().as_secs_f64() * 1000.0 > REFINE_BUDGET_MS {
+            if start.elapsed().as_secs_f64() * 1000.0 > budget_ms {
                 return self.next.is_some();
             }
         }

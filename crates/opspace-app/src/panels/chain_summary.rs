@@ -14,7 +14,7 @@ use web_time::Instant;
 use crate::chain_session::ChainSession;
 
 /// Time a frame may spend refining (ms).
-pub const REFINE_BUDGET_MS: f64 = 3.0;
+pub const REFINE_BUDGET_MS: f64 = 2.0;
 /// The summary stops refining at this many configurations.
 pub const TARGET_SAMPLES: usize = 1 << 16;
 /// Samples kept for the point cloud.
@@ -56,9 +56,9 @@ impl Default for ChainSummaryPanel {
 }
 
 impl ChainSummaryPanel {
-    /// Refines the summary of `session`'s design (robot `robot`) within the frame budget;
-    /// returns whether refinement remains.
-    pub fn refresh(&mut self, robot: u64, session: &ChainSession) -> bool {
+    /// Refines the summary of `session`'s design (robot `robot`) for about `budget_ms`
+    /// (at least one round); returns whether refinement remains.
+    pub fn refresh(&mut self, robot: u64, session: &ChainSession, budget_ms: f64) -> bool {
         let key = (robot, session.revision());
         if self.key != Some(key) {
             self.key = Some(key);
@@ -76,7 +76,7 @@ impl ChainSummaryPanel {
         let start = Instant::now();
         let cloud = &mut self.cloud;
         let result = sampler.step(
-            || start.elapsed().as_secs_f64() * 1000.0 < REFINE_BUDGET_MS,
+            || start.elapsed().as_secs_f64() * 1000.0 < budget_ms,
             |q| {
                 let s = chain_figures(chain, q)?;
                 if cloud.len() < CLOUD_POINTS {
