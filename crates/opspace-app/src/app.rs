@@ -923,7 +923,18 @@ impl eframe::App for ExplorerApp {
         #[cfg(target_arch = "wasm32")]
         self.follow_url(&ctx);
         let shortcuts = self.shortcuts(&ctx);
-        self.apply_all(shortcuts);
+        if self.chain.is_some() {
+            // Ctrl+Z and its redo act on the spatial arm on display.
+            for edit in shortcuts {
+                match edit {
+                    Edit::Undo => self.apply_chain(ChainEdit::Undo),
+                    Edit::Redo => self.apply_chain(ChainEdit::Redo),
+                    _ => {}
+                }
+            }
+        } else {
+            self.apply_all(shortcuts);
+        }
         let iterate = self.optimize.drive(&self.session);
         self.apply_all(iterate);
         if self.refresh(&ctx) {

@@ -257,6 +257,26 @@ fn the_design_panel_edits_torques_masses_and_lengths_with_undo_and_reset() {
         loaded.joints[1].link.mass
     );
     assert_eq!(s.chain_design().joints[1].actuator.peak_torque, 20.0);
+    // Ctrl+Z and Ctrl+Shift+Z act on the spatial arm too.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(3);
+    assert_eq!(
+        h.state().chain_session().unwrap().chain_design().joints[1]
+            .actuator
+            .peak_torque,
+        loaded.joints[1].actuator.peak_torque
+    );
+    h.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
+    h.run_steps(3);
+    assert_eq!(
+        h.state().chain_session().unwrap().chain_design().joints[1]
+            .actuator
+            .peak_torque,
+        20.0
+    );
     h.get_by_label("Reset to the loaded values").click();
     h.run_steps(3);
     assert_eq!(h.state().chain_session().unwrap().chain_design(), &loaded);

@@ -219,7 +219,13 @@ impl ChainView {
         let mut shapes = Vec::new();
         let visuals = ui.visuals().clone();
         let visuals = &visuals;
-        shapes.push(Shape::rect_filled(rect, 0.0, visuals.extreme_bg_color));
+        // A frame, not a fill: a software rasteriser pays for every filled pixel.
+        shapes.push(Shape::rect_stroke(
+            rect,
+            0.0,
+            Stroke::new(1.0, visuals.weak_text_color()),
+            egui::StrokeKind::Inside,
+        ));
         // The floor grid, 10 cells across the reach each way, and the base.
         let grid = Stroke::new(1.0, visuals.weak_text_color().gamma_multiply(0.35));
         let half = reach.max(0.1);
