@@ -29,6 +29,24 @@ colours=$(convert "$out" -colors 16 -format '%k' info:)
 echo "native smoke: screenshot $out with $colours colours"
 [ "$colours" -gt 4 ] || { echo "native window looks blank"; exit 1; }
 field() { python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); print(s["design"]["gravity"] if sys.argv[2]=="gravity" else s[sys.argv[2]])' "$snapshot" "$1"; }
+# The frame figures of what happened since FRAMES_BEFORE / UPDATES_BEFORE (the histories
+# keep the last 120): report LABEL FRAMES_BEFORE UPDATES_BEFORE.
+report() {
+  python3 - "$snapshot" "$1" "$2" "$3" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+label, frames_before, updates_before = sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
+def stats(history, total, before):
+    xs = history[max(0, len(history) - (total - before)):]
+    xs_sorted = sorted(xs)
+    p95 = xs_sorted[min(len(xs) - 1, int(0.95 * len(xs)))]
+    return f"{len(xs)} frames: mean {sum(xs) / len(xs):.1f} ms, 95th percentile {p95:.1f} ms, worst {max(xs):.1f} ms"
+print(f"native smoke, {label}: frame CPU", stats(s["frame_cpu_ms_history"], s["frames_measured"], frames_before))
+print(f"native smoke, {label}: app update", stats(s["ui_ms_history"], s["updates"], updates_before))
+print(f"native smoke, {label}: of which the core's computations",
+      stats(s["compute_ms_history"], s["updates"], updates_before))
+PY
+}
 before=$(field gravity)
 frames_before=$(field frames_measured)
 updates_before=$(field updates)
@@ -39,21 +57,7 @@ for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((gx + k)) "$gy";
 DISPLAY="$display" xdotool mouseup 1
 sleep 1.5
 after=$(field gravity)
-# The frames of the drag: those measured after the press (the history keeps the last 120).
-python3 - "$snapshot" "$frames_before" "$updates_before" <<'PY'
-import json, sys
-s = json.load(open(sys.argv[1]))
-def stats(history, total, before):
-    xs = history[max(0, len(history) - (total - before)):]
-    xs_sorted = sorted(xs)
-    p95 = xs_sorted[min(len(xs) - 1, int(0.95 * len(xs)))]
-    return f"{len(xs)} frames: mean {sum(xs) / len(xs):.1f} ms, 95th percentile {p95:.1f} ms, worst {max(xs):.1f} ms"
-print("native smoke, drag with a 128x128 heatmap: frame CPU",
-      stats(s["frame_cpu_ms_history"], s["frames_measured"], int(sys.argv[2])))
-print("native smoke, drag: app update", stats(s["ui_ms_history"], s["updates"], int(sys.argv[3])))
-print("native smoke, drag: of which the core's computations",
-      stats(s["compute_ms_history"], s["updates"], int(sys.argv[3])))
-PY
+report "drag with a 128x128 heatmap" "$frames_before" "$updates_before"
 echo "native smoke: gravity $before -> $after m/s^2 after the drag"
 [ "$before" != "$after" ] || { echo "the drag did not change the design"; exit 1; }
 
@@ -83,18 +87,7 @@ for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((jx + 2 * k)) "$
 DISPLAY="$display" xdotool mouseup 1
 sleep 1.5
 q_after=$(chain q)
-python3 - "$snapshot" "$frames_before" "$updates_before" <<'PY'
-import json, sys
-s = json.load(open(sys.argv[1]))
-def stats(history, total, before):
-    xs = history[max(0, len(history) - (total - before)):]
-    xs_sorted = sorted(xs)
-    p95 = xs_sorted[min(len(xs) - 1, int(0.95 * len(xs)))]
-    return f"{len(xs)} frames: mean {sum(xs) / len(xs):.1f} ms, 95th percentile {p95:.1f} ms, worst {max(xs):.1f} ms"
-print("native smoke, Panda joint drag: frame CPU",
-      stats(s["frame_cpu_ms_history"], s["frames_measured"], int(sys.argv[2])))
-print("native smoke, Panda joint drag: app update", stats(s["ui_ms_history"], s["updates"], int(sys.argv[3])))
-PY
+report "Panda joint drag" "$frames_before" "$updates_before"
 echo "native smoke: Panda q $q_before -> $q_after after the drag"
 [ "$q_before" != "$q_after" ] || { echo "the drag did not move the Panda"; exit 1; }
 
@@ -108,20 +101,7 @@ DISPLAY="$display" xdotool mousemove "$gx" "$gy" mousedown 1
 for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((gx + k)) "$gy"; sleep 0.03; done
 DISPLAY="$display" xdotool mouseup 1
 sleep 1.5
-python3 - "$snapshot" "$frames_before" "$updates_before" <<'PY'
-import json, sys
-s = json.load(open(sys.argv[1]))
-def stats(history, total, before):
-    xs = history[max(0, len(history) - (total - before)):]
-    xs_sorted = sorted(xs)
-    p95 = xs_sorted[min(len(xs) - 1, int(0.95 * len(xs)))]
-    return f"{len(xs)} frames: mean {sum(xs) / len(xs):.1f} ms, 95th percentile {p95:.1f} ms, worst {max(xs):.1f} ms"
-print("native smoke, Panda gravity drag (summary refining): frame CPU",
-      stats(s["frame_cpu_ms_history"], s["frames_measured"], int(sys.argv[2])))
-print("native smoke, Panda gravity drag: app update", stats(s["ui_ms_history"], s["updates"], int(sys.argv[3])))
-print("native smoke, Panda gravity drag: of which the core's computations",
-      stats(s["compute_ms_history"], s["updates"], int(sys.argv[3])))
-PY
+report "Panda gravity drag (summary and heatmap refining)" "$frames_before" "$updates_before"
 g_after=$(chain gravity)
 echo "native smoke: Panda gravity $g_before -> $g_after after the drag"
 [ "$g_before" != "$g_after" ] || { echo "the drag did not change the Panda's gravity"; exit 1; }

@@ -66,22 +66,28 @@ function cpuSeconds(pids, mainThread = false) {
   return total;
 }
 
+// A page of the explorer at `url`, loaded and drawing; `errors` collects console errors.
+async function openExplorer(browser, url, ready = () => true) {
+  const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  await page.goto(url);
+  await page.waitForSelector('#loading_text', { state: 'detached', timeout: 60_000 });
+  await page.waitForFunction((check) => window.wasmBindings && window.wasmBindings.opspace_state().length > 0
+    && new Function('s', `return (${check})(s)`)(JSON.parse(window.wasmBindings.opspace_state())), ready.toString(), { timeout: 30_000, polling: 200 });
+  await page.waitForTimeout(1500);
+  return { page, errors };
+}
+
 test('the explorer loads a design from the URL, renders it and follows a drag', async () => {
   const server = await serve();
   const port = server.address().port;
   const browser = await chromium.launch(launchOptions);
   try {
-    const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
-    const errors = [];
-    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-    page.on('pageerror', (e) => errors.push(String(e)));
-
     const design = JSON.parse(fs.readFileSync(path.resolve(import.meta.dirname, '../fixtures/url-design.json'), 'utf8'));
     const url = `http://127.0.0.1:${port}/#design=${encodeURIComponent(JSON.stringify(design))}`;
-    await page.goto(url);
-    await page.waitForSelector('#loading_text', { state: 'detached', timeout: 60_000 });
-    await page.waitForFunction(() => window.wasmBindings && window.wasmBindings.opspace_state().length > 0, null, { timeout: 30_000 });
-    await page.waitForTimeout(1500);
+    const { page, errors } = await openExplorer(browser, url);
 
     const first = await state(page);
     assert.equal(first.design.name, design.name, 'the URL design is the one shown');
@@ -211,15 +217,7 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
   const port = server.address().port;
   const browser = await chromium.launch(launchOptions);
   try {
-    const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
-    const errors = [];
-    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-    page.on('pageerror', (e) => errors.push(String(e)));
-    await page.goto(`http://127.0.0.1:${port}/#preset=franka-panda`);
-    await page.waitForSelector('#loading_text', { state: 'detached', timeout: 60_000 });
-    await page.waitForFunction(() => window.wasmBindings && window.wasmBindings.opspace_state().length > 0
-      && JSON.parse(window.wasmBindings.opspace_state()).chain, null, { timeout: 30_000, polling: 200 });
-    await page.waitForTimeout(1500);
+    const { page, errors } = await openExplorer(browser, `http://127.0.0.1:${port}/#preset=franka-panda`, (s) => s.chain);
     const first = await state(page);
     assert.equal(first.chain.joints, 7, 'the Panda has 7 joints');
     assert.equal(first.chain.tip, 'panda_hand_tcp');

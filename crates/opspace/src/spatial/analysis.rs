@@ -317,7 +317,24 @@ impl ChainAnalysis {
     /// The gravity-biased acceleration set W E·([Γ̲0 − g, Γ̄0 − g]) (Fig. 3), m = 2 or 3.
     #[must_use]
     pub fn polytope_gravity_biased(&self, chain: &SerialChain) -> Vec<Vec<f64>> {
-        let w = task_weights(chain);
+        let (gens, centre) = self.gravity_biased_zonotope(chain, &self.model.e);
+        polytope_vertices(&gens, centre.as_slice())
+    }
+
+    /// The gravity-biased set of the operational matrix `e` (E, or some of its rows) as a
+    /// zonotope: generators W e diag((Γ̄0 − Γ̲0)/2) and centre W e ((Γ̄0 + Γ̲0)/2 − g).
+    fn gravity_biased_zonotope(
+        &self,
+        chain: &SerialChain,
+        e: &DMatrix<f64>,
+    ) -> (DMatrix<f64>, DVector<f64>) {
+        let all = task_weights(chain);
+        // `e` holds the task's rows or the linear ones (weight 1).
+        let w = if e.nrows() == all.len() {
+            all
+        } else {
+            DVector::from_element(e.nrows(), 1.0)
+        };
         let joints = chain.joints();
         let half: Vec<f64> = joints
             .iter()
@@ -330,9 +347,9 @@ impl ChainAnalysis {
                 .zip(self.gravity_torque.iter())
                 .map(|(j, g)| 0.5 * (j.limits_zero.max + j.limits_zero.min) - g),
         );
-        let gens = weighted_scaled(&self.model.e, &w, &half);
-        let centre = (&self.model.e * mid).component_mul(&w);
-        polytope_vertices(&gens, centre.as_slice())
+        let gens = weighted_scaled(e, &w, &half);
+        let centre = (e * mid).component_mul(&w);
+        (gens, centre)
     }
 }
 
@@ -369,22 +386,8 @@ pub fn drawn_polytopes(chain: &SerialChain, a: &ChainAnalysis) -> DrawnPolytopes
     };
     let rows = [x, y, z];
     let translational = |m: &DMatrix<f64>| DMatrix::from_fn(3, m.ncols(), |r, c| m[(rows[r], c)]);
-    let joints = chain.joints();
-    let half: Vec<f64> = joints
-        .iter()
-        .map(|j| 0.5 * (j.limits_zero.max - j.limits_zero.min))
-        .collect();
-    let mid = DVector::from_iterator(
-        chain.dof(),
-        joints
-            .iter()
-            .zip(a.gravity_torque.iter())
-            .map(|(j, g)| 0.5 * (j.limits_zero.max + j.limits_zero.min) - g),
-    );
     // Linear rows carry weight 1: W is the identity on them.
-    let e = translational(&a.model.e);
-    let centre = &e * mid;
-    let gens = weighted_scaled(&e, &DVector::from_element(3, 1.0), &half);
+    let (gens, centre) = a.gravity_biased_zonotope(chain, &translational(&a.model.e));
     DrawnPolytopes {
         zero: zonotope_faces_3d(&translational(&a.e_zero)),
         max_speed: a
