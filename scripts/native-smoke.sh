@@ -47,15 +47,23 @@ print(f"native smoke, {label}: of which the core's computations",
       stats(s["compute_ms_history"], s["updates"], updates_before))
 PY
 }
+# Drags the slider whose centre the snapshot gives at PATH (a JSON path: "gravity_slider",
+# "chain.joint_slider") STEP pixels a move for 30 moves: drag PATH STEP.
+drag() {
+  read -r x y < <(python3 -c 'import json,sys
+v=json.load(open(sys.argv[1]))
+for k in sys.argv[2].split("."): v=v[k]
+print(round(v[0]), round(v[1]))' "$snapshot" "$1")
+  DISPLAY="$display" xdotool mousemove "$x" "$y" mousedown 1
+  for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((x + $2 * k)) "$y"; sleep 0.03; done
+  DISPLAY="$display" xdotool mouseup 1
+  sleep 1.5
+}
 before=$(field gravity)
 frames_before=$(field frames_measured)
 updates_before=$(field updates)
-# Where the gravity slider is, as the app reports it (points = pixels at scale 1).
-read -r gx gy < <(python3 -c 'import json,sys; p=json.load(open(sys.argv[1]))["gravity_slider"]; print(round(p[0]), round(p[1]))' "$snapshot")
-DISPLAY="$display" xdotool mousemove "$gx" "$gy" mousedown 1
-for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((gx + k)) "$gy"; sleep 0.03; done
-DISPLAY="$display" xdotool mouseup 1
-sleep 1.5
+# The sliders are where the app reports them (points = pixels at scale 1).
+drag gravity_slider 1
 after=$(field gravity)
 report "drag with a 128x128 heatmap" "$frames_before" "$updates_before"
 echo "native smoke: gravity $before -> $after m/s^2 after the drag"
@@ -81,11 +89,7 @@ chain() { python3 -c 'import json,sys; c=json.load(open(sys.argv[1]))["chain"]; 
 q_before=$(chain q)
 frames_before=$(field frames_measured)
 updates_before=$(field updates)
-read -r jx jy < <(python3 -c 'import json,sys; p=json.load(open(sys.argv[1]))["chain"]["joint_slider"]; print(round(p[0]), round(p[1]))' "$snapshot")
-DISPLAY="$display" xdotool mousemove "$jx" "$jy" mousedown 1
-for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((jx + 2 * k)) "$jy"; sleep 0.03; done
-DISPLAY="$display" xdotool mouseup 1
-sleep 1.5
+drag chain.joint_slider 2
 q_after=$(chain q)
 report "Panda joint drag" "$frames_before" "$updates_before"
 echo "native smoke: Panda q $q_before -> $q_after after the drag"
@@ -96,11 +100,7 @@ echo "native smoke: Panda q $q_before -> $q_after after the drag"
 frames_before=$(field frames_measured)
 updates_before=$(field updates)
 g_before=$(chain gravity)
-read -r gx gy < <(python3 -c 'import json,sys; p=json.load(open(sys.argv[1]))["chain"]["gravity_slider"]; print(round(p[0]), round(p[1]))' "$snapshot")
-DISPLAY="$display" xdotool mousemove "$gx" "$gy" mousedown 1
-for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((gx + k)) "$gy"; sleep 0.03; done
-DISPLAY="$display" xdotool mouseup 1
-sleep 1.5
+drag chain.gravity_slider 1
 report "Panda gravity drag (summary and heatmap refining)" "$frames_before" "$updates_before"
 g_after=$(chain gravity)
 echo "native smoke: Panda gravity $g_before -> $g_after after the drag"
