@@ -35,7 +35,11 @@ pub struct ChainHeatmapPanel {
     /// The finest complete level, and the one being computed.
     shown: Option<Level>,
     next: Option<Level>,
-    texture: Option<(egui::TextureHandle, Figure, usize)>,
+    /// The map's texture (kept and overwritten: creating one per level costs the driver),
+    /// and the (figure, level number) it shows.
+    texture: Option<(egui::TextureHandle, Figure, u64)>,
+    /// Counts the levels shown.
+    generation: u64,
     /// Where the map was drawn (points), for the tests.
     pub rect: Option<egui::Rect>,
 }
@@ -49,6 +53,7 @@ impl Default for ChainHeatmapPanel {
             shown: None,
             next: None,
             texture: None,
+            generation: 0,
             rect: None,
         }
     }
@@ -95,7 +100,7 @@ impl ChainHeatmapPanel {
             }
             let done = level.cells;
             self.shown = self.next.take();
-            self.texture = None;
+            self.generation += 1;
             if let Some(&finer) = LEVELS.iter().find(|&&c| c > done) {
                 self.next = Some(self.level(session, finer));
             }
@@ -182,7 +187,7 @@ impl ChainHeatmapPanel {
         let fresh = self
             .texture
             .as_ref()
-            .is_none_or(|(_, f, c)| *f != self.figure || *c != cells);
+            .is_none_or(|(_, f, g)| *f != self.figure || *g != self.generation);
         if fresh {
             let ramp = crate::draw::colour_ramp();
             let mut image = egui::ColorImage::filled([cells, cells], egui::Color32::GRAY);
@@ -196,10 +201,17 @@ impl ChainHeatmapPanel {
                     }
                 }
             }
-            let handle =
-                ui.ctx()
-                    .load_texture("chain heatmap", image, egui::TextureOptions::NEAREST);
-            self.texture = Some((handle, self.figure, cells));
+            let handle = match self.texture.take() {
+                Some((mut handle, _, _)) => {
+                    handle.set(image, egui::TextureOptions::NEAREST);
+                    handle
+                }
+                None => {
+                    ui.ctx()
+                        .load_texture("chain heatmap", image, egui::TextureOptions::NEAREST)
+                }
+            };
+            self.texture = Some((handle, self.figure, self.generation));
         }
         let size = ui.available_width().clamp(160.0, 360.0);
         let (rect, response) = ui.allocate_exact_size(egui::vec2(size, size), egui::Sense::click());

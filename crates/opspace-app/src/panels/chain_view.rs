@@ -303,7 +303,13 @@ impl ChainView {
         }
         painter.extend(shapes);
         if let Some((points, figure)) = cloud {
-            cloud_ui(&painter, &proj, rect, points, figure, visuals);
+            // While the pointer is held (a drag) every fourth sample: the frame first.
+            let stride = if ui.input(|i| i.pointer.any_down()) {
+                4
+            } else {
+                1
+            };
+            cloud_ui(&painter, &proj, rect, points, figure, visuals, stride);
         }
         let Some(a) = session.analysis() else {
             let why = session.analysis_error().unwrap_or("no analysis");
@@ -448,6 +454,7 @@ fn cloud_ui(
     points: &[CloudPoint],
     figure: Figure,
     visuals: &egui::Visuals,
+    stride: usize,
 ) {
     let values: Vec<f64> = points.iter().map(|(_, s)| figure.plotted(s)).collect();
     let (lo, hi) = values
@@ -462,7 +469,7 @@ fn cloud_ui(
     let span = if hi > lo { hi - lo } else { 1.0 };
     let mut mesh = Mesh::default();
     let half = 1.6;
-    for ((p, _), v) in points.iter().zip(&values) {
+    for ((p, _), v) in points.iter().zip(&values).step_by(stride.max(1)) {
         let Some(c) = proj.point(*p) else {
             continue;
         };
