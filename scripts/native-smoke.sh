@@ -30,7 +30,8 @@ echo "native smoke: screenshot $out with $colours colours"
 [ "$colours" -gt 4 ] || { echo "native window looks blank"; exit 1; }
 field() { python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); print(s["design"]["gravity"] if sys.argv[2]=="gravity" else s[sys.argv[2]])' "$snapshot" "$1"; }
 # The frame figures of what happened since FRAMES_BEFORE / UPDATES_BEFORE (the histories
-# keep the last 120): report LABEL FRAMES_BEFORE UPDATES_BEFORE.
+# keep the last 120): report LABEL FRAMES_BEFORE UPDATES_BEFORE. Called right after a drag,
+# it reports the drag's frames (the refinement after the release is not a drag's).
 report() {
   python3 - "$snapshot" "$1" "$2" "$3" <<'PY'
 import json, sys
@@ -45,6 +46,8 @@ print(f"native smoke, {label}: frame CPU", stats(s["frame_cpu_ms_history"], s["f
 print(f"native smoke, {label}: app update", stats(s["ui_ms_history"], s["updates"], updates_before))
 print(f"native smoke, {label}: of which the core's computations",
       stats(s["compute_ms_history"], s["updates"], updates_before))
+print(f"native smoke, {label}: main-thread CPU per frame (thread clock, not wall time)",
+      stats(s["thread_cpu_ms_history"], s["updates"], updates_before))
 PY
 }
 # Drags the slider whose centre the snapshot gives at PATH (a JSON path: "gravity_slider",
@@ -57,7 +60,8 @@ print(round(v[0]), round(v[1]))' "$snapshot" "$1")
   DISPLAY="$display" xdotool mousemove "$x" "$y" mousedown 1
   for k in $(seq 1 30); do DISPLAY="$display" xdotool mousemove $((x + $2 * k)) "$y"; sleep 0.03; done
   DISPLAY="$display" xdotool mouseup 1
-  sleep 1.5
+  # The snapshot of the frame after the release: the histories then end with the drag.
+  sleep 0.1
 }
 before=$(field gravity)
 frames_before=$(field frames_measured)

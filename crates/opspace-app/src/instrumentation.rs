@@ -35,6 +35,10 @@ pub struct FrameStats {
     ui_ms_history: VecDeque<f32>,
     /// Of each update, the time in the core's computations (ms).
     compute_ms_history: VecDeque<f32>,
+    /// The main thread's CPU time (not wall time) from one update's start to the next's:
+    /// the frame's paint, its events and its update, without the time the thread was off
+    /// the core (ms; native only, `cpu-time`'s thread clock).
+    thread_cpu_ms_history: VecDeque<f32>,
 }
 
 /// The frame statistics and the overlay that shows them.
@@ -47,6 +51,9 @@ pub struct Instrumentation {
     /// Of this frame's update, the time in the core's computations (ms).
     compute_ms: f32,
     stats: FrameStats,
+    /// The main thread's CPU clock at the last update's start (native).
+    #[cfg(not(target_arch = "wasm32"))]
+    thread_clock: Option<cpu_time::ThreadTime>,
 }
 
 /// What the explorer shows, for scripted tests (`window.opspace_state()`, the native smoke
@@ -128,6 +135,18 @@ impl Instrumentation {
     /// same frame's.
     pub fn begin_frame(&mut self, cpu_usage: Option<f32>) {
         self.compute_ms = 0.0;
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            if let Some(since) = self.thread_clock.take() {
+                if let Ok(d) = since.try_elapsed() {
+                    push_bounded(
+                        &mut self.stats.thread_cpu_ms_history,
+                        d.as_secs_f32() * 1000.0,
+                    );
+                }
+            }
+            self.thread_clock = cpu_time::ThreadTime::try_now().ok();
+        }
         if let Some(cpu) = cpu_usage {
             if self.last_cpu != Some(cpu) {
                 self.last_cpu = Some(cpu);
