@@ -278,7 +278,7 @@ fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Va
     let a = analyze(&arm, &q, &qd).map_err(|e| argument_error(&e))?;
     let gamma_v = a.gamma_max_speed.as_ref();
     let tv = a.transmission_max_speed;
-    Ok(json!({
+    let mut out = json!({
         "design": design.name,
         "q": a.q,
         "qd": a.qd,
@@ -312,7 +312,20 @@ fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Va
         "polytope_zero": a.polytope_zero().iter().map(|p| vector(p.iter())).collect::<Vec<_>>(),
         "polytope_max_speed": a.polytope_max_speed().iter().map(|p| vector(p.iter())).collect::<Vec<_>>(),
         "polytope_gravity_biased": a.polytope_gravity_biased(&arm).iter().map(|p| vector(p.iter())).collect::<Vec<_>>(),
-    }))
+    });
+    render::add_measures(
+        &mut out,
+        &render::MeasureInputs {
+            e_zero: &a.e_zero,
+            e_max_speed: a.e_max_speed.as_ref(),
+            lambda: a.model.lambda.as_ref(),
+            jacobian: &a.model.jacobian,
+            gravity_torque: &a.gravity_torque,
+            limits: arm.links().iter().map(|l| l.limits_zero).collect(),
+            radii: [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius],
+        },
+    );
+    Ok(out)
 }
 
 /// A core error about a command-line value, named as the argument (`q[1]` becomes

@@ -21,3 +21,53 @@ pub fn matrix(m: &opspace::nalgebra::DMatrix<f64>) -> Value {
             .collect(),
     )
 }
+
+/// An ellipsoid as `{ "semi_axes": [...], "axes": [[...], ...] }`, `null` for none.
+fn ellipsoid(e: Option<opspace::measures::Ellipsoid>) -> Value {
+    e.map_or(Value::Null, |e| {
+        serde_json::json!({
+            "semi_axes": vector(e.semi_axes.iter()),
+            "axes": e.axes.iter().map(|a| vector(a.iter())).collect::<Vec<_>>(),
+        })
+    })
+}
+
+/// What one configuration's ellipsoids and force polytope are, for `eval` (planar and
+/// spatial alike): the inputs are the analysis's E0, Ev, Λ, the task's J, g, the
+/// zero-speed limits and r0, rv.
+pub struct MeasureInputs<'a> {
+    pub e_zero: &'a opspace::nalgebra::DMatrix<f64>,
+    pub e_max_speed: Option<&'a opspace::nalgebra::DMatrix<f64>>,
+    pub lambda: Option<&'a opspace::nalgebra::DMatrix<f64>>,
+    pub jacobian: &'a opspace::nalgebra::DMatrix<f64>,
+    pub gravity_torque: &'a opspace::nalgebra::DVector<f64>,
+    pub limits: Vec<opspace::design::TorqueLimits>,
+    pub radii: [f64; 2],
+}
+
+/// Adds the ellipsoid measures, σ_min beside r, and the force polytope to `out` (an object).
+pub fn add_measures(out: &mut Value, m: &MeasureInputs<'_>) {
+    use opspace::measures::{force_polytope, inertia_ellipsoid, manipulability_ellipsoid};
+    let zero = manipulability_ellipsoid(m.e_zero);
+    let max_speed = m.e_max_speed.and_then(manipulability_ellipsoid);
+    let sigma = |e: &Option<opspace::measures::Ellipsoid>| e.as_ref().map(|e| e.smallest());
+    let ratio = |r: f64, s: Option<f64>| s.filter(|s| *s > 0.0).map(|s| number(r / s));
+    let force = force_polytope(m.jacobian, m.gravity_torque, &m.limits);
+    let extra = serde_json::json!({
+        "manipulability_ellipsoid_zero": ellipsoid(zero.clone()),
+        "manipulability_ellipsoid_max_speed": ellipsoid(max_speed.clone()),
+        // Shape only: the ellipsoid xᵀ Λ x = 1 (semi-axes 1/√λ_i).
+        "inertia_ellipsoid": ellipsoid(m.lambda.and_then(inertia_ellipsoid)),
+        "sigma_min_zero": sigma(&zero).map(number),
+        "sigma_min_max_speed": sigma(&max_speed).map(number),
+        // r / σ_min lies in [1, √n]: how far the ellipsoid misjudges the polytope's radius.
+        "iso_accel_zero_over_sigma_min": ratio(m.radii[0], sigma(&zero)),
+        "iso_accel_max_speed_over_sigma_min": ratio(m.radii[1], sigma(&max_speed)),
+        "force_polytope": force.vertices.iter().map(|v| vector(v.iter())).collect::<Vec<_>>(),
+        "iso_force": number(force.iso_force),
+        "iso_force_direction": vector(force.direction.iter()),
+    });
+    if let (Value::Object(o), Value::Object(e)) = (out, extra) {
+        o.extend(e);
+    }
+}

@@ -199,7 +199,7 @@ pub fn eval_chain(design: &ChainDesign, q: &str, qd: Option<&str>) -> Result<Val
         .iter()
         .map(|c| serde_json::to_value(c).unwrap_or(Value::Null))
         .collect();
-    Ok(json!({
+    let mut out = json!({
         "design": design.name,
         "q": a.q,
         "qd": a.qd,
@@ -242,7 +242,20 @@ pub fn eval_chain(design: &ChainDesign, q: &str, qd: Option<&str>) -> Result<Val
             .collect::<Vec<_>>(),
         "polytope_max_speed": rows(&a.polytope_max_speed()),
         "polytope_gravity_biased": rows(&a.polytope_gravity_biased(&chain)),
-    }))
+    });
+    crate::render::add_measures(
+        &mut out,
+        &crate::render::MeasureInputs {
+            e_zero: &a.e_zero,
+            e_max_speed: a.e_max_speed.as_ref(),
+            lambda: a.model.lambda.as_ref(),
+            jacobian: &a.model.jacobian,
+            gravity_torque: &a.gravity_torque,
+            limits: chain.joints().iter().map(|j| j.limits_zero).collect(),
+            radii: [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius],
+        },
+    );
+    Ok(out)
 }
 
 /// What `opspace map` does with a chain.

@@ -299,3 +299,88 @@ fn actuators_given_by_the_design_replace_the_urdfs_and_fill_a_missing_effort() {
         assert!(err.starts_with(want), "{err}");
     }
 }
+
+#[test]
+fn eval_gives_the_ellipsoids_beside_the_polytope_and_the_force_polytope() {
+    for (design, q, peaks) in [
+        (
+            "preset:khatib-burdick-1986-initial",
+            "0.3,1.2",
+            opspace::preset("khatib-burdick-1986-initial")
+                .unwrap()
+                .links
+                .iter()
+                .map(|l| l.actuator.peak_torque)
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "preset:franka-panda",
+            "0,-0.785,0,-2.356,0,1.571,0.785",
+            opspace::spatial::chain_preset("franka-panda")
+                .unwrap()
+                .joints
+                .iter()
+                .map(|j| j.actuator.peak_torque)
+                .collect(),
+        ),
+    ] {
+        let (code, out, err) = opspace(&["eval", design, "--q", q]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let f = |k: &str| v[k].as_f64().unwrap();
+        let n = peaks.len() as f64;
+        // σ_min ≤ r ≤ √n σ_min, and the ratio is r / σ_min.
+        let (s, r) = (f("sigma_min_zero"), f("iso_accel_zero"));
+        assert!(
+            s <= r * (1.0 + 1e-12) && r <= n.sqrt() * s * (1.0 + 1e-12),
+            "{design}"
+        );
+        assert!((f("iso_accel_zero_over_sigma_min") - r / s).abs() < 1e-12 * r / s);
+        let semi: Vec<f64> = v["manipulability_ellipsoid_zero"]["semi_axes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert_eq!(semi.last().copied(), Some(s));
+        assert!(
+            (semi[0] - f("norm_e_zero")).abs() <= 1e-9 * semi[0],
+            "‖E0‖ is the largest"
+        );
+        // The isotropic force by the closed form from eval's own J and g.
+        let rows: Vec<Vec<f64>> = v["jacobian"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| {
+                r.as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect()
+            })
+            .collect();
+        let g: Vec<f64> = v["gravity_torque"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let want = (0..peaks.len())
+            .filter_map(|i| {
+                let len = rows.iter().map(|r| r[i] * r[i]).sum::<f64>().sqrt();
+                (len > 0.0).then(|| (peaks[i] - g[i].abs()) / len)
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (f("iso_force") - want).abs() <= 1e-9 * want,
+            "{design}: {} vs {want}",
+            f("iso_force")
+        );
+        assert!(
+            v["force_polytope"].as_array().unwrap().len() >= 4,
+            "{design}"
+        );
+        assert!(v["inertia_ellipsoid"]["semi_axes"].is_array());
+    }
+}

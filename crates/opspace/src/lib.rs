@@ -8,6 +8,7 @@ pub mod dynamics;
 pub mod error;
 pub mod figure;
 pub mod kinematics;
+pub mod measures;
 pub mod operational;
 pub mod optimize;
 pub mod polytope;
@@ -28,7 +29,7 @@ pub use workspace::{map, summary, CartesianSummary, Map, MapRequest, MapRows, Sp
 #[cfg(test)]
 mod tests {
     /// The core's modules from the bottom of the stack up, with their sources.
-    const STACK: [(&str, &str); 16] = [
+    const STACK: [(&str, &str); 17] = [
         ("error", include_str!("error.rs")),
         ("columns", include_str!("columns.rs")),
         ("design", include_str!("design.rs")),
@@ -39,6 +40,7 @@ mod tests {
         ("operational", include_str!("operational.rs")),
         ("available_torque", include_str!("available_torque.rs")),
         ("polytope", include_str!("polytope.rs")),
+        ("measures", include_str!("measures.rs")),
         ("figure", include_str!("figure.rs")),
         ("analysis", include_str!("analysis.rs")),
         ("sampling", include_str!("sampling.rs")),
@@ -66,6 +68,6 @@ mod tests {
         }
         assert!(violations.is_empty(), "{violations:?}");
         // The test sees what it checks: the workspace module does use modules below it.
-        assert!(STACK[14].1.contains("crate::two_link"));
+        assert!(STACK[15].1.contains("crate::two_link"));
     }
 }
