@@ -719,3 +719,21 @@ fn the_workspace_view_draws_the_reference_side_by_side_on_one_scale() {
     h.get_by_label("D_a0 of the reference");
     h.get_by_label_contains(&format!("1 m = {both:.0} m/s²"));
 }
+
+#[test]
+fn the_planar_view_shows_sigma_min_beside_r0_and_draws_the_ellipses_on_a_toggle() {
+    let mut h = harness();
+    let a = h.state().analysis().unwrap().clone();
+    let sigma = opspace::measures::manipulability_ellipsoid(&a.e_zero)
+        .unwrap()
+        .smallest();
+    // r0 = 40.88 and σ_min = 40.23 at the paper's home: close, as the figures say.
+    assert!((sigma - 40.2286).abs() < 1e-3, "{sigma}");
+    h.get_by_label("40.23");
+    let before = tessellated_positions(&h).len();
+    h.get_by_label("manipulability ellipses (dashed)").click();
+    h.run_steps(2);
+    // Two dashed ellipses of 64 segments each: hundreds of vertices more.
+    let after = tessellated_positions(&h).len();
+    assert!(after > before + 200, "{before} → {after}");
+}

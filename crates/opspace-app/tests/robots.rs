@@ -417,3 +417,38 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
     assert!((frac(2) - 0.75).abs() < 0.05, "{moved:?}");
     assert_eq!(moved[0], q[0]);
 }
+
+#[test]
+fn the_ellipsoids_and_the_isotropic_force_are_shown_beside_the_polytopes() {
+    let mut h = panda();
+    let a = h
+        .state()
+        .chain_session()
+        .unwrap()
+        .analysis()
+        .unwrap()
+        .clone();
+    let sigma = opspace::measures::manipulability_ellipsoid(&a.e_zero)
+        .unwrap()
+        .smallest();
+    h.get_by_label(&format!("{sigma:.2}"));
+    h.get_by_label(&format!("{:.3}", a.iso_accel_zero.radius / sigma));
+    let count = |h: &Harness<'static, ExplorerApp>| {
+        let out = h.output();
+        h.ctx
+            .tessellate(out.shapes.clone(), out.pixels_per_point)
+            .iter()
+            .map(|p| match &p.primitive {
+                egui::epaint::Primitive::Mesh(m) => m.vertices.len(),
+                egui::epaint::Primitive::Callback(_) => 0,
+            })
+            .sum::<usize>()
+    };
+    let before = count(&h);
+    h.get_by_label("manipulability ellipsoids (what the paper argues against)")
+        .click();
+    h.run_steps(2);
+    // Six principal ellipses of 48 segments each.
+    let after = count(&h);
+    assert!(after > before + 500, "{before} → {after}");
+}

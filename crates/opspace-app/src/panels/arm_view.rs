@@ -13,6 +13,8 @@ use crate::session::{Edit, Session};
 #[derive(Debug, Default)]
 pub struct ArmView {
     reference: Option<(opspace::Design, Vec<f64>, Vec<Vec<f64>>)>,
+    /// Draw Yoshikawa's manipulability ellipses of E0 and Ev beside the polytopes.
+    pub show_ellipses: bool,
 }
 
 impl ArmView {
@@ -128,6 +130,24 @@ impl ArmView {
                             .color(biased_colour),
                     );
                 }
+                if self.show_ellipses {
+                    for (name, m, c) in [
+                        ("E0's ellipse", Some(&a.e_zero), blue),
+                        ("Ev's ellipse", a.e_max_speed.as_ref(), orange),
+                    ] {
+                        let outline = m
+                            .map(|m| ellipse_outline(m, tool, scale))
+                            .unwrap_or_default();
+                        if outline.len() > 1 {
+                            plot.line(
+                                Line::new(name, PlotPoints::from(outline))
+                                    .style(LineStyle::dashed_dense())
+                                    .width(1.5)
+                                    .color(c),
+                            );
+                        }
+                    }
+                }
                 let r0 = a.iso_accel_zero.radius * scale;
                 let rv = a.iso_accel_max_speed.radius * scale;
                 plot_circle(plot, "r0 circle", tool, r0, tol, blue);
@@ -162,6 +182,11 @@ impl ArmView {
             if !reference.is_empty() {
                 key(ui, joint_colour, "reference D_a0 (dotted)");
             }
+            ui.checkbox(&mut self.show_ellipses, "manipulability ellipses (dashed)")
+                .on_hover_text(
+                    "Yoshikawa's dynamic manipulability ellipses of E0 and Ev, on the \
+                     polytopes' scale: what the paper argues against",
+                );
         });
         if !resp.response.dragged() {
             return None;
@@ -170,4 +195,32 @@ impl ArmView {
         let p = resp.transform.value_from_position(pos);
         inverse_position(arm, session.q(), [p.x, p.y]).map(Edit::SetQ)
     }
+}
+
+/// The outline of the manipulability ellipse of `m`'s first two rows (the (x, y) part) at
+/// `centre`, `scale` metres of the plot per m/s²: 65 points, closed.
+fn ellipse_outline(
+    m: &opspace::nalgebra::DMatrix<f64>,
+    centre: [f64; 2],
+    scale: f64,
+) -> Vec<[f64; 2]> {
+    let rows = m.nrows().min(2);
+    if rows < 2 {
+        return Vec::new();
+    }
+    let xy = m.rows(0, 2).into_owned();
+    let Some(e) = opspace::measures::manipulability_ellipsoid(&xy) else {
+        return Vec::new();
+    };
+    (0..=64)
+        .map(|k| {
+            let t = std::f64::consts::TAU * f64::from(k) / 64.0;
+            let (s, c) = t.sin_cos();
+            let (a, b) = (e.semi_axes[0] * c * scale, e.semi_axes[1] * s * scale);
+            [
+                centre[0] + a * e.axes[0][0] + b * e.axes[1][0],
+                centre[1] + a * e.axes[0][1] + b * e.axes[1][1],
+            ]
+        })
+        .collect()
 }

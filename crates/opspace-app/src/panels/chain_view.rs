@@ -135,6 +135,8 @@ pub struct ChainView {
     tool_target: Option<DVec3>,
     /// Where the tool was drawn (points), for the tests.
     pub tool_on_screen: Option<Pos2>,
+    /// Draw Yoshikawa's manipulability ellipsoids of E0 and Ev (their principal ellipses).
+    pub show_ellipsoids: bool,
 }
 
 impl ChainView {
@@ -397,6 +399,16 @@ impl ChainView {
         }
         painter.add(Shape::mesh(mesh));
         painter.extend(edges);
+        if self.show_ellipsoids {
+            for (m, colour) in [
+                (Some(&a.e_zero), ZERO_COLOUR),
+                (a.e_max_speed.as_ref(), MAX_SPEED_COLOUR),
+            ] {
+                if let Some(m) = m {
+                    ellipsoid_ui(&painter, &proj, m, session, tool, scale, colour);
+                }
+            }
+        }
         // The inscribed spheres: outline (the projected radius) and the touching direction.
         let right = (proj.eye - camera.target)
             .cross(DVec3::Z)
@@ -427,6 +439,9 @@ impl ChainView {
             "D_a0 (blue), D_av (orange), gravity-biased set (green outline); 1 m/s² = {:.1} mm",
             1000.0 * scale
         );
+        if self.show_ellipsoids {
+            legend.push_str("; thin rings: the manipulability ellipsoids' principal ellipses");
+        }
         if drawn.projected {
             legend.push_str("; translational part");
             ui.label(
@@ -441,7 +456,56 @@ impl ChainView {
             egui::FontId::proportional(12.0),
             visuals.text_color(),
         );
+        ui.checkbox(
+            &mut self.show_ellipsoids,
+            "manipulability ellipsoids (what the paper argues against)",
+        )
+        .on_hover_text(
+            "Yoshikawa's dynamic manipulability ellipsoids of E0 and Ev, on the polytopes' \
+             scale, drawn as their principal ellipses",
+        );
         edit
+    }
+}
+
+/// The manipulability ellipsoid of `m`'s translational rows at the tool, drawn as its three
+/// principal ellipses (dashed look: thin strokes).
+fn ellipsoid_ui(
+    painter: &egui::Painter,
+    proj: &Projector,
+    m: &opspace::nalgebra::DMatrix<f64>,
+    session: &ChainSession,
+    tool: DVec3,
+    scale: f64,
+    colour: Color32,
+) {
+    use opspace::spatial::Coordinate;
+    let coordinates = session.chain().coordinates();
+    let rows: Vec<usize> = [Coordinate::X, Coordinate::Y, Coordinate::Z]
+        .iter()
+        .filter_map(|c| coordinates.iter().position(|x| x == c))
+        .collect();
+    if rows.len() < 3 {
+        return;
+    }
+    let xyz = opspace::nalgebra::DMatrix::from_fn(3, m.ncols(), |r, c| m[(rows[r], c)]);
+    let Some(e) = opspace::measures::manipulability_ellipsoid(&xyz) else {
+        return;
+    };
+    let axis =
+        |k: usize| scale * e.semi_axes[k] * DVec3::new(e.axes[k][0], e.axes[k][1], e.axes[k][2]);
+    let stroke = Stroke::new(1.0, colour);
+    for (p, q) in [(0, 1), (1, 2), (0, 2)] {
+        let (a, b) = (axis(p), axis(q));
+        let points: Vec<Pos2> = (0..=48)
+            .filter_map(|k| {
+                let t = std::f64::consts::TAU * f64::from(k) / 48.0;
+                proj.point(tool + t.cos() * a + t.sin() * b)
+            })
+            .collect();
+        if points.len() > 1 {
+            painter.add(Shape::line(points, stroke));
+        }
     }
 }
 
