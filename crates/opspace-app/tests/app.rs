@@ -737,3 +737,26 @@ fn the_planar_view_shows_sigma_min_beside_r0_and_draws_the_ellipses_on_a_toggle(
     let after = tessellated_positions(&h).len();
     assert!(after > before + 200, "{before} → {after}");
 }
+
+#[test]
+fn the_force_polygon_is_drawn_on_a_toggle_with_the_cores_isotropic_force() {
+    let mut h = harness();
+    let a = h.state().analysis().unwrap().clone();
+    let limits: Vec<_> = h
+        .state()
+        .session()
+        .arm()
+        .links()
+        .iter()
+        .map(|l| l.limits_zero)
+        .collect();
+    let f = opspace::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
+    assert!(f.vertices.len() >= 4 && f.iso_force > 0.0);
+    let before = tessellated_positions(&h).len();
+    h.get_by_label("force polygon (eq. 16)").click();
+    h.run_steps(2);
+    assert!(tessellated_positions(&h).len() > before);
+    h.get_by_label_contains(&format!("isotropic force {:.1} N", f.iso_force));
+    // The metrics say it too.
+    h.get_by_label(&format!("{:.2}", f.iso_force));
+}

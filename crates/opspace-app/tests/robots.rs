@@ -452,3 +452,29 @@ fn the_ellipsoids_and_the_isotropic_force_are_shown_beside_the_polytopes() {
     let after = count(&h);
     assert!(after > before + 500, "{before} → {after}");
 }
+
+#[test]
+fn the_force_polytope_is_drawn_in_3d_on_a_toggle() {
+    let mut h = panda();
+    let out = |h: &Harness<'static, ExplorerApp>| {
+        let out = h.output();
+        h.ctx
+            .tessellate(out.shapes.clone(), out.pixels_per_point)
+            .iter()
+            .map(|p| match &p.primitive {
+                egui::epaint::Primitive::Mesh(m) => m.vertices.len(),
+                egui::epaint::Primitive::Callback(_) => 0,
+            })
+            .sum::<usize>()
+    };
+    let before = out(&h);
+    h.get_by_label("force polytope (eq. 16)").click();
+    h.run_steps(2);
+    assert!(out(&h) > before + 40, "edges drawn");
+    let s = h.state().chain_session().unwrap();
+    let a = s.analysis().unwrap();
+    let limits: Vec<_> = s.chain().joints().iter().map(|j| j.limits_zero).collect();
+    let f = opspace::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
+    assert!(f.edges.len() >= 12, "{} edges", f.edges.len());
+    h.get_by_label(&format!("{:.1}", f.iso_force));
+}

@@ -116,6 +116,9 @@ pub struct ForcePolytope {
     /// Its vertices for m = 2 (counter-clockwise) and m = 3 (unordered); empty otherwise
     /// or where the set is empty or unbounded (a direction no joint resists).
     pub vertices: Vec<Vec<f64>>,
+    /// Its edges, as pairs of indices into `vertices`: two vertices on two common planes
+    /// (m = 3), or consecutive ones (m = 2).
+    pub edges: Vec<[usize; 2]>,
 }
 
 /// The half-spaces aᵀF ≤ b of {F : Γ̲ ≤ JᵀF + g ≤ Γ̄}: two per joint with a nonzero column.
@@ -170,11 +173,47 @@ pub fn force_polytope(
     } else {
         Vec::new()
     };
+    let edges = edges_of(&planes, &vertices, m);
     ForcePolytope {
         iso_force: iso,
         direction,
         vertices,
+        edges,
     }
+}
+
+/// The edges of the polytope with these `vertices`: for m = 2 consecutive vertices, for
+/// m = 3 the pairs on two common planes (a plane is active where a vertex is within the
+/// enumeration's tolerance of it).
+fn edges_of(planes: &[(Vec<f64>, f64)], vertices: &[Vec<f64>], m: usize) -> Vec<[usize; 2]> {
+    let n = vertices.len();
+    if m == 2 {
+        return (0..n).filter(|_| n > 1).map(|i| [i, (i + 1) % n]).collect();
+    }
+    let active: Vec<Vec<usize>> = vertices
+        .iter()
+        .map(|x| {
+            let t = 1e-9 * norm(x).max(1.0);
+            planes
+                .iter()
+                .enumerate()
+                .filter(|(_, (a, b))| {
+                    ((a.iter().zip(x).map(|(p, q)| p * q).sum::<f64>() - b) / norm(a)).abs() <= t
+                })
+                .map(|(k, _)| k)
+                .collect()
+        })
+        .collect();
+    let mut out = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            let shared = active[i].iter().filter(|k| active[j].contains(k)).count();
+            if shared >= 2 {
+                out.push([i, j]);
+            }
+        }
+    }
+    out
 }
 
 /// Whether J has full row rank (every direction of F meets some joint's resistance).
@@ -425,6 +464,11 @@ mod tests {
                 "{support} < {}",
                 p.iso_force
             );
+        }
+        // Each vertex of a 3-D polytope has at least three edges, and every edge joins two.
+        for v in 0..p.vertices.len() {
+            let degree = p.edges.iter().filter(|e| e.contains(&v)).count();
+            assert!(degree >= 3, "vertex {v} has {degree} edges");
         }
         let j = DMatrix::from_fn(3, 4, |_, _| rand());
         let g = DVector::from_fn(4, |_, _| rand());

@@ -15,6 +15,8 @@ pub struct ArmView {
     reference: Option<(opspace::Design, Vec<f64>, Vec<Vec<f64>>)>,
     /// Draw Yoshikawa's manipulability ellipses of E0 and Ev beside the polytopes.
     pub show_ellipses: bool,
+    /// Draw the force polygon (eq. 16) at the tool, on its own scale.
+    pub show_force: bool,
 }
 
 impl ArmView {
@@ -78,6 +80,25 @@ impl ArmView {
         } else {
             Color32::DARK_GRAY
         };
+        // The force polygon (x, y rows of the task) and its scale: its farthest corner at half
+        // the reach.
+        let force = self.show_force.then(|| {
+            let limits: Vec<_> = arm.links().iter().map(|l| l.limits_zero).collect();
+            let j = a.model.jacobian.rows(0, 2).into_owned();
+            opspace::measures::force_polytope(&j, &a.gravity_torque, &limits)
+        });
+        let force_scale = force.as_ref().map_or(1.0, |f| {
+            let far = f
+                .vertices
+                .iter()
+                .map(|v| v[0].hypot(v[1]))
+                .fold(0.0, f64::max);
+            if far > 0.0 {
+                0.5 * reach / far
+            } else {
+                1.0
+            }
+        });
         let resp = view_plot("arm", ui, 420.0, false)
             .include_x(-reach * 1.05)
             .include_x(reach * 1.05)
@@ -128,6 +149,19 @@ impl ArmView {
                         Line::new("gravity-biased (Fig. 3)", PlotPoints::from(biased))
                             .style(LineStyle::dashed_loose())
                             .color(biased_colour),
+                    );
+                }
+                if let Some(f) = force.as_ref().filter(|f| f.vertices.len() > 2) {
+                    let mut outline: Vec<[f64; 2]> = f
+                        .vertices
+                        .iter()
+                        .map(|v| [tool[0] + force_scale * v[0], tool[1] + force_scale * v[1]])
+                        .collect();
+                    outline.push(outline[0]);
+                    plot.line(
+                        Line::new("force polygon", PlotPoints::from(outline))
+                            .width(1.5)
+                            .color(FORCE_COLOUR),
                     );
                 }
                 if self.show_ellipses {
@@ -182,6 +216,18 @@ impl ArmView {
             if !reference.is_empty() {
                 key(ui, joint_colour, "reference D_a0 (dotted)");
             }
+            if let Some(f) = &force {
+                key(
+                    ui,
+                    FORCE_COLOUR,
+                    &format!(
+                        "force polygon (1 m on the plot = {:.0} N; isotropic force {:.1} N)",
+                        1.0 / force_scale,
+                        f.iso_force
+                    ),
+                );
+            }
+            ui.checkbox(&mut self.show_force, "force polygon (eq. 16)");
             ui.checkbox(&mut self.show_ellipses, "manipulability ellipses (dashed)")
                 .on_hover_text(
                     "Yoshikawa's dynamic manipulability ellipses of E0 and Ev, on the \
@@ -196,6 +242,9 @@ impl ArmView {
         inverse_position(arm, session.q(), [p.x, p.y]).map(Edit::SetQ)
     }
 }
+
+/// The force polygon's colour.
+const FORCE_COLOUR: Color32 = Color32::from_rgb(170, 90, 220);
 
 /// The outline of the manipulability ellipse of `m`'s first two rows (the (x, y) part) at
 /// `centre`, `scale` metres of the plot per m/s²: 65 points, closed.

@@ -121,6 +121,7 @@ impl Projector {
 const ZERO_COLOUR: Color32 = Color32::from_rgb(70, 130, 220);
 const MAX_SPEED_COLOUR: Color32 = Color32::from_rgb(235, 140, 40);
 const GRAVITY_COLOUR: Color32 = Color32::from_rgb(60, 170, 90);
+const FORCE_COLOUR: Color32 = Color32::from_rgb(170, 90, 220);
 
 /// The 3-D view: its camera, and the acceleration scale (metres of the drawing per m/s²),
 /// fixed per design so that polytopes compare across configurations.
@@ -137,6 +138,10 @@ pub struct ChainView {
     pub tool_on_screen: Option<Pos2>,
     /// Draw Yoshikawa's manipulability ellipsoids of E0 and Ev (their principal ellipses).
     pub show_ellipsoids: bool,
+    /// Draw the force polytope (eq. 16) at the tool, on its own scale.
+    pub show_force: bool,
+    /// (design revision, metres of the drawing per newton).
+    force_scale: Option<(u64, f64)>,
 }
 
 impl ChainView {
@@ -409,6 +414,45 @@ impl ChainView {
                 }
             }
         }
+        let mut force_note = None;
+        if self.show_force {
+            let chain = session.chain();
+            let limits: Vec<_> = chain.joints().iter().map(|j| j.limits_zero).collect();
+            let f =
+                opspace::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
+            if f.vertices.first().is_some_and(|v| v.len() == 3) {
+                let far = f
+                    .vertices
+                    .iter()
+                    .map(|v| DVec3::new(v[0], v[1], v[2]).length())
+                    .fold(0.0, f64::max);
+                let s = match self.force_scale {
+                    Some((rev, s)) if rev == session.revision() => s,
+                    _ => {
+                        let s = if far > 0.0 { 0.2 * reach / far } else { 1e-3 };
+                        self.force_scale = Some((session.revision(), s));
+                        s
+                    }
+                };
+                let stroke = Stroke::new(1.5, FORCE_COLOUR);
+                let at = |v: &[f64]| tool + s * DVec3::new(v[0], v[1], v[2]);
+                for [i, j] in &f.edges {
+                    if let (Some(p), Some(q)) = (
+                        proj.point(at(&f.vertices[*i])),
+                        proj.point(at(&f.vertices[*j])),
+                    ) {
+                        painter.line_segment([p, q], stroke);
+                    }
+                }
+                force_note = Some(format!(
+                    "; force polytope (purple, 1 kN = {:.0} mm; isotropic force {:.1} N)",
+                    1e6 * s,
+                    f.iso_force
+                ));
+            } else {
+                force_note = Some("; no force polytope to draw for this task".to_owned());
+            }
+        }
         // The inscribed spheres: outline (the projected radius) and the touching direction.
         let right = (proj.eye - camera.target)
             .cross(DVec3::Z)
@@ -442,6 +486,9 @@ impl ChainView {
         if self.show_ellipsoids {
             legend.push_str("; thin rings: the manipulability ellipsoids' principal ellipses");
         }
+        if let Some(note) = force_note {
+            legend.push_str(&note);
+        }
         if drawn.projected {
             legend.push_str("; translational part");
             ui.label(
@@ -456,6 +503,10 @@ impl ChainView {
             egui::FontId::proportional(12.0),
             visuals.text_color(),
         );
+        ui.checkbox(&mut self.show_force, "force polytope (eq. 16)")
+            .on_hover_text(
+                "the static tool forces the actuators hold against gravity, on its own scale",
+            );
         ui.checkbox(
             &mut self.show_ellipsoids,
             "manipulability ellipsoids (what the paper argues against)",
