@@ -23,6 +23,19 @@ fn panda() -> Harness<'static, ExplorerApp> {
     h
 }
 
+/// The vertices of everything the last frame drew (tessellated).
+fn drawn_vertices(h: &Harness<'static, ExplorerApp>) -> usize {
+    let out = h.output();
+    h.ctx
+        .tessellate(out.shapes.clone(), out.pixels_per_point)
+        .iter()
+        .map(|p| match &p.primitive {
+            egui::epaint::Primitive::Mesh(m) => m.vertices.len(),
+            egui::epaint::Primitive::Callback(_) => 0,
+        })
+        .sum()
+}
+
 fn r0(h: &Harness<'static, ExplorerApp>) -> f64 {
     h.state()
         .chain_session()
@@ -433,44 +446,22 @@ fn the_ellipsoids_and_the_isotropic_force_are_shown_beside_the_polytopes() {
         .smallest();
     h.get_by_label(&format!("{sigma:.2}"));
     h.get_by_label(&format!("{:.3}", a.iso_accel_zero.radius / sigma));
-    let count = |h: &Harness<'static, ExplorerApp>| {
-        let out = h.output();
-        h.ctx
-            .tessellate(out.shapes.clone(), out.pixels_per_point)
-            .iter()
-            .map(|p| match &p.primitive {
-                egui::epaint::Primitive::Mesh(m) => m.vertices.len(),
-                egui::epaint::Primitive::Callback(_) => 0,
-            })
-            .sum::<usize>()
-    };
-    let before = count(&h);
+    let before = drawn_vertices(&h);
     h.get_by_label("manipulability ellipsoids (what the paper argues against)")
         .click();
     h.run_steps(2);
     // Six principal ellipses of 48 segments each.
-    let after = count(&h);
+    let after = drawn_vertices(&h);
     assert!(after > before + 500, "{before} → {after}");
 }
 
 #[test]
 fn the_force_polytope_is_drawn_in_3d_on_a_toggle() {
     let mut h = panda();
-    let out = |h: &Harness<'static, ExplorerApp>| {
-        let out = h.output();
-        h.ctx
-            .tessellate(out.shapes.clone(), out.pixels_per_point)
-            .iter()
-            .map(|p| match &p.primitive {
-                egui::epaint::Primitive::Mesh(m) => m.vertices.len(),
-                egui::epaint::Primitive::Callback(_) => 0,
-            })
-            .sum::<usize>()
-    };
-    let before = out(&h);
+    let before = drawn_vertices(&h);
     h.get_by_label("force polytope (eq. 16)").click();
     h.run_steps(2);
-    assert!(out(&h) > before + 40, "edges drawn");
+    assert!(drawn_vertices(&h) > before + 40, "edges drawn");
     let s = h.state().chain_session().unwrap();
     let a = s.analysis().unwrap();
     let limits: Vec<_> = s.chain().joints().iter().map(|j| j.limits_zero).collect();
