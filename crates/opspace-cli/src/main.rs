@@ -19,6 +19,7 @@ use opspace::{
 use render::{matrix, number, vector};
 use serde_json::{json, Value};
 
+mod figure;
 mod render;
 mod spatial;
 
@@ -86,6 +87,23 @@ enum Command {
         /// Joint velocities for `jdot_qdot` (rad/s), comma-separated; zero if absent.
         #[arg(long, allow_hyphen_values = true)]
         qd: Option<String>,
+        #[command(flatten)]
+        model: ModelArgs,
+    },
+    /// A view as a figure for a report: the arm view of a planar design as SVG (the format
+    /// from --out's extension).
+    Figure {
+        /// A design file, or `preset:NAME` (planar).
+        design: String,
+        /// The view (only `arm` so far).
+        #[arg(long, default_value = "arm")]
+        view: String,
+        /// Joint angles (rad), comma-separated, one per joint.
+        #[arg(long, allow_hyphen_values = true)]
+        q: String,
+        /// Where to write it: F.svg.
+        #[arg(long)]
+        out: PathBuf,
         #[command(flatten)]
         model: ModelArgs,
     },
@@ -326,6 +344,41 @@ fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Va
         },
     );
     Ok(out)
+}
+
+/// The figure `opspace figure` writes, as text.
+fn figure_command(
+    design: &str,
+    view: &str,
+    q: &str,
+    path: &Path,
+    model: &ModelArgs,
+) -> Result<String, Failure> {
+    if view != "arm" {
+        return Err(fail(format!(
+            "--view: {view:?}: only the arm view is exported so far"
+        )));
+    }
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("svg") => {}
+        Some(other) => {
+            return Err(fail(format!(
+                "--out: .{other}: only SVG is written so far (name the file F.svg)"
+            )))
+        }
+        None => return Err(fail("--out: name the file F.svg".to_owned())),
+    }
+    let design = match spatial::load(design, model)? {
+        AnyDesign::Planar(d) => d,
+        AnyDesign::Chain(_) => {
+            return Err(fail(
+                "figure: the arm view of a spatial arm is not exported yet".to_owned(),
+            ))
+        }
+    };
+    let arm = Arm::try_new(&design)?;
+    let q = parse_list("--q", q)?;
+    figure::arm_view_svg(&arm, &design.name, &q).map_err(|e| argument_error(&e))
 }
 
 /// A core error about a command-line value, named as the argument (`q[1]` becomes
@@ -759,6 +812,21 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             qd,
             model,
         } => emit(out, &pretty(&eval(&design, &q, qd.as_deref(), &model)?)),
+        Command::Figure {
+            design,
+            view,
+            q,
+            out: path,
+            model,
+        } => {
+            let text = figure_command(&design, &view, &q, &path, &model)?;
+            let destination = Destination::claim(&path)?;
+            destination.commit(&text)?;
+            emit(
+                out,
+                &pretty(&json!({ "written": path.display().to_string(), "view": view })),
+            )
+        }
         Command::Map {
             design,
             grid,

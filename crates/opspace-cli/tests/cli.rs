@@ -335,3 +335,73 @@ fn every_workspace_average_uses_one_sampling_and_says_which() {
     );
     assert!((before[0].1 - s["mean_iso_accel_zero"].as_f64().unwrap()).abs() < 1e-12);
 }
+
+#[test]
+fn figure_writes_the_arm_view_as_svg_holding_evals_polytope() {
+    let dir = std::env::temp_dir().join(format!("opspace-figure-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("arm.svg");
+    let shown = path.display().to_string();
+    let design = "preset:khatib-burdick-1986-initial";
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_opspace"))
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            out.status.code().unwrap_or(-1),
+            String::from_utf8(out.stdout).unwrap(),
+            String::from_utf8(out.stderr).unwrap(),
+        )
+    };
+    let (code, _, err) = run(&["figure", design, "--q", "0.3,1.2", "--out", &shown]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("the SVG is XML");
+    let by_id = |id: &str| {
+        doc.descendants()
+            .find(|n| n.attribute("id") == Some(id))
+            .unwrap_or_else(|| panic!("no #{id}"))
+    };
+    let drawn: Vec<[f64; 2]> = by_id("polytope-zero")
+        .attribute("points")
+        .unwrap()
+        .split_whitespace()
+        .map(|p| {
+            let (x, y) = p.split_once(',').unwrap();
+            [x.parse().unwrap(), y.parse().unwrap()]
+        })
+        .collect();
+    let (code, out, err) = run(&["eval", design, "--q", "0.3,1.2"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let want: Vec<[f64; 2]> = v["polytope_zero"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
+        .collect();
+    assert_eq!(drawn.len(), want.len());
+    for w in &want {
+        assert!(
+            drawn
+                .iter()
+                .any(|d| (d[0] - w[0]).abs() < 1e-9 && (d[1] - w[1]).abs() < 1e-9),
+            "{w:?} not drawn: {drawn:?}"
+        );
+    }
+    // The circle of r0, the axes' units and the legend are there too.
+    let r0: f64 = by_id("r0").attribute("r").unwrap().parse().unwrap();
+    assert!((r0 - v["iso_accel_zero"].as_f64().unwrap()).abs() < 1e-12);
+    assert!(text.contains(">x (m)<") && text.contains(">y (m)<"));
+    assert!(by_id("legend").children().count() > 0);
+    // What is not written yet is refused in one line, and nothing is written.
+    let png = dir.join("arm.png").display().to_string();
+    let (code, _, err) = run(&["figure", design, "--q", "0.3,1.2", "--out", &png]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("--out") && err.trim().lines().count() == 1,
+        "{err}"
+    );
+    assert!(!dir.join("arm.png").exists());
+}
