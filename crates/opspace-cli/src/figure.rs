@@ -255,3 +255,102 @@ fn fmt_tick(t: f64) -> String {
     let s = format!("{t:.2}");
     s.trim_end_matches('0').trim_end_matches('.').to_owned()
 }
+
+/// The workspace view (Figs. 2, 5, 6) of one or more planar designs side by side, on one
+/// acceleration scale: D_a0 and its r0 circle at the tool of each configuration of a 7 × 7
+/// overview of the workspace ([`opspace::workspace::overview_configurations`], the
+/// explorer's), the arms' reach as a circle. `designs` are (name, arm, q) with q choosing
+/// the elbow (two links) or the joints the grid turns about.
+///
+/// # Errors
+/// The first analysis the core refuses.
+pub fn workspace_view_svg(
+    designs: &[(String, Arm, Vec<f64>)],
+) -> Result<String, opspace::DesignError> {
+    const CELLS: usize = 7;
+    let panel = 480.0;
+    let height = panel + 40.0;
+    let width = panel * designs.len() as f64;
+    // Each design's cells: tool position, D_a0's vertices and r0.
+    let mut all = Vec::new();
+    for (_, arm, q) in designs {
+        let mut cells = Vec::new();
+        for c in opspace::workspace::overview_configurations(arm, CELLS, q) {
+            let a = analyze(arm, &c, &[])?;
+            cells.push((
+                a.chain.tool_in_base(),
+                a.polytope_zero(),
+                a.iso_accel_zero.radius,
+            ));
+        }
+        all.push(cells);
+    }
+    let reach = designs
+        .iter()
+        .map(|(_, arm, _)| arm.reach())
+        .fold(1e-9, f64::max);
+    let biggest = all
+        .iter()
+        .flatten()
+        .flat_map(|(_, p, _)| p.iter().map(|v| v[0].hypot(v[1])))
+        .fold(1e-9, f64::max);
+    // One scale for every panel: the largest polytope spans about a cell.
+    let cell = 2.0 * reach / CELLS as f64;
+    let scale = 0.5 * cell / biggest;
+    let half = 1.05 * reach;
+    let k = (panel - 2.0 * 24.0) / (2.0 * half);
+    let mut s = String::new();
+    let mut w = |line: String| {
+        s.push_str(&line);
+        s.push('\n');
+    };
+    w(format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">"#
+    ));
+    w(r#"<rect width="100%" height="100%" fill="white"/>"#.to_owned());
+    for (i, ((name, _, _), cells)) in designs.iter().zip(&all).enumerate() {
+        let ox = panel * i as f64 + 24.0;
+        let sx = |x: f64| ox + (x + half) * k;
+        let sy = |y: f64| 40.0 + (half - y) * k;
+        w(format!(r#"<g id="design-{i}">"#));
+        w(format!(
+            r#"<text x="{}" y="20" text-anchor="middle" font-size="14">{}</text>"#,
+            ox + (panel - 48.0) / 2.0,
+            esc(name)
+        ));
+        w(format!(
+            r##"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="#aaa" stroke-dasharray="4 3"/>"##,
+            sx(0.0),
+            sy(0.0),
+            reach * k
+        ));
+        for (tool, polytope, r0) in cells {
+            let g = k * scale;
+            w(format!(
+                r#"<g class="cell" transform="translate({} {}) scale({g} {})" stroke-width="{}">"#,
+                sx(tool[0]),
+                sy(tool[1]),
+                -g,
+                1.0 / g
+            ));
+            if polytope.len() > 2 {
+                w(format!(
+                    r##"<polygon class="polytope-zero" points="{}" fill="#5078dc" fill-opacity="0.2" stroke="#5078dc"/>"##,
+                    points(polytope)
+                ));
+            }
+            w(format!(
+                r##"<circle class="r0" r="{r0}" fill="none" stroke="#222"/>"##
+            ));
+            w("</g>".to_owned());
+        }
+        w("</g>".to_owned());
+    }
+    w(format!(
+        r#"<text x="8" y="{}">D_a0 (blue) and r0 (black) over the workspace, one scale for every panel: 1 m = {:.0} m/s²; dashed: the reach</text>"#,
+        height - 8.0,
+        1.0 / scale
+    ));
+    w("</svg>".to_owned());
+    Ok(s)
+}

@@ -95,12 +95,17 @@ enum Command {
     Figure {
         /// A design file, or `preset:NAME` (planar).
         design: String,
-        /// The view (only `arm` so far).
+        /// The view: `arm` (at --q), or `workspace` (D_a0 over the workspace, Figs. 5 and
+        /// 6; --q picks the elbow, default the design's home).
         #[arg(long, default_value = "arm")]
         view: String,
         /// Joint angles (rad), comma-separated, one per joint.
         #[arg(long, allow_hyphen_values = true)]
-        q: String,
+        q: Option<String>,
+        /// More designs drawn beside the first on the same scale (workspace view):
+        /// `--beside preset:khatib-burdick-1986-optimized` gives the paper's Figs. 5 and 6.
+        #[arg(long)]
+        beside: Vec<String>,
         /// Where to write it: F.svg.
         #[arg(long)]
         out: PathBuf,
@@ -350,15 +355,11 @@ fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Va
 fn figure_command(
     design: &str,
     view: &str,
-    q: &str,
+    q: Option<&str>,
+    beside: &[String],
     path: &Path,
     model: &ModelArgs,
 ) -> Result<String, Failure> {
-    if view != "arm" {
-        return Err(fail(format!(
-            "--view: {view:?}: only the arm view is exported so far"
-        )));
-    }
     match path.extension().and_then(|e| e.to_str()) {
         Some("svg") => {}
         Some(other) => {
@@ -368,17 +369,47 @@ fn figure_command(
         }
         None => return Err(fail("--out: name the file F.svg".to_owned())),
     }
-    let design = match spatial::load(design, model)? {
-        AnyDesign::Planar(d) => d,
-        AnyDesign::Chain(_) => {
-            return Err(fail(
-                "figure: the arm view of a spatial arm is not exported yet".to_owned(),
-            ))
-        }
+    let planar = |name: &str| -> Result<(String, Arm, Vec<f64>), Failure> {
+        let design = match spatial::load(name, model)? {
+            AnyDesign::Planar(d) => d,
+            AnyDesign::Chain(_) => {
+                return Err(fail(
+                    "figure: the views of a spatial arm are not exported yet".to_owned(),
+                ))
+            }
+        };
+        let arm = Arm::try_new(&design)?;
+        let q = match q {
+            Some(text) => parse_list("--q", text)?,
+            None => name
+                .strip_prefix("preset:")
+                .and_then(opspace::preset_home)
+                .unwrap_or_else(|| vec![0.5; arm.dof()]),
+        };
+        Ok((design.name, arm, q))
     };
-    let arm = Arm::try_new(&design)?;
-    let q = parse_list("--q", q)?;
-    figure::arm_view_svg(&arm, &design.name, &q).map_err(|e| argument_error(&e))
+    match view {
+        "arm" => {
+            if q.is_none() {
+                return Err(fail("--q: required for the arm view".to_owned()));
+            }
+            if !beside.is_empty() {
+                return Err(fail("--beside: only for the workspace view".to_owned()));
+            }
+            let (name, arm, q) = planar(design)?;
+            figure::arm_view_svg(&arm, &name, &q).map_err(|e| argument_error(&e))
+        }
+        "workspace" => {
+            let mut designs = vec![planar(design)?];
+            for other in beside {
+                designs.push(planar(other)?);
+            }
+            figure::workspace_view_svg(&designs).map_err(|e| argument_error(&e))
+        }
+        other => Err(fail(format!(
+            "--view: {other:?}: the views exported so far are arm and workspace"
+        ))),
+    }
 }
 
 /// A core error about a command-line value, named as the argument (`q[1]` becomes
@@ -816,10 +847,11 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             design,
             view,
             q,
+            beside,
             out: path,
             model,
         } => {
-            let text = figure_command(&design, &view, &q, &path, &model)?;
+            let text = figure_command(&design, &view, q.as_deref(), &beside, &path, &model)?;
             let destination = Destination::claim(&path)?;
             destination.commit(&text)?;
             emit(

@@ -405,3 +405,68 @@ fn figure_writes_the_arm_view_as_svg_holding_evals_polytope() {
     );
     assert!(!dir.join("arm.png").exists());
 }
+
+#[test]
+fn figure_draws_the_papers_figs_5_and_6_side_by_side_on_one_scale() {
+    let dir = std::env::temp_dir().join(format!("opspace-figs56-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("figs.svg");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_opspace"))
+        .args([
+            "figure",
+            "preset:khatib-burdick-1986-initial",
+            "--view",
+            "workspace",
+            "--beside",
+            "preset:khatib-burdick-1986-optimized",
+            "--out",
+            &path.display().to_string(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&path).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("the SVG is XML");
+    for (i, name) in [
+        "khatib-burdick-1986-initial",
+        "khatib-burdick-1986-optimized",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let group = doc
+            .descendants()
+            .find(|n| n.attribute("id") == Some(&format!("design-{i}")))
+            .unwrap();
+        let arm = opspace::Arm::try_new(&opspace::preset(name).unwrap()).unwrap();
+        let home = opspace::preset_home(name).unwrap();
+        let configs = opspace::workspace::overview_configurations(&arm, 7, &home);
+        let radii: Vec<f64> = group
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("r0"))
+            .map(|n| n.attribute("r").unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(radii.len(), configs.len(), "{name}");
+        for (r, q) in radii.iter().zip(&configs) {
+            let want = opspace::analyze(&arm, q, &[])
+                .unwrap()
+                .iso_accel_zero
+                .radius;
+            assert!((r - want).abs() <= 1e-12 * want, "{name}: {r} vs {want}");
+        }
+    }
+    // One transform scale for every cell of both panels: the same acceleration scale.
+    let scales: std::collections::BTreeSet<String> = doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("cell"))
+        .map(|n| {
+            let t = n.attribute("transform").unwrap();
+            t[t.find("scale(").unwrap()..].to_owned()
+        })
+        .collect();
+    assert_eq!(scales.len(), 1, "{scales:?}");
+}
