@@ -3,6 +3,7 @@
 //! the analysis there. [`ChainSession::apply`] is the only way any of them changes; a
 //! refused edit leaves everything as it was and says why.
 
+use opspace::measures::Measures;
 use opspace::spatial::analysis::{drawn_polytopes, DrawnPolytopes};
 use opspace::spatial::presets::{chain_preset_home, chain_preset_urdf};
 use opspace::spatial::urdf::{import, link_names};
@@ -75,6 +76,8 @@ pub struct ChainSession {
     /// Why the core refuses the configuration, if it does.
     analysis_error: Option<String>,
     drawn: DrawnPolytopes,
+    /// The ellipsoids and the force polytope of `analysis`.
+    measures: Option<Measures>,
     revision: u64,
 }
 
@@ -150,6 +153,7 @@ impl ChainSession {
             analysis: None,
             analysis_error: None,
             drawn: DrawnPolytopes::default(),
+            measures: None,
             revision: 0,
         };
         s.refresh();
@@ -161,11 +165,21 @@ impl ChainSession {
         match analyze_chain(&self.chain, &self.q, &[]) {
             Ok(a) => {
                 self.drawn = drawn_polytopes(&self.chain, &a);
+                let limits: Vec<_> = self.chain.joints().iter().map(|j| j.limits_zero).collect();
+                self.measures = Some(Measures::of(
+                    &a.e_zero,
+                    a.e_max_speed.as_ref(),
+                    a.model.lambda.as_ref(),
+                    &a.model.jacobian,
+                    &a.gravity_torque,
+                    &limits,
+                ));
                 self.analysis = Some(a);
                 self.analysis_error = None;
             }
             Err(e) => {
                 self.drawn = DrawnPolytopes::default();
+                self.measures = None;
                 self.analysis = None;
                 self.analysis_error = Some(e.to_string());
             }
@@ -363,6 +377,12 @@ impl ChainSession {
     #[must_use]
     pub fn analysis_error(&self) -> Option<&str> {
         self.analysis_error.as_deref()
+    }
+
+    /// The ellipsoids and the force polytope at q.
+    #[must_use]
+    pub fn measures(&self) -> Option<&Measures> {
+        self.measures.as_ref()
     }
 
     /// The acceleration sets at q for drawing.

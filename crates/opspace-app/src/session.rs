@@ -2,6 +2,7 @@
 //! configuration, the pinned reference and the undo history. [`Session::apply`] is the
 //! only way any of them changes; panels describe what they want as an [`Edit`].
 
+use opspace::measures::Measures;
 use opspace::{analyze, preset, preset_home, Analysis, Arm, Design, DesignError};
 
 /// A change to the session, as a panel asks for it.
@@ -39,6 +40,8 @@ pub struct Session {
     arm: Arm,
     q: Vec<f64>,
     analysis: Option<Analysis>,
+    /// The ellipsoids and the force polytope of `analysis`.
+    measures: Option<Measures>,
     /// Why `edited` is not the valid design, if it is not.
     error: Option<DesignError>,
     reference: Option<Design>,
@@ -67,6 +70,7 @@ impl Session {
             arm,
             q,
             analysis: None,
+            measures: None,
             error: None,
             reference,
             undo: Vec::new(),
@@ -253,6 +257,23 @@ impl Session {
                 None
             }
         };
+        let limits: Vec<_> = self.arm.links().iter().map(|l| l.limits_zero).collect();
+        self.measures = self.analysis.as_ref().map(|a| {
+            Measures::of(
+                &a.e_zero,
+                a.e_max_speed.as_ref(),
+                a.model.lambda.as_ref(),
+                &a.model.jacobian,
+                &a.gravity_torque,
+                &limits,
+            )
+        });
+    }
+
+    /// The ellipsoids and the force polytope at [`Session::q`].
+    #[must_use]
+    pub fn measures(&self) -> Option<&Measures> {
+        self.measures.as_ref()
     }
 }
 

@@ -47,22 +47,27 @@ pub struct MeasureInputs<'a> {
 
 /// Adds the ellipsoid measures, σ_min beside r, and the force polytope to `out` (an object).
 pub fn add_measures(out: &mut Value, m: &MeasureInputs<'_>) {
-    use opspace::measures::{force_polytope, inertia_ellipsoid, manipulability_ellipsoid};
-    let zero = manipulability_ellipsoid(m.e_zero);
-    let max_speed = m.e_max_speed.and_then(manipulability_ellipsoid);
-    let sigma = |e: &Option<opspace::measures::Ellipsoid>| e.as_ref().map(|e| e.smallest());
+    let measures = opspace::measures::Measures::of(
+        m.e_zero,
+        m.e_max_speed,
+        m.lambda,
+        m.jacobian,
+        m.gravity_torque,
+        &m.limits,
+    );
     let ratio = |r: f64, s: Option<f64>| s.filter(|s| *s > 0.0).map(|s| number(r / s));
-    let force = force_polytope(m.jacobian, m.gravity_torque, &m.limits);
+    let (s0, sv) = (measures.sigma_min_zero(), measures.sigma_min_max_speed());
+    let force = &measures.force;
     let extra = serde_json::json!({
-        "manipulability_ellipsoid_zero": ellipsoid(zero.clone()),
-        "manipulability_ellipsoid_max_speed": ellipsoid(max_speed.clone()),
+        "manipulability_ellipsoid_zero": ellipsoid(measures.manipulability_zero.clone()),
+        "manipulability_ellipsoid_max_speed": ellipsoid(measures.manipulability_max_speed.clone()),
         // Shape only: the ellipsoid xᵀ Λ x = 1 (semi-axes 1/√λ_i).
-        "inertia_ellipsoid": ellipsoid(m.lambda.and_then(inertia_ellipsoid)),
-        "sigma_min_zero": sigma(&zero).map(number),
-        "sigma_min_max_speed": sigma(&max_speed).map(number),
+        "inertia_ellipsoid": ellipsoid(measures.inertia.clone()),
+        "sigma_min_zero": s0.map(number),
+        "sigma_min_max_speed": sv.map(number),
         // r / σ_min lies in [1, √n]: how far the ellipsoid misjudges the polytope's radius.
-        "iso_accel_zero_over_sigma_min": ratio(m.radii[0], sigma(&zero)),
-        "iso_accel_max_speed_over_sigma_min": ratio(m.radii[1], sigma(&max_speed)),
+        "iso_accel_zero_over_sigma_min": ratio(m.radii[0], s0),
+        "iso_accel_max_speed_over_sigma_min": ratio(m.radii[1], sv),
         "force_polytope": force.vertices.iter().map(|v| vector(v.iter())).collect::<Vec<_>>(),
         "iso_force": number(force.iso_force),
         "iso_force_direction": vector(force.direction.iter()),

@@ -343,17 +343,7 @@ fn figure_writes_the_arm_view_as_svg_holding_evals_polytope() {
     let path = dir.join("arm.svg");
     let shown = path.display().to_string();
     let design = "preset:khatib-burdick-1986-initial";
-    let run = |args: &[&str]| {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_opspace"))
-            .args(args)
-            .output()
-            .unwrap();
-        (
-            out.status.code().unwrap_or(-1),
-            String::from_utf8(out.stdout).unwrap(),
-            String::from_utf8(out.stderr).unwrap(),
-        )
-    };
+    let run = opspace;
     let (code, _, err) = run(&["figure", design, "--q", "0.3,1.2", "--out", &shown]);
     assert_eq!(code, 0, "{err}");
     let text = std::fs::read_to_string(&path).unwrap();

@@ -307,6 +307,55 @@ fn norm(a: &[f64]) -> f64 {
     a.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
+/// Everything of this module at one configuration: what `eval` prints and the explorer
+/// shows beside the polytopes, computed once per configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measures {
+    /// The manipulability ellipsoid of E0.
+    pub manipulability_zero: Option<Ellipsoid>,
+    /// The manipulability ellipsoid of Ev (`None` at a singular configuration).
+    pub manipulability_max_speed: Option<Ellipsoid>,
+    /// The inertia ellipsoid of Λ (`None` at a singular configuration).
+    pub inertia: Option<Ellipsoid>,
+    /// The force polytope of the task's J.
+    pub force: ForcePolytope,
+}
+
+impl Measures {
+    /// The measures of one configuration: E0, Ev and Λ of its analysis, the task's J, g and
+    /// the actuators' zero-speed limits.
+    #[must_use]
+    pub fn of(
+        e_zero: &DMatrix<f64>,
+        e_max_speed: Option<&DMatrix<f64>>,
+        lambda: Option<&DMatrix<f64>>,
+        jacobian: &DMatrix<f64>,
+        gravity_torque: &DVector<f64>,
+        limits: &[TorqueLimits],
+    ) -> Self {
+        Self {
+            manipulability_zero: manipulability_ellipsoid(e_zero),
+            manipulability_max_speed: e_max_speed.and_then(manipulability_ellipsoid),
+            inertia: lambda.and_then(inertia_ellipsoid),
+            force: force_polytope(jacobian, gravity_torque, limits),
+        }
+    }
+
+    /// σ_min of E0, the ellipsoid's measure beside r0.
+    #[must_use]
+    pub fn sigma_min_zero(&self) -> Option<f64> {
+        self.manipulability_zero.as_ref().map(Ellipsoid::smallest)
+    }
+
+    /// σ_min of Ev.
+    #[must_use]
+    pub fn sigma_min_max_speed(&self) -> Option<f64> {
+        self.manipulability_max_speed
+            .as_ref()
+            .map(Ellipsoid::smallest)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

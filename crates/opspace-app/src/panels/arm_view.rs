@@ -82,10 +82,15 @@ impl ArmView {
         };
         // The force polygon (x, y rows of the task) and its scale: its farthest corner at half
         // the reach.
-        let force = self.show_force.then(|| {
-            let limits: Vec<_> = arm.links().iter().map(|l| l.limits_zero).collect();
-            let j = a.model.jacobian.rows(0, 2).into_owned();
-            opspace::measures::force_polytope(&j, &a.gravity_torque, &limits)
+        let force = self.show_force.then(|| match session.measures() {
+            // An (x, y) task: the session's force polygon.
+            Some(m) if a.model.jacobian.nrows() == 2 => m.force.clone(),
+            // An (x, y, φ) task: the forces at zero tool moment (J's x, y rows).
+            _ => {
+                let limits: Vec<_> = arm.links().iter().map(|l| l.limits_zero).collect();
+                let j = a.model.jacobian.rows(0, 2).into_owned();
+                opspace::measures::force_polytope(&j, &a.gravity_torque, &limits)
+            }
         });
         let force_scale = force.as_ref().map_or(1.0, |f| {
             let far = f

@@ -416,11 +416,8 @@ impl ChainView {
         }
         let mut force_note = None;
         if self.show_force {
-            let chain = session.chain();
-            let limits: Vec<_> = chain.joints().iter().map(|j| j.limits_zero).collect();
-            let f =
-                opspace::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
-            if f.vertices.first().is_some_and(|v| v.len() == 3) {
+            let f = session.measures().map(|m| &m.force);
+            if let Some(f) = f.filter(|f| f.vertices.first().is_some_and(|v| v.len() == 3)) {
                 let far = f
                     .vertices
                     .iter()

@@ -72,22 +72,15 @@ fn metrics_ui(ui: &mut egui::Ui, a: &opspace::Analysis, session: &Session) {
             row(ui, &figure.label(), text);
         }
         // What the paper argues against, beside r0: the ellipsoid's smallest semi-axis.
-        if let Some(e) = opspace::measures::manipulability_ellipsoid(&a.e_zero) {
-            let s = e.smallest();
-            row(ui, "σ_min(E0), the ellipsoid's (m/s²)", fmt(s));
-            if s > 0.0 {
-                row(ui, "r0 / σ_min (1 to √n)", fmt(a.iso_accel_zero.radius / s));
+        if let Some(m) = session.measures() {
+            if let Some(s) = m.sigma_min_zero() {
+                row(ui, "σ_min(E0), the ellipsoid's (m/s²)", fmt(s));
+                if s > 0.0 {
+                    row(ui, "r0 / σ_min (1 to √n)", fmt(a.iso_accel_zero.radius / s));
+                }
             }
+            row(ui, "isotropic force (N)", fmt(m.force.iso_force));
         }
-        let limits_zero: Vec<_> = session
-            .arm()
-            .links()
-            .iter()
-            .map(|l| l.limits_zero)
-            .collect();
-        let force =
-            opspace::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits_zero);
-        row(ui, "isotropic force (N)", fmt(force.iso_force));
         let list = |g: &[f64]| g.iter().map(|v| fmt(*v)).collect::<Vec<_>>().join(", ");
         row(ui, "γ0 (N·m)", list(&a.gamma_zero.gamma));
         let gv = a

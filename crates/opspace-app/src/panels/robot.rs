@@ -240,26 +240,24 @@ fn metrics_ui(ui: &mut egui::Ui, session: &ChainSession) {
             }
             row(&Figure::LocalCost.label(), format!("{:.4}", a.local_cost));
             // What the paper argues against, beside r0: the ellipsoid's smallest semi-axis.
-            if let Some(e) = opspace::measures::manipulability_ellipsoid(&a.e_zero) {
-                let s = e.smallest();
-                row(
-                    &format!("σ_min(E0), the ellipsoid's ({units})"),
-                    format!("{s:.2}"),
-                );
-                if s > 0.0 {
+            if let Some(measures) = session.measures() {
+                if let Some(s) = measures.sigma_min_zero() {
                     row(
-                        "r0 / σ_min (1 to √n)",
-                        format!("{:.3}", a.iso_accel_zero.radius / s),
+                        &format!("σ_min(E0), the ellipsoid's ({units})"),
+                        format!("{s:.2}"),
                     );
+                    if s > 0.0 {
+                        row(
+                            "r0 / σ_min (1 to √n)",
+                            format!("{:.3}", a.iso_accel_zero.radius / s),
+                        );
+                    }
                 }
+                let force_units = if m > 3 { "N, N·m" } else { "N" };
+                row(
+                    &format!("isotropic force ({force_units})"),
+                    format!("{:.1}", measures.force.iso_force),
+                );
             }
-            let limits: Vec<_> = chain.joints().iter().map(|j| j.limits_zero).collect();
-            let force =
-                opspace::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
-            let force_units = if m > 3 { "N, N·m" } else { "N" };
-            row(
-                &format!("isotropic force ({force_units})"),
-                format!("{:.1}", force.iso_force),
-            );
         });
 }
