@@ -960,8 +960,12 @@ impl eframe::App for ExplorerApp {
         self.instrumentation.end_frame(ui_ms);
         self.optimize.record_update_ms(ui_ms);
         if let Some(path) = &self.snapshot_path {
-            // A diagnostic for scripts: failing to write it must not disturb the user.
-            if let Err(e) = std::fs::write(path, self.snapshot()) {
+            // A diagnostic for scripts: failing to write it must not disturb the user. Written
+            // beside and renamed into place, so that a reader never sees a half-written file.
+            let temp = path.with_extension("json.part");
+            let written =
+                std::fs::write(&temp, self.snapshot()).and_then(|()| std::fs::rename(&temp, path));
+            if let Err(e) = written {
                 log::warn!("snapshot not written to {}: {e}", path.display());
             }
         }
