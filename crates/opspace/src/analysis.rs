@@ -52,6 +52,9 @@ pub struct Analysis {
     pub local_cost: f64,
     /// w(q) of eq. 27 at this configuration (dimensionless, in [0, 1]).
     pub weight: f64,
+    /// The isotropic force of the force polytope (eq. 16; N), as
+    /// [`crate::measures::iso_force`] gives it.
+    pub iso_force: f64,
 }
 
 /// E N: the columns of `e` scaled by `gamma`, then the rows by W.
@@ -129,6 +132,12 @@ pub fn analyze(arm: &Arm, q: &[f64], qd: &[f64]) -> Result<Analysis, DesignError
     if !cc_finite {
         return Err(overflow("B̃ and C̃"));
     }
+    let limits: Vec<_> = arm.links().iter().map(|l| l.limits_zero).collect();
+    let iso_force = crate::measures::iso_force(
+        &crate::measures::column_lengths(&model.jacobian),
+        g.as_slice(),
+        &limits,
+    );
     if !(iso_accel_zero.radius.is_finite()
         && iso_accel_max_speed.radius.is_finite()
         && local_cost.is_finite()
@@ -154,6 +163,7 @@ pub fn analyze(arm: &Arm, q: &[f64], qd: &[f64]) -> Result<Analysis, DesignError
         transmission_max_speed,
         local_cost,
         weight,
+        iso_force,
     })
 }
 
@@ -230,6 +240,7 @@ pub(crate) fn sample_of(
     zero: Transmission,
     max_speed: Option<Transmission>,
     cost_and_weight: [f64; 2],
+    iso_force: f64,
     [saturated_zero, saturated_max_speed]: [u16; 2],
 ) -> Sample {
     let tv = max_speed.unwrap_or(Transmission {
@@ -245,6 +256,7 @@ pub(crate) fn sample_of(
         cond_e_max_speed: tv.condition,
         local_cost: cost_and_weight[0],
         weight: cost_and_weight[1],
+        iso_force,
         saturated_zero,
         saturated_max_speed,
     }
@@ -267,6 +279,7 @@ impl From<&Analysis> for Sample {
             a.transmission_zero,
             a.transmission_max_speed,
             [a.local_cost, a.weight],
+            a.iso_force,
             saturation_masks(&a.gamma_zero, a.gamma_max_speed.as_ref(), a.q.len()),
         )
     }

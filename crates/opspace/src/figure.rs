@@ -27,6 +27,9 @@ pub struct Sample {
     pub local_cost: f64,
     /// w(q) of eq. 27.
     pub weight: f64,
+    /// The isotropic force: the radius of the largest origin-centred ball of static tool
+    /// forces the actuators hold against gravity (eq. 16; N, N·m on angular rows).
+    pub iso_force: f64,
     /// Bit i set: joint i saturated at zero velocity.
     pub saturated_zero: u16,
     /// Bit i set: joint i saturated at max speed (all bits at a singular configuration).
@@ -53,11 +56,13 @@ pub enum Figure {
     LocalCost,
     /// w(q) of eq. 27.
     Weight,
+    /// The isotropic force (N).
+    IsoForce,
 }
 
 impl Figure {
     /// Every figure, in the order of the CLI's map output.
-    pub const ALL: [Self; 8] = [
+    pub const ALL: [Self; 9] = [
         Self::IsoAccelZero,
         Self::IsoAccelMaxSpeed,
         Self::NormEZero,
@@ -66,6 +71,7 @@ impl Figure {
         Self::CondEMaxSpeed,
         Self::LocalCost,
         Self::Weight,
+        Self::IsoForce,
     ];
 
     /// The name in files and on the command line (`iso_accel_zero`).
@@ -80,6 +86,7 @@ impl Figure {
             Self::CondEMaxSpeed => "cond_e_max_speed",
             Self::LocalCost => "local_cost",
             Self::Weight => "weight",
+            Self::IsoForce => "iso_force",
         }
     }
 
@@ -101,6 +108,7 @@ impl Figure {
             Self::CondEMaxSpeed => "κ(Ev)",
             Self::LocalCost => "local cost C",
             Self::Weight => "weight w",
+            Self::IsoForce => "iso force",
         }
     }
 
@@ -112,6 +120,7 @@ impl Figure {
                 "m/s²"
             }
             Self::LocalCost => "s²/m",
+            Self::IsoForce => "N",
             Self::CondEZero | Self::CondEMaxSpeed | Self::Weight => "",
         }
     }
@@ -137,6 +146,7 @@ impl Figure {
             Self::CondEMaxSpeed => s.cond_e_max_speed,
             Self::LocalCost => s.local_cost,
             Self::Weight => s.weight,
+            Self::IsoForce => s.iso_force,
         }
     }
 
@@ -154,7 +164,7 @@ impl Figure {
 impl Sample {
     /// Every figure of the sample, in the order of [`Figure::ALL`].
     #[must_use]
-    pub fn figures(&self) -> [f64; 8] {
+    pub fn figures(&self) -> [f64; 9] {
         Figure::ALL.map(|f| f.of(self))
     }
 }
@@ -174,12 +184,13 @@ mod tests {
             cond_e_max_speed: 6.0,
             local_cost: 7.0,
             weight: 8.0,
+            iso_force: 9.0,
             saturated_zero: 0,
             saturated_max_speed: 0,
         };
         assert_eq!(
             s.figures(),
-            [1.0, 2.0, 3.0, f64::INFINITY, 5.0, 6.0, 7.0, 8.0]
+            [1.0, 2.0, 3.0, f64::INFINITY, 5.0, 6.0, 7.0, 8.0, 9.0]
         );
         assert_eq!(Figure::CondEZero.plotted(&s), CONDITION_CAP);
         assert_eq!(Figure::CondEMaxSpeed.plotted(&s), 6.0);

@@ -139,6 +139,35 @@ fn half_spaces(
     out
 }
 
+/// The isotropic force from the lengths of J's columns, the gravity torque and the
+/// zero-speed limits, joint by joint: min_i min(Γ̄_i − g_i, g_i − Γ̲_i)/‖J_i‖ over the
+/// joints whose column is not zero; 0 where gravity alone saturates a joint or where no
+/// joint bounds the set. What the maps hold, equal to [`force_polytope`]'s radius.
+#[must_use]
+pub fn iso_force(column_lengths: &[f64], g: &[f64], limits: &[TorqueLimits]) -> f64 {
+    let mut iso = f64::INFINITY;
+    for ((len, g), lim) in column_lengths.iter().zip(g).zip(limits) {
+        let margin = (lim.max - g).min(g - lim.min);
+        if margin < 0.0 {
+            return 0.0;
+        }
+        if *len > 0.0 {
+            iso = iso.min(margin / len);
+        }
+    }
+    if iso.is_finite() {
+        iso
+    } else {
+        0.0
+    }
+}
+
+/// The lengths of the columns of `j`.
+#[must_use]
+pub fn column_lengths(j: &DMatrix<f64>) -> Vec<f64> {
+    j.column_iter().map(|c| c.norm()).collect()
+}
+
 /// The force polytope {F : Γ̲ ≤ Jᵀ F + g ≤ Γ̄} of the task Jacobian `j` (m × n), gravity
 /// torque `g` and the actuators' zero-speed limits.
 #[must_use]
@@ -469,6 +498,8 @@ mod tests {
                     .fold(f64::INFINITY, f64::min)
                     .max(0.0);
                 assert!((p.iso_force - want).abs() <= 1e-12 * want.max(1.0));
+                let per_joint = iso_force(&column_lengths(&j), g.as_slice(), &limits);
+                assert!((per_joint - p.iso_force).abs() <= 1e-12 * want.max(1.0));
                 let reference = clipped(&half_spaces(&j, &g, &limits));
                 // Every clipped corner is a vertex, and the other way round.
                 let close = |a: &[f64], b: &[f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]) < 1e-7;

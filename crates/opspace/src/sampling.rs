@@ -312,6 +312,7 @@ mod tests {
                 cond_e_max_speed: 1.0,
                 local_cost: q[0],
                 weight: q[2],
+                iso_force: 0.0,
                 saturated_zero: 0,
                 saturated_max_speed: 0,
             })
@@ -351,6 +352,7 @@ mod tests {
                 cond_e_max_speed: 1.0,
                 local_cost: q[0],
                 weight: q[1].abs(),
+                iso_force: 0.0,
                 saturated_zero: 0,
                 saturated_max_speed: 0,
             })

@@ -64,6 +64,8 @@ pub struct Column {
     /// g2 = g2c c1 + g2s s1 at this q2 (N·m).
     g2c: f64,
     g2s: f64,
+    /// |J_1| and |J_2|, the lengths of J's columns (m): the isotropic force's divisors.
+    j_len: [f64; 2],
 }
 
 impl Column {
@@ -259,6 +261,7 @@ impl TwoLink {
             singular_weight: crate::weights::smoothstep(isotropy / self.singularity_margin),
             g2c: ga * c2 + gb * s2,
             g2s: gb * c2 - ga * s2,
+            j_len: [j11.hypot(j21), j12.hypot(j22)],
             e11,
             e22,
             e1_len: e11.sqrt(),
@@ -292,6 +295,7 @@ impl TwoLink {
             }
         }
         let (r0, t0) = Self::scaled(col, gamma0);
+        let iso_force = Self::iso_force(col, gamma0, saturated_zero);
         let mut saturated_max_speed = 0u16;
         let mut gammav = [0.0; 2];
         if col.singular {
@@ -313,6 +317,7 @@ impl TwoLink {
             (r0, t0),
             (rv, tv),
             edge_weight * col.singular_weight,
+            iso_force,
             [saturated_zero, saturated_max_speed],
         )
     }
@@ -325,6 +330,7 @@ impl TwoLink {
         (r0, t0): (f64, Transmission),
         (rv, tv): (f64, Transmission),
         weight: f64,
+        iso_force: f64,
         [saturated_zero, saturated_max_speed]: [u16; 2],
     ) -> Sample {
         Sample {
@@ -337,8 +343,26 @@ impl TwoLink {
             local_cost: t0.cost_term(self.cost.alpha_zero)
                 + self.cost.weight_max_speed * tv.cost_term(self.cost.alpha_max_speed),
             weight,
+            iso_force,
             saturated_zero,
             saturated_max_speed,
+        }
+    }
+
+    /// The isotropic force from the available torques at zero speed: min_i γ_i/|J_i|
+    /// ([`crate::measures::iso_force`]), 0 where a joint saturates.
+    #[inline(always)]
+    fn iso_force(col: &Column, gamma0: [f64; 2], saturated_zero: u16) -> f64 {
+        let mut iso = f64::INFINITY;
+        for i in 0..2 {
+            if col.j_len[i] > 0.0 {
+                iso = iso.min(gamma0[i] / col.j_len[i]);
+            }
+        }
+        if saturated_zero != 0 || !iso.is_finite() {
+            0.0
+        } else {
+            iso
         }
     }
 
@@ -418,6 +442,7 @@ impl TwoLink {
                     (zero[k].0, t0),
                     (max_speed[k].0, tv),
                     block[k].2 * wy * col.singular_weight,
+                    Self::iso_force(col, gamma0[k], sat0[k]),
                     [sat0[k], satv[k]],
                 ));
             }
@@ -487,6 +512,7 @@ mod tests {
             ("k(Ev)", fast.cond_e_max_speed, general.cond_e_max_speed),
             ("cost", fast.local_cost, general.local_cost),
             ("w", fast.weight, general.weight),
+            ("iso force", fast.iso_force, general.iso_force),
         ];
         for (name, a, b) in pairs {
             assert!(close(a, b, rel), "{name}: fast {a} vs general {b}");

@@ -1013,6 +1013,7 @@ mod tests {
             assert!((s.iso_accel_zero - general.iso_accel_zero).abs() < 1e-10);
             assert!((s.iso_accel_max_speed - general.iso_accel_max_speed).abs() < 1e-10);
             assert!((s.local_cost - general.local_cost).abs() < 1e-10);
+            assert!((s.iso_force - general.iso_force).abs() < 1e-10 * general.iso_force.max(1.0));
         }
     }
 
@@ -1060,6 +1061,7 @@ mod tests {
                         (fast.iso_accel_zero, general.iso_accel_zero),
                         (fast.iso_accel_max_speed, general.iso_accel_max_speed),
                         (fast.local_cost, general.local_cost),
+                        (fast.iso_force, general.iso_force),
                     ] {
                         assert!((f - g).abs() <= 1e-9 * g.abs().max(1.0), "{f} vs {g}");
                     }

@@ -59,6 +59,9 @@ pub struct ChainAnalysis {
     pub local_cost: f64,
     /// w(q) of eq. 27.
     pub weight: f64,
+    /// The isotropic force of the force polytope (eq. 16; N), as
+    /// [`crate::measures::iso_force`] gives it.
+    pub iso_force: f64,
 }
 
 /// The diagonal of W (eq. 20) for the chain's task: 1 on linear, w on angular coordinates.
@@ -243,6 +246,12 @@ pub fn analyze_chain(
     {
         return Err(overflow("B̃ and C̃"));
     }
+    let limits: Vec<_> = chain.joints().iter().map(|j| j.limits_zero).collect();
+    let iso_force = crate::measures::iso_force(
+        &crate::measures::column_lengths(&model.jacobian),
+        g.as_slice(),
+        &limits,
+    );
     if !(iso_accel_zero.radius.is_finite()
         && iso_accel_max_speed.radius.is_finite()
         && local_cost.is_finite()
@@ -269,6 +278,7 @@ pub fn analyze_chain(
         transmission_max_speed,
         local_cost,
         weight,
+        iso_force,
     })
 }
 
@@ -414,6 +424,7 @@ impl From<&ChainAnalysis> for Sample {
             a.transmission_zero,
             a.transmission_max_speed,
             [a.local_cost, a.weight],
+            a.iso_force,
             saturation_masks(&a.gamma_zero, a.gamma_max_speed.as_ref(), a.q.len()),
         )
     }

@@ -278,11 +278,21 @@ pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignErr
     {
         return Err(overflow("the inscribed radii and the local cost"));
     }
+    let mut lengths = [0.0; N];
+    for (i, l) in lengths.iter_mut().enumerate().take(n) {
+        *l = (0..m).map(|r| jt[r][i] * jt[r][i]).sum::<f64>().sqrt();
+    }
+    let mut limits = [crate::design::TorqueLimits::symmetric(0.0); N];
+    for (l, j) in limits.iter_mut().zip(joints) {
+        *l = j.limits_zero;
+    }
+    let iso_force = crate::measures::iso_force(&lengths[..n], &g[..n], &limits[..n]);
     Ok(sample_of(
         [r0, rv],
         t0,
         tv,
         [cost, weight],
+        iso_force,
         [saturated_zero, saturated_max_speed],
     ))
 }
@@ -364,6 +374,10 @@ mod tests {
                     "{f:?} {s:?}"
                 );
                 assert!((f.weight - s.weight).abs() <= 1e-10, "{f:?} {s:?}");
+                assert!(
+                    close(f.iso_force, s.iso_force, s.iso_force.max(1.0)),
+                    "{f:?} {s:?}"
+                );
             }
         }
     }
