@@ -1,356 +1,271 @@
-//! `opspace figure`: the views as SVG for a report (vector lines and text, axes with units,
-//! a legend). The arm view of a planar design: the arm, and at its tool D_a0, D_av, the
-//! gravity-biased set, the r0 and rv circles and r0's touching direction. The polytopes are
-//! drawn in a group whose transform places acceleration units at the tool, so their
-//! `points` are the accelerations themselves (m/s²), as `eval` prints them.
+//! `opspace figure`: a view as a figure for a report, drawn by `opspace-figures` (the
+//! explorer's Export buttons call the same functions): SVG, PNG at a chosen width, or for
+//! a heatmap the map as CSV, the format from the extension of `--out`.
 
-use opspace::{analyze, Arm};
+use std::path::Path;
 
-/// The drawing's size (SVG user units, pixels at 100 %).
-const SIZE: f64 = 640.0;
-/// The margin for the axes' labels.
-const MARGIN: f64 = 56.0;
+use opspace::kinematics::Elbow;
+use opspace::spatial::{AnyDesign, SerialChain};
+use opspace::{Arm, Design, MapRequest, Space};
+use opspace_figures::{ArmOptions, Grid, ViewDirection};
 
-fn esc(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+use crate::spatial::ModelArgs;
+use crate::{argument_error, fail, parse_axes, parse_grid, parse_list, Failure};
+
+/// What `opspace figure` was asked for.
+pub struct FigureArgs<'a> {
+    /// The design argument.
+    pub design: &'a str,
+    /// arm, polytopes, workspace or heatmap.
+    pub view: &'a str,
+    /// `--q`.
+    pub q: Option<&'a str>,
+    /// `--beside`.
+    pub beside: &'a [String],
+    /// `--figure` (heatmap).
+    pub figure: &'a str,
+    /// `--grid`.
+    pub grid: &'a str,
+    /// `--space` (planar heatmap).
+    pub space: &'a str,
+    /// `--joints` (heatmap).
+    pub joints: &'a str,
+    /// `--ellipsoids`.
+    pub ellipsoids: bool,
+    /// `--width` (PNG, pixels).
+    pub width: u32,
+    /// `--yaw`, `--pitch` (spatial views, degrees).
+    pub yaw: f64,
+    /// As above.
+    pub pitch: f64,
+    /// `--out`.
+    pub out: &'a Path,
+    /// The model arguments.
+    pub model: &'a ModelArgs,
 }
 
-fn points(vertices: &[Vec<f64>]) -> String {
-    vertices
-        .iter()
-        .map(|v| format!("{},{}", v[0], v[1]))
-        .collect::<Vec<_>>()
-        .join(" ")
+/// The written format.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Format {
+    Svg,
+    Png,
+    Csv,
 }
 
-/// A tick step of about a fifth of `span`: 1, 2 or 5 times a power of ten.
-fn tick_step(span: f64) -> f64 {
-    let raw = span / 5.0;
-    let p = 10f64.powf(raw.log10().floor());
-    [1.0, 2.0, 5.0, 10.0]
-        .into_iter()
-        .map(|k| k * p)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * p)
+fn format_of(path: &Path) -> Result<Format, Failure> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("svg") => Ok(Format::Svg),
+        Some("png") => Ok(Format::Png),
+        Some("csv") => Ok(Format::Csv),
+        Some(other) => Err(fail(format!(
+            "--out: .{other}: name the file F.svg, F.png or (a heatmap's map) F.csv"
+        ))),
+        None => Err(fail("--out: name the file F.svg, F.png or F.csv")),
+    }
 }
 
-/// The arm view of `arm` (the design `name`) at `q` as an SVG document.
+/// A planar design's (name, arm, q): `--q` or the preset's home (0.5 rad each otherwise).
+fn planar(design: Design, arg: &str, q: Option<&str>) -> Result<(String, Arm, Vec<f64>), Failure> {
+    let arm = Arm::try_new(&design)?;
+    let q = match q {
+        Some(text) => parse_list("--q", text)?,
+        None => arg
+            .strip_prefix("preset:")
+            .and_then(opspace::preset_home)
+            .unwrap_or_else(|| vec![0.5; arm.dof()]),
+    };
+    Ok((design.name, arm, q))
+}
+
+/// The figure's bytes.
 ///
 /// # Errors
-/// The analysis's error for a configuration the core refuses.
-pub fn arm_view_svg(arm: &Arm, name: &str, q: &[f64]) -> Result<String, opspace::DesignError> {
-    let a = analyze(arm, q, &[])?;
-    let reach = arm.reach();
-    let half = 1.1 * reach;
-    // World (m) to SVG: x right, y up, the square [−half, half]² in the plotting area.
-    let k = (SIZE - 2.0 * MARGIN) / (2.0 * half);
-    let sx = |x: f64| MARGIN + (x + half) * k;
-    let sy = |y: f64| SIZE - MARGIN - (y + half) * k;
-    let zero = a.polytope_zero();
-    let max_speed = a.polytope_max_speed();
-    let biased = a.polytope_gravity_biased(arm);
-    let biggest = zero
-        .iter()
-        .chain(&biased)
-        .map(|p| p[0].hypot(p[1]))
-        .fold(1e-9, f64::max);
-    // Metres of the drawing per m/s², as the explorer: the largest set at 0.6 of the reach.
-    let scale = 0.6 * reach / biggest;
-    let tool = a.chain.tool_in_base();
-    let mut s = String::new();
-    let w = |s: &mut String, line: String| {
-        s.push_str(&line);
-        s.push('\n');
+/// A one-line message naming the argument at fault.
+pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
+    let format = format_of(a.out)?;
+    if !matches!(a.view, "arm" | "polytopes" | "workspace" | "heatmap") {
+        return Err(fail(format!(
+            "--view: {:?}: arm, polytopes, workspace or heatmap",
+            a.view
+        )));
+    }
+    if format == Format::Csv && a.view != "heatmap" {
+        return Err(fail(format!(
+            "--out: .csv is the map of a heatmap (--view heatmap); the {} view is SVG or PNG",
+            a.view
+        )));
+    }
+    if !a.beside.is_empty() && a.view != "workspace" {
+        return Err(fail("--beside: only for the workspace view"));
+    }
+    let options = ArmOptions {
+        ellipsoids: a.ellipsoids,
     };
-    w(
-        &mut s,
-        format!(
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{SIZE}" height="{SIZE}" viewBox="0 0 {SIZE} {SIZE}" font-family="sans-serif" font-size="12">"#
-        ),
-    );
-    w(
-        &mut s,
-        format!(
-            "<title>{}: arm and acceleration polytopes at q = {:?}</title>",
-            esc(name),
-            q
-        ),
-    );
-    w(
-        &mut s,
-        r#"<rect width="100%" height="100%" fill="white"/>"#.to_owned(),
-    );
-    // Axes with ticks and units.
-    let step = tick_step(2.0 * half);
-    let mut t = (-half / step).ceil() * step;
-    w(
-        &mut s,
-        r##"<g id="axes" stroke="#888" stroke-width="1">"##.to_owned(),
-    );
-    w(
-        &mut s,
-        format!(
-            r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none"/>"#,
-            MARGIN,
-            MARGIN,
-            SIZE - 2.0 * MARGIN,
-            SIZE - 2.0 * MARGIN
-        ),
-    );
-    while t <= half + 1e-12 {
-        let (x, y) = (sx(t), sy(t));
-        w(
-            &mut s,
-            format!(
-                r#"<line x1="{x}" y1="{}" x2="{x}" y2="{}"/><line x1="{}" y1="{y}" x2="{}" y2="{y}"/>"#,
-                SIZE - MARGIN,
-                SIZE - MARGIN + 5.0,
-                MARGIN - 5.0,
-                MARGIN
-            ),
-        );
-        w(
-            &mut s,
-            format!(
-                r#"<text x="{x}" y="{}" text-anchor="middle" stroke="none" fill="black">{}</text><text x="{}" y="{}" text-anchor="end" stroke="none" fill="black">{}</text>"#,
-                SIZE - MARGIN + 18.0,
-                fmt_tick(t),
-                MARGIN - 8.0,
-                y + 4.0,
-                fmt_tick(t)
-            ),
-        );
-        t += step;
-    }
-    w(&mut s, "</g>".to_owned());
-    w(
-        &mut s,
-        format!(
-            r#"<text x="{}" y="{}" text-anchor="middle">x (m)</text><text x="16" y="{}" text-anchor="middle" transform="rotate(-90 16 {})">y (m)</text>"#,
-            SIZE / 2.0,
-            SIZE - 14.0,
-            SIZE / 2.0,
-            SIZE / 2.0
-        ),
-    );
-    // The arm.
-    let arm_points: Vec<String> = a
-        .chain
-        .points_in_base
-        .iter()
-        .map(|p| format!("{},{}", sx(p[0]), sy(p[1])))
-        .collect();
-    w(
-        &mut s,
-        format!(
-            r##"<polyline id="arm" points="{}" fill="none" stroke="#777" stroke-width="4" stroke-linejoin="round"/>"##,
-            arm_points.join(" ")
-        ),
-    );
-    // The polytopes in acceleration units at the tool.
-    let (tx, ty) = (sx(tool[0]), sy(tool[1]));
-    let g = k * scale;
-    w(
-        &mut s,
-        format!(
-            r#"<g id="accelerations" transform="translate({tx} {ty}) scale({g} {})" data-units="m/s^2" stroke-width="{}">"#,
-            -g,
-            1.5 / g
-        ),
-    );
-    if zero.len() > 2 {
-        w(
-            &mut s,
-            format!(
-                r##"<polygon id="polytope-zero" points="{}" fill="#5078dc" fill-opacity="0.25" stroke="#5078dc"/>"##,
-                points(&zero)
-            ),
-        );
-    }
-    if max_speed.len() > 2 {
-        w(
-            &mut s,
-            format!(
-                r##"<polygon id="polytope-max-speed" points="{}" fill="#eb8c28" fill-opacity="0.25" stroke="#eb8c28"/>"##,
-                points(&max_speed)
-            ),
-        );
-    }
-    if biased.len() > 2 {
-        w(
-            &mut s,
-            format!(
-                r##"<polygon id="polytope-gravity-biased" points="{}" fill="none" stroke="#444" stroke-dasharray="{} {}"/>"##,
-                points(&biased),
-                4.0 / g,
-                3.0 / g
-            ),
-        );
-    }
-    let (r0, rv) = (a.iso_accel_zero.radius, a.iso_accel_max_speed.radius);
-    w(
-        &mut s,
-        format!(r##"<circle id="r0" r="{r0}" fill="none" stroke="#5078dc"/>"##),
-    );
-    if rv > 0.0 {
-        w(
-            &mut s,
-            format!(r##"<circle id="rv" r="{rv}" fill="none" stroke="#eb8c28"/>"##),
-        );
-    }
-    let u = &a.iso_accel_zero.direction;
-    if r0 > 0.0 && u.len() >= 2 {
-        w(
-            &mut s,
-            format!(
-                r##"<line id="r0-touches" x1="0" y1="0" x2="{}" y2="{}" stroke="#3cb45a"/>"##,
-                r0 * u[0],
-                r0 * u[1]
-            ),
-        );
-    }
-    w(&mut s, "</g>".to_owned());
-    // The legend.
-    let legend = [
-        (
-            "#5078dc",
-            format!("D_a0 and r0 = {r0:.2} m/s² (zero velocity)"),
-        ),
-        (
-            "#eb8c28",
-            format!("D_av and rv = {rv:.2} m/s² (max velocity)"),
-        ),
-        ("#444", "gravity-biased set (Fig. 3, dashed)".to_owned()),
-        ("#3cb45a", "where r0 touches".to_owned()),
-        (
-            "#fff",
-            format!("polytopes: 1 m on the axes = {:.1} m/s²", 1.0 / scale),
-        ),
-    ];
-    w(&mut s, r#"<g id="legend">"#.to_owned());
-    for (i, (colour, text)) in legend.iter().enumerate() {
-        let y = MARGIN + 16.0 + 16.0 * i as f64;
-        w(
-            &mut s,
-            format!(
-                r#"<rect x="{}" y="{}" width="10" height="10" fill="{colour}"/><text x="{}" y="{}">{}</text>"#,
-                MARGIN + 8.0,
-                y - 9.0,
-                MARGIN + 24.0,
-                y,
-                esc(text)
-            ),
-        );
-    }
-    w(&mut s, "</g>".to_owned());
-    w(&mut s, "</svg>".to_owned());
-    Ok(s)
-}
-
-fn fmt_tick(t: f64) -> String {
-    let t = if t.abs() < 1e-12 { 0.0 } else { t };
-    let s = format!("{t:.2}");
-    s.trim_end_matches('0').trim_end_matches('.').to_owned()
-}
-
-/// The workspace view (Figs. 2, 5, 6) of one or more planar designs side by side, on one
-/// acceleration scale: D_a0 and its r0 circle at the tool of each configuration of a 7 × 7
-/// overview of the workspace ([`opspace::workspace::overview_configurations`], the
-/// explorer's), the arms' reach as a circle. `designs` are (name, arm, q) with q choosing
-/// the elbow (two links) or the joints the grid turns about.
-///
-/// # Errors
-/// The first analysis the core refuses.
-pub fn workspace_view_svg(
-    designs: &[(String, Arm, Vec<f64>)],
-) -> Result<String, opspace::DesignError> {
-    const CELLS: usize = 7;
-    let panel = 480.0;
-    let height = panel + 40.0;
-    let width = panel * designs.len() as f64;
-    // Each design's cells: tool position, D_a0's vertices and r0.
-    let mut all = Vec::new();
-    for (_, arm, q) in designs {
-        let mut cells = Vec::new();
-        for c in opspace::workspace::overview_configurations(arm, CELLS, q) {
-            let a = analyze(arm, &c, &[])?;
-            cells.push((
-                a.chain.tool_in_base(),
-                a.polytope_zero(),
-                a.iso_accel_zero.radius,
-            ));
-        }
-        all.push(cells);
-    }
-    let reach = designs
-        .iter()
-        .map(|(_, arm, _)| arm.reach())
-        .fold(1e-9, f64::max);
-    let biggest = all
-        .iter()
-        .flatten()
-        .flat_map(|(_, p, _)| p.iter().map(|v| v[0].hypot(v[1])))
-        .fold(1e-9, f64::max);
-    // One scale for every panel: the largest polytope spans about a cell.
-    let cell = 2.0 * reach / CELLS as f64;
-    let scale = 0.5 * cell / biggest;
-    let half = 1.05 * reach;
-    let k = (panel - 2.0 * 24.0) / (2.0 * half);
-    let mut s = String::new();
-    let mut w = |line: String| {
-        s.push_str(&line);
-        s.push('\n');
+    let view = ViewDirection {
+        yaw: a.yaw.to_radians(),
+        pitch: a.pitch.to_radians(),
     };
-    w(format!(
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">"#
-    ));
-    w(r#"<rect width="100%" height="100%" fill="white"/>"#.to_owned());
-    for (i, ((name, _, _), cells)) in designs.iter().zip(&all).enumerate() {
-        let ox = panel * i as f64 + 24.0;
-        let sx = |x: f64| ox + (x + half) * k;
-        let sy = |y: f64| 40.0 + (half - y) * k;
-        w(format!(r#"<g id="design-{i}">"#));
-        w(format!(
-            r#"<text x="{}" y="20" text-anchor="middle" font-size="14">{}</text>"#,
-            ox + (panel - 48.0) / 2.0,
-            esc(name)
-        ));
-        w(format!(
-            r##"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="#aaa" stroke-dasharray="4 3"/>"##,
-            sx(0.0),
-            sy(0.0),
-            reach * k
-        ));
-        for (tool, polytope, r0) in cells {
-            let g = k * scale;
-            w(format!(
-                r#"<g class="cell" transform="translate({} {}) scale({g} {})" stroke-width="{}">"#,
-                sx(tool[0]),
-                sy(tool[1]),
-                -g,
-                1.0 / g
-            ));
-            if polytope.len() > 2 {
-                w(format!(
-                    r##"<polygon class="polytope-zero" points="{}" fill="#5078dc" fill-opacity="0.2" stroke="#5078dc"/>"##,
-                    points(polytope)
-                ));
+    let figure = opspace_figures::figure_named(a.figure).ok_or_else(|| {
+        let names: Vec<&str> = opspace::Figure::ALL.iter().map(|f| f.name()).collect();
+        fail(format!(
+            "--figure: {:?}: r0, rv, cost or one of {}",
+            a.figure,
+            names.join(", ")
+        ))
+    })?;
+    let svg = match crate::spatial::load(a.design, a.model)? {
+        AnyDesign::Planar(design) => {
+            let (name, arm, q) = planar(design, a.design, a.q)?;
+            match a.view {
+                "arm" | "polytopes" => {
+                    if a.q.is_none() {
+                        return Err(fail(format!("--q: required for the {} view", a.view)));
+                    }
+                    let f = if a.view == "arm" {
+                        opspace_figures::arm_view
+                    } else {
+                        opspace_figures::polytopes_view
+                    };
+                    f(&arm, &name, &q, options).map_err(figure_error)?
+                }
+                "workspace" => {
+                    let mut designs = vec![(name, arm, q)];
+                    for other in a.beside {
+                        match crate::spatial::load(other, a.model)? {
+                            AnyDesign::Planar(d) => designs.push(planar(d, other, a.q)?),
+                            AnyDesign::Chain(_) => {
+                                return Err(fail(format!(
+                                    "--beside: {other} is a spatial arm; the workspace view compares planar designs"
+                                )))
+                            }
+                        }
+                    }
+                    opspace_figures::workspace_view(&designs).map_err(figure_error)?
+                }
+                _ => {
+                    let [nx, ny] = parse_grid(a.grid)?;
+                    let mut req = match a.space {
+                        "joint" => MapRequest::joint(nx, ny),
+                        "cartesian" => MapRequest::cartesian(
+                            nx,
+                            ny,
+                            if q.get(1).is_some_and(|v| *v < 0.0) {
+                                Elbow::Negative
+                            } else {
+                                Elbow::Positive
+                            },
+                        ),
+                        other => {
+                            return Err(fail(format!("--space: {other:?}: joint or cartesian")))
+                        }
+                    };
+                    req.axes = parse_axes(a.joints)?;
+                    req.base_q.clone_from(&q);
+                    let map =
+                        opspace::workspace::map(&arm, &req).map_err(|e| argument_error(&e))?;
+                    let names = if req.space == Space::Joint {
+                        [
+                            format!("q{}", req.axes[0] + 1),
+                            format!("q{}", req.axes[1] + 1),
+                        ]
+                    } else {
+                        ["x".to_owned(), "y".to_owned()]
+                    };
+                    let unit = if req.space == Space::Joint {
+                        "rad"
+                    } else {
+                        "m"
+                    };
+                    let grid = Grid {
+                        x: &map.x,
+                        y: &map.y,
+                        samples: &map.samples,
+                        names: [&names[0], &names[1]],
+                        units: [unit, unit],
+                    };
+                    if format == Format::Csv {
+                        return Ok(opspace_figures::map_csv(&grid).into_bytes());
+                    }
+                    let title = format!(
+                        "{name}: {} over {} and {}",
+                        figure.label(),
+                        names[0],
+                        names[1]
+                    );
+                    opspace_figures::heatmap_view(&grid, figure, &title)
+                }
             }
-            w(format!(
-                r##"<circle class="r0" r="{r0}" fill="none" stroke="#222"/>"##
-            ));
-            w("</g>".to_owned());
         }
-        w("</g>".to_owned());
+        AnyDesign::Chain(design) => {
+            let chain = SerialChain::try_new(&design)?;
+            let q = match a.q {
+                Some(text) => parse_list("--q", text)?,
+                None => chain.home().to_vec(),
+            };
+            let name = design.name.clone();
+            match a.view {
+                "arm" => opspace_figures::chain_arm_view(&chain, &name, &q, view, options)
+                    .map_err(figure_error)?,
+                "polytopes" => {
+                    opspace_figures::chain_polytopes_view(&chain, &name, &q, view, options)
+                        .map_err(figure_error)?
+                }
+                "workspace" => {
+                    return Err(fail(
+                        "--view: workspace draws planar designs (Figs. 5 and 6); for a spatial arm use arm, polytopes or heatmap",
+                    ))
+                }
+                _ => {
+                    if a.space != "joint" {
+                        return Err(fail("--space: a spatial arm's heatmap is over two joints"));
+                    }
+                    let joints = parse_axes(a.joints)?;
+                    let grid = parse_grid(a.grid)?;
+                    let map = opspace::spatial::workspace::chain_map(&chain, joints, Some(&q), grid)
+                        .map_err(|e| argument_error(&e))?;
+                    let names = [
+                        format!("q{}", joints[0] + 1),
+                        format!("q{}", joints[1] + 1),
+                    ];
+                    let unit = |j: usize| {
+                        if chain.joints()[j].kind == opspace::spatial::JointKind::Prismatic {
+                            "m"
+                        } else {
+                            "rad"
+                        }
+                    };
+                    let grid = Grid {
+                        x: &map.x,
+                        y: &map.y,
+                        samples: &map.samples,
+                        names: [&names[0], &names[1]],
+                        units: [unit(joints[0]), unit(joints[1])],
+                    };
+                    if format == Format::Csv {
+                        return Ok(opspace_figures::map_csv(&grid).into_bytes());
+                    }
+                    let title = format!(
+                        "{name}: {} over {} and {}",
+                        figure.label(),
+                        names[0],
+                        names[1]
+                    );
+                    opspace_figures::heatmap_view(&grid, figure, &title)
+                }
+            }
+        }
+    };
+    match format {
+        Format::Png => {
+            opspace_figures::png(&svg, a.width).map_err(|e| fail(format!("--width: {e}")))
+        }
+        _ => Ok(svg.into_bytes()),
     }
-    w(format!(
-        r#"<text x="8" y="{}">D_a0 (blue) and r0 (black) over the workspace, one scale for every panel: 1 m = {:.0} m/s²; dashed: the reach</text>"#,
-        height - 8.0,
-        1.0 / scale
-    ));
-    w("</svg>".to_owned());
-    Ok(s)
+}
+
+fn figure_error(e: opspace_figures::FigureError) -> Failure {
+    match e {
+        opspace_figures::FigureError::Design(d) => argument_error(&d),
+        other => fail(other.to_string()),
+    }
 }

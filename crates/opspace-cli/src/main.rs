@@ -90,23 +90,50 @@ enum Command {
         #[command(flatten)]
         model: ModelArgs,
     },
-    /// A view as a figure for a report: the arm view of a planar design as SVG (the format
-    /// from --out's extension).
+    /// A view as a figure for a report, for a planar or a spatial arm: SVG (vector lines and
+    /// text, axes with units, legends), PNG at --width pixels, or for a heatmap its map as
+    /// CSV, the format from --out's extension.
     Figure {
-        /// A design file, or `preset:NAME` (planar).
+        /// A design file, a URDF, or `preset:NAME`.
         design: String,
-        /// The view: `arm` (at --q), or `workspace` (D_a0 over the workspace, Figs. 5 and
-        /// 6; --q picks the elbow, default the design's home).
+        /// The view: `arm` (the arm and its polytopes at --q), `polytopes` (the
+        /// acceleration and force polytopes on their own axes, at --q), `workspace` (D_a0
+        /// over the workspace of planar designs, Figs. 5 and 6; --q picks the elbow) or
+        /// `heatmap` (--figure over two joints, or for a planar arm over x, y).
         #[arg(long, default_value = "arm")]
         view: String,
-        /// Joint angles (rad), comma-separated, one per joint.
+        /// Joint angles (rad), comma-separated, one per joint (the heatmap's other joints).
         #[arg(long, allow_hyphen_values = true)]
         q: Option<String>,
         /// More designs drawn beside the first on the same scale (workspace view):
         /// `--beside preset:khatib-burdick-1986-optimized` gives the paper's Figs. 5 and 6.
         #[arg(long)]
         beside: Vec<String>,
-        /// Where to write it: F.svg.
+        /// The heatmap's figure: r0, rv, cost, or a map figure's name (iso_force, …).
+        #[arg(long, default_value = "r0")]
+        figure: String,
+        /// The heatmap's cells as NXxNY.
+        #[arg(long, default_value = "128x128")]
+        grid: String,
+        /// The planar heatmap's space: joint or cartesian.
+        #[arg(long, default_value = "joint")]
+        space: String,
+        /// The heatmap's two joints (0-based), comma-separated.
+        #[arg(long, default_value = "0,1")]
+        joints: String,
+        /// Draw the dynamic manipulability ellipsoids beside the polytopes.
+        #[arg(long)]
+        ellipsoids: bool,
+        /// A PNG's width in pixels (the height in proportion).
+        #[arg(long, default_value_t = 1280)]
+        width: u32,
+        /// A spatial arm's view: the turn about the vertical (degrees).
+        #[arg(long, default_value_t = 51.6, allow_hyphen_values = true)]
+        yaw: f64,
+        /// A spatial arm's view: the elevation (degrees).
+        #[arg(long, default_value_t = 25.8, allow_hyphen_values = true)]
+        pitch: f64,
+        /// Where to write it: F.svg, F.png or F.csv.
         #[arg(long)]
         out: PathBuf,
         #[command(flatten)]
@@ -349,67 +376,6 @@ fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Va
         },
     );
     Ok(out)
-}
-
-/// The figure `opspace figure` writes, as text.
-fn figure_command(
-    design: &str,
-    view: &str,
-    q: Option<&str>,
-    beside: &[String],
-    path: &Path,
-    model: &ModelArgs,
-) -> Result<String, Failure> {
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("svg") => {}
-        Some(other) => {
-            return Err(fail(format!(
-                "--out: .{other}: only SVG is written so far (name the file F.svg)"
-            )))
-        }
-        None => return Err(fail("--out: name the file F.svg".to_owned())),
-    }
-    let planar = |name: &str| -> Result<(String, Arm, Vec<f64>), Failure> {
-        let design = match spatial::load(name, model)? {
-            AnyDesign::Planar(d) => d,
-            AnyDesign::Chain(_) => {
-                return Err(fail(
-                    "figure: the views of a spatial arm are not exported yet".to_owned(),
-                ))
-            }
-        };
-        let arm = Arm::try_new(&design)?;
-        let q = match q {
-            Some(text) => parse_list("--q", text)?,
-            None => name
-                .strip_prefix("preset:")
-                .and_then(opspace::preset_home)
-                .unwrap_or_else(|| vec![0.5; arm.dof()]),
-        };
-        Ok((design.name, arm, q))
-    };
-    match view {
-        "arm" => {
-            if q.is_none() {
-                return Err(fail("--q: required for the arm view".to_owned()));
-            }
-            if !beside.is_empty() {
-                return Err(fail("--beside: only for the workspace view".to_owned()));
-            }
-            let (name, arm, q) = planar(design)?;
-            figure::arm_view_svg(&arm, &name, &q).map_err(|e| argument_error(&e))
-        }
-        "workspace" => {
-            let mut designs = vec![planar(design)?];
-            for other in beside {
-                designs.push(planar(other)?);
-            }
-            figure::workspace_view_svg(&designs).map_err(|e| argument_error(&e))
-        }
-        other => Err(fail(format!(
-            "--view: {other:?}: the views exported so far are arm and workspace"
-        ))),
-    }
 }
 
 /// A core error about a command-line value, named as the argument (`q[1]` becomes
@@ -713,11 +679,11 @@ impl Destination {
 
     /// Writes `text` to the temporary file, syncs it and renames it over the destination:
     /// the destination holds the old file or the whole new one, never a part.
-    fn commit(self, text: &str) -> Result<(), Failure> {
+    fn commit(self, text: impl AsRef<[u8]>) -> Result<(), Failure> {
         let shown = self.path.display().to_string();
         let result = (|| {
             let mut f = std::fs::File::create(&self.temp)?;
-            f.write_all(text.as_bytes())?;
+            f.write_all(text.as_ref())?;
             f.sync_all()?;
             std::fs::rename(&self.temp, &self.path)
         })();
@@ -848,15 +814,40 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             view,
             q,
             beside,
+            figure,
+            grid,
+            space,
+            joints,
+            ellipsoids,
+            width,
+            yaw,
+            pitch,
             out: path,
             model,
         } => {
-            let text = figure_command(&design, &view, q.as_deref(), &beside, &path, &model)?;
+            let bytes = figure::figure_command(&figure::FigureArgs {
+                design: &design,
+                view: &view,
+                q: q.as_deref(),
+                beside: &beside,
+                figure: &figure,
+                grid: &grid,
+                space: &space,
+                joints: &joints,
+                ellipsoids,
+                width,
+                yaw,
+                pitch,
+                out: &path,
+                model: &model,
+            })?;
             let destination = Destination::claim(&path)?;
-            destination.commit(&text)?;
+            destination.commit(&bytes)?;
             emit(
                 out,
-                &pretty(&json!({ "written": path.display().to_string(), "view": view })),
+                &pretty(
+                    &json!({ "written": path.display().to_string(), "view": view, "bytes": bytes.len() }),
+                ),
             )
         }
         Command::Map {

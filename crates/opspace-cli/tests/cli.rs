@@ -385,15 +385,31 @@ fn figure_writes_the_arm_view_as_svg_holding_evals_polytope() {
     assert!((r0 - v["iso_accel_zero"].as_f64().unwrap()).abs() < 1e-12);
     assert!(text.contains(">x (m)<") && text.contains(">y (m)<"));
     assert!(by_id("legend").children().count() > 0);
-    // What is not written yet is refused in one line, and nothing is written.
-    let png = dir.join("arm.png").display().to_string();
-    let (code, _, err) = run(&["figure", design, "--q", "0.3,1.2", "--out", &png]);
+    // A format not written is refused in one line, and nothing is written.
+    let pdf = dir.join("arm.pdf").display().to_string();
+    let (code, _, err) = run(&["figure", design, "--q", "0.3,1.2", "--out", &pdf]);
     assert_ne!(code, 0);
     assert!(
         err.contains("--out") && err.trim().lines().count() == 1,
         "{err}"
     );
-    assert!(!dir.join("arm.png").exists());
+    assert!(!dir.join("arm.pdf").exists());
+    // The PNG of the same view, at the width asked for.
+    let png = dir.join("arm.png");
+    let (code, _, err) = run(&[
+        "figure",
+        design,
+        "--q",
+        "0.3,1.2",
+        "--width",
+        "800",
+        "--out",
+        &png.display().to_string(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    assert_eq!(u32::from_be_bytes(bytes[16..20].try_into().unwrap()), 800);
 }
 
 #[test]
@@ -459,4 +475,89 @@ fn figure_draws_the_papers_figs_5_and_6_side_by_side_on_one_scale() {
         })
         .collect();
     assert_eq!(scales.len(), 1, "{scales:?}");
+}
+
+#[test]
+fn figure_writes_every_view_of_a_spatial_arm_and_a_heatmaps_map_as_csv() {
+    let dir = std::env::temp_dir().join(format!("opspace-views-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = opspace;
+    for (view, extra, file) in [
+        ("arm", vec!["--ellipsoids"], "panda-arm.svg"),
+        ("polytopes", vec![], "panda-polytopes.png"),
+        (
+            "heatmap",
+            vec![
+                "--joints",
+                "1,3",
+                "--grid",
+                "12x10",
+                "--figure",
+                "iso_force",
+            ],
+            "panda-heatmap.svg",
+        ),
+        (
+            "heatmap",
+            vec!["--joints", "1,3", "--grid", "12x10"],
+            "panda-map.csv",
+        ),
+    ] {
+        let path = dir.join(file).display().to_string();
+        let mut args = vec![
+            "figure",
+            "preset:franka-panda",
+            "--view",
+            view,
+            "--out",
+            &path,
+        ];
+        args.extend(extra);
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 0, "{view}: {err}");
+        let bytes = std::fs::read(&path).unwrap();
+        if file.ends_with(".svg") {
+            let text = String::from_utf8(bytes).unwrap();
+            assert!(roxmltree::Document::parse(&text).is_ok(), "{file}");
+        } else if file.ends_with(".png") {
+            assert_eq!(&bytes[..4], b"\x89PNG");
+        } else {
+            // The CSV's iso force at a cell is eval's at that configuration.
+            let text = String::from_utf8(bytes).unwrap();
+            let mut lines = text.lines();
+            let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+            assert_eq!(lines.clone().count(), 120);
+            let col = header.iter().position(|h| *h == "iso_force").unwrap();
+            let first: Vec<&str> = lines.next().unwrap().split(',').collect();
+            let (q2, q4): (f64, f64) = (first[2].parse().unwrap(), first[3].parse().unwrap());
+            let chain = opspace::spatial::SerialChain::try_new(
+                &opspace::spatial::chain_preset("franka-panda").unwrap(),
+            )
+            .unwrap();
+            let mut q = chain.home().to_vec();
+            q[1] = q2;
+            q[3] = q4;
+            let a = opspace::spatial::analyze_chain(&chain, &q, &[]).unwrap();
+            let got: f64 = first[col].parse().unwrap();
+            assert!(
+                (got - a.iso_force).abs() < 1e-9 * a.iso_force,
+                "{got} vs {}",
+                a.iso_force
+            );
+        }
+    }
+    // The workspace view is for planar designs; CSV for a heatmap only: one line each.
+    for (view, file) in [("workspace", "w.svg"), ("arm", "a.csv")] {
+        let path = dir.join(file).display().to_string();
+        let (code, _, err) = run(&[
+            "figure",
+            "preset:franka-panda",
+            "--view",
+            view,
+            "--out",
+            &path,
+        ]);
+        assert_ne!(code, 0);
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
 }
