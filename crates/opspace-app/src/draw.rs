@@ -4,20 +4,11 @@ use egui::{Color32, Stroke};
 use egui_plot::{Line, PlotPoints, Points, Polygon};
 use opspace::Arm;
 
-/// A perceptual blue–green–yellow colour ramp for t in [0, 1].
+/// A perceptual blue–green–yellow colour ramp for t in [0, 1] (the figures' own, so that
+/// an exported heatmap has the explorer's colours).
 pub(crate) fn colormap(t: f64) -> Color32 {
-    const STOPS: [[f32; 3]; 5] = [
-        [68.0, 1.0, 84.0],
-        [59.0, 82.0, 139.0],
-        [33.0, 145.0, 140.0],
-        [94.0, 201.0, 98.0],
-        [253.0, 231.0, 37.0],
-    ];
-    let t = t.clamp(0.0, 1.0) as f32 * 4.0;
-    let i = (t.floor() as usize).min(3);
-    let f = t - i as f32;
-    let c = |k: usize| (STOPS[i][k] + f * (STOPS[i + 1][k] - STOPS[i][k])) as u8;
-    Color32::from_rgb(c(0), c(1), c(2))
+    let [r, g, b] = opspace_figures::colormap(t);
+    Color32::from_rgb(r, g, b)
 }
 
 /// [`colormap`] at 256 evenly spaced points, for colouring a heatmap's cells.

@@ -104,15 +104,21 @@ pub fn share_link(json: &str) -> String {
     link_to(&window, json)
 }
 
-/// Offers `text` as a file download.
+/// Offers `text` as a file download (JSON).
 pub fn download(name: &str, text: &str) {
+    download_bytes(name, "application/json", text.as_bytes());
+}
+
+/// Offers `bytes` as a file download of type `mime`.
+pub fn download_bytes(name: &str, mime: &str, bytes: &[u8]) {
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
         return;
     };
-    let parts = js_sys::Array::of1(&JsValue::from_str(text));
+    let array = js_sys::Uint8Array::from(bytes);
+    let parts = js_sys::Array::of1(&array);
     let opts = web_sys::BlobPropertyBag::new();
-    opts.set_type("application/json");
-    let Ok(blob) = web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts) else {
+    opts.set_type(mime);
+    let Ok(blob) = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &opts) else {
         return;
     };
     let Ok(url) = web_sys::Url::create_object_url_with_blob(&blob) else {

@@ -1,8 +1,8 @@
 //! Every view parses as XML and holds the drawn geometry in the core's units: the tests
 //! read it back and compare it with the core's own numbers (and the ellipses with an SVD
 //! of their own).
-
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
+
 use opspace::spatial::analysis::drawn_polytopes;
 use opspace::spatial::{analyze_chain, chain_preset, SerialChain};
 use opspace::{analyze, preset, Arm, Figure, MapRequest};

@@ -6,9 +6,11 @@
 use opspace::figure::Sample;
 use opspace::spatial::workspace::{cell_centres, chain_sample};
 use opspace::Figure;
+use opspace_figures::Grid;
 use web_time::Instant;
 
 use crate::chain_session::{ChainEdit, ChainSession};
+use crate::panels::export::{slug, Export, Format, Item};
 
 /// Time a frame may spend refining the map (ms).
 pub const REFINE_BUDGET_MS: f64 = 1.5;
@@ -42,7 +44,15 @@ pub struct ChainHeatmapPanel {
     generation: u64,
     /// Where the map was drawn (points), for the tests.
     pub rect: Option<egui::Rect>,
+    /// The Export menu: the finest complete level as a figure, its map as CSV.
+    pub export: Export,
 }
+
+/// What the heatmap exports.
+pub const EXPORT_ITEMS: [Item; 1] = [Item {
+    name: "heatmap",
+    map: true,
+}];
 
 impl Default for ChainHeatmapPanel {
     fn default() -> Self {
@@ -55,6 +65,7 @@ impl Default for ChainHeatmapPanel {
             texture: None,
             generation: 0,
             rect: None,
+            export: Export::default(),
         }
     }
 }
@@ -167,10 +178,49 @@ impl ChainHeatmapPanel {
                     }
                 });
         });
+        let choice = self.export.ui(ui, "Export heatmap…", &EXPORT_ITEMS);
         let Some(level) = &self.shown else {
             ui.label("computing…");
             return None;
         };
+        if let Some(c) = choice {
+            let names = [
+                format!("q{}", self.joints[0] + 1),
+                format!("q{}", self.joints[1] + 1),
+            ];
+            let unit = |j: usize| {
+                if chain.joints()[j].kind == opspace::spatial::JointKind::Prismatic {
+                    "m"
+                } else {
+                    "rad"
+                }
+            };
+            let grid = Grid {
+                x: &level.x,
+                y: &level.y,
+                samples: &level.samples,
+                names: [&names[0], &names[1]],
+                units: [unit(self.joints[0]), unit(self.joints[1])],
+            };
+            let name = &session.chain_design().name;
+            let figure = self.figure;
+            let stem = format!("{}-heatmap-{}", slug(name), figure.name());
+            self.export.deliver(&stem, c.format, || {
+                Ok(if c.format == Format::Csv {
+                    opspace_figures::map_csv(&grid)
+                } else {
+                    let title = format!(
+                        "{name}: {} over {} and {} ({} × {} cells)",
+                        figure.label(),
+                        names[0],
+                        names[1],
+                        level.cells,
+                        level.cells
+                    );
+                    opspace_figures::heatmap_view(&grid, figure, &title)
+                })
+            });
+        }
         let cells = level.cells;
         let values: Vec<f64> = level
             .samples

@@ -10,6 +10,8 @@ use glam::{DMat4, DVec3, DVec4};
 
 use opspace::Figure;
 
+use crate::panels::export::{slug, Export, Item};
+
 use crate::chain_session::{ChainEdit, ChainSession};
 use crate::panels::chain_summary::CloudPoint;
 
@@ -142,7 +144,21 @@ pub struct ChainView {
     pub show_force: bool,
     /// (design revision, metres of the drawing per newton).
     force_scale: Option<(u64, f64)>,
+    /// The Export menu: the arm view and the polytopes, from the camera's direction.
+    pub export: Export,
 }
+
+/// What the 3-D view exports.
+pub const EXPORT_ITEMS: [Item; 2] = [
+    Item {
+        name: "arm view",
+        map: false,
+    },
+    Item {
+        name: "polytopes",
+        map: false,
+    },
+];
 
 impl ChainView {
     /// The camera (after the first frame).
@@ -512,6 +528,26 @@ impl ChainView {
             "Yoshikawa's dynamic manipulability ellipsoids of E0 and Ev, on the polytopes' \
              scale, drawn as their principal ellipses",
         );
+        if let Some(c) = self.export.ui(ui, "Export 3-D view…", &EXPORT_ITEMS) {
+            // The camera's direction, seen orthographically.
+            let view = opspace_figures::ViewDirection {
+                yaw: camera.yaw,
+                pitch: camera.pitch,
+            };
+            let options = opspace_figures::ArmOptions {
+                ellipsoids: self.show_ellipsoids,
+            };
+            let name = &session.chain_design().name;
+            let stem = format!("{}-{}", slug(name), slug(EXPORT_ITEMS[c.item].name));
+            self.export.deliver(&stem, c.format, || {
+                let draw = if c.item == 0 {
+                    opspace_figures::chain_arm_view
+                } else {
+                    opspace_figures::chain_polytopes_view
+                };
+                draw(session.chain(), name, session.q(), view, options).map_err(|e| e.to_string())
+            });
+        }
         edit
     }
 }

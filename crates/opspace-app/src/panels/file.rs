@@ -6,7 +6,7 @@ use opspace::{Design, DesignError};
 use crate::panels::design::ERROR_COLOUR;
 
 /// The colour of a status line that says an action worked.
-const DONE_COLOUR: egui::Color32 = egui::Color32::from_rgb(90, 180, 110);
+pub(crate) const DONE_COLOUR: egui::Color32 = egui::Color32::from_rgb(90, 180, 110);
 
 /// A file name for `design` ("Khatib & Burdick 1986, initial design (Fig. 5)" gives
 /// `khatib-burdick-1986-initial-design-fig-5.json`).

@@ -5,17 +5,20 @@ use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
 use opspace::kinematics::Elbow;
 use opspace::workspace::map_into;
 use opspace::{Design, Figure, Map, MapRequest, Space};
+use opspace_figures::Grid;
 
 use crate::draw::{colormap, colour_ramp, fmt, view_plot};
+use crate::panels::export::{slug, Export, Format, Item};
 use crate::session::{Edit, Session};
 
 /// The figures a heatmap offers (the others are in the CLI's maps).
-pub const HEATMAP_FIGURES: [Figure; 5] = [
+pub const HEATMAP_FIGURES: [Figure; 6] = [
     Figure::IsoAccelZero,
     Figure::IsoAccelMaxSpeed,
     Figure::NormEZero,
     Figure::CondEZero,
     Figure::LocalCost,
+    Figure::IsoForce,
 ];
 
 /// Largest cells per axis on the general path (more than two links, or an orientation
@@ -88,6 +91,12 @@ struct Cached {
     outline: Vec<Vec<[f64; 2]>>,
 }
 
+/// What the heatmap exports.
+pub const EXPORT_ITEMS: [Item; 1] = [Item {
+    name: "heatmap",
+    map: true,
+}];
+
 /// The heatmap panel: its settings, the map and texture of the last refresh, and the
 /// figure per cell reused from frame to frame.
 #[derive(Default)]
@@ -98,6 +107,8 @@ pub struct HeatmapPanel {
     values: Vec<f64>,
     /// Why the last map failed, and what for (not retried until that changes).
     error: Option<(Key, String)>,
+    /// The Export menu: the heatmap as a figure, its map as CSV.
+    pub export: Export,
     /// The pinned reference's range of the figure on the same grid, and what it was
     /// computed for (the reference design and the key without the revision).
     reference_range: Option<(Design, Key, (f64, f64))>,
@@ -341,10 +352,46 @@ impl HeatmapPanel {
         if let Some((_, e)) = &self.error {
             ui.colored_label(crate::panels::design::ERROR_COLOUR, format!("Error: {e}"));
         }
+        let choice = self.export.ui(ui, "Export heatmap…", &EXPORT_ITEMS);
         let Some(h) = &self.cached else {
             ui.label("no map for this selection");
             return None;
         };
+        if let Some(c) = choice {
+            let joint = h.map.space == Space::Joint;
+            let names = if joint {
+                [
+                    format!("q{}", h.key.axes[0] + 1),
+                    format!("q{}", h.key.axes[1] + 1),
+                ]
+            } else {
+                ["x".to_owned(), "y".to_owned()]
+            };
+            let unit = if joint { "rad" } else { "m" };
+            let grid = Grid {
+                x: &h.map.x,
+                y: &h.map.y,
+                samples: &h.map.samples,
+                names: [&names[0], &names[1]],
+                units: [unit, unit],
+            };
+            let name = &session.design().name;
+            let figure = h.key.figure;
+            let stem = format!("{}-heatmap-{}", slug(name), figure.name());
+            self.export.deliver(&stem, c.format, || {
+                Ok(if c.format == Format::Csv {
+                    opspace_figures::map_csv(&grid)
+                } else {
+                    let title = format!(
+                        "{name}: {} over {} and {}",
+                        figure.label(),
+                        names[0],
+                        names[1]
+                    );
+                    opspace_figures::heatmap_view(&grid, figure, &title)
+                })
+            });
+        }
         let figure = h.key.figure;
         let (x0, x1) = (h.map.x[0], h.map.x[h.map.x.len() - 1]);
         let (y0, y1) = (h.map.y[0], h.map.y[h.map.y.len() - 1]);

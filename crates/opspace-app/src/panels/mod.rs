@@ -8,6 +8,7 @@ pub mod chain_summary;
 pub mod chain_view;
 pub mod configuration;
 pub mod design;
+pub mod export;
 pub mod file;
 pub mod heatmap;
 pub mod optimize;

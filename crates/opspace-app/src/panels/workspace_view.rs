@@ -7,7 +7,14 @@ use opspace::workspace::overview_configurations;
 use opspace::{analyze, Arm, Design, DesignError};
 
 use crate::draw::{palette, planar, plot_circle, plot_outline, view_plot, Outline};
+use crate::panels::export::{slug, Export, Item};
 use crate::session::Session;
+
+/// What the workspace view exports.
+pub const EXPORT_ITEMS: [Item; 1] = [Item {
+    name: "workspace view",
+    map: false,
+}];
 
 /// Cells per side of the overview.
 const OVERVIEW_CELLS: usize = 7;
@@ -33,6 +40,8 @@ enum OverviewKey {
 pub struct WorkspaceView {
     cache: Option<(OverviewKey, Vec<WorkspaceCell>)>,
     reference: Option<(Design, OverviewKey, Vec<WorkspaceCell>)>,
+    /// The Export menu: the overview as a figure (beside the reference when shown so).
+    pub export: Export,
     /// Draw the pinned reference beside the design, on one scale.
     pub side_by_side: bool,
 }
@@ -126,6 +135,23 @@ impl WorkspaceView {
             "D_a0 and r0 over the workspace (Figs. 2, 5, 6): 1 m = {:.0} m/s²",
             1.0 / scale
         ));
+        if let Some(c) = self.export.ui(ui, "Export workspace view…", &EXPORT_ITEMS) {
+            let design = session.design();
+            let mut designs = vec![(
+                design.name.clone(),
+                session.arm().clone(),
+                session.q().to_vec(),
+            )];
+            let beside = session.reference().filter(|_| !reference.is_empty());
+            let stem = format!("{}-workspace", slug(&design.name));
+            self.export.deliver(&stem, c.format, || {
+                if let Some(r) = beside {
+                    let arm = Arm::try_new(r).map_err(|e| e.to_string())?;
+                    designs.push((r.name.clone(), arm, session.q().to_vec()));
+                }
+                opspace_figures::workspace_view(&designs).map_err(|e| e.to_string())
+            });
+        }
         if reference.is_empty() {
             overview_plot(ui, "workspace", cells, reach, scale);
             return;
