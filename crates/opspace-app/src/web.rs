@@ -111,17 +111,94 @@ pub fn download(name: &str, text: &str) {
 
 /// Offers `bytes` as a file download of type `mime`.
 pub fn download_bytes(name: &str, mime: &str, bytes: &[u8]) {
-    let Some(document) = web_sys::window().and_then(|w| w.document()) else {
-        return;
-    };
     let array = js_sys::Uint8Array::from(bytes);
     let parts = js_sys::Array::of1(&array);
     let opts = web_sys::BlobPropertyBag::new();
     opts.set_type(mime);
-    let Ok(blob) = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &opts) else {
+    if let Ok(blob) = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &opts) {
+        download_blob(name, &blob);
+    }
+}
+
+/// Rasterises the SVG `svg` in the browser (an image drawn on a canvas `width` pixels
+/// wide) and offers it as the PNG download `name` once drawn.
+///
+/// # Errors
+/// A one-line reason where the page has no document or canvas.
+pub fn download_png_of_svg(name: &str, svg: &str, width: u32) -> Result<(), String> {
+    use wasm_bindgen::closure::Closure;
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let parts = js_sys::Array::of1(&JsValue::from_str(svg));
+    let opts = web_sys::BlobPropertyBag::new();
+    opts.set_type("image/svg+xml");
+    let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts)
+        .map_err(|e| format!("the SVG: {e:?}"))?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(|e| format!("{e:?}"))?;
+    let image = web_sys::HtmlImageElement::new().map_err(|e| format!("{e:?}"))?;
+    let canvas: web_sys::HtmlCanvasElement = document
+        .create_element("canvas")
+        .map_err(|e| format!("{e:?}"))?
+        .dyn_into()
+        .map_err(|_| "no canvas")?;
+    let name = name.to_owned();
+    let source = image.clone();
+    let svg_url = url.clone();
+    let onload = Closure::once_into_js(move || {
+        if let Err(e) = web_sys::Url::revoke_object_url(&svg_url) {
+            log::warn!("SVG URL not revoked: {e:?}");
+        }
+        let (w, h) = (
+            source.natural_width().max(1),
+            source.natural_height().max(1),
+        );
+        let height = (f64::from(width) * f64::from(h) / f64::from(w))
+            .round()
+            .max(1.0);
+        canvas.set_width(width);
+        canvas.set_height(height as u32);
+        let Some(context) = canvas
+            .get_context("2d")
+            .ok()
+            .flatten()
+            .and_then(|c| c.dyn_into::<web_sys::CanvasRenderingContext2d>().ok())
+        else {
+            log::warn!("PNG export: no 2-D canvas context");
+            return;
+        };
+        if let Err(e) = context.draw_image_with_html_image_element_and_dw_and_dh(
+            &source,
+            0.0,
+            0.0,
+            f64::from(width),
+            height,
+        ) {
+            log::warn!("PNG export: {e:?}");
+            return;
+        }
+        let done = Closure::once_into_js(move |blob: JsValue| {
+            let Ok(blob) = blob.dyn_into::<web_sys::Blob>() else {
+                log::warn!("PNG export: the canvas gave no image");
+                return;
+            };
+            download_blob(&name, &blob);
+        });
+        if let Err(e) = canvas.to_blob(done.unchecked_ref()) {
+            log::warn!("PNG export: {e:?}");
+        }
+    });
+    image.set_onload(Some(onload.unchecked_ref()));
+    image.set_src(&url);
+    Ok(())
+}
+
+/// Offers `blob` as the file download `name`.
+fn download_blob(name: &str, blob: &web_sys::Blob) {
+    let Some(document) = web_sys::window().and_then(|w| w.document()) else {
         return;
     };
-    let Ok(url) = web_sys::Url::create_object_url_with_blob(&blob) else {
+    let Ok(url) = web_sys::Url::create_object_url_with_blob(blob) else {
         return;
     };
     if let Ok(a) = document.create_element("a") {

@@ -759,5 +759,8 @@ fn the_force_polygon_is_drawn_on_a_toggle_with_the_cores_isotropic_force() {
     h.get_by_label_contains(&format!("isotropic force {:.1} N", f.iso_force));
     // The metrics say it too, and the configuration's list of map figures (the heatmap's
     // iso force) with the same value.
-    assert_eq!(h.query_all_by_label(&format!("{:.2}", f.iso_force)).count(), 2);
+    assert_eq!(
+        h.query_all_by_label(&format!("{:.2}", f.iso_force)).count(),
+        2
+    );
 }

@@ -28,6 +28,7 @@ pub enum FigureError {
     #[error(transparent)]
     Design(#[from] opspace::DesignError),
     /// The SVG could not be rasterised, or the size is out of range.
+    #[cfg_attr(not(feature = "png"), allow(dead_code))]
     #[error("png: {0}")]
     Png(String),
 }
@@ -52,11 +53,12 @@ pub fn colormap(t: f64) -> [u8; 3] {
     [c(0), c(1), c(2)]
 }
 
-/// The SVG `svg` as a PNG `width` pixels wide (the height in proportion).
+/// The SVG `svg` as a PNG `width` pixels wide (the height in proportion). Feature `png`.
 ///
 /// # Errors
 /// [`FigureError::Png`] for a width of 0 or above [`MAX_PNG_SIDE`], or an SVG resvg
 /// cannot read.
+#[cfg(feature = "png")]
 pub fn png(svg: &str, width: u32) -> Result<Vec<u8>, FigureError> {
     if width == 0 || width > MAX_PNG_SIDE {
         return Err(FigureError::Png(format!(
@@ -122,6 +124,7 @@ pub fn log_scaled(figure: opspace::Figure) -> bool {
 mod tests {
     use super::*;
 
+    #[cfg(feature = "png")]
     #[test]
     fn png_is_the_requested_width_and_refuses_a_bad_size() {
         let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="200" height="100" viewBox="0 0 200 100"><rect width="100%" height="100%" fill="white"/><text x="10" y="50" font-family="sans-serif">r0 = 1 m/s²</text></svg>"#;

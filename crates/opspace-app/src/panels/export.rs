@@ -144,15 +144,15 @@ impl Export {
         make: impl FnOnce() -> Result<String, String>,
     ) {
         let name = format!("{stem}.{}", format.extension());
-        let bytes = make().and_then(|text| match format {
-            Format::Png => opspace_figures::png(&text, self.width).map_err(|e| e.to_string()),
-            _ => Ok(text.into_bytes()),
-        });
-        self.status = Some(bytes.and_then(|bytes| self.save(&name, format, &bytes)));
+        self.status = Some(make().and_then(|text| self.save(&name, format, &text)));
     }
 
     #[cfg(not(target_arch = "wasm32"))]
-    fn save(&self, name: &str, _format: Format, bytes: &[u8]) -> Result<String, String> {
+    fn save(&self, name: &str, format: Format, text: &str) -> Result<String, String> {
+        let bytes = match format {
+            Format::Png => opspace_figures::png(text, self.width).map_err(|e| e.to_string())?,
+            _ => text.as_bytes().to_vec(),
+        };
         let path = std::path::Path::new(&self.folder).join(name);
         std::fs::write(&path, bytes)
             .map(|()| format!("wrote {}", path.display()))
@@ -160,13 +160,13 @@ impl Export {
     }
 
     #[cfg(target_arch = "wasm32")]
-    fn save(&self, name: &str, format: Format, bytes: &[u8]) -> Result<String, String> {
-        let mime = match format {
-            Format::Svg => "image/svg+xml",
-            Format::Png => "image/png",
-            Format::Csv => "text/csv",
-        };
-        crate::web::download_bytes(name, mime, bytes);
+    fn save(&self, name: &str, format: Format, text: &str) -> Result<String, String> {
+        match format {
+            // The browser rasterises the SVG (no rasteriser in the wasm), then downloads.
+            Format::Png => crate::web::download_png_of_svg(name, text, self.width)?,
+            Format::Svg => crate::web::download_bytes(name, "image/svg+xml", text.as_bytes()),
+            Format::Csv => crate::web::download_bytes(name, "text/csv", text.as_bytes()),
+        }
         Ok(format!("downloaded {name}"))
     }
 }
