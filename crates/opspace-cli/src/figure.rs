@@ -227,19 +227,15 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
                         format!("q{}", joints[0] + 1),
                         format!("q{}", joints[1] + 1),
                     ];
-                    let unit = |j: usize| {
-                        if chain.joints()[j].kind == opspace::spatial::JointKind::Prismatic {
-                            "m"
-                        } else {
-                            "rad"
-                        }
-                    };
                     let grid = Grid {
                         x: &map.x,
                         y: &map.y,
                         samples: &map.samples,
                         names: [&names[0], &names[1]],
-                        units: [unit(joints[0]), unit(joints[1])],
+                        units: [
+                    opspace_figures::joint_unit(&chain, joints[0]),
+                    opspace_figures::joint_unit(&chain, joints[1]),
+                ],
                     };
                     if format == Format::Csv {
                         return Ok(opspace_figures::map_csv(&grid).into_bytes());

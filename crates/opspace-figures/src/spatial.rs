@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 use opspace::measures::{manipulability_ellipsoid, Measures};
-use opspace::spatial::analysis::drawn_polytopes;
+use opspace::spatial::analysis::{drawn_polytopes, DrawnPolytopes};
 use opspace::spatial::dynamics::Kinematics;
 use opspace::spatial::{analyze_chain, ChainAnalysis, Coordinate, SerialChain};
 
@@ -116,6 +116,36 @@ struct Face<'a> {
     fill: bool,
     data: &'a [[f64; 3]],
     world: Vec<DVec3>,
+}
+
+/// The faces of D_a0, D_av and the gravity-biased set, drawn where `at` puts their points.
+fn faces_of(drawn: &DrawnPolytopes, at: impl Fn(&[f64; 3]) -> DVec3) -> Vec<Face<'_>> {
+    let mut faces = Vec::new();
+    for (set, colour, fill, list) in [
+        ("zero", ZERO, true, &drawn.zero),
+        ("max-speed", MAX_SPEED, true, &drawn.max_speed),
+        ("gravity-biased", TOUCH, false, &drawn.gravity_biased),
+    ] {
+        for f in list {
+            faces.push(Face {
+                set,
+                colour,
+                fill,
+                data: f,
+                world: f.iter().map(&at).collect(),
+            });
+        }
+    }
+    faces
+}
+
+/// The unit of joint `j`'s coordinate: m for a prismatic joint, rad otherwise.
+#[must_use]
+pub fn joint_unit(chain: &SerialChain, j: usize) -> &'static str {
+    match chain.joints().get(j).map(|x| x.kind) {
+        Some(opspace::spatial::JointKind::Prismatic) => "m",
+        _ => "rad",
+    }
 }
 
 /// The faces far to near, each a polygon (translucent where `fill`).
@@ -314,22 +344,7 @@ pub fn chain_arm_view(
         ));
     }
     doc.line("</g>");
-    let mut faces: Vec<Face<'_>> = Vec::new();
-    for (set, colour, fill, list) in [
-        ("zero", ZERO, true, &drawn.zero),
-        ("max-speed", MAX_SPEED, true, &drawn.max_speed),
-        ("gravity-biased", TOUCH, false, &drawn.gravity_biased),
-    ] {
-        for f in list {
-            faces.push(Face {
-                set,
-                colour,
-                fill,
-                data: f,
-                world: f.iter().map(at).collect(),
-            });
-        }
-    }
+    let mut faces = faces_of(&drawn, at);
     draw_faces(&mut doc, &mut faces, &p, &fit, "accelerations");
     if options.ellipsoids {
         doc.line(r#"<g id="ellipsoids" fill="none" stroke-width="1" stroke-dasharray="3 2">"#);
@@ -445,22 +460,7 @@ pub fn chain_polytopes_view(
     let fit = Fit::new(&flat, (24.0, 40.0, side));
     let far = flat.iter().map(|v| v[0].hypot(v[1])).fold(1e-9, f64::max);
     triad(&mut doc, &p, &fit, DVec3::ZERO, 0.5 * far, ["ẍ", "ÿ", "z̈"]);
-    let mut faces: Vec<Face<'_>> = Vec::new();
-    for (set, colour, fill, list) in [
-        ("zero", ZERO, true, &drawn.zero),
-        ("max-speed", MAX_SPEED, true, &drawn.max_speed),
-        ("gravity-biased", TOUCH, false, &drawn.gravity_biased),
-    ] {
-        for f in list {
-            faces.push(Face {
-                set,
-                colour,
-                fill,
-                data: f,
-                world: f.iter().map(world).collect(),
-            });
-        }
-    }
+    let mut faces = faces_of(&drawn, world);
     draw_faces(&mut doc, &mut faces, &p, &fit, "accelerations");
     // The r0 ball's outline (an orthographic projection of a sphere is a circle).
     let c = fit.page([0.0, 0.0]);

@@ -188,19 +188,15 @@ impl ChainHeatmapPanel {
                 format!("q{}", self.joints[0] + 1),
                 format!("q{}", self.joints[1] + 1),
             ];
-            let unit = |j: usize| {
-                if chain.joints()[j].kind == opspace::spatial::JointKind::Prismatic {
-                    "m"
-                } else {
-                    "rad"
-                }
-            };
             let grid = Grid {
                 x: &level.x,
                 y: &level.y,
                 samples: &level.samples,
                 names: [&names[0], &names[1]],
-                units: [unit(self.joints[0]), unit(self.joints[1])],
+                units: [
+                    opspace_figures::joint_unit(chain, self.joints[0]),
+                    opspace_figures::joint_unit(chain, self.joints[1]),
+                ],
             };
             let name = &session.chain_design().name;
             let figure = self.figure;

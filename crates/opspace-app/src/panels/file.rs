@@ -12,20 +12,7 @@ pub(crate) const DONE_COLOUR: egui::Color32 = egui::Color32::from_rgb(90, 180, 1
 /// `khatib-burdick-1986-initial-design-fig-5.json`).
 #[must_use]
 pub fn file_name(design: &Design) -> String {
-    let mut slug = String::new();
-    for c in design.name.chars() {
-        if c.is_ascii_alphanumeric() {
-            slug.push(c.to_ascii_lowercase());
-        } else if !slug.ends_with('-') && !slug.is_empty() {
-            slug.push('-');
-        }
-    }
-    let slug = slug.trim_end_matches('-');
-    if slug.is_empty() {
-        "design.json".to_owned()
-    } else {
-        format!("{slug}.json")
-    }
+    format!("{}.json", crate::panels::export::slug(&design.name))
 }
 use crate::session::{Edit, Session};
 
