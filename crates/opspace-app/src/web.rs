@@ -213,8 +213,9 @@ fn download_blob(name: &str, blob: &web_sys::Blob) {
     }
 }
 
-/// Opens a file chooser; the chosen file's text arrives through [`take_upload`].
-pub fn upload() {
+/// Opens a file chooser; the chosen file's text arrives through [`take_upload`], and a
+/// frame is asked of `ctx` to take it.
+pub fn upload(ctx: &egui::Context) {
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
         return;
     };
@@ -227,14 +228,18 @@ pub fn upload() {
     input.set_type("file");
     input.set_accept(".json,.urdf,.xml,application/json");
     let chooser = input.clone();
+    let ctx = ctx.clone();
     let on_change = Closure::<dyn FnMut()>::new(move || {
         let Some(file) = chooser.files().and_then(|f| f.get(0)) else {
             return;
         };
         let promise = file.text();
+        let ctx = ctx.clone();
         wasm_bindgen_futures::spawn_local(async move {
             if let Ok(text) = wasm_bindgen_futures::JsFuture::from(promise).await {
                 UPLOADED.with(|u| *u.borrow_mut() = text.as_string());
+                // An idle page draws no frame by itself: ask for the one that takes it.
+                ctx.request_repaint();
             }
         });
     });

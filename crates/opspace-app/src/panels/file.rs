@@ -170,7 +170,7 @@ impl FilePanel {
                 self.succeeded(format!("downloaded {name}"));
             }
             if ui.button("Upload JSON or URDF").clicked() {
-                crate::web::upload();
+                crate::web::upload(ui.ctx());
             }
             let share = ui.button("Copy share link");
             self.share_button = Some(share.rect.center());

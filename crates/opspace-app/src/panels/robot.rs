@@ -185,7 +185,7 @@ impl RobotPanel {
         let upload = ui.button("Upload URDF or design");
         self.file_button = Some(upload.rect.center());
         if upload.clicked() {
-            crate::web::upload();
+            crate::web::upload(ui.ctx());
         }
         if let Some(text) = crate::web::take_upload() {
             self.loaded = Some((text, "the uploaded file".to_owned()));
