@@ -510,6 +510,8 @@ fn map_command(
                 "mean_iso_accel_zero": number(s.mean_iso_accel_zero),
                 "mean_iso_accel_max_speed": number(s.mean_iso_accel_max_speed),
                 "global_cost": s.global_cost.map(number),
+                "clamped_share": s.clamped_share.map(number),
+                "clamped_cost_share": s.clamped_cost_share.map(number),
                 "samples": s.samples,
                 "space": space,
                 "grid": resolution,
@@ -520,14 +522,16 @@ fn map_command(
                 },
             })),
             FormatArg::Csv => format!(
-                "mean_iso_accel_zero,mean_iso_accel_max_speed,global_cost,samples,space,nx,ny\n\
-                 {},{},{},{},{space_name},{},{}",
+                "mean_iso_accel_zero,mean_iso_accel_max_speed,global_cost,samples,space,nx,ny,clamped_share,clamped_cost_share\n\
+                 {},{},{},{},{space_name},{},{},{},{}",
                 csv_number(s.mean_iso_accel_zero),
                 csv_number(s.mean_iso_accel_max_speed),
                 s.global_cost.map(csv_number).unwrap_or_default(),
                 s.samples,
                 resolution[0],
-                resolution[1]
+                resolution[1],
+                s.clamped_share.map(csv_number).unwrap_or_default(),
+                s.clamped_cost_share.map(csv_number).unwrap_or_default()
             ),
         };
         return writeln!(out, "{text}").map_err(|e| stdout_error(&e));
@@ -748,13 +752,12 @@ fn optimize_command(
         })?;
     }
     let options = OptimizeOptions {
-        objective: match objective {
-            ObjectiveArg::PaperCost => Objective::PaperCost,
-            ObjectiveArg::IsoAccel => Objective::default_iso_accel(),
-        },
         seed,
         max_iterations,
-        ..OptimizeOptions::default()
+        ..OptimizeOptions::for_objective(match objective {
+            ObjectiveArg::PaperCost => Objective::PaperCost,
+            ObjectiveArg::IsoAccel => Objective::default_iso_accel(),
+        })
     };
     // Everything that can be checked is checked before the run.
     let destination = Destination::claim(out)?;
@@ -777,6 +780,23 @@ fn optimize_command(
         "mean_iso_accel_max_speed_after": number(report.after.summary.mean_iso_accel_max_speed),
         "summary_space": report.space,
         "summary_grid": [report.resolution, report.resolution],
+        "objective_space": report.objective_space,
+        "objective_grid": [report.resolution, report.resolution],
+        "poll_grid": [report.poll_resolution, report.poll_resolution],
+        "cost_check_grid": [report.check_resolution, report.check_resolution],
+        "cost_check_before": number(report.before.objective_check),
+        "cost_check_after": number(report.after.objective_check),
+        "objective_global_cost_before": report.before.objective_summary.global_cost.map(number),
+        "objective_global_cost_after": report.after.objective_summary.global_cost.map(number),
+        "clamped_share_before": report.before.objective_summary.clamped_share.map(number),
+        "clamped_share_after": report.after.objective_summary.clamped_share.map(number),
+        "clamped_cost_share_before": report.before.objective_summary.clamped_cost_share.map(number),
+        "clamped_cost_share_after": report.after.objective_summary.clamped_cost_share.map(number),
+        "starts": report.starts.iter().map(|s| json!({
+            "iterations": s.iterations,
+            "evaluations": s.evaluations,
+            "best": number(s.best),
+        })).collect::<Vec<_>>(),
         "sum_peak_torque": number(report.design.sum_peak_torque()),
         "constraint_violation": number(report.constraint_violation),
         "converged": report.converged,

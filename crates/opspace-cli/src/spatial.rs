@@ -290,7 +290,7 @@ pub fn map_chain(
         })?;
         let text = if a.csv {
             format!(
-                "mean_iso_accel_zero,mean_iso_accel_max_speed,global_cost,se_iso_accel_zero,se_iso_accel_max_speed,se_global_cost,samples,seed\n{},{},{},{},{},{},{},{}",
+                "mean_iso_accel_zero,mean_iso_accel_max_speed,global_cost,se_iso_accel_zero,se_iso_accel_max_speed,se_global_cost,samples,seed,clamped_share,clamped_cost_share\n{},{},{},{},{},{},{},{},{},{}",
                 csv_number(s.mean_iso_accel_zero),
                 csv_number(s.mean_iso_accel_max_speed),
                 s.global_cost.map(csv_number).unwrap_or_default(),
@@ -298,13 +298,17 @@ pub fn map_chain(
                 csv_number(s.standard_error[1]),
                 csv_number(s.standard_error[2]),
                 s.samples,
-                s.seed
+                s.seed,
+                s.clamped_share.map(csv_number).unwrap_or_default(),
+                s.clamped_cost_share.map(csv_number).unwrap_or_default()
             )
         } else {
             pretty(&json!({
                 "mean_iso_accel_zero": number(s.mean_iso_accel_zero),
                 "mean_iso_accel_max_speed": number(s.mean_iso_accel_max_speed),
                 "global_cost": s.global_cost.map(number),
+                "clamped_share": s.clamped_share.map(number),
+                "clamped_cost_share": s.clamped_cost_share.map(number),
                 "standard_error": {
                     "mean_iso_accel_zero": number(s.standard_error[0]),
                     "mean_iso_accel_max_speed": number(s.standard_error[1]),

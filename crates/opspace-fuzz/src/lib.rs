@@ -196,6 +196,7 @@ pub fn constraints_json(data: &[u8]) {
     };
     let options = OptimizeOptions {
         resolution: 4,
+        coarse_resolution: 4,
         report_resolution: 4,
         restarts: 0,
         max_iterations: 4,

@@ -162,6 +162,13 @@ impl Figure {
 }
 
 impl Sample {
+    /// Whether eq. 28's cost here is the clamp's: κ(E0) or κ(Ev) at [`CONDITION_CAP`]
+    /// (a joint saturated at speed, where Ev loses rank, or a singular configuration).
+    #[must_use]
+    pub fn cost_clamped(&self) -> bool {
+        self.cond_e_zero >= CONDITION_CAP || self.cond_e_max_speed >= CONDITION_CAP
+    }
+
     /// Every figure of the sample, in the order of [`Figure::ALL`].
     #[must_use]
     pub fn figures(&self) -> [f64; 9] {

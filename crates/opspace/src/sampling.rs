@@ -65,6 +65,11 @@ pub struct BoxSummary {
     /// Standard errors of the three (same units); the cost's over the replicates that have
     /// a weight.
     pub standard_error: [f64; 3],
+    /// The clamped share of the weighted workspace: Σ w over the samples whose cost is the
+    /// κ clamp's ([`Sample::cost_clamped`]) over Σ w, all replicates pooled.
+    pub clamped_share: Option<f64>,
+    /// The share of Σ C w the clamped samples make.
+    pub clamped_cost_share: Option<f64>,
     /// Configurations evaluated (all replicates).
     pub samples: usize,
     /// The seed of the rotations.
@@ -78,6 +83,8 @@ struct Sums {
     rv: f64,
     cw: f64,
     w: f64,
+    cw_clamped: f64,
+    w_clamped: f64,
 }
 
 impl Sums {
@@ -86,8 +93,13 @@ impl Sums {
         self.r0 += s.iso_accel_zero;
         self.rv += s.iso_accel_max_speed;
         if s.weight > 0.0 {
-            self.cw += s.local_cost * s.weight;
-            self.w += s.weight;
+            let (cw, w) = (s.local_cost * s.weight, s.weight);
+            self.cw += cw;
+            self.w += w;
+            if s.cost_clamped() {
+                self.cw_clamped += cw;
+                self.w_clamped += w;
+            }
         }
     }
 }
@@ -131,7 +143,11 @@ fn summary_of(all: &[Sums], per: usize, seed: u64) -> BoxSummary {
         .map(|s| s.cw / s.w)
         .collect();
     let (cost, cost_err) = mean_and_error(&costs);
+    let total = |f: fn(&Sums) -> f64| all.iter().map(f).sum::<f64>();
+    let (w, cw) = (total(|s| s.w), total(|s| s.cw));
     BoxSummary {
+        clamped_share: (w > 0.0).then(|| total(|s| s.w_clamped) / w),
+        clamped_cost_share: (cw > 0.0).then(|| total(|s| s.cw_clamped) / cw),
         mean_iso_accel_zero: r0,
         mean_iso_accel_max_speed: rv,
         global_cost: (!costs.is_empty()).then_some(cost),

@@ -591,6 +591,11 @@ pub struct Summary {
     pub mean_iso_accel_max_speed: f64,
     /// Σ C w / Σ w (s²/m); `None` when every sample has w = 0.
     pub global_cost: Option<f64>,
+    /// The clamped share of the weighted workspace: Σ w over the samples whose cost is
+    /// the κ clamp's ([`Sample::cost_clamped`]) over Σ w; `None` with the global cost.
+    pub clamped_share: Option<f64>,
+    /// The share of Σ C w those samples make: how much of the global cost is the clamp's.
+    pub clamped_cost_share: Option<f64>,
     /// Number of configurations averaged.
     pub samples: usize,
 }
@@ -606,6 +611,9 @@ struct Sums {
     rv: f64,
     cw: f64,
     w: f64,
+    /// Σ C w and Σ w of the samples whose cost is the clamp's.
+    cw_clamped: f64,
+    w_clamped: f64,
 }
 
 impl Sums {
@@ -620,8 +628,13 @@ impl Sums {
         self.r0 += s.iso_accel_zero * da;
         self.rv += s.iso_accel_max_speed * da;
         if s.weight > 0.0 {
-            self.cw += s.local_cost * s.weight * da;
-            self.w += s.weight * da;
+            let (cw, w) = (s.local_cost * s.weight * da, s.weight * da);
+            self.cw += cw;
+            self.w += w;
+            if s.cost_clamped() {
+                self.cw_clamped += cw;
+                self.w_clamped += w;
+            }
         }
     }
 
@@ -632,6 +645,8 @@ impl Sums {
         self.rv += other.rv;
         self.cw += other.cw;
         self.w += other.w;
+        self.cw_clamped += other.cw_clamped;
+        self.w_clamped += other.w_clamped;
     }
 
     fn summary(&self) -> Summary {
@@ -640,6 +655,8 @@ impl Sums {
             mean_iso_accel_zero: self.r0 / area,
             mean_iso_accel_max_speed: self.rv / area,
             global_cost: (self.w > 0.0).then(|| self.cw / self.w),
+            clamped_share: (self.w > 0.0).then(|| self.w_clamped / self.w),
+            clamped_cost_share: (self.cw > 0.0).then(|| self.cw_clamped / self.cw),
             samples: self.n,
         }
     }
@@ -839,6 +856,8 @@ pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summar
                 mean_iso_accel_zero: s.mean_iso_accel_zero,
                 mean_iso_accel_max_speed: s.mean_iso_accel_max_speed,
                 global_cost: s.global_cost,
+                clamped_share: s.clamped_share,
+                clamped_cost_share: s.clamped_cost_share,
                 samples: s.samples,
             })
         }

@@ -166,13 +166,12 @@ impl OptimizePanel {
                 c.structure = StructureModel::Eq35;
             }
             let options = OptimizeOptions {
-                objective: if s.objective_paper_cost {
+                report_resolution: 128,
+                ..OptimizeOptions::for_objective(if s.objective_paper_cost {
                     Objective::PaperCost
                 } else {
                     Objective::default_iso_accel()
-                },
-                report_resolution: 128,
-                ..OptimizeOptions::default()
+                })
             };
             Optimizer::new(&start, &c, &options)
         });

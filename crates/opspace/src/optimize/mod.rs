@@ -61,8 +61,13 @@ impl Objective {
 pub struct OptimizeOptions {
     /// What to minimise.
     pub objective: Objective,
-    /// Grid cells per axis while optimising.
+    /// Grid cells per axis of the finest polls: where the objective has converged
+    /// ([`OptimizeOptions::for_objective`] says how that was checked).
     pub resolution: usize,
+    /// Grid cells per axis of the first polls. The resolution doubles every second
+    /// halving of the step, up to `resolution`: large steps compare designs that differ
+    /// a lot, small ones need the fine grid.
+    pub coarse_resolution: usize,
     /// Grid cells per axis for the before/after report.
     pub report_resolution: usize,
     /// Seed of the multi-start points.
@@ -77,11 +82,36 @@ pub struct OptimizeOptions {
     pub min_step: f64,
 }
 
+impl OptimizeOptions {
+    /// The options for `objective`, at resolutions where it has converged. ā0 + āv on the
+    /// Cartesian grid is within 0.1 % of its 512² value from 64² on (Figs. 5 and 6). Eq. 27's
+    /// global cost is not smooth: a cell whose joint saturates at speed costs the κ clamp
+    /// (about 500 times a typical cell), so the estimate moves with how the grid meets the
+    /// saturated region's edge, by 3 % between 256² and 1024² and by a factor 2 between 40²
+    /// and 256² for the Fig. 6 design; it polls up to 256² (about 1 ms a design).
+    #[must_use]
+    pub fn for_objective(objective: Objective) -> Self {
+        match objective {
+            Objective::PaperCost => Self {
+                objective,
+                resolution: 256,
+                coarse_resolution: 64,
+                ..Self::default()
+            },
+            Objective::IsoAccel { .. } => Self {
+                objective,
+                ..Self::default()
+            },
+        }
+    }
+}
+
 impl Default for OptimizeOptions {
     fn default() -> Self {
         Self {
             objective: Objective::default_iso_accel(),
-            resolution: 40,
+            resolution: 64,
+            coarse_resolution: 32,
             report_resolution: 256,
             seed: 1,
             restarts: 1,
@@ -95,12 +125,31 @@ impl Default for OptimizeOptions {
 /// One design's figures.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Evaluation {
-    /// The objective value (lower is better), on the objective's own sampling.
+    /// The objective value (lower is better), on the objective's own sampling at the
+    /// report resolution.
     pub objective: f64,
+    /// The objective at twice the polls' finest resolution: how far the value the
+    /// optimizer compared designs by is from a finer grid's.
+    pub objective_check: f64,
     /// Workspace averages and global cost on the tool's one sampling
     /// ([`Space::default_for`], [`Report::space`]) at the report resolution, whatever
     /// the objective: the figures the explorer's summary and `map --summary` show.
     pub summary: Summary,
+    /// The same figures on the objective's own sampling (the joint grid for eq. 27) at
+    /// the report resolution, with the share of the cost the κ clamp makes there.
+    pub objective_summary: Summary,
+}
+
+/// One start of a multi-start run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StartReport {
+    /// Polls it made.
+    pub iterations: usize,
+    /// Objective evaluations it made.
+    pub evaluations: usize,
+    /// Its best objective, at the polls' finest resolution (infinite where it found no
+    /// feasible point).
+    pub best: f64,
 }
 
 /// The outcome of a run.
@@ -118,6 +167,13 @@ pub struct Report {
     pub space: Space,
     /// See [`Report::space`].
     pub resolution: usize,
+    /// The objective's own sampling, and the cells per axis of its finest polls and of
+    /// the check ([`Evaluation::objective_check`]).
+    pub objective_space: Space,
+    /// See [`Report::objective_space`].
+    pub poll_resolution: usize,
+    /// See [`Report::objective_space`].
+    pub check_resolution: usize,
     /// The start, as given.
     pub before: Evaluation,
     /// The result.
@@ -126,8 +182,11 @@ pub struct Report {
     pub constraint_violation: f64,
     /// Whether every start ran to `min_step` (rather than hitting `max_iterations`).
     pub converged: bool,
-    /// Best objective after each poll.
+    /// The objective of the start in progress after each poll, at that poll's
+    /// resolution (it steps where the resolution doubles or a new start begins).
     pub history: Vec<f64>,
+    /// Each start: the given design first, then the seeded ones.
+    pub starts: Vec<StartReport>,
 }
 
 /// A small deterministic generator (SplitMix64): the multi-start needs a few
@@ -163,20 +222,26 @@ struct Problem {
     hi: Vec<f64>,
     objective: Objective,
     space: Space,
-    resolution: usize,
 }
 
 impl Problem {
     fn new(start: &Design, c: &Constraints, opts: &OptimizeOptions) -> Result<Self, DesignError> {
         c.validate(start)?;
         Arm::try_new(start)?;
-        if !(opts.resolution >= 4 && opts.report_resolution >= 4) {
-            return Err(DesignError::OutOfRange {
-                field: "resolution".to_owned(),
-                value: opts.resolution.min(opts.report_resolution) as f64,
-                min: 4.0,
-                max: crate::workspace::MAX_RESOLUTION as f64,
-            });
+        let max = crate::workspace::MAX_RESOLUTION / 2;
+        for (field, value, min) in [
+            ("resolution", opts.resolution, opts.coarse_resolution.max(4)),
+            ("coarse_resolution", opts.coarse_resolution, 4),
+            ("report_resolution", opts.report_resolution, 4),
+        ] {
+            if !(min..=max).contains(&value) {
+                return Err(DesignError::OutOfRange {
+                    field: field.to_owned(),
+                    value: value as f64,
+                    min: min as f64,
+                    max: max as f64,
+                });
+            }
         }
         if let Objective::IsoAccel { weight_max_speed } = opts.objective {
             crate::error::non_negative(
@@ -227,7 +292,6 @@ impl Problem {
             hi,
             objective: opts.objective,
             space,
-            resolution: opts.resolution,
         })
     }
 
@@ -398,15 +462,22 @@ pub struct Optimizer {
     options: OptimizeOptions,
     rng: SplitMix64,
     directions: Vec<Vec<f64>>,
-    /// The current start's point, value and step.
+    /// The current start's point, its value at `resolution`, the step, and how often the
+    /// step has halved (which sets the resolution).
     current: Vec<f64>,
     current_value: f64,
     step: f64,
+    halvings: u32,
+    resolution: usize,
     starts_left: usize,
-    best: Vec<f64>,
-    best_value: f64,
+    /// The best point of the finished starts and its value at the finest resolution.
+    best: Option<(Vec<f64>, f64)>,
     iterations: usize,
     evaluations: usize,
+    /// The current start's polls and evaluations so far.
+    start_iterations: usize,
+    start_evaluations: usize,
+    starts: Vec<StartReport>,
     history: Vec<f64>,
     hit_limit: bool,
     done: bool,
@@ -451,24 +522,69 @@ impl Optimizer {
             field: "constraints.length_bounds".to_owned(),
             reason: "the start's lengths cannot be brought inside the bounds".to_owned(),
         })?;
-        let (v0, _) = problem.evaluate_design(&d0, problem.resolution)?;
+        let resolution = options.coarse_resolution.min(options.resolution);
+        let (v0, _) = problem.evaluate_design(&d0, resolution)?;
         Ok(Self {
             problem,
             options: options.clone(),
             rng: SplitMix64(options.seed),
             directions,
-            current: u0.clone(),
+            current: u0,
             current_value: v0,
             step: options.initial_step,
+            halvings: 0,
+            resolution,
             starts_left: options.restarts,
-            best: u0,
-            best_value: v0,
+            best: None,
             iterations: 0,
             evaluations: 1,
+            start_iterations: 0,
+            start_evaluations: 1,
+            starts: Vec::new(),
             history: vec![v0],
             hit_limit: false,
             done: d == 0,
         })
+    }
+
+    /// The resolution after `halvings` halvings of the step: the coarse one doubled every
+    /// second halving, up to the finest.
+    fn resolution_after(&self, halvings: u32) -> usize {
+        let o = &self.options;
+        o.coarse_resolution
+            .checked_shl(halvings / 2)
+            .map_or(o.resolution, |r| r.min(o.resolution))
+    }
+
+    /// The objective of normalised point `u` at `resolution` (infinite where `u` is not a
+    /// design), counted.
+    fn value_of(&mut self, u: &[f64], resolution: usize) -> Result<f64, DesignError> {
+        let Some(design) = self.problem.decode(u) else {
+            return Ok(f64::INFINITY);
+        };
+        self.evaluations += 1;
+        self.start_evaluations += 1;
+        Ok(self.problem.evaluate_design(&design, resolution)?.0)
+    }
+
+    /// Ends the current start: its point at the finest resolution against the best.
+    fn end_start(&mut self) -> Result<(), DesignError> {
+        let finest = self.options.resolution;
+        let value = if self.resolution == finest {
+            self.current_value
+        } else {
+            let u = self.current.clone();
+            self.value_of(&u, finest)?
+        };
+        self.starts.push(StartReport {
+            iterations: self.start_iterations,
+            evaluations: self.start_evaluations,
+            best: value,
+        });
+        if self.best.as_ref().is_none_or(|b| value < b.1) {
+            self.best = Some((self.current.clone(), value));
+        }
+        Ok(())
     }
 
     /// One poll. Returns `Ok(true)` while there is more to do.
@@ -482,11 +598,14 @@ impl Optimizer {
         if self.iterations >= self.options.max_iterations {
             self.hit_limit = true;
             self.done = true;
+            self.end_start()?;
             return Ok(false);
         }
         self.iterations += 1;
+        self.start_iterations += 1;
         let mut best_here: Option<(Vec<f64>, f64)> = None;
-        for dir in &self.directions {
+        let directions = std::mem::take(&mut self.directions);
+        for dir in &directions {
             let trial: Vec<f64> = self
                 .current
                 .iter()
@@ -497,30 +616,39 @@ impl Optimizer {
             if trial == self.current {
                 continue;
             }
-            let Some(design) = self.problem.decode(&trial) else {
-                continue;
+            let v = self.value_of(&trial, self.resolution);
+            let v = match v {
+                Ok(v) => v,
+                Err(e) => {
+                    self.directions = directions;
+                    return Err(e);
+                }
             };
-            let (v, _) = self
-                .problem
-                .evaluate_design(&design, self.problem.resolution)?;
-            self.evaluations += 1;
             if v < best_here.as_ref().map_or(self.current_value, |b| b.1) {
                 best_here = Some((trial, v));
             }
         }
+        self.directions = directions;
         match best_here {
             Some((u, v)) => {
                 self.current = u;
                 self.current_value = v;
             }
-            None => self.step *= 0.5,
+            None => {
+                self.step *= 0.5;
+                self.halvings += 1;
+                let r = self.resolution_after(self.halvings);
+                if r != self.resolution {
+                    // Finer from here on: the current point's value on the finer grid.
+                    self.resolution = r;
+                    let u = self.current.clone();
+                    self.current_value = self.value_of(&u, r)?;
+                }
+            }
         }
-        if self.current_value < self.best_value {
-            self.best_value = self.current_value;
-            self.best.clone_from(&self.current);
-        }
-        self.history.push(self.best_value);
+        self.history.push(self.current_value);
         if self.step < self.options.min_step {
+            self.end_start()?;
             if self.starts_left == 0 {
                 self.done = true;
                 return Ok(false);
@@ -531,18 +659,17 @@ impl Optimizer {
                 .collect();
             self.current = self.problem.project(u);
             self.step = self.options.initial_step;
-            self.current_value = match self.problem.decode(&self.current) {
-                Some(d) => {
-                    self.evaluations += 1;
-                    self.problem.evaluate_design(&d, self.problem.resolution)?.0
-                }
-                None => f64::INFINITY,
-            };
+            self.halvings = 0;
+            self.resolution = self.resolution_after(0);
+            self.start_iterations = 0;
+            self.start_evaluations = 0;
+            let u = self.current.clone();
+            self.current_value = self.value_of(&u, self.resolution)?;
         }
         Ok(true)
     }
 
-    /// Best objective after each poll so far.
+    /// The objective of the start in progress after each poll so far.
     #[must_use]
     pub fn history(&self) -> &[f64] {
         &self.history
@@ -552,6 +679,12 @@ impl Optimizer {
     #[must_use]
     pub fn iterations(&self) -> usize {
         self.iterations
+    }
+
+    /// The grid cells per axis of the polls now.
+    #[must_use]
+    pub fn resolution(&self) -> usize {
+        self.resolution
     }
 
     /// A rough progress fraction in [0, 1] (iterations against the limit, or 1 when done).
@@ -570,35 +703,73 @@ impl Optimizer {
         self.done
     }
 
-    /// The best design so far.
+    /// The best design so far: the best finished start's, or while the first start runs
+    /// its current point.
     #[must_use]
     pub fn best_design(&self) -> Design {
+        let u = self.best.as_ref().map_or(&self.current, |b| &b.0);
         self.problem
-            .decode(&self.best)
+            .decode(u)
             .unwrap_or_else(|| self.problem.start.clone())
+    }
+
+    /// The evaluation of `design`: the objective at `report` and `check` cells per axis,
+    /// the summaries at `report`.
+    fn evaluation(
+        &self,
+        design: &Design,
+        report: usize,
+        check: usize,
+    ) -> Result<Evaluation, DesignError> {
+        let p = &self.problem;
+        let (objective, objective_summary) = p.evaluate_design(design, report)?;
+        let (objective_check, _) = p.evaluate_design(design, check)?;
+        let arm = Arm::try_new(design)?;
+        let joint_for_cost = match p.objective {
+            Objective::PaperCost => Space::Joint,
+            Objective::IsoAccel { .. } => p.space,
+        };
+        let objective_summary = if joint_for_cost == p.space {
+            objective_summary
+        } else {
+            summary(&arm, joint_for_cost, [report, report])?
+        };
+        // The report's figures on the one sampling, whatever the objective optimized.
+        let space = Space::default_for(&Arm::try_new(&p.start)?);
+        Ok(Evaluation {
+            objective,
+            objective_check,
+            summary: summary(&arm, space, [report, report])?,
+            objective_summary,
+        })
     }
 
     /// Ends the run and reports (before/after at the report resolution).
     ///
     /// # Errors
     /// As [`Optimizer::step`].
-    pub fn finish(self) -> Result<Report, DesignError> {
+    pub fn finish(mut self) -> Result<Report, DesignError> {
+        if self.starts.len() < self.options.restarts + 1 && !self.done {
+            // Stopped early (a cancelled run): the start in progress counts as it is.
+            self.end_start()?;
+        } else if self.starts.is_empty() {
+            self.end_start()?;
+        }
         let p = &self.problem;
         let r = self.options.report_resolution;
-        let (v_before, _) = p.evaluate_design(&p.start, r)?;
+        let check = 2 * self.options.resolution;
+        let v_start = p.evaluate_design(&p.start, r)?.0;
         let mut design = self.best_design();
-        let (mut v_after, _) = p.evaluate_design(&design, r)?;
-        if v_after > v_before && p.constraints.violation(&p.start) <= FEASIBLE {
+        let v_best = p.evaluate_design(&design, r)?.0;
+        if v_best > v_start && p.constraints.violation(&p.start) <= FEASIBLE {
             // The start as given beats every derived design, and meets the constraints:
             // keep it. (An infeasible start is never kept, however well it scores.)
             design = p.start.clone();
-            v_after = v_before;
         }
-        // The report's figures on the one sampling, whatever the objective optimized.
-        let arm = Arm::try_new(&p.start)?;
-        let space = Space::default_for(&arm);
-        let s_before = summary(&arm, space, [r, r])?;
-        let s_after = summary(&Arm::try_new(&design)?, space, [r, r])?;
+        let space = Space::default_for(&Arm::try_new(&p.start)?);
+        let before = self.evaluation(&p.start, r, check)?;
+        let after = self.evaluation(&design, r, check)?;
+        let p = &self.problem;
         let (violation, broken) = p.constraints.worst_violation(&design);
         if violation > FEASIBLE {
             return Err(DesignError::Infeasible {
@@ -623,16 +794,14 @@ impl Optimizer {
             objective_name: p.objective.name(),
             space,
             resolution: r,
-            before: Evaluation {
-                objective: v_before,
-                summary: s_before,
-            },
-            after: Evaluation {
-                objective: v_after,
-                summary: s_after,
-            },
+            objective_space: p.space,
+            poll_resolution: self.options.resolution,
+            check_resolution: check,
+            before,
+            after,
             converged: !self.hit_limit,
             history: self.history,
+            starts: self.starts,
         })
     }
 }
@@ -662,6 +831,7 @@ mod tests {
     fn quick() -> OptimizeOptions {
         OptimizeOptions {
             resolution: 16,
+            coarse_resolution: 8,
             report_resolution: 32,
             restarts: 0,
             max_iterations: 60,
@@ -685,9 +855,16 @@ mod tests {
         assert!(a.design.sum_peak_torque() <= 742.0 + 1e-6);
         let total: f64 = a.design.links.iter().map(|l| l.length).sum();
         assert!((total - 1.0).abs() < 1e-12);
-        assert!(
-            a.history.windows(2).all(|w| w[1] <= w[0]),
-            "history never worsens"
+        // One history entry per poll and the start; one report per start, each feasible.
+        assert_eq!(a.history.len(), a.iterations + 1);
+        assert_eq!(a.starts.len(), quick().restarts + 1);
+        assert!(a
+            .starts
+            .iter()
+            .all(|s| s.best.is_finite() && s.iterations > 0));
+        assert_eq!(
+            a.starts.iter().map(|s| s.iterations).sum::<usize>(),
+            a.iterations
         );
     }
 
