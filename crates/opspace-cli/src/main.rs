@@ -20,6 +20,8 @@ use render::{matrix, number, vector};
 use serde_json::{json, Value};
 
 mod figure;
+mod sweep;
+use sweep::sweep_command;
 mod render;
 mod spatial;
 
@@ -206,7 +208,46 @@ enum Command {
         /// Iteration limit.
         #[arg(long, default_value_t = 400, allow_negative_numbers = true)]
         max_iterations: usize,
+        /// Extra starts from seeded points after the given design.
+        #[arg(long, default_value_t = 1)]
+        restarts: usize,
+        /// Free the link masses between the structural bound and --mass-factor-max times it.
+        #[arg(long)]
+        free_masses: bool,
+        /// Free the link inertias likewise.
+        #[arg(long)]
+        free_inertias: bool,
+        /// The upper end of a free mass or inertia, as a multiple of its structural bound.
+        #[arg(long)]
+        mass_factor_max: Option<f64>,
+        /// The torque–acceleration trade-off: optimize at each of COUNT budgets from LOW to
+        /// HIGH N·m (`500:1200:15`); --out is then a folder, receiving each design and the
+        /// table sweep.json and sweep.csv.
+        #[arg(long, value_name = "LOW:HIGH:COUNT")]
+        sweep_budget: Option<String>,
+        /// Designs to place on the sweep's table beside the curve (for example
+        /// `preset:khatib-burdick-1986-optimized`, the paper's Fig. 6).
+        #[arg(long)]
+        mark: Vec<String>,
     },
+}
+
+/// What `opspace optimize` was asked for.
+struct OptimizeCmd<'a> {
+    design: &'a str,
+    out: &'a Path,
+    constraints: &'a str,
+    objective: ObjectiveArg,
+    torque_budget: Option<f64>,
+    seed: u64,
+    max_iterations: usize,
+    restarts: usize,
+    free_masses: bool,
+    free_inertias: bool,
+    mass_factor_max: Option<f64>,
+    sweep_budget: Option<&'a str>,
+    mark: &'a [String],
+    model: &'a ModelArgs,
 }
 
 /// A failure to report: the message names the field or argument.
@@ -713,19 +754,9 @@ impl Drop for Destination {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn optimize_command(
-    design: &str,
-    out: &Path,
-    constraints: &str,
-    objective: ObjectiveArg,
-    torque_budget: Option<f64>,
-    seed: u64,
-    max_iterations: usize,
-    model: &ModelArgs,
-) -> Result<Value, Failure> {
-    let start = read_design(design, model)?;
-    let mut cons = match constraints {
+fn optimize_command(c: &OptimizeCmd<'_>) -> Result<Value, Failure> {
+    let start = read_design(c.design, c.model)?;
+    let mut cons = match c.constraints {
         "paper" => Constraints::paper(&start)?,
         "paper-eq35" => Constraints::paper_eq35(&start)?,
         file => {
@@ -733,32 +764,53 @@ fn optimize_command(
             Constraints::from_json(&text, &start).map_err(|e| fail(format!("{e} (in {file})")))?
         }
     };
-    if let Some(b) = torque_budget {
+    cons.free_masses |= c.free_masses;
+    cons.free_inertias |= c.free_inertias;
+    if let Some(f) = c.mass_factor_max {
+        cons.mass_factor_max = f;
+    }
+    cons.validate(&start).map_err(|e| {
+        if e.field() == "constraints.mass_factor_max" {
+            fail(
+                e.to_string()
+                    .replacen("constraints.mass_factor_max", "--mass-factor-max", 1),
+            )
+        } else {
+            e.into()
+        }
+    })?;
+    let budget_error = |e: DesignError| -> Failure {
+        if e.field() == "constraints.torque_budget" {
+            fail(
+                e.to_string()
+                    .replacen("constraints.torque_budget", "--torque-budget", 1),
+            )
+        } else {
+            e.into()
+        }
+    };
+    if let Some(b) = c.torque_budget {
         if !(b.is_finite() && b > 0.0) {
             return Err(fail(format!(
                 "--torque-budget: must be a positive number, got {b}"
             )));
         }
         cons.torque_budget = Some(b);
-        cons.validate(&start).map_err(|e| {
-            if e.field() == "constraints.torque_budget" {
-                fail(
-                    e.to_string()
-                        .replacen("constraints.torque_budget", "--torque-budget", 1),
-                )
-            } else {
-                e.into()
-            }
-        })?;
+        cons.validate(&start).map_err(budget_error)?;
     }
     let options = OptimizeOptions {
-        seed,
-        max_iterations,
-        ..OptimizeOptions::for_objective(match objective {
+        seed: c.seed,
+        max_iterations: c.max_iterations,
+        restarts: c.restarts,
+        ..OptimizeOptions::for_objective(match c.objective {
             ObjectiveArg::PaperCost => Objective::PaperCost,
             ObjectiveArg::IsoAccel => Objective::default_iso_accel(),
         })
     };
+    if let Some(text) = c.sweep_budget {
+        return sweep_command(c, &start, &cons, &options, text);
+    }
+    let out = c.out;
     // Everything that can be checked is checked before the run.
     let destination = Destination::claim(out)?;
     let t0 = std::time::Instant::now();
@@ -902,18 +954,30 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             torque_budget,
             seed,
             max_iterations,
+            restarts,
+            free_masses,
+            free_inertias,
+            mass_factor_max,
+            sweep_budget,
+            mark,
             model,
         } => {
-            let v = optimize_command(
-                &design,
-                &path,
-                &constraints,
+            let v = optimize_command(&OptimizeCmd {
+                design: &design,
+                out: &path,
+                constraints: &constraints,
                 objective,
                 torque_budget,
                 seed,
                 max_iterations,
-                &model,
-            )?;
+                restarts,
+                free_masses,
+                free_inertias,
+                mass_factor_max,
+                sweep_budget: sweep_budget.as_deref(),
+                mark: &mark,
+                model: &model,
+            })?;
             emit(out, &pretty(&v))
         }
     }

@@ -561,3 +561,65 @@ fn figure_writes_every_view_of_a_spatial_arm_and_a_heatmaps_map_as_csv() {
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
 }
+
+#[test]
+fn optimize_sweeps_the_torque_budget_into_a_folder_with_the_table_and_the_marks() {
+    let dir = std::env::temp_dir().join(format!("opspace-sweep-{}", std::process::id()));
+    let shown = dir.display().to_string();
+    let run = opspace;
+    let (code, out, err) = run(&[
+        "optimize",
+        "preset:khatib-burdick-1986-initial",
+        "--sweep-budget",
+        "600:800:3",
+        "--out",
+        &shown,
+        "--mark",
+        "preset:khatib-burdick-1986-optimized",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let printed: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let table: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap();
+    assert_eq!(printed["points"], table["points"]);
+    let points = table["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    let mut last = 0.0;
+    for (p, budget) in points.iter().zip([600.0, 700.0, 800.0]) {
+        assert_eq!(p["budget"].as_f64().unwrap(), budget);
+        let file = dir.join(p["file"].as_str().unwrap());
+        let design = opspace::Design::from_json(&std::fs::read_to_string(file).unwrap()).unwrap();
+        assert!(design.sum_peak_torque() <= budget * (1.0 + 1e-9));
+        // The table's ā0 is the design's on the 256² Cartesian grid.
+        let s = opspace::summary(
+            &opspace::Arm::try_new(&design).unwrap(),
+            opspace::Space::Cartesian,
+            [256, 256],
+        )
+        .unwrap();
+        let a0 = p["mean_iso_accel_zero"].as_f64().unwrap();
+        assert!((a0 - s.mean_iso_accel_zero).abs() < 1e-12 * a0);
+        assert!(a0 > last, "more torque, more acceleration");
+        last = a0;
+    }
+    let marks = table["marks"].as_array().unwrap();
+    assert_eq!(marks.len(), 1);
+    assert_eq!(marks[0]["sum_peak_torque"].as_f64().unwrap(), 742.0);
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 3 + 1);
+    // A budget the constraints cannot meet is named before any run.
+    let (code, _, err) = run(&[
+        "optimize",
+        "preset:khatib-burdick-1986-initial",
+        "--sweep-budget",
+        "10:800:3",
+        "--out",
+        &shown,
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("--sweep-budget") && err.contains("10 N·m"),
+        "{err}"
+    );
+    assert_eq!(err.trim().lines().count(), 1);
+}

@@ -58,6 +58,13 @@ pub struct Constraints {
     pub free_com: bool,
     /// Whether the peak torques are free.
     pub free_torques: bool,
+    /// Whether the link masses are free between the structural model's bound and
+    /// `mass_factor_max` times it (otherwise they sit at the bound).
+    pub free_masses: bool,
+    /// Whether the link inertias are free likewise.
+    pub free_inertias: bool,
+    /// The upper end of a free mass or inertia, as a multiple of its structural bound.
+    pub mass_factor_max: f64,
 }
 
 impl Default for Constraints {
@@ -82,6 +89,9 @@ impl Default for Constraints {
             free_lengths: true,
             free_com: true,
             free_torques: true,
+            free_masses: false,
+            free_inertias: false,
+            mass_factor_max: 2.0,
         }
     }
 }
@@ -179,6 +189,18 @@ impl Constraints {
         ] {
             positive(|| format!("constraints.{name}"), v)?;
         }
+        crate::error::finite(
+            || "constraints.mass_factor_max".to_owned(),
+            self.mass_factor_max,
+        )?;
+        if !(1.0..=100.0).contains(&self.mass_factor_max) {
+            return Err(DesignError::OutOfRange {
+                field: "constraints.mass_factor_max".to_owned(),
+                value: self.mass_factor_max,
+                min: 1.0,
+                max: 100.0,
+            });
+        }
         if self.torque_ratio_at_max_speed > 1.0 {
             return Err(DesignError::OutOfRange {
                 field: "constraints.torque_ratio_at_max_speed".to_owned(),
@@ -252,7 +274,8 @@ impl Constraints {
             limits::SPEED,
         )?;
         let (l_max, t_max) = (self.length_bounds[1], self.torque_bounds[1]);
-        let heaviest = self.mass_bound(l_max, t_max);
+        let factor = |free: bool| if free { self.mass_factor_max } else { 1.0 };
+        let heaviest = self.mass_bound(l_max, t_max) * factor(self.free_masses);
         if !crate::error::at_most(heaviest, limits::MASS.max) {
             return Err(DesignError::Infeasible {
                 field: "constraints.structure".to_owned(),
@@ -266,7 +289,8 @@ impl Constraints {
                 ),
             });
         }
-        let largest = self.inertia_bound(l_max, self.com_bounds[1] * l_max, t_max);
+        let largest = self.inertia_bound(l_max, self.com_bounds[1] * l_max, t_max)
+            * factor(self.free_inertias);
         if !crate::error::at_most(largest, limits::INERTIA.max) {
             return Err(DesignError::Infeasible {
                 field: "constraints.actuator_inertia_per_torque".to_owned(),

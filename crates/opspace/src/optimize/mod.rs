@@ -210,6 +210,10 @@ enum Var {
     Length(usize),
     Com(usize),
     Torque(usize),
+    /// A link's mass as a multiple of its structural bound.
+    Mass(usize),
+    /// A link's inertia as a multiple of its structural bound.
+    Inertia(usize),
 }
 
 /// The design study: variables, bounds and the map from variables to a design.
@@ -277,6 +281,18 @@ impl Problem {
                 hi.push(c.torque_bounds[1]);
             }
         }
+        for (free, var) in [
+            (c.free_masses, Var::Mass as fn(usize) -> Var),
+            (c.free_inertias, Var::Inertia as fn(usize) -> Var),
+        ] {
+            if free {
+                for i in 0..n {
+                    vars.push(var(i));
+                    lo.push(1.0);
+                    hi.push(c.mass_factor_max);
+                }
+            }
+        }
         let arm = Arm::try_new(start)?;
         let space = match opts.objective {
             Objective::IsoAccel { .. } if crate::two_link::TwoLink::new(&arm).is_some() => {
@@ -306,10 +322,19 @@ impl Problem {
             .iter()
             .zip(self.lo.iter().zip(&self.hi))
             .map(|(v, (&lo, &hi))| {
+                let l = |i: usize| &d.links[i];
+                let c = &self.constraints;
                 let x = match *v {
-                    Var::Length(i) => d.links[i].length,
-                    Var::Com(i) => d.links[i].com[0] / d.links[i].length,
-                    Var::Torque(i) => d.links[i].actuator.peak_torque,
+                    Var::Length(i) => l(i).length,
+                    Var::Com(i) => l(i).com[0] / l(i).length,
+                    Var::Torque(i) => l(i).actuator.peak_torque,
+                    Var::Mass(i) => {
+                        l(i).mass / c.mass_bound(l(i).length, l(i).actuator.peak_torque)
+                    }
+                    Var::Inertia(i) => {
+                        l(i).inertia
+                            / c.inertia_bound(l(i).length, l(i).com[0], l(i).actuator.peak_torque)
+                    }
                 };
                 if hi > lo {
                     ((x - lo) / (hi - lo)).clamp(0.0, 1.0)
@@ -386,9 +411,8 @@ impl Problem {
         let n = d.links.len();
         for (k, v) in self.vars.iter().enumerate() {
             let x = self.value(u, k);
-            match *v {
-                Var::Length(i) => d.links[i].length = x,
-                Var::Com(_) | Var::Torque(_) => {}
+            if let Var::Length(i) = *v {
+                d.links[i].length = x;
             }
         }
         if c.free_lengths {
@@ -408,7 +432,7 @@ impl Problem {
             match *v {
                 Var::Com(i) => d.links[i].com[0] = x * d.links[i].length,
                 Var::Torque(i) => d.links[i].actuator.peak_torque = x,
-                Var::Length(_) => {}
+                Var::Length(_) | Var::Mass(_) | Var::Inertia(_) => {}
             }
         }
         for l in &mut d.links {
@@ -417,6 +441,15 @@ impl Problem {
             l.inertia = c.inertia_bound(l.length, l.com[0], peak);
             l.actuator.torque_at_max_speed = c.torque_ratio_at_max_speed * peak;
             l.actuator.max_speed = c.max_speed;
+        }
+        // Free masses and inertias: multiples of the bounds just derived.
+        for (k, v) in self.vars.iter().enumerate() {
+            let x = self.value(u, k);
+            match *v {
+                Var::Mass(i) => d.links[i].mass *= x,
+                Var::Inertia(i) => d.links[i].inertia *= x,
+                _ => {}
+            }
         }
         Some(d)
     }
@@ -823,6 +856,86 @@ pub fn optimize(
     opt.finish()
 }
 
+/// `count` torque budgets evenly from `low` to `high` (N·m), both included.
+///
+/// # Errors
+/// [`DesignError::Invalid`] naming `sweep_budget` for a count of 0 or above 1000, or a
+/// range that is not positive, finite and increasing (a count of 1 takes `low`).
+pub fn budgets(low: f64, high: f64, count: usize) -> Result<Vec<f64>, DesignError> {
+    let bad = |reason: String| DesignError::Invalid {
+        field: "sweep_budget".to_owned(),
+        reason,
+    };
+    if !(1..=1000).contains(&count) {
+        return Err(bad(format!("{count} budgets: give 1 to 1000")));
+    }
+    if !(low.is_finite() && high.is_finite() && low > 0.0 && (high > low || count == 1)) {
+        return Err(bad(format!(
+            "{low} to {high} N·m: need 0 < low < high, finite"
+        )));
+    }
+    Ok((0..count)
+        .map(|k| {
+            if count == 1 {
+                low
+            } else {
+                low + (high - low) * k as f64 / (count - 1) as f64
+            }
+        })
+        .collect())
+}
+
+/// The torque–acceleration trade-off: the best design at each torque budget. Each budget
+/// is run from `start` with `options` and, after the first, also from the best design of
+/// the budget before (feasible under a larger budget too; a quarter of the first step, no
+/// restarts); the better result at the report
+/// resolution is kept. A local search from one start can end in a worse basin at a larger
+/// budget (eq. 27's cost did, at 1100 N·m); the second start makes the curve monotone
+/// where the budgets increase.
+///
+/// # Errors
+/// The first budget the constraints cannot meet ([`Constraints::validate`], naming
+/// `constraints.torque_budget`), and the errors of [`optimize`].
+pub fn sweep_budgets(
+    start: &Design,
+    constraints: &Constraints,
+    options: &OptimizeOptions,
+    budgets: &[f64],
+) -> Result<Vec<Report>, DesignError> {
+    let mut out: Vec<Report> = Vec::with_capacity(budgets.len());
+    for &b in budgets {
+        let c = Constraints {
+            torque_budget: Some(b),
+            ..constraints.clone()
+        };
+        let mut best = optimize(start, &c, options)?;
+        let previous = out
+            .last()
+            .map(|r| r.design.clone())
+            .filter(|d| c.violation(d) <= FEASIBLE);
+        if let Some(mut from) = previous {
+            from.name.clone_from(&start.name);
+            // Near an optimum already: smaller first steps, no restarts (the cold run
+            // made them).
+            let near = OptimizeOptions {
+                initial_step: 0.25 * options.initial_step,
+                restarts: 0,
+                ..options.clone()
+            };
+            let warm = optimize(&from, &c, &near)?;
+            if warm.after.objective < best.after.objective {
+                // Reported against the given start, as the cold run was.
+                best = Report {
+                    before: best.before,
+                    ..warm
+                };
+            }
+        }
+        out.push(best);
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1001,5 +1114,75 @@ mod tests {
             optimize(&nan, &Constraints::default(), &quick()),
             Err(DesignError::NotFinite { .. })
         ));
+    }
+
+    #[test]
+    fn free_masses_and_inertias_stay_within_their_bounds_and_never_lose() {
+        let start = preset("khatib-burdick-1986-initial").unwrap();
+        let fixed = Constraints {
+            torque_budget: Some(742.0),
+            ..Constraints::default()
+        };
+        let free = Constraints {
+            free_masses: true,
+            free_inertias: true,
+            mass_factor_max: 1.5,
+            ..fixed.clone()
+        };
+        let a = optimize(&start, &fixed, &quick()).unwrap();
+        let b = optimize(&start, &free, &quick()).unwrap();
+        assert_eq!(
+            b,
+            optimize(&start, &free, &quick()).unwrap(),
+            "deterministic"
+        );
+        for l in &b.design.links {
+            let m = free.mass_bound(l.length, l.actuator.peak_torque);
+            let i = free.inertia_bound(l.length, l.com[0], l.actuator.peak_torque);
+            assert!(l.mass >= m * (1.0 - 1e-12) && l.mass <= 1.5 * m * (1.0 + 1e-12));
+            assert!(l.inertia >= i * (1.0 - 1e-12) && l.inertia <= 1.5 * i * (1.0 + 1e-12));
+        }
+        assert!(free.violation(&b.design) <= FEASIBLE);
+        assert!(b.after.objective <= b.before.objective);
+        // What the study finds: extra mass and inertia only load the actuators, so the free
+        // run ends with every link at its structural bound, where the fixed one is.
+        assert_eq!(b.after.objective, a.after.objective);
+        assert_eq!(b.design, a.design);
+        let bad = Constraints {
+            mass_factor_max: 0.5,
+            ..free
+        };
+        let e = Optimizer::new(&start, &bad, &quick()).unwrap_err();
+        assert_eq!(e.field(), "constraints.mass_factor_max");
+    }
+
+    #[test]
+    fn the_sweep_gives_one_feasible_design_per_budget_better_with_more_torque() {
+        let start = preset("khatib-burdick-1986-initial").unwrap();
+        let b = budgets(500.0, 1100.0, 3).unwrap();
+        assert_eq!(b, vec![500.0, 800.0, 1100.0]);
+        let points = sweep_budgets(&start, &Constraints::default(), &quick(), &b).unwrap();
+        assert_eq!(points.len(), 3);
+        for (r, budget) in points.iter().zip(&b) {
+            assert!(r.design.sum_peak_torque() <= budget * (1.0 + 1e-9));
+        }
+        // More torque, more acceleration (iso-accel: the objective is −(ā0 + āv)).
+        assert!(points
+            .windows(2)
+            .all(|w| w[1].after.objective < w[0].after.objective));
+        // Eq. 27's cost never rises with the budget either.
+        let opts = OptimizeOptions {
+            objective: Objective::PaperCost,
+            ..quick()
+        };
+        let b = budgets(900.0, 1200.0, 4).unwrap();
+        let points = sweep_budgets(&start, &Constraints::default(), &opts, &b).unwrap();
+        assert!(points
+            .windows(2)
+            .all(|w| w[1].after.objective <= w[0].after.objective));
+        assert!(budgets(500.0, 400.0, 3).is_err());
+        assert!(budgets(500.0, 900.0, 0).is_err());
+        let e = sweep_budgets(&start, &Constraints::default(), &quick(), &[10.0]).unwrap_err();
+        assert_eq!(e.field(), "constraints.torque_budget");
     }
 }

@@ -1,0 +1,199 @@
+//! `opspace optimize --sweep-budget LOW:HIGH:COUNT --out DIR`: the torque–acceleration
+//! trade-off. Each budget's best design goes to `DIR/budget-B.json`, the table to
+//! `DIR/sweep.json` and `DIR/sweep.csv`, with any `--mark` designs evaluated the same way
+//! beside the curve.
+
+use std::path::Path;
+
+use opspace::optimize::{self, Constraints, OptimizeOptions, Report};
+use opspace::{summary, Arm, Design, Space};
+use serde_json::{json, Value};
+
+use crate::render::number;
+use crate::{csv_number, fail, read_design, Failure, OptimizeCmd};
+
+/// One row of the table: a design's torque, averages and global cost.
+struct Row {
+    name: String,
+    budget: Option<f64>,
+    sum_peak_torque: f64,
+    mean_iso_accel_zero: f64,
+    mean_iso_accel_max_speed: f64,
+    /// Eq. 27 on the 256² joint grid, and the share the κ clamp makes of it.
+    global_cost: Option<f64>,
+    clamped_cost_share: Option<f64>,
+    file: Option<String>,
+    iterations: Option<usize>,
+}
+
+/// ā0, āv on the report's sampling and the global cost on the joint grid (256²).
+fn figures(design: &Design, space: Space) -> Result<[Option<f64>; 4], Failure> {
+    let arm = Arm::try_new(design)?;
+    let s = summary(&arm, space, [256, 256])?;
+    let j = summary(&arm, Space::Joint, [256, 256])?;
+    Ok([
+        Some(s.mean_iso_accel_zero),
+        Some(s.mean_iso_accel_max_speed),
+        j.global_cost,
+        j.clamped_cost_share,
+    ])
+}
+
+fn parse(text: &str) -> Result<(f64, f64, usize), Failure> {
+    let bad = || {
+        fail(format!(
+            "--sweep-budget: expected LOW:HIGH:COUNT such as 500:1200:15, got {text:?}"
+        ))
+    };
+    let parts: Vec<&str> = text.split(':').collect();
+    let [lo, hi, n] = parts.as_slice() else {
+        return Err(bad());
+    };
+    let lo: f64 = lo.trim().parse().map_err(|_| bad())?;
+    let hi: f64 = hi.trim().parse().map_err(|_| bad())?;
+    let n: usize = n.trim().parse().map_err(|_| bad())?;
+    Ok((lo, hi, n))
+}
+
+fn budget_name(b: f64) -> String {
+    let s = format!("{b:.1}");
+    s.strip_suffix(".0").unwrap_or(&s).to_owned()
+}
+
+/// Runs the sweep and writes the folder; the printed summary.
+pub fn sweep_command(
+    c: &OptimizeCmd<'_>,
+    start: &Design,
+    cons: &Constraints,
+    options: &OptimizeOptions,
+    text: &str,
+) -> Result<Value, Failure> {
+    let (lo, hi, n) = parse(text)?;
+    let budgets = optimize::budgets(lo, hi, n)
+        .map_err(|e| fail(e.to_string().replacen("sweep_budget", "--sweep-budget", 1)))?;
+    let dir = c.out;
+    if dir.is_file() {
+        return Err(fail(format!(
+            "--out: {} is a file; a sweep writes a folder",
+            dir.display()
+        )));
+    }
+    // Every budget is checked before any run, and the folder made.
+    for &b in &budgets {
+        Constraints {
+            torque_budget: Some(b),
+            ..cons.clone()
+        }
+        .validate(start)
+        .map_err(|e| {
+            fail(format!(
+                "--sweep-budget: {} N·m: {}",
+                budget_name(b),
+                e.to_string().replacen("constraints.torque_budget: ", "", 1)
+            ))
+        })?;
+    }
+    let marks: Vec<Design> = c
+        .mark
+        .iter()
+        .map(|m| read_design(m, c.model))
+        .collect::<Result<_, _>>()?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| fail(format!("--out: cannot create {}: {e}", dir.display())))?;
+    let t0 = std::time::Instant::now();
+    let reports: Vec<Report> = optimize::sweep_budgets(start, cons, options, &budgets)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let space = Space::default_for(&Arm::try_new(start)?);
+    let mut rows = Vec::new();
+    for (b, r) in budgets.iter().zip(&reports) {
+        let file = format!("budget-{}.json", budget_name(*b));
+        write(&dir.join(&file), &(r.design.to_json() + "\n"))?;
+        let [a0, av, cost, share] = figures(&r.design, space)?;
+        rows.push(Row {
+            name: r.design.name.clone(),
+            budget: Some(*b),
+            sum_peak_torque: r.design.sum_peak_torque(),
+            mean_iso_accel_zero: a0.unwrap_or(f64::NAN),
+            mean_iso_accel_max_speed: av.unwrap_or(f64::NAN),
+            global_cost: cost,
+            clamped_cost_share: share,
+            file: Some(file),
+            iterations: Some(r.iterations),
+        });
+    }
+    for d in &marks {
+        let [a0, av, cost, share] = figures(d, space)?;
+        rows.push(Row {
+            name: d.name.clone(),
+            budget: None,
+            sum_peak_torque: d.sum_peak_torque(),
+            mean_iso_accel_zero: a0.unwrap_or(f64::NAN),
+            mean_iso_accel_max_speed: av.unwrap_or(f64::NAN),
+            global_cost: cost,
+            clamped_cost_share: share,
+            file: None,
+            iterations: None,
+        });
+    }
+    let json_row = |r: &Row| {
+        json!({
+            "name": r.name,
+            "budget": r.budget.map(number),
+            "sum_peak_torque": number(r.sum_peak_torque),
+            "mean_iso_accel_zero": number(r.mean_iso_accel_zero),
+            "mean_iso_accel_max_speed": number(r.mean_iso_accel_max_speed),
+            "global_cost": r.global_cost.map(number),
+            "clamped_cost_share": r.clamped_cost_share.map(number),
+            "file": r.file,
+            "iterations": r.iterations,
+        })
+    };
+    let (curve, marked): (Vec<&Row>, Vec<&Row>) = rows.iter().partition(|r| r.budget.is_some());
+    let table = json!({
+        "objective": options.objective.name(),
+        "averages_space": space,
+        "averages_grid": [256, 256],
+        "global_cost_space": "joint",
+        "global_cost_grid": [256, 256],
+        "points": curve.iter().map(|r| json_row(r)).collect::<Vec<_>>(),
+        "marks": marked.iter().map(|r| json_row(r)).collect::<Vec<_>>(),
+        "seconds": seconds,
+    });
+    write(
+        &dir.join("sweep.json"),
+        &(serde_json::to_string_pretty(&table).unwrap_or_default() + "\n"),
+    )?;
+    let mut csv = String::from(
+        "kind,name,budget,sum_peak_torque,mean_iso_accel_zero,mean_iso_accel_max_speed,global_cost,clamped_cost_share,file\n",
+    );
+    for r in &rows {
+        let opt = |v: Option<f64>| v.map(csv_number).unwrap_or_default();
+        csv.push_str(&format!(
+            "{},\"{}\",{},{},{},{},{},{},{}\n",
+            if r.budget.is_some() { "point" } else { "mark" },
+            r.name.replace('"', "\"\""),
+            opt(r.budget),
+            csv_number(r.sum_peak_torque),
+            csv_number(r.mean_iso_accel_zero),
+            csv_number(r.mean_iso_accel_max_speed),
+            opt(r.global_cost),
+            opt(r.clamped_cost_share),
+            r.file.clone().unwrap_or_default()
+        ));
+    }
+    write(&dir.join("sweep.csv"), &csv)?;
+    Ok(json!({
+        "out": dir.display().to_string(),
+        "budgets": budgets.len(),
+        "objective": options.objective.name(),
+        "table": ["sweep.json", "sweep.csv"],
+        "points": curve.iter().map(|r| json_row(r)).collect::<Vec<_>>(),
+        "marks": marked.iter().map(|r| json_row(r)).collect::<Vec<_>>(),
+        "seconds": seconds,
+    }))
+}
+
+fn write(path: &Path, text: &str) -> Result<(), Failure> {
+    std::fs::write(path, text)
+        .map_err(|e| fail(format!("--out: cannot write {}: {e}", path.display())))
+}
