@@ -57,7 +57,7 @@ enum ElbowArg {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum ObjectiveArg {
+pub(crate) enum ObjectiveArg {
     PaperCost,
     IsoAccel,
 }
@@ -233,21 +233,21 @@ enum Command {
 }
 
 /// What `opspace optimize` was asked for.
-struct OptimizeCmd<'a> {
-    design: &'a str,
-    out: &'a Path,
-    constraints: &'a str,
-    objective: ObjectiveArg,
-    torque_budget: Option<f64>,
-    seed: u64,
-    max_iterations: usize,
-    restarts: usize,
-    free_masses: bool,
-    free_inertias: bool,
-    mass_factor_max: Option<f64>,
-    sweep_budget: Option<&'a str>,
-    mark: &'a [String],
-    model: &'a ModelArgs,
+pub(crate) struct OptimizeCmd<'a> {
+    pub(crate) design: &'a str,
+    pub(crate) out: &'a Path,
+    pub(crate) constraints: &'a str,
+    pub(crate) objective: ObjectiveArg,
+    pub(crate) torque_budget: Option<f64>,
+    pub(crate) seed: u64,
+    pub(crate) max_iterations: usize,
+    pub(crate) restarts: usize,
+    pub(crate) free_masses: bool,
+    pub(crate) free_inertias: bool,
+    pub(crate) mass_factor_max: Option<f64>,
+    pub(crate) sweep_budget: Option<&'a str>,
+    pub(crate) mark: &'a [String],
+    pub(crate) model: &'a ModelArgs,
 }
 
 /// A failure to report: the message names the field or argument.
@@ -691,13 +691,13 @@ fn map_command(
 /// The optimized design's destination, claimed before the run: a temporary file in the
 /// same folder (so that the final rename is atomic, and `--out` may name the input),
 /// created now so that an unwritable destination fails before any work.
-struct Destination {
+pub(crate) struct Destination {
     path: PathBuf,
     temp: PathBuf,
 }
 
 impl Destination {
-    fn claim(path: &Path) -> Result<Self, Failure> {
+    pub(crate) fn claim(path: &Path) -> Result<Self, Failure> {
         let shown = path.display();
         if path.is_dir() {
             return Err(fail(format!("--out: {shown} is a folder, not a file")));
@@ -724,7 +724,7 @@ impl Destination {
 
     /// Writes `text` to the temporary file, syncs it and renames it over the destination:
     /// the destination holds the old file or the whole new one, never a part.
-    fn commit(self, text: impl AsRef<[u8]>) -> Result<(), Failure> {
+    pub(crate) fn commit(self, text: impl AsRef<[u8]>) -> Result<(), Failure> {
         let shown = self.path.display().to_string();
         let result = (|| {
             let mut f = std::fs::File::create(&self.temp)?;
@@ -755,6 +755,9 @@ impl Drop for Destination {
 }
 
 fn optimize_command(c: &OptimizeCmd<'_>) -> Result<Value, Failure> {
+    if let AnyDesign::Chain(d) = spatial::load(c.design, c.model)? {
+        return spatial::optimize_chain_command(c, &d);
+    }
     let start = read_design(c.design, c.model)?;
     let mut cons = match c.constraints {
         "paper" => Constraints::paper(&start)?,

@@ -394,3 +394,81 @@ pub fn map_chain(
     }
     w.flush().map_err(io)
 }
+
+/// `opspace optimize` on a spatial arm: actuator sizing and link-length scales under a
+/// torque budget (default: the design's own Σ), maximising ā0 + āv over the joint box.
+pub fn optimize_chain_command(
+    c: &crate::OptimizeCmd<'_>,
+    start: &ChainDesign,
+) -> Result<Value, Failure> {
+    use opspace::optimize::chain::{optimize_chain, ChainConstraints, ChainOptimizeOptions};
+    if c.sweep_budget.is_some() || c.free_masses || c.free_inertias || !c.mark.is_empty() {
+        return Err(fail(
+            "--sweep-budget, --mark, --free-masses and --free-inertias: planar designs only; a spatial arm's study sizes the actuators and scales the links",
+        ));
+    }
+    if matches!(c.objective, crate::ObjectiveArg::PaperCost) {
+        return Err(fail(
+            "--objective: a spatial arm's study maximises ā0 + āv (iso-accel); eq. 27's cost is for planar designs",
+        ));
+    }
+    let mut cons = match c.constraints {
+        "paper" => ChainConstraints::default(),
+        file => {
+            let text = read_input("--constraints", file)?;
+            ChainConstraints::from_json(&text).map_err(|e| fail(format!("{e} (in {file})")))?
+        }
+    };
+    if let Some(b) = c.torque_budget {
+        cons.torque_budget = Some(b);
+    }
+    let options = ChainOptimizeOptions {
+        seed: c.seed,
+        max_iterations: c.max_iterations,
+        ..ChainOptimizeOptions::default()
+    };
+    let destination = crate::Destination::claim(c.out)?;
+    let t0 = std::time::Instant::now();
+    let r = optimize_chain(start, &cons, &options).map_err(|e| {
+        if e.field() == "constraints.torque_budget" && c.torque_budget.is_some() {
+            fail(
+                e.to_string()
+                    .replacen("constraints.torque_budget", "--torque-budget", 1),
+            )
+        } else {
+            argument_error(&e)
+        }
+    })?;
+    let seconds = t0.elapsed().as_secs_f64();
+    destination.commit(r.design.to_json() + "\n")?;
+    let s = |b: &opspace::sampling::BoxSummary| {
+        json!({
+            "mean_iso_accel_zero": number(b.mean_iso_accel_zero),
+            "mean_iso_accel_max_speed": number(b.mean_iso_accel_max_speed),
+            "global_cost": b.global_cost.map(number),
+            "standard_error": {
+                "mean_iso_accel_zero": number(b.standard_error[0]),
+                "mean_iso_accel_max_speed": number(b.standard_error[1]),
+            },
+            "samples": b.samples,
+        })
+    };
+    Ok(json!({
+        "out": c.out.display().to_string(),
+        "objective": "iso-accel",
+        "before": s(&r.before),
+        "after": s(&r.after),
+        "cost_before": number(r.objective[0]),
+        "cost_after": number(r.objective[1]),
+        "poll_samples": options.samples,
+        "sum_peak_torque_before": number(r.sum_peak_torque[0]),
+        "sum_peak_torque_after": number(r.sum_peak_torque[1]),
+        "torque_budget": number(r.torque_budget),
+        "torque_factors": r.torque_factors.iter().map(|v| number(*v)).collect::<Vec<_>>(),
+        "length_scales": r.length_scales.iter().map(|v| number(*v)).collect::<Vec<_>>(),
+        "iterations": r.iterations,
+        "evaluations": r.evaluations,
+        "converged": r.converged,
+        "seconds": seconds,
+    }))
+}

@@ -623,3 +623,45 @@ fn optimize_sweeps_the_torque_budget_into_a_folder_with_the_table_and_the_marks(
     );
     assert_eq!(err.trim().lines().count(), 1);
 }
+
+#[test]
+fn optimize_sizes_a_spatial_arms_actuators_within_its_own_torque() {
+    let dir = std::env::temp_dir().join(format!("opspace-chain-opt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("ur5.json");
+    let shown = path.display().to_string();
+    let run = opspace;
+    let (code, out, err) = run(&[
+        "optimize",
+        "preset:ur5",
+        "--out",
+        &shown,
+        "--max-iterations",
+        "4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (before, after) = (
+        v["before"]["mean_iso_accel_zero"].as_f64().unwrap()
+            + v["before"]["mean_iso_accel_max_speed"].as_f64().unwrap(),
+        v["after"]["mean_iso_accel_zero"].as_f64().unwrap()
+            + v["after"]["mean_iso_accel_max_speed"].as_f64().unwrap(),
+    );
+    assert!(after > before, "{before} → {after}");
+    assert!(v["sum_peak_torque_after"].as_f64().unwrap() <= 534.0 * (1.0 + 1e-9));
+    let design =
+        opspace::spatial::ChainDesign::from_json(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(design.joints.len(), 6);
+    assert_eq!(v["torque_factors"].as_array().unwrap().len(), 6);
+    // What a spatial study does not take is refused in one line.
+    for extra in [["--objective", "paper-cost"], ["--torque-budget", "5"]] {
+        let mut args = vec!["optimize", "preset:ur5", "--out", &shown];
+        args.extend(extra);
+        let (code, _, err) = run(&args);
+        assert_ne!(code, 0);
+        assert!(
+            err.contains(extra[0]) && err.trim().lines().count() == 1,
+            "{err}"
+        );
+    }
+}

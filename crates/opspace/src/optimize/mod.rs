@@ -14,6 +14,7 @@
 //! worse than where it started. Each poll is one [`Optimizer::step`], so a UI can run
 //! a few per frame. Multi-start from deterministic pseudo-random points (seeded).
 
+pub mod chain;
 mod constraints;
 
 pub use constraints::{Constraints, StructureModel};
@@ -372,28 +373,11 @@ impl Problem {
             .filter(|(i, _)| !self.vars.contains(&Var::Torque(*i)))
             .map(|(_, l)| l.actuator.peak_torque)
             .sum();
-        let total = |shift: f64, u: &[f64]| -> f64 {
-            torque_vars
-                .iter()
-                .map(|&k| (self.value(u, k) - shift).clamp(self.lo[k], self.hi[k]))
-                .sum::<f64>()
-                + fixed
-        };
-        if total(0.0, &u) <= budget {
-            return u;
-        }
-        // Bisection on the shift λ of the projection Γ_i ← clamp(Γ_i − λ).
-        let (mut a, mut b) = (0.0, self.hi.iter().copied().fold(0.0, f64::max));
-        for _ in 0..80 {
-            let m = 0.5 * (a + b);
-            if total(m, &u) > budget {
-                a = m;
-            } else {
-                b = m;
-            }
-        }
-        for &k in &torque_vars {
-            let g = (self.value(&u, k) - b).clamp(self.lo[k], self.hi[k]);
+        let mut values: Vec<f64> = torque_vars.iter().map(|&k| self.value(&u, k)).collect();
+        let lo: Vec<f64> = torque_vars.iter().map(|&k| self.lo[k]).collect();
+        let hi: Vec<f64> = torque_vars.iter().map(|&k| self.hi[k]).collect();
+        project_onto_budget(&mut values, &lo, &hi, fixed, budget);
+        for (&k, g) in torque_vars.iter().zip(values) {
             u[k] = if self.hi[k] > self.lo[k] {
                 (g - self.lo[k]) / (self.hi[k] - self.lo[k])
             } else {
@@ -854,6 +838,41 @@ pub fn optimize(
     let mut opt = Optimizer::new(start, constraints, options)?;
     while opt.step()? {}
     opt.finish()
+}
+
+/// Projects torques `values` (each within `lo`..`hi`) onto Σ values + `fixed` ≤ `budget`:
+/// Γ_i ← clamp(Γ_i − λ) with the shift λ found by bisection (the Euclidean projection onto
+/// the budget's half-space within the box). Unchanged when the sum is within the budget.
+pub(crate) fn project_onto_budget(
+    values: &mut [f64],
+    lo: &[f64],
+    hi: &[f64],
+    fixed: f64,
+    budget: f64,
+) {
+    let total = |shift: f64| -> f64 {
+        values
+            .iter()
+            .zip(lo.iter().zip(hi))
+            .map(|(v, (&l, &h))| (v - shift).clamp(l, h))
+            .sum::<f64>()
+            + fixed
+    };
+    if total(0.0) <= budget {
+        return;
+    }
+    let (mut a, mut b) = (0.0, hi.iter().copied().fold(0.0, f64::max));
+    for _ in 0..80 {
+        let m = 0.5 * (a + b);
+        if total(m) > budget {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    for (v, (&l, &h)) in values.iter_mut().zip(lo.iter().zip(hi)) {
+        *v = (*v - b).clamp(l, h);
+    }
 }
 
 /// `count` torque budgets evenly from `low` to `high` (N·m), both included.

@@ -1,0 +1,642 @@
+//! Design optimization of a spatial arm: the actuators' peak torques and the links'
+//! length scales, under a torque budget, for the position (or any) task, maximising
+//! ā0 + wv·āv over the whole joint box.
+//!
+//! # The model
+//! The given design is the reference. Joint i's peak torque becomes Γ'_i (its torque at
+//! speed in the same proportion) and link i's length a factor s_i (the offset to the next
+//! joint, or to the tool for the last link). As the planar study's eq. 36 and fitted
+//! structural model do: the link's mass is m s² + k_am (Γ' − Γ) (structure ∝ length², the
+//! actuator's mass following its torque; the actuator taken at the link's centre of mass),
+//! its centre of mass moves to s·c, its inertia about it scales by s⁴ (mass × length²),
+//! and the actuator's rotor inertia k_aI (Γ' − Γ) is added to the joint's armature (never
+//! below 0). A design whose mass would fall below 5 % of the given one, or that the chain
+//! model refuses, is outside the study.
+//!
+//! # The objective
+//! −(ā0 + wv·āv) over the joint box by randomised Halton sampling with a fixed seed: every
+//! design is measured at the same configurations, so that two designs compare without the
+//! sampling's noise between them (common random numbers). The before/after report uses
+//! more samples and gives the standard errors.
+//!
+//! # The search
+//! The planar study's generalised pattern search ([`super::Optimizer`]): box-normalised
+//! variables polled along ±e_k and, for the torques, e_i − e_j, projected onto the box and
+//! the budget; the step halves after a failed poll.
+
+use serde::{Deserialize, Serialize};
+
+use super::project_onto_budget;
+use crate::error::DesignError;
+use crate::sampling::{box_summary, BoxSummary};
+use crate::spatial::{ChainDesign, SerialChain};
+
+/// What is free, bounded and derived in a spatial arm's study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ChainConstraints {
+    /// Each peak torque within these multiples of the given one.
+    pub torque_factor_bounds: [f64; 2],
+    /// Each link-length scale within these.
+    pub length_scale_bounds: [f64; 2],
+    /// Σ Γ̄0 ≤ budget (N·m); `None`: the given design's own sum.
+    pub torque_budget: Option<f64>,
+    /// Eq. 36's k_am: actuator mass per N·m of peak torque (kg/(N·m)).
+    pub actuator_mass_per_torque: f64,
+    /// Eq. 36's k_aI: actuator inertia per N·m (kg·m²/(N·m)), into the armature.
+    pub actuator_inertia_per_torque: f64,
+    /// Whether the peak torques are free.
+    pub free_torques: bool,
+    /// Whether the link lengths are free.
+    pub free_lengths: bool,
+    /// Whether the links' lengths keep their sum (the offsets' lengths, as eq. 34 keeps
+    /// Σ l_i): the reach stays, and the study trades length between links. Without it
+    /// every link shrinks to its bound, the trivial way to accelerate faster.
+    pub keep_reach: bool,
+}
+
+impl Default for ChainConstraints {
+    fn default() -> Self {
+        Self {
+            torque_factor_bounds: [0.5, 2.0],
+            length_scale_bounds: [0.8, 1.25],
+            torque_budget: None,
+            actuator_mass_per_torque: 0.01,
+            actuator_inertia_per_torque: 0.0025,
+            free_torques: true,
+            free_lengths: true,
+            keep_reach: true,
+        }
+    }
+}
+
+impl ChainConstraints {
+    /// Reads constraints from JSON (absent fields take the defaults).
+    ///
+    /// # Errors
+    /// [`DesignError::Parse`] naming the field where reading stopped.
+    pub fn from_json(text: &str) -> Result<Self, DesignError> {
+        crate::design::read_object(text, "constraints", true)
+    }
+}
+
+/// Options of a spatial arm's run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainOptimizeOptions {
+    /// Samples of the joint box per objective evaluation.
+    pub samples: usize,
+    /// Samples for the before/after report.
+    pub report_samples: usize,
+    /// The sampling's seed (the same configurations for every design).
+    pub seed: u64,
+    /// wv, the weight of āv.
+    pub weight_max_speed: f64,
+    /// Limit on polls.
+    pub max_iterations: usize,
+    /// First step, as a fraction of each variable's range.
+    pub initial_step: f64,
+    /// The run ends when the step falls below this.
+    pub min_step: f64,
+}
+
+impl Default for ChainOptimizeOptions {
+    fn default() -> Self {
+        Self {
+            samples: 1024,
+            report_samples: 16384,
+            seed: crate::workspace::BOX_SEED,
+            weight_max_speed: 1.0,
+            max_iterations: 200,
+            initial_step: 0.125,
+            min_step: 4e-3,
+        }
+    }
+}
+
+/// The outcome of a spatial arm's run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainReport {
+    /// The best design found (the given one if nothing better was).
+    pub design: ChainDesign,
+    /// The given design's summary at the report's samples.
+    pub before: BoxSummary,
+    /// The result's.
+    pub after: BoxSummary,
+    /// The objective (−(ā0 + wv·āv), m/s²) before and after, at the polls' samples.
+    pub objective: [f64; 2],
+    /// Σ Γ̄0 before and after (N·m), and the budget.
+    pub sum_peak_torque: [f64; 2],
+    /// See [`ChainReport::sum_peak_torque`].
+    pub torque_budget: f64,
+    /// The peak torque factors and link-length scales of the result, per joint.
+    pub torque_factors: Vec<f64>,
+    /// See [`ChainReport::torque_factors`].
+    pub length_scales: Vec<f64>,
+    /// Polls and objective evaluations made.
+    pub iterations: usize,
+    /// See [`ChainReport::iterations`].
+    pub evaluations: usize,
+    /// Whether the step fell below `min_step` (rather than the poll limit ending the run).
+    pub converged: bool,
+    /// The best objective after each poll.
+    pub history: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Var {
+    Torque(usize),
+    Scale(usize),
+}
+
+/// The study: variables and their bounds, and the map to a design.
+struct ChainProblem {
+    start: ChainDesign,
+    c: ChainConstraints,
+    budget: f64,
+    vars: Vec<Var>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    /// |offset| of each scale variable's link (m), for keeping the reach.
+    lengths: Vec<f64>,
+    options: ChainOptimizeOptions,
+}
+
+fn invalid(field: &str, reason: String) -> DesignError {
+    DesignError::Invalid {
+        field: format!("constraints.{field}"),
+        reason,
+    }
+}
+
+impl ChainProblem {
+    fn new(
+        start: &ChainDesign,
+        c: &ChainConstraints,
+        options: &ChainOptimizeOptions,
+    ) -> Result<Self, DesignError> {
+        SerialChain::try_new(start)?;
+        for (name, [lo, hi]) in [
+            ("torque_factor_bounds", c.torque_factor_bounds),
+            ("length_scale_bounds", c.length_scale_bounds),
+        ] {
+            if !(lo > 0.0 && lo <= 1.0 && (1.0..=10.0).contains(&hi)) {
+                return Err(invalid(
+                    name,
+                    format!("[{lo}, {hi}]: need 0 < low ≤ 1 ≤ high ≤ 10 (the given design inside)"),
+                ));
+            }
+        }
+        for (name, v) in [
+            ("actuator_mass_per_torque", c.actuator_mass_per_torque),
+            ("actuator_inertia_per_torque", c.actuator_inertia_per_torque),
+        ] {
+            crate::error::non_negative(|| format!("constraints.{name}"), v)?;
+        }
+        if !(options.samples >= crate::sampling::REPLICATES
+            && options.report_samples >= crate::sampling::REPLICATES)
+        {
+            return Err(DesignError::Invalid {
+                field: "samples".to_owned(),
+                reason: format!(
+                    "need at least {} samples (one per replicate)",
+                    crate::sampling::REPLICATES
+                ),
+            });
+        }
+        let n = start.joints.len();
+        let peaks: Vec<f64> = start
+            .joints
+            .iter()
+            .map(|j| j.actuator.peak_torque)
+            .collect();
+        let given: f64 = peaks.iter().sum();
+        let budget = c.torque_budget.unwrap_or(given);
+        let [f_lo, f_hi] = c.torque_factor_bounds;
+        let least: f64 = if c.free_torques { f_lo * given } else { given };
+        if !(budget.is_finite() && budget > 0.0) || least > budget * (1.0 + 1e-12) {
+            return Err(DesignError::Infeasible {
+                field: "constraints.torque_budget".to_owned(),
+                reason: format!(
+                    "{budget} N·m: the peak torques cannot sum to less than {least} N·m"
+                ),
+            });
+        }
+        let (mut vars, mut lo, mut hi, mut lengths) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        if c.free_torques {
+            for (i, p) in peaks.iter().enumerate() {
+                vars.push(Var::Torque(i));
+                lo.push(f_lo * p);
+                hi.push(f_hi * p);
+            }
+        }
+        if c.free_lengths {
+            for i in 0..n {
+                let offset = if i + 1 < n {
+                    start.joints[i + 1].origin.xyz
+                } else {
+                    start.tool.xyz
+                };
+                let length = offset.iter().map(|v| v * v).sum::<f64>().sqrt();
+                if length > 1e-9 {
+                    vars.push(Var::Scale(i));
+                    lo.push(c.length_scale_bounds[0]);
+                    hi.push(c.length_scale_bounds[1]);
+                    lengths.push(length);
+                }
+            }
+        }
+        Ok(Self {
+            start: start.clone(),
+            c: c.clone(),
+            budget,
+            vars,
+            lo,
+            hi,
+            lengths,
+            options: options.clone(),
+        })
+    }
+
+    fn value(&self, u: &[f64], k: usize) -> f64 {
+        self.lo[k] + u[k] * (self.hi[k] - self.lo[k])
+    }
+
+    /// The box, the reach (Σ |offset_i| s_i = Σ |offset_i|, by a common shift of the
+    /// scales found by bisection) and the budget, in normalised variables.
+    fn project(&self, mut u: Vec<f64>) -> Vec<f64> {
+        for x in &mut u {
+            *x = x.clamp(0.0, 1.0);
+        }
+        let scales: Vec<usize> = (0..self.vars.len())
+            .filter(|&k| matches!(self.vars[k], Var::Scale(_)))
+            .collect();
+        if self.c.keep_reach && !scales.is_empty() {
+            let target: f64 = self.lengths.iter().sum();
+            let reach = |shift: f64, u: &[f64]| -> f64 {
+                scales
+                    .iter()
+                    .zip(&self.lengths)
+                    .map(|(&k, l)| l * (self.value(u, k) - shift).clamp(self.lo[k], self.hi[k]))
+                    .sum()
+            };
+            // Σ l s(λ) falls as λ grows; the bounds contain s = 1, so a root lies within.
+            let span = self.c.length_scale_bounds[1] - self.c.length_scale_bounds[0];
+            let (mut a, mut b) = (-span, span);
+            for _ in 0..80 {
+                let m = 0.5 * (a + b);
+                if reach(m, &u) > target {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            let shift = 0.5 * (a + b);
+            for &k in &scales {
+                let v = (self.value(&u, k) - shift).clamp(self.lo[k], self.hi[k]);
+                u[k] = if self.hi[k] > self.lo[k] {
+                    (v - self.lo[k]) / (self.hi[k] - self.lo[k])
+                } else {
+                    0.0
+                };
+            }
+        }
+        let torques: Vec<usize> = (0..self.vars.len())
+            .filter(|&k| matches!(self.vars[k], Var::Torque(_)))
+            .collect();
+        if torques.is_empty() {
+            return u;
+        }
+        let mut values: Vec<f64> = torques.iter().map(|&k| self.value(&u, k)).collect();
+        let lo: Vec<f64> = torques.iter().map(|&k| self.lo[k]).collect();
+        let hi: Vec<f64> = torques.iter().map(|&k| self.hi[k]).collect();
+        project_onto_budget(&mut values, &lo, &hi, 0.0, self.budget);
+        for (&k, v) in torques.iter().zip(values) {
+            u[k] = if self.hi[k] > self.lo[k] {
+                (v - self.lo[k]) / (self.hi[k] - self.lo[k])
+            } else {
+                0.0
+            };
+        }
+        u
+    }
+
+    /// The given design's point (torque factors 1, scales 1), on the budget.
+    fn encode_start(&self) -> Vec<f64> {
+        let u = self
+            .vars
+            .iter()
+            .zip(self.lo.iter().zip(&self.hi))
+            .map(|(v, (&lo, &hi))| {
+                let x = match *v {
+                    Var::Torque(i) => self.start.joints[i].actuator.peak_torque,
+                    Var::Scale(_) => 1.0,
+                };
+                if hi > lo {
+                    (x - lo) / (hi - lo)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        self.project(u)
+    }
+
+    /// Peak torques and length scales of point `u`, per joint.
+    fn parameters(&self, u: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let mut torques: Vec<f64> = self
+            .start
+            .joints
+            .iter()
+            .map(|j| j.actuator.peak_torque)
+            .collect();
+        let mut scales = vec![1.0; torques.len()];
+        for (k, v) in self.vars.iter().enumerate() {
+            match *v {
+                Var::Torque(i) => torques[i] = self.value(u, k),
+                Var::Scale(i) => scales[i] = self.value(u, k),
+            }
+        }
+        (torques, scales)
+    }
+
+    /// The design of point `u`, with the chain it makes; `None` outside the study.
+    fn decode(&self, u: &[f64]) -> Option<(ChainDesign, SerialChain)> {
+        let (torques, scales) = self.parameters(u);
+        let mut d = self.start.clone();
+        let n = d.joints.len();
+        for i in 0..n {
+            let (peak, s) = (torques[i], scales[i]);
+            let j = &mut d.joints[i];
+            let given = j.actuator.peak_torque;
+            let delta = peak - given;
+            if given > 0.0 {
+                j.actuator.torque_at_max_speed *= peak / given;
+            }
+            j.actuator.peak_torque = peak;
+            let mass = j.link.mass * s * s + self.c.actuator_mass_per_torque * delta;
+            if j.link.mass > 0.0 && mass < 0.05 * j.link.mass {
+                return None;
+            }
+            j.link.mass = mass.max(0.0);
+            j.link.com = j.link.com.map(|v| v * s);
+            let s4 = s.powi(4);
+            let inertia = &mut j.link.inertia;
+            for v in [
+                &mut inertia.ixx,
+                &mut inertia.ixy,
+                &mut inertia.ixz,
+                &mut inertia.iyy,
+                &mut inertia.iyz,
+                &mut inertia.izz,
+            ] {
+                *v *= s4;
+            }
+            j.armature = (j.armature + self.c.actuator_inertia_per_torque * delta).max(0.0);
+            if i + 1 < n {
+                let next = &mut d.joints[i + 1].origin.xyz;
+                *next = next.map(|v| v * s);
+            } else {
+                d.tool.xyz = d.tool.xyz.map(|v| v * s);
+            }
+        }
+        let chain = SerialChain::try_new(&d).ok()?;
+        Some((d, chain))
+    }
+
+    fn summary(&self, chain: &SerialChain, samples: usize) -> Result<BoxSummary, DesignError> {
+        box_summary(chain.joint_ranges(), samples, self.options.seed, |q| {
+            crate::spatial::workspace::chain_sample(chain, q)
+        })
+    }
+
+    fn objective(&self, s: &BoxSummary) -> f64 {
+        -(s.mean_iso_accel_zero + self.options.weight_max_speed * s.mean_iso_accel_max_speed)
+    }
+
+    /// The objective at `u`, infinite outside the study.
+    fn evaluate(&self, u: &[f64]) -> Result<f64, DesignError> {
+        let Some((_, chain)) = self.decode(u) else {
+            return Ok(f64::INFINITY);
+        };
+        let s = self.summary(&chain, self.options.samples)?;
+        Ok(self.objective(&s))
+    }
+}
+
+/// Optimizes a spatial arm's actuator sizing and link lengths.
+///
+/// # Errors
+/// Bad constraints or options (named), a budget below the least the bounds allow, and the
+/// chain model's errors for the given design.
+pub fn optimize_chain(
+    start: &ChainDesign,
+    constraints: &ChainConstraints,
+    options: &ChainOptimizeOptions,
+) -> Result<ChainReport, DesignError> {
+    let p = ChainProblem::new(start, constraints, options)?;
+    let d = p.vars.len();
+    let mut directions = Vec::new();
+    for k in 0..d {
+        for s in [1.0, -1.0] {
+            let mut v = vec![0.0; d];
+            v[k] = s;
+            directions.push(v);
+        }
+    }
+    let torques: Vec<usize> = (0..d)
+        .filter(|&k| matches!(p.vars[k], Var::Torque(_)))
+        .collect();
+    for (a, &i) in torques.iter().enumerate() {
+        for &j in &torques[a + 1..] {
+            for s in [1.0, -1.0] {
+                let mut v = vec![0.0; d];
+                v[i] = s;
+                v[j] = -s;
+                directions.push(v);
+            }
+        }
+    }
+    let given_chain = SerialChain::try_new(start)?;
+    let given_value = p.objective(&p.summary(&given_chain, options.samples)?);
+    let mut current = p.encode_start();
+    let mut value = p.evaluate(&current)?;
+    let mut evaluations = 2;
+    let mut step = options.initial_step;
+    let mut iterations = 0;
+    let mut history = vec![value];
+    while step >= options.min_step && iterations < options.max_iterations && d > 0 {
+        iterations += 1;
+        let mut best: Option<(Vec<f64>, f64)> = None;
+        for dir in &directions {
+            let trial = p.project(current.iter().zip(dir).map(|(x, e)| x + step * e).collect());
+            if trial == current {
+                continue;
+            }
+            let v = p.evaluate(&trial)?;
+            evaluations += 1;
+            if v < best.as_ref().map_or(value, |b| b.1) {
+                best = Some((trial, v));
+            }
+        }
+        match best {
+            Some((u, v)) => {
+                current = u;
+                value = v;
+            }
+            None => step *= 0.5,
+        }
+        history.push(value);
+    }
+    let converged = step < options.min_step || d == 0;
+    let decoded = p.decode(&current);
+    // The given design is kept where nothing derived beats it within the budget.
+    let given_sum = start
+        .joints
+        .iter()
+        .map(|j| j.actuator.peak_torque)
+        .sum::<f64>();
+    let given_fits = given_sum <= p.budget * (1.0 + 1e-12);
+    let (mut design, chain, after_value, (factors, scales)) = match decoded {
+        Some((d, c)) if !(given_fits && given_value <= value) => {
+            let (t, s) = p.parameters(&current);
+            let f = t
+                .iter()
+                .zip(&start.joints)
+                .map(|(t, j)| t / j.actuator.peak_torque)
+                .collect();
+            (d, c, value, (f, s))
+        }
+        _ => (
+            start.clone(),
+            given_chain.clone(),
+            given_value,
+            (vec![1.0; start.joints.len()], vec![1.0; start.joints.len()]),
+        ),
+    };
+    if design != *start {
+        design.name = format!("{} (optimized)", start.name);
+    }
+    let before = p.summary(&given_chain, options.report_samples)?;
+    let after = p.summary(&chain, options.report_samples)?;
+    Ok(ChainReport {
+        sum_peak_torque: [
+            given_sum,
+            design.joints.iter().map(|j| j.actuator.peak_torque).sum(),
+        ],
+        torque_budget: p.budget,
+        design,
+        before,
+        after,
+        objective: [given_value, after_value],
+        torque_factors: factors,
+        length_scales: scales,
+        iterations,
+        evaluations,
+        converged,
+        history,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::chain_preset;
+
+    fn quick() -> ChainOptimizeOptions {
+        ChainOptimizeOptions {
+            samples: 128,
+            report_samples: 256,
+            max_iterations: 12,
+            min_step: 0.03,
+            ..ChainOptimizeOptions::default()
+        }
+    }
+
+    #[test]
+    fn the_ur5_gains_within_its_own_torque_and_the_model_holds() {
+        let start = chain_preset("ur5").unwrap();
+        let c = ChainConstraints::default();
+        let r = optimize_chain(&start, &c, &quick()).unwrap();
+        assert_eq!(
+            r,
+            optimize_chain(&start, &c, &quick()).unwrap(),
+            "deterministic"
+        );
+        assert!(r.objective[1] < r.objective[0], "{:?}", r.objective);
+        assert!(r.sum_peak_torque[1] <= r.torque_budget * (1.0 + 1e-9));
+        assert!((r.torque_budget - r.sum_peak_torque[0]).abs() < 1e-9);
+        for ((j, g), (f, s)) in r
+            .design
+            .joints
+            .iter()
+            .zip(&start.joints)
+            .zip(r.torque_factors.iter().zip(&r.length_scales))
+        {
+            assert!((0.5 - 1e-12..=2.0 + 1e-12).contains(f));
+            assert!((0.8 - 1e-12..=1.25 + 1e-12).contains(s));
+            assert!((j.actuator.peak_torque - f * g.actuator.peak_torque).abs() < 1e-9);
+            // Eq. 36 and the structural scaling.
+            let want =
+                g.link.mass * s * s + 0.01 * (j.actuator.peak_torque - g.actuator.peak_torque);
+            assert!(
+                (j.link.mass - want).abs() < 1e-9,
+                "{} vs {want}",
+                j.link.mass
+            );
+        }
+        // The reach is kept: Σ |offset| over the links is the given one.
+        let reach = |d: &ChainDesign| -> f64 {
+            let n = d.joints.len();
+            (0..n)
+                .map(|i| {
+                    let o = if i + 1 < n {
+                        d.joints[i + 1].origin.xyz
+                    } else {
+                        d.tool.xyz
+                    };
+                    o.iter().map(|v| v * v).sum::<f64>().sqrt()
+                })
+                .sum()
+        };
+        assert!((reach(&r.design) - reach(&start)).abs() < 1e-9 * reach(&start));
+        // The report's figures are the summary of the written design.
+        let chain = SerialChain::try_new(&r.design).unwrap();
+        let s = box_summary(chain.joint_ranges(), 256, quick().seed, |q| {
+            crate::spatial::workspace::chain_sample(&chain, q)
+        })
+        .unwrap();
+        assert_eq!(s, r.after);
+    }
+
+    #[test]
+    fn bad_constraints_are_named() {
+        let start = chain_preset("ur5").unwrap();
+        for (c, field) in [
+            (
+                ChainConstraints {
+                    torque_factor_bounds: [1.5, 2.0],
+                    ..ChainConstraints::default()
+                },
+                "constraints.torque_factor_bounds",
+            ),
+            (
+                ChainConstraints {
+                    torque_budget: Some(1.0),
+                    ..ChainConstraints::default()
+                },
+                "constraints.torque_budget",
+            ),
+            (
+                ChainConstraints {
+                    actuator_mass_per_torque: -1.0,
+                    ..ChainConstraints::default()
+                },
+                "constraints.actuator_mass_per_torque",
+            ),
+        ] {
+            let e = optimize_chain(&start, &c, &quick()).unwrap_err();
+            assert_eq!(e.field(), field, "{e}");
+        }
+    }
+}
