@@ -489,6 +489,24 @@ impl ExplorerApp {
         self.file.error = None;
     }
 
+    /// Runs the trade-off sweep the panel started to the end (tests and scripts).
+    pub fn sweep_to_end(&mut self) {
+        self.optimize.sweep_to_end();
+    }
+
+    /// The sweep's points: (Σ Γ̄0, ā0, āv) of each budget's best design.
+    #[must_use]
+    pub fn sweep_points(&self) -> Vec<[f64; 3]> {
+        self.optimize.sweep_points()
+    }
+
+    /// Loads the sweep's point `k`, as a click on it does.
+    pub fn pick_sweep_point(&mut self, k: usize) {
+        if let Some(edit) = self.optimize.pick_sweep_point(k) {
+            self.apply_logged(edit);
+        }
+    }
+
     /// Drops the run and returns to the start.
     pub fn discard_run(&mut self) {
         let edits = self.optimize.discard();
@@ -639,6 +657,9 @@ impl ExplorerApp {
                     ui.separator();
                     ui.heading("Optimize");
                     edits.extend(optimize.ui(ui, session));
+                    ui.separator();
+                    ui.heading("Torque–acceleration trade-off");
+                    edits.extend(optimize.sweep_ui(ui, session));
                     ui.checkbox(&mut instrumentation.show_overlay, "frame-time overlay");
                 });
             });

@@ -764,3 +764,39 @@ fn the_force_polygon_is_drawn_on_a_toggle_with_the_cores_isotropic_force() {
         2
     );
 }
+
+#[test]
+fn the_trade_off_sweep_draws_its_curve_and_a_point_loads_its_design() {
+    let mut h = harness();
+    for (label, value) in [
+        ("Σ peak torque from (N·m)", 600.0),
+        ("to", 800.0),
+        ("budgets", 3.0),
+    ] {
+        h.get_by_role_and_label(Role::SpinButton, label)
+            .set_value_accesskit(value);
+        h.run_steps(1);
+    }
+    h.get_by_label("Sweep").click();
+    h.run_steps(2);
+    h.state_mut().sweep_to_end();
+    h.run_steps(2);
+    let points = h.state().sweep_points();
+    assert_eq!(points.len(), 3);
+    for (p, budget) in points.iter().zip([600.0, 700.0, 800.0]) {
+        assert!(p[0] <= budget * (1.0 + 1e-9), "{p:?}");
+    }
+    assert!(points.windows(2).all(|w| w[1][1] > w[0][1]), "{points:?}");
+    h.get_by_label_contains("3 of 3 budgets");
+    let before = h.state().design().clone();
+    h.state_mut().pick_sweep_point(1);
+    h.run_steps(2);
+    assert!((h.state().design().sum_peak_torque() - points[1][0]).abs() < 1e-9);
+    h.get_by_label("Undo").click();
+    h.run_steps(2);
+    assert_eq!(
+        h.state().design(),
+        &before,
+        "loading a point is one undo step"
+    );
+}

@@ -3,9 +3,9 @@
 
 use egui_plot::{Line, Plot, PlotPoints};
 use opspace::optimize::{
-    Constraints, Objective, OptimizeOptions, Optimizer, Report, StructureModel,
+    budgets, Constraints, Objective, OptimizeOptions, Optimizer, Report, StructureModel, Sweep,
 };
-use opspace::Design;
+use opspace::{Design, Space};
 use web_time::Instant;
 
 use crate::draw::{fmt, GRID_SPACING};
@@ -24,6 +24,11 @@ struct OptimizeSettings {
     free_lengths: bool,
     free_com: bool,
     free_torques: bool,
+    free_masses: bool,
+    free_inertias: bool,
+    /// The trade-off's budgets: from, to (N·m) and how many.
+    sweep_range: [f64; 2],
+    sweep_count: usize,
 }
 
 impl Default for OptimizeSettings {
@@ -35,9 +40,46 @@ impl Default for OptimizeSettings {
             free_lengths: true,
             free_com: true,
             free_torques: true,
+            free_masses: false,
+            free_inertias: false,
+            sweep_range: [500.0, 1200.0],
+            sweep_count: 15,
         }
     }
 }
+
+/// A design placed beside the trade-off curve: its name, Σ Γ̄0 (N·m), ā0 and āv (m/s²).
+#[derive(Debug, Clone, PartialEq)]
+struct Mark {
+    name: String,
+    sum_peak_torque: f64,
+    averages: [f64; 2],
+}
+
+impl Mark {
+    fn of(design: &Design) -> Option<Self> {
+        let arm = opspace::Arm::try_new(design).ok()?;
+        let s = opspace::summary(&arm, Space::default_for(&arm), [REPORT_RESOLUTION; 2]).ok()?;
+        Some(Self {
+            name: design.name.clone(),
+            sum_peak_torque: design.sum_peak_torque(),
+            averages: [s.mean_iso_accel_zero, s.mean_iso_accel_max_speed],
+        })
+    }
+}
+
+/// The torque–acceleration trade-off in progress or finished.
+struct SweepRun {
+    /// `None` where the settings were refused (the error says why).
+    sweep: Option<Sweep>,
+    done: bool,
+    error: Option<String>,
+    /// The start and the pinned reference, beside the curve.
+    marks: Vec<Mark>,
+}
+
+/// The report grid of the panel's runs (cells per axis).
+const REPORT_RESOLUTION: usize = 128;
 
 /// An optimization in progress or finished.
 struct OptimizeRun {
@@ -65,6 +107,7 @@ impl OptimizeRun {
 pub struct OptimizePanel {
     settings: OptimizeSettings,
     run: Option<OptimizeRun>,
+    sweep: Option<SweepRun>,
     /// Where the Run button was drawn last (points), if it was.
     run_button: Option<egui::Pos2>,
 }
@@ -73,7 +116,132 @@ impl OptimizePanel {
     /// An optimizer is stepping (running, not paused): it shows a new iterate each frame.
     #[must_use]
     pub fn is_stepping(&self) -> bool {
-        self.run.as_ref().is_some_and(OptimizeRun::stepping)
+        self.run.as_ref().is_some_and(OptimizeRun::stepping) || self.is_sweeping()
+    }
+
+    /// A trade-off sweep is running.
+    #[must_use]
+    pub fn is_sweeping(&self) -> bool {
+        self.sweep.as_ref().is_some_and(|s| !s.done)
+    }
+
+    /// Starts the trade-off sweep from `start` (the panel's settings and budgets), with
+    /// `reference` placed beside the curve.
+    pub fn start_sweep(&mut self, start: &Design, reference: Option<&Design>) {
+        let s = &self.settings;
+        let result = self.constraints(start).and_then(|c| {
+            let b = budgets(s.sweep_range[0], s.sweep_range[1], s.sweep_count)?;
+            Sweep::new(start, &c, &self.options(), &b)
+        });
+        let marks = std::iter::once(start)
+            .chain(reference)
+            .filter_map(Mark::of)
+            .collect();
+        let (sweep, error) = match result {
+            Ok(sweep) => (Some(sweep), None),
+            Err(e) => (None, Some(e.to_string())),
+        };
+        self.sweep = Some(SweepRun {
+            done: sweep.is_none(),
+            sweep,
+            error,
+            marks,
+        });
+    }
+
+    /// Runs the sweep to the end (tests and scripts).
+    pub fn sweep_to_end(&mut self) {
+        while self.is_sweeping() {
+            self.drive_sweep();
+        }
+    }
+
+    /// The sweep's points so far: (Σ Γ̄0, ā0, āv) of each budget's best design.
+    #[must_use]
+    pub fn sweep_points(&self) -> Vec<[f64; 3]> {
+        self.sweep
+            .as_ref()
+            .and_then(|s| s.sweep.as_ref())
+            .map_or_else(Vec::new, |s| {
+                s.points()
+                    .iter()
+                    .map(|r| {
+                        [
+                            r.design.sum_peak_torque(),
+                            r.after.summary.mean_iso_accel_zero,
+                            r.after.summary.mean_iso_accel_max_speed,
+                        ]
+                    })
+                    .collect()
+            })
+    }
+
+    /// Loads the sweep's point `k` (an undo step).
+    #[must_use]
+    pub fn pick_sweep_point(&self, k: usize) -> Option<Edit> {
+        let r = self.sweep.as_ref()?.sweep.as_ref()?.points().get(k)?;
+        Some(Edit::Replace(r.design.clone()))
+    }
+
+    /// Steps the sweep within [`STEP_BUDGET`].
+    fn drive_sweep(&mut self) {
+        let Some(run) = self.sweep.as_mut().filter(|s| !s.done) else {
+            return;
+        };
+        let Some(sweep) = run.sweep.as_mut() else {
+            run.done = true;
+            return;
+        };
+        let t0 = Instant::now();
+        while t0.elapsed().as_secs_f64() < STEP_BUDGET {
+            match sweep.step() {
+                Ok(true) => {}
+                Ok(false) => {
+                    run.done = true;
+                    break;
+                }
+                Err(e) => {
+                    run.error = Some(e.to_string());
+                    run.done = true;
+                    break;
+                }
+            }
+        }
+    }
+
+    /// The panel's constraints for `start`.
+    fn constraints(&self, start: &Design) -> Result<Constraints, opspace::DesignError> {
+        let s = &self.settings;
+        let base = if s.eq35 {
+            Constraints::paper_eq35(start)
+        } else {
+            Constraints::paper(start)
+        };
+        base.and_then(|mut c| {
+            c.torque_budget = s.budget;
+            c.free_lengths = s.free_lengths;
+            c.free_com = s.free_com;
+            c.free_torques = s.free_torques;
+            c.free_masses = s.free_masses;
+            c.free_inertias = s.free_inertias;
+            if s.eq35 {
+                c.structure = StructureModel::Eq35;
+            }
+            c.validate(start)?;
+            Ok(c)
+        })
+    }
+
+    /// The panel's options.
+    fn options(&self) -> OptimizeOptions {
+        OptimizeOptions {
+            report_resolution: REPORT_RESOLUTION,
+            ..OptimizeOptions::for_objective(if self.settings.objective_paper_cost {
+                Objective::PaperCost
+            } else {
+                Objective::default_iso_accel()
+            })
+        }
     }
 
     /// An optimizer exists (running or paused).
@@ -98,6 +266,7 @@ impl OptimizePanel {
     /// Steps the optimizer within [`STEP_BUDGET`]; returns what to show: the best iterate
     /// (not an undo step), and at the end the start pinned beside the result.
     pub fn drive(&mut self, session: &Session) -> Vec<Edit> {
+        self.drive_sweep();
         let Some(run) = self.run.as_mut().filter(|r| r.stepping()) else {
             return Vec::new();
         };
@@ -151,30 +320,9 @@ impl OptimizePanel {
     /// Starts an optimization from `start` with the panel's settings.
     pub fn start(&mut self, start: &Design) {
         let start = start.clone();
-        let s = &self.settings;
-        let base = if s.eq35 {
-            Constraints::paper_eq35(&start)
-        } else {
-            Constraints::paper(&start)
-        };
-        let result = base.and_then(|mut c| {
-            c.torque_budget = s.budget;
-            c.free_lengths = s.free_lengths;
-            c.free_com = s.free_com;
-            c.free_torques = s.free_torques;
-            if s.eq35 {
-                c.structure = StructureModel::Eq35;
-            }
-            let options = OptimizeOptions {
-                report_resolution: 128,
-                ..OptimizeOptions::for_objective(if s.objective_paper_cost {
-                    Objective::PaperCost
-                } else {
-                    Objective::default_iso_accel()
-                })
-            };
-            Optimizer::new(&start, &c, &options)
-        });
+        let result = self
+            .constraints(&start)
+            .and_then(|c| Optimizer::new(&start, &c, &self.options()));
         let (optimizer, error) = match result {
             Ok(o) => (Some(o), None),
             Err(e) => (None, Some(e.to_string())),
@@ -255,6 +403,10 @@ impl OptimizePanel {
             ui.checkbox(&mut s.free_lengths, "lengths");
             ui.checkbox(&mut s.free_com, "centres of mass");
             ui.checkbox(&mut s.free_torques, "peak torques");
+            ui.checkbox(&mut s.free_masses, "masses")
+                .on_hover_text("between the structural bound and twice it");
+            ui.checkbox(&mut s.free_inertias, "inertias")
+                .on_hover_text("between the structural bound and twice it");
         });
         let mut budget_on = s.budget.is_some();
         let mut budget = s.budget.unwrap_or(742.0);
@@ -330,6 +482,24 @@ impl OptimizePanel {
                 r.resolution,
                 r.space.name()
             ));
+            let share = |e: &opspace::optimize::Evaluation| {
+                e.objective_summary
+                    .clamped_cost_share
+                    .map_or_else(|| "–".to_owned(), |v| format!("{:.0} %", 100.0 * v))
+            };
+            ui.label(format!(
+                "The κ clamp (a joint saturated at speed) makes {} -> {} of eq. 27's cost ({}² {} \
+                 grid). Starts: {}.",
+                share(&r.before),
+                share(&r.after),
+                r.resolution,
+                r.objective_space.name(),
+                r.starts
+                    .iter()
+                    .map(|s| format!("{} polls, best {}", s.iterations, fmt(s.best)))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            ));
             let (mut apply, mut discard) = (false, false);
             ui.horizontal(|ui| {
                 apply = ui.button("Apply").clicked();
@@ -340,6 +510,113 @@ impl OptimizePanel {
             } else if discard {
                 edits.extend(self.discard());
             }
+        }
+        edits
+    }
+
+    /// The trade-off: its budgets, the Sweep button, and the curve (click a point to load
+    /// that design).
+    pub fn sweep_ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Vec<Edit> {
+        let mut edits = Vec::new();
+        let s = &mut self.settings;
+        ui.horizontal_wrapped(|ui| {
+            let from = ui.label("Σ peak torque from (N·m)");
+            ui.add(egui::DragValue::new(&mut s.sweep_range[0]).range(1.0..=10_000.0))
+                .labelled_by(from.id);
+            let to = ui.label("to");
+            ui.add(egui::DragValue::new(&mut s.sweep_range[1]).range(1.0..=10_000.0))
+                .labelled_by(to.id);
+            let count = ui.label("budgets");
+            ui.add(egui::DragValue::new(&mut s.sweep_count).range(2..=40))
+                .labelled_by(count.id);
+        });
+        let sweeping = self.is_sweeping();
+        ui.horizontal(|ui| {
+            if !sweeping && ui.button("Sweep").clicked() {
+                self.start_sweep(session.design(), session.reference());
+            }
+            if sweeping && ui.button("Stop sweep").clicked() {
+                if let Some(r) = self.sweep.as_mut() {
+                    r.done = true;
+                }
+            }
+        });
+        let Some(run) = &self.sweep else {
+            return edits;
+        };
+        if let Some(e) = &run.error {
+            ui.colored_label(ERROR_COLOUR, format!("Error: {e}"));
+        }
+        let total = run.sweep.as_ref().map_or(0, |s| s.budgets().len());
+        let points = self.sweep_points();
+        if total > 0 {
+            ui.add(
+                egui::ProgressBar::new(points.len() as f32 / total as f32)
+                    .text(format!("{} of {total} budgets", points.len())),
+            );
+        }
+        let series = |k: usize| -> Vec<[f64; 2]> { points.iter().map(|p| [p[0], p[k]]).collect() };
+        let marks = run.marks.clone();
+        let response = Plot::new("trade-off")
+            .grid_spacing(GRID_SPACING)
+            .height(180.0)
+            .x_axis_label("Σ peak torque (N·m)")
+            .y_axis_label("ā0, āv (m/s²)")
+            .legend(egui_plot::Legend::default())
+            .show(ui, |plot| {
+                for (k, name, colour) in [
+                    (1, "ā0", egui::Color32::from_rgb(70, 130, 220)),
+                    (2, "āv", egui::Color32::from_rgb(235, 140, 40)),
+                ] {
+                    plot.line(Line::new(name, PlotPoints::from(series(k))).color(colour));
+                    plot.points(
+                        egui_plot::Points::new(name, PlotPoints::from(series(k)))
+                            .radius(3.0)
+                            .color(colour),
+                    );
+                }
+                for m in &marks {
+                    plot.points(
+                        egui_plot::Points::new(
+                            m.name.clone(),
+                            PlotPoints::from(vec![
+                                [m.sum_peak_torque, m.averages[0]],
+                                [m.sum_peak_torque, m.averages[1]],
+                            ]),
+                        )
+                        .shape(egui_plot::MarkerShape::Diamond)
+                        .radius(5.0),
+                    );
+                }
+                plot.pointer_coordinate()
+            });
+        if response.response.clicked() {
+            // The nearest point of either curve, in screen units.
+            if let Some(at) = response.inner {
+                let t = &response.transform;
+                let here = t.position_from_point(&at);
+                let nearest = points
+                    .iter()
+                    .enumerate()
+                    .flat_map(|(i, p)| [(i, [p[0], p[1]]), (i, [p[0], p[2]])])
+                    .map(|(i, p)| {
+                        let q = t.position_from_point(&egui_plot::PlotPoint::new(p[0], p[1]));
+                        (i, (q - here).length())
+                    })
+                    .min_by(|a, b| a.1.total_cmp(&b.1));
+                if let Some((i, _)) = nearest.filter(|(_, d)| *d < 12.0) {
+                    edits.extend(self.pick_sweep_point(i));
+                }
+            }
+        }
+        if let Some(last) = points.last() {
+            ui.label(format!(
+                "last: Σ {} N·m, ā0 {} m/s², āv {} m/s² (diamonds: the start and the reference); click \
+                 a point to load its design",
+                fmt(last[0]),
+                fmt(last[1]),
+                fmt(last[2])
+            ));
         }
         edits
     }

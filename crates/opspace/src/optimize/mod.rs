@@ -907,10 +907,9 @@ pub fn budgets(low: f64, high: f64, count: usize) -> Result<Vec<f64>, DesignErro
 /// The torque–acceleration trade-off: the best design at each torque budget. Each budget
 /// is run from `start` with `options` and, after the first, also from the best design of
 /// the budget before (feasible under a larger budget too; a quarter of the first step, no
-/// restarts); the better result at the report
-/// resolution is kept. A local search from one start can end in a worse basin at a larger
-/// budget (eq. 27's cost did, at 1100 N·m); the second start makes the curve monotone
-/// where the budgets increase.
+/// restarts); the better result at the report resolution is kept. A local search from one
+/// start can end in a worse basin at a larger budget (eq. 27's cost did, at 1100 N·m); the
+/// second start makes the curve monotone where the budgets increase.
 ///
 /// # Errors
 /// The first budget the constraints cannot meet ([`Constraints::validate`], naming
@@ -921,38 +920,138 @@ pub fn sweep_budgets(
     options: &OptimizeOptions,
     budgets: &[f64],
 ) -> Result<Vec<Report>, DesignError> {
-    let mut out: Vec<Report> = Vec::with_capacity(budgets.len());
-    for &b in budgets {
-        let c = Constraints {
-            torque_budget: Some(b),
-            ..constraints.clone()
+    let mut sweep = Sweep::new(start, constraints, options, budgets)?;
+    while sweep.step()? {}
+    Ok(sweep.into_points())
+}
+
+/// [`sweep_budgets`] a poll at a time, for a display that runs it over frames.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    start: Design,
+    constraints: Constraints,
+    options: OptimizeOptions,
+    budgets: Vec<f64>,
+    points: Vec<Report>,
+    /// The run in progress: its optimizer, whether it is the warm one, and the cold run's
+    /// report while the warm one runs.
+    run: Option<(Optimizer, bool)>,
+    cold: Option<Report>,
+}
+
+impl Sweep {
+    /// Prepares the sweep; every budget is checked first.
+    ///
+    /// # Errors
+    /// The first budget the constraints cannot meet, named `constraints.torque_budget`.
+    pub fn new(
+        start: &Design,
+        constraints: &Constraints,
+        options: &OptimizeOptions,
+        budgets: &[f64],
+    ) -> Result<Self, DesignError> {
+        for &b in budgets {
+            Constraints {
+                torque_budget: Some(b),
+                ..constraints.clone()
+            }
+            .validate(start)?;
+        }
+        Ok(Self {
+            start: start.clone(),
+            constraints: constraints.clone(),
+            options: options.clone(),
+            budgets: budgets.to_vec(),
+            points: Vec::new(),
+            run: None,
+            cold: None,
+        })
+    }
+
+    fn constraints_at(&self, k: usize) -> Constraints {
+        Constraints {
+            torque_budget: Some(self.budgets[k]),
+            ..self.constraints.clone()
+        }
+    }
+
+    /// One poll (or the setting up of a run). Returns `Ok(true)` while there is more.
+    ///
+    /// # Errors
+    /// As [`Optimizer::new`] and [`Optimizer::step`].
+    pub fn step(&mut self) -> Result<bool, DesignError> {
+        let k = self.points.len();
+        if k >= self.budgets.len() {
+            return Ok(false);
+        }
+        let Some((opt, warm)) = self.run.as_mut() else {
+            let c = self.constraints_at(k);
+            self.run = Some((Optimizer::new(&self.start, &c, &self.options)?, false));
+            return Ok(true);
         };
-        let mut best = optimize(start, &c, options)?;
-        let previous = out
-            .last()
-            .map(|r| r.design.clone())
-            .filter(|d| c.violation(d) <= FEASIBLE);
-        if let Some(mut from) = previous {
-            from.name.clone_from(&start.name);
-            // Near an optimum already: smaller first steps, no restarts (the cold run
-            // made them).
-            let near = OptimizeOptions {
-                initial_step: 0.25 * options.initial_step,
-                restarts: 0,
-                ..options.clone()
-            };
-            let warm = optimize(&from, &c, &near)?;
-            if warm.after.objective < best.after.objective {
+        if opt.step()? {
+            return Ok(true);
+        }
+        let warm = *warm;
+        let Some((opt, _)) = self.run.take() else {
+            return Ok(true);
+        };
+        let report = opt.finish()?;
+        let c = self.constraints_at(k);
+        if warm {
+            let cold = self.cold.take();
+            let best = match cold {
+                Some(cold) if cold.after.objective <= report.after.objective => cold,
                 // Reported against the given start, as the cold run was.
-                best = Report {
-                    before: best.before,
-                    ..warm
-                };
+                Some(cold) => Report {
+                    before: cold.before,
+                    ..report
+                },
+                None => report,
+            };
+            self.points.push(best);
+        } else {
+            let previous = self
+                .points
+                .last()
+                .map(|r| r.design.clone())
+                .filter(|d| c.violation(d) <= FEASIBLE);
+            match previous {
+                Some(mut from) => {
+                    from.name.clone_from(&self.start.name);
+                    // Near an optimum already: smaller first steps, no restarts (the cold
+                    // run made them).
+                    let near = OptimizeOptions {
+                        initial_step: 0.25 * self.options.initial_step,
+                        restarts: 0,
+                        ..self.options.clone()
+                    };
+                    self.cold = Some(report);
+                    self.run = Some((Optimizer::new(&from, &c, &near)?, true));
+                }
+                None => self.points.push(report),
             }
         }
-        out.push(best);
+        Ok(self.points.len() < self.budgets.len())
     }
-    Ok(out)
+
+    /// The budgets.
+    #[must_use]
+    pub fn budgets(&self) -> &[f64] {
+        &self.budgets
+    }
+
+    /// The finished points, one per budget so far.
+    #[must_use]
+    pub fn points(&self) -> &[Report] {
+        &self.points
+    }
+
+    /// The finished points.
+    #[must_use]
+    pub fn into_points(self) -> Vec<Report> {
+        self.points
+    }
 }
 
 #[cfg(test)]
