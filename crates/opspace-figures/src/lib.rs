@@ -19,7 +19,9 @@ mod svg;
 
 pub use heatmap::{heatmap_view, map_csv, Grid};
 pub use planar::{arm_view, polytopes_view, workspace_view, ArmOptions};
-pub use spatial::{chain_arm_view, chain_polytopes_view, joint_unit, ViewDirection};
+pub use spatial::{
+    chain_arm_view, chain_polytopes_view, joint_unit, principal_ellipses, ViewDirection,
+};
 
 /// What a figure could not be made of.
 #[derive(Debug, thiserror::Error)]

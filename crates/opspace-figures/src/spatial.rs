@@ -174,8 +174,10 @@ fn draw_faces(doc: &mut Doc, faces: &mut [Face<'_>], p: &Projection, fit: &Fit, 
 }
 
 /// The principal ellipses of the manipulability ellipsoid of `m`'s x, y, z rows about
-/// `centre`, `scale` world units per data unit.
-fn ellipsoid_lines(
+/// `centre`, `scale` world units per data unit: three closed polylines of 49 points (the
+/// explorer's 3-D view draws the same lines). Empty unless the task has x, y and z.
+#[must_use]
+pub fn principal_ellipses(
     chain: &SerialChain,
     m: &opspace::nalgebra::DMatrix<f64>,
     centre: DVec3,
@@ -206,6 +208,31 @@ fn ellipsoid_lines(
                 .collect()
         })
         .collect()
+}
+
+/// The ellipsoids of E0 and Ev as their principal ellipses about `centre` at `scale`.
+fn draw_ellipsoids(
+    doc: &mut Doc,
+    chain: &SerialChain,
+    a: &ChainAnalysis,
+    (centre, scale): (DVec3, f64),
+    p: &Projection,
+    fit: &Fit,
+) {
+    doc.line(r#"<g id="ellipsoids" fill="none" stroke-width="1" stroke-dasharray="3 2">"#);
+    for (m, colour) in [(Some(&a.e_zero), ZERO), (a.e_max_speed.as_ref(), MAX_SPEED)] {
+        for line in m
+            .map(|m| principal_ellipses(chain, m, centre, scale))
+            .unwrap_or_default()
+        {
+            let page: Vec<[f64; 2]> = line.iter().map(|w| fit.page(p.flat(*w))).collect();
+            doc.line(format!(
+                r#"<polyline points="{}" stroke="{colour}"/>"#,
+                page_points(&page)
+            ));
+        }
+    }
+    doc.line("</g>");
 }
 
 fn measures_of(chain: &SerialChain, a: &ChainAnalysis) -> Measures {
@@ -347,20 +374,7 @@ pub fn chain_arm_view(
     let mut faces = faces_of(&drawn, at);
     draw_faces(&mut doc, &mut faces, &p, &fit, "accelerations");
     if options.ellipsoids {
-        doc.line(r#"<g id="ellipsoids" fill="none" stroke-width="1" stroke-dasharray="3 2">"#);
-        for (m, colour) in [(Some(&a.e_zero), ZERO), (a.e_max_speed.as_ref(), MAX_SPEED)] {
-            for line in m
-                .map(|m| ellipsoid_lines(chain, m, tool, scale))
-                .unwrap_or_default()
-            {
-                let page: Vec<[f64; 2]> = line.iter().map(|w| fit.page(p.flat(*w))).collect();
-                doc.line(format!(
-                    r#"<polyline points="{}" stroke="{colour}"/>"#,
-                    page_points(&page)
-                ));
-            }
-        }
-        doc.line("</g>");
+        draw_ellipsoids(&mut doc, chain, &a, (tool, scale), &p, &fit);
     }
     scale_bar(
         &mut doc,
@@ -471,20 +485,7 @@ pub fn chain_polytopes_view(
         num(fit.k * r0)
     ));
     if options.ellipsoids {
-        doc.line(r#"<g id="ellipsoids" fill="none" stroke-width="1" stroke-dasharray="3 2">"#);
-        for (m, colour) in [(Some(&a.e_zero), ZERO), (a.e_max_speed.as_ref(), MAX_SPEED)] {
-            for line in m
-                .map(|m| ellipsoid_lines(chain, m, DVec3::ZERO, 1.0))
-                .unwrap_or_default()
-            {
-                let page: Vec<[f64; 2]> = line.iter().map(|w| fit.page(p.flat(*w))).collect();
-                doc.line(format!(
-                    r#"<polyline points="{}" stroke="{colour}"/>"#,
-                    page_points(&page)
-                ));
-            }
-        }
-        doc.line("</g>");
+        draw_ellipsoids(&mut doc, chain, &a, (DVec3::ZERO, 1.0), &p, &fit);
     }
     scale_bar(
         &mut doc,

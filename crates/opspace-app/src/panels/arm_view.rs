@@ -6,7 +6,7 @@ use egui_plot::{Line, LineStyle, PlotPoints, Points};
 use opspace::kinematics::inverse_position;
 
 use crate::draw::{palette, planar, plot_circle, plot_outline, view_plot, Outline};
-use crate::panels::export::{slug, Export, Item};
+use crate::panels::export::{slug, Export, ARM_VIEW_ITEMS};
 use crate::session::{Edit, Session};
 
 /// The arm view. The analysis is the session's; the view keeps only the pinned
@@ -21,18 +21,6 @@ pub struct ArmView {
     /// The Export menu: the arm view and the polytopes as figures.
     pub export: Export,
 }
-
-/// What the arm view exports.
-pub const EXPORT_ITEMS: [Item; 2] = [
-    Item {
-        name: "arm view",
-        map: false,
-    },
-    Item {
-        name: "polytopes",
-        map: false,
-    },
-];
 
 impl ArmView {
     /// Draws the arm and its polytopes; returns the configuration that puts the tool
@@ -254,12 +242,12 @@ impl ArmView {
                      polytopes' scale: what the paper argues against",
                 );
         });
-        if let Some(c) = self.export.ui(ui, "Export arm view…", &EXPORT_ITEMS) {
+        if let Some(c) = self.export.ui(ui, "Export arm view…", &ARM_VIEW_ITEMS) {
             let options = opspace_figures::ArmOptions {
                 ellipsoids: self.show_ellipses,
             };
             let name = &session.design().name;
-            let stem = format!("{}-{}", slug(name), slug(EXPORT_ITEMS[c.item].name));
+            let stem = format!("{}-{}", slug(name), slug(ARM_VIEW_ITEMS[c.item].name));
             self.export.deliver(&stem, c.format, || {
                 let draw = if c.item == 0 {
                     opspace_figures::arm_view

@@ -10,7 +10,7 @@ use glam::{DMat4, DVec3, DVec4};
 
 use opspace::Figure;
 
-use crate::panels::export::{slug, Export, Item};
+use crate::panels::export::{slug, Export, ARM_VIEW_ITEMS};
 
 use crate::chain_session::{ChainEdit, ChainSession};
 use crate::panels::chain_summary::CloudPoint;
@@ -147,18 +147,6 @@ pub struct ChainView {
     /// The Export menu: the arm view and the polytopes, from the camera's direction.
     pub export: Export,
 }
-
-/// What the 3-D view exports.
-pub const EXPORT_ITEMS: [Item; 2] = [
-    Item {
-        name: "arm view",
-        map: false,
-    },
-    Item {
-        name: "polytopes",
-        map: false,
-    },
-];
 
 impl ChainView {
     /// The camera (after the first frame).
@@ -528,7 +516,7 @@ impl ChainView {
             "Yoshikawa's dynamic manipulability ellipsoids of E0 and Ev, on the polytopes' \
              scale, drawn as their principal ellipses",
         );
-        if let Some(c) = self.export.ui(ui, "Export 3-D view…", &EXPORT_ITEMS) {
+        if let Some(c) = self.export.ui(ui, "Export 3-D view…", &ARM_VIEW_ITEMS) {
             // The camera's direction, seen orthographically.
             let view = opspace_figures::ViewDirection {
                 yaw: camera.yaw,
@@ -538,7 +526,7 @@ impl ChainView {
                 ellipsoids: self.show_ellipsoids,
             };
             let name = &session.chain_design().name;
-            let stem = format!("{}-{}", slug(name), slug(EXPORT_ITEMS[c.item].name));
+            let stem = format!("{}-{}", slug(name), slug(ARM_VIEW_ITEMS[c.item].name));
             self.export.deliver(&stem, c.format, || {
                 let draw = if c.item == 0 {
                     opspace_figures::chain_arm_view
@@ -563,30 +551,9 @@ fn ellipsoid_ui(
     scale: f64,
     colour: Color32,
 ) {
-    use opspace::spatial::Coordinate;
-    let coordinates = session.chain().coordinates();
-    let rows: Vec<usize> = [Coordinate::X, Coordinate::Y, Coordinate::Z]
-        .iter()
-        .filter_map(|c| coordinates.iter().position(|x| x == c))
-        .collect();
-    if rows.len() < 3 {
-        return;
-    }
-    let xyz = opspace::nalgebra::DMatrix::from_fn(3, m.ncols(), |r, c| m[(rows[r], c)]);
-    let Some(e) = opspace::measures::manipulability_ellipsoid(&xyz) else {
-        return;
-    };
-    let axis =
-        |k: usize| scale * e.semi_axes[k] * DVec3::new(e.axes[k][0], e.axes[k][1], e.axes[k][2]);
     let stroke = Stroke::new(1.0, colour);
-    for (p, q) in [(0, 1), (1, 2), (0, 2)] {
-        let (a, b) = (axis(p), axis(q));
-        let points: Vec<Pos2> = (0..=48)
-            .filter_map(|k| {
-                let t = std::f64::consts::TAU * f64::from(k) / 48.0;
-                proj.point(tool + t.cos() * a + t.sin() * b)
-            })
-            .collect();
+    for line in opspace_figures::principal_ellipses(session.chain(), m, tool, scale) {
+        let points: Vec<Pos2> = line.iter().filter_map(|p| proj.point(*p)).collect();
         if points.len() > 1 {
             painter.add(Shape::line(points, stroke));
         }

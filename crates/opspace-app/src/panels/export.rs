@@ -35,6 +35,18 @@ pub struct Item {
     pub map: bool,
 }
 
+/// What an arm view (planar or 3-D) exports: the view, and the polytopes on their own.
+pub const ARM_VIEW_ITEMS: [Item; 2] = [
+    Item {
+        name: "arm view",
+        map: false,
+    },
+    Item {
+        name: "polytopes",
+        map: false,
+    },
+];
+
 /// What was asked for: the item (its index) and the format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Choice {

@@ -436,27 +436,10 @@ pub fn optimize_chain(
 ) -> Result<ChainReport, DesignError> {
     let p = ChainProblem::new(start, constraints, options)?;
     let d = p.vars.len();
-    let mut directions = Vec::new();
-    for k in 0..d {
-        for s in [1.0, -1.0] {
-            let mut v = vec![0.0; d];
-            v[k] = s;
-            directions.push(v);
-        }
-    }
     let torques: Vec<usize> = (0..d)
         .filter(|&k| matches!(p.vars[k], Var::Torque(_)))
         .collect();
-    for (a, &i) in torques.iter().enumerate() {
-        for &j in &torques[a + 1..] {
-            for s in [1.0, -1.0] {
-                let mut v = vec![0.0; d];
-                v[i] = s;
-                v[j] = -s;
-                directions.push(v);
-            }
-        }
-    }
+    let directions = super::poll_directions(d, &torques);
     let given_chain = SerialChain::try_new(start)?;
     let given_value = p.objective(&p.summary(&given_chain, options.samples)?);
     let mut current = p.encode_start();

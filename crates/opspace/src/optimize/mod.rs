@@ -513,27 +513,10 @@ impl Optimizer {
     ) -> Result<Self, DesignError> {
         let problem = Problem::new(start, constraints, options)?;
         let d = problem.dim();
-        let mut directions = Vec::new();
-        for k in 0..d {
-            for s in [1.0, -1.0] {
-                let mut v = vec![0.0; d];
-                v[k] = s;
-                directions.push(v);
-            }
-        }
         let torques: Vec<usize> = (0..d)
             .filter(|&k| matches!(problem.vars[k], Var::Torque(_)))
             .collect();
-        for (a, &i) in torques.iter().enumerate() {
-            for &j in &torques[a + 1..] {
-                for s in [1.0, -1.0] {
-                    let mut v = vec![0.0; d];
-                    v[i] = s;
-                    v[j] = -s;
-                    directions.push(v);
-                }
-            }
-        }
+        let directions = poll_directions(d, &torques);
         let u0 = problem.encode(start);
         let d0 = problem.decode(&u0).ok_or_else(|| DesignError::Infeasible {
             field: "constraints.length_bounds".to_owned(),
@@ -838,6 +821,30 @@ pub fn optimize(
     let mut opt = Optimizer::new(start, constraints, options)?;
     while opt.step()? {}
     opt.finish()
+}
+
+/// The pattern search's poll directions in `dim` variables: ±e_k, and e_i − e_j both ways
+/// for each pair of the `torques` (moving torque between joints along an active budget).
+pub(crate) fn poll_directions(dim: usize, torques: &[usize]) -> Vec<Vec<f64>> {
+    let mut directions = Vec::new();
+    for k in 0..dim {
+        for s in [1.0, -1.0] {
+            let mut v = vec![0.0; dim];
+            v[k] = s;
+            directions.push(v);
+        }
+    }
+    for (a, &i) in torques.iter().enumerate() {
+        for &j in &torques[a + 1..] {
+            for s in [1.0, -1.0] {
+                let mut v = vec![0.0; dim];
+                v[i] = s;
+                v[j] = -s;
+                directions.push(v);
+            }
+        }
+    }
+    directions
 }
 
 /// Projects torques `values` (each within `lo`..`hi`) onto Σ values + `fixed` ≤ `budget`:
