@@ -165,15 +165,7 @@ impl ChainSession {
         match analyze_chain(&self.chain, &self.q, &[]) {
             Ok(a) => {
                 self.drawn = drawn_polytopes(&self.chain, &a);
-                let limits: Vec<_> = self.chain.joints().iter().map(|j| j.limits_zero).collect();
-                self.measures = Some(Measures::of(
-                    &a.e_zero,
-                    a.e_max_speed.as_ref(),
-                    a.model.lambda.as_ref(),
-                    &a.model.jacobian,
-                    &a.gravity_torque,
-                    &limits,
-                ));
+                self.measures = Some(a.measures(&self.chain));
                 self.analysis = Some(a);
                 self.analysis_error = None;
             }

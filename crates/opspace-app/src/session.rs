@@ -257,17 +257,7 @@ impl Session {
                 None
             }
         };
-        let limits: Vec<_> = self.arm.links().iter().map(|l| l.limits_zero).collect();
-        self.measures = self.analysis.as_ref().map(|a| {
-            Measures::of(
-                &a.e_zero,
-                a.e_max_speed.as_ref(),
-                a.model.lambda.as_ref(),
-                &a.model.jacobian,
-                &a.gravity_torque,
-                &limits,
-            )
-        });
+        self.measures = self.analysis.as_ref().map(|a| a.measures(&self.arm));
     }
 
     /// The ellipsoids and the force polytope at [`Session::q`].

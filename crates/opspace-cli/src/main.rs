@@ -406,15 +406,8 @@ fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Va
     });
     render::add_measures(
         &mut out,
-        &render::MeasureInputs {
-            e_zero: &a.e_zero,
-            e_max_speed: a.e_max_speed.as_ref(),
-            lambda: a.model.lambda.as_ref(),
-            jacobian: &a.model.jacobian,
-            gravity_torque: &a.gravity_torque,
-            limits: arm.links().iter().map(|l| l.limits_zero).collect(),
-            radii: [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius],
-        },
+        &a.measures(&arm),
+        [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius],
     );
     Ok(out)
 }

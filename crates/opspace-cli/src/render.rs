@@ -32,29 +32,9 @@ fn ellipsoid(e: Option<opspace::measures::Ellipsoid>) -> Value {
     })
 }
 
-/// What one configuration's ellipsoids and force polytope are, for `eval` (planar and
-/// spatial alike): the inputs are the analysis's E0, Ev, Λ, the task's J, g, the
-/// zero-speed limits and r0, rv.
-pub struct MeasureInputs<'a> {
-    pub e_zero: &'a opspace::nalgebra::DMatrix<f64>,
-    pub e_max_speed: Option<&'a opspace::nalgebra::DMatrix<f64>>,
-    pub lambda: Option<&'a opspace::nalgebra::DMatrix<f64>>,
-    pub jacobian: &'a opspace::nalgebra::DMatrix<f64>,
-    pub gravity_torque: &'a opspace::nalgebra::DVector<f64>,
-    pub limits: Vec<opspace::design::TorqueLimits>,
-    pub radii: [f64; 2],
-}
-
-/// Adds the ellipsoid measures, σ_min beside r, and the force polytope to `out` (an object).
-pub fn add_measures(out: &mut Value, m: &MeasureInputs<'_>) {
-    let measures = opspace::measures::Measures::of(
-        m.e_zero,
-        m.e_max_speed,
-        m.lambda,
-        m.jacobian,
-        m.gravity_torque,
-        &m.limits,
-    );
+/// Adds the ellipsoid measures, σ_min beside r (`radii`: r0, rv), and the force polytope to
+/// `out` (an object), for `eval` of planar and spatial arms alike.
+pub fn add_measures(out: &mut Value, measures: &opspace::measures::Measures, radii: [f64; 2]) {
     let ratio = |r: f64, s: Option<f64>| s.filter(|s| *s > 0.0).map(|s| number(r / s));
     let (s0, sv) = (measures.sigma_min_zero(), measures.sigma_min_max_speed());
     let force = &measures.force;
@@ -66,8 +46,8 @@ pub fn add_measures(out: &mut Value, m: &MeasureInputs<'_>) {
         "sigma_min_zero": s0.map(number),
         "sigma_min_max_speed": sv.map(number),
         // r / σ_min lies in [1, √n]: how far the ellipsoid misjudges the polytope's radius.
-        "iso_accel_zero_over_sigma_min": ratio(m.radii[0], s0),
-        "iso_accel_max_speed_over_sigma_min": ratio(m.radii[1], sv),
+        "iso_accel_zero_over_sigma_min": ratio(radii[0], s0),
+        "iso_accel_max_speed_over_sigma_min": ratio(radii[1], sv),
         "force_polytope": force.vertices.iter().map(|v| vector(v.iter())).collect::<Vec<_>>(),
         "iso_force": number(force.iso_force),
         "iso_force_direction": vector(force.direction.iter()),

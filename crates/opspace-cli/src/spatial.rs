@@ -245,15 +245,8 @@ pub fn eval_chain(design: &ChainDesign, q: &str, qd: Option<&str>) -> Result<Val
     });
     crate::render::add_measures(
         &mut out,
-        &crate::render::MeasureInputs {
-            e_zero: &a.e_zero,
-            e_max_speed: a.e_max_speed.as_ref(),
-            lambda: a.model.lambda.as_ref(),
-            jacobian: &a.model.jacobian,
-            gravity_torque: &a.gravity_torque,
-            limits: chain.joints().iter().map(|j| j.limits_zero).collect(),
-            radii: [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius],
-        },
+        &a.measures(&chain),
+        [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius],
     );
     Ok(out)
 }

@@ -21,19 +21,6 @@ pub struct ArmOptions {
     pub ellipsoids: bool,
 }
 
-/// The measures of a planar analysis.
-pub(crate) fn measures_of(arm: &Arm, a: &Analysis) -> Measures {
-    let limits: Vec<_> = arm.links().iter().map(|l| l.limits_zero).collect();
-    Measures::of(
-        &a.e_zero,
-        a.e_max_speed.as_ref(),
-        a.model.lambda.as_ref(),
-        &a.model.jacobian,
-        &a.gravity_torque,
-        &limits,
-    )
-}
-
 fn pair(v: &[f64]) -> [f64; 2] {
     [v[0], v.get(1).copied().unwrap_or(0.0)]
 }
@@ -169,7 +156,7 @@ pub fn arm_view(
     const SIZE: f64 = 640.0;
     const MARGIN: f64 = 56.0;
     let a = analyze(arm, q, &[])?;
-    let measures = options.ellipsoids.then(|| measures_of(arm, &a));
+    let measures = options.ellipsoids.then(|| a.measures(arm));
     let reach = arm.reach();
     let frame = Frame::centred(MARGIN, MARGIN, SIZE - 2.0 * MARGIN, 1.1 * reach);
     let biggest = a
@@ -231,7 +218,7 @@ pub fn polytopes_view(
     options: ArmOptions,
 ) -> Result<String, FigureError> {
     let a = analyze(arm, q, &[])?;
-    let measures = measures_of(arm, &a);
+    let measures = a.measures(arm);
     let biggest = a
         .polytope_zero()
         .iter()

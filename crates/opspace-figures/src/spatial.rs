@@ -3,7 +3,7 @@
 //! carries its 3-D vertices (`data-points`, in m/s² or N) for a reader to take back.
 
 use glam::DVec3;
-use opspace::measures::{manipulability_ellipsoid, Measures};
+use opspace::measures::manipulability_ellipsoid;
 use opspace::spatial::analysis::{drawn_polytopes, DrawnPolytopes};
 use opspace::spatial::dynamics::Kinematics;
 use opspace::spatial::{analyze_chain, ChainAnalysis, Coordinate, SerialChain};
@@ -235,18 +235,6 @@ fn draw_ellipsoids(
     doc.line("</g>");
 }
 
-fn measures_of(chain: &SerialChain, a: &ChainAnalysis) -> Measures {
-    let limits: Vec<_> = chain.joints().iter().map(|j| j.limits_zero).collect();
-    Measures::of(
-        &a.e_zero,
-        a.e_max_speed.as_ref(),
-        a.model.lambda.as_ref(),
-        &a.model.jacobian,
-        &a.gravity_torque,
-        &limits,
-    )
-}
-
 /// The world axes at `origin`, `length` long, labelled.
 fn triad(doc: &mut Doc, p: &Projection, fit: &Fit, origin: DVec3, length: f64, names: [&str; 3]) {
     doc.line(r#"<g id="triad" stroke-width="1.5">"#);
@@ -444,7 +432,7 @@ pub fn chain_polytopes_view(
 ) -> Result<String, FigureError> {
     let a = analyze_chain(chain, q, &[])?;
     let drawn = drawn_polytopes(chain, &a);
-    let measures = measures_of(chain, &a);
+    let measures = a.measures(chain);
     let p = Projection::of(view);
     let side = 440.0;
     let mut doc = Doc::new(

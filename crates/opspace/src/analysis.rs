@@ -168,6 +168,21 @@ pub fn analyze(arm: &Arm, q: &[f64], qd: &[f64]) -> Result<Analysis, DesignError
 }
 
 impl Analysis {
+    /// The ellipsoids and the force polytope of this configuration
+    /// ([`crate::measures::Measures`]), with `arm`'s zero-speed limits.
+    #[must_use]
+    pub fn measures(&self, arm: &Arm) -> crate::measures::Measures {
+        let limits: Vec<_> = arm.links().iter().map(|l| l.limits_zero).collect();
+        crate::measures::Measures::of(
+            &self.e_zero,
+            self.e_max_speed.as_ref(),
+            self.model.lambda.as_ref(),
+            &self.model.jacobian,
+            &self.gravity_torque,
+            &limits,
+        )
+    }
+
     /// Vertices of D_a0 = E0·[−1, 1]ⁿ about the origin: counter-clockwise for m = 2,
     /// unordered for m = 3 (m/s²).
     #[must_use]

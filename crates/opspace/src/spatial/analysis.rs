@@ -299,6 +299,21 @@ fn polytope_vertices(m: &DMatrix<f64>, centre: &[f64]) -> Vec<Vec<f64>> {
 }
 
 impl ChainAnalysis {
+    /// The ellipsoids and the force polytope of this configuration
+    /// ([`crate::measures::Measures`]), with `chain`'s zero-speed limits.
+    #[must_use]
+    pub fn measures(&self, chain: &SerialChain) -> crate::measures::Measures {
+        let limits: Vec<_> = chain.joints().iter().map(|j| j.limits_zero).collect();
+        crate::measures::Measures::of(
+            &self.e_zero,
+            self.e_max_speed.as_ref(),
+            self.model.lambda.as_ref(),
+            &self.model.jacobian,
+            &self.gravity_torque,
+            &limits,
+        )
+    }
+
     /// Vertices of D_a0 (m = 2 or 3; empty otherwise).
     #[must_use]
     pub fn polytope_zero(&self) -> Vec<Vec<f64>> {
