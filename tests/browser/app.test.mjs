@@ -320,6 +320,62 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
 // the machine's cores meanwhile. There is no GPU here: SwiftShader rasterises on the same
 // two cores as the page. The figures are printed, not asserted (timing depends on the
 // machine); the test asserts that the frames ran and the work was the same.
+test('the arm view exports its SVG and a PNG the browser rasterises, as downloads', async () => {
+  const server = await serve();
+  const port = server.address().port;
+  const browser = await chromium.launch(launchOptions);
+  try {
+    const { page, errors } = await openExplorer(browser, `http://127.0.0.1:${port}/`, (s) => s.export && s.export.menu);
+    const first = await state(page);
+    const download = async (item) => {
+      const menu = (await state(page)).export.menu;
+      await page.mouse.click(menu[0], menu[1]);
+      await page.waitForFunction((name) => JSON.parse(window.wasmBindings.opspace_state()).export.items[name], item, { timeout: 10_000, polling: 100 });
+      // A popup's first frame only measures it: read where the item is once it has settled.
+      await page.waitForTimeout(500);
+      const at = (await state(page)).export.items[item];
+      assert.ok(at, `the menu shows ${item}`);
+      const [file] = await Promise.all([
+        page.waitForEvent('download', { timeout: 20_000 }).catch(() => null),
+        page.mouse.click(at[0], at[1]),
+      ]);
+      assert.ok(file, `${item} downloaded (the menu said: ${(await state(page)).export.status})`);
+      return { name: file.suggestedFilename(), bytes: fs.readFileSync(await file.path()) };
+    };
+    const svg = await download('arm view SVG');
+    assert.ok(svg.name.endsWith('-arm-view.svg'), svg.name);
+    const text = svg.bytes.toString();
+    const match = text.match(/id="polytope-zero" points="([^"]+)"/);
+    assert.ok(match, 'the SVG holds D_a0');
+    const drawn = match[1].trim().split(/\s+/).map((p) => p.split(',').map(Number));
+    const cli = process.env.OPSPACE_CLI;
+    if (cli) {
+      // The page's own drawing of D_a0 is eval's, from the native build of the core.
+      const design = path.join(shots, 'opspace-export-design.json');
+      fs.writeFileSync(design, JSON.stringify(first.design));
+      const evaluated = JSON.parse(execFileSync(cli, ['eval', design, '--q', first.q.join(',')]).toString());
+      assert.equal(drawn.length, evaluated.polytope_zero.length);
+      for (const w of evaluated.polytope_zero) {
+        assert.ok(drawn.some((d) => Math.abs(d[0] - w[0]) < 1e-9 && Math.abs(d[1] - w[1]) < 1e-9), `${w} drawn`);
+      }
+    } else {
+      assert.ok(drawn.length >= 4);
+    }
+    const png = await download('arm view PNG');
+    assert.ok(png.name.endsWith('-arm-view.png'), png.name);
+    assert.deepEqual([...png.bytes.subarray(0, 8)], [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a], 'a PNG');
+    assert.equal(png.bytes.readUInt32BE(16), 1600, 'the menu\'s width');
+    const shot = path.join(shots, 'opspace-web-export.png');
+    fs.writeFileSync(shot, png.bytes);
+    assert.ok(colours(shot) > 4, 'the PNG is a drawing, not blank');
+    console.log(`browser, export: ${svg.name} (${svg.bytes.length} bytes), ${png.name} (${png.bytes.length} bytes)`);
+    assert.deepEqual(errors, [], 'no console errors');
+  } finally {
+    await browser.close();
+    server.close();
+  }
+});
+
 test('baseline: fixed work per frame with and without WebGL presenting', async () => {
   const html = `<html><body style="margin:0"><canvas id=c width=1440 height=900></canvas><script>
 const g = document.getElementById('c').getContext('webgl2', { antialias: false });

@@ -566,6 +566,22 @@ impl ExplorerApp {
             share_button: self.file.share_button.map(|p| [p.x, p.y]),
             gravity_slider: self.design.gravity_slider.map(|p| [p.x, p.y]),
             optimizer: self.optimize.snapshot(),
+            export: {
+                let e = &self.arm_view.export;
+                let items: serde_json::Map<String, serde_json::Value> = e
+                    .item_buttons
+                    .iter()
+                    .map(|(name, p)| (name.clone(), serde_json::json!([p.x, p.y])))
+                    .collect();
+                serde_json::json!({
+                    "menu": e.menu_button.map(|p| [p.x, p.y]),
+                    "items": items,
+                    "status": e.status.as_ref().map(|s| match s {
+                        Ok(done) => done.clone(),
+                        Err(e) => format!("Error: {e}"),
+                    }),
+                })
+            },
         }
     }
 

@@ -96,6 +96,8 @@ pub struct Snapshot {
     pub share_button: Option<[f32; 2]>,
     /// The optimizer's run, if there is one.
     pub optimizer: Option<serde_json::Value>,
+    /// The arm view's Export menu: its button, and while open each item's (points).
+    pub export: serde_json::Value,
 }
 
 /// What a test needs of a spatial arm on display.

@@ -208,8 +208,17 @@ fn download_blob(name: &str, blob: &web_sys::Blob) {
             a.click();
         }
     }
-    if let Err(e) = web_sys::Url::revoke_object_url(&url) {
-        log::warn!("download URL not revoked: {e:?}");
+    // Revoked once the browser has read it: revoking at once can cancel the download.
+    let revoke = wasm_bindgen::closure::Closure::once_into_js(move || {
+        if let Err(e) = web_sys::Url::revoke_object_url(&url) {
+            log::warn!("download URL not revoked: {e:?}");
+        }
+    });
+    let later = web_sys::window().map(|w| {
+        w.set_timeout_with_callback_and_timeout_and_arguments_0(revoke.unchecked_ref(), 60_000)
+    });
+    if let Some(Err(e)) = later {
+        log::warn!("download URL kept: {e:?}");
     }
 }
 

@@ -65,6 +65,11 @@ pub struct Export {
     pub width: u32,
     /// What the last export wrote, or why it failed.
     pub status: Option<Result<String, String>>,
+    /// Where the menu's button and, while it is open, each item's button were drawn
+    /// (points), for scripted tests.
+    pub menu_button: Option<egui::Pos2>,
+    /// See [`Export::menu_button`].
+    pub item_buttons: Vec<(String, egui::Pos2)>,
 }
 
 impl Default for Export {
@@ -73,6 +78,8 @@ impl Default for Export {
             folder: std::env::var("OPSPACE_EXPORT_DIR").unwrap_or_else(|_| ".".to_owned()),
             width: 1600,
             status: None,
+            menu_button: None,
+            item_buttons: Vec::new(),
         }
     }
 }
@@ -100,8 +107,9 @@ impl Export {
     /// The menu `title` offering `items`; the choice made this frame.
     pub fn ui(&mut self, ui: &mut egui::Ui, title: &str, items: &[Item]) -> Option<Choice> {
         let mut choice = None;
+        let mut buttons = Vec::new();
         {
-            ui.menu_button(title, |ui| {
+            let menu = ui.menu_button(title, |ui| {
                 for (i, item) in items.iter().enumerate() {
                     ui.horizontal(|ui| {
                         ui.label(item.name);
@@ -112,7 +120,9 @@ impl Export {
                         for format in formats {
                             let label =
                                 format!("{} {}", item.name, format.extension().to_uppercase());
-                            if ui.button(label).clicked() {
+                            let button = ui.button(&label);
+                            buttons.push((label, button.rect.center()));
+                            if button.clicked() {
                                 choice = Some(Choice { item: i, format });
                             }
                         }
@@ -136,6 +146,8 @@ impl Export {
                     ui.close();
                 }
             });
+            self.menu_button = Some(menu.response.rect.center());
+            self.item_buttons = buttons;
             // Below the menu and wrapped: a long path never runs into the next column.
             let (colour, text) = match &self.status {
                 Some(Ok(done)) => (crate::panels::file::DONE_COLOUR, done.clone()),
