@@ -800,3 +800,16 @@ fn the_trade_off_sweep_draws_its_curve_and_a_point_loads_its_design() {
         "loading a point is one undo step"
     );
 }
+
+#[test]
+fn the_summary_says_how_much_of_the_cost_the_kappa_clamp_makes() {
+    // Issue 14: most of eq. 27's cost comes from where a joint saturates at speed.
+    let mut h = harness();
+    h.run_steps(5);
+    let s = h.state().summary().unwrap();
+    let (area, cost) = (s.clamped_share.unwrap(), s.clamped_cost_share.unwrap());
+    assert!(cost > 0.5 && area < 0.05, "{area} {cost}");
+    h.get_by_label("κ clamped: share of the cost (%)");
+    h.get_by_label(&format!("{:.2}", 100.0 * cost));
+    h.get_by_label(&format!("{:.2}", 100.0 * area));
+}

@@ -171,6 +171,14 @@ impl ChainSummaryPanel {
                 );
                 ui.end_row();
             });
+        if let (Some(area), Some(cost)) = (s.clamped_share, s.clamped_cost_share) {
+            ui.label(format!(
+                "κ clamped (a joint saturated at speed): {:.1} % of the weighted box, {:.0} % of \
+                 the global cost",
+                100.0 * area,
+                100.0 * cost
+            ));
+        }
         let done = s.samples >= TARGET_SAMPLES;
         ui.label(format!(
             "{} configurations of the joint box (quasi-random, 8 replicates; ± one standard \

@@ -253,6 +253,21 @@ impl SummaryPanel {
                 torque,
                 ref_torque.filter(|_| reference.is_some()),
             );
+            // Where a joint saturates at speed, eq. 28's κ is the clamp's: how much of the
+            // weighted workspace that is, and how much of the global cost it makes.
+            let percent = |v: Option<f64>| v.map_or(f64::NAN, |v| 100.0 * v);
+            row(
+                ui,
+                "κ clamped: share of the workspace (%)",
+                percent(own.clamped_share),
+                reference.map(|r| percent(r.clamped_share)),
+            );
+            row(
+                ui,
+                "κ clamped: share of the cost (%)",
+                percent(own.clamped_cost_share),
+                reference.map(|r| percent(r.clamped_cost_share)),
+            );
         });
         ui.label(egui::RichText::new(note).small().weak());
         let mut edit = None;
