@@ -90,6 +90,7 @@ struct ChainMode {
     session: ChainSession,
     view: ChainView,
     design: ChainDesignPanel,
+    optimize: crate::panels::chain_optimize::ChainOptimizePanel,
 }
 
 /// The explorer application.
@@ -337,6 +338,7 @@ impl ExplorerApp {
             session,
             view: ChainView::default(),
             design: ChainDesignPanel::default(),
+            optimize: crate::panels::chain_optimize::ChainOptimizePanel::default(),
         });
         self.robot_id += 1;
         self.robot.error = None;
@@ -487,6 +489,14 @@ impl ExplorerApp {
         self.apply_all(edits);
         // The optimizer's design replaces what any old file error was about.
         self.file.error = None;
+    }
+
+    /// Runs the spatial arm's optimization the panel started to the end (tests and
+    /// scripts); its report.
+    pub fn chain_optimize_to_end(&mut self) -> Option<opspace::optimize::chain::ChainReport> {
+        let c = self.chain.as_mut()?;
+        c.optimize.drive(true);
+        c.optimize.report().cloned()
     }
 
     /// Runs the trade-off sweep the panel started to the end (tests and scripts).
@@ -747,6 +757,11 @@ impl ExplorerApp {
                         .show(ui, |ui| {
                             edits.extend(mode.design.ui(ui, &mode.session));
                         });
+                    egui::CollapsingHeader::new("Optimize actuators and lengths")
+                        .default_open(true)
+                        .show(ui, |ui| {
+                            edits.extend(mode.optimize.ui(ui, &mode.session));
+                        });
                     ui.checkbox(&mut self.instrumentation.show_overlay, "frame-time overlay");
                 });
             });
@@ -974,6 +989,12 @@ impl eframe::App for ExplorerApp {
         }
         let iterate = self.optimize.drive(&self.session);
         self.apply_all(iterate);
+        if let Some(c) = self.chain.as_mut() {
+            c.optimize.drive(false);
+            if c.optimize.is_running() {
+                ctx.request_repaint();
+            }
+        }
         if self.refresh(&ctx) {
             ctx.request_repaint();
         }

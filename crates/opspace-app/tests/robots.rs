@@ -469,3 +469,48 @@ fn the_force_polytope_is_drawn_in_3d_on_a_toggle() {
     assert!(f.edges.len() >= 12, "{} edges", f.edges.len());
     h.get_by_label(&format!("{:.1}", f.iso_force));
 }
+
+#[test]
+fn the_spatial_optimizer_sizes_the_actuators_and_applies_as_one_undo_step() {
+    // Tall enough that the left panel's optimize section is on screen without scrolling.
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 2400.0))
+        .build_eframe(|cc| ExplorerApp::new(cc));
+    h.run_steps(2);
+    h.get_by_label("Presets").click();
+    h.run_steps(2);
+    h.get_by_label("ur5").click();
+    h.run_steps(3);
+    let before = h.state().chain_session().unwrap().chain_design().clone();
+    // Torques only, for a short run.
+    h.get_by_label("link lengths").click();
+    h.run_steps(1);
+    h.get_by_label("Optimize").click();
+    h.run_steps(2);
+    let r = h.state_mut().chain_optimize_to_end().unwrap();
+    h.run_steps(2);
+    let gain =
+        |s: &opspace::sampling::BoxSummary| s.mean_iso_accel_zero + s.mean_iso_accel_max_speed;
+    assert!(gain(&r.after) > gain(&r.before), "{:?}", r.objective);
+    assert!(
+        r.sum_peak_torque[1]
+            <= before
+                .joints
+                .iter()
+                .map(|j| j.actuator.peak_torque)
+                .sum::<f64>()
+                * (1.0 + 1e-9)
+    );
+    assert!(r.length_scales.iter().all(|s| *s == 1.0), "lengths held");
+    h.get_by_label_contains(&format!(
+        "ā0 {:.2} -> {:.2}",
+        r.before.mean_iso_accel_zero, r.after.mean_iso_accel_zero
+    ));
+    h.get_by_label("Apply").click();
+    h.run_steps(3);
+    let s = h.state().chain_session().unwrap();
+    assert_eq!(s.chain_design(), &r.design);
+    h.get_by_label("Undo").click();
+    h.run_steps(3);
+    assert_eq!(h.state().chain_session().unwrap().chain_design(), &before);
+}

@@ -4,6 +4,7 @@
 pub mod arm_view;
 pub mod chain_design;
 pub mod chain_heatmap;
+pub mod chain_optimize;
 pub mod chain_summary;
 pub mod chain_view;
 pub mod configuration;

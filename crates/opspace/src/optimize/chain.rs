@@ -434,91 +434,213 @@ pub fn optimize_chain(
     constraints: &ChainConstraints,
     options: &ChainOptimizeOptions,
 ) -> Result<ChainReport, DesignError> {
-    let p = ChainProblem::new(start, constraints, options)?;
-    let d = p.vars.len();
-    let torques: Vec<usize> = (0..d)
-        .filter(|&k| matches!(p.vars[k], Var::Torque(_)))
-        .collect();
-    let directions = super::poll_directions(d, &torques);
-    let given_chain = SerialChain::try_new(start)?;
-    let given_value = p.objective(&p.summary(&given_chain, options.samples)?);
-    let mut current = p.encode_start();
-    let mut value = p.evaluate(&current)?;
-    let mut evaluations = 2;
-    let mut step = options.initial_step;
-    let mut iterations = 0;
-    let mut history = vec![value];
-    while step >= options.min_step && iterations < options.max_iterations && d > 0 {
-        iterations += 1;
-        let mut best: Option<(Vec<f64>, f64)> = None;
-        for dir in &directions {
-            let trial = p.project(current.iter().zip(dir).map(|(x, e)| x + step * e).collect());
-            if trial == current {
+    let mut run = ChainOptimizer::new(start, constraints, options)?;
+    while run.step()? {}
+    run.finish()
+}
+
+/// A spatial arm's study in progress, an objective evaluation per [`ChainOptimizer::step`]
+/// (a few milliseconds), so that a display can run it within a frame budget.
+pub struct ChainOptimizer {
+    p: ChainProblem,
+    directions: Vec<Vec<f64>>,
+    given_chain: SerialChain,
+    /// The given design's objective, once evaluated.
+    given_value: Option<f64>,
+    /// The current point and its objective (once evaluated).
+    current: Vec<f64>,
+    value: Option<f64>,
+    step: f64,
+    /// The poll in progress: the next direction and its best point so far.
+    next_direction: usize,
+    best_here: Option<(Vec<f64>, f64)>,
+    iterations: usize,
+    evaluations: usize,
+    history: Vec<f64>,
+    done: bool,
+}
+
+impl ChainOptimizer {
+    /// Prepares a run (no evaluation yet).
+    ///
+    /// # Errors
+    /// As [`optimize_chain`].
+    pub fn new(
+        start: &ChainDesign,
+        constraints: &ChainConstraints,
+        options: &ChainOptimizeOptions,
+    ) -> Result<Self, DesignError> {
+        let p = ChainProblem::new(start, constraints, options)?;
+        let d = p.vars.len();
+        let torques: Vec<usize> = (0..d)
+            .filter(|&k| matches!(p.vars[k], Var::Torque(_)))
+            .collect();
+        let directions = super::poll_directions(d, &torques);
+        let given_chain = SerialChain::try_new(start)?;
+        let current = p.encode_start();
+        Ok(Self {
+            directions,
+            given_chain,
+            given_value: None,
+            current,
+            value: None,
+            step: options.initial_step,
+            next_direction: 0,
+            best_here: None,
+            iterations: 0,
+            evaluations: 0,
+            history: Vec::new(),
+            done: d == 0,
+            p,
+        })
+    }
+
+    /// One objective evaluation. Returns `Ok(true)` while there is more to do.
+    ///
+    /// # Errors
+    /// The core's errors for a design on the way.
+    pub fn step(&mut self) -> Result<bool, DesignError> {
+        let p = &self.p;
+        if self.given_value.is_none() {
+            let s = p.summary(&self.given_chain, p.options.samples)?;
+            self.given_value = Some(p.objective(&s));
+            self.evaluations += 1;
+            return Ok(true);
+        }
+        let Some(value) = self.value else {
+            let v = p.evaluate(&self.current)?;
+            self.value = Some(v);
+            self.history.push(v);
+            self.evaluations += 1;
+            return Ok(!self.done);
+        };
+        if self.done {
+            return Ok(false);
+        }
+        // The next trial of the poll in progress.
+        while self.next_direction < self.directions.len() {
+            let dir = &self.directions[self.next_direction];
+            self.next_direction += 1;
+            let trial = p.project(
+                self.current
+                    .iter()
+                    .zip(dir)
+                    .map(|(x, e)| x + self.step * e)
+                    .collect(),
+            );
+            if trial == self.current {
                 continue;
             }
             let v = p.evaluate(&trial)?;
-            evaluations += 1;
-            if v < best.as_ref().map_or(value, |b| b.1) {
-                best = Some((trial, v));
+            self.evaluations += 1;
+            if v < self.best_here.as_ref().map_or(value, |b| b.1) {
+                self.best_here = Some((trial, v));
             }
+            return Ok(true);
         }
-        match best {
+        // The poll is complete.
+        self.iterations += 1;
+        self.next_direction = 0;
+        match self.best_here.take() {
             Some((u, v)) => {
-                current = u;
-                value = v;
+                self.current = u;
+                self.value = Some(v);
             }
-            None => step *= 0.5,
+            None => self.step *= 0.5,
         }
-        history.push(value);
-    }
-    let converged = step < options.min_step || d == 0;
-    let decoded = p.decode(&current);
-    // The given design is kept where nothing derived beats it within the budget.
-    let given_sum = start
-        .joints
-        .iter()
-        .map(|j| j.actuator.peak_torque)
-        .sum::<f64>();
-    let given_fits = given_sum <= p.budget * (1.0 + 1e-12);
-    let (mut design, chain, after_value, (factors, scales)) = match decoded {
-        Some((d, c)) if !(given_fits && given_value <= value) => {
-            let (t, s) = p.parameters(&current);
-            let f = t
-                .iter()
-                .zip(&start.joints)
-                .map(|(t, j)| t / j.actuator.peak_torque)
-                .collect();
-            (d, c, value, (f, s))
+        self.history.push(self.value.unwrap_or(value));
+        if self.step < p.options.min_step || self.iterations >= p.options.max_iterations {
+            self.done = true;
         }
-        _ => (
-            start.clone(),
-            given_chain.clone(),
-            given_value,
-            (vec![1.0; start.joints.len()], vec![1.0; start.joints.len()]),
-        ),
-    };
-    if design != *start {
-        design.name = format!("{} (optimized)", start.name);
+        Ok(!self.done)
     }
-    let before = p.summary(&given_chain, options.report_samples)?;
-    let after = p.summary(&chain, options.report_samples)?;
-    Ok(ChainReport {
-        sum_peak_torque: [
-            given_sum,
-            design.joints.iter().map(|j| j.actuator.peak_torque).sum(),
-        ],
-        torque_budget: p.budget,
-        design,
-        before,
-        after,
-        objective: [given_value, after_value],
-        torque_factors: factors,
-        length_scales: scales,
-        iterations,
-        evaluations,
-        converged,
-        history,
-    })
+
+    /// Polls made so far.
+    #[must_use]
+    pub fn iterations(&self) -> usize {
+        self.iterations
+    }
+
+    /// A rough progress fraction in [0, 1]: the step's halvings towards `min_step`.
+    #[must_use]
+    pub fn progress(&self) -> f64 {
+        if self.done {
+            return 1.0;
+        }
+        let o = &self.p.options;
+        let total = (o.initial_step / o.min_step).log2().max(1.0);
+        ((o.initial_step / self.step).log2() / total).clamp(0.0, 1.0)
+    }
+
+    /// The best design so far.
+    #[must_use]
+    pub fn best_design(&self) -> ChainDesign {
+        self.p
+            .decode(&self.current)
+            .map_or_else(|| self.p.start.clone(), |(d, _)| d)
+    }
+
+    /// Ends the run and reports (before/after at the report's samples).
+    ///
+    /// # Errors
+    /// The core's errors for the designs reported.
+    pub fn finish(mut self) -> Result<ChainReport, DesignError> {
+        while self.given_value.is_none() || self.value.is_none() {
+            self.step()?;
+        }
+        let p = &self.p;
+        let start = &p.start;
+        let given_value = self.given_value.unwrap_or(f64::INFINITY);
+        let value = self.value.unwrap_or(f64::INFINITY);
+        let converged = self.step < p.options.min_step || self.directions.is_empty();
+        let decoded = p.decode(&self.current);
+        // The given design is kept where nothing derived beats it within the budget.
+        let given_sum = start
+            .joints
+            .iter()
+            .map(|j| j.actuator.peak_torque)
+            .sum::<f64>();
+        let given_fits = given_sum <= p.budget * (1.0 + 1e-12);
+        let (mut design, chain, after_value, (factors, scales)) = match decoded {
+            Some((d, c)) if !(given_fits && given_value <= value) => {
+                let (t, s) = p.parameters(&self.current);
+                let f = t
+                    .iter()
+                    .zip(&start.joints)
+                    .map(|(t, j)| t / j.actuator.peak_torque)
+                    .collect();
+                (d, c, value, (f, s))
+            }
+            _ => (
+                start.clone(),
+                self.given_chain.clone(),
+                given_value,
+                (vec![1.0; start.joints.len()], vec![1.0; start.joints.len()]),
+            ),
+        };
+        if design != *start {
+            design.name = format!("{} (optimized)", start.name);
+        }
+        let before = p.summary(&self.given_chain, p.options.report_samples)?;
+        let after = p.summary(&chain, p.options.report_samples)?;
+        Ok(ChainReport {
+            sum_peak_torque: [
+                given_sum,
+                design.joints.iter().map(|j| j.actuator.peak_torque).sum(),
+            ],
+            torque_budget: p.budget,
+            design,
+            before,
+            after,
+            objective: [given_value, after_value],
+            torque_factors: factors,
+            length_scales: scales,
+            iterations: self.iterations,
+            evaluations: self.evaluations,
+            converged,
+            history: self.history,
+        })
+    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,210 @@
+//! The optimize panel of a spatial arm: the actuators' peak torques and the links' length
+//! scales under a torque budget (`opspace::optimize::chain`), run an objective evaluation
+//! at a time within a per-frame budget; the result's ā0 and āv beside the start's, and
+//! Apply (one undo step) or Discard.
+
+use opspace::optimize::chain::{
+    ChainConstraints, ChainOptimizeOptions, ChainOptimizer, ChainReport,
+};
+use opspace::spatial::ChainDesign;
+use web_time::Instant;
+
+use crate::chain_session::{ChainEdit, ChainSession};
+use crate::draw::fmt;
+use crate::panels::design::ERROR_COLOUR;
+
+/// Time per frame the optimizer may take (s).
+const STEP_BUDGET: f64 = 0.008;
+
+/// A run in progress or finished.
+struct ChainRun {
+    optimizer: Option<ChainOptimizer>,
+    report: Option<ChainReport>,
+    error: Option<String>,
+}
+
+/// The panel: its settings and the run.
+pub struct ChainOptimizePanel {
+    /// Free the peak torques.
+    pub free_torques: bool,
+    /// Free the link lengths.
+    pub free_lengths: bool,
+    /// Keep the sum of the link lengths.
+    pub keep_reach: bool,
+    /// Σ Γ̄0 ≤ this (N·m); `None`: the design's own sum.
+    pub budget: Option<f64>,
+    run: Option<ChainRun>,
+}
+
+impl Default for ChainOptimizePanel {
+    fn default() -> Self {
+        Self {
+            free_torques: true,
+            free_lengths: true,
+            keep_reach: true,
+            budget: None,
+            run: None,
+        }
+    }
+}
+
+impl ChainOptimizePanel {
+    /// A run is stepping.
+    #[must_use]
+    pub fn is_running(&self) -> bool {
+        self.run.as_ref().is_some_and(|r| r.optimizer.is_some())
+    }
+
+    /// Starts a run from `start` with the panel's settings (fewer samples than the CLI's:
+    /// 512 per evaluation, 4 096 for the report).
+    pub fn start(&mut self, start: &ChainDesign) {
+        let c = ChainConstraints {
+            free_torques: self.free_torques,
+            free_lengths: self.free_lengths,
+            keep_reach: self.keep_reach,
+            torque_budget: self.budget,
+            ..ChainConstraints::default()
+        };
+        let options = ChainOptimizeOptions {
+            samples: 512,
+            report_samples: 4096,
+            ..ChainOptimizeOptions::default()
+        };
+        let (optimizer, error) = match ChainOptimizer::new(start, &c, &options) {
+            Ok(o) => (Some(o), None),
+            Err(e) => (None, Some(e.to_string())),
+        };
+        self.run = Some(ChainRun {
+            optimizer,
+            report: None,
+            error,
+        });
+    }
+
+    /// Steps the run within [`STEP_BUDGET`] (or to the end with `to_end`).
+    pub fn drive(&mut self, to_end: bool) {
+        let Some(run) = self.run.as_mut() else {
+            return;
+        };
+        let Some(opt) = run.optimizer.as_mut() else {
+            return;
+        };
+        let t0 = Instant::now();
+        let mut more = true;
+        while more && (to_end || t0.elapsed().as_secs_f64() < STEP_BUDGET) {
+            match opt.step() {
+                Ok(m) => more = m,
+                Err(e) => {
+                    run.error = Some(e.to_string());
+                    run.optimizer = None;
+                    return;
+                }
+            }
+        }
+        if !more {
+            if let Some(opt) = run.optimizer.take() {
+                match opt.finish() {
+                    Ok(r) => run.report = Some(r),
+                    Err(e) => run.error = Some(e.to_string()),
+                }
+            }
+        }
+    }
+
+    /// The finished run's report.
+    #[must_use]
+    pub fn report(&self) -> Option<&ChainReport> {
+        self.run.as_ref()?.report.as_ref()
+    }
+
+    /// Keeps the result: the design as one undo step.
+    pub fn apply(&mut self) -> Vec<ChainEdit> {
+        let Some(report) = self.run.take().and_then(|r| r.report) else {
+            return Vec::new();
+        };
+        vec![
+            ChainEdit::Fields(Box::new(report.design)),
+            ChainEdit::EndGesture,
+        ]
+    }
+
+    /// Draws the panel; returns what Apply asks of the session.
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &ChainSession) -> Vec<ChainEdit> {
+        let mut edits = Vec::new();
+        ui.horizontal_wrapped(|ui| {
+            ui.checkbox(&mut self.free_torques, "peak torques");
+            ui.checkbox(&mut self.free_lengths, "link lengths");
+            ui.checkbox(&mut self.keep_reach, "keep the reach");
+        });
+        let own = session.chain().sum_peak_torque();
+        let mut budget_on = self.budget.is_some();
+        let mut budget = self.budget.unwrap_or(own);
+        ui.horizontal(|ui| {
+            let label = ui.checkbox(&mut budget_on, "torque budget (N·m)");
+            ui.add_enabled(
+                budget_on,
+                egui::DragValue::new(&mut budget).range(1.0..=1e5),
+            )
+            .labelled_by(label.id);
+            if !budget_on {
+                ui.label(format!("(its own Σ, {})", fmt(own)));
+            }
+        });
+        self.budget = budget_on.then_some(budget);
+        ui.horizontal(|ui| {
+            if self.is_running() {
+                if ui.button("Cancel").clicked() {
+                    self.run = None;
+                }
+            } else if ui.button("Optimize").clicked() {
+                self.start(session.chain_design());
+            }
+        });
+        let Some(run) = &self.run else {
+            return edits;
+        };
+        if let Some(e) = &run.error {
+            ui.colored_label(ERROR_COLOUR, format!("Error: {e}"));
+        }
+        if let Some(opt) = &run.optimizer {
+            ui.add(
+                egui::ProgressBar::new(opt.progress() as f32)
+                    .text(format!("{} polls", opt.iterations())),
+            );
+        }
+        if let Some(r) = &run.report {
+            let list = |v: &[f64]| {
+                v.iter()
+                    .map(|x| format!("{x:.2}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            ui.label(format!(
+                "{} polls: ā0 {} -> {} m/s², āv {} -> {} m/s² ({} samples of the joint box), Σ \
+                 torque {} -> {} N·m (budget {}); torque factors {}; length scales {}",
+                r.iterations,
+                fmt(r.before.mean_iso_accel_zero),
+                fmt(r.after.mean_iso_accel_zero),
+                fmt(r.before.mean_iso_accel_max_speed),
+                fmt(r.after.mean_iso_accel_max_speed),
+                r.after.samples,
+                fmt(r.sum_peak_torque[0]),
+                fmt(r.sum_peak_torque[1]),
+                fmt(r.torque_budget),
+                list(&r.torque_factors),
+                list(&r.length_scales)
+            ));
+            let (mut apply, mut discard) = (false, false);
+            ui.horizontal(|ui| {
+                apply = ui.button("Apply").clicked();
+                discard = ui.button("Discard").clicked();
+            });
+            if apply {
+                edits.extend(self.apply());
+            } else if discard {
+                self.run = None;
+            }
+        }
+        edits
+    }
+}
