@@ -6,7 +6,7 @@ use std::path::Path;
 
 use opspace::kinematics::Elbow;
 use opspace::spatial::{AnyDesign, SerialChain};
-use opspace::{Arm, Design, MapRequest, Space};
+use opspace::{Arm, Design, MapRequest};
 use opspace_figures::{ArmOptions, Grid, ViewDirection};
 
 use crate::spatial::ModelArgs;
@@ -43,6 +43,10 @@ pub struct FigureArgs<'a> {
     /// The model arguments.
     pub model: &'a ModelArgs,
 }
+
+/// Why a spatial arm has no workspace view.
+const WORKSPACE_IS_PLANAR: &str = "--view: workspace draws planar designs (Figs. 5 and 6); \
+     for a spatial arm use arm, polytopes or heatmap";
 
 /// The written format.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -83,6 +87,7 @@ fn planar(design: Design, arg: &str, q: Option<&str>) -> Result<(String, Arm, Ve
 /// A one-line message naming the argument at fault.
 pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
     let format = format_of(a.out)?;
+    let csv = format == Format::Csv;
     if !matches!(a.view, "arm" | "polytopes" | "workspace" | "heatmap") {
         return Err(fail(format!(
             "--view: {:?}: arm, polytopes, workspace or heatmap",
@@ -163,19 +168,7 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
                     req.base_q.clone_from(&q);
                     let map =
                         opspace::workspace::map(&arm, &req).map_err(|e| argument_error(&e))?;
-                    let names = if req.space == Space::Joint {
-                        [
-                            format!("q{}", req.axes[0] + 1),
-                            format!("q{}", req.axes[1] + 1),
-                        ]
-                    } else {
-                        ["x".to_owned(), "y".to_owned()]
-                    };
-                    let unit = if req.space == Space::Joint {
-                        "rad"
-                    } else {
-                        "m"
-                    };
+                    let (names, unit) = opspace_figures::planar_axes(req.space, req.axes);
                     let grid = Grid {
                         x: &map.x,
                         y: &map.y,
@@ -183,16 +176,11 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
                         names: [&names[0], &names[1]],
                         units: [unit, unit],
                     };
-                    if format == Format::Csv {
-                        return Ok(opspace_figures::map_csv(&grid).into_bytes());
+                    let text = opspace_figures::heatmap_or_map(&grid, figure, &name, csv);
+                    if csv {
+                        return Ok(text.into_bytes());
                     }
-                    let title = format!(
-                        "{name}: {} over {} and {}",
-                        figure.label(),
-                        names[0],
-                        names[1]
-                    );
-                    opspace_figures::heatmap_view(&grid, figure, &title)
+                    text
                 }
             }
         }
@@ -210,43 +198,30 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
                     opspace_figures::chain_polytopes_view(&chain, &name, &q, view, options)
                         .map_err(figure_error)?
                 }
-                "workspace" => {
-                    return Err(fail(
-                        "--view: workspace draws planar designs (Figs. 5 and 6); for a spatial arm use arm, polytopes or heatmap",
-                    ))
-                }
+                "workspace" => return Err(fail(WORKSPACE_IS_PLANAR)),
                 _ => {
                     if a.space != "joint" {
                         return Err(fail("--space: a spatial arm's heatmap is over two joints"));
                     }
                     let joints = parse_axes(a.joints)?;
                     let grid = parse_grid(a.grid)?;
-                    let map = opspace::spatial::workspace::chain_map(&chain, joints, Some(&q), grid)
-                        .map_err(|e| argument_error(&e))?;
-                    let names = [
-                        format!("q{}", joints[0] + 1),
-                        format!("q{}", joints[1] + 1),
-                    ];
+                    let map =
+                        opspace::spatial::workspace::chain_map(&chain, joints, Some(&q), grid)
+                            .map_err(|e| argument_error(&e))?;
+                    let names = [format!("q{}", joints[0] + 1), format!("q{}", joints[1] + 1)];
+                    let units = joints.map(|j| opspace_figures::joint_unit(&chain, j));
                     let grid = Grid {
                         x: &map.x,
                         y: &map.y,
                         samples: &map.samples,
                         names: [&names[0], &names[1]],
-                        units: [
-                    opspace_figures::joint_unit(&chain, joints[0]),
-                    opspace_figures::joint_unit(&chain, joints[1]),
-                ],
+                        units,
                     };
-                    if format == Format::Csv {
-                        return Ok(opspace_figures::map_csv(&grid).into_bytes());
+                    let text = opspace_figures::heatmap_or_map(&grid, figure, &name, csv);
+                    if csv {
+                        return Ok(text.into_bytes());
                     }
-                    let title = format!(
-                        "{name}: {} over {} and {}",
-                        figure.label(),
-                        names[0],
-                        names[1]
-                    );
-                    opspace_figures::heatmap_view(&grid, figure, &title)
+                    text
                 }
             }
         }

@@ -26,11 +26,14 @@ struct Row {
     iterations: Option<usize>,
 }
 
-/// ā0, āv on the report's sampling and the global cost on the joint grid (256²).
+/// The table's grid (cells per axis).
+const GRID: usize = 256;
+
+/// ā0, āv on the report's sampling and the global cost on the joint grid.
 fn figures(design: &Design, space: Space) -> Result<[Option<f64>; 4], Failure> {
     let arm = Arm::try_new(design)?;
-    let s = summary(&arm, space, [256, 256])?;
-    let j = summary(&arm, Space::Joint, [256, 256])?;
+    let s = summary(&arm, space, [GRID, GRID])?;
+    let j = summary(&arm, Space::Joint, [GRID, GRID])?;
     Ok([
         Some(s.mean_iso_accel_zero),
         Some(s.mean_iso_accel_max_speed),
@@ -108,15 +111,26 @@ pub fn sweep_command(
     for (b, r) in budgets.iter().zip(&reports) {
         let file = format!("budget-{}.json", budget_name(*b));
         write(&dir.join(&file), &(r.design.to_json() + "\n"))?;
-        let [a0, av, cost, share] = figures(&r.design, space)?;
+        // The report has the averages on this sampling and grid already, and the joint
+        // grid's cost where the objective is eq. 27.
+        let joint = if r.objective_space == Space::Joint && r.resolution == GRID {
+            r.after.objective_summary
+        } else {
+            summary(&Arm::try_new(&r.design)?, Space::Joint, [GRID, GRID])?
+        };
+        let averages = if r.space == space && r.resolution == GRID {
+            r.after.summary
+        } else {
+            summary(&Arm::try_new(&r.design)?, space, [GRID, GRID])?
+        };
         rows.push(Row {
             name: r.design.name.clone(),
             budget: Some(*b),
             sum_peak_torque: r.design.sum_peak_torque(),
-            mean_iso_accel_zero: a0.unwrap_or(f64::NAN),
-            mean_iso_accel_max_speed: av.unwrap_or(f64::NAN),
-            global_cost: cost,
-            clamped_cost_share: share,
+            mean_iso_accel_zero: averages.mean_iso_accel_zero,
+            mean_iso_accel_max_speed: averages.mean_iso_accel_max_speed,
+            global_cost: joint.global_cost,
+            clamped_cost_share: joint.clamped_cost_share,
             file: Some(file),
             iterations: Some(r.iterations),
         });

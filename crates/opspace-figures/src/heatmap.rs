@@ -23,6 +23,36 @@ pub struct Grid<'a> {
     pub units: [&'a str; 2],
 }
 
+/// The axes of a planar map: their names (`q1`, `q2`, or `x`, `y`) and their unit.
+#[must_use]
+pub fn planar_axes(space: opspace::Space, axes: [usize; 2]) -> ([String; 2], &'static str) {
+    match space {
+        opspace::Space::Joint => (
+            [format!("q{}", axes[0] + 1), format!("q{}", axes[1] + 1)],
+            "rad",
+        ),
+        opspace::Space::Cartesian => (["x".to_owned(), "y".to_owned()], "m"),
+    }
+}
+
+/// The heatmap of `figure` over `grid` titled for the design `name`, or with `csv` the
+/// map itself ([`map_csv`]): what a heatmap's export writes.
+#[must_use]
+pub fn heatmap_or_map(grid: &Grid<'_>, figure: Figure, name: &str, csv: bool) -> String {
+    if csv {
+        return map_csv(grid);
+    }
+    let title = format!(
+        "{name}: {} over {} and {} ({} × {} cells)",
+        figure.label(),
+        grid.names[0],
+        grid.names[1],
+        grid.x.len(),
+        grid.y.len()
+    );
+    heatmap_view(grid, figure, &title)
+}
+
 impl Grid<'_> {
     /// The half-width of a cell along each axis (1 for a single cell).
     fn half_cells(&self) -> [f64; 2] {

@@ -17,7 +17,7 @@ mod planar;
 mod spatial;
 mod svg;
 
-pub use heatmap::{heatmap_view, map_csv, Grid};
+pub use heatmap::{heatmap_or_map, heatmap_view, map_csv, planar_axes, Grid};
 pub use planar::{arm_view, polytopes_view, workspace_view, ArmOptions};
 pub use spatial::{
     chain_arm_view, chain_polytopes_view, joint_unit, principal_ellipses, ViewDirection,

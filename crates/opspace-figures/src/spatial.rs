@@ -5,7 +5,6 @@
 use glam::DVec3;
 use opspace::measures::manipulability_ellipsoid;
 use opspace::spatial::analysis::{drawn_polytopes, DrawnPolytopes};
-use opspace::spatial::dynamics::Kinematics;
 use opspace::spatial::{analyze_chain, ChainAnalysis, Coordinate, SerialChain};
 
 use crate::planar::{ArmOptions, FORCE, MAX_SPEED, TOUCH, ZERO};
@@ -292,12 +291,12 @@ pub fn chain_arm_view(
 ) -> Result<String, FigureError> {
     let a = analyze_chain(chain, q, &[])?;
     let drawn = drawn_polytopes(chain, &a);
-    let k = Kinematics::of(chain, q);
+    let k = &a.kinematics;
     let n = k.dof;
     let mut arm: Vec<DVec3> = vec![DVec3::ZERO];
     arm.extend(k.joint_origins[..n].iter().copied());
     arm.push(k.tool_in_base);
-    let reach = opspace::spatial::ik::reach(chain, q).max(1e-6);
+    let reach = opspace::spatial::ik::reach_of(k);
     let tool = k.tool_in_base;
     let far = drawn
         .zero

@@ -193,28 +193,14 @@ impl ChainHeatmapPanel {
                 y: &level.y,
                 samples: &level.samples,
                 names: [&names[0], &names[1]],
-                units: [
-                    opspace_figures::joint_unit(chain, self.joints[0]),
-                    opspace_figures::joint_unit(chain, self.joints[1]),
-                ],
+                units: self.joints.map(|j| opspace_figures::joint_unit(chain, j)),
             };
             let name = &session.chain_design().name;
             let figure = self.figure;
             let stem = format!("{}-heatmap-{}", slug(name), figure.name());
+            let csv = c.format == Format::Csv;
             self.export.deliver(&stem, c.format, || {
-                Ok(if c.format == Format::Csv {
-                    opspace_figures::map_csv(&grid)
-                } else {
-                    let title = format!(
-                        "{name}: {} over {} and {} ({} × {} cells)",
-                        figure.label(),
-                        names[0],
-                        names[1],
-                        level.cells,
-                        level.cells
-                    );
-                    opspace_figures::heatmap_view(&grid, figure, &title)
-                })
+                Ok(opspace_figures::heatmap_or_map(&grid, figure, name, csv))
             });
         }
         let cells = level.cells;

@@ -631,20 +631,11 @@ fn cloud_ui(
     );
 }
 
-/// The arm's reach: the path from the base through the joint origins to the tool at q (m),
-/// at least 0.1 m.
+/// The arm's reach at its zero configuration (the core's [`opspace::spatial::ik::reach`]:
+/// the path from the base through the joint origins to the tool), at least 0.1 m.
 fn reach_of(session: &ChainSession) -> f64 {
     let chain = session.chain();
-    let k = opspace::spatial::dynamics::Kinematics::of(chain, &vec![0.0; chain.dof()]);
-    let mut points = vec![DVec3::ZERO];
-    points.extend(k.joint_origins[..k.dof].iter().copied());
-    points.push(k.tool_in_base);
-    let length: f64 = points.windows(2).map(|w| (w[1] - w[0]).length()).sum();
-    if length.is_finite() {
-        length.max(0.1)
-    } else {
-        1.0
-    }
+    opspace::spatial::ik::reach(chain, &vec![0.0; chain.dof()]).max(0.1)
 }
 
 /// A polygon's normal by Newell's method (unnormalised sums, robust for slivers).

@@ -358,16 +358,7 @@ impl HeatmapPanel {
             return None;
         };
         if let Some(c) = choice {
-            let joint = h.map.space == Space::Joint;
-            let names = if joint {
-                [
-                    format!("q{}", h.key.axes[0] + 1),
-                    format!("q{}", h.key.axes[1] + 1),
-                ]
-            } else {
-                ["x".to_owned(), "y".to_owned()]
-            };
-            let unit = if joint { "rad" } else { "m" };
+            let (names, unit) = opspace_figures::planar_axes(h.map.space, h.key.axes);
             let grid = Grid {
                 x: &h.map.x,
                 y: &h.map.y,
@@ -378,18 +369,9 @@ impl HeatmapPanel {
             let name = &session.design().name;
             let figure = h.key.figure;
             let stem = format!("{}-heatmap-{}", slug(name), figure.name());
+            let csv = c.format == Format::Csv;
             self.export.deliver(&stem, c.format, || {
-                Ok(if c.format == Format::Csv {
-                    opspace_figures::map_csv(&grid)
-                } else {
-                    let title = format!(
-                        "{name}: {} over {} and {}",
-                        figure.label(),
-                        names[0],
-                        names[1]
-                    );
-                    opspace_figures::heatmap_view(&grid, figure, &title)
-                })
+                Ok(opspace_figures::heatmap_or_map(&grid, figure, name, csv))
             });
         }
         let figure = h.key.figure;

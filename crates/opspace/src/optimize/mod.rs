@@ -749,27 +749,24 @@ impl Optimizer {
     /// # Errors
     /// As [`Optimizer::step`].
     pub fn finish(mut self) -> Result<Report, DesignError> {
-        if self.starts.len() < self.options.restarts + 1 && !self.done {
-            // Stopped early (a cancelled run): the start in progress counts as it is.
-            self.end_start()?;
-        } else if self.starts.is_empty() {
+        if !self.done || self.starts.is_empty() {
+            // Stopped early (a cancelled run), or nothing to poll: the start in progress
+            // counts as it is.
             self.end_start()?;
         }
         let p = &self.problem;
         let r = self.options.report_resolution;
         let check = 2 * self.options.resolution;
-        let v_start = p.evaluate_design(&p.start, r)?.0;
+        let before = self.evaluation(&p.start, r, check)?;
         let mut design = self.best_design();
-        let v_best = p.evaluate_design(&design, r)?.0;
-        if v_best > v_start && p.constraints.violation(&p.start) <= FEASIBLE {
+        let mut after = self.evaluation(&design, r, check)?;
+        if after.objective > before.objective && p.constraints.violation(&p.start) <= FEASIBLE {
             // The start as given beats every derived design, and meets the constraints:
             // keep it. (An infeasible start is never kept, however well it scores.)
             design = p.start.clone();
+            after = before;
         }
         let space = Space::default_for(&Arm::try_new(&p.start)?);
-        let before = self.evaluation(&p.start, r, check)?;
-        let after = self.evaluation(&design, r, check)?;
-        let p = &self.problem;
         let (violation, broken) = p.constraints.worst_violation(&design);
         if violation > FEASIBLE {
             return Err(DesignError::Infeasible {

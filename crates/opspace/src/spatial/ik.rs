@@ -30,7 +30,12 @@ pub struct Reached {
 /// to the tool at `q` (m), at least 1 mm.
 #[must_use]
 pub fn reach(chain: &SerialChain, q: &[f64]) -> f64 {
-    let k = Kinematics::of(chain, q);
+    reach_of(&Kinematics::of(chain, q))
+}
+
+/// [`reach`] from kinematics already computed.
+#[must_use]
+pub fn reach_of(k: &Kinematics) -> f64 {
     let mut last = DVec3::ZERO;
     let mut total = 0.0;
     for p in k.joint_origins[..k.dof].iter().chain([&k.tool_in_base]) {
