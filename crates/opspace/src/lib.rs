@@ -28,8 +28,11 @@ pub use workspace::{map, summary, CartesianSummary, Map, MapRequest, MapRows, Sp
 
 #[cfg(test)]
 mod tests {
-    /// The core's modules from the bottom of the stack up, with their sources.
-    const STACK: [(&str, &str); 17] = [
+    /// Every module of the core, nested ones included, from the bottom of the stack up,
+    /// with its source. `spatial` and `optimize` are their `mod.rs` files, which re-export
+    /// what is below them: a use of `crate::spatial::X` where X is no module is a use of
+    /// the hub, which sits above everything it re-exports.
+    const STACK: [(&str, &str); 31] = [
         ("error", include_str!("error.rs")),
         ("columns", include_str!("columns.rs")),
         ("design", include_str!("design.rs")),
@@ -46,28 +49,102 @@ mod tests {
         ("sampling", include_str!("sampling.rs")),
         ("two_link", include_str!("two_link.rs")),
         ("workspace", include_str!("workspace.rs")),
+        ("spatial::algebra", include_str!("spatial/algebra.rs")),
+        ("spatial::model", include_str!("spatial/model.rs")),
+        ("spatial::dynamics", include_str!("spatial/dynamics.rs")),
+        ("spatial::analysis", include_str!("spatial/analysis.rs")),
+        ("spatial::figures", include_str!("spatial/figures.rs")),
+        ("spatial::ik", include_str!("spatial/ik.rs")),
+        ("spatial::urdf", include_str!("spatial/urdf.rs")),
+        ("spatial::presets", include_str!("spatial/presets.rs")),
+        ("spatial::planar", include_str!("spatial/planar.rs")),
+        ("spatial::document", include_str!("spatial/document.rs")),
+        ("spatial::workspace", include_str!("spatial/workspace.rs")),
+        ("spatial", include_str!("spatial/mod.rs")),
+        (
+            "optimize::constraints",
+            include_str!("optimize/constraints.rs"),
+        ),
         ("optimize", include_str!("optimize/mod.rs")),
+        ("optimize::chain", include_str!("optimize/chain.rs")),
     ];
+
+    /// The module a path after `crate::` names: `spatial::model::SerialChain` →
+    /// `spatial::model`, `spatial::SerialChain` → `spatial`, `design::limits` → `design`.
+    fn module_of(path: &str) -> String {
+        let mut parts = path.split("::");
+        let first = parts.next().unwrap_or_default();
+        if let Some(second) = parts.next() {
+            let nested = format!("{first}::{second}");
+            if STACK.iter().any(|(m, _)| *m == nested) {
+                return nested;
+            }
+        }
+        first.to_owned()
+    }
+
+    /// The modules `source` uses through `crate::` paths, in its code before its tests.
+    fn uses(source: &str) -> Vec<String> {
+        // Tests may reach anywhere: only the code before them counts.
+        let code = source.split("#[cfg(test)]").next().unwrap_or(source);
+        code.match_indices("crate::")
+            .map(|(at, _)| {
+                let path: String = code[at + 7..]
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == ':')
+                    .collect();
+                module_of(path.trim_end_matches(':'))
+            })
+            .collect()
+    }
 
     #[test]
     fn no_module_of_the_core_uses_one_above_it() {
         let level = |name: &str| STACK.iter().position(|(m, _)| *m == name);
         let mut violations = Vec::new();
         for (i, (module, source)) in STACK.iter().enumerate() {
-            // Tests may reach anywhere: only the code before them counts.
-            let code = source.split("#[cfg(test)]").next().unwrap_or(source);
-            for (at, _) in code.match_indices("crate::") {
-                let used: String = code[at + 7..]
-                    .chars()
-                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-                    .collect();
+            for used in uses(source) {
                 if level(&used).is_some_and(|j| j > i) {
                     violations.push(format!("{module} uses {used}"));
                 }
             }
         }
+        violations.dedup();
         assert!(violations.is_empty(), "{violations:?}");
-        // The test sees what it checks: the workspace module does use modules below it.
-        assert!(STACK[15].1.contains("crate::two_link"));
+        // The test sees what it checks: modules do use those below them, nested ones too.
+        assert!(uses(STACK[15].1).contains(&"two_link".to_owned()));
+        assert!(uses(STACK[18].1).contains(&"spatial::model".to_owned()));
+        // And a use from below is caught: the model using the dynamics (a cycle once).
+        let cycle = "use crate::spatial::dynamics::mass_matrix;";
+        assert!(uses(cycle)
+            .iter()
+            .any(|u| level(u) > level("spatial::model")));
+    }
+
+    #[test]
+    fn the_stack_lists_every_source_file_of_the_core() {
+        let listed: Vec<String> = STACK
+            .iter()
+            .map(|(m, _)| match *m {
+                "spatial" | "optimize" => format!("{}/mod.rs", m),
+                m => format!("{}.rs", m.replace("::", "/")),
+            })
+            .collect();
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+        let mut missing = Vec::new();
+        for dir in ["", "spatial", "optimize"] {
+            for entry in std::fs::read_dir(root.join(dir)).unwrap() {
+                let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+                let file = if dir.is_empty() {
+                    name
+                } else {
+                    format!("{dir}/{name}")
+                };
+                if file.ends_with(".rs") && file != "lib.rs" && !listed.contains(&file) {
+                    missing.push(file);
+                }
+            }
+        }
+        assert!(missing.is_empty(), "not in the stack: {missing:?}");
     }
 }

@@ -25,6 +25,7 @@ use glam::{DMat3, DVec3};
 use nalgebra::{DMatrix, DVector};
 
 use crate::design::MAX_JOINTS;
+use crate::error::DesignError;
 use crate::spatial::algebra::{Force, Inertia, Motion};
 use crate::spatial::model::{JointKind, SerialChain};
 
@@ -378,6 +379,54 @@ pub fn jdot_qdot(k: &Kinematics, qd: &[f64]) -> DVector<f64> {
     // p̈ = v̇_O + ω̇ × p + ω × ṗ.
     let lin = a.at_point(p) + v.angular.cross(v.at_point(p));
     DVector::from_fn(6, |r, _| if r < 3 { lin[r] } else { a.angular[r - 3] })
+}
+
+impl SerialChain {
+    /// Validates a chain design: every number ([`SerialChain::assemble`]'s checks), and
+    /// that each joint moves mass or inertia at the home configuration, so that A(q) is
+    /// invertible. Here, above the model, because the second check needs the dynamics.
+    ///
+    /// # Errors
+    /// A [`DesignError`] naming the joint (by index and name) and the field: a count outside
+    /// 1..=[`MAX_JOINTS`], a number that is not finite or outside the limits of
+    /// [`crate::design::limits`], a zero axis, missing or empty position limits, torque at
+    /// max speed above the peak, a negative mass, an unphysical inertia tensor, a task with
+    /// no or repeated coordinates, a home configuration or workspace of the wrong size, a
+    /// joint that moves no mass.
+    pub fn try_new(design: &crate::spatial::model::ChainDesign) -> Result<Self, DesignError> {
+        let chain = Self::assemble(design)?;
+        chain.check_moves_mass()?;
+        Ok(chain)
+    }
+
+    /// Refuses a chain with a joint that moves no mass or inertia at the home configuration
+    /// (its row of A(q) is zero and A is singular everywhere), naming the joint.
+    fn check_moves_mass(&self) -> Result<(), DesignError> {
+        let a = mass_matrix(self, &Kinematics::of(self, self.home()));
+        for i in 0..self.dof() {
+            let scale = a.diagonal().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            // A's entries are finite for finite (checked) inputs; NaN reads as singular.
+            if a[(i, i)].partial_cmp(&(1e-12 * scale)) != Some(std::cmp::Ordering::Greater)
+                || scale <= 0.0
+            {
+                let j = &self.joints()[i];
+                return Err(DesignError::Invalid {
+                    field: format!("joints[{i}] ({})", j.name),
+                    reason: "the joint moves no mass and no inertia (A(q) is singular): give the links it \
+                             carries their inertial data, or an armature"
+                        .to_owned(),
+                });
+            }
+        }
+        if a.clone().cholesky().is_none() {
+            return Err(DesignError::Invalid {
+                field: "joints".to_owned(),
+                reason: "the joint-space mass matrix A(q) is singular at the home configuration"
+                    .to_owned(),
+            });
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]

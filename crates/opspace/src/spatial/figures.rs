@@ -82,7 +82,7 @@ fn overflow(quantity: &str) -> DesignError {
 /// The figures of `chain` at `q` (q̇ = 0), as [`Sample::from`] the full analysis gives them.
 ///
 /// # Errors
-/// As [`crate::spatial::analyze_chain`].
+/// As [`crate::spatial::analysis::analyze_chain`].
 pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignError> {
     chain.check_joint_vector("q", q, limits::ANGLE)?;
     let n = chain.dof();

@@ -416,7 +416,9 @@ pub(crate) fn check_inertia(
 }
 
 impl SerialChain {
-    /// Validates a chain design.
+    /// Checks every number of a chain design and builds the chain; whether its joints
+    /// move any mass is the dynamics' to say ([`SerialChain::try_new`], in
+    /// `spatial::dynamics`, the one public way in).
     ///
     /// # Errors
     /// A [`DesignError`] naming the joint (by index and name) and the field: a count outside
@@ -424,7 +426,7 @@ impl SerialChain {
     /// [`crate::design::limits`], a zero axis, missing or empty position limits, torque at
     /// max speed above the peak, a negative mass, an unphysical inertia tensor, a task with
     /// no or repeated coordinates, a home configuration or workspace of the wrong size.
-    pub fn try_new(design: &ChainDesign) -> Result<Self, DesignError> {
+    pub(crate) fn assemble(design: &ChainDesign) -> Result<Self, DesignError> {
         let n = design.joints.len();
         if n == 0 || n > MAX_JOINTS {
             return Err(DesignError::Invalid {
@@ -629,40 +631,7 @@ impl SerialChain {
             singularity_margin,
             cost,
         };
-        chain.check_moves_mass()?;
         Ok(chain)
-    }
-
-    /// Refuses a chain with a joint that moves no mass or inertia at the home configuration
-    /// (its row of A(q) is zero and A is singular everywhere), naming the joint.
-    fn check_moves_mass(&self) -> Result<(), DesignError> {
-        let a = crate::spatial::dynamics::mass_matrix(
-            self,
-            &crate::spatial::dynamics::Kinematics::of(self, &self.home),
-        );
-        for i in 0..self.dof() {
-            let scale = a.diagonal().iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            // A's entries are finite for finite (checked) inputs; NaN reads as singular.
-            if a[(i, i)].partial_cmp(&(1e-12 * scale)) != Some(std::cmp::Ordering::Greater)
-                || scale <= 0.0
-            {
-                let j = &self.joints[i];
-                return Err(DesignError::Invalid {
-                    field: format!("joints[{i}] ({})", j.name),
-                    reason: "the joint moves no mass and no inertia (A(q) is singular): give the links it \
-                             carries their inertial data, or an armature"
-                        .to_owned(),
-                });
-            }
-        }
-        if a.clone().cholesky().is_none() {
-            return Err(DesignError::Invalid {
-                field: "joints".to_owned(),
-                reason: "the joint-space mass matrix A(q) is singular at the home configuration"
-                    .to_owned(),
-            });
-        }
-        Ok(())
     }
 
     /// The chain's name.

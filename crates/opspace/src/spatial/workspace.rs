@@ -11,7 +11,7 @@ use crate::spatial::model::SerialChain;
 /// [`crate::spatial::figures::chain_figures`]).
 ///
 /// # Errors
-/// The errors of [`crate::spatial::analyze_chain`].
+/// The errors of [`crate::spatial::analysis::analyze_chain`].
 pub fn chain_sample(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignError> {
     crate::spatial::figures::chain_figures(chain, q)
 }
@@ -78,8 +78,9 @@ pub fn chain_map(
         return Err(DesignError::Invalid {
             field: "joints".to_owned(),
             reason: format!(
-                "need two different joints in 0..{n}, got {},{}",
-                joints[0], joints[1]
+                "need two different joints numbered 1 to {n}, got {},{}",
+                joints[0] + 1,
+                joints[1] + 1
             ),
         });
     }
