@@ -120,8 +120,8 @@ enum Command {
         /// The planar heatmap's space: joint or cartesian.
         #[arg(long, default_value = "joint")]
         space: String,
-        /// The heatmap's two joints (0-based), comma-separated.
-        #[arg(long, default_value = "0,1")]
+        /// The heatmap's two joints (numbered from 1), comma-separated.
+        #[arg(long, default_value = "1,2")]
         joints: String,
         /// Draw the dynamic manipulability ellipsoids beside the polytopes.
         #[arg(long)]
@@ -163,11 +163,11 @@ enum Command {
         /// Elbow of a Cartesian map (a summary uses both).
         #[arg(long, value_enum, default_value = "positive")]
         elbow: ElbowArg,
-        /// The two joints of a joint-space map (0-based), for example 0,1.
+        /// The two joints of a joint-space map (numbered from 1), for example 1,2.
         #[arg(
             long,
             alias = "joints",
-            default_value = "0,1",
+            default_value = "1,2",
             allow_hyphen_values = true
         )]
         axes: String,
@@ -342,17 +342,19 @@ fn parse_grid(text: &str) -> Result<[usize; 2], Failure> {
     ])
 }
 
+/// Two joints as the user numbers them (from 1), as the core's indices (from 0).
 fn parse_axes(text: &str) -> Result<[usize; 2], Failure> {
     let bad = || {
         fail(format!(
-            "--axes: expected two joint indices such as 0,1, got {text:?}"
+            "--axes: expected two joint numbers (counted from 1) such as 1,2, got {text:?}"
         ))
     };
     let (a, b) = text.split_once(',').ok_or_else(bad)?;
-    Ok([
-        a.trim().parse().map_err(|_| bad())?,
-        b.trim().parse().map_err(|_| bad())?,
-    ])
+    let number = |t: &str| match t.trim().parse::<usize>() {
+        Ok(k) if k >= 1 => Ok(k - 1),
+        _ => Err(bad()),
+    };
+    Ok([number(a)?, number(b)?])
 }
 
 fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Value, Failure> {
@@ -651,7 +653,12 @@ fn map_command(
             writeln!(w, "\n  }}\n}}").map_err(io)?;
         }
         FormatArg::Csv => {
-            let mut header = String::from("ix,iy,x,y");
+            // The axes as the figures name them: q1, q2 (joints from 1), or x, y.
+            let mut header = if space == Space::Joint {
+                format!("ix,iy,q{},q{}", req.axes[0] + 1, req.axes[1] + 1)
+            } else {
+                "ix,iy,x,y".to_owned()
+            };
             for figure in Figure::ALL {
                 header.push(',');
                 header.push_str(figure.name());

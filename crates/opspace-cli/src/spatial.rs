@@ -323,7 +323,7 @@ pub fn map_chain(
     }
     let joints = crate::parse_axes(a.joints).map_err(|_| {
         fail(format!(
-            "--joints: expected two joint indices such as 0,1, got {:?}",
+            "--joints: expected two joint numbers (counted from 1) such as 1,2, got {:?}",
             a.joints
         ))
     })?;
@@ -338,7 +338,7 @@ pub fn map_chain(
     let io = |e: io::Error| stdout_error(&e);
     let nx = m.x.len();
     if a.csv {
-        let mut header = String::from("ix,iy,x,y");
+        let mut header = format!("ix,iy,q{},q{}", m.joints[0] + 1, m.joints[1] + 1);
         for f in Figure::ALL {
             header.push(',');
             header.push_str(f.name());
@@ -374,7 +374,7 @@ pub fn map_chain(
         let names = chain.joints();
         let v = json!({
             "space": "joint",
-            "joints": m.joints,
+            "joints": m.joints.map(|j| j + 1),
             "x_axis": names[m.joints[0]].name,
             "y_axis": names[m.joints[1]].name,
             "at": m.at,

@@ -125,7 +125,7 @@ fn map_json_csv_and_summary() {
     ]);
     assert_eq!(code, 0);
     assert_eq!(csv.lines().count(), 1 + 12);
-    assert!(csv.starts_with("ix,iy,x,y,iso_accel_zero"));
+    assert!(csv.starts_with("ix,iy,q1,q2,iso_accel_zero"), "{csv}");
     let s = ok_json(&[
         "map",
         "preset:khatib-burdick-1986-initial",
@@ -489,7 +489,7 @@ fn figure_writes_every_view_of_a_spatial_arm_and_a_heatmaps_map_as_csv() {
             "heatmap",
             vec![
                 "--joints",
-                "1,3",
+                "2,4",
                 "--grid",
                 "12x10",
                 "--figure",
@@ -499,7 +499,7 @@ fn figure_writes_every_view_of_a_spatial_arm_and_a_heatmaps_map_as_csv() {
         ),
         (
             "heatmap",
-            vec!["--joints", "1,3", "--grid", "12x10"],
+            vec!["--joints", "2,4", "--grid", "12x10"],
             "panda-map.csv",
         ),
     ] {
@@ -527,6 +527,7 @@ fn figure_writes_every_view_of_a_spatial_arm_and_a_heatmaps_map_as_csv() {
             let mut lines = text.lines();
             let header: Vec<&str> = lines.next().unwrap().split(',').collect();
             assert_eq!(lines.clone().count(), 120);
+            assert_eq!(header[..4], ["ix", "iy", "q2", "q4"], "joints count from 1");
             let col = header.iter().position(|h| *h == "iso_force").unwrap();
             let first: Vec<&str> = lines.next().unwrap().split(',').collect();
             let (q2, q4): (f64, f64) = (first[2].parse().unwrap(), first[3].parse().unwrap());

@@ -146,11 +146,16 @@ fn map_summarises_a_chain_over_its_box_and_maps_a_joint_pair() {
         se > 0.0 && se < 0.1 * v["mean_iso_accel_zero"].as_f64().unwrap(),
         "{v}"
     );
-    let (code, out, err) = opspace(&["map", PANDA, "--joints", "1,3", "--grid", "4x3"]);
+    let (code, out, err) = opspace(&["map", PANDA, "--joints", "2,4", "--grid", "4x3"]);
     assert_eq!(code, 0, "{err}");
     let m: Value = serde_json::from_str(&out).unwrap();
     assert_eq!(m["x_axis"], "panda_joint2");
     assert_eq!(m["y_axis"], "panda_joint4");
+    assert_eq!(
+        m["joints"],
+        serde_json::json!([2, 4]),
+        "joints count from 1"
+    );
     let r0 = m["metrics"]["iso_accel_zero"].as_array().unwrap();
     assert_eq!((r0.len(), r0[0].as_array().unwrap().len()), (3, 4));
     // Cell (ix 2, iy 1) is eval at the home configuration with joints 2 and 4 there.
@@ -171,12 +176,16 @@ fn map_summarises_a_chain_over_its_box_and_maps_a_joint_pair() {
         e["iso_accel_zero"].as_f64().unwrap(),
     );
     assert!((cell - one).abs() <= 1e-9 * one, "{cell} vs {one}");
-    let (code, _, err) = opspace(&["map", PANDA, "--joints", "1,9"]);
-    assert_eq!(code, 2);
-    assert!(
-        err.lines().any(|l| l.starts_with("error: --joints:")),
-        "{err}"
-    );
+    for bad in ["1,9", "0,1"] {
+        let (code, _, err) = opspace(&["map", PANDA, "--joints", bad]);
+        assert_eq!(code, 2);
+        assert!(
+            err.lines().any(|l| l.starts_with("error: --joints:")),
+            "{bad}: {err}"
+        );
+    }
+    let (_, _, err) = opspace(&["map", PANDA, "--joints", "2,9"]);
+    assert!(err.contains("numbered 1 to 7, got 2,9"), "{err}");
 }
 
 /// A two-joint arm; `edit` rewrites it into one bad URDF.
