@@ -5,6 +5,8 @@
 use opspace::measures::Measures;
 use opspace::{analyze, preset, preset_home, Analysis, Arm, Design, DesignError};
 
+use crate::history::History;
+
 /// A change to the session, as a panel asks for it.
 #[derive(Debug, Clone, PartialEq)]
 #[must_use]
@@ -34,23 +36,14 @@ pub enum Edit {
 /// The session. It always holds a valid design and its arm.
 #[derive(Debug, Clone)]
 pub struct Session {
-    /// What the fields show: the valid design, or an edit the core refused.
-    edited: Design,
-    valid: Design,
+    /// The design, the field edit and the undo history.
+    history: History<Design>,
     arm: Arm,
     q: Vec<f64>,
     analysis: Option<Analysis>,
     /// The ellipsoids and the force polytope of `analysis`.
     measures: Option<Measures>,
-    /// Why `edited` is not the valid design, if it is not.
-    error: Option<DesignError>,
     reference: Option<Design>,
-    undo: Vec<Design>,
-    redo: Vec<Design>,
-    /// A field gesture is under way: its edits share one undo step.
-    gesture: bool,
-    /// Counts the changes of the valid design: caches compare it, not whole designs.
-    revision: u64,
 }
 
 impl Session {
@@ -65,18 +58,12 @@ impl Session {
     ) -> Result<Self, DesignError> {
         let arm = Arm::try_new(&design)?;
         let mut s = Self {
-            edited: design.clone(),
-            valid: design,
+            history: History::new(design),
             arm,
             q,
             analysis: None,
             measures: None,
-            error: None,
             reference,
-            undo: Vec::new(),
-            redo: Vec::new(),
-            gesture: false,
-            revision: 0,
         };
         s.q.resize(s.arm.dof(), 0.5);
         s.refresh_analysis();
@@ -86,13 +73,13 @@ impl Session {
     /// The design on display (valid).
     #[must_use]
     pub fn design(&self) -> &Design {
-        &self.valid
+        self.history.valid()
     }
 
     /// The design the fields show (may be invalid while the user edits).
     #[must_use]
     pub fn edited(&self) -> &Design {
-        &self.edited
+        self.history.edited()
     }
 
     /// The arm of [`Session::design`].
@@ -116,7 +103,7 @@ impl Session {
     /// Why the edited design is not the one shown.
     #[must_use]
     pub fn error(&self) -> Option<&DesignError> {
-        self.error.as_ref()
+        self.history.error()
     }
 
     /// The design pinned for comparison.
@@ -128,25 +115,25 @@ impl Session {
     /// Whether there is a step to undo / to redo.
     #[must_use]
     pub fn can_undo(&self) -> bool {
-        !self.undo.is_empty()
+        self.history.can_undo()
     }
 
     /// See [`Session::can_undo`].
     #[must_use]
     pub fn can_redo(&self) -> bool {
-        !self.redo.is_empty()
+        self.history.can_redo()
     }
 
     /// A field gesture (a drag) is under way.
     #[must_use]
     pub fn in_gesture(&self) -> bool {
-        self.gesture
+        self.history.in_gesture()
     }
 
     /// Changes each time the valid design does.
     #[must_use]
     pub fn revision(&self) -> u64 {
-        self.revision
+        self.history.revision()
     }
 
     /// Carries out `edit`.
@@ -157,25 +144,21 @@ impl Session {
     pub fn apply(&mut self, edit: Edit) -> Result<(), DesignError> {
         match edit {
             Edit::Fields(design) => {
-                if design == self.edited {
+                if &design == self.history.edited() {
                     return Ok(());
                 }
                 match Arm::try_new(&design) {
                     Ok(arm) => {
-                        if !self.gesture {
-                            self.push_undo();
-                        }
-                        self.gesture = true;
-                        self.accept(design, arm);
+                        self.history.gesture_step(design);
+                        self.take_arm(arm);
                     }
                     Err(e) => {
-                        self.edited = design;
-                        self.error = Some(e.clone());
+                        self.history.refuse(design, e.clone());
                         return Err(e);
                     }
                 }
             }
-            Edit::EndGesture => self.gesture = false,
+            Edit::EndGesture => self.history.end_gesture(),
             Edit::Replace(design) => self.replace(design)?,
             Edit::Preset(name) => {
                 let design = preset(name).ok_or_else(|| unknown_preset(name))?;
@@ -188,7 +171,8 @@ impl Session {
             Edit::Redo => self.step(false),
             Edit::Show(design) => {
                 let arm = Arm::try_new(&design)?;
-                self.accept(design, arm);
+                self.history.show(design);
+                self.take_arm(arm);
             }
             Edit::SetQ(q) => self.set_q(q),
             Edit::Pin(reference) => self.reference = reference,
@@ -198,32 +182,24 @@ impl Session {
 
     fn replace(&mut self, design: Design) -> Result<(), DesignError> {
         let arm = Arm::try_new(&design)?;
-        self.gesture = false;
-        if design != self.valid {
-            self.push_undo();
-        }
-        self.accept(design, arm);
+        self.history.commit(design);
+        self.take_arm(arm);
         Ok(())
-    }
-
-    fn push_undo(&mut self) {
-        self.undo.push(self.valid.clone());
-        self.redo.clear();
     }
 
     /// Undo (`back`) or redo. The history holds valid designs only.
     fn step(&mut self, back: bool) {
-        self.gesture = false;
-        let (from, to) = if back {
-            (&mut self.undo, &mut self.redo)
+        self.history.end_gesture();
+        let target = if back {
+            self.history.undo_target()
         } else {
-            (&mut self.redo, &mut self.undo)
+            self.history.redo_target()
         };
-        let Some(design) = from.pop() else { return };
-        match Arm::try_new(&design) {
+        let Some(design) = target else { return };
+        match Arm::try_new(design) {
             Ok(arm) => {
-                to.push(self.valid.clone());
-                self.accept(design, arm);
+                self.history.step(back);
+                self.take_arm(arm);
             }
             // Unreachable: only valid designs enter the history. Say so rather than lose it.
             Err(e) => log::error!("undo history held an invalid design: {e}"),
@@ -237,15 +213,10 @@ impl Session {
         }
     }
 
-    fn accept(&mut self, design: Design, arm: Arm) {
-        self.edited = design.clone();
-        if design != self.valid {
-            self.revision += 1;
-        }
-        self.valid = design;
+    /// The arm of the design the history now shows.
+    fn take_arm(&mut self, arm: Arm) {
         self.q.resize(arm.dof(), 0.5);
         self.arm = arm;
-        self.error = None;
         self.refresh_analysis();
     }
 
