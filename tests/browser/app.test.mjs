@@ -306,6 +306,50 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
     const uploaded = await state(page);
     assert.equal(uploaded.chain.error, null);
     assert.ok(uploaded.chain.iso_accel_zero > 0, 'the UR5 is analysed');
+
+    // An edit of the UR5 (its gravity, dragged), then a reload: the UR5 is shown with its
+    // edit, from the kept session (its tip links still there); the address holds it too.
+    const g = uploaded.chain.gravity_slider;
+    assert.ok(g && g[1] < 900, `the gravity slider is on screen: ${g}`);
+    await page.mouse.move(g[0], g[1]);
+    await page.mouse.down();
+    for (let k = 1; k <= 10; k++) {
+      await page.mouse.move(g[0] + 4 * k, g[1]);
+      await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
+    }
+    await page.mouse.up();
+    await page.waitForTimeout(2500);
+    const edited = await state(page);
+    assert.notDeepEqual(edited.chain.gravity, uploaded.chain.gravity, 'the drag edited the UR5');
+    const address = page.url();
+    assert.ok(new URL(address).hash.startsWith('#z='), `a robot's link is deflated: ${address.slice(0, 80)}`);
+    console.log(`browser, the UR5's link: ${address.length} characters`);
+    await page.reload();
+    await page.waitForSelector('#loading_text', { state: 'detached', timeout: 60_000 });
+    await page.waitForFunction(() => { const t = window.wasmBindings && window.wasmBindings.opspace_state(); return t && JSON.parse(t).chain; }, null, { timeout: 30_000, polling: 200 });
+    const reloaded = await state(page);
+    assert.equal(reloaded.chain.joints, 6, 'the UR5 after a reload');
+    assert.deepEqual(reloaded.chain.gravity, edited.chain.gravity, 'with its edit');
+    assert.equal(reloaded.chain.tip, edited.chain.tip, 'and its URDF (the tip)');
+    assert.equal(reloaded.chain.iso_accel_zero, edited.chain.iso_accel_zero, 'the same r0');
+
+    // Copy share link: the status says so, and the link on the clipboard is the address.
+    await page.context().grantPermissions(['clipboard-read', 'clipboard-write'], { origin: `http://127.0.0.1:${port}` });
+    const share = reloaded.share_button;
+    assert.ok(share, 'the robot panel has Copy share link');
+    await page.mouse.click(share[0], share[1]);
+    await page.waitForFunction(() => JSON.parse(window.wasmBindings.opspace_state()).chain.status === 'link copied', null, { timeout: 10_000, polling: 200 });
+    const copied = await page.evaluate(() => navigator.clipboard.readText());
+    assert.equal(copied, page.url(), 'the copied link is the address');
+
+    // The address opened in a fresh page (no kept session) shows the same design.
+    const fresh = await openExplorer(browser, copied, (s) => s.chain);
+    const linked = await state(fresh.page);
+    assert.equal(linked.chain.joints, 6);
+    assert.equal(linked.chain.name, edited.chain.name);
+    assert.deepEqual(linked.chain.gravity, edited.chain.gravity);
+    assert.equal(linked.chain.iso_accel_zero, edited.chain.iso_accel_zero, 'the same r0 from the link');
+    assert.deepEqual(fresh.errors, [], 'no console errors in the linked page');
     assert.deepEqual(errors, [], 'no console errors');
   } finally {
     await browser.close();

@@ -9,7 +9,7 @@ use opspace::{preset, Analysis, Design, DesignError, Figure, Space, Summary};
 use serde::{Deserialize, Serialize};
 use web_time::Instant;
 
-use crate::chain_session::{ChainEdit, ChainSession};
+use crate::chain_session::{ChainEdit, ChainSession, RobotState};
 use crate::instrumentation::{Instrumentation, Snapshot};
 use crate::panels::{
     ArmView, ChainDesignPanel, ChainHeatmapPanel, ChainSummaryPanel, ChainView, ConfigurationPanel,
@@ -40,6 +40,8 @@ pub struct State {
     pub reference: Option<Design>,
     /// Show the frame-time overlay.
     pub show_frame_time: bool,
+    /// The spatial arm on display, if one is (the planar design waits underneath).
+    pub robot: Option<RobotState>,
 }
 
 impl Default for State {
@@ -55,6 +57,7 @@ impl Default for State {
             log_colour: heatmap.log_colour,
             reference: None,
             show_frame_time: true,
+            robot: None,
         }
     }
 }
@@ -93,6 +96,10 @@ struct ChainMode {
     optimize: crate::panels::chain_optimize::ChainOptimizePanel,
 }
 
+/// Which arm is shown (0 for the planar one, else the count of robots opened) and the
+/// revision of its design.
+type UrlKey = (u64, u64);
+
 /// The explorer application.
 pub struct ExplorerApp {
     session: Session,
@@ -123,9 +130,11 @@ pub struct ExplorerApp {
     /// The session revision the page URL's fragment holds, and when the next write is
     /// due (seconds of egui's clock): the fragment follows every accepted edit, debounced.
     #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
-    url: (u64, Option<f64>),
+    url: (UrlKey, Option<f64>),
     /// Where to write the [`ExplorerApp::snapshot`] after each frame (native smoke test).
     snapshot_path: Option<std::path::PathBuf>,
+    /// The state as last saved.
+    saved: Option<State>,
 }
 
 impl Default for ExplorerApp {
@@ -169,8 +178,9 @@ impl ExplorerApp {
             instrumentation: Instrumentation::default(),
             pointer_down: false,
             show_help: false,
-            url: (0, None),
+            url: ((0, 0), None),
             snapshot_path: None,
+            saved: None,
         };
         app.heatmap.settings = HeatmapSettings {
             figure: state.figure,
@@ -181,6 +191,13 @@ impl ExplorerApp {
             ..HeatmapSettings::default()
         };
         app.instrumentation.show_overlay = state.show_frame_time;
+        if let Some(robot) = &state.robot {
+            match ChainSession::restore(robot) {
+                Ok(session) => app.show_chain(session),
+                // The planar design underneath is shown, and the planar panel says why.
+                Err(e) => app.restore_error = Some(e),
+            }
+        }
         app
     }
 
@@ -196,14 +213,15 @@ impl ExplorerApp {
         let mut app = Self::with_state(state);
         #[cfg(target_arch = "wasm32")]
         {
-            // The URL wins on load; from then on the fragment follows the session.
-            if let Some(text) = crate::web::design_from_url() {
-                app.import(&text);
+            // The URL wins on load (unless it holds the design the kept session shows:
+            // that keeps where a robot came from); from then on the fragment follows.
+            if let Some(link) = crate::web::design_from_url() {
+                app.open_link(link);
             }
             if let Some(name) = crate::web::preset_from_url() {
                 app.open_preset_named(&name);
             }
-            app.url.0 = app.session.revision();
+            app.url.0 = app.url_key();
             crate::web::watch_hash();
         }
         app
@@ -223,7 +241,60 @@ impl ExplorerApp {
             log_colour: h.log_colour,
             reference: self.session.reference().cloned(),
             show_frame_time: self.instrumentation.show_overlay,
+            robot: self.chain.as_ref().map(|c| c.session.saved()),
         }
+    }
+
+    /// The design on display, planar or spatial, as its JSON (what a link holds).
+    #[must_use]
+    pub fn shown_json(&self) -> String {
+        self.chain.as_ref().map_or_else(
+            || self.session.design().to_json(),
+            |c| c.session.chain_design().to_json(),
+        )
+    }
+
+    /// Whether `text` is the design on display (in either form).
+    #[must_use]
+    pub fn shows(&self, text: &str) -> bool {
+        use opspace::spatial::AnyDesign;
+        let shown = AnyDesign::from_json(&self.shown_json());
+        matches!((AnyDesign::from_json(text), shown), (Ok(a), Ok(b)) if a == b)
+    }
+
+    /// Opens the design a link holds, unless it is the one shown (that keeps where a robot
+    /// came from); a link that cannot be decoded is said where the user looks (the robot
+    /// panel for a spatial arm, the file panel otherwise) and the design is kept.
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    fn open_link(&mut self, link: Result<String, String>) {
+        match link {
+            Ok(text) if self.shows(&text) => {}
+            Ok(text) => self.import(&text),
+            Err(why) if self.chain.is_some() => {
+                self.robot.error = Some(format!("the link: {why}; the design is kept"));
+            }
+            Err(why) => self.file.failed(FileError::Io {
+                path: "the link".to_owned(),
+                message: why,
+            }),
+        }
+    }
+
+    /// What the page URL's fragment follows: which arm is shown and its revision.
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    fn url_key(&self) -> UrlKey {
+        match &self.chain {
+            Some(c) => (self.robot_id, c.session.revision()),
+            None => (0, self.session.revision()),
+        }
+    }
+
+    /// A gesture (a drag) is under way on the arm shown.
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    fn in_gesture(&self) -> bool {
+        self.chain
+            .as_ref()
+            .map_or_else(|| self.session.in_gesture(), |c| c.session.in_gesture())
     }
 
     /// The spatial arm on display, if one is.
@@ -326,14 +397,29 @@ impl ExplorerApp {
         let fields = matches!(edit, ChainEdit::Fields(_));
         match c.session.apply(edit) {
             Ok(()) if quiet => {}
-            Ok(()) => self.robot.error = None,
+            Ok(()) => {
+                self.robot.error = None;
+                self.robot.done = None;
+            }
             // The session keeps a field edit's error; the design panel shows it.
             Err(_) if fields => {}
             Err(e) => self.robot.error = Some(e.to_string()),
         }
     }
 
-    fn show_chain(&mut self, session: ChainSession) {
+    fn show_chain(&mut self, mut session: ChainSession) {
+        // A pinned design stays pinned across robots (a UR5 beside a Panda), unless the
+        // new session brought its own (a kept session).
+        let pinned = self
+            .chain
+            .as_ref()
+            .and_then(|c| c.session.reference())
+            .map(|r| r.design().clone());
+        if let (Some(design), None) = (pinned, session.reference()) {
+            if let Err(e) = session.apply(ChainEdit::Pin(Some(Box::new(design)))) {
+                log::warn!("the pinned reference is dropped: {e}");
+            }
+        }
         self.chain = Some(ChainMode {
             session,
             view: ChainView::default(),
@@ -446,8 +532,10 @@ impl ExplorerApp {
     /// design and records why.
     pub fn import(&mut self, text: &str) {
         if let Some(edit) = self.file.import(text) {
-            if let Err(e) = self.apply(edit) {
-                self.file.failed(FileError::Design(e));
+            match self.apply(edit) {
+                // A planar design replaces a spatial arm on display.
+                Ok(()) => self.chain = None,
+                Err(e) => self.file.failed(FileError::Design(e)),
             }
         }
         self.take_robot_import();
@@ -489,6 +577,26 @@ impl ExplorerApp {
         self.apply_all(edits);
         // The optimizer's design replaces what any old file error was about.
         self.file.error = None;
+    }
+
+    /// Starts the spatial arm's optimization with the panel's settings (the link lengths
+    /// free or held), as its Optimize button does.
+    pub fn start_chain_run(&mut self, free_lengths: bool) {
+        if let Some(c) = self.chain.as_mut() {
+            c.optimize.free_lengths = free_lengths;
+            c.optimize.start(c.session.chain_design());
+        }
+    }
+
+    /// Keeps the spatial arm's finished run, as its Apply button does.
+    pub fn apply_chain_run(&mut self) {
+        let Some(c) = self.chain.as_mut() else {
+            return;
+        };
+        let edits = c.optimize.apply(c.session.reference().is_some());
+        for edit in edits {
+            self.apply_chain(edit);
+        }
     }
 
     /// Runs the spatial arm's optimization the panel started to the end (tests and
@@ -552,11 +660,15 @@ impl ExplorerApp {
                 iso_accel_zero: s.analysis().map(|a| a.iso_accel_zero.radius),
                 iso_accel_max_speed: s.analysis().map(|a| a.iso_accel_max_speed.radius),
                 error: self.robot.error.clone(),
+                status: self.robot.done.clone(),
                 joint_slider: self.robot.joint_slider.map(|p| [p.x, p.y]),
                 file_button: self.robot.file_button.map(|p| [p.x, p.y]),
                 summary: self.chain_summary.value(),
                 gravity_slider: c.design.gravity_slider.map(|p| [p.x, p.y]),
                 gravity: s.chain_design().gravity,
+                reference: s.reference().map(|r| r.design().name.clone()),
+                reference_drawn: c.view.reference_drawn,
+                history: [s.can_undo(), s.can_redo()],
             }
         });
         Snapshot {
@@ -573,7 +685,12 @@ impl ExplorerApp {
             revision: self.session.revision(),
             in_gesture: self.session.in_gesture(),
             run_button: self.optimize.run_button().map(|p| [p.x, p.y]),
-            share_button: self.file.share_button.map(|p| [p.x, p.y]),
+            share_button: if self.chain.is_some() {
+                self.robot.share_button
+            } else {
+                self.file.share_button
+            }
+            .map(|p| [p.x, p.y]),
             gravity_slider: self.design.gravity_slider.map(|p| [p.x, p.y]),
             optimizer: self.optimize.snapshot(),
             export: {
@@ -661,6 +778,7 @@ impl ExplorerApp {
             show_help: _,
             url: _,
             snapshot_path: _,
+            saved: _,
         } = self;
         let session = &*session;
         let mut edits = Vec::new();
@@ -774,7 +892,7 @@ impl ExplorerApp {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     ui.heading("Workspace summary");
-                    summary.ui(ui, &mode.session);
+                    edits.extend(summary.ui(ui, &mode.session));
                     ui.separator();
                     ui.heading("Heatmap");
                     edits.extend(heatmap.ui(ui, &mode.session));
@@ -816,18 +934,13 @@ impl ExplorerApp {
     #[cfg(target_arch = "wasm32")]
     fn follow_url(&mut self, ctx: &egui::Context) {
         const DEBOUNCE_S: f64 = 0.5;
-        match crate::web::take_hash_design() {
-            Some(Ok(text)) => self.import(&text),
-            Some(Err(why)) => self.file.failed(FileError::Io {
-                path: "the link".to_owned(),
-                message: why,
-            }),
-            None => {}
+        if let Some(link) = crate::web::take_hash_design() {
+            self.open_link(link);
         }
         let now = ctx.input(|i| i.time);
-        let revision = self.session.revision();
+        let revision = self.url_key();
         let (written, due) = self.url;
-        if revision == written || self.session.in_gesture() {
+        if revision == written || self.in_gesture() {
             return;
         }
         match due {
@@ -836,7 +949,7 @@ impl ExplorerApp {
                 ctx.request_repaint_after(std::time::Duration::from_secs_f64(DEBOUNCE_S));
             }
             Some(t) if now >= t => {
-                crate::web::set_url_design(&self.session.design().to_json());
+                crate::web::set_url_design(&self.shown_json());
                 self.url = (revision, None);
             }
             Some(t) => ctx.request_repaint_after(std::time::Duration::from_secs_f64(t - now)),
@@ -1038,7 +1151,19 @@ impl eframe::App for ExplorerApp {
         visuals.panel_fill.to_normalized_gamma_f32()
     }
 
+    /// Saved within a second of a change: eframe 0.37's web runner listens for
+    /// "onbeforeunload", an event name that never fires, so in the browser the periodic
+    /// save is the only one (natively eframe also saves on exit).
+    fn auto_save_interval(&self) -> std::time::Duration {
+        std::time::Duration::from_secs(1)
+    }
+
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        eframe::set_value(storage, eframe::APP_KEY, &self.state());
+        let state = self.state();
+        // Written only when it changed: a robot's state holds its URDF's text.
+        if self.saved.as_ref() != Some(&state) {
+            eframe::set_value(storage, eframe::APP_KEY, &state);
+            self.saved = Some(state);
+        }
     }
 }

@@ -11,6 +11,8 @@ use opspace::spatial::{analyze_chain, chain_preset, ChainAnalysis, ChainDesign, 
 use opspace::spatial::{dynamics::Kinematics, SerialChain};
 use opspace::DesignError;
 
+use crate::history::History;
+
 /// A change to a chain session.
 #[derive(Debug, Clone, PartialEq)]
 #[must_use]
@@ -33,6 +35,111 @@ pub enum ChainEdit {
     Undo,
     /// Forward one step.
     Redo,
+    /// Pin a design for comparison (drawn as a ghost in the 3-D view, a column in the
+    /// metrics and the summary), or unpin.
+    Pin(Option<Box<ChainDesign>>),
+}
+
+/// A design pinned for comparison, placed at the session's configuration (at the middle
+/// of its own joint ranges where its joints are others).
+#[derive(Debug, Clone)]
+pub struct Pinned {
+    design: ChainDesign,
+    chain: SerialChain,
+    q: Vec<f64>,
+    kinematics: Kinematics,
+    analysis: Option<ChainAnalysis>,
+    drawn: DrawnPolytopes,
+}
+
+impl Pinned {
+    fn new(design: ChainDesign) -> Result<Self, DesignError> {
+        let chain = SerialChain::try_new(&design)?;
+        let q = fit_q(&chain, Vec::new());
+        let kinematics = Kinematics::of(&chain, &q);
+        let mut p = Self {
+            design,
+            chain,
+            q: Vec::new(),
+            kinematics,
+            analysis: None,
+            drawn: DrawnPolytopes::default(),
+        };
+        p.place(&q);
+        Ok(p)
+    }
+
+    /// Places the reference at `q` where it has as many joints, else leaves it where it is.
+    fn place(&mut self, q: &[f64]) {
+        if q.len() != self.chain.dof() || q == self.q.as_slice() {
+            return;
+        }
+        self.q = fit_q(&self.chain, q.to_vec());
+        self.kinematics = Kinematics::of(&self.chain, &self.q);
+        self.analysis = analyze_chain(&self.chain, &self.q, &[]).ok();
+        self.drawn = self
+            .analysis
+            .as_ref()
+            .map(|a| drawn_polytopes(&self.chain, a))
+            .unwrap_or_default();
+    }
+
+    /// The pinned design.
+    #[must_use]
+    pub fn design(&self) -> &ChainDesign {
+        &self.design
+    }
+
+    /// Its validated chain.
+    #[must_use]
+    pub fn chain(&self) -> &SerialChain {
+        &self.chain
+    }
+
+    /// Where it is placed.
+    #[must_use]
+    pub fn q(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// Its chain placed at [`Pinned::q`].
+    #[must_use]
+    pub fn kinematics(&self) -> &Kinematics {
+        &self.kinematics
+    }
+
+    /// Its analysis there, `None` where the core refuses the configuration.
+    #[must_use]
+    pub fn analysis(&self) -> Option<&ChainAnalysis> {
+        self.analysis.as_ref()
+    }
+
+    /// Its acceleration sets there, for drawing.
+    #[must_use]
+    pub fn drawn(&self) -> &DrawnPolytopes {
+        &self.drawn
+    }
+}
+
+/// A spatial arm as the explorer keeps it between runs (eframe's storage, the browser's
+/// local storage): where it came from, so that its tip links and Reset still work, and
+/// the design as edited, as its JSON (so that a kept robot this version refuses is said,
+/// not lost with the rest of the state).
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct RobotState {
+    /// A built-in robot's name.
+    pub preset: Option<String>,
+    /// A URDF's text and what the user called it.
+    pub urdf: Option<[String; 2]>,
+    /// The tip link of a URDF's chain.
+    pub tip: Option<String>,
+    /// The design as edited (the `joints` form's JSON).
+    pub design: String,
+    /// The configuration (rad, m for prismatic joints).
+    pub q: Vec<f64>,
+    /// The design pinned for comparison (its JSON).
+    pub reference: Option<String>,
 }
 
 /// Where the chain came from.
@@ -59,16 +166,10 @@ pub struct ChainSession {
     links: Vec<String>,
     /// The tip link (a URDF source only).
     tip: Option<String>,
-    design: ChainDesign,
-    /// What the fields show: the valid design, or an edit the core refused.
-    edited: ChainDesign,
-    /// Why `edited` is not the valid design.
-    error: Option<DesignError>,
+    /// The design, the field edit and the undo history.
+    history: History<ChainDesign>,
     /// The design as loaded, for Reset.
     original: ChainDesign,
-    undo: Vec<ChainDesign>,
-    redo: Vec<ChainDesign>,
-    gesture: bool,
     chain: SerialChain,
     q: Vec<f64>,
     kinematics: Kinematics,
@@ -78,7 +179,9 @@ pub struct ChainSession {
     drawn: DrawnPolytopes,
     /// The ellipsoids and the force polytope of `analysis`.
     measures: Option<Measures>,
-    revision: u64,
+    reference: Option<Pinned>,
+    /// Counts the pins: the summary's key for the reference.
+    reference_revision: u64,
 }
 
 impl ChainSession {
@@ -126,6 +229,60 @@ impl ChainSession {
         Self::build(ChainSource::Design, Vec::new(), None, design, q)
     }
 
+    /// The session as the explorer keeps it between runs ([`RobotState`]).
+    #[must_use]
+    pub fn saved(&self) -> RobotState {
+        let (preset, urdf) = match &self.source {
+            ChainSource::Preset(name) => (Some((*name).to_owned()), None),
+            ChainSource::Urdf { text, label } => (None, Some([text.clone(), label.clone()])),
+            ChainSource::Design => (None, None),
+        };
+        RobotState {
+            preset,
+            urdf,
+            tip: self.tip.clone(),
+            design: self.chain_design().to_json(),
+            q: self.q.clone(),
+            reference: self.reference.as_ref().map(|r| r.design.to_json()),
+        }
+    }
+
+    /// The session a [`RobotState`] kept: its source (for the tip links and Reset), then
+    /// the design as it was edited, at its configuration; no undo history.
+    ///
+    /// # Errors
+    /// The source's or the design's error (a kept robot that this version refuses).
+    pub fn restore(saved: &RobotState) -> Result<Self, DesignError> {
+        let design = ChainDesign::from_json(&saved.design)?;
+        let mut session = if let Some(name) = &saved.preset {
+            let name = opspace::spatial::CHAIN_PRESET_NAMES
+                .iter()
+                .find(|p| **p == name.as_str())
+                .ok_or_else(|| DesignError::Invalid {
+                    field: "preset".to_owned(),
+                    reason: format!("{name} is no built-in robot"),
+                })?;
+            let mut s = Self::preset(name)?;
+            if saved.tip.is_some() && saved.tip.as_deref() != s.tip() {
+                s.apply(ChainEdit::Tip(saved.tip.clone().unwrap_or_default()))?;
+            }
+            s
+        } else if let Some([text, label]) = &saved.urdf {
+            Self::urdf(text, label, saved.tip.as_deref())?
+        } else {
+            Self::design(design.clone())?
+        };
+        let chain = SerialChain::try_new(&design)?;
+        session.history = History::new(design);
+        session.q = saved.q.clone();
+        session.take_chain(chain);
+        if let Some(text) = &saved.reference {
+            let reference = ChainDesign::from_json(text)?;
+            session.apply(ChainEdit::Pin(Some(Box::new(reference))))?;
+        }
+        Ok(session)
+    }
+
     fn build(
         source: ChainSource,
         links: Vec<String>,
@@ -140,13 +297,8 @@ impl ChainSession {
             source,
             links,
             tip,
-            edited: design.clone(),
-            error: None,
             original: design.clone(),
-            undo: Vec::new(),
-            redo: Vec::new(),
-            gesture: false,
-            design,
+            history: History::new(design),
             chain,
             q,
             kinematics,
@@ -154,13 +306,17 @@ impl ChainSession {
             analysis_error: None,
             drawn: DrawnPolytopes::default(),
             measures: None,
-            revision: 0,
+            reference: None,
+            reference_revision: 0,
         };
         s.refresh();
         Ok(s)
     }
 
     fn refresh(&mut self) {
+        if let Some(r) = self.reference.as_mut() {
+            r.place(&self.q);
+        }
         self.kinematics = Kinematics::of(&self.chain, &self.q);
         match analyze_chain(&self.chain, &self.q, &[]) {
             Ok(a) => {
@@ -192,12 +348,11 @@ impl ChainSession {
                 self.refresh();
             }
             ChainEdit::Task(task) => {
-                let mut design = self.design.clone();
+                let mut design = self.chain_design().clone();
                 design.task = task;
                 let chain = SerialChain::try_new(&design)?;
-                self.undo.push(self.design.clone());
-                self.redo.clear();
-                self.set_valid(design, chain);
+                self.history.commit(design);
+                self.take_chain(chain);
             }
             ChainEdit::Tip(tip) => {
                 let text = match &self.source {
@@ -211,92 +366,84 @@ impl ChainSession {
                         reason: "only a chain imported from a URDF has a tip to pick".to_owned(),
                     });
                 }
-                let got = import(text, Some(&tip), self.design.task.clone())?;
+                let got = import(text, Some(&tip), self.chain_design().task.clone())?;
                 let chain = SerialChain::try_new(&got.design)?;
                 // The joints the two chains share keep their angles.
-                let mut q = self.q.clone();
-                q.truncate(chain.dof());
-                self.q = fit_q(&chain, q);
+                self.q.truncate(chain.dof());
                 self.original = got.design.clone();
-                self.edited = got.design.clone();
-                self.design = got.design;
-                self.chain = chain;
+                self.history.restart(got.design);
                 self.tip = Some(got.tip);
-                self.error = None;
-                self.undo.clear();
-                self.redo.clear();
-                self.gesture = false;
-                self.revision += 1;
-                self.refresh();
+                self.take_chain(chain);
             }
             ChainEdit::Fields(design) => {
                 let design = *design;
-                self.edited = design.clone();
+                if &design == self.history.edited() {
+                    return Ok(());
+                }
                 match SerialChain::try_new(&design) {
                     Ok(chain) => {
-                        if !self.gesture {
-                            self.undo.push(self.design.clone());
-                            self.redo.clear();
-                        }
-                        self.gesture = true;
-                        self.set_valid(design, chain);
+                        self.history.gesture_step(design);
+                        self.take_chain(chain);
                     }
                     Err(e) => {
-                        self.error = Some(e.clone());
+                        self.history.refuse(design, e.clone());
                         return Err(e);
                     }
                 }
             }
-            ChainEdit::EndGesture => self.gesture = false,
+            ChainEdit::EndGesture => self.history.end_gesture(),
             ChainEdit::Reset => {
-                if self.design != self.original {
-                    let chain = SerialChain::try_new(&self.original)?;
-                    self.undo.push(self.design.clone());
-                    self.redo.clear();
-                    self.set_valid(self.original.clone(), chain);
-                }
+                let chain = SerialChain::try_new(&self.original)?;
+                self.history.commit(self.original.clone());
+                self.take_chain(chain);
             }
-            ChainEdit::Undo => {
-                if let Some(d) = self.undo.pop() {
-                    let chain = SerialChain::try_new(&d)?;
-                    self.redo.push(self.design.clone());
-                    self.set_valid(d, chain);
+            ChainEdit::Undo => self.step(true)?,
+            ChainEdit::Redo => self.step(false)?,
+            ChainEdit::Pin(design) => {
+                let pinned = design.map(|d| Pinned::new(*d)).transpose()?;
+                self.reference = pinned;
+                if let Some(r) = self.reference.as_mut() {
+                    r.place(&self.q);
                 }
-                self.gesture = false;
-            }
-            ChainEdit::Redo => {
-                if let Some(d) = self.redo.pop() {
-                    let chain = SerialChain::try_new(&d)?;
-                    self.undo.push(self.design.clone());
-                    self.set_valid(d, chain);
-                }
-                self.gesture = false;
+                self.reference_revision += 1;
             }
         }
         Ok(())
     }
 
-    /// Shows `design` (valid: `chain` is its chain), keeping q where it fits.
-    fn set_valid(&mut self, design: ChainDesign, chain: SerialChain) {
+    /// Undo (`back`) or redo. The history holds valid designs only.
+    fn step(&mut self, back: bool) -> Result<(), DesignError> {
+        self.history.end_gesture();
+        let target = if back {
+            self.history.undo_target()
+        } else {
+            self.history.redo_target()
+        };
+        if let Some(design) = target {
+            let chain = SerialChain::try_new(design)?;
+            self.history.step(back);
+            self.take_chain(chain);
+        }
+        Ok(())
+    }
+
+    /// Shows the chain of the design the history now holds, keeping q where it fits.
+    fn take_chain(&mut self, chain: SerialChain) {
         self.q = fit_q(&chain, std::mem::take(&mut self.q));
-        self.edited = design.clone();
-        self.design = design;
         self.chain = chain;
-        self.error = None;
-        self.revision += 1;
         self.refresh();
     }
 
     /// The design the fields show (may be one the core refused).
     #[must_use]
     pub fn edited(&self) -> &ChainDesign {
-        &self.edited
+        self.history.edited()
     }
 
     /// Why the edited design is not the one shown.
     #[must_use]
     pub fn error(&self) -> Option<&DesignError> {
-        self.error.as_ref()
+        self.history.error()
     }
 
     /// The design as loaded (what Reset returns to).
@@ -308,13 +455,13 @@ impl ChainSession {
     /// Whether there is a step to undo / to redo.
     #[must_use]
     pub fn can_undo(&self) -> bool {
-        !self.undo.is_empty()
+        self.history.can_undo()
     }
 
     /// See [`ChainSession::can_undo`].
     #[must_use]
     pub fn can_redo(&self) -> bool {
-        !self.redo.is_empty()
+        self.history.can_redo()
     }
 
     /// Where the chain came from.
@@ -338,7 +485,7 @@ impl ChainSession {
     /// The design on display.
     #[must_use]
     pub fn chain_design(&self) -> &ChainDesign {
-        &self.design
+        self.history.valid()
     }
 
     /// The validated chain.
@@ -383,10 +530,28 @@ impl ChainSession {
         &self.drawn
     }
 
-    /// Counts the changes of the design (not of q).
+    /// Changes each time the valid design does (not q).
     #[must_use]
     pub fn revision(&self) -> u64 {
-        self.revision
+        self.history.revision()
+    }
+
+    /// A field gesture (a drag) is under way.
+    #[must_use]
+    pub fn in_gesture(&self) -> bool {
+        self.history.in_gesture()
+    }
+
+    /// The design pinned for comparison, placed at q.
+    #[must_use]
+    pub fn reference(&self) -> Option<&Pinned> {
+        self.reference.as_ref()
+    }
+
+    /// Changes each time a design is pinned or unpinned.
+    #[must_use]
+    pub fn reference_revision(&self) -> u64 {
+        self.reference_revision
     }
 }
 

@@ -119,6 +119,8 @@ pub struct ChainSnapshot {
     pub iso_accel_max_speed: Option<f64>,
     /// Why the last robot import or edit was refused.
     pub error: Option<String>,
+    /// What the robot panel's last action that worked did ("link copied").
+    pub status: Option<String>,
     /// Where joint 1's slider is (points).
     pub joint_slider: Option<[f32; 2]>,
     /// Where the robot panel's open or upload button is (points).
@@ -129,6 +131,12 @@ pub struct ChainSnapshot {
     pub gravity_slider: Option<[f32; 2]>,
     /// The design's gravity (m/s², root frame).
     pub gravity: [f64; 3],
+    /// The pinned reference's name.
+    pub reference: Option<String>,
+    /// What the 3-D view drew of the reference.
+    pub reference_drawn: Option<crate::panels::chain_view::ReferenceDrawn>,
+    /// Can undo / can redo.
+    pub history: [bool; 2],
 }
 
 impl Instrumentation {

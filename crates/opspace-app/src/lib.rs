@@ -8,7 +8,9 @@
 mod app;
 pub mod chain_session;
 mod draw;
+pub mod history;
 pub mod instrumentation;
+pub mod link;
 pub mod panels;
 pub mod session;
 #[cfg(target_arch = "wasm32")]

@@ -30,17 +30,13 @@ pub fn watch_hash() {
     on_change.forget();
 }
 
-/// The design of a fragment that arrived since the last call: `Some(Ok(text))` for
-/// `#design=…`, `Some(Err(why))` for a fragment that cannot be decoded.
+/// The design of a fragment that arrived since the last call: `Some(Ok(text))` for a
+/// fragment that holds a design ([`crate::link`]), `Some(Err(why))` for one that cannot be
+/// decoded.
 #[must_use]
 pub fn take_hash_design() -> Option<Result<String, String>> {
     let hash = NEW_HASH.with(|h| h.borrow_mut().take())?;
-    let encoded = hash.strip_prefix("#design=")?;
-    Some(
-        js_sys::decode_uri_component(encoded)
-            .map(String::from)
-            .map_err(|_| "the link's design is not valid URI encoding".to_owned()),
-    )
+    crate::link::design_of_fragment(&hash)
 }
 
 /// Puts the design in the address bar's fragment without a new history entry, so that a
@@ -59,16 +55,11 @@ pub fn set_url_design(json: &str) {
 
 fn link_to(window: &web_sys::Window, json: &str) -> String {
     let loc = window.location();
-    let base = format!(
-        "{}{}",
-        loc.origin().unwrap_or_default(),
-        loc.pathname().unwrap_or_default()
-    );
-    let compact = serde_json::from_str::<serde_json::Value>(json)
-        .map_or_else(|_| json.to_owned(), |v| v.to_string());
     format!(
-        "{base}#design={}",
-        String::from(js_sys::encode_uri_component(&compact))
+        "{}{}{}",
+        loc.origin().unwrap_or_default(),
+        loc.pathname().unwrap_or_default(),
+        crate::link::fragment_of(json)
     )
 }
 
@@ -78,12 +69,11 @@ pub fn opspace_state() -> String {
     crate::state_snapshot()
 }
 
-/// The design encoded in the page URL (`#design=<URI-encoded JSON>`), if any.
+/// The design the page URL's fragment holds, if any ([`crate::link`]).
 #[must_use]
-pub fn design_from_url() -> Option<String> {
+pub fn design_from_url() -> Option<Result<String, String>> {
     let hash = web_sys::window()?.location().hash().ok()?;
-    let encoded = hash.strip_prefix("#design=")?;
-    js_sys::decode_uri_component(encoded).ok().map(String::from)
+    crate::link::design_of_fragment(&hash)
 }
 
 /// The built-in design named in the page URL (`#preset=<name>`), if any.
@@ -93,15 +83,17 @@ pub fn preset_from_url() -> Option<String> {
     hash.strip_prefix("#preset=").map(str::to_owned)
 }
 
-/// A link to this page with the design in its fragment.
+/// Copies a link to this page with the design `json` in its fragment to the clipboard,
+/// and puts it in the address bar too (so that a reload shows the same design); what the
+/// status line says.
 #[must_use]
-pub fn share_link(json: &str) -> String {
+pub fn copy_share_link(ctx: &egui::Context, json: &str) -> String {
     let Some(window) = web_sys::window() else {
-        return String::new();
+        return "no window to link to".to_owned();
     };
-    // Keep the address bar in step, so a reload shows the same design.
     set_url_design(json);
-    link_to(&window, json)
+    ctx.copy_text(link_to(&window, json));
+    "link copied".to_owned()
 }
 
 /// Offers `text` as a file download (JSON).

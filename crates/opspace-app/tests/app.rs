@@ -813,3 +813,35 @@ fn the_summary_says_how_much_of_the_cost_the_kappa_clamp_makes() {
     h.get_by_label(&format!("{:.2}", 100.0 * cost));
     h.get_by_label(&format!("{:.2}", 100.0 * area));
 }
+
+#[test]
+fn a_run_never_replaces_the_users_pinned_reference() {
+    // Pin the paper's optimum, edit the start, run, Apply: the optimum stays pinned.
+    let mut h = harness();
+    pin_the_optimized_design_and_open_the_initial(&mut h);
+    h.run_steps(2);
+    let pinned = opspace::preset("khatib-burdick-1986-optimized").unwrap();
+    let start = h.state().design().clone();
+    h.state_mut().start_run();
+    h.state_mut().run_optimizer_to_end();
+    h.run_steps(2);
+    assert_eq!(
+        h.state().session().reference(),
+        Some(&pinned),
+        "after the run"
+    );
+    let result = h.state().design().clone();
+    assert_ne!(result, start);
+    h.state_mut().apply_run();
+    h.run_steps(2);
+    assert_eq!(h.state().design(), &result);
+    assert_eq!(
+        h.state().session().reference(),
+        Some(&pinned),
+        "after Apply"
+    );
+    h.state_mut()
+        .apply(opspace_app::session::Edit::Undo)
+        .unwrap();
+    assert_eq!(h.state().design(), &start, "undo returns to the start");
+}

@@ -346,7 +346,7 @@ fn the_summary_refines_over_frames_to_the_cores_figures_and_compares_with_a_pin(
     h.run_steps(10);
     let weaker = h.state().chain_summary().unwrap();
     assert!(weaker.mean_iso_accel_zero < later.mean_iso_accel_zero);
-    let pinned = h.state().chain_summary_panel().reference().unwrap().1;
+    let pinned = h.state().chain_summary_panel().reference().unwrap();
     assert!(pinned.samples >= later.samples);
     let pinned = pinned.mean_iso_accel_zero;
     let change = 100.0 * (weaker.mean_iso_accel_zero - pinned) / pinned;
@@ -513,4 +513,179 @@ fn the_spatial_optimizer_sizes_the_actuators_and_applies_as_one_undo_step() {
     h.get_by_label("Undo").click();
     h.run_steps(3);
     assert_eq!(h.state().chain_session().unwrap().chain_design(), &before);
+}
+
+const UR5_URDF: &str = include_str!("../../../assets/robots/ur5/ur5_robot.urdf");
+
+/// An explorer on the UR5 as a user uploads it, with the shoulder's peak torque edited.
+fn edited_ur5() -> ExplorerApp {
+    let mut app = ExplorerApp::default();
+    app.import_urdf(UR5_URDF, "ur5_robot.urdf");
+    let s = app.chain_session().unwrap();
+    assert_eq!(s.chain().dof(), 6);
+    let mut design = s.chain_design().clone();
+    design.joints[1].actuator.peak_torque = 77.0;
+    design.joints[1].actuator.torque_at_max_speed = 77.0;
+    app.apply_chain(ChainEdit::Fields(Box::new(design.clone())));
+    app.apply_chain(ChainEdit::EndGesture);
+    assert_eq!(app.chain_session().unwrap().chain_design(), &design);
+    let q = vec![0.1, -1.0, 1.2, -0.4, 0.3, 0.2];
+    app.apply_chain(ChainEdit::SetQ(q));
+    app
+}
+
+/// The state as eframe stores it: through JSON.
+fn kept(app: &ExplorerApp) -> opspace_app::State {
+    let json = serde_json::to_string(&app.state()).unwrap();
+    serde_json::from_str(&json).unwrap()
+}
+
+#[test]
+fn an_uploaded_ur5_with_its_edits_and_its_reference_survives_a_restart() {
+    let mut app = edited_ur5();
+    let start = app.chain_session().unwrap().chain_design().clone();
+    app.apply_chain(ChainEdit::Pin(Some(Box::new(start.clone()))));
+    let mut weaker = start.clone();
+    weaker.joints[2].actuator.peak_torque = 40.0;
+    weaker.joints[2].actuator.torque_at_max_speed = 40.0;
+    app.apply_chain(ChainEdit::Fields(Box::new(weaker.clone())));
+    app.apply_chain(ChainEdit::EndGesture);
+    let before = app.chain_session().unwrap();
+    let (q, tip, links) = (
+        before.q().to_vec(),
+        before.tip().map(str::to_owned),
+        before.links().to_vec(),
+    );
+    let back = ExplorerApp::with_state(kept(&app));
+    let s = back.chain_session().expect("the UR5 is shown again");
+    assert_eq!(s.chain_design(), &weaker, "with its edits");
+    assert_eq!(s.q(), q.as_slice(), "at its configuration");
+    assert_eq!(s.tip().map(str::to_owned), tip);
+    assert_eq!(
+        s.links(),
+        links.as_slice(),
+        "its tip links can still be picked"
+    );
+    assert!(matches!(
+        s.source(),
+        opspace_app::chain_session::ChainSource::Urdf { label, .. } if label == "ur5_robot.urdf"
+    ));
+    assert_eq!(s.reference().unwrap().design(), &start, "and its reference");
+    // The same numbers as before the restart, bit for bit.
+    assert_eq!(
+        s.analysis().unwrap().iso_accel_zero.radius,
+        before.analysis().unwrap().iso_accel_zero.radius
+    );
+    // Reset still returns to the URDF's values.
+    let mut back = back;
+    back.apply_chain(ChainEdit::Reset);
+    assert_eq!(
+        back.chain_session().unwrap().chain_design().joints[1]
+            .actuator
+            .peak_torque,
+        opspace::spatial::urdf::import(UR5_URDF, None, Default::default())
+            .unwrap()
+            .design
+            .joints[1]
+            .actuator
+            .peak_torque
+    );
+}
+
+#[test]
+fn a_kept_panda_keeps_its_tip_and_a_kept_robot_this_version_refuses_is_said() {
+    let mut app = ExplorerApp::default();
+    app.open_preset_named("franka-panda");
+    app.apply_chain(ChainEdit::Tip("panda_link8".to_owned()));
+    let dof = app.chain_session().unwrap().chain().dof();
+    let back = ExplorerApp::with_state(kept(&app));
+    let s = back.chain_session().unwrap();
+    assert_eq!(s.tip(), Some("panda_link8"));
+    assert_eq!(s.chain().dof(), dof);
+    assert!(matches!(
+        s.source(),
+        opspace_app::chain_session::ChainSource::Preset("franka-panda")
+    ));
+    // A kept robot with a negative mass: the planar design underneath is shown, and why.
+    let mut state = kept(&app);
+    let robot = state.robot.as_mut().unwrap();
+    robot.design = robot
+        .design
+        .replacen("\"mass\":", "\"mass\": -1.0, \"_was\":", 1);
+    let refused = ExplorerApp::with_state(state);
+    assert!(refused.chain_session().is_none());
+    let why = refused.design_error().unwrap();
+    assert!(why.starts_with("stored design rejected"), "{why}");
+    assert!(why.contains("mass"), "{why}");
+}
+
+#[test]
+fn the_pinned_reference_is_drawn_in_3d_and_compared_in_the_metrics() {
+    let mut h = panda();
+    let start = h.state().chain_session().unwrap().chain_design().clone();
+    h.get_by_label("Pin as reference").click();
+    h.run_steps(3);
+    let snap = h.state().snapshot_values().chain.unwrap();
+    assert_eq!(snap.reference.as_deref(), Some(start.name.as_str()));
+    let drawn = snap.reference_drawn.unwrap();
+    assert_eq!(drawn.links, 8, "base, 7 joints and the tool");
+    assert!(drawn.polytope_edges >= 12, "{drawn:?}");
+    // The same design at the same configuration: the ghost's tool is the tool.
+    let tool = h.state().tool_on_screen().unwrap();
+    assert!((tool.x - drawn.tool[0]).abs() < 1e-3 && (tool.y - drawn.tool[1]).abs() < 1e-3);
+    h.get_by_label("reference");
+    // A longer forearm moves the tool away from the ghost's, and the metrics compare.
+    let mut longer = start.clone();
+    longer.joints[4].origin.xyz[2] += 0.15;
+    h.state_mut()
+        .apply_chain(ChainEdit::Fields(Box::new(longer)));
+    h.state_mut().apply_chain(ChainEdit::EndGesture);
+    h.run_steps(3);
+    let drawn = h
+        .state()
+        .snapshot_values()
+        .chain
+        .unwrap()
+        .reference_drawn
+        .unwrap();
+    let tool = h.state().tool_on_screen().unwrap();
+    assert!((tool.x - drawn.tool[0]).hypot(tool.y - drawn.tool[1]) > 2.0);
+    let s = h.state().chain_session().unwrap();
+    let r = s
+        .reference()
+        .unwrap()
+        .analysis()
+        .unwrap()
+        .iso_accel_zero
+        .radius;
+    let chain = SerialChain::try_new(&start).unwrap();
+    let want = analyze_chain(&chain, s.q(), &[])
+        .unwrap()
+        .iso_accel_zero
+        .radius;
+    assert_eq!(r, want, "the reference's r0 at the shown configuration");
+    h.get_by_label(&format!("{want:.2}"));
+}
+
+#[test]
+fn the_spatial_optimizer_pins_its_start_only_when_nothing_is_pinned() {
+    let mut app = ExplorerApp::default();
+    app.open_preset_named("ur5");
+    let start = app.chain_session().unwrap().chain_design().clone();
+    let mut mine = start.clone();
+    mine.name = "my reference".to_owned();
+    mine.joints[0].actuator.peak_torque = 300.0;
+    mine.joints[0].actuator.torque_at_max_speed = 300.0;
+    for pinned in [None, Some(mine)] {
+        app.apply_chain(ChainEdit::Pin(pinned.clone().map(Box::new)));
+        app.start_chain_run(false);
+        let report = app.chain_optimize_to_end().unwrap();
+        app.apply_chain_run();
+        let s = app.chain_session().unwrap();
+        assert_eq!(s.chain_design(), &report.design);
+        let want = pinned.as_ref().unwrap_or(&start);
+        assert_eq!(s.reference().unwrap().design(), want, "{pinned:?}");
+        app.apply_chain(ChainEdit::Undo);
+        assert_eq!(app.chain_session().unwrap().chain_design(), &start);
+    }
 }

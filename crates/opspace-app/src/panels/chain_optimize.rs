@@ -18,6 +18,12 @@ const STEP_BUDGET: f64 = 0.008;
 
 /// A run in progress or finished.
 struct ChainRun {
+    /// The design the run started from, pinned on Apply when nothing else is.
+    start: ChainDesign,
+    /// When it started, for the time left.
+    started: Instant,
+    /// The bounds of the run's parameters, to flag those that end at one.
+    constraints: ChainConstraints,
     optimizer: Option<ChainOptimizer>,
     report: Option<ChainReport>,
     error: Option<String>,
@@ -75,6 +81,9 @@ impl ChainOptimizePanel {
             Err(e) => (None, Some(e.to_string())),
         };
         self.run = Some(ChainRun {
+            start: start.clone(),
+            started: Instant::now(),
+            constraints: c,
             optimizer,
             report: None,
             error,
@@ -117,15 +126,22 @@ impl ChainOptimizePanel {
         self.run.as_ref()?.report.as_ref()
     }
 
-    /// Keeps the result: the design as one undo step.
-    pub fn apply(&mut self) -> Vec<ChainEdit> {
-        let Some(report) = self.run.take().and_then(|r| r.report) else {
+    /// Keeps the result: the design as one undo step. The user's pinned reference stays;
+    /// without one (`pinned` false) the start is pinned, so that every view compares.
+    pub fn apply(&mut self, pinned: bool) -> Vec<ChainEdit> {
+        let Some(run) = self.run.take() else {
             return Vec::new();
         };
-        vec![
-            ChainEdit::Fields(Box::new(report.design)),
-            ChainEdit::EndGesture,
-        ]
+        let Some(report) = run.report else {
+            return Vec::new();
+        };
+        let mut edits = Vec::new();
+        if !pinned {
+            edits.push(ChainEdit::Pin(Some(Box::new(run.start))));
+        }
+        edits.push(ChainEdit::Fields(Box::new(report.design)));
+        edits.push(ChainEdit::EndGesture);
+        edits
     }
 
     /// Draws the panel; returns what Apply asks of the session.
@@ -167,10 +183,12 @@ impl ChainOptimizePanel {
             ui.colored_label(ERROR_COLOUR, format!("Error: {e}"));
         }
         if let Some(opt) = &run.optimizer {
-            ui.add(
-                egui::ProgressBar::new(opt.progress() as f32)
-                    .text(format!("{} polls", opt.iterations())),
+            let text = crate::panels::optimize::progress_in_words(
+                opt.progress(),
+                run.started.elapsed().as_secs_f64(),
+                true,
             );
+            ui.add(egui::ProgressBar::new(opt.progress() as f32).text(text));
         }
         if let Some(r) = &run.report {
             let list = |v: &[f64]| {
@@ -180,7 +198,7 @@ impl ChainOptimizePanel {
                     .join(", ")
             };
             ui.label(format!(
-                "{} polls: ā0 {} -> {} m/s², āv {} -> {} m/s² ({} samples of the joint box), Σ \
+                "{} steps: ā0 {} -> {} m/s², āv {} -> {} m/s² ({} samples of the joint box), Σ \
                  torque {} -> {} N·m (budget {}); torque factors {}; length scales {}",
                 r.iterations,
                 fmt(r.before.mean_iso_accel_zero),
@@ -194,17 +212,75 @@ impl ChainOptimizePanel {
                 list(&r.torque_factors),
                 list(&r.length_scales)
             ));
+            let at_bounds = at_bounds(&r.torque_factors, &r.length_scales, &run.constraints);
+            if !at_bounds.is_empty() {
+                ui.colored_label(
+                    ui.visuals().warn_fg_color,
+                    format!(
+                        "At a bound (widen it, or the design wants more there): {}",
+                        at_bounds.join("; ")
+                    ),
+                );
+            }
             let (mut apply, mut discard) = (false, false);
             ui.horizontal(|ui| {
                 apply = ui.button("Apply").clicked();
                 discard = ui.button("Discard").clicked();
             });
             if apply {
-                edits.extend(self.apply());
+                edits.extend(self.apply(session.reference().is_some()));
             } else if discard {
                 self.run = None;
             }
         }
         edits
+    }
+}
+
+/// The parameters of a finished run that end at a bound, in words ("joint 2 peak torque
+/// at its upper bound, × 2").
+fn at_bounds(torque_factors: &[f64], length_scales: &[f64], c: &ChainConstraints) -> Vec<String> {
+    let near = |x: f64, bound: f64| (x - bound).abs() <= 1e-6 * bound.abs().max(1.0);
+    let mut out = Vec::new();
+    for (what, values, [lo, hi], free) in [
+        (
+            "peak torque",
+            torque_factors,
+            c.torque_factor_bounds,
+            c.free_torques,
+        ),
+        (
+            "length scale",
+            length_scales,
+            c.length_scale_bounds,
+            c.free_lengths,
+        ),
+    ] {
+        if !free {
+            continue;
+        }
+        for (i, &x) in values.iter().enumerate() {
+            if near(x, lo) {
+                out.push(format!("joint {} {what} at its lower bound, × {lo}", i + 1));
+            } else if near(x, hi) {
+                out.push(format!("joint {} {what} at its upper bound, × {hi}", i + 1));
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parameters_at_a_bound_are_named_with_their_joint_from_one() {
+        let c = ChainConstraints::default();
+        let [lo, hi] = c.torque_factor_bounds;
+        let flagged = at_bounds(&[lo, 1.0, hi], &[1.0; 3], &c);
+        assert_eq!(flagged.len(), 2, "{flagged:?}");
+        assert!(flagged[0].starts_with("joint 1 peak torque at its lower bound"));
+        assert!(flagged[1].starts_with("joint 3 peak torque at its upper bound"));
     }
 }

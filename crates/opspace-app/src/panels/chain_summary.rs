@@ -11,7 +11,7 @@ use opspace::spatial::workspace::{BoxSampler, BoxSummary};
 use opspace::Figure;
 use web_time::Instant;
 
-use crate::chain_session::ChainSession;
+use crate::chain_session::{ChainEdit, ChainSession};
 
 /// Time a frame may spend refining (ms).
 pub const REFINE_BUDGET_MS: f64 = 2.0;
@@ -34,7 +34,8 @@ pub struct ChainSummaryPanel {
     sampler: Option<BoxSampler>,
     cloud: Vec<CloudPoint>,
     error: Option<String>,
-    reference: Option<(String, BoxSummary)>,
+    /// The pinned design's sampler (the session's reference revision it is for).
+    reference: Option<(u64, BoxSampler)>,
     /// Draw the cloud in the 3-D view.
     pub show_cloud: bool,
     /// The figure the cloud is coloured by.
@@ -57,7 +58,8 @@ impl Default for ChainSummaryPanel {
 
 impl ChainSummaryPanel {
     /// Refines the summary of `session`'s design (robot `robot`) for about `budget_ms`
-    /// (at least one round); returns whether refinement remains.
+    /// (at least one round), then its pinned reference's; returns whether refinement
+    /// remains.
     pub fn refresh(&mut self, robot: u64, session: &ChainSession, budget_ms: f64) -> bool {
         let key = (robot, session.revision());
         if self.key != Some(key) {
@@ -66,30 +68,61 @@ impl ChainSummaryPanel {
             self.cloud.clear();
             self.error = None;
         }
+        self.follow_reference(session);
         let Some(sampler) = self.sampler.as_mut() else {
             return false;
         };
-        if self.error.is_some() || sampler.count() >= TARGET_SAMPLES {
+        if self.error.is_some() {
             return false;
         }
-        let chain = session.chain();
         let start = Instant::now();
-        let cloud = &mut self.cloud;
-        let result = sampler.step(
-            || start.elapsed().as_secs_f64() * 1000.0 < budget_ms,
-            |q| {
+        let within = || start.elapsed().as_secs_f64() * 1000.0 < budget_ms;
+        if sampler.count() < TARGET_SAMPLES {
+            let chain = session.chain();
+            let cloud = &mut self.cloud;
+            let result = sampler.step(within, |q| {
                 let s = chain_figures(chain, q)?;
                 if cloud.len() < CLOUD_POINTS {
                     cloud.push((Kinematics::of(chain, q).tool_in_base, s));
                 }
                 Ok(s)
-            },
-        );
-        if let Err(e) = result {
-            self.error = Some(e.to_string());
+            });
+            if let Err(e) = result {
+                self.error = Some(e.to_string());
+                return false;
+            }
+            return true;
+        }
+        // The design shown is done: the reference's turn.
+        let (Some(pinned), Some((_, sampler))) = (session.reference(), self.reference.as_mut())
+        else {
+            return false;
+        };
+        if sampler.count() >= TARGET_SAMPLES {
+            return false;
+        }
+        let chain = pinned.chain();
+        if let Err(e) = sampler.step(within, |q| chain_figures(chain, q)) {
+            self.error = Some(format!("the reference: {e}"));
             return false;
         }
         sampler.count() < TARGET_SAMPLES
+    }
+
+    /// A new pin gets a sampler of its own; one of the design shown takes over its
+    /// samples so far.
+    fn follow_reference(&mut self, session: &ChainSession) {
+        let pin = session.reference_revision();
+        if self.reference.as_ref().map(|(k, _)| *k) == Some(pin) {
+            return;
+        }
+        self.reference = session.reference().map(|r| {
+            let sampler = match &self.sampler {
+                Some(s) if r.design() == session.chain_design() => s.clone(),
+                _ => BoxSampler::new(r.chain().joint_ranges(), SEED),
+            };
+            (pin, sampler)
+        });
     }
 
     /// The summary so far.
@@ -105,27 +138,24 @@ impl ChainSummaryPanel {
             .then_some((self.cloud.as_slice(), self.cloud_figure))
     }
 
-    /// The pinned reference (its name and summary).
+    /// The pinned reference's summary so far.
     #[must_use]
-    pub fn reference(&self) -> Option<&(String, BoxSummary)> {
-        self.reference.as_ref()
+    pub fn reference(&self) -> Option<BoxSummary> {
+        self.reference.as_ref().and_then(|(_, s)| s.summary())
     }
 
-    /// Pins the current summary as the reference (or unpins with `None`).
-    pub fn pin(&mut self, name: Option<String>) {
-        self.reference = name.and_then(|n| self.value().map(|s| (n, s)));
-    }
-
-    /// Draws the panel.
-    pub fn ui(&mut self, ui: &mut egui::Ui, session: &ChainSession) {
+    /// Draws the panel; returns a pin or an unpin the user asked for.
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &ChainSession) -> Option<ChainEdit> {
+        let mut edit = None;
         if let Some(e) = &self.error {
             ui.colored_label(crate::panels::design::ERROR_COLOUR, e);
         }
         let Some(s) = self.value() else {
             ui.label("sampling the joint box…");
-            return;
+            return edit;
         };
-        let reference = self.reference.as_ref().map(|(_, r)| r);
+        let reference = session.reference().and(self.reference());
+        let reference = reference.as_ref();
         let change = |own: f64, other: Option<f64>| match other {
             Some(o) if o != 0.0 => format!("{:+.1} %", 100.0 * (own - o) / o.abs()),
             _ => String::new(),
@@ -186,16 +216,22 @@ impl ChainSummaryPanel {
             s.samples,
             if done { "" } else { ", refining" }
         ));
-        ui.horizontal(|ui| match &self.reference {
-            Some((name, _)) => {
-                ui.label(format!("reference: {name}"));
+        ui.horizontal_wrapped(|ui| match session.reference() {
+            Some(r) => {
+                let samples = reference.map_or(0, |r| r.samples);
+                ui.label(format!(
+                    "reference: {} ({samples} configurations)",
+                    r.design().name
+                ));
                 if ui.button("Unpin").clicked() {
-                    self.reference = None;
+                    edit = Some(ChainEdit::Pin(None));
                 }
             }
             None => {
                 if ui.button("Pin as reference").clicked() {
-                    self.pin(Some(session.chain_design().name.clone()));
+                    edit = Some(ChainEdit::Pin(Some(Box::new(
+                        session.chain_design().clone(),
+                    ))));
                 }
             }
         });
@@ -209,5 +245,6 @@ impl ChainSummaryPanel {
                     }
                 });
         });
+        edit
     }
 }

@@ -119,25 +119,40 @@ impl Projector {
     }
 }
 
+/// What the 3-D view drew of the pinned reference.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct ReferenceDrawn {
+    /// Where its tool was drawn (points).
+    pub tool: [f32; 2],
+    /// The segments of its ghost arm (base, joints, tool).
+    pub links: usize,
+    /// The edges of its D_a0 outline, on the design's acceleration scale.
+    pub polytope_edges: usize,
+}
+
 /// D_a0's fill, D_av's, and the gravity-biased set's outline.
 const ZERO_COLOUR: Color32 = Color32::from_rgb(70, 130, 220);
 const MAX_SPEED_COLOUR: Color32 = Color32::from_rgb(235, 140, 40);
 const GRAVITY_COLOUR: Color32 = Color32::from_rgb(60, 170, 90);
 const FORCE_COLOUR: Color32 = Color32::from_rgb(170, 90, 220);
+/// The pinned reference: its ghost arm and its D_a0 outline.
+const REFERENCE_COLOUR: Color32 = Color32::from_rgb(200, 200, 200);
 
 /// The 3-D view: its camera, and the acceleration scale (metres of the drawing per m/s²),
 /// fixed per design so that polytopes compare across configurations.
 #[derive(Debug, Clone, Default)]
 pub struct ChainView {
     camera: Option<Camera>,
-    /// (design revision, scale).
-    scale: Option<(u64, f64)>,
+    /// ((design revision, reference revision), scale).
+    scale: Option<((u64, u64), f64)>,
     /// The chain's reach the camera was framed for.
     framed_for: Option<(String, f64)>,
     /// While the tool is dragged: where the pointer wants it (m, root frame).
     tool_target: Option<DVec3>,
     /// Where the tool was drawn (points), for the tests.
     pub tool_on_screen: Option<Pos2>,
+    /// What the last frame drew of the pinned reference, for the tests.
+    pub reference_drawn: Option<ReferenceDrawn>,
     /// Draw Yoshikawa's manipulability ellipsoids of E0 and Ev (their principal ellipses).
     pub show_ellipsoids: bool,
     /// Draw the force polytope (eq. 16) at the tool, on its own scale.
@@ -272,6 +287,25 @@ impl ChainView {
         for w in points.windows(2) {
             proj.segment(&mut shapes, w[0], w[1], link);
         }
+        // The pinned reference: a dashed ghost of its arm.
+        let ghost = Stroke::new(2.0, REFERENCE_COLOUR);
+        let mut reference_drawn = None;
+        if let Some(r) = session.reference() {
+            let rk = r.kinematics();
+            let mut ghost_points = vec![DVec3::ZERO];
+            ghost_points.extend(rk.joint_origins[..rk.dof].iter().copied());
+            ghost_points.push(rk.tool_in_base);
+            let screen: Option<Vec<Pos2>> = ghost_points.iter().map(|p| proj.point(*p)).collect();
+            if let (Some(screen), Some(tool)) = (screen, proj.point(rk.tool_in_base)) {
+                shapes.extend(Shape::dashed_line(&screen, ghost, 6.0, 4.0));
+                reference_drawn = Some(ReferenceDrawn {
+                    tool: [tool.x, tool.y],
+                    links: screen.len() - 1,
+                    polytope_edges: 0,
+                });
+            }
+        }
+        self.reference_drawn = reference_drawn;
         let axis_len = 0.07 * reach;
         for i in 0..n {
             let s = k.axes[i];
@@ -334,14 +368,17 @@ impl ChainView {
             return edit;
         };
         let drawn = session.drawn();
-        // One acceleration scale per design: D_a0's farthest corner at a third of the reach
-        // where the design was first drawn.
+        // One acceleration scale per design and reference: the farthest corner of their
+        // D_a0 at a fifth of the reach where the pair was first drawn.
+        let scale_key = (session.revision(), session.reference_revision());
         let scale = match self.scale {
-            Some((rev, s)) if rev == session.revision() => s,
+            Some((key, s)) if key == scale_key => s,
             _ => {
+                let reference = session.reference().map(|r| &r.drawn().zero);
                 let far = drawn
                     .zero
                     .iter()
+                    .chain(reference.into_iter().flatten())
                     .flatten()
                     .map(|p| DVec3::from_array(*p).length())
                     .fold(0.0, f64::max);
@@ -350,10 +387,30 @@ impl ChainView {
                 } else {
                     1e-3
                 };
-                self.scale = Some((session.revision(), s));
+                self.scale = Some((scale_key, s));
                 s
             }
         };
+        if let Some(r) = session.reference() {
+            // The reference's D_a0 as a thin outline at its own tool, on the same scale.
+            let rtool = r.kinematics().tool_in_base;
+            let stroke = Stroke::new(1.0, REFERENCE_COLOUR);
+            let mut count = 0;
+            for f in &r.drawn().zero {
+                let screen: Option<Vec<Pos2>> = f
+                    .iter()
+                    .map(|p| proj.point(rtool + scale * DVec3::from_array(*p)))
+                    .collect();
+                let Some(screen) = screen else { continue };
+                for i in 0..screen.len() {
+                    painter.line_segment([screen[i], screen[(i + 1) % screen.len()]], stroke);
+                    count += 1;
+                }
+            }
+            if let Some(d) = self.reference_drawn.as_mut() {
+                d.polytope_edges = count;
+            }
+        }
         let at = |p: [f64; 3]| tool + scale * DVec3::from_array(p);
         let mut faces: Vec<(f64, Vec<DVec3>, Color32, bool)> = Vec::new();
         for (set, colour, fill) in [
@@ -484,6 +541,12 @@ impl ChainView {
             "D_a0 (blue), D_av (orange), gravity-biased set (green outline); 1 m/s² = {:.1} mm",
             1000.0 * scale
         );
+        if let Some(r) = session.reference() {
+            legend.push_str(&format!(
+                "; dashed: the reference {:?}, its D_a0 outlined",
+                r.design().name
+            ));
+        }
         if self.show_ellipsoids {
             legend.push_str("; thin rings: the manipulability ellipsoids' principal ellipses");
         }

@@ -175,9 +175,8 @@ impl FilePanel {
             let share = ui.button("Copy share link");
             self.share_button = Some(share.rect.center());
             if share.clicked() {
-                let link = crate::web::share_link(&session.design().to_json());
-                self.succeeded(format!("copied the share link: {link}"));
-                ui.ctx().copy_text(link);
+                let done = crate::web::copy_share_link(ui.ctx(), &session.design().to_json());
+                self.succeeded(done);
             }
         });
         let text = crate::web::take_upload()?;

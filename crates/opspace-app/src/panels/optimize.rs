@@ -78,6 +78,36 @@ struct SweepRun {
     marks: Vec<Mark>,
 }
 
+/// A run's progress as a designer reads it: per cent done and, while it runs, the time
+/// left at the pace so far (`elapsed` seconds since it started).
+#[must_use]
+pub(crate) fn progress_in_words(progress: f64, elapsed: f64, running: bool) -> String {
+    let done = format!("{:.0} % done", 100.0 * progress.clamp(0.0, 1.0));
+    if !running {
+        return done;
+    }
+    if progress < 0.02 || elapsed < 0.5 {
+        return format!("{done}, estimating the time left");
+    }
+    let left = elapsed * (1.0 - progress) / progress;
+    let left = if left < 60.0 {
+        format!("about {:.0} s left", left.max(1.0))
+    } else {
+        format!("about {:.0} min left", left / 60.0)
+    };
+    format!("{done}, {left}")
+}
+
+/// The constraints at the result, in words: they hold, or by how much they do not.
+#[must_use]
+pub(crate) fn constraints_in_words(violation: f64) -> String {
+    if violation <= 1e-9 {
+        "every constraint holds".to_owned()
+    } else {
+        format!("the constraints are missed by {violation:.3} (relative)")
+    }
+}
+
 /// The report grid of the panel's runs (cells per axis).
 const REPORT_RESOLUTION: usize = 128;
 
@@ -94,6 +124,8 @@ struct OptimizeRun {
     error: Option<String>,
     /// The run minimises the paper's global cost (else −(ā0 + āv)).
     paper_cost: bool,
+    /// When it started, for the time left.
+    started: Instant,
 }
 
 impl OptimizeRun {
@@ -291,9 +323,12 @@ impl OptimizePanel {
                 match opt.finish() {
                     Ok(r) => {
                         run.report = Some(r);
-                        // Pin the start beside the result, so the summary shows the change.
+                        // Pin the start beside the result, so that the summary shows the
+                        // change, unless the user pinned a reference: that one stays.
                         run.prior_reference = session.reference().cloned();
-                        edits.push(Edit::Pin(Some(run.start.clone())));
+                        if run.prior_reference.is_none() {
+                            edits.push(Edit::Pin(Some(run.start.clone())));
+                        }
                     }
                     Err(e) => run.error = Some(e.to_string()),
                 }
@@ -336,10 +371,12 @@ impl OptimizePanel {
             prior_reference: None,
             report: None,
             error,
+            started: Instant::now(),
         });
     }
 
-    /// Keeps the optimized design, the start pinned as reference: undo returns to it.
+    /// Keeps the optimized design (undo returns to the start). The user's pinned
+    /// reference stays; without one, the start is pinned for comparison.
     pub fn apply(&mut self) -> Vec<Edit> {
         let Some(run) = self.run.take() else {
             return Vec::new();
@@ -348,7 +385,7 @@ impl OptimizePanel {
             return Vec::new();
         };
         vec![
-            Edit::Pin(Some(run.start.clone())),
+            Edit::Pin(run.prior_reference.or_else(|| Some(run.start.clone()))),
             Edit::Show(run.start),
             Edit::Replace(report.design),
         ]
@@ -450,7 +487,14 @@ impl OptimizePanel {
             (None, Some(r)) => (1.0, &r.history),
             _ => (0.0, &[]),
         };
-        ui.add(egui::ProgressBar::new(progress as f32).show_percentage());
+        let elapsed = run.started.elapsed().as_secs_f64();
+        ui.add(
+            egui::ProgressBar::new(progress as f32).text(progress_in_words(
+                progress,
+                elapsed,
+                run.optimizer.is_some(),
+            )),
+        );
         let pts: Vec<[f64; 2]> = history
             .iter()
             .enumerate()
@@ -470,15 +514,15 @@ impl OptimizePanel {
             });
         if let Some(r) = &run.report {
             ui.label(format!(
-                "{} iterations: ā0 {} -> {} m/s², āv {} -> {} m/s², Σ torque {} N·m, violation \
-                 {:.1e} ({}² {} grid, as the summary)",
+                "{} steps: ā0 {} -> {} m/s², āv {} -> {} m/s², Σ torque {} N·m, {} ({}² {} grid, \
+                 as the summary)",
                 r.iterations,
                 fmt(r.before.summary.mean_iso_accel_zero),
                 fmt(r.after.summary.mean_iso_accel_zero),
                 fmt(r.before.summary.mean_iso_accel_max_speed),
                 fmt(r.after.summary.mean_iso_accel_max_speed),
                 fmt(r.design.sum_peak_torque()),
-                r.constraint_violation,
+                constraints_in_words(r.constraint_violation),
                 r.resolution,
                 r.space.name()
             ));
@@ -496,7 +540,13 @@ impl OptimizePanel {
                 r.objective_space.name(),
                 r.starts
                     .iter()
-                    .map(|s| format!("{} polls, best {}", s.iterations, fmt(s.best)))
+                    .enumerate()
+                    .map(|(k, s)| format!(
+                        "start {}: {} steps, best objective {}",
+                        k + 1,
+                        s.iterations,
+                        fmt(s.best)
+                    ))
                     .collect::<Vec<_>>()
                     .join("; ")
             ));

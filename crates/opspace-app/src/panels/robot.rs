@@ -44,6 +44,10 @@ pub struct RobotPanel {
     pub joint_slider: Option<egui::Pos2>,
     /// The centre of the open (native) or upload (browser) button, for the tests.
     pub file_button: Option<egui::Pos2>,
+    /// Where the "Copy share link" button is (points; the browser only), for the tests.
+    pub share_button: Option<egui::Pos2>,
+    /// What the last action that worked did ("link copied").
+    pub done: Option<String>,
     /// The text of a file the user opened here (a URDF or a design): the app imports it.
     pub loaded: Option<(String, String)>,
     /// The path box (native).
@@ -62,7 +66,7 @@ impl RobotPanel {
         let mut choice = None;
         ui.horizontal(|ui| {
             choice = presets_menu(ui);
-            self.file_ui(ui);
+            self.file_ui(ui, session);
         });
         let source = match session.source() {
             ChainSource::Preset(name) => format!("built-in robot {name}"),
@@ -70,13 +74,13 @@ impl RobotPanel {
             ChainSource::Design => "design file".to_owned(),
         };
         ui.label(format!("{} ({source})", session.chain_design().name));
-        let message = self.error.clone().unwrap_or_default();
-        ui.add(
-            egui::Label::new(
-                egui::RichText::new(message).color(crate::panels::design::ERROR_COLOUR),
-            )
-            .truncate(),
-        );
+        // The status line: the last refusal, or what the last action did; wrapped, so
+        // that a long message is read whole.
+        if let Some(e) = &self.error {
+            ui.colored_label(crate::panels::design::ERROR_COLOUR, e);
+        } else if let Some(done) = &self.done {
+            ui.colored_label(crate::panels::file::DONE_COLOUR, done);
+        }
         if let Some(tip) = session.tip() {
             let mut picked = None;
             egui::ComboBox::from_label("tip link")
@@ -152,7 +156,7 @@ impl RobotPanel {
 impl RobotPanel {
     /// Open a URDF or a design: a dialog or a typed path (native).
     #[cfg(not(target_arch = "wasm32"))]
-    fn file_ui(&mut self, ui: &mut egui::Ui) {
+    fn file_ui(&mut self, ui: &mut egui::Ui, _session: &ChainSession) {
         let mut load = None;
         let open = ui.button("Open URDF or design…");
         self.file_button = Some(open.rect.center());
@@ -181,11 +185,20 @@ impl RobotPanel {
 
     /// Upload a URDF or a design (browser).
     #[cfg(target_arch = "wasm32")]
-    fn file_ui(&mut self, ui: &mut egui::Ui) {
+    fn file_ui(&mut self, ui: &mut egui::Ui, session: &ChainSession) {
         let upload = ui.button("Upload URDF or design");
         self.file_button = Some(upload.rect.center());
         if upload.clicked() {
             crate::web::upload(ui.ctx());
+        }
+        let share = ui.button("Copy share link");
+        self.share_button = Some(share.rect.center());
+        if share.clicked() {
+            self.error = None;
+            self.done = Some(crate::web::copy_share_link(
+                ui.ctx(),
+                &session.chain_design().to_json(),
+            ));
         }
         if let Some(text) = crate::web::take_upload() {
             self.loaded = Some((text, "the uploaded file".to_owned()));
@@ -204,60 +217,96 @@ fn metrics_ui(ui: &mut egui::Ui, session: &ChainSession) {
     let chain = session.chain();
     let m = chain.task_dim();
     let units = if m > 3 { "weighted m/s²" } else { "m/s²" };
+    // The pinned reference at the same configuration (its own where its joints differ).
+    let pinned = session.reference();
+    let r = pinned.and_then(|p| p.analysis());
+    if let Some(p) = pinned {
+        let at = if p.q() == session.q() {
+            "at the same configuration".to_owned()
+        } else {
+            "at the middle of its joint ranges (its joints differ)".to_owned()
+        };
+        ui.label(format!("reference: {} {at}", p.design().name));
+    }
     egui::Grid::new("chain metrics")
-        .num_columns(2)
+        .num_columns(if pinned.is_some() { 3 } else { 2 })
         .show(ui, |ui| {
-            let mut row = |name: &str, value: String| {
+            let mut row = |name: &str, own: String, reference: Option<String>| {
                 ui.label(name);
-                ui.label(value);
+                ui.label(own);
+                if pinned.is_some() {
+                    ui.label(reference.unwrap_or_default());
+                }
                 ui.end_row();
             };
-            row("joints n", chain.dof().to_string());
-            row("task coordinates m", m.to_string());
-            row(
-                &format!("r0, at rest ({units})"),
-                format!("{:.2}", a.iso_accel_zero.radius),
-            );
-            row(
-                &format!("rv, at top speed ({units})"),
-                format!("{:.2}", a.iso_accel_max_speed.radius),
-            );
-            use opspace::Figure;
-            row(
-                &Figure::NormEZero.label(),
-                format!("{:.3}", a.transmission_zero.norm),
-            );
-            row(
-                &Figure::CondEZero.label(),
-                format!("{:.3}", a.transmission_zero.condition),
-            );
-            if let Some(t) = a.transmission_max_speed {
-                row(&Figure::NormEMaxSpeed.label(), format!("{:.3}", t.norm));
-                row(
-                    &Figure::CondEMaxSpeed.label(),
-                    format!("{:.3}", t.condition),
-                );
+            if pinned.is_some() {
+                row("", "shown".to_owned(), Some("reference".to_owned()));
             }
-            row(&Figure::LocalCost.label(), format!("{:.4}", a.local_cost));
+            let with = |own: f64, reference: Option<f64>, digits: usize| {
+                (
+                    format!("{own:.digits$}"),
+                    reference.map(|v| format!("{v:.digits$}")),
+                )
+            };
+            let (own, reference) = (
+                chain.dof().to_string(),
+                pinned.map(|p| p.chain().dof().to_string()),
+            );
+            row("joints n", own, reference);
+            row("task coordinates m", m.to_string(), None);
+            let (own, reference) = with(
+                a.iso_accel_zero.radius,
+                r.map(|r| r.iso_accel_zero.radius),
+                2,
+            );
+            row(&format!("r0, at rest ({units})"), own, reference);
+            let (own, reference) = with(
+                a.iso_accel_max_speed.radius,
+                r.map(|r| r.iso_accel_max_speed.radius),
+                2,
+            );
+            row(&format!("rv, at top speed ({units})"), own, reference);
+            use opspace::Figure;
+            let (own, reference) = with(
+                a.transmission_zero.norm,
+                r.map(|r| r.transmission_zero.norm),
+                3,
+            );
+            row(&Figure::NormEZero.label(), own, reference);
+            let (own, reference) = with(
+                a.transmission_zero.condition,
+                r.map(|r| r.transmission_zero.condition),
+                3,
+            );
+            row(&Figure::CondEZero.label(), own, reference);
+            if let Some(t) = a.transmission_max_speed {
+                let rt = r.and_then(|r| r.transmission_max_speed);
+                let (own, reference) = with(t.norm, rt.map(|t| t.norm), 3);
+                row(&Figure::NormEMaxSpeed.label(), own, reference);
+                let (own, reference) = with(t.condition, rt.map(|t| t.condition), 3);
+                row(&Figure::CondEMaxSpeed.label(), own, reference);
+            }
+            let (own, reference) = with(a.local_cost, r.map(|r| r.local_cost), 4);
+            row(&Figure::LocalCost.label(), own, reference);
             // What the paper argues against, beside r0: the ellipsoid's smallest semi-axis.
             if let Some(measures) = session.measures() {
                 if let Some(s) = measures.sigma_min_zero() {
                     row(
                         &format!("σ_min(E0), the ellipsoid's ({units})"),
                         format!("{s:.2}"),
+                        None,
                     );
                     if s > 0.0 {
                         row(
                             "r0 / σ_min (1 to √n)",
                             format!("{:.3}", a.iso_accel_zero.radius / s),
+                            None,
                         );
                     }
                 }
                 let force_units = if m > 3 { "N, N·m" } else { "N" };
-                row(
-                    &format!("isotropic force ({force_units})"),
-                    format!("{:.1}", measures.force.iso_force),
-                );
+                let (own, reference) = with(a.iso_force, r.map(|r| r.iso_force), 1);
+                row(&format!("isotropic force ({force_units})"), own, reference);
             }
         });
 }
