@@ -40,48 +40,139 @@ pub enum ChainEdit {
     Pin(Option<Box<ChainDesign>>),
 }
 
+/// A chain placed at a configuration, with what the views draw of it there: its
+/// kinematics, its analysis (or why there is none), the drawn polytopes and the measures.
+/// The session's arm is one, and so is its pinned reference.
+#[derive(Debug, Clone)]
+pub struct Placed {
+    chain: SerialChain,
+    q: Vec<f64>,
+    kinematics: Kinematics,
+    analysis: Option<ChainAnalysis>,
+    /// Why the core refuses the configuration, if it does.
+    analysis_error: Option<String>,
+    drawn: DrawnPolytopes,
+    /// The ellipsoids and the force polytope of `analysis`.
+    measures: Option<Measures>,
+}
+
+impl Placed {
+    /// `chain` at `q` (fitted to it: see `fit_q`).
+    fn new(chain: SerialChain, q: Vec<f64>) -> Self {
+        let q = fit_q(&chain, q);
+        let kinematics = Kinematics::of(&chain, &q);
+        let mut p = Self {
+            chain,
+            q,
+            kinematics,
+            analysis: None,
+            analysis_error: None,
+            drawn: DrawnPolytopes::default(),
+            measures: None,
+        };
+        p.refresh();
+        p
+    }
+
+    /// Another chain at the same configuration, as far as it fits.
+    fn rechain(&mut self, chain: SerialChain) {
+        *self = Self::new(chain, std::mem::take(&mut self.q));
+    }
+
+    /// Moves to `q` (fitted to the chain).
+    fn place(&mut self, q: Vec<f64>) {
+        self.q = fit_q(&self.chain, q);
+        self.refresh();
+    }
+
+    fn refresh(&mut self) {
+        self.kinematics = Kinematics::of(&self.chain, &self.q);
+        match analyze_chain(&self.chain, &self.q, &[]) {
+            Ok(a) => {
+                self.drawn = drawn_polytopes(&self.chain, &a);
+                self.measures = Some(a.measures(&self.chain));
+                self.analysis = Some(a);
+                self.analysis_error = None;
+            }
+            Err(e) => {
+                self.drawn = DrawnPolytopes::default();
+                self.measures = None;
+                self.analysis = None;
+                self.analysis_error = Some(e.to_string());
+            }
+        }
+    }
+
+    /// The validated chain.
+    #[must_use]
+    pub fn chain(&self) -> &SerialChain {
+        &self.chain
+    }
+
+    /// The configuration (rad, m for prismatic joints).
+    #[must_use]
+    pub fn q(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// The chain placed at q.
+    #[must_use]
+    pub fn kinematics(&self) -> &Kinematics {
+        &self.kinematics
+    }
+
+    /// The analysis at q, `None` where the core refuses the configuration.
+    #[must_use]
+    pub fn analysis(&self) -> Option<&ChainAnalysis> {
+        self.analysis.as_ref()
+    }
+
+    /// Why there is no analysis at q.
+    #[must_use]
+    pub fn analysis_error(&self) -> Option<&str> {
+        self.analysis_error.as_deref()
+    }
+
+    /// The ellipsoids and the force polytope at q.
+    #[must_use]
+    pub fn measures(&self) -> Option<&Measures> {
+        self.measures.as_ref()
+    }
+
+    /// The acceleration sets at q, for drawing.
+    #[must_use]
+    pub fn drawn(&self) -> &DrawnPolytopes {
+        &self.drawn
+    }
+}
+
 /// A design pinned for comparison, placed at the session's configuration (at the middle
 /// of its own joint ranges where its joints are others).
 #[derive(Debug, Clone)]
 pub struct Pinned {
     design: ChainDesign,
-    chain: SerialChain,
-    q: Vec<f64>,
-    kinematics: Kinematics,
-    analysis: Option<ChainAnalysis>,
-    drawn: DrawnPolytopes,
+    placed: Placed,
 }
 
 impl Pinned {
-    fn new(design: ChainDesign) -> Result<Self, DesignError> {
+    fn new(design: ChainDesign, q: &[f64]) -> Result<Self, DesignError> {
         let chain = SerialChain::try_new(&design)?;
-        let q = fit_q(&chain, Vec::new());
-        let kinematics = Kinematics::of(&chain, &q);
-        let mut p = Self {
-            design,
-            chain,
-            q: Vec::new(),
-            kinematics,
-            analysis: None,
-            drawn: DrawnPolytopes::default(),
+        let q = if q.len() == chain.dof() {
+            q.to_vec()
+        } else {
+            Vec::new()
         };
-        p.place(&q);
-        Ok(p)
+        Ok(Self {
+            design,
+            placed: Placed::new(chain, q),
+        })
     }
 
-    /// Places the reference at `q` where it has as many joints, else leaves it where it is.
-    fn place(&mut self, q: &[f64]) {
-        if q.len() != self.chain.dof() || q == self.q.as_slice() {
-            return;
+    /// Follows the session to `q` where it has as many joints, else stays where it is.
+    fn follow(&mut self, q: &[f64]) {
+        if q.len() == self.placed.chain.dof() && q != self.placed.q() {
+            self.placed.place(q.to_vec());
         }
-        self.q = fit_q(&self.chain, q.to_vec());
-        self.kinematics = Kinematics::of(&self.chain, &self.q);
-        self.analysis = analyze_chain(&self.chain, &self.q, &[]).ok();
-        self.drawn = self
-            .analysis
-            .as_ref()
-            .map(|a| drawn_polytopes(&self.chain, a))
-            .unwrap_or_default();
     }
 
     /// The pinned design.
@@ -90,34 +181,10 @@ impl Pinned {
         &self.design
     }
 
-    /// Its validated chain.
+    /// Its chain where it is placed, and what is drawn of it there.
     #[must_use]
-    pub fn chain(&self) -> &SerialChain {
-        &self.chain
-    }
-
-    /// Where it is placed.
-    #[must_use]
-    pub fn q(&self) -> &[f64] {
-        &self.q
-    }
-
-    /// Its chain placed at [`Pinned::q`].
-    #[must_use]
-    pub fn kinematics(&self) -> &Kinematics {
-        &self.kinematics
-    }
-
-    /// Its analysis there, `None` where the core refuses the configuration.
-    #[must_use]
-    pub fn analysis(&self) -> Option<&ChainAnalysis> {
-        self.analysis.as_ref()
-    }
-
-    /// Its acceleration sets there, for drawing.
-    #[must_use]
-    pub fn drawn(&self) -> &DrawnPolytopes {
-        &self.drawn
+    pub fn placed(&self) -> &Placed {
+        &self.placed
     }
 }
 
@@ -170,15 +237,8 @@ pub struct ChainSession {
     history: History<ChainDesign>,
     /// The design as loaded, for Reset.
     original: ChainDesign,
-    chain: SerialChain,
-    q: Vec<f64>,
-    kinematics: Kinematics,
-    analysis: Option<ChainAnalysis>,
-    /// Why the core refuses the configuration, if it does.
-    analysis_error: Option<String>,
-    drawn: DrawnPolytopes,
-    /// The ellipsoids and the force polytope of `analysis`.
-    measures: Option<Measures>,
+    /// The chain at q, and what the views draw of it.
+    placed: Placed,
     reference: Option<Pinned>,
     /// Counts the pins: the summary's key for the reference.
     reference_revision: u64,
@@ -242,7 +302,7 @@ impl ChainSession {
             urdf,
             tip: self.tip.clone(),
             design: self.chain_design().to_json(),
-            q: self.q.clone(),
+            q: self.placed.q.clone(),
             reference: self.reference.as_ref().map(|r| r.design.to_json()),
         }
     }
@@ -274,8 +334,7 @@ impl ChainSession {
         };
         let chain = SerialChain::try_new(&design)?;
         session.history = History::new(design);
-        session.q = saved.q.clone();
-        session.take_chain(chain);
+        session.placed = Placed::new(chain, saved.q.clone());
         if let Some(text) = &saved.reference {
             let reference = ChainDesign::from_json(text)?;
             session.apply(ChainEdit::Pin(Some(Box::new(reference))))?;
@@ -291,46 +350,23 @@ impl ChainSession {
         q: Vec<f64>,
     ) -> Result<Self, DesignError> {
         let chain = SerialChain::try_new(&design)?;
-        let q = fit_q(&chain, q);
-        let kinematics = Kinematics::of(&chain, &q);
-        let mut s = Self {
+        Ok(Self {
             source,
             links,
             tip,
             original: design.clone(),
             history: History::new(design),
-            chain,
-            q,
-            kinematics,
-            analysis: None,
-            analysis_error: None,
-            drawn: DrawnPolytopes::default(),
-            measures: None,
+            placed: Placed::new(chain, q),
             reference: None,
             reference_revision: 0,
-        };
-        s.refresh();
-        Ok(s)
+        })
     }
 
-    fn refresh(&mut self) {
+    /// Moves the arm, and the reference with it, to `q`.
+    fn place(&mut self, q: Vec<f64>) {
+        self.placed.place(q);
         if let Some(r) = self.reference.as_mut() {
-            r.place(&self.q);
-        }
-        self.kinematics = Kinematics::of(&self.chain, &self.q);
-        match analyze_chain(&self.chain, &self.q, &[]) {
-            Ok(a) => {
-                self.drawn = drawn_polytopes(&self.chain, &a);
-                self.measures = Some(a.measures(&self.chain));
-                self.analysis = Some(a);
-                self.analysis_error = None;
-            }
-            Err(e) => {
-                self.drawn = DrawnPolytopes::default();
-                self.measures = None;
-                self.analysis = None;
-                self.analysis_error = Some(e.to_string());
-            }
+            r.follow(self.placed.q());
         }
     }
 
@@ -342,10 +378,10 @@ impl ChainSession {
     pub fn apply(&mut self, edit: ChainEdit) -> Result<(), DesignError> {
         match edit {
             ChainEdit::SetQ(q) => {
-                self.chain
+                self.placed
+                    .chain()
                     .check_joint_vector("q", &q, opspace::design::limits::ANGLE)?;
-                self.q = q;
-                self.refresh();
+                self.place(q);
             }
             ChainEdit::Task(task) => {
                 let mut design = self.chain_design().clone();
@@ -369,7 +405,7 @@ impl ChainSession {
                 let got = import(text, Some(&tip), self.chain_design().task.clone())?;
                 let chain = SerialChain::try_new(&got.design)?;
                 // The joints the two chains share keep their angles.
-                self.q.truncate(chain.dof());
+                self.placed.q.truncate(chain.dof());
                 self.original = got.design.clone();
                 self.history.restart(got.design);
                 self.tip = Some(got.tip);
@@ -400,11 +436,9 @@ impl ChainSession {
             ChainEdit::Undo => self.step(true)?,
             ChainEdit::Redo => self.step(false)?,
             ChainEdit::Pin(design) => {
-                let pinned = design.map(|d| Pinned::new(*d)).transpose()?;
-                self.reference = pinned;
-                if let Some(r) = self.reference.as_mut() {
-                    r.place(&self.q);
-                }
+                self.reference = design
+                    .map(|d| Pinned::new(*d, self.placed.q()))
+                    .transpose()?;
                 self.reference_revision += 1;
             }
         }
@@ -429,9 +463,10 @@ impl ChainSession {
 
     /// Shows the chain of the design the history now holds, keeping q where it fits.
     fn take_chain(&mut self, chain: SerialChain) {
-        self.q = fit_q(&chain, std::mem::take(&mut self.q));
-        self.chain = chain;
-        self.refresh();
+        self.placed.rechain(chain);
+        if let Some(r) = self.reference.as_mut() {
+            r.follow(self.placed.q());
+        }
     }
 
     /// The design the fields show (may be one the core refused).
@@ -491,43 +526,20 @@ impl ChainSession {
     /// The validated chain.
     #[must_use]
     pub fn chain(&self) -> &SerialChain {
-        &self.chain
+        self.placed.chain()
     }
 
     /// The configuration.
     #[must_use]
     pub fn q(&self) -> &[f64] {
-        &self.q
+        self.placed.q()
     }
 
-    /// The chain placed at q.
+    /// The arm at q and what the views draw of it: its kinematics, analysis (or why
+    /// there is none), drawn polytopes and measures.
     #[must_use]
-    pub fn kinematics(&self) -> &Kinematics {
-        &self.kinematics
-    }
-
-    /// The analysis at q, `None` where the core refuses the configuration.
-    #[must_use]
-    pub fn analysis(&self) -> Option<&ChainAnalysis> {
-        self.analysis.as_ref()
-    }
-
-    /// Why there is no analysis at q.
-    #[must_use]
-    pub fn analysis_error(&self) -> Option<&str> {
-        self.analysis_error.as_deref()
-    }
-
-    /// The ellipsoids and the force polytope at q.
-    #[must_use]
-    pub fn measures(&self) -> Option<&Measures> {
-        self.measures.as_ref()
-    }
-
-    /// The acceleration sets at q for drawing.
-    #[must_use]
-    pub fn drawn(&self) -> &DrawnPolytopes {
-        &self.drawn
+    pub fn placed(&self) -> &Placed {
+        &self.placed
     }
 
     /// Changes each time the valid design does (not q).

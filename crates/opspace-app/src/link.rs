@@ -1,7 +1,7 @@
 //! The design in a link's fragment, for every arm: `#design=<URI-encoded JSON>` while the
 //! compact JSON is short (a planar design stays readable in the address bar), and
 //! `#z=<base64url of the deflated JSON>` past [`PLAIN_LIMIT`] bytes (a robot imported from
-//! a URDF: its design JSON is several kB, about a fifth of that deflated). Both forms are
+//! a URDF: its design JSON is a few kB, about a third of that deflated). Both forms are
 //! read back; the browser glue (`web.rs`) only moves the strings.
 
 use base64::engine::general_purpose::URL_SAFE_NO_PAD;

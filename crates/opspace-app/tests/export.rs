@@ -98,8 +98,8 @@ fn the_3d_view_and_the_chain_heatmap_export_too() {
     let svg = std::fs::read_to_string(file_ending(&dir, "panda-polytopes.svg")).unwrap();
     let faces = svg.matches("data-set=\"zero\"").count();
     let s = h.state().chain_session().unwrap();
-    assert_eq!(faces, s.drawn().zero.len());
-    let iso = s.analysis().unwrap().iso_force;
+    assert_eq!(faces, s.placed().drawn().zero.len());
+    let iso = s.placed().analysis().unwrap().iso_force;
     assert!(svg.contains(&format!("data-radius=\"{iso}\"")), "{iso}");
     // The heatmap refines over frames; its finest complete level is what is written.
     h.run_steps(20);

@@ -40,6 +40,7 @@ fn r0(h: &Harness<'static, ExplorerApp>) -> f64 {
     h.state()
         .chain_session()
         .unwrap()
+        .placed()
         .analysis()
         .unwrap()
         .iso_accel_zero
@@ -66,7 +67,7 @@ fn the_panda_preset_opens_in_3d_with_the_cores_r0_at_home() {
     );
     // The metrics panel shows it, and the view draws the polytopes.
     h.get_by_label(&format!("{want:.2}"));
-    assert!(!s.drawn().zero.is_empty() && !s.drawn().max_speed.is_empty());
+    assert!(!s.placed().drawn().zero.is_empty() && !s.placed().drawn().max_speed.is_empty());
     let snapshot: serde_json::Value = serde_json::from_str(&h.state().snapshot()).unwrap();
     assert_eq!(snapshot["chain"]["joints"], 7);
     assert_eq!(snapshot["chain"]["tip"], "panda_hand_tcp");
@@ -194,7 +195,10 @@ fn every_robot_and_the_pose_task_draw_without_panicking() {
         h.run_steps(2);
         let s = h.state().chain_session().unwrap();
         assert_eq!(s.chain().task_dim(), 6);
-        assert!(s.drawn().projected && !s.drawn().zero.is_empty(), "{name}");
+        assert!(
+            s.placed().drawn().projected && !s.placed().drawn().zero.is_empty(),
+            "{name}"
+        );
         h.get_by_label_contains("translational part");
     }
 }
@@ -300,7 +304,13 @@ fn the_design_panel_edits_torques_masses_and_lengths_with_undo_and_reset() {
 fn a_length_scale_stretches_the_joints_offset_and_moves_the_tool() {
     let mut h = panda();
     let loaded = h.state().chain_session().unwrap().chain_design().clone();
-    let tool = h.state().chain_session().unwrap().kinematics().tool_in_base;
+    let tool = h
+        .state()
+        .chain_session()
+        .unwrap()
+        .placed()
+        .kinematics()
+        .tool_in_base;
     h.get_by_label("joint 4 panda_joint4").click();
     h.run_steps(2);
     let offset = glam::DVec3::from_array(loaded.joints[3].origin.xyz).length();
@@ -316,7 +326,7 @@ fn a_length_scale_stretches_the_joints_offset_and_moves_the_tool() {
         assert!((xyz[k] - 1.5 * loaded.joints[3].origin.xyz[k]).abs() < 1e-12);
     }
     // Half the 8 cm offset more: the tool moves by about 4 cm.
-    assert!((s.kinematics().tool_in_base - tool).length() > 0.03);
+    assert!((s.placed().kinematics().tool_in_base - tool).length() > 0.03);
 }
 
 #[test]
@@ -358,7 +368,13 @@ fn dragging_the_tool_moves_the_arm_by_inverse_kinematics_and_not_the_camera() {
     let mut h = panda();
     let camera = h.state().camera().unwrap();
     let start = h.state().tool_on_screen().unwrap();
-    let tool = h.state().chain_session().unwrap().kinematics().tool_in_base;
+    let tool = h
+        .state()
+        .chain_session()
+        .unwrap()
+        .placed()
+        .kinematics()
+        .tool_in_base;
     h.hover_at(start);
     h.run_steps(1);
     h.drag_at(start);
@@ -370,7 +386,13 @@ fn dragging_the_tool_moves_the_arm_by_inverse_kinematics_and_not_the_camera() {
     h.drop_at(start + egui::vec2(36.0, 0.0));
     h.run_steps(2);
     assert_eq!(h.state().camera().unwrap(), camera, "the camera stays");
-    let moved = h.state().chain_session().unwrap().kinematics().tool_in_base;
+    let moved = h
+        .state()
+        .chain_session()
+        .unwrap()
+        .placed()
+        .kinematics()
+        .tool_in_base;
     assert!((moved - tool).length() > 0.01, "{tool} → {moved}");
     // The tool follows the pointer: it is drawn to the right of where it was.
     let now = h.state().tool_on_screen().unwrap();
@@ -438,6 +460,7 @@ fn the_ellipsoids_and_the_isotropic_force_are_shown_beside_the_polytopes() {
         .state()
         .chain_session()
         .unwrap()
+        .placed()
         .analysis()
         .unwrap()
         .clone();
@@ -463,7 +486,7 @@ fn the_force_polytope_is_drawn_in_3d_on_a_toggle() {
     h.run_steps(2);
     assert!(drawn_vertices(&h) > before + 40, "edges drawn");
     let s = h.state().chain_session().unwrap();
-    let a = s.analysis().unwrap();
+    let a = s.placed().analysis().unwrap();
     let limits: Vec<_> = s.chain().joints().iter().map(|j| j.limits_zero).collect();
     let f = opspace::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
     assert!(f.edges.len() >= 12, "{} edges", f.edges.len());
@@ -573,8 +596,8 @@ fn an_uploaded_ur5_with_its_edits_and_its_reference_survives_a_restart() {
     assert_eq!(s.reference().unwrap().design(), &start, "and its reference");
     // The same numbers as before the restart, bit for bit.
     assert_eq!(
-        s.analysis().unwrap().iso_accel_zero.radius,
-        before.analysis().unwrap().iso_accel_zero.radius
+        s.placed().analysis().unwrap().iso_accel_zero.radius,
+        before.placed().analysis().unwrap().iso_accel_zero.radius
     );
     // Reset still returns to the URDF's values.
     let mut back = back;
@@ -654,6 +677,7 @@ fn the_pinned_reference_is_drawn_in_3d_and_compared_in_the_metrics() {
     let r = s
         .reference()
         .unwrap()
+        .placed()
         .analysis()
         .unwrap()
         .iso_accel_zero

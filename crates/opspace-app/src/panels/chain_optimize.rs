@@ -183,10 +183,16 @@ impl ChainOptimizePanel {
             ui.colored_label(ERROR_COLOUR, format!("Error: {e}"));
         }
         if let Some(opt) = &run.optimizer {
-            let text = crate::panels::optimize::progress_in_words(
-                opt.progress(),
-                run.started.elapsed().as_secs_f64(),
-                true,
+            // The progress moves when the search's step halves, which can take a while:
+            // the steps so far show that it is working.
+            let text = format!(
+                "{}; {} steps so far",
+                crate::panels::optimize::progress_in_words(
+                    opt.progress(),
+                    run.started.elapsed().as_secs_f64(),
+                    true,
+                ),
+                opt.iterations()
             );
             ui.add(egui::ProgressBar::new(opt.progress() as f32).text(text));
         }

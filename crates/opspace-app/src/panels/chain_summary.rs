@@ -101,7 +101,7 @@ impl ChainSummaryPanel {
         if sampler.count() >= TARGET_SAMPLES {
             return false;
         }
-        let chain = pinned.chain();
+        let chain = pinned.placed().chain();
         if let Err(e) = sampler.step(within, |q| chain_figures(chain, q)) {
             self.error = Some(format!("the reference: {e}"));
             return false;
@@ -119,7 +119,7 @@ impl ChainSummaryPanel {
         self.reference = session.reference().map(|r| {
             let sampler = match &self.sampler {
                 Some(s) if r.design() == session.chain_design() => s.clone(),
-                _ => BoxSampler::new(r.chain().joint_ranges(), SEED),
+                _ => BoxSampler::new(r.placed().chain().joint_ranges(), SEED),
             };
             (pin, sampler)
         });

@@ -136,7 +136,7 @@ const MAX_SPEED_COLOUR: Color32 = Color32::from_rgb(235, 140, 40);
 const GRAVITY_COLOUR: Color32 = Color32::from_rgb(60, 170, 90);
 const FORCE_COLOUR: Color32 = Color32::from_rgb(170, 90, 220);
 /// The pinned reference: its ghost arm and its D_a0 outline.
-const REFERENCE_COLOUR: Color32 = Color32::from_rgb(200, 200, 200);
+const REFERENCE_COLOUR: Color32 = Color32::from_rgb(240, 120, 190);
 
 /// The 3-D view: its camera, and the acceleration scale (metres of the drawing per m/s²),
 /// fixed per design so that polytopes compare across configurations.
@@ -186,7 +186,7 @@ impl ChainView {
         cloud: Option<(&[CloudPoint], Figure)>,
     ) -> Option<ChainEdit> {
         let mut edit = None;
-        let k = session.kinematics();
+        let k = session.placed().kinematics();
         let n = k.dof;
         let reach = reach_of(session);
         let key = (session.chain_design().name.clone(), reach);
@@ -291,7 +291,7 @@ impl ChainView {
         let ghost = Stroke::new(2.0, REFERENCE_COLOUR);
         let mut reference_drawn = None;
         if let Some(r) = session.reference() {
-            let rk = r.kinematics();
+            let rk = r.placed().kinematics();
             let mut ghost_points = vec![DVec3::ZERO];
             ghost_points.extend(rk.joint_origins[..rk.dof].iter().copied());
             ghost_points.push(rk.tool_in_base);
@@ -356,8 +356,8 @@ impl ChainView {
             };
             cloud_ui(&painter, &proj, rect, points, figure, visuals, stride);
         }
-        let Some(a) = session.analysis() else {
-            let why = session.analysis_error().unwrap_or("no analysis");
+        let Some(a) = session.placed().analysis() else {
+            let why = session.placed().analysis_error().unwrap_or("no analysis");
             painter.text(
                 rect.left_top() + egui::vec2(8.0, 8.0),
                 egui::Align2::LEFT_TOP,
@@ -367,14 +367,14 @@ impl ChainView {
             );
             return edit;
         };
-        let drawn = session.drawn();
+        let drawn = session.placed().drawn();
         // One acceleration scale per design and reference: the farthest corner of their
         // D_a0 at a fifth of the reach where the pair was first drawn.
         let scale_key = (session.revision(), session.reference_revision());
         let scale = match self.scale {
             Some((key, s)) if key == scale_key => s,
             _ => {
-                let reference = session.reference().map(|r| &r.drawn().zero);
+                let reference = session.reference().map(|r| &r.placed().drawn().zero);
                 let far = drawn
                     .zero
                     .iter()
@@ -393,10 +393,10 @@ impl ChainView {
         };
         if let Some(r) = session.reference() {
             // The reference's D_a0 as a thin outline at its own tool, on the same scale.
-            let rtool = r.kinematics().tool_in_base;
+            let rtool = r.placed().kinematics().tool_in_base;
             let stroke = Stroke::new(1.0, REFERENCE_COLOUR);
             let mut count = 0;
-            for f in &r.drawn().zero {
+            for f in &r.placed().drawn().zero {
                 let screen: Option<Vec<Pos2>> = f
                     .iter()
                     .map(|p| proj.point(rtool + scale * DVec3::from_array(*p)))
@@ -477,7 +477,7 @@ impl ChainView {
         }
         let mut force_note = None;
         if self.show_force {
-            let f = session.measures().map(|m| &m.force);
+            let f = session.placed().measures().map(|m| &m.force);
             if let Some(f) = f.filter(|f| f.vertices.first().is_some_and(|v| v.len() == 3)) {
                 let far = f
                     .vertices
@@ -543,7 +543,7 @@ impl ChainView {
         );
         if let Some(r) = session.reference() {
             legend.push_str(&format!(
-                "; dashed: the reference {:?}, its D_a0 outlined",
+                "; pink, dashed: the reference {:?}, its D_a0 outlined",
                 r.design().name
             ));
         }
@@ -560,11 +560,17 @@ impl ChainView {
                  projections onto x, y, z); r0 and rv in the metrics are the 6-D radii.",
             );
         }
-        painter.text(
-            rect.left_top() + egui::vec2(8.0, 8.0),
-            egui::Align2::LEFT_TOP,
+        // Wrapped to the view's width: a long legend (a reference, the force polytope) is
+        // read whole.
+        let galley = painter.layout(
             legend,
             egui::FontId::proportional(12.0),
+            visuals.text_color(),
+            rect.width() - 16.0,
+        );
+        painter.galley(
+            rect.left_top() + egui::vec2(8.0, 8.0),
+            galley,
             visuals.text_color(),
         );
         ui.checkbox(&mut self.show_force, "force polytope (eq. 16)")

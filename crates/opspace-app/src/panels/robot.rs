@@ -207,10 +207,10 @@ impl RobotPanel {
 }
 
 fn metrics_ui(ui: &mut egui::Ui, session: &ChainSession) {
-    let Some(a) = session.analysis() else {
+    let Some(a) = session.placed().analysis() else {
         ui.colored_label(
             crate::panels::design::ERROR_COLOUR,
-            session.analysis_error().unwrap_or("no analysis"),
+            session.placed().analysis_error().unwrap_or("no analysis"),
         );
         return;
     };
@@ -219,9 +219,9 @@ fn metrics_ui(ui: &mut egui::Ui, session: &ChainSession) {
     let units = if m > 3 { "weighted m/s²" } else { "m/s²" };
     // The pinned reference at the same configuration (its own where its joints differ).
     let pinned = session.reference();
-    let r = pinned.and_then(|p| p.analysis());
+    let r = pinned.and_then(|p| p.placed().analysis());
     if let Some(p) = pinned {
-        let at = if p.q() == session.q() {
+        let at = if p.placed().q() == session.q() {
             "at the same configuration".to_owned()
         } else {
             "at the middle of its joint ranges (its joints differ)".to_owned()
@@ -250,7 +250,7 @@ fn metrics_ui(ui: &mut egui::Ui, session: &ChainSession) {
             };
             let (own, reference) = (
                 chain.dof().to_string(),
-                pinned.map(|p| p.chain().dof().to_string()),
+                pinned.map(|p| p.placed().chain().dof().to_string()),
             );
             row("joints n", own, reference);
             row("task coordinates m", m.to_string(), None);
@@ -289,7 +289,7 @@ fn metrics_ui(ui: &mut egui::Ui, session: &ChainSession) {
             let (own, reference) = with(a.local_cost, r.map(|r| r.local_cost), 4);
             row(&Figure::LocalCost.label(), own, reference);
             // What the paper argues against, beside r0: the ellipsoid's smallest semi-axis.
-            if let Some(measures) = session.measures() {
+            if let Some(measures) = session.placed().measures() {
                 if let Some(s) = measures.sigma_min_zero() {
                     row(
                         &format!("σ_min(E0), the ellipsoid's ({units})"),

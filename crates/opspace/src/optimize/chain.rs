@@ -561,7 +561,9 @@ impl ChainOptimizer {
         self.iterations
     }
 
-    /// A rough progress fraction in [0, 1]: the step's halvings towards `min_step`.
+    /// A rough progress fraction in [0, 1]: the step's halvings towards `min_step`, or the
+    /// polls towards `max_iterations`, whichever is further (a search that keeps finding
+    /// better points halves late, and its progress would stand still).
     #[must_use]
     pub fn progress(&self) -> f64 {
         if self.done {
@@ -569,7 +571,9 @@ impl ChainOptimizer {
         }
         let o = &self.p.options;
         let total = (o.initial_step / o.min_step).log2().max(1.0);
-        ((o.initial_step / self.step).log2() / total).clamp(0.0, 1.0)
+        let halvings = (o.initial_step / self.step).log2() / total;
+        let polls = self.iterations as f64 / o.max_iterations.max(1) as f64;
+        halvings.max(polls).clamp(0.0, 1.0)
     }
 
     /// The best design so far.
