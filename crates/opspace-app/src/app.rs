@@ -664,7 +664,7 @@ impl ExplorerApp {
                 joint_slider: self.robot.joint_slider.map(|p| [p.x, p.y]),
                 file_button: self.robot.file_button.map(|p| [p.x, p.y]),
                 summary: self.chain_summary.value(),
-                gravity_slider: c.design.gravity_slider.map(|p| [p.x, p.y]),
+                gravity_slider: c.design.fields.gravity_slider.map(|p| [p.x, p.y]),
                 gravity: s.chain_design().gravity,
                 reference: s.reference().map(|r| r.design().name.clone()),
                 reference_drawn: c.view.reference_drawn,
@@ -691,7 +691,7 @@ impl ExplorerApp {
                 self.file.share_button
             }
             .map(|p| [p.x, p.y]),
-            gravity_slider: self.design.gravity_slider.map(|p| [p.x, p.y]),
+            gravity_slider: self.design.fields.gravity_slider.map(|p| [p.x, p.y]),
             optimizer: self.optimize.snapshot(),
             export: {
                 let e = &self.arm_view.export;

@@ -161,10 +161,9 @@ fn a_refused_typed_value_keeps_the_layout_and_the_focus() {
     let rect = |h: &Harness<'static, ExplorerApp>, label: &str| {
         h.get_by_role_and_label(Role::Slider, label).rect()
     };
-    let before = [
-        rect(&h, "link 1 mass (kg)"),
-        rect(&h, "link 2 peak torque (N·m)"),
-    ];
+    // The fields above the refused one and the refused one itself stay where they are;
+    // its message is written below it.
+    let before = [rect(&h, "gravity (m/s²)"), rect(&h, "link 1 length (m)")];
     // Not a number: the error in its kept place, the focus kept.
     type_into(&mut h, "link 1 length (m)", "0.5x");
     h.key_press(egui::Key::Enter);
@@ -187,11 +186,17 @@ fn a_refused_typed_value_keeps_the_layout_and_the_focus() {
     assert!(h
         .get_by_role_and_label(Role::TextInput, "link 1 torque at max speed (N·m)")
         .is_focused());
-    let after = [
-        rect(&h, "link 1 mass (kg)"),
-        rect(&h, "link 2 peak torque (N·m)"),
-    ];
-    assert_eq!(before, after, "an error moved the fields");
+    let after = [rect(&h, "gravity (m/s²)"), rect(&h, "link 1 length (m)")];
+    assert_eq!(before, after, "an error moved the fields above it");
+    // The message, whole, right below the refused field, and only there.
+    let field = rect(&h, "link 1 torque at max speed (N·m)");
+    let message = h
+        .get_by_label_contains("! Link 1 torque at max speed")
+        .rect();
+    assert!(
+        message.min.y >= field.max.y - 1.0 && message.min.y - field.max.y < 30.0,
+        "{field:?} then {message:?}"
+    );
 }
 
 #[test]

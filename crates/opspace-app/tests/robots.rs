@@ -265,6 +265,17 @@ fn the_design_panel_edits_torques_masses_and_lengths_with_undo_and_reset() {
     assert_eq!(s.chain_design(), &valid);
     let why = s.error().unwrap().to_string();
     assert!(why.contains("mass"), "{why}");
+    // Said below the refused field, with the core's path to it.
+    let field = h
+        .get_by_role_and_label(Role::Slider, "joint 2 link mass (kg)")
+        .rect();
+    let message = h
+        .get_by_label_contains("! joints[1] (panda_joint2).link (panda_link2).mass")
+        .rect();
+    assert!(
+        message.min.y >= field.max.y - 1.0 && message.min.y - field.max.y < 30.0,
+        "{field:?} then {message:?}"
+    );
     // Undo goes back a step, Reset to the URDF's values.
     h.get_by_label("Undo").click();
     h.run_steps(3);
@@ -316,7 +327,7 @@ fn a_length_scale_stretches_the_joints_offset_and_moves_the_tool() {
     let offset = glam::DVec3::from_array(loaded.joints[3].origin.xyz).length();
     h.get_by_role_and_label(
         Role::Slider,
-        &format!("joint 4 length scale (× the offset {offset:.3} m)"),
+        &format!("joint 4 length scale (× {offset:.3} m)"),
     )
     .set_value_accesskit(1.5);
     h.run_steps(3);

@@ -6,6 +6,7 @@ use egui::Color32;
 use opspace::design::{LinkSpec, MAX_JOINTS};
 use opspace::preset;
 
+use crate::panels::fields::{Field, FieldEditor, FieldsOutcome, Refusal};
 use crate::panels::robot::PresetChoice;
 
 use crate::session::{Edit, Session};
@@ -23,38 +24,14 @@ pub(crate) const ERROR_COLOUR: Color32 = Color32::from_rgb(220, 60, 60);
 /// moves, and a typed value the core refuses keeps the focus.
 #[derive(Debug, Default)]
 pub struct DesignPanel {
-    /// The field whose text box has focus (its path, `links[0].length`) and its text.
-    typing: Option<(String, String)>,
-    /// The field whose typed value was just applied: if the core refuses it, the focus
-    /// goes back to it.
-    committed: Option<String>,
-    /// A typed text that is not a number: the field and what is wrong.
-    not_a_number: Option<(String, String)>,
+    /// The fields' state: the text being typed, a typed text that is no number.
+    pub fields: FieldEditor,
     /// Lengths and torques carry the structural model (the optimizer's: mass and inertia
     /// from length and torque, Γ̄v = 0.7 Γ̄0). `None` until decided: on for the paper's
     /// designs, off for any other.
     follow_model: Option<bool>,
-    /// The centre of the gravity slider (points), for the smoke and browser tests.
-    pub gravity_slider: Option<egui::Pos2>,
     /// A spatial robot picked from the presets menu (the app opens it).
     pub robot: Option<&'static str>,
-}
-
-/// One numeric field of the design: its path in the file, its label and unit, the value
-/// and the slider's range (a typed value may leave it: the core decides).
-struct Field<'a> {
-    path: String,
-    label: String,
-    value: &'a mut f64,
-    range: std::ops::RangeInclusive<f64>,
-}
-
-/// What the fields did this frame.
-#[derive(Default)]
-struct FieldsOutcome {
-    changed: bool,
-    /// A slider is held or a text box has focus: the gesture goes on.
-    held: bool,
 }
 
 impl DesignPanel {
@@ -89,13 +66,20 @@ impl DesignPanel {
         self.name_ui(ui, &mut d, &mut out);
         let error = session.error();
         // One line kept for the error, present or not, so that nothing below it moves.
-        let message = match (&self.not_a_number, error) {
+        // Here only what no field on screen shows below itself (an error about the whole
+        // arm, or a field in a closed section).
+        let message = match (&self.fields.not_a_number, error) {
+            _ if self.fields.refusal_shown() => String::new(),
             (Some((path, why)), _) => format!("{path}: {why}"),
             (None, Some(e)) => format!("{} (showing the last valid design)", in_panel_words(e)),
             (None, None) => String::new(),
         };
         ui.add(egui::Label::new(egui::RichText::new(message).color(ERROR_COLOUR)).truncate());
-        let error_path = error.map(|e| e.field().split(' ').next().unwrap_or("").to_owned());
+        // The refused field's path: the error's field without a note after it.
+        let refusal = error.map(|e| Refusal {
+            path: e.field().split(' ').next().unwrap_or("").to_owned(),
+            message: in_panel_words(e),
+        });
         let mut follow = *self
             .follow_model
             .get_or_insert_with(|| session.design().name.starts_with("Khatib & Burdick 1986"));
@@ -123,7 +107,8 @@ impl DesignPanel {
                 range: 0.01..=2.0,
             });
         }
-        self.fields_ui(ui, "globals", globals, error_path.as_deref(), &mut out);
+        self.fields
+            .fields_ui(ui, "globals", globals, refusal.as_ref(), &mut out);
         let mut cost = d.cost.unwrap_or_default();
         let mut cost_out = FieldsOutcome::default();
         ui.collapsing("Cost weights (eq. 28)", |ui| {
@@ -147,7 +132,8 @@ impl DesignPanel {
                     range: 0.0..=5.0,
                 },
             ];
-            self.fields_ui(ui, "cost", fields, error_path.as_deref(), &mut cost_out);
+            self.fields
+                .fields_ui(ui, "cost", fields, refusal.as_ref(), &mut cost_out);
         });
         if cost_out.changed {
             d.cost = Some(cost);
@@ -162,11 +148,11 @@ impl DesignPanel {
                 .default_open(i < 2)
                 .show(ui, |ui| {
                     let fields = link_fields(link, i);
-                    self.fields_ui(
+                    self.fields.fields_ui(
                         ui,
                         &format!("link {k}"),
                         fields,
-                        error_path.as_deref(),
+                        refusal.as_ref(),
                         &mut out,
                     );
                     if n > 1 && ui.small_button(format!("Remove link {k}")).clicked() {
@@ -174,7 +160,7 @@ impl DesignPanel {
                     }
                 });
         }
-        self.workspace_ui(ui, &mut d, error_path.as_deref(), &mut out);
+        self.workspace_ui(ui, &mut d, refusal.as_ref(), &mut out);
         // Before the links are added or removed: the model follows a changed field of a
         // link that is still there.
         if follow && out.changed {
@@ -212,6 +198,7 @@ impl DesignPanel {
             }
             out.changed = true;
         }
+        self.fields.end_frame();
         match action {
             Some(a) => {
                 if let Edit::Preset(name) = a {
@@ -229,7 +216,7 @@ impl DesignPanel {
     fn name_ui(&mut self, ui: &mut egui::Ui, d: &mut opspace::Design, out: &mut FieldsOutcome) {
         const KEY: &str = "name";
         let id = ui.make_persistent_id("design name");
-        let mut name = match &self.typing {
+        let mut name = match &self.fields.typing {
             Some((p, t)) if p == KEY => t.clone(),
             _ => d.name.clone(),
         };
@@ -244,10 +231,10 @@ impl DesignPanel {
         });
         if response.has_focus() {
             out.held = true;
-            self.typing = Some((KEY.to_owned(), name.clone()));
+            self.fields.typing = Some((KEY.to_owned(), name.clone()));
         }
         if response.lost_focus() {
-            self.typing = None;
+            self.fields.typing = None;
             let escape = ui.input(|i| i.key_pressed(egui::Key::Escape));
             if !escape && name != d.name {
                 d.name = name;
@@ -261,7 +248,7 @@ impl DesignPanel {
         &mut self,
         ui: &mut egui::Ui,
         d: &mut opspace::Design,
-        error_path: Option<&str>,
+        refusal: Option<&Refusal>,
         out: &mut FieldsOutcome,
     ) {
         let n = d.links.len();
@@ -304,162 +291,14 @@ impl DesignPanel {
                     value: singularity_margin,
                     range: 0.0..=1.0,
                 });
-                self.fields_ui(ui, "workspace", fields, error_path, &mut ws_out);
+                self.fields
+                    .fields_ui(ui, "workspace", fields, refusal, &mut ws_out);
             });
         if ws_out.changed {
             d.workspace = Some(ws);
         }
         out.changed |= ws_out.changed;
         out.held |= ws_out.held;
-    }
-
-    /// A grid of fields: label, slider, text box, and a marker kept for an error.
-    /// `error_path` is the path the session's error names.
-    fn fields_ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        grid: &str,
-        fields: Vec<Field<'_>>,
-        error_path: Option<&str>,
-        out: &mut FieldsOutcome,
-    ) {
-        egui::Grid::new(grid).num_columns(4).show(ui, |ui| {
-            ui.spacing_mut().slider_width = 90.0;
-            for field in fields {
-                self.field_ui(ui, grid, field, error_path, out);
-                ui.end_row();
-            }
-        });
-    }
-
-    fn field_ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        prefix: &str,
-        field: Field<'_>,
-        error_path: Option<&str>,
-        out: &mut FieldsOutcome,
-    ) {
-        let Field {
-            path,
-            label,
-            value,
-            range,
-        } = field;
-        // The accessible name says which link: `link 2 peak torque (N·m)`.
-        let name = if prefix.starts_with("link") {
-            format!("{prefix} {label}")
-        } else {
-            label.clone()
-        };
-        // An error names a field (`links[0].mass`) or a pair (`workspace.joint_ranges[0]`).
-        let named = |e: &str| path == e || path.strip_prefix(e).is_some_and(|r| r.starts_with('['));
-        let refused = error_path.is_some_and(named)
-            || self.not_a_number.as_ref().is_some_and(|(p, _)| *p == path);
-        let text = if refused {
-            egui::RichText::new(&label).color(ERROR_COLOUR)
-        } else {
-            egui::RichText::new(&label)
-        };
-        ui.label(text);
-        let slider = ui.add(
-            egui::Slider::new(value, range)
-                .show_value(false)
-                .clamping(egui::SliderClamping::Never),
-        );
-        let v = *value;
-        slider.widget_info(|| egui::WidgetInfo::slider(true, v, &name));
-        if path == "gravity" {
-            self.gravity_slider = Some(slider.rect.center());
-        }
-        out.changed |= slider.changed();
-        out.held |= slider.is_pointer_button_down_on() || slider.dragged();
-        // The text box: the typed text while it has focus, the value otherwise.
-        let id = ui.make_persistent_id(("field", &path));
-        let mut buffer = match &self.typing {
-            Some((p, t)) if *p == path => t.clone(),
-            _ => format_value(*value),
-        };
-        let before = buffer.clone();
-        // A fixed size: typing a long number scrolls inside the box, it never widens it.
-        let response = ui.add_sized(
-            [76.0, ui.spacing().interact_size.y],
-            egui::TextEdit::singleline(&mut buffer)
-                .id(id)
-                .clip_text(true),
-        );
-        response.widget_info(|| {
-            egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, &name)
-        });
-        if response.gained_focus() {
-            // Select the whole value, so that typing replaces it (as a spin box does).
-            let mut state = egui::TextEdit::load_state(ui.ctx(), id).unwrap_or_default();
-            state
-                .cursor
-                .set_char_range(Some(egui::text::CCursorRange::select_all_str(&buffer)));
-            state.store(ui.ctx(), response.id);
-        }
-        if self.committed.as_deref() == Some(path.as_str()) {
-            // Last frame's typed value: refused by the core, the field keeps the focus.
-            if error_path.is_some_and(named) {
-                response.request_focus();
-            }
-            self.committed = None;
-        }
-        if response.has_focus() {
-            out.held = true;
-            if buffer != before || self.typing.as_ref().is_none_or(|(p, _)| *p != path) {
-                self.typing = Some((path.clone(), buffer.clone()));
-            }
-        }
-        if response.lost_focus() {
-            let (escape, enter) = ui.input(|i| {
-                (
-                    i.key_pressed(egui::Key::Escape),
-                    i.key_pressed(egui::Key::Enter),
-                )
-            });
-            self.typing = None;
-            if escape {
-                if self.not_a_number.as_ref().is_some_and(|(p, _)| *p == path) {
-                    self.not_a_number = None;
-                }
-            } else {
-                match parse_value(&buffer) {
-                    Some(x) => {
-                        self.not_a_number = None;
-                        if x.to_bits() != value.to_bits() {
-                            *value = x;
-                            out.changed = true;
-                            // Enter keeps the field if the core refuses the value; a click
-                            // elsewhere goes where it was meant to.
-                            self.committed = enter.then(|| path.clone());
-                        }
-                    }
-                    None => {
-                        self.not_a_number =
-                            Some((path.clone(), format!("{:?} is not a number", buffer.trim())));
-                        if enter {
-                            self.typing = Some((path.clone(), buffer));
-                            response.request_focus();
-                            out.held = true;
-                        }
-                    }
-                }
-            }
-        }
-        // The marker's place is kept whether or not there is an error (empty space costs
-        // no text layout).
-        let size = egui::vec2(14.0, ui.spacing().interact_size.y);
-        if refused {
-            ui.add_sized(
-                size,
-                egui::Label::new(egui::RichText::new("!").color(ERROR_COLOUR)),
-            )
-            .on_hover_text("this field is refused: the message is above the fields");
-        } else {
-            ui.allocate_exact_size(size, egui::Sense::hover());
-        }
     }
 }
 
@@ -481,25 +320,6 @@ fn in_panel_words(e: &opspace::DesignError) -> String {
     let path = e.field();
     let rest = text.strip_prefix(path).unwrap_or(&text);
     format!("Link {} {label}{rest} [{path}]", i + 1)
-}
-
-/// A value as its text box shows it: the shortest text that reads back exactly.
-fn format_value(v: f64) -> String {
-    let a = v.abs();
-    if a != 0.0 && !(1e-4..1e7).contains(&a) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
-
-/// A typed value: a finite number, with a comma accepted as the decimal point.
-fn parse_value(text: &str) -> Option<f64> {
-    text.trim()
-        .replace(',', ".")
-        .parse::<f64>()
-        .ok()
-        .filter(|v| v.is_finite())
 }
 
 /// The fields of link `i`, with their paths in the design file.

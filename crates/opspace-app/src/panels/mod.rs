@@ -10,6 +10,7 @@ pub mod chain_view;
 pub mod configuration;
 pub mod design;
 pub mod export;
+pub mod fields;
 pub mod file;
 pub mod heatmap;
 pub mod optimize;

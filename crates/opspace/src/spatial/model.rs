@@ -415,6 +415,34 @@ pub(crate) fn check_inertia(
     Ok(m)
 }
 
+/// The path of joint `i`'s `field` in a chain design, as the errors name it (joints count
+/// from 0 in the file, the name in brackets): `joints[1] (elbow).actuator.peak_torque`;
+/// the joint itself for an empty `field`.
+#[must_use]
+pub fn joint_field(i: usize, joint: &str, field: &str) -> String {
+    let at = if joint.is_empty() {
+        format!("joints[{i}]")
+    } else {
+        format!("joints[{i}] ({joint})")
+    };
+    if field.is_empty() {
+        at
+    } else {
+        format!("{at}.{field}")
+    }
+}
+
+/// The path of a field of the link joint `i` moves: `joints[1] (elbow).link (forearm).mass`.
+#[must_use]
+pub fn link_field(i: usize, joint: &str, link: &str, field: &str) -> String {
+    let at = joint_field(i, joint, "link");
+    if link.is_empty() {
+        format!("{at}.{field}")
+    } else {
+        format!("{at} ({link}).{field}")
+    }
+}
+
 impl SerialChain {
     /// Checks every number of a chain design and builds the chain; whether its joints
     /// move any mass is the dynamics' to say ([`SerialChain::try_new`], in
@@ -441,18 +469,7 @@ impl SerialChain {
         )?;
         let mut joints = Vec::with_capacity(n);
         for (i, j) in design.joints.iter().enumerate() {
-            let at = |name: &str| {
-                let joint = if j.name.is_empty() {
-                    format!("joints[{i}]")
-                } else {
-                    format!("joints[{i}] ({})", j.name)
-                };
-                if name.is_empty() {
-                    joint
-                } else {
-                    format!("{joint}.{name}")
-                }
-            };
+            let at = |name: &str| joint_field(i, &j.name, name);
             let (origin_rotation, origin_translation) = frame(&|| at("origin"), &j.origin)?;
             let axis = vec3(&|| at("axis"), j.axis, OFFSET)?;
             let len = axis.length();
@@ -516,14 +533,7 @@ impl SerialChain {
             }
             let max_speed = within(|| at("actuator.max_speed"), a.max_speed, limits::SPEED)?;
             let armature = within(|| at("armature"), j.armature, limits::INERTIA)?;
-            let link_at = |name: &str| {
-                let link = if j.link.name.is_empty() {
-                    at("link")
-                } else {
-                    format!("{} ({})", at("link"), j.link.name)
-                };
-                format!("{link}.{name}")
-            };
+            let link_at = |name: &str| link_field(i, &j.name, &j.link.name, name);
             let mass = within(|| link_at("mass"), j.link.mass, CHAIN_MASS)?;
             let com = vec3(&|| link_at("com"), j.link.com, OFFSET)?;
             let inertia = check_inertia(&|| link_at("inertia"), &j.link.inertia)?;
