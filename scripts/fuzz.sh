@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzzes the design and constraints parsers and the evaluation behind them (issue 9), with
+# Fuzzes the design and constraints parsers and the evaluation behind them (a reliability finding), with
 # libFuzzer through cargo-fuzz on a nightly toolchain. Not part of CI: CI replays the
 # committed corpus and regression cases (crates/opspace-fuzz/tests/corpus.rs) on stable.
 #
@@ -7,7 +7,7 @@
 #
 # Targets: design_json (design files as text), design_fields (presets with extreme values
 # in every numeric field, links added and removed), constraints_json (constraints files and
-# a short optimization), urdf (URDF files, issue 11) and chain_json (design files of either
+# a short optimization), urdf (URDF files) and chain_json (design files of either
 # form, the chain's included). New inputs that grow coverage land in crates/opspace-fuzz/fuzz/corpus
 # (minimize with `cargo +nightly fuzz cmin --fuzz-dir crates/opspace-fuzz/fuzz TARGET`);
 # a crash lands in crates/opspace-fuzz/fuzz/artifacts: fix it, then move the input to

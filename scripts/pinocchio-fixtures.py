@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Reference values from Pinocchio for the spatial core (issue 11): a test-time oracle only.
+"""Reference values from Pinocchio for the spatial core: a test-time oracle only.
 
 Reads the committed URDFs (assets/robots/panda/panda.urdf, assets/robots/ur5/ur5_robot.urdf),
 builds Pinocchio models with the Panda's finger joints locked at 0, and writes, for random

@@ -173,7 +173,7 @@ test('the explorer loads a design from the URL, renders it and follows a drag', 
     assert.ok(opt.mean_iso_accel_zero_after > after.mean_iso_accel_zero, 'and improved ā0');
     console.log(`browser optimizer: ${opt.iterations} iterations, slowest update ${opt.worst_ui_ms.toFixed(1)} ms`);
 
-    // The URL is the session (issue 10): the fragment follows the accepted edits, a reload
+    // The URL is the session (a usability finding): the fragment follows the accepted edits, a reload
     // keeps them, a link pasted into the open tab loads its design, a broken one keeps it.
     await page.waitForTimeout(1500);
     const edited = await state(page);

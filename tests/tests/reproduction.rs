@@ -94,7 +94,7 @@ fn full_resolution(design: &opspace::Design) -> [(f64, f64); 2] {
 
 #[test]
 fn both_objectives_beat_the_printed_fig_6_at_full_resolution_on_both_grids() {
-    // Issue 14: the paper-cost optimizer fitted its 40 × 40 grid (0.193 there against
+    // From the design study: the paper-cost optimizer fitted its 40 × 40 grid (0.193 there against
     // Fig. 6's 0.215) and lost on the 256 × 256 one (0.452 against 0.205).
     let start = preset("khatib-burdick-1986-initial").unwrap();
     let constraints = Constraints {

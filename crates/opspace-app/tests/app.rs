@@ -86,7 +86,7 @@ fn malformed_import_shows_the_error_and_keeps_the_design() {
 
 #[test]
 fn the_explorer_refuses_what_eval_and_map_refuse_and_keeps_the_design() {
-    // Issue 9: a point mass on its own joint (inertia 1e-14, centre of mass at the joint)
+    // A reliability finding: a point mass on its own joint (inertia 1e-14, centre of mass at the joint)
     // gave r0 = 0 on one path and 44.42 on the other; an extreme value overflowed.
     let mut h = harness();
     let before = h.state().design().clone();
@@ -129,7 +129,7 @@ fn type_into(h: &mut Harness<'static, ExplorerApp>, label: &str, text: &str) {
 
 #[test]
 fn a_typed_value_applies_on_enter_as_one_undo_step() {
-    // Issue 10: each keystroke was applied at once ("0.55" gave 0.00 and an error).
+    // A usability finding: each keystroke was applied at once ("0.55" gave 0.00 and an error).
     let mut h = harness();
     let start = h.state().design().clone();
     type_into(&mut h, "link 1 length (m)", "0.55");
@@ -201,7 +201,7 @@ fn a_refused_typed_value_keeps_the_layout_and_the_focus() {
 
 #[test]
 fn a_slider_drag_with_pauses_is_one_undo_step_and_ctrl_z_undoes_it() {
-    // Issue 10: every pause in a slow drag started a new undo step.
+    // A usability finding: every pause in a slow drag started a new undo step.
     let mut h = harness();
     let start = h.state().design().clone();
     let r = h
@@ -282,7 +282,7 @@ fn optimizer_runs_in_steps_and_applies_a_better_design() {
     h.run_steps(2);
     h.state_mut().run_optimizer_to_end();
     h.run_steps(2);
-    // Issue 10: the result line's ā0 is the summary's, on the same sampling (it was the
+    // A usability finding: the result line's ā0 is the summary's, on the same sampling (it was the
     // joint grid's 32.07 beside the summary's 38.43 for the paper-cost objective).
     h.get_by_label_contains(&format!("ā0 {:.2} -> ", before.mean_iso_accel_zero));
     h.get_by_label_contains("128² cartesian grid, as the summary");
@@ -453,7 +453,7 @@ fn after_an_edit_the_summary_is_refined_to_the_cartesian_grid_over_frames() {
 
 #[test]
 fn the_workspace_box_is_editable_and_survives_adding_and_removing_a_link() {
-    // Issue 10: Add link then Remove link reset the box to [−π, π] (āv moved by 12 %).
+    // A usability finding: Add link then Remove link reset the box to [−π, π] (āv moved by 12 %).
     let mut h = harness();
     let start = h.state().design().clone();
     let ranges = |h: &Harness<'static, ExplorerApp>| {
@@ -549,7 +549,7 @@ fn the_name_is_editable_and_errors_and_successes_are_said_in_the_panels_words() 
 
 #[test]
 fn a_pinned_reference_shares_the_polytope_scale_and_is_drawn_as_an_outline() {
-    // Issue 10: the polytope scale reset for every design, so the initial and optimized
+    // A usability finding: the polytope scale reset for every design, so the initial and optimized
     // polytopes looked the same size.
     let mut h = harness();
     let biggest = |d: &opspace::Design, q: &[f64], gravity_biased: bool| {
@@ -601,7 +601,7 @@ fn a_pinned_reference_shares_the_polytope_scale_and_is_drawn_as_an_outline() {
 
 #[test]
 fn the_structural_model_switch_moves_mass_and_inertia_with_a_length() {
-    // Issue 10: lengthening a link kept its mass and inertia; the paper's structural model
+    // A usability finding: lengthening a link kept its mass and inertia; the paper's structural model
     // lived only inside the optimizer. On for the paper's design, off by a click.
     let mut h = harness();
     let model = opspace::optimize::Constraints::default();
@@ -629,7 +629,7 @@ fn the_structural_model_switch_moves_mass_and_inertia_with_a_length() {
 
 #[test]
 fn kappa_and_cost_maps_take_a_log_colour_scale_that_can_be_turned_off() {
-    // Issue 10: a linear colour scale left κ and cost maps one colour.
+    // A usability finding: a linear colour scale left κ and cost maps one colour.
     let mut h = harness();
     h.state_mut().heatmap_settings_mut().figure = opspace::Figure::CondEZero;
     h.run_steps(3);
@@ -663,7 +663,7 @@ fn pin_the_optimized_design_and_open_the_initial(h: &mut Harness<'static, Explor
 
 #[test]
 fn the_heatmap_colours_are_shared_with_a_pinned_reference() {
-    // Issue 10: the colour range reset for every design.
+    // A usability finding: the colour range reset for every design.
     let mut h = harness();
     let range = |name: &str| {
         let arm = opspace::Arm::try_new(&opspace::preset(name).unwrap()).unwrap();
@@ -694,7 +694,7 @@ fn the_heatmap_colours_are_shared_with_a_pinned_reference() {
 
 #[test]
 fn the_workspace_view_draws_the_reference_side_by_side_on_one_scale() {
-    // Issue 10: a side-by-side mode, initial / optimized, as the paper's Figs. 5 and 6.
+    // A usability finding: a side-by-side mode, initial / optimized, as the paper's Figs. 5 and 6.
     let mut h = harness();
     pin_the_optimized_design_and_open_the_initial(&mut h);
     h.run_steps(2);
@@ -808,7 +808,7 @@ fn the_trade_off_sweep_draws_its_curve_and_a_point_loads_its_design() {
 
 #[test]
 fn the_summary_says_how_much_of_the_cost_the_kappa_clamp_makes() {
-    // Issue 14: most of eq. 27's cost comes from where a joint saturates at speed.
+    // From the design study: most of eq. 27's cost comes from where a joint saturates at speed.
     let mut h = harness();
     h.run_steps(5);
     let s = h.state().summary().unwrap();

@@ -1,4 +1,4 @@
-//! The Export menus (issue 13): each view written as the figures crate draws it, into the
+//! The Export menus: each view written as the figures crate draws it, into the
 //! folder `OPSPACE_EXPORT_DIR` names, and read back against the session's numbers.
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
 

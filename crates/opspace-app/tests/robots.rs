@@ -1,4 +1,4 @@
-//! egui_kittest tests of the explorer on spatial arms (issue 12): no GPU, no display.
+//! egui_kittest tests of the explorer on spatial arms: no GPU, no display.
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
 use egui::accesskit::Role;
@@ -516,13 +516,18 @@ fn the_spatial_optimizer_sizes_the_actuators_and_applies_as_one_undo_step() {
     h.get_by_label("ur5").click();
     h.run_steps(3);
     let before = h.state().chain_session().unwrap().chain_design().clone();
-    // Torques only, for a short run.
+    // Torques only, for a short run; two starts.
     h.get_by_label("link lengths").click();
+    h.run_steps(1);
+    h.get_by_role_and_label(Role::SpinButton, "starts")
+        .set_value_accesskit(2.0);
     h.run_steps(1);
     h.get_by_label("Optimize").click();
     h.run_steps(2);
     let r = h.state_mut().chain_optimize_to_end().unwrap();
     h.run_steps(2);
+    assert_eq!(r.starts.len(), 2, "{:?}", r.starts);
+    h.get_by_label_contains("Starts: start 1: ");
     let gain =
         |s: &opspace::sampling::BoxSummary| s.mean_iso_accel_zero + s.mean_iso_accel_max_speed;
     assert!(gain(&r.after) > gain(&r.before), "{:?}", r.objective);

@@ -418,6 +418,7 @@ pub fn optimize_chain_command(
     let options = ChainOptimizeOptions {
         seed: c.seed,
         max_iterations: c.max_iterations,
+        restarts: c.restarts,
         ..ChainOptimizeOptions::default()
     };
     let destination = crate::Destination::claim(c.out)?;
@@ -462,6 +463,11 @@ pub fn optimize_chain_command(
         "iterations": r.iterations,
         "evaluations": r.evaluations,
         "converged": r.converged,
+        "starts": r.starts.iter().map(|s| json!({
+            "iterations": s.iterations,
+            "evaluations": s.evaluations,
+            "best": number(s.best),
+        })).collect::<Vec<_>>(),
         "seconds": seconds,
     }))
 }

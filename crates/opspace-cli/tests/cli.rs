@@ -282,7 +282,7 @@ fn bad_input_exits_nonzero_with_one_message_naming_the_field() {
 
 #[test]
 fn every_workspace_average_uses_one_sampling_and_says_which() {
-    // Issue 10: `map --summary` said 32.07 (joint grid) where the explorer said 38.43 and
+    // A usability finding: `map --summary` said 32.07 (joint grid) where the explorer said 38.43 and
     // the reproduction 38.5 (Cartesian grid); global_cost_before was 0.936 or 0.214 for
     // the same design depending on the objective.
     // With no other flag: the reproduction's sampling and grid.

@@ -1,4 +1,4 @@
-//! Regression tests of issue 9 (reliability): one per finding, each failing on the main
+//! Regression tests of the reliability review: one per finding, each failing on the main
 //! branch before the fix. The binary runs under a time limit (a hang is a failure, not a
 //! stuck test) and, where memory is the point, under an address-space cap.
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there

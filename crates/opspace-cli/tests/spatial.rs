@@ -1,4 +1,4 @@
-//! The command line on spatial arms: URDF import, eval, map, and every bad URDF of issue 11
+//! The command line on spatial arms: URDF import, eval, map, and every bad URDF the review of the spatial core found
 //! refused with one line naming the joint or link.
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
 

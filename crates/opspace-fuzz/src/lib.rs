@@ -1,4 +1,4 @@
-//! The invariants behind the fuzz targets (issue 9): whatever bytes a design or
+//! The invariants behind the fuzz targets (a reliability finding): whatever bytes a design or
 //! constraints file holds, parsing, validation and every evaluation behind them end in a
 //! result or a typed one-line error naming a field; never a panic, a hang, a NaN or an
 //! answer on which the two evaluation paths disagree.
@@ -19,7 +19,7 @@ use opspace::{
     PRESET_NAMES,
 };
 
-/// The values every numeric field is tried at: issue 9's extremes (denormals, 1e-160,
+/// The values every numeric field is tried at: the reliability review's extremes (denormals, 1e-160,
 /// 1e15, 1e305 to the largest f64, infinities, NaN) and the ordinary values around the
 /// model's limits.
 pub const EXTREMES: [f64; 28] = [
@@ -229,7 +229,7 @@ pub fn constraints_json(data: &[u8]) {
     }
 }
 
-/// Target `urdf`: the bytes as a URDF (issue 11), imported with the default tip, then, when
+/// Target `urdf`: the bytes as a URDF, imported with the default tip, then, when
 /// accepted, everything behind the chain.
 pub fn urdf(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {

@@ -1,4 +1,4 @@
-//! Criterion benchmarks of the spatial core (issue 11) on one core: the whole analysis of one
+//! Criterion benchmarks of the spatial core on one core: the whole analysis of one
 //! Panda and one UR5 configuration (position and pose tasks), the building blocks that
 //! Pinocchio's 3.2 µs covers (A, J, g, b, A⁻¹, E, Λ), and the velocity products alone (the
 //! O(n³) floor of the worst-case velocity terms).

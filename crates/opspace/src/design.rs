@@ -679,7 +679,7 @@ mod tests {
 
     #[test]
     fn every_number_reads_back_exactly() {
-        // Found by fuzzing (issue 9): serde_json's default float parser is not correctly
+        // Found by fuzzing (a reliability finding): serde_json's default float parser is not correctly
         // rounded, and 4.201734264323207e-138 read back one ulp off; `float_roundtrip` on.
         let mut d = preset("planar-3r-orientation").unwrap();
         for (k, v) in [

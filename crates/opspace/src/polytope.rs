@@ -669,7 +669,7 @@ mod tests {
 
     #[test]
     fn a_short_generator_beside_a_long_one_still_bounds_the_polytope() {
-        // Issue 9: joint 2's peak torque of 1e15 made eval report r0 = 0 (the short
+        // A reliability finding: joint 2's peak torque of 1e15 made eval report r0 = 0 (the short
         // generator fell under a threshold relative to the long one). The radius is the
         // short generator's distance to the long one's line: here exactly 43.
         for ratio in [1.0, 1e6, 1e12, 1e15, 1e20] {

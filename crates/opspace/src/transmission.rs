@@ -350,7 +350,7 @@ mod tests {
 
     #[test]
     fn non_finite_input_is_none_not_a_panic_or_a_hang() {
-        // Issue 9: nalgebra's SVD panicked ("Singular value was NaN") or never returned on
+        // A reliability finding: nalgebra's SVD panicked ("Singular value was NaN") or never returned on
         // a 3-row matrix holding inf or NaN (a 3R arm with an angular weight of 1e306).
         for bad in [f64::INFINITY, f64::NAN, f64::NEG_INFINITY] {
             let m = DMatrix::from_row_slice(3, 3, &[1.0, 2.0, 3.0, bad, 1.0, 0.0, 0.5, 1e300, 2.0]);

@@ -1166,7 +1166,7 @@ mod tests {
 
     #[test]
     fn a_summary_of_three_joints_covers_the_whole_box() {
-        // Issue 11: the 3R arm's figures sampled q1 and q2 with q3 at 0. Now the box, by
+        // A finding of the spatial review: the 3R arm's figures sampled q1 and q2 with q3 at 0. Now the box, by
         // quasi-random sampling: against a plain 16³ midpoint grid of the same box, with
         // the third joint's range moved off 0 (the old sampling would have left the box).
         let mut d = crate::preset("planar-3r-orientation").unwrap();
@@ -1283,7 +1283,7 @@ mod tests {
 
     #[test]
     fn overview_configurations_cover_the_reachable_square_or_a_full_turn() {
-        // Issue 10: the overview drew polytopes outside the workspace box. With the
+        // A usability finding: the overview drew polytopes outside the workspace box. With the
         // paper's box (q2 in [0, π]) a negative elbow is outside: the cells take the
         // positive one, and every configuration is inside the box.
         let paper = arm("khatib-burdick-1986-initial");

@@ -162,7 +162,7 @@ proptest! {
     /// 0.1 mm to 1 km, masses from milligrams to 1000 tonnes, torques up to 1e7 N·m) are
     /// either refused at validation, naming the field, or give finite, non-negative
     /// figures everywhere; and the closed form (maps) and the general path (eval) agree on
-    /// the same configuration, on the answer (to 1e-6) or on the refusal (issue 9).
+    /// the same configuration, on the answer (to 1e-6) or on the refusal (a reliability finding).
     #[test]
     fn designs_across_the_limits_give_finite_figures_and_one_answer(
         length in prop::collection::vec(-4.0f64..3.0, 2),
@@ -232,7 +232,7 @@ fn unit(v: &[f64]) -> Option<Vec<f64>> {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(120))]
 
-    /// Issue 11, for m = 3 and 6 (n from m to 8): the ball lies in the zonotope (no sampled
+    /// For m = 3 and 6 (n from m to 8): the ball lies in the zonotope (no sampled
     /// direction's support is below r), touches it where reported (h(u*) = r), and r scales
     /// with M, ignores the order of the generators and a rotation of the task space.
     #[test]

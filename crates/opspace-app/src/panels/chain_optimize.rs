@@ -39,6 +39,8 @@ pub struct ChainOptimizePanel {
     pub keep_reach: bool,
     /// Σ Γ̄0 ≤ this (N·m); `None`: the design's own sum.
     pub budget: Option<f64>,
+    /// Starts of a run: the given design, then quasi-random points of the box.
+    pub starts: usize,
     run: Option<ChainRun>,
 }
 
@@ -49,6 +51,7 @@ impl Default for ChainOptimizePanel {
             free_lengths: true,
             keep_reach: true,
             budget: None,
+            starts: 1,
             run: None,
         }
     }
@@ -74,6 +77,8 @@ impl ChainOptimizePanel {
         let options = ChainOptimizeOptions {
             samples: 512,
             report_samples: 4096,
+            restarts: self.starts.saturating_sub(1),
+            max_iterations: 200 * self.starts.max(1),
             ..ChainOptimizeOptions::default()
         };
         let (optimizer, error) = match ChainOptimizer::new(start, &c, &options) {
@@ -168,6 +173,15 @@ impl ChainOptimizePanel {
         });
         self.budget = budget_on.then_some(budget);
         ui.horizontal(|ui| {
+            let label = ui.label("starts");
+            ui.add(egui::DragValue::new(&mut self.starts).range(1..=8))
+                .labelled_by(label.id)
+                .on_hover_text(
+                    "the design as it is, then quasi-random points of the box; the best of all \
+                     is the result (each start takes about as long as the first)",
+                );
+        });
+        ui.horizontal(|ui| {
             if self.is_running() {
                 if ui.button("Cancel").clicked() {
                     self.run = None;
@@ -218,6 +232,12 @@ impl ChainOptimizePanel {
                 list(&r.torque_factors),
                 list(&r.length_scales)
             ));
+            if r.starts.len() > 1 {
+                ui.label(format!(
+                    "Starts: {}.",
+                    crate::panels::optimize::starts_in_words(&r.starts)
+                ));
+            }
             let at_bounds = at_bounds(&r.torque_factors, &r.length_scales, &run.constraints);
             if !at_bounds.is_empty() {
                 ui.colored_label(

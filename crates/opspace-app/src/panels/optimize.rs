@@ -98,6 +98,24 @@ pub(crate) fn progress_in_words(progress: f64, elapsed: f64, running: bool) -> S
     format!("{done}, {left}")
 }
 
+/// Each start of a run in words: "start 1: 40 steps, best objective −98.1; …".
+#[must_use]
+pub(crate) fn starts_in_words(starts: &[opspace::optimize::StartReport]) -> String {
+    starts
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            format!(
+                "start {}: {} steps, best objective {}",
+                k + 1,
+                s.iterations,
+                fmt(s.best)
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 /// The constraints at the result, in words: they hold, or by how much they do not.
 #[must_use]
 pub(crate) fn constraints_in_words(violation: f64) -> String {
@@ -538,17 +556,7 @@ impl OptimizePanel {
                 share(&r.after),
                 r.resolution,
                 r.objective_space.name(),
-                r.starts
-                    .iter()
-                    .enumerate()
-                    .map(|(k, s)| format!(
-                        "start {}: {} steps, best objective {}",
-                        k + 1,
-                        s.iterations,
-                        fmt(s.best)
-                    ))
-                    .collect::<Vec<_>>()
-                    .join("; ")
+                starts_in_words(&r.starts)
             ));
             let (mut apply, mut discard) = (false, false);
             ui.horizontal(|ui| {

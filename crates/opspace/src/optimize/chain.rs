@@ -31,6 +31,8 @@ use crate::error::DesignError;
 use crate::sampling::{box_summary, BoxSummary};
 use crate::spatial::{ChainDesign, SerialChain};
 
+use super::{SplitMix64, StartReport};
+
 /// What is free, bounded and derived in a spatial arm's study.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -97,6 +99,10 @@ pub struct ChainOptimizeOptions {
     pub initial_step: f64,
     /// The run ends when the step falls below this.
     pub min_step: f64,
+    /// Further starts from quasi-random points of the box after the first (from the given
+    /// design), each searched to `min_step`; the best of all is the result. `max_iterations`
+    /// bounds the polls of all starts together.
+    pub restarts: usize,
 }
 
 impl Default for ChainOptimizeOptions {
@@ -109,6 +115,7 @@ impl Default for ChainOptimizeOptions {
             max_iterations: 200,
             initial_step: 0.125,
             min_step: 4e-3,
+            restarts: 0,
         }
     }
 }
@@ -140,6 +147,9 @@ pub struct ChainReport {
     pub converged: bool,
     /// The best objective after each poll.
     pub history: Vec<f64>,
+    /// Each start: its polls, evaluations and best objective (the first is the given
+    /// design's).
+    pub starts: Vec<StartReport>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -458,6 +468,14 @@ pub struct ChainOptimizer {
     evaluations: usize,
     history: Vec<f64>,
     done: bool,
+    /// The further starts' points come from here.
+    rng: SplitMix64,
+    starts_left: usize,
+    /// The finished starts, and the best point of them with its objective.
+    starts: Vec<StartReport>,
+    best: Option<(Vec<f64>, f64)>,
+    /// The polls and evaluations of the start in progress (counts at its beginning).
+    start_counts: [usize; 2],
 }
 
 impl ChainOptimizer {
@@ -491,8 +509,46 @@ impl ChainOptimizer {
             evaluations: 0,
             history: Vec::new(),
             done: d == 0,
+            rng: SplitMix64(options.seed),
+            starts_left: options.restarts,
+            starts: Vec::new(),
+            best: None,
+            start_counts: [0, 0],
             p,
         })
+    }
+
+    /// Ends the start in progress: its report, and its point against the best.
+    fn end_start(&mut self) {
+        let value = self.value.unwrap_or(f64::INFINITY);
+        self.starts.push(StartReport {
+            iterations: self.iterations - self.start_counts[0],
+            evaluations: self.evaluations - self.start_counts[1],
+            best: value,
+        });
+        if self.best.as_ref().is_none_or(|b| value < b.1) {
+            self.best = Some((self.current.clone(), value));
+        }
+        self.start_counts = [self.iterations, self.evaluations];
+    }
+
+    /// Ends the start in progress and begins the next from a quasi-random point, or ends
+    /// the run when none is left (or the poll limit is reached).
+    fn next_start(&mut self) {
+        self.end_start();
+        if self.starts_left == 0 || self.iterations >= self.p.options.max_iterations {
+            self.done = true;
+            return;
+        }
+        self.starts_left -= 1;
+        let u = (0..self.current.len())
+            .map(|_| self.rng.next_f64())
+            .collect();
+        self.current = self.p.project(u);
+        self.value = None;
+        self.step = self.p.options.initial_step;
+        self.next_direction = 0;
+        self.best_here = None;
     }
 
     /// One objective evaluation. Returns `Ok(true)` while there is more to do.
@@ -550,7 +606,7 @@ impl ChainOptimizer {
         }
         self.history.push(self.value.unwrap_or(value));
         if self.step < p.options.min_step || self.iterations >= p.options.max_iterations {
-            self.done = true;
+            self.next_start();
         }
         Ok(!self.done)
     }
@@ -572,8 +628,10 @@ impl ChainOptimizer {
         let o = &self.p.options;
         let total = (o.initial_step / o.min_step).log2().max(1.0);
         let halvings = (o.initial_step / self.step).log2() / total;
+        let starts = (o.restarts + 1) as f64;
+        let by_starts = (self.starts.len() as f64 + halvings.clamp(0.0, 1.0)) / starts;
         let polls = self.iterations as f64 / o.max_iterations.max(1) as f64;
-        halvings.max(polls).clamp(0.0, 1.0)
+        by_starts.max(polls).clamp(0.0, 1.0)
     }
 
     /// The best design so far.
@@ -592,11 +650,19 @@ impl ChainOptimizer {
         while self.given_value.is_none() || self.value.is_none() {
             self.step()?;
         }
+        if !self.done {
+            // Finished early: the start in progress counts with what it has.
+            self.end_start();
+        }
+        let converged = self.step < self.p.options.min_step || self.directions.is_empty();
+        if let Some((u, v)) = self.best.take() {
+            self.current = u;
+            self.value = Some(v);
+        }
         let p = &self.p;
         let start = &p.start;
         let given_value = self.given_value.unwrap_or(f64::INFINITY);
         let value = self.value.unwrap_or(f64::INFINITY);
-        let converged = self.step < p.options.min_step || self.directions.is_empty();
         let decoded = p.decode(&self.current);
         // The given design is kept where nothing derived beats it within the budget.
         let given_sum = start
@@ -643,6 +709,7 @@ impl ChainOptimizer {
             evaluations: self.evaluations,
             converged,
             history: self.history,
+            starts: self.starts,
         })
     }
 }
@@ -660,6 +727,47 @@ mod tests {
             min_step: 0.03,
             ..ChainOptimizeOptions::default()
         }
+    }
+
+    #[test]
+    fn more_starts_report_each_and_never_end_worse_than_the_first() {
+        let start = chain_preset("ur5").unwrap();
+        let c = ChainConstraints {
+            free_lengths: false,
+            ..ChainConstraints::default()
+        };
+        let one = ChainOptimizeOptions {
+            max_iterations: 400,
+            min_step: 0.06,
+            ..quick()
+        };
+        let three = ChainOptimizeOptions {
+            restarts: 2,
+            ..one.clone()
+        };
+        let a = optimize_chain(&start, &c, &one).unwrap();
+        let b = optimize_chain(&start, &c, &three).unwrap();
+        assert_eq!(a.starts.len(), 1);
+        assert_eq!(b.starts.len(), 3, "{:?}", b.starts);
+        // The first start is the same search: its report is the single run's.
+        assert_eq!(b.starts[0], a.starts[0]);
+        assert_eq!(a.starts[0].best, a.objective[1]);
+        let best = b
+            .starts
+            .iter()
+            .map(|s| s.best)
+            .fold(f64::INFINITY, f64::min);
+        assert!(b.objective[1] <= best + 1e-12 && b.objective[1] <= a.objective[1]);
+        assert_eq!(
+            b.iterations,
+            b.starts.iter().map(|s| s.iterations).sum::<usize>()
+        );
+        assert_eq!(
+            b,
+            optimize_chain(&start, &c, &three).unwrap(),
+            "deterministic"
+        );
+        assert!(b.sum_peak_torque[1] <= b.torque_budget * (1.0 + 1e-9));
     }
 
     #[test]

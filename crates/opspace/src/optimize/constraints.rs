@@ -560,7 +560,7 @@ mod tests {
             Err(DesignError::EmptyRange { .. })
         ));
         assert!(Constraints::from_json(r#"{"length_sum": -1}"#, &d).is_err());
-        // Issue 9: an array and trailing text were accepted.
+        // A reliability finding: an array and trailing text were accepted.
         for bad in [
             "[]",
             "[1.0]",

@@ -1105,7 +1105,7 @@ mod tests {
 
     #[test]
     fn the_report_uses_one_sampling_whatever_the_objective() {
-        // Issue 10: global_cost_before was 0.936 or 0.214 for the same design depending on
+        // A usability finding: global_cost_before was 0.936 or 0.214 for the same design depending on
         // the objective (joint grid for one, Cartesian for the other).
         let start = preset("khatib-burdick-1986-initial").unwrap();
         let arm = Arm::try_new(&start).unwrap();
@@ -1152,7 +1152,7 @@ mod tests {
 
     #[test]
     fn an_infeasible_start_is_never_kept_however_well_it_scores() {
-        // Issue 9: with a budget of 300 N·m the start (Σ 700 N·m) scored better than every
+        // A reliability finding: with a budget of 300 N·m the start (Σ 700 N·m) scored better than every
         // feasible design and was written back with constraint_violation 1.33.
         let start = preset("khatib-burdick-1986-initial").unwrap();
         for c in [
