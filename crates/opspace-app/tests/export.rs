@@ -94,6 +94,22 @@ fn the_3d_view_and_the_chain_heatmap_export_too() {
     h.run_steps(2);
     h.get_by_label("franka-panda").click();
     h.run_steps(3);
+    // With a reference pinned the arm view writes it as the view draws it.
+    h.get_by_label("Pin as reference").click();
+    h.run_steps(3);
+    export(&mut h, "Export 3-D view…", "arm view SVG");
+    let svg = std::fs::read_to_string(file_ending(&dir, "panda-arm-view.svg")).unwrap();
+    let s = h.state().chain_session().unwrap();
+    assert_eq!(
+        points_of(&svg, "reference-arm").len(),
+        s.chain().dof() + 2,
+        "the reference's arm: base, joints, tool"
+    );
+    assert_eq!(
+        svg.matches("<polygon points=").count(),
+        s.reference().unwrap().placed().drawn().zero.len(),
+        "its D_a0 outlined, a polygon per face"
+    );
     export(&mut h, "Export 3-D view…", "polytopes SVG");
     let svg = std::fs::read_to_string(file_ending(&dir, "panda-polytopes.svg")).unwrap();
     let faces = svg.matches("data-set=\"zero\"").count();

@@ -126,12 +126,12 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
                     if a.q.is_none() {
                         return Err(fail(format!("--q: required for the {} view", a.view)));
                     }
-                    let f = if a.view == "arm" {
-                        opspace_figures::arm_view
+                    if a.view == "arm" {
+                        opspace_figures::arm_view(&arm, &name, &q, options, None)
                     } else {
-                        opspace_figures::polytopes_view
-                    };
-                    f(&arm, &name, &q, options).map_err(figure_error)?
+                        opspace_figures::polytopes_view(&arm, &name, &q, options)
+                    }
+                    .map_err(figure_error)?
                 }
                 "workspace" => {
                     let mut designs = vec![(name, arm, q)];
@@ -192,7 +192,7 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
             };
             let name = design.name.clone();
             match a.view {
-                "arm" => opspace_figures::chain_arm_view(&chain, &name, &q, view, options)
+                "arm" => opspace_figures::chain_arm_view(&chain, &name, &q, view, options, None)
                     .map_err(figure_error)?,
                 "polytopes" => {
                     opspace_figures::chain_polytopes_view(&chain, &name, &q, view, options)

@@ -20,7 +20,7 @@ mod svg;
 pub use heatmap::{heatmap_or_map, heatmap_view, map_csv, planar_axes, Grid};
 pub use planar::{arm_view, polytopes_view, workspace_view, ArmOptions};
 pub use spatial::{
-    chain_arm_view, chain_polytopes_view, joint_unit, principal_ellipses, ViewDirection,
+    chain_arm_view, chain_polytopes_view, joint_unit, principal_ellipses, Reference, ViewDirection,
 };
 
 /// What a figure could not be made of.

@@ -152,6 +152,7 @@ pub fn arm_view(
     name: &str,
     q: &[f64],
     options: ArmOptions,
+    reference: Option<&Arm>,
 ) -> Result<String, FigureError> {
     const SIZE: f64 = 640.0;
     const MARGIN: f64 = 56.0;
@@ -159,10 +160,18 @@ pub fn arm_view(
     let measures = options.ellipsoids.then(|| a.measures(arm));
     let reach = arm.reach();
     let frame = Frame::centred(MARGIN, MARGIN, SIZE - 2.0 * MARGIN, 1.1 * reach);
+    // The reference's D_a0 at the same configuration, as the explorer draws it (a design
+    // with other joints has none to draw there).
+    let pinned: Vec<Vec<f64>> = reference
+        .filter(|r| r.dof() == arm.dof())
+        .and_then(|r| analyze(r, q, &[]).ok())
+        .map(|ra| ra.polytope_zero())
+        .unwrap_or_default();
     let biggest = a
         .polytope_zero()
         .iter()
         .chain(&a.polytope_gravity_biased(arm))
+        .chain(&pinned)
         .map(|p| p[0].hypot(p[1]))
         .fold(1e-9, f64::max);
     // Metres of the drawing per m/s², as the explorer: the largest set at 0.6 of the reach.
@@ -192,8 +201,16 @@ pub fn arm_view(
         1.5 / g
     ));
     acceleration_sets(&mut doc, arm, &a, measures.as_ref(), 1.0 / g);
+    if pinned.len() > 2 {
+        doc.line(format!(
+            r#"<polygon id="reference-zero" points="{}" fill="none" stroke="{ZERO}" stroke-dasharray="{} {}"/>"#,
+            points(pinned.iter().map(|p| pair(p))),
+            1.5 / g,
+            2.5 / g
+        ));
+    }
     doc.line("</g>");
-    let entries = acceleration_legend(
+    let mut entries = acceleration_legend(
         &a,
         measures.as_ref(),
         Some(format!(
@@ -201,6 +218,12 @@ pub fn arm_view(
             1.0 / scale
         )),
     );
+    if pinned.len() > 2 {
+        entries.push((
+            ZERO,
+            "the reference's D_a0 (dotted), on the same scale".to_owned(),
+        ));
+    }
     legend(&mut doc, MARGIN + 8.0, MARGIN + 16.0, &entries);
     Ok(doc.finish())
 }

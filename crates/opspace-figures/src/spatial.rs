@@ -275,35 +275,71 @@ fn scale_bar(doc: &mut Doc, (x, y): (f64, f64), pixels_per_unit: f64, unit: &str
     ));
 }
 
+/// A design drawn beside the one shown, as the explorer's pinned reference: its chain at
+/// its configuration.
+#[derive(Debug, Clone, Copy)]
+pub struct Reference<'a> {
+    /// Its chain.
+    pub chain: &'a SerialChain,
+    /// Where it is placed (rad, m).
+    pub q: &'a [f64],
+    /// Its name, for the legend.
+    pub name: &'a str,
+}
+
+/// The points of an arm's polyline: the base, the joint origins, the tool (m).
+fn arm_points(k: &opspace::spatial::dynamics::Kinematics) -> Vec<DVec3> {
+    let mut arm: Vec<DVec3> = vec![DVec3::ZERO];
+    arm.extend(k.joint_origins[..k.dof].iter().copied());
+    arm.push(k.tool_in_base);
+    arm
+}
+
+/// The farthest vertex of D_a0 from the origin (m/s²).
+fn farthest(drawn: &DrawnPolytopes) -> f64 {
+    drawn
+        .zero
+        .iter()
+        .flatten()
+        .map(|p| DVec3::from_array(*p).length())
+        .fold(0.0, f64::max)
+}
+
+/// The pinned reference's colour (as in the explorer's 3-D view).
+const REFERENCE: &str = "#f078be";
+
 /// The arm view of a spatial arm at `q`, seen from `view`: the links between the joint
 /// origins, the joint axes, D_a0, D_av and the gravity-biased set at the tool (position
 /// tasks), with `ellipsoids` the manipulability ellipsoids' principal ellipses; a scale bar
-/// in metres and another for the accelerations.
+/// in metres and another for the accelerations. With a `reference`, its arm dashed and its
+/// D_a0 outlined at its tool, on the same acceleration scale.
 ///
 /// # Errors
-/// The analysis's error for a configuration the core refuses.
+/// The analysis's error for a configuration the core refuses (the reference's too).
 pub fn chain_arm_view(
     chain: &SerialChain,
     name: &str,
     q: &[f64],
     view: ViewDirection,
     options: ArmOptions,
+    reference: Option<Reference<'_>>,
 ) -> Result<String, FigureError> {
     let a = analyze_chain(chain, q, &[])?;
     let drawn = drawn_polytopes(chain, &a);
     let k = &a.kinematics;
     let n = k.dof;
-    let mut arm: Vec<DVec3> = vec![DVec3::ZERO];
-    arm.extend(k.joint_origins[..n].iter().copied());
-    arm.push(k.tool_in_base);
+    let arm = arm_points(k);
     let reach = opspace::spatial::ik::reach_of(k);
     let tool = k.tool_in_base;
-    let far = drawn
-        .zero
-        .iter()
-        .flatten()
-        .map(|p| DVec3::from_array(*p).length())
-        .fold(0.0, f64::max);
+    let pinned = match reference {
+        Some(r) => {
+            let ra = analyze_chain(r.chain, r.q, &[])?;
+            let rd = drawn_polytopes(r.chain, &ra);
+            Some((r, arm_points(&ra.kinematics), rd))
+        }
+        None => None,
+    };
+    let far = farthest(&drawn).max(pinned.as_ref().map_or(0.0, |(_, _, rd)| farthest(rd)));
     // D_a0's farthest corner at an eighth of the reach.
     let scale = if far > 0.0 && far.is_finite() {
         0.125 * reach / far
@@ -320,6 +356,16 @@ pub fn chain_arm_view(
         .chain(&drawn.gravity_biased)
     {
         flat.extend(f.iter().map(|v| p.flat(at(v))));
+    }
+    // The reference's arm and D_a0 (at its own tool) are inside the frame too.
+    let reference_at = |ghost: &[DVec3], v: &[f64; 3]| {
+        ghost.last().copied().unwrap_or(DVec3::ZERO) + scale * DVec3::from_array(*v)
+    };
+    if let Some((_, ghost, rd)) = &pinned {
+        flat.extend(ghost.iter().map(|w| p.flat(*w)));
+        for f in &rd.zero {
+            flat.extend(f.iter().map(|v| p.flat(reference_at(ghost, v))));
+        }
     }
     let side = 560.0;
     let fit = Fit::new(&flat, (24.0, 40.0, side));
@@ -358,6 +404,24 @@ pub fn chain_arm_view(
         ));
     }
     doc.line("</g>");
+    if let Some((_, ghost, rd)) = &pinned {
+        let page: Vec<[f64; 2]> = ghost.iter().map(|w| fit.page(p.flat(*w))).collect();
+        doc.line(format!(
+            r##"<polyline id="reference-arm" points="{}" fill="none" stroke="{REFERENCE}" stroke-width="2" stroke-dasharray="6 4"/>"##,
+            page_points(&page)
+        ));
+        doc.line(format!(
+            r##"<g id="reference-polytope" fill="none" stroke="{REFERENCE}" stroke-width="1">"##
+        ));
+        for f in &rd.zero {
+            let page: Vec<[f64; 2]> = f
+                .iter()
+                .map(|v| fit.page(p.flat(reference_at(ghost, v))))
+                .collect();
+            doc.line(format!(r#"<polygon points="{}"/>"#, page_points(&page)));
+        }
+        doc.line("</g>");
+    }
     let mut faces = faces_of(&drawn, at);
     draw_faces(&mut doc, &mut faces, &p, &fit, "accelerations");
     if options.ellipsoids {
@@ -394,6 +458,12 @@ pub fn chain_arm_view(
         ),
         (TOUCH, "gravity-biased set (dashed)".to_owned()),
     ];
+    if let Some((r, _, _)) = &pinned {
+        entries.push((
+            REFERENCE,
+            format!("the reference {} (dashed) and its D_a0", r.name),
+        ));
+    }
     if drawn.projected {
         entries.push((
             "#ffffff",

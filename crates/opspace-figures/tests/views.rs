@@ -208,23 +208,79 @@ fn the_spatial_views_carry_the_cores_polytopes_and_force_polytope() {
         .any(|n| n.attribute("id") == Some("ellipsoids")));
     // The arm view: the base, every joint origin and the tool.
     let svg =
-        opspace_figures::chain_arm_view(&chain, "panda", &q, view, ArmOptions::default()).unwrap();
+        opspace_figures::chain_arm_view(&chain, "panda", &q, view, ArmOptions::default(), None)
+            .unwrap();
     let doc = roxmltree::Document::parse(&svg).expect("XML");
     let arm = list(by_id(&doc, "arm").attribute("points").unwrap());
     assert_eq!(arm.len(), chain.dof() + 2);
     assert!(by_id(&doc, "scale-length")
         .attribute("data-length")
         .is_some());
+    assert!(!svg.contains("reference-arm"));
+    // With a reference (the same robot with a longer forearm): its arm dashed, and its
+    // D_a0 outlined, a polygon per face, on the design's scale.
+    let mut longer = chain_preset("franka-panda").unwrap();
+    longer.joints[4].origin.xyz[2] += 0.15;
+    longer.name = "longer".to_owned();
+    let other = opspace::spatial::SerialChain::try_new(&longer).unwrap();
+    let reference = opspace_figures::Reference {
+        chain: &other,
+        q: &q,
+        name: "longer",
+    };
+    let svg = opspace_figures::chain_arm_view(
+        &chain,
+        "panda",
+        &q,
+        view,
+        ArmOptions::default(),
+        Some(reference),
+    )
+    .unwrap();
+    let doc = roxmltree::Document::parse(&svg).expect("XML");
+    let ghost = list(by_id(&doc, "reference-arm").attribute("points").unwrap());
+    assert_eq!(ghost.len(), other.dof() + 2);
+    assert_ne!(ghost, list(by_id(&doc, "arm").attribute("points").unwrap()));
+    let ra = analyze_chain(&other, &q, &[]).unwrap();
+    let faces = by_id(&doc, "reference-polytope")
+        .children()
+        .filter(|n| n.has_tag_name("polygon"))
+        .count();
+    assert_eq!(
+        faces,
+        opspace::spatial::analysis::drawn_polytopes(&other, &ra)
+            .zero
+            .len()
+    );
+    assert!(svg.contains("the reference longer (dashed)"));
 }
 
 #[test]
 fn the_arm_view_draws_ellipses_only_when_asked() {
     let arm = Arm::try_new(&preset("khatib-burdick-1986-initial").unwrap()).unwrap();
-    let plain = opspace_figures::arm_view(&arm, "a", &[0.3, 1.2], ArmOptions::default()).unwrap();
+    let q = [0.3, 1.2];
+    let plain = opspace_figures::arm_view(&arm, "a", &q, ArmOptions::default(), None).unwrap();
     let with =
-        opspace_figures::arm_view(&arm, "a", &[0.3, 1.2], ArmOptions { ellipsoids: true }).unwrap();
+        opspace_figures::arm_view(&arm, "a", &q, ArmOptions { ellipsoids: true }, None).unwrap();
     assert!(!plain.contains("ellipse-zero") && with.contains("ellipse-zero"));
     assert!(roxmltree::Document::parse(&with).is_ok());
+    assert!(!plain.contains("reference-zero"));
     // A configuration the core refuses is its error, not a drawing.
-    assert!(opspace_figures::arm_view(&arm, "a", &[0.3], ArmOptions::default()).is_err());
+    assert!(opspace_figures::arm_view(&arm, "a", &[0.3], ArmOptions::default(), None).is_err());
+    // With the paper's optimum as the reference: its D_a0 at the same q, in m/s² inside
+    // the accelerations group (the core's vertices), on the shared scale.
+    let optimum = Arm::try_new(&preset("khatib-burdick-1986-optimized").unwrap()).unwrap();
+    let svg =
+        opspace_figures::arm_view(&arm, "a", &q, ArmOptions::default(), Some(&optimum)).unwrap();
+    let doc = roxmltree::Document::parse(&svg).expect("XML");
+    let drawn = list(by_id(&doc, "reference-zero").attribute("points").unwrap());
+    let want = analyze(&optimum, &q, &[]).unwrap().polytope_zero();
+    assert_eq!(drawn.len(), want.len());
+    for (d, w) in drawn.iter().zip(&want) {
+        assert!(
+            (d[0] - w[0]).abs() < 1e-9 && (d[1] - w[1]).abs() < 1e-9,
+            "{d:?} vs {w:?}"
+        );
+    }
+    assert!(svg.contains("the reference's D_a0 (dotted)"));
 }

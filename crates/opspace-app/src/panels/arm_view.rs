@@ -248,13 +248,17 @@ impl ArmView {
             };
             let name = &session.design().name;
             let stem = format!("{}-{}", slug(name), slug(ARM_VIEW_ITEMS[c.item].name));
+            // The arm view with the pinned reference, as the view shows it.
+            let reference = session
+                .reference()
+                .and_then(|d| opspace::Arm::try_new(d).ok());
             self.export.deliver(&stem, c.format, || {
-                let draw = if c.item == 0 {
-                    opspace_figures::arm_view
+                if c.item == 0 {
+                    opspace_figures::arm_view(arm, name, session.q(), options, reference.as_ref())
                 } else {
-                    opspace_figures::polytopes_view
-                };
-                draw(arm, name, session.q(), options).map_err(|e| e.to_string())
+                    opspace_figures::polytopes_view(arm, name, session.q(), options)
+                }
+                .map_err(|e| e.to_string())
             });
         }
         if !resp.response.dragged() {

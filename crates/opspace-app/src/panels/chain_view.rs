@@ -596,13 +596,20 @@ impl ChainView {
             };
             let name = &session.chain_design().name;
             let stem = format!("{}-{}", slug(name), slug(ARM_VIEW_ITEMS[c.item].name));
+            // The arm view with the pinned reference, as the view shows it.
+            let reference = session.reference().map(|r| opspace_figures::Reference {
+                chain: r.placed().chain(),
+                q: r.placed().q(),
+                name: &r.design().name,
+            });
             self.export.deliver(&stem, c.format, || {
-                let draw = if c.item == 0 {
-                    opspace_figures::chain_arm_view
+                let (chain, q) = (session.chain(), session.q());
+                if c.item == 0 {
+                    opspace_figures::chain_arm_view(chain, name, q, view, options, reference)
                 } else {
-                    opspace_figures::chain_polytopes_view
-                };
-                draw(session.chain(), name, session.q(), view, options).map_err(|e| e.to_string())
+                    opspace_figures::chain_polytopes_view(chain, name, q, view, options)
+                }
+                .map_err(|e| e.to_string())
             });
         }
         edit
