@@ -588,6 +588,37 @@ impl ExplorerApp {
         }
     }
 
+    /// Starts the spatial arm's trade-off sweep (the link lengths free or held; `budgets`
+    /// of them over the panel's range), as its Sweep button does.
+    pub fn start_chain_sweep(&mut self, free_lengths: bool, budgets: usize) {
+        if let Some(c) = self.chain.as_mut() {
+            c.optimize.free_lengths = free_lengths;
+            c.optimize.sweep_count = budgets;
+            let reference = c.session.reference().map(|r| r.design());
+            c.optimize.start_sweep(c.session.chain_design(), reference);
+        }
+    }
+
+    /// Runs the spatial arm's sweep (and any run) to the end; the sweep's points (Σ Γ̄0,
+    /// ā0, āv).
+    pub fn chain_sweep_to_end(&mut self) -> Vec<[f64; 3]> {
+        let Some(c) = self.chain.as_mut() else {
+            return Vec::new();
+        };
+        c.optimize.drive(true);
+        c.optimize.sweep_points()
+    }
+
+    /// Loads the spatial sweep's point `k`, as a click on it does.
+    pub fn pick_chain_sweep_point(&mut self, k: usize) {
+        let Some(c) = self.chain.as_ref() else {
+            return;
+        };
+        for edit in c.optimize.pick_sweep_point(k) {
+            self.apply_chain(edit);
+        }
+    }
+
     /// Keeps the spatial arm's finished run, as its Apply button does.
     pub fn apply_chain_run(&mut self) {
         let Some(c) = self.chain.as_mut() else {
@@ -879,6 +910,11 @@ impl ExplorerApp {
                         .default_open(true)
                         .show(ui, |ui| {
                             edits.extend(mode.optimize.ui(ui, &mode.session));
+                        });
+                    egui::CollapsingHeader::new("Torque–acceleration trade-off")
+                        .default_open(false)
+                        .show(ui, |ui| {
+                            edits.extend(mode.optimize.sweep_ui(ui, &mode.session));
                         });
                     ui.checkbox(&mut self.instrumentation.show_overlay, "frame-time overlay");
                 });

@@ -729,3 +729,33 @@ fn the_spatial_optimizer_pins_its_start_only_when_nothing_is_pinned() {
         assert_eq!(app.chain_session().unwrap().chain_design(), &start);
     }
 }
+
+#[test]
+fn the_spatial_trade_off_sweeps_budgets_and_a_point_loads_as_one_undo_step() {
+    let mut app = ExplorerApp::default();
+    app.open_preset_named("ur5");
+    let start = app.chain_session().unwrap().chain_design().clone();
+    let own: f64 = start.joints.iter().map(|j| j.actuator.peak_torque).sum();
+    app.start_chain_sweep(false, 3);
+    let points = app.chain_sweep_to_end();
+    assert_eq!(points.len(), 3);
+    // The budgets run from 0.6 to 1.4 times the robot's own Σ, each kept.
+    for (p, b) in points.iter().zip([0.6 * own, own, 1.4 * own]) {
+        assert!(p[0] <= b * (1.0 + 1e-9), "{p:?} over {b}");
+    }
+    assert!(
+        points[2][1] > points[0][1],
+        "more torque, more ā0: {points:?}"
+    );
+    app.pick_chain_sweep_point(2);
+    let s = app.chain_session().unwrap();
+    let sum: f64 = s
+        .chain_design()
+        .joints
+        .iter()
+        .map(|j| j.actuator.peak_torque)
+        .sum();
+    assert!((sum - points[2][0]).abs() < 1e-9);
+    app.apply_chain(ChainEdit::Undo);
+    assert_eq!(app.chain_session().unwrap().chain_design(), &start);
+}

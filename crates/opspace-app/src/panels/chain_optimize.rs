@@ -9,9 +9,13 @@ use opspace::optimize::chain::{
 use opspace::spatial::ChainDesign;
 use web_time::Instant;
 
+use opspace::optimize::BudgetSweep;
+use opspace::workspace::BOX_SEED;
+
 use crate::chain_session::{ChainEdit, ChainSession};
 use crate::draw::fmt;
 use crate::panels::design::ERROR_COLOUR;
+use crate::panels::optimize::{sweep_run_ui, Mark, SweepRun};
 
 /// Time per frame the optimizer may take (s).
 const STEP_BUDGET: f64 = 0.008;
@@ -42,6 +46,24 @@ pub struct ChainOptimizePanel {
     /// Starts of a run: the given design, then quasi-random points of the box.
     pub starts: usize,
     run: Option<ChainRun>,
+    /// The trade-off's Σ Γ̄0 range (N·m; `None`: 0.6 to 1.4 times the design's own) and
+    /// its count of budgets.
+    pub sweep_range: Option<[f64; 2]>,
+    /// See [`ChainOptimizePanel::sweep_range`].
+    pub sweep_count: usize,
+    sweep: Option<SweepRun<ChainOptimizer>>,
+}
+
+/// A design as a mark beside the trade-off: its Σ Γ̄0 and its averages over the joint box
+/// on the report's samples.
+fn mark_of(design: &ChainDesign, samples: usize) -> Option<Mark> {
+    let chain = opspace::spatial::SerialChain::try_new(design).ok()?;
+    let s = opspace::spatial::workspace::chain_summary(&chain, samples, BOX_SEED).ok()?;
+    Some(Mark {
+        name: design.name.clone(),
+        sum_peak_torque: chain.sum_peak_torque(),
+        averages: [s.mean_iso_accel_zero, s.mean_iso_accel_max_speed],
+    })
 }
 
 impl Default for ChainOptimizePanel {
@@ -53,34 +75,104 @@ impl Default for ChainOptimizePanel {
             budget: None,
             starts: 1,
             run: None,
+            sweep_range: None,
+            sweep_count: 5,
+            sweep: None,
         }
     }
 }
 
 impl ChainOptimizePanel {
-    /// A run is stepping.
+    /// A run or a sweep is stepping.
     #[must_use]
     pub fn is_running(&self) -> bool {
-        self.run.as_ref().is_some_and(|r| r.optimizer.is_some())
+        self.run.as_ref().is_some_and(|r| r.optimizer.is_some()) || self.is_sweeping()
     }
 
-    /// Starts a run from `start` with the panel's settings (fewer samples than the CLI's:
-    /// 512 per evaluation, 4 096 for the report).
-    pub fn start(&mut self, start: &ChainDesign) {
-        let c = ChainConstraints {
+    /// A trade-off sweep is stepping.
+    #[must_use]
+    pub fn is_sweeping(&self) -> bool {
+        self.sweep.as_ref().is_some_and(|s| !s.done)
+    }
+
+    /// What the panel's settings free and bound.
+    fn constraints(&self) -> ChainConstraints {
+        ChainConstraints {
             free_torques: self.free_torques,
             free_lengths: self.free_lengths,
             keep_reach: self.keep_reach,
             torque_budget: self.budget,
             ..ChainConstraints::default()
-        };
-        let options = ChainOptimizeOptions {
+        }
+    }
+
+    /// The explorer's search: fewer samples than the CLI's (512 per evaluation, 4 096 for
+    /// the report), the panel's starts.
+    fn options(&self) -> ChainOptimizeOptions {
+        ChainOptimizeOptions {
             samples: 512,
             report_samples: 4096,
             restarts: self.starts.saturating_sub(1),
             max_iterations: 200 * self.starts.max(1),
             ..ChainOptimizeOptions::default()
+        }
+    }
+
+    /// The trade-off's budgets for `design` (N·m).
+    fn sweep_budgets(&self, design: &ChainDesign) -> Result<Vec<f64>, String> {
+        let own: f64 = design.joints.iter().map(|j| j.actuator.peak_torque).sum();
+        let [low, high] = self.sweep_range.unwrap_or([0.6 * own, 1.4 * own]);
+        opspace::optimize::budgets(low, high, self.sweep_count).map_err(|e| e.to_string())
+    }
+
+    /// Starts the trade-off sweep from `start` (each budget its own study), with `reference`
+    /// placed beside the curve.
+    pub fn start_sweep(&mut self, start: &ChainDesign, reference: Option<&ChainDesign>) {
+        let options = self.options();
+        let result = self.sweep_budgets(start).and_then(|b| {
+            BudgetSweep::new(start, &self.constraints(), &options, &b).map_err(|e| e.to_string())
+        });
+        let marks = std::iter::once(start)
+            .chain(reference)
+            .filter_map(|d| mark_of(d, options.report_samples))
+            .collect();
+        self.sweep = Some(SweepRun::new(result, marks));
+    }
+
+    /// The sweep's points so far: (Σ Γ̄0, ā0, āv) of each budget's best design.
+    #[must_use]
+    pub fn sweep_points(&self) -> Vec<[f64; 3]> {
+        let Some(sweep) = self.sweep.as_ref() else {
+            return Vec::new();
         };
+        sweep
+            .points()
+            .iter()
+            .map(|r| {
+                [
+                    r.sum_peak_torque[1],
+                    r.after.mean_iso_accel_zero,
+                    r.after.mean_iso_accel_max_speed,
+                ]
+            })
+            .collect()
+    }
+
+    /// The design of the sweep's point `k`, as one undo step.
+    pub fn pick_sweep_point(&self, k: usize) -> Vec<ChainEdit> {
+        let Some(r) = self.sweep.as_ref().and_then(|s| s.points().get(k)) else {
+            return Vec::new();
+        };
+        vec![
+            ChainEdit::Fields(Box::new(r.design.clone())),
+            ChainEdit::EndGesture,
+        ]
+    }
+
+    /// Starts a run from `start` with the panel's settings (fewer samples than the CLI's:
+    /// 512 per evaluation, 4 096 for the report).
+    pub fn start(&mut self, start: &ChainDesign) {
+        let (c, options) = (self.constraints(), self.options());
         let (optimizer, error) = match ChainOptimizer::new(start, &c, &options) {
             Ok(o) => (Some(o), None),
             Err(e) => (None, Some(e.to_string())),
@@ -95,8 +187,12 @@ impl ChainOptimizePanel {
         });
     }
 
-    /// Steps the run within [`STEP_BUDGET`] (or to the end with `to_end`).
+    /// Steps the run and the sweep within [`STEP_BUDGET`] each (or to the end with
+    /// `to_end`).
     pub fn drive(&mut self, to_end: bool) {
+        if let Some(sweep) = self.sweep.as_mut() {
+            sweep.drive(to_end);
+        }
         let Some(run) = self.run.as_mut() else {
             return;
         };
@@ -260,6 +356,37 @@ impl ChainOptimizePanel {
             }
         }
         edits
+    }
+
+    /// The trade-off: its budgets, the Sweep button, and the curve (click a point to load
+    /// that design, one undo step).
+    pub fn sweep_ui(&mut self, ui: &mut egui::Ui, session: &ChainSession) -> Vec<ChainEdit> {
+        let own = session.chain().sum_peak_torque();
+        let mut range = self.sweep_range.unwrap_or([0.6 * own, 1.4 * own]);
+        ui.horizontal_wrapped(|ui| {
+            let from = ui.label("Σ peak torque from (N·m)");
+            let a = ui
+                .add(egui::DragValue::new(&mut range[0]).range(1.0..=1e5))
+                .labelled_by(from.id);
+            let to = ui.label("to");
+            let b = ui
+                .add(egui::DragValue::new(&mut range[1]).range(1.0..=1e5))
+                .labelled_by(to.id);
+            let count = ui.label("budgets");
+            ui.add(egui::DragValue::new(&mut self.sweep_count).range(2..=20))
+                .labelled_by(count.id);
+            if a.changed() || b.changed() {
+                self.sweep_range = Some(range);
+            }
+        });
+        let points = self.sweep_points();
+        let note = " (each its own study, from the design as it is)";
+        let (start, picked) = sweep_run_ui(ui, &mut self.sweep, &points, note);
+        if start {
+            let reference = session.reference().map(|r| r.design());
+            self.start_sweep(session.chain_design(), reference);
+        }
+        picked.map_or_else(Vec::new, |k| self.pick_sweep_point(k))
     }
 }
 

@@ -5,6 +5,7 @@ use egui_plot::{Line, Plot, PlotPoints};
 use opspace::optimize::{
     budgets, Constraints, Objective, OptimizeOptions, Optimizer, Report, StructureModel, Sweep,
 };
+use opspace::optimize::{BudgetSweep, Study};
 use opspace::{Design, Space};
 use web_time::Instant;
 
@@ -50,10 +51,10 @@ impl Default for OptimizeSettings {
 
 /// A design placed beside the trade-off curve: its name, Σ Γ̄0 (N·m), ā0 and āv (m/s²).
 #[derive(Debug, Clone, PartialEq)]
-struct Mark {
-    name: String,
-    sum_peak_torque: f64,
-    averages: [f64; 2],
+pub(crate) struct Mark {
+    pub(crate) name: String,
+    pub(crate) sum_peak_torque: f64,
+    pub(crate) averages: [f64; 2],
 }
 
 impl Mark {
@@ -68,14 +69,67 @@ impl Mark {
     }
 }
 
-/// The torque–acceleration trade-off in progress or finished.
-struct SweepRun {
+/// A torque–acceleration trade-off in progress or finished, of any study (the planar
+/// one, or a spatial arm's).
+pub(crate) struct SweepRun<S: Study> {
     /// `None` where the settings were refused (the error says why).
-    sweep: Option<Sweep>,
-    done: bool,
-    error: Option<String>,
+    pub(crate) sweep: Option<BudgetSweep<S>>,
+    pub(crate) done: bool,
+    pub(crate) error: Option<String>,
     /// The start and the pinned reference, beside the curve.
-    marks: Vec<Mark>,
+    pub(crate) marks: Vec<Mark>,
+}
+
+impl<S: Study> SweepRun<S> {
+    /// A sweep as the settings gave it (or why they were refused), with its marks.
+    pub(crate) fn new(sweep: Result<BudgetSweep<S>, String>, marks: Vec<Mark>) -> Self {
+        let (sweep, error) = match sweep {
+            Ok(sweep) => (Some(sweep), None),
+            Err(e) => (None, Some(e)),
+        };
+        Self {
+            done: sweep.is_none(),
+            sweep,
+            error,
+            marks,
+        }
+    }
+
+    /// Steps the sweep within [`STEP_BUDGET`] (or to the end with `to_end`).
+    pub(crate) fn drive(&mut self, to_end: bool) {
+        if self.done {
+            return;
+        }
+        let Some(sweep) = self.sweep.as_mut() else {
+            self.done = true;
+            return;
+        };
+        let t0 = Instant::now();
+        while to_end || t0.elapsed().as_secs_f64() < STEP_BUDGET {
+            match sweep.step() {
+                Ok(true) => {}
+                Ok(false) => {
+                    self.done = true;
+                    return;
+                }
+                Err(e) => {
+                    self.error = Some(e.to_string());
+                    self.done = true;
+                    return;
+                }
+            }
+        }
+    }
+
+    /// The finished points.
+    pub(crate) fn points(&self) -> &[S::Report] {
+        self.sweep.as_ref().map_or(&[], |s| s.points())
+    }
+
+    /// The budgets (none where the settings were refused).
+    pub(crate) fn budgets(&self) -> usize {
+        self.sweep.as_ref().map_or(0, |s| s.budgets().len())
+    }
 }
 
 /// A run's progress as a designer reads it: per cent done and, while it runs, the time
@@ -157,7 +211,7 @@ impl OptimizeRun {
 pub struct OptimizePanel {
     settings: OptimizeSettings,
     run: Option<OptimizeRun>,
-    sweep: Option<SweepRun>,
+    sweep: Option<SweepRun<Optimizer>>,
     /// Where the Run button was drawn last (points), if it was.
     run_button: Option<egui::Pos2>,
 }
@@ -187,16 +241,7 @@ impl OptimizePanel {
             .chain(reference)
             .filter_map(Mark::of)
             .collect();
-        let (sweep, error) = match result {
-            Ok(sweep) => (Some(sweep), None),
-            Err(e) => (None, Some(e.to_string())),
-        };
-        self.sweep = Some(SweepRun {
-            done: sweep.is_none(),
-            sweep,
-            error,
-            marks,
-        });
+        self.sweep = Some(SweepRun::new(result.map_err(|e| e.to_string()), marks));
     }
 
     /// Runs the sweep to the end (tests and scripts).
@@ -209,53 +254,31 @@ impl OptimizePanel {
     /// The sweep's points so far: (Σ Γ̄0, ā0, āv) of each budget's best design.
     #[must_use]
     pub fn sweep_points(&self) -> Vec<[f64; 3]> {
-        self.sweep
-            .as_ref()
-            .and_then(|s| s.sweep.as_ref())
-            .map_or_else(Vec::new, |s| {
-                s.points()
-                    .iter()
-                    .map(|r| {
-                        [
-                            r.design.sum_peak_torque(),
-                            r.after.summary.mean_iso_accel_zero,
-                            r.after.summary.mean_iso_accel_max_speed,
-                        ]
-                    })
-                    .collect()
-            })
+        self.sweep.as_ref().map_or_else(Vec::new, |s| {
+            s.points()
+                .iter()
+                .map(|r| {
+                    [
+                        r.design.sum_peak_torque(),
+                        r.after.summary.mean_iso_accel_zero,
+                        r.after.summary.mean_iso_accel_max_speed,
+                    ]
+                })
+                .collect()
+        })
     }
 
     /// Loads the sweep's point `k` (an undo step).
     #[must_use]
     pub fn pick_sweep_point(&self, k: usize) -> Option<Edit> {
-        let r = self.sweep.as_ref()?.sweep.as_ref()?.points().get(k)?;
+        let r = self.sweep.as_ref()?.points().get(k)?;
         Some(Edit::Replace(r.design.clone()))
     }
 
     /// Steps the sweep within [`STEP_BUDGET`].
     fn drive_sweep(&mut self) {
-        let Some(run) = self.sweep.as_mut().filter(|s| !s.done) else {
-            return;
-        };
-        let Some(sweep) = run.sweep.as_mut() else {
-            run.done = true;
-            return;
-        };
-        let t0 = Instant::now();
-        while t0.elapsed().as_secs_f64() < STEP_BUDGET {
-            match sweep.step() {
-                Ok(true) => {}
-                Ok(false) => {
-                    run.done = true;
-                    break;
-                }
-                Err(e) => {
-                    run.error = Some(e.to_string());
-                    run.done = true;
-                    break;
-                }
-            }
+        if let Some(run) = self.sweep.as_mut() {
+            run.drive(false);
         }
     }
 
@@ -588,94 +611,119 @@ impl OptimizePanel {
             ui.add(egui::DragValue::new(&mut s.sweep_count).range(2..=40))
                 .labelled_by(count.id);
         });
-        let sweeping = self.is_sweeping();
-        ui.horizontal(|ui| {
-            if !sweeping && ui.button("Sweep").clicked() {
-                self.start_sweep(session.design(), session.reference());
-            }
-            if sweeping && ui.button("Stop sweep").clicked() {
-                if let Some(r) = self.sweep.as_mut() {
-                    r.done = true;
-                }
-            }
-        });
-        let Some(run) = &self.sweep else {
-            return edits;
-        };
-        if let Some(e) = &run.error {
-            ui.colored_label(ERROR_COLOUR, format!("Error: {e}"));
-        }
-        let total = run.sweep.as_ref().map_or(0, |s| s.budgets().len());
         let points = self.sweep_points();
-        if total > 0 {
-            ui.add(
-                egui::ProgressBar::new(points.len() as f32 / total as f32)
-                    .text(format!("{} of {total} budgets", points.len())),
-            );
+        let (start, picked) = sweep_run_ui(ui, &mut self.sweep, &points, "");
+        if start {
+            self.start_sweep(session.design(), session.reference());
         }
-        let series = |k: usize| -> Vec<[f64; 2]> { points.iter().map(|p| [p[0], p[k]]).collect() };
-        let marks = run.marks.clone();
-        let response = Plot::new("trade-off")
-            .grid_spacing(GRID_SPACING)
-            .height(180.0)
-            .x_axis_label("Σ peak torque (N·m)")
-            .y_axis_label("ā0, āv (m/s²)")
-            .legend(egui_plot::Legend::default())
-            .show(ui, |plot| {
-                for (k, name, colour) in [
-                    (1, "ā0", egui::Color32::from_rgb(70, 130, 220)),
-                    (2, "āv", egui::Color32::from_rgb(235, 140, 40)),
-                ] {
-                    plot.line(Line::new(name, PlotPoints::from(series(k))).color(colour));
-                    plot.points(
-                        egui_plot::Points::new(name, PlotPoints::from(series(k)))
-                            .radius(3.0)
-                            .color(colour),
-                    );
-                }
-                for m in &marks {
-                    plot.points(
-                        egui_plot::Points::new(
-                            m.name.clone(),
-                            PlotPoints::from(vec![
-                                [m.sum_peak_torque, m.averages[0]],
-                                [m.sum_peak_torque, m.averages[1]],
-                            ]),
-                        )
-                        .shape(egui_plot::MarkerShape::Diamond)
-                        .radius(5.0),
-                    );
-                }
-                plot.pointer_coordinate()
-            });
-        if response.response.clicked() {
-            // The nearest point of either curve, in screen units.
-            if let Some(at) = response.inner {
-                let t = &response.transform;
-                let here = t.position_from_point(&at);
-                let nearest = points
-                    .iter()
-                    .enumerate()
-                    .flat_map(|(i, p)| [(i, [p[0], p[1]]), (i, [p[0], p[2]])])
-                    .map(|(i, p)| {
-                        let q = t.position_from_point(&egui_plot::PlotPoint::new(p[0], p[1]));
-                        (i, (q - here).length())
-                    })
-                    .min_by(|a, b| a.1.total_cmp(&b.1));
-                if let Some((i, _)) = nearest.filter(|(_, d)| *d < 12.0) {
-                    edits.extend(self.pick_sweep_point(i));
-                }
-            }
-        }
-        if let Some(last) = points.last() {
-            ui.label(format!(
-                "last: Σ {} N·m, ā0 {} m/s², āv {} m/s² (diamonds: the start and the reference); click \
-                 a point to load its design",
-                fmt(last[0]),
-                fmt(last[1]),
-                fmt(last[2])
-            ));
+        if let Some(i) = picked {
+            edits.extend(self.pick_sweep_point(i));
         }
         edits
     }
+}
+
+/// The torque–acceleration trade-off plot, for every arm: ā0 and āv of each budget's best
+/// design (`points`: Σ Γ̄0, ā0, āv) against Σ Γ̄0, with `marks` (the start, the reference)
+/// as diamonds; the point a click picked, if one did (the nearest, within 12 points).
+pub(crate) fn tradeoff_ui(ui: &mut egui::Ui, points: &[[f64; 3]], marks: &[Mark]) -> Option<usize> {
+    let series = |k: usize| -> Vec<[f64; 2]> { points.iter().map(|p| [p[0], p[k]]).collect() };
+    let response = Plot::new("trade-off")
+        .grid_spacing(GRID_SPACING)
+        .height(180.0)
+        .x_axis_label("Σ peak torque (N·m)")
+        .y_axis_label("ā0, āv (m/s²)")
+        .legend(egui_plot::Legend::default())
+        .show(ui, |plot| {
+            for (k, name, colour) in [
+                (1, "ā0", egui::Color32::from_rgb(70, 130, 220)),
+                (2, "āv", egui::Color32::from_rgb(235, 140, 40)),
+            ] {
+                plot.line(Line::new(name, PlotPoints::from(series(k))).color(colour));
+                plot.points(
+                    egui_plot::Points::new(name, PlotPoints::from(series(k)))
+                        .radius(3.0)
+                        .color(colour),
+                );
+            }
+            for m in marks {
+                plot.points(
+                    egui_plot::Points::new(
+                        m.name.clone(),
+                        PlotPoints::from(vec![
+                            [m.sum_peak_torque, m.averages[0]],
+                            [m.sum_peak_torque, m.averages[1]],
+                        ]),
+                    )
+                    .shape(egui_plot::MarkerShape::Diamond)
+                    .radius(5.0),
+                );
+            }
+            plot.pointer_coordinate()
+        });
+    if response.response.clicked() {
+        // The nearest point of either curve, in screen units.
+        if let Some(at) = response.inner {
+            let t = &response.transform;
+            let here = t.position_from_point(&at);
+            let nearest = points
+                .iter()
+                .enumerate()
+                .flat_map(|(i, p)| [(i, [p[0], p[1]]), (i, [p[0], p[2]])])
+                .map(|(i, p)| {
+                    let q = t.position_from_point(&egui_plot::PlotPoint::new(p[0], p[1]));
+                    (i, (q - here).length())
+                })
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+            if let Some((i, _)) = nearest.filter(|(_, d)| *d < 12.0) {
+                return Some(i);
+            }
+        }
+    }
+    None
+}
+
+/// Below a sweep's budgets, for every arm: Sweep (or Stop sweep), why the settings were
+/// refused, the progress (`note` after the count), the curve ([`tradeoff_ui`]) and the
+/// last point; whether Sweep was clicked, and the point a click picked.
+pub(crate) fn sweep_run_ui<S: Study>(
+    ui: &mut egui::Ui,
+    run: &mut Option<SweepRun<S>>,
+    points: &[[f64; 3]],
+    note: &str,
+) -> (bool, Option<usize>) {
+    let sweeping = run.as_ref().is_some_and(|r| !r.done);
+    let mut start = false;
+    ui.horizontal(|ui| {
+        start = !sweeping && ui.button("Sweep").clicked();
+        if sweeping && ui.button("Stop sweep").clicked() {
+            if let Some(r) = run.as_mut() {
+                r.done = true;
+            }
+        }
+    });
+    let Some(run) = run.as_ref() else {
+        return (start, None);
+    };
+    if let Some(e) = &run.error {
+        ui.colored_label(ERROR_COLOUR, format!("Error: {e}"));
+    }
+    let total = run.budgets();
+    if total > 0 {
+        ui.add(
+            egui::ProgressBar::new(points.len() as f32 / total as f32)
+                .text(format!("{} of {total} budgets{note}", points.len())),
+        );
+    }
+    let picked = tradeoff_ui(ui, points, &run.marks);
+    if let Some(last) = points.last() {
+        ui.label(format!(
+            "last: Σ {} N·m, ā0 {} m/s², āv {} m/s² (diamonds: the start and the reference); click \
+             a point to load its design",
+            fmt(last[0]),
+            fmt(last[1]),
+            fmt(last[2])
+        ));
+    }
+    (start, picked)
 }

@@ -714,6 +714,63 @@ impl ChainOptimizer {
     }
 }
 
+impl super::Study for ChainOptimizer {
+    type Design = ChainDesign;
+    type Constraints = ChainConstraints;
+    type Options = ChainOptimizeOptions;
+    type Report = ChainReport;
+
+    fn prepare(
+        start: &ChainDesign,
+        c: &ChainConstraints,
+        o: &ChainOptimizeOptions,
+    ) -> Result<Self, DesignError> {
+        Self::new(start, c, o)
+    }
+
+    fn advance(&mut self) -> Result<bool, DesignError> {
+        self.step()
+    }
+
+    fn conclude(self) -> Result<ChainReport, DesignError> {
+        self.finish()
+    }
+
+    fn with_budget(c: &ChainConstraints, budget: f64) -> ChainConstraints {
+        ChainConstraints {
+            torque_budget: Some(budget),
+            ..c.clone()
+        }
+    }
+
+    fn check(
+        start: &ChainDesign,
+        c: &ChainConstraints,
+        o: &ChainOptimizeOptions,
+    ) -> Result<(), DesignError> {
+        ChainProblem::new(start, c, o).map(|_| ())
+    }
+
+    /// None: the bounds are factors of the given design's torques and lengths, so a run
+    /// from another design would search another box.
+    fn warm(
+        _: &ChainReport,
+        _: &ChainDesign,
+        _: &ChainConstraints,
+        _: &ChainOptimizeOptions,
+    ) -> Option<(ChainDesign, ChainOptimizeOptions)> {
+        None
+    }
+
+    fn better(cold: ChainReport, warm: ChainReport) -> ChainReport {
+        if cold.objective[1] <= warm.objective[1] {
+            cold
+        } else {
+            warm
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -727,6 +784,44 @@ mod tests {
             min_step: 0.03,
             ..ChainOptimizeOptions::default()
         }
+    }
+
+    #[test]
+    fn a_torque_sweep_runs_each_budget_as_its_own_study() {
+        let start = chain_preset("ur5").unwrap();
+        let c = ChainConstraints {
+            free_lengths: false,
+            ..ChainConstraints::default()
+        };
+        let budgets = [400.0, 600.0];
+        let mut sweep =
+            crate::optimize::BudgetSweep::<ChainOptimizer>::new(&start, &c, &quick(), &budgets)
+                .unwrap();
+        while sweep.step().unwrap() {}
+        let points = sweep.into_points();
+        assert_eq!(points.len(), 2);
+        for (p, b) in points.iter().zip(budgets) {
+            let alone = optimize_chain(
+                &start,
+                &ChainConstraints {
+                    torque_budget: Some(b),
+                    ..c.clone()
+                },
+                &quick(),
+            )
+            .unwrap();
+            assert_eq!(p, &alone, "budget {b}: the same run as on its own");
+            assert!(p.sum_peak_torque[1] <= b * (1.0 + 1e-9));
+        }
+        assert!(
+            points[1].objective[1] < points[0].objective[1],
+            "more torque, more accel"
+        );
+        // A budget no design meets is refused before any work, by name.
+        let too_small = [1.0];
+        let e =
+            crate::optimize::BudgetSweep::<ChainOptimizer>::new(&start, &c, &quick(), &too_small);
+        assert!(e.is_err());
     }
 
     #[test]

@@ -929,37 +929,150 @@ pub fn sweep_budgets(
     Ok(sweep.into_points())
 }
 
-/// [`sweep_budgets`] a poll at a time, for a display that runs it over frames.
-#[derive(Debug, Clone)]
-pub struct Sweep {
-    start: Design,
-    constraints: Constraints,
-    options: OptimizeOptions,
-    budgets: Vec<f64>,
-    points: Vec<Report>,
-    /// The run in progress: its optimizer, whether it is the warm one, and the cold run's
-    /// report while the warm one runs.
-    run: Option<(Optimizer, bool)>,
-    cold: Option<Report>,
+/// A design study that runs in steps, as a torque sweep drives it: the planar study
+/// ([`Optimizer`]) and a spatial arm's ([`chain::ChainOptimizer`]).
+pub trait Study: Sized {
+    /// The design it varies.
+    type Design: Clone;
+    /// What it holds fixed and bounds, the torque budget among them.
+    type Constraints: Clone;
+    /// How it searches.
+    type Options: Clone;
+    /// What it finds.
+    type Report;
+    /// Prepares a run from `start`.
+    ///
+    /// # Errors
+    /// Constraints no design can meet, or a start the core refuses.
+    fn prepare(
+        start: &Self::Design,
+        constraints: &Self::Constraints,
+        options: &Self::Options,
+    ) -> Result<Self, DesignError>;
+    /// One step; `Ok(true)` while there is more.
+    ///
+    /// # Errors
+    /// The core's errors for a design on the way.
+    fn advance(&mut self) -> Result<bool, DesignError>;
+    /// Ends the run.
+    ///
+    /// # Errors
+    /// The core's errors for the designs reported.
+    fn conclude(self) -> Result<Self::Report, DesignError>;
+    /// `constraints` with the torque budget `budget` (N·m).
+    fn with_budget(constraints: &Self::Constraints, budget: f64) -> Self::Constraints;
+    /// Refuses, before any work, constraints no design can meet.
+    ///
+    /// # Errors
+    /// The constraint that cannot be met, by name.
+    fn check(
+        start: &Self::Design,
+        constraints: &Self::Constraints,
+        options: &Self::Options,
+    ) -> Result<(), DesignError>;
+    /// A second run for a budget from the result of the budget before, where the study
+    /// can take one: its start and options.
+    fn warm(
+        previous: &Self::Report,
+        start: &Self::Design,
+        constraints: &Self::Constraints,
+        options: &Self::Options,
+    ) -> Option<(Self::Design, Self::Options)>;
+    /// Of a budget's run from the start (`cold`) and its warm run, the one kept.
+    fn better(cold: Self::Report, warm: Self::Report) -> Self::Report;
 }
 
-impl Sweep {
+impl Study for Optimizer {
+    type Design = Design;
+    type Constraints = Constraints;
+    type Options = OptimizeOptions;
+    type Report = Report;
+
+    fn prepare(start: &Design, c: &Constraints, o: &OptimizeOptions) -> Result<Self, DesignError> {
+        Self::new(start, c, o)
+    }
+
+    fn advance(&mut self) -> Result<bool, DesignError> {
+        self.step()
+    }
+
+    fn conclude(self) -> Result<Report, DesignError> {
+        self.finish()
+    }
+
+    fn with_budget(c: &Constraints, budget: f64) -> Constraints {
+        Constraints {
+            torque_budget: Some(budget),
+            ..c.clone()
+        }
+    }
+
+    fn check(start: &Design, c: &Constraints, _: &OptimizeOptions) -> Result<(), DesignError> {
+        c.validate(start)
+    }
+
+    fn warm(
+        previous: &Report,
+        start: &Design,
+        c: &Constraints,
+        o: &OptimizeOptions,
+    ) -> Option<(Design, OptimizeOptions)> {
+        let mut from = Some(previous.design.clone()).filter(|d| c.violation(d) <= FEASIBLE)?;
+        from.name.clone_from(&start.name);
+        // Near an optimum already: smaller first steps, no restarts (the cold run made
+        // them).
+        let near = OptimizeOptions {
+            initial_step: 0.25 * o.initial_step,
+            restarts: 0,
+            ..o.clone()
+        };
+        Some((from, near))
+    }
+
+    fn better(cold: Report, warm: Report) -> Report {
+        if cold.after.objective <= warm.after.objective {
+            cold
+        } else {
+            // Reported against the given start, as the cold run was.
+            Report {
+                before: cold.before,
+                ..warm
+            }
+        }
+    }
+}
+
+/// The planar study's torque sweep.
+pub type Sweep = BudgetSweep<Optimizer>;
+
+/// [`sweep_budgets`] a step at a time, for a display that runs it over frames, for any
+/// [`Study`].
+#[derive(Debug, Clone)]
+pub struct BudgetSweep<S: Study> {
+    start: S::Design,
+    constraints: S::Constraints,
+    options: S::Options,
+    budgets: Vec<f64>,
+    points: Vec<S::Report>,
+    /// The run in progress: its study, whether it is the warm one, and the cold run's
+    /// report while the warm one runs.
+    run: Option<(S, bool)>,
+    cold: Option<S::Report>,
+}
+
+impl<S: Study> BudgetSweep<S> {
     /// Prepares the sweep; every budget is checked first.
     ///
     /// # Errors
     /// The first budget the constraints cannot meet, named `constraints.torque_budget`.
     pub fn new(
-        start: &Design,
-        constraints: &Constraints,
-        options: &OptimizeOptions,
+        start: &S::Design,
+        constraints: &S::Constraints,
+        options: &S::Options,
         budgets: &[f64],
     ) -> Result<Self, DesignError> {
         for &b in budgets {
-            Constraints {
-                torque_budget: Some(b),
-                ..constraints.clone()
-            }
-            .validate(start)?;
+            S::check(start, &S::with_budget(constraints, b), options)?;
         }
         Ok(Self {
             start: start.clone(),
@@ -972,45 +1085,30 @@ impl Sweep {
         })
     }
 
-    fn constraints_at(&self, k: usize) -> Constraints {
-        Constraints {
-            torque_budget: Some(self.budgets[k]),
-            ..self.constraints.clone()
-        }
-    }
-
-    /// One poll (or the setting up of a run). Returns `Ok(true)` while there is more.
+    /// One step (or the setting up of a run). Returns `Ok(true)` while there is more.
     ///
     /// # Errors
-    /// As [`Optimizer::new`] and [`Optimizer::step`].
+    /// As the study's own.
     pub fn step(&mut self) -> Result<bool, DesignError> {
         let k = self.points.len();
         if k >= self.budgets.len() {
             return Ok(false);
         }
-        let Some((opt, warm)) = self.run.as_mut() else {
-            let c = self.constraints_at(k);
-            self.run = Some((Optimizer::new(&self.start, &c, &self.options)?, false));
+        let c = S::with_budget(&self.constraints, self.budgets[k]);
+        let Some((run, _)) = self.run.as_mut() else {
+            self.run = Some((S::prepare(&self.start, &c, &self.options)?, false));
             return Ok(true);
         };
-        if opt.step()? {
+        if run.advance()? {
             return Ok(true);
         }
-        let warm = *warm;
-        let Some((opt, _)) = self.run.take() else {
+        let Some((run, warm)) = self.run.take() else {
             return Ok(true);
         };
-        let report = opt.finish()?;
-        let c = self.constraints_at(k);
+        let report = run.conclude()?;
         if warm {
-            let cold = self.cold.take();
-            let best = match cold {
-                Some(cold) if cold.after.objective <= report.after.objective => cold,
-                // Reported against the given start, as the cold run was.
-                Some(cold) => Report {
-                    before: cold.before,
-                    ..report
-                },
+            let best = match self.cold.take() {
+                Some(cold) => S::better(cold, report),
                 None => report,
             };
             self.points.push(best);
@@ -1018,20 +1116,11 @@ impl Sweep {
             let previous = self
                 .points
                 .last()
-                .map(|r| r.design.clone())
-                .filter(|d| c.violation(d) <= FEASIBLE);
+                .and_then(|r| S::warm(r, &self.start, &c, &self.options));
             match previous {
-                Some(mut from) => {
-                    from.name.clone_from(&self.start.name);
-                    // Near an optimum already: smaller first steps, no restarts (the cold
-                    // run made them).
-                    let near = OptimizeOptions {
-                        initial_step: 0.25 * self.options.initial_step,
-                        restarts: 0,
-                        ..self.options.clone()
-                    };
+                Some((from, near)) => {
                     self.cold = Some(report);
-                    self.run = Some((Optimizer::new(&from, &c, &near)?, true));
+                    self.run = Some((S::prepare(&from, &c, &near)?, true));
                 }
                 None => self.points.push(report),
             }
@@ -1047,13 +1136,13 @@ impl Sweep {
 
     /// The finished points, one per budget so far.
     #[must_use]
-    pub fn points(&self) -> &[Report] {
+    pub fn points(&self) -> &[S::Report] {
         &self.points
     }
 
     /// The finished points.
     #[must_use]
-    pub fn into_points(self) -> Vec<Report> {
+    pub fn into_points(self) -> Vec<S::Report> {
         self.points
     }
 }
