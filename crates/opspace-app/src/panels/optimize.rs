@@ -567,6 +567,18 @@ impl OptimizePanel {
                 r.resolution,
                 r.space.name()
             ));
+            if let Ok(c) = self.constraints(&run.start) {
+                let flagged = planar_at_bounds(&r.design, &c);
+                if !flagged.is_empty() {
+                    ui.colored_label(
+                        ui.visuals().warn_fg_color,
+                        format!(
+                            "At a bound (widen it, or the design wants more there): {}",
+                            flagged.join("; ")
+                        ),
+                    );
+                }
+            }
             let share = |e: &opspace::optimize::Evaluation| {
                 e.objective_summary
                     .clamped_cost_share
@@ -726,4 +738,95 @@ pub(crate) fn sweep_run_ui<S: Study>(
         ));
     }
     (start, picked)
+}
+
+/// The free parameters of a planar result that end at a bound, in words ("link 2 length
+/// at its upper bound, 0.6 m"), and the torque budget where it is all used.
+#[must_use]
+pub(crate) fn planar_at_bounds(design: &Design, c: &Constraints) -> Vec<String> {
+    let near = |x: f64, bound: f64| (x - bound).abs() <= 1e-6 * bound.abs().max(1.0);
+    let mut out = Vec::new();
+    let mut flag = |i: usize, what: &str, x: f64, [lo, hi]: [f64; 2], unit: &str| {
+        if near(x, lo) {
+            out.push(format!(
+                "link {} {what} at its lower bound, {lo}{unit}",
+                i + 1
+            ));
+        } else if near(x, hi) {
+            out.push(format!(
+                "link {} {what} at its upper bound, {hi}{unit}",
+                i + 1
+            ));
+        }
+    };
+    for (i, l) in design.links.iter().enumerate() {
+        if c.free_lengths {
+            flag(i, "length", l.length, c.length_bounds, " m");
+        }
+        if c.free_com && l.length > 0.0 {
+            flag(
+                i,
+                "centre of mass",
+                l.com[0] / l.length,
+                c.com_bounds,
+                " of its length",
+            );
+        }
+        if c.free_torques {
+            flag(
+                i,
+                "peak torque",
+                l.actuator.peak_torque,
+                c.torque_bounds,
+                " N·m",
+            );
+        }
+    }
+    if let Some(b) = c.torque_budget.filter(|_| c.free_torques) {
+        if near(design.sum_peak_torque(), b) {
+            out.push(format!("the torque budget is all used, {b} N·m"));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_planar_result_names_its_parameters_at_a_bound_by_link_from_one() {
+        let mut d = opspace::preset("khatib-burdick-1986-initial").unwrap();
+        let c = Constraints {
+            torque_budget: Some(742.0),
+            ..Constraints::paper(&d).unwrap()
+        };
+        d.links[0].length = c.length_bounds[1];
+        d.links[1].length = c.length_bounds[0];
+        d.links[0].actuator.peak_torque = 742.0 - d.links[1].actuator.peak_torque;
+        let flagged = planar_at_bounds(&d, &c);
+        assert!(
+            flagged
+                .iter()
+                .any(|f| f.starts_with("link 1 length at its upper bound")),
+            "{flagged:?}"
+        );
+        assert!(
+            flagged
+                .iter()
+                .any(|f| f.starts_with("link 2 length at its lower bound")),
+            "{flagged:?}"
+        );
+        assert!(
+            flagged
+                .iter()
+                .any(|f| f.starts_with("the torque budget is all used")),
+            "{flagged:?}"
+        );
+        let mid = 0.5 * (c.length_bounds[0] + c.length_bounds[1]);
+        d.links[0].length = mid;
+        assert!(!planar_at_bounds(&d, &c)
+            .iter()
+            .any(|f| f.starts_with("link 1 length")));
+    }
 }
