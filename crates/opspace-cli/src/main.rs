@@ -774,20 +774,14 @@ fn optimize_command(c: &OptimizeCmd<'_>) -> Result<Value, Failure> {
     }
     cons.validate(&start).map_err(|e| {
         if e.field() == "constraints.mass_factor_max" {
-            fail(
-                e.to_string()
-                    .replacen("constraints.mass_factor_max", "--mass-factor-max", 1),
-            )
+            fail(e.with_field("--mass-factor-max").to_string())
         } else {
             e.into()
         }
     })?;
     let budget_error = |e: DesignError| -> Failure {
         if e.field() == "constraints.torque_budget" {
-            fail(
-                e.to_string()
-                    .replacen("constraints.torque_budget", "--torque-budget", 1),
-            )
+            fail(e.with_field("--torque-budget").to_string())
         } else {
             e.into()
         }

@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use opspace::spatial::urdf::{import_with_actuators, Actuators};
 use opspace::spatial::workspace::{chain_map, chain_summary, DEFAULT_SAMPLES};
 use opspace::spatial::{analyze_chain, AnyDesign, ChainDesign, ChainTaskSpec, SerialChain};
-use opspace::Figure;
+use opspace::{DesignError, Figure};
 use serde_json::{json, Value};
 
 use crate::render::{matrix, number, vector};
@@ -114,16 +114,7 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
             if let Some(w) = m.angular_weight {
                 d.task.angular_weight = w;
             }
-            SerialChain::try_new(&d).map_err(|e| {
-                if e.field() == "task.angular_weight" {
-                    fail(
-                        e.to_string()
-                            .replacen("task.angular_weight", "--angular-weight", 1),
-                    )
-                } else {
-                    fail(e.to_string())
-                }
-            })?;
+            SerialChain::try_new(&d).map_err(|e| fail(angular_weight_option(e).to_string()))?;
             Ok(AnyDesign::Chain(d))
         }
         AnyDesign::Planar(mut d) => {
@@ -134,15 +125,20 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
             }
             if let Some(w) = m.angular_weight {
                 d.task.angular_weight = w;
-                opspace::Arm::try_new(&d).map_err(|e| {
-                    fail(
-                        e.to_string()
-                            .replacen("task.angular_weight", "--angular-weight", 1),
-                    )
-                })?;
+                opspace::Arm::try_new(&d)
+                    .map_err(|e| fail(angular_weight_option(e).to_string()))?;
             }
             Ok(AnyDesign::Planar(d))
         }
+    }
+}
+
+/// An error about the task's angular weight as the option that set it names it.
+fn angular_weight_option(e: DesignError) -> DesignError {
+    if e.field() == "task.angular_weight" {
+        e.with_field("--angular-weight")
+    } else {
+        e
     }
 }
 
@@ -153,12 +149,8 @@ pub fn import_command(urdf: &str, m: &ModelArgs) -> Result<String, Failure> {
     if let Some(w) = m.angular_weight {
         task.angular_weight = w;
     }
-    let got =
-        import_with_actuators(&text, m.tip.as_deref(), task, &actuators(m)?).map_err(|e| {
-            let msg = e.to_string();
-            let msg = msg.replacen("task.angular_weight", "--angular-weight", 1);
-            fail(format!("{msg} (in {urdf})"))
-        })?;
+    let got = import_with_actuators(&text, m.tip.as_deref(), task, &actuators(m)?)
+        .map_err(|e| fail(format!("{} (in {urdf})", angular_weight_option(e))))?;
     let how = if got.default_tip {
         " (the deepest leaf; --tip chooses another)"
     } else {
@@ -276,7 +268,7 @@ pub fn map_chain(
         let n = a.samples.unwrap_or(DEFAULT_SAMPLES);
         let s = chain_summary(&chain, n, a.seed).map_err(|e| {
             if e.field() == "samples" {
-                fail(e.to_string().replacen("samples", "--samples", 1))
+                fail(e.with_field("--samples").to_string())
             } else {
                 argument_error(&e)
             }
@@ -329,9 +321,12 @@ pub fn map_chain(
     })?;
     let at = a.at.map(|t| parse_list("--at", t)).transpose()?;
     let m = chain_map(&chain, joints, at.as_deref(), grid).map_err(|e| match e.field() {
-        "joints" => fail(e.to_string().replacen("joints", "--joints", 1)),
-        "grid" => fail(e.to_string().replacen("grid", "--grid", 1)),
-        f if f.starts_with("at") => fail(format!("--{}", e)),
+        "joints" => fail(e.with_field("--joints").to_string()),
+        "grid" => fail(e.with_field("--grid").to_string()),
+        f if f.starts_with("at") => {
+            let option = format!("--{f}");
+            fail(e.with_field(&option).to_string())
+        }
         _ => argument_error(&e),
     })?;
     let mut w = io::BufWriter::new(out);
@@ -425,10 +420,7 @@ pub fn optimize_chain_command(
     let t0 = std::time::Instant::now();
     let r = optimize_chain(start, &cons, &options).map_err(|e| {
         if e.field() == "constraints.torque_budget" && c.torque_budget.is_some() {
-            fail(
-                e.to_string()
-                    .replacen("constraints.torque_budget", "--torque-budget", 1),
-            )
+            fail(e.with_field("--torque-budget").to_string())
         } else {
             argument_error(&e)
         }

@@ -73,7 +73,7 @@ pub fn sweep_command(
 ) -> Result<Value, Failure> {
     let (lo, hi, n) = parse(text)?;
     let budgets = optimize::budgets(lo, hi, n)
-        .map_err(|e| fail(e.to_string().replacen("sweep_budget", "--sweep-budget", 1)))?;
+        .map_err(|e| fail(e.with_field("--sweep-budget").to_string()))?;
     let dir = c.out;
     if dir.is_file() {
         return Err(fail(format!(
@@ -92,7 +92,7 @@ pub fn sweep_command(
             fail(format!(
                 "--sweep-budget: {} N·m: {}",
                 budget_name(b),
-                e.to_string().replacen("constraints.torque_budget: ", "", 1)
+                e.detail()
             ))
         })?;
     }

@@ -146,6 +146,37 @@ impl DesignError {
         }
     }
 
+    /// The same error about `field` instead: a shell names its own input where the core
+    /// names the design's (the CLI's `--torque-budget` for `constraints.torque_budget`).
+    /// An error about the link count has no field to rename and is kept.
+    #[must_use]
+    pub fn with_field(mut self, name: &str) -> Self {
+        match &mut self {
+            Self::Parse { field, .. }
+            | Self::NotFinite { field, .. }
+            | Self::NonPositive { field, .. }
+            | Self::Negative { field, .. }
+            | Self::TorqueAboveStall { field, .. }
+            | Self::Length { field, .. }
+            | Self::EmptyRange { field, .. }
+            | Self::OutOfRange { field, .. }
+            | Self::Infeasible { field, .. }
+            | Self::Invalid { field, .. }
+            | Self::Overflow { field, .. }
+            | Self::Unsupported { field, .. } => name.clone_into(field),
+            Self::LinkCount { .. } => {}
+        }
+        self
+    }
+
+    /// What is wrong, without the field it is about (the message after `field: `).
+    #[must_use]
+    pub fn detail(&self) -> String {
+        let whole = self.to_string();
+        let prefix = format!("{}: ", self.field());
+        whole.strip_prefix(&prefix).unwrap_or(&whole).to_owned()
+    }
+
     /// The link (0-based) the error is about and the field within it, from a path
     /// `links[i].field` (`links[1].actuator.peak_torque` gives `(1, "actuator.peak_torque")`,
     /// `links[0].com[1]` gives `(0, "com[1]")`); `None` for an error about no one link.
@@ -298,6 +329,22 @@ pub(crate) fn non_negative(field: impl Fn() -> String, value: f64) -> Result<f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_renamed_error_names_the_new_field_and_keeps_what_is_wrong() {
+        let e = DesignError::NonPositive {
+            field: "constraints.torque_budget".to_owned(),
+            value: -1.0,
+        };
+        let renamed = e.clone().with_field("--torque-budget");
+        assert_eq!(renamed.field(), "--torque-budget");
+        assert_eq!(renamed.detail(), e.detail());
+        assert_eq!(
+            renamed.to_string(),
+            format!("--torque-budget: {}", e.detail())
+        );
+        assert!(!e.detail().starts_with("constraints"));
+    }
 
     #[test]
     fn numbers_in_messages_are_short() {
