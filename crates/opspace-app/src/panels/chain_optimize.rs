@@ -278,7 +278,7 @@ impl ChainOptimizePanel {
                 );
         });
         ui.horizontal(|ui| {
-            if self.is_running() {
+            if self.run.as_ref().is_some_and(|r| r.optimizer.is_some()) {
                 if ui.button("Cancel").clicked() {
                     self.run = None;
                 }

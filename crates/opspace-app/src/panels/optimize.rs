@@ -126,6 +126,15 @@ impl<S: Study> SweepRun<S> {
         self.sweep.as_ref().map_or(&[], |s| s.points())
     }
 
+    /// Tells sweeps apart: their budgets.
+    pub(crate) fn id(&self) -> u64 {
+        self.sweep.as_ref().map_or(0, |s| {
+            s.budgets().iter().fold(s.budgets().len() as u64, |h, b| {
+                h.rotate_left(7) ^ b.to_bits()
+            })
+        })
+    }
+
     /// The budgets (none where the settings were refused).
     pub(crate) fn budgets(&self) -> usize {
         self.sweep.as_ref().map_or(0, |s| s.budgets().len())
@@ -638,9 +647,15 @@ impl OptimizePanel {
 /// The torque–acceleration trade-off plot, for every arm: ā0 and āv of each budget's best
 /// design (`points`: Σ Γ̄0, ā0, āv) against Σ Γ̄0, with `marks` (the start, the reference)
 /// as diamonds; the point a click picked, if one did (the nearest, within 12 points).
-pub(crate) fn tradeoff_ui(ui: &mut egui::Ui, points: &[[f64; 3]], marks: &[Mark]) -> Option<usize> {
+pub(crate) fn tradeoff_ui(
+    ui: &mut egui::Ui,
+    id: u64,
+    points: &[[f64; 3]],
+    marks: &[Mark],
+) -> Option<usize> {
     let series = |k: usize| -> Vec<[f64; 2]> { points.iter().map(|p| [p[0], p[k]]).collect() };
-    let response = Plot::new("trade-off")
+    // A plot of its own per sweep: a new sweep is framed anew, whatever the last view.
+    let response = Plot::new(("trade-off", id))
         .grid_spacing(GRID_SPACING)
         .height(180.0)
         .x_axis_label("Σ peak torque (N·m)")
@@ -727,7 +742,7 @@ pub(crate) fn sweep_run_ui<S: Study>(
                 .text(format!("{} of {total} budgets{note}", points.len())),
         );
     }
-    let picked = tradeoff_ui(ui, points, &run.marks);
+    let picked = tradeoff_ui(ui, run.id(), points, &run.marks);
     if let Some(last) = points.last() {
         ui.label(format!(
             "last: Σ {} N·m, ā0 {} m/s², āv {} m/s² (diamonds: the start and the reference); click \
