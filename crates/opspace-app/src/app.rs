@@ -88,12 +88,28 @@ fn paper_session() -> Session {
     }
 }
 
-/// A spatial arm on display: its session and 3-D view.
+/// A spatial arm on display: its session and its panels.
 struct ChainMode {
     session: ChainSession,
     view: ChainView,
     design: ChainDesignPanel,
     optimize: crate::panels::chain_optimize::ChainOptimizePanel,
+    /// The workspace summary of the arm and of its pinned reference.
+    summary: ChainSummaryPanel,
+    /// The arm's heatmap over a pair of joints.
+    heatmap: ChainHeatmapPanel,
+}
+
+/// The panels of a planar arm (its session is the explorer's).
+#[derive(Default)]
+struct PlanarPanels {
+    design: DesignPanel,
+    configuration: ConfigurationPanel,
+    arm_view: ArmView,
+    heatmap: HeatmapPanel,
+    workspace_view: WorkspaceView,
+    summary: SummaryPanel,
+    optimize: OptimizePanel,
 }
 
 /// Which arm is shown (0 for the planar one, else the count of robots opened) and the
@@ -106,22 +122,13 @@ pub struct ExplorerApp {
     /// A spatial arm, when one is shown (the planar session waits underneath).
     chain: Option<ChainMode>,
     robot: RobotPanel,
-    /// The workspace summary of the spatial arm (kept across robots: its reference).
-    chain_summary: ChainSummaryPanel,
-    /// The spatial arm's heatmap over a pair of joints.
-    chain_heatmap: ChainHeatmapPanel,
-    /// Counts the spatial arms opened: the summary's key.
+    /// Counts the spatial arms opened: the caches' and the address bar's key.
     robot_id: u64,
     /// Why the stored session was not restored, if it was not.
     restore_error: Option<DesignError>,
-    design: DesignPanel,
-    configuration: ConfigurationPanel,
-    arm_view: ArmView,
-    heatmap: HeatmapPanel,
-    workspace_view: WorkspaceView,
-    summary: SummaryPanel,
+    /// The planar arm's panels.
+    planar: PlanarPanels,
     file: FilePanel,
-    optimize: OptimizePanel,
     instrumentation: Instrumentation,
     /// A pointer button is held (a drag may be in progress).
     pointer_down: bool,
@@ -163,18 +170,10 @@ impl ExplorerApp {
             session,
             chain: None,
             robot: RobotPanel::default(),
-            chain_summary: ChainSummaryPanel::default(),
-            chain_heatmap: ChainHeatmapPanel::default(),
             robot_id: 0,
             restore_error,
-            design: DesignPanel::default(),
-            configuration: ConfigurationPanel,
-            arm_view: ArmView::default(),
-            heatmap: HeatmapPanel::default(),
-            workspace_view: WorkspaceView::default(),
-            summary: SummaryPanel::default(),
+            planar: PlanarPanels::default(),
             file: FilePanel::default(),
-            optimize: OptimizePanel::default(),
             instrumentation: Instrumentation::default(),
             pointer_down: false,
             show_help: false,
@@ -182,7 +181,7 @@ impl ExplorerApp {
             snapshot_path: None,
             saved: None,
         };
-        app.heatmap.settings = HeatmapSettings {
+        app.planar.heatmap.settings = HeatmapSettings {
             figure: state.figure,
             space: state.heatmap_space,
             resolution: state.resolution,
@@ -230,7 +229,7 @@ impl ExplorerApp {
     /// The persisted state of the session and the panels.
     #[must_use]
     pub fn state(&self) -> State {
-        let h = &self.heatmap.settings;
+        let h = &self.planar.heatmap.settings;
         State {
             design: self.session.design().clone(),
             q: self.session.q().to_vec(),
@@ -311,14 +310,14 @@ impl ExplorerApp {
 
     /// The spatial arm's summary panel (its pinned reference).
     #[must_use]
-    pub fn chain_summary_panel(&self) -> &ChainSummaryPanel {
-        &self.chain_summary
+    pub fn chain_summary_panel(&self) -> Option<&ChainSummaryPanel> {
+        self.chain.as_ref().map(|c| &c.summary)
     }
 
     /// The spatial arm's heatmap.
     #[must_use]
-    pub fn chain_heatmap(&self) -> &ChainHeatmapPanel {
-        &self.chain_heatmap
+    pub fn chain_heatmap(&self) -> Option<&ChainHeatmapPanel> {
+        self.chain.as_ref().map(|c| &c.heatmap)
     }
 
     /// Where the 3-D view drew the tool (points).
@@ -330,7 +329,7 @@ impl ExplorerApp {
     /// The spatial arm's workspace summary so far.
     #[must_use]
     pub fn chain_summary(&self) -> Option<opspace::spatial::workspace::BoxSummary> {
-        self.chain.as_ref().and(self.chain_summary.value())
+        self.chain.as_ref().and_then(|c| c.summary.value())
     }
 
     /// Why the last robot import or edit was refused.
@@ -425,6 +424,8 @@ impl ExplorerApp {
             view: ChainView::default(),
             design: ChainDesignPanel::default(),
             optimize: crate::panels::chain_optimize::ChainOptimizePanel::default(),
+            summary: ChainSummaryPanel::default(),
+            heatmap: ChainHeatmapPanel::default(),
         });
         self.robot_id += 1;
         self.robot.error = None;
@@ -456,7 +457,7 @@ impl ExplorerApp {
     /// Workspace summary of the shown design, as last refreshed.
     #[must_use]
     pub fn summary(&self) -> Option<Summary> {
-        self.summary.value()
+        self.planar.summary.value()
     }
 
     /// Why the design in the fields (or the stored session) is not the one shown.
@@ -495,12 +496,12 @@ impl ExplorerApp {
     /// What the heatmap shows.
     #[must_use]
     pub fn heatmap_settings(&self) -> &HeatmapSettings {
-        &self.heatmap.settings
+        &self.planar.heatmap.settings
     }
 
     /// Changes what the heatmap shows (from the next frame).
     pub fn heatmap_settings_mut(&mut self) -> &mut HeatmapSettings {
-        &mut self.heatmap.settings
+        &mut self.planar.heatmap.settings
     }
 
     /// Carries out `edit` on the session.
@@ -562,18 +563,18 @@ impl ExplorerApp {
 
     /// Starts an optimization from the shown design with the panel's settings.
     pub fn start_run(&mut self) {
-        self.optimize.start(self.session.design());
+        self.planar.optimize.start(self.session.design());
     }
 
     /// Runs the optimizer to the end (tests and scripts).
     pub fn run_optimizer_to_end(&mut self) {
-        let edits = self.optimize.run_to_end(&self.session);
+        let edits = self.planar.optimize.run_to_end(&self.session);
         self.apply_all(edits);
     }
 
     /// Keeps the optimized design (undo returns to the start) and pins the start.
     pub fn apply_run(&mut self) {
-        let edits = self.optimize.apply();
+        let edits = self.planar.optimize.apply();
         self.apply_all(edits);
         // The optimizer's design replaces what any old file error was about.
         self.file.error = None;
@@ -640,25 +641,25 @@ impl ExplorerApp {
 
     /// Runs the trade-off sweep the panel started to the end (tests and scripts).
     pub fn sweep_to_end(&mut self) {
-        self.optimize.sweep_to_end();
+        self.planar.optimize.sweep_to_end();
     }
 
     /// The sweep's points: (Σ Γ̄0, ā0, āv) of each budget's best design.
     #[must_use]
     pub fn sweep_points(&self) -> Vec<[f64; 3]> {
-        self.optimize.sweep_points()
+        self.planar.optimize.sweep_points()
     }
 
     /// Loads the sweep's point `k`, as a click on it does.
     pub fn pick_sweep_point(&mut self, k: usize) {
-        if let Some(edit) = self.optimize.pick_sweep_point(k) {
+        if let Some(edit) = self.planar.optimize.pick_sweep_point(k) {
             self.apply_logged(edit);
         }
     }
 
     /// Drops the run and returns to the start.
     pub fn discard_run(&mut self) {
-        let edits = self.optimize.discard();
+        let edits = self.planar.optimize.discard();
         self.apply_all(edits);
     }
 
@@ -679,7 +680,7 @@ impl ExplorerApp {
     #[must_use]
     pub fn snapshot_values(&self) -> Snapshot {
         let a = self.session.analysis();
-        let s = self.summary.value();
+        let s = self.planar.summary.value();
         let chain = self.chain.as_ref().map(|c| {
             let s = &c.session;
             crate::instrumentation::ChainSnapshot {
@@ -694,7 +695,7 @@ impl ExplorerApp {
                 status: self.robot.done.clone(),
                 joint_slider: self.robot.joint_slider.map(|p| [p.x, p.y]),
                 file_button: self.robot.file_button.map(|p| [p.x, p.y]),
-                summary: self.chain_summary.value(),
+                summary: c.summary.value(),
                 gravity_slider: c.design.fields.gravity_slider.map(|p| [p.x, p.y]),
                 gravity: s.chain_design().gravity,
                 reference: s.reference().map(|r| r.design().name.clone()),
@@ -715,17 +716,17 @@ impl ExplorerApp {
             frames: self.instrumentation.stats().clone(),
             revision: self.session.revision(),
             in_gesture: self.session.in_gesture(),
-            run_button: self.optimize.run_button().map(|p| [p.x, p.y]),
+            run_button: self.planar.optimize.run_button().map(|p| [p.x, p.y]),
             share_button: if self.chain.is_some() {
                 self.robot.share_button
             } else {
                 self.file.share_button
             }
             .map(|p| [p.x, p.y]),
-            gravity_slider: self.design.fields.gravity_slider.map(|p| [p.x, p.y]),
-            optimizer: self.optimize.snapshot(),
+            gravity_slider: self.planar.design.fields.gravity_slider.map(|p| [p.x, p.y]),
+            optimizer: self.planar.optimize.snapshot(),
             export: {
-                let e = &self.arm_view.export;
+                let e = &self.planar.arm_view.export;
                 let items: serde_json::Map<String, serde_json::Value> = e
                     .item_buttons
                     .iter()
@@ -758,17 +759,17 @@ impl ExplorerApp {
         let t0 = Instant::now();
         // A held slider, or an optimizer showing a new iterate each frame: the summary
         // shows its quick figures and refines once the design holds still.
-        if let Some(c) = &self.chain {
+        if let Some(c) = self.chain.as_mut() {
             // The planar panels are hidden: only the chain's summary refines.
             // A third of the budgets while the pointer is held: the frame of a drag first.
             let share = if self.pointer_down { 1.0 / 3.0 } else { 1.0 };
             use crate::panels::{chain_heatmap, chain_summary};
-            let more = self.chain_summary.refresh(
+            let more = c.summary.refresh(
                 self.robot_id,
                 &c.session,
                 share * chain_summary::REFINE_BUDGET_MS,
             );
-            let more = self.chain_heatmap.refresh(
+            let more = c.heatmap.refresh(
                 self.robot_id,
                 &c.session,
                 share * chain_heatmap::REFINE_BUDGET_MS,
@@ -777,10 +778,11 @@ impl ExplorerApp {
                 .add_compute_ms(t0.elapsed().as_secs_f32() * 1000.0);
             return more;
         }
-        let live = self.session.in_gesture() || self.pointer_down || self.optimize.is_stepping();
-        let more = self.summary.refresh(&self.session, live);
-        self.heatmap.refresh(ctx, &self.session);
-        self.workspace_view.refresh(&self.session);
+        let live =
+            self.session.in_gesture() || self.pointer_down || self.planar.optimize.is_stepping();
+        let more = self.planar.summary.refresh(&self.session, live);
+        self.planar.heatmap.refresh(ctx, &self.session);
+        self.planar.workspace_view.refresh(&self.session);
         self.instrumentation
             .add_compute_ms(t0.elapsed().as_secs_f32() * 1000.0);
         more
@@ -792,18 +794,10 @@ impl ExplorerApp {
             session,
             chain: _,
             robot: _,
-            chain_summary: _,
-            chain_heatmap: _,
             robot_id: _,
             restore_error,
-            design,
-            configuration,
-            arm_view,
-            heatmap,
-            workspace_view,
-            summary,
+            planar,
             file,
-            optimize,
             instrumentation,
             pointer_down: _,
             show_help: _,
@@ -811,6 +805,15 @@ impl ExplorerApp {
             snapshot_path: _,
             saved: _,
         } = self;
+        let PlanarPanels {
+            design,
+            configuration,
+            arm_view,
+            heatmap,
+            workspace_view,
+            summary,
+            optimize,
+        } = planar;
         let session = &*session;
         let mut edits = Vec::new();
         // The panels draw no background of their own: the canvas is cleared to the panel
@@ -919,8 +922,8 @@ impl ExplorerApp {
                     ui.checkbox(&mut self.instrumentation.show_overlay, "frame-time overlay");
                 });
             });
-        let summary = &mut self.chain_summary;
-        let heatmap = &mut self.chain_heatmap;
+        let summary = &mut mode.summary;
+        let heatmap = &mut mode.heatmap;
         egui::Panel::right("chain summary")
             .frame(side)
             .resizable(true)
@@ -1136,7 +1139,7 @@ impl eframe::App for ExplorerApp {
         } else {
             self.apply_all(shortcuts);
         }
-        let iterate = self.optimize.drive(&self.session);
+        let iterate = self.planar.optimize.drive(&self.session);
         self.apply_all(iterate);
         if let Some(c) = self.chain.as_mut() {
             c.optimize.drive(false);
@@ -1152,7 +1155,7 @@ impl eframe::App for ExplorerApp {
         } else {
             let edits = self.panels_ui(ui);
             self.take_robot_import();
-            if let Some(name) = self.design.robot.take() {
+            if let Some(name) = self.planar.design.robot.take() {
                 self.open_preset(PresetChoice::Robot(name));
                 ctx.request_repaint();
             }
@@ -1165,7 +1168,7 @@ impl eframe::App for ExplorerApp {
         self.instrumentation.overlay_ui(&ctx);
         let ui_ms = t0.elapsed().as_secs_f32() * 1000.0;
         self.instrumentation.end_frame(ui_ms);
-        self.optimize.record_update_ms(ui_ms);
+        self.planar.optimize.record_update_ms(ui_ms);
         if let Some(path) = &self.snapshot_path {
             // A diagnostic for scripts: failing to write it must not disturb the user. Written
             // beside and renamed into place, so that a reader never sees a half-written file.
@@ -1178,7 +1181,7 @@ impl eframe::App for ExplorerApp {
         }
         #[cfg(target_arch = "wasm32")]
         crate::publish_snapshot(self.snapshot_values());
-        if self.optimize.is_stepping() {
+        if self.planar.optimize.is_stepping() {
             ctx.request_repaint();
         }
     }

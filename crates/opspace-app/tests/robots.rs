@@ -367,7 +367,12 @@ fn the_summary_refines_over_frames_to_the_cores_figures_and_compares_with_a_pin(
     h.run_steps(10);
     let weaker = h.state().chain_summary().unwrap();
     assert!(weaker.mean_iso_accel_zero < later.mean_iso_accel_zero);
-    let pinned = h.state().chain_summary_panel().reference().unwrap();
+    let pinned = h
+        .state()
+        .chain_summary_panel()
+        .unwrap()
+        .reference()
+        .unwrap();
     assert!(pinned.samples >= later.samples);
     let pinned = pinned.mean_iso_accel_zero;
     let change = 100.0 * (weaker.mean_iso_accel_zero - pinned) / pinned;
@@ -419,7 +424,7 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
     // Coarse first, then finer over frames, to 128 × 128.
     let mut seen = Vec::new();
     for _ in 0..3000 {
-        if let Some((cells, refining)) = h.state().chain_heatmap().resolution() {
+        if let Some((cells, refining)) = h.state().chain_heatmap().unwrap().resolution() {
             if seen.last() != Some(&cells) {
                 seen.push(cells);
             }
@@ -440,7 +445,7 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
     for (ix, iy) in [(0, 0), (cells / 2, cells / 3), (cells - 1, cells - 1)] {
         let want = map.samples[iy * cells + ix].map(|s| s.iso_accel_zero);
         assert_eq!(
-            h.state().chain_heatmap().cell(ix, iy),
+            h.state().chain_heatmap().unwrap().cell(ix, iy),
             want,
             "cell {ix},{iy}"
         );
@@ -448,7 +453,7 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
     h.get_by_label("Heatmap");
     h.get_by_label_contains(&format!("{cells} × {cells} cells"));
     // A click moves joints 2 and 3 to the cell's centre.
-    let rect = h.state().chain_heatmap().rect.unwrap();
+    let rect = h.state().chain_heatmap().unwrap().rect.unwrap();
     let at = rect.left_bottom() + egui::vec2(0.25 * rect.width(), -0.75 * rect.height());
     h.hover_at(at);
     h.run_steps(1);
