@@ -349,6 +349,16 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
     assert.equal(linked.chain.name, edited.chain.name);
     assert.deepEqual(linked.chain.gravity, edited.chain.gravity);
     assert.equal(linked.chain.iso_accel_zero, edited.chain.iso_accel_zero, 'the same r0 from the link');
+    // Pin it: the 3-D view draws the reference (its ghost arm: base, 6 joints, tool; its
+    // D_a0 outlined), and the metrics and the summary compare with it.
+    const pin = linked.chain.pin_button;
+    assert.ok(pin, 'the summary has Pin as reference');
+    await fresh.page.mouse.click(pin[0], pin[1]);
+    await fresh.page.waitForFunction(() => JSON.parse(window.wasmBindings.opspace_state()).chain.reference_drawn, null, { timeout: 10_000, polling: 200 });
+    const pinned = (await state(fresh.page)).chain;
+    assert.equal(pinned.reference, linked.chain.name, 'the reference is the design shown');
+    assert.equal(pinned.reference_drawn.links, 7, 'its ghost: base, 6 joints, tool');
+    assert.ok(pinned.reference_drawn.polytope_edges >= 12, `its D_a0 outlined: ${pinned.reference_drawn.polytope_edges} edges`);
     assert.deepEqual(fresh.errors, [], 'no console errors in the linked page');
     assert.deepEqual(errors, [], 'no console errors');
   } finally {

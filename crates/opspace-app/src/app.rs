@@ -701,6 +701,7 @@ impl ExplorerApp {
                 reference: s.reference().map(|r| r.design().name.clone()),
                 reference_drawn: c.view.reference_drawn,
                 history: [s.can_undo(), s.can_redo()],
+                pin_button: c.summary.pin_button.map(|p| [p.x, p.y]),
             }
         });
         Snapshot {

@@ -137,6 +137,8 @@ pub struct ChainSnapshot {
     pub reference_drawn: Option<crate::panels::chain_view::ReferenceDrawn>,
     /// Can undo / can redo.
     pub history: [bool; 2],
+    /// Where the summary's Pin (or Unpin) button is (points).
+    pub pin_button: Option<[f32; 2]>,
 }
 
 impl Instrumentation {

@@ -40,6 +40,8 @@ pub struct ChainSummaryPanel {
     pub show_cloud: bool,
     /// The figure the cloud is coloured by.
     pub cloud_figure: Figure,
+    /// Where the Pin (or Unpin) button is (points), for the browser test.
+    pub pin_button: Option<egui::Pos2>,
 }
 
 impl Default for ChainSummaryPanel {
@@ -52,6 +54,7 @@ impl Default for ChainSummaryPanel {
             reference: None,
             show_cloud: true,
             cloud_figure: Figure::IsoAccelZero,
+            pin_button: None,
         }
     }
 }
@@ -216,6 +219,7 @@ impl ChainSummaryPanel {
             s.samples,
             if done { "" } else { ", refining" }
         ));
+        let pin_button = &mut self.pin_button;
         ui.horizontal_wrapped(|ui| match session.reference() {
             Some(r) => {
                 let samples = reference.map_or(0, |r| r.samples);
@@ -223,12 +227,16 @@ impl ChainSummaryPanel {
                     "reference: {} ({samples} configurations)",
                     r.design().name
                 ));
-                if ui.button("Unpin").clicked() {
+                let unpin = ui.button("Unpin");
+                *pin_button = Some(unpin.rect.center());
+                if unpin.clicked() {
                     edit = Some(ChainEdit::Pin(None));
                 }
             }
             None => {
-                if ui.button("Pin as reference").clicked() {
+                let pin = ui.button("Pin as reference");
+                *pin_button = Some(pin.rect.center());
+                if pin.clicked() {
                     edit = Some(ChainEdit::Pin(Some(Box::new(
                         session.chain_design().clone(),
                     ))));
