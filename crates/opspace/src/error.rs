@@ -125,25 +125,34 @@ pub enum DesignError {
     },
 }
 
+/// Matches `$error` on every variant that names its field, binding it to `$field` for
+/// `$named`, and on the link count for `$count`: one list of the variants for reading and
+/// for renaming the field.
+macro_rules! match_field {
+    ($error:expr, $field:ident => $named:expr, $count:expr) => {
+        match $error {
+            DesignError::Parse { field: $field, .. }
+            | DesignError::NotFinite { field: $field, .. }
+            | DesignError::NonPositive { field: $field, .. }
+            | DesignError::Negative { field: $field, .. }
+            | DesignError::TorqueAboveStall { field: $field, .. }
+            | DesignError::Length { field: $field, .. }
+            | DesignError::EmptyRange { field: $field, .. }
+            | DesignError::OutOfRange { field: $field, .. }
+            | DesignError::Infeasible { field: $field, .. }
+            | DesignError::Invalid { field: $field, .. }
+            | DesignError::Overflow { field: $field, .. }
+            | DesignError::Unsupported { field: $field, .. } => $named,
+            DesignError::LinkCount { .. } => $count,
+        }
+    };
+}
+
 impl DesignError {
     /// The path of the field this error is about.
     #[must_use]
     pub fn field(&self) -> &str {
-        match self {
-            Self::Parse { field, .. }
-            | Self::NotFinite { field, .. }
-            | Self::NonPositive { field, .. }
-            | Self::Negative { field, .. }
-            | Self::TorqueAboveStall { field, .. }
-            | Self::Length { field, .. }
-            | Self::EmptyRange { field, .. }
-            | Self::OutOfRange { field, .. }
-            | Self::Infeasible { field, .. }
-            | Self::Invalid { field, .. }
-            | Self::Overflow { field, .. }
-            | Self::Unsupported { field, .. } => field,
-            Self::LinkCount { .. } => "links",
-        }
+        match_field!(self, field => field, "links")
     }
 
     /// The same error about `field` instead: a shell names its own input where the core
@@ -151,21 +160,7 @@ impl DesignError {
     /// An error about the link count has no field to rename and is kept.
     #[must_use]
     pub fn with_field(mut self, name: &str) -> Self {
-        match &mut self {
-            Self::Parse { field, .. }
-            | Self::NotFinite { field, .. }
-            | Self::NonPositive { field, .. }
-            | Self::Negative { field, .. }
-            | Self::TorqueAboveStall { field, .. }
-            | Self::Length { field, .. }
-            | Self::EmptyRange { field, .. }
-            | Self::OutOfRange { field, .. }
-            | Self::Infeasible { field, .. }
-            | Self::Invalid { field, .. }
-            | Self::Overflow { field, .. }
-            | Self::Unsupported { field, .. } => name.clone_into(field),
-            Self::LinkCount { .. } => {}
-        }
+        match_field!(&mut self, field => name.clone_into(field), ());
         self
     }
 
