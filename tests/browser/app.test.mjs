@@ -302,7 +302,9 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
     assert.ok(chooser, 'the upload button opened a file chooser');
     console.log(`browser, upload: the file chooser opened after ${clicks} click(s)`);
     await chooser.setFiles(path.resolve(import.meta.dirname, '../../assets/robots/ur5/ur5_robot.urdf'));
-    await page.waitForFunction(() => JSON.parse(window.wasmBindings.opspace_state()).chain.joints === 6, null, { timeout: 15_000, polling: 200 });
+    // The frame that opens the UR5 draws the panels of the robot before it: wait for one
+    // that drew the UR5's (its gravity slider placed).
+    await page.waitForFunction(() => { const c = JSON.parse(window.wasmBindings.opspace_state()).chain; return c.joints === 6 && c.gravity_slider; }, null, { timeout: 15_000, polling: 200 });
     const uploaded = await state(page);
     assert.equal(uploaded.chain.error, null);
     assert.ok(uploaded.chain.iso_accel_zero > 0, 'the UR5 is analysed');
@@ -326,7 +328,7 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
     console.log(`browser, the UR5's link: ${address.length} characters`);
     await page.reload();
     await page.waitForSelector('#loading_text', { state: 'detached', timeout: 60_000 });
-    await page.waitForFunction(() => { const t = window.wasmBindings && window.wasmBindings.opspace_state(); return t && JSON.parse(t).chain; }, null, { timeout: 30_000, polling: 200 });
+    await page.waitForFunction(() => { const t = window.wasmBindings && window.wasmBindings.opspace_state(); return t && JSON.parse(t).chain && JSON.parse(t).share_button; }, null, { timeout: 30_000, polling: 200 });
     const reloaded = await state(page);
     assert.equal(reloaded.chain.joints, 6, 'the UR5 after a reload');
     assert.deepEqual(reloaded.chain.gravity, edited.chain.gravity, 'with its edit');
@@ -343,7 +345,7 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
     assert.equal(copied, page.url(), 'the copied link is the address');
 
     // The address opened in a fresh page (no kept session) shows the same design.
-    const fresh = await openExplorer(browser, copied, (s) => s.chain);
+    const fresh = await openExplorer(browser, copied, (s) => s.chain && s.chain.pin_button);
     const linked = await state(fresh.page);
     assert.equal(linked.chain.joints, 6);
     assert.equal(linked.chain.name, edited.chain.name);
