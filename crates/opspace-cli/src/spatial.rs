@@ -390,9 +390,9 @@ pub fn optimize_chain_command(
     start: &ChainDesign,
 ) -> Result<Value, Failure> {
     use opspace::optimize::chain::{optimize_chain, ChainConstraints, ChainOptimizeOptions};
-    if c.sweep_budget.is_some() || c.free_masses || c.free_inertias || !c.mark.is_empty() {
+    if c.free_masses || c.free_inertias {
         return Err(fail(
-            "--sweep-budget, --mark, --free-masses and --free-inertias: planar designs only; a spatial arm's study sizes the actuators and scales the links",
+            "--free-masses and --free-inertias: planar designs only; a spatial arm's study sizes the actuators and scales the links",
         ));
     }
     if matches!(c.objective, crate::ObjectiveArg::PaperCost) {
@@ -416,6 +416,12 @@ pub fn optimize_chain_command(
         restarts: c.restarts,
         ..ChainOptimizeOptions::default()
     };
+    if let Some(text) = c.sweep_budget {
+        return crate::sweep::sweep_chain_command(c, start, &cons, &options, text);
+    }
+    if !c.mark.is_empty() {
+        return Err(fail("--mark: goes with --sweep-budget"));
+    }
     let destination = crate::Destination::claim(c.out)?;
     let t0 = std::time::Instant::now();
     let r = optimize_chain(start, &cons, &options).map_err(|e| {

@@ -5,7 +5,11 @@
 
 use std::path::Path;
 
-use opspace::optimize::{self, Constraints, OptimizeOptions, Report};
+use opspace::optimize::chain::{ChainConstraints, ChainOptimizeOptions, ChainOptimizer};
+use opspace::optimize::{self, BudgetSweep, Constraints, OptimizeOptions, Report};
+use opspace::sampling::BoxSummary;
+use opspace::spatial::workspace::chain_summary;
+use opspace::spatial::{AnyDesign, ChainDesign, SerialChain};
 use opspace::{summary, Arm, Design, Space};
 use serde_json::{json, Value};
 
@@ -74,13 +78,7 @@ pub fn sweep_command(
     let (lo, hi, n) = parse(text)?;
     let budgets = optimize::budgets(lo, hi, n)
         .map_err(|e| fail(e.with_field("--sweep-budget").to_string()))?;
-    let dir = c.out;
-    if dir.is_file() {
-        return Err(fail(format!(
-            "--out: {} is a file; a sweep writes a folder",
-            dir.display()
-        )));
-    }
+    let dir = claim_folder(c.out)?;
     // Every budget is checked before any run, and the folder made.
     for &b in &budgets {
         Constraints {
@@ -149,6 +147,100 @@ pub fn sweep_command(
             iterations: None,
         });
     }
+    let about = json!({
+        "objective": options.objective.name(),
+        "averages_space": space,
+        "averages_grid": [256, 256],
+        "global_cost_space": "joint",
+        "global_cost_grid": [256, 256],
+    });
+    write_table(dir, &rows, about, seconds)
+}
+
+/// A spatial arm's sweep (`BudgetSweep<ChainOptimizer>`, each budget its own study from
+/// `start`), written as the planar one is: each budget's design, `sweep.json` and
+/// `sweep.csv`, with the `--mark` robots beside the curve. The averages are the report's:
+/// the whole joint box on `options.report_samples` randomised Halton samples.
+pub fn sweep_chain_command(
+    c: &OptimizeCmd<'_>,
+    start: &ChainDesign,
+    cons: &ChainConstraints,
+    options: &ChainOptimizeOptions,
+    text: &str,
+) -> Result<Value, Failure> {
+    let (lo, hi, n) = parse(text)?;
+    let budgets = optimize::budgets(lo, hi, n)
+        .map_err(|e| fail(e.with_field("--sweep-budget").to_string()))?;
+    let dir = claim_folder(c.out)?;
+    // Every budget is checked before any run (the sweep's own check), then the folder made.
+    let mut sweep = BudgetSweep::<ChainOptimizer>::new(start, cons, options, &budgets)
+        .map_err(|e| fail(format!("--sweep-budget: {}", e.detail())))?;
+    let marks: Vec<ChainDesign> = c
+        .mark
+        .iter()
+        .map(|m| match crate::spatial::load(m, c.model)? {
+            AnyDesign::Chain(d) => Ok(d),
+            AnyDesign::Planar(_) => Err(fail(format!(
+                "--mark: {m} is a planar design; a spatial arm's sweep marks spatial arms"
+            ))),
+        })
+        .collect::<Result<_, _>>()?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| fail(format!("--out: cannot create {}: {e}", dir.display())))?;
+    let t0 = std::time::Instant::now();
+    while sweep.step()? {}
+    let seconds = t0.elapsed().as_secs_f64();
+    let row = |name: &str, s: &BoxSummary, sum: f64| Row {
+        name: name.to_owned(),
+        budget: None,
+        sum_peak_torque: sum,
+        mean_iso_accel_zero: s.mean_iso_accel_zero,
+        mean_iso_accel_max_speed: s.mean_iso_accel_max_speed,
+        global_cost: s.global_cost,
+        clamped_cost_share: s.clamped_cost_share,
+        file: None,
+        iterations: None,
+    };
+    let mut rows = Vec::new();
+    for (b, r) in budgets.iter().zip(sweep.points()) {
+        let file = format!("budget-{}.json", budget_name(*b));
+        write(&dir.join(&file), &(r.design.to_json() + "\n"))?;
+        rows.push(Row {
+            budget: Some(*b),
+            file: Some(file),
+            iterations: Some(r.iterations),
+            ..row(&r.design.name, &r.after, r.sum_peak_torque[1])
+        });
+    }
+    for d in &marks {
+        let chain = SerialChain::try_new(d)?;
+        let s = chain_summary(&chain, options.report_samples, options.seed)?;
+        rows.push(row(&d.name, &s, chain.sum_peak_torque()));
+    }
+    let about = json!({
+        "objective": "iso-accel",
+        "averages_space": "joint box, randomised Halton",
+        "averages_samples": options.report_samples,
+        "global_cost_space": "joint box, randomised Halton",
+        "global_cost_samples": options.report_samples,
+    });
+    write_table(dir, &rows, about, seconds)
+}
+
+/// `--out` as a sweep's folder: refused where it is a file.
+fn claim_folder(dir: &Path) -> Result<&Path, Failure> {
+    if dir.is_file() {
+        return Err(fail(format!(
+            "--out: {} is a file; a sweep writes a folder",
+            dir.display()
+        )));
+    }
+    Ok(dir)
+}
+
+/// Writes `sweep.json` (`about`, the points and the marks) and `sweep.csv`; what the
+/// command prints.
+fn write_table(dir: &Path, rows: &[Row], mut about: Value, seconds: f64) -> Result<Value, Failure> {
     let json_row = |r: &Row| {
         json!({
             "name": r.name,
@@ -163,16 +255,11 @@ pub fn sweep_command(
         })
     };
     let (curve, marked): (Vec<&Row>, Vec<&Row>) = rows.iter().partition(|r| r.budget.is_some());
-    let table = json!({
-        "objective": options.objective.name(),
-        "averages_space": space,
-        "averages_grid": [256, 256],
-        "global_cost_space": "joint",
-        "global_cost_grid": [256, 256],
-        "points": curve.iter().map(|r| json_row(r)).collect::<Vec<_>>(),
-        "marks": marked.iter().map(|r| json_row(r)).collect::<Vec<_>>(),
-        "seconds": seconds,
-    });
+    let objective = about["objective"].clone();
+    about["points"] = curve.iter().map(|r| json_row(r)).collect();
+    about["marks"] = marked.iter().map(|r| json_row(r)).collect();
+    about["seconds"] = json!(seconds);
+    let table = about;
     write(
         &dir.join("sweep.json"),
         &(serde_json::to_string_pretty(&table).unwrap_or_default() + "\n"),
@@ -180,7 +267,7 @@ pub fn sweep_command(
     let mut csv = String::from(
         "kind,name,budget,sum_peak_torque,mean_iso_accel_zero,mean_iso_accel_max_speed,global_cost,clamped_cost_share,file\n",
     );
-    for r in &rows {
+    for r in rows {
         let opt = |v: Option<f64>| v.map(csv_number).unwrap_or_default();
         csv.push_str(&format!(
             "{},\"{}\",{},{},{},{},{},{},{}\n",
@@ -198,8 +285,8 @@ pub fn sweep_command(
     write(&dir.join("sweep.csv"), &csv)?;
     Ok(json!({
         "out": dir.display().to_string(),
-        "budgets": budgets.len(),
-        "objective": options.objective.name(),
+        "budgets": curve.len(),
+        "objective": objective,
         "table": ["sweep.json", "sweep.csv"],
         "points": curve.iter().map(|r| json_row(r)).collect::<Vec<_>>(),
         "marks": marked.iter().map(|r| json_row(r)).collect::<Vec<_>>(),

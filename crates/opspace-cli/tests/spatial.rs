@@ -393,3 +393,74 @@ fn eval_gives_the_ellipsoids_beside_the_polytope_and_the_force_polytope() {
         assert!(v["inertia_ellipsoid"]["semi_axes"].is_array());
     }
 }
+
+#[test]
+fn a_spatial_arm_sweeps_its_torque_budget_into_a_folder_like_a_planar_one() {
+    let dir = std::env::temp_dir().join(format!("opspace-chain-sweep-{}", std::process::id()));
+    let out = dir.display().to_string();
+    let (code, stdout, err) = opspace(&[
+        "optimize",
+        "preset:ur5",
+        "--sweep-budget",
+        "400:600:2",
+        "--restarts",
+        "0",
+        "--max-iterations",
+        "20",
+        "--mark",
+        "preset:ur5",
+        "--out",
+        &out,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let printed: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(printed["budgets"], 2);
+    let table: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap();
+    let points = table["points"].as_array().unwrap();
+    assert_eq!(points.len(), 2);
+    assert_eq!(table["marks"].as_array().unwrap().len(), 1);
+    for (p, b) in points.iter().zip([400.0, 600.0]) {
+        let sum = p["sum_peak_torque"].as_f64().unwrap();
+        assert!(sum <= b * (1.0 + 1e-9), "{sum} over {b}");
+        // The budget's design is written, and it is the one the row reports.
+        let file = dir.join(p["file"].as_str().unwrap());
+        let d = opspace::spatial::ChainDesign::from_json(&std::fs::read_to_string(file).unwrap())
+            .unwrap();
+        let total: f64 = d.joints.iter().map(|j| j.actuator.peak_torque).sum();
+        assert!((total - sum).abs() < 1e-9);
+    }
+    let a0 = |k: usize| points[k]["mean_iso_accel_zero"].as_f64().unwrap();
+    assert!(
+        a0(1) > a0(0),
+        "more torque, more ā0: {} vs {}",
+        a0(1),
+        a0(0)
+    );
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 2 + 1);
+    // A budget no design meets is refused before any work, and a planar mark by name.
+    let (code, _, err) = opspace(&[
+        "optimize",
+        "preset:ur5",
+        "--sweep-budget",
+        "1:2:2",
+        "--out",
+        &out,
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --sweep-budget:"), "{err}");
+    let (code, _, err) = opspace(&[
+        "optimize",
+        "preset:ur5",
+        "--sweep-budget",
+        "400:600:2",
+        "--mark",
+        "preset:khatib-burdick-1986-initial",
+        "--out",
+        &out,
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--mark"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
