@@ -75,10 +75,7 @@ pub fn sweep_command(
     options: &OptimizeOptions,
     text: &str,
 ) -> Result<Value, Failure> {
-    let (lo, hi, n) = parse(text)?;
-    let budgets = optimize::budgets(lo, hi, n)
-        .map_err(|e| fail(e.with_field("--sweep-budget").to_string()))?;
-    let dir = claim_folder(c.out)?;
+    let (budgets, dir) = budgets_and_folder(text, c.out)?;
     // Every budget is checked before any run, and the folder made.
     for &b in &budgets {
         Constraints {
@@ -168,10 +165,7 @@ pub fn sweep_chain_command(
     options: &ChainOptimizeOptions,
     text: &str,
 ) -> Result<Value, Failure> {
-    let (lo, hi, n) = parse(text)?;
-    let budgets = optimize::budgets(lo, hi, n)
-        .map_err(|e| fail(e.with_field("--sweep-budget").to_string()))?;
-    let dir = claim_folder(c.out)?;
+    let (budgets, dir) = budgets_and_folder(text, c.out)?;
     // Every budget is checked before any run (the sweep's own check), then the folder made.
     let mut sweep = BudgetSweep::<ChainOptimizer>::new(start, cons, options, &budgets)
         .map_err(|e| fail(format!("--sweep-budget: {}", e.detail())))?;
@@ -227,15 +221,19 @@ pub fn sweep_chain_command(
     write_table(dir, &rows, about, seconds)
 }
 
-/// `--out` as a sweep's folder: refused where it is a file.
-fn claim_folder(dir: &Path) -> Result<&Path, Failure> {
+/// The budgets `--sweep-budget` asks for, and `--out` as the sweep's folder (refused
+/// where it is a file).
+fn budgets_and_folder<'a>(text: &str, dir: &'a Path) -> Result<(Vec<f64>, &'a Path), Failure> {
+    let (lo, hi, n) = parse(text)?;
+    let budgets = optimize::budgets(lo, hi, n)
+        .map_err(|e| fail(e.with_field("--sweep-budget").to_string()))?;
     if dir.is_file() {
         return Err(fail(format!(
             "--out: {} is a file; a sweep writes a folder",
             dir.display()
         )));
     }
-    Ok(dir)
+    Ok((budgets, dir))
 }
 
 /// Writes `sweep.json` (`about`, the points and the marks) and `sweep.csv`; what the
