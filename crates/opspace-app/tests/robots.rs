@@ -376,7 +376,9 @@ fn the_summary_refines_over_frames_to_the_cores_figures_and_compares_with_a_pin(
     assert!(pinned.samples >= later.samples);
     let pinned = pinned.mean_iso_accel_zero;
     let change = 100.0 * (weaker.mean_iso_accel_zero - pinned) / pinned;
-    h.get_by_label(&format!("{change:+.1} %"));
+    // āv's change may round to the same text as ā0's (two labels then): at least one.
+    let label = format!("{change:+.1} %");
+    assert!(h.query_all_by_label(&label).count() >= 1, "no {label}");
 }
 
 #[test]
