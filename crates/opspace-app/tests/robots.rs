@@ -711,7 +711,9 @@ fn the_pinned_reference_is_drawn_in_3d_and_compared_in_the_metrics() {
         .iso_accel_zero
         .radius;
     assert_eq!(r, want, "the reference's r0 at the shown configuration");
-    h.get_by_label(&format!("{want:.2}"));
+    // In the metrics' reference column (another figure may round to the same text).
+    let text = format!("{want:.2}");
+    assert!(h.query_all_by_label(&text).count() >= 1, "no {text}");
 }
 
 #[test]
