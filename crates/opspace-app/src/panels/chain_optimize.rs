@@ -15,7 +15,7 @@ use opspace::workspace::BOX_SEED;
 use crate::chain_session::{ChainEdit, ChainSession};
 use crate::draw::fmt;
 use crate::panels::design::ERROR_COLOUR;
-use crate::panels::optimize::{sweep_run_ui, Mark, SweepRun};
+use crate::panels::optimize::{at_bound, sweep_run_ui, Mark, SweepRun};
 
 /// Time per frame the optimizer may take (s).
 const STEP_BUDGET: f64 = 0.008;
@@ -86,7 +86,12 @@ impl ChainOptimizePanel {
     /// A run or a sweep is stepping.
     #[must_use]
     pub fn is_running(&self) -> bool {
-        self.run.as_ref().is_some_and(|r| r.optimizer.is_some()) || self.is_sweeping()
+        self.is_optimizing() || self.is_sweeping()
+    }
+
+    /// A run (not a sweep) is stepping.
+    fn is_optimizing(&self) -> bool {
+        self.run.as_ref().is_some_and(|r| r.optimizer.is_some())
     }
 
     /// A trade-off sweep is stepping.
@@ -278,7 +283,7 @@ impl ChainOptimizePanel {
                 );
         });
         ui.horizontal(|ui| {
-            if self.run.as_ref().is_some_and(|r| r.optimizer.is_some()) {
+            if self.is_optimizing() {
                 if ui.button("Cancel").clicked() {
                     self.run = None;
                 }
@@ -393,9 +398,8 @@ impl ChainOptimizePanel {
 /// The parameters of a finished run that end at a bound, in words ("joint 2 peak torque
 /// at its upper bound, × 2").
 fn at_bounds(torque_factors: &[f64], length_scales: &[f64], c: &ChainConstraints) -> Vec<String> {
-    let near = |x: f64, bound: f64| (x - bound).abs() <= 1e-6 * bound.abs().max(1.0);
     let mut out = Vec::new();
-    for (what, values, [lo, hi], free) in [
+    for (what, values, bounds, free) in [
         (
             "peak torque",
             torque_factors,
@@ -409,14 +413,10 @@ fn at_bounds(torque_factors: &[f64], length_scales: &[f64], c: &ChainConstraints
             c.free_lengths,
         ),
     ] {
-        if !free {
-            continue;
-        }
-        for (i, &x) in values.iter().enumerate() {
-            if near(x, lo) {
-                out.push(format!("joint {} {what} at its lower bound, × {lo}", i + 1));
-            } else if near(x, hi) {
-                out.push(format!("joint {} {what} at its upper bound, × {hi}", i + 1));
+        if free {
+            for (i, &x) in values.iter().enumerate() {
+                let joint = format!("joint {}", i + 1);
+                out.extend(at_bound(&joint, what, x, bounds, "× ", ""));
             }
         }
     }

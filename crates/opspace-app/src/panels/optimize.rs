@@ -755,50 +755,76 @@ pub(crate) fn sweep_run_ui<S: Study>(
     (start, picked)
 }
 
+/// Whether `x` sits on `bound` (to 1e-6 relative).
+fn near_bound(x: f64, bound: f64) -> bool {
+    (x - bound).abs() <= 1e-6 * bound.abs().max(1.0)
+}
+
+/// A parameter at one end of `[lo, hi]` in words, for every arm's report: "link 2 length
+/// at its upper bound, 0.6 m", "joint 3 length scale at its lower bound, × 0.8".
+pub(crate) fn at_bound(
+    part: &str,
+    what: &str,
+    x: f64,
+    [lo, hi]: [f64; 2],
+    before: &str,
+    unit: &str,
+) -> Option<String> {
+    let (end, bound) = if near_bound(x, lo) {
+        ("lower", lo)
+    } else if near_bound(x, hi) {
+        ("upper", hi)
+    } else {
+        return None;
+    };
+    Some(format!(
+        "{part} {what} at its {end} bound, {before}{bound}{unit}"
+    ))
+}
+
 /// The free parameters of a planar result that end at a bound, in words ("link 2 length
 /// at its upper bound, 0.6 m"), and the torque budget where it is all used.
 #[must_use]
 pub(crate) fn planar_at_bounds(design: &Design, c: &Constraints) -> Vec<String> {
-    let near = |x: f64, bound: f64| (x - bound).abs() <= 1e-6 * bound.abs().max(1.0);
     let mut out = Vec::new();
-    let mut flag = |i: usize, what: &str, x: f64, [lo, hi]: [f64; 2], unit: &str| {
-        if near(x, lo) {
-            out.push(format!(
-                "link {} {what} at its lower bound, {lo}{unit}",
-                i + 1
-            ));
-        } else if near(x, hi) {
-            out.push(format!(
-                "link {} {what} at its upper bound, {hi}{unit}",
-                i + 1
-            ));
-        }
-    };
     for (i, l) in design.links.iter().enumerate() {
+        let link = format!("link {}", i + 1);
         if c.free_lengths {
-            flag(i, "length", l.length, c.length_bounds, " m");
+            out.extend(at_bound(
+                &link,
+                "length",
+                l.length,
+                c.length_bounds,
+                "",
+                " m",
+            ));
         }
         if c.free_com && l.length > 0.0 {
-            flag(
-                i,
+            let offset = l.com[0] / l.length;
+            let unit = " of its length";
+            out.extend(at_bound(
+                &link,
                 "centre of mass",
-                l.com[0] / l.length,
+                offset,
                 c.com_bounds,
-                " of its length",
-            );
+                "",
+                unit,
+            ));
         }
         if c.free_torques {
-            flag(
-                i,
+            let torque = l.actuator.peak_torque;
+            out.extend(at_bound(
+                &link,
                 "peak torque",
-                l.actuator.peak_torque,
+                torque,
                 c.torque_bounds,
+                "",
                 " N·m",
-            );
+            ));
         }
     }
     if let Some(b) = c.torque_budget.filter(|_| c.free_torques) {
-        if near(design.sum_peak_torque(), b) {
+        if near_bound(design.sum_peak_torque(), b) {
             out.push(format!("the torque budget is all used, {b} N·m"));
         }
     }
