@@ -7,9 +7,9 @@ use opspace::measures::Measures;
 use opspace::spatial::analysis::{drawn_polytopes, DrawnPolytopes};
 use opspace::spatial::presets::{chain_preset_home, chain_preset_urdf};
 use opspace::spatial::urdf::{import, link_names};
-use opspace::spatial::{analyze_chain, chain_preset, ChainAnalysis, ChainDesign, ChainTaskSpec};
+use opspace::spatial::{analyze_chain, chain_preset, ChainDesign, ChainTaskSpec};
 use opspace::spatial::{dynamics::Kinematics, SerialChain};
-use opspace::DesignError;
+use opspace::{Analysis, DesignError};
 
 use crate::history::History;
 
@@ -48,7 +48,7 @@ pub struct Placed {
     chain: SerialChain,
     q: Vec<f64>,
     kinematics: Kinematics,
-    analysis: Option<ChainAnalysis>,
+    analysis: Option<Analysis<Kinematics>>,
     /// Why the core refuses the configuration, if it does.
     analysis_error: Option<String>,
     drawn: DrawnPolytopes,
@@ -90,7 +90,7 @@ impl Placed {
         match analyze_chain(&self.chain, &self.q, &[]) {
             Ok(a) => {
                 self.drawn = drawn_polytopes(&self.chain, &a);
-                self.measures = Some(a.measures(&self.chain));
+                self.measures = Some(a.measures());
                 self.analysis = Some(a);
                 self.analysis_error = None;
             }
@@ -123,7 +123,7 @@ impl Placed {
 
     /// The analysis at q, `None` where the core refuses the configuration.
     #[must_use]
-    pub fn analysis(&self) -> Option<&ChainAnalysis> {
+    pub fn analysis(&self) -> Option<&Analysis<Kinematics>> {
         self.analysis.as_ref()
     }
 

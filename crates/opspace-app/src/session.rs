@@ -228,7 +228,7 @@ impl Session {
                 None
             }
         };
-        self.measures = self.analysis.as_ref().map(|a| a.measures(&self.arm));
+        self.measures = self.analysis.as_ref().map(|a| a.measures());
     }
 
     /// The ellipsoids and the force polytope at [`Session::q`].

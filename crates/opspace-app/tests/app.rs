@@ -557,7 +557,7 @@ fn a_pinned_reference_shares_the_polytope_scale_and_is_drawn_as_an_outline() {
         let a = opspace::analyze(&arm, q, &[]).unwrap();
         let mut pts = a.polytope_zero();
         if gravity_biased {
-            pts.extend(a.polytope_gravity_biased(&arm));
+            pts.extend(a.polytope_gravity_biased());
         }
         pts.iter().map(|p| p[0].hypot(p[1])).fold(1e-9, f64::max)
     };

@@ -375,7 +375,7 @@ fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Va
         "design": design.name,
         "q": a.q,
         "qd": a.qd,
-        "tool_in_base": a.chain.tool_in_base(),
+        "tool_in_base": a.placement.tool_in_base(),
         "singular": a.model.lambda.is_none(),
         "kinematic_isotropy": number(a.model.kinematic_isotropy),
         "jacobian": matrix(&a.model.jacobian),
@@ -404,11 +404,11 @@ fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Va
         "weight": number(a.weight),
         "polytope_zero": a.polytope_zero().iter().map(|p| vector(p.iter())).collect::<Vec<_>>(),
         "polytope_max_speed": a.polytope_max_speed().iter().map(|p| vector(p.iter())).collect::<Vec<_>>(),
-        "polytope_gravity_biased": a.polytope_gravity_biased(&arm).iter().map(|p| vector(p.iter())).collect::<Vec<_>>(),
+        "polytope_gravity_biased": a.polytope_gravity_biased().iter().map(|p| vector(p.iter())).collect::<Vec<_>>(),
     });
     render::add_measures(
         &mut out,
-        &a.measures(&arm),
+        &a.measures(),
         [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius],
     );
     Ok(out)

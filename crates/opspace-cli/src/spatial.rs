@@ -185,7 +185,7 @@ pub fn eval_chain(design: &ChainDesign, q: &str, qd: Option<&str>) -> Result<Val
     let gamma_v = a.gamma_max_speed.as_ref();
     let tv = a.transmission_max_speed;
     let rows = |m: &[Vec<f64>]| m.iter().map(|p| vector(p.iter())).collect::<Vec<_>>();
-    let r = a.kinematics.tool_rotation;
+    let r = a.placement.tool_rotation;
     let names: Vec<Value> = chain
         .coordinates()
         .iter()
@@ -197,7 +197,7 @@ pub fn eval_chain(design: &ChainDesign, q: &str, qd: Option<&str>) -> Result<Val
         "qd": a.qd,
         "joints": chain.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
         "coordinates": names,
-        "tool_in_base": a.kinematics.tool_in_base.to_array(),
+        "tool_in_base": a.placement.tool_in_base.to_array(),
         "tool_rotation": [r.row(0).to_array(), r.row(1).to_array(), r.row(2).to_array()],
         "singular": a.model.lambda.is_none(),
         "kinematic_isotropy": number(a.model.kinematic_isotropy),
@@ -233,11 +233,11 @@ pub fn eval_chain(design: &ChainDesign, q: &str, qd: Option<&str>) -> Result<Val
             .map(|f| f.iter().map(|p| vector(p.iter())).collect::<Vec<_>>())
             .collect::<Vec<_>>(),
         "polytope_max_speed": rows(&a.polytope_max_speed()),
-        "polytope_gravity_biased": rows(&a.polytope_gravity_biased(&chain)),
+        "polytope_gravity_biased": rows(&a.polytope_gravity_biased()),
     });
     crate::render::add_measures(
         &mut out,
-        &a.measures(&chain),
+        &a.measures(),
         [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius],
     );
     Ok(out)

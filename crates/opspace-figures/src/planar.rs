@@ -41,10 +41,10 @@ pub(crate) fn ellipse(id: &str, e: &Ellipsoid, colour: &str, dash: f64) -> Strin
 /// The acceleration sets of `a` in the current data group: D_a0, D_av, the gravity-biased
 /// set, the r0 and rv circles, r0's touching direction, and with `ellipsoids` the
 /// manipulability ellipses. `px` is one pixel in data units.
-fn acceleration_sets(doc: &mut Doc, arm: &Arm, a: &Analysis, measures: Option<&Measures>, px: f64) {
+fn acceleration_sets(doc: &mut Doc, a: &Analysis, measures: Option<&Measures>, px: f64) {
     let zero = a.polytope_zero();
     let max_speed = a.polytope_max_speed();
-    let biased = a.polytope_gravity_biased(arm);
+    let biased = a.polytope_gravity_biased();
     let polygon = |doc: &mut Doc, id: &str, v: &[Vec<f64>], style: String| {
         if v.len() > 2 {
             doc.line(format!(
@@ -157,7 +157,7 @@ pub fn arm_view(
     const SIZE: f64 = 640.0;
     const MARGIN: f64 = 56.0;
     let a = analyze(arm, q, &[])?;
-    let measures = options.ellipsoids.then(|| a.measures(arm));
+    let measures = options.ellipsoids.then(|| a.measures());
     let reach = arm.reach();
     let frame = Frame::centred(MARGIN, MARGIN, SIZE - 2.0 * MARGIN, 1.1 * reach);
     // The reference's D_a0 at the same configuration, as the explorer draws it (a design
@@ -170,7 +170,7 @@ pub fn arm_view(
     let biggest = a
         .polytope_zero()
         .iter()
-        .chain(&a.polytope_gravity_biased(arm))
+        .chain(&a.polytope_gravity_biased())
         .chain(&pinned)
         .map(|p| p[0].hypot(p[1]))
         .fold(1e-9, f64::max);
@@ -183,7 +183,7 @@ pub fn arm_view(
     );
     frame.axes(&mut doc, "x (m)", "y (m)");
     let arm_points = a
-        .chain
+        .placement
         .points_in_base
         .iter()
         .map(|p| [frame.sx(p[0]), frame.sy(p[1])]);
@@ -191,7 +191,7 @@ pub fn arm_view(
         r##"<polyline id="arm" points="{}" fill="none" stroke="#777" stroke-width="4" stroke-linejoin="round"/>"##,
         points(arm_points)
     ));
-    let tool = a.chain.tool_in_base();
+    let tool = a.placement.tool_in_base();
     let g = frame.kx() * scale;
     doc.line(format!(
         r#"<g id="accelerations" transform="translate({} {}) scale({g} {})" data-units="m/s^2" stroke-width="{}">"#,
@@ -200,7 +200,7 @@ pub fn arm_view(
         -g,
         1.5 / g
     ));
-    acceleration_sets(&mut doc, arm, &a, measures.as_ref(), 1.0 / g);
+    acceleration_sets(&mut doc, &a, measures.as_ref(), 1.0 / g);
     if pinned.len() > 2 {
         doc.line(format!(
             r#"<polygon id="reference-zero" points="{}" fill="none" stroke="{ZERO}" stroke-dasharray="{} {}"/>"#,
@@ -241,11 +241,11 @@ pub fn polytopes_view(
     options: ArmOptions,
 ) -> Result<String, FigureError> {
     let a = analyze(arm, q, &[])?;
-    let measures = a.measures(arm);
+    let measures = a.measures();
     let biggest = a
         .polytope_zero()
         .iter()
-        .chain(&a.polytope_gravity_biased(arm))
+        .chain(&a.polytope_gravity_biased())
         .chain(&a.polytope_max_speed())
         .map(|p| p[0].hypot(p[1]))
         .fold(1e-9, f64::max);
@@ -274,7 +274,6 @@ pub fn polytopes_view(
     doc.line(acc.data_group("accelerations", "m/s^2", 1.5));
     acceleration_sets(
         &mut doc,
-        arm,
         &a,
         options.ellipsoids.then_some(&measures),
         1.0 / acc.kx(),
@@ -338,7 +337,7 @@ pub fn workspace_view(designs: &[(String, Arm, Vec<f64>)]) -> Result<String, Fig
         for c in opspace::workspace::overview_configurations(arm, CELLS, q) {
             let a = analyze(arm, &c, &[])?;
             cells.push((
-                a.chain.tool_in_base(),
+                a.placement.tool_in_base(),
                 a.polytope_zero(),
                 a.iso_accel_zero.radius,
             ));

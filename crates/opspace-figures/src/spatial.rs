@@ -5,7 +5,9 @@
 use glam::DVec3;
 use opspace::measures::manipulability_ellipsoid;
 use opspace::spatial::analysis::{drawn_polytopes, DrawnPolytopes};
-use opspace::spatial::{analyze_chain, ChainAnalysis, Coordinate, SerialChain};
+use opspace::spatial::dynamics::Kinematics;
+use opspace::spatial::{analyze_chain, Coordinate, SerialChain};
+use opspace::Analysis;
 
 use crate::planar::{ArmOptions, FORCE, MAX_SPEED, TOUCH, ZERO};
 use crate::svg::{legend, num, Doc};
@@ -213,7 +215,7 @@ pub fn principal_ellipses(
 fn draw_ellipsoids(
     doc: &mut Doc,
     chain: &SerialChain,
-    a: &ChainAnalysis,
+    a: &Analysis<Kinematics>,
     (centre, scale): (DVec3, f64),
     p: &Projection,
     fit: &Fit,
@@ -326,7 +328,7 @@ pub fn chain_arm_view(
 ) -> Result<String, FigureError> {
     let a = analyze_chain(chain, q, &[])?;
     let drawn = drawn_polytopes(chain, &a);
-    let k = &a.kinematics;
+    let k = &a.placement;
     let n = k.dof;
     let arm = arm_points(k);
     let reach = opspace::spatial::ik::reach_of(k);
@@ -335,7 +337,7 @@ pub fn chain_arm_view(
         Some(r) => {
             let ra = analyze_chain(r.chain, r.q, &[])?;
             let rd = drawn_polytopes(r.chain, &ra);
-            Some((r, arm_points(&ra.kinematics), rd))
+            Some((r, arm_points(&ra.placement), rd))
         }
         None => None,
     };
@@ -501,7 +503,7 @@ pub fn chain_polytopes_view(
 ) -> Result<String, FigureError> {
     let a = analyze_chain(chain, q, &[])?;
     let drawn = drawn_polytopes(chain, &a);
-    let measures = a.measures(chain);
+    let measures = a.measures();
     let p = Projection::of(view);
     let side = 440.0;
     let mut doc = Doc::new(

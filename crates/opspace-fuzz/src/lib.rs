@@ -400,7 +400,7 @@ fn check_design(design: &Design, salt: &[u8]) {
 fn check_configuration(arm: &Arm, q: &[f64]) {
     let general = analyze(arm, q, &[]);
     match &general {
-        Ok(a) => check_analysis(arm, a),
+        Ok(a) => check_analysis(a),
         Err(e) => {
             check_error(e);
             assert!(
@@ -438,7 +438,7 @@ fn finite(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-fn check_analysis(arm: &Arm, a: &Analysis) {
+fn check_analysis(a: &Analysis) {
     for r in [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius] {
         assert!(r.is_finite() && r >= 0.0, "radius {r}");
     }
@@ -453,7 +453,7 @@ fn check_analysis(arm: &Arm, a: &Analysis) {
         .polytope_zero()
         .iter()
         .chain(&a.polytope_max_speed())
-        .chain(&a.polytope_gravity_biased(arm))
+        .chain(&a.polytope_gravity_biased())
     {
         assert!(finite(p), "vertex {p:?}");
     }

@@ -1,36 +1,43 @@
-//! Everything the paper computes at one configuration, on the general path (any n, m).
+//! Everything the paper computes at one configuration, for every arm: one result type,
+//! [`Analysis`], filled by one tail ([`complete`]) from what the arm's own dynamics give (the
+//! planar closed forms here, a chain's recursive algorithms in `spatial::analysis`).
 
 use nalgebra::{DMatrix, DVector};
 
 use crate::available_torque::{gamma_max_speed, gamma_zero, AvailableTorque};
-use crate::design::Arm;
+use crate::design::{Arm, CostWeights, TorqueLimits, MAX_JOINTS};
 use crate::dynamics::gravity_torque;
 use crate::error::DesignError;
 use crate::figure::Sample;
-use crate::kinematics::{forward, jdot_qdot, Chain};
+use crate::kinematics::{forward, jdot_qdot, PlanarPose};
 use crate::operational::{
     coriolis_centrifugal, operational_model, weights, CoriolisCentrifugal, OperationalModel,
 };
-use crate::polytope::{inscribed_ball, zonotope_vertices_2d, zonotope_vertices_3d, InscribedBall};
+use crate::polytope::{
+    inscribed_balls_scaled, zonotope_faces_3d, zonotope_vertices_2d, zonotope_vertices_3d,
+    InscribedBall,
+};
 use crate::transmission::{local_cost, Transmission};
 use crate::weights::relaxation_weight;
 
-/// The full analysis of one configuration.
+/// The full analysis of one configuration of an arm. `P` is where the arm is at q: a planar
+/// arm's joint points ([`PlanarPose`]) or a chain's frames (`spatial::dynamics::Kinematics`);
+/// every figure is the same for both.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Analysis {
-    /// Joint angles q (rad).
+pub struct Analysis<P = PlanarPose> {
+    /// Joint positions q (rad, m for prismatic joints).
     pub q: Vec<f64>,
     /// Joint velocities q̇ used for `jdot_qdot` (rad/s).
     pub qd: Vec<f64>,
-    /// Joint and tool positions.
-    pub chain: Chain,
-    /// J, A, A⁻¹, E, Λ.
+    /// The arm placed at q: its joint and tool positions.
+    pub placement: P,
+    /// J (the task's m rows), A, A⁻¹, E = J A⁻¹, Λ, ι(WJ).
     pub model: OperationalModel,
     /// g(q) (N·m).
     pub gravity_torque: DVector<f64>,
-    /// h = J̇q̇ at `qd` (m/s², rad/s² for φ).
+    /// h = J̇q̇ of the task's coordinates at `qd` (m/s², rad/s²).
     pub jdot_qdot: DVector<f64>,
-    /// B̃ and C̃, `None` at a singular configuration.
+    /// B̃ and C̃ of b̃ = b − JᵀΛh (eq. 11), `None` at a singular configuration.
     pub coriolis_centrifugal: Option<CoriolisCentrifugal>,
     /// γ0, eq. 17.
     pub gamma_zero: AvailableTorque,
@@ -40,7 +47,7 @@ pub struct Analysis {
     pub e_zero: DMatrix<f64>,
     /// Ev = W E Nv (eq. 26); `None` at a singular configuration.
     pub e_max_speed: Option<DMatrix<f64>>,
-    /// r0 and its touching direction.
+    /// r0 and its touching direction (weighted task coordinates).
     pub iso_accel_zero: InscribedBall,
     /// rv and its touching direction (radius 0 at a singular configuration).
     pub iso_accel_max_speed: InscribedBall,
@@ -55,6 +62,10 @@ pub struct Analysis {
     /// The isotropic force of the force polytope (eq. 16; N), as
     /// [`crate::measures::iso_force`] gives it.
     pub iso_force: f64,
+    /// The diagonal of W (eq. 20): 1 on linear, the angular weight on angular coordinates.
+    pub task_weights: DVector<f64>,
+    /// Each joint's torque limits at zero speed, [Γ̲0, Γ̄0] (N·m).
+    pub limits_zero: Vec<TorqueLimits>,
 }
 
 /// E N: the columns of `e` scaled by `gamma`, then the rows by W.
@@ -62,8 +73,132 @@ pub(crate) fn weighted_scaled(e: &DMatrix<f64>, w: &DVector<f64>, gamma: &[f64])
     DMatrix::from_fn(e.nrows(), e.ncols(), |r, c| w[r] * e[(r, c)] * gamma[c])
 }
 
-/// Analyses one configuration `q` (rad); `qd` (rad/s, may be empty for zero) only enters
-/// `jdot_qdot`. The max-speed quantities use the actuators' maximum operating speeds.
+/// What an arm's own dynamics give at one configuration, before the figures.
+pub(crate) struct Dynamics {
+    pub model: OperationalModel,
+    pub gravity_torque: DVector<f64>,
+    pub jdot_qdot: DVector<f64>,
+    pub coriolis_centrifugal: Option<CoriolisCentrifugal>,
+    pub gamma_zero: AvailableTorque,
+    pub gamma_max_speed: Option<AvailableTorque>,
+}
+
+/// What the figures need of the arm beyond its dynamics.
+pub(crate) struct Task<'a> {
+    /// W's diagonal.
+    pub weights: DVector<f64>,
+    /// [Γ̲0, Γ̄0] per joint.
+    pub limits_zero: Vec<TorqueLimits>,
+    /// α and η of eq. 28.
+    pub cost: CostWeights,
+    /// w(q) of eq. 27 given ι(WJ).
+    pub weight: &'a dyn Fn(f64) -> f64,
+    /// The design field an overflow is reported against.
+    pub field: &'a str,
+}
+
+/// The figures of one configuration from its dynamics: E0, Ev, the radii, the
+/// transmissions, the cost, the weight and the isotropic force, with the guard that nothing
+/// undefined leaves the analysis. The one tail of every arm's analysis.
+///
+/// # Errors
+/// [`DesignError::Overflow`] where a figure is not finite.
+pub(crate) fn complete<P>(
+    q: &[f64],
+    qd: Vec<f64>,
+    placement: P,
+    d: Dynamics,
+    task: Task<'_>,
+) -> Result<Analysis<P>, DesignError> {
+    let overflow = |quantity: &str| DesignError::Overflow {
+        field: task.field.to_owned(),
+        quantity: quantity.to_owned(),
+    };
+    let model = d.model;
+    let n = model.e.ncols();
+    let w = &task.weights;
+    let e_zero = weighted_scaled(&model.e, w, &d.gamma_zero.gamma);
+    let e_max_speed = d
+        .gamma_max_speed
+        .as_ref()
+        .map(|gv| weighted_scaled(&model.e, w, &gv.gamma));
+    // D_a0 and D_av share W E: their facet normals are found once.
+    let we = DMatrix::from_fn(model.e.nrows(), n, |r, c| w[r] * model.e[(r, c)]);
+    let zero_gamma = [0.0; MAX_JOINTS];
+    let gv: &[f64] = d
+        .gamma_max_speed
+        .as_ref()
+        .map_or(&zero_gamma[..n], |g| &g.gamma);
+    let [iso_accel_zero, iso_accel_max_speed] =
+        inscribed_balls_scaled(&we, [&d.gamma_zero.gamma, gv]);
+    let transmission_zero =
+        Transmission::of_fast(&e_zero).ok_or_else(|| overflow("E0 = W E N0"))?;
+    let transmission_max_speed = match &e_max_speed {
+        Some(ev) => Some(Transmission::of_fast(ev).ok_or_else(|| overflow("Ev = W E Nv"))?),
+        None => None,
+    };
+    let local_cost = local_cost(
+        &task.cost,
+        &transmission_zero,
+        transmission_max_speed.as_ref(),
+    );
+    let weight = (task.weight)(model.kinematic_isotropy);
+    let all_finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    if !all_finite(d.gravity_torque.as_slice()) {
+        return Err(overflow("the gravity torque g(q)"));
+    }
+    if !all_finite(d.jdot_qdot.as_slice()) {
+        return Err(DesignError::Overflow {
+            field: "qd".to_owned(),
+            quantity: "J̇q̇".to_owned(),
+        });
+    }
+    if !d
+        .coriolis_centrifugal
+        .as_ref()
+        .is_none_or(|c| all_finite(c.coriolis.as_slice()) && all_finite(c.centrifugal.as_slice()))
+    {
+        return Err(overflow("B̃ and C̃"));
+    }
+    let iso_force = crate::measures::iso_force(
+        &crate::measures::column_lengths(&model.jacobian),
+        d.gravity_torque.as_slice(),
+        &task.limits_zero,
+    );
+    if !(iso_accel_zero.radius.is_finite()
+        && iso_accel_max_speed.radius.is_finite()
+        && local_cost.is_finite()
+        && weight.is_finite())
+    {
+        return Err(overflow("the inscribed radii and the local cost"));
+    }
+    Ok(Analysis {
+        q: q.to_vec(),
+        qd,
+        placement,
+        model,
+        gravity_torque: d.gravity_torque,
+        jdot_qdot: d.jdot_qdot,
+        coriolis_centrifugal: d.coriolis_centrifugal,
+        gamma_zero: d.gamma_zero,
+        gamma_max_speed: d.gamma_max_speed,
+        e_zero,
+        e_max_speed,
+        iso_accel_zero,
+        iso_accel_max_speed,
+        transmission_zero,
+        transmission_max_speed,
+        local_cost,
+        weight,
+        iso_force,
+        task_weights: task.weights,
+        limits_zero: task.limits_zero,
+    })
+}
+
+/// Analyses one configuration `q` (rad) of a planar arm; `qd` (rad/s, may be empty for zero)
+/// only enters `jdot_qdot`. The max-speed quantities use the actuators' maximum operating
+/// speeds.
 ///
 /// # Errors
 /// [`DesignError::Length`] or [`DesignError::NotFinite`] for a bad `q` or `qd`; the errors of
@@ -83,163 +218,121 @@ pub fn analyze(arm: &Arm, q: &[f64], qd: &[f64]) -> Result<Analysis, DesignError
         arm.check_joint_vector("qd", qd, crate::design::limits::VELOCITY)?;
         qd.to_vec()
     };
-    let chain = forward(arm, q);
-    let model = operational_model(arm, &chain)?;
-    let g = gravity_torque(arm, &chain);
-    let h = jdot_qdot(arm, &chain, &qd);
-    let cc = coriolis_centrifugal(arm, &chain, &model);
+    let pose = forward(arm, q);
+    let model = operational_model(arm, &pose)?;
+    let g = gravity_torque(arm, &pose);
+    let h = jdot_qdot(arm, &pose, &qd);
+    let cc = coriolis_centrifugal(arm, &pose, &model);
     let gamma0 = gamma_zero(arm, &g);
     let gammav = cc.as_ref().map(|cc| gamma_max_speed(arm, &g, cc));
-    let w = weights(arm);
-    let e_zero = weighted_scaled(&model.e, &w, &gamma0.gamma);
-    let e_max_speed = gammav
-        .as_ref()
-        .map(|gv| weighted_scaled(&model.e, &w, &gv.gamma));
-    let iso_accel_zero = inscribed_ball(&e_zero);
-    let iso_accel_max_speed = e_max_speed.as_ref().map_or_else(
-        || inscribed_ball(&DMatrix::zeros(arm.task_dim(), arm.dof())),
-        inscribed_ball,
-    );
-    let overflow = |quantity: &str| DesignError::Overflow {
-        field: "links".to_owned(),
-        quantity: quantity.to_owned(),
-    };
-    let transmission_zero = Transmission::of(&e_zero).ok_or_else(|| overflow("E0 = W E N0"))?;
-    let transmission_max_speed = match &e_max_speed {
-        Some(ev) => Some(Transmission::of(ev).ok_or_else(|| overflow("Ev = W E Nv"))?),
-        None => None,
-    };
-    let local_cost = local_cost(
-        &arm.cost_weights(),
-        &transmission_zero,
-        transmission_max_speed.as_ref(),
-    );
-    let weight = relaxation_weight(arm, q, model.kinematic_isotropy);
-    // The guard behind the design limits: nothing undefined leaves the analysis.
-    let all_finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-    if !all_finite(g.as_slice()) {
-        return Err(overflow("the gravity torque g(q)"));
-    }
-    if !all_finite(h.as_slice()) {
-        return Err(DesignError::Overflow {
-            field: "qd".to_owned(),
-            quantity: "J̇q̇".to_owned(),
-        });
-    }
-    let cc_finite = cc
-        .as_ref()
-        .is_none_or(|c| all_finite(c.coriolis.as_slice()) && all_finite(c.centrifugal.as_slice()));
-    if !cc_finite {
-        return Err(overflow("B̃ and C̃"));
-    }
-    let limits: Vec<_> = arm.links().iter().map(|l| l.limits_zero).collect();
-    let iso_force = crate::measures::iso_force(
-        &crate::measures::column_lengths(&model.jacobian),
-        g.as_slice(),
-        &limits,
-    );
-    if !(iso_accel_zero.radius.is_finite()
-        && iso_accel_max_speed.radius.is_finite()
-        && local_cost.is_finite()
-        && weight.is_finite())
-    {
-        return Err(overflow("the inscribed radii and the local cost"));
-    }
-    Ok(Analysis {
-        q: q.to_vec(),
-        qd,
-        chain,
+    let weight = |iota| relaxation_weight(arm, q, iota);
+    let dynamics = Dynamics {
         model,
         gravity_torque: g,
         jdot_qdot: h,
         coriolis_centrifugal: cc,
         gamma_zero: gamma0,
         gamma_max_speed: gammav,
-        e_zero,
-        e_max_speed,
-        iso_accel_zero,
-        iso_accel_max_speed,
-        transmission_zero,
-        transmission_max_speed,
-        local_cost,
-        weight,
-        iso_force,
-    })
+    };
+    let task = Task {
+        weights: weights(arm),
+        limits_zero: arm.links().iter().map(|l| l.limits_zero).collect(),
+        cost: arm.cost_weights(),
+        weight: &weight,
+        field: "links",
+    };
+    complete(q, qd, pose, dynamics, task)
 }
 
-impl Analysis {
+impl<P> Analysis<P> {
     /// The ellipsoids and the force polytope of this configuration
-    /// ([`crate::measures::Measures`]), with `arm`'s zero-speed limits.
+    /// ([`crate::measures::Measures`]), with the zero-speed limits.
     #[must_use]
-    pub fn measures(&self, arm: &Arm) -> crate::measures::Measures {
-        let limits: Vec<_> = arm.links().iter().map(|l| l.limits_zero).collect();
+    pub fn measures(&self) -> crate::measures::Measures {
         crate::measures::Measures::of(
             &self.e_zero,
             self.e_max_speed.as_ref(),
             self.model.lambda.as_ref(),
             &self.model.jacobian,
             &self.gravity_torque,
-            &limits,
+            &self.limits_zero,
         )
     }
 
     /// Vertices of D_a0 = E0·[−1, 1]ⁿ about the origin: counter-clockwise for m = 2,
-    /// unordered for m = 3 (m/s²).
+    /// unordered for m = 3, none for other m, where only the radius is computed (m/s²).
     #[must_use]
     pub fn polytope_zero(&self) -> Vec<Vec<f64>> {
-        vertices(&self.e_zero)
+        polytope_vertices(&self.e_zero, &[0.0; 3])
     }
 
     /// Vertices of D_av = Ev·[−1, 1]ⁿ; empty at a singular configuration.
     #[must_use]
     pub fn polytope_max_speed(&self) -> Vec<Vec<f64>> {
-        self.e_max_speed.as_ref().map(vertices).unwrap_or_default()
+        self.e_max_speed
+            .as_ref()
+            .map(|e| polytope_vertices(e, &[0.0; 3]))
+            .unwrap_or_default()
+    }
+
+    /// The faces of D_a0 for drawing (m = 3): polygons counter-clockwise from outside.
+    #[must_use]
+    pub fn polytope_zero_faces(&self) -> Vec<Vec<[f64; 3]>> {
+        if self.e_zero.nrows() == 3 {
+            zonotope_faces_3d(&self.e_zero)
+        } else {
+            Vec::new()
+        }
     }
 
     /// The true gravity-biased acceleration set of Fig. 3, W E·([Γ̲0 − g, Γ̄0 − g]), for
     /// m = 2 (counter-clockwise); for m = 3 its unordered vertices (m/s²).
     #[must_use]
-    pub fn polytope_gravity_biased(&self, arm: &Arm) -> Vec<Vec<f64>> {
-        let w = weights(arm);
-        let half: Vec<f64> = arm
-            .links()
+    pub fn polytope_gravity_biased(&self) -> Vec<Vec<f64>> {
+        let (gens, centre) = self.gravity_biased_zonotope(&self.model.e);
+        polytope_vertices(&gens, centre.as_slice())
+    }
+
+    /// The gravity-biased set of the operational matrix `e` (E, or some of its rows) as a
+    /// zonotope: generators W e diag((Γ̄0 − Γ̲0)/2) and centre W e ((Γ̄0 + Γ̲0)/2 − g).
+    pub(crate) fn gravity_biased_zonotope(&self, e: &DMatrix<f64>) -> (DMatrix<f64>, DVector<f64>) {
+        // `e` holds the task's rows or the linear ones (weight 1).
+        let w = if e.nrows() == self.task_weights.len() {
+            self.task_weights.clone()
+        } else {
+            DVector::from_element(e.nrows(), 1.0)
+        };
+        let half: Vec<f64> = self
+            .limits_zero
             .iter()
-            .map(|l| 0.5 * (l.limits_zero.max - l.limits_zero.min))
+            .map(|l| 0.5 * (l.max - l.min))
             .collect();
         let mid = DVector::from_iterator(
-            arm.dof(),
-            arm.links()
+            self.limits_zero.len(),
+            self.limits_zero
                 .iter()
                 .zip(self.gravity_torque.iter())
-                .map(|(l, g)| 0.5 * (l.limits_zero.max + l.limits_zero.min) - g),
+                .map(|(l, g)| 0.5 * (l.max + l.min) - g),
         );
-        let gens = weighted_scaled(&self.model.e, &w, &half);
-        let center = (&self.model.e * mid).component_mul(&w);
-        if arm.task_dim() == 2 {
-            zonotope_vertices_2d(&gens, [center[0], center[1]])
-                .into_iter()
-                .map(|p| p.to_vec())
-                .collect()
-        } else {
-            zonotope_vertices_3d(&gens)
-                .into_iter()
-                .map(|p| vec![p[0] + center[0], p[1] + center[1], p[2] + center[2]])
-                .collect()
-        }
+        let gens = weighted_scaled(e, &w, &half);
+        let centre = (e * mid).component_mul(&w);
+        (gens, centre)
     }
 }
 
-fn vertices(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    if m.nrows() == 2 {
-        zonotope_vertices_2d(m, [0.0, 0.0])
+/// Vertices of M·[−1, 1]ⁿ + centre for m = 2 (counter-clockwise) or 3 (each once); empty
+/// for other m.
+fn polytope_vertices(m: &DMatrix<f64>, centre: &[f64]) -> Vec<Vec<f64>> {
+    match m.nrows() {
+        2 => zonotope_vertices_2d(m, [centre[0], centre[1]])
             .into_iter()
             .map(|p| p.to_vec())
-            .collect()
-    } else {
-        zonotope_vertices_3d(m)
+            .collect(),
+        3 => zonotope_vertices_3d(m)
             .into_iter()
-            .map(|p| p.to_vec())
-            .collect()
+            .map(|p| vec![p[0] + centre[0], p[1] + centre[1], p[2] + centre[2]])
+            .collect(),
+        _ => Vec::new(),
     }
 }
 
@@ -287,8 +380,8 @@ pub(crate) fn saturation_masks(
     [mask(zero), max_speed.map_or((1u16 << n) - 1, mask)]
 }
 
-impl From<&Analysis> for Sample {
-    fn from(a: &Analysis) -> Self {
+impl<P> From<&Analysis<P>> for Sample {
+    fn from(a: &Analysis<P>) -> Self {
         sample_of(
             [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius],
             a.transmission_zero,

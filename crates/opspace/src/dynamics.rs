@@ -6,7 +6,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::design::{Arm, MAX_JOINTS};
-use crate::kinematics::Chain;
+use crate::kinematics::PlanarPose;
 
 fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[0] * b[1] - a[1] * b[0]
@@ -14,7 +14,7 @@ fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
 
 /// The centre of mass of each link in the base frame (m).
 #[must_use]
-pub fn centres_of_mass(arm: &Arm, chain: &Chain) -> Vec<[f64; 2]> {
+pub fn centres_of_mass(arm: &Arm, chain: &PlanarPose) -> Vec<[f64; 2]> {
     arm.links()
         .iter()
         .enumerate()
@@ -34,7 +34,7 @@ pub fn centres_of_mass(arm: &Arm, chain: &Chain) -> Vec<[f64; 2]> {
 /// A_ij = Σ_{k ≥ max(i,j)} [m_k (c_k − p_i)·(c_k − p_j) + I_k], accumulated from the tip
 /// as the composite body's mass, first and second moments.
 #[must_use]
-pub fn mass_matrix(arm: &Arm, chain: &Chain) -> DMatrix<f64> {
+pub fn mass_matrix(arm: &Arm, chain: &PlanarPose) -> DMatrix<f64> {
     let n = arm.dof();
     let com = centres_of_mass(arm, chain);
     let mut a = DMatrix::zeros(n, n);
@@ -62,7 +62,7 @@ pub fn mass_matrix(arm: &Arm, chain: &Chain) -> DMatrix<f64> {
 #[must_use]
 pub fn inverse_dynamics(
     arm: &Arm,
-    chain: &Chain,
+    chain: &PlanarPose,
     qd: &[f64],
     qdd: &[f64],
     gravity: f64,
@@ -121,13 +121,13 @@ pub fn inverse_dynamics(
 
 /// The gravity torques g(q) (N·m), eq. 2: the torques that hold the arm still.
 #[must_use]
-pub fn gravity_torque(arm: &Arm, chain: &Chain) -> DVector<f64> {
+pub fn gravity_torque(arm: &Arm, chain: &PlanarPose) -> DVector<f64> {
     inverse_dynamics(arm, chain, &[], &[], arm.gravity())
 }
 
 /// The Coriolis and centrifugal torques b(q, q̇) (N·m), eq. 2.
 #[must_use]
-pub fn coriolis_torque(arm: &Arm, chain: &Chain, qd: &[f64]) -> DVector<f64> {
+pub fn coriolis_torque(arm: &Arm, chain: &PlanarPose, qd: &[f64]) -> DVector<f64> {
     inverse_dynamics(arm, chain, qd, &[], 0.0)
 }
 

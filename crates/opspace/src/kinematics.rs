@@ -12,7 +12,7 @@ use crate::design::Arm;
 
 /// Joint and tool positions in the base frame, and the absolute link angles.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Chain {
+pub struct PlanarPose {
     /// Origin of joint i for i = 0..n, then the tool point: n + 1 points (m).
     pub points_in_base: Vec<[f64; 2]>,
     /// Absolute angle θ_i of each link (rad).
@@ -21,7 +21,7 @@ pub struct Chain {
     pub sin_cos: Vec<(f64, f64)>,
 }
 
-impl Chain {
+impl PlanarPose {
     /// The tool point in the base frame (m).
     #[must_use]
     pub fn tool_in_base(&self) -> [f64; 2] {
@@ -34,7 +34,7 @@ impl Chain {
 ///
 /// `q` must hold one angle per joint (rad); extra entries are ignored, missing ones read 0.
 #[must_use]
-pub fn forward(arm: &Arm, q: &[f64]) -> Chain {
+pub fn forward(arm: &Arm, q: &[f64]) -> PlanarPose {
     let n = arm.dof();
     let mut points = Vec::with_capacity(n + 1);
     let mut angles = Vec::with_capacity(n);
@@ -50,7 +50,7 @@ pub fn forward(arm: &Arm, q: &[f64]) -> Chain {
         sin_cos.push((s, c));
         points.push([x, y]);
     }
-    Chain {
+    PlanarPose {
         points_in_base: points,
         angles,
         sin_cos,
@@ -60,7 +60,7 @@ pub fn forward(arm: &Arm, q: &[f64]) -> Chain {
 /// The Jacobian J = ∂x/∂q (m × n, unweighted): column j is (−(y_t − y_j), x_t − x_j)
 /// for the position rows and 1 for the φ row. For n = 2 this is eq. 29.
 #[must_use]
-pub fn jacobian(arm: &Arm, chain: &Chain) -> DMatrix<f64> {
+pub fn jacobian(arm: &Arm, chain: &PlanarPose) -> DMatrix<f64> {
     let n = arm.dof();
     let m = arm.task_dim();
     let tool = chain.tool_in_base();
@@ -79,7 +79,7 @@ pub fn jacobian(arm: &Arm, chain: &Chain) -> DMatrix<f64> {
 /// h = J̇q̇ (eq. 10), the tool acceleration at q̈ = 0 (m/s², and rad/s² for φ):
 /// h = −Σ_i l_i θ̇_i² (cos θ_i, sin θ_i), and 0 for φ.
 #[must_use]
-pub fn jdot_qdot(arm: &Arm, chain: &Chain, qd: &[f64]) -> DVector<f64> {
+pub fn jdot_qdot(arm: &Arm, chain: &PlanarPose, qd: &[f64]) -> DVector<f64> {
     let m = arm.task_dim();
     let mut h = DVector::zeros(m);
     let mut omega = 0.0;

@@ -9,7 +9,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::design::Arm;
 use crate::dynamics::{coriolis_torque, mass_matrix};
 use crate::error::DesignError;
-use crate::kinematics::{jacobian, jdot_qdot, Chain};
+use crate::kinematics::{jacobian, jdot_qdot, PlanarPose};
 
 /// Kinematic isotropy σ_min/σ_max of WJ below which a configuration is treated as singular
 /// (Λ, b̃, B̃ and C̃ do not exist there).
@@ -130,7 +130,7 @@ pub(crate) fn lambda_of(
 /// [`mass_matrix_singular`] if A(q) fails [`MASS_CONDITION_LIMIT`] (a validated design has a
 /// positive-definite A, so this only happens with extreme numbers);
 /// [`DesignError::Overflow`] if a result is not finite.
-pub fn operational_model(arm: &Arm, chain: &Chain) -> Result<OperationalModel, DesignError> {
+pub fn operational_model(arm: &Arm, chain: &PlanarPose) -> Result<OperationalModel, DesignError> {
     let j = jacobian(arm, chain);
     let a = mass_matrix(arm, chain);
     let (a_inv, e) = inverse_and_e(&a, &j, "links")?;
@@ -157,7 +157,7 @@ pub fn operational_model(arm: &Arm, chain: &Chain) -> Result<OperationalModel, D
 #[must_use]
 pub fn b_tilde(
     arm: &Arm,
-    chain: &Chain,
+    chain: &PlanarPose,
     model: &OperationalModel,
     qd: &[f64],
 ) -> Option<DVector<f64>> {
@@ -173,7 +173,7 @@ pub fn b_tilde(
 #[must_use]
 pub fn coriolis_centrifugal(
     arm: &Arm,
-    chain: &Chain,
+    chain: &PlanarPose,
     model: &OperationalModel,
 ) -> Option<CoriolisCentrifugal> {
     let n = arm.dof();

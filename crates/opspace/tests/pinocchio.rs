@@ -47,7 +47,7 @@ fn check(urdf: &str, fixture: &str, tip: &str) {
             let q = vector(&sample["q"]);
             let qd = vector(&sample["qd"]);
             let a = analyze_chain(&chain, &q, &qd).unwrap();
-            let tool = a.kinematics.tool_in_base.to_array();
+            let tool = a.placement.tool_in_base.to_array();
             assert_close(
                 &column(&tool),
                 &column(&vector(&sample["tool_in_base"])),
@@ -70,7 +70,11 @@ fn check(urdf: &str, fixture: &str, tip: &str) {
                 &column(&vector(&sample["coriolis_torque"])),
                 &what("b"),
             );
-            assert_close(&a.jacobian_full, &matrix(&sample["jacobian"]), &what("J"));
+            assert_close(
+                &opspace::spatial::dynamics::jacobian(&a.placement),
+                &matrix(&sample["jacobian"]),
+                &what("J"),
+            );
             // J̇q̇ from the one-pass velocity products, all six rows (the pose task's h).
             let want_h = vector(&sample["jdot_qdot"]);
             if task_name == "pose" {

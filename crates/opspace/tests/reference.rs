@@ -85,7 +85,7 @@ fn fig5_reference_values() {
     check_matrix(&a.e_zero, &r["e_zero"], 1e-12, "E0");
     // Vertices are printed to 6 decimals.
     check_vertices(&a.polytope_zero(), &r["polytope_zero"], 2e-6, "D_a0");
-    let biased = a.polytope_gravity_biased(&arm);
+    let biased = a.polytope_gravity_biased();
     check_vertices(
         &biased,
         &r["polytope_gravity_biased"],
@@ -151,7 +151,7 @@ fn gravity_biased_polytope_is_counter_clockwise_in_print_order() {
     let r: Value = serde_json::from_str(FIXTURE).unwrap();
     let arm = Arm::try_new(&preset("khatib-burdick-1986-initial").unwrap()).unwrap();
     let a = analyze(&arm, &[0.3, 1.2], &[]).unwrap();
-    let got = a.polytope_gravity_biased(&arm);
+    let got = a.polytope_gravity_biased();
     let want = matrix(&r["polytope_gravity_biased"]);
     // Same cyclic order: find the start, then walk.
     let start = got

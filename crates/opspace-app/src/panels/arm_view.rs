@@ -30,10 +30,10 @@ impl ArmView {
         let a = session.analysis()?;
         let arm = session.arm();
         let reach = arm.reach();
-        let tool = a.chain.tool_in_base();
+        let tool = a.placement.tool_in_base();
         let p0 = planar(arm, a.polytope_zero());
         let pv = planar(arm, a.polytope_max_speed());
-        let pg = planar(arm, a.polytope_gravity_biased(arm));
+        let pg = planar(arm, a.polytope_gravity_biased());
         // The pinned reference at the same configuration: its D_a0 as an outline, and one
         // acceleration scale for both, so that a larger polytope looks larger.
         let fresh = match (session.reference(), &self.reference) {
@@ -113,7 +113,7 @@ impl ArmView {
             .include_y(-reach * 1.05)
             .include_y(reach * 1.05)
             .show(ui, |plot| {
-                let pts: Vec<[f64; 2]> = a.chain.points_in_base.clone();
+                let pts: Vec<[f64; 2]> = a.placement.points_in_base.clone();
                 plot.line(
                     Line::new("arm", PlotPoints::from(pts.clone()))
                         .width(4.0)

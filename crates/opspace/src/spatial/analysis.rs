@@ -3,66 +3,19 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::analysis::{sample_of, saturation_masks, weighted_scaled};
-use crate::available_torque::{gamma_max_speed_from, gamma_zero_from, AvailableTorque};
+use crate::analysis::{complete, Analysis, Dynamics, Task};
+use crate::available_torque::{gamma_max_speed_from, gamma_zero_from};
 use crate::design::limits;
 use crate::design::{TorqueLimits, MAX_JOINTS};
 use crate::error::DesignError;
-use crate::figure::Sample;
 use crate::operational::{inverse_and_e, lambda_of, CoriolisCentrifugal, OperationalModel};
-use crate::polytope::{
-    inscribed_balls_scaled, zonotope_faces_3d, zonotope_vertices_2d, InscribedBall,
-};
+use crate::polytope::zonotope_faces_3d;
 use crate::spatial::dynamics::{
     gravity_torque, jacobian, mass_matrix, velocity_products, Kinematics, VelocityProducts,
 };
 use crate::spatial::model::SerialChain;
-use crate::transmission::{gram_extreme_singular_values, local_cost, Transmission};
+use crate::transmission::gram_extreme_singular_values;
 use crate::weights::{range_weight, smoothstep};
-
-/// The analysis of one configuration of a chain.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ChainAnalysis {
-    /// q (rad, m for prismatic joints).
-    pub q: Vec<f64>,
-    /// q̇ used for `jdot_qdot` (rad/s).
-    pub qd: Vec<f64>,
-    /// The chain placed at q.
-    pub kinematics: Kinematics,
-    /// The tool's full Jacobian (6 × n: x, y, z, rx, ry, rz).
-    pub jacobian_full: DMatrix<f64>,
-    /// J (the task's m rows), A, A⁻¹, E = J A⁻¹, Λ, ι(WJ).
-    pub model: OperationalModel,
-    /// g(q) (N·m).
-    pub gravity_torque: DVector<f64>,
-    /// J̇q̇ of the task's coordinates at `qd` (m/s², rad/s²).
-    pub jdot_qdot: DVector<f64>,
-    /// B̃ and C̃ of b̃ = b − JᵀΛh (eq. 11); `None` at a singular configuration.
-    pub coriolis_centrifugal: Option<CoriolisCentrifugal>,
-    /// γ0 (eq. 17).
-    pub gamma_zero: AvailableTorque,
-    /// γv (eqs. 23, 24); `None` at a singular configuration.
-    pub gamma_max_speed: Option<AvailableTorque>,
-    /// E0 = W E N0 (m × n).
-    pub e_zero: DMatrix<f64>,
-    /// Ev = W E Nv; `None` at a singular configuration.
-    pub e_max_speed: Option<DMatrix<f64>>,
-    /// r0 and its touching direction (weighted task coordinates).
-    pub iso_accel_zero: InscribedBall,
-    /// rv (0 at a singular configuration).
-    pub iso_accel_max_speed: InscribedBall,
-    /// ‖E0‖, κ(E0).
-    pub transmission_zero: Transmission,
-    /// ‖Ev‖, κ(Ev); `None` at a singular configuration.
-    pub transmission_max_speed: Option<Transmission>,
-    /// C(q, η) of eq. 28 (s²/m).
-    pub local_cost: f64,
-    /// w(q) of eq. 27.
-    pub weight: f64,
-    /// The isotropic force of the force polytope (eq. 16; N), as
-    /// [`crate::measures::iso_force`] gives it.
-    pub iso_force: f64,
-}
 
 /// The diagonal of W (eq. 20) for the chain's task: 1 on linear, w on angular coordinates.
 #[must_use]
@@ -169,7 +122,7 @@ pub fn analyze_chain(
     chain: &SerialChain,
     q: &[f64],
     qd: &[f64],
-) -> Result<ChainAnalysis, DesignError> {
+) -> Result<Analysis<Kinematics>, DesignError> {
     chain.check_joint_vector("q", q, limits::ANGLE)?;
     let n = chain.dof();
     let qd: Vec<f64> = if qd.is_empty() {
@@ -199,8 +152,8 @@ pub fn analyze_chain(
     let cc = chain_coriolis_centrifugal(chain, &model, &vp);
     let joints = chain.joints();
     let gamma0 = gamma_zero_from(joints.iter().map(|j| j.limits_zero), &g);
-    let mut limits_v = [TorqueLimits::symmetric(0.0); crate::design::MAX_JOINTS];
-    let mut speeds = [0.0; crate::design::MAX_JOINTS];
+    let mut limits_v = [TorqueLimits::symmetric(0.0); MAX_JOINTS];
+    let mut speeds = [0.0; MAX_JOINTS];
     for (i, j) in joints.iter().enumerate() {
         limits_v[i] = j.limits_max_speed;
         speeds[i] = j.max_speed;
@@ -208,174 +161,23 @@ pub fn analyze_chain(
     let gammav = cc
         .as_ref()
         .map(|cc| gamma_max_speed_from(&limits_v[..n], &speeds[..n], &g, cc));
-    let w = task_weights(chain);
-    let e_zero = weighted_scaled(&model.e, &w, &gamma0.gamma);
-    let e_max_speed = gammav
-        .as_ref()
-        .map(|gv| weighted_scaled(&model.e, &w, &gv.gamma));
-    // D_a0 and D_av share W E: their facet normals are found once.
-    let we = DMatrix::from_fn(model.e.nrows(), n, |r, c| w[r] * model.e[(r, c)]);
-    let zero_gamma = [0.0; MAX_JOINTS];
-    let gv: &[f64] = gammav.as_ref().map_or(&zero_gamma[..n], |g| &g.gamma);
-    let [iso_accel_zero, iso_accel_max_speed] = inscribed_balls_scaled(&we, [&gamma0.gamma, gv]);
-    let transmission_zero =
-        Transmission::of_fast(&e_zero).ok_or_else(|| overflow("E0 = W E N0"))?;
-    let transmission_max_speed = match &e_max_speed {
-        Some(ev) => Some(Transmission::of_fast(ev).ok_or_else(|| overflow("Ev = W E Nv"))?),
-        None => None,
-    };
-    let local_cost = local_cost(
-        &chain.cost_weights(),
-        &transmission_zero,
-        transmission_max_speed.as_ref(),
-    );
-    let weight = chain_weight(chain, q, model.kinematic_isotropy);
-    let all_finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-    if !all_finite(g.as_slice()) {
-        return Err(overflow("the gravity torque g(q)"));
-    }
-    if !all_finite(h.as_slice()) {
-        return Err(DesignError::Overflow {
-            field: "qd".to_owned(),
-            quantity: "J̇q̇".to_owned(),
-        });
-    }
-    if !cc
-        .as_ref()
-        .is_none_or(|c| all_finite(c.coriolis.as_slice()) && all_finite(c.centrifugal.as_slice()))
-    {
-        return Err(overflow("B̃ and C̃"));
-    }
-    let limits: Vec<_> = chain.joints().iter().map(|j| j.limits_zero).collect();
-    let iso_force = crate::measures::iso_force(
-        &crate::measures::column_lengths(&model.jacobian),
-        g.as_slice(),
-        &limits,
-    );
-    if !(iso_accel_zero.radius.is_finite()
-        && iso_accel_max_speed.radius.is_finite()
-        && local_cost.is_finite()
-        && weight.is_finite())
-    {
-        return Err(overflow("the inscribed radii and the local cost"));
-    }
-    Ok(ChainAnalysis {
-        q: q.to_vec(),
-        qd,
-        kinematics: k,
-        jacobian_full,
+    let weight = |iota| chain_weight(chain, q, iota);
+    let dynamics = Dynamics {
         model,
         gravity_torque: g,
         jdot_qdot: h,
         coriolis_centrifugal: cc,
         gamma_zero: gamma0,
         gamma_max_speed: gammav,
-        e_zero,
-        e_max_speed,
-        iso_accel_zero,
-        iso_accel_max_speed,
-        transmission_zero,
-        transmission_max_speed,
-        local_cost,
-        weight,
-        iso_force,
-    })
-}
-
-/// Vertices of M·[−1, 1]ⁿ + centre for m = 2 (counter-clockwise) or 3 (each once); empty
-/// for other m, where only the radius is computed.
-fn polytope_vertices(m: &DMatrix<f64>, centre: &[f64]) -> Vec<Vec<f64>> {
-    match m.nrows() {
-        2 => zonotope_vertices_2d(m, [centre[0], centre[1]])
-            .into_iter()
-            .map(|p| p.to_vec())
-            .collect(),
-        3 => crate::polytope::zonotope_vertices_3d(m)
-            .into_iter()
-            .map(|p| vec![p[0] + centre[0], p[1] + centre[1], p[2] + centre[2]])
-            .collect(),
-        _ => Vec::new(),
-    }
-}
-
-impl ChainAnalysis {
-    /// The ellipsoids and the force polytope of this configuration
-    /// ([`crate::measures::Measures`]), with `chain`'s zero-speed limits.
-    #[must_use]
-    pub fn measures(&self, chain: &SerialChain) -> crate::measures::Measures {
-        let limits: Vec<_> = chain.joints().iter().map(|j| j.limits_zero).collect();
-        crate::measures::Measures::of(
-            &self.e_zero,
-            self.e_max_speed.as_ref(),
-            self.model.lambda.as_ref(),
-            &self.model.jacobian,
-            &self.gravity_torque,
-            &limits,
-        )
-    }
-
-    /// Vertices of D_a0 (m = 2 or 3; empty otherwise).
-    #[must_use]
-    pub fn polytope_zero(&self) -> Vec<Vec<f64>> {
-        polytope_vertices(&self.e_zero, &[0.0; 3])
-    }
-
-    /// Vertices of D_av (empty at a singular configuration).
-    #[must_use]
-    pub fn polytope_max_speed(&self) -> Vec<Vec<f64>> {
-        self.e_max_speed
-            .as_ref()
-            .map(|e| polytope_vertices(e, &[0.0; 3]))
-            .unwrap_or_default()
-    }
-
-    /// The faces of D_a0 for drawing (m = 3): polygons counter-clockwise from outside.
-    #[must_use]
-    pub fn polytope_zero_faces(&self) -> Vec<Vec<[f64; 3]>> {
-        if self.e_zero.nrows() == 3 {
-            zonotope_faces_3d(&self.e_zero)
-        } else {
-            Vec::new()
-        }
-    }
-
-    /// The gravity-biased acceleration set W E·([Γ̲0 − g, Γ̄0 − g]) (Fig. 3), m = 2 or 3.
-    #[must_use]
-    pub fn polytope_gravity_biased(&self, chain: &SerialChain) -> Vec<Vec<f64>> {
-        let (gens, centre) = self.gravity_biased_zonotope(chain, &self.model.e);
-        polytope_vertices(&gens, centre.as_slice())
-    }
-
-    /// The gravity-biased set of the operational matrix `e` (E, or some of its rows) as a
-    /// zonotope: generators W e diag((Γ̄0 − Γ̲0)/2) and centre W e ((Γ̄0 + Γ̲0)/2 − g).
-    fn gravity_biased_zonotope(
-        &self,
-        chain: &SerialChain,
-        e: &DMatrix<f64>,
-    ) -> (DMatrix<f64>, DVector<f64>) {
-        let all = task_weights(chain);
-        // `e` holds the task's rows or the linear ones (weight 1).
-        let w = if e.nrows() == all.len() {
-            all
-        } else {
-            DVector::from_element(e.nrows(), 1.0)
-        };
-        let joints = chain.joints();
-        let half: Vec<f64> = joints
-            .iter()
-            .map(|j| 0.5 * (j.limits_zero.max - j.limits_zero.min))
-            .collect();
-        let mid = DVector::from_iterator(
-            chain.dof(),
-            joints
-                .iter()
-                .zip(self.gravity_torque.iter())
-                .map(|(j, g)| 0.5 * (j.limits_zero.max + j.limits_zero.min) - g),
-        );
-        let gens = weighted_scaled(e, &w, &half);
-        let centre = (e * mid).component_mul(&w);
-        (gens, centre)
-    }
+    };
+    let task = Task {
+        weights: task_weights(chain),
+        limits_zero: joints.iter().map(|j| j.limits_zero).collect(),
+        cost: chain.cost_weights(),
+        weight: &weight,
+        field: "joints",
+    };
+    complete(q, qd, k, dynamics, task)
 }
 
 /// The acceleration sets of one configuration as 3-D polytopes for drawing: faces (polygons
@@ -398,7 +200,7 @@ pub struct DrawnPolytopes {
 
 /// [`DrawnPolytopes`] of `a`; empty (with `projected` false) unless the task has x, y and z.
 #[must_use]
-pub fn drawn_polytopes(chain: &SerialChain, a: &ChainAnalysis) -> DrawnPolytopes {
+pub fn drawn_polytopes(chain: &SerialChain, a: &Analysis<Kinematics>) -> DrawnPolytopes {
     use crate::spatial::model::Coordinate;
     let coordinates = chain.coordinates();
     let row_of = |c: Coordinate| coordinates.iter().position(|&x| x == c);
@@ -412,7 +214,7 @@ pub fn drawn_polytopes(chain: &SerialChain, a: &ChainAnalysis) -> DrawnPolytopes
     let rows = [x, y, z];
     let translational = |m: &DMatrix<f64>| DMatrix::from_fn(3, m.ncols(), |r, c| m[(rows[r], c)]);
     // Linear rows carry weight 1: W is the identity on them.
-    let (gens, centre) = a.gravity_biased_zonotope(chain, &translational(&a.model.e));
+    let (gens, centre) = a.gravity_biased_zonotope(&translational(&a.model.e));
     DrawnPolytopes {
         zero: zonotope_faces_3d(&translational(&a.e_zero)),
         max_speed: a
@@ -429,19 +231,6 @@ pub fn drawn_polytopes(chain: &SerialChain, a: &ChainAnalysis) -> DrawnPolytopes
             })
             .collect(),
         projected: coordinates.len() > 3,
-    }
-}
-
-impl From<&ChainAnalysis> for Sample {
-    fn from(a: &ChainAnalysis) -> Self {
-        sample_of(
-            [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius],
-            a.transmission_zero,
-            a.transmission_max_speed,
-            [a.local_cost, a.weight],
-            a.iso_force,
-            saturation_masks(&a.gamma_zero, a.gamma_max_speed.as_ref(), a.q.len()),
-        )
     }
 }
 
@@ -516,7 +305,7 @@ mod tests {
                     // The gravity-biased set's vertices are its faces' corners.
                     let corners: Vec<[f64; 3]> =
                         drawn.gravity_biased.iter().flatten().copied().collect();
-                    for v in a.polytope_gravity_biased(&chain) {
+                    for v in a.polytope_gravity_biased() {
                         assert!(corners
                             .iter()
                             .any(|c| (0..3)

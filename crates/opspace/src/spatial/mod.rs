@@ -20,7 +20,7 @@ pub mod model;
 pub mod planar;
 pub mod urdf;
 
-pub use analysis::{analyze_chain, ChainAnalysis};
+pub use analysis::analyze_chain;
 pub use model::{ChainDesign, ChainTaskSpec, Coordinate, JointKind, SerialChain};
 pub mod presets;
 pub use presets::{chain_preset, CHAIN_PRESET_NAMES};

@@ -215,9 +215,9 @@ mod tests {
             c.weight,
             p.weight
         );
-        let tool = p.chain.tool_in_base();
-        assert!((c.kinematics.tool_in_base.x - tool[0]).abs() < 1e-12);
-        assert!((c.kinematics.tool_in_base.y - tool[1]).abs() < 1e-12);
+        let tool = p.placement.tool_in_base();
+        assert!((c.placement.tool_in_base.x - tool[0]).abs() < 1e-12);
+        assert!((c.placement.tool_in_base.y - tool[1]).abs() < 1e-12);
     }
 
     #[test]
