@@ -7,7 +7,7 @@ use opspace::measures::Measures;
 use opspace::spatial::analysis::{drawn_polytopes, DrawnPolytopes};
 use opspace::spatial::presets::{chain_preset_home, chain_preset_urdf};
 use opspace::spatial::urdf::{import, link_names};
-use opspace::spatial::{analyze_chain, chain_preset, ChainDesign, ChainTaskSpec};
+use opspace::spatial::{analyze_chain, chain_preset, JointsDesign, ToolTask};
 use opspace::spatial::{dynamics::Kinematics, SerialChain};
 use opspace::{Analysis, DesignError};
 
@@ -20,13 +20,13 @@ pub enum ChainEdit {
     /// The configuration (rad, m for prismatic joints).
     SetQ(Vec<f64>),
     /// The task: position (x, y, z) or pose (all six), and the angular weight.
-    Task(ChainTaskSpec),
+    Task(ToolTask),
     /// Import the chain again to another tip link (a URDF source only). The undo history
     /// starts again: the joints are others.
     Tip(String),
     /// The design panel's fields changed: the whole edited design. The edits of one
     /// gesture (a slider drag) make one undo step.
-    Fields(Box<ChainDesign>),
+    Fields(Box<JointsDesign>),
     /// A frame without a field change: the gesture, if any, is over.
     EndGesture,
     /// Back to the design as loaded (the URDF's values): one undo step.
@@ -37,7 +37,7 @@ pub enum ChainEdit {
     Redo,
     /// Pin a design for comparison (drawn as a ghost in the 3-D view, a column in the
     /// metrics and the summary), or unpin.
-    Pin(Option<Box<ChainDesign>>),
+    Pin(Option<Box<JointsDesign>>),
 }
 
 /// A chain placed at a configuration, with what the views draw of it there: its
@@ -150,12 +150,12 @@ impl Placed {
 /// of its own joint ranges where its joints are others).
 #[derive(Debug, Clone)]
 pub struct Pinned {
-    design: ChainDesign,
+    design: JointsDesign,
     placed: Placed,
 }
 
 impl Pinned {
-    fn new(design: ChainDesign, q: &[f64]) -> Result<Self, DesignError> {
+    fn new(design: JointsDesign, q: &[f64]) -> Result<Self, DesignError> {
         let chain = SerialChain::try_new(&design)?;
         let q = if q.len() == chain.dof() {
             q.to_vec()
@@ -177,7 +177,7 @@ impl Pinned {
 
     /// The pinned design.
     #[must_use]
-    pub fn design(&self) -> &ChainDesign {
+    pub fn design(&self) -> &JointsDesign {
         &self.design
     }
 
@@ -234,9 +234,9 @@ pub struct ChainSession {
     /// The tip link (a URDF source only).
     tip: Option<String>,
     /// The design, the field edit and the undo history.
-    history: History<ChainDesign>,
+    history: History<JointsDesign>,
     /// The design as loaded, for Reset.
-    original: ChainDesign,
+    original: JointsDesign,
     /// The chain at q, and what the views draw of it.
     placed: Placed,
     reference: Option<Pinned>,
@@ -271,7 +271,7 @@ impl ChainSession {
     /// # Errors
     /// The core's import error, naming the joint or link.
     pub fn urdf(text: &str, label: &str, tip: Option<&str>) -> Result<Self, DesignError> {
-        let got = import(text, tip, ChainTaskSpec::position())?;
+        let got = import(text, tip, ToolTask::position())?;
         let links = link_names(text)?;
         let source = ChainSource::Urdf {
             text: text.to_owned(),
@@ -284,7 +284,7 @@ impl ChainSession {
     ///
     /// # Errors
     /// The design's error.
-    pub fn design(design: ChainDesign) -> Result<Self, DesignError> {
+    pub fn design(design: JointsDesign) -> Result<Self, DesignError> {
         let q = design.home.clone().unwrap_or_default();
         Self::build(ChainSource::Design, Vec::new(), None, design, q)
     }
@@ -313,7 +313,7 @@ impl ChainSession {
     /// # Errors
     /// The source's or the design's error (a kept robot that this version refuses).
     pub fn restore(saved: &RobotState) -> Result<Self, DesignError> {
-        let design = ChainDesign::from_json(&saved.design)?;
+        let design = JointsDesign::from_json(&saved.design)?;
         let mut session = if let Some(name) = &saved.preset {
             let name = opspace::spatial::CHAIN_PRESET_NAMES
                 .iter()
@@ -336,7 +336,7 @@ impl ChainSession {
         session.history = History::new(design);
         session.placed = Placed::new(chain, saved.q.clone());
         if let Some(text) = &saved.reference {
-            let reference = ChainDesign::from_json(text)?;
+            let reference = JointsDesign::from_json(text)?;
             session.apply(ChainEdit::Pin(Some(Box::new(reference))))?;
         }
         Ok(session)
@@ -346,7 +346,7 @@ impl ChainSession {
         source: ChainSource,
         links: Vec<String>,
         tip: Option<String>,
-        design: ChainDesign,
+        design: JointsDesign,
         q: Vec<f64>,
     ) -> Result<Self, DesignError> {
         let chain = SerialChain::try_new(&design)?;
@@ -471,7 +471,7 @@ impl ChainSession {
 
     /// The design the fields show (may be one the core refused).
     #[must_use]
-    pub fn edited(&self) -> &ChainDesign {
+    pub fn edited(&self) -> &JointsDesign {
         self.history.edited()
     }
 
@@ -483,7 +483,7 @@ impl ChainSession {
 
     /// The design as loaded (what Reset returns to).
     #[must_use]
-    pub fn original(&self) -> &ChainDesign {
+    pub fn original(&self) -> &JointsDesign {
         &self.original
     }
 
@@ -519,7 +519,7 @@ impl ChainSession {
 
     /// The design on display.
     #[must_use]
-    pub fn chain_design(&self) -> &ChainDesign {
+    pub fn chain_design(&self) -> &JointsDesign {
         self.history.valid()
     }
 

@@ -191,7 +191,7 @@ fn every_robot_and_the_pose_task_draw_without_panicking() {
             chain_preset(name).unwrap().name
         );
         h.state_mut()
-            .apply_chain(ChainEdit::Task(opspace::spatial::ChainTaskSpec::pose()));
+            .apply_chain(ChainEdit::Task(opspace::spatial::ToolTask::pose()));
         h.run_steps(2);
         let s = h.state().chain_session().unwrap();
         assert_eq!(s.chain().task_dim(), 6);

@@ -6,7 +6,7 @@ use std::io::{self, Write};
 use clap::{Args, ValueEnum};
 use opspace::spatial::urdf::{import_with_actuators, Actuators};
 use opspace::spatial::workspace::{chain_map, chain_summary, DEFAULT_SAMPLES};
-use opspace::spatial::{analyze_chain, AnyDesign, ChainDesign, ChainTaskSpec, SerialChain};
+use opspace::spatial::{analyze_chain, AnyDesign, JointsDesign, SerialChain, ToolTask};
 use opspace::{DesignError, Figure};
 use serde_json::{json, Value};
 
@@ -63,10 +63,10 @@ fn actuators(m: &ModelArgs) -> Result<Actuators, Failure> {
     Ok(value)
 }
 
-fn task_spec(t: TaskArg) -> ChainTaskSpec {
+fn task_spec(t: TaskArg) -> ToolTask {
     match t {
-        TaskArg::Position => ChainTaskSpec::position(),
-        TaskArg::Pose => ChainTaskSpec::pose(),
+        TaskArg::Position => ToolTask::position(),
+        TaskArg::Pose => ToolTask::pose(),
     }
 }
 
@@ -86,7 +86,7 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
     } else {
         let text = read_input("design", arg)?;
         if is_urdf(arg, &text) {
-            let task = m.task.map_or_else(ChainTaskSpec::position, task_spec);
+            let task = m.task.map_or_else(ToolTask::position, task_spec);
             let got = import_with_actuators(&text, m.tip.as_deref(), task, &actuators(m)?)
                 .map_err(|e| fail(format!("{e} (in {arg})")))?;
             if got.default_tip {
@@ -145,7 +145,7 @@ fn angular_weight_option(e: DesignError) -> DesignError {
 /// `opspace import`: the design JSON of a URDF.
 pub fn import_command(urdf: &str, m: &ModelArgs) -> Result<String, Failure> {
     let text = read_input("urdf", urdf)?;
-    let mut task = m.task.map_or_else(ChainTaskSpec::position, task_spec);
+    let mut task = m.task.map_or_else(ToolTask::position, task_spec);
     if let Some(w) = m.angular_weight {
         task.angular_weight = w;
     }
@@ -174,7 +174,7 @@ pub fn import_command(urdf: &str, m: &ModelArgs) -> Result<String, Failure> {
 
 /// `opspace eval` on a chain: the planar keys with the chain's shapes, and the task's
 /// coordinates.
-pub fn eval_chain(design: &ChainDesign, q: &str, qd: Option<&str>) -> Result<Value, Failure> {
+pub fn eval_chain(design: &JointsDesign, q: &str, qd: Option<&str>) -> Result<Value, Failure> {
     let chain = SerialChain::try_new(design)?;
     let q = parse_list("--q", q)?;
     let qd = qd
@@ -260,7 +260,7 @@ const MAX_CHAIN_CELLS: usize = 1 << 20;
 /// `opspace map` on a chain: the summary over the joint box, or a map over two joints.
 pub fn map_chain(
     out: &mut dyn Write,
-    design: &ChainDesign,
+    design: &JointsDesign,
     a: &ChainMapArgs<'_>,
 ) -> Result<(), Failure> {
     let chain = SerialChain::try_new(design)?;
@@ -387,7 +387,7 @@ pub fn map_chain(
 /// torque budget (default: the design's own Σ), maximising ā0 + āv over the joint box.
 pub fn optimize_chain_command(
     c: &crate::OptimizeCmd<'_>,
-    start: &ChainDesign,
+    start: &JointsDesign,
 ) -> Result<Value, Failure> {
     use opspace::optimize::chain::{optimize_chain, ChainConstraints, ChainOptimizeOptions};
     if c.free_masses || c.free_inertias {

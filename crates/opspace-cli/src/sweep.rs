@@ -9,7 +9,7 @@ use opspace::optimize::chain::{ChainConstraints, ChainOptimizeOptions, ChainOpti
 use opspace::optimize::{self, BudgetSweep, Constraints, OptimizeOptions, Report};
 use opspace::sampling::BoxSummary;
 use opspace::spatial::workspace::chain_summary;
-use opspace::spatial::{AnyDesign, ChainDesign, SerialChain};
+use opspace::spatial::{AnyDesign, JointsDesign, SerialChain};
 use opspace::{summary, Arm, Design, Space};
 use serde_json::{json, Value};
 
@@ -160,7 +160,7 @@ pub fn sweep_command(
 /// the whole joint box on `options.report_samples` randomised Halton samples.
 pub fn sweep_chain_command(
     c: &OptimizeCmd<'_>,
-    start: &ChainDesign,
+    start: &JointsDesign,
     cons: &ChainConstraints,
     options: &ChainOptimizeOptions,
     text: &str,
@@ -169,7 +169,7 @@ pub fn sweep_chain_command(
     // Every budget is checked before any run (the sweep's own check), then the folder made.
     let mut sweep = BudgetSweep::<ChainOptimizer>::new(start, cons, options, &budgets)
         .map_err(|e| fail(format!("--sweep-budget: {}", e.detail())))?;
-    let marks: Vec<ChainDesign> = c
+    let marks: Vec<JointsDesign> = c
         .mark
         .iter()
         .map(|m| match crate::spatial::load(m, c.model)? {

@@ -651,7 +651,8 @@ fn optimize_sizes_a_spatial_arms_actuators_within_its_own_torque() {
     assert!(after > before, "{before} → {after}");
     assert!(v["sum_peak_torque_after"].as_f64().unwrap() <= 534.0 * (1.0 + 1e-9));
     let design =
-        opspace::spatial::ChainDesign::from_json(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        opspace::spatial::JointsDesign::from_json(&std::fs::read_to_string(&path).unwrap())
+            .unwrap();
     assert_eq!(design.joints.len(), 6);
     assert_eq!(v["torque_factors"].as_array().unwrap().len(), 6);
     // What a spatial study does not take is refused in one line.

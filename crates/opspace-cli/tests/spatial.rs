@@ -425,7 +425,7 @@ fn a_spatial_arm_sweeps_its_torque_budget_into_a_folder_like_a_planar_one() {
         assert!(sum <= b * (1.0 + 1e-9), "{sum} over {b}");
         // The budget's design is written, and it is the one the row reports.
         let file = dir.join(p["file"].as_str().unwrap());
-        let d = opspace::spatial::ChainDesign::from_json(&std::fs::read_to_string(file).unwrap())
+        let d = opspace::spatial::JointsDesign::from_json(&std::fs::read_to_string(file).unwrap())
             .unwrap();
         let total: f64 = d.joints.iter().map(|j| j.actuator.peak_torque).sum();
         assert!((total - sum).abs() < 1e-9);

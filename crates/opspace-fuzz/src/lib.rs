@@ -13,7 +13,7 @@ use opspace::kinematics::Elbow;
 use opspace::optimize::{Constraints, OptimizeOptions, Optimizer, FEASIBLE};
 use opspace::spatial::urdf::import;
 use opspace::spatial::workspace::{chain_map, chain_summary};
-use opspace::spatial::{analyze_chain, AnyDesign, ChainDesign, ChainTaskSpec, SerialChain};
+use opspace::spatial::{analyze_chain, AnyDesign, JointsDesign, SerialChain, ToolTask};
 use opspace::{
     analyze, map, preset, summary, Analysis, Arm, Design, DesignError, MapRequest, Sample, Space,
     PRESET_NAMES,
@@ -235,7 +235,7 @@ pub fn urdf(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    match import(text, None, ChainTaskSpec::position()) {
+    match import(text, None, ToolTask::position()) {
         Ok(got) => {
             assert!(!got.tip.is_empty());
             check_chain_design(&got.design, data);
@@ -260,12 +260,12 @@ pub fn chain_json(data: &[u8]) {
 /// configurations (home, mid-range, two steered by the input) the analysis of the position
 /// and pose tasks answers with finite figures or refuses a singular A(q) by name; a small
 /// summary and map are finite.
-fn check_chain_design(design: &ChainDesign, salt: &[u8]) {
+fn check_chain_design(design: &JointsDesign, salt: &[u8]) {
     let chain = match SerialChain::try_new(design) {
         Ok(c) => c,
         Err(e) => panic!("an imported or parsed chain refused by validation: {e}"),
     };
-    match ChainDesign::from_json(&design.to_json()) {
+    match JointsDesign::from_json(&design.to_json()) {
         Ok(back) => assert_eq!(&back, design, "the chain does not round-trip"),
         Err(e) => panic!("a valid chain does not read back: {e}"),
     }
@@ -291,7 +291,7 @@ fn check_chain_design(design: &ChainDesign, salt: &[u8]) {
     }
     let qd: Vec<f64> = (0..n).map(|i| (byte(11 + i) - 0.5) * 4.0).collect();
     let mut pose = design.clone();
-    pose.task = ChainTaskSpec::pose();
+    pose.task = ToolTask::pose();
     let pose = SerialChain::try_new(&pose).ok();
     for q in &configurations {
         for c in std::iter::once(&chain).chain(pose.as_ref()) {

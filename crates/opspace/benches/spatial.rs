@@ -9,9 +9,9 @@ use opspace::spatial::analysis::chain_operational_model;
 use opspace::spatial::dynamics::{
     gravity_torque, inverse_dynamics, jacobian, velocity_products, Kinematics,
 };
-use opspace::spatial::{analyze_chain, chain_preset, ChainTaskSpec, SerialChain};
+use opspace::spatial::{analyze_chain, chain_preset, SerialChain, ToolTask};
 
-fn chain(name: &str, task: ChainTaskSpec) -> SerialChain {
+fn chain(name: &str, task: ToolTask) -> SerialChain {
     let mut d = chain_preset(name).unwrap();
     d.task = task;
     SerialChain::try_new(&d).unwrap()
@@ -30,8 +30,8 @@ fn benches(c: &mut Criterion) {
             vec![0.5, -0.4, 0.3, 0.6, -0.7, 0.8],
         ),
     ] {
-        let position = chain(name, ChainTaskSpec::position());
-        let pose = chain(name, ChainTaskSpec::pose());
+        let position = chain(name, ToolTask::position());
+        let pose = chain(name, ToolTask::pose());
         let mut group = c.benchmark_group(name);
         group.bench_function("whole_analysis_position", |b| {
             b.iter(|| analyze_chain(&position, black_box(&q), &[]).unwrap());
@@ -70,10 +70,10 @@ fn benches(c: &mut Criterion) {
 criterion_group!(spatial, benches);
 
 fn parts(c: &mut Criterion) {
-    let pose = chain("franka-panda", ChainTaskSpec::pose());
+    let pose = chain("franka-panda", ToolTask::pose());
     let q = [0.3, -0.6, 0.2, -2.1, 0.4, 1.9, 0.7];
     let a = analyze_chain(&pose, &q, &[]).unwrap();
-    let position = chain("franka-panda", ChainTaskSpec::position());
+    let position = chain("franka-panda", ToolTask::position());
     let p = analyze_chain(&position, &q, &[]).unwrap();
     let mut group = c.benchmark_group("franka-panda-parts");
     group.bench_function("inscribed_ball_6x7", |b| {

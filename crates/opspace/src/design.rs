@@ -128,12 +128,14 @@ fn one() -> f64 {
 }
 
 /// The joint-space box the workspace figures are taken over, and how eq. 27's
-/// weight w(q) relaxes near its edges and near singularities.
+/// weight w(q) relaxes near its edges and near singularities: the same for every arm, a
+/// planar design's `workspace` and a chain's.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct WorkspaceSpec {
-    /// Per joint `[min, max]` (rad). Empty means `[−π, π]` for every joint.
-    /// A range spanning a full turn is periodic and has no edge.
+    /// Per joint `[min, max]` (rad, m for a prismatic joint). Empty means each joint's whole
+    /// range: `[−π, π]` for a planar arm's joints, a chain's joint limits (`[−π, π]` for a
+    /// continuous joint). A range spanning a full turn is periodic and has no edge.
     pub joint_ranges: Vec<[f64; 2]>,
     /// Width of the band at a range edge over which w rises from 0 to 1 (rad).
     pub edge_margin: f64,

@@ -6,7 +6,7 @@
 use nalgebra::DMatrix;
 use opspace::spatial::dynamics::{inverse_dynamics, Kinematics};
 use opspace::spatial::urdf::import;
-use opspace::spatial::{analyze_chain, ChainTaskSpec, SerialChain};
+use opspace::spatial::{analyze_chain, SerialChain, ToolTask};
 use serde_json::Value;
 
 const TOL: f64 = 1e-9;
@@ -37,8 +37,8 @@ fn column(v: &[f64]) -> DMatrix<f64> {
 fn check(urdf: &str, fixture: &str, tip: &str) {
     let fixture: Value = serde_json::from_str(fixture).unwrap();
     for (task_name, task) in [
-        ("position", ChainTaskSpec::position()),
-        ("pose", ChainTaskSpec::pose()),
+        ("position", ToolTask::position()),
+        ("pose", ToolTask::pose()),
     ] {
         let imported = import(urdf, Some(tip), task).unwrap();
         let chain = SerialChain::try_new(&imported.design).unwrap();

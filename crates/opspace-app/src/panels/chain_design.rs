@@ -6,7 +6,7 @@
 //! the message below a refused one.
 
 use opspace::spatial::model::{joint_field, link_field, JointSpec};
-use opspace::spatial::ChainDesign;
+use opspace::spatial::JointsDesign;
 
 use crate::chain_session::{ChainEdit, ChainSession};
 use crate::panels::design::ERROR_COLOUR;
@@ -269,7 +269,7 @@ impl ChainDesignPanel {
     }
 
     #[cfg(not(target_arch = "wasm32"))]
-    fn export(&mut self, design: &ChainDesign) {
+    fn export(&mut self, design: &JointsDesign) {
         let name = file_name(design);
         let Some(path) = rfd::FileDialog::new()
             .add_filter("design", &["json"])
@@ -286,7 +286,7 @@ impl ChainDesignPanel {
     }
 
     #[cfg(target_arch = "wasm32")]
-    fn export(&mut self, design: &ChainDesign) {
+    fn export(&mut self, design: &JointsDesign) {
         let name = file_name(design);
         crate::web::download(&name, &design.to_json());
         self.status = Some(format!("downloaded {name}"));
@@ -294,7 +294,7 @@ impl ChainDesignPanel {
 }
 
 /// A file name from the design's name.
-fn file_name(design: &ChainDesign) -> String {
+fn file_name(design: &JointsDesign) -> String {
     let stem: String = design
         .name
         .chars()

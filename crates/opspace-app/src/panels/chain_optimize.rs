@@ -6,7 +6,7 @@
 use opspace::optimize::chain::{
     ChainConstraints, ChainOptimizeOptions, ChainOptimizer, ChainReport,
 };
-use opspace::spatial::ChainDesign;
+use opspace::spatial::JointsDesign;
 use web_time::Instant;
 
 use opspace::optimize::BudgetSweep;
@@ -23,7 +23,7 @@ const STEP_BUDGET: f64 = 0.008;
 /// A run in progress or finished.
 struct ChainRun {
     /// The design the run started from, pinned on Apply when nothing else is.
-    start: ChainDesign,
+    start: JointsDesign,
     /// When it started, for the time left.
     started: Instant,
     /// The bounds of the run's parameters, to flag those that end at one.
@@ -56,7 +56,7 @@ pub struct ChainOptimizePanel {
 
 /// A design as a mark beside the trade-off: its Σ Γ̄0 and its averages over the joint box
 /// on the report's samples.
-fn mark_of(design: &ChainDesign, samples: usize) -> Option<Mark> {
+fn mark_of(design: &JointsDesign, samples: usize) -> Option<Mark> {
     let chain = opspace::spatial::SerialChain::try_new(design).ok()?;
     let s = opspace::spatial::workspace::chain_summary(&chain, samples, BOX_SEED).ok()?;
     Some(Mark {
@@ -124,7 +124,7 @@ impl ChainOptimizePanel {
     }
 
     /// The trade-off's budgets for `design` (N·m).
-    fn sweep_budgets(&self, design: &ChainDesign) -> Result<Vec<f64>, String> {
+    fn sweep_budgets(&self, design: &JointsDesign) -> Result<Vec<f64>, String> {
         let own: f64 = design.joints.iter().map(|j| j.actuator.peak_torque).sum();
         let [low, high] = self.sweep_range.unwrap_or([0.6 * own, 1.4 * own]);
         opspace::optimize::budgets(low, high, self.sweep_count).map_err(|e| e.to_string())
@@ -132,7 +132,7 @@ impl ChainOptimizePanel {
 
     /// Starts the trade-off sweep from `start` (each budget its own study), with `reference`
     /// placed beside the curve.
-    pub fn start_sweep(&mut self, start: &ChainDesign, reference: Option<&ChainDesign>) {
+    pub fn start_sweep(&mut self, start: &JointsDesign, reference: Option<&JointsDesign>) {
         let options = self.options();
         let result = self.sweep_budgets(start).and_then(|b| {
             BudgetSweep::new(start, &self.constraints(), &options, &b).map_err(|e| e.to_string())
@@ -176,7 +176,7 @@ impl ChainOptimizePanel {
 
     /// Starts a run from `start` with the panel's settings (fewer samples than the CLI's:
     /// 512 per evaluation, 4 096 for the report).
-    pub fn start(&mut self, start: &ChainDesign) {
+    pub fn start(&mut self, start: &JointsDesign) {
         let (c, options) = (self.constraints(), self.options());
         let (optimizer, error) = match ChainOptimizer::new(start, &c, &options) {
             Ok(o) => (Some(o), None),

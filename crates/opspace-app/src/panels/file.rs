@@ -69,7 +69,7 @@ pub enum RobotImport {
         label: String,
     },
     /// A design in the `joints` form.
-    Chain(Box<opspace::spatial::ChainDesign>),
+    Chain(Box<opspace::spatial::JointsDesign>),
 }
 
 impl Default for FilePanel {

@@ -1,7 +1,7 @@
 //! The robot panel of a spatial arm: where it came from, the tip link, the task, a slider
 //! per joint, and the metrics at the shown configuration.
 
-use opspace::spatial::ChainTaskSpec;
+use opspace::spatial::ToolTask;
 
 use crate::chain_session::{ChainEdit, ChainSession, ChainSource};
 
@@ -101,15 +101,15 @@ impl RobotPanel {
         ui.horizontal(|ui| {
             ui.label("task");
             if ui.radio(!pose, "position (x, y, z)").clicked() && pose {
-                edits.push(ChainEdit::Task(ChainTaskSpec {
+                edits.push(ChainEdit::Task(ToolTask {
                     angular_weight: task.angular_weight,
-                    ..ChainTaskSpec::position()
+                    ..ToolTask::position()
                 }));
             }
             if ui.radio(pose, "pose (all six)").clicked() && !pose {
-                edits.push(ChainEdit::Task(ChainTaskSpec {
+                edits.push(ChainEdit::Task(ToolTask {
                     angular_weight: task.angular_weight,
-                    ..ChainTaskSpec::pose()
+                    ..ToolTask::pose()
                 }));
             }
         });
@@ -119,7 +119,7 @@ impl RobotPanel {
                 .add(egui::Slider::new(&mut w, 0.01..=2.0).text("angular weight (m)"))
                 .changed()
             {
-                edits.push(ChainEdit::Task(ChainTaskSpec {
+                edits.push(ChainEdit::Task(ToolTask {
                     angular_weight: w,
                     ..task.clone()
                 }));

@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 use super::project_onto_budget;
 use crate::error::DesignError;
 use crate::sampling::{box_summary, BoxSummary};
-use crate::spatial::{ChainDesign, SerialChain};
+use crate::spatial::{JointsDesign, SerialChain};
 
 use super::{SplitMix64, StartReport};
 
@@ -124,7 +124,7 @@ impl Default for ChainOptimizeOptions {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChainReport {
     /// The best design found (the given one if nothing better was).
-    pub design: ChainDesign,
+    pub design: JointsDesign,
     /// The given design's summary at the report's samples.
     pub before: BoxSummary,
     /// The result's.
@@ -160,7 +160,7 @@ enum Var {
 
 /// The study: variables and their bounds, and the map to a design.
 struct ChainProblem {
-    start: ChainDesign,
+    start: JointsDesign,
     c: ChainConstraints,
     budget: f64,
     vars: Vec<Var>,
@@ -180,7 +180,7 @@ fn invalid(field: &str, reason: String) -> DesignError {
 
 impl ChainProblem {
     fn new(
-        start: &ChainDesign,
+        start: &JointsDesign,
         c: &ChainConstraints,
         options: &ChainOptimizeOptions,
     ) -> Result<Self, DesignError> {
@@ -371,7 +371,7 @@ impl ChainProblem {
     }
 
     /// The design of point `u`, with the chain it makes; `None` outside the study.
-    fn decode(&self, u: &[f64]) -> Option<(ChainDesign, SerialChain)> {
+    fn decode(&self, u: &[f64]) -> Option<(JointsDesign, SerialChain)> {
         let (torques, scales) = self.parameters(u);
         let mut d = self.start.clone();
         let n = d.joints.len();
@@ -440,7 +440,7 @@ impl ChainProblem {
 /// Bad constraints or options (named), a budget below the least the bounds allow, and the
 /// chain model's errors for the given design.
 pub fn optimize_chain(
-    start: &ChainDesign,
+    start: &JointsDesign,
     constraints: &ChainConstraints,
     options: &ChainOptimizeOptions,
 ) -> Result<ChainReport, DesignError> {
@@ -484,7 +484,7 @@ impl ChainOptimizer {
     /// # Errors
     /// As [`optimize_chain`].
     pub fn new(
-        start: &ChainDesign,
+        start: &JointsDesign,
         constraints: &ChainConstraints,
         options: &ChainOptimizeOptions,
     ) -> Result<Self, DesignError> {
@@ -636,7 +636,7 @@ impl ChainOptimizer {
 
     /// The best design so far.
     #[must_use]
-    pub fn best_design(&self) -> ChainDesign {
+    pub fn best_design(&self) -> JointsDesign {
         self.p
             .decode(&self.current)
             .map_or_else(|| self.p.start.clone(), |(d, _)| d)
@@ -715,13 +715,13 @@ impl ChainOptimizer {
 }
 
 impl super::Study for ChainOptimizer {
-    type Design = ChainDesign;
+    type Design = JointsDesign;
     type Constraints = ChainConstraints;
     type Options = ChainOptimizeOptions;
     type Report = ChainReport;
 
     fn prepare(
-        start: &ChainDesign,
+        start: &JointsDesign,
         c: &ChainConstraints,
         o: &ChainOptimizeOptions,
     ) -> Result<Self, DesignError> {
@@ -744,7 +744,7 @@ impl super::Study for ChainOptimizer {
     }
 
     fn check(
-        start: &ChainDesign,
+        start: &JointsDesign,
         c: &ChainConstraints,
         o: &ChainOptimizeOptions,
     ) -> Result<(), DesignError> {
@@ -755,10 +755,10 @@ impl super::Study for ChainOptimizer {
     /// from another design would search another box.
     fn warm(
         _: &ChainReport,
-        _: &ChainDesign,
+        _: &JointsDesign,
         _: &ChainConstraints,
         _: &ChainOptimizeOptions,
-    ) -> Option<(ChainDesign, ChainOptimizeOptions)> {
+    ) -> Option<(JointsDesign, ChainOptimizeOptions)> {
         None
     }
 
@@ -898,7 +898,7 @@ mod tests {
             );
         }
         // The reach is kept: Σ |offset| over the links is the given one.
-        let reach = |d: &ChainDesign| -> f64 {
+        let reach = |d: &JointsDesign| -> f64 {
             let n = d.joints.len();
             (0..n)
                 .map(|i| {

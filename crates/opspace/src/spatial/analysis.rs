@@ -237,7 +237,7 @@ pub fn drawn_polytopes(chain: &SerialChain, a: &Analysis<Kinematics>) -> DrawnPo
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spatial::{chain_preset, ChainTaskSpec};
+    use crate::spatial::{chain_preset, ToolTask};
 
     /// The distance of a face's plane from the origin along its outward normal (Newell's),
     /// and the face's area.
@@ -254,7 +254,7 @@ mod tests {
     #[test]
     fn drawn_polytopes_hold_the_inscribed_ball_and_the_position_task_draws_d_a0_itself() {
         for name in crate::spatial::CHAIN_PRESET_NAMES {
-            for task in [ChainTaskSpec::position(), ChainTaskSpec::pose()] {
+            for task in [ToolTask::position(), ToolTask::pose()] {
                 let mut d = chain_preset(name).unwrap();
                 d.task = task.clone();
                 let chain = SerialChain::try_new(&d).unwrap();

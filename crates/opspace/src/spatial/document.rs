@@ -4,7 +4,7 @@ use serde_json::Value;
 
 use crate::design::{preset, Design, PRESET_NAMES};
 use crate::error::DesignError;
-use crate::spatial::model::{ChainDesign, SerialChain};
+use crate::spatial::model::{JointsDesign, SerialChain};
 use crate::spatial::planar::chain_of;
 use crate::spatial::presets::{chain_preset, CHAIN_PRESET_NAMES};
 use crate::Arm;
@@ -15,7 +15,7 @@ pub enum AnyDesign {
     /// A planar arm (`links`).
     Planar(Design),
     /// A serial chain in 3-D (`joints`).
-    Chain(ChainDesign),
+    Chain(JointsDesign),
 }
 
 impl AnyDesign {
@@ -23,12 +23,12 @@ impl AnyDesign {
     /// planar design. Validates it.
     ///
     /// # Errors
-    /// The errors of [`Design::from_json`] or [`ChainDesign::from_json`].
+    /// The errors of [`Design::from_json`] or [`JointsDesign::from_json`].
     pub fn from_json(text: &str) -> Result<Self, DesignError> {
         let is_chain = serde_json::from_str::<serde_json::Map<String, Value>>(text)
             .is_ok_and(|m| m.contains_key("joints"));
         if is_chain {
-            ChainDesign::from_json(text).map(Self::Chain)
+            JointsDesign::from_json(text).map(Self::Chain)
         } else {
             Design::from_json(text).map(Self::Planar)
         }

@@ -393,7 +393,7 @@ impl SerialChain {
     /// max speed above the peak, a negative mass, an unphysical inertia tensor, a task with
     /// no or repeated coordinates, a home configuration or workspace of the wrong size, a
     /// joint that moves no mass.
-    pub fn try_new(design: &crate::spatial::model::ChainDesign) -> Result<Self, DesignError> {
+    pub fn try_new(design: &crate::spatial::model::JointsDesign) -> Result<Self, DesignError> {
         let chain = Self::assemble(design)?;
         chain.check_moves_mass()?;
         Ok(chain)
@@ -432,7 +432,7 @@ impl SerialChain {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spatial::model::ChainDesign;
+    use crate::spatial::model::JointsDesign;
 
     /// A 5-joint chain with skewed axes, offsets, a prismatic joint and full inertia tensors.
     pub(crate) fn skewed() -> SerialChain {
@@ -469,7 +469,7 @@ mod tests {
           "tool": {"xyz": [0.0, 0.0, 0.12], "rpy": [0.1, 0.0, 0.0]},
           "task": {"coordinates": ["x", "y", "z", "rx", "ry", "rz"], "angular_weight": 0.5}
         }"#;
-        SerialChain::try_new(&ChainDesign::from_json(text).unwrap()).unwrap()
+        SerialChain::try_new(&JointsDesign::from_json(text).unwrap()).unwrap()
     }
 
     const Q: [f64; 5] = [0.3, -0.8, 0.1, 1.7, -0.4];

@@ -300,7 +300,7 @@ pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignErr
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spatial::{analyze_chain, chain_preset, ChainTaskSpec, CHAIN_PRESET_NAMES};
+    use crate::spatial::{analyze_chain, chain_preset, ToolTask, CHAIN_PRESET_NAMES};
 
     fn close(a: f64, b: f64, scale: f64) -> bool {
         (a.is_infinite() && b.is_infinite()) || (a - b).abs() <= 1e-10 * scale.max(1e-300)
@@ -317,7 +317,7 @@ mod tests {
         };
         let mut chains = Vec::new();
         for name in CHAIN_PRESET_NAMES {
-            for task in [ChainTaskSpec::position(), ChainTaskSpec::pose()] {
+            for task in [ToolTask::position(), ToolTask::pose()] {
                 let mut d = chain_preset(name).unwrap();
                 d.task = task;
                 chains.push(SerialChain::try_new(&d).unwrap());

@@ -21,7 +21,7 @@ pub mod planar;
 pub mod urdf;
 
 pub use analysis::analyze_chain;
-pub use model::{ChainDesign, ChainTaskSpec, Coordinate, JointKind, SerialChain};
+pub use model::{Coordinate, JointKind, JointsDesign, SerialChain, ToolTask};
 pub mod presets;
 pub use presets::{chain_preset, CHAIN_PRESET_NAMES};
 pub mod document;

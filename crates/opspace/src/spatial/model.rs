@@ -11,7 +11,9 @@ use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
 use crate::design::limits::{self, Bounds};
-use crate::design::{ActuatorSpec, CostWeights, JointRange, TorqueLimits, MAX_JOINTS};
+use crate::design::{
+    ActuatorSpec, CostWeights, JointRange, TorqueLimits, WorkspaceSpec, MAX_JOINTS,
+};
 use crate::error::{within, DesignError, Num};
 use crate::spatial::algebra::rotation_from_rpy;
 
@@ -157,7 +159,7 @@ impl Coordinate {
 /// The task of a chain: which of the tool's six coordinates, and eq. 20's weight.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ChainTaskSpec {
+pub struct ToolTask {
     /// The operational coordinates (any non-empty subset, each once); default: position.
     #[serde(default = "position")]
     pub coordinates: Vec<Coordinate>,
@@ -174,13 +176,13 @@ fn one() -> f64 {
     1.0
 }
 
-impl Default for ChainTaskSpec {
+impl Default for ToolTask {
     fn default() -> Self {
         Self::position()
     }
 }
 
-impl ChainTaskSpec {
+impl ToolTask {
     /// x, y, z (m = 3), the default for spatial arms.
     #[must_use]
     pub fn position() -> Self {
@@ -210,34 +212,10 @@ impl ChainTaskSpec {
     }
 }
 
-/// The workspace box and w(q)'s margins for a chain: the joint ranges default to the joints'
-/// limits ([−π, π] for a continuous joint).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct ChainWorkspaceSpec {
-    /// Per joint `[min, max]`; empty means the joints' limits.
-    pub joint_ranges: Vec<[f64; 2]>,
-    /// See [`crate::design::WorkspaceSpec::edge_margin`] (rad).
-    pub edge_margin: f64,
-    /// See [`crate::design::WorkspaceSpec::singularity_margin`].
-    pub singularity_margin: f64,
-}
-
-impl Default for ChainWorkspaceSpec {
-    fn default() -> Self {
-        let d = crate::design::WorkspaceSpec::default();
-        Self {
-            joint_ranges: Vec::new(),
-            edge_margin: d.edge_margin,
-            singularity_margin: d.singularity_margin,
-        }
-    }
-}
-
 /// A serial chain as written in a design file (the `joints` form).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ChainDesign {
+pub struct JointsDesign {
     /// A human-readable name.
     #[serde(default)]
     pub name: String,
@@ -253,20 +231,20 @@ pub struct ChainDesign {
     pub tool: FrameSpec,
     /// The operational coordinates.
     #[serde(default)]
-    pub task: ChainTaskSpec,
+    pub task: ToolTask,
     /// The configuration the design opens at (one value per joint); default: each joint's
     /// 0 clamped into its limits.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub home: Option<Vec<f64>>,
     /// The workspace box.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub workspace: Option<ChainWorkspaceSpec>,
+    pub workspace: Option<WorkspaceSpec>,
     /// The weights of eq. 28.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cost: Option<CostWeights>,
 }
 
-impl ChainDesign {
+impl JointsDesign {
     /// Reads a chain design from JSON, strictly (see [`crate::design::Design::from_json`]),
     /// and validates it.
     ///
@@ -454,7 +432,7 @@ impl SerialChain {
     /// [`crate::design::limits`], a zero axis, missing or empty position limits, torque at
     /// max speed above the peak, a negative mass, an unphysical inertia tensor, a task with
     /// no or repeated coordinates, a home configuration or workspace of the wrong size.
-    pub(crate) fn assemble(design: &ChainDesign) -> Result<Self, DesignError> {
+    pub(crate) fn assemble(design: &JointsDesign) -> Result<Self, DesignError> {
         let n = design.joints.len();
         if n == 0 || n > MAX_JOINTS {
             return Err(DesignError::Invalid {

@@ -6,16 +6,16 @@
 //! I/2, which planar motion never excites); the tool sits at (l_n, 0, 0) in the last link.
 //! The workspace box, margins and cost weights are carried over.
 
-use crate::design::{ActuatorSpec, Arm};
+use crate::design::{ActuatorSpec, Arm, WorkspaceSpec};
 use crate::error::DesignError;
 use crate::spatial::model::{
-    BodySpec, ChainDesign, ChainTaskSpec, ChainWorkspaceSpec, Coordinate, FrameSpec, InertiaSpec,
-    JointKind, JointSpec, SerialChain,
+    BodySpec, Coordinate, FrameSpec, InertiaSpec, JointKind, JointSpec, JointsDesign, SerialChain,
+    ToolTask,
 };
 
 /// The chain design of a planar arm.
 #[must_use]
-pub fn chain_design_of(arm: &Arm, name: &str) -> ChainDesign {
+pub fn chain_design_of(arm: &Arm, name: &str) -> JointsDesign {
     let links = arm.links();
     let joints = links
         .iter()
@@ -52,7 +52,7 @@ pub fn chain_design_of(arm: &Arm, name: &str) -> ChainDesign {
     if arm.has_orientation() {
         coordinates.push(Coordinate::Rz);
     }
-    ChainDesign {
+    JointsDesign {
         name: name.to_owned(),
         source: "planar design".to_owned(),
         gravity: [0.0, -arm.gravity(), 0.0],
@@ -61,12 +61,12 @@ pub fn chain_design_of(arm: &Arm, name: &str) -> ChainDesign {
             xyz: [links.last().map_or(0.0, |l| l.length), 0.0, 0.0],
             rpy: [0.0; 3],
         },
-        task: ChainTaskSpec {
+        task: ToolTask {
             coordinates,
             angular_weight: arm.angular_weight(),
         },
         home: None,
-        workspace: Some(ChainWorkspaceSpec {
+        workspace: Some(WorkspaceSpec {
             joint_ranges: arm.joint_ranges().iter().map(|r| [r.min, r.max]).collect(),
             edge_margin: arm.edge_margin(),
             singularity_margin: arm.singularity_margin(),

@@ -5,7 +5,7 @@
 use crate::design::ActuatorSpec;
 use crate::spatial::algebra::rotation_from_rpy;
 use crate::spatial::model::{
-    BodySpec, ChainDesign, ChainTaskSpec, FrameSpec, InertiaSpec, JointKind, JointSpec,
+    BodySpec, FrameSpec, InertiaSpec, JointKind, JointSpec, JointsDesign, ToolTask,
 };
 use crate::spatial::urdf::{import, STANDARD_GRAVITY};
 
@@ -31,18 +31,10 @@ pub fn chain_preset_urdf(name: &str) -> Option<&'static str> {
 
 /// A built-in spatial robot with the position task, `None` for an unknown name.
 #[must_use]
-pub fn chain_preset(name: &str) -> Option<ChainDesign> {
+pub fn chain_preset(name: &str) -> Option<JointsDesign> {
     let mut design = match name {
-        "franka-panda" => {
-            import(PANDA_URDF, None, ChainTaskSpec::position())
-                .ok()?
-                .design
-        }
-        "ur5" => {
-            import(UR5_URDF, None, ChainTaskSpec::position())
-                .ok()?
-                .design
-        }
+        "franka-panda" => import(PANDA_URDF, None, ToolTask::position()).ok()?.design,
+        "ur5" => import(UR5_URDF, None, ToolTask::position()).ok()?.design,
         "puma-560" => puma_560(),
         _ => return None,
     };
@@ -87,7 +79,7 @@ pub fn chain_preset_home(name: &str) -> Option<Vec<f64>> {
 /// no rigid body has them, and the chain refuses them); the preset raises the smallest to
 /// 0.020 kg·m², the least change that makes it one.
 #[must_use]
-pub fn puma_560() -> ChainDesign {
+pub fn puma_560() -> JointsDesign {
     use std::f64::consts::FRAC_PI_2;
     let deg = std::f64::consts::PI / 180.0;
     // d, a, α, I (xx, yy, zz), r, m, Jm, G, limits (deg), peak torque, speed.
@@ -218,13 +210,13 @@ pub fn puma_560() -> ChainDesign {
             rpy: [alpha, 0.0, 0.0],
         };
     }
-    ChainDesign {
+    JointsDesign {
         name: "PUMA 560".to_owned(),
         source: "Robotics Toolbox Puma560 (Armstrong, Khatib & Burdick 1986; Corke & Armstrong-Hélouvry 1994); torque limits from the time-optimal control literature; speed limits assumed".to_owned(),
         gravity: [0.0, 0.0, -STANDARD_GRAVITY],
         joints,
         tool: previous,
-        task: ChainTaskSpec::position(),
+        task: ToolTask::position(),
         home: None,
         workspace: None,
         cost: None,

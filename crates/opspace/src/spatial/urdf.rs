@@ -1,4 +1,4 @@
-//! URDF import (urdf-rs): a robot description becomes a [`ChainDesign`].
+//! URDF import (urdf-rs): a robot description becomes a [`JointsDesign`].
 //!
 //! The chain runs from the root link (the one link that is no joint's child) to a tip link.
 //! Its joints are the revolute, continuous and prismatic joints on that path; fixed joints on
@@ -22,7 +22,7 @@ use crate::design::ActuatorSpec;
 use crate::error::{within, DesignError, Num};
 use crate::spatial::algebra::rotation_from_rpy;
 use crate::spatial::model::{
-    BodySpec, ChainDesign, ChainTaskSpec, FrameSpec, InertiaSpec, JointKind, JointSpec, SerialChain,
+    BodySpec, FrameSpec, InertiaSpec, JointKind, JointSpec, JointsDesign, SerialChain, ToolTask,
 };
 
 /// Gravity of an imported robot (m/s²), along −z of the root link.
@@ -32,7 +32,7 @@ pub const STANDARD_GRAVITY: f64 = 9.81;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Imported {
     /// The chain design.
-    pub design: ChainDesign,
+    pub design: JointsDesign,
     /// The tip link.
     pub tip: String,
     /// Whether the tip was chosen by default (the deepest leaf).
@@ -263,7 +263,7 @@ fn unit_axis(j: &urdf_rs::Joint) -> Result<DVec3, DesignError> {
 /// the chain, a zero axis, a number that is not finite, a negative mass, an unphysical inertia,
 /// a chain joint without effort or velocity limit, a revolute or prismatic joint without
 /// position limits, a chain whose mass matrix is singular.
-pub fn import(text: &str, tip: Option<&str>, task: ChainTaskSpec) -> Result<Imported, DesignError> {
+pub fn import(text: &str, tip: Option<&str>, task: ToolTask) -> Result<Imported, DesignError> {
     import_with_actuators(text, tip, task, &Actuators::new())
 }
 
@@ -291,7 +291,7 @@ pub type Actuators = std::collections::BTreeMap<String, ActuatorSpec>;
 pub fn import_with_actuators(
     text: &str,
     tip: Option<&str>,
-    task: ChainTaskSpec,
+    task: ToolTask,
     actuators: &Actuators,
 ) -> Result<Imported, DesignError> {
     let robot = urdf_rs::read_from_string(text).map_err(|e| DesignError::Parse {
@@ -321,7 +321,7 @@ fn one_line(text: &str) -> String {
 pub fn import_robot(
     robot: &urdf_rs::Robot,
     tip: Option<&str>,
-    task: ChainTaskSpec,
+    task: ToolTask,
 ) -> Result<Imported, DesignError> {
     import_robot_with(robot, tip, task, &Actuators::new())
 }
@@ -329,7 +329,7 @@ pub fn import_robot(
 fn import_robot_with(
     robot: &urdf_rs::Robot,
     tip: Option<&str>,
-    task: ChainTaskSpec,
+    task: ToolTask,
     actuators: &Actuators,
 ) -> Result<Imported, DesignError> {
     let links: HashMap<&str, usize> = robot
@@ -619,7 +619,7 @@ fn import_robot_with(
     }
     let (_, tool_frame) = owner[tip_link].unwrap_or((None, Frame::IDENTITY));
     let tip_name = robot.links[tip_link].name.clone();
-    let design = ChainDesign {
+    let design = JointsDesign {
         name: robot.name.clone(),
         source: format!("URDF robot {:?}, tip link {:?}", robot.name, tip_name),
         gravity: [0.0, 0.0, -STANDARD_GRAVITY],
@@ -668,7 +668,7 @@ mod tests {
         assert_eq!(links.len(), 13, "{links:?}");
         assert!(links.iter().any(|l| l == "panda_hand_tcp"));
         assert!(link_names("<robot").is_err());
-        let got = import(PANDA, None, ChainTaskSpec::position()).unwrap();
+        let got = import(PANDA, None, ToolTask::position()).unwrap();
         assert_eq!(got.tip, "panda_hand_tcp");
         assert!(got.default_tip);
         assert_eq!(got.design.joints.len(), 7);
@@ -688,7 +688,7 @@ mod tests {
 
     #[test]
     fn the_ur5_imports_to_its_first_leaf() {
-        let got = import(UR5, None, ChainTaskSpec::position()).unwrap();
+        let got = import(UR5, None, ToolTask::position()).unwrap();
         assert_eq!(got.tip, "ee_link");
         assert_eq!(got.design.joints.len(), 6);
         assert_eq!(got.design.joints[0].actuator.peak_torque, 150.0);
