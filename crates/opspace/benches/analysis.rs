@@ -52,6 +52,14 @@ fn benches(c: &mut Criterion) {
         b.iter(|| map_into(&arm, black_box(&MapRequest::joint(256, 256)), &mut reused).unwrap());
     });
     group.finish();
+    // A planar arm off the two-link fast path: the general kernel (its chain in the plane).
+    let mut group = c.benchmark_group("map_64x64");
+    group.throughput(Throughput::Elements(64 * 64));
+    group.sample_size(20);
+    group.bench_function("planar_3r_general_kernel", |b| {
+        b.iter(|| map(&three, black_box(&MapRequest::joint(64, 64))).unwrap());
+    });
+    group.finish();
     // The streaming summary (issue: memory that does not grow with the grid), per
     // configuration against the map kernel above: 1024² = 1 048 576 configurations.
     let mut group = c.benchmark_group("summary_1024x1024");

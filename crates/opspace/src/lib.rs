@@ -48,7 +48,6 @@ mod tests {
         ("analysis", include_str!("analysis.rs")),
         ("sampling", include_str!("sampling.rs")),
         ("two_link", include_str!("two_link.rs")),
-        ("workspace", include_str!("workspace.rs")),
         ("spatial::algebra", include_str!("spatial/algebra.rs")),
         ("spatial::model", include_str!("spatial/model.rs")),
         ("spatial::dynamics", include_str!("spatial/dynamics.rs")),
@@ -60,6 +59,7 @@ mod tests {
         ("spatial::planar", include_str!("spatial/planar.rs")),
         ("spatial::document", include_str!("spatial/document.rs")),
         ("spatial::workspace", include_str!("spatial/workspace.rs")),
+        ("workspace", include_str!("workspace.rs")),
         ("spatial", include_str!("spatial/mod.rs")),
         (
             "optimize::constraints",
@@ -112,8 +112,10 @@ mod tests {
         violations.dedup();
         assert!(violations.is_empty(), "{violations:?}");
         // The test sees what it checks: modules do use those below them, nested ones too.
-        assert!(uses(STACK[15].1).contains(&"two_link".to_owned()));
-        assert!(uses(STACK[18].1).contains(&"spatial::model".to_owned()));
+        let source = |name: &str| STACK.iter().find(|(m, _)| *m == name).map_or("", |m| m.1);
+        assert!(uses(source("workspace")).contains(&"two_link".to_owned()));
+        assert!(uses(source("workspace")).contains(&"spatial::figures".to_owned()));
+        assert!(uses(source("spatial::analysis")).contains(&"spatial::model".to_owned()));
         // And a use from below is caught: the model using the dynamics (a cycle once).
         let cycle = "use crate::spatial::dynamics::mass_matrix;";
         assert!(uses(cycle)

@@ -11,11 +11,13 @@
 
 use serde::Serialize;
 
-use crate::analysis::analyze;
 use crate::design::Arm;
 use crate::error::DesignError;
 use crate::figure::Sample;
 use crate::kinematics::{forward, inverse_two_link, inverse_two_link_with_trig, Elbow};
+use crate::spatial::figures::chain_figures;
+use crate::spatial::model::SerialChain;
+use crate::spatial::planar::chain_of;
 use crate::two_link::TwoLink;
 use crate::weights::{edge_weight, range_weight};
 
@@ -221,16 +223,29 @@ fn fill_rows<T: Send>(out: &mut [T], nx: usize, f: impl Fn(usize, &mut [T]) + Sy
     }
 }
 
-/// The figures of one configuration, on the two-link fast path where it applies.
+/// The figures of one configuration, on the two-link fast path where it applies, else on
+/// the one general kernel of every arm: the arm's chain in the plane
+/// ([`crate::spatial::planar::chain_of`]) and [`chain_figures`]. Many configurations of one
+/// arm are cheaper through [`general_kernel`], which builds the chain once.
 ///
 /// # Errors
-/// As [`analyze`].
+/// As [`crate::analyze`].
 pub fn sample(arm: &Arm, q: &[f64]) -> Result<Sample, DesignError> {
     if let (Some(tl), [q1, q2]) = (TwoLink::new(arm), q) {
         arm.check_joint_vector("q", q, crate::design::limits::ANGLE)?;
         return tl.sample_at([*q1, *q2], edge_weight(arm, q));
     }
-    analyze(arm, q, &[]).map(|a| Sample::from(&a))
+    chain_figures(&general_kernel(arm)?, q)
+}
+
+/// The chain the general kernel analyses a planar arm as: the same numbers as the planar
+/// closed forms (to 1e-12 relative, a test of `spatial::planar`), one code path with the
+/// spatial arms'.
+///
+/// # Errors
+/// Those of [`chain_of`] (none for a valid arm).
+pub fn general_kernel(arm: &Arm) -> Result<SerialChain, DesignError> {
+    chain_of(arm)
 }
 
 /// Computes a map.
@@ -282,6 +297,8 @@ struct JointGrid<'a> {
     x_trig: Vec<(f64, f64, f64)>,
     /// The two-link kernel, where the grid turns joints 0 and 1 of a planar 2R arm.
     fast: Option<TwoLink>,
+    /// The general kernel's chain, everywhere else.
+    general: Option<SerialChain>,
 }
 
 impl<'a> JointGrid<'a> {
@@ -327,9 +344,15 @@ impl<'a> JointGrid<'a> {
                 (c1, s1, range_weight(&ranges[ax], q1, arm.edge_margin()))
             })
             .collect();
+        let fast = TwoLink::new(arm).filter(|_| ax == 0 && ay == 1);
+        let general = match fast {
+            Some(_) => None,
+            None => Some(general_kernel(arm)?),
+        };
         Ok(Self {
             arm,
-            fast: TwoLink::new(arm).filter(|_| ax == 0 && ay == 1),
+            fast,
+            general,
             base,
             ax,
             ay,
@@ -358,13 +381,16 @@ impl<'a> JointGrid<'a> {
             tl.row_with(&col, &self.x_trig, wy, emit);
             return Ok(());
         }
+        let Some(chain) = &self.general else {
+            return Ok(());
+        };
         let mut q = self.base.clone();
         for &qx in &self.x {
             q[self.ax] = qx;
             if q.len() > 1 {
                 q[self.ay] = self.y[iy];
             }
-            emit(Sample::from(&analyze(self.arm, &q, &[])?));
+            emit(chain_figures(chain, &q)?);
         }
         Ok(())
     }
@@ -849,8 +875,9 @@ pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summar
                     field: "grid".to_owned(),
                     reason: format!("{nx}x{ny}: a summary takes 1 to {MAX_BOX_SAMPLES} samples"),
                 })?;
+            let chain = general_kernel(arm)?;
             let s = crate::sampling::box_summary(arm.joint_ranges(), cells, BOX_SEED, |q| {
-                sample(arm, q)
+                chain_figures(&chain, q)
             })?;
             Ok(Summary {
                 mean_iso_accel_zero: s.mean_iso_accel_zero,
@@ -991,6 +1018,7 @@ pub fn tool_points(arm: &Arm, m: &Map) -> Vec<Option<[f64; 2]>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::analyze;
 
     #[test]
     fn streamed_rows_are_the_map_bit_for_bit() {
@@ -1036,6 +1064,50 @@ mod tests {
         }
     }
 
+    /// The general kernel (the arm's chain, [`chain_figures`]) against the planar closed
+    /// forms ([`analyze`]), every figure of every cell of a 3R map and of a 2R map off the
+    /// fast path (joints 2 and 1), to 1e-10 relative (1e-8 for κ, which is a quotient of
+    /// singular values near a singularity).
+    #[test]
+    fn general_kernel_map_equals_the_planar_closed_forms_cell_by_cell() {
+        let rel = |a: f64, b: f64, tol: f64| {
+            (a == b) || (a - b).abs() <= tol * a.abs().max(b.abs()).max(1.0)
+        };
+        for (name, axes) in [
+            ("planar-3r-orientation", [0, 1]),
+            ("planar-3r-orientation", [2, 1]),
+            ("khatib-burdick-1986-initial", [1, 0]),
+        ] {
+            let a = arm(name);
+            let mut req = MapRequest::joint(7, 5);
+            req.axes = axes;
+            req.base_q = vec![0.4; a.dof()];
+            let m = map(&a, &req).unwrap();
+            let mut compared = 0;
+            for (k, s) in m.samples.iter().enumerate() {
+                let q = m.configuration(k).unwrap();
+                let general = analyze(&a, &q, &[]).map(|x| Sample::from(&x));
+                let (Some(s), Ok(g)) = (s, &general) else {
+                    assert_eq!(s.is_some(), general.is_ok(), "{name} {q:?}");
+                    continue;
+                };
+                for (what, x, y, tol) in [
+                    ("r0", s.iso_accel_zero, g.iso_accel_zero, 1e-10),
+                    ("rv", s.iso_accel_max_speed, g.iso_accel_max_speed, 1e-10),
+                    ("|E0|", s.norm_e_zero, g.norm_e_zero, 1e-10),
+                    ("k(E0)", s.cond_e_zero, g.cond_e_zero, 1e-8),
+                    ("cost", s.local_cost, g.local_cost, 1e-8),
+                    ("w", s.weight, g.weight, 1e-10),
+                    ("iso force", s.iso_force, g.iso_force, 1e-10),
+                ] {
+                    assert!(rel(x, y, tol), "{name} {q:?} {what}: {x} vs {y}");
+                }
+                assert_eq!(s.saturated_zero, g.saturated_zero, "{name} {q:?}");
+                compared += 1;
+            }
+            assert!(compared > 30, "{name}: {compared} cells compared");
+        }
+    }
     #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
     #[test]
     fn one_thread_and_many_threads_give_the_same_map() {
