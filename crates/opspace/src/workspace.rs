@@ -298,7 +298,7 @@ struct JointGrid<'a> {
     /// The two-link kernel, where the grid turns joints 0 and 1 of a planar 2R arm.
     fast: Option<TwoLink>,
     /// The general kernel's chain, everywhere else.
-    general: Option<SerialChain>,
+    general: Option<Box<SerialChain>>,
 }
 
 impl<'a> JointGrid<'a> {
@@ -347,7 +347,7 @@ impl<'a> JointGrid<'a> {
         let fast = TwoLink::new(arm).filter(|_| ax == 0 && ay == 1);
         let general = match fast {
             Some(_) => None,
-            None => Some(general_kernel(arm)?),
+            None => Some(Box::new(general_kernel(arm)?)),
         };
         Ok(Self {
             arm,
