@@ -5,6 +5,7 @@
 //! requested at once).
 
 use egui::Color32;
+use opspace::spatial::dynamics::Kinematics;
 use opspace::{preset, Analysis, Design, DesignError, Figure, Space, Summary};
 use serde::{Deserialize, Serialize};
 use web_time::Instant;
@@ -450,7 +451,7 @@ impl ExplorerApp {
 
     /// The analysis of the current configuration.
     #[must_use]
-    pub fn analysis(&self) -> Option<&Analysis> {
+    pub fn analysis(&self) -> Option<&Analysis<Kinematics>> {
         self.session.analysis()
     }
 

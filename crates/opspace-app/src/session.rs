@@ -3,6 +3,7 @@
 //! only way any of them changes; panels describe what they want as an [`Edit`].
 
 use opspace::measures::Measures;
+use opspace::spatial::dynamics::Kinematics;
 use opspace::{analyze, preset, preset_home, Analysis, Arm, Design, DesignError};
 
 use crate::history::History;
@@ -40,7 +41,7 @@ pub struct Session {
     history: History<Design>,
     arm: Arm,
     q: Vec<f64>,
-    analysis: Option<Analysis>,
+    analysis: Option<Analysis<Kinematics>>,
     /// The ellipsoids and the force polytope of `analysis`.
     measures: Option<Measures>,
     reference: Option<Design>,
@@ -96,7 +97,7 @@ impl Session {
 
     /// The analysis at [`Session::q`], `None` where the core refuses the configuration.
     #[must_use]
-    pub fn analysis(&self) -> Option<&Analysis> {
+    pub fn analysis(&self) -> Option<&Analysis<Kinematics>> {
         self.analysis.as_ref()
     }
 

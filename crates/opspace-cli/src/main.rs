@@ -375,7 +375,7 @@ fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Va
         "design": design.name,
         "q": a.q,
         "qd": a.qd,
-        "tool_in_base": a.placement.tool_in_base(),
+        "tool_in_base": a.placement.tool_in_plane(),
         "singular": a.model.lambda.is_none(),
         "kinematic_isotropy": number(a.model.kinematic_isotropy),
         "jacobian": matrix(&a.model.jacobian),

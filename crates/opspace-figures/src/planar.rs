@@ -1,6 +1,7 @@
 //! The views of a planar arm.
 
 use opspace::measures::{Ellipsoid, Measures};
+use opspace::spatial::dynamics::Kinematics;
 use opspace::{analyze, Analysis, Arm};
 
 use crate::svg::{esc, legend, num, points, Doc, Frame};
@@ -41,7 +42,12 @@ pub(crate) fn ellipse(id: &str, e: &Ellipsoid, colour: &str, dash: f64) -> Strin
 /// The acceleration sets of `a` in the current data group: D_a0, D_av, the gravity-biased
 /// set, the r0 and rv circles, r0's touching direction, and with `ellipsoids` the
 /// manipulability ellipses. `px` is one pixel in data units.
-fn acceleration_sets(doc: &mut Doc, a: &Analysis, measures: Option<&Measures>, px: f64) {
+fn acceleration_sets(
+    doc: &mut Doc,
+    a: &Analysis<Kinematics>,
+    measures: Option<&Measures>,
+    px: f64,
+) {
     let zero = a.polytope_zero();
     let max_speed = a.polytope_max_speed();
     let biased = a.polytope_gravity_biased();
@@ -104,7 +110,7 @@ fn acceleration_sets(doc: &mut Doc, a: &Analysis, measures: Option<&Measures>, p
 
 /// The legend lines of the acceleration sets.
 fn acceleration_legend(
-    a: &Analysis,
+    a: &Analysis<Kinematics>,
     measures: Option<&Measures>,
     scale_note: Option<String>,
 ) -> Vec<(&'static str, String)> {
@@ -184,14 +190,14 @@ pub fn arm_view(
     frame.axes(&mut doc, "x (m)", "y (m)");
     let arm_points = a
         .placement
-        .points_in_base
-        .iter()
+        .points_in_plane()
+        .into_iter()
         .map(|p| [frame.sx(p[0]), frame.sy(p[1])]);
     doc.line(format!(
         r##"<polyline id="arm" points="{}" fill="none" stroke="#777" stroke-width="4" stroke-linejoin="round"/>"##,
         points(arm_points)
     ));
-    let tool = a.placement.tool_in_base();
+    let tool = a.placement.tool_in_plane();
     let g = frame.kx() * scale;
     doc.line(format!(
         r#"<g id="accelerations" transform="translate({} {}) scale({g} {})" data-units="m/s^2" stroke-width="{}">"#,
@@ -337,7 +343,7 @@ pub fn workspace_view(designs: &[(String, Arm, Vec<f64>)]) -> Result<String, Fig
         for c in opspace::workspace::overview_configurations(arm, CELLS, q) {
             let a = analyze(arm, &c, &[])?;
             cells.push((
-                a.placement.tool_in_base(),
+                a.placement.tool_in_plane(),
                 a.polytope_zero(),
                 a.iso_accel_zero.radius,
             ));

@@ -438,7 +438,7 @@ fn finite(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-fn check_analysis(a: &Analysis) {
+fn check_analysis(a: &Analysis<opspace::spatial::dynamics::Kinematics>) {
     for r in [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius] {
         assert!(r.is_finite() && r >= 0.0, "radius {r}");
     }

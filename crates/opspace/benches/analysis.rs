@@ -1,9 +1,12 @@
-//! Criterion benchmarks: one configuration on the two-link fast path and on the general
-//! path, a 256 × 256 joint-space map (per-configuration time = total / 65 536), and the
+//! Criterion benchmarks: one configuration on the two-link fast path, on the general path
+//! (the arm's chain) and by the planar closed forms, a 256 × 256 joint-space map (per-configuration time = total / 65 536), and the
 //! streaming summary of a 1024 × 1024 joint grid (total / 1 048 576).
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
+use opspace::analysis::analyze_closed_form;
+use opspace::spatial::analyze_chain;
+use opspace::spatial::planar::chain_of;
 use opspace::two_link::TwoLink;
 use opspace::workspace::map_into;
 use opspace::{analyze, map, preset, Arm, MapRequest};
@@ -14,12 +17,26 @@ fn benches(c: &mut Criterion) {
     c.bench_function("two_link_fast_path_one_configuration", |b| {
         b.iter(|| tl.sample_at(black_box([0.3, 1.2]), 1.0));
     });
+    // The general path: the arm's chain in the plane (built once, as a caller with many
+    // configurations does), then the one analysis of every arm; beside it the planar
+    // closed forms it is tested against, and `opspace::analyze`, which builds the chain.
+    let two = chain_of(&arm).unwrap();
     c.bench_function("general_path_one_configuration_n2", |b| {
+        b.iter(|| analyze_chain(&two, black_box(&[0.3, 1.2]), &[]).unwrap());
+    });
+    c.bench_function("planar_closed_form_one_configuration_n2", |b| {
+        b.iter(|| analyze_closed_form(&arm, black_box(&[0.3, 1.2]), &[]).unwrap());
+    });
+    c.bench_function("analyze_with_its_chain_built_n2", |b| {
         b.iter(|| analyze(&arm, black_box(&[0.3, 1.2]), &[]).unwrap());
     });
     let three = Arm::try_new(&preset("planar-3r-orientation").unwrap()).unwrap();
+    let three_chain = chain_of(&three).unwrap();
     c.bench_function("general_path_one_configuration_n3_m3", |b| {
-        b.iter(|| analyze(&three, black_box(&[0.3, 1.2, -0.5]), &[]).unwrap());
+        b.iter(|| analyze_chain(&three_chain, black_box(&[0.3, 1.2, -0.5]), &[]).unwrap());
+    });
+    c.bench_function("planar_closed_form_one_configuration_n3_m3", |b| {
+        b.iter(|| analyze_closed_form(&three, black_box(&[0.3, 1.2, -0.5]), &[]).unwrap());
     });
     // The closed-form 2-row singular values against nalgebra's SVD (README's claim).
     let e0 = opspace::nalgebra::DMatrix::from_row_slice(2, 2, &[2.1, -80.0, 42.9, -21.3]);

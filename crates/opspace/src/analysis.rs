@@ -24,7 +24,7 @@ use crate::weights::relaxation_weight;
 /// arm's joint points ([`PlanarPose`]) or a chain's frames (`spatial::dynamics::Kinematics`);
 /// every figure is the same for both.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Analysis<P = PlanarPose> {
+pub struct Analysis<P> {
     /// Joint positions q (rad, m for prismatic joints).
     pub q: Vec<f64>,
     /// Joint velocities q̇ used for `jdot_qdot` (rad/s).
@@ -196,9 +196,11 @@ pub(crate) fn complete<P>(
     })
 }
 
-/// Analyses one configuration `q` (rad) of a planar arm; `qd` (rad/s, may be empty for zero)
-/// only enters `jdot_qdot`. The max-speed quantities use the actuators' maximum operating
-/// speeds.
+/// The analysis of one configuration `q` (rad) of a planar arm by the planar closed forms
+/// (joint points, J, A and h written out for links in a plane): the independent derivation
+/// that the explorer's one path, the arm's chain in the plane (`spatial::planar::analyze`,
+/// re-exported as `opspace::analyze`), is held to, to 1e-12 relative. `qd` (rad/s, may be
+/// empty for zero) only enters `jdot_qdot`.
 ///
 /// # Errors
 /// [`DesignError::Length`] or [`DesignError::NotFinite`] for a bad `q` or `qd`; the errors of
@@ -207,10 +209,14 @@ pub(crate) fn complete<P>(
 /// # Examples
 /// ```
 /// let arm = opspace::Arm::try_new(&opspace::preset("khatib-burdick-1986-initial").unwrap()).unwrap();
-/// let a = opspace::analyze(&arm, &[0.3, 1.2], &[]).unwrap();
+/// let a = opspace::analysis::analyze_closed_form(&arm, &[0.3, 1.2], &[]).unwrap();
 /// assert!((a.iso_accel_zero.radius - 40.87983827957162).abs() < 1e-9);
 /// ```
-pub fn analyze(arm: &Arm, q: &[f64], qd: &[f64]) -> Result<Analysis, DesignError> {
+pub fn analyze_closed_form(
+    arm: &Arm,
+    q: &[f64],
+    qd: &[f64],
+) -> Result<Analysis<PlanarPose>, DesignError> {
     arm.check_joint_vector("q", q, crate::design::limits::ANGLE)?;
     let qd: Vec<f64> = if qd.is_empty() {
         vec![0.0; arm.dof()]

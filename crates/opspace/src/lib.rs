@@ -19,11 +19,12 @@ pub mod two_link;
 pub mod weights;
 pub mod workspace;
 
-pub use analysis::{analyze, Analysis};
+pub use analysis::Analysis;
 pub use design::{preset, preset_home, Arm, Design, PRESET_NAMES};
 pub use error::DesignError;
 pub use figure::{Figure, Sample};
 pub use nalgebra;
+pub use spatial::planar::analyze;
 pub use workspace::{map, summary, CartesianSummary, Map, MapRequest, MapRows, Space, Summary};
 
 #[cfg(test)]

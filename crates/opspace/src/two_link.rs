@@ -488,11 +488,11 @@ impl TwoLink {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::analyze;
     use crate::design::preset;
     use crate::dynamics::{coriolis_torque, gravity_torque, mass_matrix};
     use crate::figure::Sample;
     use crate::kinematics::forward;
+    use crate::spatial::planar::analyze;
     use crate::weights::edge_weight;
 
     fn close(a: f64, b: f64, rel: f64) -> bool {

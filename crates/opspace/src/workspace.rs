@@ -1018,7 +1018,7 @@ pub fn tool_points(arm: &Arm, m: &Map) -> Vec<Option<[f64; 2]>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::analyze;
+    use crate::analysis::analyze_closed_form as analyze;
 
     #[test]
     fn streamed_rows_are_the_map_bit_for_bit() {

@@ -30,7 +30,7 @@ impl ArmView {
         let a = session.analysis()?;
         let arm = session.arm();
         let reach = arm.reach();
-        let tool = a.placement.tool_in_base();
+        let tool = a.placement.tool_in_plane();
         let p0 = planar(arm, a.polytope_zero());
         let pv = planar(arm, a.polytope_max_speed());
         let pg = planar(arm, a.polytope_gravity_biased());
@@ -113,7 +113,7 @@ impl ArmView {
             .include_y(-reach * 1.05)
             .include_y(reach * 1.05)
             .show(ui, |plot| {
-                let pts: Vec<[f64; 2]> = a.placement.points_in_base.clone();
+                let pts: Vec<[f64; 2]> = a.placement.points_in_plane();
                 plot.line(
                     Line::new("arm", PlotPoints::from(pts.clone()))
                         .width(4.0)

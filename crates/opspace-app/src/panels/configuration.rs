@@ -50,7 +50,11 @@ impl ConfigurationPanel {
 
 /// The figures of the configuration (the heatmap's list, [`Figure::ALL`]), the available
 /// torques and what limits them.
-fn metrics_ui(ui: &mut egui::Ui, a: &opspace::Analysis, session: &Session) {
+fn metrics_ui(
+    ui: &mut egui::Ui,
+    a: &opspace::Analysis<opspace::spatial::dynamics::Kinematics>,
+    session: &Session,
+) {
     let sample = Sample::from(a);
     egui::Grid::new("metrics").striped(true).show(ui, |ui| {
         let row = |ui: &mut egui::Ui, k: &str, v: String| {

@@ -408,7 +408,7 @@ impl HeatmapPanel {
         } else {
             session
                 .analysis()
-                .map_or([0.0, 0.0], |a| a.placement.tool_in_base())
+                .map_or([0.0, 0.0], |a| a.placement.tool_in_plane())
         };
         let texture = h.texture.as_ref().map(|t| t.id());
 

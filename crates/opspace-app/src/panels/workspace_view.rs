@@ -60,7 +60,7 @@ fn overview_cells(arm: &Arm, q: &[f64]) -> Vec<WorkspaceCell> {
             }
         })
         .map(|a| WorkspaceCell {
-            tool: a.placement.tool_in_base(),
+            tool: a.placement.tool_in_plane(),
             polytope: planar(arm, a.polytope_zero()),
             radius: a.iso_accel_zero.radius,
         })

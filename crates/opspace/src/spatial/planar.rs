@@ -6,8 +6,11 @@
 //! I/2, which planar motion never excites); the tool sits at (l_n, 0, 0) in the last link.
 //! The workspace box, margins and cost weights are carried over.
 
+use crate::analysis::Analysis;
 use crate::design::{ActuatorSpec, Arm, WorkspaceSpec};
 use crate::error::DesignError;
+use crate::spatial::analysis::analyze_chain;
+use crate::spatial::dynamics::Kinematics;
 use crate::spatial::model::{
     BodySpec, Coordinate, FrameSpec, InertiaSpec, JointKind, JointSpec, JointsDesign, SerialChain,
     ToolTask,
@@ -40,7 +43,9 @@ pub fn chain_design_of(arm: &Arm, name: &str) -> JointsDesign {
                 mass: l.mass,
                 com: [l.com[0], l.com[1], 0.0],
                 inertia: InertiaSpec {
-                    ixx: 0.5 * l.inertia,
+                    // The two halves sum to I exactly, a subnormal I included (where
+                    // I/2 rounds to 0), so that the moments keep the triangle inequality.
+                    ixx: l.inertia - 0.5 * l.inertia,
                     iyy: 0.5 * l.inertia,
                     izz: l.inertia,
                     ..InertiaSpec::default()
@@ -75,20 +80,42 @@ pub fn chain_design_of(arm: &Arm, name: &str) -> JointsDesign {
     }
 }
 
-/// The serial chain of a planar arm.
+/// The serial chain of a planar arm. A planar design may carry a link with no mass and
+/// no inertia (the analysis then refuses each configuration, A(q) being singular, as the
+/// planar closed forms do), so the chain is built with the model's checks only, not the
+/// URDF import's refusal of a joint that moves no mass.
 ///
 /// # Errors
 /// Only if the planar arm's numbers fail the chain's own checks (they do not for a valid
-/// arm; the result is tested on every preset).
+/// arm: tested on every preset, and across the design limits by the property tests).
 pub fn chain_of(arm: &Arm) -> Result<SerialChain, DesignError> {
-    SerialChain::try_new(&chain_design_of(arm, ""))
+    SerialChain::assemble(&chain_design_of(arm, ""))
+}
+
+/// Analyses one configuration `q` (rad) of a planar arm: its chain in the plane and the
+/// one analysis of every arm ([`analyze_chain`]); `qd` (rad/s, may be empty for zero) only
+/// enters `jdot_qdot`. A caller with many configurations builds the chain once
+/// ([`chain_of`]).
+///
+/// # Errors
+/// [`DesignError::Length`] or [`DesignError::NotFinite`] for a bad `q` or `qd`; the errors of
+/// [`analyze_chain`].
+///
+/// # Examples
+/// ```
+/// let arm = opspace::Arm::try_new(&opspace::preset("khatib-burdick-1986-initial").unwrap()).unwrap();
+/// let a = opspace::analyze(&arm, &[0.3, 1.2], &[]).unwrap();
+/// assert!((a.iso_accel_zero.radius - 40.87983827957162).abs() < 1e-9);
+/// ```
+pub fn analyze(arm: &Arm, q: &[f64], qd: &[f64]) -> Result<Analysis<Kinematics>, DesignError> {
+    analyze_chain(&chain_of(arm)?, q, qd)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spatial::analyze_chain;
-    use crate::{analyze, preset, PRESET_NAMES};
+    use crate::analysis::analyze_closed_form as analyze;
+    use crate::{preset, PRESET_NAMES};
     use nalgebra::DMatrix;
 
     fn close_matrix(a: &DMatrix<f64>, b: &DMatrix<f64>, what: &str) {
