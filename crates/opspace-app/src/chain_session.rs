@@ -3,15 +3,14 @@
 //! the analysis there. [`ChainSession::apply`] is the only way any of them changes; a
 //! refused edit leaves everything as it was and says why.
 
-use opspace::measures::Measures;
-use opspace::spatial::analysis::{drawn_polytopes, DrawnPolytopes};
 use opspace::spatial::presets::{chain_preset_home, chain_preset_urdf};
 use opspace::spatial::urdf::{import, link_names};
-use opspace::spatial::{analyze_chain, chain_preset, JointsDesign, ToolTask};
-use opspace::spatial::{dynamics::Kinematics, SerialChain};
-use opspace::{Analysis, DesignError};
+use opspace::spatial::SerialChain;
+use opspace::spatial::{chain_preset, JointsDesign, ToolTask};
+use opspace::DesignError;
 
 use crate::history::History;
+pub use crate::placed::Placed;
 
 /// A change to a chain session.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,112 +39,6 @@ pub enum ChainEdit {
     Pin(Option<Box<JointsDesign>>),
 }
 
-/// A chain placed at a configuration, with what the views draw of it there: its
-/// kinematics, its analysis (or why there is none), the drawn polytopes and the measures.
-/// The session's arm is one, and so is its pinned reference.
-#[derive(Debug, Clone)]
-pub struct Placed {
-    chain: SerialChain,
-    q: Vec<f64>,
-    kinematics: Kinematics,
-    analysis: Option<Analysis<Kinematics>>,
-    /// Why the core refuses the configuration, if it does.
-    analysis_error: Option<String>,
-    drawn: DrawnPolytopes,
-    /// The ellipsoids and the force polytope of `analysis`.
-    measures: Option<Measures>,
-}
-
-impl Placed {
-    /// `chain` at `q` (fitted to it: see `fit_q`).
-    fn new(chain: SerialChain, q: Vec<f64>) -> Self {
-        let q = fit_q(&chain, q);
-        let kinematics = Kinematics::of(&chain, &q);
-        let mut p = Self {
-            chain,
-            q,
-            kinematics,
-            analysis: None,
-            analysis_error: None,
-            drawn: DrawnPolytopes::default(),
-            measures: None,
-        };
-        p.refresh();
-        p
-    }
-
-    /// Another chain at the same configuration, as far as it fits.
-    fn rechain(&mut self, chain: SerialChain) {
-        *self = Self::new(chain, std::mem::take(&mut self.q));
-    }
-
-    /// Moves to `q` (fitted to the chain).
-    fn place(&mut self, q: Vec<f64>) {
-        self.q = fit_q(&self.chain, q);
-        self.refresh();
-    }
-
-    fn refresh(&mut self) {
-        self.kinematics = Kinematics::of(&self.chain, &self.q);
-        match analyze_chain(&self.chain, &self.q, &[]) {
-            Ok(a) => {
-                self.drawn = drawn_polytopes(&self.chain, &a);
-                self.measures = Some(a.measures());
-                self.analysis = Some(a);
-                self.analysis_error = None;
-            }
-            Err(e) => {
-                self.drawn = DrawnPolytopes::default();
-                self.measures = None;
-                self.analysis = None;
-                self.analysis_error = Some(e.to_string());
-            }
-        }
-    }
-
-    /// The validated chain.
-    #[must_use]
-    pub fn chain(&self) -> &SerialChain {
-        &self.chain
-    }
-
-    /// The configuration (rad, m for prismatic joints).
-    #[must_use]
-    pub fn q(&self) -> &[f64] {
-        &self.q
-    }
-
-    /// The chain placed at q.
-    #[must_use]
-    pub fn kinematics(&self) -> &Kinematics {
-        &self.kinematics
-    }
-
-    /// The analysis at q, `None` where the core refuses the configuration.
-    #[must_use]
-    pub fn analysis(&self) -> Option<&Analysis<Kinematics>> {
-        self.analysis.as_ref()
-    }
-
-    /// Why there is no analysis at q.
-    #[must_use]
-    pub fn analysis_error(&self) -> Option<&str> {
-        self.analysis_error.as_deref()
-    }
-
-    /// The ellipsoids and the force polytope at q.
-    #[must_use]
-    pub fn measures(&self) -> Option<&Measures> {
-        self.measures.as_ref()
-    }
-
-    /// The acceleration sets at q, for drawing.
-    #[must_use]
-    pub fn drawn(&self) -> &DrawnPolytopes {
-        &self.drawn
-    }
-}
-
 /// A design pinned for comparison, placed at the session's configuration (at the middle
 /// of its own joint ranges where its joints are others).
 #[derive(Debug, Clone)]
@@ -170,7 +63,7 @@ impl Pinned {
 
     /// Follows the session to `q` where it has as many joints, else stays where it is.
     fn follow(&mut self, q: &[f64]) {
-        if q.len() == self.placed.chain.dof() && q != self.placed.q() {
+        if q.len() == self.placed.chain().dof() && q != self.placed.q() {
             self.placed.place(q.to_vec());
         }
     }
@@ -565,20 +458,4 @@ impl ChainSession {
     pub fn reference_revision(&self) -> u64 {
         self.reference_revision
     }
-}
-
-/// `q` resized to the chain (missing joints at the middle of their range) and clamped into
-/// the joint ranges.
-fn fit_q(chain: &SerialChain, mut q: Vec<f64>) -> Vec<f64> {
-    let ranges = chain.joint_ranges();
-    q.resize(chain.dof(), f64::NAN);
-    for (x, r) in q.iter_mut().zip(ranges) {
-        let mid = 0.5 * (r.min + r.max);
-        *x = if x.is_finite() {
-            x.clamp(r.min, r.max)
-        } else {
-            mid
-        };
-    }
-    q
 }

@@ -12,6 +12,7 @@ pub mod history;
 pub mod instrumentation;
 pub mod link;
 pub mod panels;
+pub mod placed;
 pub mod session;
 #[cfg(target_arch = "wasm32")]
 pub mod web;

@@ -1,12 +1,16 @@
-//! The session: the design being edited, the last valid design and its arm, the
-//! configuration, the pinned reference and the undo history. [`Session::apply`] is the
-//! only way any of them changes; panels describe what they want as an [`Edit`].
+//! The session of a planar arm: the design being edited, the last valid design and its
+//! arm, the arm placed at the configuration (its chain in the plane and the one analysis of
+//! every arm, [`Placed`]), the pinned reference and the undo history. [`Session::apply`]
+//! is the only way any of them changes; panels describe what they want as an [`Edit`].
 
 use opspace::measures::Measures;
 use opspace::spatial::dynamics::Kinematics;
-use opspace::{analyze, preset, preset_home, Analysis, Arm, Design, DesignError};
+use opspace::spatial::planar::chain_of;
+use opspace::spatial::SerialChain;
+use opspace::{preset, preset_home, Analysis, Arm, Design, DesignError};
 
 use crate::history::History;
+use crate::placed::Placed;
 
 /// A change to the session, as a panel asks for it.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,15 +44,14 @@ pub struct Session {
     /// The design, the field edit and the undo history.
     history: History<Design>,
     arm: Arm,
-    q: Vec<f64>,
-    analysis: Option<Analysis<Kinematics>>,
-    /// The ellipsoids and the force polytope of `analysis`.
-    measures: Option<Measures>,
+    /// The arm's chain at q, and what the views draw of it.
+    placed: Placed,
     reference: Option<Design>,
 }
 
 impl Session {
-    /// A session on `design` at `q` (resized to the arm, 0.5 rad for a missing joint).
+    /// A session on `design` at `q` (fitted to the arm as every arm's is: see
+    /// [`crate::placed::fit_q`]).
     ///
     /// # Errors
     /// The design's [`DesignError`]; nothing is created then.
@@ -57,18 +60,14 @@ impl Session {
         q: Vec<f64>,
         reference: Option<Design>,
     ) -> Result<Self, DesignError> {
-        let arm = Arm::try_new(&design)?;
-        let mut s = Self {
+        let (arm, chain) = build(&design)?;
+        let placed = Placed::new(chain, q);
+        Ok(Self {
             history: History::new(design),
             arm,
-            q,
-            analysis: None,
-            measures: None,
+            placed,
             reference,
-        };
-        s.q.resize(s.arm.dof(), 0.5);
-        s.refresh_analysis();
-        Ok(s)
+        })
     }
 
     /// The design on display (valid).
@@ -92,13 +91,19 @@ impl Session {
     /// The configuration (rad), one angle per joint.
     #[must_use]
     pub fn q(&self) -> &[f64] {
-        &self.q
+        self.placed.q()
     }
 
     /// The analysis at [`Session::q`], `None` where the core refuses the configuration.
     #[must_use]
     pub fn analysis(&self) -> Option<&Analysis<Kinematics>> {
-        self.analysis.as_ref()
+        self.placed.analysis()
+    }
+
+    /// The arm's chain at q, and what the views draw of it there.
+    #[must_use]
+    pub fn placed(&self) -> &Placed {
+        &self.placed
     }
 
     /// Why the edited design is not the one shown.
@@ -148,10 +153,10 @@ impl Session {
                 if &design == self.history.edited() {
                     return Ok(());
                 }
-                match Arm::try_new(&design) {
-                    Ok(arm) => {
+                match build(&design) {
+                    Ok(built) => {
                         self.history.gesture_step(design);
-                        self.take_arm(arm);
+                        self.take_arm(built);
                     }
                     Err(e) => {
                         self.history.refuse(design, e.clone());
@@ -165,26 +170,30 @@ impl Session {
                 let design = preset(name).ok_or_else(|| unknown_preset(name))?;
                 self.replace(design)?;
                 if let Some(q) = preset_home(name) {
-                    self.set_q(q);
+                    self.placed.place(q);
                 }
             }
             Edit::Undo => self.step(true),
             Edit::Redo => self.step(false),
             Edit::Show(design) => {
-                let arm = Arm::try_new(&design)?;
+                let built = build(&design)?;
                 self.history.show(design);
-                self.take_arm(arm);
+                self.take_arm(built);
             }
-            Edit::SetQ(q) => self.set_q(q),
+            Edit::SetQ(q) => {
+                self.arm
+                    .check_joint_vector("q", &q, opspace::design::limits::ANGLE)?;
+                self.placed.place(q);
+            }
             Edit::Pin(reference) => self.reference = reference,
         }
         Ok(())
     }
 
     fn replace(&mut self, design: Design) -> Result<(), DesignError> {
-        let arm = Arm::try_new(&design)?;
+        let built = build(&design)?;
         self.history.commit(design);
-        self.take_arm(arm);
+        self.take_arm(built);
         Ok(())
     }
 
@@ -197,46 +206,34 @@ impl Session {
             self.history.redo_target()
         };
         let Some(design) = target else { return };
-        match Arm::try_new(design) {
-            Ok(arm) => {
+        match build(design) {
+            Ok(built) => {
                 self.history.step(back);
-                self.take_arm(arm);
+                self.take_arm(built);
             }
             // Unreachable: only valid designs enter the history. Say so rather than lose it.
             Err(e) => log::error!("undo history held an invalid design: {e}"),
         }
     }
 
-    fn set_q(&mut self, q: Vec<f64>) {
-        if q.len() == self.arm.dof() && q.iter().all(|v| v.is_finite()) {
-            self.q = q;
-            self.refresh_analysis();
-        }
-    }
-
-    /// The arm of the design the history now shows.
-    fn take_arm(&mut self, arm: Arm) {
-        self.q.resize(arm.dof(), 0.5);
+    /// The arm of the design the history now shows, at q as far as it fits.
+    fn take_arm(&mut self, (arm, chain): (Arm, SerialChain)) {
+        self.placed.rechain(chain);
         self.arm = arm;
-        self.refresh_analysis();
-    }
-
-    fn refresh_analysis(&mut self) {
-        self.analysis = match analyze(&self.arm, &self.q, &[]) {
-            Ok(a) => Some(a),
-            Err(e) => {
-                log::warn!("no analysis at q = {:?}: {e}", self.q);
-                None
-            }
-        };
-        self.measures = self.analysis.as_ref().map(|a| a.measures());
     }
 
     /// The ellipsoids and the force polytope at [`Session::q`].
     #[must_use]
     pub fn measures(&self) -> Option<&Measures> {
-        self.measures.as_ref()
+        self.placed.measures()
     }
+}
+
+/// A planar design's arm and its chain in the plane, or why there is none.
+fn build(design: &Design) -> Result<(Arm, SerialChain), DesignError> {
+    let arm = Arm::try_new(design)?;
+    let chain = chain_of(&arm)?;
+    Ok((arm, chain))
 }
 
 fn unknown_preset(name: &str) -> DesignError {
@@ -303,7 +300,9 @@ mod tests {
         let before = s.design().clone();
         assert!(s.apply(Edit::Replace(bad)).is_err());
         assert_eq!(s.design(), &before);
-        s.apply(Edit::SetQ(vec![f64::NAN, 0.0, 0.0])).unwrap();
+        // A configuration that is not one is refused, as for every arm, and nothing moves.
+        assert!(s.apply(Edit::SetQ(vec![f64::NAN, 0.0, 0.0])).is_err());
+        assert!(s.apply(Edit::SetQ(vec![0.1, 0.2])).is_err());
         assert_eq!(
             s.q(),
             preset_home("planar-3r-orientation").unwrap().as_slice()
