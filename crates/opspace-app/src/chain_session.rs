@@ -10,7 +10,7 @@ use opspace::spatial::{chain_preset, JointsDesign, ToolTask};
 use opspace::DesignError;
 
 use crate::history::History;
-pub use crate::placed::Placed;
+pub use crate::placed::{Pinned, Placed};
 
 /// A change to a chain session.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,48 +37,6 @@ pub enum ChainEdit {
     /// Pin a design for comparison (drawn as a ghost in the 3-D view, a column in the
     /// metrics and the summary), or unpin.
     Pin(Option<Box<JointsDesign>>),
-}
-
-/// A design pinned for comparison, placed at the session's configuration (at the middle
-/// of its own joint ranges where its joints are others).
-#[derive(Debug, Clone)]
-pub struct Pinned {
-    design: JointsDesign,
-    placed: Placed,
-}
-
-impl Pinned {
-    fn new(design: JointsDesign, q: &[f64]) -> Result<Self, DesignError> {
-        let chain = SerialChain::try_new(&design)?;
-        let q = if q.len() == chain.dof() {
-            q.to_vec()
-        } else {
-            Vec::new()
-        };
-        Ok(Self {
-            design,
-            placed: Placed::new(chain, q),
-        })
-    }
-
-    /// Follows the session to `q` where it has as many joints, else stays where it is.
-    fn follow(&mut self, q: &[f64]) {
-        if q.len() == self.placed.chain().dof() && q != self.placed.q() {
-            self.placed.place(q.to_vec());
-        }
-    }
-
-    /// The pinned design.
-    #[must_use]
-    pub fn design(&self) -> &JointsDesign {
-        &self.design
-    }
-
-    /// Its chain where it is placed, and what is drawn of it there.
-    #[must_use]
-    pub fn placed(&self) -> &Placed {
-        &self.placed
-    }
 }
 
 /// A spatial arm as the explorer keeps it between runs (eframe's storage, the browser's
@@ -132,7 +90,7 @@ pub struct ChainSession {
     original: JointsDesign,
     /// The chain at q, and what the views draw of it.
     placed: Placed,
-    reference: Option<Pinned>,
+    reference: Option<Pinned<JointsDesign>>,
     /// Counts the pins: the summary's key for the reference.
     reference_revision: u64,
 }
@@ -196,7 +154,7 @@ impl ChainSession {
             tip: self.tip.clone(),
             design: self.chain_design().to_json(),
             q: self.placed.q.clone(),
-            reference: self.reference.as_ref().map(|r| r.design.to_json()),
+            reference: self.reference.as_ref().map(|r| r.design().to_json()),
         }
     }
 
@@ -330,7 +288,10 @@ impl ChainSession {
             ChainEdit::Redo => self.step(false)?,
             ChainEdit::Pin(design) => {
                 self.reference = design
-                    .map(|d| Pinned::new(*d, self.placed.q()))
+                    .map(|d| {
+                        let chain = SerialChain::try_new(&d)?;
+                        Ok(Pinned::new(*d, chain, self.placed.q()))
+                    })
                     .transpose()?;
                 self.reference_revision += 1;
             }
@@ -449,7 +410,7 @@ impl ChainSession {
 
     /// The design pinned for comparison, placed at q.
     #[must_use]
-    pub fn reference(&self) -> Option<&Pinned> {
+    pub fn reference(&self) -> Option<&Pinned<JointsDesign>> {
         self.reference.as_ref()
     }
 

@@ -2,7 +2,6 @@
 
 use egui::{Color32, Stroke};
 use egui_plot::{Line, PlotPoints, Points, Polygon};
-use opspace::Arm;
 
 /// A perceptual blue–green–yellow colour ramp for t in [0, 1] (the figures' own, so that
 /// an exported heatmap has the explorer's colours).
@@ -229,8 +228,10 @@ pub(crate) fn hull(points: &[Vec<f64>]) -> Vec<Vec<f64>> {
     h.iter().map(|v| v.to_vec()).collect()
 }
 
-pub(crate) fn planar(arm: &Arm, vertices: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
-    if arm.task_dim() == 3 {
+/// A polytope's vertices as a polygon in the plane of (ẍ, ÿ): as they are for an (x, y)
+/// task, the hull of their projection for (x, y, φ).
+pub(crate) fn planar(vertices: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
+    if vertices.first().is_some_and(|v| v.len() == 3) {
         hull(&vertices)
     } else {
         vertices

@@ -114,6 +114,48 @@ impl Placed {
     }
 }
 
+/// A design pinned for comparison (a planar one or a chain, `D`), placed at the session's
+/// configuration (at the middle of its own joint ranges where its joints are others).
+#[derive(Debug, Clone)]
+pub struct Pinned<D> {
+    design: D,
+    placed: Placed,
+}
+
+impl<D> Pinned<D> {
+    /// `design`, whose chain is `chain`, at `q` where it has as many joints.
+    pub(crate) fn new(design: D, chain: SerialChain, q: &[f64]) -> Self {
+        let q = if q.len() == chain.dof() {
+            q.to_vec()
+        } else {
+            Vec::new()
+        };
+        Self {
+            design,
+            placed: Placed::new(chain, q),
+        }
+    }
+
+    /// Follows the session to `q` where it has as many joints, else stays where it is.
+    pub(crate) fn follow(&mut self, q: &[f64]) {
+        if q.len() == self.placed.chain().dof() && q != self.placed.q() {
+            self.placed.place(q.to_vec());
+        }
+    }
+
+    /// The pinned design.
+    #[must_use]
+    pub fn design(&self) -> &D {
+        &self.design
+    }
+
+    /// Its chain where it is placed, and what is drawn of it there.
+    #[must_use]
+    pub fn placed(&self) -> &Placed {
+        &self.placed
+    }
+}
+
 /// `q` resized to the chain and held within the joints' stops: the one rule for every
 /// arm. A missing joint goes to the middle of its workspace range, or 0.5 rad past it where
 /// the range is a whole turn or more (a joint without stops, whose middle is mostly the arm

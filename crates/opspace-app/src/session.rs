@@ -10,7 +10,7 @@ use opspace::spatial::SerialChain;
 use opspace::{preset, preset_home, Analysis, Arm, Design, DesignError};
 
 use crate::history::History;
-use crate::placed::Placed;
+use crate::placed::{Pinned, Placed};
 
 /// A change to the session, as a panel asks for it.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,7 +46,7 @@ pub struct Session {
     arm: Arm,
     /// The arm's chain at q, and what the views draw of it.
     placed: Placed,
-    reference: Option<Design>,
+    reference: Option<Pinned<Design>>,
 }
 
 impl Session {
@@ -54,20 +54,25 @@ impl Session {
     /// [`crate::placed::fit_q`]).
     ///
     /// # Errors
-    /// The design's [`DesignError`]; nothing is created then.
+    /// The design's [`DesignError`]; nothing is created then. A reference the core refuses
+    /// is dropped (and logged), the design kept.
     pub fn new(
         design: Design,
         q: Vec<f64>,
         reference: Option<Design>,
     ) -> Result<Self, DesignError> {
         let (arm, chain) = build(&design)?;
-        let placed = Placed::new(chain, q);
-        Ok(Self {
+        let mut s = Self {
             history: History::new(design),
             arm,
-            placed,
-            reference,
-        })
+            placed: Placed::new(chain, q),
+            reference: None,
+        };
+        // A kept reference this version refuses costs the reference, not the design.
+        if let Err(e) = s.pin(reference) {
+            log::warn!("pinned reference dropped: {e}");
+        }
+        Ok(s)
     }
 
     /// The design on display (valid).
@@ -115,6 +120,13 @@ impl Session {
     /// The design pinned for comparison.
     #[must_use]
     pub fn reference(&self) -> Option<&Design> {
+        self.reference.as_ref().map(Pinned::design)
+    }
+
+    /// The pinned reference placed beside the design (at the same q where it has as many
+    /// joints).
+    #[must_use]
+    pub fn pinned(&self) -> Option<&Pinned<Design>> {
         self.reference.as_ref()
     }
 
@@ -170,7 +182,7 @@ impl Session {
                 let design = preset(name).ok_or_else(|| unknown_preset(name))?;
                 self.replace(design)?;
                 if let Some(q) = preset_home(name) {
-                    self.placed.place(q);
+                    self.place(q);
                 }
             }
             Edit::Undo => self.step(true),
@@ -183,9 +195,9 @@ impl Session {
             Edit::SetQ(q) => {
                 self.arm
                     .check_joint_vector("q", &q, opspace::design::limits::ANGLE)?;
-                self.placed.place(q);
+                self.place(q);
             }
-            Edit::Pin(reference) => self.reference = reference,
+            Edit::Pin(reference) => self.pin(reference)?,
         }
         Ok(())
     }
@@ -220,6 +232,29 @@ impl Session {
     fn take_arm(&mut self, (arm, chain): (Arm, SerialChain)) {
         self.placed.rechain(chain);
         self.arm = arm;
+        if let Some(r) = self.reference.as_mut() {
+            r.follow(self.placed.q());
+        }
+    }
+
+    /// Moves the arm, and the reference with it, to `q`.
+    fn place(&mut self, q: Vec<f64>) {
+        self.placed.place(q);
+        if let Some(r) = self.reference.as_mut() {
+            r.follow(self.placed.q());
+        }
+    }
+
+    /// Pins `reference` at the session's q, or unpins.
+    fn pin(&mut self, reference: Option<Design>) -> Result<(), DesignError> {
+        self.reference = match reference {
+            Some(d) => {
+                let (_, chain) = build(&d)?;
+                Some(Pinned::new(d, chain, self.placed.q()))
+            }
+            None => None,
+        };
+        Ok(())
     }
 
     /// The ellipsoids and the force polytope at [`Session::q`].

@@ -486,7 +486,7 @@ fn the_ellipsoids_and_the_isotropic_force_are_shown_beside_the_polytopes() {
         .unwrap()
         .smallest();
     h.get_by_label(&format!("{sigma:.2}"));
-    h.get_by_label(&format!("{:.3}", a.iso_accel_zero.radius / sigma));
+    h.get_by_label(&format!("{:.2}", a.iso_accel_zero.radius / sigma));
     let before = drawn_vertices(&h);
     h.get_by_label("manipulability ellipsoids (what the paper argues against)")
         .click();
@@ -508,7 +508,7 @@ fn the_force_polytope_is_drawn_in_3d_on_a_toggle() {
     let limits: Vec<_> = s.chain().joints().iter().map(|j| j.limits_zero).collect();
     let f = opspace::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
     assert!(f.edges.len() >= 12, "{} edges", f.edges.len());
-    h.get_by_label(&format!("{:.1}", f.iso_force));
+    assert!(h.query_all_by_label(&format!("{:.2}", f.iso_force)).count() >= 1);
 }
 
 #[test]

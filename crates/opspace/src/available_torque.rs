@@ -19,17 +19,15 @@ pub struct AvailableTorque {
 
 impl AvailableTorque {
     /// The joint (0-based) whose available torque is the smallest share of its peak
-    /// torque: the one that bounds the polytope first as the load grows. `None` for an
+    /// torque (`limits_zero`, one per joint): the one that bounds the polytope first as the load grows. `None` for an
     /// arm of no joints.
     #[must_use]
-    pub fn least_margin(&self, arm: &Arm) -> Option<usize> {
+    pub fn least_margin(&self, limits_zero: &[TorqueLimits]) -> Option<usize> {
         self.gamma
             .iter()
-            .zip(arm.links())
+            .zip(limits_zero)
             .enumerate()
-            .min_by(|(_, (g1, l1)), (_, (g2, l2))| {
-                (*g1 / l1.limits_zero.max).total_cmp(&(*g2 / l2.limits_zero.max))
-            })
+            .min_by(|(_, (g1, l1)), (_, (g2, l2))| (*g1 / l1.max).total_cmp(&(*g2 / l2.max)))
             .map(|(j, _)| j)
     }
 }
@@ -125,6 +123,10 @@ pub fn gamma_max_speed_from(
 mod tests {
     use super::*;
 
+    fn limits_of(arm: &Arm) -> Vec<TorqueLimits> {
+        arm.links().iter().map(|l| l.limits_zero).collect()
+    }
+
     #[test]
     fn margin_is_the_smaller_side_and_none_when_saturated() {
         assert_eq!(margin(-3.0, 5.0), Some(3.0));
@@ -142,11 +144,11 @@ mod tests {
             gamma: vec![100.0, 50.0],
             saturated: Vec::new(),
         };
-        assert_eq!(t.least_margin(&arm), Some(0));
+        assert_eq!(t.least_margin(&limits_of(&arm)), Some(0));
         let t = AvailableTorque {
             gamma: vec![100.0, 30.0],
             saturated: Vec::new(),
         };
-        assert_eq!(t.least_margin(&arm), Some(1));
+        assert_eq!(t.least_margin(&limits_of(&arm)), Some(1));
     }
 }

@@ -9,11 +9,10 @@ use crate::draw::{palette, planar, plot_circle, plot_outline, view_plot, Outline
 use crate::panels::export::{slug, Export, ARM_VIEW_ITEMS};
 use crate::session::{Edit, Session};
 
-/// The arm view. The analysis is the session's; the view keeps only the pinned
-/// reference's D_a0 at the configuration it was computed for (not redone every frame).
+/// The arm view of a planar arm. The analyses, the design's and the pinned reference's,
+/// are the session's.
 #[derive(Debug, Default)]
 pub struct ArmView {
-    reference: Option<(opspace::Design, Vec<f64>, Vec<Vec<f64>>)>,
     /// Draw Yoshikawa's manipulability ellipses of E0 and Ev beside the polytopes.
     pub show_ellipses: bool,
     /// Draw the force polygon (eq. 16) at the tool, on its own scale.
@@ -31,34 +30,18 @@ impl ArmView {
         let arm = session.arm();
         let reach = arm.reach();
         let tool = a.placement.tool_in_plane();
-        let p0 = planar(arm, a.polytope_zero());
-        let pv = planar(arm, a.polytope_max_speed());
-        let pg = planar(arm, a.polytope_gravity_biased());
+        let p0 = planar(a.polytope_zero());
+        let pv = planar(a.polytope_max_speed());
+        let pg = planar(a.polytope_gravity_biased());
         // The pinned reference at the same configuration: its D_a0 as an outline, and one
         // acceleration scale for both, so that a larger polytope looks larger.
-        let fresh = match (session.reference(), &self.reference) {
-            (Some(d), Some((rd, rq, _))) => rd != d || rq.as_slice() != session.q(),
-            (Some(_), None) => true,
-            (None, _) => false,
-        };
-        if fresh {
-            self.reference = session.reference().map(|d| {
-                let outline = opspace::Arm::try_new(d)
-                    .ok()
-                    .filter(|r| r.dof() == arm.dof())
-                    .and_then(|r| {
-                        opspace::analyze(&r, session.q(), &[])
-                            .ok()
-                            .map(|ra| planar(&r, ra.polytope_zero()))
-                    })
-                    .unwrap_or_default();
-                (d.clone(), session.q().to_vec(), outline)
-            });
-        }
-        if session.reference().is_none() {
-            self.reference = None;
-        }
-        let reference: &[Vec<f64>] = self.reference.as_ref().map_or(&[], |(_, _, r)| r);
+        let reference: Vec<Vec<f64>> = session
+            .pinned()
+            .filter(|p| p.placed().q() == session.q())
+            .and_then(|p| p.placed().analysis())
+            .map(|ra| planar(ra.polytope_zero()))
+            .unwrap_or_default();
+        let reference = reference.as_slice();
         let biggest = p0
             .iter()
             .chain(&pg)

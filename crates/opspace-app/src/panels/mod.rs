@@ -13,6 +13,7 @@ pub mod export;
 pub mod fields;
 pub mod file;
 pub mod heatmap;
+pub mod metrics;
 pub mod optimize;
 pub mod robot;
 pub mod summary;

@@ -4,6 +4,7 @@
 use opspace::spatial::ToolTask;
 
 use crate::chain_session::{ChainEdit, ChainSession, ChainSource};
+use crate::panels::metrics::{metrics_ui, Compared};
 
 /// A built-in design picked from a presets menu: a planar arm or a spatial robot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -148,7 +149,12 @@ impl RobotPanel {
         }
         ui.separator();
         ui.heading("At this configuration");
-        metrics_ui(ui, session);
+        let reference = session.reference().map(|p| Compared {
+            name: &p.design().name,
+            placed: p.placed(),
+            same_q: p.placed().q() == session.q(),
+        });
+        metrics_ui(ui, session.placed(), reference.as_ref());
         (edits, choice)
     }
 }
@@ -204,109 +210,4 @@ impl RobotPanel {
             self.loaded = Some((text, "the uploaded file".to_owned()));
         }
     }
-}
-
-fn metrics_ui(ui: &mut egui::Ui, session: &ChainSession) {
-    let Some(a) = session.placed().analysis() else {
-        ui.colored_label(
-            crate::panels::design::ERROR_COLOUR,
-            session.placed().analysis_error().unwrap_or("no analysis"),
-        );
-        return;
-    };
-    let chain = session.chain();
-    let m = chain.task_dim();
-    let units = if m > 3 { "weighted m/s²" } else { "m/s²" };
-    // The pinned reference at the same configuration (its own where its joints differ).
-    let pinned = session.reference();
-    let r = pinned.and_then(|p| p.placed().analysis());
-    if let Some(p) = pinned {
-        let at = if p.placed().q() == session.q() {
-            "at the same configuration".to_owned()
-        } else {
-            "at the middle of its joint ranges (its joints differ)".to_owned()
-        };
-        ui.label(format!("reference: {} {at}", p.design().name));
-    }
-    egui::Grid::new("chain metrics")
-        .num_columns(if pinned.is_some() { 3 } else { 2 })
-        .show(ui, |ui| {
-            let mut row = |name: &str, own: String, reference: Option<String>| {
-                ui.label(name);
-                ui.label(own);
-                if pinned.is_some() {
-                    ui.label(reference.unwrap_or_default());
-                }
-                ui.end_row();
-            };
-            if pinned.is_some() {
-                row("", "shown".to_owned(), Some("reference".to_owned()));
-            }
-            let with = |own: f64, reference: Option<f64>, digits: usize| {
-                (
-                    format!("{own:.digits$}"),
-                    reference.map(|v| format!("{v:.digits$}")),
-                )
-            };
-            let (own, reference) = (
-                chain.dof().to_string(),
-                pinned.map(|p| p.placed().chain().dof().to_string()),
-            );
-            row("joints n", own, reference);
-            row("task coordinates m", m.to_string(), None);
-            let (own, reference) = with(
-                a.iso_accel_zero.radius,
-                r.map(|r| r.iso_accel_zero.radius),
-                2,
-            );
-            row(&format!("r0, at rest ({units})"), own, reference);
-            let (own, reference) = with(
-                a.iso_accel_max_speed.radius,
-                r.map(|r| r.iso_accel_max_speed.radius),
-                2,
-            );
-            row(&format!("rv, at top speed ({units})"), own, reference);
-            use opspace::Figure;
-            let (own, reference) = with(
-                a.transmission_zero.norm,
-                r.map(|r| r.transmission_zero.norm),
-                3,
-            );
-            row(&Figure::NormEZero.label(), own, reference);
-            let (own, reference) = with(
-                a.transmission_zero.condition,
-                r.map(|r| r.transmission_zero.condition),
-                3,
-            );
-            row(&Figure::CondEZero.label(), own, reference);
-            if let Some(t) = a.transmission_max_speed {
-                let rt = r.and_then(|r| r.transmission_max_speed);
-                let (own, reference) = with(t.norm, rt.map(|t| t.norm), 3);
-                row(&Figure::NormEMaxSpeed.label(), own, reference);
-                let (own, reference) = with(t.condition, rt.map(|t| t.condition), 3);
-                row(&Figure::CondEMaxSpeed.label(), own, reference);
-            }
-            let (own, reference) = with(a.local_cost, r.map(|r| r.local_cost), 4);
-            row(&Figure::LocalCost.label(), own, reference);
-            // What the paper argues against, beside r0: the ellipsoid's smallest semi-axis.
-            if let Some(measures) = session.placed().measures() {
-                if let Some(s) = measures.sigma_min_zero() {
-                    row(
-                        &format!("σ_min(E0), the ellipsoid's ({units})"),
-                        format!("{s:.2}"),
-                        None,
-                    );
-                    if s > 0.0 {
-                        row(
-                            "r0 / σ_min (1 to √n)",
-                            format!("{:.3}", a.iso_accel_zero.radius / s),
-                            None,
-                        );
-                    }
-                }
-                let force_units = if m > 3 { "N, N·m" } else { "N" };
-                let (own, reference) = with(a.iso_force, r.map(|r| r.iso_force), 1);
-                row(&format!("isotropic force ({force_units})"), own, reference);
-            }
-        });
 }

@@ -61,7 +61,7 @@ fn overview_cells(arm: &Arm, q: &[f64]) -> Vec<WorkspaceCell> {
         })
         .map(|a| WorkspaceCell {
             tool: a.placement.tool_in_plane(),
-            polytope: planar(arm, a.polytope_zero()),
+            polytope: planar(a.polytope_zero()),
             radius: a.iso_accel_zero.radius,
         })
         .collect();
