@@ -361,6 +361,61 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
     assert.equal(pinned.reference, linked.chain.name, 'the reference is the design shown');
     assert.equal(pinned.reference_drawn.links, 7, 'its ghost: base, 6 joints, tool');
     assert.ok(pinned.reference_drawn.polytope_edges >= 12, `its D_a0 outlined: ${pinned.reference_drawn.polytope_edges} edges`);
+
+    // The spatial optimizer with the user's reference pinned: an edit (the gravity dragged
+    // again), Optimize, Apply: the result is shown and the pin is still the user's (not the
+    // run's start); then the trade-off's sweep runs to its first budget.
+    const p = fresh.page;
+    const pinnedR0 = pinned.reference_iso_accel_zero;
+    assert.ok(pinnedR0 > 0, 'the reference is analysed');
+    const g2 = pinned.gravity_slider;
+    await p.mouse.move(g2[0], g2[1]);
+    await p.mouse.down();
+    for (let k = 1; k <= 10; k++) {
+      await p.mouse.move(g2[0] - 4 * k, g2[1]);
+      await p.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
+    }
+    await p.mouse.up();
+    await p.waitForTimeout(1500);
+    const edit = (await state(p)).chain;
+    assert.notDeepEqual(edit.gravity, pinned.gravity, 'the design shown is no longer the pinned one');
+    // The left panel scrolls: the wheel over it until the control is on screen.
+    const onScreen = async (pick, what) => {
+      for (let k = 0; k < 60; k++) {
+        const at = pick((await state(p)).chain);
+        if (at && at[1] > 40 && at[1] < 885) return at;
+        await p.mouse.move(200, 500);
+        await p.mouse.wheel(0, at && at[1] < 40 ? -200 : 200);
+        await p.waitForTimeout(120);
+      }
+      throw new Error(`${what} never came on screen`);
+    };
+    const optimize = await onScreen((c) => c.optimizer.buttons[0], 'Optimize');
+    await p.mouse.click(optimize[0], optimize[1]);
+    const t0 = Date.now();
+    await p.waitForFunction(() => JSON.parse(window.wasmBindings.opspace_state()).chain.optimizer.done, null, { timeout: 300_000, polling: 500 });
+    const ran = (await state(p)).chain;
+    assert.equal(ran.optimizer.error, null);
+    console.log(`browser, the UR5's optimizer: ${ran.optimizer.steps} steps in ${((Date.now() - t0) / 1000).toFixed(1)} s (wall clock, while the page kept drawing)`);
+    const apply = await onScreen((c) => c.optimizer.buttons[1], 'Apply');
+    await p.mouse.click(apply[0], apply[1]);
+    await p.waitForFunction(() => !JSON.parse(window.wasmBindings.opspace_state()).chain.optimizer.done, null, { timeout: 10_000, polling: 200 });
+    await p.waitForTimeout(500);
+    const applied = (await state(p)).chain;
+    assert.notEqual(applied.iso_accel_zero, edit.iso_accel_zero, 'Apply shows the result');
+    assert.deepEqual(applied.history, [true, false], 'Apply is one undo step');
+    assert.equal(applied.reference, pinned.reference, 'a reference is still pinned');
+    assert.equal(applied.reference_iso_accel_zero, pinnedR0, "and it is the user's, not the run's start");
+    const header = await onScreen((c) => c.optimizer.buttons[3], 'the trade-off');
+    await p.mouse.click(header[0], header[1]);
+    await p.waitForTimeout(500);
+    const sweep = await onScreen((c) => c.optimizer.buttons[2], 'Sweep');
+    await p.mouse.click(sweep[0], sweep[1]);
+    const t1 = Date.now();
+    await p.waitForFunction(() => JSON.parse(window.wasmBindings.opspace_state()).chain.optimizer.sweep_points >= 1, null, { timeout: 300_000, polling: 500 });
+    const swept = (await state(p)).chain;
+    assert.ok(swept.optimizer.sweeping || swept.optimizer.sweep_points >= 1, 'the sweep runs');
+    console.log(`browser, the UR5's trade-off: its first budget in ${((Date.now() - t1) / 1000).toFixed(1)} s (wall clock)`);
     assert.deepEqual(fresh.errors, [], 'no console errors in the linked page');
     assert.deepEqual(errors, [], 'no console errors');
   } finally {

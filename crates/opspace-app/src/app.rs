@@ -700,9 +700,14 @@ impl ExplorerApp {
                 gravity_slider: c.design.fields.gravity_slider.map(|p| [p.x, p.y]),
                 gravity: s.chain_design().gravity,
                 reference: s.reference().map(|r| r.design().name.clone()),
+                reference_iso_accel_zero: s
+                    .reference()
+                    .and_then(|r| r.placed().analysis())
+                    .map(|a| a.iso_accel_zero.radius),
                 reference_drawn: c.view.reference_drawn,
                 history: [s.can_undo(), s.can_redo()],
                 pin_button: c.summary.pin_button.map(|p| [p.x, p.y]),
+                optimizer: c.optimize.snapshot(),
             }
         });
         Snapshot {
@@ -916,11 +921,12 @@ impl ExplorerApp {
                         .show(ui, |ui| {
                             edits.extend(mode.optimize.ui(ui, &mode.session));
                         });
-                    egui::CollapsingHeader::new("Torque–acceleration trade-off")
+                    let tradeoff = egui::CollapsingHeader::new("Torque–acceleration trade-off")
                         .default_open(false)
                         .show(ui, |ui| {
                             edits.extend(mode.optimize.sweep_ui(ui, &mode.session));
                         });
+                    mode.optimize.buttons.tradeoff = Some(tradeoff.header_response.rect.center());
                     ui.checkbox(&mut self.instrumentation.show_overlay, "frame-time overlay");
                 });
             });

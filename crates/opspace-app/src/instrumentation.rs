@@ -133,12 +133,17 @@ pub struct ChainSnapshot {
     pub gravity: [f64; 3],
     /// The pinned reference's name.
     pub reference: Option<String>,
+    /// The pinned reference's r0 where it is placed (what tells one pinned design of a
+    /// name from another).
+    pub reference_iso_accel_zero: Option<f64>,
     /// What the 3-D view drew of the reference.
     pub reference_drawn: Option<crate::panels::chain_view::ReferenceDrawn>,
     /// Can undo / can redo.
     pub history: [bool; 2],
     /// Where the summary's Pin (or Unpin) button is (points).
     pub pin_button: Option<[f32; 2]>,
+    /// The optimize panel's run and sweep, and where its buttons are.
+    pub optimizer: crate::panels::chain_optimize::OptimizeSnapshot,
 }
 
 impl Instrumentation {

@@ -52,6 +52,40 @@ pub struct ChainOptimizePanel {
     /// See [`ChainOptimizePanel::sweep_range`].
     pub sweep_count: usize,
     sweep: Option<SweepRun<ChainOptimizer>>,
+    /// Where its buttons were drawn last (points), for the browser test.
+    pub buttons: OptimizeButtons,
+}
+
+/// Where the optimize panel's buttons were drawn last (points).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct OptimizeButtons {
+    /// Optimize (or Cancel).
+    pub optimize: Option<egui::Pos2>,
+    /// Apply, once a run is done.
+    pub apply: Option<egui::Pos2>,
+    /// Sweep.
+    pub sweep: Option<egui::Pos2>,
+    /// The trade-off's header (it opens the sweep).
+    pub tradeoff: Option<egui::Pos2>,
+}
+
+/// The run and the sweep as the snapshot reports them.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct OptimizeSnapshot {
+    /// A run is stepping.
+    pub running: bool,
+    /// A run is done, its report shown.
+    pub done: bool,
+    /// Why the run stopped, if it failed.
+    pub error: Option<String>,
+    /// The run's steps so far.
+    pub steps: usize,
+    /// The sweep's budgets done so far.
+    pub sweep_points: usize,
+    /// The sweep is stepping.
+    pub sweeping: bool,
+    /// Where the buttons are (points): Optimize, Apply, Sweep and the trade-off's header.
+    pub buttons: [Option<[f32; 2]>; 4],
 }
 
 /// A design as a mark beside the trade-off: its Σ Γ̄0 and its averages over the joint box
@@ -78,6 +112,7 @@ impl Default for ChainOptimizePanel {
             sweep_range: None,
             sweep_count: 5,
             sweep: None,
+            buttons: OptimizeButtons::default(),
         }
     }
 }
@@ -226,6 +261,32 @@ impl ChainOptimizePanel {
         }
     }
 
+    /// The run and the sweep as the snapshot reports them.
+    #[must_use]
+    pub fn snapshot(&self) -> OptimizeSnapshot {
+        let run = self.run.as_ref();
+        let at = |p: Option<egui::Pos2>| p.map(|p| [p.x, p.y]);
+        OptimizeSnapshot {
+            running: self.is_optimizing(),
+            done: run.is_some_and(|r| r.report.is_some()),
+            error: run.and_then(|r| r.error.clone()),
+            steps: run.map_or(0, |r| {
+                r.report.as_ref().map_or_else(
+                    || r.optimizer.as_ref().map_or(0, ChainOptimizer::iterations),
+                    |rep| rep.iterations,
+                )
+            }),
+            sweep_points: self.sweep.as_ref().map_or(0, |s| s.points().len()),
+            sweeping: self.is_sweeping(),
+            buttons: [
+                at(self.buttons.optimize),
+                at(self.buttons.apply),
+                at(self.buttons.sweep),
+                at(self.buttons.tradeoff),
+            ],
+        }
+    }
+
     /// The finished run's report.
     #[must_use]
     pub fn report(&self) -> Option<&ChainReport> {
@@ -284,13 +345,20 @@ impl ChainOptimizePanel {
         });
         ui.horizontal(|ui| {
             if self.is_optimizing() {
-                if ui.button("Cancel").clicked() {
+                let cancel = ui.button("Cancel");
+                self.buttons.optimize = Some(cancel.rect.center());
+                if cancel.clicked() {
                     self.run = None;
                 }
-            } else if ui.button("Optimize").clicked() {
-                self.start(session.chain_design());
+            } else {
+                let optimize = ui.button("Optimize");
+                self.buttons.optimize = Some(optimize.rect.center());
+                if optimize.clicked() {
+                    self.start(session.chain_design());
+                }
             }
         });
+        self.buttons.apply = None;
         let Some(run) = &self.run else {
             return edits;
         };
@@ -350,10 +418,14 @@ impl ChainOptimizePanel {
                 );
             }
             let (mut apply, mut discard) = (false, false);
+            let mut apply_at = None;
             ui.horizontal(|ui| {
-                apply = ui.button("Apply").clicked();
+                let button = ui.button("Apply");
+                apply_at = Some(button.rect.center());
+                apply = button.clicked();
                 discard = ui.button("Discard").clicked();
             });
+            self.buttons.apply = apply_at;
             if apply {
                 edits.extend(self.apply(session.reference().is_some()));
             } else if discard {
@@ -386,7 +458,8 @@ impl ChainOptimizePanel {
         });
         let points = self.sweep_points();
         let note = " (each its own study, from the design as it is)";
-        let (start, picked) = sweep_run_ui(ui, &mut self.sweep, &points, note);
+        let (start, picked) =
+            sweep_run_ui(ui, &mut self.sweep, &points, note, &mut self.buttons.sweep);
         if start {
             let reference = session.reference().map(|r| r.design());
             self.start_sweep(session.chain_design(), reference);

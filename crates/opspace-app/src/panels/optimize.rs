@@ -633,7 +633,7 @@ impl OptimizePanel {
                 .labelled_by(count.id);
         });
         let points = self.sweep_points();
-        let (start, picked) = sweep_run_ui(ui, &mut self.sweep, &points, "");
+        let (start, picked) = sweep_run_ui(ui, &mut self.sweep, &points, "", &mut None);
         if start {
             self.start_sweep(session.design(), session.reference());
         }
@@ -710,19 +710,25 @@ pub(crate) fn tradeoff_ui(
     None
 }
 
-/// Below a sweep's budgets, for every arm: Sweep (or Stop sweep), why the settings were
-/// refused, the progress (`note` after the count), the curve ([`tradeoff_ui`]) and the
-/// last point; whether Sweep was clicked, and the point a click picked.
+/// Below a sweep's budgets, for every arm: Sweep (or Stop sweep, where `button` records
+/// the button for the browser test), why the settings were refused, the progress (`note`
+/// after the count), the curve ([`tradeoff_ui`]) and the last point; whether Sweep was
+/// clicked, and the point a click picked.
 pub(crate) fn sweep_run_ui<S: Study>(
     ui: &mut egui::Ui,
     run: &mut Option<SweepRun<S>>,
     points: &[[f64; 3]],
     note: &str,
+    button: &mut Option<egui::Pos2>,
 ) -> (bool, Option<usize>) {
     let sweeping = run.as_ref().is_some_and(|r| !r.done);
     let mut start = false;
     ui.horizontal(|ui| {
-        start = !sweeping && ui.button("Sweep").clicked();
+        if !sweeping {
+            let sweep = ui.button("Sweep");
+            *button = Some(sweep.rect.center());
+            start = sweep.clicked();
+        }
         if sweeping && ui.button("Stop sweep").clicked() {
             if let Some(r) = run.as_mut() {
                 r.done = true;
