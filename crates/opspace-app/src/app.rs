@@ -12,10 +12,11 @@ use web_time::Instant;
 
 use crate::chain_session::{ChainEdit, ChainSession, RobotState};
 use crate::instrumentation::{Instrumentation, Snapshot};
+use crate::panels::summary::{PinRequest, Reference, Shown, Subject};
 use crate::panels::{
-    ArmView, ChainDesignPanel, ChainHeatmapPanel, ChainSummaryPanel, ChainView, ConfigurationPanel,
-    DesignPanel, FileError, FilePanel, HeatmapPanel, HeatmapSettings, OptimizePanel, PresetChoice,
-    RobotPanel, SummaryPanel, WorkspaceView,
+    ArmView, ChainDesignPanel, ChainHeatmapPanel, ChainView, ConfigurationPanel, DesignPanel,
+    FileError, FilePanel, HeatmapPanel, HeatmapSettings, OptimizePanel, PresetChoice, RobotPanel,
+    SummaryPanel, WorkspaceView,
 };
 use crate::session::{Edit, Session};
 
@@ -63,6 +64,57 @@ impl Default for State {
     }
 }
 
+/// The summary panel's view of a planar session: the design (its arm, for the paper's
+/// two-link Cartesian averages) and the pinned reference.
+fn planar_subjects(session: &Session) -> (Subject<'_>, Option<Reference<'_>>) {
+    let own = Subject {
+        key: (0, session.revision()),
+        chain: session.placed().chain(),
+        planar: Some(session.arm()),
+        sum_peak_torque: session.design().sum_peak_torque(),
+    };
+    let reference = session.pinned().map(|p| Reference {
+        subject: Subject {
+            key: (0, session.reference_revision()),
+            chain: p.placed().chain(),
+            planar: session.reference_arm(),
+            sum_peak_torque: p.design().sum_peak_torque(),
+        },
+        name: &p.design().name,
+        same_design: p.design() == session.design(),
+    });
+    (own, reference)
+}
+
+/// The summary panel's view of a robot's session (robot `robot_id`).
+fn chain_subjects(robot_id: u64, session: &ChainSession) -> (Subject<'_>, Option<Reference<'_>>) {
+    let own = Subject {
+        key: (robot_id, session.revision()),
+        chain: session.chain(),
+        planar: None,
+        sum_peak_torque: session.chain().sum_peak_torque(),
+    };
+    let reference = session.reference().map(|p| Reference {
+        subject: Subject {
+            key: (robot_id, session.reference_revision()),
+            chain: p.placed().chain(),
+            planar: None,
+            sum_peak_torque: p.placed().chain().sum_peak_torque(),
+        },
+        name: &p.design().name,
+        same_design: p.design() == session.chain_design(),
+    });
+    (own, reference)
+}
+
+/// A joint-box summary (a robot's), if that is what `shown` is.
+fn joint_box(shown: Option<Shown>) -> Option<opspace::spatial::workspace::BoxSummary> {
+    match shown? {
+        Shown::Box(b) => Some(b),
+        Shown::Cartesian(_) => None,
+    }
+}
+
 /// The paper's Fig. 5 design, the explorer's first and fallback design.
 fn paper_initial() -> Design {
     preset("khatib-burdick-1986-initial").unwrap_or_else(|| {
@@ -96,7 +148,7 @@ struct ChainMode {
     design: ChainDesignPanel,
     optimize: crate::panels::chain_optimize::ChainOptimizePanel,
     /// The workspace summary of the arm and of its pinned reference.
-    summary: ChainSummaryPanel,
+    summary: SummaryPanel,
     /// The arm's heatmap over a pair of joints.
     heatmap: ChainHeatmapPanel,
 }
@@ -311,7 +363,7 @@ impl ExplorerApp {
 
     /// The spatial arm's summary panel (its pinned reference).
     #[must_use]
-    pub fn chain_summary_panel(&self) -> Option<&ChainSummaryPanel> {
+    pub fn chain_summary_panel(&self) -> Option<&SummaryPanel> {
         self.chain.as_ref().map(|c| &c.summary)
     }
 
@@ -330,7 +382,9 @@ impl ExplorerApp {
     /// The spatial arm's workspace summary so far.
     #[must_use]
     pub fn chain_summary(&self) -> Option<opspace::spatial::workspace::BoxSummary> {
-        self.chain.as_ref().and_then(|c| c.summary.value())
+        self.chain
+            .as_ref()
+            .and_then(|c| joint_box(c.summary.value()))
     }
 
     /// Why the last robot import or edit was refused.
@@ -425,7 +479,7 @@ impl ExplorerApp {
             view: ChainView::default(),
             design: ChainDesignPanel::default(),
             optimize: crate::panels::chain_optimize::ChainOptimizePanel::default(),
-            summary: ChainSummaryPanel::default(),
+            summary: SummaryPanel::default(),
             heatmap: ChainHeatmapPanel::default(),
         });
         self.robot_id += 1;
@@ -458,7 +512,7 @@ impl ExplorerApp {
     /// Workspace summary of the shown design, as last refreshed.
     #[must_use]
     pub fn summary(&self) -> Option<Summary> {
-        self.planar.summary.value()
+        self.planar.summary.value().map(|s| s.summary())
     }
 
     /// Why the design in the fields (or the stored session) is not the one shown.
@@ -681,7 +735,7 @@ impl ExplorerApp {
     #[must_use]
     pub fn snapshot_values(&self) -> Snapshot {
         let a = self.session.analysis();
-        let s = self.planar.summary.value();
+        let s = self.summary();
         let chain = self.chain.as_ref().map(|c| {
             let s = &c.session;
             crate::instrumentation::ChainSnapshot {
@@ -696,7 +750,7 @@ impl ExplorerApp {
                 status: self.robot.done.clone(),
                 joint_slider: self.robot.joint_slider.map(|p| [p.x, p.y]),
                 file_button: self.robot.file_button.map(|p| [p.x, p.y]),
-                summary: c.summary.value(),
+                summary: joint_box(c.summary.value()),
                 gravity_slider: c.design.fields.gravity_slider.map(|p| [p.x, p.y]),
                 gravity: s.chain_design().gravity,
                 reference: s.reference().map(|r| r.design().name.clone()),
@@ -770,11 +824,13 @@ impl ExplorerApp {
             // The planar panels are hidden: only the chain's summary refines.
             // A third of the budgets while the pointer is held: the frame of a drag first.
             let share = if self.pointer_down { 1.0 / 3.0 } else { 1.0 };
-            use crate::panels::{chain_heatmap, chain_summary};
+            use crate::panels::{chain_heatmap, summary};
+            let (own, reference) = chain_subjects(self.robot_id, &c.session);
             let more = c.summary.refresh(
-                self.robot_id,
-                &c.session,
-                share * chain_summary::REFINE_BUDGET_MS,
+                own,
+                reference,
+                self.pointer_down,
+                share * summary::REFINE_BUDGET_MS,
             );
             let more = c.heatmap.refresh(
                 self.robot_id,
@@ -787,7 +843,13 @@ impl ExplorerApp {
         }
         let live =
             self.session.in_gesture() || self.pointer_down || self.planar.optimize.is_stepping();
-        let more = self.planar.summary.refresh(&self.session, live);
+        let (own, reference) = planar_subjects(&self.session);
+        let more = self.planar.summary.refresh(
+            own,
+            reference,
+            live,
+            crate::panels::summary::REFINE_BUDGET_MS,
+        );
         self.planar.heatmap.refresh(ctx, &self.session);
         self.planar.workspace_view.refresh(&self.session);
         self.instrumentation
@@ -835,7 +897,11 @@ impl ExplorerApp {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     ui.heading("Workspace summary");
-                    edits.extend(summary.ui(ui, session));
+                    let (own, reference) = planar_subjects(session);
+                    edits.extend(summary.ui(ui, own, reference, "m/s²").map(|p| match p {
+                        PinRequest::Pin => Edit::Pin(Some(session.design().clone())),
+                        PinRequest::Unpin => Edit::Pin(None),
+                    }));
                     ui.separator();
                     ui.heading("File");
                     edits.extend(file.ui(ui, session));
@@ -932,14 +998,29 @@ impl ExplorerApp {
             });
         let summary = &mut mode.summary;
         let heatmap = &mut mode.heatmap;
+        let robot_id = self.robot_id;
         egui::Panel::right("chain summary")
             .frame(side)
             .resizable(true)
-            .default_size(330.0)
+            .default_size(400.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
+                // Both ways: a pin's columns or a long figure scroll, and do not widen the
+                // panel under the designer (the 3-D view would jump).
+                egui::ScrollArea::both().show(ui, |ui| {
                     ui.heading("Workspace summary");
-                    edits.extend(summary.ui(ui, &mode.session));
+                    let session = &mode.session;
+                    let (own, reference) = chain_subjects(robot_id, session);
+                    let units = if session.chain().task_dim() > 3 {
+                        "weighted m/s²"
+                    } else {
+                        "m/s²"
+                    };
+                    edits.extend(summary.ui(ui, own, reference, units).map(|p| match p {
+                        PinRequest::Pin => {
+                            ChainEdit::Pin(Some(Box::new(session.chain_design().clone())))
+                        }
+                        PinRequest::Unpin => ChainEdit::Pin(None),
+                    }));
                     ui.separator();
                     ui.heading("Heatmap");
                     edits.extend(heatmap.ui(ui, &mode.session));

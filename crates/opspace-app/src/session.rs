@@ -47,6 +47,10 @@ pub struct Session {
     /// The arm's chain at q, and what the views draw of it.
     placed: Placed,
     reference: Option<Pinned<Design>>,
+    /// The reference's arm (its two-link summary is the paper's Cartesian one).
+    reference_arm: Option<Arm>,
+    /// Counts the pins: the summary's key for the reference.
+    reference_revision: u64,
 }
 
 impl Session {
@@ -67,6 +71,8 @@ impl Session {
             arm,
             placed: Placed::new(chain, q),
             reference: None,
+            reference_arm: None,
+            reference_revision: 0,
         };
         // A kept reference this version refuses costs the reference, not the design.
         if let Err(e) = s.pin(reference) {
@@ -121,6 +127,18 @@ impl Session {
     #[must_use]
     pub fn reference(&self) -> Option<&Design> {
         self.reference.as_ref().map(Pinned::design)
+    }
+
+    /// The pinned reference's arm.
+    #[must_use]
+    pub fn reference_arm(&self) -> Option<&Arm> {
+        self.reference_arm.as_ref()
+    }
+
+    /// Changes with every pin and unpin.
+    #[must_use]
+    pub fn reference_revision(&self) -> u64 {
+        self.reference_revision
     }
 
     /// The pinned reference placed beside the design (at the same q where it has as many
@@ -247,13 +265,16 @@ impl Session {
 
     /// Pins `reference` at the session's q, or unpins.
     fn pin(&mut self, reference: Option<Design>) -> Result<(), DesignError> {
-        self.reference = match reference {
+        let (pinned, arm) = match reference {
             Some(d) => {
-                let (_, chain) = build(&d)?;
-                Some(Pinned::new(d, chain, self.placed.q()))
+                let (arm, chain) = build(&d)?;
+                (Some(Pinned::new(d, chain, self.placed.q())), Some(arm))
             }
-            None => None,
+            None => (None, None),
         };
+        self.reference = pinned;
+        self.reference_arm = arm;
+        self.reference_revision += 1;
         Ok(())
     }
 

@@ -372,7 +372,8 @@ fn the_summary_refines_over_frames_to_the_cores_figures_and_compares_with_a_pin(
         .chain_summary_panel()
         .unwrap()
         .reference()
-        .unwrap();
+        .unwrap()
+        .summary();
     assert!(pinned.samples >= later.samples);
     let pinned = pinned.mean_iso_accel_zero;
     let change = 100.0 * (weaker.mean_iso_accel_zero - pinned) / pinned;
@@ -679,7 +680,7 @@ fn the_pinned_reference_is_drawn_in_3d_and_compared_in_the_metrics() {
     // The same design at the same configuration: the ghost's tool is the tool.
     let tool = h.state().tool_on_screen().unwrap();
     assert!((tool.x - drawn.tool[0]).abs() < 1e-3 && (tool.y - drawn.tool[1]).abs() < 1e-3);
-    h.get_by_label("reference");
+    assert!(h.query_all_by_label("reference").count() >= 1);
     // A longer forearm moves the tool away from the ghost's, and the metrics compare.
     let mut longer = start.clone();
     longer.joints[4].origin.xyz[2] += 0.15;

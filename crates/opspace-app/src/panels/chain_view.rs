@@ -13,7 +13,7 @@ use opspace::Figure;
 use crate::panels::export::{slug, Export, ARM_VIEW_ITEMS};
 
 use crate::chain_session::{ChainEdit, ChainSession};
-use crate::panels::chain_summary::CloudPoint;
+use crate::panels::summary::CloudPoint;
 
 /// An orbit camera about `target`, z up: yaw about z, pitch above the floor.
 #[derive(Debug, Clone, Copy, PartialEq)]

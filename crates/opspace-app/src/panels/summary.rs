@@ -1,284 +1,542 @@
-//! The workspace summary: ā0, āv, the global cost and Σ peak torque of the design and of
-//! the pinned reference, refined progressively within a per-frame budget.
+//! The workspace summary of every arm: ā0, āv, the global cost, Σ peak torque and the share
+//! of the cost the κ clamp makes, of the design shown and of its pinned reference, with the
+//! change in per cent, refined over frames within a budget.
+//!
+//! What is averaged depends on the arm, as the paper and the core define it: a planar
+//! two-link arm's averages are the paper's, over the tool's Cartesian workspace (at once
+//! the joint-grid quadrature of the same integral, about 10× cheaper, averages within
+//! 0.2 %, then, once the design holds still, the 128² Cartesian grid of both elbows, a few
+//! rows per frame); every other arm's are over its whole joint box by randomised
+//! quasi-Monte Carlo, with their standard errors and the first samples kept for the 3-D
+//! view's point cloud.
 
+use glam::DVec3;
+use opspace::figure::Sample;
+use opspace::spatial::dynamics::Kinematics;
+use opspace::spatial::figures::chain_figures;
+use opspace::spatial::workspace::{BoxSampler, BoxSummary};
+use opspace::spatial::SerialChain;
 use opspace::workspace::cartesian_summary_by_joint_quadrature;
-use opspace::{summary, Arm, CartesianSummary, Design, DesignError, Space, Summary};
+use opspace::{Arm, CartesianSummary, DesignError, Figure, Summary};
 use web_time::Instant;
 
 use crate::draw::{fmt, pct};
-use crate::session::{Edit, Session};
 
-/// The explorer's grid for a two-link arm's summary: the README's reproduction sampling
-/// (a Cartesian grid, both elbows) at a lower resolution.
+/// Time a frame may spend refining (ms), the reference's included.
+pub const REFINE_BUDGET_MS: f64 = 2.0;
+/// The joint-box summary stops refining at this many configurations.
+pub const TARGET_SAMPLES: usize = 1 << 16;
+/// Samples kept for the point cloud.
+pub const CLOUD_POINTS: usize = 2048;
+/// The seed of the joint box's rotations (the CLI's default, so the figures match
+/// `opspace map --summary --samples N`).
+pub const SEED: u64 = 1;
+/// The two-link Cartesian grid (cells per axis): the README's reproduction sampling at a
+/// lower resolution.
 const SUMMARY_GRID: [usize; 2] = [128, 128];
 
-/// Time per frame spent refining summaries (s): the rest of the frame stays the UI's.
-const REFINE_BUDGET: f64 = 0.0015;
+/// One sample of the cloud: the tool's position (m) and the figures there.
+pub type CloudPoint = (DVec3, Sample);
 
-/// A workspace summary as the explorer shows it. Two links: at once the joint-grid
-/// quadrature of the Cartesian average (about 10× cheaper; averages within 0.2 %, the
-/// global cost within 8 %), then,
-/// unless a slider is held, the [`SUMMARY_GRID`] Cartesian summary, a few rows per frame
-/// within [`REFINE_BUDGET`], which replaces it when complete (so no frame pays the whole
-/// grid, 3.5 ms natively, more in the browser). Other arms: a 24² joint grid for one or two
-/// joints, as many quasi-random samples of the whole joint box for more.
-struct ShownSummary {
+/// What the panel summarises: a design's chain and, for a planar arm, the arm (whose
+/// two-link averages are the paper's Cartesian ones).
+#[derive(Clone, Copy)]
+pub struct Subject<'a> {
+    /// Changes whenever the design does (the arm's and the design's revisions).
+    pub key: (u64, u64),
+    /// The chain (every arm's; a planar one's in the plane).
+    pub chain: &'a SerialChain,
+    /// The planar arm, for a planar design.
+    pub planar: Option<&'a Arm>,
+    /// Σ Γ̄0 (N·m).
+    pub sum_peak_torque: f64,
+}
+
+/// The pinned reference as the panel compares with it.
+#[derive(Clone, Copy)]
+pub struct Reference<'a> {
+    /// The reference's design.
+    pub subject: Subject<'a>,
+    /// Its name.
+    pub name: &'a str,
+    /// It is the design shown (its summary takes over the shown one's so far).
+    pub same_design: bool,
+}
+
+/// A pin or an unpin the user asked for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PinRequest {
+    /// Pin the design shown.
+    Pin,
+    /// Unpin.
+    Unpin,
+}
+
+/// A summary as far as it is computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shown {
+    /// A planar two-link arm's Cartesian averages.
+    Cartesian(Summary),
+    /// The joint box's averages, with their standard errors.
+    Box(BoxSummary),
+}
+
+impl Shown {
+    /// The averages, whichever way computed.
+    #[must_use]
+    pub fn summary(&self) -> Summary {
+        match self {
+            Self::Cartesian(s) => *s,
+            Self::Box(b) => Summary {
+                mean_iso_accel_zero: b.mean_iso_accel_zero,
+                mean_iso_accel_max_speed: b.mean_iso_accel_max_speed,
+                global_cost: b.global_cost,
+                clamped_share: b.clamped_share,
+                clamped_cost_share: b.clamped_cost_share,
+                samples: b.samples,
+            },
+        }
+    }
+
+    /// The standard errors of ā0, āv and the global cost, where sampled.
+    #[must_use]
+    pub fn standard_error(&self) -> Option<[f64; 3]> {
+        match self {
+            Self::Cartesian(_) => None,
+            Self::Box(b) => Some(b.standard_error),
+        }
+    }
+}
+
+/// The two-link Cartesian summary: the quadrature at once, the grid a few rows at a time.
+#[derive(Debug)]
+struct Cartesian {
     value: Summary,
-    /// The value is the final one (not the quadrature's).
+    /// The value is the grid's (not the quadrature's).
     exact: bool,
     refining: Option<CartesianSummary>,
 }
 
-impl ShownSummary {
-    fn new(arm: &Arm, refine: bool) -> Result<Self, DesignError> {
-        if arm.is_two_link() {
-            let mut shown = Self {
-                value: cartesian_summary_by_joint_quadrature(arm, [96, 96])?,
-                exact: false,
-                refining: None,
+/// The work of one design's summary.
+#[derive(Debug)]
+enum Job {
+    Cartesian(Box<Cartesian>),
+    Box(Box<BoxSampler>),
+}
+
+/// One design's summary, refined over frames.
+#[derive(Debug)]
+struct Refining {
+    key: (u64, u64),
+    job: Job,
+    cloud: Vec<CloudPoint>,
+    error: Option<String>,
+}
+
+impl Refining {
+    fn new(subject: Subject<'_>) -> Self {
+        let two_link = subject.planar.filter(|arm| arm.is_two_link());
+        let (job, error) =
+            match two_link.map(|arm| cartesian_summary_by_joint_quadrature(arm, [96, 96])) {
+                Some(Ok(value)) => (
+                    Job::Cartesian(Box::new(Cartesian {
+                        value,
+                        exact: false,
+                        refining: None,
+                    })),
+                    None,
+                ),
+                // The design's own error: said, and nothing sampled.
+                Some(Err(e)) => (
+                    Job::Box(Box::new(BoxSampler::new(
+                        subject.chain.joint_ranges(),
+                        SEED,
+                    ))),
+                    Some(e.to_string()),
+                ),
+                None => (
+                    Job::Box(Box::new(BoxSampler::new(
+                        subject.chain.joint_ranges(),
+                        SEED,
+                    ))),
+                    None,
+                ),
             };
-            if refine {
-                shown.refine(arm);
-            }
-            Ok(shown)
-        } else {
-            Ok(Self {
-                value: summary(arm, Space::Joint, [24, 24])?,
-                exact: true,
-                refining: None,
-            })
+        Self {
+            key: subject.key,
+            job,
+            cloud: Vec::new(),
+            error,
         }
     }
 
-    /// Starts the Cartesian refinement, unless done or under way.
-    fn refine(&mut self, arm: &Arm) {
-        if !self.exact && self.refining.is_none() {
-            self.refining = match CartesianSummary::new(arm, SUMMARY_GRID) {
-                Ok(job) => Some(job),
-                Err(e) => {
-                    log::warn!("summary: no Cartesian refinement: {e}");
-                    None
-                }
-            };
+    fn value(&self) -> Option<Shown> {
+        match &self.job {
+            Job::Cartesian(c) => Some(Shown::Cartesian(c.value)),
+            Job::Box(s) => s.summary().map(Shown::Box),
         }
     }
 
-    /// Refines until `deadline` (s after `t0`); returns whether more remains.
-    fn advance(&mut self, t0: Instant, deadline: f64) -> bool {
-        let Some(job) = self.refining.as_mut() else {
+    /// Refines while `within` says so (at least one round); `live` holds a two-link grid
+    /// back (the design will change again). Returns whether more remains.
+    fn advance(
+        &mut self,
+        subject: Subject<'_>,
+        live: bool,
+        keep_cloud: bool,
+        within: &dyn Fn() -> bool,
+    ) -> bool {
+        if self.error.is_some() {
             return false;
-        };
-        loop {
-            match job.advance(4) {
-                Ok(true) => {
-                    if let Some(v) = job.summary() {
-                        self.value = v;
-                        self.exact = true;
+        }
+        match &mut self.job {
+            Job::Cartesian(c) => {
+                if !live && !c.exact && c.refining.is_none() {
+                    if let Some(arm) = subject.planar {
+                        c.refining = CartesianSummary::new(arm, SUMMARY_GRID)
+                            .map_err(|e| log::warn!("summary: no Cartesian refinement: {e}"))
+                            .ok();
                     }
-                    self.refining = None;
-                    return false;
                 }
-                // The quadrature's figures stay; the grid failed where the quadrature did not.
-                Err(e) => {
-                    log::warn!("summary: Cartesian refinement failed, quadrature kept: {e}");
-                    self.refining = None;
+                let Some(job) = c.refining.as_mut() else {
                     return false;
+                };
+                loop {
+                    match job.advance(4) {
+                        Ok(true) => {
+                            if let Some(v) = job.summary() {
+                                c.value = v;
+                                c.exact = true;
+                            }
+                            c.refining = None;
+                            return false;
+                        }
+                        // The quadrature's figures stay; the grid failed where it did not.
+                        Err(e) => {
+                            log::warn!(
+                                "summary: Cartesian refinement failed, quadrature kept: {e}"
+                            );
+                            c.refining = None;
+                            return false;
+                        }
+                        Ok(false) if !within() => return true,
+                        Ok(false) => {}
+                    }
                 }
-                Ok(false) if t0.elapsed().as_secs_f64() >= deadline => return true,
-                Ok(false) => {}
             }
+            Job::Box(sampler) => {
+                if sampler.count() >= TARGET_SAMPLES {
+                    return false;
+                }
+                let chain = subject.chain;
+                let cloud = &mut self.cloud;
+                let result = sampler.step(within, |q| {
+                    let s = chain_figures(chain, q)?;
+                    if keep_cloud && cloud.len() < CLOUD_POINTS {
+                        cloud.push((Kinematics::of(chain, q).tool_in_base, s));
+                    }
+                    Ok::<_, DesignError>(s)
+                });
+                if let Err(e) = result {
+                    self.error = Some(e.to_string());
+                    return false;
+                }
+                sampler.count() < TARGET_SAMPLES
+            }
+        }
+    }
+
+    /// More remains to refine.
+    fn is_refining(&self) -> bool {
+        match &self.job {
+            Job::Cartesian(c) => c.refining.is_some(),
+            Job::Box(s) => self.error.is_none() && s.count() < TARGET_SAMPLES,
         }
     }
 
     /// How the figures were computed: one line, always there, so that nothing below it
     /// moves when the refinement completes.
-    fn note(&self, two_link: bool, many_joints: bool) -> String {
-        if many_joints {
-            // More than two joints: the whole joint box, quasi-random (`workspace::summary`).
-            return format!(
-                "{} quasi-random samples of the joint box",
-                self.value.samples
-            );
-        }
-        match (&self.refining, self.exact, two_link) {
-            (Some(job), _, _) => format!(
-                "joint-grid quadrature; {}² Cartesian grid {:.0} % done",
-                SUMMARY_GRID[0],
-                100.0 * job.progress()
+    fn note(&self) -> String {
+        match &self.job {
+            Job::Cartesian(c) => match (&c.refining, c.exact) {
+                (Some(job), _) => format!(
+                    "joint-grid quadrature; {}² Cartesian grid {:.0} % done",
+                    SUMMARY_GRID[0],
+                    100.0 * job.progress()
+                ),
+                (None, false) => "joint-grid quadrature (a slider is held)".to_owned(),
+                (None, true) => format!("{}² Cartesian grid, both elbows", SUMMARY_GRID[0]),
+            },
+            Job::Box(s) => format!(
+                "{} configurations of the joint box (quasi-random, 8 replicates; ± one standard \
+                 error){}",
+                s.count(),
+                if s.count() >= TARGET_SAMPLES {
+                    ""
+                } else {
+                    ", refining"
+                }
             ),
-            (None, false, _) => "joint-grid quadrature (a slider is held)".to_owned(),
-            (None, true, true) => format!("{}² Cartesian grid, both elbows", SUMMARY_GRID[0]),
-            (None, true, false) => "24² joint grid".to_owned(),
         }
     }
 }
 
-/// The summaries on show and what they were computed for.
-struct Cached {
-    revision: u64,
-    own: ShownSummary,
-    reference_design: Option<Design>,
-    reference: Option<ShownSummary>,
-}
-
-/// The summary panel and its cache.
-#[derive(Default)]
+/// The summary panel: the shown design's summary and the reference's, and the cloud.
+#[derive(Debug)]
 pub struct SummaryPanel {
-    cached: Option<Cached>,
+    own: Option<Refining>,
+    reference: Option<Refining>,
+    /// Draw the cloud in the 3-D view.
+    pub show_cloud: bool,
+    /// The figure the cloud is coloured by.
+    pub cloud_figure: Figure,
+    /// Where the Pin (or Unpin) button is (points), for the browser test.
+    pub pin_button: Option<egui::Pos2>,
 }
 
-/// A reference's summary, `None` (logged) where the core refuses it.
-fn reference_summary(reference: Option<&Design>) -> Option<ShownSummary> {
-    let result = Arm::try_new(reference?).and_then(|arm| ShownSummary::new(&arm, true));
-    match result {
-        Ok(s) => Some(s),
-        Err(e) => {
-            log::warn!("no summary of the reference: {e}");
-            None
+impl Default for SummaryPanel {
+    fn default() -> Self {
+        Self {
+            own: None,
+            reference: None,
+            show_cloud: true,
+            cloud_figure: Figure::IsoAccelZero,
+            pin_button: None,
         }
     }
 }
 
 impl SummaryPanel {
-    /// The design's figures as last refreshed.
-    #[must_use]
-    pub fn value(&self) -> Option<Summary> {
-        self.cached.as_ref().map(|c| c.own.value)
-    }
-
-    /// Brings the summaries up to date with the session: recomputed when the design or
-    /// the reference changes, then refined within [`REFINE_BUDGET`] unless `live` (a
-    /// slider held, an optimizer showing a new iterate each frame: refining a design the
-    /// next frame replaces would only spend the frame). Returns whether refinement
-    /// remains (the caller asks for another frame).
-    pub fn refresh(&mut self, session: &Session, live: bool) -> bool {
-        let reference = session.reference();
-        if self
-            .cached
-            .as_ref()
-            .is_none_or(|c| c.revision != session.revision())
-        {
-            let own = match ShownSummary::new(session.arm(), !live) {
-                Ok(own) => own,
-                Err(e) => {
-                    log::warn!("no summary of the design: {e}");
-                    self.cached = None;
-                    return false;
-                }
-            };
-            let reference_shown = match self.cached.take() {
-                Some(c) if c.reference_design.as_ref() == reference => c.reference,
-                _ => reference_summary(reference),
-            };
-            self.cached = Some(Cached {
-                revision: session.revision(),
-                own,
-                reference_design: reference.cloned(),
-                reference: reference_shown,
-            });
+    /// Brings the summaries up to date with `own` and `reference` (started again when
+    /// their keys change), then refines them for about `budget_ms` (at least one round),
+    /// the shown design's first. `live` (a slider held, an optimizer showing a new iterate
+    /// each frame) holds a two-link grid back: the next frame's design replaces it. Returns
+    /// whether refinement remains (the caller asks for another frame).
+    pub fn refresh(
+        &mut self,
+        own: Subject<'_>,
+        reference: Option<Reference<'_>>,
+        live: bool,
+        budget_ms: f64,
+    ) -> bool {
+        if self.own.as_ref().is_none_or(|r| r.key != own.key) {
+            self.own = Some(Refining::new(own));
         }
-        let Some(c) = self.cached.as_mut() else {
+        match reference {
+            None => self.reference = None,
+            Some(r)
+                if self
+                    .reference
+                    .as_ref()
+                    .is_none_or(|x| x.key != r.subject.key) =>
+            {
+                // A pin of the design shown takes over its summary so far.
+                let taken = match (&self.own, r.same_design) {
+                    (Some(o), true) => match &o.job {
+                        Job::Box(s) => Some(Refining {
+                            key: r.subject.key,
+                            job: Job::Box(s.clone()),
+                            cloud: Vec::new(),
+                            error: o.error.clone(),
+                        }),
+                        Job::Cartesian(_) => None,
+                    },
+                    _ => None,
+                };
+                self.reference = Some(taken.unwrap_or_else(|| Refining::new(r.subject)));
+            }
+            Some(_) => {}
+        }
+        let start = Instant::now();
+        let within = || start.elapsed().as_secs_f64() * 1000.0 < budget_ms;
+        let keep_cloud = own.planar.is_none();
+        let Some(o) = self.own.as_mut() else {
             return false;
         };
-        if c.reference_design.as_ref() != reference {
-            c.reference = reference_summary(reference);
-            c.reference_design = reference.cloned();
+        let mut more = o.advance(own, live, keep_cloud, &within);
+        if let (Some(r), Some(reference)) = (self.reference.as_mut(), reference) {
+            if !more || within() {
+                more |= r.advance(reference.subject, live, false, &within);
+            } else {
+                more = true;
+            }
         }
-        if !live {
-            c.own.refine(session.arm());
-        }
-        let t0 = Instant::now();
-        let own = c.own.advance(t0, REFINE_BUDGET);
-        let reference = c
-            .reference
-            .as_mut()
-            .is_some_and(|r| r.advance(t0, REFINE_BUDGET));
-        own || reference
+        more
     }
 
-    /// Draws the figures as last refreshed, with the reference's and the change; returns
-    /// a pin or unpin.
-    pub fn ui(&self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
-        let Some(s) = self.cached.as_ref() else {
-            ui.label("no summary for this design");
-            return None;
+    /// The shown design's summary so far.
+    #[must_use]
+    pub fn value(&self) -> Option<Shown> {
+        self.own.as_ref().and_then(Refining::value)
+    }
+
+    /// The pinned reference's summary so far.
+    #[must_use]
+    pub fn reference(&self) -> Option<Shown> {
+        self.reference.as_ref().and_then(Refining::value)
+    }
+
+    /// The cloud's samples, if it is shown.
+    #[must_use]
+    pub fn cloud(&self) -> Option<(&[CloudPoint], Figure)> {
+        let cloud = self.own.as_ref().map_or(&[][..], |r| r.cloud.as_slice());
+        self.show_cloud.then_some((cloud, self.cloud_figure))
+    }
+
+    /// Draws the summaries as last refreshed, with the reference's and the change; returns
+    /// a pin or an unpin.
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        own: Subject<'_>,
+        reference: Option<Reference<'_>>,
+        units: &str,
+    ) -> Option<PinRequest> {
+        let mut request = None;
+        for e in [&self.own, &self.reference]
+            .into_iter()
+            .flatten()
+            .filter_map(|r| r.error.as_ref())
+        {
+            ui.colored_label(crate::panels::design::ERROR_COLOUR, e);
+        }
+        let Some(shown) = self.value() else {
+            ui.label("sampling the joint box…");
+            return request;
         };
-        let (own, reference) = (s.own.value, s.reference.as_ref().map(|r| r.value));
-        let arm = session.arm();
-        let two_link = arm.is_two_link();
-        let note = match &s.reference {
-            Some(r) if r.refining.is_some() => r.note(two_link, arm.dof() > 2),
-            _ => s.own.note(two_link, arm.dof() > 2),
-        };
-        let torque = session.design().sum_peak_torque();
-        let ref_torque = session.reference().map(Design::sum_peak_torque);
+        let mine = shown.summary();
+        let theirs = reference.and(self.reference()).map(|r| r.summary());
+        let se = shown.standard_error();
+        // The reference's columns are there from the pin on (its figures once sampled), so
+        // that the panel keeps its width while they come.
+        let compared = reference.is_some();
         egui::Grid::new("summary").striped(true).show(ui, |ui| {
             ui.label("");
             ui.label("this design");
-            if reference.is_some() {
+            if compared {
                 ui.label("reference");
                 ui.label("change");
             }
             ui.end_row();
-            let row = |ui: &mut egui::Ui, k: &str, v: f64, r: Option<f64>| {
+            let row = |ui: &mut egui::Ui, k: &str, v: String, own: f64, r: Option<f64>| {
                 ui.label(k);
-                ui.label(fmt(v));
-                if let Some(r) = r {
-                    ui.label(fmt(r));
-                    ui.label(pct(v, r));
+                ui.label(v);
+                match r {
+                    Some(r) => {
+                        ui.label(fmt(r));
+                        ui.label(pct(own, r));
+                    }
+                    None if compared => {
+                        ui.label("…");
+                        ui.label("");
+                    }
+                    None => {}
                 }
                 ui.end_row();
             };
+            let with_error = |v: f64, e: Option<f64>| match e {
+                Some(e) => format!("{} ± {}", fmt(v), fmt(e)),
+                None => fmt(v),
+            };
+            let a0 = mine.mean_iso_accel_zero;
+            let av = mine.mean_iso_accel_max_speed;
             row(
                 ui,
-                "ā0 (m/s²)",
-                own.mean_iso_accel_zero,
-                reference.map(|r| r.mean_iso_accel_zero),
+                &format!("ā0 ({units})"),
+                with_error(a0, se.map(|e| e[0])),
+                a0,
+                theirs.map(|r| r.mean_iso_accel_zero),
             );
             row(
                 ui,
-                "āv (m/s²)",
-                own.mean_iso_accel_max_speed,
-                reference.map(|r| r.mean_iso_accel_max_speed),
+                &format!("āv ({units})"),
+                with_error(av, se.map(|e| e[1])),
+                av,
+                theirs.map(|r| r.mean_iso_accel_max_speed),
             );
+            let cost = mine.global_cost.unwrap_or(f64::NAN);
+            let cost_text = match (mine.global_cost, se) {
+                (None, _) => "no weight anywhere".to_owned(),
+                (Some(c), Some(e)) => format!("{c:.4} ± {:.4}", e[2]),
+                (Some(c), None) => format!("{c:.4}"),
+            };
             row(
                 ui,
                 "global cost (s²/m)",
-                own.global_cost.unwrap_or(f64::NAN),
-                reference.and_then(|r| r.global_cost),
+                cost_text,
+                cost,
+                theirs.and_then(|r| r.global_cost),
             );
             row(
                 ui,
                 "Σ peak torque (N·m)",
-                torque,
-                ref_torque.filter(|_| reference.is_some()),
+                fmt(own.sum_peak_torque),
+                own.sum_peak_torque,
+                reference.map(|r| r.subject.sum_peak_torque),
             );
             // Where a joint saturates at speed, eq. 28's κ is the clamp's: how much of the
             // weighted workspace that is, and how much of the global cost it makes.
             let percent = |v: Option<f64>| v.map_or(f64::NAN, |v| 100.0 * v);
+            let area = percent(mine.clamped_share);
             row(
                 ui,
                 "κ clamped: share of the workspace (%)",
-                percent(own.clamped_share),
-                reference.map(|r| percent(r.clamped_share)),
+                fmt(area),
+                area,
+                theirs.map(|r| percent(r.clamped_share)),
             );
+            let share = percent(mine.clamped_cost_share);
             row(
                 ui,
                 "κ clamped: share of the cost (%)",
-                percent(own.clamped_cost_share),
-                reference.map(|r| percent(r.clamped_cost_share)),
+                fmt(share),
+                share,
+                theirs.map(|r| percent(r.clamped_cost_share)),
             );
         });
-        ui.label(egui::RichText::new(note).small().weak());
-        let mut edit = None;
-        ui.horizontal(|ui| {
-            if ui.button("Pin as reference").clicked() {
-                edit = Some(Edit::Pin(Some(session.design().clone())));
+        // The note of the summary still refining (the reference's once the design's is
+        // done): one line, always there.
+        let note = match (&self.own, &self.reference) {
+            (Some(o), Some(r)) if !o.is_refining() && r.is_refining() => {
+                format!("the reference: {}", r.note())
             }
-            if session.reference().is_some() && ui.button("Unpin").clicked() {
-                edit = Some(Edit::Pin(None));
+            (Some(o), _) => o.note(),
+            _ => String::new(),
+        };
+        ui.label(egui::RichText::new(note).small().weak());
+        let pin_button = &mut self.pin_button;
+        ui.horizontal_wrapped(|ui| match reference {
+            Some(r) => {
+                ui.label(format!("reference: {}", r.name));
+                let unpin = ui.button("Unpin");
+                *pin_button = Some(unpin.rect.center());
+                if unpin.clicked() {
+                    request = Some(PinRequest::Unpin);
+                }
+                if ui.button("Pin this design instead").clicked() {
+                    request = Some(PinRequest::Pin);
+                }
+            }
+            None => {
+                let pin = ui.button("Pin as reference");
+                *pin_button = Some(pin.rect.center());
+                if pin.clicked() {
+                    request = Some(PinRequest::Pin);
+                }
             }
         });
-        edit
+        if own.planar.is_none() {
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut self.show_cloud, "samples in the view, coloured by");
+                egui::ComboBox::from_id_salt("cloud figure")
+                    .selected_text(self.cloud_figure.label())
+                    .show_ui(ui, |ui| {
+                        for f in Figure::ALL {
+                            ui.selectable_value(&mut self.cloud_figure, f, f.label());
+                        }
+                    });
+            });
+        }
+        request
     }
 }
