@@ -323,7 +323,10 @@ impl ExplorerApp {
             Ok(text) if self.shows(&text) => {}
             Ok(text) => self.import(&text),
             Err(why) if self.chain.is_some() => {
-                self.robot.error = Some(format!("the link: {why}; the design is kept"));
+                self.robot.error = Some(FileError::Io {
+                    path: "the link".to_owned(),
+                    message: format!("{why}; the design is kept"),
+                });
             }
             Err(why) => self.file.failed(FileError::Io {
                 path: "the link".to_owned(),
@@ -389,8 +392,8 @@ impl ExplorerApp {
 
     /// Why the last robot import or edit was refused.
     #[must_use]
-    pub fn robot_error(&self) -> Option<&str> {
-        self.robot.error.as_deref()
+    pub fn robot_error(&self) -> Option<String> {
+        self.robot.error.as_ref().map(ToString::to_string)
     }
 
     /// Opens a built-in design by name: a planar preset or a spatial robot. Unknown names
@@ -404,7 +407,10 @@ impl ExplorerApp {
         {
             self.open_preset(PresetChoice::Robot(p));
         } else {
-            self.robot.error = Some(format!("preset: {name} is no built-in design"));
+            self.robot.error = Some(FileError::Design(DesignError::Invalid {
+                field: "preset".to_owned(),
+                reason: format!("{name} is no built-in design"),
+            }));
         }
     }
 
@@ -417,7 +423,7 @@ impl ExplorerApp {
             }
             PresetChoice::Robot(name) => match ChainSession::preset(name) {
                 Ok(session) => self.show_chain(session),
-                Err(e) => self.robot.error = Some(e.to_string()),
+                Err(e) => self.robot.error = Some(FileError::Design(e)),
             },
         }
     }
@@ -428,16 +434,14 @@ impl ExplorerApp {
         match ChainSession::urdf(text, label, None) {
             Ok(session) => self.show_chain(session),
             Err(e) => {
-                let why = format!("{label}: {e}");
-                if self.chain.is_some() {
-                    self.robot.error = Some(why);
-                } else {
-                    self.file.failed(FileError::Io {
-                        path: label.to_owned(),
-                        message: e.to_string(),
-                    });
-                    self.robot.error = Some(why);
+                let why = FileError::In {
+                    source: label.to_owned(),
+                    error: e,
+                };
+                if self.chain.is_none() {
+                    self.file.failed(why.clone());
                 }
+                self.robot.error = Some(why);
             }
         }
     }
@@ -457,7 +461,7 @@ impl ExplorerApp {
             }
             // The session keeps a field edit's error; the design panel shows it.
             Err(_) if fields => {}
-            Err(e) => self.robot.error = Some(e.to_string()),
+            Err(e) => self.robot.error = Some(FileError::Design(e)),
         }
     }
 
@@ -746,7 +750,7 @@ impl ExplorerApp {
                 q: s.q().to_vec(),
                 iso_accel_zero: s.placed().analysis().map(|a| a.iso_accel_zero.radius),
                 iso_accel_max_speed: s.placed().analysis().map(|a| a.iso_accel_max_speed.radius),
-                error: self.robot.error.clone(),
+                error: self.robot_error(),
                 status: self.robot.done.clone(),
                 joint_slider: self.robot.joint_slider.map(|p| [p.x, p.y]),
                 file_button: self.robot.file_button.map(|p| [p.x, p.y]),
@@ -1044,7 +1048,7 @@ impl ExplorerApp {
             } else {
                 self.import(&text);
                 if let Some(e) = self.file.error.take() {
-                    self.robot.error = Some(format!("{label}: {e}"));
+                    self.robot.error = Some(e.from_input(&label));
                 }
             }
         }

@@ -60,9 +60,10 @@ pub struct RobotState {
     pub reference: Option<String>,
 }
 
-/// Where the chain came from.
+/// Where a robot came from (a planar design has no source to keep: it is its document),
+/// so that its tip links and Reset work again.
 #[derive(Debug, Clone, PartialEq)]
-pub enum ChainSource {
+pub enum RobotSource {
     /// A built-in robot.
     Preset(&'static str),
     /// A URDF (its text, and what the user called it).
@@ -79,7 +80,7 @@ pub enum ChainSource {
 /// The session of a spatial arm. It always holds a valid chain.
 #[derive(Debug, Clone)]
 pub struct ChainSession {
-    source: ChainSource,
+    source: RobotSource,
     /// The URDF's links (empty unless the chain came from a URDF).
     links: Vec<String>,
     /// The tip link (a URDF source only).
@@ -114,7 +115,7 @@ impl ChainSession {
             None => (Vec::new(), None),
         };
         let q = chain_preset_home(name).unwrap_or_default();
-        Self::build(ChainSource::Preset(name), links, tip, design, q)
+        Self::build(RobotSource::Preset(name), links, tip, design, q)
     }
 
     /// A URDF's chain to `tip` (default: the core's rule), with the position task.
@@ -124,7 +125,7 @@ impl ChainSession {
     pub fn urdf(text: &str, label: &str, tip: Option<&str>) -> Result<Self, DesignError> {
         let got = import(text, tip, ToolTask::position())?;
         let links = link_names(text)?;
-        let source = ChainSource::Urdf {
+        let source = RobotSource::Urdf {
             text: text.to_owned(),
             label: label.to_owned(),
         };
@@ -137,16 +138,16 @@ impl ChainSession {
     /// The design's error.
     pub fn design(design: JointsDesign) -> Result<Self, DesignError> {
         let q = design.home.clone().unwrap_or_default();
-        Self::build(ChainSource::Design, Vec::new(), None, design, q)
+        Self::build(RobotSource::Design, Vec::new(), None, design, q)
     }
 
     /// The session as the explorer keeps it between runs ([`RobotState`]).
     #[must_use]
     pub fn saved(&self) -> RobotState {
         let (preset, urdf) = match &self.source {
-            ChainSource::Preset(name) => (Some((*name).to_owned()), None),
-            ChainSource::Urdf { text, label } => (None, Some([text.clone(), label.clone()])),
-            ChainSource::Design => (None, None),
+            RobotSource::Preset(name) => (Some((*name).to_owned()), None),
+            RobotSource::Urdf { text, label } => (None, Some([text.clone(), label.clone()])),
+            RobotSource::Design => (None, None),
         };
         RobotState {
             preset,
@@ -194,7 +195,7 @@ impl ChainSession {
     }
 
     fn build(
-        source: ChainSource,
+        source: RobotSource,
         links: Vec<String>,
         tip: Option<String>,
         design: JointsDesign,
@@ -243,9 +244,9 @@ impl ChainSession {
             }
             ChainEdit::Tip(tip) => {
                 let text = match &self.source {
-                    ChainSource::Urdf { text, .. } => text.as_str(),
-                    ChainSource::Preset(name) => chain_preset_urdf(name).unwrap_or_default(),
-                    ChainSource::Design => "",
+                    RobotSource::Urdf { text, .. } => text.as_str(),
+                    RobotSource::Preset(name) => chain_preset_urdf(name).unwrap_or_default(),
+                    RobotSource::Design => "",
                 };
                 if text.is_empty() {
                     return Err(DesignError::Invalid {
@@ -355,7 +356,7 @@ impl ChainSession {
 
     /// Where the chain came from.
     #[must_use]
-    pub fn source(&self) -> &ChainSource {
+    pub fn source(&self) -> &RobotSource {
         &self.source
     }
 

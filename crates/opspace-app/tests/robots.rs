@@ -615,7 +615,7 @@ fn an_uploaded_ur5_with_its_edits_and_its_reference_survives_a_restart() {
     );
     assert!(matches!(
         s.source(),
-        opspace_app::chain_session::ChainSource::Urdf { label, .. } if label == "ur5_robot.urdf"
+        opspace_app::chain_session::RobotSource::Urdf { label, .. } if label == "ur5_robot.urdf"
     ));
     assert_eq!(s.reference().unwrap().design(), &start, "and its reference");
     // The same numbers as before the restart, bit for bit.
@@ -651,7 +651,7 @@ fn a_kept_panda_keeps_its_tip_and_a_kept_robot_this_version_refuses_is_said() {
     assert_eq!(s.chain().dof(), dof);
     assert!(matches!(
         s.source(),
-        opspace_app::chain_session::ChainSource::Preset("franka-panda")
+        opspace_app::chain_session::RobotSource::Preset("franka-panda")
     ));
     // A kept robot with a negative mass: the planar design underneath is shown, and why.
     let mut state = kept(&app);

@@ -19,8 +19,15 @@ use crate::session::{Edit, Session};
 /// Why a load, an import or a save failed.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FileError {
-    /// The text is not a valid design.
+    /// The text is not a valid design (or the core refused a robot or an edit).
     Design(DesignError),
+    /// The core refused what came from a named input (a URDF file, a link).
+    In {
+        /// The input as the user knows it ("ur5.urdf", "the link").
+        source: String,
+        /// What the core said, naming the field.
+        error: DesignError,
+    },
     /// The file could not be read or written.
     Io {
         /// The path as the user gave it.
@@ -34,7 +41,23 @@ impl std::fmt::Display for FileError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::Design(e) => write!(f, "{e}"),
+            Self::In { source, error } => write!(f, "{source}: {error}"),
             Self::Io { path, message } => write!(f, "{path}: {message}"),
+        }
+    }
+}
+
+impl FileError {
+    /// The same error, said to come from `source` (an error already naming a path keeps
+    /// it).
+    #[must_use]
+    pub fn from_input(self, source: &str) -> Self {
+        match self {
+            Self::Design(error) => Self::In {
+                source: source.to_owned(),
+                error,
+            },
+            other => other,
         }
     }
 }

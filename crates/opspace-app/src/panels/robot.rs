@@ -3,7 +3,8 @@
 
 use opspace::spatial::ToolTask;
 
-use crate::chain_session::{ChainEdit, ChainSession, ChainSource};
+use crate::chain_session::{ChainEdit, ChainSession, RobotSource};
+use crate::panels::file::FileError;
 use crate::panels::metrics::{metrics_ui, Compared};
 
 /// A built-in design picked from a presets menu: a planar arm or a spatial robot.
@@ -36,11 +37,12 @@ pub fn presets_menu(ui: &mut egui::Ui) -> Option<PresetChoice> {
     choice
 }
 
-/// The robot panel. It keeps the error of the last refused edit.
+/// The robot panel. It keeps the error of the last refused edit or import, as the error
+/// (rendered when drawn).
 #[derive(Debug, Default)]
 pub struct RobotPanel {
     /// Why the last import or edit was refused (the design shown is the last valid one).
-    pub error: Option<String>,
+    pub error: Option<FileError>,
     /// The centre of joint 1's slider (points), for the smoke test.
     pub joint_slider: Option<egui::Pos2>,
     /// The centre of the open (native) or upload (browser) button, for the tests.
@@ -70,15 +72,15 @@ impl RobotPanel {
             self.file_ui(ui, session);
         });
         let source = match session.source() {
-            ChainSource::Preset(name) => format!("built-in robot {name}"),
-            ChainSource::Urdf { label, .. } => format!("URDF {label}"),
-            ChainSource::Design => "design file".to_owned(),
+            RobotSource::Preset(name) => format!("built-in robot {name}"),
+            RobotSource::Urdf { label, .. } => format!("URDF {label}"),
+            RobotSource::Design => "design file".to_owned(),
         };
         ui.label(format!("{} ({source})", session.chain_design().name));
         // The status line: the last refusal, or what the last action did; wrapped, so
         // that a long message is read whole.
         if let Some(e) = &self.error {
-            ui.colored_label(crate::panels::design::ERROR_COLOUR, e);
+            ui.colored_label(crate::panels::design::ERROR_COLOUR, e.to_string());
         } else if let Some(done) = &self.done {
             ui.colored_label(crate::panels::file::DONE_COLOUR, done);
         }
@@ -185,7 +187,12 @@ impl RobotPanel {
         self.path = path.display().to_string();
         match std::fs::read_to_string(&path) {
             Ok(text) => self.loaded = Some((text, path.display().to_string())),
-            Err(e) => self.error = Some(format!("{}: {e}", path.display())),
+            Err(e) => {
+                self.error = Some(FileError::Io {
+                    path: path.display().to_string(),
+                    message: e.to_string(),
+                });
+            }
         }
     }
 
