@@ -1006,7 +1006,7 @@ impl ExplorerApp {
         egui::Panel::right("chain summary")
             .frame(side)
             .resizable(true)
-            .default_size(400.0)
+            .default_size(430.0)
             .show(ui, |ui| {
                 // Both ways: a pin's columns or a long figure scroll, and do not widen the
                 // panel under the designer (the 3-D view would jump).

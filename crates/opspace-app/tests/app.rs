@@ -401,7 +401,7 @@ fn singular_configurations_are_drawn_as_such_without_nan_geometry() {
     h.run_steps(3);
     let a = h.state().analysis().unwrap();
     assert_eq!(a.iso_accel_zero.radius, 0.0);
-    h.get_by_label("singular configuration");
+    h.get_by_label_contains("singular configuration");
     let positions = tessellated_positions(&h);
     assert!(
         positions.len() > 1000,
@@ -811,7 +811,7 @@ fn the_summary_says_how_much_of_the_cost_the_kappa_clamp_makes() {
     let s = h.state().summary().unwrap();
     let (area, cost) = (s.clamped_share.unwrap(), s.clamped_cost_share.unwrap());
     assert!(cost > 0.5 && area < 0.05, "{area} {cost}");
-    h.get_by_label("κ clamped: share of the cost (%)");
+    h.get_by_label("κ clamped, of the cost (%)");
     h.get_by_label(&format!("{:.2}", 100.0 * cost));
     h.get_by_label(&format!("{:.2}", 100.0 * area));
 }

@@ -379,7 +379,10 @@ fn the_summary_refines_over_frames_to_the_cores_figures_and_compares_with_a_pin(
     let change = 100.0 * (weaker.mean_iso_accel_zero - pinned) / pinned;
     // āv's change may round to the same text as ā0's (two labels then): at least one.
     let label = format!("{change:+.1} %");
-    assert!(h.query_all_by_label(&label).count() >= 1, "no {label}");
+    assert!(
+        h.query_all_by_label_contains(&label).count() >= 1,
+        "no {label}"
+    );
 }
 
 #[test]

@@ -129,13 +129,18 @@ pub fn metrics_ui(ui: &mut egui::Ui, shown: &Placed, reference: Option<&Compared
                 );
             }
         }
-        let list = |g: &[f64]| g.iter().map(|v| fmt(*v)).collect::<Vec<_>>().join(", ");
-        row("γ0 (N·m)", list(&a.gamma_zero.gamma), None);
-        let gv = a
-            .gamma_max_speed
-            .as_ref()
-            .map_or("singular".to_owned(), |g| list(&g.gamma));
-        row("γv (N·m)", gv, None);
-        row("limits", limits(a), r.map(limits));
     });
+    // The per-joint lists below the grid, wrapped to the panel: a 7-joint list in a grid
+    // cell would widen the panel over the view.
+    let list = |g: &[f64]| g.iter().map(|v| fmt(*v)).collect::<Vec<_>>().join(", ");
+    ui.label(format!("γ0 (N·m): {}", list(&a.gamma_zero.gamma)));
+    let gv = a
+        .gamma_max_speed
+        .as_ref()
+        .map_or("singular".to_owned(), |g| list(&g.gamma));
+    ui.label(format!("γv (N·m): {gv}"));
+    ui.label(format!("limits: {}", limits(a)));
+    if let Some(r) = r {
+        ui.label(format!("the reference's limits: {}", limits(r)));
+    }
 }

@@ -414,21 +414,26 @@ impl SummaryPanel {
             ui.label("");
             ui.label("this design");
             if compared {
-                ui.label("reference");
-                ui.label("change");
+                ui.label("reference (change)");
             }
             ui.end_row();
+            // The reference and the change in one column: the panel stays narrow enough
+            // to show both beside the view.
             let row = |ui: &mut egui::Ui, k: &str, v: String, own: f64, r: Option<f64>| {
                 ui.label(k);
                 ui.label(v);
                 match r {
                     Some(r) => {
-                        ui.label(fmt(r));
-                        ui.label(pct(own, r));
+                        // The cost in the digits of the design's own.
+                        let text = if k.starts_with("global cost") {
+                            format!("{r:.4}")
+                        } else {
+                            fmt(r)
+                        };
+                        ui.label(format!("{text} ({})", pct(own, r)));
                     }
                     None if compared => {
                         ui.label("…");
-                        ui.label("");
                     }
                     None => {}
                 }
@@ -480,7 +485,7 @@ impl SummaryPanel {
             let area = percent(mine.clamped_share);
             row(
                 ui,
-                "κ clamped: share of the workspace (%)",
+                "κ clamped, of the workspace (%)",
                 fmt(area),
                 area,
                 theirs.map(|r| percent(r.clamped_share)),
@@ -488,7 +493,7 @@ impl SummaryPanel {
             let share = percent(mine.clamped_cost_share);
             row(
                 ui,
-                "κ clamped: share of the cost (%)",
+                "κ clamped, of the cost (%)",
                 fmt(share),
                 share,
                 theirs.map(|r| percent(r.clamped_cost_share)),
