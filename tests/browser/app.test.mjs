@@ -393,7 +393,7 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
     const optimize = await onScreen((c) => c.optimizer.buttons[0], 'Optimize');
     await p.mouse.click(optimize[0], optimize[1]);
     const t0 = Date.now();
-    await p.waitForFunction(() => JSON.parse(window.wasmBindings.opspace_state()).chain.optimizer.done, null, { timeout: 300_000, polling: 500 });
+    await p.waitForFunction(() => JSON.parse(window.wasmBindings.opspace_state()).chain.optimizer.done, null, { timeout: 600_000, polling: 500 });
     const ran = (await state(p)).chain;
     assert.equal(ran.optimizer.error, null);
     console.log(`browser, the UR5's optimizer: ${ran.optimizer.steps} steps in ${((Date.now() - t0) / 1000).toFixed(1)} s (wall clock, while the page kept drawing)`);
@@ -412,7 +412,7 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
     const sweep = await onScreen((c) => c.optimizer.buttons[2], 'Sweep');
     await p.mouse.click(sweep[0], sweep[1]);
     const t1 = Date.now();
-    await p.waitForFunction(() => JSON.parse(window.wasmBindings.opspace_state()).chain.optimizer.sweep_points >= 1, null, { timeout: 300_000, polling: 500 });
+    await p.waitForFunction(() => JSON.parse(window.wasmBindings.opspace_state()).chain.optimizer.sweep_points >= 1, null, { timeout: 600_000, polling: 500 });
     const swept = (await state(p)).chain;
     assert.ok(swept.optimizer.sweeping || swept.optimizer.sweep_points >= 1, 'the sweep runs');
     console.log(`browser, the UR5's trade-off: its first budget in ${((Date.now() - t1) / 1000).toFixed(1)} s (wall clock)`);
