@@ -340,8 +340,9 @@ pub fn workspace_view(designs: &[(String, Arm, Vec<f64>)]) -> Result<String, Fig
     let mut all = Vec::new();
     for (_, arm, q) in designs {
         let mut cells = Vec::new();
+        let chain = opspace::spatial::planar::chain_of(arm)?;
         for c in opspace::workspace::overview_configurations(arm, CELLS, q) {
-            let a = analyze(arm, &c, &[])?;
+            let a = opspace::spatial::analyze_chain(&chain, &c, &[])?;
             cells.push((
                 a.placement.tool_in_plane(),
                 a.polytope_zero(),

@@ -29,15 +29,16 @@ fn label(figure: Figure, m: usize) -> String {
     }
 }
 
-/// A figure's value as the grid shows it: Ev has no figures at a singular configuration.
-fn value(a: &Analysis<Kinematics>, figure: Figure) -> String {
+/// A figure's value as the grid shows it, from the analysis `a` and its figures `s`: Ev
+/// has no figures at a singular configuration.
+fn value(a: &Analysis<Kinematics>, s: &Sample, figure: Figure) -> String {
     match figure {
         Figure::NormEMaxSpeed | Figure::CondEMaxSpeed if a.transmission_max_speed.is_none() => {
             "singular".to_owned()
         }
         // The cost reads in hundredths of s²/m: two decimals would round it away.
-        Figure::LocalCost => format!("{:.4}", a.local_cost),
-        _ => fmt(figure.of(&Sample::from(a))),
+        Figure::LocalCost => format!("{:.4}", s.local_cost),
+        _ => fmt(figure.of(s)),
     }
 }
 
@@ -106,11 +107,12 @@ pub fn metrics_ui(ui: &mut egui::Ui, shown: &Placed, reference: Option<&Compared
                 .map(|c| c.placed.chain().dof().to_string()),
         );
         row("task coordinates m", m.to_string(), None);
+        let (own, other) = (Sample::from(a), r.map(|r| (r, Sample::from(r))));
         for figure in Figure::ALL {
             row(
                 &label(figure, m),
-                value(a, figure),
-                r.map(|r| value(r, figure)),
+                value(a, &own, figure),
+                other.as_ref().map(|(r, s)| value(r, s, figure)),
             );
         }
         // What the paper argues against, beside r0: the ellipsoid's smallest semi-axis.

@@ -419,18 +419,18 @@ impl SummaryPanel {
             ui.end_row();
             // The reference and the change in one column: the panel stays narrow enough
             // to show both beside the view.
-            let row = |ui: &mut egui::Ui, k: &str, v: String, own: f64, r: Option<f64>| {
+            // `digits` writes the reference as the design's own figure is written.
+            let row = |ui: &mut egui::Ui,
+                       k: &str,
+                       v: String,
+                       own: f64,
+                       r: Option<f64>,
+                       digits: fn(f64) -> String| {
                 ui.label(k);
                 ui.label(v);
                 match r {
                     Some(r) => {
-                        // The cost in the digits of the design's own.
-                        let text = if k.starts_with("global cost") {
-                            format!("{r:.4}")
-                        } else {
-                            fmt(r)
-                        };
-                        ui.label(format!("{text} ({})", pct(own, r)));
+                        ui.label(format!("{} ({})", digits(r), pct(own, r)));
                     }
                     None if compared => {
                         ui.label("…");
@@ -451,6 +451,7 @@ impl SummaryPanel {
                 with_error(a0, se.map(|e| e[0])),
                 a0,
                 theirs.map(|r| r.mean_iso_accel_zero),
+                fmt,
             );
             row(
                 ui,
@@ -458,6 +459,7 @@ impl SummaryPanel {
                 with_error(av, se.map(|e| e[1])),
                 av,
                 theirs.map(|r| r.mean_iso_accel_max_speed),
+                fmt,
             );
             let cost = mine.global_cost.unwrap_or(f64::NAN);
             let cost_text = match (mine.global_cost, se) {
@@ -471,6 +473,7 @@ impl SummaryPanel {
                 cost_text,
                 cost,
                 theirs.and_then(|r| r.global_cost),
+                |c| format!("{c:.4}"),
             );
             row(
                 ui,
@@ -478,6 +481,7 @@ impl SummaryPanel {
                 fmt(own.sum_peak_torque),
                 own.sum_peak_torque,
                 reference.map(|r| r.subject.sum_peak_torque),
+                fmt,
             );
             // Where a joint saturates at speed, eq. 28's κ is the clamp's: how much of the
             // weighted workspace that is, and how much of the global cost it makes.
@@ -489,6 +493,7 @@ impl SummaryPanel {
                 fmt(area),
                 area,
                 theirs.map(|r| percent(r.clamped_share)),
+                fmt,
             );
             let share = percent(mine.clamped_cost_share);
             row(
@@ -497,6 +502,7 @@ impl SummaryPanel {
                 fmt(share),
                 share,
                 theirs.map(|r| percent(r.clamped_cost_share)),
+                fmt,
             );
         });
         // The note of the summary still refining (the reference's once the design's is

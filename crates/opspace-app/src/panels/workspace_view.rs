@@ -3,8 +3,10 @@
 
 use egui::Stroke;
 use opspace::kinematics::Elbow;
+use opspace::spatial::analyze_chain;
+use opspace::spatial::planar::chain_of;
 use opspace::workspace::overview_configurations;
-use opspace::{analyze, Arm, Design, DesignError};
+use opspace::{Arm, Design, DesignError};
 
 use crate::draw::{palette, planar, plot_circle, plot_outline, view_plot, Outline};
 use crate::panels::export::{slug, Export, Item};
@@ -50,9 +52,17 @@ pub struct WorkspaceView {
 fn overview_cells(arm: &Arm, q: &[f64]) -> Vec<WorkspaceCell> {
     let configs = overview_configurations(arm, OVERVIEW_CELLS, q);
     let mut refused: Option<DesignError> = None;
+    // One chain for all the cells: building it is most of a cell's work.
+    let chain = match chain_of(arm) {
+        Ok(chain) => chain,
+        Err(e) => {
+            log::warn!("workspace view: no chain for the arm: {e}");
+            return Vec::new();
+        }
+    };
     let cells = configs
         .iter()
-        .filter_map(|q| match analyze(arm, q, &[]) {
+        .filter_map(|q| match analyze_chain(&chain, q, &[]) {
             Ok(a) => Some(a),
             Err(e) => {
                 refused.get_or_insert(e);
