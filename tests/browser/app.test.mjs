@@ -384,7 +384,9 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
       for (let k = 0; k < 60; k++) {
         const at = pick((await state(p)).chain);
         if (at && at[1] > 40 && at[1] < 885) return at;
-        await p.mouse.move(200, 500);
+        // The wheel over the panel the button is in (the robot's on the left, the
+        // optimizer's on the right).
+        await p.mouse.move(at ? at[0] : 200, 500);
         await p.mouse.wheel(0, at && at[1] < 40 ? -200 : 200);
         await p.waitForTimeout(120);
       }

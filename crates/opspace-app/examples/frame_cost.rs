@@ -40,7 +40,7 @@ fn main() {
         .unwrap_or(60);
     let (mut run, mut tess) = (Vec::new(), Vec::new());
     let (mut vertices, mut indices, mut meshes, mut fill) = (0, 0, 0, 0.0);
-    let mut last = h.state().design().gravity;
+    let mut last = h.state().design().unwrap().gravity;
     let mut changes = 0;
     let (mut run_changed, mut run_same) = (Vec::new(), Vec::new());
     for k in 1..=frames {
@@ -51,14 +51,14 @@ fn main() {
         let t0 = Instant::now();
         h.step();
         run.push(t0.elapsed().as_secs_f64() * 1e3);
-        let changed = h.state().design().gravity != last;
+        let changed = h.state().design().unwrap().gravity != last;
         changes += usize::from(changed);
         if changed {
             run_changed.push(*run.last().unwrap());
         } else {
             run_same.push(*run.last().unwrap());
         }
-        last = h.state().design().gravity;
+        last = h.state().design().unwrap().gravity;
         let shapes = h.output().shapes.clone();
         let ppp = h.output().pixels_per_point;
         let t1 = Instant::now();

@@ -61,11 +61,10 @@ pub struct Instrumentation {
 /// it asks.
 #[derive(Debug, Clone, Serialize)]
 pub struct Snapshot {
-    /// The spatial arm on display, if one is (the planar fields below are then the
-    /// planar session's, hidden).
+    /// A chain in the `joints` form on display, if one is.
     pub chain: Option<ChainSnapshot>,
-    /// The design on display.
-    pub design: Design,
+    /// The planar design on display, if one is.
+    pub design: Option<Design>,
     /// The configuration (rad).
     pub q: Vec<f64>,
     /// Why the edited design is not the one shown.

@@ -6,7 +6,6 @@
 //! ([`panels`]) that owns its settings and caches and returns [`session::Edit`]s.
 
 mod app;
-pub mod chain_session;
 mod draw;
 pub mod history;
 pub mod instrumentation;

@@ -18,7 +18,7 @@ fn harness() -> Harness<'static, ExplorerApp> {
 fn opens_on_the_paper_design_with_its_reference_numbers() {
     let h = harness();
     let app = h.state();
-    assert!(app.design().name.contains("Fig. 5"));
+    assert!(app.design().unwrap().name.contains("Fig. 5"));
     let a = app.analysis().unwrap();
     assert!((a.iso_accel_zero.radius - 40.87983827957162).abs() < 1e-9);
     // The metrics panel shows them.
@@ -37,7 +37,7 @@ fn moving_a_slider_changes_the_displayed_metrics() {
         .set_value_accesskit(400.0);
     h.run_steps(3);
     let app = h.state();
-    assert_eq!(app.design().links[0].actuator.peak_torque, 400.0);
+    assert_eq!(app.design().unwrap().links[0].actuator.peak_torque, 400.0);
     let after = app.analysis().unwrap().iso_accel_zero.radius;
     assert!(after < before, "{after} vs {before}");
     h.get_by_label(&format!("{after:.2}"));
@@ -72,13 +72,13 @@ fn presets_show_their_published_workspace_averages() {
 #[test]
 fn malformed_import_shows_the_error_and_keeps_the_design() {
     let mut h = harness();
-    let before = h.state().design().clone();
+    let before = h.state().design().unwrap().clone();
     h.state_mut()
         .set_import_text(r#"{"gravity": 9.81, "links": [{"length": -1}]}"#);
     h.get_by_label("Import").click();
     h.run_steps(3);
     let app = h.state();
-    assert_eq!(app.design(), &before);
+    assert_eq!(app.design().unwrap(), &before);
     let err = app.import_error().unwrap();
     assert!(err.contains("links[0]"), "{err}");
     h.get_by_label_contains("import failed, design kept");
@@ -89,7 +89,7 @@ fn the_explorer_refuses_what_eval_and_map_refuse_and_keeps_the_design() {
     // A reliability finding: a point mass on its own joint (inertia 1e-14, centre of mass at the joint)
     // gave r0 = 0 on one path and 44.42 on the other; an extreme value overflowed.
     let mut h = harness();
-    let before = h.state().design().clone();
+    let before = h.state().design().unwrap().clone();
     let mut point = before.clone();
     point.links[1].com = [0.0, 0.0];
     point.links[1].inertia = 1e-14;
@@ -98,7 +98,7 @@ fn the_explorer_refuses_what_eval_and_map_refuse_and_keeps_the_design() {
     h.run_steps(2);
     h.get_by_label("Import").click();
     h.run_steps(3);
-    assert_eq!(h.state().design(), &before);
+    assert_eq!(h.state().design().unwrap(), &before);
     let err = h.state().import_error().unwrap();
     assert!(err.contains("links[1].inertia"), "{err}");
     h.get_by_role_and_label(Role::Slider, "link 2 peak torque (N·m)")
@@ -108,7 +108,7 @@ fn the_explorer_refuses_what_eval_and_map_refuse_and_keeps_the_design() {
     assert!(err.contains("links[1].actuator.peak_torque"), "{err}");
     assert!(err.contains("1e15") && err.contains("[0, 1e7]"), "{err}");
     assert_eq!(
-        h.state().design(),
+        h.state().design().unwrap(),
         &before,
         "the last valid design survives"
     );
@@ -131,18 +131,18 @@ fn type_into(h: &mut Harness<'static, ExplorerApp>, label: &str, text: &str) {
 fn a_typed_value_applies_on_enter_as_one_undo_step() {
     // A usability finding: each keystroke was applied at once ("0.55" gave 0.00 and an error).
     let mut h = harness();
-    let start = h.state().design().clone();
+    let start = h.state().design().unwrap().clone();
     type_into(&mut h, "link 1 length (m)", "0.55");
     // Nothing applied while typing, and no error for the partial text.
-    assert_eq!(h.state().design(), &start);
+    assert_eq!(h.state().design().unwrap(), &start);
     assert!(h.state().design_error().is_none());
     h.key_press(egui::Key::Enter);
     h.run_steps(3);
-    assert_eq!(h.state().design().links[0].length, 0.55);
+    assert_eq!(h.state().design().unwrap().links[0].length, 0.55);
     h.get_by_label("Undo").click();
     h.run_steps(3);
     assert_eq!(
-        h.state().design(),
+        h.state().design().unwrap(),
         &start,
         "one undo step for the typed value"
     );
@@ -151,13 +151,13 @@ fn a_typed_value_applies_on_enter_as_one_undo_step() {
     type_into(&mut h, "link 1 length (m)", "0.7");
     h.key_press(egui::Key::Escape);
     h.run_steps(3);
-    assert_eq!(h.state().design(), &start);
+    assert_eq!(h.state().design().unwrap(), &start);
 }
 
 #[test]
 fn a_refused_typed_value_keeps_the_layout_and_the_focus() {
     let mut h = harness();
-    let start = h.state().design().clone();
+    let start = h.state().design().unwrap().clone();
     let rect = |h: &Harness<'static, ExplorerApp>, label: &str| {
         h.get_by_role_and_label(Role::Slider, label).rect()
     };
@@ -168,7 +168,7 @@ fn a_refused_typed_value_keeps_the_layout_and_the_focus() {
     type_into(&mut h, "link 1 length (m)", "0.5x");
     h.key_press(egui::Key::Enter);
     h.run_steps(3);
-    assert_eq!(h.state().design(), &start);
+    assert_eq!(h.state().design().unwrap(), &start);
     h.get_by_label_contains("is not a number");
     assert!(h
         .get_by_role_and_label(Role::TextInput, "link 1 length (m)")
@@ -177,7 +177,11 @@ fn a_refused_typed_value_keeps_the_layout_and_the_focus() {
     type_into(&mut h, "link 1 torque at max speed (N·m)", "900");
     h.key_press(egui::Key::Enter);
     h.run_steps(3);
-    assert_eq!(h.state().design(), &start, "the last valid design survives");
+    assert_eq!(
+        h.state().design().unwrap(),
+        &start,
+        "the last valid design survives"
+    );
     let err = h.state().design_error().unwrap_or_default();
     assert!(
         err.contains("links[0].actuator.torque_at_max_speed"),
@@ -203,7 +207,7 @@ fn a_refused_typed_value_keeps_the_layout_and_the_focus() {
 fn a_slider_drag_with_pauses_is_one_undo_step_and_ctrl_z_undoes_it() {
     // A usability finding: every pause in a slow drag started a new undo step.
     let mut h = harness();
-    let start = h.state().design().clone();
+    let start = h.state().design().unwrap().clone();
     let r = h
         .get_by_role_and_label(Role::Slider, "link 2 peak torque (N·m)")
         .rect();
@@ -220,12 +224,16 @@ fn a_slider_drag_with_pauses_is_one_undo_step_and_ctrl_z_undoes_it() {
     }
     h.drop_at(at(0.35));
     h.run_steps(3);
-    assert_ne!(h.state().design(), &start, "the drag moved the torque");
+    assert_ne!(
+        h.state().design().unwrap(),
+        &start,
+        "the drag moved the torque"
+    );
     assert!(h.state().session().can_undo());
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(3);
     assert_eq!(
-        h.state().design(),
+        h.state().design().unwrap(),
         &start,
         "one Ctrl+Z undoes the whole drag"
     );
@@ -235,7 +243,11 @@ fn a_slider_drag_with_pauses_is_one_undo_step_and_ctrl_z_undoes_it() {
         egui::Key::Z,
     );
     h.run_steps(3);
-    assert_ne!(h.state().design(), &start, "Ctrl+Shift+Z redoes it");
+    assert_ne!(
+        h.state().design().unwrap(),
+        &start,
+        "Ctrl+Shift+Z redoes it"
+    );
     // `?` opens the list of shortcuts.
     h.event(egui::Event::Text("?".to_owned()));
     h.run_steps(2);
@@ -246,7 +258,7 @@ fn a_slider_drag_with_pauses_is_one_undo_step_and_ctrl_z_undoes_it() {
 #[test]
 fn invalid_slider_value_is_reported_next_to_the_field_and_undo_restores() {
     let mut h = harness();
-    let original = h.state().design().clone();
+    let original = h.state().design().unwrap().clone();
     h.get_by_role_and_label(Role::Slider, "link 1 torque at max speed (N·m)")
         .set_value_accesskit(900.0);
     h.run_steps(3);
@@ -256,7 +268,7 @@ fn invalid_slider_value_is_reported_next_to_the_field_and_undo_restores() {
         .unwrap_or_default()
         .contains("links[0].actuator.torque_at_max_speed"));
     assert_eq!(
-        h.state().design(),
+        h.state().design().unwrap(),
         &original,
         "the last valid design survives"
     );
@@ -264,12 +276,14 @@ fn invalid_slider_value_is_reported_next_to_the_field_and_undo_restores() {
         .set_value_accesskit(300.0);
     h.run_steps(3);
     assert_eq!(
-        h.state().design().links[0].actuator.torque_at_max_speed,
+        h.state().design().unwrap().links[0]
+            .actuator
+            .torque_at_max_speed,
         300.0
     );
     h.get_by_label("Undo").click();
     h.run_steps(3);
-    assert_eq!(h.state().design(), &original);
+    assert_eq!(h.state().design().unwrap(), &original);
 }
 
 #[test]
@@ -290,7 +304,7 @@ fn optimizer_runs_in_steps_and_applies_a_better_design() {
     h.run_steps(3);
     let after = h.state().summary().unwrap();
     assert!(after.mean_iso_accel_zero > before.mean_iso_accel_zero);
-    assert!(h.state().design().sum_peak_torque() <= 742.0 + 1e-6);
+    assert!(h.state().design().unwrap().sum_peak_torque() <= 742.0 + 1e-6);
     assert!(
         h.state().session().reference().is_some(),
         "the start is pinned for comparison"
@@ -299,22 +313,29 @@ fn optimizer_runs_in_steps_and_applies_a_better_design() {
 
 #[test]
 fn a_stored_session_with_an_invalid_design_falls_back_and_says_why() {
-    let mut state = opspace_app::State::default();
-    state.design.links[0].mass = -3.0;
+    let mut design = opspace::preset("khatib-burdick-1986-initial").unwrap();
+    design.links[0].mass = -3.0;
+    // The session as kept: the design's JSON (a kept design is checked on restore).
+    let mut state = opspace_app::State::on(design.clone(), vec![0.3, 1.2]);
+    state.session.as_mut().unwrap().design = serde_json::to_string(&design).unwrap();
     let app = ExplorerApp::with_state(state);
-    assert!(app.design().name.contains("Fig. 5"));
+    assert!(app.design().unwrap().name.contains("Fig. 5"));
     assert!(app
         .design_error()
         .unwrap_or_default()
         .contains("links[0].mass"));
     // And a valid stored session comes back as it was.
-    let state = opspace_app::State {
-        design: opspace::preset("khatib-burdick-1986-optimized").unwrap(),
-        ..Default::default()
-    };
+    let optimized = opspace::preset("khatib-burdick-1986-optimized").unwrap();
+    let state = opspace_app::State::on(optimized.clone(), Vec::new());
     let json = serde_json::to_string(&state).unwrap();
     let back: opspace_app::State = serde_json::from_str(&json).unwrap();
-    assert_eq!(ExplorerApp::with_state(back).design(), &state.design);
+    assert_eq!(ExplorerApp::with_state(back).design(), Some(&optimized));
+    // An older version's state (a planar design at the top level) still comes back.
+    let old = serde_json::json!({ "design": optimized, "q": [0.2, 1.0] }).to_string();
+    let back: opspace_app::State = serde_json::from_str(&old).unwrap();
+    let app = ExplorerApp::with_state(back);
+    assert_eq!(app.design(), Some(&optimized));
+    assert_eq!(app.session().q(), &[0.2, 1.0]);
 }
 
 #[test]
@@ -335,22 +356,26 @@ fn switching_the_heatmap_to_cartesian_space_and_another_metric_keeps_the_numbers
 #[test]
 fn a_finished_run_is_pinned_beside_its_start_and_discard_restores_both() {
     let mut h = harness();
-    let start = h.state().design().clone();
+    let start = h.state().design().unwrap().clone();
     h.get_by_label("Run").click();
     h.run_steps(2);
     h.state_mut().run_optimizer_to_end();
     h.run_steps(3);
     assert_eq!(
-        h.state().session().reference(),
+        h.state().session().planar_reference(),
         Some(&start),
         "start pinned as reference"
     );
-    assert_ne!(h.state().design(), &start, "the result is on display");
+    assert_ne!(
+        h.state().design().unwrap(),
+        &start,
+        "the result is on display"
+    );
     // The summary shows both, with the change (and the metrics a reference column).
     assert!(h.query_all_by_label("reference").count() >= 1);
     h.get_by_label("Discard").click();
     h.run_steps(3);
-    assert_eq!(h.state().design(), &start);
+    assert_eq!(h.state().design().unwrap(), &start);
     assert!(h.state().session().reference().is_none());
 }
 
@@ -361,7 +386,7 @@ fn every_link_count_from_one_to_eight_draws_without_panicking() {
         h.get_by_label("Add link").click();
         h.run_steps(2);
     }
-    assert_eq!(h.state().design().links.len(), 8);
+    assert_eq!(h.state().design().unwrap().links.len(), 8);
     assert!(h.state().analysis().is_some());
     h.state_mut().heatmap_settings_mut().space = opspace::Space::Cartesian; // ignored for n ≠ 2
     h.run_steps(2);
@@ -369,7 +394,7 @@ fn every_link_count_from_one_to_eight_draws_without_panicking() {
         // Links 1 and 2 are the ones expanded by default.
         h.get_by_label("Remove link 2").click();
         h.run_steps(2);
-        assert_eq!(h.state().design().links.len(), n);
+        assert_eq!(h.state().design().unwrap().links.len(), n);
         let a = h.state().analysis().unwrap();
         assert!(a.iso_accel_zero.radius.is_finite());
     }
@@ -426,8 +451,11 @@ fn after_an_edit_the_summary_is_refined_to_the_cartesian_grid_over_frames() {
     h.get_by_role_and_label(Role::Slider, "link 2 peak torque (N·m)")
         .set_value_accesskit(150.0);
     h.step();
-    let arm = opspace::Arm::try_new(h.state().design()).unwrap();
-    assert_eq!(h.state().design().links[1].actuator.peak_torque, 150.0);
+    let arm = opspace::Arm::try_new(h.state().design().unwrap()).unwrap();
+    assert_eq!(
+        h.state().design().unwrap().links[1].actuator.peak_torque,
+        150.0
+    );
     // The summary panel is drawn before the design panel: the frame after the edit's
     // shows the new design's quadrature...
     h.step();
@@ -455,10 +483,11 @@ fn after_an_edit_the_summary_is_refined_to_the_cartesian_grid_over_frames() {
 fn the_workspace_box_is_editable_and_survives_adding_and_removing_a_link() {
     // A usability finding: Add link then Remove link reset the box to [−π, π] (āv moved by 12 %).
     let mut h = harness();
-    let start = h.state().design().clone();
+    let start = h.state().design().unwrap().clone();
     let ranges = |h: &Harness<'static, ExplorerApp>| {
         h.state()
             .design()
+            .unwrap()
             .workspace
             .as_ref()
             .map(|w| w.joint_ranges.clone())
@@ -476,7 +505,7 @@ fn the_workspace_box_is_editable_and_survives_adding_and_removing_a_link() {
     h.get_by_label("Remove link 3").click();
     h.run_steps(3);
     assert_eq!(
-        h.state().design(),
+        h.state().design().unwrap(),
         &start,
         "the box came back with the design"
     );
@@ -492,7 +521,7 @@ fn the_workspace_box_is_editable_and_survives_adding_and_removing_a_link() {
         .apply(opspace_app::session::Edit::SetQ(vec![0.3, -0.5]))
         .unwrap();
     h.run_steps(2);
-    h.get_by_label_contains("outside the workspace box: q2 outside");
+    h.get_by_label_contains("outside the workspace box: joint 2 outside");
 }
 
 #[test]
@@ -508,9 +537,9 @@ fn the_name_is_editable_and_errors_and_successes_are_said_in_the_panels_words() 
     h.run_steps(1);
     h.key_press(egui::Key::Enter);
     h.run_steps(3);
-    assert_eq!(h.state().design().name, "My arm, v2");
+    assert_eq!(h.state().design().unwrap().name, "My arm, v2");
     assert_eq!(
-        opspace_app::panels::file::file_name(h.state().design()),
+        opspace_app::panels::file::file_name(h.state().session().design()),
         "my-arm-v2.json"
     );
     // An error names the link as the panel does, the file's path beside it.
@@ -570,7 +599,7 @@ fn a_pinned_reference_shares_the_polytope_scale_and_is_drawn_as_an_outline() {
             .set_value_accesskit(v);
         h.run_steps(3);
     }
-    let reference = h.state().design().clone();
+    let reference = h.state().design().unwrap().clone();
     let q = h.state().session().q().to_vec();
     h.get_by_label("Pin as reference").click();
     h.run_steps(2);
@@ -582,7 +611,7 @@ fn a_pinned_reference_shares_the_polytope_scale_and_is_drawn_as_an_outline() {
             .set_value_accesskit(v);
         h.run_steps(3);
     }
-    let current = h.state().design().clone();
+    let current = h.state().design().unwrap().clone();
     assert_eq!(current.links[0].actuator.peak_torque, 500.0);
     assert_eq!(reference.links[0].actuator.peak_torque, 1400.0);
     let shared = biggest(&current, &q, true).max(biggest(&reference, &q, false));
@@ -608,7 +637,7 @@ fn the_structural_model_switch_moves_mass_and_inertia_with_a_length() {
     type_into(&mut h, "link 1 length (m)", "0.6");
     h.key_press(egui::Key::Enter);
     h.run_steps(3);
-    let l = h.state().design().links[0].clone();
+    let l = h.state().design().unwrap().links[0].clone();
     assert_eq!(l.length, 0.6);
     assert!(
         (l.mass - model.mass_bound(0.6, 500.0)).abs() < 1e-12,
@@ -622,7 +651,7 @@ fn the_structural_model_switch_moves_mass_and_inertia_with_a_length() {
     type_into(&mut h, "link 1 length (m)", "0.5");
     h.key_press(egui::Key::Enter);
     h.run_steps(3);
-    let off = &h.state().design().links[0];
+    let off = &h.state().design().unwrap().links[0];
     assert_eq!(off.length, 0.5);
     assert_eq!(off.mass, l.mass, "off: the mass stays");
 }
@@ -751,6 +780,7 @@ fn the_force_polygon_is_drawn_on_a_toggle_with_the_cores_isotropic_force() {
         .state()
         .session()
         .arm()
+        .unwrap()
         .links()
         .iter()
         .map(|l| l.limits_zero)
@@ -790,14 +820,14 @@ fn the_trade_off_sweep_draws_its_curve_and_a_point_loads_its_design() {
     }
     assert!(points.windows(2).all(|w| w[1][1] > w[0][1]), "{points:?}");
     h.get_by_label_contains("3 of 3 budgets");
-    let before = h.state().design().clone();
+    let before = h.state().design().unwrap().clone();
     h.state_mut().pick_sweep_point(1);
     h.run_steps(2);
-    assert!((h.state().design().sum_peak_torque() - points[1][0]).abs() < 1e-9);
+    assert!((h.state().design().unwrap().sum_peak_torque() - points[1][0]).abs() < 1e-9);
     h.get_by_label("Undo").click();
     h.run_steps(2);
     assert_eq!(
-        h.state().design(),
+        h.state().design().unwrap(),
         &before,
         "loading a point is one undo step"
     );
@@ -823,27 +853,31 @@ fn a_run_never_replaces_the_users_pinned_reference() {
     pin_the_optimized_design_and_open_the_initial(&mut h);
     h.run_steps(2);
     let pinned = opspace::preset("khatib-burdick-1986-optimized").unwrap();
-    let start = h.state().design().clone();
+    let start = h.state().design().unwrap().clone();
     h.state_mut().start_run();
     h.state_mut().run_optimizer_to_end();
     h.run_steps(2);
     assert_eq!(
-        h.state().session().reference(),
+        h.state().session().planar_reference(),
         Some(&pinned),
         "after the run"
     );
-    let result = h.state().design().clone();
+    let result = h.state().design().unwrap().clone();
     assert_ne!(result, start);
     h.state_mut().apply_run();
     h.run_steps(2);
-    assert_eq!(h.state().design(), &result);
+    assert_eq!(h.state().design().unwrap(), &result);
     assert_eq!(
-        h.state().session().reference(),
+        h.state().session().planar_reference(),
         Some(&pinned),
         "after Apply"
     );
     h.state_mut()
         .apply(opspace_app::session::Edit::Undo)
         .unwrap();
-    assert_eq!(h.state().design(), &start, "undo returns to the start");
+    assert_eq!(
+        h.state().design().unwrap(),
+        &start,
+        "undo returns to the start"
+    );
 }

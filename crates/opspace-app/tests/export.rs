@@ -83,7 +83,7 @@ fn the_planar_views_export_their_geometry_and_the_heatmap_its_map() {
     export(&mut h, "Export workspace view…", "workspace view SVG");
     let svg = std::fs::read_to_string(file_ending(&dir, "fig-5-workspace.svg")).unwrap();
     let s = h.state().session();
-    let cells = opspace::workspace::overview_configurations(s.arm(), 7, s.q());
+    let cells = opspace::workspace::overview_configurations(s.arm().unwrap(), 7, s.q());
     assert_eq!(svg.matches("class=\"r0\"").count(), cells.len());
 }
 
@@ -99,7 +99,7 @@ fn the_3d_view_and_the_chain_heatmap_export_too() {
     h.run_steps(3);
     export(&mut h, "Export 3-D view…", "arm view SVG");
     let svg = std::fs::read_to_string(file_ending(&dir, "panda-arm-view.svg")).unwrap();
-    let s = h.state().chain_session().unwrap();
+    let s = h.state().session();
     assert_eq!(
         points_of(&svg, "reference-arm").len(),
         s.chain().dof() + 2,
@@ -113,7 +113,7 @@ fn the_3d_view_and_the_chain_heatmap_export_too() {
     export(&mut h, "Export 3-D view…", "polytopes SVG");
     let svg = std::fs::read_to_string(file_ending(&dir, "panda-polytopes.svg")).unwrap();
     let faces = svg.matches("data-set=\"zero\"").count();
-    let s = h.state().chain_session().unwrap();
+    let s = h.state().session();
     assert_eq!(faces, s.placed().drawn().zero.len());
     let iso = s.placed().analysis().unwrap().iso_force;
     assert!(svg.contains(&format!("data-radius=\"{iso}\"")), "{iso}");

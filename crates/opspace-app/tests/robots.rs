@@ -6,7 +6,7 @@ use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 use opspace::spatial::presets::chain_preset_home;
 use opspace::spatial::{analyze_chain, chain_preset, SerialChain};
-use opspace_app::chain_session::ChainEdit;
+use opspace_app::session::Edit;
 use opspace_app::ExplorerApp;
 
 fn panda() -> Harness<'static, ExplorerApp> {
@@ -38,8 +38,7 @@ fn drawn_vertices(h: &Harness<'static, ExplorerApp>) -> usize {
 
 fn r0(h: &Harness<'static, ExplorerApp>) -> f64 {
     h.state()
-        .chain_session()
-        .unwrap()
+        .session()
         .placed()
         .analysis()
         .unwrap()
@@ -50,7 +49,7 @@ fn r0(h: &Harness<'static, ExplorerApp>) -> f64 {
 #[test]
 fn the_panda_preset_opens_in_3d_with_the_cores_r0_at_home() {
     let h = panda();
-    let s = h.state().chain_session().unwrap();
+    let s = h.state().session();
     assert_eq!(s.chain().dof(), 7);
     assert_eq!(s.tip(), Some("panda_hand_tcp"));
     let home = chain_preset_home("franka-panda").unwrap();
@@ -77,8 +76,8 @@ fn the_panda_preset_opens_in_3d_with_the_cores_r0_at_home() {
 fn an_orbit_drag_turns_the_camera_and_leaves_the_design() {
     let mut h = panda();
     let before = h.state().camera().unwrap();
-    let design = h.state().chain_session().unwrap().chain_design().clone();
-    let q = h.state().chain_session().unwrap().q().to_vec();
+    let design = h.state().session().design().joints().unwrap().clone();
+    let q = h.state().session().q().to_vec();
     let (a, b) = (egui::pos2(900.0, 420.0), egui::pos2(1010.0, 470.0));
     h.hover_at(a);
     h.run_steps(1);
@@ -96,8 +95,8 @@ fn an_orbit_drag_turns_the_camera_and_leaves_the_design() {
         "{before:?} → {after:?}"
     );
     assert!((after.pitch - before.pitch).abs() > 0.1);
-    let s = h.state().chain_session().unwrap();
-    assert_eq!(s.chain_design(), &design);
+    let s = h.state().session();
+    assert_eq!(s.design().joints().unwrap(), &design);
     assert_eq!(s.q(), q.as_slice());
     // A double-click puts the camera back.
     h.hover_at(a);
@@ -122,7 +121,7 @@ fn a_joint_slider_moves_the_arm_and_changes_the_metrics() {
     h.get_by_role_and_label(Role::Slider, "joint 2 panda_joint2 (rad)")
         .set_value_accesskit(0.4);
     h.run_steps(3);
-    let s = h.state().chain_session().unwrap();
+    let s = h.state().session();
     assert!((s.q()[1] - 0.4).abs() < 1e-9, "{:?}", s.q());
     let after = r0(&h);
     assert!(
@@ -135,7 +134,7 @@ fn a_joint_slider_moves_the_arm_and_changes_the_metrics() {
 #[test]
 fn a_broken_urdf_is_refused_in_one_line_and_the_panda_stays() {
     let mut h = panda();
-    let design = h.state().chain_session().unwrap().chain_design().clone();
+    let design = h.state().session().design().joints().unwrap().clone();
     let broken = r#"<robot name="broken"><link name="a"/>
         <joint name="elbow" type="revolute"><parent link="a"/><child link="nowhere"/>
         <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
@@ -146,11 +145,11 @@ fn a_broken_urdf_is_refused_in_one_line_and_the_panda_stays() {
     assert!(why.starts_with("broken.urdf: "), "{why}");
     assert!(!why.contains('\n'), "{why}");
     assert_eq!(
-        h.state().chain_session().unwrap().chain_design(),
+        h.state().session().design().joints().unwrap(),
         &design,
         "the last valid design stays"
     );
-    h.get_by_label(&why);
+    h.get_by_label_contains(&why);
 }
 
 #[test]
@@ -158,26 +157,26 @@ fn another_tip_link_changes_n_and_the_metrics() {
     let mut h = panda();
     let before = r0(&h);
     h.state_mut()
-        .apply_chain(ChainEdit::Tip("panda_link5".to_owned()));
+        .apply_edit(Edit::Tip("panda_link5".to_owned()));
     h.run_steps(3);
-    let s = h.state().chain_session().unwrap();
+    let s = h.state().session();
     assert_eq!(s.chain().dof(), 5);
     assert_eq!(s.tip(), Some("panda_link5"));
     assert_eq!(s.q().len(), 5);
     assert!((r0(&h) - before).abs() > 1e-3 * before);
     // An unknown tip is refused and changes nothing.
     h.state_mut()
-        .apply_chain(ChainEdit::Tip("no_such_link".to_owned()));
+        .apply_edit(Edit::Tip("no_such_link".to_owned()));
     h.run_steps(2);
-    assert_eq!(h.state().chain_session().unwrap().chain().dof(), 5);
+    assert_eq!(h.state().session().chain().dof(), 5);
     assert!(h.state().robot_error().unwrap().contains("no_such_link"));
     // The planar presets are still there: the paper's arm comes back.
     h.get_by_label("Presets").click();
     h.run_steps(2);
     h.get_by_label("khatib-burdick-1986-initial").click();
     h.run_steps(3);
-    assert!(h.state().chain_session().is_none());
-    assert!(h.state().design().name.contains("Fig. 5"));
+    assert!(h.state().session().design().joints().is_none());
+    assert!(h.state().design().unwrap().name.contains("Fig. 5"));
 }
 
 #[test]
@@ -187,13 +186,13 @@ fn every_robot_and_the_pose_task_draw_without_panicking() {
         h.state_mut().open_preset_named(name);
         h.run_steps(2);
         assert_eq!(
-            h.state().chain_session().unwrap().chain_design().name,
+            h.state().session().design().joints().unwrap().name,
             chain_preset(name).unwrap().name
         );
         h.state_mut()
-            .apply_chain(ChainEdit::Task(opspace::spatial::ToolTask::pose()));
+            .apply_edit(Edit::Task(opspace::spatial::ToolTask::pose()));
         h.run_steps(2);
-        let s = h.state().chain_session().unwrap();
+        let s = h.state().session();
         assert_eq!(s.chain().task_dim(), 6);
         assert!(
             s.placed().drawn().projected && !s.placed().drawn().zero.is_empty(),
@@ -212,25 +211,25 @@ fn a_dropped_urdf_or_chain_design_is_the_design_shown() {
     // What a file dropped on the window goes through.
     h.state_mut().import(opspace::spatial::presets::UR5_URDF);
     h.run_steps(2);
-    let s = h.state().chain_session().unwrap();
+    let s = h.state().session();
     assert_eq!(s.chain().dof(), 6);
     assert!(s.tip().is_some());
     // A chain design file (the `joints` form) too.
     let puma = chain_preset("puma-560").unwrap();
     h.state_mut().import(&puma.to_json());
     h.run_steps(2);
-    assert_eq!(h.state().chain_session().unwrap().chain_design(), &puma);
+    assert_eq!(h.state().session().design().joints().unwrap(), &puma);
     // A broken one keeps the PUMA and says why.
     h.state_mut().import("<robot name=\"x\"><link name=\"a\"/>");
     h.run_steps(2);
-    assert_eq!(h.state().chain_session().unwrap().chain_design(), &puma);
+    assert_eq!(h.state().session().design().joints().unwrap(), &puma);
     assert!(h.state().robot_error().unwrap().contains("urdf"));
 }
 
 #[test]
 fn the_design_panel_edits_torques_masses_and_lengths_with_undo_and_reset() {
     let mut h = panda();
-    let loaded = h.state().chain_session().unwrap().chain_design().clone();
+    let loaded = h.state().session().design().joints().unwrap().clone();
     let before = r0(&h);
     // Joint 1's peak torque limits r0 at home? Whichever joint it is, halving them all
     // lowers it: take joint 2's, the shoulder's.
@@ -239,10 +238,15 @@ fn the_design_panel_edits_torques_masses_and_lengths_with_undo_and_reset() {
     h.get_by_role_and_label(Role::Slider, "joint 2 peak torque (N·m)")
         .set_value_accesskit(20.0);
     h.run_steps(3);
-    let s = h.state().chain_session().unwrap();
-    assert_eq!(s.chain_design().joints[1].actuator.peak_torque, 20.0);
+    let s = h.state().session();
     assert_eq!(
-        s.chain_design().joints[1].actuator.torque_at_max_speed,
+        s.design().joints().unwrap().joints[1].actuator.peak_torque,
+        20.0
+    );
+    assert_eq!(
+        s.design().joints().unwrap().joints[1]
+            .actuator
+            .torque_at_max_speed,
         20.0
     );
     assert!(s.can_undo());
@@ -252,17 +256,17 @@ fn the_design_panel_edits_torques_masses_and_lengths_with_undo_and_reset() {
     h.get_by_role_and_label(Role::Slider, "joint 2 mass and inertia scale (×)")
         .set_value_accesskit(2.0);
     h.run_steps(3);
-    let s = h.state().chain_session().unwrap();
-    let link = &s.chain_design().joints[1].link;
+    let s = h.state().session();
+    let link = &s.design().joints().unwrap().joints[1].link;
     assert!((link.mass - 2.0 * loaded.joints[1].link.mass).abs() < 1e-12);
     assert!((link.inertia.ixx - 2.0 * loaded.joints[1].link.inertia.ixx).abs() < 1e-12);
     // A value the core refuses is said, and the last valid design stays.
-    let valid = s.chain_design().clone();
+    let valid = s.design().joints().unwrap().clone();
     h.get_by_role_and_label(Role::Slider, "joint 2 link mass (kg)")
         .set_value_accesskit(-1.0);
     h.run_steps(3);
-    let s = h.state().chain_session().unwrap();
-    assert_eq!(s.chain_design(), &valid);
+    let s = h.state().session();
+    assert_eq!(s.design().joints().unwrap(), &valid);
     let why = s.error().unwrap().to_string();
     assert!(why.contains("mass"), "{why}");
     // Said below the refused field, with the core's path to it.
@@ -279,17 +283,20 @@ fn the_design_panel_edits_torques_masses_and_lengths_with_undo_and_reset() {
     // Undo goes back a step, Reset to the URDF's values.
     h.get_by_label("Undo").click();
     h.run_steps(3);
-    let s = h.state().chain_session().unwrap();
+    let s = h.state().session();
     assert_eq!(
-        s.chain_design().joints[1].link.mass,
+        s.design().joints().unwrap().joints[1].link.mass,
         loaded.joints[1].link.mass
     );
-    assert_eq!(s.chain_design().joints[1].actuator.peak_torque, 20.0);
+    assert_eq!(
+        s.design().joints().unwrap().joints[1].actuator.peak_torque,
+        20.0
+    );
     // Ctrl+Z and Ctrl+Shift+Z act on the spatial arm too.
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(3);
     assert_eq!(
-        h.state().chain_session().unwrap().chain_design().joints[1]
+        h.state().session().design().joints().unwrap().joints[1]
             .actuator
             .peak_torque,
         loaded.joints[1].actuator.peak_torque
@@ -300,28 +307,22 @@ fn the_design_panel_edits_torques_masses_and_lengths_with_undo_and_reset() {
     );
     h.run_steps(3);
     assert_eq!(
-        h.state().chain_session().unwrap().chain_design().joints[1]
+        h.state().session().design().joints().unwrap().joints[1]
             .actuator
             .peak_torque,
         20.0
     );
     h.get_by_label("Reset to the loaded values").click();
     h.run_steps(3);
-    assert_eq!(h.state().chain_session().unwrap().chain_design(), &loaded);
+    assert_eq!(h.state().session().design().joints().unwrap(), &loaded);
     assert!((r0(&h) - before).abs() <= 1e-12 * before);
 }
 
 #[test]
 fn a_length_scale_stretches_the_joints_offset_and_moves_the_tool() {
     let mut h = panda();
-    let loaded = h.state().chain_session().unwrap().chain_design().clone();
-    let tool = h
-        .state()
-        .chain_session()
-        .unwrap()
-        .placed()
-        .kinematics()
-        .tool_in_base;
+    let loaded = h.state().session().design().joints().unwrap().clone();
+    let tool = h.state().session().placed().kinematics().tool_in_base;
     h.get_by_label("joint 4 panda_joint4").click();
     h.run_steps(2);
     let offset = glam::DVec3::from_array(loaded.joints[3].origin.xyz).length();
@@ -331,8 +332,8 @@ fn a_length_scale_stretches_the_joints_offset_and_moves_the_tool() {
     )
     .set_value_accesskit(1.5);
     h.run_steps(3);
-    let s = h.state().chain_session().unwrap();
-    let xyz = s.chain_design().joints[3].origin.xyz;
+    let s = h.state().session();
+    let xyz = s.design().joints().unwrap().joints[3].origin.xyz;
     for k in 0..3 {
         assert!((xyz[k] - 1.5 * loaded.joints[3].origin.xyz[k]).abs() < 1e-12);
     }
@@ -344,9 +345,9 @@ fn a_length_scale_stretches_the_joints_offset_and_moves_the_tool() {
 fn the_summary_refines_over_frames_to_the_cores_figures_and_compares_with_a_pin() {
     let mut h = panda();
     h.run_steps(4);
-    let first = h.state().chain_summary().unwrap();
+    let first = h.state().box_summary().unwrap();
     h.run_steps(20);
-    let later = h.state().chain_summary().unwrap();
+    let later = h.state().box_summary().unwrap();
     assert!(later.samples > first.samples, "{first:?} → {later:?}");
     assert!(later.standard_error[0] > 0.0);
     // The same numbers as the core's summary of as many samples (the CLI's seed).
@@ -365,15 +366,9 @@ fn the_summary_refines_over_frames_to_the_cores_figures_and_compares_with_a_pin(
     h.get_by_role_and_label(Role::Slider, "joint 2 peak torque (N·m)")
         .set_value_accesskit(20.0);
     h.run_steps(10);
-    let weaker = h.state().chain_summary().unwrap();
+    let weaker = h.state().box_summary().unwrap();
     assert!(weaker.mean_iso_accel_zero < later.mean_iso_accel_zero);
-    let pinned = h
-        .state()
-        .chain_summary_panel()
-        .unwrap()
-        .reference()
-        .unwrap()
-        .summary();
+    let pinned = h.state().summary_panel().reference().unwrap().summary();
     assert!(pinned.samples >= later.samples);
     let pinned = pinned.mean_iso_accel_zero;
     let change = 100.0 * (weaker.mean_iso_accel_zero - pinned) / pinned;
@@ -390,13 +385,7 @@ fn dragging_the_tool_moves_the_arm_by_inverse_kinematics_and_not_the_camera() {
     let mut h = panda();
     let camera = h.state().camera().unwrap();
     let start = h.state().tool_on_screen().unwrap();
-    let tool = h
-        .state()
-        .chain_session()
-        .unwrap()
-        .placed()
-        .kinematics()
-        .tool_in_base;
+    let tool = h.state().session().placed().kinematics().tool_in_base;
     h.hover_at(start);
     h.run_steps(1);
     h.drag_at(start);
@@ -408,13 +397,7 @@ fn dragging_the_tool_moves_the_arm_by_inverse_kinematics_and_not_the_camera() {
     h.drop_at(start + egui::vec2(36.0, 0.0));
     h.run_steps(2);
     assert_eq!(h.state().camera().unwrap(), camera, "the camera stays");
-    let moved = h
-        .state()
-        .chain_session()
-        .unwrap()
-        .placed()
-        .kinematics()
-        .tool_in_base;
+    let moved = h.state().session().placed().kinematics().tool_in_base;
     assert!((moved - tool).length() > 0.01, "{tool} → {moved}");
     // The tool follows the pointer: it is drawn to the right of where it was.
     let now = h.state().tool_on_screen().unwrap();
@@ -430,7 +413,7 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
     // Coarse first, then finer over frames, to 128 × 128.
     let mut seen = Vec::new();
     for _ in 0..3000 {
-        if let Some((cells, refining)) = h.state().chain_heatmap().unwrap().resolution() {
+        if let Some((cells, refining)) = h.state().chain_heatmap().resolution() {
             if seen.last() != Some(&cells) {
                 seen.push(cells);
             }
@@ -445,13 +428,13 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
     let cells = 128;
     // The same cells as the core's map over joints 2 and 3 with the others held.
     let chain = SerialChain::try_new(&chain_preset("franka-panda").unwrap()).unwrap();
-    let q = h.state().chain_session().unwrap().q().to_vec();
+    let q = h.state().session().q().to_vec();
     let map =
         opspace::spatial::workspace::chain_map(&chain, [1, 2], Some(&q), [cells, cells]).unwrap();
     for (ix, iy) in [(0, 0), (cells / 2, cells / 3), (cells - 1, cells - 1)] {
         let want = map.samples[iy * cells + ix].map(|s| s.iso_accel_zero);
         assert_eq!(
-            h.state().chain_heatmap().unwrap().cell(ix, iy),
+            h.state().chain_heatmap().cell(ix, iy),
             want,
             "cell {ix},{iy}"
         );
@@ -459,7 +442,7 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
     h.get_by_label("Heatmap");
     h.get_by_label_contains(&format!("{cells} × {cells} cells"));
     // A click moves joints 2 and 3 to the cell's centre.
-    let rect = h.state().chain_heatmap().unwrap().rect.unwrap();
+    let rect = h.state().chain_heatmap().rect.unwrap();
     let at = rect.left_bottom() + egui::vec2(0.25 * rect.width(), -0.75 * rect.height());
     h.hover_at(at);
     h.run_steps(1);
@@ -467,7 +450,7 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
     h.run_steps(1);
     h.drop_at(at);
     h.run_steps(2);
-    let moved = h.state().chain_session().unwrap().q().to_vec();
+    let moved = h.state().session().q().to_vec();
     let ranges = chain.joint_ranges();
     let frac = |j: usize| (moved[j] - ranges[j].min) / (ranges[j].max - ranges[j].min);
     assert!((frac(1) - 0.25).abs() < 0.05, "{moved:?}");
@@ -478,14 +461,7 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
 #[test]
 fn the_ellipsoids_and_the_isotropic_force_are_shown_beside_the_polytopes() {
     let mut h = panda();
-    let a = h
-        .state()
-        .chain_session()
-        .unwrap()
-        .placed()
-        .analysis()
-        .unwrap()
-        .clone();
+    let a = h.state().session().placed().analysis().unwrap().clone();
     let sigma = opspace::measures::manipulability_ellipsoid(&a.e_zero)
         .unwrap()
         .smallest();
@@ -507,7 +483,7 @@ fn the_force_polytope_is_drawn_in_3d_on_a_toggle() {
     h.get_by_label("force polytope (eq. 16)").click();
     h.run_steps(2);
     assert!(drawn_vertices(&h) > before + 40, "edges drawn");
-    let s = h.state().chain_session().unwrap();
+    let s = h.state().session();
     let a = s.placed().analysis().unwrap();
     let limits: Vec<_> = s.chain().joints().iter().map(|j| j.limits_zero).collect();
     let f = opspace::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
@@ -526,7 +502,7 @@ fn the_spatial_optimizer_sizes_the_actuators_and_applies_as_one_undo_step() {
     h.run_steps(2);
     h.get_by_label("ur5").click();
     h.run_steps(3);
-    let before = h.state().chain_session().unwrap().chain_design().clone();
+    let before = h.state().session().design().joints().unwrap().clone();
     // Torques only, for a short run; two starts.
     h.get_by_label("link lengths").click();
     h.run_steps(1);
@@ -558,11 +534,11 @@ fn the_spatial_optimizer_sizes_the_actuators_and_applies_as_one_undo_step() {
     ));
     h.get_by_label("Apply").click();
     h.run_steps(3);
-    let s = h.state().chain_session().unwrap();
-    assert_eq!(s.chain_design(), &r.design);
+    let s = h.state().session();
+    assert_eq!(s.design().joints().unwrap(), &r.design);
     h.get_by_label("Undo").click();
     h.run_steps(3);
-    assert_eq!(h.state().chain_session().unwrap().chain_design(), &before);
+    assert_eq!(h.state().session().design().joints().unwrap(), &before);
 }
 
 const UR5_URDF: &str = include_str!("../../../assets/robots/ur5/ur5_robot.urdf");
@@ -571,16 +547,16 @@ const UR5_URDF: &str = include_str!("../../../assets/robots/ur5/ur5_robot.urdf")
 fn edited_ur5() -> ExplorerApp {
     let mut app = ExplorerApp::default();
     app.import_urdf(UR5_URDF, "ur5_robot.urdf");
-    let s = app.chain_session().unwrap();
+    let s = app.session();
     assert_eq!(s.chain().dof(), 6);
-    let mut design = s.chain_design().clone();
+    let mut design = s.design().joints().unwrap().clone();
     design.joints[1].actuator.peak_torque = 77.0;
     design.joints[1].actuator.torque_at_max_speed = 77.0;
-    app.apply_chain(ChainEdit::Fields(Box::new(design.clone())));
-    app.apply_chain(ChainEdit::EndGesture);
-    assert_eq!(app.chain_session().unwrap().chain_design(), &design);
+    app.apply_edit(Edit::fields(design.clone()));
+    app.apply_edit(Edit::EndGesture);
+    assert_eq!(app.session().design().joints().unwrap(), &design);
     let q = vec![0.1, -1.0, 1.2, -0.4, 0.3, 0.2];
-    app.apply_chain(ChainEdit::SetQ(q));
+    app.apply_edit(Edit::SetQ(q));
     app
 }
 
@@ -593,22 +569,22 @@ fn kept(app: &ExplorerApp) -> opspace_app::State {
 #[test]
 fn an_uploaded_ur5_with_its_edits_and_its_reference_survives_a_restart() {
     let mut app = edited_ur5();
-    let start = app.chain_session().unwrap().chain_design().clone();
-    app.apply_chain(ChainEdit::Pin(Some(Box::new(start.clone()))));
+    let start = app.session().design().joints().unwrap().clone();
+    app.apply_edit(Edit::pin(start.clone()));
     let mut weaker = start.clone();
     weaker.joints[2].actuator.peak_torque = 40.0;
     weaker.joints[2].actuator.torque_at_max_speed = 40.0;
-    app.apply_chain(ChainEdit::Fields(Box::new(weaker.clone())));
-    app.apply_chain(ChainEdit::EndGesture);
-    let before = app.chain_session().unwrap();
+    app.apply_edit(Edit::fields(weaker.clone()));
+    app.apply_edit(Edit::EndGesture);
+    let before = app.session();
     let (q, tip, links) = (
         before.q().to_vec(),
         before.tip().map(str::to_owned),
         before.links().to_vec(),
     );
     let back = ExplorerApp::with_state(kept(&app));
-    let s = back.chain_session().expect("the UR5 is shown again");
-    assert_eq!(s.chain_design(), &weaker, "with its edits");
+    let s = back.session();
+    assert_eq!(s.design().joints().unwrap(), &weaker, "with its edits");
     assert_eq!(s.q(), q.as_slice(), "at its configuration");
     assert_eq!(s.tip().map(str::to_owned), tip);
     assert_eq!(
@@ -618,9 +594,13 @@ fn an_uploaded_ur5_with_its_edits_and_its_reference_survives_a_restart() {
     );
     assert!(matches!(
         s.source(),
-        opspace_app::chain_session::RobotSource::Urdf { label, .. } if label == "ur5_robot.urdf"
+        opspace_app::session::Source::Urdf { label, .. } if label == "ur5_robot.urdf"
     ));
-    assert_eq!(s.reference().unwrap().design(), &start, "and its reference");
+    assert_eq!(
+        s.reference().unwrap().design().joints(),
+        Some(&start),
+        "and its reference"
+    );
     // The same numbers as before the restart, bit for bit.
     assert_eq!(
         s.placed().analysis().unwrap().iso_accel_zero.radius,
@@ -628,9 +608,9 @@ fn an_uploaded_ur5_with_its_edits_and_its_reference_survives_a_restart() {
     );
     // Reset still returns to the URDF's values.
     let mut back = back;
-    back.apply_chain(ChainEdit::Reset);
+    back.apply_edit(Edit::Reset);
     assert_eq!(
-        back.chain_session().unwrap().chain_design().joints[1]
+        back.session().design().joints().unwrap().joints[1]
             .actuator
             .peak_torque,
         opspace::spatial::urdf::import(UR5_URDF, None, Default::default())
@@ -646,24 +626,24 @@ fn an_uploaded_ur5_with_its_edits_and_its_reference_survives_a_restart() {
 fn a_kept_panda_keeps_its_tip_and_a_kept_robot_this_version_refuses_is_said() {
     let mut app = ExplorerApp::default();
     app.open_preset_named("franka-panda");
-    app.apply_chain(ChainEdit::Tip("panda_link8".to_owned()));
-    let dof = app.chain_session().unwrap().chain().dof();
+    app.apply_edit(Edit::Tip("panda_link8".to_owned()));
+    let dof = app.session().chain().dof();
     let back = ExplorerApp::with_state(kept(&app));
-    let s = back.chain_session().unwrap();
+    let s = back.session();
     assert_eq!(s.tip(), Some("panda_link8"));
     assert_eq!(s.chain().dof(), dof);
     assert!(matches!(
         s.source(),
-        opspace_app::chain_session::RobotSource::Preset("franka-panda")
+        opspace_app::session::Source::Preset("franka-panda")
     ));
     // A kept robot with a negative mass: the planar design underneath is shown, and why.
     let mut state = kept(&app);
-    let robot = state.robot.as_mut().unwrap();
+    let robot = state.session.as_mut().unwrap();
     robot.design = robot
         .design
         .replacen("\"mass\":", "\"mass\": -1.0, \"_was\":", 1);
     let refused = ExplorerApp::with_state(state);
-    assert!(refused.chain_session().is_none());
+    assert!(refused.session().design().joints().is_none());
     let why = refused.design_error().unwrap();
     assert!(why.starts_with("stored design rejected"), "{why}");
     assert!(why.contains("mass"), "{why}");
@@ -672,7 +652,7 @@ fn a_kept_panda_keeps_its_tip_and_a_kept_robot_this_version_refuses_is_said() {
 #[test]
 fn the_pinned_reference_is_drawn_in_3d_and_compared_in_the_metrics() {
     let mut h = panda();
-    let start = h.state().chain_session().unwrap().chain_design().clone();
+    let start = h.state().session().design().joints().unwrap().clone();
     h.get_by_label("Pin as reference").click();
     h.run_steps(3);
     let snap = h.state().snapshot_values().chain.unwrap();
@@ -687,9 +667,8 @@ fn the_pinned_reference_is_drawn_in_3d_and_compared_in_the_metrics() {
     // A longer forearm moves the tool away from the ghost's, and the metrics compare.
     let mut longer = start.clone();
     longer.joints[4].origin.xyz[2] += 0.15;
-    h.state_mut()
-        .apply_chain(ChainEdit::Fields(Box::new(longer)));
-    h.state_mut().apply_chain(ChainEdit::EndGesture);
+    h.state_mut().apply_edit(Edit::fields(longer));
+    h.state_mut().apply_edit(Edit::EndGesture);
     h.run_steps(3);
     let drawn = h
         .state()
@@ -700,7 +679,7 @@ fn the_pinned_reference_is_drawn_in_3d_and_compared_in_the_metrics() {
         .unwrap();
     let tool = h.state().tool_on_screen().unwrap();
     assert!((tool.x - drawn.tool[0]).hypot(tool.y - drawn.tool[1]) > 2.0);
-    let s = h.state().chain_session().unwrap();
+    let s = h.state().session();
     let r = s
         .reference()
         .unwrap()
@@ -724,22 +703,26 @@ fn the_pinned_reference_is_drawn_in_3d_and_compared_in_the_metrics() {
 fn the_spatial_optimizer_pins_its_start_only_when_nothing_is_pinned() {
     let mut app = ExplorerApp::default();
     app.open_preset_named("ur5");
-    let start = app.chain_session().unwrap().chain_design().clone();
+    let start = app.session().design().joints().unwrap().clone();
     let mut mine = start.clone();
     mine.name = "my reference".to_owned();
     mine.joints[0].actuator.peak_torque = 300.0;
     mine.joints[0].actuator.torque_at_max_speed = 300.0;
     for pinned in [None, Some(mine)] {
-        app.apply_chain(ChainEdit::Pin(pinned.clone().map(Box::new)));
+        app.apply_edit(Edit::Pin(pinned.clone().map(|d| Box::new(d.into()))));
         app.start_chain_run(false);
         let report = app.chain_optimize_to_end().unwrap();
         app.apply_chain_run();
-        let s = app.chain_session().unwrap();
-        assert_eq!(s.chain_design(), &report.design);
+        let s = app.session();
+        assert_eq!(s.design().joints().unwrap(), &report.design);
         let want = pinned.as_ref().unwrap_or(&start);
-        assert_eq!(s.reference().unwrap().design(), want, "{pinned:?}");
-        app.apply_chain(ChainEdit::Undo);
-        assert_eq!(app.chain_session().unwrap().chain_design(), &start);
+        assert_eq!(
+            s.reference().unwrap().design().joints(),
+            Some(want),
+            "{pinned:?}"
+        );
+        app.apply_edit(Edit::Undo);
+        assert_eq!(app.session().design().joints().unwrap(), &start);
     }
 }
 
@@ -747,7 +730,7 @@ fn the_spatial_optimizer_pins_its_start_only_when_nothing_is_pinned() {
 fn the_spatial_trade_off_sweeps_budgets_and_a_point_loads_as_one_undo_step() {
     let mut app = ExplorerApp::default();
     app.open_preset_named("ur5");
-    let start = app.chain_session().unwrap().chain_design().clone();
+    let start = app.session().design().joints().unwrap().clone();
     let own: f64 = start.joints.iter().map(|j| j.actuator.peak_torque).sum();
     app.start_chain_sweep(false, 3);
     let points = app.chain_sweep_to_end();
@@ -761,14 +744,16 @@ fn the_spatial_trade_off_sweeps_budgets_and_a_point_loads_as_one_undo_step() {
         "more torque, more ā0: {points:?}"
     );
     app.pick_chain_sweep_point(2);
-    let s = app.chain_session().unwrap();
+    let s = app.session();
     let sum: f64 = s
-        .chain_design()
+        .design()
+        .joints()
+        .unwrap()
         .joints
         .iter()
         .map(|j| j.actuator.peak_torque)
         .sum();
     assert!((sum - points[2][0]).abs() < 1e-9);
-    app.apply_chain(ChainEdit::Undo);
-    assert_eq!(app.chain_session().unwrap().chain_design(), &start);
+    app.apply_edit(Edit::Undo);
+    assert_eq!(app.session().design().joints().unwrap(), &start);
 }

@@ -27,7 +27,7 @@ impl ArmView {
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
         // Borrow what the plot draws; no per-frame copy of the whole analysis.
         let a = session.analysis()?;
-        let arm = session.arm();
+        let arm = session.arm()?;
         let reach = arm.reach();
         let tool = a.placement.tool_in_plane();
         let p0 = planar(a.polytope_zero());
@@ -36,7 +36,7 @@ impl ArmView {
         // The pinned reference at the same configuration: its D_a0 as an outline, and one
         // acceleration scale for both, so that a larger polytope looks larger.
         let reference: Vec<Vec<f64>> = session
-            .pinned()
+            .reference()
             .filter(|p| p.placed().q() == session.q())
             .and_then(|p| p.placed().analysis())
             .map(|ra| planar(ra.polytope_zero()))
@@ -229,12 +229,10 @@ impl ArmView {
             let options = opspace_figures::ArmOptions {
                 ellipsoids: self.show_ellipses,
             };
-            let name = &session.design().name;
+            let name = session.design().name();
             let stem = format!("{}-{}", slug(name), slug(ARM_VIEW_ITEMS[c.item].name));
             // The arm view with the pinned reference, as the view shows it.
-            let reference = session
-                .reference()
-                .and_then(|d| opspace::Arm::try_new(d).ok());
+            let reference = session.reference_arm().cloned();
             self.export.deliver(&stem, c.format, || {
                 if c.item == 0 {
                     opspace_figures::arm_view(arm, name, session.q(), options, reference.as_ref())

@@ -8,9 +8,9 @@
 use opspace::spatial::model::{joint_field, link_field, JointSpec};
 use opspace::spatial::JointsDesign;
 
-use crate::chain_session::{ChainEdit, ChainSession};
 use crate::panels::design::ERROR_COLOUR;
 use crate::panels::fields::{Field, FieldEditor, FieldsOutcome, Refusal};
+use crate::session::{Edit, Session};
 
 /// The design panel of a spatial arm: its fields' state and the export's status.
 #[derive(Debug, Default)]
@@ -43,32 +43,39 @@ fn field<'a>(
 
 impl ChainDesignPanel {
     /// Draws the panel; returns the edits the user asked for.
-    pub fn ui(&mut self, ui: &mut egui::Ui, session: &ChainSession) -> Vec<ChainEdit> {
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Vec<Edit> {
         let mut edits = Vec::new();
+        let (Some(shown), Some(edited), Some(original)) = (
+            session.design().joints(),
+            session.edited().joints(),
+            session.original().joints(),
+        ) else {
+            return edits;
+        };
         ui.horizontal(|ui| {
             if ui
                 .add_enabled(session.can_undo(), egui::Button::new("Undo"))
                 .clicked()
             {
-                edits.push(ChainEdit::Undo);
+                edits.push(Edit::Undo);
             }
             if ui
                 .add_enabled(session.can_redo(), egui::Button::new("Redo"))
                 .clicked()
             {
-                edits.push(ChainEdit::Redo);
+                edits.push(Edit::Redo);
             }
             if ui
                 .add_enabled(
-                    session.chain_design() != session.original(),
+                    session.design() != session.original(),
                     egui::Button::new("Reset to the loaded values"),
                 )
                 .clicked()
             {
-                edits.push(ChainEdit::Reset);
+                edits.push(Edit::Reset);
             }
             if ui.button("Export JSON").clicked() {
-                self.export(session.chain_design());
+                self.export(shown);
             }
         });
         // Here only what no field on screen shows below itself.
@@ -86,8 +93,7 @@ impl ChainDesignPanel {
             path: e.field().to_owned(),
             message: e.to_string(),
         });
-        let original = session.original();
-        let mut d = session.edited().clone();
+        let mut d = edited.clone();
         let mut out = FieldsOutcome::default();
         // Gravity: its magnitude along the loaded direction.
         let g0 = glam::DVec3::from_array(original.gravity);
@@ -126,9 +132,9 @@ impl ChainDesignPanel {
         }
         self.fields.end_frame();
         if out.changed {
-            edits.push(ChainEdit::Fields(Box::new(d)));
+            edits.push(Edit::fields(d));
         } else if !out.held {
-            edits.push(ChainEdit::EndGesture);
+            edits.push(Edit::EndGesture);
         }
         edits
     }

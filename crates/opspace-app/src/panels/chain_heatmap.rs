@@ -9,8 +9,8 @@ use opspace::Figure;
 use opspace_figures::Grid;
 use web_time::Instant;
 
-use crate::chain_session::{ChainEdit, ChainSession};
 use crate::panels::export::{slug, Export, Format, Item};
+use crate::session::{Edit, Session};
 
 /// Time a frame may spend refining the map (ms).
 pub const REFINE_BUDGET_MS: f64 = 1.5;
@@ -33,7 +33,7 @@ pub struct ChainHeatmapPanel {
     /// The figure coloured.
     pub figure: Figure,
     /// (robot, design revision, joints, the configuration the others hold).
-    key: Option<(u64, u64, [usize; 2], Vec<u64>)>,
+    key: Option<(u64, [usize; 2], Vec<u64>)>,
     /// The finest complete level, and the one being computed.
     shown: Option<Level>,
     next: Option<Level>,
@@ -72,7 +72,7 @@ impl Default for ChainHeatmapPanel {
 
 impl ChainHeatmapPanel {
     /// Refines the map for about `budget_ms`; returns whether refinement remains.
-    pub fn refresh(&mut self, robot: u64, session: &ChainSession, budget_ms: f64) -> bool {
+    pub fn refresh(&mut self, session: &Session, budget_ms: f64) -> bool {
         let chain = session.chain();
         let n = chain.dof();
         if n < 2 {
@@ -90,7 +90,7 @@ impl ChainHeatmapPanel {
             .filter(|(i, _)| !self.joints.contains(i))
             .map(|(_, v)| v.to_bits())
             .collect();
-        let key = (robot, session.revision(), self.joints, others);
+        let key = (session.revision(), self.joints, others);
         if self.key.as_ref() != Some(&key) {
             self.key = Some(key);
             self.next = Some(self.level(session, LEVELS[0]));
@@ -122,7 +122,7 @@ impl ChainHeatmapPanel {
         false
     }
 
-    fn level(&self, session: &ChainSession, cells: usize) -> Level {
+    fn level(&self, session: &Session, cells: usize) -> Level {
         let chain = session.chain();
         Level {
             cells,
@@ -147,7 +147,7 @@ impl ChainHeatmapPanel {
     }
 
     /// Draws the map; a click returns the configuration there.
-    pub fn ui(&mut self, ui: &mut egui::Ui, session: &ChainSession) -> Option<ChainEdit> {
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
         let chain = session.chain();
         let n = chain.dof();
         if n < 2 {
@@ -195,7 +195,7 @@ impl ChainHeatmapPanel {
                 names: [&names[0], &names[1]],
                 units: self.joints.map(|j| opspace_figures::joint_unit(chain, j)),
             };
-            let name = &session.chain_design().name;
+            let name = session.design().name();
             let figure = self.figure;
             let stem = format!("{}-heatmap-{}", slug(name), figure.name());
             let csv = c.format == Format::Csv;
@@ -306,7 +306,7 @@ impl ChainHeatmapPanel {
                 let mut q = session.q().to_vec();
                 q[a] = level.x[ix];
                 q[b] = level.y[iy];
-                edit = Some(ChainEdit::SetQ(q));
+                edit = Some(Edit::SetQ(q));
             }
         }
         let refining = self.next.is_some();

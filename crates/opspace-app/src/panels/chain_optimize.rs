@@ -12,10 +12,10 @@ use web_time::Instant;
 use opspace::optimize::BudgetSweep;
 use opspace::workspace::BOX_SEED;
 
-use crate::chain_session::{ChainEdit, ChainSession};
 use crate::draw::fmt;
 use crate::panels::design::ERROR_COLOUR;
 use crate::panels::optimize::{at_bound, sweep_run_ui, Mark, SweepRun};
+use crate::session::{Edit, Session};
 
 /// Time per frame the optimizer may take (s).
 const STEP_BUDGET: f64 = 0.008;
@@ -199,14 +199,11 @@ impl ChainOptimizePanel {
     }
 
     /// The design of the sweep's point `k`, as one undo step.
-    pub fn pick_sweep_point(&self, k: usize) -> Vec<ChainEdit> {
+    pub fn pick_sweep_point(&self, k: usize) -> Vec<Edit> {
         let Some(r) = self.sweep.as_ref().and_then(|s| s.points().get(k)) else {
             return Vec::new();
         };
-        vec![
-            ChainEdit::Fields(Box::new(r.design.clone())),
-            ChainEdit::EndGesture,
-        ]
+        vec![Edit::replace(r.design.clone())]
     }
 
     /// Starts a run from `start` with the panel's settings (fewer samples than the CLI's:
@@ -295,7 +292,7 @@ impl ChainOptimizePanel {
 
     /// Keeps the result: the design as one undo step. The user's pinned reference stays;
     /// without one (`pinned` false) the start is pinned, so that every view compares.
-    pub fn apply(&mut self, pinned: bool) -> Vec<ChainEdit> {
+    pub fn apply(&mut self, pinned: bool) -> Vec<Edit> {
         let Some(run) = self.run.take() else {
             return Vec::new();
         };
@@ -304,15 +301,14 @@ impl ChainOptimizePanel {
         };
         let mut edits = Vec::new();
         if !pinned {
-            edits.push(ChainEdit::Pin(Some(Box::new(run.start))));
+            edits.push(Edit::pin(run.start));
         }
-        edits.push(ChainEdit::Fields(Box::new(report.design)));
-        edits.push(ChainEdit::EndGesture);
+        edits.push(Edit::replace(report.design));
         edits
     }
 
     /// Draws the panel; returns what Apply asks of the session.
-    pub fn ui(&mut self, ui: &mut egui::Ui, session: &ChainSession) -> Vec<ChainEdit> {
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Vec<Edit> {
         let mut edits = Vec::new();
         ui.horizontal_wrapped(|ui| {
             ui.checkbox(&mut self.free_torques, "peak torques");
@@ -353,8 +349,8 @@ impl ChainOptimizePanel {
             } else {
                 let optimize = ui.button("Optimize");
                 self.buttons.optimize = Some(optimize.rect.center());
-                if optimize.clicked() {
-                    self.start(session.chain_design());
+                if let (true, Some(design)) = (optimize.clicked(), session.design().joints()) {
+                    self.start(design);
                 }
             }
         });
@@ -437,7 +433,7 @@ impl ChainOptimizePanel {
 
     /// The trade-off: its budgets, the Sweep button, and the curve (click a point to load
     /// that design, one undo step).
-    pub fn sweep_ui(&mut self, ui: &mut egui::Ui, session: &ChainSession) -> Vec<ChainEdit> {
+    pub fn sweep_ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Vec<Edit> {
         let own = session.chain().sum_peak_torque();
         let mut range = self.sweep_range.unwrap_or([0.6 * own, 1.4 * own]);
         ui.horizontal_wrapped(|ui| {
@@ -460,9 +456,9 @@ impl ChainOptimizePanel {
         let note = " (each its own study, from the design as it is)";
         let (start, picked) =
             sweep_run_ui(ui, &mut self.sweep, &points, note, &mut self.buttons.sweep);
-        if start {
-            let reference = session.reference().map(|r| r.design());
-            self.start_sweep(session.chain_design(), reference);
+        if let (true, Some(design)) = (start, session.design().joints()) {
+            let reference = session.reference().and_then(|r| r.design().joints());
+            self.start_sweep(design, reference);
         }
         picked.map_or_else(Vec::new, |k| self.pick_sweep_point(k))
     }

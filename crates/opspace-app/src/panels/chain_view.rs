@@ -12,8 +12,8 @@ use opspace::Figure;
 
 use crate::panels::export::{slug, Export, ARM_VIEW_ITEMS};
 
-use crate::chain_session::{ChainEdit, ChainSession};
 use crate::panels::summary::CloudPoint;
+use crate::session::{Edit, Session};
 
 /// An orbit camera about `target`, z up: yaw about z, pitch above the floor.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -182,14 +182,14 @@ impl ChainView {
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
-        session: &ChainSession,
+        session: &Session,
         cloud: Option<(&[CloudPoint], Figure)>,
-    ) -> Option<ChainEdit> {
+    ) -> Option<Edit> {
         let mut edit = None;
         let k = session.placed().kinematics();
         let n = k.dof;
         let reach = reach_of(session);
-        let key = (session.chain_design().name.clone(), reach);
+        let key = (session.design().name().to_owned(), reach);
         if self.framed_for.as_ref() != Some(&key) {
             self.camera = Some(Camera::framing(reach));
             self.framed_for = Some(key);
@@ -226,7 +226,7 @@ impl ChainView {
                 if let Some(r) =
                     opspace::spatial::ik::reach_position(session.chain(), session.q(), moved)
                 {
-                    edit = Some(ChainEdit::SetQ(r.q));
+                    edit = Some(Edit::SetQ(r.q));
                 }
             }
         } else if response.dragged() {
@@ -544,7 +544,7 @@ impl ChainView {
         if let Some(r) = session.reference() {
             legend.push_str(&format!(
                 "; pink, dashed: the reference {:?}, its D_a0 outlined",
-                r.design().name
+                r.design().name()
             ));
         }
         if self.show_ellipsoids {
@@ -594,13 +594,13 @@ impl ChainView {
             let options = opspace_figures::ArmOptions {
                 ellipsoids: self.show_ellipsoids,
             };
-            let name = &session.chain_design().name;
+            let name = session.design().name();
             let stem = format!("{}-{}", slug(name), slug(ARM_VIEW_ITEMS[c.item].name));
             // The arm view with the pinned reference, as the view shows it.
             let reference = session.reference().map(|r| opspace_figures::Reference {
                 chain: r.placed().chain(),
                 q: r.placed().q(),
-                name: &r.design().name,
+                name: r.design().name(),
             });
             self.export.deliver(&stem, c.format, || {
                 let (chain, q) = (session.chain(), session.q());
@@ -622,7 +622,7 @@ fn ellipsoid_ui(
     painter: &egui::Painter,
     proj: &Projector,
     m: &opspace::nalgebra::DMatrix<f64>,
-    session: &ChainSession,
+    session: &Session,
     tool: DVec3,
     scale: f64,
     colour: Color32,
@@ -709,7 +709,7 @@ fn cloud_ui(
 
 /// The arm's reach at its zero configuration (the core's [`opspace::spatial::ik::reach`]:
 /// the path from the base through the joint origins to the tool), at least 0.1 m.
-fn reach_of(session: &ChainSession) -> f64 {
+fn reach_of(session: &Session) -> f64 {
     let chain = session.chain();
     opspace::spatial::ik::reach(chain, &vec![0.0; chain.dof()]).max(0.1)
 }

@@ -1,36 +1,52 @@
-//! The configuration panel of a planar arm: the joint sliders and the figures at the
-//! configuration (every arm's metrics grid).
+//! The configuration panel of every arm: a slider per joint and the figures at the
+//! configuration (the metrics grid, with the pinned reference's column).
+
+use opspace::spatial::JointKind;
 
 use crate::draw::fmt;
 use crate::panels::metrics::{metrics_ui, Compared};
 use crate::session::{Edit, Session};
 
-/// The configuration panel. It keeps nothing of its own.
+/// The configuration panel. It keeps where its first slider is, for the smoke tests.
 #[derive(Debug, Default)]
-pub struct ConfigurationPanel;
+pub struct ConfigurationPanel {
+    /// The centre of joint 1's slider (points).
+    pub joint_slider: Option<egui::Pos2>,
+}
 
 impl ConfigurationPanel {
     /// Draws the joint sliders and the metrics grid; returns the new configuration when a
-    /// slider moved.
+    /// slider moved. A joint with stops slides between them, a continuous joint over a
+    /// turn; a configuration outside the workspace box is allowed (to look at it), and said.
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
+        let chain = session.chain();
         let mut q = session.q().to_vec();
         let mut moved = false;
-        for (i, v) in q.iter_mut().enumerate() {
-            moved |= ui
-                .add(
-                    egui::Slider::new(v, -std::f64::consts::PI..=std::f64::consts::PI)
-                        .text(format!("q{} (rad)", i + 1)),
-                )
-                .changed();
+        for (i, j) in chain.joints().iter().enumerate() {
+            let (unit, range) = match j.kind {
+                JointKind::Prismatic => ("m", j.range.min..=j.range.max),
+                JointKind::Revolute => ("rad", j.range.min..=j.range.max),
+                JointKind::Continuous => ("rad", -std::f64::consts::PI..=std::f64::consts::PI),
+            };
+            // A planar arm's joints are called joint1, joint2, … in its chain: said once.
+            let label = if j.name.is_empty() || j.name == format!("joint{}", i + 1) {
+                format!("joint {} ({unit})", i + 1)
+            } else {
+                format!("joint {} {} ({unit})", i + 1, j.name)
+            };
+            let response = ui.add(egui::Slider::new(&mut q[i], range).text(label));
+            if i == 0 {
+                self.joint_slider = Some(response.rect.center());
+            }
+            moved |= response.changed();
         }
-        // A configuration outside the workspace box is allowed (to look at it), and said.
         let outside: Vec<String> = session
             .q()
             .iter()
-            .zip(session.arm().joint_ranges())
+            .zip(chain.joint_ranges())
             .enumerate()
             .filter(|(_, (v, r))| !r.is_periodic() && !(r.min..=r.max).contains(*v))
-            .map(|(i, (_, r))| format!("q{} outside [{}, {}]", i + 1, fmt(r.min), fmt(r.max)))
+            .map(|(i, (_, r))| format!("joint {} outside [{}, {}]", i + 1, fmt(r.min), fmt(r.max)))
             .collect();
         let note = if outside.is_empty() {
             String::new()
@@ -41,8 +57,8 @@ impl ConfigurationPanel {
         ui.add(egui::Label::new(
             egui::RichText::new(note).color(crate::panels::design::ERROR_COLOUR),
         ));
-        let reference = session.pinned().map(|p| Compared {
-            name: &p.design().name,
+        let reference = session.reference().map(|p| Compared {
+            name: p.design().name(),
             placed: p.placed(),
             same_q: p.placed().q() == session.q(),
         });

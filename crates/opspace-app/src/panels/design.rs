@@ -7,7 +7,6 @@ use opspace::design::{LinkSpec, MAX_JOINTS};
 use opspace::preset;
 
 use crate::panels::fields::{Field, FieldEditor, FieldsOutcome, Refusal};
-use crate::panels::robot::PresetChoice;
 
 use crate::session::{Edit, Session};
 
@@ -30,8 +29,6 @@ pub struct DesignPanel {
     /// from length and torque, Γ̄v = 0.7 Γ̄0). `None` until decided: on for the paper's
     /// designs, off for any other.
     follow_model: Option<bool>,
-    /// A spatial robot picked from the presets menu (the app opens it).
-    pub robot: Option<&'static str>,
 }
 
 impl DesignPanel {
@@ -40,12 +37,11 @@ impl DesignPanel {
     /// is over, and nothing otherwise.
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
         let mut action = None;
+        let (Some(shown), Some(edited)) = (session.planar(), session.edited().planar()) else {
+            return None;
+        };
         ui.horizontal(|ui| {
-            match crate::panels::robot::presets_menu(ui) {
-                Some(PresetChoice::Planar(name)) => action = Some(Edit::Preset(name)),
-                Some(PresetChoice::Robot(name)) => self.robot = Some(name),
-                None => {}
-            }
+            action = crate::panels::robot::presets_menu(ui);
             if ui
                 .add_enabled(session.can_undo(), egui::Button::new("Undo"))
                 .on_hover_text("Ctrl+Z")
@@ -61,7 +57,7 @@ impl DesignPanel {
                 action = Some(Edit::Redo);
             }
         });
-        let mut d = session.edited().clone();
+        let mut d = edited.clone();
         let mut out = FieldsOutcome::default();
         self.name_ui(ui, &mut d, &mut out);
         let error = session.error();
@@ -82,7 +78,7 @@ impl DesignPanel {
         });
         let mut follow = *self
             .follow_model
-            .get_or_insert_with(|| session.design().name.starts_with("Khatib & Burdick 1986"));
+            .get_or_insert_with(|| shown.name.starts_with("Khatib & Burdick 1986"));
         if ui
             .checkbox(&mut follow, "follow the structural model")
             .on_hover_text(
@@ -168,7 +164,7 @@ impl DesignPanel {
             // a mass or inertia typed by hand stays until one of those changes.
             let model = opspace::optimize::Constraints::default();
             let mut derived = d.clone();
-            for (link, before) in derived.links.iter_mut().zip(&session.edited().links) {
+            for (link, before) in derived.links.iter_mut().zip(&edited.links) {
                 let moved = link.length != before.length
                     || link.com[0] != before.com[0]
                     || link.actuator.peak_torque != before.actuator.peak_torque;
@@ -206,7 +202,7 @@ impl DesignPanel {
                 }
                 Some(a)
             }
-            None if out.changed => Some(Edit::Fields(d)),
+            None if out.changed => Some(Edit::fields(d)),
             None if out.held => None,
             None => session.in_gesture().then_some(Edit::EndGesture),
         }

@@ -1,7 +1,8 @@
 //! The file panel: open and save (native dialogs or a typed path), download, upload and
 //! share link (browser), and a box to paste a design into.
 
-use opspace::{Design, DesignError};
+use opspace::spatial::AnyDesign;
+use opspace::DesignError;
 
 use crate::panels::design::ERROR_COLOUR;
 
@@ -11,8 +12,8 @@ pub(crate) const DONE_COLOUR: egui::Color32 = egui::Color32::from_rgb(90, 180, 1
 /// A file name for `design` ("Khatib & Burdick 1986, initial design (Fig. 5)" gives
 /// `khatib-burdick-1986-initial-design-fig-5.json`).
 #[must_use]
-pub fn file_name(design: &Design) -> String {
-    format!("{}.json", crate::panels::export::slug(&design.name))
+pub fn file_name(design: &AnyDesign) -> String {
+    format!("{}.json", crate::panels::export::slug(design.name()))
 }
 use crate::session::{Edit, Session};
 
@@ -74,25 +75,10 @@ pub struct FilePanel {
     pub done: Option<String>,
     /// Where the "Copy share link" button is (points), for the browser test.
     pub share_button: Option<egui::Pos2>,
-    /// A spatial arm the user opened (a URDF, or a design in the `joints` form): the app
-    /// shows it.
-    pub robot: Option<RobotImport>,
+    /// The centre of the open (native) or upload (browser) button, for the tests.
+    pub file_button: Option<egui::Pos2>,
     #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     path: String,
-}
-
-/// A spatial arm opened through the file panel.
-#[derive(Debug, Clone, PartialEq)]
-pub enum RobotImport {
-    /// A URDF's text and what to call it.
-    Urdf {
-        /// The file's text.
-        text: String,
-        /// Its name in messages.
-        label: String,
-    },
-    /// A design in the `joints` form.
-    Chain(Box<opspace::spatial::JointsDesign>),
 }
 
 impl Default for FilePanel {
@@ -102,7 +88,7 @@ impl Default for FilePanel {
             error: None,
             done: None,
             share_button: None,
-            robot: None,
+            file_button: None,
             path: "design.json".to_owned(),
         }
     }
@@ -121,24 +107,20 @@ impl FilePanel {
         self.error = Some(e);
     }
 
-    /// The design in `text`, as an edit, or `None` with the error kept.
-    pub fn import(&mut self, text: &str) -> Option<Edit> {
+    /// The design in `text` (either form of the design file, or a URDF by its leading
+    /// `<`; `label` names it), as an edit, or `None` with the error kept.
+    pub fn import(&mut self, text: &str, label: &str) -> Option<Edit> {
         if text.trim_start().starts_with('<') {
-            self.robot = Some(RobotImport::Urdf {
+            self.done = None;
+            return Some(Edit::Urdf {
                 text: text.to_owned(),
-                label: "the URDF".to_owned(),
+                label: label.to_owned(),
             });
-            return None;
         }
-        match opspace::spatial::AnyDesign::from_json(text) {
-            Ok(opspace::spatial::AnyDesign::Planar(d)) => {
-                self.succeeded(format!("opened {:?}", d.name));
-                Some(Edit::Replace(d))
-            }
-            Ok(opspace::spatial::AnyDesign::Chain(d)) => {
-                self.succeeded(format!("opened {:?}", d.name));
-                self.robot = Some(RobotImport::Chain(Box::new(d)));
-                None
+        match AnyDesign::from_json(text) {
+            Ok(d) => {
+                self.succeeded(format!("opened {:?}", d.name()));
+                Some(Edit::Open(Box::new(d)))
             }
             Err(e) => {
                 self.failed(FileError::Design(e));
@@ -169,7 +151,7 @@ impl FilePanel {
             });
         if ui.button("Import").clicked() {
             let text = self.import_text.clone();
-            edit = self.import(&text).or(edit);
+            edit = self.import(&text, "the import box").or(edit);
         }
         // The status line: the last error, or what the last action did.
         if let Some(e) = &self.error {
@@ -192,7 +174,9 @@ impl FilePanel {
                 crate::web::download(&name, &session.design().to_json());
                 self.succeeded(format!("downloaded {name}"));
             }
-            if ui.button("Upload JSON or URDF").clicked() {
+            let upload = ui.button("Upload JSON or URDF");
+            self.file_button = Some(upload.rect.center());
+            if upload.clicked() {
                 crate::web::upload(ui.ctx());
             }
             let share = ui.button("Copy share link");
@@ -203,7 +187,7 @@ impl FilePanel {
             }
         });
         let text = crate::web::take_upload()?;
-        self.import(&text)
+        self.import(&text, "the uploaded file")
     }
 
     /// Open/save dialogs, and a typed path for scripted use.
@@ -216,7 +200,9 @@ impl FilePanel {
             // do instead (a cancelled dialog reads the same, and the hint does no harm).
             let nothing = "no file chosen: if no dialog opened, type a path below and press \
                            Load or Save";
-            if ui.button("Open…").clicked() {
+            let open = ui.button("Open…");
+            self.file_button = Some(open.rect.center());
+            if open.clicked() {
                 load = rfd::FileDialog::new()
                     .add_filter("design or URDF", &["json", "urdf", "xml"])
                     .pick_file();
@@ -260,7 +246,7 @@ impl FilePanel {
         self.path = path.display().to_string();
         match std::fs::read_to_string(&path) {
             Ok(text) => {
-                let edit = self.import(&text);
+                let edit = self.import(&text, &path.display().to_string());
                 if edit.is_some() {
                     self.succeeded(format!("loaded {}", path.display()));
                 }

@@ -4,7 +4,7 @@ use egui::{Color32, ColorImage, TextureHandle, TextureOptions};
 use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
 use opspace::kinematics::Elbow;
 use opspace::workspace::map_into;
-use opspace::{Design, Figure, Map, MapRequest, Space};
+use opspace::{Arm, Design, Figure, Map, MapRequest, Space};
 use opspace_figures::Grid;
 
 use crate::draw::{colormap, colour_ramp, fmt, view_plot};
@@ -117,8 +117,7 @@ pub struct HeatmapPanel {
 impl HeatmapPanel {
     /// The request the settings make for the session's arm: joint space and at most
     /// [`GENERAL_RESOLUTION`] cells per axis off the two-link fast path.
-    fn key(&self, session: &Session) -> Key {
-        let arm = session.arm();
+    fn key(&self, session: &Session, arm: &Arm) -> Key {
         let general = !arm.is_two_link();
         let n = arm.dof();
         let s = &self.settings;
@@ -150,7 +149,7 @@ impl HeatmapPanel {
         key: &Key,
         req: &MapRequest,
     ) -> Option<(f64, f64)> {
-        let reference = session.reference()?;
+        let reference = session.planar_reference()?;
         let grid_key = Key {
             revision: 0,
             ..key.clone()
@@ -160,11 +159,11 @@ impl HeatmapPanel {
                 return Some(*range);
             }
         }
-        let arm = opspace::Arm::try_new(reference).ok()?;
-        if arm.dof() != session.arm().dof() {
+        let arm = session.reference_arm()?;
+        if arm.dof() != session.chain().dof() {
             return None;
         }
-        let m = opspace::map(&arm, req).ok()?;
+        let m = opspace::map(arm, req).ok()?;
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for s in m.samples.iter().flatten() {
             let v = key.figure.plotted(s);
@@ -186,7 +185,10 @@ impl HeatmapPanel {
     /// Brings the map and its texture up to date with the session and the settings;
     /// returns whether it computed.
     pub fn refresh(&mut self, ctx: &egui::Context, session: &Session) -> bool {
-        let key = self.key(session);
+        let Some(arm) = session.arm() else {
+            return false;
+        };
+        let key = self.key(session, arm);
         if self.cached.as_ref().is_some_and(|h| h.key == key)
             || self.error.as_ref().is_some_and(|(k, _)| *k == key)
         {
@@ -205,7 +207,7 @@ impl HeatmapPanel {
             Some(h) => std::mem::take(&mut h.map),
             None => Map::default(),
         };
-        if let Err(e) = map_into(session.arm(), &req, &mut m) {
+        if let Err(e) = map_into(arm, &req, &mut m) {
             self.error = Some((key, e.to_string()));
             return true;
         }
@@ -282,7 +284,7 @@ impl HeatmapPanel {
         };
         // The box's edges change with the design, not per frame: made with the map.
         let outline = if key.space == Space::Cartesian {
-            opspace::workspace::box_outline(session.arm(), 64)
+            opspace::workspace::box_outline(arm, 64)
         } else {
             Vec::new()
         };
@@ -299,7 +301,7 @@ impl HeatmapPanel {
     /// Draws the controls and the map as last refreshed; returns the configuration of a
     /// clicked cell. A changed control takes effect at the next refresh.
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
-        let arm = session.arm();
+        let arm = session.arm()?;
         let s = &mut self.settings;
         // Wrapped, so the controls never widen the column beyond the window.
         ui.horizontal_wrapped(|ui| {
@@ -366,7 +368,7 @@ impl HeatmapPanel {
                 names: [&names[0], &names[1]],
                 units: [unit, unit],
             };
-            let name = &session.design().name;
+            let name = session.design().name();
             let figure = h.key.figure;
             let stem = format!("{}-heatmap-{}", slug(name), figure.name());
             let csv = c.format == Format::Csv;

@@ -27,6 +27,6 @@ pub use design::DesignPanel;
 pub use file::{FileError, FilePanel};
 pub use heatmap::{HeatmapPanel, HeatmapSettings};
 pub use optimize::OptimizePanel;
-pub use robot::{PresetChoice, RobotPanel};
+pub use robot::RobotPanel;
 pub use summary::SummaryPanel;
 pub use workspace_view::WorkspaceView;

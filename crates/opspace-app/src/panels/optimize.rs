@@ -198,7 +198,7 @@ struct OptimizeRun {
     /// The slowest update (ms) while it ran.
     worst_ui_ms: f32,
     /// The reference pinned before the run, restored by Discard.
-    prior_reference: Option<Design>,
+    prior_reference: Option<opspace::spatial::AnyDesign>,
     start: Design,
     paused: bool,
     report: Option<Report>,
@@ -281,7 +281,7 @@ impl OptimizePanel {
     #[must_use]
     pub fn pick_sweep_point(&self, k: usize) -> Option<Edit> {
         let r = self.sweep.as_ref()?.points().get(k)?;
-        Some(Edit::Replace(r.design.clone()))
+        Some(Edit::replace(r.design.clone()))
     }
 
     /// Steps the sweep within [`STEP_BUDGET`].
@@ -375,16 +375,16 @@ impl OptimizePanel {
                         run.report = Some(r);
                         // Pin the start beside the result, so that the summary shows the
                         // change, unless the user pinned a reference: that one stays.
-                        run.prior_reference = session.reference().cloned();
+                        run.prior_reference = session.reference().map(|r| r.design().clone());
                         if run.prior_reference.is_none() {
-                            edits.push(Edit::Pin(Some(run.start.clone())));
+                            edits.push(Edit::pin(run.start.clone()));
                         }
                     }
                     Err(e) => run.error = Some(e.to_string()),
                 }
             }
         }
-        edits.push(Edit::Show(
+        edits.push(Edit::show(
             run.report.as_ref().map_or(best, |r| r.design.clone()),
         ));
         edits
@@ -434,10 +434,13 @@ impl OptimizePanel {
         let Some(report) = run.report else {
             return Vec::new();
         };
+        let reference = run
+            .prior_reference
+            .unwrap_or_else(|| run.start.clone().into());
         vec![
-            Edit::Pin(run.prior_reference.or_else(|| Some(run.start.clone()))),
-            Edit::Show(run.start),
-            Edit::Replace(report.design),
+            Edit::pin(reference),
+            Edit::show(run.start),
+            Edit::replace(report.design),
         ]
     }
 
@@ -448,9 +451,9 @@ impl OptimizePanel {
         };
         let mut edits = Vec::new();
         if run.report.is_some() {
-            edits.push(Edit::Pin(run.prior_reference));
+            edits.push(Edit::Pin(run.prior_reference.map(Box::new)));
         }
-        edits.push(Edit::Show(run.start));
+        edits.push(Edit::show(run.start));
         edits
     }
 
@@ -525,8 +528,8 @@ impl OptimizePanel {
                 }
             }
         });
-        if start {
-            self.start(session.design());
+        if let (true, Some(design)) = (start, session.planar()) {
+            self.start(design);
         }
         let Some(run) = &self.run else { return edits };
         if let Some(e) = &run.error {
@@ -634,8 +637,8 @@ impl OptimizePanel {
         });
         let points = self.sweep_points();
         let (start, picked) = sweep_run_ui(ui, &mut self.sweep, &points, "", &mut None);
-        if start {
-            self.start_sweep(session.design(), session.reference());
+        if let (true, Some(design)) = (start, session.planar()) {
+            self.start_sweep(design, session.planar_reference());
         }
         if let Some(i) = picked {
             edits.extend(self.pick_sweep_point(i));

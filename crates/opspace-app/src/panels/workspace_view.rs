@@ -84,7 +84,9 @@ fn overview_cells(arm: &Arm, q: &[f64]) -> Vec<WorkspaceCell> {
 impl WorkspaceView {
     /// Brings the overview up to date with the session; returns whether it computed.
     pub fn refresh(&mut self, session: &Session) -> bool {
-        let arm = session.arm();
+        let Some(arm) = session.arm() else {
+            return false;
+        };
         let key = if arm.dof() == 2 {
             OverviewKey::Elbow(session.revision(), Elbow::of(session.q()))
         } else {
@@ -97,10 +99,9 @@ impl WorkspaceView {
         }
         // The reference at the same elbow or configuration, when it is to be drawn.
         let wanted = session
-            .reference()
-            .filter(|_| self.side_by_side)
-            .and_then(|d| Arm::try_new(d).ok().map(|a| (d, a)))
-            .filter(|(_, a)| a.dof() == arm.dof());
+            .planar_reference()
+            .zip(session.reference_arm())
+            .filter(|(_, a)| self.side_by_side && a.dof() == arm.dof());
         match wanted {
             Some((d, reference_arm)) => {
                 let stale = self
@@ -108,7 +109,7 @@ impl WorkspaceView {
                     .as_ref()
                     .is_none_or(|(rd, k, _)| rd != d || *k != key);
                 if stale {
-                    let cells = overview_cells(&reference_arm, session.q());
+                    let cells = overview_cells(reference_arm, session.q());
                     self.reference = Some((d.clone(), key, cells));
                     computed = true;
                 }
@@ -120,6 +121,9 @@ impl WorkspaceView {
 
     /// Draws the overview as last refreshed (beside the reference's in side-by-side mode).
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) {
+        let (Some(design), Some(arm)) = (session.planar(), session.arm()) else {
+            return;
+        };
         if session.reference().is_some() {
             ui.checkbox(
                 &mut self.side_by_side,
@@ -131,7 +135,7 @@ impl WorkspaceView {
             (Some((_, _, c)), true) => c,
             _ => &[],
         };
-        let reach = session.arm().reach();
+        let reach = arm.reach();
         let k = OVERVIEW_CELLS;
         // One scale for both, so that the larger polytopes look larger.
         let biggest = cells
@@ -146,18 +150,15 @@ impl WorkspaceView {
             1.0 / scale
         ));
         if let Some(c) = self.export.ui(ui, "Export workspace view…", &EXPORT_ITEMS) {
-            let design = session.design();
-            let mut designs = vec![(
-                design.name.clone(),
-                session.arm().clone(),
-                session.q().to_vec(),
-            )];
-            let beside = session.reference().filter(|_| !reference.is_empty());
+            let mut designs = vec![(design.name.clone(), arm.clone(), session.q().to_vec())];
+            let beside = session
+                .planar_reference()
+                .zip(session.reference_arm())
+                .filter(|_| !reference.is_empty());
             let stem = format!("{}-workspace", slug(&design.name));
             self.export.deliver(&stem, c.format, || {
-                if let Some(r) = beside {
-                    let arm = Arm::try_new(r).map_err(|e| e.to_string())?;
-                    designs.push((r.name.clone(), arm, session.q().to_vec()));
+                if let Some((r, arm)) = beside {
+                    designs.push((r.name.clone(), arm.clone(), session.q().to_vec()));
                 }
                 opspace_figures::workspace_view(&designs).map_err(|e| e.to_string())
             });

@@ -60,6 +60,33 @@ impl AnyDesign {
         }
     }
 
+    /// The planar design, if this is one.
+    #[must_use]
+    pub fn planar(&self) -> Option<&Design> {
+        match self {
+            Self::Planar(d) => Some(d),
+            Self::Chain(_) => None,
+        }
+    }
+
+    /// The chain's design in the `joints` form, if this is one.
+    #[must_use]
+    pub fn joints(&self) -> Option<&JointsDesign> {
+        match self {
+            Self::Planar(_) => None,
+            Self::Chain(d) => Some(d),
+        }
+    }
+
+    /// The sum of the peak torques Γ̄0 (N·m): the optimizer's torque budget.
+    #[must_use]
+    pub fn sum_peak_torque(&self) -> f64 {
+        match self {
+            Self::Planar(d) => d.sum_peak_torque(),
+            Self::Chain(d) => d.joints.iter().map(|j| j.actuator.peak_torque).sum(),
+        }
+    }
+
     /// The validated chain (a planar design written as one).
     ///
     /// # Errors
@@ -70,6 +97,24 @@ impl AnyDesign {
             Self::Chain(d) => SerialChain::try_new(d),
         }
     }
+}
+
+impl From<Design> for AnyDesign {
+    fn from(d: Design) -> Self {
+        Self::Planar(d)
+    }
+}
+
+impl From<JointsDesign> for AnyDesign {
+    fn from(d: JointsDesign) -> Self {
+        Self::Chain(d)
+    }
+}
+
+/// The home configuration of a built-in design (planar or spatial), if it has one.
+#[must_use]
+pub fn any_preset_home(name: &str) -> Option<Vec<f64>> {
+    crate::design::preset_home(name).or_else(|| crate::spatial::presets::chain_preset_home(name))
 }
 
 /// Every built-in design's name: the planar ones, then the spatial robots.

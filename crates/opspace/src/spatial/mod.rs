@@ -25,5 +25,5 @@ pub use model::{Coordinate, JointKind, JointsDesign, SerialChain, ToolTask};
 pub mod presets;
 pub use presets::{chain_preset, CHAIN_PRESET_NAMES};
 pub mod document;
-pub use document::{all_preset_names, AnyDesign};
+pub use document::{all_preset_names, any_preset_home, AnyDesign};
 pub mod workspace;
