@@ -14,9 +14,8 @@ use crate::instrumentation::{Instrumentation, Snapshot};
 use crate::panels::chain_optimize::ChainOptimizePanel;
 use crate::panels::summary::{PinRequest, Reference, Shown, Subject};
 use crate::panels::{
-    ArmView, ChainDesignPanel, ChainHeatmapPanel, ChainView, ConfigurationPanel, DesignPanel,
-    FileError, FilePanel, HeatmapPanel, HeatmapSettings, OptimizePanel, RobotPanel, SummaryPanel,
-    WorkspaceView,
+    ArmView, ChainHeatmapPanel, ChainView, ConfigurationPanel, DesignPanel, FileError, FilePanel,
+    HeatmapPanel, HeatmapSettings, OptimizePanel, RobotPanel, SummaryPanel, WorkspaceView,
 };
 use crate::session::{Edit, Kept, Session};
 
@@ -152,7 +151,6 @@ struct ChainPanels {
     arm: u64,
     robot: RobotPanel,
     view: ChainView,
-    design: ChainDesignPanel,
     optimize: ChainOptimizePanel,
     heatmap: ChainHeatmapPanel,
 }
@@ -645,7 +643,7 @@ impl ExplorerApp {
                 joint_slider: at(p.configuration.joint_slider),
                 file_button: at(p.file.file_button),
                 summary: self.box_summary(),
-                gravity_slider: at(c.design.fields.gravity_slider),
+                gravity_slider: at(p.design.fields.gravity_slider),
                 gravity: d.gravity,
                 reference: session.reference().map(|r| r.design().name().to_owned()),
                 reference_iso_accel_zero: session
@@ -711,6 +709,7 @@ impl ExplorerApp {
         let p = &mut self.panels;
         if p.chain.arm != self.session.arm_id() {
             // Another arm: its own camera, fields and optimizer.
+            p.design = DesignPanel::default();
             p.chain = ChainPanels {
                 arm: self.session.arm_id(),
                 robot: std::mem::take(&mut p.chain.robot),
@@ -818,17 +817,13 @@ impl ExplorerApp {
                             format!("Error: stored design rejected: {e}"),
                         );
                     }
-                    if planar {
-                        ui.heading("Design");
-                        edits.extend(p.design.ui(ui, session));
-                    } else {
+                    if !planar {
                         ui.heading("Robot");
                         edits.extend(p.chain.robot.ui(ui, session));
                         ui.separator();
-                        egui::CollapsingHeader::new("Design")
-                            .default_open(true)
-                            .show(ui, |ui| edits.extend(p.chain.design.ui(ui, session)));
                     }
+                    ui.heading("Design");
+                    edits.extend(p.design.ui(ui, session));
                     ui.separator();
                     ui.heading("Configuration");
                     edits.extend(p.configuration.ui(ui, session));

@@ -1,4 +1,6 @@
-//! The design panel: presets, undo/redo and every field of the design.
+//! The design panel of every arm: presets, undo, redo and reset, the design's name, and
+//! every field of the design in its form: a planar arm's links, or a chain's joints and
+//! the links they move ([`crate::panels::joints_fields`]).
 
 use std::f64::consts::{PI, TAU};
 
@@ -7,6 +9,8 @@ use opspace::design::{LinkSpec, MAX_JOINTS};
 use opspace::preset;
 
 use crate::panels::fields::{Field, FieldEditor, FieldsOutcome, Refusal};
+
+use opspace::spatial::AnyDesign;
 
 use crate::session::{Edit, Session};
 
@@ -32,38 +36,92 @@ pub struct DesignPanel {
 }
 
 impl DesignPanel {
-    /// Draws the panel; returns what the user asked for this frame: a preset, undo or
-    /// redo, the edited design when a field changed, [`Edit::EndGesture`] when a gesture
-    /// is over, and nothing otherwise.
-    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
-        let mut action = None;
-        let (Some(shown), Some(edited)) = (session.planar(), session.edited().planar()) else {
-            return None;
-        };
-        ui.horizontal(|ui| {
-            action = crate::panels::robot::presets_menu(ui);
+    /// Draws the panel for the arm shown (its links, or its joints and links); returns
+    /// what the user asked for this frame: a preset, undo, redo or reset, the edited
+    /// design when a field changed, [`Edit::EndGesture`] when a gesture is over.
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Vec<Edit> {
+        let mut edits = Vec::new();
+        ui.horizontal_wrapped(|ui| {
+            edits.extend(presets_menu(ui));
             if ui
                 .add_enabled(session.can_undo(), egui::Button::new("Undo"))
                 .on_hover_text("Ctrl+Z")
                 .clicked()
             {
-                action = Some(Edit::Undo);
+                edits.push(Edit::Undo);
             }
             if ui
                 .add_enabled(session.can_redo(), egui::Button::new("Redo"))
                 .on_hover_text("Ctrl+Shift+Z or Ctrl+Y")
                 .clicked()
             {
-                action = Some(Edit::Redo);
+                edits.push(Edit::Redo);
+            }
+            if ui
+                .add_enabled(
+                    session.design() != session.original(),
+                    egui::Button::new("Reset to the loaded values"),
+                )
+                .clicked()
+            {
+                edits.push(Edit::Reset);
             }
         });
-        let mut d = edited.clone();
-        let mut out = FieldsOutcome::default();
-        self.name_ui(ui, &mut d, &mut out);
         let error = session.error();
-        // One line kept for the error, present or not, so that nothing below it moves.
-        // Here only what no field on screen shows below itself (an error about the whole
-        // arm, or a field in a closed section).
+        let mut out = FieldsOutcome::default();
+        let edited = match (session.edited(), session.original()) {
+            (AnyDesign::Planar(d), _) => {
+                let mut d = d.clone();
+                self.name_ui(ui, &mut d.name, &mut out);
+                self.error_line(ui, error);
+                // The refused field's path: the error's field without a note after it.
+                let refusal = error.map(|e| Refusal {
+                    path: e.field().split(' ').next().unwrap_or("").to_owned(),
+                    message: in_panel_words(e),
+                });
+                self.planar_ui(ui, session, &mut d, refusal.as_ref(), &mut out);
+                AnyDesign::Planar(d)
+            }
+            (AnyDesign::Chain(d), AnyDesign::Chain(original)) => {
+                let mut d = d.clone();
+                self.name_ui(ui, &mut d.name, &mut out);
+                self.error_line(ui, error);
+                let refusal = error.map(|e| Refusal {
+                    path: e.field().to_owned(),
+                    message: e.to_string(),
+                });
+                crate::panels::joints_fields::joints_ui(
+                    &mut self.fields,
+                    ui,
+                    &mut d,
+                    original,
+                    refusal.as_ref(),
+                    &mut out,
+                );
+                AnyDesign::Chain(d)
+            }
+            // A chain always opens as one: its original is in the same form.
+            (AnyDesign::Chain(_), AnyDesign::Planar(_)) => return edits,
+        };
+        self.fields.end_frame();
+        if let Some(Edit::Preset(name)) = edits.first() {
+            self.follow_model = Some(name.starts_with("khatib-burdick-1986"));
+        }
+        if !edits.is_empty() {
+            return edits;
+        }
+        if out.changed {
+            edits.push(Edit::fields(edited));
+        } else if !out.held && session.in_gesture() {
+            edits.push(Edit::EndGesture);
+        }
+        edits
+    }
+
+    /// One line kept for the error, present or not, so that nothing below it moves. Here
+    /// only what no field on screen shows below itself (an error about the whole arm, or a
+    /// field in a closed section).
+    fn error_line(&self, ui: &mut egui::Ui, error: Option<&opspace::DesignError>) {
         let message = match (&self.fields.not_a_number, error) {
             _ if self.fields.refusal_shown() => String::new(),
             (Some((path, why)), _) => format!("{path}: {why}"),
@@ -71,14 +129,24 @@ impl DesignPanel {
             (None, None) => String::new(),
         };
         ui.add(egui::Label::new(egui::RichText::new(message).color(ERROR_COLOUR)).truncate());
-        // The refused field's path: the error's field without a note after it.
-        let refusal = error.map(|e| Refusal {
-            path: e.field().split(' ').next().unwrap_or("").to_owned(),
-            message: in_panel_words(e),
-        });
+    }
+
+    /// The fields of a planar design: the structural model, gravity and the task's
+    /// weight, the cost weights, each link, and the workspace box.
+    fn planar_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        session: &Session,
+        d: &mut opspace::Design,
+        refusal: Option<&Refusal>,
+        out: &mut FieldsOutcome,
+    ) {
+        let Some(edited) = session.edited().planar() else {
+            return;
+        };
         let mut follow = *self
             .follow_model
-            .get_or_insert_with(|| shown.name.starts_with("Khatib & Burdick 1986"));
+            .get_or_insert_with(|| edited.name.starts_with("Khatib & Burdick 1986"));
         if ui
             .checkbox(&mut follow, "follow the structural model")
             .on_hover_text(
@@ -103,8 +171,7 @@ impl DesignPanel {
                 range: 0.01..=2.0,
             });
         }
-        self.fields
-            .fields_ui(ui, "globals", globals, refusal.as_ref(), &mut out);
+        self.fields.fields_ui(ui, "globals", globals, refusal, out);
         let mut cost = d.cost.unwrap_or_default();
         let mut cost_out = FieldsOutcome::default();
         ui.collapsing("Cost weights (eq. 28)", |ui| {
@@ -129,7 +196,7 @@ impl DesignPanel {
                 },
             ];
             self.fields
-                .fields_ui(ui, "cost", fields, refusal.as_ref(), &mut cost_out);
+                .fields_ui(ui, "cost", fields, refusal, &mut cost_out);
         });
         if cost_out.changed {
             d.cost = Some(cost);
@@ -144,19 +211,14 @@ impl DesignPanel {
                 .default_open(i < 2)
                 .show(ui, |ui| {
                     let fields = link_fields(link, i);
-                    self.fields.fields_ui(
-                        ui,
-                        &format!("link {k}"),
-                        fields,
-                        refusal.as_ref(),
-                        &mut out,
-                    );
+                    self.fields
+                        .fields_ui(ui, &format!("link {k}"), fields, refusal, out);
                     if n > 1 && ui.small_button(format!("Remove link {k}")).clicked() {
                         remove = Some(i);
                     }
                 });
         }
-        self.workspace_ui(ui, &mut d, refusal.as_ref(), &mut out);
+        self.workspace_ui(ui, d, refusal, out);
         // Before the links are added or removed: the model follows a changed field of a
         // link that is still there.
         if follow && out.changed {
@@ -174,8 +236,8 @@ impl DesignPanel {
             }
             // Where both are refused the error names the field the user changed (a torque
             // of 1e15), not a mass derived from it.
-            if opspace::Arm::try_new(&derived).is_ok() || opspace::Arm::try_new(&d).is_ok() {
-                d = derived;
+            if opspace::Arm::try_new(&derived).is_ok() || opspace::Arm::try_new(d).is_ok() {
+                *d = derived;
             }
         }
         // The joint box follows the links: a removed link takes its range along, a new
@@ -194,27 +256,15 @@ impl DesignPanel {
             }
             out.changed = true;
         }
-        self.fields.end_frame();
-        match action {
-            Some(a) => {
-                if let Edit::Preset(name) = a {
-                    self.follow_model = Some(name.starts_with("khatib-burdick-1986"));
-                }
-                Some(a)
-            }
-            None if out.changed => Some(Edit::fields(d)),
-            None if out.held => None,
-            None => session.in_gesture().then_some(Edit::EndGesture),
-        }
     }
 
     /// The design's name, edited like a field: applied on Enter or focus loss.
-    fn name_ui(&mut self, ui: &mut egui::Ui, d: &mut opspace::Design, out: &mut FieldsOutcome) {
+    fn name_ui(&mut self, ui: &mut egui::Ui, design_name: &mut String, out: &mut FieldsOutcome) {
         const KEY: &str = "name";
         let id = ui.make_persistent_id("design name");
         let mut name = match &self.fields.typing {
             Some((p, t)) if p == KEY => t.clone(),
-            _ => d.name.clone(),
+            _ => design_name.clone(),
         };
         let response = ui.add(
             egui::TextEdit::singleline(&mut name)
@@ -232,8 +282,8 @@ impl DesignPanel {
         if response.lost_focus() {
             self.fields.typing = None;
             let escape = ui.input(|i| i.key_pressed(egui::Key::Escape));
-            if !escape && name != d.name {
-                d.name = name;
+            if !escape && name != *design_name {
+                *design_name = name;
                 out.changed = true;
             }
         }
@@ -296,6 +346,28 @@ impl DesignPanel {
         out.changed |= ws_out.changed;
         out.held |= ws_out.held;
     }
+}
+
+/// The presets menu: the paper's planar arms, then the robots; the preset picked, as an
+/// edit.
+pub fn presets_menu(ui: &mut egui::Ui) -> Option<Edit> {
+    let mut choice = None;
+    ui.menu_button("Presets", |ui| {
+        for name in opspace::PRESET_NAMES {
+            if ui.button(name).clicked() {
+                choice = Some(Edit::Preset(name));
+                ui.close();
+            }
+        }
+        ui.separator();
+        for name in opspace::spatial::CHAIN_PRESET_NAMES {
+            if ui.button(name).clicked() {
+                choice = Some(Edit::Preset(name));
+                ui.close();
+            }
+        }
+    });
+    choice
 }
 
 /// An error in the panel's words: `Link 2 peak torque: …` where the file's path is

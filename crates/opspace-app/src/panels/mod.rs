@@ -2,7 +2,6 @@
 //! session read-only, and returns the [`Edit`](crate::session::Edit)s the user asked for.
 
 pub mod arm_view;
-pub mod chain_design;
 pub mod chain_heatmap;
 pub mod chain_optimize;
 pub mod chain_view;
@@ -12,6 +11,7 @@ pub mod export;
 pub mod fields;
 pub mod file;
 pub mod heatmap;
+pub mod joints_fields;
 pub mod metrics;
 pub mod optimize;
 pub mod robot;
@@ -19,7 +19,6 @@ pub mod summary;
 pub mod workspace_view;
 
 pub use arm_view::ArmView;
-pub use chain_design::ChainDesignPanel;
 pub use chain_heatmap::ChainHeatmapPanel;
 pub use chain_view::ChainView;
 pub use configuration::ConfigurationPanel;

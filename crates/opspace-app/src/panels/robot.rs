@@ -6,28 +6,6 @@ use opspace::spatial::ToolTask;
 use crate::panels::file::FileError;
 use crate::session::{Edit, Session, Source};
 
-/// The presets menu: the paper's planar arms, then the robots; the preset picked, as an
-/// edit.
-pub fn presets_menu(ui: &mut egui::Ui) -> Option<Edit> {
-    let mut choice = None;
-    ui.menu_button("Presets", |ui| {
-        for name in opspace::PRESET_NAMES {
-            if ui.button(name).clicked() {
-                choice = Some(Edit::Preset(name));
-                ui.close();
-            }
-        }
-        ui.separator();
-        for name in opspace::spatial::CHAIN_PRESET_NAMES {
-            if ui.button(name).clicked() {
-                choice = Some(Edit::Preset(name));
-                ui.close();
-            }
-        }
-    });
-    choice
-}
-
 /// The robot panel. It keeps the error of the last refused edit or import, as the error
 /// (rendered when drawn).
 #[derive(Debug, Default)]
@@ -44,7 +22,6 @@ impl RobotPanel {
         let Some(design) = session.design().joints() else {
             return edits;
         };
-        edits.extend(presets_menu(ui));
         let source = match session.source() {
             Source::Preset(name) => format!("built-in robot {name}"),
             Source::Urdf { label, .. } => format!("URDF {label}"),
