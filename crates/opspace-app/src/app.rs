@@ -14,8 +14,8 @@ use crate::instrumentation::{Instrumentation, Snapshot};
 use crate::panels::chain_optimize::ChainOptimizePanel;
 use crate::panels::summary::{PinRequest, Reference, Shown, Subject};
 use crate::panels::{
-    ArmView, ChainHeatmapPanel, ChainView, ConfigurationPanel, DesignPanel, FileError, FilePanel,
-    HeatmapPanel, HeatmapSettings, OptimizePanel, RobotPanel, SummaryPanel, WorkspaceView,
+    ArmView, ChainView, ConfigurationPanel, DesignPanel, FileError, FilePanel, HeatmapPanel,
+    HeatmapSettings, OptimizePanel, RobotPanel, SummaryPanel, WorkspaceView,
 };
 use crate::session::{Edit, Kept, Session};
 
@@ -152,7 +152,6 @@ struct ChainPanels {
     robot: RobotPanel,
     view: ChainView,
     optimize: ChainOptimizePanel,
-    heatmap: ChainHeatmapPanel,
 }
 
 /// The panels: those of every arm, then those of a planar arm and of a chain.
@@ -332,10 +331,10 @@ impl ExplorerApp {
         &self.panels.summary
     }
 
-    /// The joint-pair heatmap of a chain in the `joints` form.
+    /// The heatmap.
     #[must_use]
-    pub fn chain_heatmap(&self) -> &ChainHeatmapPanel {
-        &self.panels.chain.heatmap
+    pub fn heatmap(&self) -> &HeatmapPanel {
+        &self.panels.heatmap
     }
 
     /// Where the 3-D view drew the tool (points).
@@ -704,12 +703,23 @@ impl ExplorerApp {
     /// Refreshes the caches of the summary, the heatmap and the workspace view for the
     /// session as it now is; returns whether refinement remains.
     fn refresh(&mut self, ctx: &egui::Context) -> bool {
-        use crate::panels::{chain_heatmap, summary};
+        use crate::panels::{heatmap, summary};
         let t0 = Instant::now();
         let p = &mut self.panels;
         if p.chain.arm != self.session.arm_id() {
             // Another arm: its own camera, fields and optimizer.
             p.design = DesignPanel::default();
+            // Joints 2 and 3 of a robot (joint 1 turns the whole arm about gravity, which
+            // changes no figure of a position task), joints 1 and 2 of a planar arm.
+            let n = self.session.chain().dof();
+            let mut settings = p.heatmap.settings.clone();
+            settings.axes = if self.session.planar().is_none() && n > 2 {
+                [1, 2]
+            } else {
+                [0, 1]
+            };
+            // The old arm's map is not shown while the new one's first level computes.
+            p.heatmap = HeatmapPanel::with(settings);
             p.chain = ChainPanels {
                 arm: self.session.arm_id(),
                 robot: std::mem::take(&mut p.chain.robot),
@@ -728,13 +738,9 @@ impl ExplorerApp {
         let mut more = p
             .summary
             .refresh(own, reference, live, share * summary::REFINE_BUDGET_MS);
-        if self.session.planar().is_some() {
-            p.heatmap.refresh(ctx, &self.session);
-            p.workspace_view.refresh(&self.session);
-        } else {
-            let budget = share * chain_heatmap::REFINE_BUDGET_MS;
-            more |= p.chain.heatmap.refresh(&self.session, budget);
-        }
+        let budget = share * heatmap::REFINE_BUDGET_MS;
+        more |= p.heatmap.refresh(ctx, &self.session, budget);
+        p.workspace_view.refresh(&self.session);
         self.instrumentation
             .add_compute_ms(t0.elapsed().as_secs_f32() * 1000.0);
         more
@@ -836,7 +842,7 @@ impl ExplorerApp {
                     ui.label("drag to turn, scroll to zoom, double-click to reset the view");
                     edits.extend(p.chain.view.ui(ui, session, p.summary.cloud()));
                     ui.heading("Heatmap");
-                    edits.extend(p.chain.heatmap.ui(ui, session));
+                    edits.extend(p.heatmap.ui(ui, session));
                     return;
                 }
                 // Two columns of a fixed width each: a plot's own bounds never widen them.

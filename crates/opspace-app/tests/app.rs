@@ -881,3 +881,35 @@ fn a_run_never_replaces_the_users_pinned_reference() {
         "undo returns to the start"
     );
 }
+
+#[test]
+fn a_planar_arm_off_two_links_takes_the_refining_heatmap_of_every_arm() {
+    // The planar 3R arm has no closed form: its heatmap refines level by level as a
+    // robot's does, to the chain kernel's map over the same joints with the others held.
+    let mut h = harness();
+    h.state_mut()
+        .apply(opspace_app::session::Edit::Preset("planar-3r-orientation"))
+        .unwrap();
+    let mut seen = Vec::new();
+    for _ in 0..3000 {
+        h.run_steps(1);
+        if let Some((cells, refining)) = h.state().heatmap().resolution() {
+            if seen.last() != Some(&cells) {
+                seen.push(cells);
+            }
+            if !refining {
+                break;
+            }
+        }
+    }
+    assert_eq!(seen, [8, 16, 32, 64, 128]);
+    let s = h.state().session();
+    let q = s.q().to_vec();
+    let map =
+        opspace::spatial::workspace::chain_map(s.chain(), [0, 1], Some(&q), [128, 128]).unwrap();
+    for (ix, iy) in [(0, 0), (40, 90), (127, 127)] {
+        let want = map.samples[iy * 128 + ix].map(|s| s.iso_accel_zero);
+        assert_eq!(h.state().heatmap().cell(ix, iy), want, "cell {ix},{iy}");
+    }
+    h.get_by_label_contains("128 × 128 cells");
+}

@@ -413,7 +413,7 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
     // Coarse first, then finer over frames, to 128 × 128.
     let mut seen = Vec::new();
     for _ in 0..3000 {
-        if let Some((cells, refining)) = h.state().chain_heatmap().resolution() {
+        if let Some((cells, refining)) = h.state().heatmap().resolution() {
             if seen.last() != Some(&cells) {
                 seen.push(cells);
             }
@@ -433,16 +433,12 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
         opspace::spatial::workspace::chain_map(&chain, [1, 2], Some(&q), [cells, cells]).unwrap();
     for (ix, iy) in [(0, 0), (cells / 2, cells / 3), (cells - 1, cells - 1)] {
         let want = map.samples[iy * cells + ix].map(|s| s.iso_accel_zero);
-        assert_eq!(
-            h.state().chain_heatmap().cell(ix, iy),
-            want,
-            "cell {ix},{iy}"
-        );
+        assert_eq!(h.state().heatmap().cell(ix, iy), want, "cell {ix},{iy}");
     }
     h.get_by_label("Heatmap");
     h.get_by_label_contains(&format!("{cells} × {cells} cells"));
     // A click moves joints 2 and 3 to the cell's centre.
-    let rect = h.state().chain_heatmap().rect.unwrap();
+    let rect = h.state().heatmap().rect.unwrap();
     let at = rect.left_bottom() + egui::vec2(0.25 * rect.width(), -0.75 * rect.height());
     h.hover_at(at);
     h.run_steps(1);

@@ -138,6 +138,29 @@ impl Default for Map {
 }
 
 impl Map {
+    /// A map over joints `axes` from its parts: the cell centres `x` and `y`, one sample
+    /// per cell (row by row, x fastest) and the configuration the other joints hold
+    /// (`base_q`, one value per joint). What a map refined level by level is, once a level
+    /// is complete.
+    #[must_use]
+    pub fn over_joints(
+        base_q: Vec<f64>,
+        axes: [usize; 2],
+        x: Vec<f64>,
+        y: Vec<f64>,
+        samples: Vec<Option<Sample>>,
+    ) -> Self {
+        Self {
+            space: Space::Joint,
+            x,
+            y,
+            samples,
+            base_q,
+            axes,
+            cartesian_q: Vec::new(),
+        }
+    }
+
     /// The configuration of cell `k` (rad), or `None` where the cell has no sample.
     #[must_use]
     pub fn configuration(&self, k: usize) -> Option<Vec<f64>> {

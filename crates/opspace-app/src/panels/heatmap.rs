@@ -1,11 +1,18 @@
-//! The heatmap: one figure of the workspace map over a joint grid or the tool's plane.
+//! The heatmap of every arm: one figure over a pair of joints (the others held at the
+//! configuration shown) or, for a two-link planar arm, over the tool's plane. A two-link
+//! arm's map is the paper's closed form, whole in one frame; any other arm's refines
+//! progressively, 8 × 8 cells at once, then 16², 32², 64² and up to the cells per axis
+//! asked (at most 128), each level computed within a per-frame budget and shown once
+//! complete. Hover shows the value, a click moves the arm there.
 
 use egui::{Color32, ColorImage, TextureHandle, TextureOptions};
 use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
 use opspace::kinematics::Elbow;
+use opspace::spatial::workspace::{cell_centres, chain_sample};
 use opspace::workspace::map_into;
 use opspace::{Arm, Design, Figure, Map, MapRequest, Space};
 use opspace_figures::Grid;
+use web_time::Instant;
 
 use crate::draw::{colormap, colour_ramp, fmt, view_plot};
 use crate::panels::export::{slug, Export, Format, Item};
@@ -21,9 +28,19 @@ pub const HEATMAP_FIGURES: [Figure; 6] = [
     Figure::IsoForce,
 ];
 
-/// Largest cells per axis on the general path (more than two links, or an orientation
-/// task), where each cell is a full analysis.
-const GENERAL_RESOLUTION: usize = 48;
+/// Time a frame may spend refining a map off the two-link fast path (ms).
+pub const REFINE_BUDGET_MS: f64 = 1.5;
+/// The levels a map off the fast path refines through (cells per axis), coarse to fine.
+pub const LEVELS: [usize; 5] = [8, 16, 32, 64, 128];
+
+/// A level of a refining map: its cell centres and the samples so far.
+#[derive(Debug, Clone)]
+struct Level {
+    cells: usize,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    samples: Vec<Option<opspace::figure::Sample>>,
+}
 
 /// What a heatmap shows: persisted with the session.
 #[derive(Debug, Clone, PartialEq)]
@@ -112,32 +129,60 @@ pub struct HeatmapPanel {
     /// The pinned reference's range of the figure on the same grid, and what it was
     /// computed for (the reference design and the key without the revision).
     reference_range: Option<(Design, Key, (f64, f64))>,
+    /// Off the fast path: what the refining map is for (the key without its colours), the
+    /// finest complete level shown and the level being computed.
+    refining: Option<(Key, Option<Level>)>,
+    /// Counts the levels completed: a new one is coloured.
+    generation: u64,
+    /// Where the map's cells were drawn (points), for the tests.
+    pub rect: Option<egui::Rect>,
 }
 
 impl HeatmapPanel {
-    /// The request the settings make for the session's arm: joint space and at most
-    /// [`GENERAL_RESOLUTION`] cells per axis off the two-link fast path.
-    fn key(&self, session: &Session, arm: &Arm) -> Key {
-        let general = !arm.is_two_link();
-        let n = arm.dof();
+    /// A panel with `settings` and no map yet.
+    #[must_use]
+    pub fn with(settings: HeatmapSettings) -> Self {
+        Self {
+            settings,
+            ..Self::default()
+        }
+    }
+
+    /// The request the settings make for the session's arm: off the two-link fast path,
+    /// joint space, at most the finest level's cells per axis, and the colours never locked
+    /// to the reference's (it would need the reference's whole map in one frame).
+    fn key(&self, session: &Session) -> Key {
+        let fast = fast_path(session);
+        let n = session.chain().dof();
         let s = &self.settings;
+        let axes = if n < 2 {
+            [0, 0]
+        } else if s.axes[0] < n && s.axes[1] < n && s.axes[0] != s.axes[1] {
+            s.axes
+        } else {
+            [0, 1]
+        };
+        // The configuration the other joints hold: a move along the two axes (a click on
+        // the map) needs no new map.
+        let mut base = session.q().to_vec();
+        for &a in &axes {
+            if let Some(v) = base.get_mut(a) {
+                *v = 0.0;
+            }
+        }
         Key {
             revision: session.revision(),
             figure: s.figure,
-            space: if general { Space::Joint } else { s.space },
-            resolution: if general {
-                s.resolution.min(GENERAL_RESOLUTION)
-            } else {
+            space: if fast { s.space } else { Space::Joint },
+            resolution: if fast {
                 s.resolution
-            },
-            axes: [s.axes[0].min(n - 1), s.axes[1].min(n.saturating_sub(1))],
-            base: if n > 2 {
-                session.q().to_vec()
             } else {
-                Vec::new()
+                s.resolution.clamp(LEVELS[0], LEVELS[LEVELS.len() - 1])
             },
+            axes,
+            base: if n > 2 || !fast { base } else { Vec::new() },
             log: s.log_colour && log_scaled(s.figure),
-            locked: s.lock_to_reference && session.reference().is_some(),
+            locked: fast && s.lock_to_reference && session.reference().is_some(),
         }
     }
 
@@ -182,18 +227,23 @@ impl HeatmapPanel {
         Some(range)
     }
 
-    /// Brings the map and its texture up to date with the session and the settings;
-    /// returns whether it computed.
-    pub fn refresh(&mut self, ctx: &egui::Context, session: &Session) -> bool {
-        let Some(arm) = session.arm() else {
-            return false;
-        };
-        let key = self.key(session, arm);
-        if self.cached.as_ref().is_some_and(|h| h.key == key)
-            || self.error.as_ref().is_some_and(|(k, _)| *k == key)
-        {
+    /// Brings the map and its texture up to date with the session and the settings,
+    /// refining a map off the fast path for about `budget_ms`; returns whether refinement
+    /// remains.
+    pub fn refresh(&mut self, ctx: &egui::Context, session: &Session, budget_ms: f64) -> bool {
+        let key = self.key(session);
+        let refining = self
+            .refining
+            .as_ref()
+            .is_some_and(|(_, next)| next.is_some());
+        let current = self.cached.as_ref().is_some_and(|h| h.key == key)
+            || self.error.as_ref().is_some_and(|(k, _)| *k == key);
+        if current && !refining {
             return false;
         }
+        let Some(arm) = session.arm().filter(|_| fast_path(session)) else {
+            return self.refine(ctx, session, key, budget_ms);
+        };
         let req = MapRequest {
             space: key.space,
             resolution: [key.resolution, key.resolution],
@@ -209,17 +259,121 @@ impl HeatmapPanel {
         };
         if let Err(e) = map_into(arm, &req, &mut m) {
             self.error = Some((key, e.to_string()));
-            return true;
+            return false;
         }
+        self.refining = None;
+        self.colour(
+            ctx,
+            session,
+            key,
+            m,
+            previous.and_then(|h| h.texture),
+            Some(&req),
+        );
+        false
+    }
+
+    /// Off the fast path: refines the map of `key` level by level within `budget_ms`,
+    /// colouring each level once complete (and the shown level again when only its colours
+    /// changed); returns whether refinement remains.
+    fn refine(&mut self, ctx: &egui::Context, session: &Session, key: Key, budget_ms: f64) -> bool {
+        let chain = session.chain();
+        if chain.dof() < 2 {
+            self.cached = None;
+            self.refining = None;
+            return false;
+        }
+        let grid = Key {
+            figure: Figure::IsoAccelZero,
+            log: false,
+            locked: false,
+            ..key.clone()
+        };
+        let level = |cells: usize| Level {
+            cells,
+            x: cell_centres(chain, key.axes[0], cells),
+            y: cell_centres(chain, key.axes[1], cells),
+            samples: Vec::with_capacity(cells * cells),
+        };
+        if self.refining.as_ref().is_none_or(|(k, _)| *k != grid) {
+            // The old map stays on screen until the new coarse one is done.
+            self.refining = Some((grid, Some(level(LEVELS[0]))));
+        }
+        let start = Instant::now();
+        let q = session.q();
+        let mut done = None;
+        let mut more = false;
+        if let Some((_, next)) = self.refining.as_mut() {
+            let mut at = q.to_vec();
+            let [a, b] = key.axes;
+            while let Some(l) = next.as_mut() {
+                let n = l.cells * l.cells;
+                while l.samples.len() < n {
+                    let k = l.samples.len();
+                    at[a] = l.x[k % l.cells];
+                    at[b] = l.y[k / l.cells];
+                    l.samples.push(chain_sample(chain, &at).ok());
+                    if k % 16 == 15 && start.elapsed().as_secs_f64() * 1000.0 > budget_ms {
+                        break;
+                    }
+                }
+                if l.samples.len() < n {
+                    more = true;
+                    break;
+                }
+                let cells = l.cells;
+                done = next.take();
+                *next = LEVELS
+                    .iter()
+                    .find(|&&c| c > cells && c <= key.resolution)
+                    .map(|&c| level(c));
+                more = next.is_some();
+                if start.elapsed().as_secs_f64() * 1000.0 > budget_ms {
+                    break;
+                }
+            }
+        }
+        let previous = self.cached.take();
+        match done {
+            Some(l) => {
+                self.generation += 1;
+                let m = Map::over_joints(q.to_vec(), key.axes, l.x, l.y, l.samples);
+                self.colour(ctx, session, key, m, previous.and_then(|h| h.texture), None);
+            }
+            // Only the colours (or nothing yet) changed: the shown level again.
+            None => match previous {
+                Some(h)
+                    if h.key.revision == key.revision
+                        && h.key.axes == key.axes
+                        && h.key.base == key.base =>
+                {
+                    self.colour(ctx, session, key, h.map, h.texture, None);
+                }
+                other => self.cached = other,
+            },
+        }
+        more
+    }
+
+    /// Colours `m` for `key` into the texture (reusing `texture`), with the workspace
+    /// box's outline on the tool's plane, and keeps it as the map on display.
+    fn colour(
+        &mut self,
+        ctx: &egui::Context,
+        session: &Session,
+        key: Key,
+        m: Map,
+        texture: Option<TextureHandle>,
+        req: Option<&MapRequest>,
+    ) {
         self.error = None;
         // One pass over the samples (80 bytes each) into a reused vector of the figure
         // (NaN where there is none) with its range, then the colours from that vector (a
         // 256-entry ramp, as the legend's).
         let figure = key.figure;
-        let reference = if key.locked {
-            self.reference_range(session, &key, &req)
-        } else {
-            None
+        let reference = match req {
+            Some(req) if key.locked => self.reference_range(session, &key, req),
+            _ => None,
         };
         // On a log scale the colours are of ln(value) (κ ≥ 1 and the cost > 0).
         let scaled = |v: f64| {
@@ -269,7 +423,7 @@ impl HeatmapPanel {
                 }
             }
         }
-        let texture = match previous.and_then(|h| h.texture) {
+        let texture = match texture {
             // Same size: overwrite the texels in place (glTexSubImage2D) rather than
             // reallocate the texture every frame of a drag.
             Some(mut t) if t.size() == [nx, ny] => {
@@ -283,10 +437,9 @@ impl HeatmapPanel {
             None => ctx.load_texture("heatmap", image, TextureOptions::NEAREST),
         };
         // The box's edges change with the design, not per frame: made with the map.
-        let outline = if key.space == Space::Cartesian {
-            opspace::workspace::box_outline(arm, 64)
-        } else {
-            Vec::new()
+        let outline = match session.arm() {
+            Some(arm) if key.space == Space::Cartesian => opspace::workspace::box_outline(arm, 64),
+            _ => Vec::new(),
         };
         self.cached = Some(Cached {
             key,
@@ -295,13 +448,30 @@ impl HeatmapPanel {
             range: (lo, hi),
             outline,
         });
-        true
+    }
+
+    /// The resolution on display (cells per axis) and whether a finer one is coming.
+    #[must_use]
+    pub fn resolution(&self) -> Option<(usize, bool)> {
+        let h = self.cached.as_ref()?;
+        let refining = self.refining.as_ref().is_some_and(|(_, n)| n.is_some());
+        Some((h.map.x.len(), refining))
+    }
+
+    /// The figure of the shown cell (ix, iy), `None` where there is none.
+    #[must_use]
+    pub fn cell(&self, ix: usize, iy: usize) -> Option<f64> {
+        let h = self.cached.as_ref()?;
+        let s = h.map.samples.get(iy * h.map.x.len() + ix)?.as_ref()?;
+        Some(h.key.figure.of(s))
     }
 
     /// Draws the controls and the map as last refreshed; returns the configuration of a
     /// clicked cell. A changed control takes effect at the next refresh.
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
-        let arm = session.arm()?;
+        let chain = session.chain();
+        let n = chain.dof();
+        let fast = fast_path(session);
         let s = &mut self.settings;
         // Wrapped, so the controls never widen the column beyond the window.
         ui.horizontal_wrapped(|ui| {
@@ -312,17 +482,18 @@ impl HeatmapPanel {
                         ui.selectable_value(&mut s.figure, f, f.label());
                     }
                 });
-            if arm.is_two_link() {
+            if fast {
                 ui.selectable_value(&mut s.space, Space::Joint, "joint space");
                 ui.selectable_value(&mut s.space, Space::Cartesian, "Cartesian");
             } else {
-                let n = arm.dof();
-                for (name, axis) in ["x joint", "y joint"].iter().zip(0..2) {
-                    egui::ComboBox::from_label(*name)
-                        .selected_text(format!("q{}", s.axes[axis] + 1))
+                for (name, axis) in ["x: joint", "y: joint"].iter().zip(0..2) {
+                    egui::ComboBox::from_id_salt(("heatmap joint", axis))
+                        .selected_text(format!("{name} {}", s.axes[axis] + 1))
                         .show_ui(ui, |ui| {
-                            for j in 0..n {
-                                ui.selectable_value(&mut s.axes[axis], j, format!("q{}", j + 1));
+                            let other = s.axes[1 - axis];
+                            for j in (0..n).filter(|&j| j != other) {
+                                let label = format!("joint {}", j + 1);
+                                ui.selectable_value(&mut s.axes[axis], j, label);
                             }
                         });
                 }
@@ -334,7 +505,7 @@ impl HeatmapPanel {
             if log_scaled(s.figure) {
                 ui.checkbox(&mut s.log_colour, "log colour scale");
             }
-            if session.reference().is_some() {
+            if fast && session.reference().is_some() {
                 ui.checkbox(
                     &mut s.lock_to_reference,
                     "colours shared with the reference",
@@ -343,11 +514,14 @@ impl HeatmapPanel {
         });
         ui.horizontal(|ui| {
             ui.add(egui::Slider::new(&mut s.resolution, 16..=256).text("cells per axis"));
-            // The general path (each cell a full analysis) is capped: say what is drawn.
+            // Off the fast path (each cell a full analysis) the map refines up to 128: say
+            // what is drawn.
             if let Some(h) = &self.cached {
                 let drawn = h.map.x.len();
-                if drawn != s.resolution {
-                    ui.label(format!("({drawn} × {} computed)", h.map.y.len()));
+                let refining = self.refining.as_ref().is_some_and(|(_, n)| n.is_some());
+                if drawn != s.resolution || !fast {
+                    let more = if refining { ", refining" } else { "" };
+                    ui.label(format!("({drawn} × {drawn} cells{more})"));
                 }
             }
         });
@@ -359,14 +533,20 @@ impl HeatmapPanel {
             ui.label("no map for this selection");
             return None;
         };
+        let (names, units) = match h.map.space {
+            Space::Joint => (
+                h.key.axes.map(|j| format!("q{}", j + 1)),
+                h.key.axes.map(|j| opspace_figures::joint_unit(chain, j)),
+            ),
+            Space::Cartesian => (["x".to_owned(), "y".to_owned()], ["m", "m"]),
+        };
         if let Some(c) = choice {
-            let (names, unit) = opspace_figures::planar_axes(h.map.space, h.key.axes);
             let grid = Grid {
                 x: &h.map.x,
                 y: &h.map.y,
                 samples: &h.map.samples,
                 names: [&names[0], &names[1]],
-                units: [unit, unit],
+                units,
             };
             let name = session.design().name();
             let figure = h.key.figure;
@@ -421,17 +601,10 @@ impl HeatmapPanel {
         } else {
             Color32::BLACK
         };
+        let label = |k: usize| format!("{} ({})", names[k], units[k]);
         let resp = view_plot("heatmap", ui, 360.0, false)
-            .x_axis_label(if joint {
-                format!("q{} (rad)", axes[0] + 1)
-            } else {
-                "x (m)".to_owned()
-            })
-            .y_axis_label(if joint {
-                format!("q{} (rad)", axes[1] + 1)
-            } else {
-                "y (m)".to_owned()
-            })
+            .x_axis_label(label(0))
+            .y_axis_label(label(1))
             .show(ui, |plot| {
                 if let Some(t) = texture {
                     plot.image(PlotImage::new("map", t, center, size));
@@ -450,6 +623,11 @@ impl HeatmapPanel {
                 );
             });
         let nx = h.map.x.len();
+        let corner = |x: f64, y: f64| resp.transform.position_from_point(&PlotPoint::new(x, y));
+        self.rect = Some(egui::Rect::from_two_pos(
+            corner(x0 - 0.5 * dx, y0 - 0.5 * dy),
+            corner(x1 + 0.5 * dx, y1 + 0.5 * dy),
+        ));
         let cell_at = |p: PlotPoint| -> Option<usize> {
             let ix = ((p.x - x0 + 0.5 * dx) / dx).floor();
             let iy = ((p.y - y0 + 0.5 * dy) / dy).floor();
@@ -458,12 +636,17 @@ impl HeatmapPanel {
         };
         let pos = resp.response.hover_pos()?;
         let k = cell_at(resp.transform.value_from_position(pos))?;
-        let text = h.map.samples[k].map_or("out of reach".to_owned(), |s| fmt(figure.plotted(&s)));
+        let none = if joint {
+            "refused (singular)"
+        } else {
+            "out of reach"
+        };
+        let text = h.map.samples[k].map_or(none.to_owned(), |s| fmt(figure.plotted(&s)));
         // Where: the cell's configuration, and for a Cartesian cell its tool position.
         let (ix, iy) = (k % nx, k / nx);
         let q = h.map.configuration(k).map_or_else(String::new, |q| {
             let list: Vec<String> = q.iter().map(|v| fmt(*v)).collect();
-            format!("q = ({}) rad", list.join(", "))
+            format!("q = ({})", list.join(", "))
         });
         let place = if joint {
             q
@@ -478,4 +661,10 @@ impl HeatmapPanel {
         }
         None
     }
+}
+
+/// Whether the session's arm takes the two-link closed form (eqs. 29–33): whole maps in one
+/// frame, and the tool's plane.
+fn fast_path(session: &Session) -> bool {
+    session.arm().is_some_and(Arm::is_two_link)
 }

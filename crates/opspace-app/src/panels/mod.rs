@@ -2,7 +2,6 @@
 //! session read-only, and returns the [`Edit`](crate::session::Edit)s the user asked for.
 
 pub mod arm_view;
-pub mod chain_heatmap;
 pub mod chain_optimize;
 pub mod chain_view;
 pub mod configuration;
@@ -19,7 +18,6 @@ pub mod summary;
 pub mod workspace_view;
 
 pub use arm_view::ArmView;
-pub use chain_heatmap::ChainHeatmapPanel;
 pub use chain_view::ChainView;
 pub use configuration::ConfigurationPanel;
 pub use design::DesignPanel;
