@@ -11,11 +11,11 @@ use serde::{Deserialize, Serialize};
 use web_time::Instant;
 
 use crate::instrumentation::{Instrumentation, Snapshot};
-use crate::panels::chain_optimize::ChainOptimizePanel;
+use crate::panels::scaling::ScalingPanel;
 use crate::panels::summary::{PinRequest, Reference, Shown, Subject};
 use crate::panels::{
-    ArmView, ChainView, ConfigurationPanel, DesignPanel, FileError, FilePanel, HeatmapPanel,
-    HeatmapSettings, OptimizePanel, RobotPanel, SummaryPanel, WorkspaceView,
+    ArmView, ConfigurationPanel, DesignPanel, FileError, FilePanel, HeatmapPanel, HeatmapSettings,
+    OptimizePanel, RobotPanel, SummaryPanel, WorkspaceView,
 };
 use crate::session::{Edit, Kept, Session};
 
@@ -146,12 +146,11 @@ fn paper_session() -> Session {
 /// The panels of a chain in the `joints` form, reset when another arm is shown (the
 /// camera frames the new robot, a run on the old one is dropped).
 #[derive(Default)]
-struct ChainPanels {
+struct JointsPanels {
     /// The arm they belong to ([`Session::arm_id`]).
     arm: u64,
     robot: RobotPanel,
-    view: ChainView,
-    optimize: ChainOptimizePanel,
+    optimize: ScalingPanel,
 }
 
 /// The panels: those of every arm, then those of a planar arm and of a chain.
@@ -166,7 +165,7 @@ struct Panels {
     heatmap: HeatmapPanel,
     workspace_view: WorkspaceView,
     optimize: OptimizePanel,
-    chain: ChainPanels,
+    chain: JointsPanels,
 }
 
 /// The explorer application.
@@ -321,8 +320,8 @@ impl ExplorerApp {
 
     /// The 3-D view's camera (after the first frame of a spatial arm).
     #[must_use]
-    pub fn camera(&self) -> Option<crate::panels::chain_view::Camera> {
-        self.panels.chain.view.camera()
+    pub fn camera(&self) -> Option<crate::panels::space_view::Camera> {
+        self.panels.arm_view.space.camera()
     }
 
     /// The summary panel (the pinned reference's summary too).
@@ -340,7 +339,7 @@ impl ExplorerApp {
     /// Where the 3-D view drew the tool (points).
     #[must_use]
     pub fn tool_on_screen(&self) -> Option<egui::Pos2> {
-        self.panels.chain.view.tool_on_screen
+        self.panels.arm_view.space.tool_on_screen
     }
 
     /// The workspace summary of a planar arm: the paper's Cartesian averages of a two-link
@@ -583,7 +582,7 @@ impl ExplorerApp {
 
     /// Runs the spatial arm's optimization the panel started to the end (tests and
     /// scripts); its report.
-    pub fn chain_optimize_to_end(&mut self) -> Option<opspace::optimize::chain::ChainReport> {
+    pub fn chain_optimize_to_end(&mut self) -> Option<opspace::optimize::scaling::ScalingReport> {
         let o = &mut self.panels.chain.optimize;
         o.drive(true);
         o.report().cloned()
@@ -629,7 +628,7 @@ impl ExplorerApp {
         let at = |p: Option<egui::Pos2>| p.map(|p| [p.x, p.y]);
         let chain = session.design().joints().map(|d| {
             let c = &p.chain;
-            crate::instrumentation::ChainSnapshot {
+            crate::instrumentation::JointsSnapshot {
                 name: d.name.clone(),
                 joints: session.chain().dof(),
                 task_dim: session.chain().task_dim(),
@@ -649,7 +648,7 @@ impl ExplorerApp {
                     .reference()
                     .and_then(|r| r.placed().analysis())
                     .map(|a| a.iso_accel_zero.radius),
-                reference_drawn: c.view.reference_drawn,
+                reference_drawn: p.arm_view.space.reference_drawn,
                 history: [session.can_undo(), session.can_redo()],
                 pin_button: at(p.summary.pin_button),
                 optimizer: c.optimize.snapshot(),
@@ -673,7 +672,7 @@ impl ExplorerApp {
             gravity_slider: at(p.design.fields.gravity_slider),
             optimizer: p.optimize.snapshot(),
             export: {
-                let e = &self.panels.arm_view.export;
+                let e = &self.panels.arm_view.plane.export;
                 let items: serde_json::Map<String, serde_json::Value> = e
                     .item_buttons
                     .iter()
@@ -709,6 +708,7 @@ impl ExplorerApp {
         if p.chain.arm != self.session.arm_id() {
             // Another arm: its own camera, fields and optimizer.
             p.design = DesignPanel::default();
+            p.arm_view.reframe();
             // Joints 2 and 3 of a robot (joint 1 turns the whole arm about gravity, which
             // changes no figure of a position task), joints 1 and 2 of a planar arm.
             let n = self.session.chain().dof();
@@ -720,10 +720,10 @@ impl ExplorerApp {
             };
             // The old arm's map is not shown while the new one's first level computes.
             p.heatmap = HeatmapPanel::with(settings);
-            p.chain = ChainPanels {
+            p.chain = JointsPanels {
                 arm: self.session.arm_id(),
                 robot: std::mem::take(&mut p.chain.robot),
-                ..ChainPanels::default()
+                ..JointsPanels::default()
             };
         }
         // A held slider, or an optimizer showing a new iterate each frame: the summary
@@ -837,10 +837,10 @@ impl ExplorerApp {
             });
         egui::CentralPanel::default().frame(central).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
+                let cloud = p.summary.cloud();
                 if !planar {
-                    ui.heading("Arm and acceleration polytopes (3-D)");
-                    ui.label("drag to turn, scroll to zoom, double-click to reset the view");
-                    edits.extend(p.chain.view.ui(ui, session, p.summary.cloud()));
+                    // The 3-D view wants the width; the heatmap goes below it.
+                    edits.extend(p.arm_view.ui(ui, session, cloud));
                     ui.heading("Heatmap");
                     edits.extend(p.heatmap.ui(ui, session));
                     return;
@@ -850,8 +850,7 @@ impl ExplorerApp {
                 ui.horizontal_top(|ui| {
                     ui.vertical(|ui| {
                         ui.set_width(column);
-                        ui.heading("Arm and acceleration polytopes");
-                        edits.extend(p.arm_view.ui(ui, session));
+                        edits.extend(p.arm_view.ui(ui, session, cloud));
                     });
                     ui.vertical(|ui| {
                         ui.set_width(column);

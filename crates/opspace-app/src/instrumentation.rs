@@ -62,7 +62,7 @@ pub struct Instrumentation {
 #[derive(Debug, Clone, Serialize)]
 pub struct Snapshot {
     /// A chain in the `joints` form on display, if one is.
-    pub chain: Option<ChainSnapshot>,
+    pub chain: Option<JointsSnapshot>,
     /// The planar design on display, if one is.
     pub design: Option<Design>,
     /// The configuration (rad).
@@ -101,7 +101,7 @@ pub struct Snapshot {
 
 /// What a test needs of a spatial arm on display.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ChainSnapshot {
+pub struct JointsSnapshot {
     /// The design's name.
     pub name: String,
     /// n.
@@ -136,13 +136,13 @@ pub struct ChainSnapshot {
     /// name from another).
     pub reference_iso_accel_zero: Option<f64>,
     /// What the 3-D view drew of the reference.
-    pub reference_drawn: Option<crate::panels::chain_view::ReferenceDrawn>,
+    pub reference_drawn: Option<crate::panels::space_view::ReferenceDrawn>,
     /// Can undo / can redo.
     pub history: [bool; 2],
     /// Where the summary's Pin (or Unpin) button is (points).
     pub pin_button: Option<[f32; 2]>,
     /// The optimize panel's run and sweep, and where its buttons are.
-    pub optimizer: crate::panels::chain_optimize::OptimizeSnapshot,
+    pub optimizer: crate::panels::scaling::OptimizeSnapshot,
 }
 
 impl Instrumentation {

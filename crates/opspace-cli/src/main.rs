@@ -518,7 +518,7 @@ fn map_command(
                     "--space: a spatial arm's maps are over its joints (--joints i,j)",
                 ));
             }
-            let args = spatial::ChainMapArgs {
+            let args = spatial::JointMapArgs {
                 grid,
                 summary: summary_only,
                 csv: matches!(format, FormatArg::Csv),

@@ -244,7 +244,7 @@ pub fn eval_chain(design: &JointsDesign, q: &str, qd: Option<&str>) -> Result<Va
 }
 
 /// What `opspace map` does with a chain.
-pub struct ChainMapArgs<'a> {
+pub struct JointMapArgs<'a> {
     pub grid: Option<&'a str>,
     pub summary: bool,
     pub csv: bool,
@@ -261,7 +261,7 @@ const MAX_CHAIN_CELLS: usize = 1 << 20;
 pub fn map_chain(
     out: &mut dyn Write,
     design: &JointsDesign,
-    a: &ChainMapArgs<'_>,
+    a: &JointMapArgs<'_>,
 ) -> Result<(), Failure> {
     let chain = SerialChain::try_new(design)?;
     if a.summary {
@@ -389,7 +389,7 @@ pub fn optimize_chain_command(
     c: &crate::OptimizeCmd<'_>,
     start: &JointsDesign,
 ) -> Result<Value, Failure> {
-    use opspace::optimize::chain::{optimize_chain, ChainConstraints, ChainOptimizeOptions};
+    use opspace::optimize::scaling::{optimize_chain, ScalingConstraints, ScalingOptions};
     if c.free_masses || c.free_inertias {
         return Err(fail(
             "--free-masses and --free-inertias: planar designs only; a spatial arm's study sizes the actuators and scales the links",
@@ -401,20 +401,20 @@ pub fn optimize_chain_command(
         ));
     }
     let mut cons = match c.constraints {
-        "paper" => ChainConstraints::default(),
+        "paper" => ScalingConstraints::default(),
         file => {
             let text = read_input("--constraints", file)?;
-            ChainConstraints::from_json(&text).map_err(|e| fail(format!("{e} (in {file})")))?
+            ScalingConstraints::from_json(&text).map_err(|e| fail(format!("{e} (in {file})")))?
         }
     };
     if let Some(b) = c.torque_budget {
         cons.torque_budget = Some(b);
     }
-    let options = ChainOptimizeOptions {
+    let options = ScalingOptions {
         seed: c.seed,
         max_iterations: c.max_iterations,
         restarts: c.restarts,
-        ..ChainOptimizeOptions::default()
+        ..ScalingOptions::default()
     };
     if let Some(text) = c.sweep_budget {
         return crate::sweep::sweep_chain_command(c, start, &cons, &options, text);

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use opspace::optimize::chain::{ChainConstraints, ChainOptimizeOptions, ChainOptimizer};
+use opspace::optimize::scaling::{ScalingConstraints, ScalingOptimizer, ScalingOptions};
 use opspace::optimize::{self, BudgetSweep, Constraints, OptimizeOptions, Report};
 use opspace::sampling::BoxSummary;
 use opspace::spatial::workspace::chain_summary;
@@ -154,20 +154,20 @@ pub fn sweep_command(
     write_table(dir, &rows, about, seconds)
 }
 
-/// A spatial arm's sweep (`BudgetSweep<ChainOptimizer>`, each budget its own study from
+/// A spatial arm's sweep (`BudgetSweep<ScalingOptimizer>`, each budget its own study from
 /// `start`), written as the planar one is: each budget's design, `sweep.json` and
 /// `sweep.csv`, with the `--mark` robots beside the curve. The averages are the report's:
 /// the whole joint box on `options.report_samples` randomised Halton samples.
 pub fn sweep_chain_command(
     c: &OptimizeCmd<'_>,
     start: &JointsDesign,
-    cons: &ChainConstraints,
-    options: &ChainOptimizeOptions,
+    cons: &ScalingConstraints,
+    options: &ScalingOptions,
     text: &str,
 ) -> Result<Value, Failure> {
     let (budgets, dir) = budgets_and_folder(text, c.out)?;
     // Every budget is checked before any run (the sweep's own check), then the folder made.
-    let mut sweep = BudgetSweep::<ChainOptimizer>::new(start, cons, options, &budgets)
+    let mut sweep = BudgetSweep::<ScalingOptimizer>::new(start, cons, options, &budgets)
         .map_err(|e| fail(format!("--sweep-budget: {}", e.detail())))?;
     let marks: Vec<JointsDesign> = c
         .mark

@@ -67,7 +67,7 @@ mod tests {
             include_str!("optimize/constraints.rs"),
         ),
         ("optimize", include_str!("optimize/mod.rs")),
-        ("optimize::chain", include_str!("optimize/chain.rs")),
+        ("optimize::scaling", include_str!("optimize/scaling.rs")),
     ];
 
     /// The module a path after `crate::` names: `spatial::model::SerialChain` →

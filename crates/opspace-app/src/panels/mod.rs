@@ -2,8 +2,6 @@
 //! session read-only, and returns the [`Edit`](crate::session::Edit)s the user asked for.
 
 pub mod arm_view;
-pub mod chain_optimize;
-pub mod chain_view;
 pub mod configuration;
 pub mod design;
 pub mod export;
@@ -13,17 +11,21 @@ pub mod heatmap;
 pub mod joints_fields;
 pub mod metrics;
 pub mod optimize;
+pub mod plane_view;
 pub mod robot;
+pub mod scaling;
+pub mod space_view;
 pub mod summary;
 pub mod workspace_view;
 
 pub use arm_view::ArmView;
-pub use chain_view::ChainView;
 pub use configuration::ConfigurationPanel;
 pub use design::DesignPanel;
 pub use file::{FileError, FilePanel};
 pub use heatmap::{HeatmapPanel, HeatmapSettings};
 pub use optimize::OptimizePanel;
+pub use plane_view::PlaneView;
 pub use robot::RobotPanel;
+pub use space_view::SpaceView;
 pub use summary::SummaryPanel;
 pub use workspace_view::WorkspaceView;

@@ -14,8 +14,8 @@
 //! worse than where it started. Each poll is one [`Optimizer::step`], so a UI can run
 //! a few per frame. Multi-start from deterministic pseudo-random points (seeded).
 
-pub mod chain;
 mod constraints;
+pub mod scaling;
 
 pub use constraints::{Constraints, StructureModel};
 
@@ -930,7 +930,7 @@ pub fn sweep_budgets(
 }
 
 /// A design study that runs in steps, as a torque sweep drives it: the planar study
-/// ([`Optimizer`]) and a spatial arm's ([`chain::ChainOptimizer`]).
+/// ([`Optimizer`]) and a spatial arm's ([`scaling::ScalingOptimizer`]).
 pub trait Study: Sized {
     /// The design it varies.
     type Design: Clone;

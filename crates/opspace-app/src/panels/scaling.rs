@@ -1,10 +1,10 @@
 //! The optimize panel of a spatial arm: the actuators' peak torques and the links' length
-//! scales under a torque budget (`opspace::optimize::chain`), run an objective evaluation
+//! scales under a torque budget (`opspace::optimize::scaling`), run an objective evaluation
 //! at a time within a per-frame budget; the result's ā0 and āv beside the start's, and
 //! Apply (one undo step) or Discard.
 
-use opspace::optimize::chain::{
-    ChainConstraints, ChainOptimizeOptions, ChainOptimizer, ChainReport,
+use opspace::optimize::scaling::{
+    ScalingConstraints, ScalingOptimizer, ScalingOptions, ScalingReport,
 };
 use opspace::spatial::JointsDesign;
 use web_time::Instant;
@@ -21,20 +21,20 @@ use crate::session::{Edit, Session};
 const STEP_BUDGET: f64 = 0.008;
 
 /// A run in progress or finished.
-struct ChainRun {
+struct ScalingRun {
     /// The design the run started from, pinned on Apply when nothing else is.
     start: JointsDesign,
     /// When it started, for the time left.
     started: Instant,
     /// The bounds of the run's parameters, to flag those that end at one.
-    constraints: ChainConstraints,
-    optimizer: Option<ChainOptimizer>,
-    report: Option<ChainReport>,
+    constraints: ScalingConstraints,
+    optimizer: Option<ScalingOptimizer>,
+    report: Option<ScalingReport>,
     error: Option<String>,
 }
 
 /// The panel: its settings and the run.
-pub struct ChainOptimizePanel {
+pub struct ScalingPanel {
     /// Free the peak torques.
     pub free_torques: bool,
     /// Free the link lengths.
@@ -45,13 +45,13 @@ pub struct ChainOptimizePanel {
     pub budget: Option<f64>,
     /// Starts of a run: the given design, then quasi-random points of the box.
     pub starts: usize,
-    run: Option<ChainRun>,
+    run: Option<ScalingRun>,
     /// The trade-off's Σ Γ̄0 range (N·m; `None`: 0.6 to 1.4 times the design's own) and
     /// its count of budgets.
     pub sweep_range: Option<[f64; 2]>,
-    /// See [`ChainOptimizePanel::sweep_range`].
+    /// See [`ScalingPanel::sweep_range`].
     pub sweep_count: usize,
-    sweep: Option<SweepRun<ChainOptimizer>>,
+    sweep: Option<SweepRun<ScalingOptimizer>>,
     /// Where its buttons were drawn last (points), for the browser test.
     pub buttons: OptimizeButtons,
 }
@@ -100,7 +100,7 @@ fn mark_of(design: &JointsDesign, samples: usize) -> Option<Mark> {
     })
 }
 
-impl Default for ChainOptimizePanel {
+impl Default for ScalingPanel {
     fn default() -> Self {
         Self {
             free_torques: true,
@@ -117,7 +117,7 @@ impl Default for ChainOptimizePanel {
     }
 }
 
-impl ChainOptimizePanel {
+impl ScalingPanel {
     /// A run or a sweep is stepping.
     #[must_use]
     pub fn is_running(&self) -> bool {
@@ -136,25 +136,25 @@ impl ChainOptimizePanel {
     }
 
     /// What the panel's settings free and bound.
-    fn constraints(&self) -> ChainConstraints {
-        ChainConstraints {
+    fn constraints(&self) -> ScalingConstraints {
+        ScalingConstraints {
             free_torques: self.free_torques,
             free_lengths: self.free_lengths,
             keep_reach: self.keep_reach,
             torque_budget: self.budget,
-            ..ChainConstraints::default()
+            ..ScalingConstraints::default()
         }
     }
 
     /// The explorer's search: fewer samples than the CLI's (512 per evaluation, 4 096 for
     /// the report), the panel's starts.
-    fn options(&self) -> ChainOptimizeOptions {
-        ChainOptimizeOptions {
+    fn options(&self) -> ScalingOptions {
+        ScalingOptions {
             samples: 512,
             report_samples: 4096,
             restarts: self.starts.saturating_sub(1),
             max_iterations: 200 * self.starts.max(1),
-            ..ChainOptimizeOptions::default()
+            ..ScalingOptions::default()
         }
     }
 
@@ -210,11 +210,11 @@ impl ChainOptimizePanel {
     /// 512 per evaluation, 4 096 for the report).
     pub fn start(&mut self, start: &JointsDesign) {
         let (c, options) = (self.constraints(), self.options());
-        let (optimizer, error) = match ChainOptimizer::new(start, &c, &options) {
+        let (optimizer, error) = match ScalingOptimizer::new(start, &c, &options) {
             Ok(o) => (Some(o), None),
             Err(e) => (None, Some(e.to_string())),
         };
-        self.run = Some(ChainRun {
+        self.run = Some(ScalingRun {
             start: start.clone(),
             started: Instant::now(),
             constraints: c,
@@ -269,7 +269,7 @@ impl ChainOptimizePanel {
             error: run.and_then(|r| r.error.clone()),
             steps: run.map_or(0, |r| {
                 r.report.as_ref().map_or_else(
-                    || r.optimizer.as_ref().map_or(0, ChainOptimizer::iterations),
+                    || r.optimizer.as_ref().map_or(0, ScalingOptimizer::iterations),
                     |rep| rep.iterations,
                 )
             }),
@@ -286,7 +286,7 @@ impl ChainOptimizePanel {
 
     /// The finished run's report.
     #[must_use]
-    pub fn report(&self) -> Option<&ChainReport> {
+    pub fn report(&self) -> Option<&ScalingReport> {
         self.run.as_ref()?.report.as_ref()
     }
 
@@ -466,7 +466,7 @@ impl ChainOptimizePanel {
 
 /// The parameters of a finished run that end at a bound, in words ("joint 2 peak torque
 /// at its upper bound, × 2").
-fn at_bounds(torque_factors: &[f64], length_scales: &[f64], c: &ChainConstraints) -> Vec<String> {
+fn at_bounds(torque_factors: &[f64], length_scales: &[f64], c: &ScalingConstraints) -> Vec<String> {
     let mut out = Vec::new();
     for (what, values, bounds, free) in [
         (
@@ -498,7 +498,7 @@ mod tests {
 
     #[test]
     fn parameters_at_a_bound_are_named_with_their_joint_from_one() {
-        let c = ChainConstraints::default();
+        let c = ScalingConstraints::default();
         let [lo, hi] = c.torque_factor_bounds;
         let flagged = at_bounds(&[lo, 1.0, hi], &[1.0; 3], &c);
         assert_eq!(flagged.len(), 2, "{flagged:?}");

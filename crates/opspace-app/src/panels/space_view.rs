@@ -141,7 +141,7 @@ const REFERENCE_COLOUR: Color32 = Color32::from_rgb(240, 120, 190);
 /// The 3-D view: its camera, and the acceleration scale (metres of the drawing per m/s²),
 /// fixed per design so that polytopes compare across configurations.
 #[derive(Debug, Clone, Default)]
-pub struct ChainView {
+pub struct SpaceView {
     camera: Option<Camera>,
     /// ((design revision, reference revision), scale).
     scale: Option<((u64, u64), f64)>,
@@ -163,7 +163,7 @@ pub struct ChainView {
     pub export: Export,
 }
 
-impl ChainView {
+impl SpaceView {
     /// The camera (after the first frame).
     #[must_use]
     pub fn camera(&self) -> Option<Camera> {

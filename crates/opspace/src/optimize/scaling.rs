@@ -36,7 +36,7 @@ use super::{SplitMix64, StartReport};
 /// What is free, bounded and derived in a spatial arm's study.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct ChainConstraints {
+pub struct ScalingConstraints {
     /// Each peak torque within these multiples of the given one.
     pub torque_factor_bounds: [f64; 2],
     /// Each link-length scale within these.
@@ -57,7 +57,7 @@ pub struct ChainConstraints {
     pub keep_reach: bool,
 }
 
-impl Default for ChainConstraints {
+impl Default for ScalingConstraints {
     fn default() -> Self {
         Self {
             torque_factor_bounds: [0.5, 2.0],
@@ -72,7 +72,7 @@ impl Default for ChainConstraints {
     }
 }
 
-impl ChainConstraints {
+impl ScalingConstraints {
     /// Reads constraints from JSON (absent fields take the defaults).
     ///
     /// # Errors
@@ -84,7 +84,7 @@ impl ChainConstraints {
 
 /// Options of a spatial arm's run.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ChainOptimizeOptions {
+pub struct ScalingOptions {
     /// Samples of the joint box per objective evaluation.
     pub samples: usize,
     /// Samples for the before/after report.
@@ -105,7 +105,7 @@ pub struct ChainOptimizeOptions {
     pub restarts: usize,
 }
 
-impl Default for ChainOptimizeOptions {
+impl Default for ScalingOptions {
     fn default() -> Self {
         Self {
             samples: 1024,
@@ -122,7 +122,7 @@ impl Default for ChainOptimizeOptions {
 
 /// The outcome of a spatial arm's run.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ChainReport {
+pub struct ScalingReport {
     /// The best design found (the given one if nothing better was).
     pub design: JointsDesign,
     /// The given design's summary at the report's samples.
@@ -133,15 +133,15 @@ pub struct ChainReport {
     pub objective: [f64; 2],
     /// Σ Γ̄0 before and after (N·m), and the budget.
     pub sum_peak_torque: [f64; 2],
-    /// See [`ChainReport::sum_peak_torque`].
+    /// See [`ScalingReport::sum_peak_torque`].
     pub torque_budget: f64,
     /// The peak torque factors and link-length scales of the result, per joint.
     pub torque_factors: Vec<f64>,
-    /// See [`ChainReport::torque_factors`].
+    /// See [`ScalingReport::torque_factors`].
     pub length_scales: Vec<f64>,
     /// Polls and objective evaluations made.
     pub iterations: usize,
-    /// See [`ChainReport::iterations`].
+    /// See [`ScalingReport::iterations`].
     pub evaluations: usize,
     /// Whether the step fell below `min_step` (rather than the poll limit ending the run).
     pub converged: bool,
@@ -159,16 +159,16 @@ enum Var {
 }
 
 /// The study: variables and their bounds, and the map to a design.
-struct ChainProblem {
+struct ScalingProblem {
     start: JointsDesign,
-    c: ChainConstraints,
+    c: ScalingConstraints,
     budget: f64,
     vars: Vec<Var>,
     lo: Vec<f64>,
     hi: Vec<f64>,
     /// |offset| of each scale variable's link (m), for keeping the reach.
     lengths: Vec<f64>,
-    options: ChainOptimizeOptions,
+    options: ScalingOptions,
 }
 
 fn invalid(field: &str, reason: String) -> DesignError {
@@ -178,11 +178,11 @@ fn invalid(field: &str, reason: String) -> DesignError {
     }
 }
 
-impl ChainProblem {
+impl ScalingProblem {
     fn new(
         start: &JointsDesign,
-        c: &ChainConstraints,
-        options: &ChainOptimizeOptions,
+        c: &ScalingConstraints,
+        options: &ScalingOptions,
     ) -> Result<Self, DesignError> {
         SerialChain::try_new(start)?;
         for (name, [lo, hi]) in [
@@ -441,18 +441,18 @@ impl ChainProblem {
 /// chain model's errors for the given design.
 pub fn optimize_chain(
     start: &JointsDesign,
-    constraints: &ChainConstraints,
-    options: &ChainOptimizeOptions,
-) -> Result<ChainReport, DesignError> {
-    let mut run = ChainOptimizer::new(start, constraints, options)?;
+    constraints: &ScalingConstraints,
+    options: &ScalingOptions,
+) -> Result<ScalingReport, DesignError> {
+    let mut run = ScalingOptimizer::new(start, constraints, options)?;
     while run.step()? {}
     run.finish()
 }
 
-/// A spatial arm's study in progress, an objective evaluation per [`ChainOptimizer::step`]
+/// A spatial arm's study in progress, an objective evaluation per [`ScalingOptimizer::step`]
 /// (a few milliseconds), so that a display can run it within a frame budget.
-pub struct ChainOptimizer {
-    p: ChainProblem,
+pub struct ScalingOptimizer {
+    p: ScalingProblem,
     directions: Vec<Vec<f64>>,
     given_chain: SerialChain,
     /// The given design's objective, once evaluated.
@@ -478,17 +478,17 @@ pub struct ChainOptimizer {
     start_counts: [usize; 2],
 }
 
-impl ChainOptimizer {
+impl ScalingOptimizer {
     /// Prepares a run (no evaluation yet).
     ///
     /// # Errors
     /// As [`optimize_chain`].
     pub fn new(
         start: &JointsDesign,
-        constraints: &ChainConstraints,
-        options: &ChainOptimizeOptions,
+        constraints: &ScalingConstraints,
+        options: &ScalingOptions,
     ) -> Result<Self, DesignError> {
-        let p = ChainProblem::new(start, constraints, options)?;
+        let p = ScalingProblem::new(start, constraints, options)?;
         let d = p.vars.len();
         let torques: Vec<usize> = (0..d)
             .filter(|&k| matches!(p.vars[k], Var::Torque(_)))
@@ -646,7 +646,7 @@ impl ChainOptimizer {
     ///
     /// # Errors
     /// The core's errors for the designs reported.
-    pub fn finish(mut self) -> Result<ChainReport, DesignError> {
+    pub fn finish(mut self) -> Result<ScalingReport, DesignError> {
         while self.given_value.is_none() || self.value.is_none() {
             self.step()?;
         }
@@ -693,7 +693,7 @@ impl ChainOptimizer {
         }
         let before = p.summary(&self.given_chain, p.options.report_samples)?;
         let after = p.summary(&chain, p.options.report_samples)?;
-        Ok(ChainReport {
+        Ok(ScalingReport {
             sum_peak_torque: [
                 given_sum,
                 design.joints.iter().map(|j| j.actuator.peak_torque).sum(),
@@ -714,16 +714,16 @@ impl ChainOptimizer {
     }
 }
 
-impl super::Study for ChainOptimizer {
+impl super::Study for ScalingOptimizer {
     type Design = JointsDesign;
-    type Constraints = ChainConstraints;
-    type Options = ChainOptimizeOptions;
-    type Report = ChainReport;
+    type Constraints = ScalingConstraints;
+    type Options = ScalingOptions;
+    type Report = ScalingReport;
 
     fn prepare(
         start: &JointsDesign,
-        c: &ChainConstraints,
-        o: &ChainOptimizeOptions,
+        c: &ScalingConstraints,
+        o: &ScalingOptions,
     ) -> Result<Self, DesignError> {
         Self::new(start, c, o)
     }
@@ -732,12 +732,12 @@ impl super::Study for ChainOptimizer {
         self.step()
     }
 
-    fn conclude(self) -> Result<ChainReport, DesignError> {
+    fn conclude(self) -> Result<ScalingReport, DesignError> {
         self.finish()
     }
 
-    fn with_budget(c: &ChainConstraints, budget: f64) -> ChainConstraints {
-        ChainConstraints {
+    fn with_budget(c: &ScalingConstraints, budget: f64) -> ScalingConstraints {
+        ScalingConstraints {
             torque_budget: Some(budget),
             ..c.clone()
         }
@@ -745,24 +745,24 @@ impl super::Study for ChainOptimizer {
 
     fn check(
         start: &JointsDesign,
-        c: &ChainConstraints,
-        o: &ChainOptimizeOptions,
+        c: &ScalingConstraints,
+        o: &ScalingOptions,
     ) -> Result<(), DesignError> {
-        ChainProblem::new(start, c, o).map(|_| ())
+        ScalingProblem::new(start, c, o).map(|_| ())
     }
 
     /// None: the bounds are factors of the given design's torques and lengths, so a run
     /// from another design would search another box.
     fn warm(
-        _: &ChainReport,
+        _: &ScalingReport,
         _: &JointsDesign,
-        _: &ChainConstraints,
-        _: &ChainOptimizeOptions,
-    ) -> Option<(JointsDesign, ChainOptimizeOptions)> {
+        _: &ScalingConstraints,
+        _: &ScalingOptions,
+    ) -> Option<(JointsDesign, ScalingOptions)> {
         None
     }
 
-    fn better(cold: ChainReport, warm: ChainReport) -> ChainReport {
+    fn better(cold: ScalingReport, warm: ScalingReport) -> ScalingReport {
         if cold.objective[1] <= warm.objective[1] {
             cold
         } else {
@@ -776,26 +776,26 @@ mod tests {
     use super::*;
     use crate::spatial::chain_preset;
 
-    fn quick() -> ChainOptimizeOptions {
-        ChainOptimizeOptions {
+    fn quick() -> ScalingOptions {
+        ScalingOptions {
             samples: 128,
             report_samples: 256,
             max_iterations: 12,
             min_step: 0.03,
-            ..ChainOptimizeOptions::default()
+            ..ScalingOptions::default()
         }
     }
 
     #[test]
     fn a_torque_sweep_runs_each_budget_as_its_own_study() {
         let start = chain_preset("ur5").unwrap();
-        let c = ChainConstraints {
+        let c = ScalingConstraints {
             free_lengths: false,
-            ..ChainConstraints::default()
+            ..ScalingConstraints::default()
         };
         let budgets = [400.0, 600.0];
         let mut sweep =
-            crate::optimize::BudgetSweep::<ChainOptimizer>::new(&start, &c, &quick(), &budgets)
+            crate::optimize::BudgetSweep::<ScalingOptimizer>::new(&start, &c, &quick(), &budgets)
                 .unwrap();
         while sweep.step().unwrap() {}
         let points = sweep.into_points();
@@ -803,7 +803,7 @@ mod tests {
         for (p, b) in points.iter().zip(budgets) {
             let alone = optimize_chain(
                 &start,
-                &ChainConstraints {
+                &ScalingConstraints {
                     torque_budget: Some(b),
                     ..c.clone()
                 },
@@ -820,23 +820,23 @@ mod tests {
         // A budget no design meets is refused before any work, by name.
         let too_small = [1.0];
         let e =
-            crate::optimize::BudgetSweep::<ChainOptimizer>::new(&start, &c, &quick(), &too_small);
+            crate::optimize::BudgetSweep::<ScalingOptimizer>::new(&start, &c, &quick(), &too_small);
         assert!(e.is_err());
     }
 
     #[test]
     fn more_starts_report_each_and_never_end_worse_than_the_first() {
         let start = chain_preset("ur5").unwrap();
-        let c = ChainConstraints {
+        let c = ScalingConstraints {
             free_lengths: false,
-            ..ChainConstraints::default()
+            ..ScalingConstraints::default()
         };
-        let one = ChainOptimizeOptions {
+        let one = ScalingOptions {
             max_iterations: 400,
             min_step: 0.06,
             ..quick()
         };
-        let three = ChainOptimizeOptions {
+        let three = ScalingOptions {
             restarts: 2,
             ..one.clone()
         };
@@ -868,7 +868,7 @@ mod tests {
     #[test]
     fn the_ur5_gains_within_its_own_torque_and_the_model_holds() {
         let start = chain_preset("ur5").unwrap();
-        let c = ChainConstraints::default();
+        let c = ScalingConstraints::default();
         let r = optimize_chain(&start, &c, &quick()).unwrap();
         assert_eq!(
             r,
@@ -926,23 +926,23 @@ mod tests {
         let start = chain_preset("ur5").unwrap();
         for (c, field) in [
             (
-                ChainConstraints {
+                ScalingConstraints {
                     torque_factor_bounds: [1.5, 2.0],
-                    ..ChainConstraints::default()
+                    ..ScalingConstraints::default()
                 },
                 "constraints.torque_factor_bounds",
             ),
             (
-                ChainConstraints {
+                ScalingConstraints {
                     torque_budget: Some(1.0),
-                    ..ChainConstraints::default()
+                    ..ScalingConstraints::default()
                 },
                 "constraints.torque_budget",
             ),
             (
-                ChainConstraints {
+                ScalingConstraints {
                     actuator_mass_per_torque: -1.0,
-                    ..ChainConstraints::default()
+                    ..ScalingConstraints::default()
                 },
                 "constraints.actuator_mass_per_torque",
             ),
