@@ -11,7 +11,6 @@ use serde::{Deserialize, Serialize};
 use web_time::Instant;
 
 use crate::instrumentation::{Instrumentation, Snapshot};
-use crate::panels::scaling::ScalingPanel;
 use crate::panels::summary::{PinRequest, Reference, Shown, Subject};
 use crate::panels::{
     ArmView, ConfigurationPanel, DesignPanel, FileError, FilePanel, HeatmapPanel, HeatmapSettings,
@@ -143,16 +142,6 @@ fn paper_session() -> Session {
     }
 }
 
-/// The panels of a chain in the `joints` form, reset when another arm is shown (the
-/// camera frames the new robot, a run on the old one is dropped).
-#[derive(Default)]
-struct JointsPanels {
-    /// The arm they belong to ([`Session::arm_id`]).
-    arm: u64,
-    robot: RobotPanel,
-    optimize: ScalingPanel,
-}
-
 /// The panels: those of every arm, then those of a planar arm and of a chain.
 #[derive(Default)]
 struct Panels {
@@ -165,7 +154,11 @@ struct Panels {
     heatmap: HeatmapPanel,
     workspace_view: WorkspaceView,
     optimize: OptimizePanel,
-    chain: JointsPanels,
+    /// A robot's source, tip link and task.
+    robot: RobotPanel,
+    /// The arm the panels show ([`Session::arm_id`]): another resets what is the arm's own
+    /// (the camera, the fields being typed, the heatmap's joints).
+    arm: u64,
 }
 
 /// The explorer application.
@@ -226,7 +219,7 @@ impl ExplorerApp {
             saved: None,
         };
         app.panels.heatmap.settings = heatmap;
-        app.panels.chain.arm = app.session.arm_id();
+        app.panels.arm = app.session.arm_id();
         app.instrumentation.show_overlay = show_overlay;
         app
     }
@@ -360,8 +353,7 @@ impl ExplorerApp {
     #[must_use]
     pub fn robot_error(&self) -> Option<String> {
         let p = &self.panels;
-        p.chain
-            .robot
+        p.robot
             .error
             .as_ref()
             .or(p.file.error.as_ref())
@@ -377,7 +369,7 @@ impl ExplorerApp {
         {
             Some(p) => self.apply_edit(Edit::Preset(p)),
             None => {
-                self.panels.chain.robot.error = Some(FileError::Design(DesignError::Invalid {
+                self.panels.robot.error = Some(FileError::Design(DesignError::Invalid {
                     field: "preset".to_owned(),
                     reason: format!("{name} is no built-in design"),
                 }));
@@ -477,7 +469,7 @@ impl ExplorerApp {
         };
         match self.apply(edit) {
             Ok(()) if quiet => {}
-            Ok(()) => self.panels.chain.robot.error = None,
+            Ok(()) => self.panels.robot.error = None,
             Err(_) if fields => {}
             Err(e) => match opened {
                 Some(Some(label)) => self.panels.file.failed(FileError::In {
@@ -486,7 +478,7 @@ impl ExplorerApp {
                 }),
                 Some(None) => self.panels.file.failed(FileError::Design(e)),
                 None if self.session.planar().is_none() => {
-                    self.panels.chain.robot.error = Some(FileError::Design(e));
+                    self.panels.robot.error = Some(FileError::Design(e));
                 }
                 None => log::warn!("edit refused, design kept: {e}"),
             },
@@ -515,100 +507,95 @@ impl ExplorerApp {
         self.apply_edit(Edit::SetQ(q.to_vec()));
     }
 
-    /// Starts an optimization from the shown design with the panel's settings, as the
-    /// Optimize button does (a planar arm's).
+    /// Starts the study of the arm shown (the paper's for a planar arm, the scaling one
+    /// for a robot) with the panel's settings, as its Optimize button does.
     pub fn start_run(&mut self) {
-        if let Some(d) = self.session.planar() {
-            self.panels.optimize.start(d);
+        let o = &mut self.panels.optimize;
+        match self.session.design() {
+            AnyDesign::Planar(d) => o.paper.start(d),
+            AnyDesign::Chain(d) => o.scaling.start(d),
         }
     }
 
-    /// Runs the optimizer to the end (tests and scripts).
+    /// Starts the trade-off sweep of the arm shown with the panel's settings, as its Sweep
+    /// button does.
+    pub fn start_sweep(&mut self) {
+        let o = &mut self.panels.optimize;
+        let reference = self.session.reference().map(|r| r.design());
+        match self.session.design() {
+            AnyDesign::Planar(d) => o
+                .paper
+                .start_sweep(d, reference.and_then(AnyDesign::planar)),
+            AnyDesign::Chain(d) => o
+                .scaling
+                .start_sweep(d, reference.and_then(AnyDesign::joints)),
+        }
+    }
+
+    /// The settings of a robot's scaling study.
+    pub fn scaling_settings_mut(&mut self) -> &mut crate::panels::scaling::ScalingSettings {
+        &mut self.panels.optimize.scaling.settings
+    }
+
+    /// Runs the study's run and sweep to the end, showing what they found (tests and
+    /// scripts).
     pub fn run_optimizer_to_end(&mut self) {
-        let edits = self.panels.optimize.run_to_end(&self.session);
+        let edits = self.panels.optimize.drive(&self.session, true);
         self.apply_all(edits);
     }
 
-    /// Keeps the optimized design (undo returns to the start) and pins the start.
+    /// Keeps the optimized design (undo returns to the start); the user's reference stays
+    /// pinned, else the start is.
     pub fn apply_run(&mut self) {
-        let edits = self.panels.optimize.apply();
+        let o = &mut self.panels.optimize;
+        let edits = if self.session.planar().is_some() {
+            o.paper.apply()
+        } else {
+            o.scaling.apply()
+        };
         self.apply_all(edits);
         // The optimizer's design replaces what any old file error was about.
         self.panels.file.error = None;
     }
 
-    /// Starts the spatial arm's optimization with the panel's settings (the link lengths
-    /// free or held), as its Optimize button does.
-    pub fn start_chain_run(&mut self, free_lengths: bool) {
-        if let Some(d) = self.session.design().joints() {
-            let o = &mut self.panels.chain.optimize;
-            o.free_lengths = free_lengths;
-            o.start(d);
-        }
+    /// The finished run's report of a robot's scaling study.
+    #[must_use]
+    pub fn scaling_report(&self) -> Option<&opspace::optimize::scaling::ScalingReport> {
+        self.panels.optimize.scaling.report()
     }
 
-    /// Starts the spatial arm's trade-off sweep (the link lengths free or held; `budgets`
-    /// of them over the panel's range), as its Sweep button does.
-    pub fn start_chain_sweep(&mut self, free_lengths: bool, budgets: usize) {
-        if let Some(d) = self.session.design().joints() {
-            let o = &mut self.panels.chain.optimize;
-            o.free_lengths = free_lengths;
-            o.sweep_count = budgets;
-            let reference = self.session.reference().and_then(|r| r.design().joints());
-            o.start_sweep(d, reference);
-        }
-    }
-
-    /// Runs the spatial arm's sweep (and any run) to the end; the sweep's points (Σ Γ̄0,
-    /// ā0, āv).
-    pub fn chain_sweep_to_end(&mut self) -> Vec<[f64; 3]> {
-        let o = &mut self.panels.chain.optimize;
-        o.drive(true);
-        o.sweep_points()
-    }
-
-    /// Loads the spatial sweep's point `k`, as a click on it does.
-    pub fn pick_chain_sweep_point(&mut self, k: usize) {
-        let edits = self.panels.chain.optimize.pick_sweep_point(k);
-        self.apply_all(edits);
-    }
-
-    /// Keeps the spatial arm's finished run, as its Apply button does.
-    pub fn apply_chain_run(&mut self) {
-        let pinned = self.session.reference().is_some();
-        let edits = self.panels.chain.optimize.apply(pinned);
-        self.apply_all(edits);
-    }
-
-    /// Runs the spatial arm's optimization the panel started to the end (tests and
-    /// scripts); its report.
-    pub fn chain_optimize_to_end(&mut self) -> Option<opspace::optimize::scaling::ScalingReport> {
-        let o = &mut self.panels.chain.optimize;
-        o.drive(true);
-        o.report().cloned()
-    }
-
-    /// Runs the trade-off sweep the panel started to the end (tests and scripts).
-    pub fn sweep_to_end(&mut self) {
-        self.panels.optimize.sweep_to_end();
-    }
-
-    /// The sweep's points: (Σ Γ̄0, ā0, āv) of each budget's best design.
+    /// The sweep's points of the arm's study: (Σ Γ̄0, ā0, āv) of each budget's best design.
     #[must_use]
     pub fn sweep_points(&self) -> Vec<[f64; 3]> {
-        self.panels.optimize.sweep_points()
+        let o = &self.panels.optimize;
+        if self.session.planar().is_some() {
+            o.paper.sweep_points()
+        } else {
+            o.scaling.sweep_points()
+        }
     }
 
     /// Loads the sweep's point `k`, as a click on it does.
     pub fn pick_sweep_point(&mut self, k: usize) {
-        if let Some(edit) = self.panels.optimize.pick_sweep_point(k) {
+        let o = &self.panels.optimize;
+        let edit = if self.session.planar().is_some() {
+            o.paper.pick_sweep_point(k)
+        } else {
+            o.scaling.pick_sweep_point(k)
+        };
+        if let Some(edit) = edit {
             self.apply_edit(edit);
         }
     }
 
     /// Drops the run and returns to the start.
     pub fn discard_run(&mut self) {
-        let edits = self.panels.optimize.discard();
+        let o = &mut self.panels.optimize;
+        let edits = if self.session.planar().is_some() {
+            o.paper.discard()
+        } else {
+            o.scaling.discard()
+        };
         self.apply_all(edits);
     }
 
@@ -626,9 +613,10 @@ impl ExplorerApp {
         let s = self.summary();
         let p = &self.panels;
         let at = |p: Option<egui::Pos2>| p.map(|p| [p.x, p.y]);
-        let chain = session.design().joints().map(|d| {
-            let c = &p.chain;
-            crate::instrumentation::JointsSnapshot {
+        let chain = session
+            .design()
+            .joints()
+            .map(|d| crate::instrumentation::JointsSnapshot {
                 name: d.name.clone(),
                 joints: session.chain().dof(),
                 task_dim: session.chain().task_dim(),
@@ -651,9 +639,8 @@ impl ExplorerApp {
                 reference_drawn: p.arm_view.space.reference_drawn,
                 history: [session.can_undo(), session.can_redo()],
                 pin_button: at(p.summary.pin_button),
-                optimizer: c.optimize.snapshot(),
-            }
-        });
+                optimizer: p.optimize.snapshot(session),
+            });
         Snapshot {
             chain,
             design: session.planar().cloned(),
@@ -667,10 +654,10 @@ impl ExplorerApp {
             frames: self.instrumentation.stats().clone(),
             revision: session.revision(),
             in_gesture: session.in_gesture(),
-            run_button: at(p.optimize.run_button()),
+            run_button: at(p.optimize.paper.buttons.optimize),
             share_button: at(p.file.share_button),
             gravity_slider: at(p.design.fields.gravity_slider),
-            optimizer: p.optimize.snapshot(),
+            optimizer: Some(p.optimize.snapshot(session)),
             export: {
                 let e = &self.panels.arm_view.plane.export;
                 let items: serde_json::Map<String, serde_json::Value> = e
@@ -705,7 +692,8 @@ impl ExplorerApp {
         use crate::panels::{heatmap, summary};
         let t0 = Instant::now();
         let p = &mut self.panels;
-        if p.chain.arm != self.session.arm_id() {
+        if p.arm != self.session.arm_id() {
+            p.arm = self.session.arm_id();
             // Another arm: its own camera, fields and optimizer.
             p.design = DesignPanel::default();
             p.arm_view.reframe();
@@ -720,19 +708,14 @@ impl ExplorerApp {
             };
             // The old arm's map is not shown while the new one's first level computes.
             p.heatmap = HeatmapPanel::with(settings);
-            p.chain = JointsPanels {
-                arm: self.session.arm_id(),
-                robot: std::mem::take(&mut p.chain.robot),
-                ..JointsPanels::default()
-            };
+            // A run or a sweep of the last arm would show its designs on this one.
+            p.optimize.paper.stop();
+            p.optimize.scaling.stop();
         }
         // A held slider, or an optimizer showing a new iterate each frame: the summary
         // shows its quick figures and refines once the design holds still; a third of the
         // budgets while the pointer is held (the frame of a drag first).
-        let live = self.session.in_gesture()
-            || self.pointer_down
-            || p.optimize.is_stepping()
-            || p.chain.optimize.is_running();
+        let live = self.session.in_gesture() || self.pointer_down || p.optimize.is_stepping();
         let share = if self.pointer_down { 1.0 / 3.0 } else { 1.0 };
         let (own, reference) = subjects(&self.session);
         let mut more = p
@@ -790,24 +773,7 @@ impl ExplorerApp {
                     ui.heading("File");
                     edits.extend(p.file.ui(ui, session));
                     ui.separator();
-                    if planar {
-                        ui.heading("Optimize");
-                        edits.extend(p.optimize.ui(ui, session));
-                        ui.separator();
-                        ui.heading("Torque–acceleration trade-off");
-                        edits.extend(p.optimize.sweep_ui(ui, session));
-                    } else {
-                        egui::CollapsingHeader::new("Optimize actuators and lengths")
-                            .default_open(true)
-                            .show(ui, |ui| edits.extend(p.chain.optimize.ui(ui, session)));
-                        let tradeoff = egui::CollapsingHeader::new("Torque–acceleration trade-off")
-                            .default_open(false)
-                            .show(ui, |ui| {
-                                edits.extend(p.chain.optimize.sweep_ui(ui, session));
-                            });
-                        p.chain.optimize.buttons.tradeoff =
-                            Some(tradeoff.header_response.rect.center());
-                    }
+                    edits.extend(p.optimize.ui(ui, session));
                     ui.checkbox(&mut instrumentation.show_overlay, "frame-time overlay");
                 });
             });
@@ -825,7 +791,7 @@ impl ExplorerApp {
                     }
                     if !planar {
                         ui.heading("Robot");
-                        edits.extend(p.chain.robot.ui(ui, session));
+                        edits.extend(p.robot.ui(ui, session));
                         ui.separator();
                     }
                     ui.heading("Design");
@@ -1013,12 +979,8 @@ impl eframe::App for ExplorerApp {
         self.follow_url(&ctx);
         let shortcuts = self.shortcuts(&ctx);
         self.apply_all(shortcuts);
-        let iterate = self.panels.optimize.drive(&self.session);
+        let iterate = self.panels.optimize.drive(&self.session, false);
         self.apply_all(iterate);
-        self.panels.chain.optimize.drive(false);
-        if self.panels.chain.optimize.is_running() {
-            ctx.request_repaint();
-        }
         if self.refresh(&ctx) {
             ctx.request_repaint();
         }

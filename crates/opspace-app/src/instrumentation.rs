@@ -93,8 +93,8 @@ pub struct Snapshot {
     pub gravity_slider: Option<[f32; 2]>,
     /// Where the "Copy share link" button is (points; the browser only).
     pub share_button: Option<[f32; 2]>,
-    /// The optimizer's run, if there is one.
-    pub optimizer: Option<serde_json::Value>,
+    /// The optimizer's run and sweep (the arm's study).
+    pub optimizer: Option<crate::panels::optimize::OptimizeSnapshot>,
     /// The arm view's Export menu: its button, and while open each item's (points).
     pub export: serde_json::Value,
 }
@@ -142,7 +142,7 @@ pub struct JointsSnapshot {
     /// Where the summary's Pin (or Unpin) button is (points).
     pub pin_button: Option<[f32; 2]>,
     /// The optimize panel's run and sweep, and where its buttons are.
-    pub optimizer: crate::panels::scaling::OptimizeSnapshot,
+    pub optimizer: crate::panels::optimize::OptimizeSnapshot,
 }
 
 impl Instrumentation {

@@ -292,7 +292,7 @@ fn optimizer_runs_in_steps_and_applies_a_better_design() {
     let before = h.state().summary().unwrap();
     h.get_by_label("paper's global cost (eq. 27)").click();
     h.run_steps(1);
-    h.get_by_label("Run").click();
+    h.get_by_label("Optimize").click();
     h.run_steps(2);
     h.state_mut().run_optimizer_to_end();
     h.run_steps(2);
@@ -357,7 +357,7 @@ fn switching_the_heatmap_to_cartesian_space_and_another_metric_keeps_the_numbers
 fn a_finished_run_is_pinned_beside_its_start_and_discard_restores_both() {
     let mut h = harness();
     let start = h.state().design().unwrap().clone();
-    h.get_by_label("Run").click();
+    h.get_by_label("Optimize").click();
     h.run_steps(2);
     h.state_mut().run_optimizer_to_end();
     h.run_steps(3);
@@ -811,7 +811,7 @@ fn the_trade_off_sweep_draws_its_curve_and_a_point_loads_its_design() {
     }
     h.get_by_label("Sweep").click();
     h.run_steps(2);
-    h.state_mut().sweep_to_end();
+    h.state_mut().run_optimizer_to_end();
     h.run_steps(2);
     let points = h.state().sweep_points();
     assert_eq!(points.len(), 3);

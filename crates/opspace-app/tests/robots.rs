@@ -507,7 +507,8 @@ fn the_spatial_optimizer_sizes_the_actuators_and_applies_as_one_undo_step() {
     h.run_steps(1);
     h.get_by_label("Optimize").click();
     h.run_steps(2);
-    let r = h.state_mut().chain_optimize_to_end().unwrap();
+    h.state_mut().run_optimizer_to_end();
+    let r = h.state().scaling_report().cloned().unwrap();
     h.run_steps(2);
     assert_eq!(r.starts.len(), 2, "{:?}", r.starts);
     h.get_by_label_contains("Starts: start 1: ");
@@ -706,9 +707,11 @@ fn the_spatial_optimizer_pins_its_start_only_when_nothing_is_pinned() {
     mine.joints[0].actuator.torque_at_max_speed = 300.0;
     for pinned in [None, Some(mine)] {
         app.apply_edit(Edit::Pin(pinned.clone().map(|d| Box::new(d.into()))));
-        app.start_chain_run(false);
-        let report = app.chain_optimize_to_end().unwrap();
-        app.apply_chain_run();
+        app.scaling_settings_mut().free_lengths = false;
+        app.start_run();
+        app.run_optimizer_to_end();
+        let report = app.scaling_report().cloned().unwrap();
+        app.apply_run();
         let s = app.session();
         assert_eq!(s.design().joints().unwrap(), &report.design);
         let want = pinned.as_ref().unwrap_or(&start);
@@ -728,8 +731,11 @@ fn the_spatial_trade_off_sweeps_budgets_and_a_point_loads_as_one_undo_step() {
     app.open_preset_named("ur5");
     let start = app.session().design().joints().unwrap().clone();
     let own: f64 = start.joints.iter().map(|j| j.actuator.peak_torque).sum();
-    app.start_chain_sweep(false, 3);
-    let points = app.chain_sweep_to_end();
+    app.scaling_settings_mut().free_lengths = false;
+    app.scaling_settings_mut().sweep_count = 3;
+    app.start_sweep();
+    app.run_optimizer_to_end();
+    let points = app.sweep_points();
     assert_eq!(points.len(), 3);
     // The budgets run from 0.6 to 1.4 times the robot's own Σ, each kept.
     for (p, b) in points.iter().zip([0.6 * own, own, 1.4 * own]) {
@@ -739,7 +745,7 @@ fn the_spatial_trade_off_sweeps_budgets_and_a_point_loads_as_one_undo_step() {
         points[2][1] > points[0][1],
         "more torque, more ā0: {points:?}"
     );
-    app.pick_chain_sweep_point(2);
+    app.pick_sweep_point(2);
     let s = app.session();
     let sum: f64 = s
         .design()

@@ -1,12 +1,18 @@
-//! The optimize panel: the design study of section 6 run a step at a time within a
-//! per-frame budget, its progress and cost plot, and Apply / Discard.
+//! The optimize panel of every arm: a design study ([`Panelled`]: the paper's section 6
+//! for a planar arm, [`crate::panels::scaling`] for a robot) run a step at a time within a
+//! per-frame budget, the views following its best design; its progress in per cent with
+//! the time left and its objective plot; Pause, Resume, Cancel; the report (each start, the
+//! parameters that end at a bound); Apply or Discard. A reference the user pinned stays
+//! pinned; without one the start is pinned when the run ends, so that every view compares.
+//! Below it the torque–acceleration trade-off of the same study.
 
 use egui_plot::{Line, Plot, PlotPoints};
 use opspace::optimize::{
-    budgets, Constraints, Objective, OptimizeOptions, Optimizer, Report, StructureModel, Sweep,
+    budgets, Constraints, Objective, OptimizeOptions, Optimizer, Report, StructureModel,
 };
 use opspace::optimize::{BudgetSweep, Study};
-use opspace::{Design, Space};
+use opspace::spatial::AnyDesign;
+use opspace::{Design, DesignError, Space};
 use web_time::Instant;
 
 use crate::draw::{fmt, GRID_SPACING};
@@ -16,23 +22,560 @@ use crate::session::{Edit, Session};
 /// Time per frame the optimizer may take (s): the UI stays live, on wasm too.
 const STEP_BUDGET: f64 = 0.008;
 
-/// Options of the optimize panel.
-#[derive(Debug, Clone, PartialEq)]
-struct OptimizeSettings {
-    objective_paper_cost: bool,
-    eq35: bool,
-    budget: Option<f64>,
-    free_lengths: bool,
-    free_com: bool,
-    free_torques: bool,
-    free_masses: bool,
-    free_inertias: bool,
-    /// The trade-off's budgets: from, to (N·m) and how many.
-    sweep_range: [f64; 2],
-    sweep_count: usize,
+/// The report grid of the paper's study in the panel (cells per axis).
+const REPORT_RESOLUTION: usize = 128;
+
+/// A study the optimize panel runs: the core's [`Study`], and what the panel needs beyond
+/// it: the settings a designer sets and how they read as the study's constraints and
+/// options, the trade-off's budgets, and what its report says beyond every report's
+/// [`opspace::optimize::Outcome`].
+pub trait Panelled: Study
+where
+    Self::Design: Into<AnyDesign>,
+{
+    /// The settings a designer sets.
+    type Settings: Default;
+    /// The study's form of `design`, if it takes that arm.
+    fn design_of(design: &AnyDesign) -> Option<&Self::Design>;
+    /// The settings' fields: the objective, what is free, the budget, the starts.
+    fn settings_ui(ui: &mut egui::Ui, s: &mut Self::Settings, session: &Session);
+    /// The study's constraints for `start`.
+    ///
+    /// # Errors
+    /// Settings the study refuses for `start`.
+    fn constraints(
+        s: &Self::Settings,
+        start: &Self::Design,
+    ) -> Result<Self::Constraints, DesignError>;
+    /// The study's options.
+    fn options(s: &Self::Settings) -> Self::Options;
+    /// The trade-off's fields (its budgets' range and count).
+    fn sweep_settings_ui(ui: &mut egui::Ui, s: &mut Self::Settings, session: &Session);
+    /// The trade-off's budgets from `start` (N·m).
+    ///
+    /// # Errors
+    /// A range or count the core refuses.
+    fn budgets(s: &Self::Settings, start: &Self::Design) -> Result<Vec<f64>, DesignError>;
+    /// `design` as a mark beside the trade-off curve.
+    fn mark(design: &Self::Design, options: &Self::Options) -> Option<Mark>;
+    /// The objective as the plot's axis names it.
+    fn objective_label(s: &Self::Settings) -> &'static str;
+    /// What the report says beyond every report's outcome, and the parameters that end at
+    /// a bound, in words.
+    fn report_words(r: &Self::Report, c: &Self::Constraints) -> (String, Vec<String>);
+    /// What the sweep's progress line adds after its count.
+    const SWEEP_NOTE: &'static str = "";
 }
 
-impl Default for OptimizeSettings {
+/// A run in progress or finished.
+struct Run<S: Panelled>
+where
+    S::Design: Into<AnyDesign>,
+{
+    optimizer: Option<S>,
+    start: S::Design,
+    /// What the run bounds (`None` where the settings were refused).
+    constraints: Option<S::Constraints>,
+    /// The reference pinned before the run, restored by Discard.
+    prior_reference: Option<AnyDesign>,
+    paused: bool,
+    report: Option<S::Report>,
+    error: Option<String>,
+    /// The objective's name when it started.
+    objective: &'static str,
+    /// When it started, for the time left.
+    started: Instant,
+    /// The slowest update (ms) while it ran.
+    worst_ui_ms: f32,
+}
+
+impl<S: Panelled> Run<S>
+where
+    S::Design: Into<AnyDesign>,
+{
+    fn stepping(&self) -> bool {
+        self.optimizer.is_some() && !self.paused
+    }
+}
+
+/// Where the optimize panel's buttons were drawn last (points), for the browser test.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct OptimizeButtons {
+    /// Optimize (Run).
+    pub optimize: Option<egui::Pos2>,
+    /// Apply, once a run is done.
+    pub apply: Option<egui::Pos2>,
+    /// Sweep.
+    pub sweep: Option<egui::Pos2>,
+    /// The trade-off's header (it opens the sweep).
+    pub tradeoff: Option<egui::Pos2>,
+}
+
+/// The run and the sweep as the snapshot reports them.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct OptimizeSnapshot {
+    /// A run is stepping.
+    pub running: bool,
+    /// A run is done, its report shown.
+    pub done: bool,
+    /// Why the run stopped, if it failed.
+    pub error: Option<String>,
+    /// The run's steps so far.
+    pub steps: usize,
+    /// See `steps` (the name the planar test reads).
+    pub iterations: usize,
+    /// ā0 of the result (m/s²).
+    pub mean_iso_accel_zero_after: Option<f64>,
+    /// The slowest update while it ran (ms).
+    pub worst_ui_ms: f32,
+    /// The sweep's budgets done so far.
+    pub sweep_points: usize,
+    /// The sweep is stepping.
+    pub sweeping: bool,
+    /// Where the buttons are (points): Optimize, Apply, Sweep and the trade-off's header.
+    pub buttons: [Option<[f32; 2]>; 4],
+}
+
+/// The optimize panel of one study: its settings, the run and the trade-off sweep.
+pub struct StudyPanel<S: Panelled>
+where
+    S::Design: Into<AnyDesign>,
+{
+    /// What the designer set.
+    pub settings: S::Settings,
+    run: Option<Run<S>>,
+    sweep: Option<SweepRun<S>>,
+    /// Where its buttons were drawn last (points).
+    pub buttons: OptimizeButtons,
+}
+
+impl<S: Panelled> Default for StudyPanel<S>
+where
+    S::Design: Into<AnyDesign>,
+{
+    fn default() -> Self {
+        Self {
+            settings: S::Settings::default(),
+            run: None,
+            sweep: None,
+            buttons: OptimizeButtons::default(),
+        }
+    }
+}
+
+impl<S: Panelled> StudyPanel<S>
+where
+    S::Design: Into<AnyDesign> + Clone,
+{
+    /// A run is stepping (not paused) or a sweep is: the views show a new design each
+    /// frame.
+    #[must_use]
+    pub fn is_stepping(&self) -> bool {
+        self.run.as_ref().is_some_and(Run::stepping) || self.is_sweeping()
+    }
+
+    /// A run exists that has not ended (running or paused).
+    #[must_use]
+    pub fn is_running(&self) -> bool {
+        self.run.as_ref().is_some_and(|r| r.optimizer.is_some())
+    }
+
+    /// A trade-off sweep is stepping.
+    #[must_use]
+    pub fn is_sweeping(&self) -> bool {
+        self.sweep.as_ref().is_some_and(|s| !s.done)
+    }
+
+    /// Drops the run and the sweep (another arm is shown), keeping the settings.
+    pub fn stop(&mut self) {
+        self.run = None;
+        self.sweep = None;
+    }
+
+    /// Starts a run from `start` with the panel's settings.
+    pub fn start(&mut self, start: &S::Design) {
+        let result = S::constraints(&self.settings, start)
+            .and_then(|c| S::prepare(start, &c, &S::options(&self.settings)).map(|o| (o, c)));
+        let (optimizer, constraints, error) = match result {
+            Ok((o, c)) => (Some(o), Some(c), None),
+            Err(e) => (None, None, Some(e.to_string())),
+        };
+        self.run = Some(Run {
+            optimizer,
+            start: start.clone(),
+            constraints,
+            prior_reference: None,
+            paused: false,
+            report: None,
+            error,
+            objective: S::objective_label(&self.settings),
+            started: Instant::now(),
+            worst_ui_ms: 0.0,
+        });
+    }
+
+    /// Starts the trade-off sweep from `start` (each budget its own study), with
+    /// `reference` placed beside the curve.
+    pub fn start_sweep(&mut self, start: &S::Design, reference: Option<&S::Design>) {
+        let options = S::options(&self.settings);
+        let result = S::constraints(&self.settings, start).and_then(|c| {
+            let b = S::budgets(&self.settings, start)?;
+            BudgetSweep::new(start, &c, &options, &b)
+        });
+        let marks = std::iter::once(start)
+            .chain(reference)
+            .filter_map(|d| S::mark(d, &options))
+            .collect();
+        self.sweep = Some(SweepRun::new(result.map_err(|e| e.to_string()), marks));
+    }
+
+    /// Steps the run and the sweep within [`STEP_BUDGET`] each (or to the end with
+    /// `to_end`); returns what to show: the best design so far (not an undo step), and at
+    /// the end the start pinned beside the result unless the user pinned a reference.
+    pub fn drive(&mut self, session: &Session, to_end: bool) -> Vec<Edit> {
+        if let Some(sweep) = self.sweep.as_mut() {
+            sweep.drive(to_end);
+        }
+        let Some(run) = self.run.as_mut().filter(|r| r.stepping()) else {
+            return Vec::new();
+        };
+        let Some(opt) = run.optimizer.as_mut() else {
+            return Vec::new();
+        };
+        let t0 = Instant::now();
+        let mut more = true;
+        while more && (to_end || t0.elapsed().as_secs_f64() < STEP_BUDGET) {
+            match opt.advance() {
+                Ok(m) => more = m,
+                Err(e) => {
+                    run.error = Some(e.to_string());
+                    run.optimizer = None;
+                    return Vec::new();
+                }
+            }
+        }
+        let best = opt.best();
+        let mut edits = Vec::new();
+        if !more {
+            if let Some(opt) = run.optimizer.take() {
+                match opt.conclude() {
+                    Ok(r) => {
+                        run.report = Some(r);
+                        run.prior_reference = session.reference().map(|r| r.design().clone());
+                        if run.prior_reference.is_none() {
+                            edits.push(Edit::pin(run.start.clone()));
+                        }
+                    }
+                    Err(e) => run.error = Some(e.to_string()),
+                }
+            }
+        }
+        let shown = run
+            .report
+            .as_ref()
+            .map_or(best, |r| S::outcome(r).design.clone());
+        edits.push(Edit::show(shown));
+        edits
+    }
+
+    /// Keeps the result (undo returns to the start). The user's pinned reference stays;
+    /// without one, the start is pinned for comparison.
+    pub fn apply(&mut self) -> Vec<Edit> {
+        let Some(run) = self.run.take() else {
+            return Vec::new();
+        };
+        let Some(report) = run.report else {
+            return Vec::new();
+        };
+        let reference = run
+            .prior_reference
+            .unwrap_or_else(|| run.start.clone().into());
+        vec![
+            Edit::pin(reference),
+            Edit::show(run.start),
+            Edit::replace(S::outcome(&report).design.clone()),
+        ]
+    }
+
+    /// Drops the run and returns to the start, and to the reference pinned before it.
+    pub fn discard(&mut self) -> Vec<Edit> {
+        let Some(run) = self.run.take() else {
+            return Vec::new();
+        };
+        let mut edits = Vec::new();
+        if run.report.is_some() {
+            edits.push(Edit::Pin(run.prior_reference.map(Box::new)));
+        }
+        edits.push(Edit::show(run.start));
+        edits
+    }
+
+    /// The finished run's report.
+    #[must_use]
+    pub fn report(&self) -> Option<&S::Report> {
+        self.run.as_ref()?.report.as_ref()
+    }
+
+    /// Records an update's time (ms) while the run goes on.
+    pub fn record_update_ms(&mut self, ms: f32) {
+        if let Some(run) = self.run.as_mut().filter(|r| r.optimizer.is_some()) {
+            run.worst_ui_ms = run.worst_ui_ms.max(ms);
+        }
+    }
+
+    /// The sweep's points so far: (Σ Γ̄0, ā0, āv) of each budget's best design.
+    #[must_use]
+    pub fn sweep_points(&self) -> Vec<[f64; 3]> {
+        self.sweep.as_ref().map_or_else(Vec::new, |s| {
+            s.points().iter().map(|r| S::outcome(r).point).collect()
+        })
+    }
+
+    /// Loads the sweep's point `k` (an undo step).
+    #[must_use]
+    pub fn pick_sweep_point(&self, k: usize) -> Option<Edit> {
+        let r = self.sweep.as_ref()?.points().get(k)?;
+        Some(Edit::replace(S::outcome(r).design.clone()))
+    }
+
+    /// The run and the sweep as the snapshot reports them.
+    #[must_use]
+    pub fn snapshot(&self) -> OptimizeSnapshot {
+        let run = self.run.as_ref();
+        let at = |p: Option<egui::Pos2>| p.map(|p| [p.x, p.y]);
+        let steps = run.map_or(0, |r| match (&r.report, &r.optimizer) {
+            (Some(rep), _) => S::outcome(rep).steps,
+            (None, Some(o)) => o.history().len(),
+            (None, None) => 0,
+        });
+        OptimizeSnapshot {
+            running: self.is_running(),
+            done: run.is_some_and(|r| r.report.is_some()),
+            error: run.and_then(|r| r.error.clone()),
+            steps,
+            iterations: steps,
+            mean_iso_accel_zero_after: run
+                .and_then(|r| r.report.as_ref())
+                .map(|rep| S::outcome(rep).point[1]),
+            worst_ui_ms: run.map_or(0.0, |r| r.worst_ui_ms),
+            sweep_points: self.sweep.as_ref().map_or(0, |s| s.points().len()),
+            sweeping: self.is_sweeping(),
+            buttons: [
+                at(self.buttons.optimize),
+                at(self.buttons.apply),
+                at(self.buttons.sweep),
+                at(self.buttons.tradeoff),
+            ],
+        }
+    }
+
+    /// Draws the panel; returns what its buttons ask of the session.
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Vec<Edit> {
+        let mut edits = Vec::new();
+        S::settings_ui(ui, &mut self.settings, session);
+        let running = self.is_running();
+        let mut start = false;
+        ui.horizontal(|ui| {
+            if running {
+                self.buttons.optimize = None;
+                let paused = self.run.as_ref().is_some_and(|r| r.paused);
+                if ui.button(if paused { "Resume" } else { "Pause" }).clicked() {
+                    if let Some(r) = self.run.as_mut() {
+                        r.paused = !r.paused;
+                    }
+                }
+                if ui.button("Cancel").clicked() {
+                    edits.extend(self.discard());
+                }
+            } else {
+                let run = ui.button("Optimize");
+                // Where it is, for scripted tests that click it (the browser test).
+                self.buttons.optimize = Some(run.rect.center());
+                start = run.clicked();
+            }
+        });
+        if let (true, Some(design)) = (start, S::design_of(session.design())) {
+            self.start(design);
+        }
+        self.buttons.apply = None;
+        let Some(run) = &self.run else { return edits };
+        if let Some(e) = &run.error {
+            ui.colored_label(ERROR_COLOUR, format!("Error: {e}"));
+        }
+        let (progress, history): (f64, &[f64]) = match (&run.optimizer, &run.report) {
+            (Some(o), _) => (o.progress(), o.history()),
+            (None, Some(r)) => (1.0, S::outcome(r).history),
+            _ => (0.0, &[]),
+        };
+        let elapsed = run.started.elapsed().as_secs_f64();
+        let words = progress_in_words(progress, elapsed, run.optimizer.is_some());
+        // The progress moves when the search's step halves, which can take a while: the
+        // steps so far show that it is working.
+        let text = format!("{words}; {} steps so far", history.len());
+        ui.add(egui::ProgressBar::new(progress as f32).text(text));
+        let pts: Vec<[f64; 2]> = history
+            .iter()
+            .enumerate()
+            .map(|(i, v)| [i as f64, *v])
+            .collect();
+        Plot::new("cost")
+            .grid_spacing(GRID_SPACING)
+            .height(120.0)
+            .x_axis_label("step")
+            .y_axis_label(run.objective)
+            .show(ui, |plot| {
+                plot.line(Line::new("objective", PlotPoints::from(pts)));
+            });
+        let Some(r) = &run.report else { return edits };
+        let (words, at_bounds) = run
+            .constraints
+            .as_ref()
+            .map_or_else(Default::default, |c| S::report_words(r, c));
+        ui.label(words);
+        let starts = S::outcome(r).starts;
+        if starts.len() > 1 {
+            ui.label(format!("Starts: {}.", starts_in_words(starts)));
+        }
+        if !at_bounds.is_empty() {
+            ui.colored_label(
+                ui.visuals().warn_fg_color,
+                format!(
+                    "At a bound (widen it, or the design wants more there): {}",
+                    at_bounds.join("; ")
+                ),
+            );
+        }
+        let (mut apply, mut discard) = (false, false);
+        ui.horizontal(|ui| {
+            let button = ui.button("Apply");
+            self.buttons.apply = Some(button.rect.center());
+            apply = button.clicked();
+            discard = ui.button("Discard").clicked();
+        });
+        if apply {
+            edits.extend(self.apply());
+        } else if discard {
+            edits.extend(self.discard());
+        }
+        edits
+    }
+
+    /// The trade-off: its budgets, the Sweep button, and the curve (click a point to load
+    /// that design, one undo step).
+    pub fn sweep_ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Vec<Edit> {
+        S::sweep_settings_ui(ui, &mut self.settings, session);
+        let points = self.sweep_points();
+        let (start, picked) = sweep_run_ui(
+            ui,
+            &mut self.sweep,
+            &points,
+            S::SWEEP_NOTE,
+            &mut self.buttons.sweep,
+        );
+        if let (true, Some(design)) = (start, S::design_of(session.design())) {
+            let reference = session.reference().and_then(|r| S::design_of(r.design()));
+            self.start_sweep(design, reference);
+        }
+        picked
+            .and_then(|k| self.pick_sweep_point(k))
+            .into_iter()
+            .collect()
+    }
+}
+
+/// The optimize panel of every arm: the paper's study for a planar arm, the scaling study
+/// for a robot; the one the arm shown takes is drawn and driven.
+#[derive(Default)]
+pub struct OptimizePanel {
+    /// The paper's study (section 6) of a planar arm.
+    pub paper: StudyPanel<Optimizer>,
+    /// The scaling study of a robot's torques and lengths.
+    pub scaling: StudyPanel<opspace::optimize::scaling::ScalingOptimizer>,
+}
+
+impl OptimizePanel {
+    /// Steps the run and the sweep of the arm's study; returns what to show.
+    pub fn drive(&mut self, session: &Session, to_end: bool) -> Vec<Edit> {
+        if session.planar().is_some() {
+            self.paper.drive(session, to_end)
+        } else {
+            self.scaling.drive(session, to_end)
+        }
+    }
+
+    /// A run or a sweep of the arm's study shows a new design each frame.
+    #[must_use]
+    pub fn is_stepping(&self) -> bool {
+        self.paper.is_stepping() || self.scaling.is_stepping()
+    }
+
+    /// The study panel of the arm shown, drawn: the run, then (under `tradeoff`'s header)
+    /// the sweep.
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Vec<Edit> {
+        let mut edits = Vec::new();
+        let tradeoff = "Torque–acceleration trade-off";
+        if session.planar().is_some() {
+            ui.heading("Optimize the design (section 6)");
+            edits.extend(self.paper.ui(ui, session));
+            ui.separator();
+            ui.heading(tradeoff);
+            edits.extend(self.paper.sweep_ui(ui, session));
+        } else {
+            let p = &mut self.scaling;
+            egui::CollapsingHeader::new("Optimize actuators and lengths")
+                .default_open(true)
+                .show(ui, |ui| edits.extend(p.ui(ui, session)));
+            let header = egui::CollapsingHeader::new(tradeoff)
+                .default_open(false)
+                .show(ui, |ui| edits.extend(p.sweep_ui(ui, session)));
+            p.buttons.tradeoff = Some(header.header_response.rect.center());
+        }
+        edits
+    }
+
+    /// The run and the sweep of the arm's study, as the snapshot reports them.
+    #[must_use]
+    pub fn snapshot(&self, session: &Session) -> OptimizeSnapshot {
+        if session.planar().is_some() {
+            self.paper.snapshot()
+        } else {
+            self.scaling.snapshot()
+        }
+    }
+
+    /// Records an update's time (ms) while a run goes on.
+    pub fn record_update_ms(&mut self, ms: f32) {
+        self.paper.record_update_ms(ms);
+        self.scaling.record_update_ms(ms);
+    }
+}
+
+/// The paper's study: what the designer sets.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PaperSettings {
+    /// Minimise the paper's global cost (eq. 27) rather than −(ā0 + āv).
+    pub objective_paper_cost: bool,
+    /// Eq. 35's mass model literally, not the fitted one.
+    pub eq35: bool,
+    /// Σ Γ̄0 ≤ this (N·m).
+    pub budget: Option<f64>,
+    /// What is free.
+    pub free_lengths: bool,
+    /// See `free_lengths`.
+    pub free_com: bool,
+    /// See `free_lengths`.
+    pub free_torques: bool,
+    /// See `free_lengths`.
+    pub free_masses: bool,
+    /// See `free_lengths`.
+    pub free_inertias: bool,
+    /// The trade-off's budgets: from, to (N·m) and how many.
+    pub sweep_range: [f64; 2],
+    /// See `sweep_range`.
+    pub sweep_count: usize,
+}
+
+impl Default for PaperSettings {
     fn default() -> Self {
         Self {
             objective_paper_cost: false,
@@ -49,24 +592,153 @@ impl Default for OptimizeSettings {
     }
 }
 
-/// A design placed beside the trade-off curve: its name, Σ Γ̄0 (N·m), ā0 and āv (m/s²).
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct Mark {
-    pub(crate) name: String,
-    pub(crate) sum_peak_torque: f64,
-    pub(crate) averages: [f64; 2],
-}
+impl Panelled for Optimizer {
+    type Settings = PaperSettings;
 
-impl Mark {
-    fn of(design: &Design) -> Option<Self> {
+    fn design_of(design: &AnyDesign) -> Option<&Design> {
+        design.planar()
+    }
+
+    fn settings_ui(ui: &mut egui::Ui, s: &mut PaperSettings, _: &Session) {
+        ui.horizontal(|ui| {
+            ui.radio_value(&mut s.objective_paper_cost, false, "maximize ā0 + āv");
+            ui.radio_value(
+                &mut s.objective_paper_cost,
+                true,
+                "paper's global cost (eq. 27)",
+            );
+        });
+        ui.horizontal(|ui| {
+            ui.radio_value(&mut s.eq35, false, "fitted masses (paper)");
+            ui.radio_value(&mut s.eq35, true, "eq. 35 literally");
+        });
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut s.free_lengths, "lengths");
+            ui.checkbox(&mut s.free_com, "centres of mass");
+            ui.checkbox(&mut s.free_torques, "peak torques");
+            ui.checkbox(&mut s.free_masses, "masses")
+                .on_hover_text("between the structural bound and twice it");
+            ui.checkbox(&mut s.free_inertias, "inertias")
+                .on_hover_text("between the structural bound and twice it");
+        });
+        let mut budget_on = s.budget.is_some();
+        let mut budget = s.budget.unwrap_or(742.0);
+        ui.horizontal(|ui| {
+            let label = ui.checkbox(&mut budget_on, "torque budget (N·m)");
+            ui.add_enabled(
+                budget_on,
+                egui::DragValue::new(&mut budget).range(1.0..=10_000.0),
+            )
+            .labelled_by(label.id);
+        });
+        s.budget = budget_on.then_some(budget);
+    }
+
+    fn constraints(s: &PaperSettings, start: &Design) -> Result<Constraints, DesignError> {
+        let base = if s.eq35 {
+            Constraints::paper_eq35(start)
+        } else {
+            Constraints::paper(start)
+        };
+        base.and_then(|mut c| {
+            c.torque_budget = s.budget;
+            c.free_lengths = s.free_lengths;
+            c.free_com = s.free_com;
+            c.free_torques = s.free_torques;
+            c.free_masses = s.free_masses;
+            c.free_inertias = s.free_inertias;
+            if s.eq35 {
+                c.structure = StructureModel::Eq35;
+            }
+            c.validate(start)?;
+            Ok(c)
+        })
+    }
+
+    fn options(s: &PaperSettings) -> OptimizeOptions {
+        OptimizeOptions {
+            report_resolution: REPORT_RESOLUTION,
+            ..OptimizeOptions::for_objective(if s.objective_paper_cost {
+                Objective::PaperCost
+            } else {
+                Objective::default_iso_accel()
+            })
+        }
+    }
+
+    fn sweep_settings_ui(ui: &mut egui::Ui, s: &mut PaperSettings, _: &Session) {
+        ui.horizontal_wrapped(|ui| {
+            let from = ui.label("Σ peak torque from (N·m)");
+            ui.add(egui::DragValue::new(&mut s.sweep_range[0]).range(1.0..=10_000.0))
+                .labelled_by(from.id);
+            let to = ui.label("to");
+            ui.add(egui::DragValue::new(&mut s.sweep_range[1]).range(1.0..=10_000.0))
+                .labelled_by(to.id);
+            let count = ui.label("budgets");
+            ui.add(egui::DragValue::new(&mut s.sweep_count).range(2..=40))
+                .labelled_by(count.id);
+        });
+    }
+
+    fn budgets(s: &PaperSettings, _: &Design) -> Result<Vec<f64>, DesignError> {
+        budgets(s.sweep_range[0], s.sweep_range[1], s.sweep_count)
+    }
+
+    fn mark(design: &Design, _: &OptimizeOptions) -> Option<Mark> {
         let arm = opspace::Arm::try_new(design).ok()?;
         let s = opspace::summary(&arm, Space::default_for(&arm), [REPORT_RESOLUTION; 2]).ok()?;
-        Some(Self {
+        Some(Mark {
             name: design.name.clone(),
             sum_peak_torque: design.sum_peak_torque(),
             averages: [s.mean_iso_accel_zero, s.mean_iso_accel_max_speed],
         })
     }
+
+    fn objective_label(s: &PaperSettings) -> &'static str {
+        if s.objective_paper_cost {
+            "global cost (s²/m)"
+        } else {
+            "−(ā0 + āv) (m/s²)"
+        }
+    }
+
+    fn report_words(r: &Report, c: &Constraints) -> (String, Vec<String>) {
+        let share = |e: &opspace::optimize::Evaluation| {
+            e.objective_summary
+                .clamped_cost_share
+                .map_or_else(|| "–".to_owned(), |v| format!("{:.0} %", 100.0 * v))
+        };
+        let words = format!(
+            "{} steps: ā0 {} -> {} m/s², āv {} -> {} m/s², Σ torque {} N·m, {} ({}² {} grid, \
+             as the summary). The κ clamp (a joint saturated at speed) makes {} -> {} of eq. \
+             27's cost ({}² {} grid).",
+            r.iterations,
+            fmt(r.before.summary.mean_iso_accel_zero),
+            fmt(r.after.summary.mean_iso_accel_zero),
+            fmt(r.before.summary.mean_iso_accel_max_speed),
+            fmt(r.after.summary.mean_iso_accel_max_speed),
+            fmt(r.design.sum_peak_torque()),
+            constraints_in_words(r.constraint_violation),
+            r.resolution,
+            r.space.name(),
+            share(&r.before),
+            share(&r.after),
+            r.resolution,
+            r.objective_space.name(),
+        );
+        (words, planar_at_bounds(&r.design, c))
+    }
+}
+
+/// A design placed beside the trade-off curve: its name, Σ Γ̄0 (N·m), ā0 and āv (m/s²).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mark {
+    /// The design's name.
+    pub name: String,
+    /// Its Σ Γ̄0 (N·m).
+    pub sum_peak_torque: f64,
+    /// Its ā0 and āv (m/s²).
+    pub averages: [f64; 2],
 }
 
 /// A torque–acceleration trade-off in progress or finished, of any study (the planar
@@ -186,464 +858,6 @@ pub(crate) fn constraints_in_words(violation: f64) -> String {
         "every constraint holds".to_owned()
     } else {
         format!("the constraints are missed by {violation:.3} (relative)")
-    }
-}
-
-/// The report grid of the panel's runs (cells per axis).
-const REPORT_RESOLUTION: usize = 128;
-
-/// An optimization in progress or finished.
-struct OptimizeRun {
-    optimizer: Option<Optimizer>,
-    /// The slowest update (ms) while it ran.
-    worst_ui_ms: f32,
-    /// The reference pinned before the run, restored by Discard.
-    prior_reference: Option<opspace::spatial::AnyDesign>,
-    start: Design,
-    paused: bool,
-    report: Option<Report>,
-    error: Option<String>,
-    /// The run minimises the paper's global cost (else −(ā0 + āv)).
-    paper_cost: bool,
-    /// When it started, for the time left.
-    started: Instant,
-}
-
-impl OptimizeRun {
-    fn stepping(&self) -> bool {
-        self.optimizer.is_some() && !self.paused
-    }
-}
-
-/// The optimize panel: its settings and the run.
-#[derive(Default)]
-pub struct OptimizePanel {
-    settings: OptimizeSettings,
-    run: Option<OptimizeRun>,
-    sweep: Option<SweepRun<Optimizer>>,
-    /// Where the Run button was drawn last (points), if it was.
-    run_button: Option<egui::Pos2>,
-}
-
-impl OptimizePanel {
-    /// An optimizer is stepping (running, not paused): it shows a new iterate each frame.
-    #[must_use]
-    pub fn is_stepping(&self) -> bool {
-        self.run.as_ref().is_some_and(OptimizeRun::stepping) || self.is_sweeping()
-    }
-
-    /// A trade-off sweep is running.
-    #[must_use]
-    pub fn is_sweeping(&self) -> bool {
-        self.sweep.as_ref().is_some_and(|s| !s.done)
-    }
-
-    /// Starts the trade-off sweep from `start` (the panel's settings and budgets), with
-    /// `reference` placed beside the curve.
-    pub fn start_sweep(&mut self, start: &Design, reference: Option<&Design>) {
-        let s = &self.settings;
-        let result = self.constraints(start).and_then(|c| {
-            let b = budgets(s.sweep_range[0], s.sweep_range[1], s.sweep_count)?;
-            Sweep::new(start, &c, &self.options(), &b)
-        });
-        let marks = std::iter::once(start)
-            .chain(reference)
-            .filter_map(Mark::of)
-            .collect();
-        self.sweep = Some(SweepRun::new(result.map_err(|e| e.to_string()), marks));
-    }
-
-    /// Runs the sweep to the end (tests and scripts).
-    pub fn sweep_to_end(&mut self) {
-        while self.is_sweeping() {
-            self.drive_sweep();
-        }
-    }
-
-    /// The sweep's points so far: (Σ Γ̄0, ā0, āv) of each budget's best design.
-    #[must_use]
-    pub fn sweep_points(&self) -> Vec<[f64; 3]> {
-        self.sweep.as_ref().map_or_else(Vec::new, |s| {
-            s.points()
-                .iter()
-                .map(|r| {
-                    [
-                        r.design.sum_peak_torque(),
-                        r.after.summary.mean_iso_accel_zero,
-                        r.after.summary.mean_iso_accel_max_speed,
-                    ]
-                })
-                .collect()
-        })
-    }
-
-    /// Loads the sweep's point `k` (an undo step).
-    #[must_use]
-    pub fn pick_sweep_point(&self, k: usize) -> Option<Edit> {
-        let r = self.sweep.as_ref()?.points().get(k)?;
-        Some(Edit::replace(r.design.clone()))
-    }
-
-    /// Steps the sweep within [`STEP_BUDGET`].
-    fn drive_sweep(&mut self) {
-        if let Some(run) = self.sweep.as_mut() {
-            run.drive(false);
-        }
-    }
-
-    /// The panel's constraints for `start`.
-    fn constraints(&self, start: &Design) -> Result<Constraints, opspace::DesignError> {
-        let s = &self.settings;
-        let base = if s.eq35 {
-            Constraints::paper_eq35(start)
-        } else {
-            Constraints::paper(start)
-        };
-        base.and_then(|mut c| {
-            c.torque_budget = s.budget;
-            c.free_lengths = s.free_lengths;
-            c.free_com = s.free_com;
-            c.free_torques = s.free_torques;
-            c.free_masses = s.free_masses;
-            c.free_inertias = s.free_inertias;
-            if s.eq35 {
-                c.structure = StructureModel::Eq35;
-            }
-            c.validate(start)?;
-            Ok(c)
-        })
-    }
-
-    /// The panel's options.
-    fn options(&self) -> OptimizeOptions {
-        OptimizeOptions {
-            report_resolution: REPORT_RESOLUTION,
-            ..OptimizeOptions::for_objective(if self.settings.objective_paper_cost {
-                Objective::PaperCost
-            } else {
-                Objective::default_iso_accel()
-            })
-        }
-    }
-
-    /// An optimizer exists (running or paused).
-    #[must_use]
-    pub fn is_running(&self) -> bool {
-        self.run.as_ref().is_some_and(|r| r.optimizer.is_some())
-    }
-
-    /// Where the Run button was drawn last (points).
-    #[must_use]
-    pub fn run_button(&self) -> Option<egui::Pos2> {
-        self.run_button
-    }
-
-    /// Records an update's time (ms) while the optimizer runs.
-    pub fn record_update_ms(&mut self, ms: f32) {
-        if let Some(run) = self.run.as_mut().filter(|r| r.optimizer.is_some()) {
-            run.worst_ui_ms = run.worst_ui_ms.max(ms);
-        }
-    }
-
-    /// Steps the optimizer within [`STEP_BUDGET`]; returns what to show: the best iterate
-    /// (not an undo step), and at the end the start pinned beside the result.
-    pub fn drive(&mut self, session: &Session) -> Vec<Edit> {
-        self.drive_sweep();
-        let Some(run) = self.run.as_mut().filter(|r| r.stepping()) else {
-            return Vec::new();
-        };
-        let Some(opt) = run.optimizer.as_mut() else {
-            return Vec::new();
-        };
-        let t0 = Instant::now();
-        let mut more = true;
-        while more && t0.elapsed().as_secs_f64() < STEP_BUDGET {
-            match opt.step() {
-                Ok(m) => more = m,
-                Err(e) => {
-                    run.error = Some(e.to_string());
-                    more = false;
-                }
-            }
-        }
-        let best = opt.best_design();
-        let mut edits = Vec::new();
-        if !more {
-            if let Some(opt) = run.optimizer.take() {
-                match opt.finish() {
-                    Ok(r) => {
-                        run.report = Some(r);
-                        // Pin the start beside the result, so that the summary shows the
-                        // change, unless the user pinned a reference: that one stays.
-                        run.prior_reference = session.reference().map(|r| r.design().clone());
-                        if run.prior_reference.is_none() {
-                            edits.push(Edit::pin(run.start.clone()));
-                        }
-                    }
-                    Err(e) => run.error = Some(e.to_string()),
-                }
-            }
-        }
-        edits.push(Edit::show(
-            run.report.as_ref().map_or(best, |r| r.design.clone()),
-        ));
-        edits
-    }
-
-    /// Runs the optimizer to the end (tests and scripts).
-    pub fn run_to_end(&mut self, session: &Session) -> Vec<Edit> {
-        if let Some(run) = self.run.as_mut() {
-            run.paused = false;
-        }
-        let mut edits = Vec::new();
-        while self.is_running() {
-            edits.extend(self.drive(session));
-        }
-        edits
-    }
-
-    /// Starts an optimization from `start` with the panel's settings.
-    pub fn start(&mut self, start: &Design) {
-        let start = start.clone();
-        let result = self
-            .constraints(&start)
-            .and_then(|c| Optimizer::new(&start, &c, &self.options()));
-        let (optimizer, error) = match result {
-            Ok(o) => (Some(o), None),
-            Err(e) => (None, Some(e.to_string())),
-        };
-        self.run = Some(OptimizeRun {
-            paper_cost: self.settings.objective_paper_cost,
-            optimizer,
-            start,
-            paused: false,
-            worst_ui_ms: 0.0,
-            prior_reference: None,
-            report: None,
-            error,
-            started: Instant::now(),
-        });
-    }
-
-    /// Keeps the optimized design (undo returns to the start). The user's pinned
-    /// reference stays; without one, the start is pinned for comparison.
-    pub fn apply(&mut self) -> Vec<Edit> {
-        let Some(run) = self.run.take() else {
-            return Vec::new();
-        };
-        let Some(report) = run.report else {
-            return Vec::new();
-        };
-        let reference = run
-            .prior_reference
-            .unwrap_or_else(|| run.start.clone().into());
-        vec![
-            Edit::pin(reference),
-            Edit::show(run.start),
-            Edit::replace(report.design),
-        ]
-    }
-
-    /// Drops the run and returns to the start, and to the reference pinned before it.
-    pub fn discard(&mut self) -> Vec<Edit> {
-        let Some(run) = self.run.take() else {
-            return Vec::new();
-        };
-        let mut edits = Vec::new();
-        if run.report.is_some() {
-            edits.push(Edit::Pin(run.prior_reference.map(Box::new)));
-        }
-        edits.push(Edit::show(run.start));
-        edits
-    }
-
-    /// The run as the snapshot reports it.
-    #[must_use]
-    pub fn snapshot(&self) -> Option<serde_json::Value> {
-        self.run.as_ref().map(|r| {
-            serde_json::json!({
-                "running": r.optimizer.is_some(),
-                "done": r.report.is_some(),
-                "error": r.error,
-                "iterations": r.report.as_ref().map(|rep| rep.iterations)
-                    .or_else(|| r.optimizer.as_ref().map(Optimizer::iterations)),
-                "mean_iso_accel_zero_after": r.report.as_ref().map(|rep| rep.after.summary.mean_iso_accel_zero),
-                "worst_ui_ms": r.worst_ui_ms,
-            })
-        })
-    }
-
-    /// Draws the panel; returns what its buttons ask of the session.
-    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Vec<Edit> {
-        let mut edits = Vec::new();
-        let s = &mut self.settings;
-        ui.horizontal(|ui| {
-            ui.radio_value(&mut s.objective_paper_cost, false, "maximize ā0 + āv");
-            ui.radio_value(
-                &mut s.objective_paper_cost,
-                true,
-                "paper's global cost (eq. 27)",
-            );
-        });
-        ui.horizontal(|ui| {
-            ui.radio_value(&mut s.eq35, false, "fitted masses (paper)");
-            ui.radio_value(&mut s.eq35, true, "eq. 35 literally");
-        });
-        ui.horizontal(|ui| {
-            ui.checkbox(&mut s.free_lengths, "lengths");
-            ui.checkbox(&mut s.free_com, "centres of mass");
-            ui.checkbox(&mut s.free_torques, "peak torques");
-            ui.checkbox(&mut s.free_masses, "masses")
-                .on_hover_text("between the structural bound and twice it");
-            ui.checkbox(&mut s.free_inertias, "inertias")
-                .on_hover_text("between the structural bound and twice it");
-        });
-        let mut budget_on = s.budget.is_some();
-        let mut budget = s.budget.unwrap_or(742.0);
-        ui.horizontal(|ui| {
-            let label = ui.checkbox(&mut budget_on, "torque budget (N·m)");
-            ui.add_enabled(
-                budget_on,
-                egui::DragValue::new(&mut budget).range(1.0..=10_000.0),
-            )
-            .labelled_by(label.id);
-        });
-        s.budget = budget_on.then_some(budget);
-        let running = self.is_running();
-        let mut start = false;
-        ui.horizontal(|ui| {
-            let run = (!running).then(|| ui.button("Run"));
-            // Where it is, for scripted tests that click it (the browser test).
-            self.run_button = run.as_ref().map(|r| r.rect.center());
-            start = run.is_some_and(|r| r.clicked());
-            if running {
-                let paused = self.run.as_ref().is_some_and(|r| r.paused);
-                if ui.button(if paused { "Resume" } else { "Pause" }).clicked() {
-                    if let Some(r) = self.run.as_mut() {
-                        r.paused = !r.paused;
-                    }
-                }
-                if ui.button("Cancel").clicked() {
-                    edits.extend(self.discard());
-                }
-            }
-        });
-        if let (true, Some(design)) = (start, session.planar()) {
-            self.start(design);
-        }
-        let Some(run) = &self.run else { return edits };
-        if let Some(e) = &run.error {
-            ui.colored_label(ERROR_COLOUR, format!("Error: {e}"));
-        }
-        let (progress, history): (f64, &[f64]) = match (&run.optimizer, &run.report) {
-            (Some(o), _) => (o.progress(), o.history()),
-            (None, Some(r)) => (1.0, &r.history),
-            _ => (0.0, &[]),
-        };
-        let elapsed = run.started.elapsed().as_secs_f64();
-        ui.add(
-            egui::ProgressBar::new(progress as f32).text(progress_in_words(
-                progress,
-                elapsed,
-                run.optimizer.is_some(),
-            )),
-        );
-        let pts: Vec<[f64; 2]> = history
-            .iter()
-            .enumerate()
-            .map(|(i, v)| [i as f64, *v])
-            .collect();
-        Plot::new("cost")
-            .grid_spacing(GRID_SPACING)
-            .height(120.0)
-            .x_axis_label("iteration")
-            .y_axis_label(if run.paper_cost {
-                "global cost (s²/m)"
-            } else {
-                "−(ā0 + āv) (m/s²)"
-            })
-            .show(ui, |plot| {
-                plot.line(Line::new("objective", PlotPoints::from(pts)));
-            });
-        if let Some(r) = &run.report {
-            ui.label(format!(
-                "{} steps: ā0 {} -> {} m/s², āv {} -> {} m/s², Σ torque {} N·m, {} ({}² {} grid, \
-                 as the summary)",
-                r.iterations,
-                fmt(r.before.summary.mean_iso_accel_zero),
-                fmt(r.after.summary.mean_iso_accel_zero),
-                fmt(r.before.summary.mean_iso_accel_max_speed),
-                fmt(r.after.summary.mean_iso_accel_max_speed),
-                fmt(r.design.sum_peak_torque()),
-                constraints_in_words(r.constraint_violation),
-                r.resolution,
-                r.space.name()
-            ));
-            if let Ok(c) = self.constraints(&run.start) {
-                let flagged = planar_at_bounds(&r.design, &c);
-                if !flagged.is_empty() {
-                    ui.colored_label(
-                        ui.visuals().warn_fg_color,
-                        format!(
-                            "At a bound (widen it, or the design wants more there): {}",
-                            flagged.join("; ")
-                        ),
-                    );
-                }
-            }
-            let share = |e: &opspace::optimize::Evaluation| {
-                e.objective_summary
-                    .clamped_cost_share
-                    .map_or_else(|| "–".to_owned(), |v| format!("{:.0} %", 100.0 * v))
-            };
-            ui.label(format!(
-                "The κ clamp (a joint saturated at speed) makes {} -> {} of eq. 27's cost ({}² {} \
-                 grid). Starts: {}.",
-                share(&r.before),
-                share(&r.after),
-                r.resolution,
-                r.objective_space.name(),
-                starts_in_words(&r.starts)
-            ));
-            let (mut apply, mut discard) = (false, false);
-            ui.horizontal(|ui| {
-                apply = ui.button("Apply").clicked();
-                discard = ui.button("Discard").clicked();
-            });
-            if apply {
-                edits.extend(self.apply());
-            } else if discard {
-                edits.extend(self.discard());
-            }
-        }
-        edits
-    }
-
-    /// The trade-off: its budgets, the Sweep button, and the curve (click a point to load
-    /// that design).
-    pub fn sweep_ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Vec<Edit> {
-        let mut edits = Vec::new();
-        let s = &mut self.settings;
-        ui.horizontal_wrapped(|ui| {
-            let from = ui.label("Σ peak torque from (N·m)");
-            ui.add(egui::DragValue::new(&mut s.sweep_range[0]).range(1.0..=10_000.0))
-                .labelled_by(from.id);
-            let to = ui.label("to");
-            ui.add(egui::DragValue::new(&mut s.sweep_range[1]).range(1.0..=10_000.0))
-                .labelled_by(to.id);
-            let count = ui.label("budgets");
-            ui.add(egui::DragValue::new(&mut s.sweep_count).range(2..=40))
-                .labelled_by(count.id);
-        });
-        let points = self.sweep_points();
-        let (start, picked) = sweep_run_ui(ui, &mut self.sweep, &points, "", &mut None);
-        if let (true, Some(design)) = (start, session.planar()) {
-            self.start_sweep(design, session.planar_reference());
-        }
-        if let Some(i) = picked {
-            edits.extend(self.pick_sweep_point(i));
-        }
-        edits
     }
 }
 

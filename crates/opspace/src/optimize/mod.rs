@@ -980,6 +980,30 @@ pub trait Study: Sized {
     ) -> Option<(Self::Design, Self::Options)>;
     /// Of a budget's run from the start (`cold`) and its warm run, the one kept.
     fn better(cold: Self::Report, warm: Self::Report) -> Self::Report;
+    /// The best design so far (what a display shows while the run goes on).
+    fn best(&self) -> Self::Design;
+    /// The share of the search done, in [0, 1].
+    fn progress(&self) -> f64;
+    /// The objective after each step so far (lower is better).
+    fn history(&self) -> &[f64];
+    /// What every study's report says: its design, its steps and objective history, its
+    /// starts, and Σ Γ̄0, ā0 and āv of the result.
+    fn outcome(report: &Self::Report) -> Outcome<'_, Self::Design>;
+}
+
+/// What every study's report says, whatever the study.
+#[derive(Debug, Clone, Copy)]
+pub struct Outcome<'a, D> {
+    /// The design found.
+    pub design: &'a D,
+    /// Steps the search took.
+    pub steps: usize,
+    /// The objective after each step.
+    pub history: &'a [f64],
+    /// Each start's steps and best objective.
+    pub starts: &'a [StartReport],
+    /// Σ Γ̄0 (N·m), ā0 and āv (m/s²) of the design found.
+    pub point: [f64; 3],
 }
 
 impl Study for Optimizer {
@@ -1027,6 +1051,32 @@ impl Study for Optimizer {
             ..o.clone()
         };
         Some((from, near))
+    }
+
+    fn best(&self) -> Design {
+        self.best_design()
+    }
+
+    fn progress(&self) -> f64 {
+        Optimizer::progress(self)
+    }
+
+    fn history(&self) -> &[f64] {
+        Optimizer::history(self)
+    }
+
+    fn outcome(r: &Report) -> Outcome<'_, Design> {
+        Outcome {
+            design: &r.design,
+            steps: r.iterations,
+            history: &r.history,
+            starts: &r.starts,
+            point: [
+                r.design.sum_peak_torque(),
+                r.after.summary.mean_iso_accel_zero,
+                r.after.summary.mean_iso_accel_max_speed,
+            ],
+        }
     }
 
     fn better(cold: Report, warm: Report) -> Report {

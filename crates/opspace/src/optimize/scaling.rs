@@ -762,6 +762,32 @@ impl super::Study for ScalingOptimizer {
         None
     }
 
+    fn best(&self) -> JointsDesign {
+        self.best_design()
+    }
+
+    fn progress(&self) -> f64 {
+        ScalingOptimizer::progress(self)
+    }
+
+    fn history(&self) -> &[f64] {
+        &self.history
+    }
+
+    fn outcome(r: &ScalingReport) -> super::Outcome<'_, JointsDesign> {
+        super::Outcome {
+            design: &r.design,
+            steps: r.iterations,
+            history: &r.history,
+            starts: &r.starts,
+            point: [
+                r.sum_peak_torque[1],
+                r.after.mean_iso_accel_zero,
+                r.after.mean_iso_accel_max_speed,
+            ],
+        }
+    }
+
     fn better(cold: ScalingReport, warm: ScalingReport) -> ScalingReport {
         if cold.objective[1] <= warm.objective[1] {
             cold
