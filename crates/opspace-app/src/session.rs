@@ -168,13 +168,14 @@ pub struct Session {
 }
 
 impl Session {
-    /// A session on `design` (opened from a document) at `q`, fitted to the arm as every
-    /// arm's is (see [`crate::placed::fit_q`]).
+    /// A session on `design` (opened from a document) at `q` (empty: the design's home,
+    /// if it has one), fitted to the arm as every arm's is (see [`crate::placed::fit_q`]).
     ///
     /// # Errors
     /// The design's [`DesignError`]; nothing is created then.
     pub fn new(design: impl Into<AnyDesign>, q: Vec<f64>) -> Result<Self, DesignError> {
         let design = design.into();
+        let q = if q.is_empty() { home(&design) } else { q };
         let built = build(&design)?;
         Ok(Self::on(
             Source::Document,
@@ -407,6 +408,13 @@ impl Session {
         if other_kind {
             self.pin(None)?;
         }
+        // An arm with other joints starts at its home (a design's own), or the middle of
+        // its ranges: where a link or a file opens it anywhere.
+        let same_joints = std::mem::discriminant(&design) == std::mem::discriminant(self.design())
+            && built.1.dof() == self.chain().dof();
+        if !same_joints {
+            self.placed.q = home(&design);
+        }
         self.history.commit(Entry { design, origin });
         self.take(built);
         Ok(())
@@ -636,6 +644,14 @@ impl Session {
     }
 }
 
+/// A design's own home configuration (a chain's `home`), or none.
+fn home(design: &AnyDesign) -> Vec<f64> {
+    design
+        .joints()
+        .and_then(|d| d.home.clone())
+        .unwrap_or_default()
+}
+
 /// A design's planar arm (for a planar design) and its chain, or why there are none.
 fn build(design: &AnyDesign) -> Result<Built, DesignError> {
     match design {
@@ -774,6 +790,29 @@ mod tests {
         assert_eq!(s.design(), &paper);
         s.apply(Edit::Redo).unwrap();
         assert_eq!(s.source(), &Source::Preset("franka-panda"));
+    }
+
+    #[test]
+    fn an_arm_with_other_joints_opens_where_it_would_open_alone() {
+        // A link opened in a tab that showed another arm shows what the link's sender saw.
+        let ur5 = AnyDesign::preset("ur5").unwrap();
+        let alone = Session::new(ur5.clone(), Vec::new()).unwrap();
+        let mut s = session();
+        s.apply(Edit::Open(Box::new(ur5.clone()))).unwrap();
+        assert_eq!(s.q(), alone.q());
+        s.apply(Edit::Preset("franka-panda")).unwrap();
+        s.apply(Edit::Open(Box::new(ur5))).unwrap();
+        assert_eq!(s.q(), alone.q());
+        // The same joints keep the configuration.
+        let mut moved = s.q().to_vec();
+        moved[1] = 0.25;
+        s.apply(Edit::SetQ(moved.clone())).unwrap();
+        let mut edited = s.design().clone();
+        if let AnyDesign::Chain(d) = &mut edited {
+            d.name = "another file".to_owned();
+        }
+        s.apply(Edit::Open(Box::new(edited))).unwrap();
+        assert_eq!(s.q(), moved.as_slice());
     }
 
     #[test]
