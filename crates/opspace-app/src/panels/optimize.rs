@@ -1,6 +1,6 @@
 //! The optimize panel of every arm: a design study ([`Panelled`]: the paper's section 6
 //! for a planar arm, [`crate::panels::scaling`] for a robot) run a step at a time within a
-//! per-frame budget, the views following its best design; its progress in per cent with
+//! per-frame budget, the views following its best design (twice a second); its progress in per cent with
 //! the time left and its objective plot; Pause, Resume, Cancel; the report (each start, the
 //! parameters that end at a bound); Apply or Discard. A reference the user pinned stays
 //! pinned; without one the start is pinned when the run ends, so that every view compares.
@@ -87,7 +87,13 @@ where
     started: Instant,
     /// The slowest update (ms) while it ran.
     worst_ui_ms: f32,
+    /// When the views were last given the best design (they follow it at most every
+    /// [`SHOW_EVERY`] seconds: each new design restarts the summary and the heatmap).
+    shown_at: Option<Instant>,
 }
+
+/// How often the views follow a run's best design (s).
+const SHOW_EVERY: f64 = 0.5;
 
 impl<S: Panelled> Run<S>
 where
@@ -211,6 +217,7 @@ where
             objective: S::objective_label(&self.settings),
             started: Instant::now(),
             worst_ui_ms: 0.0,
+            shown_at: None,
         });
     }
 
@@ -254,7 +261,10 @@ where
                 }
             }
         }
-        let best = opt.best();
+        let due = run
+            .shown_at
+            .is_none_or(|t| t.elapsed().as_secs_f64() >= SHOW_EVERY);
+        let best = (due || !more).then(|| opt.best());
         let mut edits = Vec::new();
         if !more {
             if let Some(opt) = run.optimizer.take() {
@@ -270,11 +280,14 @@ where
                 }
             }
         }
-        let shown = run
-            .report
-            .as_ref()
-            .map_or(best, |r| S::outcome(r).design.clone());
-        edits.push(Edit::show(shown));
+        let shown = match &run.report {
+            Some(r) => Some(S::outcome(r).design.clone()),
+            None => best,
+        };
+        if let Some(d) = shown {
+            run.shown_at = Some(Instant::now());
+            edits.push(Edit::show(d));
+        }
         edits
     }
 
