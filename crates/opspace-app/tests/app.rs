@@ -902,7 +902,10 @@ fn a_planar_arm_off_two_links_takes_the_refining_heatmap_of_every_arm() {
             }
         }
     }
-    assert_eq!(seen, [8, 16, 32, 64, 128]);
+    // Coarse to fine, ending at 128² (a fast build may finish two levels in one frame).
+    assert_eq!(seen.last(), Some(&128), "{seen:?}");
+    assert!(seen.windows(2).all(|w| w[0] < w[1]), "{seen:?}");
+    assert!(seen[0] <= 16, "{seen:?}");
     let s = h.state().session();
     let q = s.q().to_vec();
     let map =
