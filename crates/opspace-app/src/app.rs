@@ -242,7 +242,7 @@ impl ExplorerApp {
                 app.open_link(link);
             }
             if let Some(name) = crate::web::preset_from_url() {
-                app.open_preset_named(&name);
+                app.start_on_preset(&name);
             }
             app.url.0 = app.session.revision();
             crate::web::watch_hash();
@@ -374,6 +374,19 @@ impl ExplorerApp {
                     reason: format!("{name} is no built-in design"),
                 }));
             }
+        }
+    }
+
+    /// Starts on a built-in design instead of the kept session (`--preset`, `#preset=`): a
+    /// fresh history, with no undo step back to an arm the user did not see this time. An
+    /// unknown name is said in the robot panel's status line and the session kept.
+    pub fn start_on_preset(&mut self, name: &str) {
+        match Session::preset(name) {
+            Ok(s) => {
+                self.session = s;
+                self.restore_error = None;
+            }
+            Err(e) => self.panels.robot.error = Some(FileError::Design(e)),
         }
     }
 

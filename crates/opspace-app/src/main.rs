@@ -72,7 +72,7 @@ fn main() -> eframe::Result {
             if let Some(name) = preset {
                 // Valid by construction (the core's tests); an error leaves the restored
                 // design in place, and says so in the panel.
-                app.open_preset_named(name);
+                app.start_on_preset(name);
             }
             Ok(Box::new(app))
         }),

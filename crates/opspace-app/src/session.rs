@@ -5,6 +5,7 @@
 //! [`Session::apply`] is the only way any of them changes; panels describe what they want
 //! as an [`Edit`], and a refused edit leaves everything as it was and says why.
 
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use opspace::measures::Measures;
@@ -113,6 +114,15 @@ struct Origin {
     original: AnyDesign,
 }
 
+/// The last origin id given out, by any session: ids tell arms apart across sessions too
+/// (the explorer's panels reset when the id they belong to is not the arm shown).
+static ORIGINS: AtomicU64 = AtomicU64::new(0);
+
+/// A fresh origin id.
+fn next_origin() -> u64 {
+    ORIGINS.fetch_add(1, Ordering::Relaxed) + 1
+}
+
 /// A design in the history, with its arm's origin.
 #[derive(Debug, Clone)]
 struct Entry {
@@ -163,8 +173,6 @@ pub struct Session {
     reference_arm: Option<Arm>,
     /// Counts the pins: the summary's key for the reference.
     reference_revision: u64,
-    /// The last origin id given out.
-    origins: u64,
 }
 
 impl Session {
@@ -207,7 +215,7 @@ impl Session {
         q: Vec<f64>,
     ) -> Self {
         let origin = Arc::new(Origin {
-            id: 1,
+            id: next_origin(),
             source,
             links,
             tip,
@@ -220,7 +228,6 @@ impl Session {
             reference: None,
             reference_arm: None,
             reference_revision: 0,
-            origins: 1,
         }
     }
 
@@ -393,9 +400,8 @@ impl Session {
         design: AnyDesign,
     ) -> Result<(), DesignError> {
         let built = build(&design)?;
-        self.origins += 1;
         let origin = Arc::new(Origin {
-            id: self.origins,
+            id: next_origin(),
             source,
             links,
             tip,
@@ -438,9 +444,8 @@ impl Session {
         let got = import(text, Some(tip), joints.task.clone())?;
         let design = AnyDesign::Chain(got.design);
         let built = build(&design)?;
-        self.origins += 1;
         let origin = Arc::new(Origin {
-            id: self.origins,
+            id: next_origin(),
             source: origin.source.clone(),
             links: origin.links.clone(),
             tip: Some(got.tip),

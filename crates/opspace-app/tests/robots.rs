@@ -759,3 +759,24 @@ fn the_spatial_trade_off_sweeps_budgets_and_a_point_loads_as_one_undo_step() {
     app.apply_edit(Edit::Undo);
     assert_eq!(app.session().design().joints().unwrap(), &start);
 }
+
+#[test]
+fn a_preset_given_at_start_opens_with_nothing_to_undo() {
+    // `--preset` and `#preset=` open instead of the kept session: no undo step back to an
+    // arm the user did not see this time.
+    let mut app = ExplorerApp::default();
+    app.start_on_preset("franka-panda");
+    assert_eq!(app.session().chain().dof(), 7);
+    assert!(!app.session().can_undo());
+    app.start_on_preset("nope");
+    assert!(
+        app.robot_error().unwrap().contains("nope"),
+        "{:?}",
+        app.robot_error()
+    );
+    assert_eq!(
+        app.session().chain().dof(),
+        7,
+        "an unknown name keeps the session"
+    );
+}
