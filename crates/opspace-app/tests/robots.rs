@@ -780,3 +780,25 @@ fn a_preset_given_at_start_opens_with_nothing_to_undo() {
         "an unknown name keeps the session"
     );
 }
+
+#[test]
+fn a_wheel_turned_up_over_the_3d_view_brings_the_camera_closer() {
+    let mut h = panda();
+    let before = h.state().camera().unwrap().distance;
+    let at = h.state().tool_on_screen().unwrap() + egui::vec2(0.0, 60.0);
+    h.hover_at(at);
+    h.run_steps(1);
+    h.event(egui::Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Point,
+        delta: egui::vec2(0.0, 120.0),
+        phase: egui::TouchPhase::Move,
+        source: egui::MouseWheelSource::Wheel,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.run_steps(10);
+    let after = h.state().camera().unwrap().distance;
+    assert!(
+        after < before,
+        "a scroll up brings the camera closer: {before} -> {after}"
+    );
+}

@@ -234,9 +234,13 @@ impl SpaceView {
             camera.orbit(f64::from(d.x), f64::from(d.y));
         }
         if response.hovered() {
-            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            // Taken, not only read: the scroll zooms the view and does not also scroll the
+            // panel the view sits in.
+            let scroll = ui.input_mut(|i| std::mem::take(&mut i.smooth_scroll_delta).y);
+            // egui's scroll is positive for a wheel turned up (away): closer, as in every
+            // map and 3-D viewer.
             if scroll != 0.0 {
-                camera.zoom(-f64::from(scroll), reach);
+                camera.zoom(f64::from(scroll), reach);
             }
         }
         self.camera = Some(camera);
