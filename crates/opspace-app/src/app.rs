@@ -523,26 +523,13 @@ impl ExplorerApp {
     /// Starts the study of the arm shown (the paper's for a planar arm, the scaling one
     /// for a robot) with the panel's settings, as its Optimize button does.
     pub fn start_run(&mut self) {
-        let o = &mut self.panels.optimize;
-        match self.session.design() {
-            AnyDesign::Planar(d) => o.paper.start(d),
-            AnyDesign::Chain(d) => o.scaling.start(d),
-        }
+        self.panels.optimize.start(&self.session);
     }
 
     /// Starts the trade-off sweep of the arm shown with the panel's settings, as its Sweep
     /// button does.
     pub fn start_sweep(&mut self) {
-        let o = &mut self.panels.optimize;
-        let reference = self.session.reference().map(|r| r.design());
-        match self.session.design() {
-            AnyDesign::Planar(d) => o
-                .paper
-                .start_sweep(d, reference.and_then(AnyDesign::planar)),
-            AnyDesign::Chain(d) => o
-                .scaling
-                .start_sweep(d, reference.and_then(AnyDesign::joints)),
-        }
+        self.panels.optimize.start_sweep(&self.session);
     }
 
     /// The settings of a robot's scaling study.
@@ -560,12 +547,7 @@ impl ExplorerApp {
     /// Keeps the optimized design (undo returns to the start); the user's reference stays
     /// pinned, else the start is.
     pub fn apply_run(&mut self) {
-        let o = &mut self.panels.optimize;
-        let edits = if self.session.planar().is_some() {
-            o.paper.apply()
-        } else {
-            o.scaling.apply()
-        };
+        let edits = self.panels.optimize.apply(&self.session);
         self.apply_all(edits);
         // The optimizer's design replaces what any old file error was about.
         self.panels.file.error = None;
@@ -580,35 +562,19 @@ impl ExplorerApp {
     /// The sweep's points of the arm's study: (Σ Γ̄0, ā0, āv) of each budget's best design.
     #[must_use]
     pub fn sweep_points(&self) -> Vec<[f64; 3]> {
-        let o = &self.panels.optimize;
-        if self.session.planar().is_some() {
-            o.paper.sweep_points()
-        } else {
-            o.scaling.sweep_points()
-        }
+        self.panels.optimize.sweep_points(&self.session)
     }
 
     /// Loads the sweep's point `k`, as a click on it does.
     pub fn pick_sweep_point(&mut self, k: usize) {
-        let o = &self.panels.optimize;
-        let edit = if self.session.planar().is_some() {
-            o.paper.pick_sweep_point(k)
-        } else {
-            o.scaling.pick_sweep_point(k)
-        };
-        if let Some(edit) = edit {
+        if let Some(edit) = self.panels.optimize.pick_sweep_point(&self.session, k) {
             self.apply_edit(edit);
         }
     }
 
     /// Drops the run and returns to the start.
     pub fn discard_run(&mut self) {
-        let o = &mut self.panels.optimize;
-        let edits = if self.session.planar().is_some() {
-            o.paper.discard()
-        } else {
-            o.scaling.discard()
-        };
+        let edits = self.panels.optimize.discard(&self.session);
         self.apply_all(edits);
     }
 
@@ -768,8 +734,6 @@ impl ExplorerApp {
             .resizable(true)
             .default_size(if planar { 360.0 } else { 430.0 })
             .show(ui, |ui| {
-                // Both ways: a pin's columns or a long figure scroll, and do not widen the
-                // panel under the designer (the view would jump).
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     ui.heading("Workspace summary");
                     let (own, reference) = subjects(session);

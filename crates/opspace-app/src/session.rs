@@ -114,6 +114,24 @@ struct Origin {
     original: AnyDesign,
 }
 
+impl Origin {
+    /// The origin of `design`, opened from `source`, with a fresh id.
+    fn new(
+        source: Source,
+        links: Vec<String>,
+        tip: Option<String>,
+        design: &AnyDesign,
+    ) -> Arc<Self> {
+        Arc::new(Self {
+            id: next_origin(),
+            source,
+            links,
+            tip,
+            original: design.clone(),
+        })
+    }
+}
+
 /// The last origin id given out, by any session: ids tell arms apart across sessions too
 /// (the explorer's panels reset when the id they belong to is not the arm shown).
 static ORIGINS: AtomicU64 = AtomicU64::new(0);
@@ -214,13 +232,7 @@ impl Session {
         (arm, chain): Built,
         q: Vec<f64>,
     ) -> Self {
-        let origin = Arc::new(Origin {
-            id: next_origin(),
-            source,
-            links,
-            tip,
-            original: design.clone(),
-        });
+        let origin = Origin::new(source, links, tip, &design);
         Self {
             history: History::new(Entry { design, origin }),
             arm,
@@ -317,24 +329,27 @@ impl Session {
             Edit::Replace(design) => {
                 // Another design of the same arm keeps its origin; one of another kind or
                 // with other joints is a document of its own.
-                let same_arm = std::mem::discriminant(&*design)
-                    == std::mem::discriminant(self.design())
-                    && build(&design).is_ok_and(|b| b.1.dof() == self.chain().dof());
-                if same_arm {
-                    let entry = self.entry(*design);
-                    self.commit(entry)?;
+                let built = build(&design)?;
+                if self.same_joints(&design, &built.1) {
+                    self.history.commit(self.entry(*design));
+                    self.take(built);
                 } else {
-                    self.open(Source::Document, Vec::new(), None, *design)?;
+                    self.open(Source::Document, Vec::new(), None, *design, built)?;
                 }
             }
-            Edit::Open(design) => self.open(Source::Document, Vec::new(), None, *design)?,
+            Edit::Open(design) => {
+                let built = build(&design)?;
+                self.open(Source::Document, Vec::new(), None, *design, built)?;
+            }
             Edit::Urdf { text, label } => {
                 let (design, links, tip) = opened_urdf(&text, None)?;
-                self.open(Source::Urdf { text, label }, links, tip, design)?;
+                let built = build(&design)?;
+                self.open(Source::Urdf { text, label }, links, tip, design, built)?;
             }
             Edit::Preset(name) => {
                 let (name, (design, links, tip)) = opened_preset(name)?;
-                self.open(Source::Preset(name), links, tip, design)?;
+                let built = build(&design)?;
+                self.open(Source::Preset(name), links, tip, design, built)?;
                 if let Some(q) = any_preset_home(name) {
                     self.place(q);
                 }
@@ -375,6 +390,13 @@ impl Session {
         Ok(())
     }
 
+    /// Whether `design`, whose chain is `chain`, has the joints of the arm shown: the same
+    /// form of the design file and as many joints.
+    fn same_joints(&self, design: &AnyDesign, chain: &SerialChain) -> bool {
+        std::mem::discriminant(design) == std::mem::discriminant(self.design())
+            && chain.dof() == self.chain().dof()
+    }
+
     /// `design` with the origin of the arm shown.
     fn entry(&self, design: AnyDesign) -> Entry {
         Entry {
@@ -398,15 +420,9 @@ impl Session {
         links: Vec<String>,
         tip: Option<String>,
         design: AnyDesign,
+        built: Built,
     ) -> Result<(), DesignError> {
-        let built = build(&design)?;
-        let origin = Arc::new(Origin {
-            id: next_origin(),
-            source,
-            links,
-            tip,
-            original: design.clone(),
-        });
+        let origin = Origin::new(source, links, tip, &design);
         let other_kind = self
             .reference
             .as_ref()
@@ -416,9 +432,7 @@ impl Session {
         }
         // An arm with other joints starts at its home (a design's own), or the middle of
         // its ranges: where a link or a file opens it anywhere.
-        let same_joints = std::mem::discriminant(&design) == std::mem::discriminant(self.design())
-            && built.1.dof() == self.chain().dof();
-        if !same_joints {
+        if !self.same_joints(&design, &built.1) {
             self.placed.q = home(&design);
         }
         self.history.commit(Entry { design, origin });
@@ -444,13 +458,12 @@ impl Session {
         let got = import(text, Some(tip), joints.task.clone())?;
         let design = AnyDesign::Chain(got.design);
         let built = build(&design)?;
-        let origin = Arc::new(Origin {
-            id: next_origin(),
-            source: origin.source.clone(),
-            links: origin.links.clone(),
-            tip: Some(got.tip),
-            original: design.clone(),
-        });
+        let origin = Origin::new(
+            origin.source.clone(),
+            origin.links.clone(),
+            Some(got.tip),
+            &design,
+        );
         self.placed.q.truncate(built.1.dof());
         self.history.commit(Entry { design, origin });
         self.take(built);

@@ -69,23 +69,19 @@ impl DesignPanel {
         });
         let error = session.error();
         let mut out = FieldsOutcome::default();
-        let edited = match (session.edited(), session.original()) {
+        let mut edited = session.edited().clone();
+        self.name_ui(ui, edited.name_mut(), &mut out);
+        self.error_line(ui, error);
+        match (&mut edited, session.original()) {
             (AnyDesign::Planar(d), _) => {
-                let mut d = d.clone();
-                self.name_ui(ui, &mut d.name, &mut out);
-                self.error_line(ui, error);
                 // The refused field's path: the error's field without a note after it.
                 let refusal = error.map(|e| Refusal {
                     path: e.field().split(' ').next().unwrap_or("").to_owned(),
                     message: in_panel_words(e),
                 });
-                self.planar_ui(ui, session, &mut d, refusal.as_ref(), &mut out);
-                AnyDesign::Planar(d)
+                self.planar_ui(ui, session, d, refusal.as_ref(), &mut out);
             }
             (AnyDesign::Chain(d), AnyDesign::Chain(original)) => {
-                let mut d = d.clone();
-                self.name_ui(ui, &mut d.name, &mut out);
-                self.error_line(ui, error);
                 let refusal = error.map(|e| Refusal {
                     path: e.field().to_owned(),
                     message: e.to_string(),
@@ -93,16 +89,15 @@ impl DesignPanel {
                 crate::panels::joints_fields::joints_ui(
                     &mut self.fields,
                     ui,
-                    &mut d,
+                    d,
                     original,
                     refusal.as_ref(),
                     &mut out,
                 );
-                AnyDesign::Chain(d)
             }
             // A chain always opens as one: its original is in the same form.
             (AnyDesign::Chain(_), AnyDesign::Planar(_)) => return edits,
-        };
+        }
         self.fields.end_frame();
         if let Some(Edit::Preset(name)) = edits.first() {
             self.follow_model = Some(name.starts_with("khatib-burdick-1986"));

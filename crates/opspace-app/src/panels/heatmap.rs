@@ -98,6 +98,18 @@ struct Key {
     locked: bool,
 }
 
+impl Key {
+    /// What the map's cells depend on: the key without its colours.
+    fn grid(&self) -> Self {
+        Self {
+            figure: Figure::IsoAccelZero,
+            log: false,
+            locked: false,
+            ..self.clone()
+        }
+    }
+}
+
 /// A map and the texture drawn from it.
 struct Cached {
     key: Key,
@@ -132,8 +144,6 @@ pub struct HeatmapPanel {
     /// Off the fast path: what the refining map is for (the key without its colours), the
     /// finest complete level shown and the level being computed.
     refining: Option<(Key, Option<Level>)>,
-    /// Counts the levels completed: a new one is coloured.
-    generation: u64,
     /// Where the map's cells were drawn (points), for the tests.
     pub rect: Option<egui::Rect>,
 }
@@ -283,12 +293,7 @@ impl HeatmapPanel {
             self.refining = None;
             return false;
         }
-        let grid = Key {
-            figure: Figure::IsoAccelZero,
-            log: false,
-            locked: false,
-            ..key.clone()
-        };
+        let grid = key.grid();
         let level = |cells: usize| Level {
             cells,
             x: cell_centres(chain, key.axes[0], cells),
@@ -297,7 +302,7 @@ impl HeatmapPanel {
         };
         if self.refining.as_ref().is_none_or(|(k, _)| *k != grid) {
             // The old map stays on screen until the new coarse one is done.
-            self.refining = Some((grid, Some(level(LEVELS[0]))));
+            self.refining = Some((grid.clone(), Some(level(LEVELS[0]))));
         }
         let start = Instant::now();
         let q = session.q();
@@ -336,17 +341,12 @@ impl HeatmapPanel {
         let previous = self.cached.take();
         match done {
             Some(l) => {
-                self.generation += 1;
                 let m = Map::over_joints(q.to_vec(), key.axes, l.x, l.y, l.samples);
                 self.colour(ctx, session, key, m, previous.and_then(|h| h.texture), None);
             }
-            // Only the colours (or nothing yet) changed: the shown level again.
+            // No new level: the shown one again, coloured anew only if its colours changed.
             None => match previous {
-                Some(h)
-                    if h.key.revision == key.revision
-                        && h.key.axes == key.axes
-                        && h.key.base == key.base =>
-                {
+                Some(h) if h.key != key && h.key.grid() == grid => {
                     self.colour(ctx, session, key, h.map, h.texture, None);
                 }
                 other => self.cached = other,

@@ -221,6 +221,22 @@ where
         });
     }
 
+    /// Starts a run from the design `session` shows, if the study takes that arm.
+    pub fn start_from(&mut self, session: &Session) {
+        if let Some(design) = S::design_of(session.design()) {
+            self.start(design);
+        }
+    }
+
+    /// Starts the trade-off sweep from the design `session` shows, with its pinned
+    /// reference beside the curve, if the study takes that arm.
+    pub fn start_sweep_from(&mut self, session: &Session) {
+        if let Some(design) = S::design_of(session.design()) {
+            let reference = session.reference().and_then(|r| S::design_of(r.design()));
+            self.start_sweep(design, reference);
+        }
+    }
+
     /// Starts the trade-off sweep from `start` (each budget its own study), with
     /// `reference` placed beside the curve.
     pub fn start_sweep(&mut self, start: &S::Design, reference: Option<&S::Design>) {
@@ -407,8 +423,8 @@ where
                 start = run.clicked();
             }
         });
-        if let (true, Some(design)) = (start, S::design_of(session.design())) {
-            self.start(design);
+        if start {
+            self.start_from(session);
         }
         self.buttons.apply = None;
         let Some(run) = &self.run else { return edits };
@@ -485,9 +501,8 @@ where
             S::SWEEP_NOTE,
             &mut self.buttons.sweep,
         );
-        if let (true, Some(design)) = (start, S::design_of(session.design())) {
-            let reference = session.reference().and_then(|r| S::design_of(r.design()));
-            self.start_sweep(design, reference);
+        if start {
+            self.start_sweep_from(session);
         }
         picked
             .and_then(|k| self.pick_sweep_point(k))
@@ -506,14 +521,54 @@ pub struct OptimizePanel {
     pub scaling: StudyPanel<opspace::optimize::scaling::ScalingOptimizer>,
 }
 
+/// Calls `method` on the study panel of the arm `session` shows: the one place that says
+/// which study an arm takes.
+macro_rules! of_arm {
+    ($panel:expr, $session:expr, $method:ident($($arg:expr),*)) => {
+        if $session.planar().is_some() {
+            $panel.paper.$method($($arg),*)
+        } else {
+            $panel.scaling.$method($($arg),*)
+        }
+    };
+}
+
 impl OptimizePanel {
     /// Steps the run and the sweep of the arm's study; returns what to show.
     pub fn drive(&mut self, session: &Session, to_end: bool) -> Vec<Edit> {
-        if session.planar().is_some() {
-            self.paper.drive(session, to_end)
-        } else {
-            self.scaling.drive(session, to_end)
-        }
+        of_arm!(self, session, drive(session, to_end))
+    }
+
+    /// Starts a run of the arm's study from the design shown, as Optimize does.
+    pub fn start(&mut self, session: &Session) {
+        of_arm!(self, session, start_from(session));
+    }
+
+    /// Starts the arm's trade-off sweep from the design shown, as Sweep does.
+    pub fn start_sweep(&mut self, session: &Session) {
+        of_arm!(self, session, start_sweep_from(session));
+    }
+
+    /// Keeps the arm's finished run (see [`StudyPanel::apply`]).
+    pub fn apply(&mut self, session: &Session) -> Vec<Edit> {
+        of_arm!(self, session, apply())
+    }
+
+    /// Drops the arm's run (see [`StudyPanel::discard`]).
+    pub fn discard(&mut self, session: &Session) -> Vec<Edit> {
+        of_arm!(self, session, discard())
+    }
+
+    /// The arm's sweep points so far (see [`StudyPanel::sweep_points`]).
+    #[must_use]
+    pub fn sweep_points(&self, session: &Session) -> Vec<[f64; 3]> {
+        of_arm!(self, session, sweep_points())
+    }
+
+    /// The arm's sweep point `k` as an edit (see [`StudyPanel::pick_sweep_point`]).
+    #[must_use]
+    pub fn pick_sweep_point(&self, session: &Session, k: usize) -> Option<Edit> {
+        of_arm!(self, session, pick_sweep_point(k))
     }
 
     /// A run or a sweep of the arm's study shows a new design each frame.
@@ -549,11 +604,7 @@ impl OptimizePanel {
     /// The run and the sweep of the arm's study, as the snapshot reports them.
     #[must_use]
     pub fn snapshot(&self, session: &Session) -> OptimizeSnapshot {
-        if session.planar().is_some() {
-            self.paper.snapshot()
-        } else {
-            self.scaling.snapshot()
-        }
+        of_arm!(self, session, snapshot())
     }
 
     /// Records an update's time (ms) while a run goes on.

@@ -60,6 +60,14 @@ impl AnyDesign {
         }
     }
 
+    /// The design's name, to edit.
+    pub fn name_mut(&mut self) -> &mut String {
+        match self {
+            Self::Planar(d) => &mut d.name,
+            Self::Chain(d) => &mut d.name,
+        }
+    }
+
     /// The planar design, if this is one.
     #[must_use]
     pub fn planar(&self) -> Option<&Design> {
