@@ -287,7 +287,7 @@ impl ExplorerApp {
             Ok(text) if self.shows(&text) => {}
             Ok(text) => self.import(&text),
             Err(why) => self.panels.file.failed(FileError::Io {
-                path: "the link".to_owned(),
+                path: "the link".into(),
                 message: format!("{why}; the design is kept"),
             }),
         }
@@ -370,7 +370,7 @@ impl ExplorerApp {
             Some(p) => self.apply_edit(Edit::Preset(p)),
             None => {
                 self.panels.robot.error = Some(FileError::Design(DesignError::Invalid {
-                    field: "preset".to_owned(),
+                    field: "preset".into(),
                     reason: format!("{name} is no built-in design"),
                 }));
             }

@@ -170,7 +170,7 @@ mod tests {
 
     fn refused() -> DesignError {
         DesignError::Invalid {
-            field: "x".to_owned(),
+            field: "x".into(),
             reason: "test".to_owned(),
         }
     }

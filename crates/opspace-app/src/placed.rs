@@ -6,7 +6,7 @@ use opspace::measures::Measures;
 use opspace::spatial::analysis::{drawn_polytopes, DrawnPolytopes};
 use opspace::spatial::analyze_chain;
 use opspace::spatial::{dynamics::Kinematics, JointKind, SerialChain};
-use opspace::Analysis;
+use opspace::{Analysis, DesignError};
 
 /// A chain placed at a configuration, with what the views draw of it there: its
 /// kinematics, its analysis (or why there is none), the drawn polytopes and the measures.
@@ -18,7 +18,7 @@ pub struct Placed {
     kinematics: Kinematics,
     analysis: Option<Analysis<Kinematics>>,
     /// Why the core refuses the configuration, if it does.
-    analysis_error: Option<String>,
+    analysis_error: Option<DesignError>,
     drawn: DrawnPolytopes,
     /// The ellipsoids and the force polytope of `analysis`.
     measures: Option<Measures>,
@@ -66,7 +66,7 @@ impl Placed {
                 self.drawn = DrawnPolytopes::default();
                 self.measures = None;
                 self.analysis = None;
-                self.analysis_error = Some(e.to_string());
+                self.analysis_error = Some(e);
             }
         }
     }
@@ -97,8 +97,8 @@ impl Placed {
 
     /// Why there is no analysis at q.
     #[must_use]
-    pub fn analysis_error(&self) -> Option<&str> {
-        self.analysis_error.as_deref()
+    pub fn analysis_error(&self) -> Option<&DesignError> {
+        self.analysis_error.as_ref()
     }
 
     /// The ellipsoids and the force polytope at q.

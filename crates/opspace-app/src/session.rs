@@ -358,7 +358,7 @@ impl Session {
             Edit::Task(task) => {
                 let Some(joints) = self.design().joints() else {
                     return Err(DesignError::Invalid {
-                        field: "task".to_owned(),
+                        field: "task".into(),
                         reason: "a planar arm's task is part of its design (its task field)"
                             .to_owned(),
                     });
@@ -451,7 +451,7 @@ impl Session {
         };
         let Some(joints) = self.design().joints().filter(|_| !text.is_empty()) else {
             return Err(DesignError::Invalid {
-                field: "tip".to_owned(),
+                field: "tip".into(),
                 reason: "only a chain imported from a URDF has a tip to pick".to_owned(),
             });
         };
@@ -689,7 +689,7 @@ type Opened = (AnyDesign, Vec<String>, Option<String>);
 /// and tip.
 fn opened_preset(name: &str) -> Result<(&'static str, Opened), DesignError> {
     let unknown = || DesignError::Invalid {
-        field: "preset".to_owned(),
+        field: "preset".into(),
         reason: format!("{name} is no built-in design"),
     };
     let name = all_preset_names()

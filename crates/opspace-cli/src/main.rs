@@ -418,7 +418,6 @@ fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Va
 /// `--q[1]`, `base_q` `--base-q`, `grid` `--grid`); other errors as they are.
 fn argument_error(e: &DesignError) -> Failure {
     let field = e.field();
-    let text = e.to_string();
     for (name, arg) in [
         ("base_q", "--base-q"),
         ("qd", "--qd"),
@@ -426,17 +425,16 @@ fn argument_error(e: &DesignError) -> Failure {
         ("grid", "--grid"),
         ("axes", "--axes"),
     ] {
-        if let Some(rest) = field.strip_prefix(name) {
-            if rest.is_empty() || rest.starts_with('[') || rest.starts_with('.') {
-                let what = text.strip_prefix(field).unwrap_or(&text);
-                return match rest.strip_prefix('.') {
-                    Some(part) => fail(format!("{arg} ({part}){what}")),
-                    None => fail(format!("{arg}{rest}{what}")),
-                };
-            }
+        if let Some(rest) = field.strip_prefix(&name.into()) {
+            let detail = e.detail();
+            return match rest.steps().first() {
+                None => fail(format!("{arg}: {detail}")),
+                Some(opspace::error::Step::Key { .. }) => fail(format!("{arg} ({rest}): {detail}")),
+                Some(_) => fail(format!("{arg}{rest}: {detail}")),
+            };
         }
     }
-    fail(text)
+    fail(e.to_string())
 }
 
 /// Grids up to this many cells are computed once and kept (80 bytes a cell, 84 MB at the

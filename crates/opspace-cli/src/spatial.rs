@@ -320,14 +320,18 @@ pub fn map_chain(
         ))
     })?;
     let at = a.at.map(|t| parse_list("--at", t)).transpose()?;
-    let m = chain_map(&chain, joints, at.as_deref(), grid).map_err(|e| match e.field() {
-        "joints" => fail(e.with_field("--joints").to_string()),
-        "grid" => fail(e.with_field("--grid").to_string()),
-        f if f.starts_with("at") => {
-            let option = format!("--{f}");
-            fail(e.with_field(&option).to_string())
+    let m = chain_map(&chain, joints, at.as_deref(), grid).map_err(|e| {
+        let field = e.field();
+        if field == "joints" {
+            fail(e.with_field("--joints").to_string())
+        } else if field == "grid" {
+            fail(e.with_field("--grid").to_string())
+        } else if field.first_key() == Some("at") {
+            let option = field.clone().with_first_key("--at");
+            fail(e.with_field(option).to_string())
+        } else {
+            argument_error(&e)
         }
-        _ => argument_error(&e),
     })?;
     let mut w = io::BufWriter::new(out);
     let io = |e: io::Error| stdout_error(&e);

@@ -111,7 +111,7 @@ pub(crate) fn complete<P>(
     task: Task<'_>,
 ) -> Result<Analysis<P>, DesignError> {
     let overflow = |quantity: &str| DesignError::Overflow {
-        field: task.field.to_owned(),
+        field: task.field.into(),
         quantity: quantity.to_owned(),
     };
     let model = d.model;
@@ -149,7 +149,7 @@ pub(crate) fn complete<P>(
     }
     if !all_finite(d.jdot_qdot.as_slice()) {
         return Err(DesignError::Overflow {
-            field: "qd".to_owned(),
+            field: "qd".into(),
             quantity: "J̇q̇".to_owned(),
         });
     }

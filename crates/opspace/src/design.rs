@@ -188,17 +188,17 @@ pub(crate) fn read_object<T: serde::de::DeserializeOwned>(
         return Err(parse_error(
             root,
             prefixed,
-            "",
+            None,
             "expected a JSON object `{ … }`",
         ));
     }
     let mut de = serde_json::Deserializer::from_str(text);
     let value: T = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let path = e.path().to_string();
-        parse_error(root, prefixed, &path, &e.into_inner().to_string())
+        let path = e.path().clone();
+        parse_error(root, prefixed, Some(&path), &e.into_inner().to_string())
     })?;
     de.end()
-        .map_err(|e| parse_error(root, prefixed, "", &e.to_string()))?;
+        .map_err(|e| parse_error(root, prefixed, None, &e.to_string()))?;
     Ok(value)
 }
 
@@ -314,10 +314,10 @@ impl Arm {
                 max: MAX_JOINTS,
             });
         }
-        let gravity = within(|| "gravity".to_owned(), design.gravity, limits::GRAVITY)?;
+        let gravity = within(|| "gravity".into(), design.gravity, limits::GRAVITY)?;
         let mut links = Vec::with_capacity(n);
         for (i, l) in design.links.iter().enumerate() {
-            let f = |name: &'static str| move || format!("links[{i}].{name}");
+            let f = |name: &'static str| move || format!("links[{i}].{name}").into();
             let length = within(f("length"), l.length, limits::LENGTH)?;
             let mass = within(f("mass"), l.mass, limits::MASS)?;
             let rx = within(f("com[0]"), l.com[0], limits::COM)?;
@@ -344,7 +344,7 @@ impl Arm {
             let floor = mass * (limits::GYRATION_FRACTION * length).powi(2);
             if !crate::error::at_most(floor, about_joint) {
                 return Err(DesignError::Invalid {
-                    field: format!("links[{i}].inertia"),
+                    field: format!("links[{i}].inertia").into(),
                     reason: format!(
                         "the inertia about the joint, I + m·|com|² = {about_joint:e} kg·m², \
                          is below {floor:e} kg·m² (a radius of gyration of {} of the length): \
@@ -364,7 +364,7 @@ impl Arm {
             });
         }
         let angular_weight = within(
-            || "task.angular_weight".to_owned(),
+            || "task.angular_weight".into(),
             design.task.angular_weight,
             limits::ANGULAR_WEIGHT,
         )?;
@@ -380,14 +380,14 @@ impl Arm {
         } else {
             if ws.joint_ranges.len() != n {
                 return Err(DesignError::Length {
-                    field: "workspace.joint_ranges".to_owned(),
+                    field: "workspace.joint_ranges".into(),
                     expected: n,
                     found: ws.joint_ranges.len(),
                 });
             }
             let mut out = Vec::with_capacity(n);
             for (i, r) in ws.joint_ranges.iter().enumerate() {
-                let field = || format!("workspace.joint_ranges[{i}]");
+                let field = || format!("workspace.joint_ranges[{i}]").into();
                 let min = within(field, r[0], limits::JOINT_BOUND)?;
                 let max = within(field, r[1], limits::JOINT_BOUND)?;
                 if min >= max {
@@ -518,13 +518,13 @@ impl Arm {
     ) -> Result<(), DesignError> {
         if q.len() != self.dof() {
             return Err(DesignError::Length {
-                field: field.to_owned(),
+                field: field.into(),
                 expected: self.dof(),
                 found: q.len(),
             });
         }
         for (i, &v) in q.iter().enumerate() {
-            within(|| format!("{field}[{i}]"), v, range)?;
+            within(|| format!("{field}[{i}]").into(), v, range)?;
         }
         Ok(())
     }
@@ -538,12 +538,12 @@ pub(crate) fn check_margins_and_cost(
     cost: Option<CostWeights>,
 ) -> Result<(f64, f64, CostWeights), DesignError> {
     let edge_margin = within(
-        || "workspace.edge_margin".to_owned(),
+        || "workspace.edge_margin".into(),
         edge_margin,
         limits::EDGE_MARGIN,
     )?;
     let singularity_margin = within(
-        || "workspace.singularity_margin".to_owned(),
+        || "workspace.singularity_margin".into(),
         singularity_margin,
         limits::SINGULARITY_MARGIN,
     )?;
@@ -553,7 +553,7 @@ pub(crate) fn check_margins_and_cost(
         ("alpha_max_speed", cost.alpha_max_speed),
         ("weight_max_speed", cost.weight_max_speed),
     ] {
-        within(|| format!("cost.{name}"), v, limits::COST_WEIGHT)?;
+        within(|| format!("cost.{name}").into(), v, limits::COST_WEIGHT)?;
     }
     Ok((edge_margin, singularity_margin, cost))
 }

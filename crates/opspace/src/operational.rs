@@ -27,7 +27,7 @@ pub const MASS_CONDITION_LIMIT: f64 = 1e9;
 #[must_use]
 pub fn mass_matrix_singular() -> DesignError {
     DesignError::Unsupported {
-        field: "links".to_owned(),
+        field: "links".into(),
         reason: format!(
             "the joint-space mass matrix A(q) is numerically singular at this configuration \
              (tr(A)·tr(A⁻¹) above {MASS_CONDITION_LIMIT:e}): a link's inertia about its \
@@ -81,7 +81,7 @@ pub fn weights(arm: &Arm) -> DVector<f64> {
 fn isotropy(m: &DMatrix<f64>) -> Result<f64, DesignError> {
     let (max, min) =
         crate::transmission::extreme_singular_values(m).ok_or_else(|| DesignError::Overflow {
-            field: "links".to_owned(),
+            field: "links".into(),
             quantity: "the singular values of the weighted Jacobian WJ".to_owned(),
         })?;
     Ok(if max > 0.0 { min / max } else { 0.0 })
@@ -106,7 +106,7 @@ pub(crate) fn inverse_and_e(
     let e = j * &a_inv;
     if !e.iter().all(|v| v.is_finite()) {
         return Err(DesignError::Overflow {
-            field: field.to_owned(),
+            field: field.into(),
             quantity: "E = J A⁻¹".to_owned(),
         });
     }

@@ -265,7 +265,7 @@ pub fn box_summary(
 ) -> Result<BoxSummary, DesignError> {
     if samples == 0 || samples > MAX_SAMPLES {
         return Err(DesignError::Invalid {
-            field: "samples".to_owned(),
+            field: "samples".into(),
             reason: format!("must be between 1 and {MAX_SAMPLES}, got {samples}"),
         });
     }
@@ -393,7 +393,7 @@ mod tests {
         // An error leaves the sampler where it was.
         let failing = |_: &[f64]| -> Result<Sample, DesignError> {
             Err(DesignError::Invalid {
-                field: "q".to_owned(),
+                field: "q".into(),
                 reason: "no".to_owned(),
             })
         };

@@ -192,7 +192,7 @@ fn check_resolution(res: [usize; 2]) -> Result<(), DesignError> {
     for (axis, &r) in ["x", "y"].iter().zip(&res) {
         if r == 0 || r > MAX_RESOLUTION {
             return Err(DesignError::OutOfRange {
-                field: format!("grid.{axis}"),
+                field: format!("grid.{axis}").into(),
                 value: r as f64,
                 min: 1.0,
                 max: MAX_RESOLUTION as f64,
@@ -340,7 +340,7 @@ impl<'a> JointGrid<'a> {
         for (name, &a) in [("axes[0]", &ax), ("axes[1]", &ay)] {
             if a >= n {
                 return Err(DesignError::OutOfRange {
-                    field: name.to_owned(),
+                    field: name.into(),
                     value: a as f64,
                     min: 0.0,
                     max: (n - 1) as f64,
@@ -349,7 +349,7 @@ impl<'a> JointGrid<'a> {
         }
         if n > 1 && ax == ay {
             return Err(DesignError::Unsupported {
-                field: "axes".to_owned(),
+                field: "axes".into(),
                 reason: "the two map axes must be different joints".to_owned(),
             });
         }
@@ -563,7 +563,7 @@ impl<'a> MapRows<'a> {
 
 fn require_two_link(arm: &Arm) -> Result<(TwoLink, f64, f64), DesignError> {
     let tl = TwoLink::new(arm).ok_or_else(|| DesignError::Unsupported {
-        field: "space".to_owned(),
+        field: "space".into(),
         reason: "Cartesian sampling needs a two-link arm with an (x, y) task".to_owned(),
     })?;
     Ok((tl, arm.links()[0].length, arm.links()[1].length))
@@ -895,7 +895,7 @@ pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summar
                 .checked_mul(ny)
                 .filter(|&c| c > 0 && c <= MAX_BOX_SAMPLES)
                 .ok_or_else(|| DesignError::Invalid {
-                    field: "grid".to_owned(),
+                    field: "grid".into(),
                     reason: format!("{nx}x{ny}: a summary takes 1 to {MAX_BOX_SAMPLES} samples"),
                 })?;
             let chain = general_kernel(arm)?;

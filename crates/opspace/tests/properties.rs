@@ -192,7 +192,7 @@ proptest! {
             Ok(arm) => arm,
             Err(e) => {
                 // Only the radius-of-gyration floor can refuse these numbers.
-                prop_assert!(e.field().ends_with(".inertia"), "{e}");
+                prop_assert!(e.link_field().is_some_and(|(_, f)| f == "inertia"), "{e}");
                 return Ok(());
             }
         };

@@ -6,6 +6,7 @@ use std::f64::consts::{PI, TAU};
 
 use egui::Color32;
 use opspace::design::{LinkSpec, MAX_JOINTS};
+use opspace::error::FieldPath;
 use opspace::preset;
 
 use crate::panels::fields::{Field, FieldEditor, FieldsOutcome, Refusal};
@@ -74,16 +75,15 @@ impl DesignPanel {
         self.error_line(ui, error);
         match (&mut edited, session.original()) {
             (AnyDesign::Planar(d), _) => {
-                // The refused field's path: the error's field without a note after it.
                 let refusal = error.map(|e| Refusal {
-                    path: e.field().split(' ').next().unwrap_or("").to_owned(),
+                    path: e.field().clone(),
                     message: in_panel_words(e),
                 });
                 self.planar_ui(ui, session, d, refusal.as_ref(), &mut out);
             }
             (AnyDesign::Chain(d), AnyDesign::Chain(original)) => {
                 let refusal = error.map(|e| Refusal {
-                    path: e.field().to_owned(),
+                    path: e.field().clone(),
                     message: e.to_string(),
                 });
                 crate::panels::joints_fields::joints_ui(
@@ -153,14 +153,14 @@ impl DesignPanel {
             self.follow_model = Some(follow);
         }
         let mut globals = vec![Field {
-            path: "gravity".to_owned(),
+            path: "gravity".into(),
             label: "gravity (m/s²)".to_owned(),
             value: &mut d.gravity,
             range: 0.0..=20.0,
         }];
         if d.task.orientation {
             globals.push(Field {
-                path: "task.angular_weight".to_owned(),
+                path: "task.angular_weight".into(),
                 label: "angular weight w (m)".to_owned(),
                 value: &mut d.task.angular_weight,
                 range: 0.01..=2.0,
@@ -172,19 +172,19 @@ impl DesignPanel {
         ui.collapsing("Cost weights (eq. 28)", |ui| {
             let fields = vec![
                 Field {
-                    path: "cost.alpha_zero".to_owned(),
+                    path: "cost.alpha_zero".into(),
                     label: "α0 (s²/m)".to_owned(),
                     value: &mut cost.alpha_zero,
                     range: 0.0..=0.05,
                 },
                 Field {
-                    path: "cost.alpha_max_speed".to_owned(),
+                    path: "cost.alpha_max_speed".into(),
                     label: "αv (s²/m)".to_owned(),
                     value: &mut cost.alpha_max_speed,
                     range: 0.0..=0.05,
                 },
                 Field {
-                    path: "cost.weight_max_speed".to_owned(),
+                    path: "cost.weight_max_speed".into(),
                     label: "wv".to_owned(),
                     value: &mut cost.weight_max_speed,
                     range: 0.0..=5.0,
@@ -272,7 +272,7 @@ impl DesignPanel {
         });
         if response.has_focus() {
             out.held = true;
-            self.fields.typing = Some((KEY.to_owned(), name.clone()));
+            self.fields.typing = Some((KEY.into(), name.clone()));
         }
         if response.lost_focus() {
             self.fields.typing = None;
@@ -313,7 +313,9 @@ impl DesignPanel {
                 for (i, [lo, hi]) in joint_ranges.iter_mut().enumerate() {
                     for (end, value, word) in [(0, lo, "min"), (1, hi, "max")] {
                         fields.push(Field {
-                            path: format!("workspace.joint_ranges[{i}][{end}]"),
+                            path: FieldPath::from("workspace.joint_ranges")
+                                .index(i)
+                                .index(end),
                             label: format!("q{} {word} (rad)", i + 1),
                             value,
                             range: -TAU..=TAU,
@@ -321,13 +323,13 @@ impl DesignPanel {
                     }
                 }
                 fields.push(Field {
-                    path: "workspace.edge_margin".to_owned(),
+                    path: "workspace.edge_margin".into(),
                     label: "edge margin δ (rad)".to_owned(),
                     value: edge_margin,
                     range: 0.0..=0.5,
                 });
                 fields.push(Field {
-                    path: "workspace.singularity_margin".to_owned(),
+                    path: "workspace.singularity_margin".into(),
                     label: "singularity margin ι₀".to_owned(),
                     value: singularity_margin,
                     range: 0.0..=1.0,
@@ -372,17 +374,18 @@ fn in_panel_words(e: &opspace::DesignError) -> String {
     let Some((i, field)) = e.link_field() else {
         return text;
     };
-    let label = match field {
-        "com[0]" => "com x",
-        "com[1]" => "com y",
-        "actuator.peak_torque" => "peak torque",
-        "actuator.torque_at_max_speed" => "torque at max speed",
-        "actuator.max_speed" => "max speed",
-        other => other,
-    };
+    let label = [
+        ("com[0]", "com x"),
+        ("com[1]", "com y"),
+        ("actuator.peak_torque", "peak torque"),
+        ("actuator.torque_at_max_speed", "torque at max speed"),
+        ("actuator.max_speed", "max speed"),
+    ]
+    .into_iter()
+    .find_map(|(path, label)| (field == path).then(|| label.to_owned()))
+    .unwrap_or_else(|| field.to_string());
     let path = e.field();
-    let rest = text.strip_prefix(path).unwrap_or(&text);
-    format!("Link {} {label}{rest} [{path}]", i + 1)
+    format!("Link {} {label}: {} [{path}]", i + 1, e.detail())
 }
 
 /// The fields of link `i`, with their paths in the design file.
@@ -390,7 +393,7 @@ fn link_fields(link: &mut LinkSpec, i: usize) -> Vec<Field<'_>> {
     let a = &mut link.actuator;
     let [com_x, com_y] = &mut link.com;
     let field = |name: &str, label: &str, value, range| Field {
-        path: format!("links[{i}].{name}"),
+        path: FieldPath::from("links").index(i).key(name),
         label: label.to_owned(),
         value,
         range,

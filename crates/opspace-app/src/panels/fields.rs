@@ -3,13 +3,15 @@
 //! on Enter or when it loses focus, and Escape reverts it. A field the core refuses (or a
 //! typed text that is no number) is marked, and its message is written below it, whole.
 
+use opspace::error::FieldPath;
+
 use crate::panels::design::ERROR_COLOUR;
 
 /// One numeric field of a design: its path in the design file (as the core's errors name
 /// it), its label and unit, the value and the slider's range (a typed value may leave it:
 /// the core decides).
 pub(crate) struct Field<'a> {
-    pub(crate) path: String,
+    pub(crate) path: FieldPath,
     pub(crate) label: String,
     pub(crate) value: &'a mut f64,
     pub(crate) range: std::ops::RangeInclusive<f64>,
@@ -27,19 +29,15 @@ pub(crate) struct FieldsOutcome {
 /// words.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Refusal {
-    pub(crate) path: String,
+    pub(crate) path: FieldPath,
     pub(crate) message: String,
 }
 
 /// Whether an error's path names the field at `path`: the field itself
 /// (`links[0].mass`), a group it is in (`workspace.joint_ranges[0]` for either end), or a
 /// part of it (`….origin.xyz[2]` for a joint's length scale, `….origin`).
-fn names(error: &str, path: &str) -> bool {
-    let within = |long: &str, short: &str| {
-        long.strip_prefix(short)
-            .is_some_and(|r| r.starts_with(['[', '.']))
-    };
-    path == error || within(path, error) || within(error, path)
+fn names(error: &FieldPath, path: &FieldPath) -> bool {
+    path.starts_with(error) || error.starts_with(path)
 }
 
 /// The state of a panel's fields: only the text of the one being typed into, and a typed
@@ -47,12 +45,12 @@ fn names(error: &str, path: &str) -> bool {
 #[derive(Debug, Default)]
 pub struct FieldEditor {
     /// The field whose text box has focus (its path, `links[0].length`) and its text.
-    pub(crate) typing: Option<(String, String)>,
+    pub(crate) typing: Option<(FieldPath, String)>,
     /// The field whose typed value was just applied: if the core refuses it, the focus
     /// goes back to it.
-    committed: Option<String>,
+    committed: Option<FieldPath>,
     /// A typed text that is not a number: the field and what is wrong.
-    pub(crate) not_a_number: Option<(String, String)>,
+    pub(crate) not_a_number: Option<(FieldPath, String)>,
     /// The centre of the gravity field's slider (points), for the smoke and browser tests.
     pub gravity_slider: Option<egui::Pos2>,
     /// A refusal was written below its field this frame / the last frame.
@@ -83,8 +81,8 @@ impl FieldEditor {
         refusal: Option<&Refusal>,
         out: &mut FieldsOutcome,
     ) {
-        let error_path = refusal.map(|r| r.path.as_str());
-        let message = |path: &str| match (&self.not_a_number, refusal) {
+        let error_path = refusal.map(|r| &r.path);
+        let message = |path: &FieldPath| match (&self.not_a_number, refusal) {
             (Some((p, why)), _) if p == path => Some(why.clone()),
             (_, Some(r)) if names(&r.path, path) => Some(r.message.clone()),
             _ => None,
@@ -123,7 +121,7 @@ impl FieldEditor {
         ui: &mut egui::Ui,
         prefix: &str,
         field: Field<'_>,
-        error_path: Option<&str>,
+        error_path: Option<&FieldPath>,
         out: &mut FieldsOutcome,
     ) {
         let Field {
@@ -138,7 +136,7 @@ impl FieldEditor {
         } else {
             label.clone()
         };
-        let named = |e: &str| names(e, &path);
+        let named = |e: &FieldPath| names(e, &path);
         let refused = error_path.is_some_and(named)
             || self.not_a_number.as_ref().is_some_and(|(p, _)| *p == path);
         let text = if refused {
@@ -184,7 +182,7 @@ impl FieldEditor {
                 .set_char_range(Some(egui::text::CCursorRange::select_all_str(&buffer)));
             state.store(ui.ctx(), response.id);
         }
-        if self.committed.as_deref() == Some(path.as_str()) {
+        if self.committed.as_ref() == Some(&path) {
             // Last frame's typed value: refused by the core, the field keeps the focus.
             if error_path.is_some_and(named) {
                 response.request_focus();
@@ -273,20 +271,18 @@ mod tests {
 
     #[test]
     fn an_error_names_its_field_or_the_group_it_is_in() {
-        assert!(names("links[0].mass", "links[0].mass"));
-        assert!(!names("links[0].mass", "links[0].mass_x"));
+        let p = FieldPath::from;
+        let joint = || FieldPath::from("joints").named_index(1, "elbow");
+        assert!(names(&p("links[0].mass"), &p("links[0].mass")));
+        assert!(!names(&p("links[0].mass"), &p("links[0].mass_x")));
         assert!(names(
-            "workspace.joint_ranges[0]",
-            "workspace.joint_ranges[0][1]"
+            &p("workspace.joint_ranges[0]"),
+            &p("workspace.joint_ranges[0][1]")
         ));
-        assert!(names("joints", "joints[1] (elbow).armature"));
-        assert!(!names(
-            "joints[1] (elbow).origin",
-            "joints[1] (elbow).armature"
-        ));
-        assert!(names(
-            "joints[1] (elbow).origin.xyz[2]",
-            "joints[1] (elbow).origin"
-        ));
+        assert!(names(&p("joints"), &joint().key("armature")));
+        assert!(!names(&joint().key("origin"), &joint().key("armature")));
+        assert!(names(&joint().key("origin.xyz[2]"), &joint().key("origin")));
+        // The name in brackets is for the reader: an error without it names the field.
+        assert!(names(&p("joints[1].armature"), &joint().key("armature")));
     }
 }

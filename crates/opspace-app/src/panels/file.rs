@@ -89,7 +89,7 @@ impl Default for FilePanel {
             done: None,
             share_button: None,
             file_button: None,
-            path: "design.json".to_owned(),
+            path: "design.json".into(),
         }
     }
 }

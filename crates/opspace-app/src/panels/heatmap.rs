@@ -10,7 +10,7 @@ use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
 use opspace::kinematics::Elbow;
 use opspace::spatial::workspace::{cell_centres, chain_sample};
 use opspace::workspace::map_into;
-use opspace::{Arm, Design, Figure, Map, MapRequest, Space};
+use opspace::{Arm, Design, DesignError, Figure, Map, MapRequest, Space};
 use opspace_figures::Grid;
 use web_time::Instant;
 
@@ -135,7 +135,7 @@ pub struct HeatmapPanel {
     cached: Option<Cached>,
     values: Vec<f64>,
     /// Why the last map failed, and what for (not retried until that changes).
-    error: Option<(Key, String)>,
+    error: Option<(Key, DesignError)>,
     /// The Export menu: the heatmap as a figure, its map as CSV.
     pub export: Export,
     /// The pinned reference's range of the figure on the same grid, and what it was
@@ -268,7 +268,7 @@ impl HeatmapPanel {
             None => Map::default(),
         };
         if let Err(e) = map_into(arm, &req, &mut m) {
-            self.error = Some((key, e.to_string()));
+            self.error = Some((key, e));
             return false;
         }
         self.refining = None;

@@ -4,6 +4,7 @@
 //! together). Every number is a field as everywhere ([`crate::panels::fields`]): slider,
 //! typed value, a marker and the message below a refused one.
 
+use opspace::error::FieldPath;
 use opspace::spatial::model::{joint_field, link_field, JointSpec};
 use opspace::spatial::JointsDesign;
 
@@ -16,7 +17,7 @@ fn up_to(v: f64, floor: f64) -> std::ops::RangeInclusive<f64> {
 
 /// A field of `path`, `label`, on `value` with the slider's `range`.
 fn field<'a>(
-    path: String,
+    path: FieldPath,
     label: &str,
     value: &'a mut f64,
     range: std::ops::RangeInclusive<f64>,
@@ -43,7 +44,7 @@ pub(crate) fn joints_ui(
     let mut g = glam::DVec3::from_array(d.gravity).length();
     let before = g;
     let gravity = vec![field(
-        "gravity".to_owned(),
+        "gravity".into(),
         "gravity (m/s²)",
         &mut g,
         0.0..=20.0,

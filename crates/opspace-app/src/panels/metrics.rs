@@ -72,7 +72,9 @@ pub fn metrics_ui(ui: &mut egui::Ui, shown: &Placed, reference: Option<&Compared
     let Some(a) = shown.analysis() else {
         ui.colored_label(
             crate::panels::design::ERROR_COLOUR,
-            shown.analysis_error().unwrap_or("no analysis"),
+            shown
+                .analysis_error()
+                .map_or_else(|| "no analysis".to_owned(), ToString::to_string),
         );
         return;
     };

@@ -80,7 +80,7 @@ where
     prior_reference: Option<AnyDesign>,
     paused: bool,
     report: Option<S::Report>,
-    error: Option<String>,
+    error: Option<DesignError>,
     /// The objective's name when it started.
     objective: &'static str,
     /// When it started, for the time left.
@@ -204,7 +204,7 @@ where
             .and_then(|c| S::prepare(start, &c, &S::options(&self.settings)).map(|o| (o, c)));
         let (optimizer, constraints, error) = match result {
             Ok((o, c)) => (Some(o), Some(c), None),
-            Err(e) => (None, None, Some(e.to_string())),
+            Err(e) => (None, None, Some(e)),
         };
         self.run = Some(Run {
             optimizer,
@@ -249,7 +249,7 @@ where
             .chain(reference)
             .filter_map(|d| S::mark(d, &options))
             .collect();
-        self.sweep = Some(SweepRun::new(result.map_err(|e| e.to_string()), marks));
+        self.sweep = Some(SweepRun::new(result, marks));
     }
 
     /// Steps the run and the sweep within [`STEP_BUDGET`] each (or to the end with
@@ -271,7 +271,7 @@ where
             match opt.advance() {
                 Ok(m) => more = m,
                 Err(e) => {
-                    run.error = Some(e.to_string());
+                    run.error = Some(e);
                     run.optimizer = None;
                     return Vec::new();
                 }
@@ -292,7 +292,7 @@ where
                             edits.push(Edit::pin(run.start.clone()));
                         }
                     }
-                    Err(e) => run.error = Some(e.to_string()),
+                    Err(e) => run.error = Some(e),
                 }
             }
         }
@@ -380,7 +380,9 @@ where
         OptimizeSnapshot {
             running: self.is_running(),
             done: run.is_some_and(|r| r.report.is_some()),
-            error: run.and_then(|r| r.error.clone()),
+            error: run
+                .and_then(|r| r.error.as_ref())
+                .map(DesignError::to_string),
             steps,
             iterations: steps,
             mean_iso_accel_zero_after: run
@@ -811,14 +813,14 @@ pub(crate) struct SweepRun<S: Study> {
     /// `None` where the settings were refused (the error says why).
     pub(crate) sweep: Option<BudgetSweep<S>>,
     pub(crate) done: bool,
-    pub(crate) error: Option<String>,
+    pub(crate) error: Option<DesignError>,
     /// The start and the pinned reference, beside the curve.
     pub(crate) marks: Vec<Mark>,
 }
 
 impl<S: Study> SweepRun<S> {
     /// A sweep as the settings gave it (or why they were refused), with its marks.
-    pub(crate) fn new(sweep: Result<BudgetSweep<S>, String>, marks: Vec<Mark>) -> Self {
+    pub(crate) fn new(sweep: Result<BudgetSweep<S>, DesignError>, marks: Vec<Mark>) -> Self {
         let (sweep, error) = match sweep {
             Ok(sweep) => (Some(sweep), None),
             Err(e) => (None, Some(e)),
@@ -849,7 +851,7 @@ impl<S: Study> SweepRun<S> {
                     return;
                 }
                 Err(e) => {
-                    self.error = Some(e.to_string());
+                    self.error = Some(e);
                     self.done = true;
                     return;
                 }

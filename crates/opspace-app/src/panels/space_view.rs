@@ -361,7 +361,10 @@ impl SpaceView {
             cloud_ui(&painter, &proj, rect, points, figure, visuals, stride);
         }
         let Some(a) = session.placed().analysis() else {
-            let why = session.placed().analysis_error().unwrap_or("no analysis");
+            let why = session
+                .placed()
+                .analysis_error()
+                .map_or_else(|| "no analysis".to_owned(), ToString::to_string);
             painter.text(
                 rect.left_top() + egui::vec2(8.0, 8.0),
                 egui::Align2::LEFT_TOP,

@@ -130,7 +130,7 @@ struct Refining {
     key: (u64, u64),
     job: Job,
     cloud: Vec<CloudPoint>,
-    error: Option<String>,
+    error: Option<DesignError>,
 }
 
 impl Refining {
@@ -152,7 +152,7 @@ impl Refining {
                         subject.chain.joint_ranges(),
                         SEED,
                     ))),
-                    Some(e.to_string()),
+                    Some(e),
                 ),
                 None => (
                     Job::Box(Box::new(BoxSampler::new(
@@ -238,7 +238,7 @@ impl Refining {
                     Ok::<_, DesignError>(s)
                 });
                 if let Err(e) = result {
-                    self.error = Some(e.to_string());
+                    self.error = Some(e);
                     return false;
                 }
                 sampler.count() < TARGET_SAMPLES
@@ -398,7 +398,7 @@ impl SummaryPanel {
             .flatten()
             .filter_map(|r| r.error.as_ref())
         {
-            ui.colored_label(crate::panels::design::ERROR_COLOUR, e);
+            ui.colored_label(crate::panels::design::ERROR_COLOUR, e.to_string());
         }
         let Some(shown) = self.value() else {
             ui.label("sampling the joint box…");

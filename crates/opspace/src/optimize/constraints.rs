@@ -187,15 +187,15 @@ impl Constraints {
             ("max_speed", self.max_speed),
             ("torque_ratio_at_max_speed", self.torque_ratio_at_max_speed),
         ] {
-            positive(|| format!("constraints.{name}"), v)?;
+            positive(|| format!("constraints.{name}").into(), v)?;
         }
         crate::error::finite(
-            || "constraints.mass_factor_max".to_owned(),
+            || "constraints.mass_factor_max".into(),
             self.mass_factor_max,
         )?;
         if !(1.0..=100.0).contains(&self.mass_factor_max) {
             return Err(DesignError::OutOfRange {
-                field: "constraints.mass_factor_max".to_owned(),
+                field: "constraints.mass_factor_max".into(),
                 value: self.mass_factor_max,
                 min: 1.0,
                 max: 100.0,
@@ -203,7 +203,7 @@ impl Constraints {
         }
         if self.torque_ratio_at_max_speed > 1.0 {
             return Err(DesignError::OutOfRange {
-                field: "constraints.torque_ratio_at_max_speed".to_owned(),
+                field: "constraints.torque_ratio_at_max_speed".into(),
                 value: self.torque_ratio_at_max_speed,
                 min: 0.0,
                 max: 1.0,
@@ -217,14 +217,14 @@ impl Constraints {
             ),
             ("print_tolerance", self.print_tolerance),
         ] {
-            crate::error::non_negative(|| format!("constraints.{name}"), v)?;
+            crate::error::non_negative(|| format!("constraints.{name}").into(), v)?;
         }
         if let StructureModel::Fitted {
             mass_per_length_squared,
         } = self.structure
         {
             positive(
-                || "constraints.structure.mass_per_length_squared".to_owned(),
+                || "constraints.structure.mass_per_length_squared".into(),
                 mass_per_length_squared,
             )?;
         }
@@ -233,7 +233,7 @@ impl Constraints {
             ("com_bounds", self.com_bounds),
             ("torque_bounds", self.torque_bounds),
         ] {
-            let field = || format!("constraints.{name}");
+            let field = || format!("constraints.{name}").into();
             crate::error::finite(field, lo)?;
             crate::error::finite(field, hi)?;
             if lo > hi || lo < 0.0 || (name != "com_bounds" && lo <= 0.0) {
@@ -247,7 +247,7 @@ impl Constraints {
         let [l_lo, l_hi] = self.length_bounds;
         if self.length_sum < n * l_lo - 1e-12 || self.length_sum > n * l_hi + 1e-12 {
             return Err(DesignError::Infeasible {
-                field: "constraints.length_sum".to_owned(),
+                field: "constraints.length_sum".into(),
                 reason: format!(
                     "{n} links of {l_lo} to {l_hi} m cannot add up to {} m",
                     self.length_sum
@@ -261,7 +261,7 @@ impl Constraints {
         ] {
             if lo < limit.min || hi > limit.max {
                 return Err(DesignError::OutOfRange {
-                    field: format!("constraints.{name}"),
+                    field: format!("constraints.{name}").into(),
                     value: if lo < limit.min { lo } else { hi },
                     min: limit.min,
                     max: limit.max,
@@ -269,7 +269,7 @@ impl Constraints {
             }
         }
         within(
-            || "constraints.max_speed".to_owned(),
+            || "constraints.max_speed".into(),
             self.max_speed,
             limits::SPEED,
         )?;
@@ -278,7 +278,7 @@ impl Constraints {
         let heaviest = self.mass_bound(l_max, t_max) * factor(self.free_masses);
         if !crate::error::at_most(heaviest, limits::MASS.max) {
             return Err(DesignError::Infeasible {
-                field: "constraints.structure".to_owned(),
+                field: "constraints.structure".into(),
                 reason: format!(
                     "a link of {} m with a {} N·m actuator would weigh {} kg, above the \
                      model's limit of {} kg",
@@ -293,7 +293,7 @@ impl Constraints {
             * factor(self.free_inertias);
         if !crate::error::at_most(largest, limits::INERTIA.max) {
             return Err(DesignError::Infeasible {
-                field: "constraints.actuator_inertia_per_torque".to_owned(),
+                field: "constraints.actuator_inertia_per_torque".into(),
                 reason: format!(
                     "a link of {} m with a {} N·m actuator would have an inertia of {} kg·m², \
                      above the model's limit of {} kg·m²",
@@ -310,7 +310,7 @@ impl Constraints {
                 |v: f64, [lo, hi]: [f64; 2]| v < lo * (1.0 - 1e-12) || v > hi * (1.0 + 1e-12);
             if !self.free_lengths && outside(l.length, self.length_bounds) {
                 return Err(DesignError::Infeasible {
-                    field: "constraints.length_bounds".to_owned(),
+                    field: "constraints.length_bounds".into(),
                     reason: format!(
                         "the lengths are fixed and link {}'s, {} m, is outside [{}, {}]",
                         i + 1,
@@ -322,7 +322,7 @@ impl Constraints {
             }
             if !self.free_torques && outside(l.actuator.peak_torque, self.torque_bounds) {
                 return Err(DesignError::Infeasible {
-                    field: "constraints.torque_bounds".to_owned(),
+                    field: "constraints.torque_bounds".into(),
                     reason: format!(
                         "the torques are fixed and joint {}'s, {} N·m, is outside [{}, {}]",
                         i + 1,
@@ -337,7 +337,7 @@ impl Constraints {
                 && !(self.com_bounds[0] - 1e-12..=self.com_bounds[1] + 1e-12).contains(&fraction)
             {
                 return Err(DesignError::Infeasible {
-                    field: "constraints.com_bounds".to_owned(),
+                    field: "constraints.com_bounds".into(),
                     reason: format!(
                         "the centres of mass are fixed and link {}'s, at {} of its length, is \
                          outside [{}, {}]",
@@ -353,7 +353,7 @@ impl Constraints {
             let total: f64 = start.links.iter().map(|l| l.length).sum();
             if (total - self.length_sum).abs() > 1e-9 * self.length_sum {
                 return Err(DesignError::Infeasible {
-                    field: "constraints.length_sum".to_owned(),
+                    field: "constraints.length_sum".into(),
                     reason: format!(
                         "the lengths are fixed and add up to {} m, not {} m",
                         Num(total),
@@ -363,7 +363,7 @@ impl Constraints {
             }
         }
         if let Some(b) = self.torque_budget {
-            positive(|| "constraints.torque_budget".to_owned(), b)?;
+            positive(|| "constraints.torque_budget".into(), b)?;
             // The least total torque: fixed actuators as given, free ones at their bound.
             let least: f64 = if self.free_torques {
                 n * self.torque_bounds[0]
@@ -372,7 +372,7 @@ impl Constraints {
             };
             if least > b {
                 return Err(DesignError::Infeasible {
-                    field: "constraints.torque_budget".to_owned(),
+                    field: "constraints.torque_budget".into(),
                     reason: if self.free_torques {
                         format!(
                             "{n} actuators of at least {} N·m (constraints.torque_bounds) \
@@ -571,7 +571,7 @@ mod tests {
         ] {
             let e = Constraints::from_json(bad, &d).unwrap_err();
             assert!(matches!(e, DesignError::Parse { .. }), "{bad:?}: {e}");
-            assert!(e.field().starts_with("constraints"), "{bad:?}: {e}");
+            assert!(e.field().first_key() == Some("constraints"), "{bad:?}: {e}");
         }
         let e = Constraints::from_json(r#"{"lenght_sum": 1}"#, &d).unwrap_err();
         assert!(e.to_string().contains("lenght_sum"));

@@ -241,7 +241,7 @@ impl Problem {
         ] {
             if !(min..=max).contains(&value) {
                 return Err(DesignError::OutOfRange {
-                    field: field.to_owned(),
+                    field: field.into(),
                     value: value as f64,
                     min: min as f64,
                     max: max as f64,
@@ -249,10 +249,7 @@ impl Problem {
             }
         }
         if let Objective::IsoAccel { weight_max_speed } = opts.objective {
-            crate::error::non_negative(
-                || "objective.weight_max_speed".to_owned(),
-                weight_max_speed,
-            )?;
+            crate::error::non_negative(|| "objective.weight_max_speed".into(), weight_max_speed)?;
         }
         let n = start.links.len();
         let (mut vars, mut lo, mut hi) = (Vec::new(), Vec::new(), Vec::new());
@@ -453,7 +450,7 @@ impl Problem {
                     summary(&arm, Space::Joint, [resolution, resolution])?
                 };
                 joint.global_cost.ok_or_else(|| DesignError::Unsupported {
-                    field: "workspace".to_owned(),
+                    field: "workspace".into(),
                     reason: "w(q) is 0 everywhere: the global cost is undefined".to_owned(),
                 })?
             }
@@ -463,7 +460,7 @@ impl Problem {
         };
         if !value.is_finite() {
             return Err(DesignError::NotFinite {
-                field: "objective".to_owned(),
+                field: "objective".into(),
                 value,
             });
         }
@@ -519,7 +516,7 @@ impl Optimizer {
         let directions = poll_directions(d, &torques);
         let u0 = problem.encode(start);
         let d0 = problem.decode(&u0).ok_or_else(|| DesignError::Infeasible {
-            field: "constraints.length_bounds".to_owned(),
+            field: "constraints.length_bounds".into(),
             reason: "the start's lengths cannot be brought inside the bounds".to_owned(),
         })?;
         let resolution = options.coarse_resolution.min(options.resolution);
@@ -770,7 +767,7 @@ impl Optimizer {
         let (violation, broken) = p.constraints.worst_violation(&design);
         if violation > FEASIBLE {
             return Err(DesignError::Infeasible {
-                field: broken.to_owned(),
+                field: broken.into(),
                 reason: format!(
                     "the best design found breaks it by {} (relative): no feasible design \
                      was reached",
@@ -886,7 +883,7 @@ pub(crate) fn project_onto_budget(
 /// range that is not positive, finite and increasing (a count of 1 takes `low`).
 pub fn budgets(low: f64, high: f64, count: usize) -> Result<Vec<f64>, DesignError> {
     let bad = |reason: String| DesignError::Invalid {
-        field: "sweep_budget".to_owned(),
+        field: "sweep_budget".into(),
         reason,
     };
     if !(1..=1000).contains(&count) {

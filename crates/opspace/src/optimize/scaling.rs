@@ -173,7 +173,7 @@ struct ScalingProblem {
 
 fn invalid(field: &str, reason: String) -> DesignError {
     DesignError::Invalid {
-        field: format!("constraints.{field}"),
+        field: format!("constraints.{field}").into(),
         reason,
     }
 }
@@ -200,13 +200,13 @@ impl ScalingProblem {
             ("actuator_mass_per_torque", c.actuator_mass_per_torque),
             ("actuator_inertia_per_torque", c.actuator_inertia_per_torque),
         ] {
-            crate::error::non_negative(|| format!("constraints.{name}"), v)?;
+            crate::error::non_negative(|| format!("constraints.{name}").into(), v)?;
         }
         if !(options.samples >= crate::sampling::REPLICATES
             && options.report_samples >= crate::sampling::REPLICATES)
         {
             return Err(DesignError::Invalid {
-                field: "samples".to_owned(),
+                field: "samples".into(),
                 reason: format!(
                     "need at least {} samples (one per replicate)",
                     crate::sampling::REPLICATES
@@ -225,7 +225,7 @@ impl ScalingProblem {
         let least: f64 = if c.free_torques { f_lo * given } else { given };
         if !(budget.is_finite() && budget > 0.0) || least > budget * (1.0 + 1e-12) {
             return Err(DesignError::Infeasible {
-                field: "constraints.torque_budget".to_owned(),
+                field: "constraints.torque_budget".into(),
                 reason: format!(
                     "{budget} N·m: the peak torques cannot sum to less than {least} N·m"
                 ),

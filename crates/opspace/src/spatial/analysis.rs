@@ -40,7 +40,7 @@ fn task_rows(chain: &SerialChain, full: &DMatrix<f64>) -> DMatrix<f64> {
 
 fn overflow(quantity: &str) -> DesignError {
     DesignError::Overflow {
-        field: "joints".to_owned(),
+        field: "joints".into(),
         quantity: quantity.to_owned(),
     }
 }

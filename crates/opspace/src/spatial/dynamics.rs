@@ -25,7 +25,7 @@ use glam::{DMat3, DVec3};
 use nalgebra::{DMatrix, DVector};
 
 use crate::design::MAX_JOINTS;
-use crate::error::DesignError;
+use crate::error::{DesignError, FieldPath};
 use crate::spatial::algebra::{Force, Inertia, Motion};
 use crate::spatial::model::{JointKind, SerialChain};
 
@@ -428,7 +428,7 @@ impl SerialChain {
             {
                 let j = &self.joints()[i];
                 return Err(DesignError::Invalid {
-                    field: format!("joints[{i}] ({})", j.name),
+                    field: FieldPath::from("joints").named_index(i, &j.name),
                     reason: "the joint moves no mass and no inertia (A(q) is singular): give the links it \
                              carries their inertial data, or an armature"
                         .to_owned(),
@@ -437,7 +437,7 @@ impl SerialChain {
         }
         if a.clone().cholesky().is_none() {
             return Err(DesignError::Invalid {
-                field: "joints".to_owned(),
+                field: "joints".into(),
                 reason: "the joint-space mass matrix A(q) is singular at the home configuration"
                     .to_owned(),
             });

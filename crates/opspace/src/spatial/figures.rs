@@ -74,7 +74,7 @@ fn inverse_from_cholesky<const K: usize>(l: &[[f64; K]; K], k: usize) -> [[f64; 
 
 fn overflow(quantity: &str) -> DesignError {
     DesignError::Overflow {
-        field: "joints".to_owned(),
+        field: "joints".into(),
         quantity: quantity.to_owned(),
     }
 }

@@ -14,7 +14,7 @@ use crate::design::limits::{self, Bounds};
 use crate::design::{
     ActuatorSpec, CostWeights, JointRange, TorqueLimits, WorkspaceSpec, MAX_JOINTS,
 };
-use crate::error::{within, DesignError, Num};
+use crate::error::{within, DesignError, FieldPath, Num};
 use crate::spatial::algebra::rotation_from_rpy;
 
 /// How a joint moves.
@@ -329,16 +329,16 @@ pub struct SerialChain {
     cost: CostWeights,
 }
 
-fn vec3(field: &dyn Fn() -> String, v: [f64; 3], bounds: Bounds) -> Result<DVec3, DesignError> {
+fn vec3(field: &dyn Fn() -> FieldPath, v: [f64; 3], bounds: Bounds) -> Result<DVec3, DesignError> {
     for (k, &x) in v.iter().enumerate() {
-        within(|| format!("{}[{k}]", field()), x, bounds)?;
+        within(|| field().index(k), x, bounds)?;
     }
     Ok(DVec3::from_array(v))
 }
 
-fn frame(field: &dyn Fn() -> String, f: &FrameSpec) -> Result<(DMat3, DVec3), DesignError> {
-    let xyz = vec3(&|| format!("{}.xyz", field()), f.xyz, OFFSET)?;
-    let rpy = vec3(&|| format!("{}.rpy", field()), f.rpy, OFFSET)?;
+fn frame(field: &dyn Fn() -> FieldPath, f: &FrameSpec) -> Result<(DMat3, DVec3), DesignError> {
+    let xyz = vec3(&|| field().key("xyz"), f.xyz, OFFSET)?;
+    let rpy = vec3(&|| field().key("rpy"), f.rpy, OFFSET)?;
     Ok((rotation_from_rpy(rpy.to_array()), xyz))
 }
 
@@ -346,7 +346,7 @@ fn frame(field: &dyn Fn() -> String, f: &FrameSpec) -> Result<(DMat3, DVec3), De
 /// construction, positive semi-definite and obeying the triangle inequalities
 /// (each principal moment at most the sum of the other two), within [`INERTIA_SLACK`].
 pub(crate) fn check_inertia(
-    field: &dyn Fn() -> String,
+    field: &dyn Fn() -> FieldPath,
     i: &InertiaSpec,
 ) -> Result<DMat3, DesignError> {
     for (name, v) in [
@@ -357,7 +357,7 @@ pub(crate) fn check_inertia(
         ("iyz", i.iyz),
         ("izz", i.izz),
     ] {
-        within(|| format!("{}.{name}", field()), v, INERTIA_ENTRY)?;
+        within(|| field().key(name), v, INERTIA_ENTRY)?;
     }
     let m = i.matrix();
     let na = nalgebra::Matrix3::from_fn(|r, c| m.col(c)[r]);
@@ -397,28 +397,14 @@ pub(crate) fn check_inertia(
 /// from 0 in the file, the name in brackets): `joints[1] (elbow).actuator.peak_torque`;
 /// the joint itself for an empty `field`.
 #[must_use]
-pub fn joint_field(i: usize, joint: &str, field: &str) -> String {
-    let at = if joint.is_empty() {
-        format!("joints[{i}]")
-    } else {
-        format!("joints[{i}] ({joint})")
-    };
-    if field.is_empty() {
-        at
-    } else {
-        format!("{at}.{field}")
-    }
+pub fn joint_field(i: usize, joint: &str, field: &str) -> FieldPath {
+    FieldPath::from("joints").named_index(i, joint).key(field)
 }
 
 /// The path of a field of the link joint `i` moves: `joints[1] (elbow).link (forearm).mass`.
 #[must_use]
-pub fn link_field(i: usize, joint: &str, link: &str, field: &str) -> String {
-    let at = joint_field(i, joint, "link");
-    if link.is_empty() {
-        format!("{at}.{field}")
-    } else {
-        format!("{at} ({link}).{field}")
-    }
+pub fn link_field(i: usize, joint: &str, link: &str, field: &str) -> FieldPath {
+    joint_field(i, joint, "link").named(link).key(field)
 }
 
 impl SerialChain {
@@ -436,15 +422,11 @@ impl SerialChain {
         let n = design.joints.len();
         if n == 0 || n > MAX_JOINTS {
             return Err(DesignError::Invalid {
-                field: "joints".to_owned(),
+                field: "joints".into(),
                 reason: format!("a chain needs 1 to {MAX_JOINTS} joints, got {n}"),
             });
         }
-        let gravity = vec3(
-            &|| "gravity".to_owned(),
-            design.gravity,
-            Bounds::new(-1e3, 1e3),
-        )?;
+        let gravity = vec3(&|| "gravity".into(), design.gravity, Bounds::new(-1e3, 1e3))?;
         let mut joints = Vec::with_capacity(n);
         for (i, j) in design.joints.iter().enumerate() {
             let at = |name: &str| joint_field(i, &j.name, name);
@@ -532,11 +514,11 @@ impl SerialChain {
                 inertia,
             });
         }
-        let (tool_rotation, tool_translation) = frame(&|| "tool".to_owned(), &design.tool)?;
+        let (tool_rotation, tool_translation) = frame(&|| "tool".into(), &design.tool)?;
         let coordinates = &design.task.coordinates;
         if coordinates.is_empty() {
             return Err(DesignError::Invalid {
-                field: "task.coordinates".to_owned(),
+                field: "task.coordinates".into(),
                 reason: "name at least one of x, y, z, rx, ry, rz".to_owned(),
             });
         }
@@ -545,12 +527,12 @@ impl SerialChain {
         sorted.dedup();
         if sorted.len() != coordinates.len() {
             return Err(DesignError::Invalid {
-                field: "task.coordinates".to_owned(),
+                field: "task.coordinates".into(),
                 reason: "a coordinate is named twice".to_owned(),
             });
         }
         let angular_weight = within(
-            || "task.angular_weight".to_owned(),
+            || "task.angular_weight".into(),
             design.task.angular_weight,
             limits::ANGULAR_WEIGHT,
         )?;
@@ -560,14 +542,14 @@ impl SerialChain {
         } else {
             if ws.joint_ranges.len() != n {
                 return Err(DesignError::Length {
-                    field: "workspace.joint_ranges".to_owned(),
+                    field: "workspace.joint_ranges".into(),
                     expected: n,
                     found: ws.joint_ranges.len(),
                 });
             }
             let mut out = Vec::with_capacity(n);
             for (i, r) in ws.joint_ranges.iter().enumerate() {
-                let field = || format!("workspace.joint_ranges[{i}]");
+                let field = || format!("workspace.joint_ranges[{i}]").into();
                 let min = within(field, r[0], limits::JOINT_BOUND)?;
                 let max = within(field, r[1], limits::JOINT_BOUND)?;
                 if min >= max {
@@ -590,13 +572,13 @@ impl SerialChain {
             Some(h) => {
                 if h.len() != n {
                     return Err(DesignError::Length {
-                        field: "home".to_owned(),
+                        field: "home".into(),
                         expected: n,
                         found: h.len(),
                     });
                 }
                 for (i, &v) in h.iter().enumerate() {
-                    within(|| format!("home[{i}]"), v, limits::ANGLE)?;
+                    within(|| format!("home[{i}]").into(), v, limits::ANGLE)?;
                 }
                 h.clone()
             }
@@ -719,13 +701,13 @@ impl SerialChain {
     ) -> Result<(), DesignError> {
         if q.len() != self.dof() {
             return Err(DesignError::Length {
-                field: field.to_owned(),
+                field: field.into(),
                 expected: self.dof(),
                 found: q.len(),
             });
         }
         for (i, &v) in q.iter().enumerate() {
-            within(|| format!("{field}[{i}]"), v, range)?;
+            within(|| format!("{field}[{i}]").into(), v, range)?;
         }
         Ok(())
     }

@@ -19,7 +19,7 @@ use glam::{DMat3, DVec3};
 
 use crate::design::limits;
 use crate::design::ActuatorSpec;
-use crate::error::{within, DesignError, Num};
+use crate::error::{within, DesignError, FieldPath, Num};
 use crate::spatial::algebra::rotation_from_rpy;
 use crate::spatial::model::{
     BodySpec, FrameSpec, InertiaSpec, JointKind, JointSpec, JointsDesign, SerialChain, ToolTask,
@@ -43,7 +43,7 @@ pub struct Imported {
     pub lumped: Vec<(String, String)>,
 }
 
-fn invalid(field: String, reason: impl Into<String>) -> DesignError {
+fn invalid(field: FieldPath, reason: impl Into<String>) -> DesignError {
     DesignError::Invalid {
         field,
         reason: reason.into(),
@@ -92,20 +92,16 @@ fn rpy_from_rotation(r: DMat3) -> [f64; 3] {
     }
 }
 
-fn finite_array(field: &dyn Fn() -> String, v: [f64; 3]) -> Result<DVec3, DesignError> {
+fn finite_array(field: &dyn Fn() -> FieldPath, v: [f64; 3]) -> Result<DVec3, DesignError> {
     for (k, &x) in v.iter().enumerate() {
-        within(
-            || format!("{}[{k}]", field()),
-            x,
-            crate::spatial::model::OFFSET,
-        )?;
+        within(|| field().index(k), x, crate::spatial::model::OFFSET)?;
     }
     Ok(DVec3::from_array(v))
 }
 
-fn pose(field: &dyn Fn() -> String, p: &urdf_rs::Pose) -> Result<Frame, DesignError> {
-    let xyz = finite_array(&|| format!("{}: origin xyz", field()), p.xyz.0)?;
-    let rpy = finite_array(&|| format!("{}: origin rpy", field()), p.rpy.0)?;
+fn pose(field: &dyn Fn() -> FieldPath, p: &urdf_rs::Pose) -> Result<Frame, DesignError> {
+    let xyz = finite_array(&|| field().key("origin xyz"), p.xyz.0)?;
+    let rpy = finite_array(&|| field().key("origin rpy"), p.rpy.0)?;
     Ok(Frame {
         rotation: rotation_from_rpy(rpy.to_array()),
         translation: xyz,
@@ -155,27 +151,27 @@ impl Lump {
 }
 
 fn check_inertial(link: &urdf_rs::Link) -> Result<(f64, Frame, DMat3), DesignError> {
-    let field = || format!("link {}", link.name);
+    let field = || FieldPath::element("link", &link.name);
     let inertial = &link.inertial;
     let mass = inertial.mass.value;
     if !mass.is_finite() {
         return Err(DesignError::NotFinite {
-            field: format!("{}: mass", field()),
+            field: field().key("mass"),
             value: mass,
         });
     }
     if mass < 0.0 {
         return Err(DesignError::Negative {
-            field: format!("{}: mass", field()),
+            field: field().key("mass"),
             value: mass,
         });
     }
     within(
-        || format!("{}: mass", field()),
+        || field().key("mass"),
         mass,
         crate::spatial::model::CHAIN_MASS,
     )?;
-    let frame = pose(&|| field() + ": inertial", &inertial.origin)?;
+    let frame = pose(&|| field().key("inertial"), &inertial.origin)?;
     let i = &inertial.inertia;
     let spec = InertiaSpec {
         ixx: i.ixx,
@@ -185,7 +181,7 @@ fn check_inertial(link: &urdf_rs::Link) -> Result<(f64, Frame, DMat3), DesignErr
         iyz: i.iyz,
         izz: i.izz,
     };
-    crate::spatial::model::check_inertia(&|| format!("{}: inertia", field()), &spec)?;
+    crate::spatial::model::check_inertia(&|| field().key("inertia"), &spec)?;
     Ok((mass, frame, spec.matrix()))
 }
 
@@ -240,8 +236,8 @@ fn joint_motion(kind: Option<JointKind>, axis: DVec3, q: f64) -> Frame {
 }
 
 fn unit_axis(j: &urdf_rs::Joint) -> Result<DVec3, DesignError> {
-    let field = || format!("joint {}", j.name);
-    let axis = finite_array(&|| field() + ": axis", j.axis.xyz.0)?;
+    let field = || FieldPath::element("joint", &j.name);
+    let axis = finite_array(&|| field().key("axis"), j.axis.xyz.0)?;
     let len = axis.length();
     // Finite components (checked above) give a finite length.
     if len <= 1e-9 {
@@ -273,7 +269,7 @@ pub fn import(text: &str, tip: Option<&str>, task: ToolTask) -> Result<Imported,
 /// [`DesignError::Parse`] (field `urdf`) for text that is not a URDF.
 pub fn link_names(text: &str) -> Result<Vec<String>, DesignError> {
     let robot = urdf_rs::read_from_string(text).map_err(|e| DesignError::Parse {
-        field: "urdf".to_owned(),
+        field: "urdf".into(),
         message: format!("not a readable URDF: {}", one_line(&e.to_string())),
     })?;
     Ok(robot.links.into_iter().map(|l| l.name).collect())
@@ -295,14 +291,14 @@ pub fn import_with_actuators(
     actuators: &Actuators,
 ) -> Result<Imported, DesignError> {
     let robot = urdf_rs::read_from_string(text).map_err(|e| DesignError::Parse {
-        field: "urdf".to_owned(),
+        field: "urdf".into(),
         message: format!("not a readable URDF: {}", one_line(&e.to_string())),
     })?;
     let got = import_robot_with(&robot, tip, task, actuators)?;
     for name in actuators.keys() {
         if !got.design.joints.iter().any(|j| &j.name == name) {
             return Err(invalid(
-                format!("actuators.{name}"),
+                FieldPath::from("actuators").key(name),
                 "names no joint of the chain (joints off the chain are locked and have no actuator)",
             ));
         }
@@ -345,29 +341,29 @@ fn import_robot_with(
             .iter()
             .find(|l| !seen.insert(l.name.as_str()))
             .map_or("", |l| l.name.as_str());
-        return Err(invalid(format!("link {dup}"), "is defined twice"));
+        return Err(invalid(FieldPath::element("link", dup), "is defined twice"));
     }
     if robot.links.is_empty() {
-        return Err(invalid("urdf".to_owned(), "the robot has no links"));
+        return Err(invalid("urdf".into(), "the robot has no links"));
     }
     // parent_joint[link] = the joint whose child it is.
     let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
     for (ji, j) in robot.joints.iter().enumerate() {
         let Some(&child) = links.get(j.child.link.as_str()) else {
             return Err(invalid(
-                format!("joint {}", j.name),
+                FieldPath::element("joint", &j.name),
                 format!("its child link {:?} is not defined", j.child.link),
             ));
         };
         if !links.contains_key(j.parent.link.as_str()) {
             return Err(invalid(
-                format!("joint {}", j.name),
+                FieldPath::element("joint", &j.name),
                 format!("its parent link {:?} is not defined", j.parent.link),
             ));
         }
         if let Some(other) = parent_joint[child] {
             return Err(invalid(
-                format!("link {}", j.child.link),
+                FieldPath::element("link", &j.child.link),
                 format!(
                     "has two parents (joints {} and {}): a URDF is a tree",
                     robot.joints[other].name, j.name
@@ -383,14 +379,14 @@ fn import_robot_with(
         [r] => *r,
         [] => {
             return Err(invalid(
-                "urdf".to_owned(),
+                "urdf".into(),
                 "every link has a parent: the joints form a cycle",
             ))
         }
         many => {
             let names: Vec<&str> = many.iter().map(|&l| robot.links[l].name.as_str()).collect();
             return Err(invalid(
-                "urdf".to_owned(),
+                "urdf".into(),
                 format!(
                     "the links form {} separate trees (roots {}): a robot has one root link",
                     many.len(),
@@ -406,7 +402,7 @@ fn import_robot_with(
             path.push(j);
             if path.len() > robot.joints.len() {
                 return Err(invalid(
-                    format!("link {}", robot.links[link].name),
+                    FieldPath::element("link", &robot.links[link].name),
                     "lies on a cycle of joints",
                 ));
             }
@@ -421,7 +417,7 @@ fn import_robot_with(
                 let mut names: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
                 names.truncate(40);
                 return Err(invalid(
-                    "tip".to_owned(),
+                    "tip".into(),
                     format!("unknown link {name:?}; the links are {}", names.join(", ")),
                 ));
             };
@@ -467,7 +463,7 @@ fn import_robot_with(
             | urdf_rs::JointType::Planar
             | urdf_rs::JointType::Spherical => {
                 return Err(invalid(
-                    format!("joint {}", joint.name),
+                    FieldPath::element("joint", &joint.name),
                     format!(
                         "a {} joint on the chain is not supported: the chain's joints are revolute, continuous or prismatic (choose a tip before it, or fix it)",
                         type_name(&joint.joint_type)
@@ -479,7 +475,7 @@ fn import_robot_with(
     }
     if chain_joints.is_empty() {
         return Err(invalid(
-            "tip".to_owned(),
+            "tip".into(),
             format!(
                 "no revolute, continuous or prismatic joint between the root {:?} and the tip {:?}",
                 robot.links[root].name, robot.links[tip_link].name
@@ -500,7 +496,7 @@ fn import_robot_with(
     for &(_, l) in &order {
         let Some(j) = parent_joint[l] else { continue };
         let joint = &robot.joints[j];
-        let name = || format!("joint {}", joint.name);
+        let name = || FieldPath::element("joint", &joint.name);
         let parent = links[joint.parent.link.as_str()];
         let Some((parent_owner, parent_frame)) = owner[parent] else {
             continue;
@@ -550,7 +546,7 @@ fn import_robot_with(
     let mut joints = Vec::with_capacity(n);
     for (index, &j) in chain_joints.iter().enumerate() {
         let joint = &robot.joints[j];
-        let field = || format!("joint {}", joint.name);
+        let field = || FieldPath::element("joint", &joint.name);
         let kind = joint_kind(joint).unwrap_or(JointKind::Revolute);
         let axis = unit_axis(joint)?;
         let parent = links[joint.parent.link.as_str()];
@@ -590,14 +586,14 @@ fn import_robot_with(
                         format!("no effort limit (effort {}): the actuator's peak torque is unknown; give <limit effort=\"…\"/>, or the actuator with --actuators", Num(lim.effort)),
                     ));
                 }
-                within(|| field() + ": effort", lim.effort, limits::TORQUE)?;
+                within(|| field().key("effort"), lim.effort, limits::TORQUE)?;
                 if !(lim.velocity.is_finite() && lim.velocity > 0.0) {
                     return Err(invalid(
                         field(),
                         format!("no velocity limit (velocity {}): the actuator's maximum speed is unknown; give <limit velocity=\"…\"/>", Num(lim.velocity)),
                     ));
                 }
-                within(|| field() + ": velocity", lim.velocity, limits::SPEED)?;
+                within(|| field().key("velocity"), lim.velocity, limits::SPEED)?;
                 ActuatorSpec {
                     peak_torque: lim.effort,
                     torque_at_max_speed: lim.effort,

@@ -76,7 +76,7 @@ pub fn chain_map(
     let n = chain.dof();
     if joints[0] >= n || joints[1] >= n || joints[0] == joints[1] {
         return Err(DesignError::Invalid {
-            field: "joints".to_owned(),
+            field: "joints".into(),
             reason: format!(
                 "need two different joints numbered 1 to {n}, got {},{}",
                 joints[0] + 1,
@@ -87,7 +87,7 @@ pub fn chain_map(
     let [nx, ny] = resolution;
     if nx == 0 || ny == 0 || nx.saturating_mul(ny) > MAX_MAP_CELLS {
         return Err(DesignError::Invalid {
-            field: "grid".to_owned(),
+            field: "grid".into(),
             reason: format!("{nx}x{ny}: need 1 to {MAX_MAP_CELLS} cells"),
         });
     }
