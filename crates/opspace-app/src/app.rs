@@ -5,7 +5,7 @@
 //! from the next frame, which is requested at once).
 
 use egui::Color32;
-use opspace::spatial::AnyDesign;
+use opspace::model::AnyDesign;
 use opspace::{Design, DesignError, Figure, Space, Summary};
 use serde::{Deserialize, Serialize};
 use web_time::Instant;
@@ -125,7 +125,7 @@ fn subjects(session: &Session) -> (Subject<'_>, Option<Reference<'_>>) {
 }
 
 /// A joint-box summary (a robot's), if that is what `shown` is.
-fn joint_box(shown: Option<Shown>) -> Option<opspace::spatial::workspace::BoxSummary> {
+fn joint_box(shown: Option<Shown>) -> Option<opspace::workspace::chain::BoxSummary> {
     match shown? {
         Shown::Box(b) => Some(b),
         Shown::Cartesian(_) => None,
@@ -307,7 +307,7 @@ impl ExplorerApp {
 
     /// The analysis at the configuration shown.
     #[must_use]
-    pub fn analysis(&self) -> Option<&opspace::Analysis<opspace::spatial::dynamics::Kinematics>> {
+    pub fn analysis(&self) -> Option<&opspace::Analysis<opspace::dynamics::chain::Kinematics>> {
         self.session.analysis()
     }
 
@@ -344,7 +344,7 @@ impl ExplorerApp {
 
     /// The joint-box summary so far (a spatial arm's, or a planar arm's off two links).
     #[must_use]
-    pub fn box_summary(&self) -> Option<opspace::spatial::workspace::BoxSummary> {
+    pub fn box_summary(&self) -> Option<opspace::workspace::chain::BoxSummary> {
         joint_box(self.panels.summary.value())
     }
 
@@ -363,7 +363,7 @@ impl ExplorerApp {
     /// Opens a built-in design by name, planar or spatial. An unknown name is said in the
     /// robot panel's status line and changes nothing.
     pub fn open_preset_named(&mut self, name: &str) {
-        match opspace::spatial::all_preset_names()
+        match opspace::model::all_preset_names()
             .into_iter()
             .find(|p| *p == name)
         {

@@ -9,7 +9,7 @@
 use opspace::DesignError;
 
 /// The history of one design document `D` (a planar [`opspace::Design`] or a chain's
-/// [`opspace::spatial::JointsDesign`]).
+/// [`opspace::model::JointsDesign`]).
 #[derive(Debug, Clone)]
 pub struct History<D> {
     valid: D,

@@ -125,7 +125,7 @@ pub struct JointsSnapshot {
     /// Where the robot panel's open or upload button is (points).
     pub file_button: Option<[f32; 2]>,
     /// The workspace summary so far (its `samples` say how far it has refined).
-    pub summary: Option<opspace::spatial::workspace::BoxSummary>,
+    pub summary: Option<opspace::workspace::chain::BoxSummary>,
     /// Where the design panel's gravity slider is (points).
     pub gravity_slider: Option<[f32; 2]>,
     /// The design's gravity (m/s², root frame).

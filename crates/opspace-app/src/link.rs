@@ -74,7 +74,7 @@ fn inflate(encoded: &str) -> Result<String, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use opspace::spatial::{chain_preset, AnyDesign};
+    use opspace::model::{chain_preset, AnyDesign};
 
     #[test]
     fn a_planar_design_stays_plain_and_a_robot_is_deflated_both_read_back() {
@@ -88,7 +88,7 @@ mod tests {
             AnyDesign::from_json(&back).unwrap(),
             AnyDesign::from_json(&planar).unwrap()
         );
-        for name in opspace::spatial::CHAIN_PRESET_NAMES {
+        for name in opspace::model::CHAIN_PRESET_NAMES {
             let json = chain_preset(name).unwrap().to_json();
             let link = fragment_of(&json);
             assert!(link.starts_with("#z="), "{name}");

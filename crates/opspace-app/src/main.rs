@@ -16,7 +16,7 @@ fn main() -> eframe::Result {
              -h, --help     print this help\n  -V, --version  print the version\n\n\
              Press ? in the window for the keyboard shortcuts.",
             env!("CARGO_PKG_VERSION"),
-            opspace::spatial::all_preset_names().join(", ")
+            opspace::model::all_preset_names().join(", ")
         ));
         return Ok(());
     }
@@ -41,7 +41,7 @@ fn main() -> eframe::Result {
         .position(|a| a == "--preset")
         .and_then(|i| args.get(i + 1))
         .cloned();
-    let known = opspace::spatial::all_preset_names();
+    let known = opspace::model::all_preset_names();
     let preset: Option<&'static str> = match preset {
         Some(name) => match known.iter().find(|p| **p == name) {
             Some(p) => Some(p),

@@ -2,10 +2,11 @@
 //! q, the kinematics there, the analysis (or why there is none), the drawn polytopes and
 //! the measures. Both the session's arm and its pinned reference are one.
 
-use opspace::measures::Measures;
-use opspace::spatial::analysis::{drawn_polytopes, DrawnPolytopes};
-use opspace::spatial::analyze_chain;
-use opspace::spatial::{dynamics::Kinematics, JointKind, SerialChain};
+use opspace::analysis::chain::analyze_chain;
+use opspace::analysis::chain::{drawn_polytopes, DrawnPolytopes};
+use opspace::analysis::measures::Measures;
+use opspace::dynamics::chain::Kinematics;
+use opspace::model::{JointKind, SerialChain};
 use opspace::{Analysis, DesignError};
 
 /// A chain placed at a configuration, with what the views draw of it there: its

@@ -8,12 +8,12 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
-use opspace::measures::Measures;
-use opspace::spatial::dynamics::Kinematics;
-use opspace::spatial::planar::chain_of;
-use opspace::spatial::presets::chain_preset_urdf;
-use opspace::spatial::urdf::{import, link_names};
-use opspace::spatial::{all_preset_names, any_preset_home, AnyDesign, SerialChain, ToolTask};
+use opspace::analysis::measures::Measures;
+use opspace::dynamics::chain::Kinematics;
+use opspace::model::planar_chain::chain_of;
+use opspace::model::presets::chain_preset_urdf;
+use opspace::model::urdf::{import, link_names};
+use opspace::model::{all_preset_names, any_preset_home, AnyDesign, SerialChain, ToolTask};
 use opspace::{Analysis, Arm, Design, DesignError};
 
 use crate::history::History;
@@ -382,7 +382,7 @@ impl Session {
             }
             Edit::SetQ(q) => {
                 self.chain()
-                    .check_joint_vector("q", &q, opspace::design::limits::ANGLE)?;
+                    .check_joint_vector("q", &q, opspace::model::planar::limits::ANGLE)?;
                 self.place(q);
             }
             Edit::Pin(reference) => self.pin(reference.map(|d| *d))?,

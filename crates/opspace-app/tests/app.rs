@@ -758,7 +758,7 @@ fn the_workspace_view_draws_the_reference_side_by_side_on_one_scale() {
 fn the_planar_view_shows_sigma_min_beside_r0_and_draws_the_ellipses_on_a_toggle() {
     let mut h = harness();
     let a = h.state().analysis().unwrap().clone();
-    let sigma = opspace::measures::manipulability_ellipsoid(&a.e_zero)
+    let sigma = opspace::analysis::measures::manipulability_ellipsoid(&a.e_zero)
         .unwrap()
         .smallest();
     // r0 = 40.88 and σ_min = 40.23 at the paper's home: close, as the figures say.
@@ -785,7 +785,8 @@ fn the_force_polygon_is_drawn_on_a_toggle_with_the_cores_isotropic_force() {
         .iter()
         .map(|l| l.limits_zero)
         .collect();
-    let f = opspace::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
+    let f =
+        opspace::analysis::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
     assert!(f.vertices.len() >= 4 && f.iso_force > 0.0);
     let before = tessellated_positions(&h).len();
     h.get_by_label("force polygon (eq. 16)").click();
@@ -909,7 +910,7 @@ fn a_planar_arm_off_two_links_takes_the_refining_heatmap_of_every_arm() {
     let s = h.state().session();
     let q = s.q().to_vec();
     let map =
-        opspace::spatial::workspace::chain_map(s.chain(), [0, 1], Some(&q), [128, 128]).unwrap();
+        opspace::workspace::chain::chain_map(s.chain(), [0, 1], Some(&q), [128, 128]).unwrap();
     for (ix, iy) in [(0, 0), (40, 90), (127, 127)] {
         let want = map.samples[iy * 128 + ix].map(|s| s.iso_accel_zero);
         assert_eq!(h.state().heatmap().cell(ix, iy), want, "cell {ix},{iy}");

@@ -4,8 +4,9 @@
 use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
-use opspace::spatial::presets::chain_preset_home;
-use opspace::spatial::{analyze_chain, chain_preset, SerialChain};
+use opspace::analysis::chain::analyze_chain;
+use opspace::model::presets::chain_preset_home;
+use opspace::model::{chain_preset, SerialChain};
 use opspace_app::session::Edit;
 use opspace_app::ExplorerApp;
 
@@ -182,7 +183,7 @@ fn another_tip_link_changes_n_and_the_metrics() {
 #[test]
 fn every_robot_and_the_pose_task_draw_without_panicking() {
     let mut h = panda();
-    for name in opspace::spatial::CHAIN_PRESET_NAMES {
+    for name in opspace::model::CHAIN_PRESET_NAMES {
         h.state_mut().open_preset_named(name);
         h.run_steps(2);
         assert_eq!(
@@ -190,7 +191,7 @@ fn every_robot_and_the_pose_task_draw_without_panicking() {
             chain_preset(name).unwrap().name
         );
         h.state_mut()
-            .apply_edit(Edit::Task(opspace::spatial::ToolTask::pose()));
+            .apply_edit(Edit::Task(opspace::model::ToolTask::pose()));
         h.run_steps(2);
         let s = h.state().session();
         assert_eq!(s.chain().task_dim(), 6);
@@ -209,7 +210,7 @@ fn a_dropped_urdf_or_chain_design_is_the_design_shown() {
         .build_eframe(|cc| ExplorerApp::new(cc));
     h.run_steps(2);
     // What a file dropped on the window goes through.
-    h.state_mut().import(opspace::spatial::presets::UR5_URDF);
+    h.state_mut().import(opspace::model::presets::UR5_URDF);
     h.run_steps(2);
     let s = h.state().session();
     assert_eq!(s.chain().dof(), 6);
@@ -352,7 +353,7 @@ fn the_summary_refines_over_frames_to_the_cores_figures_and_compares_with_a_pin(
     assert!(later.standard_error[0] > 0.0);
     // The same numbers as the core's summary of as many samples (the CLI's seed).
     let chain = SerialChain::try_new(&chain_preset("franka-panda").unwrap()).unwrap();
-    let core = opspace::spatial::workspace::chain_summary(&chain, later.samples, 1).unwrap();
+    let core = opspace::workspace::chain::chain_summary(&chain, later.samples, 1).unwrap();
     assert_eq!(later, core);
     h.get_by_label(&format!(
         "{:.2} ± {:.2}",
@@ -430,7 +431,7 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
     let chain = SerialChain::try_new(&chain_preset("franka-panda").unwrap()).unwrap();
     let q = h.state().session().q().to_vec();
     let map =
-        opspace::spatial::workspace::chain_map(&chain, [1, 2], Some(&q), [cells, cells]).unwrap();
+        opspace::workspace::chain::chain_map(&chain, [1, 2], Some(&q), [cells, cells]).unwrap();
     for (ix, iy) in [(0, 0), (cells / 2, cells / 3), (cells - 1, cells - 1)] {
         let want = map.samples[iy * cells + ix].map(|s| s.iso_accel_zero);
         assert_eq!(h.state().heatmap().cell(ix, iy), want, "cell {ix},{iy}");
@@ -458,7 +459,7 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
 fn the_ellipsoids_and_the_isotropic_force_are_shown_beside_the_polytopes() {
     let mut h = panda();
     let a = h.state().session().placed().analysis().unwrap().clone();
-    let sigma = opspace::measures::manipulability_ellipsoid(&a.e_zero)
+    let sigma = opspace::analysis::measures::manipulability_ellipsoid(&a.e_zero)
         .unwrap()
         .smallest();
     h.get_by_label(&format!("{sigma:.2}"));
@@ -482,7 +483,8 @@ fn the_force_polytope_is_drawn_in_3d_on_a_toggle() {
     let s = h.state().session();
     let a = s.placed().analysis().unwrap();
     let limits: Vec<_> = s.chain().joints().iter().map(|j| j.limits_zero).collect();
-    let f = opspace::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
+    let f =
+        opspace::analysis::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
     assert!(f.edges.len() >= 12, "{} edges", f.edges.len());
     assert!(h.query_all_by_label(&format!("{:.2}", f.iso_force)).count() >= 1);
 }
@@ -512,8 +514,9 @@ fn the_spatial_optimizer_sizes_the_actuators_and_applies_as_one_undo_step() {
     h.run_steps(2);
     assert_eq!(r.starts.len(), 2, "{:?}", r.starts);
     h.get_by_label_contains("Starts: start 1: ");
-    let gain =
-        |s: &opspace::sampling::BoxSummary| s.mean_iso_accel_zero + s.mean_iso_accel_max_speed;
+    let gain = |s: &opspace::workspace::sampling::BoxSummary| {
+        s.mean_iso_accel_zero + s.mean_iso_accel_max_speed
+    };
     assert!(gain(&r.after) > gain(&r.before), "{:?}", r.objective);
     assert!(
         r.sum_peak_torque[1]
@@ -610,7 +613,7 @@ fn an_uploaded_ur5_with_its_edits_and_its_reference_survives_a_restart() {
         back.session().design().joints().unwrap().joints[1]
             .actuator
             .peak_torque,
-        opspace::spatial::urdf::import(UR5_URDF, None, Default::default())
+        opspace::model::urdf::import(UR5_URDF, None, Default::default())
             .unwrap()
             .design
             .joints[1]

@@ -4,8 +4,8 @@
 
 use std::path::Path;
 
-use opspace::kinematics::Elbow;
-use opspace::spatial::{AnyDesign, SerialChain};
+use opspace::dynamics::kinematics::Elbow;
+use opspace::model::{AnyDesign, SerialChain};
 use opspace::{Arm, Design, MapRequest};
 use opspace_figures::{ArmOptions, Grid, ViewDirection};
 
@@ -205,9 +205,8 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
                     }
                     let joints = parse_axes(a.joints)?;
                     let grid = parse_grid(a.grid)?;
-                    let map =
-                        opspace::spatial::workspace::chain_map(&chain, joints, Some(&q), grid)
-                            .map_err(|e| argument_error(&e))?;
+                    let map = opspace::workspace::chain::chain_map(&chain, joints, Some(&q), grid)
+                        .map_err(|e| argument_error(&e))?;
                     let names = [format!("q{}", joints[0] + 1), format!("q{}", joints[1] + 1)];
                     let units = joints.map(|j| opspace_figures::joint_unit(&chain, j));
                     let grid = Grid {

@@ -10,9 +10,9 @@ use std::process::ExitCode;
 
 use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{Parser, Subcommand, ValueEnum};
-use opspace::kinematics::Elbow;
+use opspace::dynamics::kinematics::Elbow;
+use opspace::model::{all_preset_names, AnyDesign};
 use opspace::optimize::{self, Constraints, Objective, OptimizeOptions};
-use opspace::spatial::{all_preset_names, AnyDesign};
 use opspace::{
     analyze, summary, Arm, Design, DesignError, Figure, MapRequest, MapRows, Sample, Space,
 };

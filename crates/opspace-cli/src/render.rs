@@ -23,7 +23,7 @@ pub fn matrix(m: &opspace::nalgebra::DMatrix<f64>) -> Value {
 }
 
 /// An ellipsoid as `{ "semi_axes": [...], "axes": [[...], ...] }`, `null` for none.
-fn ellipsoid(e: Option<opspace::measures::Ellipsoid>) -> Value {
+fn ellipsoid(e: Option<opspace::analysis::measures::Ellipsoid>) -> Value {
     e.map_or(Value::Null, |e| {
         serde_json::json!({
             "semi_axes": vector(e.semi_axes.iter()),
@@ -34,7 +34,11 @@ fn ellipsoid(e: Option<opspace::measures::Ellipsoid>) -> Value {
 
 /// Adds the ellipsoid measures, σ_min beside r (`radii`: r0, rv), and the force polytope to
 /// `out` (an object), for `eval` of planar and spatial arms alike.
-pub fn add_measures(out: &mut Value, measures: &opspace::measures::Measures, radii: [f64; 2]) {
+pub fn add_measures(
+    out: &mut Value,
+    measures: &opspace::analysis::measures::Measures,
+    radii: [f64; 2],
+) {
     let ratio = |r: f64, s: Option<f64>| s.filter(|s| *s > 0.0).map(|s| number(r / s));
     let (s0, sv) = (measures.sigma_min_zero(), measures.sigma_min_max_speed());
     let force = &measures.force;

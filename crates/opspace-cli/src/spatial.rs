@@ -4,9 +4,10 @@
 use std::io::{self, Write};
 
 use clap::{Args, ValueEnum};
-use opspace::spatial::urdf::{import_with_actuators, Actuators};
-use opspace::spatial::workspace::{chain_map, chain_summary, DEFAULT_SAMPLES};
-use opspace::spatial::{analyze_chain, AnyDesign, JointsDesign, SerialChain, ToolTask};
+use opspace::analysis::chain::analyze_chain;
+use opspace::model::urdf::{import_with_actuators, Actuators};
+use opspace::model::{AnyDesign, JointsDesign, SerialChain, ToolTask};
+use opspace::workspace::chain::{chain_map, chain_summary, DEFAULT_SAMPLES};
 use opspace::{DesignError, Figure};
 use serde_json::{json, Value};
 
@@ -437,7 +438,7 @@ pub fn optimize_chain_command(
     })?;
     let seconds = t0.elapsed().as_secs_f64();
     destination.commit(r.design.to_json() + "\n")?;
-    let s = |b: &opspace::sampling::BoxSummary| {
+    let s = |b: &opspace::workspace::sampling::BoxSummary| {
         json!({
             "mean_iso_accel_zero": number(b.mean_iso_accel_zero),
             "mean_iso_accel_max_speed": number(b.mean_iso_accel_max_speed),

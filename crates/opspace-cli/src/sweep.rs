@@ -5,11 +5,11 @@
 
 use std::path::Path;
 
+use opspace::model::{AnyDesign, JointsDesign, SerialChain};
 use opspace::optimize::scaling::{ScalingConstraints, ScalingOptimizer, ScalingOptions};
 use opspace::optimize::{self, BudgetSweep, Constraints, OptimizeOptions, Report};
-use opspace::sampling::BoxSummary;
-use opspace::spatial::workspace::chain_summary;
-use opspace::spatial::{AnyDesign, JointsDesign, SerialChain};
+use opspace::workspace::chain::chain_summary;
+use opspace::workspace::sampling::BoxSummary;
 use opspace::{summary, Arm, Design, Space};
 use serde_json::{json, Value};
 

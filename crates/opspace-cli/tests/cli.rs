@@ -531,14 +531,14 @@ fn figure_writes_every_view_of_a_spatial_arm_and_a_heatmaps_map_as_csv() {
             let col = header.iter().position(|h| *h == "iso_force").unwrap();
             let first: Vec<&str> = lines.next().unwrap().split(',').collect();
             let (q2, q4): (f64, f64) = (first[2].parse().unwrap(), first[3].parse().unwrap());
-            let chain = opspace::spatial::SerialChain::try_new(
-                &opspace::spatial::chain_preset("franka-panda").unwrap(),
+            let chain = opspace::model::SerialChain::try_new(
+                &opspace::model::chain_preset("franka-panda").unwrap(),
             )
             .unwrap();
             let mut q = chain.home().to_vec();
             q[1] = q2;
             q[3] = q4;
-            let a = opspace::spatial::analyze_chain(&chain, &q, &[]).unwrap();
+            let a = opspace::analysis::chain::analyze_chain(&chain, &q, &[]).unwrap();
             let got: f64 = first[col].parse().unwrap();
             assert!(
                 (got - a.iso_force).abs() < 1e-9 * a.iso_force,
@@ -651,8 +651,7 @@ fn optimize_sizes_a_spatial_arms_actuators_within_its_own_torque() {
     assert!(after > before, "{before} → {after}");
     assert!(v["sum_peak_torque_after"].as_f64().unwrap() <= 534.0 * (1.0 + 1e-9));
     let design =
-        opspace::spatial::JointsDesign::from_json(&std::fs::read_to_string(&path).unwrap())
-            .unwrap();
+        opspace::model::JointsDesign::from_json(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(design.joints.len(), 6);
     assert_eq!(v["torque_factors"].as_array().unwrap().len(), 6);
     // What a spatial study does not take is refused in one line.

@@ -325,7 +325,7 @@ fn eval_gives_the_ellipsoids_beside_the_polytope_and_the_force_polytope() {
         (
             "preset:franka-panda",
             "0,-0.785,0,-2.356,0,1.571,0.785",
-            opspace::spatial::chain_preset("franka-panda")
+            opspace::model::chain_preset("franka-panda")
                 .unwrap()
                 .joints
                 .iter()
@@ -425,7 +425,7 @@ fn a_spatial_arm_sweeps_its_torque_budget_into_a_folder_like_a_planar_one() {
         assert!(sum <= b * (1.0 + 1e-9), "{sum} over {b}");
         // The budget's design is written, and it is the one the row reports.
         let file = dir.join(p["file"].as_str().unwrap());
-        let d = opspace::spatial::JointsDesign::from_json(&std::fs::read_to_string(file).unwrap())
+        let d = opspace::model::JointsDesign::from_json(&std::fs::read_to_string(file).unwrap())
             .unwrap();
         let total: f64 = d.joints.iter().map(|j| j.actuator.peak_torque).sum();
         assert!((total - sum).abs() < 1e-9);

@@ -1,7 +1,7 @@
 //! The views of a planar arm.
 
-use opspace::measures::{Ellipsoid, Measures};
-use opspace::spatial::dynamics::Kinematics;
+use opspace::analysis::measures::{Ellipsoid, Measures};
+use opspace::dynamics::chain::Kinematics;
 use opspace::{analyze, Analysis, Arm};
 
 use crate::svg::{esc, legend, num, points, Doc, Frame};
@@ -340,9 +340,9 @@ pub fn workspace_view(designs: &[(String, Arm, Vec<f64>)]) -> Result<String, Fig
     let mut all = Vec::new();
     for (_, arm, q) in designs {
         let mut cells = Vec::new();
-        let chain = opspace::spatial::planar::chain_of(arm)?;
+        let chain = opspace::model::planar_chain::chain_of(arm)?;
         for c in opspace::workspace::overview_configurations(arm, CELLS, q) {
-            let a = opspace::spatial::analyze_chain(&chain, &c, &[])?;
+            let a = opspace::analysis::chain::analyze_chain(&chain, &c, &[])?;
             cells.push((
                 a.placement.tool_in_plane(),
                 a.polytope_zero(),

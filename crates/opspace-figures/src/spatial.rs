@@ -3,10 +3,11 @@
 //! carries its 3-D vertices (`data-points`, in m/s² or N) for a reader to take back.
 
 use glam::DVec3;
-use opspace::measures::manipulability_ellipsoid;
-use opspace::spatial::analysis::{drawn_polytopes, DrawnPolytopes};
-use opspace::spatial::dynamics::Kinematics;
-use opspace::spatial::{analyze_chain, Coordinate, SerialChain};
+use opspace::analysis::chain::analyze_chain;
+use opspace::analysis::chain::{drawn_polytopes, DrawnPolytopes};
+use opspace::analysis::measures::manipulability_ellipsoid;
+use opspace::dynamics::chain::Kinematics;
+use opspace::model::{Coordinate, SerialChain};
 use opspace::Analysis;
 
 use crate::planar::{ArmOptions, FORCE, MAX_SPEED, TOUCH, ZERO};
@@ -144,7 +145,7 @@ fn faces_of(drawn: &DrawnPolytopes, at: impl Fn(&[f64; 3]) -> DVec3) -> Vec<Face
 #[must_use]
 pub fn joint_unit(chain: &SerialChain, j: usize) -> &'static str {
     match chain.joints().get(j).map(|x| x.kind) {
-        Some(opspace::spatial::JointKind::Prismatic) => "m",
+        Some(opspace::model::JointKind::Prismatic) => "m",
         _ => "rad",
     }
 }
@@ -290,7 +291,7 @@ pub struct Reference<'a> {
 }
 
 /// The points of an arm's polyline: the base, the joint origins, the tool (m).
-fn arm_points(k: &opspace::spatial::dynamics::Kinematics) -> Vec<DVec3> {
+fn arm_points(k: &opspace::dynamics::chain::Kinematics) -> Vec<DVec3> {
     let mut arm: Vec<DVec3> = vec![DVec3::ZERO];
     arm.extend(k.joint_origins[..k.dof].iter().copied());
     arm.push(k.tool_in_base);
@@ -331,7 +332,7 @@ pub fn chain_arm_view(
     let k = &a.placement;
     let n = k.dof;
     let arm = arm_points(k);
-    let reach = opspace::spatial::ik::reach_of(k);
+    let reach = opspace::dynamics::ik::reach_of(k);
     let tool = k.tool_in_base;
     let pinned = match reference {
         Some(r) => {

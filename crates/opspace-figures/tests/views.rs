@@ -3,8 +3,9 @@
 //! of their own).
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
-use opspace::spatial::analysis::drawn_polytopes;
-use opspace::spatial::{analyze_chain, chain_preset, SerialChain};
+use opspace::analysis::chain::analyze_chain;
+use opspace::analysis::chain::drawn_polytopes;
+use opspace::model::{chain_preset, SerialChain};
 use opspace::{analyze, preset, Arm, Figure, MapRequest};
 use opspace_figures::{ArmOptions, Grid, ViewDirection};
 
@@ -187,7 +188,8 @@ fn the_spatial_views_carry_the_cores_polytopes_and_force_polytope() {
     }
     // The force polytope's vertices and radius are the core's.
     let limits: Vec<_> = chain.joints().iter().map(|j| j.limits_zero).collect();
-    let force = opspace::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
+    let force =
+        opspace::analysis::measures::force_polytope(&a.model.jacobian, &a.gravity_torque, &limits);
     same_points(
         &list(
             by_id(&doc, "force-polytope")
@@ -222,7 +224,7 @@ fn the_spatial_views_carry_the_cores_polytopes_and_force_polytope() {
     let mut longer = chain_preset("franka-panda").unwrap();
     longer.joints[4].origin.xyz[2] += 0.15;
     longer.name = "longer".to_owned();
-    let other = opspace::spatial::SerialChain::try_new(&longer).unwrap();
+    let other = opspace::model::SerialChain::try_new(&longer).unwrap();
     let reference = opspace_figures::Reference {
         chain: &other,
         q: &q,
@@ -248,7 +250,7 @@ fn the_spatial_views_carry_the_cores_polytopes_and_force_polytope() {
         .count();
     assert_eq!(
         faces,
-        opspace::spatial::analysis::drawn_polytopes(&other, &ra)
+        opspace::analysis::chain::drawn_polytopes(&other, &ra)
             .zero
             .len()
     );

@@ -9,11 +9,12 @@
 //! reports as a crash and the replay as a failed test.
 
 use arbitrary::{Arbitrary, Unstructured};
-use opspace::kinematics::Elbow;
+use opspace::analysis::chain::analyze_chain;
+use opspace::dynamics::kinematics::Elbow;
+use opspace::model::urdf::import;
+use opspace::model::{AnyDesign, JointsDesign, SerialChain, ToolTask};
 use opspace::optimize::{Constraints, OptimizeOptions, Optimizer, FEASIBLE};
-use opspace::spatial::urdf::import;
-use opspace::spatial::workspace::{chain_map, chain_summary};
-use opspace::spatial::{analyze_chain, AnyDesign, JointsDesign, SerialChain, ToolTask};
+use opspace::workspace::chain::{chain_map, chain_summary};
 use opspace::{
     analyze, map, preset, summary, Analysis, Arm, Design, DesignError, MapRequest, Sample, Space,
     PRESET_NAMES,
@@ -438,7 +439,7 @@ fn finite(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-fn check_analysis(a: &Analysis<opspace::spatial::dynamics::Kinematics>) {
+fn check_analysis(a: &Analysis<opspace::dynamics::chain::Kinematics>) {
     for r in [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius] {
         assert!(r.is_finite() && r >= 0.0, "radius {r}");
     }

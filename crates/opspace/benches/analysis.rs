@@ -5,9 +5,9 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use opspace::analysis::analyze_closed_form;
-use opspace::spatial::analyze_chain;
-use opspace::spatial::planar::chain_of;
-use opspace::two_link::TwoLink;
+use opspace::analysis::chain::analyze_chain;
+use opspace::analysis::two_link::TwoLink;
+use opspace::model::planar_chain::chain_of;
 use opspace::workspace::map_into;
 use opspace::{analyze, map, preset, Arm, MapRequest};
 
@@ -41,7 +41,7 @@ fn benches(c: &mut Criterion) {
     // The closed-form 2-row singular values against nalgebra's SVD (README's claim).
     let e0 = opspace::nalgebra::DMatrix::from_row_slice(2, 2, &[2.1, -80.0, 42.9, -21.3]);
     c.bench_function("singular_values_2x2_closed_form", |b| {
-        b.iter(|| opspace::transmission::extreme_singular_values(black_box(&e0)));
+        b.iter(|| opspace::analysis::transmission::extreme_singular_values(black_box(&e0)));
     });
     c.bench_function("singular_values_2x2_nalgebra_svd", |b| {
         b.iter(|| black_box(&e0).clone().svd(false, false).singular_values);

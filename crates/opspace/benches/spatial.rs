@@ -5,11 +5,12 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use opspace::spatial::analysis::chain_operational_model;
-use opspace::spatial::dynamics::{
+use opspace::analysis::chain::analyze_chain;
+use opspace::analysis::chain::chain_operational_model;
+use opspace::dynamics::chain::{
     gravity_torque, inverse_dynamics, jacobian, velocity_products, Kinematics,
 };
-use opspace::spatial::{analyze_chain, chain_preset, SerialChain, ToolTask};
+use opspace::model::{chain_preset, SerialChain, ToolTask};
 
 fn chain(name: &str, task: ToolTask) -> SerialChain {
     let mut d = chain_preset(name).unwrap();
@@ -37,10 +38,10 @@ fn benches(c: &mut Criterion) {
             b.iter(|| analyze_chain(&position, black_box(&q), &[]).unwrap());
         });
         group.bench_function("whole_analysis_position_figures_on_the_stack", |b| {
-            b.iter(|| opspace::spatial::figures::chain_figures(&position, black_box(&q)).unwrap());
+            b.iter(|| opspace::analysis::kernel::chain_figures(&position, black_box(&q)).unwrap());
         });
         group.bench_function("whole_analysis_pose_figures_on_the_stack", |b| {
-            b.iter(|| opspace::spatial::figures::chain_figures(&pose, black_box(&q)).unwrap());
+            b.iter(|| opspace::analysis::kernel::chain_figures(&pose, black_box(&q)).unwrap());
         });
         group.bench_function("whole_analysis_pose", |b| {
             b.iter(|| analyze_chain(&pose, black_box(&q), &[]).unwrap());
@@ -77,19 +78,23 @@ fn parts(c: &mut Criterion) {
     let p = analyze_chain(&position, &q, &[]).unwrap();
     let mut group = c.benchmark_group("franka-panda-parts");
     group.bench_function("inscribed_ball_6x7", |b| {
-        b.iter(|| opspace::polytope::inscribed_ball(black_box(&a.e_zero)));
+        b.iter(|| opspace::analysis::polytope::inscribed_ball(black_box(&a.e_zero)));
     });
     group.bench_function("singular_values_6x7_gram", |b| {
-        b.iter(|| opspace::transmission::gram_extreme_singular_values(black_box(&a.e_zero)));
+        b.iter(|| {
+            opspace::analysis::transmission::gram_extreme_singular_values(black_box(&a.e_zero))
+        });
     });
     group.bench_function("inscribed_ball_3x7", |b| {
-        b.iter(|| opspace::polytope::inscribed_ball(black_box(&p.e_zero)));
+        b.iter(|| opspace::analysis::polytope::inscribed_ball(black_box(&p.e_zero)));
     });
     group.bench_function("singular_values_3x7_closed_form", |b| {
-        b.iter(|| opspace::transmission::gram_extreme_singular_values(black_box(&p.e_zero)));
+        b.iter(|| {
+            opspace::analysis::transmission::gram_extreme_singular_values(black_box(&p.e_zero))
+        });
     });
     group.bench_function("singular_values_3x7_nalgebra_svd", |b| {
-        b.iter(|| opspace::transmission::extreme_singular_values(black_box(&p.e_zero)));
+        b.iter(|| opspace::analysis::transmission::extreme_singular_values(black_box(&p.e_zero)));
     });
     group.finish();
 }

@@ -1,67 +1,72 @@
 #![doc = include_str!("../README.md")]
 
+pub mod algebra;
 pub mod analysis;
-pub mod available_torque;
 pub mod columns;
-pub mod design;
 pub mod dynamics;
 pub mod error;
-pub mod figure;
-pub mod kinematics;
-pub mod measures;
-pub mod operational;
+pub mod model;
 pub mod optimize;
-pub mod polytope;
-pub mod sampling;
-pub mod spatial;
-pub mod transmission;
-pub mod two_link;
-pub mod weights;
 pub mod workspace;
 
+pub use analysis::figure::{Figure, Sample};
+pub use analysis::planar::analyze;
 pub use analysis::Analysis;
-pub use design::{preset, preset_home, Arm, Design, PRESET_NAMES};
 pub use error::DesignError;
-pub use figure::{Figure, Sample};
+pub use model::planar::{preset, preset_home, Arm, Design, PRESET_NAMES};
 pub use nalgebra;
-pub use spatial::planar::analyze;
 pub use workspace::{map, summary, CartesianSummary, Map, MapRequest, MapRows, Space, Summary};
 
 #[cfg(test)]
 mod tests {
     /// Every module of the core, nested ones included, from the bottom of the stack up,
-    /// with its source. `spatial` and `optimize` are their `mod.rs` files, which re-export
-    /// what is below them: a use of `crate::spatial::X` where X is no module is a use of
-    /// the hub, which sits above everything it re-exports.
-    const STACK: [(&str, &str); 31] = [
+    /// with its source: the algebra, then the layers `model`, `dynamics`, `analysis`,
+    /// `workspace` and `optimize`, each a folder whose modules are listed together. A
+    /// folder's `mod.rs` is its hub (a use of `crate::model::X` where X is no module is a
+    /// use of the hub): it sits above the modules it re-exports.
+    const STACK: [(&str, &str); 33] = [
         ("error", include_str!("error.rs")),
         ("columns", include_str!("columns.rs")),
-        ("design", include_str!("design.rs")),
-        ("weights", include_str!("weights.rs")),
-        ("kinematics", include_str!("kinematics.rs")),
-        ("transmission", include_str!("transmission.rs")),
-        ("dynamics", include_str!("dynamics.rs")),
-        ("operational", include_str!("operational.rs")),
-        ("available_torque", include_str!("available_torque.rs")),
-        ("polytope", include_str!("polytope.rs")),
-        ("measures", include_str!("measures.rs")),
-        ("figure", include_str!("figure.rs")),
-        ("analysis", include_str!("analysis.rs")),
-        ("sampling", include_str!("sampling.rs")),
-        ("two_link", include_str!("two_link.rs")),
-        ("spatial::algebra", include_str!("spatial/algebra.rs")),
-        ("spatial::model", include_str!("spatial/model.rs")),
-        ("spatial::dynamics", include_str!("spatial/dynamics.rs")),
-        ("spatial::analysis", include_str!("spatial/analysis.rs")),
-        ("spatial::figures", include_str!("spatial/figures.rs")),
-        ("spatial::ik", include_str!("spatial/ik.rs")),
-        ("spatial::urdf", include_str!("spatial/urdf.rs")),
-        ("spatial::presets", include_str!("spatial/presets.rs")),
-        ("spatial::planar", include_str!("spatial/planar.rs")),
-        ("spatial::document", include_str!("spatial/document.rs")),
-        ("spatial::workspace", include_str!("spatial/workspace.rs")),
-        ("workspace", include_str!("workspace.rs")),
-        ("spatial", include_str!("spatial/mod.rs")),
+        ("algebra", include_str!("algebra.rs")),
+        ("model::planar", include_str!("model/planar.rs")),
+        ("model::chain", include_str!("model/chain.rs")),
+        ("model::urdf", include_str!("model/urdf.rs")),
+        ("model::presets", include_str!("model/presets.rs")),
+        ("model::planar_chain", include_str!("model/planar_chain.rs")),
+        ("model::document", include_str!("model/document.rs")),
+        ("model", include_str!("model/mod.rs")),
+        (
+            "dynamics::kinematics",
+            include_str!("dynamics/kinematics.rs"),
+        ),
+        ("dynamics::planar", include_str!("dynamics/planar.rs")),
+        ("dynamics::chain", include_str!("dynamics/chain.rs")),
+        ("dynamics::ik", include_str!("dynamics/ik.rs")),
+        ("dynamics", include_str!("dynamics/mod.rs")),
+        ("analysis::weights", include_str!("analysis/weights.rs")),
+        (
+            "analysis::transmission",
+            include_str!("analysis/transmission.rs"),
+        ),
+        (
+            "analysis::operational",
+            include_str!("analysis/operational.rs"),
+        ),
+        (
+            "analysis::available_torque",
+            include_str!("analysis/available_torque.rs"),
+        ),
+        ("analysis::polytope", include_str!("analysis/polytope.rs")),
+        ("analysis::measures", include_str!("analysis/measures.rs")),
+        ("analysis::figure", include_str!("analysis/figure.rs")),
+        ("analysis", include_str!("analysis/mod.rs")),
+        ("analysis::chain", include_str!("analysis/chain.rs")),
+        ("analysis::kernel", include_str!("analysis/kernel.rs")),
+        ("analysis::planar", include_str!("analysis/planar.rs")),
+        ("analysis::two_link", include_str!("analysis/two_link.rs")),
+        ("workspace::sampling", include_str!("workspace/sampling.rs")),
+        ("workspace::chain", include_str!("workspace/chain.rs")),
+        ("workspace", include_str!("workspace/mod.rs")),
         (
             "optimize::constraints",
             include_str!("optimize/constraints.rs"),
@@ -70,8 +75,12 @@ mod tests {
         ("optimize::scaling", include_str!("optimize/scaling.rs")),
     ];
 
-    /// The module a path after `crate::` names: `spatial::model::SerialChain` →
-    /// `spatial::model`, `spatial::SerialChain` → `spatial`, `design::limits` → `design`.
+    /// The layers, bottom up: a module of one may use its own layer's lower modules and
+    /// every module of the layers below, never one above.
+    const LAYERS: [&str; 5] = ["model", "dynamics", "analysis", "workspace", "optimize"];
+
+    /// The module a path after `crate::` names: `model::chain::SerialChain` →
+    /// `model::chain`, `model::SerialChain` → `model`, `algebra::Motion` → `algebra`.
     fn module_of(path: &str) -> String {
         let mut parts = path.split("::");
         let first = parts.next().unwrap_or_default();
@@ -114,36 +123,55 @@ mod tests {
         assert!(violations.is_empty(), "{violations:?}");
         // The test sees what it checks: modules do use those below them, nested ones too.
         let source = |name: &str| STACK.iter().find(|(m, _)| *m == name).map_or("", |m| m.1);
-        assert!(uses(source("workspace")).contains(&"two_link".to_owned()));
-        assert!(uses(source("workspace")).contains(&"spatial::figures".to_owned()));
-        assert!(uses(source("spatial::analysis")).contains(&"spatial::model".to_owned()));
+        assert!(uses(source("workspace")).contains(&"analysis::two_link".to_owned()));
+        assert!(uses(source("workspace")).contains(&"analysis::kernel".to_owned()));
+        assert!(uses(source("analysis::chain")).contains(&"model::chain".to_owned()));
         // And a use from below is caught: the model using the dynamics (a cycle once).
-        let cycle = "use crate::spatial::dynamics::mass_matrix;";
-        assert!(uses(cycle)
+        let cycle = "use crate::dynamics::chain::mass_matrix;";
+        assert!(uses(cycle).iter().any(|u| level(u) > level("model::chain")));
+    }
+
+    #[test]
+    fn each_layer_is_one_folder_listed_in_order() {
+        let layer = |m: &str| LAYERS.iter().position(|l| m.split("::").next() == Some(*l));
+        // Below the first layer only single files (the errors and the algebra).
+        let first = STACK.iter().position(|(m, _)| layer(m).is_some()).unwrap();
+        assert!(STACK[first..].iter().all(|(m, _)| layer(m).is_some()));
+        let order: Vec<usize> = STACK[first..]
             .iter()
-            .any(|u| level(u) > level("spatial::model")));
+            .filter_map(|(m, _)| layer(m))
+            .collect();
+        assert!(order.windows(2).all(|w| w[0] <= w[1]), "{order:?}");
+        assert_eq!(order.last(), Some(&(LAYERS.len() - 1)));
     }
 
     #[test]
     fn the_stack_lists_every_source_file_of_the_core() {
         let listed: Vec<String> = STACK
             .iter()
-            .map(|(m, _)| match *m {
-                "spatial" | "optimize" => format!("{}/mod.rs", m),
-                m => format!("{}.rs", m.replace("::", "/")),
+            .map(|(m, _)| {
+                if LAYERS.contains(m) {
+                    format!("{m}/mod.rs")
+                } else {
+                    format!("{}.rs", m.replace("::", "/"))
+                }
             })
             .collect();
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
         let mut missing = Vec::new();
-        for dir in ["", "spatial", "optimize"] {
-            for entry in std::fs::read_dir(root.join(dir)).unwrap() {
-                let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+        let mut dirs = vec![String::new()];
+        while let Some(dir) = dirs.pop() {
+            for entry in std::fs::read_dir(root.join(&dir)).unwrap() {
+                let entry = entry.unwrap();
+                let name = entry.file_name().to_string_lossy().into_owned();
                 let file = if dir.is_empty() {
                     name
                 } else {
                     format!("{dir}/{name}")
                 };
-                if file.ends_with(".rs") && file != "lib.rs" && !listed.contains(&file) {
+                if entry.file_type().unwrap().is_dir() {
+                    dirs.push(file);
+                } else if file.ends_with(".rs") && file != "lib.rs" && !listed.contains(&file) {
                     missing.push(file);
                 }
             }

@@ -4,9 +4,10 @@
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
 use nalgebra::DMatrix;
-use opspace::spatial::dynamics::{inverse_dynamics, Kinematics};
-use opspace::spatial::urdf::import;
-use opspace::spatial::{analyze_chain, SerialChain, ToolTask};
+use opspace::analysis::chain::analyze_chain;
+use opspace::dynamics::chain::{inverse_dynamics, Kinematics};
+use opspace::model::urdf::import;
+use opspace::model::{SerialChain, ToolTask};
 use serde_json::Value;
 
 const TOL: f64 = 1e-9;
@@ -71,7 +72,7 @@ fn check(urdf: &str, fixture: &str, tip: &str) {
                 &what("b"),
             );
             assert_close(
-                &opspace::spatial::dynamics::jacobian(&a.placement),
+                &opspace::dynamics::chain::jacobian(&a.placement),
                 &matrix(&sample["jacobian"]),
                 &what("J"),
             );

@@ -2,7 +2,7 @@
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
 use nalgebra::DMatrix;
-use opspace::polytope::{inscribed_ball, support, zonotope_vertices_2d};
+use opspace::analysis::polytope::{inscribed_ball, support, zonotope_vertices_2d};
 use opspace::{analyze, preset, Arm, Design, Sample};
 use proptest::prelude::*;
 
@@ -278,9 +278,10 @@ proptest! {
     /// wherever it is not stretched.
     #[test]
     fn a_planar_chain_asked_for_z_has_zero_radius(q in prop::collection::vec(-3.0f64..3.0, 3)) {
-        use opspace::spatial::model::Coordinate;
-        use opspace::spatial::planar::chain_design_of;
-        use opspace::spatial::{analyze_chain, SerialChain};
+        use opspace::model::chain::Coordinate;
+        use opspace::model::planar_chain::chain_design_of;
+        use opspace::analysis::chain::analyze_chain;
+        use opspace::model::SerialChain;
         let arm = Arm::try_new(&preset("planar-3r-orientation").unwrap()).unwrap();
         let mut d = chain_design_of(&arm, "3R");
         d.task.coordinates = vec![Coordinate::X, Coordinate::Y, Coordinate::Z];

@@ -1,7 +1,7 @@
 //! The configuration panel of every arm: a slider per joint and the figures at the
 //! configuration (the metrics grid, with the pinned reference's column).
 
-use opspace::spatial::JointKind;
+use opspace::model::JointKind;
 
 use crate::draw::fmt;
 use crate::panels::metrics::{metrics_ui, Compared};

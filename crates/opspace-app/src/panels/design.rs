@@ -5,13 +5,13 @@
 use std::f64::consts::{PI, TAU};
 
 use egui::Color32;
-use opspace::design::{LinkSpec, MAX_JOINTS};
 use opspace::error::FieldPath;
+use opspace::model::planar::{LinkSpec, MAX_JOINTS};
 use opspace::preset;
 
 use crate::panels::fields::{Field, FieldEditor, FieldsOutcome, Refusal};
 
-use opspace::spatial::AnyDesign;
+use opspace::model::AnyDesign;
 
 use crate::session::{Edit, Session};
 
@@ -304,7 +304,7 @@ impl DesignPanel {
                 ui.label(
                     "Joint ranges (rad) the maps and averages cover; a new joint gets [−π, π].",
                 );
-                let opspace::design::WorkspaceSpec {
+                let opspace::model::planar::WorkspaceSpec {
                     joint_ranges,
                     edge_margin,
                     singularity_margin,
@@ -357,7 +357,7 @@ pub fn presets_menu(ui: &mut egui::Ui) -> Option<Edit> {
             }
         }
         ui.separator();
-        for name in opspace::spatial::CHAIN_PRESET_NAMES {
+        for name in opspace::model::CHAIN_PRESET_NAMES {
             if ui.button(name).clicked() {
                 choice = Some(Edit::Preset(name));
                 ui.close();
@@ -436,7 +436,7 @@ fn next_link(last: Option<&LinkSpec>) -> LinkSpec {
                 mass: 9.5,
                 com: [0.25, 0.0],
                 inertia: 0.664,
-                actuator: opspace::design::ActuatorSpec {
+                actuator: opspace::model::planar::ActuatorSpec {
                     peak_torque: 200.0,
                     torque_at_max_speed: 140.0,
                     max_speed: 2.0,

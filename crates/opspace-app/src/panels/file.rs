@@ -1,7 +1,7 @@
 //! The file panel: open and save (native dialogs or a typed path), download, upload and
 //! share link (browser), and a box to paste a design into.
 
-use opspace::spatial::AnyDesign;
+use opspace::model::AnyDesign;
 use opspace::DesignError;
 
 use crate::panels::design::ERROR_COLOUR;

@@ -7,8 +7,8 @@
 
 use egui::{Color32, ColorImage, TextureHandle, TextureOptions};
 use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
-use opspace::kinematics::Elbow;
-use opspace::spatial::workspace::{cell_centres, chain_sample};
+use opspace::dynamics::kinematics::Elbow;
+use opspace::workspace::chain::{cell_centres, chain_sample};
 use opspace::workspace::map_into;
 use opspace::{Arm, Design, DesignError, Figure, Map, MapRequest, Space};
 use opspace_figures::Grid;
@@ -39,7 +39,7 @@ struct Level {
     cells: usize,
     x: Vec<f64>,
     y: Vec<f64>,
-    samples: Vec<Option<opspace::figure::Sample>>,
+    samples: Vec<Option<opspace::analysis::figure::Sample>>,
 }
 
 /// What a heatmap shows: persisted with the session.

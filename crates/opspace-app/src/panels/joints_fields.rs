@@ -5,8 +5,8 @@
 //! typed value, a marker and the message below a refused one.
 
 use opspace::error::FieldPath;
-use opspace::spatial::model::{joint_field, link_field, JointSpec};
-use opspace::spatial::JointsDesign;
+use opspace::model::chain::{joint_field, link_field, JointSpec};
+use opspace::model::JointsDesign;
 
 use crate::panels::fields::{Field, FieldEditor, FieldsOutcome, Refusal};
 
@@ -199,7 +199,7 @@ fn joint_ui(
     if factor.to_bits() != factor0.to_bits() {
         link.mass = ol.mass * factor;
         let oi = ol.inertia;
-        link.inertia = opspace::spatial::model::InertiaSpec {
+        link.inertia = opspace::model::chain::InertiaSpec {
             ixx: oi.ixx * factor,
             ixy: oi.ixy * factor,
             ixz: oi.ixz * factor,

@@ -3,7 +3,7 @@
 //! beside r0, the available torques and what limits them, with the pinned reference's
 //! column where one is pinned.
 
-use opspace::spatial::dynamics::Kinematics;
+use opspace::dynamics::chain::Kinematics;
 use opspace::{Analysis, Figure, Sample};
 
 use crate::draw::fmt;

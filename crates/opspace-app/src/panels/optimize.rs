@@ -7,11 +7,11 @@
 //! Below it the torque–acceleration trade-off of the same study.
 
 use egui_plot::{Line, Plot, PlotPoints};
+use opspace::model::AnyDesign;
 use opspace::optimize::{
     budgets, Constraints, Objective, OptimizeOptions, Optimizer, Report, StructureModel,
 };
 use opspace::optimize::{BudgetSweep, Study};
-use opspace::spatial::AnyDesign;
 use opspace::{Design, DesignError, Space};
 use web_time::Instant;
 

@@ -3,7 +3,7 @@
 
 use egui::{Color32, Stroke};
 use egui_plot::{Line, LineStyle, PlotPoints, Points};
-use opspace::kinematics::inverse_position;
+use opspace::dynamics::kinematics::inverse_position;
 
 use crate::draw::{palette, planar, plot_circle, plot_outline, view_plot, Outline};
 use crate::panels::export::{slug, Export, ARM_VIEW_ITEMS};
@@ -75,7 +75,7 @@ impl PlaneView {
             _ => {
                 let limits: Vec<_> = arm.links().iter().map(|l| l.limits_zero).collect();
                 let j = a.model.jacobian.rows(0, 2).into_owned();
-                opspace::measures::force_polytope(&j, &a.gravity_torque, &limits)
+                opspace::analysis::measures::force_polytope(&j, &a.gravity_torque, &limits)
             }
         });
         let force_scale = force.as_ref().map_or(1.0, |f| {
@@ -266,7 +266,7 @@ fn ellipse_outline(
         return Vec::new();
     }
     let xy = m.rows(0, 2).into_owned();
-    let Some(e) = opspace::measures::manipulability_ellipsoid(&xy) else {
+    let Some(e) = opspace::analysis::measures::manipulability_ellipsoid(&xy) else {
         return Vec::new();
     };
     (0..=64)

@@ -1,7 +1,7 @@
 //! The robot panel of a chain in the `joints` form: where it came from, the tip link and
 //! the task.
 
-use opspace::spatial::ToolTask;
+use opspace::model::ToolTask;
 
 use crate::panels::file::FileError;
 use crate::session::{Edit, Session, Source};

@@ -3,10 +3,10 @@
 //! torque budget (default the robot's own Σ), keeping the reach; several starts; the
 //! trade-off over budgets around the robot's own Σ, each its own study.
 
+use opspace::model::{AnyDesign, JointsDesign};
 use opspace::optimize::scaling::{
     ScalingConstraints, ScalingOptimizer, ScalingOptions, ScalingReport,
 };
-use opspace::spatial::{AnyDesign, JointsDesign};
 use opspace::workspace::BOX_SEED;
 use opspace::DesignError;
 
@@ -146,9 +146,9 @@ impl Panelled for ScalingOptimizer {
     }
 
     fn mark(design: &JointsDesign, o: &ScalingOptions) -> Option<Mark> {
-        let chain = opspace::spatial::SerialChain::try_new(design).ok()?;
+        let chain = opspace::model::SerialChain::try_new(design).ok()?;
         let s =
-            opspace::spatial::workspace::chain_summary(&chain, o.report_samples, BOX_SEED).ok()?;
+            opspace::workspace::chain::chain_summary(&chain, o.report_samples, BOX_SEED).ok()?;
         Some(Mark {
             name: design.name.clone(),
             sum_peak_torque: chain.sum_peak_torque(),

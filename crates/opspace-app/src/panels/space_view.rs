@@ -224,7 +224,7 @@ impl SpaceView {
             self.tool_target = Some(moved);
             if d != egui::Vec2::ZERO {
                 if let Some(r) =
-                    opspace::spatial::ik::reach_position(session.chain(), session.q(), moved)
+                    opspace::dynamics::ik::reach_position(session.chain(), session.q(), moved)
                 {
                     edit = Some(Edit::SetQ(r.q));
                 }
@@ -714,11 +714,11 @@ fn cloud_ui(
     );
 }
 
-/// The arm's reach at its zero configuration (the core's [`opspace::spatial::ik::reach`]:
+/// The arm's reach at its zero configuration (the core's [`opspace::dynamics::ik::reach`]:
 /// the path from the base through the joint origins to the tool), at least 0.1 m.
 fn reach_of(session: &Session) -> f64 {
     let chain = session.chain();
-    opspace::spatial::ik::reach(chain, &vec![0.0; chain.dof()]).max(0.1)
+    opspace::dynamics::ik::reach(chain, &vec![0.0; chain.dof()]).max(0.1)
 }
 
 /// A polygon's normal by Newell's method (unnormalised sums, robust for slivers).

@@ -11,12 +11,12 @@
 //! view's point cloud.
 
 use glam::DVec3;
-use opspace::figure::Sample;
-use opspace::spatial::dynamics::Kinematics;
-use opspace::spatial::figures::chain_figures;
-use opspace::spatial::workspace::{BoxSampler, BoxSummary};
-use opspace::spatial::SerialChain;
+use opspace::analysis::figure::Sample;
+use opspace::analysis::kernel::chain_figures;
+use opspace::dynamics::chain::Kinematics;
+use opspace::model::SerialChain;
 use opspace::workspace::cartesian_summary_by_joint_quadrature;
+use opspace::workspace::chain::{BoxSampler, BoxSummary};
 use opspace::{Arm, CartesianSummary, DesignError, Figure, Summary};
 use web_time::Instant;
 

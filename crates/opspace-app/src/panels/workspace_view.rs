@@ -2,9 +2,9 @@
 //! workspace (Figs. 2, 5, 6).
 
 use egui::Stroke;
-use opspace::kinematics::Elbow;
-use opspace::spatial::analyze_chain;
-use opspace::spatial::planar::chain_of;
+use opspace::analysis::chain::analyze_chain;
+use opspace::dynamics::kinematics::Elbow;
+use opspace::model::planar_chain::chain_of;
 use opspace::workspace::overview_configurations;
 use opspace::{Arm, Design, DesignError};
 

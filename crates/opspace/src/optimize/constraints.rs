@@ -2,8 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::design::{limits, Design};
 use crate::error::{positive, within, DesignError, Num};
+use crate::model::planar::{limits, Design};
 
 /// How link masses follow from the link length and the actuator.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -125,7 +125,7 @@ impl Constraints {
     /// # Errors
     /// [`DesignError::Parse`] naming the field; the errors of [`Constraints::validate`].
     pub fn from_json(text: &str, start: &Design) -> Result<Self, DesignError> {
-        let c: Self = crate::design::read_object(text, "constraints", true)?;
+        let c: Self = crate::model::planar::read_object(text, "constraints", true)?;
         c.validate(start)?;
         Ok(c)
     }
@@ -164,7 +164,7 @@ impl Constraints {
     /// Makes `link` follow the structural model from its length, centre of mass and peak
     /// torque: the mass and inertia at their bounds ([`Constraints::mass_bound`],
     /// [`Constraints::inertia_bound`]) and Γ̄v = ratio · Γ̄0, as the optimizer's designs do.
-    pub fn derive_link(&self, link: &mut crate::design::LinkSpec) {
+    pub fn derive_link(&self, link: &mut crate::model::planar::LinkSpec) {
         let (l, peak) = (link.length, link.actuator.peak_torque);
         link.mass = self.mass_bound(l, peak);
         link.inertia = self.inertia_bound(l, link.com[0], peak);
@@ -471,7 +471,7 @@ impl Constraints {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::preset;
+    use crate::model::planar::preset;
 
     #[test]
     fn derived_links_reproduce_the_printed_masses() {

@@ -19,8 +19,8 @@ pub mod scaling;
 
 pub use constraints::{Constraints, StructureModel};
 
-use crate::design::Design;
 use crate::error::DesignError;
+use crate::model::planar::Design;
 use crate::workspace::{summary, Space, Summary};
 use crate::Arm;
 
@@ -293,7 +293,9 @@ impl Problem {
         }
         let arm = Arm::try_new(start)?;
         let space = match opts.objective {
-            Objective::IsoAccel { .. } if crate::two_link::TwoLink::new(&arm).is_some() => {
+            Objective::IsoAccel { .. }
+                if crate::analysis::two_link::TwoLink::new(&arm).is_some() =>
+            {
                 Space::Cartesian
             }
             _ => Space::Joint,
@@ -1197,7 +1199,7 @@ impl<S: Study> BudgetSweep<S> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::preset;
+    use crate::model::planar::preset;
 
     fn quick() -> OptimizeOptions {
         OptimizeOptions {

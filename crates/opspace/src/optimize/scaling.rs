@@ -28,8 +28,8 @@ use serde::{Deserialize, Serialize};
 
 use super::project_onto_budget;
 use crate::error::DesignError;
-use crate::sampling::{box_summary, BoxSummary};
-use crate::spatial::{JointsDesign, SerialChain};
+use crate::model::{JointsDesign, SerialChain};
+use crate::workspace::sampling::{box_summary, BoxSummary};
 
 use super::{SplitMix64, StartReport};
 
@@ -78,7 +78,7 @@ impl ScalingConstraints {
     /// # Errors
     /// [`DesignError::Parse`] naming the field where reading stopped.
     pub fn from_json(text: &str) -> Result<Self, DesignError> {
-        crate::design::read_object(text, "constraints", true)
+        crate::model::planar::read_object(text, "constraints", true)
     }
 }
 
@@ -202,14 +202,14 @@ impl ScalingProblem {
         ] {
             crate::error::non_negative(|| format!("constraints.{name}").into(), v)?;
         }
-        if !(options.samples >= crate::sampling::REPLICATES
-            && options.report_samples >= crate::sampling::REPLICATES)
+        if !(options.samples >= crate::workspace::sampling::REPLICATES
+            && options.report_samples >= crate::workspace::sampling::REPLICATES)
         {
             return Err(DesignError::Invalid {
                 field: "samples".into(),
                 reason: format!(
                     "need at least {} samples (one per replicate)",
-                    crate::sampling::REPLICATES
+                    crate::workspace::sampling::REPLICATES
                 ),
             });
         }
@@ -416,7 +416,7 @@ impl ScalingProblem {
 
     fn summary(&self, chain: &SerialChain, samples: usize) -> Result<BoxSummary, DesignError> {
         box_summary(chain.joint_ranges(), samples, self.options.seed, |q| {
-            crate::spatial::workspace::chain_sample(chain, q)
+            crate::workspace::chain::chain_sample(chain, q)
         })
     }
 
@@ -800,7 +800,7 @@ impl super::Study for ScalingOptimizer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spatial::chain_preset;
+    use crate::model::chain_preset;
 
     fn quick() -> ScalingOptions {
         ScalingOptions {
@@ -941,7 +941,7 @@ mod tests {
         // The report's figures are the summary of the written design.
         let chain = SerialChain::try_new(&r.design).unwrap();
         let s = box_summary(chain.joint_ranges(), 256, quick().seed, |q| {
-            crate::spatial::workspace::chain_sample(&chain, q)
+            crate::workspace::chain::chain_sample(&chain, q)
         })
         .unwrap();
         assert_eq!(s, r.after);

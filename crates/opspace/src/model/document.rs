@@ -2,12 +2,10 @@
 
 use serde_json::Value;
 
-use crate::design::{preset, Design, PRESET_NAMES};
 use crate::error::DesignError;
-use crate::spatial::model::{JointsDesign, SerialChain};
-use crate::spatial::planar::chain_of;
-use crate::spatial::presets::{chain_preset, CHAIN_PRESET_NAMES};
-use crate::Arm;
+use crate::model::chain::JointsDesign;
+use crate::model::planar::{preset, Design, PRESET_NAMES};
+use crate::model::presets::{chain_preset, CHAIN_PRESET_NAMES};
 
 /// A design in either form.
 #[derive(Debug, Clone, PartialEq)]
@@ -94,17 +92,6 @@ impl AnyDesign {
             Self::Chain(d) => d.joints.iter().map(|j| j.actuator.peak_torque).sum(),
         }
     }
-
-    /// The validated chain (a planar design written as one).
-    ///
-    /// # Errors
-    /// The errors of [`Arm::try_new`] or [`SerialChain::try_new`].
-    pub fn chain(&self) -> Result<SerialChain, DesignError> {
-        match self {
-            Self::Planar(d) => chain_of(&Arm::try_new(d)?),
-            Self::Chain(d) => SerialChain::try_new(d),
-        }
-    }
 }
 
 impl From<Design> for AnyDesign {
@@ -122,7 +109,8 @@ impl From<JointsDesign> for AnyDesign {
 /// The home configuration of a built-in design (planar or spatial), if it has one.
 #[must_use]
 pub fn any_preset_home(name: &str) -> Option<Vec<f64>> {
-    crate::design::preset_home(name).or_else(|| crate::spatial::presets::chain_preset_home(name))
+    crate::model::planar::preset_home(name)
+        .or_else(|| crate::model::presets::chain_preset_home(name))
 }
 
 /// Every built-in design's name: the planar ones, then the spatial robots.

@@ -4,8 +4,8 @@
 use nalgebra::DVector;
 use serde::Serialize;
 
-use crate::design::{Arm, TorqueLimits, MAX_JOINTS};
-use crate::operational::{velocity_pairs, CoriolisCentrifugal};
+use crate::analysis::operational::{velocity_pairs, CoriolisCentrifugal};
+use crate::model::planar::{Arm, TorqueLimits, MAX_JOINTS};
 
 /// The torque each joint has left to accelerate the end-effector, in both directions.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::transmission::CONDITION_CAP;
+use crate::analysis::transmission::CONDITION_CAP;
 
 /// The scalar figures of one configuration, as a workspace map holds them.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

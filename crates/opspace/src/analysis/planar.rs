@@ -1,96 +1,13 @@
-//! A planar design written as a serial chain: the planar designs are one way to write the
-//! chain (axes along z, gravity along −y, the task x, y and, with orientation, rz).
-//!
-//! Link i becomes a continuous joint about z at (l_{i−1}, 0, 0) in the previous link's
-//! frame, its centre of mass (r_x, r_y, 0) and its inertia I about z (a lamina: ixx = iyy =
-//! I/2, which planar motion never excites); the tool sits at (l_n, 0, 0) in the last link.
-//! The workspace box, margins and cost weights are carried over.
+//! The one analysis of a planar arm: its chain in the plane
+//! ([`crate::model::planar_chain::chain_of`]) analysed as every chain is, held to the planar
+//! closed forms by the tests below.
 
+use crate::analysis::chain::analyze_chain;
 use crate::analysis::Analysis;
-use crate::design::{ActuatorSpec, Arm, WorkspaceSpec};
+use crate::dynamics::chain::Kinematics;
 use crate::error::DesignError;
-use crate::spatial::analysis::analyze_chain;
-use crate::spatial::dynamics::Kinematics;
-use crate::spatial::model::{
-    BodySpec, Coordinate, FrameSpec, InertiaSpec, JointKind, JointSpec, JointsDesign, SerialChain,
-    ToolTask,
-};
-
-/// The chain design of a planar arm.
-#[must_use]
-pub fn chain_design_of(arm: &Arm, name: &str) -> JointsDesign {
-    let links = arm.links();
-    let joints = links
-        .iter()
-        .enumerate()
-        .map(|(i, l)| JointSpec {
-            name: format!("joint{}", i + 1),
-            kind: JointKind::Continuous,
-            origin: FrameSpec {
-                xyz: [if i == 0 { 0.0 } else { links[i - 1].length }, 0.0, 0.0],
-                rpy: [0.0; 3],
-            },
-            axis: [0.0, 0.0, 1.0],
-            limits: None,
-            actuator: ActuatorSpec {
-                peak_torque: l.limits_zero.max,
-                torque_at_max_speed: l.limits_max_speed.max,
-                max_speed: l.max_speed,
-            },
-            armature: 0.0,
-            link: BodySpec {
-                name: format!("link{}", i + 1),
-                mass: l.mass,
-                com: [l.com[0], l.com[1], 0.0],
-                inertia: InertiaSpec {
-                    // The two halves sum to I exactly, a subnormal I included (where
-                    // I/2 rounds to 0), so that the moments keep the triangle inequality.
-                    ixx: l.inertia - 0.5 * l.inertia,
-                    iyy: 0.5 * l.inertia,
-                    izz: l.inertia,
-                    ..InertiaSpec::default()
-                },
-            },
-        })
-        .collect();
-    let mut coordinates = vec![Coordinate::X, Coordinate::Y];
-    if arm.has_orientation() {
-        coordinates.push(Coordinate::Rz);
-    }
-    JointsDesign {
-        name: name.to_owned(),
-        source: "planar design".to_owned(),
-        gravity: [0.0, -arm.gravity(), 0.0],
-        joints,
-        tool: FrameSpec {
-            xyz: [links.last().map_or(0.0, |l| l.length), 0.0, 0.0],
-            rpy: [0.0; 3],
-        },
-        task: ToolTask {
-            coordinates,
-            angular_weight: arm.angular_weight(),
-        },
-        home: None,
-        workspace: Some(WorkspaceSpec {
-            joint_ranges: arm.joint_ranges().iter().map(|r| [r.min, r.max]).collect(),
-            edge_margin: arm.edge_margin(),
-            singularity_margin: arm.singularity_margin(),
-        }),
-        cost: Some(arm.cost_weights()),
-    }
-}
-
-/// The serial chain of a planar arm. A planar design may carry a link with no mass and
-/// no inertia (the analysis then refuses each configuration, A(q) being singular, as the
-/// planar closed forms do), so the chain is built with the model's checks only, not the
-/// URDF import's refusal of a joint that moves no mass.
-///
-/// # Errors
-/// Only if the planar arm's numbers fail the chain's own checks (they do not for a valid
-/// arm: tested on every preset, and across the design limits by the property tests).
-pub fn chain_of(arm: &Arm) -> Result<SerialChain, DesignError> {
-    SerialChain::assemble(&chain_design_of(arm, ""))
-}
+use crate::model::planar_chain::chain_of;
+use crate::Arm;
 
 /// Analyses one configuration `q` (rad) of a planar arm: its chain in the plane and the
 /// one analysis of every arm ([`analyze_chain`]); `qd` (rad/s, may be empty for zero) only
@@ -186,7 +103,7 @@ mod tests {
                     let c: f64 = (0..arm.dof())
                         .map(|k| cc.centrifugal[(i, k)].abs() * speeds[k].powi(2))
                         .sum();
-                    let b: f64 = crate::operational::velocity_pairs(arm.dof())
+                    let b: f64 = crate::analysis::operational::velocity_pairs(arm.dof())
                         .enumerate()
                         .map(|(col, (a, b))| cc.coriolis[(i, col)].abs() * speeds[a] * speeds[b])
                         .sum();

@@ -24,10 +24,13 @@
 use glam::{DMat3, DVec3};
 use nalgebra::{DMatrix, DVector};
 
-use crate::design::MAX_JOINTS;
+use crate::algebra::{Force, Inertia, Motion};
 use crate::error::{DesignError, FieldPath};
-use crate::spatial::algebra::{Force, Inertia, Motion};
-use crate::spatial::model::{JointKind, SerialChain};
+use crate::model::chain::{JointKind, SerialChain};
+use crate::model::document::AnyDesign;
+use crate::model::planar::Arm;
+use crate::model::planar::MAX_JOINTS;
+use crate::model::planar_chain::chain_of;
 
 /// The chain placed at one configuration q, in the root frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -182,7 +185,7 @@ pub fn jacobian(k: &Kinematics) -> DMatrix<f64> {
 }
 
 /// The velocity-product coefficients of b and of J̇q̇ (see the module docs): columns in the
-/// order of [`crate::operational::velocity_pairs`] for the products q̇_j q̇_k, j < k, and by
+/// paper's [q̇q̇] order ((0, 1), (0, 2), …, (1, 2), …) for the products q̇_j q̇_k, j < k, and by
 /// joint for the squares q̇_j².
 #[derive(Debug, Clone, PartialEq)]
 pub struct VelocityProducts {
@@ -196,7 +199,8 @@ pub struct VelocityProducts {
     pub h_squares: DMatrix<f64>,
 }
 
-/// The column of the pair (j, k), j < k, in [`crate::operational::velocity_pairs`] order.
+/// The column of the pair (j, k), j < k, in the paper's [q̇q̇] order (the analysis's
+/// `velocity_pairs`).
 #[must_use]
 #[inline]
 pub fn pair_column(n: usize, j: usize, k: usize) -> usize {
@@ -399,18 +403,18 @@ pub fn jdot_qdot(k: &Kinematics, qd: &[f64]) -> DVector<f64> {
 }
 
 impl SerialChain {
-    /// Validates a chain design: every number ([`SerialChain::assemble`]'s checks), and
+    /// Validates a chain design: every number (the model's checks), and
     /// that each joint moves mass or inertia at the home configuration, so that A(q) is
     /// invertible. Here, above the model, because the second check needs the dynamics.
     ///
     /// # Errors
     /// A [`DesignError`] naming the joint (by index and name) and the field: a count outside
     /// 1..=[`MAX_JOINTS`], a number that is not finite or outside the limits of
-    /// [`crate::design::limits`], a zero axis, missing or empty position limits, torque at
+    /// [`crate::model::planar::limits`], a zero axis, missing or empty position limits, torque at
     /// max speed above the peak, a negative mass, an unphysical inertia tensor, a task with
     /// no or repeated coordinates, a home configuration or workspace of the wrong size, a
     /// joint that moves no mass.
-    pub fn try_new(design: &crate::spatial::model::JointsDesign) -> Result<Self, DesignError> {
+    pub fn try_new(design: &crate::model::chain::JointsDesign) -> Result<Self, DesignError> {
         let chain = Self::assemble(design)?;
         chain.check_moves_mass()?;
         Ok(chain)
@@ -446,10 +450,25 @@ impl SerialChain {
     }
 }
 
+/// The one way from a design file to the chain the algorithms use: the chain's check of
+/// its masses needs its dynamics, so it is here and not beside the document.
+impl AnyDesign {
+    /// The validated chain (a planar design written as one).
+    ///
+    /// # Errors
+    /// The errors of [`Arm::try_new`] or [`SerialChain::try_new`].
+    pub fn chain(&self) -> Result<SerialChain, DesignError> {
+        match self {
+            Self::Planar(d) => chain_of(&Arm::try_new(d)?),
+            Self::Chain(d) => SerialChain::try_new(d),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spatial::model::JointsDesign;
+    use crate::model::chain::JointsDesign;
 
     /// A 5-joint chain with skewed axes, offsets, a prismatic joint and full inertia tensors.
     pub(crate) fn skewed() -> SerialChain {
@@ -587,7 +606,7 @@ mod tests {
         let g = inverse_dynamics(&c, &k, &[], &[]);
         for qd in [QD, [0.2, 1.3, -0.7, 0.0, 2.2]] {
             let b = inverse_dynamics(&c, &k, &qd, &[]) - &g;
-            let pairs: Vec<f64> = crate::operational::velocity_pairs(5)
+            let pairs: Vec<f64> = crate::analysis::operational::velocity_pairs(5)
                 .map(|(i, j)| qd[i] * qd[j])
                 .collect();
             let squares: Vec<f64> = qd.iter().map(|v| v * v).collect();

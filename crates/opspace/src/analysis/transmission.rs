@@ -5,7 +5,7 @@ use nalgebra::DMatrix;
 
 use crate::columns::Columns;
 
-use crate::design::CostWeights;
+use crate::model::planar::CostWeights;
 
 /// κ above which the local cost treats a configuration as singular: eq. 28's κ is
 /// clamped here so that eq. 27's integral stays finite (dimensionless).
@@ -29,7 +29,7 @@ const SVD_ITERATIONS: usize = 200;
 /// For two rows they are exact closed forms of the 2 × 2 Gram matrix M Mᵀ: σ₁² is its
 /// larger eigenvalue and σ₂ = √det(M Mᵀ)/σ₁ (det by Cauchy–Binet, so σ₂ keeps its
 /// relative precision at large κ). For other sizes nalgebra's SVD, with at most
-/// [`SVD_ITERATIONS`] iterations.
+/// `SVD_ITERATIONS` iterations.
 #[must_use]
 pub fn singular_values(m: &DMatrix<f64>) -> Option<Vec<f64>> {
     if m.nrows() == 2 {

@@ -5,8 +5,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::design::{Arm, MAX_JOINTS};
-use crate::kinematics::PlanarPose;
+use crate::dynamics::kinematics::PlanarPose;
+use crate::model::planar::{Arm, MAX_JOINTS};
 
 fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[0] * b[1] - a[1] * b[0]
@@ -134,8 +134,8 @@ pub fn coriolis_torque(arm: &Arm, chain: &PlanarPose, qd: &[f64]) -> DVector<f64
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::{preset, Arm};
-    use crate::kinematics::forward;
+    use crate::dynamics::kinematics::forward;
+    use crate::model::planar::{preset, Arm};
 
     fn arm(name: &str) -> Arm {
         Arm::try_new(&preset(name).unwrap()).unwrap()

@@ -2,12 +2,12 @@
 //! (example-robot-data 6.0.0, committed under `assets/robots/` with their licences), and the
 //! PUMA 560 from its published inertial parameters.
 
-use crate::design::ActuatorSpec;
-use crate::spatial::algebra::rotation_from_rpy;
-use crate::spatial::model::{
+use crate::algebra::rotation_from_rpy;
+use crate::model::chain::{
     BodySpec, FrameSpec, InertiaSpec, JointKind, JointSpec, JointsDesign, ToolTask,
 };
-use crate::spatial::urdf::{import, STANDARD_GRAVITY};
+use crate::model::planar::ActuatorSpec;
+use crate::model::urdf::{import, STANDARD_GRAVITY};
 
 /// The names of the built-in spatial robots.
 pub const CHAIN_PRESET_NAMES: [&str; 3] = ["franka-panda", "ur5", "puma-560"];
@@ -226,7 +226,8 @@ pub fn puma_560() -> JointsDesign {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spatial::{analyze_chain, SerialChain};
+    use crate::analysis::chain::analyze_chain;
+    use crate::model::SerialChain;
 
     #[test]
     fn every_spatial_preset_loads_and_has_a_finite_radius_at_home() {
@@ -266,7 +267,7 @@ mod tests {
             }
             t.translation
         };
-        let k = crate::spatial::dynamics::Kinematics::of(&chain, &q);
+        let k = crate::dynamics::chain::Kinematics::of(&chain, &q);
         assert!((k.tool_in_base - dh(&q)).length() < 1e-12);
         // Armature Jm·G² of joint 2: 200e-6 · 107.815².
         assert!((chain.joints()[1].armature - 200e-6 * 107.815f64.powi(2)).abs() < 1e-12);

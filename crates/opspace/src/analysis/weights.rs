@@ -10,7 +10,7 @@
 //! ranges (a full turn) have no edge factor.
 //!
 
-use crate::design::{Arm, JointRange};
+use crate::model::planar::{Arm, JointRange};
 
 /// The C¹ smoothstep S(t) = 3t² − 2t³ clamped to [0, 1].
 #[must_use]

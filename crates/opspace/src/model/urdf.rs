@@ -17,13 +17,13 @@ use std::collections::HashMap;
 
 use glam::{DMat3, DVec3};
 
-use crate::design::limits;
-use crate::design::ActuatorSpec;
+use crate::algebra::rotation_from_rpy;
 use crate::error::{within, DesignError, FieldPath, Num};
-use crate::spatial::algebra::rotation_from_rpy;
-use crate::spatial::model::{
+use crate::model::chain::{
     BodySpec, FrameSpec, InertiaSpec, JointKind, JointSpec, JointsDesign, SerialChain, ToolTask,
 };
+use crate::model::planar::limits;
+use crate::model::planar::ActuatorSpec;
 
 /// Gravity of an imported robot (m/s²), along −z of the root link.
 pub const STANDARD_GRAVITY: f64 = 9.81;
@@ -94,7 +94,7 @@ fn rpy_from_rotation(r: DMat3) -> [f64; 3] {
 
 fn finite_array(field: &dyn Fn() -> FieldPath, v: [f64; 3]) -> Result<DVec3, DesignError> {
     for (k, &x) in v.iter().enumerate() {
-        within(|| field().index(k), x, crate::spatial::model::OFFSET)?;
+        within(|| field().index(k), x, crate::model::chain::OFFSET)?;
     }
     Ok(DVec3::from_array(v))
 }
@@ -169,7 +169,7 @@ fn check_inertial(link: &urdf_rs::Link) -> Result<(f64, Frame, DMat3), DesignErr
     within(
         || field().key("mass"),
         mass,
-        crate::spatial::model::CHAIN_MASS,
+        crate::model::chain::CHAIN_MASS,
     )?;
     let frame = pose(&|| field().key("inertial"), &inertial.origin)?;
     let i = &inertial.inertia;
@@ -181,7 +181,7 @@ fn check_inertial(link: &urdf_rs::Link) -> Result<(f64, Frame, DMat3), DesignErr
         iyz: i.iyz,
         izz: i.izz,
     };
-    crate::spatial::model::check_inertia(&|| field().key("inertia"), &spec)?;
+    crate::model::chain::check_inertia(&|| field().key("inertia"), &spec)?;
     Ok((mass, frame, spec.matrix()))
 }
 

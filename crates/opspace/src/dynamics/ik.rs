@@ -7,8 +7,8 @@
 use glam::DVec3;
 use nalgebra::{Matrix3, Vector3};
 
-use crate::spatial::dynamics::Kinematics;
-use crate::spatial::model::SerialChain;
+use crate::dynamics::chain::Kinematics;
+use crate::model::chain::SerialChain;
 
 /// Iterations of one solve.
 pub const ITERATIONS: usize = 60;
@@ -112,7 +112,7 @@ pub fn reach_position(chain: &SerialChain, q: &[f64], target: DVec3) -> Option<R
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spatial::{chain_preset, CHAIN_PRESET_NAMES};
+    use crate::model::{chain_preset, CHAIN_PRESET_NAMES};
 
     #[test]
     fn the_tool_reaches_a_reachable_point_within_the_limits_and_gets_near_an_unreachable_one() {

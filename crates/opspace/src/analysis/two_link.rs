@@ -7,12 +7,12 @@
 //! gravity torque g(q1, q2), which sets γ0 and γv. A workspace map therefore pays for
 //! the operational model once per q2 row and only a few dozen flops per cell.
 
-use crate::available_torque::margin;
-use crate::design::{Arm, CostWeights};
+use crate::analysis::available_torque::margin;
+use crate::analysis::figure::Sample;
+use crate::analysis::operational::{mass_matrix_singular, MASS_CONDITION_LIMIT, SINGULAR_ISOTROPY};
+use crate::analysis::transmission::{two_by_two, Transmission, RANK_TOLERANCE};
 use crate::error::DesignError;
-use crate::figure::Sample;
-use crate::operational::{mass_matrix_singular, MASS_CONDITION_LIMIT, SINGULAR_ISOTROPY};
-use crate::transmission::{two_by_two, Transmission, RANK_TOLERANCE};
+use crate::model::planar::{Arm, CostWeights};
 
 /// Closed-form joint-space dynamics and operational-space constants of a 2R arm.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,7 +91,7 @@ impl TwoLink {
             return None;
         }
         let [a, b] = [arm.links()[0], arm.links()[1]];
-        let lim = |l: crate::design::TorqueLimits| [l.min, l.max];
+        let lim = |l: crate::model::planar::TorqueLimits| [l.min, l.max];
         Some(Self {
             l1: a.length,
             l2: b.length,
@@ -258,7 +258,9 @@ impl TwoLink {
             mass_singular,
             c2,
             s2,
-            singular_weight: crate::weights::smoothstep(isotropy / self.singularity_margin),
+            singular_weight: crate::analysis::weights::smoothstep(
+                isotropy / self.singularity_margin,
+            ),
             g2c: ga * c2 + gb * s2,
             g2s: gb * c2 - ga * s2,
             j_len: [j11.hypot(j21), j12.hypot(j22)],
@@ -350,7 +352,7 @@ impl TwoLink {
     }
 
     /// The isotropic force from the available torques at zero speed: min_i γ_i/|J_i|
-    /// ([`crate::measures::iso_force`]), 0 where a joint saturates.
+    /// ([`crate::analysis::measures::iso_force`]), 0 where a joint saturates.
     #[inline(always)]
     fn iso_force(col: &Column, gamma0: [f64; 2], saturated_zero: u16) -> f64 {
         let mut iso = f64::INFINITY;
@@ -488,12 +490,12 @@ impl TwoLink {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::preset;
-    use crate::dynamics::{coriolis_torque, gravity_torque, mass_matrix};
-    use crate::figure::Sample;
-    use crate::kinematics::forward;
-    use crate::spatial::planar::analyze;
-    use crate::weights::edge_weight;
+    use crate::analysis::figure::Sample;
+    use crate::analysis::planar::analyze;
+    use crate::analysis::weights::edge_weight;
+    use crate::dynamics::kinematics::forward;
+    use crate::dynamics::planar::{coriolis_torque, gravity_torque, mass_matrix};
+    use crate::model::planar::preset;
 
     fn close(a: f64, b: f64, rel: f64) -> bool {
         if a.is_infinite() || b.is_infinite() {

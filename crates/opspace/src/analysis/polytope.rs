@@ -45,9 +45,9 @@ fn cross(a: &[f64], b: &[f64]) -> [f64; 3] {
     ]
 }
 
-/// The lengths of M's columns (at most [`crate::design::MAX_JOINTS`] of them, on the stack).
-fn column_lengths(m: &Columns<'_>) -> [f64; crate::design::MAX_JOINTS] {
-    let mut len = [0.0; crate::design::MAX_JOINTS];
+/// The lengths of M's columns (at most [`crate::model::planar::MAX_JOINTS`] of them, on the stack).
+fn column_lengths(m: &Columns<'_>) -> [f64; crate::model::planar::MAX_JOINTS] {
+    let mut len = [0.0; crate::model::planar::MAX_JOINTS];
     for (i, l) in len.iter_mut().enumerate().take(m.ncols()) {
         *l = dot(column(m, i), column(m, i)).sqrt();
     }
@@ -239,14 +239,14 @@ fn facet_distance(m: &Columns<'_>, len: &[f64], u: &[f64]) -> f64 {
 /// M·[−1, 1]ⁿ (M has 1 to [`MAX_TASK`] rows; facet normals as in the module docs, and for
 /// m ≥ 4 the null vectors of the (m−1)-subsets of the generators). Radius 0 when M has rank < m: every facet then
 /// contains all generators, and each term of its distance is zero by the test of
-/// [`TINY`], relative to that generator's own length.
+/// `TINY`, relative to that generator's own length.
 ///
 /// # Examples
 /// ```
 /// use nalgebra::DMatrix;
 /// // For n = m the radius is min_i 1/‖row_i(M⁻¹)‖.
 /// let m = DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 0.0, 1.0]);
-/// let ball = opspace::polytope::inscribed_ball(&m);
+/// let ball = opspace::analysis::polytope::inscribed_ball(&m);
 /// let inv = m.try_inverse().unwrap();
 /// let want = (0..2).map(|i| 1.0 / inv.row(i).norm()).fold(f64::INFINITY, f64::min);
 /// assert!((ball.radius - want).abs() < 1e-12);
@@ -314,7 +314,7 @@ fn scaled_minima(m: &Columns<'_>, scalings: [&[f64]; 2]) -> [(f64, [f64; MAX_TAS
             .fold(0u32, |a, i| a | (1 << i))
     });
     // |uᵀm_i| with the terms in the facet's plane taken as 0, then weighed per scaling.
-    let mut terms = [0.0; crate::design::MAX_JOINTS];
+    let mut terms = [0.0; crate::model::planar::MAX_JOINTS];
     for_each_facet_normal_of(m, &len, |u, subset| {
         for (i, t) in terms.iter_mut().enumerate().take(n) {
             let v = dot(u, column(m, i)).abs();
@@ -381,7 +381,7 @@ fn scaled_minima_3d(m: &Columns<'_>, scalings: [&[f64]; 2]) -> [(f64, [f64; MAX_
 }
 
 /// For a three-row M and two scalings γ: the inscribed radii of M N_γ ([`inscribed_radii_scaled`])
-/// and what [`crate::transmission::three_row_extremes_from`] needs of each M N_γ (its Gram
+/// and what [`crate::analysis::transmission::three_row_extremes_from`] needs of each M N_γ (its Gram
 /// matrix and the Cauchy–Binet invariants), from one set of pair cross products
 /// c = m_i × m_j and minors cᵀm_k: the radii's facet normals and the Gram invariants are the
 /// same numbers, scaled by products of γ.
@@ -397,7 +397,7 @@ pub fn three_row_scaled(m: &Columns<'_>, scalings: [&[f64]; 2]) -> ThreeRowScale
         pair_minors: [0.0; 2],
         det: [0.0; 2],
     };
-    let mut t = [0.0; crate::design::MAX_JOINTS];
+    let mut t = [0.0; crate::model::planar::MAX_JOINTS];
     for i in 0..n {
         let a = column(m, i);
         let outer = [
@@ -841,9 +841,9 @@ mod tests {
                     "{trial}: {} vs {want}",
                     got.radii[s]
                 );
-                let (max, min) =
-                    crate::transmission::extreme_singular_values(&scaled).unwrap_or((0.0, 0.0));
-                let (fmax, fmin) = crate::transmission::three_row_extremes_from(
+                let (max, min) = crate::analysis::transmission::extreme_singular_values(&scaled)
+                    .unwrap_or((0.0, 0.0));
+                let (fmax, fmin) = crate::analysis::transmission::three_row_extremes_from(
                     &got.gram[s],
                     got.pair_minors[s],
                     got.det[s],

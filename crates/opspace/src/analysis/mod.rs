@@ -1,27 +1,53 @@
 //! Everything the paper computes at one configuration, for every arm: one result type,
-//! [`Analysis`], filled by one tail ([`complete`]) from what the arm's own dynamics give (the
-//! planar closed forms here, a chain's recursive algorithms in `spatial::analysis`).
+//! [`Analysis`], filled by one tail (`complete`) from what the arm's own dynamics give (the
+//! planar closed forms here, a chain's recursive algorithms in [`chain`]).
+//!
+//! | Module | What | Paper |
+//! |---|---|---|
+//! | [`operational`] | Λ, E = J A⁻¹, B̃, C̃ | eqs. 3–11 |
+//! | [`available_torque`] | the torque left after gravity and the velocity terms, γ0, γv | eqs. 12–20 |
+//! | [`polytope`] | the acceleration polytopes and their inscribed balls | eqs. 21–26 |
+//! | [`transmission`] | ‖E‖₂, κ(E) and the local cost | eq. 28 |
+//! | [`weights`](mod@weights) | the weight w(q) | eq. 27 |
+//! | [`measures`] | the ellipsoids and the force polytope | — |
+//! | [`figure`] | the scalar figures of a configuration, their names and units | — |
+//! | [`chain`] | the analysis of a chain (the one general path) | eqs. 3–26 |
+//! | [`kernel`] | the same figures on the stack, for maps and summaries | — |
+//! | [`two_link`] | the two-link closed form, the fast path of 2R maps | eqs. 29–33 |
+//! | [`planar`] | a planar arm analysed as its chain | section 6 |
+
+pub mod available_torque;
+pub mod chain;
+pub mod figure;
+pub mod kernel;
+pub mod measures;
+pub mod operational;
+pub mod planar;
+pub mod polytope;
+pub mod transmission;
+pub mod two_link;
+pub mod weights;
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::available_torque::{gamma_max_speed, gamma_zero, AvailableTorque};
-use crate::design::{Arm, CostWeights, TorqueLimits, MAX_JOINTS};
-use crate::dynamics::gravity_torque;
-use crate::error::DesignError;
-use crate::figure::Sample;
-use crate::kinematics::{forward, jdot_qdot, PlanarPose};
-use crate::operational::{
+use crate::analysis::available_torque::{gamma_max_speed, gamma_zero, AvailableTorque};
+use crate::analysis::figure::Sample;
+use crate::analysis::operational::{
     coriolis_centrifugal, operational_model, weights, CoriolisCentrifugal, OperationalModel,
 };
-use crate::polytope::{
+use crate::analysis::polytope::{
     inscribed_balls_scaled, zonotope_faces_3d, zonotope_vertices_2d, zonotope_vertices_3d,
     InscribedBall,
 };
-use crate::transmission::{local_cost, Transmission};
-use crate::weights::relaxation_weight;
+use crate::analysis::transmission::{local_cost, Transmission};
+use crate::analysis::weights::relaxation_weight;
+use crate::dynamics::kinematics::{forward, jdot_qdot, PlanarPose};
+use crate::dynamics::planar::gravity_torque;
+use crate::error::DesignError;
+use crate::model::planar::{Arm, CostWeights, TorqueLimits, MAX_JOINTS};
 
 /// The full analysis of one configuration of an arm. `P` is where the arm is at q: a planar
-/// arm's joint points ([`PlanarPose`]) or a chain's frames (`spatial::dynamics::Kinematics`);
+/// arm's joint points ([`PlanarPose`]) or a chain's frames (`dynamics::chain::Kinematics`);
 /// every figure is the same for both.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Analysis<P> {
@@ -60,7 +86,7 @@ pub struct Analysis<P> {
     /// w(q) of eq. 27 at this configuration (dimensionless, in [0, 1]).
     pub weight: f64,
     /// The isotropic force of the force polytope (eq. 16; N), as
-    /// [`crate::measures::iso_force`] gives it.
+    /// [`crate::analysis::measures::iso_force`] gives it.
     pub iso_force: f64,
     /// The diagonal of W (eq. 20): 1 on linear, the angular weight on angular coordinates.
     pub task_weights: DVector<f64>,
@@ -160,8 +186,8 @@ pub(crate) fn complete<P>(
     {
         return Err(overflow("B̃ and C̃"));
     }
-    let iso_force = crate::measures::iso_force(
-        &crate::measures::column_lengths(&model.jacobian),
+    let iso_force = crate::analysis::measures::iso_force(
+        &crate::analysis::measures::column_lengths(&model.jacobian),
         d.gravity_torque.as_slice(),
         &task.limits_zero,
     );
@@ -198,7 +224,7 @@ pub(crate) fn complete<P>(
 
 /// The analysis of one configuration `q` (rad) of a planar arm by the planar closed forms
 /// (joint points, J, A and h written out for links in a plane): the independent derivation
-/// that the explorer's one path, the arm's chain in the plane (`spatial::planar::analyze`,
+/// that the explorer's one path, the arm's chain in the plane (`analysis::planar::analyze`,
 /// re-exported as `opspace::analyze`), is held to, to 1e-12 relative. `qd` (rad/s, may be
 /// empty for zero) only enters `jdot_qdot`.
 ///
@@ -217,11 +243,11 @@ pub fn analyze_closed_form(
     q: &[f64],
     qd: &[f64],
 ) -> Result<Analysis<PlanarPose>, DesignError> {
-    arm.check_joint_vector("q", q, crate::design::limits::ANGLE)?;
+    arm.check_joint_vector("q", q, crate::model::planar::limits::ANGLE)?;
     let qd: Vec<f64> = if qd.is_empty() {
         vec![0.0; arm.dof()]
     } else {
-        arm.check_joint_vector("qd", qd, crate::design::limits::VELOCITY)?;
+        arm.check_joint_vector("qd", qd, crate::model::planar::limits::VELOCITY)?;
         qd.to_vec()
     };
     let pose = forward(arm, q);
@@ -252,10 +278,10 @@ pub fn analyze_closed_form(
 
 impl<P> Analysis<P> {
     /// The ellipsoids and the force polytope of this configuration
-    /// ([`crate::measures::Measures`]), with the zero-speed limits.
+    /// ([`crate::analysis::measures::Measures`]), with the zero-speed limits.
     #[must_use]
-    pub fn measures(&self) -> crate::measures::Measures {
-        crate::measures::Measures::of(
+    pub fn measures(&self) -> crate::analysis::measures::Measures {
+        crate::analysis::measures::Measures::of(
             &self.e_zero,
             self.e_max_speed.as_ref(),
             self.model.lambda.as_ref(),

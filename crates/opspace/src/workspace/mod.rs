@@ -2,24 +2,27 @@
 //! grid or a Cartesian grid, the workspace averages ā0 and āv (section 6) and the
 //! global cost of eq. 27.
 //!
-//! The weight w(q) of eq. 27 is in [`crate::weights`].
+//! The weight w(q) of eq. 27 is in [`crate::analysis::weights`].
 //!
 //! # The global cost
 //! `global_cost` = Σ_k C(q_k) w(q_k) / Σ_k w(q_k) over the midpoints q_k of a uniform
 //! joint-space grid: the midpoint rule for eq. 27's ∫ C w dq, divided by ∫ w dq so that it
 //! reads in the units of C (s²/m) whatever the box size.
 
+pub mod chain;
+pub mod sampling;
+
 use serde::Serialize;
 
-use crate::design::Arm;
+use crate::analysis::figure::Sample;
+use crate::analysis::kernel::chain_figures;
+use crate::analysis::two_link::TwoLink;
+use crate::analysis::weights::{edge_weight, range_weight};
+use crate::dynamics::kinematics::{forward, inverse_two_link, inverse_two_link_with_trig, Elbow};
 use crate::error::DesignError;
-use crate::figure::Sample;
-use crate::kinematics::{forward, inverse_two_link, inverse_two_link_with_trig, Elbow};
-use crate::spatial::figures::chain_figures;
-use crate::spatial::model::SerialChain;
-use crate::spatial::planar::chain_of;
-use crate::two_link::TwoLink;
-use crate::weights::{edge_weight, range_weight};
+use crate::model::chain::SerialChain;
+use crate::model::planar::Arm;
+use crate::model::planar_chain::chain_of;
 
 /// Where a map samples the arm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
@@ -248,21 +251,21 @@ fn fill_rows<T: Send>(out: &mut [T], nx: usize, f: impl Fn(usize, &mut [T]) + Sy
 
 /// The figures of one configuration, on the two-link fast path where it applies, else on
 /// the one general kernel of every arm: the arm's chain in the plane
-/// ([`crate::spatial::planar::chain_of`]) and [`chain_figures`]. Many configurations of one
+/// ([`crate::model::planar_chain::chain_of`]) and [`chain_figures`]. Many configurations of one
 /// arm are cheaper through [`general_kernel`], which builds the chain once.
 ///
 /// # Errors
 /// As [`crate::analyze`].
 pub fn sample(arm: &Arm, q: &[f64]) -> Result<Sample, DesignError> {
     if let (Some(tl), [q1, q2]) = (TwoLink::new(arm), q) {
-        arm.check_joint_vector("q", q, crate::design::limits::ANGLE)?;
+        arm.check_joint_vector("q", q, crate::model::planar::limits::ANGLE)?;
         return tl.sample_at([*q1, *q2], edge_weight(arm, q));
     }
     chain_figures(&general_kernel(arm)?, q)
 }
 
 /// The chain the general kernel analyses a planar arm as: the same numbers as the planar
-/// closed forms (to 1e-12 relative, a test of `spatial::planar`), one code path with the
+/// closed forms (to 1e-12 relative, a test of `analysis::planar`), one code path with the
 /// spatial arms'.
 ///
 /// # Errors
@@ -276,7 +279,7 @@ pub fn general_kernel(arm: &Arm) -> Result<SerialChain, DesignError> {
 /// # Errors
 /// [`DesignError::OutOfRange`] for a resolution of 0 or above [`MAX_RESOLUTION`], or a joint
 /// axis that does not exist; [`DesignError::Unsupported`] for a Cartesian map with n ≠ 2;
-/// [`DesignError::Length`] for a `base_q` of the wrong length; the errors of [`analyze`].
+/// [`DesignError::Length`] for a `base_q` of the wrong length; the errors of [`crate::analyze`].
 pub fn map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
     check_resolution(req.resolution)?;
     match req.space {
@@ -332,7 +335,7 @@ impl<'a> JointGrid<'a> {
         let base = if req.base_q.is_empty() {
             vec![0.0; n]
         } else {
-            arm.check_joint_vector("base_q", &req.base_q, crate::design::limits::ANGLE)?;
+            arm.check_joint_vector("base_q", &req.base_q, crate::model::planar::limits::ANGLE)?;
             req.base_q.clone()
         };
         let ax = req.axes[0];
@@ -386,7 +389,7 @@ impl<'a> JointGrid<'a> {
     }
 
     /// The two-link kernel's constants of row `iy`, and the q2 part of its edge weight.
-    fn column(&self, tl: &TwoLink, iy: usize) -> (crate::two_link::Column, f64) {
+    fn column(&self, tl: &TwoLink, iy: usize) -> (crate::analysis::two_link::Column, f64) {
         let q2 = self.y[iy];
         let (s2, c2) = q2.sin_cos();
         let range = &self.arm.joint_ranges()[1];
@@ -429,7 +432,7 @@ fn joint_map(
     let samples: Vec<Option<Sample>> = if let Some(tl) = &grid.fast {
         // The fast path cannot fail once its rows are checked. Per-row constants first,
         // then every cell is written once, straight into the reused storage.
-        let columns: Vec<(crate::two_link::Column, f64)> =
+        let columns: Vec<(crate::analysis::two_link::Column, f64)> =
             (0..ny).map(|iy| grid.column(tl, iy)).collect();
         for (col, _) in &columns {
             col.check()?;
@@ -880,7 +883,7 @@ impl CartesianSummary {
 /// It reduces as it goes, in blocks of grid rows (in parallel on native builds): its
 /// memory does not grow with the grid, and no sample is stored. For an arm of more than
 /// two joints `Space::Joint` covers the whole joint box by randomised quasi-Monte Carlo
-/// ([`crate::sampling`], seed [`BOX_SEED`]) with nx·ny samples (rounded up to a multiple
+/// ([`crate::workspace::sampling`], seed [`BOX_SEED`]) with nx·ny samples (rounded up to a multiple
 /// of 8), not a grid over two joints with the others at 0.
 ///
 /// # Errors
@@ -899,9 +902,12 @@ pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summar
                     reason: format!("{nx}x{ny}: a summary takes 1 to {MAX_BOX_SAMPLES} samples"),
                 })?;
             let chain = general_kernel(arm)?;
-            let s = crate::sampling::box_summary(arm.joint_ranges(), cells, BOX_SEED, |q| {
-                chain_figures(&chain, q)
-            })?;
+            let s = crate::workspace::sampling::box_summary(
+                arm.joint_ranges(),
+                cells,
+                BOX_SEED,
+                |q| chain_figures(&chain, q),
+            )?;
             Ok(Summary {
                 mean_iso_accel_zero: s.mean_iso_accel_zero,
                 mean_iso_accel_max_speed: s.mean_iso_accel_max_speed,
@@ -983,7 +989,7 @@ pub fn overview_configurations(arm: &Arm, k: usize, q: &[f64]) -> Vec<Vec<f64>> 
             let mut c = q.to_vec();
             c.resize(links.len(), 0.0);
             let ranges = arm.joint_ranges();
-            let over = |i, r: &crate::design::JointRange| centre(i, r.min, r.max - r.min);
+            let over = |i, r: &crate::model::planar::JointRange| centre(i, r.min, r.max - r.min);
             c[0] = over(ix, &ranges[0]);
             if let Some(q2) = c.get_mut(1) {
                 *q2 = over(iy, &ranges[1]);
@@ -1006,7 +1012,7 @@ pub fn box_outline(arm: &Arm, samples: usize) -> Vec<Vec<[f64; 2]>> {
         return Vec::new();
     }
     let r = arm.joint_ranges();
-    let along = |range: &crate::design::JointRange, k: usize| {
+    let along = |range: &crate::model::planar::JointRange, k: usize| {
         range.min + (range.max - range.min) * k as f64 / (samples - 1) as f64
     };
     let mut edges = Vec::new();
@@ -1066,7 +1072,7 @@ mod tests {
             assert_eq!(flat, m.samples);
         }
     }
-    use crate::design::preset;
+    use crate::model::planar::preset;
 
     fn arm(name: &str) -> Arm {
         Arm::try_new(&preset(name).unwrap()).unwrap()
@@ -1213,7 +1219,7 @@ mod tests {
             }
         }
         let mut three = crate::preset("planar-3r-orientation").unwrap();
-        three.task = crate::design::TaskSpec::default();
+        three.task = crate::model::planar::TaskSpec::default();
         let three = Arm::try_new(&three).unwrap();
         assert!(CartesianSummary::new(&three, [8, 8]).is_err());
         assert!(CartesianSummary::new(&arm("khatib-burdick-1986-initial"), [0, 8]).is_err());
@@ -1298,7 +1304,8 @@ mod tests {
             s.mean_iso_accel_max_speed
         );
         // It is the sampling module's estimate, reproducible run to run.
-        let direct = crate::sampling::box_summary(r, 4096, BOX_SEED, |q| sample(&a, q)).unwrap();
+        let direct =
+            crate::workspace::sampling::box_summary(r, 4096, BOX_SEED, |q| sample(&a, q)).unwrap();
         assert_eq!(direct.mean_iso_accel_zero, s.mean_iso_accel_zero);
         assert_eq!(summary(&a, Space::Joint, [64, 64]).unwrap(), s);
     }
@@ -1424,7 +1431,7 @@ mod tests {
     #[test]
     fn weight_is_zero_at_singularity_and_edges() {
         let mut d = preset("khatib-burdick-1986-initial").unwrap();
-        d.workspace = Some(crate::design::WorkspaceSpec {
+        d.workspace = Some(crate::model::planar::WorkspaceSpec {
             joint_ranges: vec![[-1.0, 1.0], [-2.0, 2.0]],
             ..Default::default()
         });

@@ -3,19 +3,21 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::analysis::available_torque::{gamma_max_speed_from, gamma_zero_from};
+use crate::analysis::operational::{
+    inverse_and_e, lambda_of, CoriolisCentrifugal, OperationalModel,
+};
+use crate::analysis::polytope::zonotope_faces_3d;
+use crate::analysis::transmission::gram_extreme_singular_values;
+use crate::analysis::weights::{range_weight, smoothstep};
 use crate::analysis::{complete, Analysis, Dynamics, Task};
-use crate::available_torque::{gamma_max_speed_from, gamma_zero_from};
-use crate::design::limits;
-use crate::design::{TorqueLimits, MAX_JOINTS};
-use crate::error::DesignError;
-use crate::operational::{inverse_and_e, lambda_of, CoriolisCentrifugal, OperationalModel};
-use crate::polytope::zonotope_faces_3d;
-use crate::spatial::dynamics::{
+use crate::dynamics::chain::{
     gravity_torque, jacobian, mass_matrix, velocity_products, Kinematics, VelocityProducts,
 };
-use crate::spatial::model::SerialChain;
-use crate::transmission::gram_extreme_singular_values;
-use crate::weights::{range_weight, smoothstep};
+use crate::error::DesignError;
+use crate::model::chain::SerialChain;
+use crate::model::planar::limits;
+use crate::model::planar::{TorqueLimits, MAX_JOINTS};
 
 /// The diagonal of W (eq. 20) for the chain's task: 1 on linear, w on angular coordinates.
 #[must_use]
@@ -48,8 +50,8 @@ fn overflow(quantity: &str) -> DesignError {
 /// J, A, A⁻¹, E, Λ and ι(WJ) at `k`.
 ///
 /// # Errors
-/// [`crate::operational::mass_matrix_singular`] past
-/// [`crate::operational::MASS_CONDITION_LIMIT`]; [`DesignError::Overflow`].
+/// [`crate::analysis::operational::mass_matrix_singular`] past
+/// [`crate::analysis::operational::MASS_CONDITION_LIMIT`]; [`DesignError::Overflow`].
 pub fn chain_operational_model(
     chain: &SerialChain,
     k: &Kinematics,
@@ -141,7 +143,7 @@ pub fn analyze_chain(
     for (r, c) in chain.coordinates().iter().enumerate() {
         let row = c.row();
         let mut sum = 0.0;
-        for (col, (i, j)) in crate::operational::velocity_pairs(n).enumerate() {
+        for (col, (i, j)) in crate::analysis::operational::velocity_pairs(n).enumerate() {
             sum += vp.h_products[(row, col)] * qd[i] * qd[j];
         }
         for (i, v) in qd.iter().enumerate() {
@@ -201,7 +203,7 @@ pub struct DrawnPolytopes {
 /// [`DrawnPolytopes`] of `a`; empty (with `projected` false) unless the task has x, y and z.
 #[must_use]
 pub fn drawn_polytopes(chain: &SerialChain, a: &Analysis<Kinematics>) -> DrawnPolytopes {
-    use crate::spatial::model::Coordinate;
+    use crate::model::chain::Coordinate;
     let coordinates = chain.coordinates();
     let row_of = |c: Coordinate| coordinates.iter().position(|&x| x == c);
     let (Some(x), Some(y), Some(z)) = (
@@ -237,7 +239,7 @@ pub fn drawn_polytopes(chain: &SerialChain, a: &Analysis<Kinematics>) -> DrawnPo
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spatial::{chain_preset, ToolTask};
+    use crate::model::{chain_preset, ToolTask};
 
     /// The distance of a face's plane from the origin along its outward normal (Newell's),
     /// and the face's area.
@@ -253,12 +255,12 @@ mod tests {
 
     #[test]
     fn drawn_polytopes_hold_the_inscribed_ball_and_the_position_task_draws_d_a0_itself() {
-        for name in crate::spatial::CHAIN_PRESET_NAMES {
+        for name in crate::model::CHAIN_PRESET_NAMES {
             for task in [ToolTask::position(), ToolTask::pose()] {
                 let mut d = chain_preset(name).unwrap();
                 d.task = task.clone();
                 let chain = SerialChain::try_new(&d).unwrap();
-                let q = crate::spatial::presets::chain_preset_home(name).unwrap();
+                let q = crate::model::presets::chain_preset_home(name).unwrap();
                 let a = analyze_chain(&chain, &q, &[]).unwrap();
                 let drawn = drawn_polytopes(&chain, &a);
                 assert_eq!(drawn.projected, task.coordinates.len() > 3);

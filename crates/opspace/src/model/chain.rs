@@ -10,12 +10,12 @@
 use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
-use crate::design::limits::{self, Bounds};
-use crate::design::{
+use crate::algebra::rotation_from_rpy;
+use crate::error::{within, DesignError, FieldPath, Num};
+use crate::model::planar::limits::{self, Bounds};
+use crate::model::planar::{
     ActuatorSpec, CostWeights, JointRange, TorqueLimits, WorkspaceSpec, MAX_JOINTS,
 };
-use crate::error::{within, DesignError, FieldPath, Num};
-use crate::spatial::algebra::rotation_from_rpy;
 
 /// How a joint moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -245,14 +245,14 @@ pub struct JointsDesign {
 }
 
 impl JointsDesign {
-    /// Reads a chain design from JSON, strictly (see [`crate::design::Design::from_json`]),
+    /// Reads a chain design from JSON, strictly (see [`crate::model::planar::Design::from_json`]),
     /// and validates it.
     ///
     /// # Errors
     /// [`DesignError::Parse`] naming the field where reading stopped; the errors of
     /// [`SerialChain::try_new`].
     pub fn from_json(text: &str) -> Result<Self, DesignError> {
-        let design: Self = crate::design::read_object(text, "design", false)?;
+        let design: Self = crate::model::planar::read_object(text, "design", false)?;
         SerialChain::try_new(&design)?;
         Ok(design)
     }
@@ -410,12 +410,12 @@ pub fn link_field(i: usize, joint: &str, link: &str, field: &str) -> FieldPath {
 impl SerialChain {
     /// Checks every number of a chain design and builds the chain; whether its joints
     /// move any mass is the dynamics' to say ([`SerialChain::try_new`], in
-    /// `spatial::dynamics`, the one public way in).
+    /// `dynamics::chain`, the one public way in).
     ///
     /// # Errors
     /// A [`DesignError`] naming the joint (by index and name) and the field: a count outside
     /// 1..=[`MAX_JOINTS`], a number that is not finite or outside the limits of
-    /// [`crate::design::limits`], a zero axis, missing or empty position limits, torque at
+    /// [`crate::model::planar::limits`], a zero axis, missing or empty position limits, torque at
     /// max speed above the peak, a negative mass, an unphysical inertia tensor, a task with
     /// no or repeated coordinates, a home configuration or workspace of the wrong size.
     pub(crate) fn assemble(design: &JointsDesign) -> Result<Self, DesignError> {
@@ -563,7 +563,7 @@ impl SerialChain {
             }
             out
         };
-        let (edge_margin, singularity_margin, cost) = crate::design::check_margins_and_cost(
+        let (edge_margin, singularity_margin, cost) = crate::model::planar::check_margins_and_cost(
             ws.edge_margin,
             ws.singularity_margin,
             design.cost,

@@ -1,22 +1,24 @@
 //! The figures of one configuration of a chain without allocating: what every workspace
 //! sample, map cell and summary computes (Λ, B̃, C̃, γ0, γv, E0, Ev, both radii, ‖E‖, κ, the
 //! local cost and w(q)), on stack matrices of at most [`MAX_JOINTS`] joints and [`MAX_TASK`]
-//! coordinates. [`crate::spatial::analysis::analyze_chain`] computes the same numbers with
+//! coordinates. [`crate::analysis::chain::analyze_chain`] computes the same numbers with
 //! heap matrices it returns; the tests hold the two together.
 
 use std::cmp::Ordering;
 
+use crate::analysis::chain::chain_weight;
+use crate::analysis::figure::Sample;
+use crate::analysis::operational::{mass_matrix_singular, MASS_CONDITION_LIMIT, SINGULAR_ISOTROPY};
+use crate::analysis::polytope::{inscribed_radii_scaled, three_row_scaled, MAX_TASK};
 use crate::analysis::sample_of;
+use crate::analysis::transmission::{
+    gram_extremes_of, local_cost, three_row_extremes_from, Transmission,
+};
 use crate::columns::Columns;
-use crate::design::{limits, MAX_JOINTS};
+use crate::dynamics::chain::{pair_column, velocity_products_stack, Kinematics};
 use crate::error::DesignError;
-use crate::figure::Sample;
-use crate::operational::{mass_matrix_singular, MASS_CONDITION_LIMIT, SINGULAR_ISOTROPY};
-use crate::polytope::{inscribed_radii_scaled, three_row_scaled, MAX_TASK};
-use crate::spatial::analysis::chain_weight;
-use crate::spatial::dynamics::{pair_column, velocity_products_stack, Kinematics};
-use crate::spatial::model::SerialChain;
-use crate::transmission::{gram_extremes_of, local_cost, three_row_extremes_from, Transmission};
+use crate::model::chain::SerialChain;
+use crate::model::planar::{limits, MAX_JOINTS};
 
 const N: usize = MAX_JOINTS;
 
@@ -82,7 +84,7 @@ fn overflow(quantity: &str) -> DesignError {
 /// The figures of `chain` at `q` (q̇ = 0), as [`Sample::from`] the full analysis gives them.
 ///
 /// # Errors
-/// As [`crate::spatial::analysis::analyze_chain`].
+/// As [`crate::analysis::chain::analyze_chain`].
 pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignError> {
     chain.check_joint_vector("q", q, limits::ANGLE)?;
     let n = chain.dof();
@@ -162,7 +164,7 @@ pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignErr
         None
     };
     // g, the velocity products, B̃ and C̃.
-    let up = crate::spatial::algebra::Motion {
+    let up = crate::algebra::Motion {
         angular: glam::DVec3::ZERO,
         linear: -chain.gravity(),
     };
@@ -172,7 +174,7 @@ pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignErr
     }
     let gamma_zero = |i: usize| {
         let lim = joints[i].limits_zero;
-        crate::available_torque::margin(lim.min - g[i], lim.max - g[i])
+        crate::analysis::available_torque::margin(lim.min - g[i], lim.max - g[i])
     };
     let mut gamma0 = [0.0; N];
     let mut saturated_zero = 0u16;
@@ -234,7 +236,10 @@ pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignErr
             let lim = joints[i].limits_max_speed;
             let (centrifugal, nu) = (centrifugal[i], nu[i]);
             let load = g[i] + centrifugal;
-            match crate::available_torque::margin(lim.min - load + nu, lim.max - load - nu) {
+            match crate::analysis::available_torque::margin(
+                lim.min - load + nu,
+                lim.max - load - nu,
+            ) {
                 Some(v) => gammav[i] = v,
                 None => saturated_max_speed |= 1 << i,
             }
@@ -282,11 +287,11 @@ pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignErr
     for (i, l) in lengths.iter_mut().enumerate().take(n) {
         *l = (0..m).map(|r| jt[r][i] * jt[r][i]).sum::<f64>().sqrt();
     }
-    let mut limits = [crate::design::TorqueLimits::symmetric(0.0); N];
+    let mut limits = [crate::model::planar::TorqueLimits::symmetric(0.0); N];
     for (l, j) in limits.iter_mut().zip(joints) {
         *l = j.limits_zero;
     }
-    let iso_force = crate::measures::iso_force(&lengths[..n], &g[..n], &limits[..n]);
+    let iso_force = crate::analysis::measures::iso_force(&lengths[..n], &g[..n], &limits[..n]);
     Ok(sample_of(
         [r0, rv],
         t0,
@@ -300,7 +305,8 @@ pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignErr
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spatial::{analyze_chain, chain_preset, ToolTask, CHAIN_PRESET_NAMES};
+    use crate::analysis::chain::analyze_chain;
+    use crate::model::{chain_preset, ToolTask, CHAIN_PRESET_NAMES};
 
     fn close(a: f64, b: f64, scale: f64) -> bool {
         (a.is_infinite() && b.is_infinite()) || (a - b).abs() <= 1e-10 * scale.max(1e-300)
@@ -325,7 +331,7 @@ mod tests {
         }
         for name in crate::PRESET_NAMES {
             let arm = crate::Arm::try_new(&crate::preset(name).unwrap()).unwrap();
-            chains.push(crate::spatial::planar::chain_of(&arm).unwrap());
+            chains.push(crate::model::planar_chain::chain_of(&arm).unwrap());
         }
         for chain in &chains {
             for _ in 0..40 {

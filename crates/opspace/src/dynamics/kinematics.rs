@@ -8,7 +8,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::design::Arm;
+use crate::model::planar::Arm;
 
 /// Joint and tool positions in the base frame, and the absolute link angles.
 #[derive(Debug, Clone, PartialEq)]
@@ -136,7 +136,8 @@ pub const IK_STEP: f64 = 0.1;
 ///
 /// # Examples
 /// ```
-/// use opspace::{kinematics::{forward, inverse_position}, preset, Arm};
+/// use opspace::dynamics::kinematics::{forward, inverse_position};
+/// use opspace::{preset, Arm};
 /// let arm = Arm::try_new(&preset("planar-3r-orientation").unwrap()).unwrap();
 /// let q = inverse_position(&arm, &[0.3, 0.9, -0.6], [0.5, 0.5]).unwrap();
 /// let tool = forward(&arm, &q).tool_in_base();
@@ -186,7 +187,7 @@ pub fn inverse_position(arm: &Arm, q: &[f64], target_in_base: [f64; 2]) -> Optio
 ///
 /// # Examples
 /// ```
-/// use opspace::kinematics::{inverse_two_link, Elbow};
+/// use opspace::dynamics::kinematics::{inverse_two_link, Elbow};
 /// let q = inverse_two_link(0.5, 0.5, [0.5, 0.5], Elbow::Positive).unwrap();
 /// assert!((q[0] - 0.0).abs() < 1e-12 && (q[1] - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
 /// ```
@@ -273,7 +274,7 @@ pub fn wrap_angle(a: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::preset;
+    use crate::model::planar::preset;
 
     #[test]
     fn inverse_position_reaches_the_target_for_two_and_more_links() {

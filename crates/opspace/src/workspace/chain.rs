@@ -1,19 +1,21 @@
 //! Workspace figures for any n: ā0, āv and eq. 27's global cost over the whole joint box
-//! by randomised quasi-Monte Carlo ([`crate::sampling`]), and maps over a pair of joints
+//! by randomised quasi-Monte Carlo ([`crate::workspace::sampling`]), and maps over a pair of joints
 //! with the others held.
 
+use crate::analysis::figure::Sample;
 use crate::error::DesignError;
-use crate::figure::Sample;
-pub use crate::sampling::{box_summary, BoxSampler, BoxSummary, DEFAULT_SAMPLES, REPLICATES};
-use crate::spatial::model::SerialChain;
+use crate::model::chain::SerialChain;
+pub use crate::workspace::sampling::{
+    box_summary, BoxSampler, BoxSummary, DEFAULT_SAMPLES, REPLICATES,
+};
 
 /// One configuration's figures for a chain (the full analysis at q̇ = 0, on the stack:
-/// [`crate::spatial::figures::chain_figures`]).
+/// [`crate::analysis::kernel::chain_figures`]).
 ///
 /// # Errors
-/// The errors of [`crate::spatial::analysis::analyze_chain`].
+/// The errors of [`crate::analysis::chain::analyze_chain`].
 pub fn chain_sample(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignError> {
-    crate::spatial::figures::chain_figures(chain, q)
+    crate::analysis::kernel::chain_figures(chain, q)
 }
 
 /// The summary of a chain over its joint box.
@@ -93,7 +95,7 @@ pub fn chain_map(
     }
     let at = match at {
         Some(q) => {
-            chain.check_joint_vector("at", q, crate::design::limits::ANGLE)?;
+            chain.check_joint_vector("at", q, crate::model::planar::limits::ANGLE)?;
             q.to_vec()
         }
         None => chain.home().to_vec(),
@@ -127,7 +129,7 @@ pub fn chain_map(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spatial::presets::chain_preset;
+    use crate::model::presets::chain_preset;
 
     #[test]
     fn the_panda_summary_is_reproducible_and_its_error_shrinks_with_more_samples() {

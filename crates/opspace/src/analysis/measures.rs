@@ -20,7 +20,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::design::TorqueLimits;
+use crate::model::planar::TorqueLimits;
 
 /// An ellipsoid centred at the origin: semi-axes, largest first, and the unit axis of each.
 #[derive(Debug, Clone, PartialEq)]
@@ -406,8 +406,8 @@ mod tests {
         let second = jacobian_3r([0.0, -0.133, -0.400]);
         let s1 = manipulability_ellipsoid(&first).unwrap().smallest();
         let s2 = manipulability_ellipsoid(&second).unwrap().smallest();
-        let r1 = crate::polytope::inscribed_ball(&first).radius;
-        let r2 = crate::polytope::inscribed_ball(&second).radius;
+        let r1 = crate::analysis::polytope::inscribed_ball(&first).radius;
+        let r2 = crate::analysis::polytope::inscribed_ball(&second).radius;
         assert!((s1 - 0.396).abs() < 2e-3, "σ_min {s1}");
         assert!((r1 - 0.400).abs() < 2e-3, "r {r1}");
         assert!((s2 - 0.321).abs() < 2e-3, "σ_min {s2}");

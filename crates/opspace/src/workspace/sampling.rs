@@ -14,9 +14,9 @@
 //! Σ C(q) w(q) / Σ w(q), eq. 27 divided by ∫ w so that it reads in s²/m (as the grid
 //! figures do).
 
-use crate::design::JointRange;
+use crate::analysis::figure::Sample;
 use crate::error::DesignError;
-use crate::figure::Sample;
+use crate::model::planar::JointRange;
 
 /// Independent randomisations of the point set, for the standard error.
 pub const REPLICATES: usize = 8;
@@ -28,7 +28,7 @@ pub const MAX_SAMPLES: usize = 1 << 24;
 pub const DEFAULT_SAMPLES: usize = 4096;
 
 /// The first primes: Halton's bases, one per joint.
-const PRIMES: [u64; crate::design::MAX_JOINTS] = [2, 3, 5, 7, 11, 13, 17, 19];
+const PRIMES: [u64; crate::model::planar::MAX_JOINTS] = [2, 3, 5, 7, 11, 13, 17, 19];
 
 /// The radical inverse of `i` in base `b`: the digits of i mirrored about the point.
 #[must_use]

@@ -6,10 +6,10 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::design::Arm;
-use crate::dynamics::{coriolis_torque, mass_matrix};
+use crate::dynamics::kinematics::{jacobian, jdot_qdot, PlanarPose};
+use crate::dynamics::planar::{coriolis_torque, mass_matrix};
 use crate::error::DesignError;
-use crate::kinematics::{jacobian, jdot_qdot, PlanarPose};
+use crate::model::planar::Arm;
 
 /// Kinematic isotropy σ_min/σ_max of WJ below which a configuration is treated as singular
 /// (Λ, b̃, B̃ and C̃ do not exist there).
@@ -80,9 +80,11 @@ pub fn weights(arm: &Arm) -> DVector<f64> {
 /// σ_min/σ_max of a matrix with at most 3 rows.
 fn isotropy(m: &DMatrix<f64>) -> Result<f64, DesignError> {
     let (max, min) =
-        crate::transmission::extreme_singular_values(m).ok_or_else(|| DesignError::Overflow {
-            field: "links".into(),
-            quantity: "the singular values of the weighted Jacobian WJ".to_owned(),
+        crate::analysis::transmission::extreme_singular_values(m).ok_or_else(|| {
+            DesignError::Overflow {
+                field: "links".into(),
+                quantity: "the singular values of the weighted Jacobian WJ".to_owned(),
+            }
         })?;
     Ok(if max > 0.0 { min / max } else { 0.0 })
 }
@@ -206,8 +208,8 @@ pub fn coriolis_centrifugal(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::preset;
-    use crate::kinematics::forward;
+    use crate::dynamics::kinematics::forward;
+    use crate::model::planar::preset;
 
     fn arm(name: &str) -> Arm {
         Arm::try_new(&preset(name).unwrap()).unwrap()
@@ -283,7 +285,7 @@ mod tests {
         let model = operational_model(&a, &chain).unwrap();
         let qd = [0.8, -1.2, 0.4];
         let tau = DVector::from_vec(vec![30.0, -12.0, 5.0]);
-        let g = crate::dynamics::gravity_torque(&a, &chain);
+        let g = crate::dynamics::planar::gravity_torque(&a, &chain);
         let b = coriolis_torque(&a, &chain, &qd);
         let qdd = &model.mass_matrix_inverse * (&tau - &b - &g);
         let xdd = &model.jacobian * qdd + jdot_qdot(&a, &chain, &qd);

@@ -1,0 +1,24 @@
+//! What a user writes and the validated models the algorithms use: the planar design and
+//! the serial chain, the planar design written as a chain, URDF import, the built-in
+//! robots and the one design document of both forms.
+//!
+//! | Module | What |
+//! |---|---|
+//! | [`planar`] | the planar design file ([`Design`]) and the validated planar [`Arm`] |
+//! | [`chain`] | the chain's `joints` form ([`JointsDesign`]) and the validated [`SerialChain`] |
+//! | [`planar_chain`] | a planar design written as a chain in the plane |
+//! | [`urdf`] | URDF import (urdf-rs) |
+//! | [`presets`] | the Franka Panda, the UR5 and the PUMA 560 |
+//! | [`document`] | one design file in either form ([`AnyDesign`]) |
+
+pub mod chain;
+pub mod document;
+pub mod planar;
+pub mod planar_chain;
+pub mod presets;
+pub mod urdf;
+
+pub use chain::{Coordinate, JointKind, JointsDesign, SerialChain, ToolTask};
+pub use document::{all_preset_names, any_preset_home, AnyDesign};
+pub use planar::{Arm, Design};
+pub use presets::{chain_preset, CHAIN_PRESET_NAMES};
