@@ -762,7 +762,7 @@ impl ExplorerApp {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     if let Some(e) = restore_error.as_ref() {
                         ui.colored_label(
-                            crate::panels::design::ERROR_COLOUR,
+                            crate::draw::palette::ERROR,
                             format!("Error: stored design rejected: {e}"),
                         );
                     }

@@ -123,6 +123,10 @@ pub(crate) mod palette {
     pub const MAX_SPEED: Color32 = Color32::from_rgb(255, 150, 60);
     /// The touching direction of r0.
     pub const TOUCH: Color32 = Color32::from_rgb(80, 200, 120);
+    /// An error and the field it is about.
+    pub const ERROR: Color32 = Color32::from_rgb(220, 60, 60);
+    /// A file written, a link copied.
+    pub const DONE: Color32 = Color32::from_rgb(90, 180, 110);
     /// A fill of `c`, light enough to see the arm through it but not lost on a light theme.
     #[must_use]
     pub fn fill(c: Color32, dark: bool) -> Color32 {

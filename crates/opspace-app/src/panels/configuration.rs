@@ -55,7 +55,7 @@ impl ConfigurationPanel {
         };
         // The line is kept, empty or not, so that the figures below do not move.
         ui.add(egui::Label::new(
-            egui::RichText::new(note).color(crate::panels::design::ERROR_COLOUR),
+            egui::RichText::new(note).color(crate::draw::palette::ERROR),
         ));
         let reference = session.reference().map(|p| Compared {
             name: p.design().name(),

@@ -4,7 +4,6 @@
 
 use std::f64::consts::{PI, TAU};
 
-use egui::Color32;
 use opspace::error::FieldPath;
 use opspace::model::planar::{LinkSpec, MAX_JOINTS};
 use opspace::preset;
@@ -14,9 +13,6 @@ use crate::panels::fields::{Field, FieldEditor, FieldsOutcome, Refusal};
 use opspace::model::AnyDesign;
 
 use crate::session::{Edit, Session};
-
-/// The colour of an error and of the field it is about.
-pub(crate) const ERROR_COLOUR: Color32 = Color32::from_rgb(220, 60, 60);
 
 /// The design panel. The fields show the session's edited design and every change comes
 /// back as an [`Edit`]; the panel keeps only the text of the one field being typed into.
@@ -123,7 +119,10 @@ impl DesignPanel {
             (None, Some(e)) => format!("{} (showing the last valid design)", in_panel_words(e)),
             (None, None) => String::new(),
         };
-        ui.add(egui::Label::new(egui::RichText::new(message).color(ERROR_COLOUR)).truncate());
+        ui.add(
+            egui::Label::new(egui::RichText::new(message).color(crate::draw::palette::ERROR))
+                .truncate(),
+        );
     }
 
     /// The fields of a planar design: the structural model, gravity and the task's

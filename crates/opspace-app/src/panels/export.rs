@@ -150,8 +150,8 @@ impl Export {
             self.item_buttons = buttons;
             // Below the menu and wrapped: a long path never runs into the next column.
             let (colour, text) = match &self.status {
-                Some(Ok(done)) => (crate::panels::file::DONE_COLOUR, done.clone()),
-                Some(Err(e)) => (crate::panels::design::ERROR_COLOUR, format!("Error: {e}")),
+                Some(Ok(done)) => (crate::draw::palette::DONE, done.clone()),
+                Some(Err(e)) => (crate::draw::palette::ERROR, format!("Error: {e}")),
                 None => return choice,
             };
             ui.add(egui::Label::new(egui::RichText::new(text).color(colour)).wrap());

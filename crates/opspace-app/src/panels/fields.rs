@@ -5,7 +5,7 @@
 
 use opspace::error::FieldPath;
 
-use crate::panels::design::ERROR_COLOUR;
+use crate::draw::palette::ERROR as ERROR_COLOUR;
 
 /// One numeric field of a design: its path in the design file (as the core's errors name
 /// it), its label and unit, the value and the slider's range (a typed value may leave it:

@@ -4,10 +4,7 @@
 use opspace::model::AnyDesign;
 use opspace::DesignError;
 
-use crate::panels::design::ERROR_COLOUR;
-
-/// The colour of a status line that says an action worked.
-pub(crate) const DONE_COLOUR: egui::Color32 = egui::Color32::from_rgb(90, 180, 110);
+use crate::draw::palette::ERROR as ERROR_COLOUR;
 
 /// A file name for `design` ("Khatib & Burdick 1986, initial design (Fig. 5)" gives
 /// `khatib-burdick-1986-initial-design-fig-5.json`).
@@ -160,7 +157,7 @@ impl FilePanel {
                 format!("Error: import failed, design kept: {e}"),
             );
         } else if let Some(done) = &self.done {
-            ui.colored_label(DONE_COLOUR, done);
+            ui.colored_label(crate::draw::palette::DONE, done);
         }
         edit
     }

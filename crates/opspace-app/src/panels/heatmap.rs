@@ -526,7 +526,7 @@ impl HeatmapPanel {
             }
         });
         if let Some((_, e)) = &self.error {
-            ui.colored_label(crate::panels::design::ERROR_COLOUR, format!("Error: {e}"));
+            ui.colored_label(crate::draw::palette::ERROR, format!("Error: {e}"));
         }
         let choice = self.export.ui(ui, "Export heatmap…", &EXPORT_ITEMS);
         let Some(h) = &self.cached else {

@@ -71,7 +71,7 @@ fn limits(a: &Analysis<Kinematics>) -> String {
 pub fn metrics_ui(ui: &mut egui::Ui, shown: &Placed, reference: Option<&Compared<'_>>) {
     let Some(a) = shown.analysis() else {
         ui.colored_label(
-            crate::panels::design::ERROR_COLOUR,
+            crate::draw::palette::ERROR,
             shown
                 .analysis_error()
                 .map_or_else(|| "no analysis".to_owned(), ToString::to_string),

@@ -15,8 +15,8 @@ use opspace::optimize::{BudgetSweep, Study};
 use opspace::{Design, DesignError, Space};
 use web_time::Instant;
 
+use crate::draw::palette::ERROR as ERROR_COLOUR;
 use crate::draw::{fmt, GRID_SPACING};
-use crate::panels::design::ERROR_COLOUR;
 use crate::session::{Edit, Session};
 
 /// Time per frame the optimizer may take (s): the UI stays live, on wasm too.

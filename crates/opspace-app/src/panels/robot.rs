@@ -30,7 +30,7 @@ impl RobotPanel {
         ui.label(format!("{} ({source})", design.name));
         // The last refusal, wrapped, so that a long message is read whole.
         if let Some(e) = &self.error {
-            ui.colored_label(crate::panels::design::ERROR_COLOUR, e.to_string());
+            ui.colored_label(crate::draw::palette::ERROR, e.to_string());
         }
         if let Some(tip) = session.tip() {
             let mut picked = None;

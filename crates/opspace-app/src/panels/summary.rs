@@ -398,7 +398,7 @@ impl SummaryPanel {
             .flatten()
             .filter_map(|r| r.error.as_ref())
         {
-            ui.colored_label(crate::panels::design::ERROR_COLOUR, e.to_string());
+            ui.colored_label(crate::draw::palette::ERROR, e.to_string());
         }
         let Some(shown) = self.value() else {
             ui.label("sampling the joint box…");
