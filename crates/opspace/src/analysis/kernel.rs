@@ -15,7 +15,7 @@ use crate::analysis::transmission::{
     gram_extremes_of, local_cost, three_row_extremes_from, Transmission,
 };
 use crate::columns::Columns;
-use crate::dynamics::chain::{pair_column, velocity_products_stack, Kinematics};
+use crate::dynamics::chain::{visit_velocity_products, Kinematics, Product};
 use crate::error::DesignError;
 use crate::model::chain::SerialChain;
 use crate::model::planar::{limits, MAX_JOINTS};
@@ -87,8 +87,9 @@ fn overflow(quantity: &str) -> DesignError {
 /// As [`crate::analysis::chain::analyze_chain`].
 pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignError> {
     chain.check_joint_vector("q", q, limits::ANGLE)?;
-    let n = chain.dof();
-    let m = chain.task_dim();
+    // At most N and MAX_TASK, said so that the compiler drops the bounds checks.
+    let n = chain.dof().min(N);
+    let m = chain.task_dim().min(MAX_TASK);
     let joints = chain.joints();
     let k = Kinematics::of(chain, q);
     let composite = k.composite_inertias();
@@ -188,7 +189,6 @@ pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignErr
     let mut saturated_max_speed = (1u16 << n) - 1;
     if let Some(lam) = &lambda {
         saturated_max_speed = 0;
-        let vp = velocity_products_stack(&k);
         // (JᵀΛ)ᵀ = ΛJ (m × n), so that the sums over joints run along rows.
         let mut lj = [[0.0; N]; MAX_TASK];
         for c in 0..m {
@@ -215,23 +215,20 @@ pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignErr
         };
         let mut centrifugal = [0.0; N];
         let mut nu = [0.0; N];
-        for kk in 0..n {
-            let s = joints[kk].max_speed;
-            let v = tilde(&vp.b_squares[kk], &vp.h_squares[kk]);
-            for (x, vi) in centrifugal.iter_mut().zip(v) {
-                *x += vi * s * s;
+        visit_velocity_products(&k, |product, beta, eta| match product {
+            Product::Square(kk) => {
+                let s = joints[kk].max_speed;
+                for (x, vi) in centrifugal.iter_mut().zip(tilde(beta, eta)) {
+                    *x += vi * s * s;
+                }
             }
-        }
-        for aa in 0..n {
-            for bb in aa + 1..n {
-                let col = pair_column(n, aa, bb);
+            Product::Pair(aa, bb) => {
                 let s = joints[aa].max_speed * joints[bb].max_speed;
-                let v = tilde(&vp.b_products[col], &vp.h_products[col]);
-                for (x, vi) in nu.iter_mut().zip(v) {
+                for (x, vi) in nu.iter_mut().zip(tilde(beta, eta)) {
                     *x += vi.abs() * s;
                 }
             }
-        }
+        });
         for i in 0..n {
             let lim = joints[i].limits_max_speed;
             let (centrifugal, nu) = (centrifugal[i], nu[i]);

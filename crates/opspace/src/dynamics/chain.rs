@@ -207,21 +207,14 @@ pub fn pair_column(n: usize, j: usize, k: usize) -> usize {
     j * n - j * (j + 1) / 2 + (k - j - 1)
 }
 
-/// The largest number of joint pairs, n(n−1)/2 for n = [`MAX_JOINTS`].
-pub const MAX_PAIRS: usize = MAX_JOINTS * (MAX_JOINTS - 1) / 2;
-
-/// [`VelocityProducts`] on the stack, indexed `[column][row]` (the per-configuration
-/// figures read them without allocating).
-#[derive(Debug, Clone, PartialEq)]
-pub struct StackProducts {
-    /// β for the pair of column `col`: `b_products[col][l]`.
-    pub b_products: [[f64; MAX_JOINTS]; MAX_PAIRS],
-    /// β for the square of joint `a`: `b_squares[a][l]`.
-    pub b_squares: [[f64; MAX_JOINTS]; MAX_JOINTS],
-    /// η for the pair of column `col` (6 rows).
-    pub h_products: [[f64; 6]; MAX_PAIRS],
-    /// η for the square of joint `a`.
-    pub h_squares: [[f64; 6]; MAX_JOINTS],
+/// Which column of the velocity-product coefficients a visit gives: the square q̇_a² or
+/// the pair q̇_a q̇_b, a < b.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Product {
+    /// The square of joint `a`.
+    Square(usize),
+    /// The pair (a, b), a < b.
+    Pair(usize, usize),
 }
 
 /// The coefficients of b(q, q̇) and J̇q̇ as quadratic forms in q̇, in one pass (module docs).
@@ -229,19 +222,40 @@ pub struct StackProducts {
 pub fn velocity_products(k: &Kinematics) -> VelocityProducts {
     let n = k.dof;
     let pairs = n * n.saturating_sub(1) / 2;
-    let s = velocity_products_stack(k);
-    VelocityProducts {
-        b_products: DMatrix::from_fn(n, pairs, |l, c| s.b_products[c][l]),
-        b_squares: DMatrix::from_fn(n, n, |l, a| s.b_squares[a][l]),
-        h_products: DMatrix::from_fn(6, pairs, |r, c| s.h_products[c][r]),
-        h_squares: DMatrix::from_fn(6, n, |r, a| s.h_squares[a][r]),
-    }
+    let mut out = VelocityProducts {
+        b_products: DMatrix::zeros(n, pairs),
+        b_squares: DMatrix::zeros(n, n),
+        h_products: DMatrix::zeros(6, pairs),
+        h_squares: DMatrix::zeros(6, n),
+    };
+    visit_velocity_products(k, |product, beta, eta| {
+        let (b, h, col) = match product {
+            Product::Square(a) => (&mut out.b_squares, &mut out.h_squares, a),
+            Product::Pair(a, b) => (
+                &mut out.b_products,
+                &mut out.h_products,
+                pair_column(n, a, b),
+            ),
+        };
+        for l in 0..n {
+            b[(l, col)] = beta[l];
+        }
+        for r in 0..6 {
+            h[(r, col)] = eta[r];
+        }
+    });
+    out
 }
 
-/// [`velocity_products`] on the stack.
-#[must_use]
-pub fn velocity_products_stack(k: &Kinematics) -> StackProducts {
-    let n = k.dof;
+/// [`velocity_products`] without storing them: `visit` is given each column in turn, β
+/// (n entries, zero past n) and η (the tool's linear then angular acceleration), so that
+/// the per-configuration figures use each column as it is made, without allocating.
+pub fn visit_velocity_products(
+    k: &Kinematics,
+    mut visit: impl FnMut(Product, &[f64; MAX_JOINTS], &[f64; 6]),
+) {
+    // At most MAX_JOINTS, said so that the compiler drops the bounds checks.
+    let n = k.dof.min(MAX_JOINTS);
     let composite = k.composite_inertias();
     let s = &k.axes;
     // F[m][x] = I^c_m S_x for x ≤ m.
@@ -261,68 +275,69 @@ pub fn velocity_products_stack(k: &Kinematics) -> StackProducts {
     // ∂A_ij/∂q_k for i ≤ j is nonzero only for k > i (joints up to i move all three
     // factors of S_iᵀ I^c_j S_j rigidly): f[j][j]·X[i][k] for i < k ≤ j (S_j and I^c_j turn
     // with joint k), f[k][j]·X[i][k] + f[k][i]·X[j][k] for j < k (only I^c_k of I^c_j
-    // turns). Stored twice, with the index the sums below run over innermost:
-    // t[k][y][l] = ∂A_ly/∂q_k and u[i][j][k] = ∂A_ij/∂q_k (i ≤ j); only those entries are
-    // read.
-    let mut t = [[[0.0; MAX_JOINTS]; MAX_JOINTS]; MAX_JOINTS];
-    let mut u = [[[0.0; MAX_JOINTS]; MAX_JOINTS]; MAX_JOINTS];
+    // turns). Stored once as d[k][i][j] = ∂A_ij/∂q_k for i ≤ j and k > i; the other
+    // entries stay zero, which is what they are.
+    let mut d = [[[0.0; MAX_JOINTS]; MAX_JOINTS]; MAX_JOINTS];
     for i in 0..n {
         for j in i..n {
             for kk in i + 1..n {
-                let v = if kk <= j {
+                d[kk][i][j] = if kk <= j {
                     f[j][j].dot(x[i][kk])
                 } else {
                     f[kk][j].dot(x[i][kk]) + f[kk][i].dot(x[j][kk])
                 };
-                t[kk][j][i] = v;
-                t[kk][i][j] = v;
-                u[i][j][kk] = v;
             }
         }
     }
-    let mut out = StackProducts {
-        b_products: [[0.0; MAX_JOINTS]; MAX_PAIRS],
-        b_squares: [[0.0; MAX_JOINTS]; MAX_JOINTS],
-        h_products: [[0.0; 6]; MAX_PAIRS],
-        h_squares: [[0.0; 6]; MAX_JOINTS],
+    // ∂A_ly/∂q_k for any l, y (A is symmetric).
+    let da = |kk: usize, l: usize, y: usize| {
+        if l <= y {
+            d[kk][l][y]
+        } else {
+            d[kk][y][l]
+        }
     };
     let p = k.tool_in_base;
     let mut cols = [(DVec3::ZERO, DVec3::ZERO); MAX_JOINTS];
     for (c, col) in cols.iter_mut().enumerate().take(n) {
         *col = k.tool_column(c);
     }
+    let mut beta = [0.0; MAX_JOINTS];
+    let mut eta = [0.0; 6];
     for b in 0..n {
         for a in 0..=b {
             if a == b {
                 // Γ_l,aa = ∂A_la/∂q_a − ½ ∂A_aa/∂q_l: the first term is zero unless l < a,
                 // the second unless l > a.
-                let beta = &mut out.b_squares[a];
-                beta[..a].copy_from_slice(&t[a][a][..a]);
+                for l in 0..a {
+                    beta[l] = d[a][l][a];
+                }
+                beta[a] = 0.0;
                 for l in a + 1..n {
-                    beta[l] = -0.5 * u[a][a][l];
+                    beta[l] = -0.5 * d[l][a][a];
                 }
                 let lin = cols[a].1.cross(cols[a].0);
-                out.h_squares[a][..3].copy_from_slice(&lin.to_array());
+                eta[..3].copy_from_slice(&lin.to_array());
+                eta[3..].fill(0.0);
+                visit(Product::Square(a), &beta, &eta);
             } else {
-                let col = pair_column(n, a, b);
                 let xab = x[a][b];
                 // 2Γ_l,ab = ∂A_la/∂q_b + ∂A_lb/∂q_a − ∂A_ab/∂q_l: the second term is zero
                 // unless l < a, the third unless l > a.
-                let beta = &mut out.b_products[col];
                 for l in 0..a {
-                    beta[l] = t[b][a][l] + t[a][b][l];
+                    beta[l] = da(b, l, a) + d[a][l][b];
                 }
-                beta[a] = t[b][a][a];
+                beta[a] = da(b, a, a);
                 for l in a + 1..n {
-                    beta[l] = t[b][a][l] - u[a][b][l];
+                    beta[l] = da(b, l, a) - d[l][a][b];
                 }
                 let lin = xab.at_point(p) + cols[a].1.cross(cols[b].0) + cols[b].1.cross(cols[a].0);
-                out.h_products[col][..3].copy_from_slice(&lin.to_array());
-                out.h_products[col][3..].copy_from_slice(&xab.angular.to_array());
+                eta[..3].copy_from_slice(&lin.to_array());
+                eta[3..].copy_from_slice(&xab.angular.to_array());
+                visit(Product::Pair(a, b), &beta, &eta);
             }
         }
     }
-    out
 }
 
 /// Inverse dynamics by the recursive Newton–Euler algorithm (the reference the one-pass
