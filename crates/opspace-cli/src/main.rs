@@ -19,6 +19,7 @@ use opspace::{
 use render::{matrix, number, vector};
 use serde_json::{json, Value};
 
+mod capability;
 mod figure;
 mod sweep;
 use sweep::sweep_command;
@@ -181,6 +182,33 @@ enum Command {
         /// Seed of a spatial arm's summary.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        #[command(flatten)]
+        model: ModelArgs,
+    },
+    /// Where in space the arm is strong: a Cartesian capability map. The tool positions of
+    /// --samples configurations of the joint box (the summaries' quasi-random sequence) are
+    /// binned into voxels; each reached voxel is a row with its centre x, y, z (m), how
+    /// many configurations reach it, the best, mean and worst of r0, rv, the isotropic
+    /// force, ‖E0‖, κ(E0) and the local cost over them, and the configuration of the best
+    /// r0 (best_q1 … best_qn, joints numbered from 1). Written to --out as CSV or JSON.
+    Capability {
+        /// A design file, a URDF, or `preset:NAME`.
+        design: String,
+        /// The voxel edge (m); default 0.05.
+        #[arg(long, conflicts_with = "cells", allow_negative_numbers = true)]
+        voxel: Option<f64>,
+        /// Voxels along the longest side of the tool's bounding box, instead of --voxel.
+        #[arg(long)]
+        cells: Option<usize>,
+        /// Configurations of the joint box.
+        #[arg(long, default_value_t = 1 << 18)]
+        samples: usize,
+        /// Seed of the sequence's rotations (one seed, one map).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// The map's file: `.csv` or `.json`.
+        #[arg(long)]
+        out: PathBuf,
         #[command(flatten)]
         model: ModelArgs,
     },
@@ -876,6 +904,23 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             qd,
             model,
         } => emit(out, &pretty(&eval(&design, &q, qd.as_deref(), &model)?)),
+        Command::Capability {
+            design,
+            voxel,
+            cells,
+            samples,
+            seed,
+            out: path,
+            model,
+        } => capability::capability_command(&capability::CapabilityArgs {
+            design: &design,
+            voxel,
+            cells,
+            samples,
+            seed,
+            out: &path,
+            model: &model,
+        }),
         Command::Figure {
             design,
             view,

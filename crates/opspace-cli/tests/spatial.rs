@@ -464,3 +464,89 @@ fn a_spatial_arm_sweeps_its_torque_budget_into_a_folder_like_a_planar_one() {
     assert!(err.contains("--mark"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `opspace capability`: the CSV and the JSON hold the same rows; a row's best
+/// configuration, evaluated on its own, gives the row's best r0 with the tool inside the
+/// row's voxel; bad options are refused naming the option.
+#[test]
+fn a_capability_map_row_is_what_its_best_configuration_evaluates_to() {
+    let csv = temp_file("cap.csv", "");
+    let json = temp_file("cap.json", "");
+    let args = |out: &str| {
+        [
+            "capability",
+            "preset:ur5",
+            "--samples",
+            "6000",
+            "--voxel",
+            "0.1",
+            "--seed",
+            "4",
+            "--out",
+        ]
+        .into_iter()
+        .map(str::to_owned)
+        .chain([out.to_owned()])
+        .collect::<Vec<_>>()
+    };
+    for out in [&csv, &json] {
+        let a = args(out);
+        let (code, _, err) = opspace(&a.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(code, 0, "{err}");
+        assert!(
+            err.contains("voxels of 0.1 m reached by 6000 configurations"),
+            "{err}"
+        );
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[..5], ["x", "y", "z", "count", "best_iso_accel_zero"]);
+    assert_eq!(header.last(), Some(&"best_q6"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc["columns"].as_array().unwrap().len(), header.len());
+    let json_rows = doc["rows"].as_array().unwrap();
+    assert_eq!(json_rows.len(), rows.len());
+    let total: f64 = rows.iter().map(|r| r[3]).sum();
+    assert_eq!(
+        total as usize + doc["refused"].as_u64().unwrap() as usize,
+        6000
+    );
+    let edge = doc["grid"]["edge"].as_f64().unwrap();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for row in rows.iter().step_by(rows.len() / 5) {
+        let q: Vec<String> = row[row.len() - 6..].iter().map(f64::to_string).collect();
+        let (code, out, err) = opspace(&["eval", "preset:ur5", "--q", &q.join(",")]);
+        assert_eq!(code, 0, "{err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        let r0 = v["iso_accel_zero"].as_f64().unwrap();
+        assert!((r0 - row[col("best_iso_accel_zero")]).abs() <= 1e-9 * r0.max(1.0));
+        assert!(row[col("worst_iso_accel_zero")] <= row[col("mean_iso_accel_zero")] + 1e-12);
+        assert!(row[col("mean_iso_accel_zero")] <= r0 + 1e-12);
+        for a in 0..3 {
+            let p = v["tool_in_base"][a].as_f64().unwrap();
+            assert!(
+                (p - row[a]).abs() <= 0.5 * edge + 1e-12,
+                "axis {a}: {p} vs {}",
+                row[a]
+            );
+        }
+    }
+    for (bad, said) in [
+        (vec!["--voxel", "-1"], "--voxel:"),
+        (vec!["--samples", "0"], "--samples:"),
+        (vec!["--cells", "0"], "--cells:"),
+    ] {
+        let mut a = vec!["capability", "preset:ur5", "--out", &csv];
+        a.extend(bad);
+        let (code, _, err) = opspace(&a);
+        assert_ne!(code, 0);
+        assert!(err.starts_with(&format!("error: {said}")), "{err}");
+    }
+    let (code, _, err) = opspace(&["capability", "preset:ur5", "--out", "map.txt"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--out"), "{err}");
+}

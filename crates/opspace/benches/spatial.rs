@@ -100,4 +100,27 @@ fn parts(c: &mut Criterion) {
 }
 
 criterion_group!(spatial_parts, parts);
-criterion_main!(spatial, spatial_parts);
+
+/// The Panda's capability map (position task, 5 cm voxels) from 2¹⁶ configurations, on
+/// every core: the time per configuration is this over 65 536.
+fn capability(c: &mut Criterion) {
+    use opspace::workspace::capability::{CapabilityMap, CapabilityRequest, Resolution};
+    let panda = chain("franka-panda", ToolTask::position());
+    let request = CapabilityRequest {
+        resolution: Resolution::Edge(0.05),
+        samples: 1 << 16,
+        seed: 1,
+    };
+    let mut group = c.benchmark_group("franka-panda-capability");
+    group.sample_size(10);
+    group.bench_function("map_65536_configurations_5cm", |b| {
+        b.iter(|| CapabilityMap::build(&panda, black_box(&request)).unwrap());
+    });
+    group.bench_function("summary_65536_configurations", |b| {
+        b.iter(|| opspace::workspace::chain::chain_summary(&panda, black_box(1 << 16), 1).unwrap());
+    });
+    group.finish();
+}
+
+criterion_group!(spatial_capability, capability);
+criterion_main!(spatial, spatial_parts, spatial_capability);

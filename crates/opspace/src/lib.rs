@@ -24,7 +24,7 @@ mod tests {
     /// `workspace` and `optimize`, each a folder whose modules are listed together. A
     /// folder's `mod.rs` is its hub (a use of `crate::model::X` where X is no module is a
     /// use of the hub): it sits above the modules it re-exports.
-    const STACK: [(&str, &str); 33] = [
+    const STACK: [(&str, &str); 34] = [
         ("error", include_str!("error.rs")),
         ("columns", include_str!("columns.rs")),
         ("algebra", include_str!("algebra.rs")),
@@ -66,6 +66,10 @@ mod tests {
         ("analysis::two_link", include_str!("analysis/two_link.rs")),
         ("workspace::sampling", include_str!("workspace/sampling.rs")),
         ("workspace::chain", include_str!("workspace/chain.rs")),
+        (
+            "workspace::capability",
+            include_str!("workspace/capability.rs"),
+        ),
         ("workspace", include_str!("workspace/mod.rs")),
         (
             "optimize::constraints",

@@ -150,6 +150,16 @@ impl Figure {
         }
     }
 
+    /// Whether a larger value is the better one: accelerations, forces, norms and the
+    /// weight; not the condition numbers and the cost, where smaller is better.
+    #[must_use]
+    pub fn higher_is_better(self) -> bool {
+        !matches!(
+            self,
+            Self::CondEZero | Self::CondEMaxSpeed | Self::LocalCost
+        )
+    }
+
     /// The value as a map plots it: [`Figure::of`], with condition numbers capped at
     /// [`CONDITION_CAP`] as eq. 28's cost caps them (so a rank-deficient cell has a colour).
     #[must_use]

@@ -124,6 +124,25 @@ impl Kinematics {
         k
     }
 
+    /// The tool point alone at `q` (m, base frame): [`Kinematics::of`]'s `tool_in_base`
+    /// without the axes and the inertias, for what needs only where the tool is.
+    #[must_use]
+    pub fn tool_point(chain: &SerialChain, q: &[f64]) -> DVec3 {
+        let (mut rot, mut pos) = (DMat3::IDENTITY, DVec3::ZERO);
+        for (i, j) in chain.joints().iter().enumerate() {
+            let qi = q.get(i).copied().unwrap_or(0.0);
+            pos += rot * j.origin_translation;
+            rot *= j.origin_rotation;
+            match j.kind {
+                JointKind::Revolute | JointKind::Continuous => {
+                    rot *= DMat3::from_axis_angle(j.axis, qi);
+                }
+                JointKind::Prismatic => pos += rot * j.axis * qi,
+            }
+        }
+        pos + rot * chain.tool().1
+    }
+
     /// The composite inertias I^c_i = Σ_{k ≥ i} I_k.
     #[must_use]
     pub fn composite_inertias(&self) -> &[Inertia; MAX_JOINTS] {

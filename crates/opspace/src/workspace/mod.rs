@@ -9,6 +9,7 @@
 //! joint-space grid: the midpoint rule for eq. 27's ∫ C w dq, divided by ∫ w dq so that it
 //! reads in the units of C (s²/m) whatever the box size.
 
+pub mod capability;
 pub mod chain;
 pub mod sampling;
 

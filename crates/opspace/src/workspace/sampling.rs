@@ -134,6 +134,36 @@ fn point(ranges: &[JointRange], shift: &[f64], i: usize, q: &mut [f64]) {
     }
 }
 
+/// The summaries' configurations of a joint box by index: configuration `s` is point
+/// `s / REPLICATES` of replicate `s % REPLICATES`, the order [`BoxSampler`] visits, so that
+/// the first k·[`REPLICATES`] configurations are those of a summary of that many samples.
+#[derive(Debug, Clone)]
+pub struct BoxSequence {
+    ranges: Vec<JointRange>,
+    shifts: Vec<Vec<f64>>,
+}
+
+impl BoxSequence {
+    /// The sequence of the box `ranges` with the rotations seeded by `seed`.
+    #[must_use]
+    pub fn new(ranges: &[JointRange], seed: u64) -> Self {
+        Self {
+            ranges: ranges.to_vec(),
+            shifts: shifts_of(ranges.len(), seed),
+        }
+    }
+
+    /// Writes configuration `s` into `q` (one entry per joint, rad or m).
+    pub fn configuration(&self, s: usize, q: &mut [f64]) {
+        point(
+            &self.ranges,
+            &self.shifts[s % REPLICATES],
+            s / REPLICATES,
+            q,
+        );
+    }
+}
+
 fn summary_of(all: &[Sums], per: usize, seed: u64) -> BoxSummary {
     let (r0, r0_err) = mean_and_error(&all.iter().map(|s| s.r0 / s.n).collect::<Vec<_>>());
     let (rv, rv_err) = mean_and_error(&all.iter().map(|s| s.rv / s.n).collect::<Vec<_>>());

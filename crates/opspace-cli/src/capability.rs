@@ -1,0 +1,154 @@
+//! `opspace capability`: the Cartesian capability map of a design, as CSV or JSON.
+
+use std::io::IsTerminal;
+use std::path::Path;
+
+use opspace::workspace::capability::{
+    CapabilityMap, CapabilityRequest, Resolution, Statistic, BLOCK, CAPABILITY_FIGURES,
+};
+use opspace::DesignError;
+use std::time::Instant;
+
+use crate::spatial::{load, ModelArgs};
+use crate::{fail, Failure};
+
+/// What `opspace capability` was asked.
+pub(crate) struct CapabilityArgs<'a> {
+    pub design: &'a str,
+    pub voxel: Option<f64>,
+    pub cells: Option<usize>,
+    pub samples: usize,
+    pub seed: u64,
+    pub out: &'a Path,
+    pub model: &'a ModelArgs,
+}
+
+/// A core error about the request, named as the option that set it.
+fn option_error(e: DesignError) -> Failure {
+    let field = e.field();
+    let option = ["voxel", "cells", "samples"]
+        .into_iter()
+        .find(|name| field == *name)
+        .map(|name| format!("--{name}"));
+    match option {
+        Some(option) => fail(e.with_field(option.as_str()).to_string()),
+        None => fail(e.to_string()),
+    }
+}
+
+/// Builds the map, saying how far it is on stderr when that is a terminal, and writes it
+/// to `--out` (CSV or JSON by its extension) atomically.
+pub(crate) fn capability_command(a: &CapabilityArgs<'_>) -> Result<(), Failure> {
+    let json = match a.out.extension().and_then(|e| e.to_str()) {
+        Some("csv") => false,
+        Some("json") => true,
+        _ => {
+            return Err(fail(format!(
+                "--out: {} must end in .csv or .json",
+                a.out.display()
+            )))
+        }
+    };
+    let design = load(a.design, a.model)?;
+    let chain = design.chain().map_err(|e| fail(e.to_string()))?;
+    let resolution = match (a.voxel, a.cells) {
+        (_, Some(c)) => Resolution::Cells(c),
+        (v, None) => Resolution::Edge(v.unwrap_or(0.05)),
+    };
+    let request = CapabilityRequest {
+        resolution,
+        samples: a.samples,
+        seed: a.seed,
+    };
+    let destination = crate::Destination::claim(a.out)?;
+    let started = Instant::now();
+    let mut map = CapabilityMap::plan(&chain, &request).map_err(option_error)?;
+    let progress = std::io::stderr().is_terminal();
+    // Whole blocks a step, so that the sums run in the map's one order.
+    let step = 16 * BLOCK;
+    let mut done = 0;
+    while done < a.samples {
+        let end = (done + step).min(a.samples);
+        map.fill(&chain, done..end)
+            .map_err(|e| fail(e.to_string()))?;
+        done = end;
+        if progress {
+            let share = done as f64 / a.samples as f64;
+            let left = started.elapsed().as_secs_f64() * (1.0 - share) / share;
+            eprint!(
+                "\rcapability map: {:>3.0} % of {} configurations, {left:.0} s left   ",
+                100.0 * share,
+                a.samples
+            );
+        }
+    }
+    if progress {
+        eprintln!();
+    }
+    let grid = map.grid;
+    crate::say(&format!(
+        "note: {} of {} voxels of {} m reached by {} configurations ({} refused) in {:.1} s",
+        map.reached(),
+        grid.len(),
+        grid.edge,
+        map.samples,
+        map.refused,
+        started.elapsed().as_secs_f64()
+    ));
+    let text = if json { to_json(&map) } else { to_csv(&map) };
+    destination.commit(text)
+}
+
+/// The columns of a row: the voxel's centre, its count, each figure's best, mean and
+/// worst, and the best configuration (joints numbered from 1).
+fn header(map: &CapabilityMap) -> Vec<String> {
+    let mut h: Vec<String> = ["x", "y", "z", "count"].map(str::to_owned).to_vec();
+    for f in CAPABILITY_FIGURES {
+        for s in [Statistic::Best, Statistic::Mean, Statistic::Worst] {
+            h.push(format!("{}_{}", s.name(), f.name()));
+        }
+    }
+    h.extend((1..=map.dof()).map(|j| format!("best_q{j}")));
+    h
+}
+
+/// One row per voxel some configuration reaches, in voxel order (x fastest).
+fn rows(map: &CapabilityMap) -> impl Iterator<Item = Vec<f64>> + '_ {
+    (0..map.grid.len()).filter_map(move |i| {
+        let q = map.best_q(i)?;
+        let mut row = map.grid.centre(map.grid.cell(i)).to_vec();
+        row.push(f64::from(map.count(i)));
+        for f in CAPABILITY_FIGURES {
+            for s in [Statistic::Best, Statistic::Mean, Statistic::Worst] {
+                row.push(map.value(i, f, s).unwrap_or(f64::NAN));
+            }
+        }
+        row.extend(q);
+        Some(row)
+    })
+}
+
+fn to_csv(map: &CapabilityMap) -> String {
+    let mut out = header(map).join(",");
+    out.push('\n');
+    for row in rows(map) {
+        let cells: Vec<String> = row.iter().map(ToString::to_string).collect();
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+fn to_json(map: &CapabilityMap) -> String {
+    let rows: Vec<Vec<f64>> = rows(map).collect();
+    let value = serde_json::json!({
+        "grid": map.grid,
+        "samples": map.samples,
+        "refused": map.refused,
+        "columns": header(map),
+        "rows": rows,
+    });
+    let mut text = value.to_string();
+    text.push('\n');
+    text
+}

@@ -1,0 +1,687 @@
+//! Where in space an arm is strong: a Cartesian capability map. The tool positions of the
+//! summaries' quasi-random configurations of the joint box ([`BoxSequence`]) are binned into
+//! voxels; each voxel keeps how many configurations reach it (its reachability) and, for
+//! each figure of [`CAPABILITY_FIGURES`], the best, the mean and the worst over them. A
+//! redundant arm reaches a point in a continuum of configurations: the best is what a
+//! planner could choose, the worst what an unlucky one gets. The configuration of the best
+//! r0 is kept too (by its index in the sequence), so that a viewer can move the arm there.
+//!
+//! # Determinism and merging
+//! The configurations are taken in blocks of [`BLOCK`] in sequence order; a block's samples
+//! are folded per voxel in order, and the blocks' partial statistics are added to the map
+//! in block order, whatever the number of threads. Count, minimum, maximum and the best
+//! configuration merge exactly; the mean's sum is a sum of block sums, so the map of two
+//! halves merged equals the whole to rounding (the tests hold it to 1e-12 relative).
+//!
+//! Memory is O(voxels): [`MAX_VOXELS`] voxels of about 160 bytes at most.
+
+use glam::DVec3;
+use serde::Serialize;
+
+use crate::analysis::figure::{Figure, Sample};
+use crate::analysis::kernel::chain_figures_and_tool;
+use crate::dynamics::chain::Kinematics;
+use crate::error::DesignError;
+use crate::model::chain::SerialChain;
+use crate::workspace::sampling::{BoxSequence, MAX_SAMPLES};
+
+/// The figures a capability map keeps per voxel, in its files' order.
+pub const CAPABILITY_FIGURES: [Figure; 6] = [
+    Figure::IsoAccelZero,
+    Figure::IsoAccelMaxSpeed,
+    Figure::IsoForce,
+    Figure::NormEZero,
+    Figure::CondEZero,
+    Figure::LocalCost,
+];
+
+/// How many figures a voxel keeps.
+const F: usize = CAPABILITY_FIGURES.len();
+
+/// The largest number of voxels of one map (about 170 MB at the cap).
+pub const MAX_VOXELS: usize = 1 << 20;
+
+/// Configurations per block: the unit of work of a thread and of the sums' order.
+pub const BLOCK: usize = 4096;
+
+/// How fine the grid is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Resolution {
+    /// The voxel edge (m).
+    Edge(f64),
+    /// Cells along the longest side of the bounding box.
+    Cells(usize),
+}
+
+/// A grid of cubic voxels: `dims` of them from the corner `min` (m, base frame).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct VoxelGrid {
+    /// The corner with the smallest coordinates (m).
+    pub min: [f64; 3],
+    /// The voxel edge (m).
+    pub edge: f64,
+    /// Voxels along x, y and z.
+    pub dims: [usize; 3],
+}
+
+impl VoxelGrid {
+    /// The grid of voxels of `resolution` around the box `[lo, hi]` (m), centred on it.
+    ///
+    /// # Errors
+    /// [`DesignError::OutOfRange`] for a voxel edge or a cell count out of range (field
+    /// `voxel` or `cells`), [`DesignError::Invalid`] for more than [`MAX_VOXELS`] voxels.
+    pub fn around(lo: DVec3, hi: DVec3, resolution: Resolution) -> Result<Self, DesignError> {
+        let extent = hi - lo;
+        let edge = match resolution {
+            Resolution::Edge(e) => {
+                crate::error::within(|| "voxel".into(), e, crate::error::Bounds::new(1e-4, 1e3))?
+            }
+            Resolution::Cells(c) => {
+                if c == 0 || c > 1024 {
+                    return Err(DesignError::OutOfRange {
+                        field: "cells".into(),
+                        value: c as f64,
+                        min: 1.0,
+                        max: 1024.0,
+                    });
+                }
+                (extent.max_element() / c as f64).max(1e-4)
+            }
+        };
+        let dims = extent
+            .to_array()
+            .map(|x| ((x / edge).ceil() as usize).max(1));
+        let total = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
+        if total.is_none_or(|t| t > MAX_VOXELS) {
+            return Err(DesignError::Invalid {
+                field: "voxel".into(),
+                reason: format!(
+                    "{} × {} × {} voxels of {edge} m: a map holds at most {MAX_VOXELS}; give a larger voxel",
+                    dims[0], dims[1], dims[2]
+                ),
+            });
+        }
+        let centre = (lo + hi) * 0.5;
+        let size = DVec3::new(dims[0] as f64, dims[1] as f64, dims[2] as f64) * edge;
+        Ok(Self {
+            min: (centre - size * 0.5).to_array(),
+            edge,
+            dims,
+        })
+    }
+
+    /// How many voxels.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.dims.iter().product()
+    }
+
+    /// Whether the grid has no voxel (never, for a grid made by [`VoxelGrid::around`]).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The voxel (ix, iy, iz) holding `p`, `None` outside.
+    #[must_use]
+    pub fn cell_of(&self, p: DVec3) -> Option<[usize; 3]> {
+        let mut cell = [0; 3];
+        for a in 0..3 {
+            let u = ((p[a] - self.min[a]) / self.edge).floor();
+            if !(u >= 0.0 && u < self.dims[a] as f64) {
+                return None;
+            }
+            cell[a] = u as usize;
+        }
+        Some(cell)
+    }
+
+    /// The index of voxel (ix, iy, iz): x fastest, then y, then z.
+    #[must_use]
+    pub fn index(&self, [ix, iy, iz]: [usize; 3]) -> usize {
+        (iz * self.dims[1] + iy) * self.dims[0] + ix
+    }
+
+    /// The centre of voxel (ix, iy, iz) (m).
+    #[must_use]
+    pub fn centre(&self, cell: [usize; 3]) -> [f64; 3] {
+        std::array::from_fn(|a| self.min[a] + (cell[a] as f64 + 0.5) * self.edge)
+    }
+
+    /// The voxel of index `i`.
+    #[must_use]
+    pub fn cell(&self, i: usize) -> [usize; 3] {
+        let [nx, ny, _] = self.dims;
+        [i % nx, (i / nx) % ny, i / (nx * ny)]
+    }
+}
+
+/// One figure over the configurations that reach a voxel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stat {
+    /// The smallest value.
+    pub min: f64,
+    /// The largest value.
+    pub max: f64,
+    /// The sum, for the mean.
+    pub sum: f64,
+}
+
+impl Stat {
+    const EMPTY: Self = Self {
+        min: f64::INFINITY,
+        max: f64::NEG_INFINITY,
+        sum: 0.0,
+    };
+
+    fn add(&mut self, v: f64) {
+        self.min = self.min.min(v);
+        self.max = self.max.max(v);
+        self.sum += v;
+    }
+
+    fn merge(&mut self, o: &Self) {
+        self.min = self.min.min(o.min);
+        self.max = self.max.max(o.max);
+        self.sum += o.sum;
+    }
+}
+
+/// What a voxel holds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Voxel {
+    count: u32,
+    stats: [Stat; F],
+    /// The sequence index of the configuration with the best r0 (the first of equals).
+    best: usize,
+}
+
+impl Voxel {
+    const EMPTY: Self = Self {
+        count: 0,
+        stats: [Stat::EMPTY; F],
+        best: usize::MAX,
+    };
+
+    fn add(&mut self, index: usize, values: &[f64; F]) {
+        if self.count == 0 || values[0] > self.stats[0].max {
+            self.best = index;
+        }
+        self.count += 1;
+        for (s, &v) in self.stats.iter_mut().zip(values) {
+            s.add(v);
+        }
+    }
+
+    fn merge(&mut self, o: &Self) {
+        if o.count == 0 {
+            return;
+        }
+        let better = self.count == 0
+            || o.stats[0].max > self.stats[0].max
+            || (o.stats[0].max == self.stats[0].max && o.best < self.best);
+        if better {
+            self.best = o.best;
+        }
+        self.count += o.count;
+        for (s, t) in self.stats.iter_mut().zip(&o.stats) {
+            s.merge(t);
+        }
+    }
+}
+
+/// What a map reports of one figure in one voxel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Statistic {
+    /// The best over the configurations that reach the voxel.
+    Best,
+    /// Their mean.
+    Mean,
+    /// The worst.
+    Worst,
+    /// How many reach it.
+    Count,
+}
+
+impl Statistic {
+    /// The name on the command line and in files.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Best => "best",
+            Self::Mean => "mean",
+            Self::Worst => "worst",
+            Self::Count => "count",
+        }
+    }
+
+    /// The statistic named `name`.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        [Self::Best, Self::Mean, Self::Worst, Self::Count]
+            .into_iter()
+            .find(|s| s.name() == name)
+    }
+}
+
+/// A capability map: the grid and, per voxel, the count and each figure's statistics.
+#[derive(Debug, Clone)]
+pub struct CapabilityMap {
+    /// The voxels.
+    pub grid: VoxelGrid,
+    /// Configurations taken.
+    pub samples: usize,
+    /// Configurations the analysis refused (a numerically singular mass matrix): counted in
+    /// no voxel.
+    pub refused: usize,
+    /// The sequence the configurations come from.
+    sequence: BoxSequence,
+    dof: usize,
+    voxels: Vec<Voxel>,
+}
+
+/// A request for a capability map.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CapabilityRequest {
+    /// How fine.
+    pub resolution: Resolution,
+    /// How many configurations of the joint box (rounded up to whole blocks of [`BLOCK`]
+    /// only by the caller's choice; exactly this many are taken).
+    pub samples: usize,
+    /// The seed of the sequence's rotations.
+    pub seed: u64,
+}
+
+/// The bounding box (m) of the tool positions of configurations `range` of `sequence`.
+fn tool_bounds(
+    chain: &SerialChain,
+    sequence: &BoxSequence,
+    range: std::ops::Range<usize>,
+) -> (DVec3, DVec3) {
+    let mut q = vec![0.0; chain.dof()];
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for s in range {
+        sequence.configuration(s, &mut q);
+        let p = Kinematics::tool_point(chain, &q);
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    (lo, hi)
+}
+
+/// The voxels block `b` of `sequence` reaches and their statistics, in voxel order; the
+/// number of configurations refused.
+fn block(
+    chain: &SerialChain,
+    grid: &VoxelGrid,
+    sequence: &BoxSequence,
+    b: usize,
+    samples: usize,
+) -> Result<(Vec<(usize, Voxel)>, usize), DesignError> {
+    let mut q = vec![0.0; chain.dof()];
+    let mut hits: Vec<(usize, usize, [f64; F])> = Vec::with_capacity(BLOCK);
+    let mut refused = 0;
+    for s in b * BLOCK..((b + 1) * BLOCK).min(samples) {
+        sequence.configuration(s, &mut q);
+        let (sample, p) = match chain_figures_and_tool(chain, &q) {
+            Ok(x) => x,
+            // A numerically singular A(q): a configuration the analysis refuses.
+            Err(DesignError::Unsupported { .. }) => {
+                refused += 1;
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
+        if let Some(cell) = grid.cell_of(p) {
+            hits.push((grid.index(cell), s, values(&sample)));
+        }
+    }
+    // By voxel, and within one by sequence index: the fold's order is the sequence's.
+    hits.sort_by_key(|&(v, s, _)| (v, s));
+    let mut out: Vec<(usize, Voxel)> = Vec::new();
+    for (v, s, values) in hits {
+        match out.last_mut() {
+            Some((last, voxel)) if *last == v => voxel.add(s, &values),
+            _ => {
+                let mut voxel = Voxel::EMPTY;
+                voxel.add(s, &values);
+                out.push((v, voxel));
+            }
+        }
+    }
+    Ok((out, refused))
+}
+
+/// The kept figures of a sample, as maps plot them (κ capped, so that a rank-deficient
+/// configuration has a number).
+fn values(s: &Sample) -> [f64; F] {
+    CAPABILITY_FIGURES.map(|f| f.plotted(s))
+}
+
+impl CapabilityMap {
+    /// An empty map on `grid` for configurations of `chain`'s joint box seeded by `seed`.
+    #[must_use]
+    pub fn empty(chain: &SerialChain, grid: VoxelGrid, seed: u64) -> Self {
+        Self {
+            grid,
+            samples: 0,
+            refused: 0,
+            sequence: BoxSequence::new(chain.joint_ranges(), seed),
+            dof: chain.dof(),
+            voxels: vec![Voxel::EMPTY; grid.len()],
+        }
+    }
+
+    /// The map of `request` over `chain`'s joint box: the grid around the tool positions
+    /// of all its configurations, then every configuration's figures binned (on every core
+    /// natively, in blocks of [`BLOCK`]).
+    ///
+    /// # Errors
+    /// [`DesignError::Invalid`] for no samples or more than [`MAX_SAMPLES`] (field
+    /// `samples`); the errors of [`VoxelGrid::around`]; an analysis error other than a
+    /// refused configuration.
+    pub fn build(chain: &SerialChain, request: &CapabilityRequest) -> Result<Self, DesignError> {
+        let mut map = Self::plan(chain, request)?;
+        map.fill(chain, 0..request.samples)?;
+        Ok(map)
+    }
+
+    /// The empty map of `request`: the grid around the tool positions of all its
+    /// configurations (forward kinematics only), ready for [`CapabilityMap::fill`] a range at
+    /// a time (a caller that reports progress fills it in ranges of whole blocks).
+    ///
+    /// # Errors
+    /// As [`CapabilityMap::build`], but for the analysis errors.
+    pub fn plan(chain: &SerialChain, request: &CapabilityRequest) -> Result<Self, DesignError> {
+        let samples = request.samples;
+        if samples == 0 || samples > MAX_SAMPLES {
+            return Err(DesignError::Invalid {
+                field: "samples".into(),
+                reason: format!("must be between 1 and {MAX_SAMPLES}, got {samples}"),
+            });
+        }
+        let sequence = BoxSequence::new(chain.joint_ranges(), request.seed);
+        let blocks = samples.div_ceil(BLOCK);
+        let bounds =
+            |b: usize| tool_bounds(chain, &sequence, b * BLOCK..((b + 1) * BLOCK).min(samples));
+        #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+        let all: Vec<(DVec3, DVec3)> = {
+            use rayon::prelude::*;
+            (0..blocks).into_par_iter().map(bounds).collect()
+        };
+        #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
+        let all: Vec<(DVec3, DVec3)> = (0..blocks).map(bounds).collect();
+        let (lo, hi) = all.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), (a, b)| (lo.min(*a), hi.max(*b)),
+        );
+        let grid = VoxelGrid::around(lo, hi, request.resolution)?;
+        Ok(Self::empty(chain, grid, request.seed))
+    }
+
+    /// Bins configurations `range` of the sequence into the map (blocks of [`BLOCK`] from
+    /// `range.start`, which should be a multiple of it for the sums' order to be the whole
+    /// map's; configurations outside the grid are counted as taken and binned nowhere).
+    ///
+    /// # Errors
+    /// An analysis error other than a refused configuration; the map is then unchanged.
+    pub fn fill(
+        &mut self,
+        chain: &SerialChain,
+        range: std::ops::Range<usize>,
+    ) -> Result<(), DesignError> {
+        let first = range.start / BLOCK;
+        let blocks = range.end.div_ceil(BLOCK).saturating_sub(first);
+        let end = range.end;
+        let grid = self.grid;
+        let sequence = &self.sequence;
+        let one = |b: usize| block(chain, &grid, sequence, first + b, end);
+        #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+        let parts: Vec<_> = {
+            use rayon::prelude::*;
+            (0..blocks)
+                .into_par_iter()
+                .map(one)
+                .collect::<Result<_, _>>()?
+        };
+        #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
+        let parts: Vec<_> = (0..blocks).map(one).collect::<Result<_, _>>()?;
+        for (voxels, refused) in parts {
+            for (v, voxel) in voxels {
+                self.voxels[v].merge(&voxel);
+            }
+            self.refused += refused;
+        }
+        self.samples += range.len();
+        Ok(())
+    }
+
+    /// Adds `other`, a map of other configurations on the same grid and sequence.
+    ///
+    /// # Errors
+    /// [`DesignError::Invalid`] (field `grid`) for maps on different grids.
+    pub fn merge(&mut self, other: &Self) -> Result<(), DesignError> {
+        if other.grid != self.grid || other.dof != self.dof {
+            return Err(DesignError::Invalid {
+                field: "grid".into(),
+                reason: "maps on different grids or of different arms do not merge".to_owned(),
+            });
+        }
+        for (a, b) in self.voxels.iter_mut().zip(&other.voxels) {
+            a.merge(b);
+        }
+        self.samples += other.samples;
+        self.refused += other.refused;
+        Ok(())
+    }
+
+    /// How many configurations reach voxel `i`.
+    #[must_use]
+    pub fn count(&self, i: usize) -> u32 {
+        self.voxels.get(i).map_or(0, |v| v.count)
+    }
+
+    /// `statistic` of `figure` in voxel `i`; `None` where no configuration reaches it or
+    /// the map keeps no such figure. The count is a number of configurations.
+    #[must_use]
+    pub fn value(&self, i: usize, figure: Figure, statistic: Statistic) -> Option<f64> {
+        let v = self.voxels.get(i).filter(|v| v.count > 0)?;
+        if statistic == Statistic::Count {
+            return Some(f64::from(v.count));
+        }
+        let s = v.stats[CAPABILITY_FIGURES.iter().position(|&f| f == figure)?];
+        let (best, worst) = if figure.higher_is_better() {
+            (s.max, s.min)
+        } else {
+            (s.min, s.max)
+        };
+        Some(match statistic {
+            Statistic::Best => best,
+            Statistic::Worst => worst,
+            _ => s.sum / f64::from(v.count),
+        })
+    }
+
+    /// The configuration of the best r0 in voxel `i` (rad or m), `None` where none reaches it.
+    #[must_use]
+    pub fn best_q(&self, i: usize) -> Option<Vec<f64>> {
+        let v = self.voxels.get(i).filter(|v| v.count > 0)?;
+        let mut q = vec![0.0; self.dof];
+        self.sequence.configuration(v.best, &mut q);
+        Some(q)
+    }
+
+    /// The joints of the arm the map is of.
+    #[must_use]
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// The number of voxels some configuration reaches.
+    #[must_use]
+    pub fn reached(&self) -> usize {
+        self.voxels.iter().filter(|v| v.count > 0).count()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::kernel::chain_figures;
+    use crate::model::{chain_preset, ToolTask};
+
+    fn panda() -> SerialChain {
+        let mut d = chain_preset("franka-panda").unwrap();
+        d.task = ToolTask::position();
+        SerialChain::try_new(&d).unwrap()
+    }
+
+    /// Every voxel's count, best, mean and worst equal those of a plain loop that bins
+    /// each configuration by its own forward kinematics and analysis.
+    #[test]
+    fn the_panda_map_equals_binning_by_a_plain_loop() {
+        let chain = panda();
+        let request = CapabilityRequest {
+            resolution: Resolution::Edge(0.1),
+            samples: 2000,
+            seed: 7,
+        };
+        let map = CapabilityMap::build(&chain, &request).unwrap();
+        let sequence = BoxSequence::new(chain.joint_ranges(), 7);
+        let mut q = vec![0.0; 7];
+        let mut bins: std::collections::BTreeMap<usize, Vec<(usize, Sample)>> = Default::default();
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for s in 0..2000 {
+            sequence.configuration(s, &mut q);
+            let p = Kinematics::of(&chain, &q).tool_in_base;
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        assert_eq!(
+            map.grid,
+            VoxelGrid::around(lo, hi, Resolution::Edge(0.1)).unwrap()
+        );
+        for s in 0..2000 {
+            sequence.configuration(s, &mut q);
+            let p = Kinematics::of(&chain, &q).tool_in_base;
+            let cell = map
+                .grid
+                .cell_of(p)
+                .expect("every tool point is in the grid");
+            bins.entry(map.grid.index(cell))
+                .or_default()
+                .push((s, chain_figures(&chain, &q).unwrap()));
+        }
+        assert_eq!(map.reached(), bins.len());
+        assert_eq!(map.samples, 2000);
+        for (&i, hits) in &bins {
+            assert_eq!(map.count(i) as usize, hits.len());
+            for f in CAPABILITY_FIGURES {
+                let vals: Vec<f64> = hits.iter().map(|(_, s)| f.plotted(s)).collect();
+                let max = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let min = vals.iter().copied().fold(f64::INFINITY, f64::min);
+                let mean = vals.iter().sum::<f64>() / vals.len() as f64;
+                let (best, worst) = if f.higher_is_better() {
+                    (max, min)
+                } else {
+                    (min, max)
+                };
+                assert_eq!(map.value(i, f, Statistic::Best), Some(best), "{f:?}");
+                assert_eq!(map.value(i, f, Statistic::Worst), Some(worst), "{f:?}");
+                let got = map.value(i, f, Statistic::Mean).unwrap();
+                assert!(
+                    (got - mean).abs() <= 1e-12 * mean.abs().max(1.0),
+                    "{f:?}: {got} {mean}"
+                );
+            }
+            // The best configuration is the first of those with the best r0, and its tool
+            // lies in the voxel.
+            let r0 = |s: &Sample| Figure::IsoAccelZero.plotted(s);
+            let best = hits
+                .iter()
+                .fold(&hits[0], |b, h| if r0(&h.1) > r0(&b.1) { h } else { b });
+            sequence.configuration(best.0, &mut q);
+            assert_eq!(map.best_q(i), Some(q.clone()));
+            let p = Kinematics::of(&chain, &q).tool_in_base;
+            assert_eq!(map.grid.cell_of(p).map(|c| map.grid.index(c)), Some(i));
+        }
+        let empty = (0..map.grid.len()).find(|i| !bins.contains_key(i)).unwrap();
+        assert_eq!(
+            map.value(empty, Figure::IsoAccelZero, Statistic::Best),
+            None
+        );
+        assert_eq!(map.best_q(empty), None);
+    }
+
+    #[test]
+    fn two_halves_merged_are_the_whole_and_a_seed_gives_one_map() {
+        let chain = panda();
+        let request = CapabilityRequest {
+            resolution: Resolution::Cells(12),
+            samples: 3 * BLOCK,
+            seed: 3,
+        };
+        let whole = CapabilityMap::build(&chain, &request).unwrap();
+        let again = CapabilityMap::build(&chain, &request).unwrap();
+        let mut first = CapabilityMap::empty(&chain, whole.grid, 3);
+        first.fill(&chain, 0..BLOCK).unwrap();
+        let mut second = CapabilityMap::empty(&chain, whole.grid, 3);
+        second.fill(&chain, BLOCK..3 * BLOCK).unwrap();
+        first.merge(&second).unwrap();
+        assert_eq!(first.samples, whole.samples);
+        for i in 0..whole.grid.len() {
+            assert_eq!(whole.count(i), again.count(i));
+            assert_eq!(whole.count(i), first.count(i));
+            assert_eq!(whole.best_q(i), first.best_q(i));
+            for f in CAPABILITY_FIGURES {
+                for s in [Statistic::Best, Statistic::Worst] {
+                    assert_eq!(whole.value(i, f, s), first.value(i, f, s));
+                }
+                let (a, b) = (
+                    whole.value(i, f, Statistic::Mean),
+                    first.value(i, f, Statistic::Mean),
+                );
+                assert_eq!(
+                    a.map(f64::to_bits),
+                    again.value(i, f, Statistic::Mean).map(f64::to_bits)
+                );
+                if let (Some(a), Some(b)) = (a, b) {
+                    assert!((a - b).abs() <= 1e-12 * a.abs().max(1.0));
+                }
+            }
+        }
+        let other = CapabilityMap::empty(
+            &chain,
+            VoxelGrid {
+                edge: 1.0,
+                ..whole.grid
+            },
+            3,
+        );
+        assert!(first.merge(&other).is_err());
+    }
+
+    #[test]
+    fn bad_requests_name_their_field() {
+        let chain = panda();
+        let ask = |resolution, samples| {
+            CapabilityMap::build(
+                &chain,
+                &CapabilityRequest {
+                    resolution,
+                    samples,
+                    seed: 1,
+                },
+            )
+            .unwrap_err()
+            .field()
+            .to_string()
+        };
+        assert_eq!(ask(Resolution::Edge(0.05), 0), "samples");
+        assert_eq!(ask(Resolution::Edge(-1.0), 10), "voxel");
+        assert_eq!(ask(Resolution::Edge(f64::NAN), 10), "voxel");
+        assert_eq!(ask(Resolution::Edge(1e-4), 1000), "voxel");
+        assert_eq!(ask(Resolution::Cells(0), 10), "cells");
+    }
+}
