@@ -40,8 +40,105 @@ pub struct FigureArgs<'a> {
     pub pitch: f64,
     /// `--out`.
     pub out: &'a Path,
+    /// The capability view's options.
+    pub slice: &'a SliceArgs,
     /// The model arguments.
     pub model: &'a ModelArgs,
+}
+
+/// The options of the capability view (`--view capability`).
+#[derive(Debug, Clone, clap::Args)]
+pub struct SliceArgs {
+    /// The capability view's plane: x=, y= or z= an offset in metres (default z=0.3).
+    #[arg(long, allow_hyphen_values = true)]
+    pub slice: Option<String>,
+    /// The capability view's statistic over the configurations that reach a voxel: best,
+    /// mean, worst or count.
+    #[arg(long, default_value = "best")]
+    pub stat: String,
+    /// Configurations of the capability map.
+    #[arg(long, default_value_t = 1 << 18)]
+    pub samples: usize,
+    /// The capability map's voxel edge (m).
+    #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
+    pub voxel: f64,
+    /// The capability map's seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// `--slice x=0.2`: the axis (0, 1, 2) and the offset (m).
+fn parse_slice(text: &str) -> Result<(usize, f64), Failure> {
+    let bad = || {
+        fail(format!(
+            "--slice: {text:?}: give the plane as x=, y= or z= and an offset in metres, for example z=0.3"
+        ))
+    };
+    let (axis, offset) = text.split_once('=').ok_or_else(bad)?;
+    let axis = ["x", "y", "z"]
+        .iter()
+        .position(|a| *a == axis.trim())
+        .ok_or_else(bad)?;
+    let offset: f64 = offset.trim().parse().map_err(|_| bad())?;
+    if !offset.is_finite() {
+        return Err(bad());
+    }
+    Ok((axis, offset))
+}
+
+/// The capability view: the map of the design, its slice, drawn or as CSV.
+fn capability_view(
+    a: &FigureArgs<'_>,
+    figure: opspace::Figure,
+    format: Format,
+) -> Result<Vec<u8>, Failure> {
+    use opspace::workspace::capability::{
+        CapabilityMap, CapabilityRequest, Resolution, Statistic, CAPABILITY_FIGURES,
+    };
+    if !CAPABILITY_FIGURES.contains(&figure) {
+        let names: Vec<&str> = CAPABILITY_FIGURES.iter().map(|f| f.name()).collect();
+        return Err(fail(format!(
+            "--figure: {:?}: a capability map keeps r0, rv, cost or {}",
+            a.figure,
+            names.join(", ")
+        )));
+    }
+    let statistic = Statistic::from_name(&a.slice.stat).ok_or_else(|| {
+        fail(format!(
+            "--stat: {:?}: best, mean, worst or count",
+            a.slice.stat
+        ))
+    })?;
+    let (axis, offset) = parse_slice(a.slice.slice.as_deref().unwrap_or("z=0.3"))?;
+    let design = crate::spatial::load(a.design, a.model)?;
+    let chain = design.chain()?;
+    let request = CapabilityRequest {
+        resolution: Resolution::Edge(a.slice.voxel),
+        samples: a.slice.samples,
+        seed: a.slice.seed,
+    };
+    let map = CapabilityMap::build(&chain, &request).map_err(|e| {
+        let option = ["voxel", "samples"]
+            .into_iter()
+            .find(|o| e.field() == *o)
+            .map(|o| format!("--{o}"));
+        match option {
+            Some(o) => fail(e.with_field(o.as_str()).to_string()),
+            None => fail(e.to_string()),
+        }
+    })?;
+    let slice = map.slice(axis, offset).map_err(|e| fail(e.to_string()))?;
+    if format == Format::Csv {
+        return Ok(opspace_figures::capability_slice_csv(&map, &slice, figure).into_bytes());
+    }
+    let svg =
+        opspace_figures::capability_slice_view(&map, &slice, figure, statistic, design.name());
+    match format {
+        Format::Png => {
+            opspace_figures::png(&svg, a.width).map_err(|e| fail(format!("--width: {e}")))
+        }
+        _ => Ok(svg.into_bytes()),
+    }
 }
 
 /// Why a spatial arm has no workspace view.
@@ -88,13 +185,16 @@ fn planar(design: Design, arg: &str, q: Option<&str>) -> Result<(String, Arm, Ve
 pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
     let format = format_of(a.out)?;
     let csv = format == Format::Csv;
-    if !matches!(a.view, "arm" | "polytopes" | "workspace" | "heatmap") {
+    if !matches!(
+        a.view,
+        "arm" | "polytopes" | "workspace" | "heatmap" | "capability"
+    ) {
         return Err(fail(format!(
-            "--view: {:?}: arm, polytopes, workspace or heatmap",
+            "--view: {:?}: arm, polytopes, workspace, heatmap or capability",
             a.view
         )));
     }
-    if format == Format::Csv && a.view != "heatmap" {
+    if format == Format::Csv && !matches!(a.view, "heatmap" | "capability") {
         return Err(fail(format!(
             "--out: .csv is the map of a heatmap (--view heatmap); the {} view is SVG or PNG",
             a.view
@@ -118,6 +218,9 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
             names.join(", ")
         ))
     })?;
+    if a.view == "capability" {
+        return capability_view(a, figure, format);
+    }
     let svg = match crate::spatial::load(a.design, a.model)? {
         AnyDesign::Planar(design) => {
             let (name, arm, q) = planar(design, a.design, a.q)?;

@@ -99,7 +99,8 @@ enum Command {
     Figure {
         /// A design file, a URDF, or `preset:NAME`.
         design: String,
-        /// The view: `arm` (the arm and its polytopes at --q), `polytopes` (the
+        /// The view: `arm` (the arm and its polytopes at --q), `capability` (a slice of the
+        /// capability map, --slice z=0.3, coloured by --figure's --stat), `polytopes` (the
         /// acceleration and force polytopes on their own axes, at --q), `workspace` (D_a0
         /// over the workspace of planar designs, Figs. 5 and 6; --q picks the elbow) or
         /// `heatmap` (--figure over two joints, or for a planar arm over x, y).
@@ -139,6 +140,8 @@ enum Command {
         /// Where to write it: F.svg, F.png or F.csv.
         #[arg(long)]
         out: PathBuf,
+        #[command(flatten)]
+        slice: figure::SliceArgs,
         #[command(flatten)]
         model: ModelArgs,
     },
@@ -935,6 +938,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             yaw,
             pitch,
             out: path,
+            slice,
             model,
         } => {
             let bytes = figure::figure_command(&figure::FigureArgs {
@@ -951,6 +955,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 yaw,
                 pitch,
                 out: &path,
+                slice: &slice,
                 model: &model,
             })?;
             let destination = Destination::claim(&path)?;

@@ -550,3 +550,112 @@ fn a_capability_map_row_is_what_its_best_configuration_evaluates_to() {
     assert_ne!(code, 0);
     assert!(err.contains("--out"), "{err}");
 }
+
+/// `figure --view capability`: the slice's cells, read back from the SVG, are the
+/// capability map's voxels of that plane with the same values; metres on the axes and a
+/// colour bar with its unit.
+#[test]
+fn a_capability_slice_reads_back_as_the_maps_voxels() {
+    let csv = temp_file("slice-map.csv", "");
+    let svg = temp_file("slice.svg", "");
+    let common = ["--samples", "6000", "--voxel", "0.1", "--seed", "4"];
+    let mut a = vec!["capability", "preset:ur5", "--out", &csv];
+    a.extend(common);
+    assert_eq!(opspace(&a).0, 0);
+    let mut a = vec![
+        "figure",
+        "preset:ur5",
+        "--view",
+        "capability",
+        "--slice",
+        "z=0.3",
+        "--out",
+        &svg,
+    ];
+    a.extend(common);
+    let (code, _, err) = opspace(&a);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let attr = |name: &str| -> String {
+        let key = format!(" {name}=\"");
+        let at = text.find(&key).unwrap_or_else(|| panic!("{name}")) + key.len();
+        text[at..at + text[at..].find('"').unwrap()].to_owned()
+    };
+    assert!(
+        text.contains(">x (m)<") && text.contains(">y (m)<"),
+        "axes in metres"
+    );
+    assert!(
+        text.contains("best r0 (m/s²)"),
+        "a colour bar with its unit"
+    );
+    let at: f64 = attr("data-at").parse().unwrap();
+    assert!((at - 0.3).abs() <= 0.05 + 1e-12);
+    let cells: Vec<usize> = attr("data-cells")
+        .split('x')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let x0: Vec<f64> = attr("data-x")
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let y0: Vec<f64> = attr("data-y")
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let values: Vec<f64> = attr("data-values")
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(values.len(), cells[0] * cells[1]);
+    // The map's rows of this plane, by cell.
+    let map = std::fs::read_to_string(&csv).unwrap();
+    let mut plane = std::collections::HashMap::new();
+    for line in map.lines().skip(1) {
+        let row: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
+        if (row[2] - at).abs() < 1e-9 {
+            let ix = ((row[0] - x0[0]) / x0[1]).round() as usize;
+            let iy = ((row[1] - y0[0]) / y0[1]).round() as usize;
+            plane.insert((ix, iy), row[4]);
+        }
+    }
+    assert!(!plane.is_empty());
+    let mut reached = 0;
+    for iy in 0..cells[1] {
+        for ix in 0..cells[0] {
+            let v = values[iy * cells[0] + ix];
+            match plane.get(&(ix, iy)) {
+                Some(best) => {
+                    reached += 1;
+                    assert_eq!(v, *best, "cell {ix},{iy}");
+                }
+                None => assert!(v.is_nan(), "cell {ix},{iy} reached by none"),
+            }
+        }
+    }
+    assert_eq!(reached, plane.len());
+    let (code, _, err) = opspace(&[
+        "figure",
+        "preset:ur5",
+        "--view",
+        "capability",
+        "--slice",
+        "w=1",
+        "--out",
+        &svg,
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.starts_with("error: --slice:"), "{err}");
+    let (code, _, err) = opspace(&[
+        "figure",
+        "preset:ur5",
+        "--view",
+        "capability",
+        "--stat",
+        "median",
+        "--out",
+        &svg,
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.starts_with("error: --stat:"), "{err}");
+}

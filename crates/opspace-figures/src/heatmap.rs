@@ -71,36 +71,109 @@ impl Grid<'_> {
     }
 }
 
-/// The value as the heatmap colours it: [`Figure::plotted`], its logarithm when
-/// [`crate::log_scaled`], `None` where not finite.
-fn coloured(figure: Figure, s: &Sample) -> Option<f64> {
-    let v = figure.plotted(s);
-    let v = if crate::log_scaled(figure) {
-        v.max(1e-300).ln()
-    } else {
-        v
-    };
-    v.is_finite().then_some(v)
-}
-
 /// A heatmap of `figure` over `grid`, titled `title`: the cells (equal colours along a row
 /// merged into one rectangle), axes with units, and a colour bar whose ends are the map's
 /// minimum and maximum.
 #[must_use]
 pub fn heatmap_view(grid: &Grid<'_>, figure: Figure, title: &str) -> String {
-    let (nx, ny) = (grid.x.len(), grid.y.len());
+    let values: Vec<Option<f64>> = (0..grid.samples.len())
+        .map(|i| {
+            grid.samples[i]
+                .as_ref()
+                .map(|s| figure.plotted(s))
+                .filter(|v| v.is_finite())
+        })
+        .collect();
+    let mut bar = figure.label();
+    if crate::log_scaled(figure) {
+        bar.push_str(", log scale");
+    }
+    values_view(
+        &Cells {
+            x: grid.x,
+            y: grid.y,
+            values: &values,
+            names: grid.names,
+            units: grid.units,
+        },
+        &Shading {
+            name: figure.name(),
+            bar: &bar,
+            log: crate::log_scaled(figure),
+            marker: None,
+            values_attribute: false,
+            attributes: "",
+            caption: None,
+        },
+        title,
+    )
+}
+
+/// Cells of values over two axes: centres along x and y, cell (ix, iy) at
+/// `values[iy * x.len() + ix]` (`None` where there is none), the axes' names and units.
+#[derive(Debug, Clone, Copy)]
+pub struct Cells<'a> {
+    /// Cell centres along x.
+    pub x: &'a [f64],
+    /// Cell centres along y.
+    pub y: &'a [f64],
+    /// The values, row by row.
+    pub values: &'a [Option<f64>],
+    /// The axes' names (`x`, `q1`).
+    pub names: [&'a str; 2],
+    /// Their units (`m`, `rad`).
+    pub units: [&'a str; 2],
+}
+
+/// How [`values_view`] colours and labels the cells.
+#[derive(Debug, Clone, Copy)]
+pub struct Shading<'a> {
+    /// The value's name in the SVG's `data-figure`.
+    pub name: &'a str,
+    /// The colour bar's label, with its unit.
+    pub bar: &'a str,
+    /// Colour by the logarithm.
+    pub log: bool,
+    /// A point to mark on the axes (in their units) and its label: the robot's base.
+    pub marker: Option<([f64; 2], &'a str)>,
+    /// Write every cell's value in the cells group's `data-values` (row by row, `nan`
+    /// where empty), so that a reader gets the numbers back.
+    pub values_attribute: bool,
+    /// More attributes of the cells group (` data-at="0.3"`), for a reader.
+    pub attributes: &'a str,
+    /// A line under the axes (how the map was made).
+    pub caption: Option<&'a str>,
+}
+
+/// A heatmap of `cells`: the cells (equal colours along a row merged into one rectangle),
+/// axes with units, and a colour bar whose ends are the values' minimum and maximum.
+#[must_use]
+pub fn values_view(cells: &Cells<'_>, shading: &Shading<'_>, title: &str) -> String {
+    let grid = Grid {
+        x: cells.x,
+        y: cells.y,
+        samples: &[],
+        names: cells.names,
+        units: cells.units,
+    };
+    let (nx, ny) = (cells.x.len(), cells.y.len());
     let [hx, hy] = grid.half_cells();
     let (x0, x1) = (
-        grid.x.first().map_or(-1.0, |v| v - hx),
-        grid.x.last().map_or(1.0, |v| v + hx),
+        cells.x.first().map_or(-1.0, |v| v - hx),
+        cells.x.last().map_or(1.0, |v| v + hx),
     );
     let (y0, y1) = (
-        grid.y.first().map_or(-1.0, |v| v - hy),
-        grid.y.last().map_or(1.0, |v| v + hy),
+        cells.y.first().map_or(-1.0, |v| v - hy),
+        cells.y.last().map_or(1.0, |v| v + hy),
     );
+    let coloured = |k: usize| -> Option<f64> {
+        let v = (*cells.values.get(k)?)?;
+        let v = if shading.log { v.max(1e-300).ln() } else { v };
+        v.is_finite().then_some(v)
+    };
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for s in grid.samples.iter().flatten() {
-        if let Some(v) = coloured(figure, s) {
+    for k in 0..cells.values.len() {
+        if let Some(v) = coloured(k) {
             lo = lo.min(v);
             hi = hi.max(v);
         }
@@ -110,7 +183,7 @@ pub fn heatmap_view(grid: &Grid<'_>, figure: Figure, title: &str) -> String {
     }
     let side = 480.0;
     // Equal scales on both axes where their units agree (a Cartesian map), else square.
-    let (w, h) = if grid.units[0] == grid.units[1] {
+    let (w, h) = if cells.units[0] == cells.units[1] {
         let aspect = (y1 - y0) / (x1 - x0);
         if aspect > 1.0 {
             (side / aspect, side)
@@ -131,32 +204,34 @@ pub fn heatmap_view(grid: &Grid<'_>, figure: Figure, title: &str) -> String {
     let mut doc = Doc::new(frame.left + w + 140.0, frame.top + h + 64.0, title);
     doc.text(frame.left + w / 2.0, 24.0, "middle", title);
     let span = (hi - lo).max(1e-300);
+    let values = if shading.values_attribute {
+        let all: Vec<String> = cells
+            .values
+            .iter()
+            .map(|v| v.map_or_else(|| "nan".to_owned(), |v| format!("{v}")))
+            .collect();
+        format!(r#" data-values="{}""#, all.join(" "))
+    } else {
+        String::new()
+    };
     doc.line(format!(
-        r#"<g id="cells" data-figure="{}" data-cells="{nx}x{ny}" shape-rendering="crispEdges">"#,
-        figure.name()
+        r#"<g id="cells" data-figure="{}" data-cells="{nx}x{ny}"{values}{} shape-rendering="crispEdges">"#,
+        shading.name, shading.attributes
     ));
     let (cw, ch) = (
         frame.width / nx.max(1) as f64,
         frame.height / ny.max(1) as f64,
     );
+    let colour = |k: usize| coloured(k).map(|v| hex(crate::colormap((v - lo) / span)));
     for iy in 0..ny {
         let mut ix = 0;
         while ix < nx {
-            let colour = grid
-                .cell(ix, iy)
-                .and_then(|s| coloured(figure, s))
-                .map(|v| hex(crate::colormap((v - lo) / span)));
+            let c = colour(iy * nx + ix);
             let mut end = ix + 1;
-            while end < nx
-                && grid
-                    .cell(end, iy)
-                    .and_then(|s| coloured(figure, s))
-                    .map(|v| hex(crate::colormap((v - lo) / span)))
-                    == colour
-            {
+            while end < nx && colour(iy * nx + end) == c {
                 end += 1;
             }
-            if let Some(c) = colour {
+            if let Some(c) = c {
                 // A hair wider than the cells, so that no seam shows between rectangles.
                 doc.line(format!(
                     r#"<rect x="{}" y="{}" width="{}" height="{}" fill="{c}"/>"#,
@@ -170,24 +245,42 @@ pub fn heatmap_view(grid: &Grid<'_>, figure: Figure, title: &str) -> String {
         }
     }
     doc.line("</g>");
+    if let Some(([px, py], label)) = shading.marker {
+        if (x0..=x1).contains(&px) && (y0..=y1).contains(&py) {
+            let sx = frame.left + (px - x0) / (x1 - x0) * w;
+            let sy = frame.top + h - (py - y0) / (y1 - y0) * h;
+            doc.line(format!(
+                r##"<g id="marker" data-point="{px} {py}"><circle cx="{}" cy="{}" r="5" fill="none" stroke="#000" stroke-width="2"/><circle cx="{}" cy="{}" r="2" fill="#fff"/></g>"##,
+                num(sx),
+                num(sy),
+                num(sx),
+                num(sy)
+            ));
+            doc.text(sx + 8.0, sy - 8.0, "start", label);
+        }
+    }
     let label = |k: usize| {
-        if grid.units[k].is_empty() {
-            grid.names[k].to_owned()
+        if cells.units[k].is_empty() {
+            cells.names[k].to_owned()
         } else {
-            format!("{} ({})", grid.names[k], grid.units[k])
+            format!("{} ({})", cells.names[k], cells.units[k])
         }
     };
     frame.axes(&mut doc, &label(0), &label(1));
-    let mut bar = figure.label();
-    if crate::log_scaled(figure) {
-        bar.push_str(", log scale");
+    if let Some(caption) = shading.caption {
+        doc.text(
+            frame.left + w / 2.0,
+            frame.top + h + 56.0,
+            "middle",
+            caption,
+        );
     }
     colour_bar(
         &mut doc,
         (frame.left + w + 16.0, frame.top, h),
         (lo, hi),
-        crate::log_scaled(figure),
-        &bar,
+        shading.log,
+        shading.bar,
     );
     doc.finish()
 }

@@ -281,6 +281,25 @@ pub struct CapabilityMap {
     voxels: Vec<Voxel>,
 }
 
+/// A plane of voxels across a map: the voxels whose centres lie at one offset along one
+/// axis, as a 2-D grid over the other two axes (in order: y, z across x; x, z across y;
+/// x, y across z).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Slice {
+    /// The axis across which the slice is cut (0 x, 1 y, 2 z).
+    pub axis: usize,
+    /// The two axes the slice spans, in order.
+    pub axes: [usize; 2],
+    /// Where the slice's voxel centres lie along `axis` (m): the nearest to the asked offset.
+    pub at: f64,
+    /// Voxel centres along the first axis (m).
+    pub x: Vec<f64>,
+    /// Voxel centres along the second axis (m).
+    pub y: Vec<f64>,
+    /// The voxel index of cell (ix, iy), at `voxels[iy * x.len() + ix]`.
+    pub voxels: Vec<usize>,
+}
+
 /// A request for a capability map.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CapabilityRequest {
@@ -518,6 +537,54 @@ impl CapabilityMap {
         self.dof
     }
 
+    /// The slice of voxels across `axis` (0 x, 1 y, 2 z) nearest to `offset` (m, clamped
+    /// to the grid).
+    ///
+    /// # Errors
+    /// [`DesignError::Invalid`] (field `slice`) for an axis other than 0, 1 or 2 or an
+    /// offset that is not finite.
+    pub fn slice(&self, axis: usize, offset: f64) -> Result<Slice, DesignError> {
+        if axis > 2 || !offset.is_finite() {
+            return Err(DesignError::Invalid {
+                field: "slice".into(),
+                reason: "give x=, y= or z= and a finite offset in metres".to_owned(),
+            });
+        }
+        let g = &self.grid;
+        let axes = match axis {
+            0 => [1, 2],
+            1 => [0, 2],
+            _ => [0, 1],
+        };
+        let k = ((offset - g.min[axis]) / g.edge - 0.5)
+            .round()
+            .clamp(0.0, (g.dims[axis] - 1) as f64) as usize;
+        let centres = |a: usize| -> Vec<f64> {
+            (0..g.dims[a])
+                .map(|i| g.min[a] + (i as f64 + 0.5) * g.edge)
+                .collect()
+        };
+        let (x, y) = (centres(axes[0]), centres(axes[1]));
+        let mut voxels = Vec::with_capacity(x.len() * y.len());
+        for iy in 0..y.len() {
+            for ix in 0..x.len() {
+                let mut cell = [0; 3];
+                cell[axis] = k;
+                cell[axes[0]] = ix;
+                cell[axes[1]] = iy;
+                voxels.push(g.index(cell));
+            }
+        }
+        Ok(Slice {
+            axis,
+            axes,
+            at: g.min[axis] + (k as f64 + 0.5) * g.edge,
+            x,
+            y,
+            voxels,
+        })
+    }
+
     /// The number of voxels some configuration reaches.
     #[must_use]
     pub fn reached(&self) -> usize {
@@ -660,6 +727,34 @@ mod tests {
             3,
         );
         assert!(first.merge(&other).is_err());
+    }
+
+    #[test]
+    fn a_slice_holds_the_voxels_of_one_plane() {
+        let chain = panda();
+        let request = CapabilityRequest {
+            resolution: Resolution::Edge(0.1),
+            samples: 1000,
+            seed: 1,
+        };
+        let map = CapabilityMap::build(&chain, &request).unwrap();
+        let s = map.slice(2, 0.3).unwrap();
+        assert_eq!(s.axes, [0, 1]);
+        assert!((s.at - 0.3).abs() <= 0.05 + 1e-12);
+        assert_eq!(s.voxels.len(), s.x.len() * s.y.len());
+        for (k, &v) in s.voxels.iter().enumerate() {
+            let c = map.grid.centre(map.grid.cell(v));
+            assert_eq!(c[2], s.at);
+            assert_eq!([c[0], c[1]], [s.x[k % s.x.len()], s.y[k / s.x.len()]]);
+        }
+        // Far outside, the nearest plane of the grid.
+        let top = map.slice(2, 1e9).unwrap();
+        assert_eq!(
+            top.at,
+            map.grid.min[2] + (map.grid.dims[2] as f64 - 0.5) * map.grid.edge
+        );
+        assert!(map.slice(3, 0.0).is_err());
+        assert!(map.slice(0, f64::NAN).is_err());
     }
 
     #[test]
