@@ -3,6 +3,7 @@
 use std::io::IsTerminal;
 use std::path::Path;
 
+use opspace::model::AnyDesign;
 use opspace::workspace::capability::{
     CapabilityMap, CapabilityRequest, Resolution, Statistic, BLOCK, CAPABILITY_FIGURES,
 };
@@ -36,8 +37,7 @@ fn option_error(e: DesignError) -> Failure {
     }
 }
 
-/// Builds the map, saying how far it is on stderr when that is a terminal, and writes it
-/// to `--out` (CSV or JSON by its extension) atomically.
+/// Builds the map and writes it to `--out` (CSV or JSON by its extension) atomically.
 pub(crate) fn capability_command(a: &CapabilityArgs<'_>) -> Result<(), Failure> {
     let json = match a.out.extension().and_then(|e| e.to_str()) {
         Some("csv") => false,
@@ -50,7 +50,6 @@ pub(crate) fn capability_command(a: &CapabilityArgs<'_>) -> Result<(), Failure> 
         }
     };
     let design = load(a.design, a.model)?;
-    let chain = design.chain().map_err(|e| fail(e.to_string()))?;
     let resolution = match (a.voxel, a.cells) {
         (_, Some(c)) => Resolution::Cells(c),
         (v, None) => Resolution::Edge(v.unwrap_or(0.05)),
@@ -62,32 +61,21 @@ pub(crate) fn capability_command(a: &CapabilityArgs<'_>) -> Result<(), Failure> 
     };
     let destination = crate::Destination::claim(a.out)?;
     let started = Instant::now();
-    let mut map = CapabilityMap::plan(&chain, &request).map_err(option_error)?;
-    let progress = std::io::stderr().is_terminal();
-    // Whole blocks a step, so that the sums run in the map's one order.
-    let step = 16 * BLOCK;
-    let mut done = 0;
-    while done < a.samples {
-        let end = (done + step).min(a.samples);
-        map.fill(&chain, done..end)
-            .map_err(|e| fail(e.to_string()))?;
-        done = end;
-        if progress {
-            let share = done as f64 / a.samples as f64;
-            let left = started.elapsed().as_secs_f64() * (1.0 - share) / share;
-            eprint!(
-                "\rcapability map: {:>3.0} % of {} configurations, {left:.0} s left   ",
-                100.0 * share,
-                a.samples
-            );
+    let map = match &design {
+        // A planar arm's map is quick (a two-link arm's is its closed form per voxel).
+        AnyDesign::Planar(_) => {
+            CapabilityMap::of_design(&design, &request).map_err(option_error)?
         }
-    }
-    if progress {
-        eprintln!();
-    }
+        AnyDesign::Chain(_) => sampled(&design, &request, started)?,
+    };
     let grid = map.grid;
+    let how = if map.is_closed_form() {
+        "the two-link closed form, both elbows at each voxel centre:"
+    } else {
+        "reached by"
+    };
     crate::say(&format!(
-        "note: {} of {} voxels of {} m reached by {} configurations ({} refused) in {:.1} s",
+        "note: {} of {} voxels of {} m {how} {} configurations ({} refused) in {:.1} s",
         map.reached(),
         grid.len(),
         grid.edge,
@@ -97,6 +85,40 @@ pub(crate) fn capability_command(a: &CapabilityArgs<'_>) -> Result<(), Failure> 
     ));
     let text = if json { to_json(&map) } else { to_csv(&map) };
     destination.commit(text)
+}
+
+/// A chain's map by sampling, a few blocks at a time, saying how far it is on stderr when
+/// that is a terminal.
+fn sampled(
+    design: &AnyDesign,
+    request: &CapabilityRequest,
+    started: Instant,
+) -> Result<CapabilityMap, Failure> {
+    let chain = design.chain().map_err(|e| fail(e.to_string()))?;
+    let mut map = CapabilityMap::plan(&chain, request).map_err(option_error)?;
+    let progress = std::io::stderr().is_terminal();
+    let samples = request.samples;
+    // Whole blocks a step, so that the sums run in the map's one order.
+    let step = 16 * BLOCK;
+    let mut done = 0;
+    while done < samples {
+        let end = (done + step).min(samples);
+        map.fill(&chain, done..end)
+            .map_err(|e| fail(e.to_string()))?;
+        done = end;
+        if progress {
+            let share = done as f64 / samples as f64;
+            let left = started.elapsed().as_secs_f64() * (1.0 - share) / share;
+            eprint!(
+                "\rcapability map: {:>3.0} % of {samples} configurations, {left:.0} s left   ",
+                100.0 * share
+            );
+        }
+    }
+    if progress {
+        eprintln!();
+    }
+    Ok(map)
 }
 
 /// The columns of a row: the voxel's centre, its count, each figure's best, mean and

@@ -111,13 +111,12 @@ fn capability_view(
     })?;
     let (axis, offset) = parse_slice(a.slice.slice.as_deref().unwrap_or("z=0.3"))?;
     let design = crate::spatial::load(a.design, a.model)?;
-    let chain = design.chain()?;
     let request = CapabilityRequest {
         resolution: Resolution::Edge(a.slice.voxel),
         samples: a.slice.samples,
         seed: a.slice.seed,
     };
-    let map = CapabilityMap::build(&chain, &request).map_err(|e| {
+    let map = CapabilityMap::of_design(&design, &request).map_err(|e| {
         let option = ["voxel", "samples"]
             .into_iter()
             .find(|o| e.field() == *o)

@@ -66,11 +66,11 @@ mod tests {
         ("analysis::two_link", include_str!("analysis/two_link.rs")),
         ("workspace::sampling", include_str!("workspace/sampling.rs")),
         ("workspace::chain", include_str!("workspace/chain.rs")),
+        ("workspace", include_str!("workspace/mod.rs")),
         (
             "workspace::capability",
             include_str!("workspace/capability.rs"),
         ),
-        ("workspace", include_str!("workspace/mod.rs")),
         (
             "optimize::constraints",
             include_str!("optimize/constraints.rs"),

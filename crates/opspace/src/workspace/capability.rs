@@ -21,9 +21,13 @@ use serde::Serialize;
 use crate::analysis::figure::{Figure, Sample};
 use crate::analysis::kernel::chain_figures_and_tool;
 use crate::dynamics::chain::Kinematics;
+use crate::dynamics::kinematics::Elbow;
 use crate::error::DesignError;
 use crate::model::chain::SerialChain;
+use crate::model::document::AnyDesign;
+use crate::model::planar::Arm;
 use crate::workspace::sampling::{BoxSequence, MAX_SAMPLES};
+use crate::workspace::TwoLinkPoints;
 
 /// The figures a capability map keeps per voxel, in its files' order.
 pub const CAPABILITY_FIGURES: [Figure; 6] = [
@@ -275,11 +279,24 @@ pub struct CapabilityMap {
     /// Configurations the analysis refused (a numerically singular mass matrix): counted in
     /// no voxel.
     pub refused: usize,
-    /// The sequence the configurations come from.
-    sequence: BoxSequence,
+    /// Where the configurations come from.
+    source: Source,
     dof: usize,
     voxels: Vec<Voxel>,
 }
+
+/// Where a map's configurations come from, and so how its best configurations are found
+/// again.
+#[derive(Debug, Clone)]
+enum Source {
+    /// The joint box's sequence: a voxel's best is an index in it.
+    Sequence(BoxSequence),
+    /// A two-link arm's closed form at each voxel centre, both elbows: a voxel's best is
+    /// its elbow (0 positive, 1 negative).
+    TwoLink(Box<Arm>),
+}
+
+const ELBOWS: [Elbow; 2] = [Elbow::Positive, Elbow::Negative];
 
 /// A plane of voxels across a map: the voxels whose centres lie at one offset along one
 /// axis, as a 2-D grid over the other two axes (in order: y, z across x; x, z across y;
@@ -379,6 +396,59 @@ fn values(s: &Sample) -> [f64; F] {
 }
 
 impl CapabilityMap {
+    /// The map of a design: a two-link planar arm's by its closed form
+    /// ([`CapabilityMap::two_link`], over the square of its reach), any other arm's by
+    /// sampling ([`CapabilityMap::build`]).
+    ///
+    /// # Errors
+    /// As those two.
+    pub fn of_design(design: &AnyDesign, request: &CapabilityRequest) -> Result<Self, DesignError> {
+        if let AnyDesign::Planar(d) = design {
+            let arm = Arm::try_new(d)?;
+            if arm.is_two_link() && !arm.has_orientation() {
+                let r = arm.reach();
+                let grid = VoxelGrid::around(
+                    DVec3::new(-r, -r, 0.0),
+                    DVec3::new(r, r, 0.0),
+                    request.resolution,
+                )?;
+                return Self::two_link(&arm, grid);
+            }
+        }
+        Self::build(&design.chain()?, request)
+    }
+
+    /// The map of a two-link planar arm on `grid` by its closed form: at each voxel centre
+    /// (its z ignored) both elbows, each counted where it reaches the point inside the joint
+    /// box, as the Cartesian map (Figs. 5, 6) computes them. A configuration reaches a
+    /// voxel only at its centre here: the count is how many of the two elbows do.
+    ///
+    /// # Errors
+    /// [`DesignError::Unsupported`] for an arm that is not two links with an (x, y) task.
+    pub fn two_link(arm: &Arm, grid: VoxelGrid) -> Result<Self, DesignError> {
+        let points = TwoLinkPoints::new(arm)?;
+        let mut voxels = vec![Voxel::EMPTY; grid.len()];
+        let mut refused = 0;
+        for (i, voxel) in voxels.iter_mut().enumerate() {
+            let c = grid.centre(grid.cell(i));
+            for (e, &elbow) in ELBOWS.iter().enumerate() {
+                match points.at(arm, [c[0], c[1]], elbow) {
+                    Some((Ok(sample), _)) => voxel.add(e, &values(&sample)),
+                    Some((Err(_), _)) => refused += 1,
+                    None => {}
+                }
+            }
+        }
+        Ok(Self {
+            grid,
+            samples: 2 * grid.len(),
+            refused,
+            source: Source::TwoLink(Box::new(arm.clone())),
+            dof: 2,
+            voxels,
+        })
+    }
+
     /// An empty map on `grid` for configurations of `chain`'s joint box seeded by `seed`.
     #[must_use]
     pub fn empty(chain: &SerialChain, grid: VoxelGrid, seed: u64) -> Self {
@@ -386,7 +456,7 @@ impl CapabilityMap {
             grid,
             samples: 0,
             refused: 0,
-            sequence: BoxSequence::new(chain.joint_ranges(), seed),
+            source: Source::Sequence(BoxSequence::new(chain.joint_ranges(), seed)),
             dof: chain.dof(),
             voxels: vec![Voxel::EMPTY; grid.len()],
         }
@@ -454,7 +524,13 @@ impl CapabilityMap {
         let blocks = range.end.div_ceil(BLOCK).saturating_sub(first);
         let end = range.end;
         let grid = self.grid;
-        let sequence = &self.sequence;
+        let Source::Sequence(sequence) = &self.source else {
+            return Err(DesignError::Unsupported {
+                field: "samples".into(),
+                reason: "a two-link arm's map is its closed form at every voxel, not sampled"
+                    .to_owned(),
+            });
+        };
         let one = |b: usize| block(chain, &grid, sequence, first + b, end);
         #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
         let parts: Vec<_> = {
@@ -526,9 +602,27 @@ impl CapabilityMap {
     #[must_use]
     pub fn best_q(&self, i: usize) -> Option<Vec<f64>> {
         let v = self.voxels.get(i).filter(|v| v.count > 0)?;
-        let mut q = vec![0.0; self.dof];
-        self.sequence.configuration(v.best, &mut q);
-        Some(q)
+        match &self.source {
+            Source::Sequence(sequence) => {
+                let mut q = vec![0.0; self.dof];
+                sequence.configuration(v.best, &mut q);
+                Some(q)
+            }
+            Source::TwoLink(arm) => {
+                let c = self.grid.centre(self.grid.cell(i));
+                let points = TwoLinkPoints::new(arm).ok()?;
+                points
+                    .at(arm, [c[0], c[1]], ELBOWS[v.best])
+                    .map(|(_, q)| q.to_vec())
+            }
+        }
+    }
+
+    /// Whether the map is a two-link arm's closed form at each voxel centre (both elbows),
+    /// not a sample of the joint box.
+    #[must_use]
+    pub fn is_closed_form(&self) -> bool {
+        matches!(self.source, Source::TwoLink(_))
     }
 
     /// The joints of the arm the map is of.
@@ -755,6 +849,93 @@ mod tests {
         );
         assert!(map.slice(3, 0.0).is_err());
         assert!(map.slice(0, f64::NAN).is_err());
+    }
+
+    /// A two-link arm's map over the plane is the paper's Cartesian map: per cell the best,
+    /// mean and worst of its two elbows' samples, counted exactly where a cell is
+    /// reachable inside the joint box; its best configuration puts the tool at the cell.
+    #[test]
+    fn a_two_link_map_is_the_cartesian_map_of_both_elbows() {
+        use crate::dynamics::kinematics::forward;
+        use crate::workspace::{map, MapRequest};
+        let mut design = crate::preset("khatib-burdick-1986-initial").unwrap();
+        // A joint box that leaves some points reachable by one elbow only.
+        design.workspace.as_mut().unwrap().joint_ranges = vec![[-3.0, 3.0], [-2.0, 2.5]];
+        let arm = Arm::try_new(&design).unwrap();
+        let n = 40;
+        let maps = ELBOWS.map(|e| map(&arm, &MapRequest::cartesian(n, n, e)).unwrap());
+        let (x, y) = (&maps[0].x, &maps[0].y);
+        let h = 0.5 * (x[1] - x[0]);
+        let grid = VoxelGrid {
+            min: [x[0] - h, y[0] - h, -h],
+            edge: 2.0 * h,
+            dims: [n, n, 1],
+        };
+        let cap = CapabilityMap::two_link(&arm, grid).unwrap();
+        let (mut one, mut none) = (0, 0);
+        for iy in 0..n {
+            for ix in 0..n {
+                let i = grid.index([ix, iy, 0]);
+                let c = grid.centre([ix, iy, 0]);
+                assert!((c[0] - x[ix]).abs() < 1e-12 && (c[1] - y[iy]).abs() < 1e-12);
+                let samples: Vec<&Sample> = maps
+                    .iter()
+                    .filter_map(|m| m.samples[iy * n + ix].as_ref())
+                    .collect();
+                assert_eq!(cap.count(i) as usize, samples.len(), "cell {ix},{iy}");
+                match samples.len() {
+                    0 => none += 1,
+                    1 => one += 1,
+                    _ => {}
+                }
+                if samples.is_empty() {
+                    assert_eq!(cap.best_q(i), None);
+                    continue;
+                }
+                for f in CAPABILITY_FIGURES {
+                    let v: Vec<f64> = samples.iter().map(|s| f.plotted(s)).collect();
+                    let (max, min) = (
+                        v.iter().copied().fold(f64::MIN, f64::max),
+                        v.iter().copied().fold(f64::MAX, f64::min),
+                    );
+                    let (best, worst) = if f.higher_is_better() {
+                        (max, min)
+                    } else {
+                        (min, max)
+                    };
+                    let mean = v.iter().sum::<f64>() / v.len() as f64;
+                    // The two grids place a cell centre by two formulas, an ulp apart; rv
+                    // near a saturating joint moves 1e-12 with it.
+                    let close = |a: Option<f64>, b: f64| {
+                        let a = a.unwrap();
+                        assert!(
+                            (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+                            "{f:?} cell {ix},{iy}: {a} {b}"
+                        );
+                    };
+                    close(cap.value(i, f, Statistic::Best), best);
+                    close(cap.value(i, f, Statistic::Worst), worst);
+                    close(cap.value(i, f, Statistic::Mean), mean);
+                }
+                let q = cap.best_q(i).unwrap();
+                let tool = forward(&arm, &q).tool_in_base();
+                assert!((tool[0] - c[0]).abs() < 1e-9 && (tool[1] - c[1]).abs() < 1e-9);
+            }
+        }
+        // The test sees all three cases.
+        assert!(one > 0 && none > 0 && cap.reached() > one);
+        // The design's own map takes this path.
+        let of = CapabilityMap::of_design(
+            &AnyDesign::Planar(design),
+            &CapabilityRequest {
+                resolution: Resolution::Cells(n),
+                samples: 1,
+                seed: 1,
+            },
+        )
+        .unwrap();
+        assert_eq!(of.grid.dims[2], 1);
+        assert_eq!(of.samples, 2 * of.grid.len());
     }
 
     #[test]

@@ -602,6 +602,36 @@ fn cartesian_cell(
     })
 }
 
+/// The two-link closed form at tool points: what a Cartesian map computes per cell, for
+/// the capability map's fast path.
+pub(crate) struct TwoLinkPoints {
+    tl: TwoLink,
+    l1: f64,
+    l2: f64,
+}
+
+impl TwoLinkPoints {
+    /// The closed form of a two-link arm.
+    ///
+    /// # Errors
+    /// [`DesignError::Unsupported`] unless the arm has two links and an (x, y) task.
+    pub(crate) fn new(arm: &Arm) -> Result<Self, DesignError> {
+        let (tl, l1, l2) = require_two_link(arm)?;
+        Ok(Self { tl, l1, l2 })
+    }
+
+    /// The sample and the configuration of the tool point `p` (m) on `elbow`; `None` out
+    /// of reach or outside the joint box.
+    pub(crate) fn at(
+        &self,
+        arm: &Arm,
+        p: [f64; 2],
+        elbow: Elbow,
+    ) -> Option<(Result<Sample, DesignError>, [f64; 2])> {
+        cartesian_cell(arm, &self.tl, self.l1, self.l2, p, elbow)
+    }
+}
+
 fn cartesian_map(arm: &Arm, req: &MapRequest) -> Result<Map, DesignError> {
     let CartesianGrid { tl, l1, l2, x, y } = CartesianGrid::new(arm, req.resolution)?;
     let (nx, ny) = (x.len(), y.len());
