@@ -353,12 +353,12 @@ fn block(
     grid: &VoxelGrid,
     sequence: &BoxSequence,
     b: usize,
-    samples: usize,
+    range: &std::ops::Range<usize>,
 ) -> Result<(Vec<(usize, Voxel)>, usize), DesignError> {
     let mut q = vec![0.0; chain.dof()];
     let mut hits: Vec<(usize, usize, [f64; F])> = Vec::with_capacity(BLOCK);
     let mut refused = 0;
-    for s in b * BLOCK..((b + 1) * BLOCK).min(samples) {
+    for s in (b * BLOCK).max(range.start)..((b + 1) * BLOCK).min(range.end) {
         sequence.configuration(s, &mut q);
         let (sample, p) = match chain_figures_and_tool(chain, &q) {
             Ok(x) => x,
@@ -509,9 +509,11 @@ impl CapabilityMap {
         Ok(Self::empty(chain, grid, request.seed))
     }
 
-    /// Bins configurations `range` of the sequence into the map (blocks of [`BLOCK`] from
-    /// `range.start`, which should be a multiple of it for the sums' order to be the whole
-    /// map's; configurations outside the grid are counted as taken and binned nowhere).
+    /// Bins configurations `range` of the sequence into the map, in blocks of [`BLOCK`]
+    /// (configurations outside the grid are counted as taken and binned nowhere). Ranges
+    /// that start and end on whole blocks give the sums of [`CapabilityMap::build`] bit for
+    /// bit; others the same counts, extremes and best configurations, and the means to
+    /// rounding.
     ///
     /// # Errors
     /// An analysis error other than a refused configuration; the map is then unchanged.
@@ -522,7 +524,6 @@ impl CapabilityMap {
     ) -> Result<(), DesignError> {
         let first = range.start / BLOCK;
         let blocks = range.end.div_ceil(BLOCK).saturating_sub(first);
-        let end = range.end;
         let grid = self.grid;
         let Source::Sequence(sequence) = &self.source else {
             return Err(DesignError::Unsupported {
@@ -531,7 +532,7 @@ impl CapabilityMap {
                     .to_owned(),
             });
         };
-        let one = |b: usize| block(chain, &grid, sequence, first + b, end);
+        let one = |b: usize| block(chain, &grid, sequence, first + b, &range);
         #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
         let parts: Vec<_> = {
             use rayon::prelude::*;
