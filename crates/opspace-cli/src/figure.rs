@@ -274,7 +274,7 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
                     let grid = Grid {
                         x: &map.x,
                         y: &map.y,
-                        samples: &map.samples,
+                        cells: &map.samples,
                         names: [&names[0], &names[1]],
                         units: [unit, unit],
                     };
@@ -314,7 +314,7 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
                     let grid = Grid {
                         x: &map.x,
                         y: &map.y,
-                        samples: &map.samples,
+                        cells: &map.samples,
                         names: [&names[0], &names[1]],
                         units,
                     };

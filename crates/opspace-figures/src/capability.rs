@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use opspace::workspace::capability::{CapabilityMap, Slice, Statistic};
 use opspace::Figure;
 
-use crate::heatmap::{values_view, Cells, Shading};
+use crate::heatmap::{values_view, Grid, Shading};
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 
@@ -63,10 +63,10 @@ pub fn capability_slice_view(
     // a voxel of it.
     let marker = (slice.at.abs() <= 0.5 * map.grid.edge).then_some(([0.0, 0.0], "base"));
     values_view(
-        &Cells {
+        &Grid {
             x: &slice.x,
             y: &slice.y,
-            values: &values,
+            cells: &values,
             names: [AXES[slice.axes[0]], AXES[slice.axes[1]]],
             units: ["m", "m"],
         },

@@ -7,16 +7,16 @@ use opspace::{Figure, Sample};
 use crate::svg::{colour_bar, hex, num, Doc, Frame};
 
 /// A map as the figures read it: cell centres along x and y, cell (ix, iy) at
-/// `samples[iy * x.len() + ix]` (`None` where there is no sample), and the axes' names and
-/// units.
+/// `cells[iy * x.len() + ix]` (`None` where there is none), and the axes' names and units.
+/// The cells are the samples of a map, or one value each (a capability slice).
 #[derive(Debug, Clone, Copy)]
-pub struct Grid<'a> {
+pub struct Grid<'a, T = Sample> {
     /// Cell centres along x.
     pub x: &'a [f64],
     /// Cell centres along y.
     pub y: &'a [f64],
     /// The cells, row by row.
-    pub samples: &'a [Option<Sample>],
+    pub cells: &'a [Option<T>],
     /// The axes' names in a CSV header and on the axes (`q1`, `x`).
     pub names: [&'a str; 2],
     /// Their units (`rad`, `m`).
@@ -53,7 +53,7 @@ pub fn heatmap_or_map(grid: &Grid<'_>, figure: Figure, name: &str, csv: bool) ->
     heatmap_view(grid, figure, &title)
 }
 
-impl Grid<'_> {
+impl<T> Grid<'_, T> {
     /// The half-width of a cell along each axis (1 for a single cell).
     fn half_cells(&self) -> [f64; 2] {
         let half = |c: &[f64]| {
@@ -66,8 +66,8 @@ impl Grid<'_> {
         [half(self.x), half(self.y)]
     }
 
-    fn cell(&self, ix: usize, iy: usize) -> Option<&Sample> {
-        self.samples.get(iy * self.x.len() + ix)?.as_ref()
+    fn cell(&self, ix: usize, iy: usize) -> Option<&T> {
+        self.cells.get(iy * self.x.len() + ix)?.as_ref()
     }
 }
 
@@ -76,9 +76,9 @@ impl Grid<'_> {
 /// minimum and maximum.
 #[must_use]
 pub fn heatmap_view(grid: &Grid<'_>, figure: Figure, title: &str) -> String {
-    let values: Vec<Option<f64>> = (0..grid.samples.len())
+    let values: Vec<Option<f64>> = (0..grid.cells.len())
         .map(|i| {
-            grid.samples[i]
+            grid.cells[i]
                 .as_ref()
                 .map(|s| figure.plotted(s))
                 .filter(|v| v.is_finite())
@@ -89,10 +89,10 @@ pub fn heatmap_view(grid: &Grid<'_>, figure: Figure, title: &str) -> String {
         bar.push_str(", log scale");
     }
     values_view(
-        &Cells {
+        &Grid {
             x: grid.x,
             y: grid.y,
-            values: &values,
+            cells: &values,
             names: grid.names,
             units: grid.units,
         },
@@ -107,22 +107,6 @@ pub fn heatmap_view(grid: &Grid<'_>, figure: Figure, title: &str) -> String {
         },
         title,
     )
-}
-
-/// Cells of values over two axes: centres along x and y, cell (ix, iy) at
-/// `values[iy * x.len() + ix]` (`None` where there is none), the axes' names and units.
-#[derive(Debug, Clone, Copy)]
-pub struct Cells<'a> {
-    /// Cell centres along x.
-    pub x: &'a [f64],
-    /// Cell centres along y.
-    pub y: &'a [f64],
-    /// The values, row by row.
-    pub values: &'a [Option<f64>],
-    /// The axes' names (`x`, `q1`).
-    pub names: [&'a str; 2],
-    /// Their units (`m`, `rad`).
-    pub units: [&'a str; 2],
 }
 
 /// How [`values_view`] colours and labels the cells.
@@ -148,16 +132,9 @@ pub struct Shading<'a> {
 /// A heatmap of `cells`: the cells (equal colours along a row merged into one rectangle),
 /// axes with units, and a colour bar whose ends are the values' minimum and maximum.
 #[must_use]
-pub fn values_view(cells: &Cells<'_>, shading: &Shading<'_>, title: &str) -> String {
-    let grid = Grid {
-        x: cells.x,
-        y: cells.y,
-        samples: &[],
-        names: cells.names,
-        units: cells.units,
-    };
+pub fn values_view(cells: &Grid<'_, f64>, shading: &Shading<'_>, title: &str) -> String {
     let (nx, ny) = (cells.x.len(), cells.y.len());
-    let [hx, hy] = grid.half_cells();
+    let [hx, hy] = cells.half_cells();
     let (x0, x1) = (
         cells.x.first().map_or(-1.0, |v| v - hx),
         cells.x.last().map_or(1.0, |v| v + hx),
@@ -167,12 +144,12 @@ pub fn values_view(cells: &Cells<'_>, shading: &Shading<'_>, title: &str) -> Str
         cells.y.last().map_or(1.0, |v| v + hy),
     );
     let coloured = |k: usize| -> Option<f64> {
-        let v = (*cells.values.get(k)?)?;
+        let v = (*cells.cells.get(k)?)?;
         let v = if shading.log { v.max(1e-300).ln() } else { v };
         v.is_finite().then_some(v)
     };
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for k in 0..cells.values.len() {
+    for k in 0..cells.cells.len() {
         if let Some(v) = coloured(k) {
             lo = lo.min(v);
             hi = hi.max(v);
@@ -206,7 +183,7 @@ pub fn values_view(cells: &Cells<'_>, shading: &Shading<'_>, title: &str) -> Str
     let span = (hi - lo).max(1e-300);
     let values = if shading.values_attribute {
         let all: Vec<String> = cells
-            .values
+            .cells
             .iter()
             .map(|v| v.map_or_else(|| "nan".to_owned(), |v| format!("{v}")))
             .collect();

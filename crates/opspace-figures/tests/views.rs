@@ -104,7 +104,7 @@ fn the_heatmap_spans_its_maps_range_and_the_csv_holds_every_cell() {
     let grid = Grid {
         x: &map.x,
         y: &map.y,
-        samples: &map.samples,
+        cells: &map.samples,
         names: ["q1", "q2"],
         units: ["rad", "rad"],
     };

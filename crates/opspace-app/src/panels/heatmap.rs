@@ -544,7 +544,7 @@ impl HeatmapPanel {
             let grid = Grid {
                 x: &h.map.x,
                 y: &h.map.y,
-                samples: &h.map.samples,
+                cells: &h.map.samples,
                 names: [&names[0], &names[1]],
                 units,
             };
