@@ -13,8 +13,8 @@ use web_time::Instant;
 use crate::instrumentation::{Instrumentation, Snapshot};
 use crate::panels::summary::{PinRequest, Reference, Shown, Subject};
 use crate::panels::{
-    ArmView, ConfigurationPanel, DesignPanel, FileError, FilePanel, HeatmapPanel, HeatmapSettings,
-    OptimizePanel, RobotPanel, SummaryPanel, WorkspaceView,
+    ArmView, CapabilityPanel, ConfigurationPanel, DesignPanel, FileError, FilePanel, HeatmapPanel,
+    HeatmapSettings, OptimizePanel, RobotPanel, SummaryPanel, WorkspaceView,
 };
 use crate::session::{Edit, Kept, Session};
 
@@ -152,6 +152,8 @@ struct Panels {
     design: DesignPanel,
     arm_view: ArmView,
     heatmap: HeatmapPanel,
+    /// Where in space the arm is strong: a slice of its capability map.
+    capability: CapabilityPanel,
     workspace_view: WorkspaceView,
     optimize: OptimizePanel,
     /// A robot's source, tip link and task.
@@ -327,6 +329,19 @@ impl ExplorerApp {
     #[must_use]
     pub fn heatmap(&self) -> &HeatmapPanel {
         &self.panels.heatmap
+    }
+
+    /// The capability map's slice.
+    #[must_use]
+    pub fn capability(&self) -> &CapabilityPanel {
+        &self.panels.capability
+    }
+
+    /// The capability slice's settings (from the next frame).
+    pub fn capability_settings_mut(
+        &mut self,
+    ) -> &mut crate::panels::capability::CapabilitySettings {
+        &mut self.panels.capability.settings
     }
 
     /// Where the 3-D view drew the tool (points).
@@ -702,6 +717,13 @@ impl ExplorerApp {
             .refresh(own, reference, live, share * summary::REFINE_BUDGET_MS);
         let budget = share * heatmap::REFINE_BUDGET_MS;
         more |= p.heatmap.refresh(ctx, &self.session, budget);
+        // The capability map last, and only while nothing else is live (a drag, an
+        // optimizer's run): it waits rather than slow them.
+        if !live {
+            more |= p
+                .capability
+                .refresh(&self.session, crate::panels::capability::REFINE_BUDGET_MS);
+        }
         p.workspace_view.refresh(&self.session);
         self.instrumentation
             .add_compute_ms(t0.elapsed().as_secs_f32() * 1000.0);
@@ -786,6 +808,8 @@ impl ExplorerApp {
                     edits.extend(p.arm_view.ui(ui, session, cloud));
                     ui.heading("Heatmap");
                     edits.extend(p.heatmap.ui(ui, session));
+                    ui.heading("Capability map: where the arm is strong");
+                    edits.extend(p.capability.ui(ui, session));
                     return;
                 }
                 // Two columns of a fixed width each: a plot's own bounds never widen them.
@@ -803,6 +827,8 @@ impl ExplorerApp {
                 });
                 ui.heading("Polytopes over the workspace");
                 p.workspace_view.ui(ui, session);
+                ui.heading("Capability map: where the arm is strong");
+                edits.extend(p.capability.ui(ui, session));
             });
         });
         edits

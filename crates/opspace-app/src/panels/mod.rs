@@ -2,6 +2,7 @@
 //! session read-only, and returns the [`Edit`](crate::session::Edit)s the user asked for.
 
 pub mod arm_view;
+pub mod capability;
 pub mod configuration;
 pub mod design;
 pub mod export;
@@ -19,6 +20,7 @@ pub mod summary;
 pub mod workspace_view;
 
 pub use arm_view::ArmView;
+pub use capability::CapabilityPanel;
 pub use configuration::ConfigurationPanel;
 pub use design::DesignPanel;
 pub use file::{FileError, FilePanel};

@@ -329,6 +329,18 @@ pub struct CapabilityRequest {
     pub seed: u64,
 }
 
+/// The bounding box (m) of the tool positions of configurations `range` of the joint box's
+/// sequence seeded by `seed`: what [`CapabilityMap::plan`] puts its grid around, for a
+/// caller that plans a range at a time (the explorer, within a frame's budget).
+#[must_use]
+pub fn tool_bounds_of(
+    chain: &SerialChain,
+    seed: u64,
+    range: std::ops::Range<usize>,
+) -> (DVec3, DVec3) {
+    tool_bounds(chain, &BoxSequence::new(chain.joint_ranges(), seed), range)
+}
+
 /// The bounding box (m) of the tool positions of configurations `range` of `sequence`.
 fn tool_bounds(
     chain: &SerialChain,

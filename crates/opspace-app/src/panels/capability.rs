@@ -1,0 +1,471 @@
+//! The capability map's slice: where in space the arm is strong. One plane of the map
+//! (across x, y or z, at an offset), coloured by a figure's best, mean or worst over the
+//! configurations that reach each voxel, with metres on both axes; hovering a cell says
+//! its value, its count and its best configuration, a click moves the arm there. The map
+//! refines within a budget a frame while the designer works (the tool's bounding box
+//! first, then the configurations), and says how far it is.
+
+use egui::{Color32, ColorImage, TextureHandle, TextureOptions};
+use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
+use glam::DVec3;
+use opspace::model::{AnyDesign, SerialChain};
+use opspace::workspace::capability::{
+    tool_bounds_of, CapabilityMap, CapabilityRequest, Resolution, Statistic, VoxelGrid,
+    CAPABILITY_FIGURES,
+};
+use opspace::{DesignError, Figure};
+use web_time::Instant;
+
+use crate::draw::{colormap, colour_ramp, fmt, view_plot};
+use crate::session::{Edit, Session};
+
+/// Configurations the explorer's map takes of the joint box.
+pub const TARGET_SAMPLES: usize = 1 << 16;
+/// Milliseconds of map work a frame.
+pub const REFINE_BUDGET_MS: f64 = 2.0;
+/// Configurations a step: the bounds pass is forward kinematics only, the fill a whole
+/// analysis each.
+const BOUNDS_STEP: usize = 1024;
+const FILL_STEP: usize = 64;
+/// The seed of the explorer's sequence (the CLI's default too, so that the two agree).
+const SEED: u64 = 1;
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+/// What the slice shows; kept with the session.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CapabilitySettings {
+    /// The axis the slice is cut across (0 x, 1 y, 2 z).
+    pub axis: usize,
+    /// Where along it (m), unless the slice follows the tool.
+    pub offset: f64,
+    /// The slice passes through the tool point.
+    pub through_tool: bool,
+    /// The figure that colours the cells.
+    pub figure: Figure,
+    /// Its statistic over a voxel's configurations.
+    pub statistic: Statistic,
+    /// The voxel edge (m).
+    pub voxel: f64,
+}
+
+impl Default for CapabilitySettings {
+    fn default() -> Self {
+        Self {
+            axis: 2,
+            offset: 0.3,
+            through_tool: true,
+            figure: Figure::IsoAccelZero,
+            statistic: Statistic::Best,
+            voxel: 0.05,
+        }
+    }
+}
+
+/// How far a map is.
+enum Phase {
+    /// The tool's bounding box over the first `done` configurations.
+    Bounds { lo: DVec3, hi: DVec3, done: usize },
+    /// The map, filled with its first `map.samples` configurations.
+    Filling(Box<CapabilityMap>),
+    /// A two-link arm's closed form, or the whole sample: nothing left to do.
+    Done(Box<CapabilityMap>),
+}
+
+/// The map of one design at one voxel size.
+struct Job {
+    key: (u64, u64, u64),
+    chain: SerialChain,
+    phase: Phase,
+}
+
+/// What a drawn slice is of: the design's revision, the configurations in the map, the
+/// axis, the plane and the voxel edge (bits), the figure, the statistic and the cells.
+type DrawnKey = (u64, usize, usize, [u64; 2], Figure, Statistic, usize);
+
+/// The capability panel.
+#[derive(Default)]
+pub struct CapabilityPanel {
+    /// What it shows.
+    pub settings: CapabilitySettings,
+    job: Option<Job>,
+    error: Option<DesignError>,
+    texture: Option<TextureHandle>,
+    /// The key of what the texture shows.
+    drawn: Option<DrawnKey>,
+    /// The slice's cells on screen (points), for the tests.
+    pub rect: Option<egui::Rect>,
+}
+
+impl CapabilityPanel {
+    /// Advances the map of the session's design within `budget_ms`; returns whether more
+    /// remains.
+    pub fn refresh(&mut self, session: &Session, budget_ms: f64) -> bool {
+        let key = (
+            session.arm_id(),
+            session.revision(),
+            self.settings.voxel.to_bits(),
+        );
+        if self.job.as_ref().is_none_or(|j| j.key != key) {
+            self.error = None;
+            self.job = None;
+            self.drawn = None;
+            match start(session, key, self.settings.voxel) {
+                Ok(job) => self.job = Some(job),
+                Err(e) => self.error = Some(e),
+            }
+        }
+        let Some(job) = self.job.as_mut() else {
+            return false;
+        };
+        let t0 = Instant::now();
+        while t0.elapsed().as_secs_f64() * 1000.0 < budget_ms {
+            match &mut job.phase {
+                Phase::Done(_) => return false,
+                Phase::Bounds { lo, hi, done } => {
+                    let end = (*done + BOUNDS_STEP).min(TARGET_SAMPLES);
+                    let (a, b) = tool_bounds_of(&job.chain, SEED, *done..end);
+                    (*lo, *hi, *done) = (lo.min(a), hi.max(b), end);
+                    if end == TARGET_SAMPLES {
+                        let resolution = Resolution::Edge(self.settings.voxel);
+                        match VoxelGrid::around(*lo, *hi, resolution) {
+                            Ok(grid) => {
+                                let map = CapabilityMap::empty(&job.chain, grid, SEED);
+                                job.phase = Phase::Filling(Box::new(map));
+                            }
+                            Err(e) => {
+                                self.error = Some(e);
+                                self.job = None;
+                                return false;
+                            }
+                        }
+                    }
+                }
+                Phase::Filling(map) => {
+                    let done = map.samples;
+                    let end = (done + FILL_STEP).min(TARGET_SAMPLES);
+                    if let Err(e) = map.fill(&job.chain, done..end) {
+                        self.error = Some(e);
+                        self.job = None;
+                        return false;
+                    }
+                    if end == TARGET_SAMPLES {
+                        let Phase::Filling(map) = std::mem::replace(
+                            &mut job.phase,
+                            Phase::Bounds {
+                                lo: DVec3::ZERO,
+                                hi: DVec3::ZERO,
+                                done: 0,
+                            },
+                        ) else {
+                            return false;
+                        };
+                        job.phase = Phase::Done(map);
+                    }
+                }
+            }
+        }
+        !matches!(job.phase, Phase::Done(_))
+    }
+
+    /// The map so far, `None` while its bounds are found.
+    #[must_use]
+    pub fn map(&self) -> Option<&CapabilityMap> {
+        map_of(self.job.as_ref())
+    }
+
+    /// Whether the map has all its configurations.
+    #[must_use]
+    pub fn is_done(&self) -> bool {
+        matches!(self.job.as_ref().map(|j| &j.phase), Some(Phase::Done(_)))
+    }
+
+    /// The voxel of the shown slice's cell (ix, iy), for the tests.
+    #[must_use]
+    pub fn voxel_at(&self, session: &Session, ix: usize, iy: usize) -> Option<usize> {
+        let slice = slice_of(self.map()?, &self.settings, tool_point(session))?;
+        slice.voxels.get(iy * slice.x.len() + ix).copied()
+    }
+
+    /// Draws the controls and the slice; returns the configuration of a clicked cell.
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
+        ui.label(self.status());
+        let Self {
+            settings: s,
+            job,
+            error,
+            texture,
+            drawn,
+            rect,
+        } = self;
+        ui.horizontal_wrapped(|ui| {
+            egui::ComboBox::from_label("figure")
+                .selected_text(s.figure.label())
+                .show_ui(ui, |ui| {
+                    for f in CAPABILITY_FIGURES {
+                        ui.selectable_value(&mut s.figure, f, f.label());
+                    }
+                });
+            egui::ComboBox::from_label("statistic")
+                .selected_text(s.statistic.name())
+                .show_ui(ui, |ui| {
+                    for st in [
+                        Statistic::Best,
+                        Statistic::Mean,
+                        Statistic::Worst,
+                        Statistic::Count,
+                    ] {
+                        ui.selectable_value(&mut s.statistic, st, st.name());
+                    }
+                });
+            egui::ComboBox::from_label("plane")
+                .selected_text(format!("across {}", AXES[s.axis]))
+                .show_ui(ui, |ui| {
+                    for (a, name) in AXES.iter().enumerate() {
+                        ui.selectable_value(&mut s.axis, a, format!("across {name}"));
+                    }
+                });
+            ui.checkbox(&mut s.through_tool, "through the tool");
+        });
+        let tool = tool_point(session);
+        let job = job.as_ref();
+        if let Some(map) = map_of(job) {
+            let g = map.grid;
+            let (lo, hi) = (
+                g.min[s.axis],
+                g.min[s.axis] + g.dims[s.axis] as f64 * g.edge,
+            );
+            if s.through_tool {
+                if let Some(t) = tool {
+                    s.offset = t[s.axis].clamp(lo, hi);
+                }
+            }
+            let slider = egui::Slider::new(&mut s.offset, lo..=hi)
+                .text(format!("{} (m)", AXES[s.axis]))
+                .fixed_decimals(3);
+            if ui.add(slider).changed() {
+                s.through_tool = false;
+            }
+        }
+        if let Some(e) = error {
+            ui.colored_label(crate::draw::palette::ERROR, format!("Error: {e}"));
+        }
+        let map = map_of(job)?;
+        let slice = slice_of(map, s, tool)?;
+        let s = s.clone();
+        let values: Vec<f64> = slice
+            .voxels
+            .iter()
+            .map(|&v| map.value(v, s.figure, s.statistic).unwrap_or(f64::NAN))
+            .collect();
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for v in values.iter().filter(|v| v.is_finite()) {
+            lo = lo.min(*v);
+            hi = hi.max(*v);
+        }
+        let (lo, hi) = if lo.is_finite() {
+            (lo, hi.max(lo + 1e-12))
+        } else {
+            (0.0, 1.0)
+        };
+        let (nx, ny) = (slice.x.len(), slice.y.len());
+        let key = (
+            job.map_or(0, |j| j.key.1),
+            map.samples,
+            slice.axis,
+            [slice.at.to_bits(), map.grid.edge.to_bits()],
+            s.figure,
+            s.statistic,
+            nx * ny,
+        );
+        if *drawn != Some(key) || texture.is_none() {
+            let ramp = colour_ramp();
+            let mut image = ColorImage::filled([nx, ny], Color32::TRANSPARENT);
+            for (iy, row) in values.chunks_exact(nx).enumerate().take(ny) {
+                let out = &mut image.pixels[(ny - 1 - iy) * nx..(ny - iy) * nx];
+                for (pixel, &v) in out.iter_mut().zip(row) {
+                    if v.is_finite() {
+                        *pixel = ramp[((v - lo) / (hi - lo) * 255.0).round() as usize & 255];
+                    }
+                }
+            }
+            match texture {
+                Some(t) => t.set(image, TextureOptions::NEAREST),
+                None => {
+                    *texture = Some(ui.ctx().load_texture(
+                        "capability",
+                        image,
+                        TextureOptions::NEAREST,
+                    ));
+                }
+            }
+            *drawn = Some(key);
+        }
+        let label = match s.statistic {
+            Statistic::Count => "configurations reaching the voxel".to_owned(),
+            st => format!("{} {}", st.name(), s.figure.label()),
+        };
+        ui.horizontal(|ui| {
+            ui.label(format!("{label} {}", fmt(lo)));
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(160.0, 12.0), egui::Sense::hover());
+            for k in 0..32 {
+                let t = k as f32 / 32.0;
+                let r = egui::Rect::from_min_max(
+                    egui::pos2(rect.left() + t * rect.width(), rect.top()),
+                    egui::pos2(rect.left() + (t + 1.0 / 32.0) * rect.width(), rect.bottom()),
+                );
+                ui.painter().rect_filled(r, 0.0, colormap(f64::from(t)));
+            }
+            ui.label(fmt(hi));
+        });
+        let edge = map.grid.edge;
+        let (x0, y0) = (slice.x[0] - 0.5 * edge, slice.y[0] - 0.5 * edge);
+        let size = egui::vec2((nx as f64 * edge) as f32, (ny as f64 * edge) as f32);
+        let center = PlotPoint::new(x0 + 0.5 * nx as f64 * edge, y0 + 0.5 * ny as f64 * edge);
+        let names = slice.axes.map(|a| format!("{} (m)", AXES[a]));
+        let texture = texture.as_ref().map(TextureHandle::id);
+        let marker = tool.map(|t| [t[slice.axes[0]], t[slice.axes[1]]]);
+        let resp = view_plot("capability", ui, 360.0, true)
+            .x_axis_label(names[0].clone())
+            .y_axis_label(names[1].clone())
+            .show(ui, |plot| {
+                if let Some(t) = texture {
+                    plot.image(PlotImage::new("slice", t, center, size));
+                }
+                plot.points(
+                    Points::new("base", PlotPoints::from(vec![[0.0, 0.0]]))
+                        .radius(4.0)
+                        .color(Color32::GRAY),
+                );
+                if let Some(m) = marker {
+                    plot.points(
+                        Points::new("tool", PlotPoints::from(vec![m]))
+                            .radius(5.0)
+                            .color(Color32::RED),
+                    );
+                }
+            });
+        let corner = |x: f64, y: f64| resp.transform.position_from_point(&PlotPoint::new(x, y));
+        *rect = Some(egui::Rect::from_two_pos(
+            corner(x0, y0),
+            corner(x0 + nx as f64 * edge, y0 + ny as f64 * edge),
+        ));
+        let pos = resp.response.hover_pos()?;
+        let p = resp.transform.value_from_position(pos);
+        let (ix, iy) = (((p.x - x0) / edge).floor(), ((p.y - y0) / edge).floor());
+        if !(ix >= 0.0 && iy >= 0.0 && (ix as usize) < nx && (iy as usize) < ny) {
+            return None;
+        }
+        let voxel = slice.voxels[iy as usize * nx + ix as usize];
+        let place = format!(
+            "{}, {} = ({}, {}) m",
+            AXES[slice.axes[0]],
+            AXES[slice.axes[1]],
+            fmt(slice.x[ix as usize]),
+            fmt(slice.y[iy as usize])
+        );
+        let text = match map.best_q(voxel) {
+            None => format!("no configuration of the sample reaches {place}"),
+            Some(q) => {
+                let list: Vec<String> = q.iter().map(|v| fmt(*v)).collect();
+                format!(
+                    "{label} = {} at {place}; {} configurations; best r0 at q = ({}) (click to go there)",
+                    fmt(map.value(voxel, s.figure, s.statistic).unwrap_or(f64::NAN)),
+                    map.count(voxel),
+                    list.join(", ")
+                )
+            }
+        };
+        resp.response.clone().on_hover_text_at_pointer(text);
+        if resp.response.clicked() {
+            return map.best_q(voxel).map(Edit::SetQ);
+        }
+        None
+    }
+
+    /// How far the map is, in a designer's words.
+    fn status(&self) -> String {
+        let Some(job) = &self.job else {
+            return "no map".to_owned();
+        };
+        match &job.phase {
+            Phase::Bounds { done, .. } => format!(
+                "finding the tool's reach: {} %",
+                100 * done / TARGET_SAMPLES
+            ),
+            Phase::Filling(m) | Phase::Done(m) => {
+                let how = if m.is_closed_form() {
+                    "the closed form at every voxel centre, both elbows".to_owned()
+                } else if matches!(job.phase, Phase::Done(_)) {
+                    format!("{} configurations of the joint box", m.samples)
+                } else {
+                    format!("{} of {TARGET_SAMPLES} configurations, refining", m.samples)
+                };
+                format!(
+                    "{} voxels of {} m reached; {how}",
+                    m.reached(),
+                    fmt(m.grid.edge)
+                )
+            }
+        }
+    }
+}
+
+/// The map of `job` so far, `None` while its bounds are found.
+fn map_of(job: Option<&Job>) -> Option<&CapabilityMap> {
+    match &job?.phase {
+        Phase::Filling(m) | Phase::Done(m) => Some(m),
+        Phase::Bounds { .. } => None,
+    }
+}
+
+/// The slice `settings` ask of `map` for the tool at `tool` (m).
+fn slice_of(
+    map: &CapabilityMap,
+    settings: &CapabilitySettings,
+    tool: Option<DVec3>,
+) -> Option<opspace::workspace::capability::Slice> {
+    let offset = match (settings.through_tool, tool) {
+        (true, Some(t)) => t[settings.axis],
+        _ => settings.offset,
+    };
+    map.slice(settings.axis, offset).ok()
+}
+
+/// The tool point of the session's configuration (m, base frame).
+fn tool_point(session: &Session) -> Option<DVec3> {
+    session.analysis().map(|a| a.placement.tool_in_base)
+}
+
+/// A new map of the session's design: a two-link arm's closed form at once, any other
+/// arm's bounds first.
+fn start(session: &Session, key: (u64, u64, u64), voxel: f64) -> Result<Job, DesignError> {
+    let design: &AnyDesign = session.design();
+    let chain = session.chain().clone();
+    if let AnyDesign::Planar(_) = design {
+        if session
+            .arm()
+            .is_some_and(|a| a.is_two_link() && !a.has_orientation())
+        {
+            let request = CapabilityRequest {
+                resolution: Resolution::Edge(voxel),
+                samples: 1,
+                seed: SEED,
+            };
+            let map = CapabilityMap::of_design(design, &request)?;
+            return Ok(Job {
+                key,
+                chain,
+                phase: Phase::Done(Box::new(map)),
+            });
+        }
+    }
+    Ok(Job {
+        key,
+        chain,
+        phase: Phase::Bounds {
+            lo: DVec3::splat(f64::INFINITY),
+            hi: DVec3::splat(f64::NEG_INFINITY),
+            done: 0,
+        },
+    })
+}

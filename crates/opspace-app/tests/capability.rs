@@ -1,0 +1,126 @@
+//! egui_kittest tests of the capability map's slice: what it shows is the core's map, a
+//! hover says a cell's value, a click moves the arm to the cell's best configuration.
+#![allow(clippy::unwrap_used)] // tests unwrap what must be there
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use opspace::dynamics::kinematics::forward;
+use opspace::model::AnyDesign;
+use opspace::workspace::capability::{CapabilityMap, CapabilityRequest, Resolution, Statistic};
+use opspace::{Arm, Figure};
+use opspace_app::ExplorerApp;
+
+/// The paper's arm, on a window tall enough that the slice is on screen.
+fn paper() -> Harness<'static, ExplorerApp> {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 2600.0))
+        .with_step_dt(0.05)
+        .build_eframe(|cc| ExplorerApp::new(cc));
+    h.run_steps(4);
+    h
+}
+
+#[test]
+fn the_slice_is_the_cores_map_and_a_click_moves_the_tool_into_the_voxel() {
+    let mut h = paper();
+    for _ in 0..40 {
+        if h.state().capability().is_done() {
+            break;
+        }
+        h.run_steps(1);
+    }
+    assert!(h.state().capability().is_done());
+    h.get_by_label("Capability map: where the arm is strong");
+    h.get_by_label_contains("the closed form at every voxel centre, both elbows");
+    let design = h.state().design().unwrap().clone();
+    let arm = Arm::try_new(&design).unwrap();
+    let want = CapabilityMap::of_design(
+        &AnyDesign::Planar(design),
+        &CapabilityRequest {
+            resolution: Resolution::Edge(0.05),
+            samples: 1,
+            seed: 1,
+        },
+    )
+    .unwrap();
+    let shown = h.state().capability().map().unwrap();
+    assert_eq!(shown.grid, want.grid);
+    let grid = want.grid;
+    let [nx, ny, _] = grid.dims;
+    // A reached cell away from where the tool is now.
+    let tool = forward(&arm, h.state().session().q()).tool_in_base();
+    let (ix, iy) = (0..ny)
+        .flat_map(|iy| (0..nx).map(move |ix| (ix, iy)))
+        .filter(|&(ix, iy)| want.count(grid.index([ix, iy, 0])) > 0)
+        .max_by(|a, b| {
+            let d = |&(ix, iy): &(usize, usize)| {
+                let c = grid.centre([ix, iy, 0]);
+                (c[0] - tool[0]).hypot(c[1] - tool[1])
+            };
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap();
+    let voxel = grid.index([ix, iy, 0]);
+    assert_eq!(
+        h.state().capability().voxel_at(h.state().session(), ix, iy),
+        Some(voxel)
+    );
+    for f in [Figure::IsoAccelZero, Figure::LocalCost] {
+        for s in [Statistic::Best, Statistic::Mean, Statistic::Worst] {
+            assert_eq!(shown.value(voxel, f, s), want.value(voxel, f, s));
+        }
+    }
+    let value = want.value(voxel, Figure::IsoAccelZero, Statistic::Best).unwrap();
+    // Hover the cell's centre: the tooltip says its value and count.
+    let rect = h.state().capability().rect.unwrap();
+    let at = rect.left_bottom()
+        + egui::vec2(
+            (ix as f32 + 0.5) / nx as f32 * rect.width(),
+            -(iy as f32 + 0.5) / ny as f32 * rect.height(),
+        );
+    h.hover_at(at);
+    h.run_steps(2);
+    h.get_by_label_contains(&format!(
+        "best r0 (m/s²) = {value:.2} at x, y = ({:.2}, {:.2}) m; {} configurations",
+        grid.centre([ix, iy, 0])[0],
+        grid.centre([ix, iy, 0])[1],
+        want.count(voxel)
+    ));
+    // A click moves the arm to the cell's best configuration: the tool at its centre.
+    h.drag_at(at);
+    h.run_steps(1);
+    h.drop_at(at);
+    h.run_steps(2);
+    let q = h.state().session().q().to_vec();
+    assert_eq!(Some(q.clone()), want.best_q(voxel));
+    let moved = forward(&arm, &q).tool_in_base();
+    let c = grid.centre([ix, iy, 0]);
+    assert!((moved[0] - c[0]).abs() < 1e-9 && (moved[1] - c[1]).abs() < 1e-9);
+}
+
+#[test]
+fn a_robots_map_finds_its_reach_then_refines_and_says_so() {
+    let mut h = paper();
+    h.get_by_label("Presets").click();
+    h.run_steps(2);
+    h.get_by_label("franka-panda").click();
+    h.run_steps(2);
+    h.get_by_label_contains("finding the tool's reach");
+    let mut seen = Vec::new();
+    for _ in 0..400 {
+        if let Some(m) = h.state().capability().map() {
+            seen.push(m.samples);
+            if seen.len() > 3 {
+                break;
+            }
+        }
+        h.run_steps(1);
+    }
+    assert!(seen.len() > 3, "the map never started filling");
+    assert!(seen.windows(2).all(|w| w[0] < w[1]), "{seen:?}");
+    h.get_by_label_contains("configurations, refining");
+    // The tool's voxel is in the grid; the slice passes through the tool.
+    let m = h.state().capability().map().unwrap();
+    let a = h.state().session().analysis().unwrap();
+    assert!(m.grid.cell_of(a.placement.tool_in_base).is_some());
+}
