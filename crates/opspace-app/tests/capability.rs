@@ -37,7 +37,7 @@ fn the_slice_is_the_cores_map_and_a_click_moves_the_tool_into_the_voxel() {
     let want = CapabilityMap::of_design(
         &AnyDesign::Planar(design),
         &CapabilityRequest {
-            resolution: Resolution::Edge(0.05),
+            resolution: Resolution::Edge(0.08),
             samples: 1,
             seed: 1,
         },
@@ -70,7 +70,9 @@ fn the_slice_is_the_cores_map_and_a_click_moves_the_tool_into_the_voxel() {
             assert_eq!(shown.value(voxel, f, s), want.value(voxel, f, s));
         }
     }
-    let value = want.value(voxel, Figure::IsoAccelZero, Statistic::Best).unwrap();
+    let value = want
+        .value(voxel, Figure::IsoAccelZero, Statistic::Best)
+        .unwrap();
     // Hover the cell's centre: the tooltip says its value and count.
     let rect = h.state().capability().rect.unwrap();
     let at = rect.left_bottom()
@@ -120,6 +122,7 @@ fn a_robots_map_finds_its_reach_then_refines_and_says_so() {
     assert!(seen.windows(2).all(|w| w[0] < w[1]), "{seen:?}");
     h.get_by_label_contains("configurations, refining");
     // The tool's voxel is in the grid; the slice passes through the tool.
+    assert!(h.state().capability().settings.through_tool);
     let m = h.state().capability().map().unwrap();
     let a = h.state().session().analysis().unwrap();
     assert!(m.grid.cell_of(a.placement.tool_in_base).is_some());

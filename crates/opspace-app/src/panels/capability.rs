@@ -56,7 +56,7 @@ impl Default for CapabilitySettings {
             through_tool: true,
             figure: Figure::IsoAccelZero,
             statistic: Statistic::Best,
-            voxel: 0.05,
+            voxel: 0.08,
         }
     }
 }
@@ -226,6 +226,13 @@ impl CapabilityPanel {
                 });
             ui.checkbox(&mut s.through_tool, "through the tool");
         });
+        // A coarser voxel gathers more configurations each: fewer empty cells in the
+        // explorer's sample, a blurrier map.
+        ui.add(
+            egui::Slider::new(&mut s.voxel, 0.02..=0.25)
+                .text("voxel (m)")
+                .fixed_decimals(2),
+        );
         let tool = tool_point(session);
         let job = job.as_ref();
         if let Some(map) = map_of(job) {
@@ -242,7 +249,9 @@ impl CapabilityPanel {
             let slider = egui::Slider::new(&mut s.offset, lo..=hi)
                 .text(format!("{} (m)", AXES[s.axis]))
                 .fixed_decimals(3);
-            if ui.add(slider).changed() {
+            // Moved by the designer (not by the slider's own rounding): the plane stays.
+            let moved = ui.add(slider);
+            if moved.dragged() || moved.clicked() {
                 s.through_tool = false;
             }
         }
@@ -324,7 +333,10 @@ impl CapabilityPanel {
         let names = slice.axes.map(|a| format!("{} (m)", AXES[a]));
         let texture = texture.as_ref().map(TextureHandle::id);
         let marker = tool.map(|t| [t[slice.axes[0]], t[slice.axes[1]]]);
-        let resp = view_plot("capability", ui, 360.0, true)
+        // A height of its own: at the bottom of the scrolled column the space left in view
+        // is no measure of it.
+        let resp = view_plot("capability", ui, 360.0, false)
+            .height(360.0)
             .x_axis_label(names[0].clone())
             .y_axis_label(names[1].clone())
             .show(ui, |plot| {
