@@ -160,6 +160,48 @@ pub(crate) fn view_plot(
         .height(ui.available_height().min(max_height))
 }
 
+/// An image of `values` (`nx` × `ny`, row 0 the smallest y; NaN or infinite where there is
+/// none, drawn transparent) coloured by the ramp over `[lo, hi]`: what the heatmap and the
+/// capability slice draw.
+pub(crate) fn values_image(
+    values: &[f64],
+    nx: usize,
+    ny: usize,
+    (lo, hi): (f64, f64),
+) -> egui::ColorImage {
+    let ramp = colour_ramp();
+    let to_index = 255.0 / (hi - lo);
+    let mut image = egui::ColorImage::filled([nx, ny], Color32::TRANSPARENT);
+    for (iy, row) in values.chunks_exact(nx).enumerate().take(ny) {
+        // Row 0 of the image is the top, the largest y.
+        let out = &mut image.pixels[(ny - 1 - iy) * nx..(ny - iy) * nx];
+        for (pixel, &v) in out.iter_mut().zip(row) {
+            if v.is_finite() {
+                // In [0, 255] for v in [lo, hi]; `as` saturates.
+                *pixel = ramp[((v - lo) * to_index).round() as usize & 255];
+            }
+        }
+    }
+    image
+}
+
+/// A colour bar on one row: `label` and the low end, the ramp, the high end.
+pub(crate) fn colour_bar_ui(ui: &mut egui::Ui, label: &str, lo: f64, hi: f64) {
+    ui.horizontal(|ui| {
+        ui.label(format!("{label} {}", fmt(lo)));
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(160.0, 12.0), egui::Sense::hover());
+        for k in 0..32 {
+            let t = k as f32 / 32.0;
+            let r = egui::Rect::from_min_max(
+                egui::pos2(rect.left() + t * rect.width(), rect.top()),
+                egui::pos2(rect.left() + (t + 1.0 / 32.0) * rect.width(), rect.bottom()),
+            );
+            ui.painter().rect_filled(r, 0.0, colormap(f64::from(t)));
+        }
+        ui.label(fmt(hi));
+    });
+}
+
 /// Segments for a circle of `radius_px` pixels whose chords stay within 0.25 px of the
 /// circle, from 8 to 64.
 pub(crate) fn circle_segments(radius_px: f64) -> usize {

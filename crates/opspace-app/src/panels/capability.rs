@@ -5,7 +5,7 @@
 //! refines within a budget a frame while the designer works (the tool's bounding box
 //! first, then the configurations), and says how far it is.
 
-use egui::{Color32, ColorImage, TextureHandle, TextureOptions};
+use egui::{Color32, TextureHandle, TextureOptions};
 use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
 use glam::DVec3;
 use opspace::model::{AnyDesign, SerialChain};
@@ -16,7 +16,7 @@ use opspace::workspace::capability::{
 use opspace::{DesignError, Figure};
 use web_time::Instant;
 
-use crate::draw::{colormap, colour_ramp, fmt, view_plot};
+use crate::draw::{colour_bar_ui, fmt, values_image, view_plot};
 use crate::session::{Edit, Session};
 
 /// Configurations the explorer's map takes of the joint box.
@@ -287,16 +287,7 @@ impl CapabilityPanel {
             nx * ny,
         );
         if *drawn != Some(key) || texture.is_none() {
-            let ramp = colour_ramp();
-            let mut image = ColorImage::filled([nx, ny], Color32::TRANSPARENT);
-            for (iy, row) in values.chunks_exact(nx).enumerate().take(ny) {
-                let out = &mut image.pixels[(ny - 1 - iy) * nx..(ny - iy) * nx];
-                for (pixel, &v) in out.iter_mut().zip(row) {
-                    if v.is_finite() {
-                        *pixel = ramp[((v - lo) / (hi - lo) * 255.0).round() as usize & 255];
-                    }
-                }
-            }
+            let image = values_image(&values, nx, ny, (lo, hi));
             match texture {
                 Some(t) => t.set(image, TextureOptions::NEAREST),
                 None => {
@@ -313,19 +304,7 @@ impl CapabilityPanel {
             Statistic::Count => "configurations reaching the voxel".to_owned(),
             st => format!("{} {}", st.name(), s.figure.label()),
         };
-        ui.horizontal(|ui| {
-            ui.label(format!("{label} {}", fmt(lo)));
-            let (rect, _) = ui.allocate_exact_size(egui::vec2(160.0, 12.0), egui::Sense::hover());
-            for k in 0..32 {
-                let t = k as f32 / 32.0;
-                let r = egui::Rect::from_min_max(
-                    egui::pos2(rect.left() + t * rect.width(), rect.top()),
-                    egui::pos2(rect.left() + (t + 1.0 / 32.0) * rect.width(), rect.bottom()),
-                );
-                ui.painter().rect_filled(r, 0.0, colormap(f64::from(t)));
-            }
-            ui.label(fmt(hi));
-        });
+        colour_bar_ui(ui, &label, lo, hi);
         let edge = map.grid.edge;
         let (x0, y0) = (slice.x[0] - 0.5 * edge, slice.y[0] - 0.5 * edge);
         let size = egui::vec2((nx as f64 * edge) as f32, (ny as f64 * edge) as f32);

@@ -5,7 +5,7 @@
 //! asked (at most 128), each level computed within a per-frame budget and shown once
 //! complete. Hover shows the value, a click moves the arm there.
 
-use egui::{Color32, ColorImage, TextureHandle, TextureOptions};
+use egui::{Color32, TextureHandle, TextureOptions};
 use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
 use opspace::dynamics::kinematics::Elbow;
 use opspace::workspace::chain::{cell_centres, chain_sample};
@@ -14,7 +14,7 @@ use opspace::{Arm, Design, DesignError, Figure, Map, MapRequest, Space};
 use opspace_figures::Grid;
 use web_time::Instant;
 
-use crate::draw::{colormap, colour_ramp, fmt, view_plot};
+use crate::draw::{fmt, view_plot};
 use crate::panels::export::{slug, Export, Format, Item};
 use crate::session::{Edit, Session};
 
@@ -410,19 +410,7 @@ impl HeatmapPanel {
             (0.0, 1.0)
         };
         let (nx, ny) = (m.x.len(), m.y.len());
-        let ramp = colour_ramp();
-        let to_index = 255.0 / (hi - lo);
-        let mut image = ColorImage::filled([nx, ny], Color32::TRANSPARENT);
-        for (iy, row) in values.chunks_exact(nx).enumerate().take(ny) {
-            // Row 0 of the image is the top, the largest y.
-            let out = &mut image.pixels[(ny - 1 - iy) * nx..(ny - iy) * nx];
-            for (pixel, &v) in out.iter_mut().zip(row) {
-                if !v.is_nan() {
-                    // In [0, 255] by the range above; `as` saturates.
-                    *pixel = ramp[((v - lo) * to_index).round() as usize & 255];
-                }
-            }
-        }
+        let image = crate::draw::values_image(values, nx, ny, (lo, hi));
         let texture = match texture {
             // Same size: overwrite the texels in place (glTexSubImage2D) rather than
             // reallocate the texture every frame of a drag.
@@ -569,20 +557,8 @@ impl HeatmapPanel {
         } else {
             h.range
         };
-        ui.horizontal(|ui| {
-            let scale = if h.key.log { " (log scale)" } else { "" };
-            ui.label(format!("{}{scale} {}", figure.label(), fmt(lo)));
-            let (rect, _) = ui.allocate_exact_size(egui::vec2(160.0, 12.0), egui::Sense::hover());
-            for k in 0..32 {
-                let t = k as f32 / 32.0;
-                let r = egui::Rect::from_min_max(
-                    egui::pos2(rect.left() + t * rect.width(), rect.top()),
-                    egui::pos2(rect.left() + (t + 1.0 / 32.0) * rect.width(), rect.bottom()),
-                );
-                ui.painter().rect_filled(r, 0.0, colormap(f64::from(t)));
-            }
-            ui.label(fmt(hi));
-        });
+        let scale = if h.key.log { " (log scale)" } else { "" };
+        crate::draw::colour_bar_ui(ui, &format!("{}{scale}", figure.label()), lo, hi);
         let q = session.q();
         let axes = h.key.axes;
         let marker = if h.map.space == Space::Joint {
