@@ -262,7 +262,10 @@ impl CapabilityPanel {
         let slice = slice_of(map, s, tool)?;
         // Out of view (below the fold of the scrolled column): the space, not the plot, so
         // that a frame of a drag elsewhere pays nothing for it.
-        let size = egui::vec2(ui.available_width(), 360.0 + 2.0 * ui.spacing().interact_size.y);
+        let size = egui::vec2(
+            ui.available_width(),
+            360.0 + 2.0 * ui.spacing().interact_size.y,
+        );
         if !ui.is_rect_visible(egui::Rect::from_min_size(ui.cursor().min, size)) {
             ui.allocate_space(size);
             return None;
