@@ -260,13 +260,14 @@ impl CapabilityPanel {
         }
         let map = map_of(job)?;
         let slice = slice_of(map, s, tool)?;
-        // Out of view (below the fold of the scrolled column): the space, not the plot, so
-        // that a frame of a drag elsewhere pays nothing for it.
+        // Out of view, or only its top edge in view (below the fold of the scrolled column):
+        // the space, not the plot, so that a frame of a drag elsewhere pays nothing for it.
         let size = egui::vec2(
             ui.available_width(),
             360.0 + 2.0 * ui.spacing().interact_size.y,
         );
-        if !ui.is_rect_visible(egui::Rect::from_min_size(ui.cursor().min, size)) {
+        let area = egui::Rect::from_min_size(ui.cursor().min, size);
+        if ui.clip_rect().intersect(area).height() < 60.0 {
             ui.allocate_space(size);
             return None;
         }
