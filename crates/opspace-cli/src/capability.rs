@@ -25,7 +25,7 @@ pub(crate) struct CapabilityArgs<'a> {
 }
 
 /// A core error about the request, named as the option that set it.
-fn option_error(e: DesignError) -> Failure {
+pub(crate) fn option_error(e: DesignError) -> Failure {
     let field = e.field();
     let option = ["voxel", "cells", "samples"]
         .into_iter()

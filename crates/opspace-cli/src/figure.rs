@@ -116,16 +116,8 @@ fn capability_view(
         samples: a.slice.samples,
         seed: a.slice.seed,
     };
-    let map = CapabilityMap::of_design(&design, &request).map_err(|e| {
-        let option = ["voxel", "samples"]
-            .into_iter()
-            .find(|o| e.field() == *o)
-            .map(|o| format!("--{o}"));
-        match option {
-            Some(o) => fail(e.with_field(o.as_str()).to_string()),
-            None => fail(e.to_string()),
-        }
-    })?;
+    let map =
+        CapabilityMap::of_design(&design, &request).map_err(crate::capability::option_error)?;
     let slice = map.slice(axis, offset).map_err(|e| fail(e.to_string()))?;
     if format == Format::Csv {
         return Ok(opspace_figures::capability_slice_csv(&map, &slice, figure).into_bytes());
