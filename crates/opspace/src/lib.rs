@@ -24,7 +24,7 @@ mod tests {
     /// `workspace` and `optimize`, each a folder whose modules are listed together. A
     /// folder's `mod.rs` is its hub (a use of `crate::model::X` where X is no module is a
     /// use of the hub): it sits above the modules it re-exports.
-    const STACK: [(&str, &str); 34] = [
+    const STACK: [(&str, &str); 35] = [
         ("error", include_str!("error.rs")),
         ("columns", include_str!("columns.rs")),
         ("algebra", include_str!("algebra.rs")),
@@ -71,6 +71,7 @@ mod tests {
             "workspace::capability",
             include_str!("workspace/capability.rs"),
         ),
+        ("workspace::task", include_str!("workspace/task.rs")),
         (
             "optimize::constraints",
             include_str!("optimize/constraints.rs"),

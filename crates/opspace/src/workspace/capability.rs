@@ -16,7 +16,7 @@
 //! Memory is O(voxels): [`MAX_VOXELS`] voxels of about 160 bytes at most.
 
 use glam::DVec3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::analysis::figure::{Figure, Sample};
 use crate::analysis::kernel::chain_figures_and_tool;
@@ -58,7 +58,7 @@ pub enum Resolution {
 }
 
 /// A grid of cubic voxels: `dims` of them from the corner `min` (m, base frame).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct VoxelGrid {
     /// The corner with the smallest coordinates (m).
     pub min: [f64; 3],
@@ -697,7 +697,112 @@ impl CapabilityMap {
     pub fn reached(&self) -> usize {
         self.voxels.iter().filter(|v| v.count > 0).count()
     }
+    /// The map as a part, in bytes: its configurations and the voxels they reach with
+    /// their statistics (not the empty ones). What a worker sends back, for
+    /// [`CapabilityMap::absorb`] on the map it is a part of; little-endian, its grid and its
+    /// arm's joint count first.
+    #[must_use]
+    pub fn to_part(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(PART_HEADER + self.reached() * PART_VOXEL);
+        out.extend_from_slice(PART_MAGIC);
+        for x in self.grid.min.iter().chain([&self.grid.edge]) {
+            out.extend_from_slice(&x.to_le_bytes());
+        }
+        for n in
+            self.grid
+                .dims
+                .iter()
+                .chain([&self.dof, &self.samples, &self.refused, &self.reached()])
+        {
+            out.extend_from_slice(&(*n as u64).to_le_bytes());
+        }
+        for (i, v) in self.voxels.iter().enumerate().filter(|(_, v)| v.count > 0) {
+            out.extend_from_slice(&(i as u64).to_le_bytes());
+            out.extend_from_slice(&(v.best as u64).to_le_bytes());
+            out.extend_from_slice(&u64::from(v.count).to_le_bytes());
+            for s in &v.stats {
+                for x in [s.min, s.max, s.sum] {
+                    out.extend_from_slice(&x.to_le_bytes());
+                }
+            }
+        }
+        out
+    }
+
+    /// Adds a part made by [`CapabilityMap::to_part`] of a map of other configurations on
+    /// the same grid and arm, as [`CapabilityMap::merge`] adds the map itself.
+    ///
+    /// # Errors
+    /// [`DesignError::Invalid`] (field `part`) for bytes that are not such a part (cut short,
+    /// another grid or arm, a voxel off the grid or twice); the map is then unchanged.
+    pub fn absorb(&mut self, bytes: &[u8]) -> Result<(), DesignError> {
+        let bad = |reason: &str| DesignError::Invalid {
+            field: "part".into(),
+            reason: reason.to_owned(),
+        };
+        if bytes.len() < PART_HEADER || &bytes[..PART_MAGIC.len()] != PART_MAGIC {
+            return Err(bad("not a part of a capability map"));
+        }
+        let word = |k: usize| -> [u8; 8] {
+            let at = PART_MAGIC.len() + 8 * k;
+            let mut w = [0; 8];
+            w.copy_from_slice(&bytes[at..at + 8]);
+            w
+        };
+        let float = |k: usize| f64::from_le_bytes(word(k));
+        let int = |k: usize| usize::try_from(u64::from_le_bytes(word(k))).unwrap_or(usize::MAX);
+        let grid = VoxelGrid {
+            min: [float(0), float(1), float(2)],
+            edge: float(3),
+            dims: [int(4), int(5), int(6)],
+        };
+        if grid != self.grid || int(7) != self.dof {
+            return Err(bad("a part of a map on another grid or of another arm"));
+        }
+        if matches!(self.source, Source::TwoLink(_)) {
+            return Err(bad("a two-link arm's closed form takes no parts"));
+        }
+        let (samples, refused, n) = (int(8), int(9), int(10));
+        if Some(bytes.len()) != n.checked_mul(PART_VOXEL).map(|b| b + PART_HEADER) {
+            return Err(bad("a part cut short or too long for its voxels"));
+        }
+        let mut voxels = Vec::with_capacity(n);
+        for k in 0..n {
+            let base = 11 + k * (PART_VOXEL / 8);
+            let (i, best, count) = (int(base), int(base + 1), int(base + 2));
+            let stats: [Stat; F] = std::array::from_fn(|f| Stat {
+                min: float(base + 3 + 3 * f),
+                max: float(base + 4 + 3 * f),
+                sum: float(base + 5 + 3 * f),
+            });
+            let after_last = voxels.last().is_none_or(|&(last, _)| i > last);
+            if i >= self.voxels.len() || !after_last {
+                return Err(bad("a voxel off the grid or given twice"));
+            }
+            let Ok(count) = u32::try_from(count) else {
+                return Err(bad("a voxel's count out of range"));
+            };
+            if count == 0 {
+                return Err(bad("a part lists only reached voxels"));
+            }
+            voxels.push((i, Voxel { count, stats, best }));
+        }
+        for (i, v) in &voxels {
+            self.voxels[*i].merge(v);
+        }
+        self.samples += samples;
+        self.refused += refused;
+        Ok(())
+    }
 }
+
+/// The bytes a part starts with ("opspace capability map part", version 1).
+const PART_MAGIC: &[u8; 8] = b"OSCMAP01";
+/// The header: the magic, the grid (4 floats, 3 counts), the joints, the configurations,
+/// the refused ones and the voxels listed.
+const PART_HEADER: usize = 8 + 8 * 11;
+/// A listed voxel: its index, best configuration and count, and each figure's three sums.
+const PART_VOXEL: usize = 8 * (3 + 3 * F);
 
 #[cfg(test)]
 mod tests {

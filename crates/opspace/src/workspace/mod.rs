@@ -12,6 +12,7 @@
 pub mod capability;
 pub mod chain;
 pub mod sampling;
+pub mod task;
 
 use serde::Serialize;
 
