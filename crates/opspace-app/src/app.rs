@@ -652,6 +652,7 @@ impl ExplorerApp {
             share_button: at(p.file.share_button),
             gravity_slider: at(p.design.fields.gravity_slider),
             optimizer: Some(p.optimize.snapshot(session)),
+            capability: p.capability.snapshot(),
             export: {
                 let e = &self.panels.arm_view.plane.export;
                 let items: serde_json::Map<String, serde_json::Value> = e
@@ -720,9 +721,11 @@ impl ExplorerApp {
         // The capability map last, and only while nothing else is live (a drag, an
         // optimizer's run): it waits rather than slow them.
         if !live {
-            more |= p
-                .capability
-                .refresh(&self.session, crate::panels::capability::REFINE_BUDGET_MS);
+            more |= p.capability.refresh(
+                ctx,
+                &self.session,
+                crate::panels::capability::REFINE_BUDGET_MS,
+            );
         }
         p.workspace_view.refresh(&self.session);
         self.instrumentation
@@ -840,8 +843,17 @@ impl ExplorerApp {
     #[cfg(target_arch = "wasm32")]
     fn follow_url(&mut self, ctx: &egui::Context) {
         const DEBOUNCE_S: f64 = 0.5;
-        if let Some(link) = crate::web::take_hash_design() {
-            self.open_link(link);
+        if let Some(hash) = crate::web::take_hash() {
+            if let Some(name) = hash.strip_prefix("#preset=") {
+                // As a file of the built-in design: an edit that Undo takes back.
+                self.open_link(
+                    opspace::model::AnyDesign::preset(name)
+                        .map(|d| d.to_json())
+                        .ok_or_else(|| format!("the link names no built-in design \"{name}\"")),
+                );
+            } else if let Some(link) = crate::link::design_of_fragment(&hash) {
+                self.open_link(link);
+            }
         }
         let now = ctx.input(|i| i.time);
         let revision = self.session.revision();

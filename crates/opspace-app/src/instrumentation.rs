@@ -97,6 +97,8 @@ pub struct Snapshot {
     pub optimizer: Option<crate::panels::optimize::OptimizeSnapshot>,
     /// The arm view's Export menu: its button, and while open each item's (points).
     pub export: serde_json::Value,
+    /// How far the capability map is.
+    pub capability: crate::panels::capability::CapabilitySnapshot,
 }
 
 /// What a test needs of a spatial arm on display.

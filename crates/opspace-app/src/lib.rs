@@ -15,6 +15,7 @@ pub mod placed;
 pub mod session;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
+pub mod workers;
 
 pub use app::{apply_style, ExplorerApp, State};
 

@@ -30,13 +30,10 @@ pub fn watch_hash() {
     on_change.forget();
 }
 
-/// The design of a fragment that arrived since the last call: `Some(Ok(text))` for a
-/// fragment that holds a design ([`crate::link`]), `Some(Err(why))` for one that cannot be
-/// decoded.
+/// A fragment that arrived since the last call (a link pasted into an open tab).
 #[must_use]
-pub fn take_hash_design() -> Option<Result<String, String>> {
-    let hash = NEW_HASH.with(|h| h.borrow_mut().take())?;
-    crate::link::design_of_fragment(&hash)
+pub fn take_hash() -> Option<String> {
+    NEW_HASH.with(|h| h.borrow_mut().take())
 }
 
 /// Puts the design in the address bar's fragment without a new history entry, so that a

@@ -108,18 +108,23 @@ fn a_robots_map_finds_its_reach_then_refines_and_says_so() {
     h.get_by_label("franka-panda").click();
     h.run_steps(2);
     h.get_by_label_contains("finding the tool's reach");
-    let mut seen = Vec::new();
-    for _ in 0..400 {
+    // The workers' parts arrive between frames: the count the map shows only grows.
+    let mut seen: Vec<usize> = Vec::new();
+    for _ in 0..2000 {
         if let Some(m) = h.state().capability().map() {
-            seen.push(m.samples);
+            if seen.last() != Some(&m.samples) {
+                seen.push(m.samples);
+            }
             if seen.len() > 3 {
                 break;
             }
         }
+        std::thread::sleep(std::time::Duration::from_millis(5));
         h.run_steps(1);
     }
-    assert!(seen.len() > 3, "the map never started filling");
+    assert!(seen.len() > 3, "the map never started filling: {seen:?}");
     assert!(seen.windows(2).all(|w| w[0] < w[1]), "{seen:?}");
+    assert!(h.state().capability().snapshot().workers >= 1);
     h.get_by_label_contains("configurations, refining");
     // The tool's voxel is in the grid; the slice passes through the tool.
     assert!(h.state().capability().settings.through_tool);

@@ -5,28 +5,35 @@
 //! refines within a budget a frame while the designer works (the tool's bounding box
 //! first, then the configurations), and says how far it is.
 
+use std::collections::BTreeMap;
+
 use egui::{Color32, TextureHandle, TextureOptions};
 use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
 use glam::DVec3;
 use opspace::model::{AnyDesign, SerialChain};
 use opspace::workspace::capability::{
-    tool_bounds_of, CapabilityMap, CapabilityRequest, Resolution, Statistic, VoxelGrid,
-    CAPABILITY_FIGURES,
+    CapabilityMap, CapabilityRequest, Resolution, Statistic, VoxelGrid, BLOCK, CAPABILITY_FIGURES,
 };
+use opspace::workspace::task::{MapReply, MapTask, Outcome};
 use opspace::{DesignError, Figure};
+use serde::Serialize;
 use web_time::Instant;
 
 use crate::draw::{colour_bar_ui, fmt, values_image, view_plot};
 use crate::session::{Edit, Session};
+use crate::workers::Pool;
 
-/// Configurations the explorer's map takes of the joint box.
-pub const TARGET_SAMPLES: usize = 1 << 16;
-/// Milliseconds of map work a frame.
+/// The sample sizes a designer picks from: quick, fine, and the million.
+pub const SAMPLE_CHOICES: [usize; 3] = [1 << 16, 1 << 18, 1 << 20];
+/// The configurations of the quick map shown first when more are asked for.
+pub const PREVIEW: usize = 1 << 16;
+/// Milliseconds of map work a frame when the main thread builds the map itself (no
+/// worker started).
 pub const REFINE_BUDGET_MS: f64 = 2.0;
-/// Configurations a step: the bounds pass is forward kinematics only, the fill a whole
-/// analysis each.
-const BOUNDS_STEP: usize = 1024;
-const FILL_STEP: usize = 64;
+/// Configurations a task: the bounds pass is forward kinematics only, the fill a whole
+/// analysis each; on the main thread a frame's budget holds only a few.
+const BOUNDS_STEP: [usize; 2] = [1024, 1 << 16];
+const FILL_STEP: [usize; 2] = [64, BLOCK];
 /// The seed of the explorer's sequence (the CLI's default too, so that the two agree).
 const SEED: u64 = 1;
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -46,6 +53,8 @@ pub struct CapabilitySettings {
     pub statistic: Statistic,
     /// The voxel edge (m).
     pub voxel: f64,
+    /// Configurations of the joint box the map takes.
+    pub samples: usize,
 }
 
 impl Default for CapabilitySettings {
@@ -57,37 +66,153 @@ impl Default for CapabilitySettings {
             figure: Figure::IsoAccelZero,
             statistic: Statistic::Best,
             voxel: 0.08,
+            samples: SAMPLE_CHOICES[2],
         }
     }
 }
 
 /// How far a map is.
 enum Phase {
-    /// The tool's bounding box over the first `done` configurations.
+    /// The tool's bounding box over the first `done` configurations answered.
     Bounds { lo: DVec3, hi: DVec3, done: usize },
-    /// The map, filled with its first `map.samples` configurations.
-    Filling(Box<CapabilityMap>),
+    /// The map, filled in order with its first `map.samples` configurations; the parts
+    /// that came early wait in `parts` by their first configuration.
+    Filling {
+        map: Box<CapabilityMap>,
+        parts: BTreeMap<usize, Vec<u8>>,
+    },
     /// A two-link arm's closed form, or the whole sample: nothing left to do.
     Done(Box<CapabilityMap>),
 }
 
 /// The map of one design at one voxel size.
 struct Job {
-    key: (u64, u64, u64),
+    key: (u64, u64, u64, usize),
+    /// Its tasks' job number (the answers to an older job's tasks are dropped).
+    id: u64,
+    design: String,
     chain: SerialChain,
+    samples: usize,
     phase: Phase,
+    /// The first configuration of the phase not yet sent.
+    sent: usize,
+    started: Instant,
+    /// When the grid was known, the first part in the map, and the last (ms after the
+    /// start).
+    grid_ms: Option<f64>,
+    first_ms: Option<f64>,
+    done_ms: Option<f64>,
+}
+
+impl Job {
+    /// The next task of the phase, `None` when all are sent.
+    fn next_task(&mut self, step: [usize; 2]) -> Option<MapTask> {
+        let (grid, step) = match &self.phase {
+            Phase::Done(_) => return None,
+            Phase::Bounds { .. } => (None, step[0]),
+            Phase::Filling { map, .. } => (Some(map.grid), step[1]),
+        };
+        if self.sent >= self.samples {
+            return None;
+        }
+        let end = (self.sent + step).min(self.samples);
+        let task = MapTask {
+            job: self.id,
+            design: self.design.clone(),
+            seed: SEED,
+            start: self.sent,
+            end,
+            grid,
+        };
+        self.sent = end;
+        Some(task)
+    }
+
+    /// Takes an answer to one of its tasks.
+    fn receive(&mut self, reply: MapReply, voxel: f64) -> Result<(), DesignError> {
+        let failed = |reason: String| DesignError::Unsupported {
+            field: "capability map".into(),
+            reason,
+        };
+        let outcome = reply.outcome.map_err(failed)?;
+        match (&mut self.phase, outcome) {
+            (Phase::Bounds { lo, hi, done }, Outcome::Bounds { lo: a, hi: b }) => {
+                (*lo, *hi, *done) = (lo.min(a), hi.max(b), *done + (reply.end - reply.start));
+                if *done == self.samples {
+                    let grid = VoxelGrid::around(*lo, *hi, Resolution::Edge(voxel))?;
+                    let map = CapabilityMap::empty(&self.chain, grid, SEED);
+                    self.phase = Phase::Filling {
+                        map: Box::new(map),
+                        parts: BTreeMap::new(),
+                    };
+                    self.sent = 0;
+                    self.grid_ms = Some(self.started.elapsed().as_secs_f64() * 1000.0);
+                }
+            }
+            (Phase::Filling { map, parts }, Outcome::Part(part)) => {
+                parts.insert(reply.start, part);
+                while let Some(part) = parts.remove(&map.samples) {
+                    map.absorb(&part)?;
+                    let ms = self.started.elapsed().as_secs_f64() * 1000.0;
+                    self.first_ms.get_or_insert(ms);
+                }
+            }
+            _ => return Err(failed("an answer of another phase".to_owned())),
+        }
+        let complete =
+            matches!(&self.phase, Phase::Filling { map, .. } if map.samples == self.samples);
+        if complete {
+            self.done_ms = Some(self.started.elapsed().as_secs_f64() * 1000.0);
+            let empty = Phase::Bounds {
+                lo: DVec3::ZERO,
+                hi: DVec3::ZERO,
+                done: 0,
+            };
+            if let Phase::Filling { map, .. } = std::mem::replace(&mut self.phase, empty) {
+                self.phase = Phase::Done(map);
+            }
+        }
+        Ok(())
+    }
 }
 
 /// What a drawn slice is of: the design's revision, the configurations in the map, the
 /// axis, the plane and the voxel edge (bits), the figure, the statistic and the cells.
 type DrawnKey = (u64, usize, usize, [u64; 2], Figure, Statistic, usize);
 
+/// What the snapshot says of the map (the browser test's seam).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CapabilitySnapshot {
+    /// The workers building it (0: the main thread).
+    pub workers: usize,
+    /// Configurations in the map, and how many it takes.
+    pub samples: usize,
+    /// See `samples`.
+    pub target: usize,
+    /// Voxels reached.
+    pub reached: usize,
+    /// ms from the start of the map to its grid (the tool's reach over every
+    /// configuration), its first part and its last.
+    pub grid_ms: Option<f64>,
+    /// See `grid_ms`.
+    pub first_ms: Option<f64>,
+    /// See `first_ms`.
+    pub done_ms: Option<f64>,
+    /// Why there is no map.
+    pub error: Option<String>,
+}
+
 /// The capability panel.
 #[derive(Default)]
 pub struct CapabilityPanel {
     /// What it shows.
     pub settings: CapabilitySettings,
-    job: Option<Job>,
+    /// The maps under way: a quick one of [`PREVIEW`] configurations first when more are
+    /// asked for, shown until the full one has as many (its grid waits for the tool's
+    /// reach over all of them).
+    stages: Vec<Job>,
+    jobs: u64,
+    pool: Option<Pool>,
     error: Option<DesignError>,
     texture: Option<TextureHandle>,
     /// The key of what the texture shows.
@@ -97,86 +222,106 @@ pub struct CapabilityPanel {
 }
 
 impl CapabilityPanel {
-    /// Advances the map of the session's design within `budget_ms`; returns whether more
-    /// remains.
-    pub fn refresh(&mut self, session: &Session, budget_ms: f64) -> bool {
+    /// Advances the map of the session's design: sends its next tasks to the workers and
+    /// takes their answers (with no worker, answers them for `budget_ms`); returns whether
+    /// a frame must follow for more (a worker's answer asks for its own).
+    pub fn refresh(&mut self, ctx: &egui::Context, session: &Session, budget_ms: f64) -> bool {
+        let pool = self.pool.get_or_insert_with(|| Pool::start(ctx));
         let key = (
             session.arm_id(),
             session.revision(),
             self.settings.voxel.to_bits(),
+            self.settings.samples,
         );
-        if self.job.as_ref().is_none_or(|j| j.key != key) {
+        if pool.lost() || self.stages.first().is_none_or(|j| j.key != key) {
             self.error = None;
-            self.job = None;
+            self.stages.clear();
             self.drawn = None;
-            match start(session, key, self.settings.voxel) {
-                Ok(job) => self.job = Some(job),
-                Err(e) => self.error = Some(e),
+            let mut sizes = vec![self.settings.samples];
+            if self.settings.samples > PREVIEW {
+                sizes.insert(0, PREVIEW);
             }
-        }
-        let Some(job) = self.job.as_mut() else {
-            return false;
-        };
-        let t0 = Instant::now();
-        while t0.elapsed().as_secs_f64() * 1000.0 < budget_ms {
-            match &mut job.phase {
-                Phase::Done(_) => return false,
-                Phase::Bounds { lo, hi, done } => {
-                    let end = (*done + BOUNDS_STEP).min(TARGET_SAMPLES);
-                    let (a, b) = tool_bounds_of(&job.chain, SEED, *done..end);
-                    (*lo, *hi, *done) = (lo.min(a), hi.max(b), end);
-                    if end == TARGET_SAMPLES {
-                        let resolution = Resolution::Edge(self.settings.voxel);
-                        match VoxelGrid::around(*lo, *hi, resolution) {
-                            Ok(grid) => {
-                                let map = CapabilityMap::empty(&job.chain, grid, SEED);
-                                job.phase = Phase::Filling(Box::new(map));
-                            }
-                            Err(e) => {
-                                self.error = Some(e);
-                                self.job = None;
-                                return false;
-                            }
+            for samples in sizes {
+                self.jobs += 1;
+                match start(session, key, self.jobs, samples, self.settings.voxel) {
+                    Ok(job) => {
+                        let closed = matches!(job.phase, Phase::Done(_));
+                        self.stages.push(job);
+                        if closed {
+                            break;
                         }
                     }
-                }
-                Phase::Filling(map) => {
-                    let done = map.samples;
-                    let end = (done + FILL_STEP).min(TARGET_SAMPLES);
-                    if let Err(e) = map.fill(&job.chain, done..end) {
+                    Err(e) => {
                         self.error = Some(e);
-                        self.job = None;
-                        return false;
-                    }
-                    if end == TARGET_SAMPLES {
-                        let Phase::Filling(map) = std::mem::replace(
-                            &mut job.phase,
-                            Phase::Bounds {
-                                lo: DVec3::ZERO,
-                                hi: DVec3::ZERO,
-                                done: 0,
-                            },
-                        ) else {
-                            return false;
-                        };
-                        job.phase = Phase::Done(map);
+                        self.stages.clear();
+                        break;
                     }
                 }
             }
         }
-        !matches!(job.phase, Phase::Done(_))
+        let t0 = Instant::now();
+        let step = if pool.workers() == 0 { 0 } else { 1 };
+        loop {
+            while pool.room() > 0 {
+                // The stages in turn: the full map's tasks once the preview's are all out.
+                let task = self
+                    .stages
+                    .iter_mut()
+                    .find_map(|j| j.next_task([BOUNDS_STEP[step], FILL_STEP[step]]));
+                match task {
+                    Some(task) => pool.send(task),
+                    None => break,
+                }
+            }
+            let left = budget_ms - t0.elapsed().as_secs_f64() * 1000.0;
+            for reply in pool.take(left) {
+                let Some(job) = self.stages.iter_mut().find(|j| j.id == reply.job) else {
+                    continue;
+                };
+                if let Err(e) = job.receive(reply, self.settings.voxel) {
+                    self.error = Some(e);
+                    self.stages.clear();
+                }
+            }
+            let done = self
+                .stages
+                .last()
+                .is_none_or(|j| matches!(j.phase, Phase::Done(_)));
+            if done || pool.workers() > 0 || t0.elapsed().as_secs_f64() * 1000.0 >= budget_ms {
+                // With workers, their answers ask for the frames; a frame is owed only
+                // when nothing is under way to ask for one.
+                return !done && (pool.workers() == 0 || pool.in_flight() == 0);
+            }
+        }
+    }
+
+    /// What the snapshot says of the map.
+    #[must_use]
+    pub fn snapshot(&self) -> CapabilitySnapshot {
+        let map = self.map();
+        let (first, last) = (self.stages.first(), self.stages.last());
+        CapabilitySnapshot {
+            workers: self.pool.as_ref().map_or(0, Pool::workers),
+            samples: map.map_or(0, |m| m.samples),
+            target: last.map_or(0, |j| j.samples),
+            reached: map.map_or(0, CapabilityMap::reached),
+            grid_ms: first.and_then(|j| j.grid_ms),
+            first_ms: first.and_then(|j| j.first_ms),
+            done_ms: last.and_then(|j| j.done_ms),
+            error: self.error.as_ref().map(ToString::to_string),
+        }
     }
 
     /// The map so far, `None` while its bounds are found.
     #[must_use]
     pub fn map(&self) -> Option<&CapabilityMap> {
-        map_of(self.job.as_ref())
+        map_of(shown(&self.stages))
     }
 
     /// Whether the map has all its configurations.
     #[must_use]
     pub fn is_done(&self) -> bool {
-        matches!(self.job.as_ref().map(|j| &j.phase), Some(Phase::Done(_)))
+        matches!(self.stages.last().map(|j| &j.phase), Some(Phase::Done(_)))
     }
 
     /// The voxel of the shown slice's cell (ix, iy), for the tests.
@@ -191,11 +336,12 @@ impl CapabilityPanel {
         ui.label(self.status());
         let Self {
             settings: s,
-            job,
+            stages,
             error,
             texture,
             drawn,
             rect,
+            ..
         } = self;
         ui.horizontal_wrapped(|ui| {
             egui::ComboBox::from_label("figure")
@@ -225,6 +371,13 @@ impl CapabilityPanel {
                     }
                 });
             ui.checkbox(&mut s.through_tool, "through the tool");
+            egui::ComboBox::from_label("configurations")
+                .selected_text(s.samples.to_string())
+                .show_ui(ui, |ui| {
+                    for n in SAMPLE_CHOICES {
+                        ui.selectable_value(&mut s.samples, n, n.to_string());
+                    }
+                });
         });
         // A coarser voxel gathers more configurations each: fewer empty cells in the
         // explorer's sample, a blurrier map.
@@ -234,7 +387,7 @@ impl CapabilityPanel {
                 .fixed_decimals(2),
         );
         let tool = tool_point(session);
-        let job = job.as_ref();
+        let job = shown(stages);
         if let Some(map) = map_of(job) {
             let g = map.grid;
             let (lo, hi) = (
@@ -386,21 +539,33 @@ impl CapabilityPanel {
 
     /// How far the map is, in a designer's words.
     fn status(&self) -> String {
-        let Some(job) = &self.job else {
+        let (Some(job), Some(last)) = (shown(&self.stages), self.stages.last()) else {
             return "no map".to_owned();
+        };
+        let workers = match self.pool.as_ref().map_or(0, Pool::workers) {
+            0 => "on the main thread".to_owned(),
+            1 => "on 1 worker".to_owned(),
+            n => format!("on {n} workers"),
         };
         match &job.phase {
             Phase::Bounds { done, .. } => format!(
-                "finding the tool's reach: {} %",
-                100 * done / TARGET_SAMPLES
+                "finding the tool's reach: {} % ({workers})",
+                100 * done / job.samples
             ),
-            Phase::Filling(m) | Phase::Done(m) => {
+            Phase::Filling { map: m, .. } | Phase::Done(m) => {
                 let how = if m.is_closed_form() {
                     "the closed form at every voxel centre, both elbows".to_owned()
-                } else if matches!(job.phase, Phase::Done(_)) {
-                    format!("{} configurations of the joint box", m.samples)
+                } else if let Some(ms) = last.done_ms {
+                    format!(
+                        "{} configurations of the joint box in {} s",
+                        m.samples,
+                        fmt(ms / 1000.0)
+                    )
                 } else {
-                    format!("{} of {TARGET_SAMPLES} configurations, refining", m.samples)
+                    format!(
+                        "{} of {} configurations, refining {workers}",
+                        m.samples, last.samples
+                    )
                 };
                 format!(
                     "{} voxels of {} m reached; {how}",
@@ -412,10 +577,23 @@ impl CapabilityPanel {
     }
 }
 
+/// The stage to show: the last once it has as many configurations as the one before (or
+/// all of its own), else the one before.
+fn shown(stages: &[Job]) -> Option<&Job> {
+    let last = stages.last()?;
+    let count = |j: &Job| map_of(Some(j)).map_or(0, |m| m.samples);
+    match stages.iter().rev().nth(1) {
+        Some(before) if count(last) < count(before) && !matches!(last.phase, Phase::Done(_)) => {
+            Some(before)
+        }
+        _ => Some(last),
+    }
+}
+
 /// The map of `job` so far, `None` while its bounds are found.
 fn map_of(job: Option<&Job>) -> Option<&CapabilityMap> {
     match &job?.phase {
-        Phase::Filling(m) | Phase::Done(m) => Some(m),
+        Phase::Filling { map: m, .. } | Phase::Done(m) => Some(m),
         Phase::Bounds { .. } => None,
     }
 }
@@ -440,9 +618,31 @@ fn tool_point(session: &Session) -> Option<DVec3> {
 
 /// A new map of the session's design: a two-link arm's closed form at once, any other
 /// arm's bounds first.
-fn start(session: &Session, key: (u64, u64, u64), voxel: f64) -> Result<Job, DesignError> {
+fn start(
+    session: &Session,
+    key: (u64, u64, u64, usize),
+    id: u64,
+    samples: usize,
+    voxel: f64,
+) -> Result<Job, DesignError> {
     let design: &AnyDesign = session.design();
-    let chain = session.chain().clone();
+    let mut job = Job {
+        key,
+        id,
+        design: design.to_json(),
+        chain: session.chain().clone(),
+        samples,
+        phase: Phase::Bounds {
+            lo: DVec3::splat(f64::INFINITY),
+            hi: DVec3::splat(f64::NEG_INFINITY),
+            done: 0,
+        },
+        sent: 0,
+        started: Instant::now(),
+        grid_ms: None,
+        first_ms: None,
+        done_ms: None,
+    };
     if let AnyDesign::Planar(_) = design {
         if session
             .arm()
@@ -454,20 +654,12 @@ fn start(session: &Session, key: (u64, u64, u64), voxel: f64) -> Result<Job, Des
                 seed: SEED,
             };
             let map = CapabilityMap::of_design(design, &request)?;
-            return Ok(Job {
-                key,
-                chain,
-                phase: Phase::Done(Box::new(map)),
-            });
+            job.samples = map.samples;
+            job.phase = Phase::Done(Box::new(map));
+            job.grid_ms = Some(0.0);
+            job.first_ms = Some(0.0);
+            job.done_ms = Some(job.started.elapsed().as_secs_f64() * 1000.0);
         }
     }
-    Ok(Job {
-        key,
-        chain,
-        phase: Phase::Bounds {
-            lo: DVec3::splat(f64::INFINITY),
-            hi: DVec3::splat(f64::NEG_INFINITY),
-            done: 0,
-        },
-    })
+    Ok(job)
 }

@@ -32,9 +32,20 @@ const PRIMES: [u64; crate::model::planar::MAX_JOINTS] = [2, 3, 5, 7, 11, 13, 17,
 
 /// The radical inverse of `i` in base `b`: the digits of i mirrored about the point.
 #[must_use]
-pub fn radical_inverse(mut i: u64, b: u64) -> f64 {
+pub fn radical_inverse(i: u64, b: u64) -> f64 {
     let inv = 1.0 / b as f64;
     let (mut f, mut x) = (inv, 0.0);
+    // The same digits in 32-bit arithmetic where they fit (every index of a sequence of
+    // MAX_SAMPLES): a 32-bit division is about twice as fast as a 64-bit one.
+    if let (Ok(mut i), Ok(b)) = (u32::try_from(i), u32::try_from(b)) {
+        while i > 0 {
+            x += f64::from(i % b) * f;
+            i /= b;
+            f *= inv;
+        }
+        return x;
+    }
+    let mut i = i;
     while i > 0 {
         x += (i % b) as f64 * f;
         i /= b;
