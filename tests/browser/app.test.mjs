@@ -433,6 +433,80 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
 // the machine's cores meanwhile. There is no GPU here: SwiftShader rasterises on the same
 // two cores as the page. The figures are printed, not asserted (timing depends on the
 // machine); the test asserts that the frames ran and the work was the same.
+// The capability map builds in Web Workers (crates/opspace-worker, each its own wasm):
+// asked for by a link pasted into an open tab, a first slice shows within a fraction of a
+// second and the map of 2^20 configurations fills in seconds while the page's own frames
+// stay short. The figures are printed (wall clock for the map, the trace's thread time for
+// the frames), not asserted; what is asserted: workers did the work, and the map is the
+// native CLI's (the same voxels reached, the tool's voxel with the same count and best r0).
+test('the capability map builds in Web Workers, off the main thread, and is the CLI\'s map', async () => {
+  const server = await serve();
+  const port = server.address().port;
+  const browser = await chromium.launch(launchOptions);
+  try {
+    const { page, errors } = await openExplorer(browser, `http://127.0.0.1:${port}/#preset=franka-panda`,
+      (s) => s.chain && s.capability.done_ms);
+    const paper = fs.readFileSync(path.resolve(import.meta.dirname, '../fixtures/url-design.json'), 'utf8');
+    await page.evaluate((h) => { window.location.hash = h; }, `#design=${encodeURIComponent(paper)}`);
+    await page.waitForFunction(() => !JSON.parse(window.wasmBindings.opspace_state()).chain, null, { timeout: 10_000, polling: 100 });
+    await page.waitForTimeout(1000);
+    // Ask: the Panda's link pasted into the open tab.
+    await browser.startTracing(page, { categories: ['devtools.timeline'] });
+    const t0 = Date.now();
+    await page.evaluate(() => { window.location.hash = '#preset=franka-panda'; });
+    let first = null;
+    let s = null;
+    for (let k = 0; k < 1200; k++) {
+      await page.waitForTimeout(50);
+      s = await state(page);
+      if (s.chain && s.capability.samples > 0 && first === null) first = Date.now() - t0;
+      if (s.chain && s.capability.done_ms) break;
+    }
+    const wall = Date.now() - t0;
+    const trace = JSON.parse((await browser.stopTracing()).toString());
+    const c = s.capability;
+    assert.ok(c.done_ms, `the map finished: ${JSON.stringify(c)}`);
+    assert.ok(c.workers >= 1, 'Web Workers built it');
+    assert.equal(c.samples, 1 << 20);
+    assert.equal(c.error, null);
+    const callbacks = (trace.traceEvents ?? trace)
+      .filter((e) => e.name === 'FireAnimationFrame' && e.ph === 'X' && typeof e.tdur === 'number')
+      .sort((a, b) => a.ts - b.ts);
+    const frameCpu = [];
+    let end = -Infinity;
+    for (const e of callbacks) {
+      if (e.ts > end + 1000) frameCpu.push(0);
+      frameCpu[frameCpu.length - 1] += e.tdur / 1000;
+      end = Math.max(end, e.ts + e.dur);
+    }
+    assert.ok(frameCpu.length > 10, 'frames were drawn while the map built');
+    const sorted = [...frameCpu].sort((a, b) => a - b);
+    console.log(`browser, Panda capability map on ${c.workers} Web Workers: first slice ${first} ms after the link (app: grid ${c.grid_ms.toFixed(0)} ms, first part ${c.first_ms.toFixed(0)} ms), ${c.samples} configurations in ${(c.done_ms / 1000).toFixed(1)} s (wall clock ${(wall / 1000).toFixed(1)} s), ${c.reached} voxels reached`);
+    console.log(`browser, Panda capability map: main-thread CPU of each animation frame while it built (trace, thread time): ${frameCpu.length} frames, mean ${(frameCpu.reduce((a, b) => a + b, 0) / frameCpu.length).toFixed(1)} ms, 95th percentile ${sorted[Math.floor(0.95 * sorted.length)].toFixed(1)} ms, worst ${sorted[sorted.length - 1].toFixed(1)} ms`);
+    const cli = process.env.OPSPACE_CLI;
+    if (cli) {
+      const out = path.join(shots, 'opspace-web-capability.csv');
+      execFileSync(cli, ['capability', 'preset:franka-panda', '--voxel', '0.08', '--samples', String(1 << 20), '--seed', '1', '--out', out]);
+      const rows = fs.readFileSync(out, 'utf8').trim().split('\n');
+      const header = rows[0].split(',');
+      assert.equal(rows.length - 1, c.reached, 'the voxels reached are the CLI\'s');
+      const [centre, count, best] = c.tool_voxel;
+      const row = rows.slice(1).map((r) => r.split(',').map(Number))
+        .find((r) => [0, 1, 2].every((a) => Math.abs(r[a] - centre[a]) < 1e-9));
+      assert.ok(row, `the tool's voxel ${centre} is in the CLI's map`);
+      assert.equal(row[header.indexOf('count')], count, 'its count is the CLI\'s');
+      const want = row[header.indexOf('best_iso_accel_zero')];
+      assert.ok(Math.abs(best - want) <= 1e-9 * want, `its best r0 ${best} against the CLI's ${want}`);
+    }
+    const shot = path.join(shots, 'opspace-web-capability.png');
+    await page.screenshot({ path: shot });
+    assert.deepEqual(errors, [], 'no console errors');
+  } finally {
+    await browser.close();
+    server.close();
+  }
+});
+
 test('the arm view exports its SVG and a PNG the browser rasterises, as downloads', async () => {
   const server = await serve();
   const port = server.address().port;

@@ -652,7 +652,7 @@ impl ExplorerApp {
             share_button: at(p.file.share_button),
             gravity_slider: at(p.design.fields.gravity_slider),
             optimizer: Some(p.optimize.snapshot(session)),
-            capability: p.capability.snapshot(),
+            capability: p.capability.snapshot(session),
             export: {
                 let e = &self.panels.arm_view.plane.export;
                 let items: serde_json::Map<String, serde_json::Value> = e

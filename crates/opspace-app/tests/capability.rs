@@ -124,7 +124,7 @@ fn a_robots_map_finds_its_reach_then_refines_and_says_so() {
     }
     assert!(seen.len() > 3, "the map never started filling: {seen:?}");
     assert!(seen.windows(2).all(|w| w[0] < w[1]), "{seen:?}");
-    assert!(h.state().capability().snapshot().workers >= 1);
+    assert!(h.state().capability().snapshot(h.state().session()).workers >= 1);
     h.get_by_label_contains("configurations, refining");
     // The tool's voxel is in the grid; the slice passes through the tool.
     assert!(h.state().capability().settings.through_tool);

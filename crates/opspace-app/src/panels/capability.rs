@@ -200,6 +200,8 @@ pub struct CapabilitySnapshot {
     pub done_ms: Option<f64>,
     /// Why there is no map.
     pub error: Option<String>,
+    /// The voxel the tool is in: its centre (m), its count and its best r0 (m/s²).
+    pub tool_voxel: Option<([f64; 3], u32, Option<f64>)>,
 }
 
 /// The capability panel.
@@ -297,8 +299,17 @@ impl CapabilityPanel {
 
     /// What the snapshot says of the map.
     #[must_use]
-    pub fn snapshot(&self) -> CapabilitySnapshot {
+    pub fn snapshot(&self, session: &Session) -> CapabilitySnapshot {
         let map = self.map();
+        let tool_voxel = map.zip(tool_point(session)).and_then(|(m, p)| {
+            let cell = m.grid.cell_of(p)?;
+            let i = m.grid.index(cell);
+            Some((
+                m.grid.centre(cell),
+                m.count(i),
+                m.value(i, Figure::IsoAccelZero, Statistic::Best),
+            ))
+        });
         let (first, last) = (self.stages.first(), self.stages.last());
         CapabilitySnapshot {
             workers: self.pool.as_ref().map_or(0, Pool::workers),
@@ -309,6 +320,7 @@ impl CapabilityPanel {
             first_ms: first.and_then(|j| j.first_ms),
             done_ms: last.and_then(|j| j.done_ms),
             error: self.error.as_ref().map(ToString::to_string),
+            tool_voxel,
         }
     }
 
