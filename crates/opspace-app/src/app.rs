@@ -808,7 +808,8 @@ impl ExplorerApp {
                 let cloud = p.summary.cloud();
                 if !planar {
                     // The 3-D view wants the width; the heatmap goes below it.
-                    edits.extend(p.arm_view.ui(ui, session, cloud));
+                    let slice = p.capability.spatial_slice(session);
+                    edits.extend(p.arm_view.ui(ui, session, cloud, slice.as_ref()));
                     ui.heading("Heatmap");
                     edits.extend(p.heatmap.ui(ui, session));
                     ui.heading("Capability map: where the arm is strong");
@@ -820,7 +821,7 @@ impl ExplorerApp {
                 ui.horizontal_top(|ui| {
                     ui.vertical(|ui| {
                         ui.set_width(column);
-                        edits.extend(p.arm_view.ui(ui, session, cloud));
+                        edits.extend(p.arm_view.ui(ui, session, cloud, None));
                     });
                     ui.vertical(|ui| {
                         ui.set_width(column);

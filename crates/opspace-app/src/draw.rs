@@ -186,6 +186,24 @@ pub(crate) fn values_image(
 }
 
 /// A colour bar on one row: `label` and the low end, the ramp, the high end.
+/// A colour bar from the low end on the left to the high end on the right, painted in
+/// `bar` (the 3-D view's legends).
+pub(crate) fn colour_bar(painter: &egui::Painter, bar: egui::Rect) {
+    let mut legend = egui::Mesh::default();
+    for k in 0..32 {
+        let t = f64::from(k) / 31.0;
+        let x0 = bar.left() + bar.width() * (k as f32) / 32.0;
+        legend.add_colored_rect(
+            egui::Rect::from_min_max(
+                egui::pos2(x0, bar.top()),
+                egui::pos2(x0 + bar.width() / 32.0 + 0.5, bar.bottom()),
+            ),
+            colormap(t),
+        );
+    }
+    painter.add(egui::Shape::mesh(legend));
+}
+
 pub(crate) fn colour_bar_ui(ui: &mut egui::Ui, label: &str, lo: f64, hi: f64) {
     ui.horizontal(|ui| {
         ui.label(format!("{label} {}", fmt(lo)));

@@ -7,6 +7,7 @@
 
 use opspace::Figure;
 
+use crate::panels::capability::SpatialSlice;
 use crate::panels::summary::CloudPoint;
 use crate::panels::{PlaneView, SpaceView};
 use crate::session::{Edit, Session};
@@ -22,12 +23,14 @@ pub struct ArmView {
 
 impl ArmView {
     /// Draws the arm shown, with its heading; returns the configuration a drag of the tool
-    /// asks for. `cloud` is the workspace summary's samples (drawn in 3-D).
+    /// asks for. `cloud` is the workspace summary's samples and `slice` the capability
+    /// map's slice (both drawn in 3-D only).
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
         session: &Session,
         cloud: Option<(&[CloudPoint], Figure)>,
+        slice: Option<&SpatialSlice>,
     ) -> Option<Edit> {
         if session.planar().is_some() {
             ui.heading("Arm and acceleration polytopes");
@@ -35,7 +38,7 @@ impl ArmView {
         } else {
             ui.heading("Arm and acceleration polytopes (3-D)");
             ui.label("drag to turn, scroll to zoom, double-click to reset the view");
-            self.space.ui(ui, session, cloud)
+            self.space.ui(ui, session, cloud, slice)
         }
     }
 

@@ -55,6 +55,8 @@ pub struct CapabilitySettings {
     pub voxel: f64,
     /// Configurations of the joint box the map takes.
     pub samples: usize,
+    /// The slice is drawn in the 3-D view too (a spatial arm's).
+    pub in_space: bool,
 }
 
 impl Default for CapabilitySettings {
@@ -67,6 +69,7 @@ impl Default for CapabilitySettings {
             statistic: Statistic::Best,
             voxel: 0.08,
             samples: SAMPLE_CHOICES[2],
+            in_space: true,
         }
     }
 }
@@ -383,6 +386,9 @@ impl CapabilityPanel {
                     }
                 });
             ui.checkbox(&mut s.through_tool, "through the tool");
+            if session.planar().is_none() {
+                ui.checkbox(&mut s.in_space, "in the 3-D view");
+            }
             egui::ComboBox::from_label("configurations")
                 .selected_text(s.samples.to_string())
                 .show_ui(ui, |ui| {
@@ -437,21 +443,7 @@ impl CapabilityPanel {
             return None;
         }
         let s = s.clone();
-        let values: Vec<f64> = slice
-            .voxels
-            .iter()
-            .map(|&v| map.value(v, s.figure, s.statistic).unwrap_or(f64::NAN))
-            .collect();
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for v in values.iter().filter(|v| v.is_finite()) {
-            lo = lo.min(*v);
-            hi = hi.max(*v);
-        }
-        let (lo, hi) = if lo.is_finite() {
-            (lo, hi.max(lo + 1e-12))
-        } else {
-            (0.0, 1.0)
-        };
+        let (values, (lo, hi)) = slice_values(map, &slice, &s);
         let (nx, ny) = (slice.x.len(), slice.y.len());
         let key = (
             job.map_or(0, |j| j.key.1),
@@ -476,10 +468,7 @@ impl CapabilityPanel {
             }
             *drawn = Some(key);
         }
-        let label = match s.statistic {
-            Statistic::Count => "configurations reaching the voxel".to_owned(),
-            st => format!("{} {}", st.name(), s.figure.label()),
-        };
+        let label = label_of(&s);
         colour_bar_ui(ui, &label, lo, hi);
         let edge = map.grid.edge;
         let (x0, y0) = (slice.x[0] - 0.5 * edge, slice.y[0] - 0.5 * edge);
@@ -587,6 +576,103 @@ impl CapabilityPanel {
             }
         }
     }
+}
+
+/// A slice of the map as the 3-D view draws it: each reached cell a square in the plane,
+/// coloured as in the 2-D slice, and the plane's outline.
+pub struct SpatialSlice {
+    /// The cells' corners (m, base frame) and colours.
+    pub cells: Vec<([DVec3; 4], Color32)>,
+    /// The plane's corners.
+    pub outline: [DVec3; 4],
+    /// What colours the cells, and its range.
+    pub label: String,
+    /// See `label`.
+    pub range: (f64, f64),
+}
+
+impl CapabilityPanel {
+    /// The slice for the 3-D view, when it is to be drawn there and there is a map.
+    #[must_use]
+    pub fn spatial_slice(&self, session: &Session) -> Option<SpatialSlice> {
+        let s = &self.settings;
+        if !s.in_space {
+            return None;
+        }
+        let map = self.map()?;
+        let slice = slice_of(map, s, tool_point(session))?;
+        let (values, (lo, hi)) = slice_values(map, &slice, s);
+        let h = 0.5 * map.grid.edge;
+        let at = |u: f64, v: f64| {
+            let mut p = DVec3::ZERO;
+            p[slice.axis] = slice.at;
+            p[slice.axes[0]] = u;
+            p[slice.axes[1]] = v;
+            p
+        };
+        let nx = slice.x.len();
+        let cells = values
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.is_finite())
+            .map(|(i, v)| {
+                let (u, w) = (slice.x[i % nx], slice.y[i / nx]);
+                let corners = [
+                    at(u - h, w - h),
+                    at(u + h, w - h),
+                    at(u + h, w + h),
+                    at(u - h, w + h),
+                ];
+                let t = (v - lo) / (hi - lo);
+                (corners, crate::draw::colormap(t).gamma_multiply(0.8))
+            })
+            .collect();
+        let (u0, u1) = (slice.x[0] - h, slice.x[nx - 1] + h);
+        let (w0, w1) = (slice.y[0] - h, slice.y[slice.y.len() - 1] + h);
+        Some(SpatialSlice {
+            cells,
+            outline: [at(u0, w0), at(u1, w0), at(u1, w1), at(u0, w1)],
+            label: format!(
+                "capability slice {} = {} m: {}",
+                AXES[slice.axis],
+                fmt(slice.at),
+                label_of(s)
+            ),
+            range: (lo, hi),
+        })
+    }
+}
+
+/// What colours the slice.
+fn label_of(s: &CapabilitySettings) -> String {
+    match s.statistic {
+        Statistic::Count => "configurations reaching the voxel".to_owned(),
+        st => format!("{} {}", st.name(), s.figure.label()),
+    }
+}
+
+/// The values of `slice`'s cells (NaN where none reaches) and their range.
+fn slice_values(
+    map: &CapabilityMap,
+    slice: &opspace::workspace::capability::Slice,
+    s: &CapabilitySettings,
+) -> (Vec<f64>, (f64, f64)) {
+    let values: Vec<f64> = slice
+        .voxels
+        .iter()
+        .map(|&v| map.value(v, s.figure, s.statistic).unwrap_or(f64::NAN))
+        .collect();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.iter().filter(|v| v.is_finite()) {
+        lo = lo.min(*v);
+        hi = hi.max(*v);
+    }
+    let range = if lo.is_finite() {
+        (lo, hi.max(lo + 1e-12))
+    } else {
+        (0.0, 1.0)
+    };
+    (values, range)
 }
 
 /// The stage to show: the last once it has as many configurations as the one before (or

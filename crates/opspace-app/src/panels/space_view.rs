@@ -12,6 +12,7 @@ use opspace::Figure;
 
 use crate::panels::export::{slug, Export, ARM_VIEW_ITEMS};
 
+use crate::panels::capability::SpatialSlice;
 use crate::panels::summary::CloudPoint;
 use crate::session::{Edit, Session};
 
@@ -184,6 +185,7 @@ impl SpaceView {
         ui: &mut egui::Ui,
         session: &Session,
         cloud: Option<(&[CloudPoint], Figure)>,
+        slice: Option<&SpatialSlice>,
     ) -> Option<Edit> {
         let mut edit = None;
         let k = session.placed().kinematics();
@@ -349,6 +351,10 @@ impl SpaceView {
                 tool + 0.06 * reach * c,
                 Stroke::new(2.0, colour),
             );
+        }
+        // The capability slice under the arm: the floor's lines and the arm drawn over it.
+        if let Some(slice) = slice {
+            slice_ui(&painter, &proj, rect, slice, visuals);
         }
         painter.extend(shapes);
         if let Some((points, figure)) = cloud {
@@ -643,6 +649,59 @@ fn ellipsoid_ui(
     }
 }
 
+/// The capability slice: its reached cells as squares in their plane, its outline, and
+/// its colour bar with its range above the cloud's in the bottom left.
+fn slice_ui(
+    painter: &egui::Painter,
+    proj: &Projector,
+    rect: Rect,
+    slice: &SpatialSlice,
+    visuals: &egui::Visuals,
+) {
+    let mut mesh = Mesh::default();
+    for (corners, colour) in &slice.cells {
+        let Some(screen) = corners
+            .iter()
+            .map(|p| proj.point(*p))
+            .collect::<Option<Vec<Pos2>>>()
+        else {
+            continue;
+        };
+        let base = mesh.vertices.len() as u32;
+        for p in screen {
+            mesh.colored_vertex(p, *colour);
+        }
+        mesh.add_triangle(base, base + 1, base + 2);
+        mesh.add_triangle(base, base + 2, base + 3);
+    }
+    painter.add(Shape::mesh(mesh));
+    let outline: Option<Vec<Pos2>> = slice.outline.iter().map(|p| proj.point(*p)).collect();
+    if let Some(outline) = outline {
+        painter.add(Shape::closed_line(
+            outline,
+            Stroke::new(1.0, visuals.weak_text_color()),
+        ));
+    }
+    let bar = Rect::from_min_size(
+        rect.left_bottom() + egui::vec2(8.0, -46.0),
+        egui::vec2(160.0, 10.0),
+    );
+    crate::draw::colour_bar(painter, bar);
+    let (lo, hi) = slice.range;
+    painter.text(
+        bar.right_center() + egui::vec2(6.0, 0.0),
+        egui::Align2::LEFT_CENTER,
+        format!(
+            "{}: {} … {}",
+            slice.label,
+            crate::draw::fmt(lo),
+            crate::draw::fmt(hi)
+        ),
+        egui::FontId::proportional(12.0),
+        visuals.text_color(),
+    );
+}
+
 /// The workspace samples as small squares at their tool positions, coloured by `figure`
 /// over its range in the cloud, with a colour bar and the range in the bottom left.
 fn cloud_ui(
@@ -686,19 +745,7 @@ fn cloud_ui(
         rect.left_bottom() + egui::vec2(8.0, -26.0),
         egui::vec2(160.0, 10.0),
     );
-    let mut legend = Mesh::default();
-    for k in 0..32 {
-        let t = f64::from(k) / 31.0;
-        let x0 = bar.left() + bar.width() * (k as f32) / 32.0;
-        legend.add_colored_rect(
-            Rect::from_min_max(
-                egui::pos2(x0, bar.top()),
-                egui::pos2(x0 + bar.width() / 32.0 + 0.5, bar.bottom()),
-            ),
-            crate::draw::colormap(t),
-        );
-    }
-    painter.add(Shape::mesh(legend));
+    crate::draw::colour_bar(painter, bar);
     painter.text(
         bar.right_center() + egui::vec2(6.0, 0.0),
         egui::Align2::LEFT_CENTER,

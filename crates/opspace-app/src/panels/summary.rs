@@ -299,7 +299,7 @@ impl Default for SummaryPanel {
         Self {
             own: None,
             reference: None,
-            show_cloud: true,
+            show_cloud: false,
             cloud_figure: Figure::IsoAccelZero,
             pin_button: None,
         }
