@@ -132,3 +132,73 @@ fn a_robots_map_finds_its_reach_then_refines_and_says_so() {
     let a = h.state().session().analysis().unwrap();
     assert!(m.grid.cell_of(a.placement.tool_in_base).is_some());
 }
+
+/// With a reference pinned, the slice shows the reference's map on this design's grid
+/// (the core's closed form at the same voxel centres) and, asked, their difference: the
+/// hover says both values and the difference.
+#[test]
+fn a_pinned_reference_has_its_map_on_the_same_grid_and_the_difference_is_shown() {
+    let mut h = paper();
+    let optimum = AnyDesign::preset("khatib-burdick-1986-optimized").unwrap();
+    h.state_mut()
+        .apply_edit(opspace_app::session::Edit::Pin(Some(Box::new(
+            optimum.clone(),
+        ))));
+    h.state_mut().capability_settings_mut().show =
+        opspace_app::panels::capability::Show::Difference;
+    for _ in 0..40 {
+        if h.state().capability().reference_map().is_some() {
+            break;
+        }
+        h.run_steps(1);
+    }
+    h.run_steps(2);
+    let own = h.state().capability().map().unwrap().clone();
+    let theirs = h.state().capability().reference_map().unwrap();
+    let AnyDesign::Planar(d) = &optimum else {
+        panic!("the optimum is planar");
+    };
+    let want = CapabilityMap::two_link(&Arm::try_new(d).unwrap(), own.grid).unwrap();
+    assert_eq!(theirs.grid, own.grid);
+    let grid = own.grid;
+    let [nx, ny, _] = grid.dims;
+    let both: Vec<(usize, usize)> = (0..ny)
+        .flat_map(|iy| (0..nx).map(move |ix| (ix, iy)))
+        .filter(|&(ix, iy)| {
+            let v = grid.index([ix, iy, 0]);
+            own.count(v) > 0 && want.count(v) > 0
+        })
+        .collect();
+    assert!(both.len() > 20, "the two arms share reached cells");
+    for &(ix, iy) in &both {
+        let v = grid.index([ix, iy, 0]);
+        for f in [Figure::IsoAccelZero, Figure::IsoAccelMaxSpeed] {
+            assert_eq!(
+                theirs.value(v, f, Statistic::Best),
+                want.value(v, f, Statistic::Best)
+            );
+        }
+    }
+    h.get_by_label_contains("best r0 (m/s²), this − reference");
+    // Hover a cell both reach: the tooltip gives this design's value, the reference's and
+    // their difference.
+    let (ix, iy) = both[both.len() / 2];
+    let v = grid.index([ix, iy, 0]);
+    let (a, b) = (
+        own.value(v, Figure::IsoAccelZero, Statistic::Best).unwrap(),
+        want.value(v, Figure::IsoAccelZero, Statistic::Best)
+            .unwrap(),
+    );
+    let rect = h.state().capability().rect.unwrap();
+    let at = rect.left_bottom()
+        + egui::vec2(
+            (ix as f32 + 0.5) / nx as f32 * rect.width(),
+            -(iy as f32 + 0.5) / ny as f32 * rect.height(),
+        );
+    h.hover_at(at);
+    h.run_steps(2);
+    h.get_by_label_contains(&format!(
+        "this design {a:.2}, the reference {b:.2}, this − reference {:.2}",
+        a - b
+    ));
+}

@@ -57,6 +57,29 @@ pub struct CapabilitySettings {
     pub samples: usize,
     /// The slice is drawn in the 3-D view too (a spatial arm's).
     pub in_space: bool,
+    /// With a reference pinned: this design's map, the reference's, or their difference.
+    pub show: Show,
+}
+
+/// Which map the slice shows when a reference is pinned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Show {
+    /// This design's.
+    This,
+    /// The pinned reference's, on this design's grid and colour scale.
+    Reference,
+    /// This design's less the reference's, where both reach.
+    Difference,
+}
+
+impl Show {
+    fn name(self) -> &'static str {
+        match self {
+            Self::This => "this design",
+            Self::Reference => "the reference",
+            Self::Difference => "this − reference",
+        }
+    }
 }
 
 impl Default for CapabilitySettings {
@@ -70,6 +93,7 @@ impl Default for CapabilitySettings {
             voxel: 0.08,
             samples: SAMPLE_CHOICES[2],
             in_space: true,
+            show: Show::This,
         }
     }
 }
@@ -181,7 +205,16 @@ impl Job {
 
 /// What a drawn slice is of: the design's revision, the configurations in the map, the
 /// axis, the plane and the voxel edge (bits), the figure, the statistic and the cells.
-type DrawnKey = (u64, usize, usize, [u64; 2], Figure, Statistic, usize);
+type DrawnKey = (
+    u64,
+    usize,
+    usize,
+    [u64; 2],
+    Figure,
+    Statistic,
+    usize,
+    (Show, usize),
+);
 
 /// What the snapshot says of the map (the browser test's seam).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -216,6 +249,8 @@ pub struct CapabilityPanel {
     /// asked for, shown until the full one has as many (its grid waits for the tool's
     /// reach over all of them).
     stages: Vec<Job>,
+    /// The pinned reference's map, on the grid of this design's full map.
+    reference: Option<Job>,
     jobs: u64,
     pool: Option<Pool>,
     error: Option<DesignError>,
@@ -231,7 +266,13 @@ impl CapabilityPanel {
     /// takes their answers (with no worker, answers them for `budget_ms`); returns whether
     /// a frame must follow for more (a worker's answer asks for its own).
     pub fn refresh(&mut self, ctx: &egui::Context, session: &Session, budget_ms: f64) -> bool {
-        let pool = self.pool.get_or_insert_with(|| Pool::start(ctx));
+        let mut pool = self.pool.take().unwrap_or_else(|| Pool::start(ctx));
+        let more = self.advance(&mut pool, session, budget_ms);
+        self.pool = Some(pool);
+        more
+    }
+
+    fn advance(&mut self, pool: &mut Pool, session: &Session, budget_ms: f64) -> bool {
         let key = (
             session.arm_id(),
             session.revision(),
@@ -264,14 +305,17 @@ impl CapabilityPanel {
                 }
             }
         }
+        self.follow_reference(session);
         let t0 = Instant::now();
         let step = if pool.workers() == 0 { 0 } else { 1 };
         loop {
             while pool.room() > 0 {
-                // The stages in turn: the full map's tasks once the preview's are all out.
+                // The stages in turn: the full map's tasks once the preview's are all out,
+                // then the reference's.
                 let task = self
                     .stages
                     .iter_mut()
+                    .chain(self.reference.iter_mut())
                     .find_map(|j| j.next_task([BOUNDS_STEP[step], FILL_STEP[step]]));
                 match task {
                     Some(task) => pool.send(task),
@@ -280,24 +324,104 @@ impl CapabilityPanel {
             }
             let left = budget_ms - t0.elapsed().as_secs_f64() * 1000.0;
             for reply in pool.take(left) {
-                let Some(job) = self.stages.iter_mut().find(|j| j.id == reply.job) else {
+                let id = reply.job;
+                let Some(job) = self
+                    .stages
+                    .iter_mut()
+                    .chain(self.reference.iter_mut())
+                    .find(|j| j.id == id)
+                else {
                     continue;
                 };
                 if let Err(e) = job.receive(reply, self.settings.voxel) {
                     self.error = Some(e);
-                    self.stages.clear();
+                    if self.reference.as_ref().is_some_and(|r| r.id == id) {
+                        self.reference = None;
+                    } else {
+                        self.stages.clear();
+                    }
                 }
             }
-            let done = self
-                .stages
-                .last()
-                .is_none_or(|j| matches!(j.phase, Phase::Done(_)));
+            self.follow_reference(session);
+            let is_done = |j: &Job| matches!(j.phase, Phase::Done(_));
+            let done = self.stages.last().is_none_or(is_done)
+                && (session.reference().is_none() || self.reference.as_ref().is_some_and(is_done));
             if done || pool.workers() > 0 || t0.elapsed().as_secs_f64() * 1000.0 >= budget_ms {
                 // With workers, their answers ask for the frames; a frame is owed only
                 // when nothing is under way to ask for one.
                 return !done && (pool.workers() == 0 || pool.in_flight() == 0);
             }
         }
+    }
+
+    /// Starts the reference's map once this design's full map has its grid (and again when
+    /// either changes); drops it when no reference is pinned.
+    fn follow_reference(&mut self, session: &Session) {
+        let Some(pinned) = session.reference() else {
+            self.reference = None;
+            return;
+        };
+        let Some(full) = self.stages.last() else {
+            self.reference = None;
+            return;
+        };
+        let Some(grid) = map_of(Some(full)).map(|m| m.grid) else {
+            return;
+        };
+        let key = (
+            session.reference_revision(),
+            full.id,
+            self.settings.voxel.to_bits(),
+            self.settings.samples,
+        );
+        if self.reference.as_ref().is_some_and(|r| r.key == key) {
+            return;
+        }
+        self.jobs += 1;
+        let design = pinned.design();
+        let chain = pinned.placed().chain().clone();
+        let mut job = Job {
+            key,
+            id: self.jobs,
+            design: design.to_json(),
+            samples: self.settings.samples,
+            phase: Phase::Filling {
+                map: Box::new(CapabilityMap::empty(&chain, grid, SEED)),
+                parts: BTreeMap::new(),
+            },
+            chain,
+            sent: 0,
+            started: Instant::now(),
+            grid_ms: Some(0.0),
+            first_ms: None,
+            done_ms: None,
+        };
+        // A two-link reference by its closed form at this design's voxel centres.
+        if let AnyDesign::Planar(d) = design {
+            if let Ok(arm) = opspace::Arm::try_new(d) {
+                if arm.is_two_link() && !arm.has_orientation() {
+                    match CapabilityMap::two_link(&arm, grid) {
+                        Ok(map) => {
+                            job.samples = map.samples;
+                            job.phase = Phase::Done(Box::new(map));
+                        }
+                        Err(e) => {
+                            self.error = Some(e);
+                            self.reference = None;
+                            return;
+                        }
+                    }
+                }
+            }
+        }
+        self.reference = Some(job);
+    }
+
+    /// The reference's map so far, when it is on the grid of the map shown.
+    #[must_use]
+    pub fn reference_map(&self) -> Option<&CapabilityMap> {
+        let r = map_of(self.reference.as_ref())?;
+        (Some(r.grid) == self.map().map(|m| m.grid)).then_some(r)
     }
 
     /// What the snapshot says of the map.
@@ -352,6 +476,7 @@ impl CapabilityPanel {
         let Self {
             settings: s,
             stages,
+            reference,
             error,
             texture,
             drawn,
@@ -388,6 +513,15 @@ impl CapabilityPanel {
             ui.checkbox(&mut s.through_tool, "through the tool");
             if session.planar().is_none() {
                 ui.checkbox(&mut s.in_space, "in the 3-D view");
+            }
+            if session.reference().is_some() {
+                egui::ComboBox::from_label("show")
+                    .selected_text(s.show.name())
+                    .show_ui(ui, |ui| {
+                        for show in [Show::This, Show::Reference, Show::Difference] {
+                            ui.selectable_value(&mut s.show, show, show.name());
+                        }
+                    });
             }
             egui::ComboBox::from_label("configurations")
                 .selected_text(s.samples.to_string())
@@ -430,6 +564,10 @@ impl CapabilityPanel {
             ui.colored_label(crate::draw::palette::ERROR, format!("Error: {e}"));
         }
         let map = map_of(job)?;
+        let theirs = map_of(reference.as_ref()).filter(|r| r.grid == map.grid);
+        if session.reference().is_some() && theirs.is_none() {
+            ui.label("the reference's map starts once this design's grid is known");
+        }
         let slice = slice_of(map, s, tool)?;
         // Out of view, or only its top edge in view (below the fold of the scrolled column):
         // the space, not the plot, so that a frame of a drag elsewhere pays nothing for it.
@@ -443,7 +581,7 @@ impl CapabilityPanel {
             return None;
         }
         let s = s.clone();
-        let (values, (lo, hi)) = slice_values(map, &slice, &s);
+        let (values, (lo, hi)) = slice_values(map, theirs, &slice, &s);
         let (nx, ny) = (slice.x.len(), slice.y.len());
         let key = (
             job.map_or(0, |j| j.key.1),
@@ -453,6 +591,7 @@ impl CapabilityPanel {
             s.figure,
             s.statistic,
             nx * ny,
+            (s.show, theirs.map_or(0, |r| r.samples)),
         );
         if *drawn != Some(key) || texture.is_none() {
             let image = values_image(&values, nx, ny, (lo, hi));
@@ -468,7 +607,7 @@ impl CapabilityPanel {
             }
             *drawn = Some(key);
         }
-        let label = label_of(&s);
+        let label = label_of(&s, theirs.is_some());
         colour_bar_ui(ui, &label, lo, hi);
         let edge = map.grid.edge;
         let (x0, y0) = (slice.x[0] - 0.5 * edge, slice.y[0] - 0.5 * edge);
@@ -519,13 +658,27 @@ impl CapabilityPanel {
             fmt(slice.x[ix as usize]),
             fmt(slice.y[iy as usize])
         );
+        let against = theirs.map_or_else(String::new, |r| {
+            let stat = |m: &CapabilityMap| m.value(voxel, s.figure, s.statistic);
+            match (stat(map), stat(r)) {
+                (Some(a), Some(b)) => format!(
+                    "; this design {}, the reference {}, this − reference {}",
+                    fmt(a),
+                    fmt(b),
+                    fmt(a - b)
+                ),
+                (Some(_), None) => "; the reference does not reach it".to_owned(),
+                (None, Some(b)) => format!("; the reference {}", fmt(b)),
+                (None, None) => String::new(),
+            }
+        });
+        let value = cell_value(map, theirs, voxel, &s).map_or_else(|| "none".to_owned(), fmt);
         let text = match map.best_q(voxel) {
-            None => format!("no configuration of the sample reaches {place}"),
+            None => format!("no configuration of the sample reaches {place}{against}"),
             Some(q) => {
                 let list: Vec<String> = q.iter().map(|v| fmt(*v)).collect();
                 format!(
-                    "{label} = {} at {place}; {} configurations; best r0 at q = ({}) (click to go there)",
-                    fmt(map.value(voxel, s.figure, s.statistic).unwrap_or(f64::NAN)),
+                    "{label} = {value} at {place}; {} configurations; best r0 at q = ({}) (click to go there){against}",
                     map.count(voxel),
                     list.join(", ")
                 )
@@ -601,7 +754,7 @@ impl CapabilityPanel {
         }
         let map = self.map()?;
         let slice = slice_of(map, s, tool_point(session))?;
-        let (values, (lo, hi)) = slice_values(map, &slice, s);
+        let (values, (lo, hi)) = slice_values(map, self.reference_map(), &slice, s);
         let h = 0.5 * map.grid.edge;
         let at = |u: f64, v: f64| {
             let mut p = DVec3::ZERO;
@@ -636,36 +789,71 @@ impl CapabilityPanel {
                 "capability slice {} = {} m: {}",
                 AXES[slice.axis],
                 fmt(slice.at),
-                label_of(s)
+                label_of(s, self.reference_map().is_some())
             ),
             range: (lo, hi),
         })
     }
 }
 
-/// What colours the slice.
-fn label_of(s: &CapabilitySettings) -> String {
-    match s.statistic {
+/// What colours the slice (`against`: a reference's map is on its grid).
+fn label_of(s: &CapabilitySettings, against: bool) -> String {
+    let what = match s.statistic {
         Statistic::Count => "configurations reaching the voxel".to_owned(),
         st => format!("{} {}", st.name(), s.figure.label()),
+    };
+    match (against, s.show) {
+        (true, Show::Reference) => format!("the reference's {what}"),
+        (true, Show::Difference) => format!("{what}, this − reference"),
+        _ => what,
+    }
+}
+
+/// The value the slice shows of voxel `v`: this design's, the reference's or their
+/// difference, as `s.show` says (this design's without a reference).
+fn cell_value(
+    map: &CapabilityMap,
+    reference: Option<&CapabilityMap>,
+    v: usize,
+    s: &CapabilitySettings,
+) -> Option<f64> {
+    let own = map.value(v, s.figure, s.statistic);
+    match (s.show, reference) {
+        (Show::Reference, Some(r)) => r.value(v, s.figure, s.statistic),
+        (Show::Difference, Some(r)) => Some(own? - r.value(v, s.figure, s.statistic)?),
+        _ => own,
     }
 }
 
 /// The values of `slice`'s cells (NaN where none reaches) and their range.
+///
+/// With a reference, this design's slice and the reference's share one colour scale: the
+/// range is over both.
 fn slice_values(
     map: &CapabilityMap,
+    reference: Option<&CapabilityMap>,
     slice: &opspace::workspace::capability::Slice,
     s: &CapabilitySettings,
 ) -> (Vec<f64>, (f64, f64)) {
     let values: Vec<f64> = slice
         .voxels
         .iter()
-        .map(|&v| map.value(v, s.figure, s.statistic).unwrap_or(f64::NAN))
+        .map(|&v| cell_value(map, reference, v, s).unwrap_or(f64::NAN))
         .collect();
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in values.iter().filter(|v| v.is_finite()) {
-        lo = lo.min(*v);
-        hi = hi.max(*v);
+    let mut include = |v: f64| {
+        if v.is_finite() {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    };
+    values.iter().for_each(|v| include(*v));
+    if let (Some(r), true) = (reference, s.show != Show::Difference) {
+        for &v in &slice.voxels {
+            for m in [map, r] {
+                include(m.value(v, s.figure, s.statistic).unwrap_or(f64::NAN));
+            }
+        }
     }
     let range = if lo.is_finite() {
         (lo, hi.max(lo + 1e-12))
