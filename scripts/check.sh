@@ -23,7 +23,7 @@ cargo test --workspace --release --doc
 
 step "cargo clippy -D warnings (native and wasm32)"
 cargo clippy --workspace --all-targets --release -- -D warnings
-CLIPPY_CONF_DIR="$root/scripts/clippy-wasm" cargo clippy -p opspace -p opspace-app --release --target wasm32-unknown-unknown -- -D warnings
+CLIPPY_CONF_DIR="$root/scripts/clippy-wasm" cargo clippy -p opspace -p opspace-app -p opspace-worker --release --target wasm32-unknown-unknown -- -D warnings
 
 step "wasm32 check of the core without default features"
 cargo check -p opspace --no-default-features --target wasm32-unknown-unknown
