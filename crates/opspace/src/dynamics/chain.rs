@@ -134,13 +134,6 @@ impl Kinematics {
             pos += rot * j.origin_translation;
             rot *= j.origin_rotation;
             match j.kind {
-                // About z (every joint of the presets' URDFs): two columns turn.
-                JointKind::Revolute | JointKind::Continuous if j.axis == DVec3::Z => {
-                    let (s, c) = qi.sin_cos();
-                    let (x, y) = (rot.x_axis, rot.y_axis);
-                    rot.x_axis = x * c + y * s;
-                    rot.y_axis = y * c - x * s;
-                }
                 JointKind::Revolute | JointKind::Continuous => {
                     rot *= DMat3::from_axis_angle(j.axis, qi);
                 }
