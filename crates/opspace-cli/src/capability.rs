@@ -7,7 +7,7 @@ use opspace::model::AnyDesign;
 use opspace::workspace::capability::{
     CapabilityMap, CapabilityRequest, Resolution, Statistic, BLOCK, CAPABILITY_FIGURES,
 };
-use opspace::DesignError;
+use opspace::{DesignError, Figure};
 use std::time::Instant;
 
 use crate::spatial::{load, ModelArgs};
@@ -121,10 +121,13 @@ fn sampled(
     Ok(map)
 }
 
-/// The columns of a row: the voxel's centre, its count, each figure's best, mean and
+/// The columns of a row: the voxel's centre, its count, its orientation index (the share
+/// of the 64 approach directions of the tool reached), each figure's best, mean and
 /// worst, and the best configuration (joints numbered from 1).
 fn header(map: &CapabilityMap) -> Vec<String> {
-    let mut h: Vec<String> = ["x", "y", "z", "count"].map(str::to_owned).to_vec();
+    let mut h: Vec<String> = ["x", "y", "z", "count", "orientation_index"]
+        .map(str::to_owned)
+        .to_vec();
     for f in CAPABILITY_FIGURES {
         for s in [Statistic::Best, Statistic::Mean, Statistic::Worst] {
             h.push(format!("{}_{}", s.name(), f.name()));
@@ -140,6 +143,10 @@ fn rows(map: &CapabilityMap) -> impl Iterator<Item = Vec<f64>> + '_ {
         let q = map.best_q(i)?;
         let mut row = map.grid.centre(map.grid.cell(i)).to_vec();
         row.push(f64::from(map.count(i)));
+        row.push(
+            map.value(i, Figure::IsoAccelZero, Statistic::Orientation)
+                .unwrap_or(f64::NAN),
+        );
         for f in CAPABILITY_FIGURES {
             for s in [Statistic::Best, Statistic::Mean, Statistic::Worst] {
                 row.push(map.value(i, f, s).unwrap_or(f64::NAN));

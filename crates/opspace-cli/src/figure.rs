@@ -53,7 +53,8 @@ pub struct SliceArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub slice: Option<String>,
     /// The capability view's statistic over the configurations that reach a voxel: best,
-    /// mean, worst or count.
+    /// mean, worst, count, or orientation (the share of 64 approach directions of the tool
+    /// reached in it).
     #[arg(long, default_value = "best")]
     pub stat: String,
     /// Configurations of the capability map.
@@ -105,7 +106,7 @@ fn capability_view(
     }
     let statistic = Statistic::from_name(&a.slice.stat).ok_or_else(|| {
         fail(format!(
-            "--stat: {:?}: best, mean, worst or count",
+            "--stat: {:?}: best, mean, worst, count or orientation",
             a.slice.stat
         ))
     })?;

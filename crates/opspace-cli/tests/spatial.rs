@@ -501,7 +501,17 @@ fn a_capability_map_row_is_what_its_best_configuration_evaluates_to() {
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(header[..5], ["x", "y", "z", "count", "best_iso_accel_zero"]);
+    assert_eq!(
+        header[..6],
+        [
+            "x",
+            "y",
+            "z",
+            "count",
+            "orientation_index",
+            "best_iso_accel_zero"
+        ]
+    );
     assert_eq!(header.last(), Some(&"best_q6"));
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
@@ -517,6 +527,17 @@ fn a_capability_map_row_is_what_its_best_configuration_evaluates_to() {
     );
     let edge = doc["grid"]["edge"].as_f64().unwrap();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    // The orientation index is a share of the 64 approach directions: at least one, and
+    // no more than the voxel's configurations.
+    for row in &rows {
+        let share = row[col("orientation_index")];
+        let directions = (share * 64.0).round();
+        assert!((share * 64.0 - directions).abs() < 1e-9, "{share}");
+        assert!(
+            directions >= 1.0 && directions <= row[3].min(64.0),
+            "{row:?}"
+        );
+    }
     for row in rows.iter().step_by(rows.len() / 5) {
         let q: Vec<String> = row[row.len() - 6..].iter().map(f64::to_string).collect();
         let (code, out, err) = opspace(&["eval", "preset:ur5", "--q", &q.join(",")]);
@@ -611,12 +632,19 @@ fn a_capability_slice_reads_back_as_the_maps_voxels() {
     // The map's rows of this plane, by cell.
     let map = std::fs::read_to_string(&csv).unwrap();
     let mut plane = std::collections::HashMap::new();
+    let best_r0 = map
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|h| h == "best_iso_accel_zero")
+        .unwrap();
     for line in map.lines().skip(1) {
         let row: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
         if (row[2] - at).abs() < 1e-9 {
             let ix = ((row[0] - x0[0]) / x0[1]).round() as usize;
             let iy = ((row[1] - y0[0]) / y0[1]).round() as usize;
-            plane.insert((ix, iy), row[4]);
+            plane.insert((ix, iy), row[best_r0]);
         }
     }
     assert!(!plane.is_empty());

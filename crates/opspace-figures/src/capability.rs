@@ -28,6 +28,7 @@ fn values(
 fn bar_label(figure: Figure, statistic: Statistic) -> String {
     match statistic {
         Statistic::Count => "configurations reaching the voxel".to_owned(),
+        Statistic::Orientation => "orientation index (share of 64 approach directions)".to_owned(),
         s => format!("{} {}", s.name(), figure.label()),
     }
 }
@@ -73,7 +74,8 @@ pub fn capability_slice_view(
         &Shading {
             name: figure.name(),
             bar: &bar,
-            log: statistic != Statistic::Count && crate::log_scaled(figure),
+            log: !matches!(statistic, Statistic::Count | Statistic::Orientation)
+                && crate::log_scaled(figure),
             marker,
             values_attribute: true,
             attributes: &attributes,

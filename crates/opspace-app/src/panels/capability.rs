@@ -494,12 +494,7 @@ impl CapabilityPanel {
             egui::ComboBox::from_label("statistic")
                 .selected_text(s.statistic.name())
                 .show_ui(ui, |ui| {
-                    for st in [
-                        Statistic::Best,
-                        Statistic::Mean,
-                        Statistic::Worst,
-                        Statistic::Count,
-                    ] {
+                    for st in Statistic::ALL {
                         ui.selectable_value(&mut s.statistic, st, st.name());
                     }
                 });
@@ -800,6 +795,7 @@ impl CapabilityPanel {
 fn label_of(s: &CapabilitySettings, against: bool) -> String {
     let what = match s.statistic {
         Statistic::Count => "configurations reaching the voxel".to_owned(),
+        Statistic::Orientation => "orientation index (share of 64 approach directions)".to_owned(),
         st => format!("{} {}", st.name(), s.figure.label()),
     };
     match (against, s.show) {

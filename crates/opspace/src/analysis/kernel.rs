@@ -86,18 +86,18 @@ fn overflow(quantity: &str) -> DesignError {
 /// # Errors
 /// As [`crate::analysis::chain::analyze_chain`].
 pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignError> {
-    chain_figures_and_tool(chain, q).map(|(s, _)| s)
+    chain_figures_and_tool(chain, q).map(|(s, _, _)| s)
 }
 
-/// [`chain_figures`] and the tool point (m, in the base frame) of the same forward
-/// kinematics: what a capability map bins.
+/// [`chain_figures`], the tool point (m, in the base frame) and the tool's z axis (its
+/// approach direction) of the same forward kinematics: what a capability map bins.
 ///
 /// # Errors
 /// As [`crate::analysis::chain::analyze_chain`].
 pub fn chain_figures_and_tool(
     chain: &SerialChain,
     q: &[f64],
-) -> Result<(Sample, glam::DVec3), DesignError> {
+) -> Result<(Sample, glam::DVec3, glam::DVec3), DesignError> {
     chain.check_joint_vector("q", q, limits::ANGLE)?;
     // At most N and MAX_TASK, said so that the compiler drops the bounds checks.
     let n = chain.dof().min(N);
@@ -309,7 +309,7 @@ pub fn chain_figures_and_tool(
         iso_force,
         [saturated_zero, saturated_max_speed],
     );
-    Ok((sample, k.tool_in_base))
+    Ok((sample, k.tool_in_base, k.tool_rotation.z_axis))
 }
 
 #[cfg(test)]

@@ -48,6 +48,38 @@ pub const MAX_VOXELS: usize = 1 << 20;
 /// Configurations per block: the unit of work of a thread and of the sums' order.
 pub const BLOCK: usize = 4096;
 
+/// The approach directions of the orientation index: a Fibonacci sphere of this many
+/// points, a voxel keeping which of them the tool's z axis came nearest to (Zacharias'
+/// reachability index: the share reached).
+pub const DIRECTIONS: usize = 64;
+
+/// The unit vectors of the Fibonacci sphere of [`DIRECTIONS`] points (z from near +1 to
+/// near −1, the golden angle between neighbours).
+#[must_use]
+pub fn approach_directions() -> [DVec3; DIRECTIONS] {
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    std::array::from_fn(|k| {
+        let z = 1.0 - (2.0 * k as f64 + 1.0) / DIRECTIONS as f64;
+        let r = (1.0 - z * z).max(0.0).sqrt();
+        let phi = golden * k as f64;
+        DVec3::new(r * phi.cos(), r * phi.sin(), z)
+    })
+}
+
+/// The approach direction nearest to `axis` (the largest dot product; the first of
+/// equals).
+#[must_use]
+pub fn nearest_direction(directions: &[DVec3; DIRECTIONS], axis: DVec3) -> usize {
+    let mut best = (0, f64::NEG_INFINITY);
+    for (k, d) in directions.iter().enumerate() {
+        let c = d.dot(axis);
+        if c > best.1 {
+            best = (k, c);
+        }
+    }
+    best.0
+}
+
 /// How fine the grid is.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Resolution {
@@ -198,6 +230,8 @@ struct Voxel {
     stats: [Stat; F],
     /// The sequence index of the configuration with the best r0 (the first of equals).
     best: usize,
+    /// Bit k: some configuration's tool z axis was nearest to approach direction k.
+    directions: u64,
 }
 
 impl Voxel {
@@ -205,9 +239,11 @@ impl Voxel {
         count: 0,
         stats: [Stat::EMPTY; F],
         best: usize::MAX,
+        directions: 0,
     };
 
-    fn add(&mut self, index: usize, values: &[f64; F]) {
+    fn add(&mut self, index: usize, values: &[f64; F], direction: usize) {
+        self.directions |= 1 << direction;
         if self.count == 0 || values[0] > self.stats[0].max {
             self.best = index;
         }
@@ -227,6 +263,7 @@ impl Voxel {
         if better {
             self.best = o.best;
         }
+        self.directions |= o.directions;
         self.count += o.count;
         for (s, t) in self.stats.iter_mut().zip(&o.stats) {
             s.merge(t);
@@ -246,9 +283,21 @@ pub enum Statistic {
     Worst,
     /// How many reach it.
     Count,
+    /// The share of the [`DIRECTIONS`] approach directions of the tool reached in it (0 to
+    /// 1): the orientation index.
+    Orientation,
 }
 
 impl Statistic {
+    /// Every statistic, in the order menus list them.
+    pub const ALL: [Self; 5] = [
+        Self::Best,
+        Self::Mean,
+        Self::Worst,
+        Self::Count,
+        Self::Orientation,
+    ];
+
     /// The name on the command line and in files.
     #[must_use]
     pub fn name(self) -> &'static str {
@@ -257,15 +306,14 @@ impl Statistic {
             Self::Mean => "mean",
             Self::Worst => "worst",
             Self::Count => "count",
+            Self::Orientation => "orientation",
         }
     }
 
     /// The statistic named `name`.
     #[must_use]
     pub fn from_name(name: &str) -> Option<Self> {
-        [Self::Best, Self::Mean, Self::Worst, Self::Count]
-            .into_iter()
-            .find(|s| s.name() == name)
+        Self::ALL.into_iter().find(|s| s.name() == name)
     }
 }
 
@@ -368,11 +416,12 @@ fn block(
     range: &std::ops::Range<usize>,
 ) -> Result<(Vec<(usize, Voxel)>, usize), DesignError> {
     let mut q = vec![0.0; chain.dof()];
-    let mut hits: Vec<(usize, usize, [f64; F])> = Vec::with_capacity(BLOCK);
+    let mut hits: Vec<(usize, usize, [f64; F], usize)> = Vec::with_capacity(BLOCK);
+    let directions = approach_directions();
     let mut refused = 0;
     for s in (b * BLOCK).max(range.start)..((b + 1) * BLOCK).min(range.end) {
         sequence.configuration(s, &mut q);
-        let (sample, p) = match chain_figures_and_tool(chain, &q) {
+        let (sample, p, z) = match chain_figures_and_tool(chain, &q) {
             Ok(x) => x,
             // A numerically singular A(q): a configuration the analysis refuses.
             Err(DesignError::Unsupported { .. }) => {
@@ -382,18 +431,19 @@ fn block(
             Err(e) => return Err(e),
         };
         if let Some(cell) = grid.cell_of(p) {
-            hits.push((grid.index(cell), s, values(&sample)));
+            let d = nearest_direction(&directions, z);
+            hits.push((grid.index(cell), s, values(&sample), d));
         }
     }
     // By voxel, and within one by sequence index: the fold's order is the sequence's.
-    hits.sort_by_key(|&(v, s, _)| (v, s));
+    hits.sort_by_key(|&(v, s, _, _)| (v, s));
     let mut out: Vec<(usize, Voxel)> = Vec::new();
-    for (v, s, values) in hits {
+    for (v, s, values, d) in hits {
         match out.last_mut() {
-            Some((last, voxel)) if *last == v => voxel.add(s, &values),
+            Some((last, voxel)) if *last == v => voxel.add(s, &values, d),
             _ => {
                 let mut voxel = Voxel::EMPTY;
-                voxel.add(s, &values);
+                voxel.add(s, &values, d);
                 out.push((v, voxel));
             }
         }
@@ -439,13 +489,15 @@ impl CapabilityMap {
     /// [`DesignError::Unsupported`] for an arm that is not two links with an (x, y) task.
     pub fn two_link(arm: &Arm, grid: VoxelGrid) -> Result<Self, DesignError> {
         let points = TwoLinkPoints::new(arm)?;
+        // A planar arm's tool z axis is the plane's normal: one approach direction.
+        let up = nearest_direction(&approach_directions(), DVec3::Z);
         let mut voxels = vec![Voxel::EMPTY; grid.len()];
         let mut refused = 0;
         for (i, voxel) in voxels.iter_mut().enumerate() {
             let c = grid.centre(grid.cell(i));
             for (e, &elbow) in ELBOWS.iter().enumerate() {
                 match points.at(arm, [c[0], c[1]], elbow) {
-                    Some((Ok(sample), _)) => voxel.add(e, &values(&sample)),
+                    Some((Ok(sample), _)) => voxel.add(e, &values(&sample), up),
                     Some((Err(_), _)) => refused += 1,
                     None => {}
                 }
@@ -595,8 +647,12 @@ impl CapabilityMap {
     #[must_use]
     pub fn value(&self, i: usize, figure: Figure, statistic: Statistic) -> Option<f64> {
         let v = self.voxels.get(i).filter(|v| v.count > 0)?;
-        if statistic == Statistic::Count {
-            return Some(f64::from(v.count));
+        match statistic {
+            Statistic::Count => return Some(f64::from(v.count)),
+            Statistic::Orientation => {
+                return Some(f64::from(v.directions.count_ones()) / DIRECTIONS as f64)
+            }
+            _ => {}
         }
         let s = v.stats[CAPABILITY_FIGURES.iter().position(|&f| f == figure)?];
         let (best, worst) = if figure.higher_is_better() {
@@ -720,6 +776,7 @@ impl CapabilityMap {
             out.extend_from_slice(&(i as u64).to_le_bytes());
             out.extend_from_slice(&(v.best as u64).to_le_bytes());
             out.extend_from_slice(&u64::from(v.count).to_le_bytes());
+            out.extend_from_slice(&v.directions.to_le_bytes());
             for s in &v.stats {
                 for x in [s.min, s.max, s.sum] {
                     out.extend_from_slice(&x.to_le_bytes());
@@ -770,10 +827,11 @@ impl CapabilityMap {
         for k in 0..n {
             let base = 11 + k * (PART_VOXEL / 8);
             let (i, best, count) = (int(base), int(base + 1), int(base + 2));
+            let directions = u64::from_le_bytes(word(base + 3));
             let stats: [Stat; F] = std::array::from_fn(|f| Stat {
-                min: float(base + 3 + 3 * f),
-                max: float(base + 4 + 3 * f),
-                sum: float(base + 5 + 3 * f),
+                min: float(base + 4 + 3 * f),
+                max: float(base + 5 + 3 * f),
+                sum: float(base + 6 + 3 * f),
             });
             let after_last = voxels.last().is_none_or(|&(last, _)| i > last);
             if i >= self.voxels.len() || !after_last {
@@ -785,7 +843,15 @@ impl CapabilityMap {
             if count == 0 {
                 return Err(bad("a part lists only reached voxels"));
             }
-            voxels.push((i, Voxel { count, stats, best }));
+            voxels.push((
+                i,
+                Voxel {
+                    count,
+                    stats,
+                    best,
+                    directions,
+                },
+            ));
         }
         for (i, v) in &voxels {
             self.voxels[*i].merge(v);
@@ -797,12 +863,13 @@ impl CapabilityMap {
 }
 
 /// The bytes a part starts with ("opspace capability map part", version 1).
-const PART_MAGIC: &[u8; 8] = b"OSCMAP01";
+const PART_MAGIC: &[u8; 8] = b"OSCMAP02";
 /// The header: the magic, the grid (4 floats, 3 counts), the joints, the configurations,
 /// the refused ones and the voxels listed.
 const PART_HEADER: usize = 8 + 8 * 11;
-/// A listed voxel: its index, best configuration and count, and each figure's three sums.
-const PART_VOXEL: usize = 8 * (3 + 3 * F);
+/// A listed voxel: its index, best configuration, count and approach directions, and each
+/// figure's three sums.
+const PART_VOXEL: usize = 8 * (4 + 3 * F);
 
 #[cfg(test)]
 mod tests {
@@ -841,6 +908,11 @@ mod tests {
             map.grid,
             VoxelGrid::around(lo, hi, Resolution::Edge(0.1)).unwrap()
         );
+        let directions = approach_directions();
+        let mut reached_directions: std::collections::BTreeMap<
+            usize,
+            std::collections::BTreeSet<usize>,
+        > = Default::default();
         for s in 0..2000 {
             sequence.configuration(s, &mut q);
             let p = Kinematics::of(&chain, &q).tool_in_base;
@@ -851,6 +923,24 @@ mod tests {
             bins.entry(map.grid.index(cell))
                 .or_default()
                 .push((s, chain_figures(&chain, &q).unwrap()));
+            // The approach direction by the smallest angle (not the largest dot product).
+            let z = Kinematics::of(&chain, &q).tool_rotation.z_axis;
+            let nearest = directions
+                .iter()
+                .enumerate()
+                .min_by(|a, b| a.1.angle_between(z).total_cmp(&b.1.angle_between(z)))
+                .unwrap()
+                .0;
+            reached_directions
+                .entry(map.grid.index(cell))
+                .or_default()
+                .insert(nearest);
+        }
+        for (&i, reached) in &reached_directions {
+            assert_eq!(
+                map.value(i, Figure::IsoAccelZero, Statistic::Orientation),
+                Some(reached.len() as f64 / DIRECTIONS as f64)
+            );
         }
         assert_eq!(map.reached(), bins.len());
         assert_eq!(map.samples, 2000);
@@ -893,6 +983,43 @@ mod tests {
         assert_eq!(map.best_q(empty), None);
     }
 
+    /// The approach directions are unit vectors spread over the sphere: each is its own
+    /// nearest, no two are closer than 0.3 rad (their spacing is about √(4π/64) = 0.44
+    /// rad), and directions from all over the sphere reach every one of them.
+    #[test]
+    fn the_approach_directions_cover_the_sphere() {
+        let d = approach_directions();
+        for (k, a) in d.iter().enumerate() {
+            assert!((a.length() - 1.0).abs() < 1e-12);
+            assert_eq!(nearest_direction(&d, *a), k);
+            for b in &d[k + 1..] {
+                assert!(a.angle_between(*b) > 0.3, "{a} {b}");
+            }
+        }
+        let mut seen = [false; DIRECTIONS];
+        let sequence = BoxSequence::new(
+            &[
+                crate::model::planar::JointRange {
+                    min: -1.0,
+                    max: 1.0,
+                },
+                crate::model::planar::JointRange {
+                    min: 0.0,
+                    max: std::f64::consts::TAU,
+                },
+            ],
+            3,
+        );
+        let mut u = [0.0; 2];
+        for s in 0..20_000 {
+            sequence.configuration(s, &mut u);
+            let r = (1.0 - u[0] * u[0]).sqrt();
+            let v = DVec3::new(r * u[1].cos(), r * u[1].sin(), u[0]);
+            seen[nearest_direction(&d, v)] = true;
+        }
+        assert!(seen.iter().all(|&s| s));
+    }
+
     #[test]
     fn two_halves_merged_are_the_whole_and_a_seed_gives_one_map() {
         let chain = panda();
@@ -914,7 +1041,7 @@ mod tests {
             assert_eq!(whole.count(i), first.count(i));
             assert_eq!(whole.best_q(i), first.best_q(i));
             for f in CAPABILITY_FIGURES {
-                for s in [Statistic::Best, Statistic::Worst] {
+                for s in [Statistic::Best, Statistic::Worst, Statistic::Orientation] {
                     assert_eq!(whole.value(i, f, s), first.value(i, f, s));
                 }
                 let (a, b) = (

@@ -286,7 +286,7 @@ mod tests {
             assert_eq!(map.count(i), whole.count(i));
             assert_eq!(map.best_q(i), whole.best_q(i));
             for f in CAPABILITY_FIGURES {
-                for s in [Statistic::Best, Statistic::Worst] {
+                for s in [Statistic::Best, Statistic::Worst, Statistic::Orientation] {
                     assert_eq!(map.value(i, f, s), whole.value(i, f, s));
                 }
                 if let (Some(a), Some(b)) = (
