@@ -12,7 +12,7 @@ use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
 use glam::DVec3;
 use opspace::model::{AnyDesign, SerialChain};
 use opspace::workspace::capability::{
-    CapabilityMap, CapabilityRequest, Resolution, Statistic, VoxelGrid, BLOCK, CAPABILITY_FIGURES,
+    CapabilityMap, Resolution, Statistic, VoxelGrid, BLOCK, CAPABILITY_FIGURES,
 };
 use opspace::workspace::task::{MapReply, MapTask, Outcome};
 use opspace::{DesignError, Figure};
@@ -397,22 +397,18 @@ impl CapabilityPanel {
             done_ms: None,
         };
         // A two-link reference by its closed form at this design's voxel centres.
-        if let AnyDesign::Planar(d) = design {
-            if let Ok(arm) = opspace::Arm::try_new(d) {
-                if arm.is_two_link() && !arm.has_orientation() {
-                    match CapabilityMap::two_link(&arm, grid) {
-                        Ok(map) => {
-                            job.samples = map.samples;
-                            job.phase = Phase::Done(Box::new(map));
-                        }
-                        Err(e) => {
-                            self.error = Some(e);
-                            self.reference = None;
-                            return;
-                        }
-                    }
-                }
+        match CapabilityMap::closed_form(design, Some(grid), Resolution::Edge(self.settings.voxel))
+        {
+            Some(Ok(map)) => {
+                job.samples = map.samples;
+                job.phase = Phase::Done(Box::new(map));
             }
+            Some(Err(e)) => {
+                self.error = Some(e);
+                self.reference = None;
+                return;
+            }
+            None => {}
         }
         self.reference = Some(job);
     }
@@ -925,23 +921,13 @@ fn start(
         first_ms: None,
         done_ms: None,
     };
-    if let AnyDesign::Planar(_) = design {
-        if session
-            .arm()
-            .is_some_and(|a| a.is_two_link() && !a.has_orientation())
-        {
-            let request = CapabilityRequest {
-                resolution: Resolution::Edge(voxel),
-                samples: 1,
-                seed: SEED,
-            };
-            let map = CapabilityMap::of_design(design, &request)?;
-            job.samples = map.samples;
-            job.phase = Phase::Done(Box::new(map));
-            job.grid_ms = Some(0.0);
-            job.first_ms = Some(0.0);
-            job.done_ms = Some(job.started.elapsed().as_secs_f64() * 1000.0);
-        }
+    if let Some(map) = CapabilityMap::closed_form(design, None, Resolution::Edge(voxel)) {
+        let map = map?;
+        job.samples = map.samples;
+        job.phase = Phase::Done(Box::new(map));
+        job.grid_ms = Some(0.0);
+        job.first_ms = Some(0.0);
+        job.done_ms = Some(job.started.elapsed().as_secs_f64() * 1000.0);
     }
     Ok(job)
 }

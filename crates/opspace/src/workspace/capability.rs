@@ -459,25 +459,42 @@ fn values(s: &Sample) -> [f64; F] {
 
 impl CapabilityMap {
     /// The map of a design: a two-link planar arm's by its closed form
-    /// ([`CapabilityMap::two_link`], over the square of its reach), any other arm's by
+    /// ([`CapabilityMap::closed_form`], over the square of its reach), any other arm's by
     /// sampling ([`CapabilityMap::build`]).
     ///
     /// # Errors
     /// As those two.
     pub fn of_design(design: &AnyDesign, request: &CapabilityRequest) -> Result<Self, DesignError> {
-        if let AnyDesign::Planar(d) = design {
-            let arm = Arm::try_new(d)?;
-            if arm.is_two_link() && !arm.has_orientation() {
-                let r = arm.reach();
-                let grid = VoxelGrid::around(
-                    DVec3::new(-r, -r, 0.0),
-                    DVec3::new(r, r, 0.0),
-                    request.resolution,
-                )?;
-                return Self::two_link(&arm, grid);
-            }
+        match Self::closed_form(design, None, request.resolution) {
+            Some(map) => map,
+            None => Self::build(&design.chain()?, request),
         }
-        Self::build(&design.chain()?, request)
+    }
+
+    /// A two-link planar arm's map by its closed form ([`CapabilityMap::two_link`]) on
+    /// `grid`, or without one on the square of its reach at `resolution`; `None` for any
+    /// other arm (whose map is sampled) and for a planar design that is not valid.
+    ///
+    /// # Errors
+    /// Inside the `Some`: those of [`VoxelGrid::around`].
+    pub fn closed_form(
+        design: &AnyDesign,
+        grid: Option<VoxelGrid>,
+        resolution: Resolution,
+    ) -> Option<Result<Self, DesignError>> {
+        let AnyDesign::Planar(d) = design else {
+            return None;
+        };
+        let arm = Arm::try_new(d).ok()?;
+        if !arm.is_two_link() || arm.has_orientation() {
+            return None;
+        }
+        let r = arm.reach();
+        let grid = match grid {
+            Some(g) => Ok(g),
+            None => VoxelGrid::around(DVec3::new(-r, -r, 0.0), DVec3::new(r, r, 0.0), resolution),
+        };
+        Some(grid.and_then(|g| Self::two_link(&arm, g)))
     }
 
     /// The map of a two-link planar arm on `grid` by its closed form: at each voxel centre
