@@ -66,6 +66,23 @@ function cpuSeconds(pids, mainThread = false) {
   return total;
 }
 
+// The main thread's CPU time of each animation frame in a Chromium trace (ms): each
+// animation frame's callbacks with their thread time (`tdur`, µs). The callbacks of one
+// frame (eframe's, and a test's own that wait for it) run back to back: summed per frame.
+function frameCpuOf(trace) {
+  const callbacks = (trace.traceEvents ?? trace)
+    .filter((e) => e.name === 'FireAnimationFrame' && e.ph === 'X' && typeof e.tdur === 'number')
+    .sort((a, b) => a.ts - b.ts);
+  const frameCpu = [];
+  let end = -Infinity;
+  for (const e of callbacks) {
+    if (e.ts > end + 1000) frameCpu.push(0);
+    frameCpu[frameCpu.length - 1] += e.tdur / 1000;
+    end = Math.max(end, e.ts + e.dur);
+  }
+  return frameCpu;
+}
+
 // A page of the explorer at `url`, loaded and drawing; `errors` collects console errors.
 async function openExplorer(browser, url, ready = () => true) {
   const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
@@ -258,18 +275,7 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
     const trace = JSON.parse((await browser.stopTracing()).toString());
     const during = await state(page);
     const rendererSeconds = cpuSeconds(renderer, true) - rendererBefore;
-    // The callbacks of one animation frame (eframe's, and the test's own two that wait for
-    // it) run back to back: summed per frame.
-    const callbacks = (trace.traceEvents ?? trace)
-      .filter((e) => e.name === 'FireAnimationFrame' && e.ph === 'X' && typeof e.tdur === 'number')
-      .sort((a, b) => a.ts - b.ts);
-    const frameCpu = [];
-    let end = -Infinity;
-    for (const e of callbacks) {
-      if (e.ts > end + 1000) frameCpu.push(0);
-      frameCpu[frameCpu.length - 1] += e.tdur / 1000;
-      end = Math.max(end, e.ts + e.dur);
-    }
+    const frameCpu = frameCpuOf(trace);
     assert.notDeepEqual(during.chain.q, first.chain.q, 'the drag moved the arm');
     const cpu = since(during.frame_cpu_ms_history, during.frames_measured, before.frames_measured);
     const updates = since(during.ui_ms_history, during.updates, before.updates);
@@ -469,16 +475,7 @@ test('the capability map builds in Web Workers, off the main thread, and is the 
     assert.ok(c.workers >= 1, 'Web Workers built it');
     assert.equal(c.samples, 1 << 20);
     assert.equal(c.error, null);
-    const callbacks = (trace.traceEvents ?? trace)
-      .filter((e) => e.name === 'FireAnimationFrame' && e.ph === 'X' && typeof e.tdur === 'number')
-      .sort((a, b) => a.ts - b.ts);
-    const frameCpu = [];
-    let end = -Infinity;
-    for (const e of callbacks) {
-      if (e.ts > end + 1000) frameCpu.push(0);
-      frameCpu[frameCpu.length - 1] += e.tdur / 1000;
-      end = Math.max(end, e.ts + e.dur);
-    }
+    const frameCpu = frameCpuOf(trace);
     assert.ok(frameCpu.length > 10, 'frames were drawn while the map built');
     const sorted = [...frameCpu].sort((a, b) => a - b);
     console.log(`browser, Panda capability map on ${c.workers} Web Workers: first slice ${first} ms after the link (app: grid ${c.grid_ms.toFixed(0)} ms, first part ${c.first_ms.toFixed(0)} ms), ${c.samples} configurations in ${(c.done_ms / 1000).toFixed(1)} s (wall clock ${(wall / 1000).toFixed(1)} s), ${c.reached} voxels reached`);

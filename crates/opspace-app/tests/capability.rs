@@ -20,6 +20,20 @@ fn paper() -> Harness<'static, ExplorerApp> {
     h
 }
 
+/// Where the slice's cell (ix, iy) of an nx × ny slice is drawn (points).
+fn cell_on_screen(
+    h: &Harness<'_, ExplorerApp>,
+    [ix, iy]: [usize; 2],
+    [nx, ny]: [usize; 2],
+) -> egui::Pos2 {
+    let rect = h.state().capability().rect.unwrap();
+    rect.left_bottom()
+        + egui::vec2(
+            (ix as f32 + 0.5) / nx as f32 * rect.width(),
+            -(iy as f32 + 0.5) / ny as f32 * rect.height(),
+        )
+}
+
 #[test]
 fn the_slice_is_the_cores_map_and_a_click_moves_the_tool_into_the_voxel() {
     let mut h = paper();
@@ -74,12 +88,7 @@ fn the_slice_is_the_cores_map_and_a_click_moves_the_tool_into_the_voxel() {
         .value(voxel, Figure::IsoAccelZero, Statistic::Best)
         .unwrap();
     // Hover the cell's centre: the tooltip says its value and count.
-    let rect = h.state().capability().rect.unwrap();
-    let at = rect.left_bottom()
-        + egui::vec2(
-            (ix as f32 + 0.5) / nx as f32 * rect.width(),
-            -(iy as f32 + 0.5) / ny as f32 * rect.height(),
-        );
+    let at = cell_on_screen(&h, [ix, iy], [nx, ny]);
     h.hover_at(at);
     h.run_steps(2);
     h.get_by_label_contains(&format!(
@@ -189,12 +198,7 @@ fn a_pinned_reference_has_its_map_on_the_same_grid_and_the_difference_is_shown()
         want.value(v, Figure::IsoAccelZero, Statistic::Best)
             .unwrap(),
     );
-    let rect = h.state().capability().rect.unwrap();
-    let at = rect.left_bottom()
-        + egui::vec2(
-            (ix as f32 + 0.5) / nx as f32 * rect.width(),
-            -(iy as f32 + 0.5) / ny as f32 * rect.height(),
-        );
+    let at = cell_on_screen(&h, [ix, iy], [nx, ny]);
     h.hover_at(at);
     h.run_steps(2);
     h.get_by_label_contains(&format!(
