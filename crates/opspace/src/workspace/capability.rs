@@ -776,31 +776,44 @@ impl CapabilityMap {
     /// arm's joint count first.
     #[must_use]
     pub fn to_part(&self) -> Vec<u8> {
-        let mut out = Vec::with_capacity(PART_HEADER + self.reached() * PART_VOXEL);
-        out.extend_from_slice(PART_MAGIC);
-        for x in self.grid.min.iter().chain([&self.grid.edge]) {
-            out.extend_from_slice(&x.to_le_bytes());
-        }
-        for n in
-            self.grid
-                .dims
-                .iter()
-                .chain([&self.dof, &self.samples, &self.refused, &self.reached()])
-        {
-            out.extend_from_slice(&(*n as u64).to_le_bytes());
-        }
-        for (i, v) in self.voxels.iter().enumerate().filter(|(_, v)| v.count > 0) {
-            out.extend_from_slice(&(i as u64).to_le_bytes());
-            out.extend_from_slice(&(v.best as u64).to_le_bytes());
-            out.extend_from_slice(&u64::from(v.count).to_le_bytes());
-            out.extend_from_slice(&v.directions.to_le_bytes());
-            for s in &v.stats {
-                for x in [s.min, s.max, s.sum] {
-                    out.extend_from_slice(&x.to_le_bytes());
-                }
+        let reached = self.voxels.iter().enumerate().filter(|(_, v)| v.count > 0);
+        encode_part(
+            &self.grid,
+            [self.dof, self.samples, self.refused, self.reached()],
+            reached,
+        )
+    }
+
+    /// The part that configurations `range` of `chain`'s joint box sequence seeded by
+    /// `seed` fill on `grid`, as [`CapabilityMap::to_part`] would give it of a map filled
+    /// with them ([`CapabilityMap::empty`], [`CapabilityMap::fill`]), bit for bit, but
+    /// without a map of the whole grid: memory for the voxels the range reaches only. What
+    /// a worker sends back.
+    ///
+    /// # Errors
+    /// As [`CapabilityMap::fill`].
+    pub fn part_of(
+        chain: &SerialChain,
+        grid: VoxelGrid,
+        seed: u64,
+        range: std::ops::Range<usize>,
+    ) -> Result<Vec<u8>, DesignError> {
+        let sequence = BoxSequence::new(chain.joint_ranges(), seed);
+        let mut voxels: std::collections::BTreeMap<usize, Voxel> = Default::default();
+        let mut refused = 0;
+        let first = range.start / BLOCK;
+        for b in first..range.end.div_ceil(BLOCK) {
+            let (part, r) = block(chain, &grid, &sequence, b, &range)?;
+            for (v, voxel) in part {
+                voxels.entry(v).or_insert(Voxel::EMPTY).merge(&voxel);
             }
+            refused += r;
         }
-        out
+        Ok(encode_part(
+            &grid,
+            [chain.dof(), range.len(), refused, voxels.len()],
+            voxels.iter().map(|(i, v)| (*i, v)),
+        ))
     }
 
     /// Adds a part made by [`CapabilityMap::to_part`] of a map of other configurations on
@@ -879,7 +892,36 @@ impl CapabilityMap {
     }
 }
 
-/// The bytes a part starts with ("opspace capability map part", version 1).
+/// A part's bytes: the header (the grid; the joints, the configurations, the refused ones
+/// and the voxels listed, in `counts`), then each listed voxel.
+fn encode_part<'a>(
+    grid: &VoxelGrid,
+    counts: [usize; 4],
+    voxels: impl Iterator<Item = (usize, &'a Voxel)>,
+) -> Vec<u8> {
+    let mut out = Vec::with_capacity(PART_HEADER + counts[3] * PART_VOXEL);
+    out.extend_from_slice(PART_MAGIC);
+    for x in grid.min.iter().chain([&grid.edge]) {
+        out.extend_from_slice(&x.to_le_bytes());
+    }
+    for n in grid.dims.iter().chain(&counts) {
+        out.extend_from_slice(&(*n as u64).to_le_bytes());
+    }
+    for (i, v) in voxels {
+        out.extend_from_slice(&(i as u64).to_le_bytes());
+        out.extend_from_slice(&(v.best as u64).to_le_bytes());
+        out.extend_from_slice(&u64::from(v.count).to_le_bytes());
+        out.extend_from_slice(&v.directions.to_le_bytes());
+        for s in &v.stats {
+            for x in [s.min, s.max, s.sum] {
+                out.extend_from_slice(&x.to_le_bytes());
+            }
+        }
+    }
+    out
+}
+
+/// The bytes a part starts with ("opspace capability map part", version 2).
 const PART_MAGIC: &[u8; 8] = b"OSCMAP02";
 /// The header: the magic, the grid (4 floats, 3 counts), the joints, the configurations,
 /// the refused ones and the voxels listed.

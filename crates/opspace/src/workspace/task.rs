@@ -208,10 +208,9 @@ impl MapWorker {
         if !sound {
             return Err("a grid of no voxels, or of more than a map holds".to_owned());
         }
-        let mut map = CapabilityMap::empty(chain, grid, task.seed);
-        map.fill(chain, task.start..task.end)
-            .map_err(|e| e.to_string())?;
-        Ok(Outcome::Part(map.to_part()))
+        CapabilityMap::part_of(chain, grid, task.seed, task.start..task.end)
+            .map(Outcome::Part)
+            .map_err(|e| e.to_string())
     }
 }
 
@@ -296,6 +295,29 @@ mod tests {
                     assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{a} {b}");
                 }
             }
+        }
+    }
+
+    /// A worker's part, made without a map of the whole grid, is the part of a map filled
+    /// with the same configurations, bit for bit (a range across blocks, and one within).
+    #[test]
+    fn a_part_without_the_whole_grid_is_the_filled_maps_part() {
+        let (_, chain) = panda();
+        let grid = CapabilityMap::plan(
+            &chain,
+            &CapabilityRequest {
+                resolution: Resolution::Cells(9),
+                samples: 3 * BLOCK,
+                seed: 2,
+            },
+        )
+        .unwrap()
+        .grid;
+        for range in [100..2 * BLOCK + 50, BLOCK..2 * BLOCK, 7..70] {
+            let mut map = CapabilityMap::empty(&chain, grid, 2);
+            map.fill(&chain, range.clone()).unwrap();
+            let part = CapabilityMap::part_of(&chain, grid, 2, range.clone()).unwrap();
+            assert_eq!(part, map.to_part(), "{range:?}");
         }
     }
 
