@@ -810,6 +810,9 @@ impl ExplorerApp {
                     // The 3-D view wants the width; the heatmap goes below it.
                     let slice = p.capability.spatial_slice(session);
                     edits.extend(p.arm_view.ui(ui, session, cloud, slice.as_ref()));
+                    if let Some(metres) = p.arm_view.space.slice_moved.take() {
+                        p.capability.move_plane(session, metres);
+                    }
                     ui.heading("Heatmap");
                     edits.extend(p.heatmap.ui(ui, session));
                     ui.heading("Capability map: where the arm is strong");

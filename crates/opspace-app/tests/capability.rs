@@ -206,3 +206,58 @@ fn a_pinned_reference_has_its_map_on_the_same_grid_and_the_difference_is_shown()
         a - b
     ));
 }
+
+/// A Shift-drag in the 3-D view moves the capability slice's plane along its axis (up the
+/// screen: up in z), and the plane stops following the tool.
+#[test]
+fn a_shift_drag_in_the_3d_view_moves_the_slice() {
+    let mut h = paper();
+    h.state_mut()
+        .apply_edit(opspace_app::session::Edit::Preset("franka-panda"));
+    h.state_mut().capability_settings_mut().samples = 1 << 16;
+    let panda_done = |h: &Harness<'_, ExplorerApp>| {
+        let c = h.state().capability();
+        c.is_done() && c.map().is_some_and(|m| m.dof() == 7)
+    };
+    for _ in 0..2000 {
+        if panda_done(&h) {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        h.run_steps(1);
+    }
+    assert!(panda_done(&h));
+    h.run_steps(2);
+    h.get_by_label_contains("Shift-drag to move the capability slice");
+    let s = h.state().capability().settings.clone();
+    assert!(s.through_tool && s.axis == 2);
+    let tool_z = h
+        .state()
+        .session()
+        .analysis()
+        .unwrap()
+        .placement
+        .tool_in_base
+        .z;
+    let start = h.state().tool_on_screen().unwrap() + egui::vec2(-150.0, 60.0);
+    let camera = h.state().camera().unwrap();
+    h.event(egui::Event::ModifiersChanged(egui::Modifiers::SHIFT));
+    h.drag_at(start);
+    h.run_steps(1);
+    for k in 1..=6 {
+        h.hover_at(start - egui::vec2(0.0, 10.0 * k as f32));
+        h.run_steps(1);
+    }
+    h.drop_at(start - egui::vec2(0.0, 60.0));
+    h.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    h.run_steps(2);
+    let moved = h.state().capability().settings.clone();
+    assert!(!moved.through_tool, "the plane stopped following the tool");
+    assert!(
+        moved.offset > tool_z + 0.02,
+        "the plane moved up: {} from {tool_z}",
+        moved.offset
+    );
+    // The camera did not turn meanwhile.
+    assert_eq!(h.state().camera(), Some(camera));
+}

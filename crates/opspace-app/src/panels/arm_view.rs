@@ -37,7 +37,11 @@ impl ArmView {
             self.plane.ui(ui, session)
         } else {
             ui.heading("Arm and acceleration polytopes (3-D)");
-            ui.label("drag to turn, scroll to zoom, double-click to reset the view");
+            ui.label(if slice.is_some() {
+                "drag to turn, scroll to zoom, double-click to reset the view, Shift-drag to move the capability slice"
+            } else {
+                "drag to turn, scroll to zoom, double-click to reset the view"
+            });
             self.space.ui(ui, session, cloud, slice)
         }
     }

@@ -733,9 +733,34 @@ pub struct SpatialSlice {
     pub label: String,
     /// See `label`.
     pub range: (f64, f64),
+    /// The axis the plane is cut across (0 x, 1 y, 2 z), and where (m).
+    pub axis: usize,
+    /// See `axis`.
+    pub at: f64,
 }
 
 impl CapabilityPanel {
+    /// Moves the slice's plane by `metres` along its axis (a Shift-drag in the 3-D view):
+    /// it no longer follows the tool. The panel clamps it to the map when drawn.
+    pub fn move_plane(&mut self, session: &Session, metres: f64) {
+        let s = &mut self.settings;
+        if s.through_tool {
+            if let Some(t) = tool_point(session) {
+                s.offset = t[s.axis];
+            }
+            s.through_tool = false;
+        }
+        s.offset += metres;
+        if let Some(m) = map_of(shown(&self.stages)) {
+            let g = m.grid;
+            let (lo, hi) = (
+                g.min[s.axis],
+                g.min[s.axis] + g.dims[s.axis] as f64 * g.edge,
+            );
+            s.offset = s.offset.clamp(lo, hi);
+        }
+    }
+
     /// The slice for the 3-D view, when it is to be drawn there and there is a map.
     #[must_use]
     pub fn spatial_slice(&self, session: &Session) -> Option<SpatialSlice> {
@@ -783,6 +808,8 @@ impl CapabilityPanel {
                 label_of(s, self.reference_map().is_some())
             ),
             range: (lo, hi),
+            axis: slice.axis,
+            at: slice.at,
         })
     }
 }

@@ -162,6 +162,9 @@ pub struct SpaceView {
     force_scale: Option<(u64, f64)>,
     /// The Export menu: the arm view and the polytopes, from the camera's direction.
     pub export: Export,
+    /// How far a Shift-drag moved the capability slice's plane this frame (m, along its
+    /// axis), for the app to hand to the capability panel.
+    pub slice_moved: Option<f64>,
 }
 
 impl SpaceView {
@@ -229,6 +232,23 @@ impl SpaceView {
                     opspace::dynamics::ik::reach_position(session.chain(), session.q(), moved)
                 {
                     edit = Some(Edit::SetQ(r.q));
+                }
+            }
+        } else if let (Some(slice), true, true) =
+            (slice, response.dragged(), ui.input(|i| i.modifiers.shift))
+        {
+            // Shift-drag: the slice's plane follows the pointer along its axis (the drag
+            // projected on the axis as drawn).
+            let proj = camera.projector(rect);
+            let mut centre = DVec3::ZERO;
+            centre[slice.axis] = slice.at;
+            let mut ahead = centre;
+            ahead[slice.axis] += 0.1;
+            if let (Some(a), Some(b)) = (proj.point(centre), proj.point(ahead)) {
+                let along = b - a;
+                if along.length_sq() > 1.0 {
+                    let d = response.drag_delta();
+                    self.slice_moved = Some(0.1 * f64::from(d.dot(along) / along.length_sq()));
                 }
             }
         } else if response.dragged() {
