@@ -456,19 +456,23 @@ test('the capability map builds in Web Workers, off the main thread, and is the 
     await page.evaluate((h) => { window.location.hash = h; }, `#design=${encodeURIComponent(paper)}`);
     await page.waitForFunction(() => !JSON.parse(window.wasmBindings.opspace_state()).chain, null, { timeout: 10_000, polling: 100 });
     await page.waitForTimeout(1000);
-    // Ask: the Panda's link pasted into the open tab.
-    await browser.startTracing(page, { categories: ['devtools.timeline'] });
+    // Ask: the Panda's link pasted into the open tab. The frames are traced from the first
+    // slice on: the frame that opens the design is the design's, not the map's.
     const t0 = Date.now();
     await page.evaluate(() => { window.location.hash = '#preset=franka-panda'; });
     let first = null;
     let s = null;
     for (let k = 0; k < 1200; k++) {
-      await page.waitForTimeout(50);
+      await page.waitForTimeout(first === null ? 10 : 50);
       s = await state(page);
-      if (s.chain && s.capability.samples > 0 && first === null) first = Date.now() - t0;
+      if (s.chain && s.capability.samples > 0 && first === null) {
+        first = Date.now() - t0;
+        await browser.startTracing(page, { categories: ['devtools.timeline'] });
+      }
       if (s.chain && s.capability.done_ms) break;
     }
     const wall = Date.now() - t0;
+    assert.ok(first !== null, `a first slice: ${JSON.stringify(s.capability)}`);
     const trace = JSON.parse((await browser.stopTracing()).toString());
     const c = s.capability;
     assert.ok(c.done_ms, `the map finished: ${JSON.stringify(c)}`);
@@ -479,7 +483,7 @@ test('the capability map builds in Web Workers, off the main thread, and is the 
     assert.ok(frameCpu.length > 10, 'frames were drawn while the map built');
     const sorted = [...frameCpu].sort((a, b) => a - b);
     console.log(`browser, Panda capability map on ${c.workers} Web Workers: first slice ${first} ms after the link (app: grid ${c.grid_ms.toFixed(0)} ms, first part ${c.first_ms.toFixed(0)} ms), ${c.samples} configurations in ${(c.done_ms / 1000).toFixed(1)} s (wall clock ${(wall / 1000).toFixed(1)} s), ${c.reached} voxels reached`);
-    console.log(`browser, Panda capability map: main-thread CPU of each animation frame while it built (trace, thread time): ${frameCpu.length} frames, mean ${(frameCpu.reduce((a, b) => a + b, 0) / frameCpu.length).toFixed(1)} ms, 95th percentile ${sorted[Math.floor(0.95 * sorted.length)].toFixed(1)} ms, worst ${sorted[sorted.length - 1].toFixed(1)} ms`);
+    console.log(`browser, Panda capability map: main-thread CPU of each animation frame while it built, from the first slice on (trace, thread time): ${frameCpu.length} frames, mean ${(frameCpu.reduce((a, b) => a + b, 0) / frameCpu.length).toFixed(1)} ms, 95th percentile ${sorted[Math.floor(0.95 * sorted.length)].toFixed(1)} ms, worst ${sorted[sorted.length - 1].toFixed(1)} ms`);
     const cli = process.env.OPSPACE_CLI;
     if (cli) {
       const out = path.join(shots, 'opspace-web-capability.csv');
