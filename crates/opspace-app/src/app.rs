@@ -849,12 +849,17 @@ impl ExplorerApp {
         const DEBOUNCE_S: f64 = 0.5;
         if let Some(hash) = crate::web::take_hash() {
             if let Some(name) = hash.strip_prefix("#preset=") {
-                // As a file of the built-in design: an edit that Undo takes back.
-                self.open_link(
-                    opspace::model::AnyDesign::preset(name)
-                        .map(|d| d.to_json())
-                        .ok_or_else(|| format!("the link names no built-in design \"{name}\"")),
-                );
+                // As the Presets menu opens it (an edit that Undo takes back).
+                match opspace::model::all_preset_names()
+                    .into_iter()
+                    .find(|n| *n == name)
+                {
+                    Some(preset) => self.apply_edit(Edit::Preset(preset)),
+                    None => {
+                        let why = format!("the link names no built-in design \"{name}\"");
+                        self.open_link(Err(why));
+                    }
+                }
             } else if let Some(link) = crate::link::design_of_fragment(&hash) {
                 self.open_link(link);
             }
