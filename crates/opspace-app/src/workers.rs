@@ -42,6 +42,18 @@ impl Pool {
         }
     }
 
+    /// A pool of no workers: the main thread answers the tasks (as where none starts).
+    #[must_use]
+    pub fn on_main_thread() -> Self {
+        Self {
+            imp: imp::Workers::none(),
+            inline: VecDeque::new(),
+            inline_worker: MapWorker::default(),
+            in_flight: 0,
+            lost: false,
+        }
+    }
+
     /// How many workers there are: 0 when the main thread answers the tasks.
     #[must_use]
     pub fn workers(&self) -> usize {
@@ -329,5 +341,70 @@ mod imp {
                 w.terminate();
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use opspace::model::AnyDesign;
+    use opspace::workspace::task::Outcome;
+
+    fn bounds_task(job: u64, start: usize, end: usize) -> MapTask {
+        MapTask {
+            job,
+            design: AnyDesign::preset("ur5")
+                .map(|d| d.to_json())
+                .unwrap_or_default(),
+            seed: 1,
+            start,
+            end,
+            grid: None,
+        }
+    }
+
+    /// With no worker, the main thread answers the queued tasks, at least one a call and
+    /// no more than its budget allows, and says how many are still out.
+    #[test]
+    fn the_main_thread_answers_when_no_worker_does() {
+        let mut pool = Pool::on_main_thread();
+        assert_eq!(pool.workers(), 0);
+        assert_eq!(pool.room(), QUEUED);
+        for k in 0..3 {
+            pool.send(bounds_task(4, 100 * k, 100 * (k + 1)));
+        }
+        assert_eq!((pool.room(), pool.in_flight()), (0, 3));
+        // A budget of nothing still answers one.
+        let first = pool.take(0.0);
+        assert_eq!(first.len(), 1);
+        assert_eq!(pool.in_flight(), 2);
+        let rest = pool.take(1000.0);
+        assert_eq!(rest.len(), 2);
+        assert_eq!(pool.in_flight(), 0);
+        for (k, reply) in first.iter().chain(&rest).enumerate() {
+            assert_eq!((reply.job, reply.start), (4, 100 * k));
+            assert!(matches!(reply.outcome, Ok(Outcome::Bounds { .. })));
+        }
+        assert!(!pool.lost());
+    }
+
+    /// Threads answer the same tasks as the main thread would, byte for byte.
+    #[test]
+    fn threads_answer_as_the_main_thread_does() {
+        let ctx = egui::Context::default();
+        let mut threads = Pool::start(&ctx);
+        assert!(threads.workers() >= 1);
+        let mut inline = Pool::on_main_thread();
+        threads.send(bounds_task(9, 0, 500));
+        inline.send(bounds_task(9, 0, 500));
+        let mut got = Vec::new();
+        for _ in 0..2000 {
+            got.extend(threads.take(0.0));
+            if !got.is_empty() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        assert_eq!(got, inline.take(1000.0));
     }
 }
