@@ -35,10 +35,7 @@ impl Pool {
     pub fn start(ctx: &egui::Context) -> Self {
         Self {
             imp: imp::Workers::start(ctx),
-            inline: VecDeque::new(),
-            inline_worker: MapWorker::default(),
-            in_flight: 0,
-            lost: false,
+            ..Self::on_main_thread()
         }
     }
 

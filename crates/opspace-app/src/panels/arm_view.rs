@@ -37,11 +37,12 @@ impl ArmView {
             self.plane.ui(ui, session)
         } else {
             ui.heading("Arm and acceleration polytopes (3-D)");
-            ui.label(if slice.is_some() {
-                "drag to turn, scroll to zoom, double-click to reset the view, Shift-drag to move the capability slice"
+            let moves = "drag to turn, scroll to zoom, double-click to reset the view";
+            if slice.is_some() {
+                ui.label(format!("{moves}, Shift-drag to move the capability slice"));
             } else {
-                "drag to turn, scroll to zoom, double-click to reset the view"
-            });
+                ui.label(moves);
+            }
             self.space.ui(ui, session, cloud, slice)
         }
     }

@@ -2,8 +2,9 @@
 //! (across x, y or z, at an offset), coloured by a figure's best, mean or worst over the
 //! configurations that reach each voxel, with metres on both axes; hovering a cell says
 //! its value, its count and its best configuration, a click moves the arm there. The map
-//! refines within a budget a frame while the designer works (the tool's bounding box
-//! first, then the configurations), and says how far it is.
+//! is built on the workers ([`crate::workers`]) while the designer works (the tool's
+//! bounding box first, then the configurations; a quick map first when many are asked
+//! for), a pinned reference's on the same grid, and it says how far it is.
 
 use std::collections::BTreeMap;
 
@@ -110,6 +111,9 @@ enum Phase {
     },
     /// A two-link arm's closed form, or the whole sample: nothing left to do.
     Done(Box<CapabilityMap>),
+    /// An answer was an error (said by the panel): nothing more is sent, and the same
+    /// design is not tried again.
+    Failed,
 }
 
 /// The map of one design at one voxel size.
@@ -132,10 +136,19 @@ struct Job {
 }
 
 impl Job {
+    /// The job done at once: `map` is the two-link closed form.
+    fn closed_form(&mut self, map: CapabilityMap) {
+        self.samples = map.samples;
+        self.phase = Phase::Done(Box::new(map));
+        self.grid_ms = Some(0.0);
+        self.first_ms = Some(0.0);
+        self.done_ms = Some(self.started.elapsed().as_secs_f64() * 1000.0);
+    }
+
     /// The next task of the phase, `None` when all are sent.
     fn next_task(&mut self, step: [usize; 2]) -> Option<MapTask> {
         let (grid, step) = match &self.phase {
-            Phase::Done(_) => return None,
+            Phase::Done(_) | Phase::Failed => return None,
             Phase::Bounds { .. } => (None, step[0]),
             Phase::Filling { map, .. } => (Some(map.grid), step[1]),
         };
@@ -335,15 +348,11 @@ impl CapabilityPanel {
                 };
                 if let Err(e) = job.receive(reply, self.settings.voxel) {
                     self.error = Some(e);
-                    if self.reference.as_ref().is_some_and(|r| r.id == id) {
-                        self.reference = None;
-                    } else {
-                        self.stages.clear();
-                    }
+                    job.phase = Phase::Failed;
                 }
             }
             self.follow_reference(session);
-            let is_done = |j: &Job| matches!(j.phase, Phase::Done(_));
+            let is_done = |j: &Job| matches!(j.phase, Phase::Done(_) | Phase::Failed);
             let done = self.stages.last().is_none_or(is_done)
                 && (session.reference().is_none() || self.reference.as_ref().is_some_and(is_done));
             if done || pool.workers() > 0 || t0.elapsed().as_secs_f64() * 1000.0 >= budget_ms {
@@ -397,18 +406,15 @@ impl CapabilityPanel {
             done_ms: None,
         };
         // A two-link reference by its closed form at this design's voxel centres.
-        match CapabilityMap::closed_form(design, Some(grid), Resolution::Edge(self.settings.voxel))
-        {
-            Some(Ok(map)) => {
-                job.samples = map.samples;
-                job.phase = Phase::Done(Box::new(map));
+        let resolution = Resolution::Edge(self.settings.voxel);
+        if let Some(map) = CapabilityMap::closed_form(design, Some(grid), resolution) {
+            match map {
+                Ok(map) => job.closed_form(map),
+                Err(e) => {
+                    self.error = Some(e);
+                    job.phase = Phase::Failed;
+                }
             }
-            Some(Err(e)) => {
-                self.error = Some(e);
-                self.reference = None;
-                return;
-            }
-            None => {}
         }
         self.reference = Some(job);
     }
@@ -532,11 +538,7 @@ impl CapabilityPanel {
         let tool = tool_point(session);
         let job = shown(stages);
         if let Some(map) = map_of(job) {
-            let g = map.grid;
-            let (lo, hi) = (
-                g.min[s.axis],
-                g.min[s.axis] + g.dims[s.axis] as f64 * g.edge,
-            );
+            let (lo, hi) = map.grid.extent(s.axis);
             if s.through_tool {
                 if let Some(t) = tool {
                     s.offset = t[s.axis].clamp(lo, hi);
@@ -693,6 +695,7 @@ impl CapabilityPanel {
             n => format!("on {n} workers"),
         };
         match &job.phase {
+            Phase::Failed => "no map: its workers failed (below)".to_owned(),
             Phase::Bounds { done, .. } => format!(
                 "finding the tool's reach: {} % ({workers})",
                 100 * done / job.samples
@@ -752,11 +755,7 @@ impl CapabilityPanel {
         }
         s.offset += metres;
         if let Some(m) = map_of(shown(&self.stages)) {
-            let g = m.grid;
-            let (lo, hi) = (
-                g.min[s.axis],
-                g.min[s.axis] + g.dims[s.axis] as f64 * g.edge,
-            );
+            let (lo, hi) = m.grid.extent(s.axis);
             s.offset = s.offset.clamp(lo, hi);
         }
     }
@@ -899,7 +898,7 @@ fn shown(stages: &[Job]) -> Option<&Job> {
 fn map_of(job: Option<&Job>) -> Option<&CapabilityMap> {
     match &job?.phase {
         Phase::Filling { map: m, .. } | Phase::Done(m) => Some(m),
-        Phase::Bounds { .. } => None,
+        Phase::Bounds { .. } | Phase::Failed => None,
     }
 }
 
@@ -949,12 +948,7 @@ fn start(
         done_ms: None,
     };
     if let Some(map) = CapabilityMap::closed_form(design, None, Resolution::Edge(voxel)) {
-        let map = map?;
-        job.samples = map.samples;
-        job.phase = Phase::Done(Box::new(map));
-        job.grid_ms = Some(0.0);
-        job.first_ms = Some(0.0);
-        job.done_ms = Some(job.started.elapsed().as_secs_f64() * 1000.0);
+        job.closed_form(map?);
     }
     Ok(job)
 }

@@ -702,24 +702,7 @@ fn slice_ui(
             Stroke::new(1.0, visuals.weak_text_color()),
         ));
     }
-    let bar = Rect::from_min_size(
-        rect.left_bottom() + egui::vec2(8.0, -46.0),
-        egui::vec2(160.0, 10.0),
-    );
-    crate::draw::colour_bar(painter, bar);
-    let (lo, hi) = slice.range;
-    painter.text(
-        bar.right_center() + egui::vec2(6.0, 0.0),
-        egui::Align2::LEFT_CENTER,
-        format!(
-            "{}: {} … {}",
-            slice.label,
-            crate::draw::fmt(lo),
-            crate::draw::fmt(hi)
-        ),
-        egui::FontId::proportional(12.0),
-        visuals.text_color(),
-    );
+    legend_ui(painter, rect, 1, &slice.label, slice.range, visuals);
 }
 
 /// The workspace samples as small squares at their tool positions, coloured by `figure`
@@ -760,9 +743,22 @@ fn cloud_ui(
         );
     }
     painter.add(Shape::mesh(mesh));
-    // The legend: a colour bar from lo to hi.
+    let label = format!("{} of {} workspace samples", figure.label(), points.len());
+    legend_ui(painter, rect, 0, &label, (lo, hi), visuals);
+}
+
+/// A legend in the view's bottom left, `row` rows up: a colour bar from the low end to the
+/// high end, then `label` and the range.
+fn legend_ui(
+    painter: &egui::Painter,
+    rect: Rect,
+    row: usize,
+    label: &str,
+    (lo, hi): (f64, f64),
+    visuals: &egui::Visuals,
+) {
     let bar = Rect::from_min_size(
-        rect.left_bottom() + egui::vec2(8.0, -26.0),
+        rect.left_bottom() + egui::vec2(8.0, -26.0 - 20.0 * row as f32),
         egui::vec2(160.0, 10.0),
     );
     crate::draw::colour_bar(painter, bar);
@@ -770,9 +766,7 @@ fn cloud_ui(
         bar.right_center() + egui::vec2(6.0, 0.0),
         egui::Align2::LEFT_CENTER,
         format!(
-            "{} of {} workspace samples: {} … {}",
-            figure.label(),
-            points.len(),
+            "{label}: {} … {}",
             crate::draw::fmt(lo),
             crate::draw::fmt(hi)
         ),

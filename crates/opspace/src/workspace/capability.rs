@@ -184,6 +184,13 @@ impl VoxelGrid {
         std::array::from_fn(|a| self.min[a] + (cell[a] as f64 + 0.5) * self.edge)
     }
 
+    /// Where the grid starts and ends along `axis` (0 x, 1 y, 2 z; m).
+    #[must_use]
+    pub fn extent(&self, axis: usize) -> (f64, f64) {
+        let lo = self.min[axis];
+        (lo, lo + self.dims[axis] as f64 * self.edge)
+    }
+
     /// The voxel of index `i`.
     #[must_use]
     pub fn cell(&self, i: usize) -> [usize; 3] {
