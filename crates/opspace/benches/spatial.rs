@@ -7,8 +7,9 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use opspace::analysis::chain::analyze_chain;
 use opspace::analysis::chain::chain_operational_model;
+use opspace::analysis::kernel::chain_figures_in;
 use opspace::dynamics::chain::{
-    gravity_torque, inverse_dynamics, jacobian, velocity_products, Kinematics,
+    gravity_torque, inverse_dynamics, jacobian, velocity_products, Kinematics, ProductTables,
 };
 use opspace::model::{chain_preset, SerialChain, ToolTask};
 
@@ -37,11 +38,17 @@ fn benches(c: &mut Criterion) {
         group.bench_function("whole_analysis_position", |b| {
             b.iter(|| analyze_chain(&position, black_box(&q), &[]).unwrap());
         });
+        // The workspace path: the velocity products' tables held from one call to the next,
+        // as every map, summary and capability map holds them.
+        let mut tables = ProductTables::default();
         group.bench_function("whole_analysis_position_figures_on_the_stack", |b| {
-            b.iter(|| opspace::analysis::kernel::chain_figures(&position, black_box(&q)).unwrap());
+            b.iter(|| chain_figures_in(&position, black_box(&q), &mut tables).unwrap());
         });
         group.bench_function("whole_analysis_pose_figures_on_the_stack", |b| {
-            b.iter(|| opspace::analysis::kernel::chain_figures(&pose, black_box(&q)).unwrap());
+            b.iter(|| chain_figures_in(&pose, black_box(&q), &mut tables).unwrap());
+        });
+        group.bench_function("whole_analysis_position_figures_fresh_tables", |b| {
+            b.iter(|| opspace::analysis::kernel::chain_figures(&position, black_box(&q)).unwrap());
         });
         group.bench_function("whole_analysis_pose", |b| {
             b.iter(|| analyze_chain(&pose, black_box(&q), &[]).unwrap());

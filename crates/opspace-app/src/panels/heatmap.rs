@@ -7,8 +7,9 @@
 
 use egui::{Color32, TextureHandle, TextureOptions};
 use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
+use opspace::dynamics::chain::ProductTables;
 use opspace::dynamics::kinematics::Elbow;
-use opspace::workspace::chain::{cell_centres, chain_sample};
+use opspace::workspace::chain::{cell_centres, chain_sample_in};
 use opspace::workspace::map_into;
 use opspace::{Arm, Design, DesignError, Figure, Map, MapRequest, Space};
 use opspace_figures::Grid;
@@ -311,13 +312,15 @@ impl HeatmapPanel {
         if let Some((_, next)) = self.refining.as_mut() {
             let mut at = q.to_vec();
             let [a, b] = key.axes;
+            let mut tables = ProductTables::default();
             while let Some(l) = next.as_mut() {
                 let n = l.cells * l.cells;
                 while l.samples.len() < n {
                     let k = l.samples.len();
                     at[a] = l.x[k % l.cells];
                     at[b] = l.y[k / l.cells];
-                    l.samples.push(chain_sample(chain, &at).ok());
+                    l.samples
+                        .push(chain_sample_in(chain, &at, &mut tables).ok());
                     if k % 16 == 15 && start.elapsed().as_secs_f64() * 1000.0 > budget_ms {
                         break;
                     }

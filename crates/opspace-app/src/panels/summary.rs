@@ -12,8 +12,9 @@
 
 use glam::DVec3;
 use opspace::analysis::figure::Sample;
-use opspace::analysis::kernel::chain_figures;
+use opspace::analysis::kernel::chain_figures_in;
 use opspace::dynamics::chain::Kinematics;
+use opspace::dynamics::chain::ProductTables;
 use opspace::model::SerialChain;
 use opspace::workspace::cartesian_summary_by_joint_quadrature;
 use opspace::workspace::chain::{BoxSampler, BoxSummary};
@@ -230,8 +231,9 @@ impl Refining {
                 }
                 let chain = subject.chain;
                 let cloud = &mut self.cloud;
+                let mut tables = ProductTables::default();
                 let result = sampler.step(within, |q| {
-                    let s = chain_figures(chain, q)?;
+                    let s = chain_figures_in(chain, q, &mut tables)?;
                     if keep_cloud && cloud.len() < CLOUD_POINTS {
                         cloud.push((Kinematics::of(chain, q).tool_in_base, s));
                     }

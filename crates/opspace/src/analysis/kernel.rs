@@ -15,7 +15,7 @@ use crate::analysis::transmission::{
     gram_extremes_of, local_cost, three_row_extremes_from, Transmission,
 };
 use crate::columns::Columns;
-use crate::dynamics::chain::{visit_velocity_products, Kinematics, Product};
+use crate::dynamics::chain::{visit_velocity_products, Kinematics, Product, ProductTables};
 use crate::error::DesignError;
 use crate::model::chain::SerialChain;
 use crate::model::planar::{limits, MAX_JOINTS};
@@ -86,10 +86,23 @@ fn overflow(quantity: &str) -> DesignError {
 /// # Errors
 /// As [`crate::analysis::chain::analyze_chain`].
 pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignError> {
-    chain_figures_and_tool(chain, q).map(|(s, _, _)| s)
+    chain_figures_and_tool(chain, q, &mut ProductTables::default()).map(|(s, _, _)| s)
 }
 
-/// [`chain_figures`], the tool point (m, in the base frame) and the tool's z axis (its
+/// [`chain_figures`] in `tables`, reused from one configuration to the next (what a loop
+/// over configurations calls: the tables are neither allocated nor cleared per call).
+///
+/// # Errors
+/// As [`crate::analysis::chain::analyze_chain`].
+pub fn chain_figures_in(
+    chain: &SerialChain,
+    q: &[f64],
+    tables: &mut ProductTables,
+) -> Result<Sample, DesignError> {
+    chain_figures_and_tool(chain, q, tables).map(|(s, _, _)| s)
+}
+
+/// [`chain_figures_in`], the tool point (m, in the base frame) and the tool's z axis (its
 /// approach direction) of the same forward kinematics: what a capability map bins.
 ///
 /// # Errors
@@ -97,6 +110,7 @@ pub fn chain_figures(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignErr
 pub fn chain_figures_and_tool(
     chain: &SerialChain,
     q: &[f64],
+    tables: &mut ProductTables,
 ) -> Result<(Sample, glam::DVec3, glam::DVec3), DesignError> {
     chain.check_joint_vector("q", q, limits::ANGLE)?;
     // At most N and MAX_TASK, said so that the compiler drops the bounds checks.
@@ -227,7 +241,7 @@ pub fn chain_figures_and_tool(
         };
         let mut centrifugal = [0.0; N];
         let mut nu = [0.0; N];
-        visit_velocity_products(&k, |product, beta, eta| match product {
+        visit_velocity_products(&k, tables, |product, beta, eta| match product {
             Product::Square(kk) => {
                 let s = joints[kk].max_speed;
                 for (x, vi) in centrifugal.iter_mut().zip(tilde(beta, eta)) {

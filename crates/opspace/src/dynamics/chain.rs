@@ -247,7 +247,7 @@ pub fn velocity_products(k: &Kinematics) -> VelocityProducts {
         h_products: DMatrix::zeros(6, pairs),
         h_squares: DMatrix::zeros(6, n),
     };
-    visit_velocity_products(k, |product, beta, eta| {
+    visit_velocity_products(k, &mut ProductTables::default(), |product, beta, eta| {
         let (b, h, col) = match product {
             Product::Square(a) => (&mut out.b_squares, &mut out.h_squares, a),
             Product::Pair(a, b) => (
@@ -266,26 +266,47 @@ pub fn velocity_products(k: &Kinematics) -> VelocityProducts {
     out
 }
 
+/// The tables [`visit_velocity_products`] fills for each configuration (10 KB): I^c_m S_x,
+/// S_a × S_b and ∂A/∂q. Held by the caller and reused, so that a loop over configurations
+/// neither allocates nor clears them (the entries a configuration reads are the ones it
+/// wrote): with the chain as Pinocchio's `Model`, this is its `Data`.
+#[derive(Debug, Clone)]
+pub struct ProductTables {
+    f: [[Force; MAX_JOINTS]; MAX_JOINTS],
+    x: [[Motion; MAX_JOINTS]; MAX_JOINTS],
+    d: [[[f64; MAX_JOINTS]; MAX_JOINTS]; MAX_JOINTS],
+}
+
+impl Default for ProductTables {
+    fn default() -> Self {
+        Self {
+            f: [[Force::default(); MAX_JOINTS]; MAX_JOINTS],
+            x: [[Motion::default(); MAX_JOINTS]; MAX_JOINTS],
+            d: [[[0.0; MAX_JOINTS]; MAX_JOINTS]; MAX_JOINTS],
+        }
+    }
+}
+
 /// [`velocity_products`] without storing them: `visit` is given each column in turn, β
 /// (n entries, zero past n) and η (the tool's linear then angular acceleration), so that
 /// the per-configuration figures use each column as it is made, without allocating.
 pub fn visit_velocity_products(
     k: &Kinematics,
+    tables: &mut ProductTables,
     mut visit: impl FnMut(Product, &[f64; MAX_JOINTS], &[f64; 6]),
 ) {
     // At most MAX_JOINTS, said so that the compiler drops the bounds checks.
     let n = k.dof.min(MAX_JOINTS);
     let composite = k.composite_inertias();
     let s = &k.axes;
+    let ProductTables { f, x, d } = tables;
     // F[m][x] = I^c_m S_x for x ≤ m.
-    let mut f = [[Force::default(); MAX_JOINTS]; MAX_JOINTS];
     for m in 0..n {
         for x in 0..=m {
             f[m][x] = composite[m].apply(s[x]);
         }
     }
     // X[a][b] = S_a × S_b for a < b.
-    let mut x = [[Motion::default(); MAX_JOINTS]; MAX_JOINTS];
     for a in 0..n {
         for b in a + 1..n {
             x[a][b] = s[a].cross(s[b]);
@@ -295,8 +316,7 @@ pub fn visit_velocity_products(
     // factors of S_iᵀ I^c_j S_j rigidly): f[j][j]·X[i][k] for i < k ≤ j (S_j and I^c_j turn
     // with joint k), f[k][j]·X[i][k] + f[k][i]·X[j][k] for j < k (only I^c_k of I^c_j
     // turns). Stored once as d[k][i][j] = ∂A_ij/∂q_k for i ≤ j and k > i; the other
-    // entries stay zero, which is what they are.
-    let mut d = [[[0.0; MAX_JOINTS]; MAX_JOINTS]; MAX_JOINTS];
+    // entries are never read (they are zero, or left from an earlier configuration).
     for i in 0..n {
         for j in i..n {
             for kk in i + 1..n {

@@ -415,9 +415,12 @@ impl ScalingProblem {
     }
 
     fn summary(&self, chain: &SerialChain, samples: usize) -> Result<BoxSummary, DesignError> {
-        box_summary(chain.joint_ranges(), samples, self.options.seed, |q| {
-            crate::workspace::chain::chain_sample(chain, q)
-        })
+        box_summary(
+            chain.joint_ranges(),
+            samples,
+            self.options.seed,
+            |q, tables| crate::workspace::chain::chain_sample_in(chain, q, tables),
+        )
     }
 
     fn objective(&self, s: &BoxSummary) -> f64 {
@@ -940,8 +943,8 @@ mod tests {
         assert!((reach(&r.design) - reach(&start)).abs() < 1e-9 * reach(&start));
         // The report's figures are the summary of the written design.
         let chain = SerialChain::try_new(&r.design).unwrap();
-        let s = box_summary(chain.joint_ranges(), 256, quick().seed, |q| {
-            crate::workspace::chain::chain_sample(&chain, q)
+        let s = box_summary(chain.joint_ranges(), 256, quick().seed, |q, tables| {
+            crate::workspace::chain::chain_sample_in(&chain, q, tables)
         })
         .unwrap();
         assert_eq!(s, r.after);

@@ -21,6 +21,7 @@ use serde::{Deserialize, Serialize};
 use crate::analysis::figure::{Figure, Sample};
 use crate::analysis::kernel::chain_figures_and_tool;
 use crate::dynamics::chain::Kinematics;
+use crate::dynamics::chain::ProductTables;
 use crate::dynamics::kinematics::Elbow;
 use crate::error::DesignError;
 use crate::model::chain::SerialChain;
@@ -404,8 +405,9 @@ fn tool_bounds(
 ) -> (DVec3, DVec3) {
     let mut q = vec![0.0; chain.dof()];
     let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    let mut cursor = sequence.cursor();
     for s in range {
-        sequence.configuration(s, &mut q);
+        cursor.configuration(s, &mut q);
         let p = Kinematics::tool_point(chain, &q);
         lo = lo.min(p);
         hi = hi.max(p);
@@ -425,10 +427,12 @@ fn block(
     let mut q = vec![0.0; chain.dof()];
     let mut hits: Vec<(usize, usize, [f64; F], usize)> = Vec::with_capacity(BLOCK);
     let directions = approach_directions();
+    let mut tables = ProductTables::default();
     let mut refused = 0;
+    let mut cursor = sequence.cursor();
     for s in (b * BLOCK).max(range.start)..((b + 1) * BLOCK).min(range.end) {
-        sequence.configuration(s, &mut q);
-        let (sample, p, z) = match chain_figures_and_tool(chain, &q) {
+        cursor.configuration(s, &mut q);
+        let (sample, p, z) = match chain_figures_and_tool(chain, &q, &mut tables) {
             Ok(x) => x,
             // A numerically singular A(q): a configuration the analysis refuses.
             Err(DesignError::Unsupported { .. }) => {

@@ -3,6 +3,7 @@
 //! with the others held.
 
 use crate::analysis::figure::Sample;
+use crate::dynamics::chain::ProductTables;
 use crate::error::DesignError;
 use crate::model::chain::SerialChain;
 pub use crate::workspace::sampling::{
@@ -18,6 +19,19 @@ pub fn chain_sample(chain: &SerialChain, q: &[f64]) -> Result<Sample, DesignErro
     crate::analysis::kernel::chain_figures(chain, q)
 }
 
+/// [`chain_sample`] in `tables`, held from one configuration to the next
+/// ([`crate::analysis::kernel::chain_figures_in`]).
+///
+/// # Errors
+/// As [`chain_sample`].
+pub fn chain_sample_in(
+    chain: &SerialChain,
+    q: &[f64],
+    tables: &mut ProductTables,
+) -> Result<Sample, DesignError> {
+    crate::analysis::kernel::chain_figures_in(chain, q, tables)
+}
+
 /// The summary of a chain over its joint box.
 ///
 /// # Errors
@@ -27,8 +41,8 @@ pub fn chain_summary(
     samples: usize,
     seed: u64,
 ) -> Result<BoxSummary, DesignError> {
-    box_summary(chain.joint_ranges(), samples, seed, |q| {
-        chain_sample(chain, q)
+    box_summary(chain.joint_ranges(), samples, seed, |q, tables| {
+        chain_sample_in(chain, q, tables)
     })
 }
 
@@ -104,19 +118,25 @@ pub fn chain_map(
         cell_centres(chain, joints[0], nx),
         cell_centres(chain, joints[1], ny),
     );
-    let cell = |k: usize| {
+    let cell = |tables: &mut ProductTables, k: usize| {
         let mut q = at.clone();
         q[joints[0]] = x[k % nx];
         q[joints[1]] = y[k / nx];
-        chain_sample(chain, &q).ok()
+        chain_sample_in(chain, &q, tables).ok()
     };
     #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
     let samples = {
         use rayon::prelude::*;
-        (0..nx * ny).into_par_iter().map(cell).collect()
+        (0..nx * ny)
+            .into_par_iter()
+            .map_init(ProductTables::default, cell)
+            .collect()
     };
     #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
-    let samples = (0..nx * ny).map(cell).collect();
+    let samples = {
+        let mut tables = ProductTables::default();
+        (0..nx * ny).map(|k| cell(&mut tables, k)).collect()
+    };
     Ok(JointMap {
         joints,
         at,

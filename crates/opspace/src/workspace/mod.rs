@@ -17,9 +17,10 @@ pub mod task;
 use serde::Serialize;
 
 use crate::analysis::figure::Sample;
-use crate::analysis::kernel::chain_figures;
+use crate::analysis::kernel::{chain_figures, chain_figures_in};
 use crate::analysis::two_link::TwoLink;
 use crate::analysis::weights::{edge_weight, range_weight};
+use crate::dynamics::chain::ProductTables;
 use crate::dynamics::kinematics::{forward, inverse_two_link, inverse_two_link_with_trig, Elbow};
 use crate::error::DesignError;
 use crate::model::chain::SerialChain;
@@ -413,12 +414,13 @@ impl<'a> JointGrid<'a> {
             return Ok(());
         };
         let mut q = self.base.clone();
+        let mut tables = ProductTables::default();
         for &qx in &self.x {
             q[self.ax] = qx;
             if q.len() > 1 {
                 q[self.ay] = self.y[iy];
             }
-            emit(chain_figures(chain, &q)?);
+            emit(chain_figures_in(chain, &q, &mut tables)?);
         }
         Ok(())
     }
@@ -938,7 +940,7 @@ pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summar
                 arm.joint_ranges(),
                 cells,
                 BOX_SEED,
-                |q| chain_figures(&chain, q),
+                |q, tables| chain_figures_in(&chain, q, tables),
             )?;
             Ok(Summary {
                 mean_iso_accel_zero: s.mean_iso_accel_zero,
@@ -1337,7 +1339,8 @@ mod tests {
         );
         // It is the sampling module's estimate, reproducible run to run.
         let direct =
-            crate::workspace::sampling::box_summary(r, 4096, BOX_SEED, |q| sample(&a, q)).unwrap();
+            crate::workspace::sampling::box_summary(r, 4096, BOX_SEED, |q, _| sample(&a, q))
+                .unwrap();
         assert_eq!(direct.mean_iso_accel_zero, s.mean_iso_accel_zero);
         assert_eq!(summary(&a, Space::Joint, [64, 64]).unwrap(), s);
     }

@@ -15,6 +15,7 @@
 //! figures do).
 
 use crate::analysis::figure::Sample;
+use crate::dynamics::chain::ProductTables;
 use crate::error::DesignError;
 use crate::model::planar::JointRange;
 
@@ -139,10 +140,20 @@ fn shifts_of(n: usize, seed: u64) -> Vec<Vec<f64>> {
 /// Point `i` of the rotation `shift`, scaled to the box.
 fn point(ranges: &[JointRange], shift: &[f64], i: usize, q: &mut [f64]) {
     for (j, qj) in q.iter_mut().enumerate() {
-        // Index i + 1: the Halton point 0 is the box's corner in every base.
-        let u = (radical_inverse(i as u64 + 1, PRIMES[j]) + shift[j]).fract();
-        *qj = ranges[j].min + u * (ranges[j].max - ranges[j].min);
+        *qj = rotated(&ranges[j], shift[j], halton(i, j));
     }
+}
+
+/// Coordinate `j` of the Halton point `i + 1` (the point 0 is the box's corner in every
+/// base).
+fn halton(i: usize, j: usize) -> f64 {
+    radical_inverse(i as u64 + 1, PRIMES[j])
+}
+
+/// A Halton coordinate rotated by `shift` and scaled to `range`.
+fn rotated(range: &JointRange, shift: f64, halton: f64) -> f64 {
+    let u = (halton + shift).fract();
+    range.min + u * (range.max - range.min)
 }
 
 /// The summaries' configurations of a joint box by index: configuration `s` is point
@@ -172,6 +183,45 @@ impl BoxSequence {
             s / REPLICATES,
             q,
         );
+    }
+
+    /// A reader of configurations in order: [`BoxSequence::configuration`]'s numbers, bit for
+    /// bit, with the Halton point of [`REPLICATES`] consecutive configurations (one point
+    /// under each rotation) computed once instead of once per configuration.
+    #[must_use]
+    pub fn cursor(&self) -> SequenceCursor<'_> {
+        SequenceCursor {
+            sequence: self,
+            point: usize::MAX,
+            halton: [0.0; crate::model::planar::MAX_JOINTS],
+        }
+    }
+}
+
+/// [`BoxSequence::cursor`].
+#[derive(Debug, Clone)]
+pub struct SequenceCursor<'a> {
+    sequence: &'a BoxSequence,
+    /// The Halton point in `halton`.
+    point: usize,
+    halton: [f64; crate::model::planar::MAX_JOINTS],
+}
+
+impl SequenceCursor<'_> {
+    /// Writes configuration `s` into `q`, as [`BoxSequence::configuration`] does.
+    pub fn configuration(&mut self, s: usize, q: &mut [f64]) {
+        let i = s / REPLICATES;
+        let n = q.len().min(self.halton.len());
+        if i != self.point {
+            for (j, h) in self.halton.iter_mut().enumerate().take(n) {
+                *h = halton(i, j);
+            }
+            self.point = i;
+        }
+        let shift = &self.sequence.shifts[s % REPLICATES];
+        for (j, qj) in q.iter_mut().enumerate().take(n) {
+            *qj = rotated(&self.sequence.ranges[j], shift[j], self.halton[j]);
+        }
     }
 }
 
@@ -302,7 +352,7 @@ pub fn box_summary(
     ranges: &[JointRange],
     samples: usize,
     seed: u64,
-    sample: impl Fn(&[f64]) -> Result<Sample, DesignError> + Sync,
+    sample: impl Fn(&[f64], &mut ProductTables) -> Result<Sample, DesignError> + Sync,
 ) -> Result<BoxSummary, DesignError> {
     if samples == 0 || samples > MAX_SAMPLES {
         return Err(DesignError::Invalid {
@@ -316,9 +366,10 @@ pub fn box_summary(
     let replicate = |r: usize| -> Result<Sums, DesignError> {
         let mut sums = Sums::default();
         let mut q = vec![0.0; n];
+        let mut tables = ProductTables::default();
         for i in 0..per {
             point(ranges, &shifts[r], i, &mut q);
-            sums.add(&sample(&q)?);
+            sums.add(&sample(&q, &mut tables)?);
         }
         Ok(sums)
     };
@@ -348,6 +399,28 @@ mod tests {
     }
 
     #[test]
+    fn the_cursor_reads_the_sequence_bit_for_bit_in_order_and_after_a_jump() {
+        let ranges: Vec<JointRange> = (0..7)
+            .map(|j| JointRange {
+                min: -1.0 - j as f64,
+                max: 0.5 + 0.3 * j as f64,
+            })
+            .collect();
+        let sequence = BoxSequence::new(&ranges, 11);
+        let mut cursor = sequence.cursor();
+        let (mut a, mut b) = (vec![0.0; 7], vec![0.0; 7]);
+        for s in (0..200).chain(5_000..5_013).chain(3..9).chain([1 << 20]) {
+            sequence.configuration(s, &mut a);
+            cursor.configuration(s, &mut b);
+            assert_eq!(
+                a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                b.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                "configuration {s}"
+            );
+        }
+    }
+
+    #[test]
     fn the_estimate_integrates_a_known_function_within_its_error() {
         // ∫ over [0, 2]×[−1, 1]×[0, 1] of (q0 + q1² + q2³), divided by the volume:
         // 1 + 1/3 + 1/4.
@@ -359,7 +432,7 @@ mod tests {
             },
             JointRange { min: 0.0, max: 1.0 },
         ];
-        let s = box_summary(&ranges, 4096, 7, |q| {
+        let s = box_summary(&ranges, 4096, 7, |q, _| {
             Ok(Sample {
                 iso_accel_zero: q[0] + q[1] * q[1] + q[2].powi(3),
                 iso_accel_max_speed: 1.0,
@@ -429,7 +502,7 @@ mod tests {
         assert_eq!(sampler.count(), 512);
         assert_eq!(
             sampler.summary(),
-            Some(box_summary(&ranges, 512, 5, f).unwrap())
+            Some(box_summary(&ranges, 512, 5, |q, _| f(q)).unwrap())
         );
         // An error leaves the sampler where it was.
         let failing = |_: &[f64]| -> Result<Sample, DesignError> {
