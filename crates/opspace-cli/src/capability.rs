@@ -1,5 +1,6 @@
 //! `opspace capability`: the Cartesian capability map of a design, as CSV or JSON.
 
+use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::Path;
 
@@ -137,33 +138,56 @@ fn header(map: &CapabilityMap) -> Vec<String> {
     h
 }
 
+/// The row of voxel `i` when some configuration reaches it: the voxel's centre, its count,
+/// its orientation index, each figure's best, mean and worst, the best configuration.
+fn row(map: &CapabilityMap, i: usize) -> Option<Vec<f64>> {
+    let q = map.best_q(i)?;
+    let mut row = map.grid.centre(map.grid.cell(i)).to_vec();
+    row.push(f64::from(map.count(i)));
+    row.push(
+        map.value(i, Figure::IsoAccelZero, Statistic::Orientation)
+            .unwrap_or(f64::NAN),
+    );
+    for f in CAPABILITY_FIGURES {
+        for s in [Statistic::Best, Statistic::Mean, Statistic::Worst] {
+            row.push(map.value(i, f, s).unwrap_or(f64::NAN));
+        }
+    }
+    row.extend(q);
+    Some(row)
+}
+
 /// One row per voxel some configuration reaches, in voxel order (x fastest).
 fn rows(map: &CapabilityMap) -> impl Iterator<Item = Vec<f64>> + '_ {
-    (0..map.grid.len()).filter_map(move |i| {
-        let q = map.best_q(i)?;
-        let mut row = map.grid.centre(map.grid.cell(i)).to_vec();
-        row.push(f64::from(map.count(i)));
-        row.push(
-            map.value(i, Figure::IsoAccelZero, Statistic::Orientation)
-                .unwrap_or(f64::NAN),
-        );
-        for f in CAPABILITY_FIGURES {
-            for s in [Statistic::Best, Statistic::Mean, Statistic::Worst] {
-                row.push(map.value(i, f, s).unwrap_or(f64::NAN));
-            }
-        }
-        row.extend(q);
-        Some(row)
-    })
+    (0..map.grid.len()).filter_map(move |i| row(map, i))
 }
 
 fn to_csv(map: &CapabilityMap) -> String {
+    use rayon::prelude::*;
+    // Formatting a 10⁶ map's numbers is a tenth of its time: voxels in chunks on every
+    // core, joined in voxel order.
+    let chunk = 1024;
+    let parts: Vec<String> = (0..map.grid.len().div_ceil(chunk))
+        .into_par_iter()
+        .map(|c| {
+            let mut out = String::new();
+            for i in c * chunk..((c + 1) * chunk).min(map.grid.len()) {
+                let Some(row) = row(map, i) else { continue };
+                for (k, v) in row.iter().enumerate() {
+                    if k > 0 {
+                        out.push(',');
+                    }
+                    let _ = write!(out, "{v}");
+                }
+                out.push('\n');
+            }
+            out
+        })
+        .collect();
     let mut out = header(map).join(",");
     out.push('\n');
-    for row in rows(map) {
-        let cells: Vec<String> = row.iter().map(ToString::to_string).collect();
-        out.push_str(&cells.join(","));
-        out.push('\n');
+    for p in parts {
+        out.push_str(&p);
     }
     out
 }

@@ -239,13 +239,18 @@ pub fn chain_figures_and_tool(
             }
             v
         };
-        let mut centrifugal = [0.0; N];
+        // The centrifugal load is linear in the columns: Σ_k s_k² (β_k − JᵀΛη_k) is
+        // (Σ s_k² β_k) − JᵀΛ (Σ s_k² η_k), one projection instead of n.
+        let (mut beta_squares, mut eta_squares) = ([0.0; N], [0.0; 6]);
         let mut nu = [0.0; N];
         visit_velocity_products(&k, tables, |product, beta, eta| match product {
             Product::Square(kk) => {
-                let s = joints[kk].max_speed;
-                for (x, vi) in centrifugal.iter_mut().zip(tilde(beta, eta)) {
-                    *x += vi * s * s;
+                let s2 = joints[kk].max_speed * joints[kk].max_speed;
+                for (x, b) in beta_squares.iter_mut().zip(beta) {
+                    *x += b * s2;
+                }
+                for (x, h) in eta_squares.iter_mut().zip(eta) {
+                    *x += h * s2;
                 }
             }
             Product::Pair(aa, bb) => {
@@ -255,6 +260,7 @@ pub fn chain_figures_and_tool(
                 }
             }
         });
+        let centrifugal = tilde(&beta_squares, &eta_squares);
         for i in 0..n {
             let lim = joints[i].limits_max_speed;
             let (centrifugal, nu) = (centrifugal[i], nu[i]);
