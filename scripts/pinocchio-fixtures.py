@@ -71,6 +71,75 @@ def gamma_max_speed(peak_v, speed, g, b_pairs, b_squares):
     return out
 
 
+def samples_of(model, data, fid, rng, count):
+    """Every block at `count` random configurations and rates of `model`, the tool at frame `fid`."""
+    n = model.nv
+    lower, upper = model.lowerPositionLimit, model.upperPositionLimit
+    peak = model.effortLimit.tolist()
+    speed = model.velocityLimit.tolist()
+    samples = []
+    for _ in range(count):
+        q = lower + (upper - lower) * rng.random(n)
+        qd = (rng.random(n) * 2.0 - 1.0) * model.velocityLimit
+        zero = np.zeros(n)
+        m = pin.crba(model, data, q)
+        m = np.triu(m) + np.triu(m, 1).T
+        g = pin.computeGeneralizedGravity(model, data, q).copy()
+        b = pin.rnea(model, data, q, qd, zero) - g
+        j = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED).copy()
+        pin.forwardKinematics(model, data, q, qd, zero)
+        pin.updateFramePlacements(model, data)
+        acc = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+        h = np.concatenate([acc.linear, acc.angular])
+        tool_pos = data.oMf[fid].translation.copy()
+        m_inv = np.linalg.inv(m)
+
+        def coefficients(qdot):
+            pin.forwardKinematics(model, data, q, qdot, zero)
+            pin.updateFramePlacements(model, data)
+            a = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+            return pin.rnea(model, data, q, qdot, zero) - g, np.concatenate([a.linear, a.angular])
+
+        unit = np.eye(n)
+        b_sq, h_sq = zip(*(coefficients(unit[i]) for i in range(n)))
+        b_sq, h_sq = np.array(b_sq).T, np.array(h_sq).T
+        b_pair, h_pair = {}, {}
+        for a_, c_ in itertools.combinations(range(n), 2):
+            bb, hh = coefficients(unit[a_] + unit[c_])
+            b_pair[(a_, c_)] = bb - b_sq[:, a_] - b_sq[:, c_]
+            h_pair[(a_, c_)] = hh - h_sq[:, a_] - h_sq[:, c_]
+        tasks = {}
+        for task, rows in TASKS.items():
+            jt = j[rows, :]
+            e = jt @ m_inv
+            lam = np.linalg.inv(e @ jt.T)
+            jl = jt.T @ lam
+            c_tilde = b_sq - jl @ h_sq[rows, :]
+            b_tilde = {k: b_pair[k] - jl @ h_pair[k][rows] for k in b_pair}
+            g0 = gamma_zero(peak, g)
+            gv = gamma_max_speed(peak, speed, g, b_tilde, c_tilde)
+            tasks[task] = {
+                "lambda": lam.tolist(),
+                "e": e.tolist(),
+                "gamma_zero": g0,
+                "gamma_max_speed": gv,
+                "iso_accel_zero": inscribed_radius(e * np.array(g0)),
+                "iso_accel_max_speed": inscribed_radius(e * np.array(gv)),
+            }
+        samples.append({
+            "q": q.tolist(),
+            "qd": qd.tolist(),
+            "tool_in_base": tool_pos.tolist(),
+            "mass_matrix": m.tolist(),
+            "gravity_torque": g.tolist(),
+            "coriolis_torque": b.tolist(),
+            "jacobian": j.tolist(),
+            "jdot_qdot": h.tolist(),
+            "tasks": tasks,
+        })
+    return samples
+
+
 def main():
     rng = np.random.default_rng(20261214)
     for name, urdf, tool, locked in ROBOTS:
@@ -80,69 +149,7 @@ def main():
         data = model.createData()
         fid = model.getFrameId(tool)
         n = model.nv
-        lower, upper = model.lowerPositionLimit, model.upperPositionLimit
-        peak = model.effortLimit.tolist()
-        speed = model.velocityLimit.tolist()
-        samples = []
-        for _ in range(SAMPLES):
-            q = lower + (upper - lower) * rng.random(n)
-            qd = (rng.random(n) * 2.0 - 1.0) * model.velocityLimit
-            zero = np.zeros(n)
-            m = pin.crba(model, data, q)
-            m = np.triu(m) + np.triu(m, 1).T
-            g = pin.computeGeneralizedGravity(model, data, q).copy()
-            b = pin.rnea(model, data, q, qd, zero) - g
-            j = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED).copy()
-            pin.forwardKinematics(model, data, q, qd, zero)
-            pin.updateFramePlacements(model, data)
-            acc = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
-            h = np.concatenate([acc.linear, acc.angular])
-            tool_pos = data.oMf[fid].translation.copy()
-            m_inv = np.linalg.inv(m)
-
-            def coefficients(qdot):
-                pin.forwardKinematics(model, data, q, qdot, zero)
-                pin.updateFramePlacements(model, data)
-                a = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
-                return pin.rnea(model, data, q, qdot, zero) - g, np.concatenate([a.linear, a.angular])
-
-            unit = np.eye(n)
-            b_sq, h_sq = zip(*(coefficients(unit[i]) for i in range(n)))
-            b_sq, h_sq = np.array(b_sq).T, np.array(h_sq).T
-            b_pair, h_pair = {}, {}
-            for a_, c_ in itertools.combinations(range(n), 2):
-                bb, hh = coefficients(unit[a_] + unit[c_])
-                b_pair[(a_, c_)] = bb - b_sq[:, a_] - b_sq[:, c_]
-                h_pair[(a_, c_)] = hh - h_sq[:, a_] - h_sq[:, c_]
-            tasks = {}
-            for task, rows in TASKS.items():
-                jt = j[rows, :]
-                e = jt @ m_inv
-                lam = np.linalg.inv(e @ jt.T)
-                jl = jt.T @ lam
-                c_tilde = b_sq - jl @ h_sq[rows, :]
-                b_tilde = {k: b_pair[k] - jl @ h_pair[k][rows] for k in b_pair}
-                g0 = gamma_zero(peak, g)
-                gv = gamma_max_speed(peak, speed, g, b_tilde, c_tilde)
-                tasks[task] = {
-                    "lambda": lam.tolist(),
-                    "e": e.tolist(),
-                    "gamma_zero": g0,
-                    "gamma_max_speed": gv,
-                    "iso_accel_zero": inscribed_radius(e * np.array(g0)),
-                    "iso_accel_max_speed": inscribed_radius(e * np.array(gv)),
-                }
-            samples.append({
-                "q": q.tolist(),
-                "qd": qd.tolist(),
-                "tool_in_base": tool_pos.tolist(),
-                "mass_matrix": m.tolist(),
-                "gravity_torque": g.tolist(),
-                "coriolis_torque": b.tolist(),
-                "jacobian": j.tolist(),
-                "jdot_qdot": h.tolist(),
-                "tasks": tasks,
-            })
+        samples = samples_of(model, data, fid, rng, SAMPLES)
         out = {
             "generator": "scripts/pinocchio-fixtures.py",
             "pinocchio": pin.__version__,
@@ -157,6 +164,128 @@ def main():
             json.dump(out, f, indent=1)
             f.write("\n")
         print(f"{path}: {len(samples)} samples, n = {n}")
+        payload_cases(name, urdf, tool, locked)
+    planar_payload_cases()
+
+
+# The tool centre point moved from the tool frame (xyz, rpy) and what it holds: its centre
+# of mass in the TCP frame and its inertia about it, per kg of payload.
+TCP = {"xyz": [0.03, -0.02, 0.10], "rpy": [0.2, -0.1, 0.3]}
+PAYLOAD_COM = [0.01, 0.02, 0.04]
+PAYLOAD_INERTIA_PER_KG = {"ixx": 0.002, "ixy": 0.0002, "ixz": -0.0001, "iyy": 0.003, "iyz": 0.00015, "izz": 0.004}
+PAYLOAD_MASSES = [0.0, 1.0, 5.0]
+PAYLOAD_SAMPLES = 4
+
+
+def payload_cases(name, urdf, tool, locked):
+    """The same blocks with the tool point at TCP and a payload appended there as a fixed
+    body (Model.appendBodyToJoint), for each of PAYLOAD_MASSES; the zero case has no body
+    at all (a massless payload adds nothing)."""
+    rng = np.random.default_rng(20261218)
+    cases = []
+    for mass in PAYLOAD_MASSES:
+        full = pin.buildModelFromUrdf(os.path.join(ROOT, urdf))
+        lock_ids = [full.getJointId(j) for j in locked]
+        model = pin.buildReducedModel(full, lock_ids, pin.neutral(full)) if lock_ids else full
+        frame = model.frames[model.getFrameId(tool)]
+        tcp = pin.SE3(pin.rpy.rpyToMatrix(*TCP["rpy"]), np.array(TCP["xyz"]))
+        placement = frame.placement * tcp
+        inertia = {k: v * mass for k, v in PAYLOAD_INERTIA_PER_KG.items()}
+        if mass > 0.0:
+            i = inertia
+            tensor = np.array([
+                [i["ixx"], i["ixy"], i["ixz"]],
+                [i["ixy"], i["iyy"], i["iyz"]],
+                [i["ixz"], i["iyz"], i["izz"]],
+            ])
+            model.appendBodyToJoint(frame.parentJoint, pin.Inertia(mass, np.array(PAYLOAD_COM), tensor), placement)
+        fid = model.addFrame(pin.Frame("opspace_tcp", frame.parentJoint, placement, pin.FrameType.OP_FRAME))
+        data = model.createData()
+        cases.append({
+            "tcp": TCP,
+            "payload": {"mass": mass, "com": PAYLOAD_COM, "inertia": inertia},
+            "samples": samples_of(model, data, fid, rng, PAYLOAD_SAMPLES),
+        })
+    out = {
+        "generator": "scripts/pinocchio-fixtures.py",
+        "pinocchio": pin.__version__,
+        "urdf": urdf,
+        "tool_frame": tool,
+        "locked": locked,
+        "cases": cases,
+    }
+    path = os.path.join(ROOT, "crates", "opspace", "tests", "fixtures", f"pinocchio-{name}-payload.json")
+    with open(path, "w") as f:
+        json.dump(out, f, indent=1)
+        f.write("\n")
+    print(f"{path}: {len(cases)} cases of {PAYLOAD_SAMPLES} samples")
+
+
+# The paper's Fig. 5 design (crates/opspace/src/model/planar.rs, `khatib-burdick-1986-initial`):
+# length, mass, centre of mass along the link, inertia about it, peak torque, torque at max
+# speed; max speed 2 rad/s; gravity 9.81 along -y.
+FIG5 = [(0.5, 12.5, 0.25, 1.602, 500.0, 350.0), (0.5, 9.5, 0.25, 0.664, 200.0, 140.0)]
+PLANAR_PAYLOAD_COM = [0.05, 0.02]
+PLANAR_PAYLOAD_IZZ_PER_KG = 0.01
+
+
+def planar_payload_cases():
+    """The Fig. 5 arm built in Pinocchio (revolute z joints, laminas), with 0, 1 and 5 kg
+    appended at the tool point plus PLANAR_PAYLOAD_COM: M, g, b, J's x and y rows, and the
+    (x, y) task's gamma and radii."""
+    rng = np.random.default_rng(20261219)
+    cases = []
+    for mass in PAYLOAD_MASSES:
+        model = pin.Model()
+        model.gravity.linear = np.array([0.0, -9.81, 0.0])
+        parent, at = 0, 0.0
+        for k, (length, m, rx, inertia, peak, at_speed) in enumerate(FIG5):
+            jid = model.addJoint(parent, pin.JointModelRZ(), pin.SE3(np.eye(3), np.array([at, 0.0, 0.0])), f"joint{k + 1}",
+                                 np.array([peak]), np.array([2.0]), np.array([-np.pi]), np.array([np.pi]))
+            model.appendBodyToJoint(jid, pin.Inertia(m, np.array([rx, 0.0, 0.0]), np.diag([inertia / 2, inertia / 2, inertia])), pin.SE3.Identity())
+            parent, at = jid, length
+        tool = pin.SE3(np.eye(3), np.array([at, 0.0, 0.0]))
+        if mass > 0.0:
+            com = np.array([PLANAR_PAYLOAD_COM[0], PLANAR_PAYLOAD_COM[1], 0.0])
+            izz = PLANAR_PAYLOAD_IZZ_PER_KG * mass
+            model.appendBodyToJoint(parent, pin.Inertia(mass, com, np.diag([0.0, 0.0, izz])), tool)
+        fid = model.addFrame(pin.Frame("tool", parent, tool, pin.FrameType.OP_FRAME))
+        data = model.createData()
+        n = model.nv
+        samples = []
+        for _ in range(PAYLOAD_SAMPLES):
+            q = -np.pi + 2 * np.pi * rng.random(n)
+            qd = (rng.random(n) * 2.0 - 1.0) * 2.0
+            zero = np.zeros(n)
+            mm = pin.crba(model, data, q)
+            mm = np.triu(mm) + np.triu(mm, 1).T
+            g = pin.computeGeneralizedGravity(model, data, q).copy()
+            b = pin.rnea(model, data, q, qd, zero) - g
+            j = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED).copy()
+            e = j[[0, 1], :] @ np.linalg.inv(mm)
+            peak = [l[4] for l in FIG5]
+            g0 = gamma_zero(peak, g)
+            samples.append({
+                "q": q.tolist(),
+                "qd": qd.tolist(),
+                "mass_matrix": mm.tolist(),
+                "gravity_torque": g.tolist(),
+                "coriolis_torque": b.tolist(),
+                "jacobian_xy": j[[0, 1], :].tolist(),
+                "gamma_zero": g0,
+                "iso_accel_zero": inscribed_radius(e * np.array(g0)),
+            })
+        cases.append({
+            "payload": {"mass": mass, "com": PLANAR_PAYLOAD_COM + [0.0],
+                        "inertia": {"ixx": 0.0, "iyy": 0.0, "izz": PLANAR_PAYLOAD_IZZ_PER_KG * mass}},
+            "samples": samples,
+        })
+    path = os.path.join(ROOT, "crates", "opspace", "tests", "fixtures", "pinocchio-planar-payload.json")
+    with open(path, "w") as f:
+        json.dump({"generator": "scripts/pinocchio-fixtures.py", "pinocchio": pin.__version__,
+                   "design": "preset khatib-burdick-1986-initial", "cases": cases}, f, indent=1)
+        f.write("\n")
+    print(f"{path}: {len(cases)} cases of {PAYLOAD_SAMPLES} samples")
 
 
 if __name__ == "__main__":

@@ -173,6 +173,21 @@ pub fn rotation_from_rpy(rpy: [f64; 3]) -> DMat3 {
     DMat3::from_rotation_z(rpy[2]) * DMat3::from_rotation_y(rpy[1]) * DMat3::from_rotation_x(rpy[0])
 }
 
+/// Roll, pitch, yaw of a rotation (the inverse of [`rotation_from_rpy`]).
+#[must_use]
+pub fn rpy_from_rotation(r: DMat3) -> [f64; 3] {
+    // R = Rz(y) Ry(p) Rx(r): R[2][0] = −sin p, R[2][1] = cos p sin r, R[2][2] = cos p cos r,
+    // R[1][0] = sin y cos p, R[0][0] = cos y cos p (row, column).
+    let m = |row: usize, col: usize| r.col(col)[row];
+    let pitch = (-m(2, 0)).clamp(-1.0, 1.0).asin();
+    if m(2, 0).abs() < 1.0 - 1e-12 {
+        [m(2, 1).atan2(m(2, 2)), pitch, m(1, 0).atan2(m(0, 0))]
+    } else {
+        // Gimbal lock: roll and yaw turn about the same axis; put it all in yaw.
+        [0.0, pitch, (-m(0, 1)).atan2(m(1, 1))]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -24,10 +24,11 @@ mod tests {
     /// `workspace` and `optimize`, each a folder whose modules are listed together. A
     /// folder's `mod.rs` is its hub (a use of `crate::model::X` where X is no module is a
     /// use of the hub): it sits above the modules it re-exports.
-    const STACK: [(&str, &str); 35] = [
+    const STACK: [(&str, &str); 36] = [
         ("error", include_str!("error.rs")),
         ("columns", include_str!("columns.rs")),
         ("algebra", include_str!("algebra.rs")),
+        ("model::body", include_str!("model/body.rs")),
         ("model::planar", include_str!("model/planar.rs")),
         ("model::chain", include_str!("model/chain.rs")),
         ("model::urdf", include_str!("model/urdf.rs")),

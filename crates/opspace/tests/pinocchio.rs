@@ -7,7 +7,7 @@ use nalgebra::DMatrix;
 use opspace::analysis::chain::analyze_chain;
 use opspace::dynamics::chain::{inverse_dynamics, Kinematics};
 use opspace::model::urdf::import;
-use opspace::model::{SerialChain, ToolTask};
+use opspace::model::{FrameSpec, JointsDesign, PayloadSpec, SerialChain, ToolTask};
 use serde_json::Value;
 
 const TOL: f64 = 1e-9;
@@ -37,14 +37,26 @@ fn column(v: &[f64]) -> DMatrix<f64> {
 
 fn check(urdf: &str, fixture: &str, tip: &str) {
     let fixture: Value = serde_json::from_str(fixture).unwrap();
+    check_samples(urdf, tip, &fixture["samples"], |_| {}, tip);
+}
+
+/// Every block of `samples` against the chain of `urdf` to `tip`, edited by `edit`.
+fn check_samples(
+    urdf: &str,
+    tip: &str,
+    samples: &Value,
+    edit: impl Fn(&mut JointsDesign),
+    label: &str,
+) {
     for (task_name, task) in [
         ("position", ToolTask::position()),
         ("pose", ToolTask::pose()),
     ] {
-        let imported = import(urdf, Some(tip), task).unwrap();
-        let chain = SerialChain::try_new(&imported.design).unwrap();
-        for (s, sample) in fixture["samples"].as_array().unwrap().iter().enumerate() {
-            let what = |name: &str| format!("{tip} sample {s} {task_name}: {name}");
+        let mut design = import(urdf, Some(tip), task).unwrap().design;
+        edit(&mut design);
+        let chain = SerialChain::try_new(&design).unwrap();
+        for (s, sample) in samples.as_array().unwrap().iter().enumerate() {
+            let what = |name: &str| format!("{label} sample {s} {task_name}: {name}");
             let q = vector(&sample["q"]);
             let qd = vector(&sample["qd"]);
             let a = analyze_chain(&chain, &q, &qd).unwrap();
@@ -157,4 +169,121 @@ fn the_ur5_matches_pinocchio() {
         include_str!("fixtures/pinocchio-ur5.json"),
         "ee_link",
     );
+}
+
+/// The payload fixtures: the tool point moved by an offset and a rotation, and 0, 1 and
+/// 5 kg fixed there (Pinocchio: a body appended to the last joint).
+fn check_payloads(urdf: &str, fixture: &str, tip: &str) {
+    let fixture: Value = serde_json::from_str(fixture).unwrap();
+    let cases = fixture["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 3);
+    for case in cases {
+        let tcp: FrameSpec = serde_json::from_value(case["tcp"].clone()).unwrap();
+        let payload: PayloadSpec = serde_json::from_value(case["payload"].clone()).unwrap();
+        let label = format!("{tip} with {} kg at the tool point", payload.mass);
+        check_samples(
+            urdf,
+            tip,
+            &case["samples"],
+            |d| {
+                d.tool = d.tool.then(&tcp);
+                d.payload = Some(payload);
+            },
+            &label,
+        );
+    }
+}
+
+#[test]
+fn the_panda_with_a_payload_at_an_offset_tool_point_matches_pinocchio() {
+    check_payloads(
+        include_str!("../../../assets/robots/panda/panda.urdf"),
+        include_str!("fixtures/pinocchio-panda-payload.json"),
+        "panda_hand_tcp",
+    );
+}
+
+#[test]
+fn the_ur5_with_a_payload_at_an_offset_tool_point_matches_pinocchio() {
+    check_payloads(
+        include_str!("../../../assets/robots/ur5/ur5_robot.urdf"),
+        include_str!("fixtures/pinocchio-ur5-payload.json"),
+        "ee_link",
+    );
+}
+
+/// The paper's Fig. 5 arm with 0, 1 and 5 kg at its tool point plus an offset, against
+/// Pinocchio's model of the same arm with the payload appended (revolute z joints,
+/// laminas): through the chain, through the planar closed forms and through the two-link
+/// fast path of maps and summaries, which all take the payload from the one `Arm`.
+#[test]
+fn the_planar_arm_with_a_payload_matches_pinocchio() {
+    let fixture: Value =
+        serde_json::from_str(include_str!("fixtures/pinocchio-planar-payload.json")).unwrap();
+    let cases = fixture["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 3);
+    for case in cases {
+        let mut design = opspace::preset("khatib-burdick-1986-initial").unwrap();
+        design.payload = Some(serde_json::from_value(case["payload"].clone()).unwrap());
+        let arm = opspace::Arm::try_new(&design).unwrap();
+        let mass = case["payload"]["mass"].as_f64().unwrap();
+        for (s, sample) in case["samples"].as_array().unwrap().iter().enumerate() {
+            let what = |name: &str| format!("planar, {mass} kg, sample {s}: {name}");
+            let q = vector(&sample["q"]);
+            let qd = vector(&sample["qd"]);
+            let chain = opspace::analyze(&arm, &q, &qd).unwrap();
+            let closed = opspace::analysis::analyze_closed_form(&arm, &q, &qd).unwrap();
+            for (path, m, g, j) in [
+                (
+                    "chain",
+                    &chain.model.mass_matrix,
+                    chain.gravity_torque.as_slice(),
+                    chain.model.jacobian.clone(),
+                ),
+                (
+                    "closed form",
+                    &closed.model.mass_matrix,
+                    closed.gravity_torque.as_slice(),
+                    closed.model.jacobian.clone(),
+                ),
+            ] {
+                assert_close(
+                    m,
+                    &matrix(&sample["mass_matrix"]),
+                    &what(&format!("{path} M")),
+                );
+                assert_close(
+                    &column(g),
+                    &column(&vector(&sample["gravity_torque"])),
+                    &what(&format!("{path} g")),
+                );
+                assert_close(
+                    &j,
+                    &matrix(&sample["jacobian_xy"]),
+                    &what(&format!("{path} J")),
+                );
+            }
+            let c = opspace::model::planar_chain::chain_of(&arm).unwrap();
+            let k = Kinematics::of(&c, &q);
+            let b = inverse_dynamics(&c, &k, &qd, &[]) - inverse_dynamics(&c, &k, &[], &[]);
+            assert_close(
+                &column(b.as_slice()),
+                &column(&vector(&sample["coriolis_torque"])),
+                &what("b"),
+            );
+            let r0 = sample["iso_accel_zero"].as_f64().unwrap();
+            let fast = opspace::workspace::sample(&arm, &q).unwrap().iso_accel_zero;
+            for (path, ours) in [
+                ("chain", chain.iso_accel_zero.radius),
+                ("closed form", closed.iso_accel_zero.radius),
+                ("two-link fast path", fast),
+            ] {
+                assert!(
+                    (ours - r0).abs() <= TOL * r0.max(1.0),
+                    "{}: {ours} vs {r0}",
+                    what(&format!("{path} r0"))
+                );
+            }
+        }
+    }
 }

@@ -11,7 +11,11 @@ use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
 use crate::algebra::rotation_from_rpy;
-use crate::error::{within, DesignError, FieldPath, Num};
+use crate::error::{within, DesignError, FieldPath};
+use crate::model::body::{check_inertia, check_payload, Lump};
+pub use crate::model::body::{
+    BodySpec, InertiaSpec, PayloadSpec, CHAIN_MASS, INERTIA_ENTRY, INERTIA_SLACK, OFFSET,
+};
 use crate::model::planar::limits::{self, Bounds};
 use crate::model::planar::{
     ActuatorSpec, CostWeights, JointRange, TorqueLimits, WorkspaceSpec, MAX_JOINTS,
@@ -41,61 +45,18 @@ pub struct FrameSpec {
     pub rpy: [f64; 3],
 }
 
-/// The inertia tensor about the centre of mass, in the link frame (kg·m²).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
-pub struct InertiaSpec {
-    pub ixx: f64,
-    #[serde(default)]
-    pub ixy: f64,
-    #[serde(default)]
-    pub ixz: f64,
-    pub iyy: f64,
-    #[serde(default)]
-    pub iyz: f64,
-    pub izz: f64,
-}
-
-impl InertiaSpec {
-    /// The symmetric 3 × 3 matrix.
+impl FrameSpec {
+    /// This frame followed by `o` (given in this frame): where `o` is in this frame's
+    /// parent.
     #[must_use]
-    pub fn matrix(&self) -> DMat3 {
-        DMat3::from_cols_array(&[
-            self.ixx, self.ixy, self.ixz, self.ixy, self.iyy, self.iyz, self.ixz, self.iyz,
-            self.izz,
-        ])
-    }
-
-    /// From a symmetric matrix (its upper triangle).
-    #[must_use]
-    pub fn from_matrix(m: DMat3) -> Self {
+    pub fn then(&self, o: &Self) -> Self {
+        let r = crate::algebra::rotation_from_rpy(self.rpy);
+        let xyz = DVec3::from_array(self.xyz) + r * DVec3::from_array(o.xyz);
         Self {
-            ixx: m.x_axis.x,
-            ixy: m.y_axis.x,
-            ixz: m.z_axis.x,
-            iyy: m.y_axis.y,
-            iyz: m.z_axis.y,
-            izz: m.z_axis.z,
+            xyz: xyz.to_array(),
+            rpy: crate::algebra::rpy_from_rotation(r * crate::algebra::rotation_from_rpy(o.rpy)),
         }
     }
-}
-
-/// The link a joint moves, with everything fixed to it (lumped links included).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BodySpec {
-    /// The link's name (the URDF's).
-    #[serde(default)]
-    pub name: String,
-    /// Mass (kg); 0 for a link that carries nothing.
-    pub mass: f64,
-    /// Centre of mass in the link frame (m).
-    #[serde(default)]
-    pub com: [f64; 3],
-    /// Inertia about the centre of mass in the link frame (kg·m²).
-    #[serde(default)]
-    pub inertia: InertiaSpec,
 }
 
 /// One joint of the chain and its actuator.
@@ -226,9 +187,12 @@ pub struct JointsDesign {
     pub gravity: [f64; 3],
     /// The joints from root to tip.
     pub joints: Vec<JointSpec>,
-    /// The tool frame in the last link's frame.
+    /// The tool frame in the last link's frame: the tool centre point and its axes.
     #[serde(default)]
     pub tool: FrameSpec,
+    /// What the tool holds (default nothing).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub payload: Option<PayloadSpec>,
     /// The operational coordinates.
     #[serde(default)]
     pub task: ToolTask,
@@ -263,20 +227,6 @@ impl JointsDesign {
         serde_json::to_string_pretty(self).unwrap_or_default()
     }
 }
-
-/// Largest |xyz| of a frame offset or centre of mass (m) and |rpy| (rad).
-pub const OFFSET: Bounds = Bounds::new(-1e3, 1e3);
-
-/// A link's mass (kg): 0 is allowed on a chain (a link that only carries others).
-pub const CHAIN_MASS: Bounds = Bounds::new(0.0, 1e6);
-
-/// Each entry of an inertia tensor (kg·m²).
-pub const INERTIA_ENTRY: Bounds = Bounds::new(-1e9, 1e9);
-
-/// Relative slack of the positive-semi-definite and triangle-inequality tests on an
-/// inertia tensor: URDFs print inertias to 6–9 digits, so a lamina's izz = ixx + iyy is
-/// off by rounding.
-pub const INERTIA_SLACK: f64 = 1e-6;
 
 /// One validated joint and the link it moves.
 #[derive(Debug, Clone, PartialEq)]
@@ -320,6 +270,7 @@ pub struct SerialChain {
     gravity: DVec3,
     tool_rotation: DMat3,
     tool_translation: DVec3,
+    payload: Option<PayloadSpec>,
     coordinates: Vec<Coordinate>,
     angular_weight: f64,
     home: Vec<f64>,
@@ -340,57 +291,6 @@ fn frame(field: &dyn Fn() -> FieldPath, f: &FrameSpec) -> Result<(DMat3, DVec3),
     let xyz = vec3(&|| field().key("xyz"), f.xyz, OFFSET)?;
     let rpy = vec3(&|| field().key("rpy"), f.rpy, OFFSET)?;
     Ok((rotation_from_rpy(rpy.to_array()), xyz))
-}
-
-/// Checks that an inertia tensor about the centre of mass is physical: symmetric by
-/// construction, positive semi-definite and obeying the triangle inequalities
-/// (each principal moment at most the sum of the other two), within [`INERTIA_SLACK`].
-pub(crate) fn check_inertia(
-    field: &dyn Fn() -> FieldPath,
-    i: &InertiaSpec,
-) -> Result<DMat3, DesignError> {
-    for (name, v) in [
-        ("ixx", i.ixx),
-        ("ixy", i.ixy),
-        ("ixz", i.ixz),
-        ("iyy", i.iyy),
-        ("iyz", i.iyz),
-        ("izz", i.izz),
-    ] {
-        within(|| field().key(name), v, INERTIA_ENTRY)?;
-    }
-    let m = i.matrix();
-    let na = nalgebra::Matrix3::from_fn(|r, c| m.col(c)[r]);
-    let eig = na.symmetric_eigenvalues();
-    let scale = eig.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-    let slack = INERTIA_SLACK * scale;
-    let (e0, e1, e2) = (eig[0], eig[1], eig[2]);
-    if [e0, e1, e2].iter().any(|&e| e < -slack) {
-        return Err(DesignError::Invalid {
-            field: field(),
-            reason: format!(
-                "the inertia tensor is not positive semi-definite (principal moments {}, {}, {} kg·m²)",
-                Num(e0),
-                Num(e1),
-                Num(e2)
-            ),
-        });
-    }
-    for (a, b, c) in [(e0, e1, e2), (e1, e2, e0), (e2, e0, e1)] {
-        if a > b + c + slack {
-            return Err(DesignError::Invalid {
-                field: field(),
-                reason: format!(
-                    "the principal moments {}, {}, {} kg·m² break the triangle inequality \
-                     (each must be at most the sum of the other two): no rigid body has them",
-                    Num(e0),
-                    Num(e1),
-                    Num(e2)
-                ),
-            });
-        }
-    }
-    Ok(m)
 }
 
 /// The path of joint `i`'s `field` in a chain design, as the errors name it (joints count
@@ -515,6 +415,27 @@ impl SerialChain {
             });
         }
         let (tool_rotation, tool_translation) = frame(&|| "tool".into(), &design.tool)?;
+        let payload = match &design.payload {
+            Some(p) => Some(check_payload(p)?),
+            None => None,
+        };
+        if let (Some(p), Some(last)) = (&payload, joints.last_mut()) {
+            // A body fixed to the tool is part of the last link: one rigid body, its mass,
+            // centre of mass and inertia summed about the link's origin.
+            if p.mass > 0.0 || p.inertia != InertiaSpec::default() {
+                let mut body = Lump::ZERO;
+                body.add(last.mass, last.com, last.inertia);
+                body.add(
+                    p.mass,
+                    tool_translation + tool_rotation * DVec3::from_array(p.com),
+                    tool_rotation * p.inertia.matrix() * tool_rotation.transpose(),
+                );
+                let merged = body.body("");
+                last.mass = merged.mass;
+                last.com = DVec3::from_array(merged.com);
+                last.inertia = merged.inertia.matrix();
+            }
+        }
         let coordinates = &design.task.coordinates;
         if coordinates.is_empty() {
             return Err(DesignError::Invalid {
@@ -593,6 +514,7 @@ impl SerialChain {
             gravity,
             tool_rotation,
             tool_translation,
+            payload,
             coordinates: coordinates.clone(),
             angular_weight,
             home,
@@ -632,6 +554,13 @@ impl SerialChain {
     #[must_use]
     pub fn tool(&self) -> (DMat3, DVec3) {
         (self.tool_rotation, self.tool_translation)
+    }
+
+    /// What the tool holds, as the design gives it (its mass is in the last joint's link,
+    /// [`SerialChain::joints`]).
+    #[must_use]
+    pub fn payload(&self) -> Option<&PayloadSpec> {
+        self.payload.as_ref()
     }
 
     /// The operational coordinates, in the order of the task's rows.

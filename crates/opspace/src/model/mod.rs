@@ -4,6 +4,7 @@
 //!
 //! | Module | What |
 //! |---|---|
+//! | [`body`] | rigid bodies as a design writes them: inertia tensors, the payload, their checks |
 //! | [`planar`] | the planar design file ([`Design`]) and the validated planar [`Arm`] |
 //! | [`chain`] | the chain's `joints` form ([`JointsDesign`]) and the validated [`SerialChain`] |
 //! | [`planar_chain`] | a planar design written as a chain in the plane |
@@ -11,6 +12,7 @@
 //! | [`presets`] | the Franka Panda, the UR5 and the PUMA 560 |
 //! | [`document`] | one design file in either form ([`AnyDesign`]) |
 
+pub mod body;
 pub mod chain;
 pub mod document;
 pub mod planar;
@@ -18,7 +20,9 @@ pub mod planar_chain;
 pub mod presets;
 pub mod urdf;
 
-pub use chain::{Coordinate, JointKind, JointsDesign, SerialChain, ToolTask};
+pub use chain::{
+    Coordinate, FrameSpec, InertiaSpec, JointKind, JointsDesign, PayloadSpec, SerialChain, ToolTask,
+};
 pub use document::{all_preset_names, any_preset_home, AnyDesign};
 pub use planar::{Arm, Design};
 pub use presets::{chain_preset, CHAIN_PRESET_NAMES};

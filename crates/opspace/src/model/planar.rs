@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{parse_error, within, DesignError, Num};
+use crate::error::{parse_error, within, DesignError, FieldPath, Num};
 
 /// Largest number of joints the analysis supports.
 pub const MAX_JOINTS: usize = 8;
@@ -72,6 +72,12 @@ pub struct Design {
     /// The weights of the local cost, eq. 28.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cost: Option<CostWeights>,
+    /// What the tool (the end of the last link) holds: its centre of mass from the tool
+    /// point in the last link's frame (x along the link; `com[2]` is off the plane and moves
+    /// nothing) and its inertia about z (`inertia.izz`; the other entries planar motion
+    /// never excites). Default nothing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub payload: Option<crate::model::body::PayloadSpec>,
 }
 
 /// One link and the actuator that drives its joint.
@@ -289,6 +295,7 @@ impl JointRange {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Arm {
     links: Vec<Link>,
+    payload: Option<crate::model::body::PayloadSpec>,
     gravity: f64,
     orientation: bool,
     angular_weight: f64,
@@ -415,7 +422,44 @@ impl Arm {
         };
         let (edge_margin, singularity_margin, cost) =
             check_margins_and_cost(ws.edge_margin, ws.singularity_margin, design.cost)?;
+        let payload = match &design.payload {
+            Some(p) => {
+                // In the plane only the mass, the centre of mass's x, y and the moment
+                // about z move anything (a lamina's ixx, iyy need not be written).
+                let field = |name: &'static str| move || FieldPath::from("payload").key(name);
+                within(field("mass"), p.mass, crate::model::body::CHAIN_MASS)?;
+                for k in 0..3 {
+                    within(
+                        || FieldPath::from("payload").key("com").index(k),
+                        p.com[k],
+                        limits::COM,
+                    )?;
+                }
+                within(
+                    || FieldPath::from("payload").key("inertia").key("izz"),
+                    p.inertia.izz,
+                    limits::INERTIA,
+                )?;
+                Some(*p)
+            }
+            None => None,
+        };
+        if let (Some(p), Some(last)) = (&payload, links.last_mut()) {
+            if p.mass > 0.0 || p.inertia.izz > 0.0 {
+                // One rigid body with the last link: masses, centres of mass and the
+                // moments about z summed by the parallel-axis theorem.
+                let at = [last.length + p.com[0], p.com[1]];
+                let mass = last.mass + p.mass;
+                let com = [0, 1].map(|k| (last.mass * last.com[k] + p.mass * at[k]) / mass);
+                let d2 = |c: [f64; 2]| (c[0] - com[0]).powi(2) + (c[1] - com[1]).powi(2);
+                last.inertia =
+                    last.inertia + last.mass * d2(last.com) + p.inertia.izz + p.mass * d2(at);
+                last.mass = mass;
+                last.com = com;
+            }
+        }
         Ok(Self {
+            payload,
             links,
             gravity,
             orientation: design.task.orientation,
@@ -443,10 +487,16 @@ impl Arm {
         }
     }
 
-    /// The links, base to tip.
+    /// The links, base to tip, as the dynamics see them: the payload is in the last.
     #[must_use]
     pub fn links(&self) -> &[Link] {
         &self.links
+    }
+
+    /// What the tool holds, as the design gives it.
+    #[must_use]
+    pub fn payload(&self) -> Option<&crate::model::body::PayloadSpec> {
+        self.payload.as_ref()
     }
 
     /// Gravity magnitude along −y (m/s²).
@@ -611,6 +661,7 @@ pub fn preset(name: &str) -> Option<Design> {
         task: TaskSpec::default(),
         workspace: Some(paper_box.clone()),
         cost: None,
+        payload: None,
     };
     match name {
         "khatib-burdick-1986-initial" => Some(planar(

@@ -63,6 +63,8 @@ pub fn chain_design_of(arm: &Arm, name: &str) -> JointsDesign {
             xyz: [links.last().map_or(0.0, |l| l.length), 0.0, 0.0],
             rpy: [0.0; 3],
         },
+        // The planar arm's payload is in its last link already (`Arm::try_new`).
+        payload: None,
         task: ToolTask {
             coordinates,
             angular_weight: arm.angular_weight(),

@@ -216,6 +216,7 @@ pub fn puma_560() -> JointsDesign {
         gravity: [0.0, 0.0, -STANDARD_GRAVITY],
         joints,
         tool: previous,
+        payload: None,
         task: ToolTask::position(),
         home: None,
         workspace: None,

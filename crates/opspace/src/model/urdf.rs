@@ -17,10 +17,11 @@ use std::collections::HashMap;
 
 use glam::{DMat3, DVec3};
 
-use crate::algebra::rotation_from_rpy;
+use crate::algebra::{rotation_from_rpy, rpy_from_rotation};
 use crate::error::{within, DesignError, FieldPath, Num};
+use crate::model::body::Lump;
 use crate::model::chain::{
-    BodySpec, FrameSpec, InertiaSpec, JointKind, JointSpec, JointsDesign, SerialChain, ToolTask,
+    FrameSpec, InertiaSpec, JointKind, JointSpec, JointsDesign, SerialChain, ToolTask,
 };
 use crate::model::planar::limits;
 use crate::model::planar::ActuatorSpec;
@@ -78,20 +79,6 @@ impl Frame {
     }
 }
 
-/// Roll, pitch, yaw of a rotation (the inverse of [`rotation_from_rpy`]).
-fn rpy_from_rotation(r: DMat3) -> [f64; 3] {
-    // R = Rz(y) Ry(p) Rx(r): R[2][0] = −sin p, R[2][1] = cos p sin r, R[2][2] = cos p cos r,
-    // R[1][0] = sin y cos p, R[0][0] = cos y cos p (row, column).
-    let m = |row: usize, col: usize| r.col(col)[row];
-    let pitch = (-m(2, 0)).clamp(-1.0, 1.0).asin();
-    if m(2, 0).abs() < 1.0 - 1e-12 {
-        [m(2, 1).atan2(m(2, 2)), pitch, m(1, 0).atan2(m(0, 0))]
-    } else {
-        // Gimbal lock: roll and yaw turn about the same axis; put it all in yaw.
-        [0.0, pitch, (-m(0, 1)).atan2(m(1, 1))]
-    }
-}
-
 fn finite_array(field: &dyn Fn() -> FieldPath, v: [f64; 3]) -> Result<DVec3, DesignError> {
     for (k, &x) in v.iter().enumerate() {
         within(|| field().index(k), x, crate::model::chain::OFFSET)?;
@@ -106,48 +93,6 @@ fn pose(field: &dyn Fn() -> FieldPath, p: &urdf_rs::Pose) -> Result<Frame, Desig
         rotation: rotation_from_rpy(rpy.to_array()),
         translation: xyz,
     })
-}
-
-/// A link's inertial data in its own frame: mass (kg), centre of mass (m), inertia about it.
-#[derive(Debug, Clone, Copy)]
-struct Lump {
-    mass: f64,
-    first_moment: DVec3,
-    /// Σ (R I Rᵀ + m (|c|² 1 − c cᵀ)): the inertia about the frame's origin.
-    about_origin: DMat3,
-}
-
-impl Lump {
-    const ZERO: Self = Self {
-        mass: 0.0,
-        first_moment: DVec3::ZERO,
-        about_origin: DMat3::ZERO,
-    };
-
-    fn add(&mut self, mass: f64, com: DVec3, about_com: DMat3) {
-        let cc = DMat3::from_cols(com * com.x, com * com.y, com * com.z);
-        self.mass += mass;
-        self.first_moment += com * mass;
-        self.about_origin +=
-            about_com + (DMat3::from_diagonal(DVec3::splat(com.length_squared())) - cc) * mass;
-    }
-
-    fn body(&self, name: &str) -> BodySpec {
-        let com = if self.mass > 0.0 {
-            self.first_moment / self.mass
-        } else {
-            DVec3::ZERO
-        };
-        let cc = DMat3::from_cols(com * com.x, com * com.y, com * com.z);
-        let about_com = self.about_origin
-            - (DMat3::from_diagonal(DVec3::splat(com.length_squared())) - cc) * self.mass;
-        BodySpec {
-            name: name.to_owned(),
-            mass: self.mass,
-            com: com.to_array(),
-            inertia: InertiaSpec::from_matrix(about_com),
-        }
-    }
 }
 
 fn check_inertial(link: &urdf_rs::Link) -> Result<(f64, Frame, DMat3), DesignError> {
@@ -181,7 +126,7 @@ fn check_inertial(link: &urdf_rs::Link) -> Result<(f64, Frame, DMat3), DesignErr
         iyz: i.iyz,
         izz: i.izz,
     };
-    crate::model::chain::check_inertia(&|| field().key("inertia"), &spec)?;
+    crate::model::body::check_inertia(&|| field().key("inertia"), &spec)?;
     Ok((mass, frame, spec.matrix()))
 }
 
@@ -621,6 +566,7 @@ fn import_robot_with(
         gravity: [0.0, 0.0, -STANDARD_GRAVITY],
         joints,
         tool: tool_frame.to_spec(),
+        payload: None,
         task,
         home: None,
         workspace: None,
