@@ -42,6 +42,8 @@ pub struct FigureArgs<'a> {
     pub out: &'a Path,
     /// The capability view's options.
     pub slice: &'a SliceArgs,
+    /// The payload view's options.
+    pub payload: &'a PayloadArgs,
     /// The model arguments.
     pub model: &'a ModelArgs,
 }
@@ -66,6 +68,84 @@ pub struct SliceArgs {
     /// The capability map's seed.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+}
+
+/// The options of the payload view (`--view payload`).
+#[derive(Debug, Clone, clap::Args)]
+pub struct PayloadArgs {
+    /// The payload view's masses: FROM:TO:COUNT in kg (COUNT masses evenly spaced).
+    #[arg(long, default_value = "0:10:21")]
+    pub masses: String,
+    /// The payload view: mark the largest payload that keeps r0 at or above this (m/s²).
+    #[arg(long, allow_negative_numbers = true)]
+    pub keep_r0: Option<f64>,
+}
+
+/// `--masses 0:10:21`: the masses (kg).
+fn parse_masses(text: &str) -> Result<Vec<f64>, Failure> {
+    let bad = |why: &str| {
+        fail(format!(
+            "--masses: {text:?}: {why}; give FROM:TO:COUNT in kg, for example 0:10:21"
+        ))
+    };
+    let parts: Vec<&str> = text.split(':').collect();
+    let [from, to, count] = parts.as_slice() else {
+        return Err(bad("three fields"));
+    };
+    let number = |s: &str| s.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+    let (Some(from), Some(to)) = (number(from), number(to)) else {
+        return Err(bad("FROM and TO are numbers"));
+    };
+    let count: usize = count
+        .trim()
+        .parse()
+        .ok()
+        .filter(|c| (2..=1000).contains(c))
+        .ok_or_else(|| bad("COUNT is 2 to 1000"))?;
+    if !(0.0 <= from && from < to) {
+        return Err(bad("0 ≤ FROM < TO"));
+    }
+    Ok((0..count)
+        .map(|k| from + (to - from) * k as f64 / (count - 1) as f64)
+        .collect())
+}
+
+/// The payload view: r0, rv and the isotropic force at `--q` (default the home
+/// configuration) against the payload's mass, drawn or as CSV.
+fn payload_view(a: &FigureArgs<'_>, format: Format) -> Result<Vec<u8>, Failure> {
+    use opspace::analysis::payload::{largest_payload, payload_curve};
+    let masses = parse_masses(&a.payload.masses)?;
+    let design = crate::spatial::load(a.design, a.model)?;
+    let chain = design.chain().map_err(|e| fail(e.to_string()))?;
+    let (q, at) = match a.q {
+        Some(text) => (parse_list("--q", text)?, format!("q = ({text})")),
+        None => (
+            a.design
+                .strip_prefix("preset:")
+                .and_then(opspace::model::any_preset_home)
+                .unwrap_or_else(|| chain.home().to_vec()),
+            "the home configuration".to_owned(),
+        ),
+    };
+    let curve = payload_curve(&design, &q, &masses).map_err(|e| argument_error(&e))?;
+    if format == Format::Csv {
+        return Ok(opspace_figures::payload_csv(&curve).into_bytes());
+    }
+    let keep = match a.payload.keep_r0 {
+        Some(r0) => Some((
+            r0,
+            largest_payload(&design, &q, r0)
+                .map_err(|e| argument_error(&e.with_field("--keep-r0")))?,
+        )),
+        None => None,
+    };
+    let svg = opspace_figures::payload_view(&curve, design.name(), &at, keep);
+    match format {
+        Format::Png => {
+            opspace_figures::png(&svg, a.width).map_err(|e| fail(format!("--width: {e}")))
+        }
+        _ => Ok(svg.into_bytes()),
+    }
 }
 
 /// `--slice x=0.2`: the axis (0, 1, 2) and the offset (m).
@@ -179,12 +259,15 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
     let csv = format == Format::Csv;
     if !matches!(
         a.view,
-        "arm" | "polytopes" | "workspace" | "heatmap" | "capability"
+        "arm" | "polytopes" | "workspace" | "heatmap" | "capability" | "payload"
     ) {
         return Err(fail(format!(
-            "--view: {:?}: arm, polytopes, workspace, heatmap or capability",
+            "--view: {:?}: arm, polytopes, workspace, heatmap, capability or payload",
             a.view
         )));
+    }
+    if a.view == "payload" {
+        return payload_view(a, format);
     }
     if format == Format::Csv && !matches!(a.view, "heatmap" | "capability") {
         return Err(fail(format!(

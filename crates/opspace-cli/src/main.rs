@@ -100,7 +100,8 @@ enum Command {
         /// A design file, a URDF, or `preset:NAME`.
         design: String,
         /// The view: `arm` (the arm and its polytopes at --q), `capability` (a slice of the
-        /// capability map, --slice z=0.3, coloured by --figure's --stat), `polytopes` (the
+        /// capability map, --slice z=0.3, coloured by --figure's --stat), `payload` (r0, rv
+        /// and the isotropic force at --q against the payload's mass, --masses), `polytopes` (the
         /// acceleration and force polytopes on their own axes, at --q), `workspace` (D_a0
         /// over the workspace of planar designs, Figs. 5 and 6; --q picks the elbow) or
         /// `heatmap` (--figure over two joints, or for a planar arm over x, y).
@@ -142,6 +143,8 @@ enum Command {
         out: PathBuf,
         #[command(flatten)]
         slice: figure::SliceArgs,
+        #[command(flatten)]
+        payload_view: figure::PayloadArgs,
         #[command(flatten)]
         model: ModelArgs,
     },
@@ -404,6 +407,7 @@ fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Va
     let tv = a.transmission_max_speed;
     let mut out = json!({
         "design": design.name,
+        "payload": design.payload,
         "q": a.q,
         "qd": a.qd,
         "tool_in_base": a.placement.tool_in_plane(),
@@ -939,6 +943,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             pitch,
             out: path,
             slice,
+            payload_view,
             model,
         } => {
             let bytes = figure::figure_command(&figure::FigureArgs {
@@ -956,6 +961,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 pitch,
                 out: &path,
                 slice: &slice,
+                payload: &payload_view,
                 model: &model,
             })?;
             let destination = Destination::claim(&path)?;

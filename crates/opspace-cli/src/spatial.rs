@@ -5,8 +5,11 @@ use std::io::{self, Write};
 
 use clap::{Args, ValueEnum};
 use opspace::analysis::chain::analyze_chain;
+use opspace::error::FieldPath;
 use opspace::model::urdf::{import_with_actuators, Actuators};
-use opspace::model::{AnyDesign, JointsDesign, SerialChain, ToolTask};
+use opspace::model::{
+    AnyDesign, FrameSpec, InertiaSpec, JointsDesign, PayloadSpec, SerialChain, ToolTask,
+};
 use opspace::workspace::chain::{chain_map, chain_summary, DEFAULT_SAMPLES};
 use opspace::{DesignError, Figure};
 use serde_json::{json, Value};
@@ -43,6 +46,144 @@ pub struct ModelArgs {
     /// limits (and allowing joints without them).
     #[arg(long)]
     pub actuators: Option<String>,
+    /// A payload of this mass (kg) held at the tool point, replacing the design's.
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        help_heading = "Payload and tool point"
+    )]
+    pub payload: Option<f64>,
+    /// The payload's centre of mass in the tool frame, x,y,z (m; default the tool point;
+    /// a planar arm's x runs along its last link, and z moves nothing).
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        help_heading = "Payload and tool point"
+    )]
+    pub payload_com: Option<String>,
+    /// The payload's inertia about its centre of mass in the tool frame (kg·m²):
+    /// ixx,iyy,izz[,ixy,ixz,iyz] (default none, a point mass); izz alone for a planar arm.
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        help_heading = "Payload and tool point"
+    )]
+    pub payload_inertia: Option<String>,
+    /// The tool centre point moved from the design's tool frame (a URDF: its tip link):
+    /// x,y,z (m) and optionally roll,pitch,yaw (rad, about the fixed x, y, z axes).
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        help_heading = "Payload and tool point"
+    )]
+    pub tcp: Option<String>,
+}
+
+/// The payload the options give, if any.
+fn payload_option(m: &ModelArgs, planar: bool) -> Result<Option<PayloadSpec>, Failure> {
+    let Some(mass) = m.payload else {
+        if let Some(name) = [
+            m.payload_com.as_ref().map(|_| "--payload-com"),
+            m.payload_inertia.as_ref().map(|_| "--payload-inertia"),
+        ]
+        .into_iter()
+        .flatten()
+        .next()
+        {
+            return Err(fail(format!(
+                "{name}: give the payload's mass with --payload MASS (kg)"
+            )));
+        }
+        return Ok(None);
+    };
+    let com = match &m.payload_com {
+        Some(text) => {
+            let v = parse_list("--payload-com", text)?;
+            <[f64; 3]>::try_from(v.as_slice()).map_err(|_| {
+                fail(format!(
+                    "--payload-com: x,y,z (m, three numbers), got {} numbers",
+                    v.len()
+                ))
+            })?
+        }
+        None => [0.0; 3],
+    };
+    let inertia = match &m.payload_inertia {
+        Some(text) => {
+            let v = parse_list("--payload-inertia", text)?;
+            match (v.as_slice(), planar) {
+                (&[izz], true) => InertiaSpec {
+                    izz,
+                    ..InertiaSpec::default()
+                },
+                (&[ixx, iyy, izz], _) => InertiaSpec {
+                    ixx,
+                    iyy,
+                    izz,
+                    ..InertiaSpec::default()
+                },
+                (&[ixx, iyy, izz, ixy, ixz, iyz], _) => InertiaSpec {
+                    ixx,
+                    ixy,
+                    ixz,
+                    iyy,
+                    iyz,
+                    izz,
+                },
+                _ => {
+                    return Err(fail(format!(
+                        "--payload-inertia: ixx,iyy,izz or ixx,iyy,izz,ixy,ixz,iyz (kg·m²){}, got {} numbers",
+                        if planar { ", or izz alone" } else { "" },
+                        v.len()
+                    )))
+                }
+            }
+        }
+        None => InertiaSpec::default(),
+    };
+    Ok(Some(PayloadSpec { mass, com, inertia }))
+}
+
+/// The tool-point offset the options give, if any.
+fn tcp_option(m: &ModelArgs) -> Result<Option<FrameSpec>, Failure> {
+    let Some(text) = &m.tcp else {
+        return Ok(None);
+    };
+    let v = parse_list("--tcp", text)?;
+    match *v.as_slice() {
+        [x, y, z] => Ok(Some(FrameSpec {
+            xyz: [x, y, z],
+            rpy: [0.0; 3],
+        })),
+        [x, y, z, roll, pitch, yaw] => Ok(Some(FrameSpec {
+            xyz: [x, y, z],
+            rpy: [roll, pitch, yaw],
+        })),
+        _ => Err(fail(format!(
+            "--tcp: x,y,z (m) or x,y,z,roll,pitch,yaw (m, rad), got {} numbers",
+            v.len()
+        ))),
+    }
+}
+
+/// An error about the payload as the option that set it names it.
+fn payload_option_error(e: DesignError) -> DesignError {
+    let field = e.field();
+    let renamed = if field == "payload.mass" {
+        Some("--payload")
+    } else if field.starts_with(&FieldPath::from("payload").key("com")) {
+        Some("--payload-com")
+    } else if field.starts_with(&FieldPath::from("payload").key("inertia")) {
+        Some("--payload-inertia")
+    } else if field.starts_with(&FieldPath::from("tool")) {
+        Some("--tcp")
+    } else {
+        None
+    };
+    match renamed {
+        Some(name) => e.with_field(name),
+        None => e,
+    }
 }
 
 /// The `--actuators` file, or none.
@@ -107,6 +248,9 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
             AnyDesign::from_json(&text).map_err(|e| fail(format!("{e} (in {arg})")))?
         }
     };
+    let planar = matches!(design, AnyDesign::Planar(_));
+    let payload = payload_option(m, planar)?;
+    let tcp = tcp_option(m)?;
     match design {
         AnyDesign::Chain(mut d) => {
             if let Some(t) = m.task {
@@ -115,7 +259,20 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
             if let Some(w) = m.angular_weight {
                 d.task.angular_weight = w;
             }
-            SerialChain::try_new(&d).map_err(|e| fail(angular_weight_option(e).to_string()))?;
+            if let Some(tcp) = tcp {
+                d.tool = d.tool.then(&tcp);
+            }
+            if payload.is_some() {
+                d.payload = payload;
+            }
+            SerialChain::try_new(&d).map_err(|e| {
+                let e = angular_weight_option(e);
+                fail(if m.payload.is_some() || m.tcp.is_some() {
+                    payload_option_error(e).to_string()
+                } else {
+                    e.to_string()
+                })
+            })?;
             Ok(AnyDesign::Chain(d))
         }
         AnyDesign::Planar(mut d) => {
@@ -124,10 +281,21 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
                     "--task: applies to a spatial arm; a planar design's task is (x, y), or (x, y, φ) with \"orientation\": true",
                 ));
             }
+            if m.tcp.is_some() {
+                return Err(fail(
+                    "--tcp: applies to a spatial arm; a planar arm's tool point is the end of its last link",
+                ));
+            }
             if let Some(w) = m.angular_weight {
                 d.task.angular_weight = w;
-                opspace::Arm::try_new(&d)
-                    .map_err(|e| fail(angular_weight_option(e).to_string()))?;
+            }
+            if payload.is_some() {
+                d.payload = payload;
+            }
+            if m.angular_weight.is_some() || m.payload.is_some() {
+                opspace::Arm::try_new(&d).map_err(|e| {
+                    fail(payload_option_error(angular_weight_option(e)).to_string())
+                })?;
             }
             Ok(AnyDesign::Planar(d))
         }
@@ -194,6 +362,7 @@ pub fn eval_chain(design: &JointsDesign, q: &str, qd: Option<&str>) -> Result<Va
         .collect();
     let mut out = json!({
         "design": design.name,
+        "payload": design.payload,
         "q": a.q,
         "qd": a.qd,
         "joints": chain.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),

@@ -687,3 +687,162 @@ fn a_capability_slice_reads_back_as_the_maps_voxels() {
     assert_ne!(code, 0);
     assert!(err.starts_with("error: --stat:"), "{err}");
 }
+
+/// `--payload 3` at the Panda's tool point adds Jᵀ(0, 0, 9.81·3) to the gravity torque, J
+/// the tool point's Jacobian `eval` prints; a tool point moved by `--tcp` moves the point
+/// the figures are at; bad payload options are refused naming the option.
+#[test]
+fn a_payload_from_the_command_line_adds_j_transpose_m_g() {
+    let eval = |extra: &[&str]| {
+        let mut args = vec!["eval", "preset:franka-panda", "--q", HOME];
+        args.extend_from_slice(extra);
+        let (code, out, err) = opspace(&args);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str::<Value>(&out).unwrap()
+    };
+    let vector = |v: &Value| -> Vec<f64> { serde_json::from_value(v.clone()).unwrap() };
+    let bare = eval(&[]);
+    let held = eval(&["--payload", "3"]);
+    assert_eq!(held["payload"]["mass"], 3.0);
+    assert!(bare["payload"].is_null());
+    let j: Vec<Vec<f64>> = serde_json::from_value(bare["jacobian"].clone()).unwrap();
+    let (g0, g1) = (
+        vector(&bare["gravity_torque"]),
+        vector(&held["gravity_torque"]),
+    );
+    for i in 0..7 {
+        let want = g0[i] + j[2][i] * 9.81 * 3.0;
+        assert!(
+            (g1[i] - want).abs() < 1e-9 * want.abs().max(1.0),
+            "joint {}",
+            i + 1
+        );
+    }
+    assert!(held["iso_accel_zero"].as_f64() < bare["iso_accel_zero"].as_f64());
+    // The tool point 10 cm further along the tool's z axis.
+    let moved = eval(&["--tcp", "0,0,0.1"]);
+    let (p0, p1) = (
+        vector(&bare["tool_in_base"]),
+        vector(&moved["tool_in_base"]),
+    );
+    let r: Vec<Vec<f64>> = serde_json::from_value(bare["tool_rotation"].clone()).unwrap();
+    for k in 0..3 {
+        assert!(
+            (p1[k] - (p0[k] + 0.1 * r[k][2])).abs() < 1e-12,
+            "{p0:?} {p1:?}"
+        );
+    }
+    for (args, want) in [
+        (vec!["--payload", "-1"], "--payload:"),
+        (
+            vec!["--payload-com", "0,0,0.1"],
+            "--payload-com: give the payload's mass",
+        ),
+        (
+            vec!["--payload", "1", "--payload-com", "0,0"],
+            "--payload-com: x,y,z",
+        ),
+        (
+            vec!["--payload", "1", "--payload-inertia", "1,0.1,0.1"],
+            "--payload-inertia: the principal moments",
+        ),
+        (vec!["--tcp", "0,0"], "--tcp: x,y,z"),
+    ] {
+        let mut all = vec!["eval", "preset:franka-panda", "--q", HOME];
+        all.extend_from_slice(&args);
+        let (code, _, err) = opspace(&all);
+        assert_ne!(code, 0);
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    let (code, _, err) = opspace(&[
+        "eval",
+        "preset:khatib-burdick-1986-initial",
+        "--q",
+        "0.3,1.2",
+        "--tcp",
+        "0,0,0.1",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--tcp: applies to a spatial arm"), "{err}");
+}
+
+/// `--view payload`: each series' points are (kg, value) pairs that `eval --payload` gives
+/// at the same configuration, and the largest payload it marks keeps r0 while a gram more
+/// does not.
+#[test]
+fn the_payload_view_reads_back_as_eval_gives_it() {
+    let dir = std::env::temp_dir().join(format!("opspace-payload-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("payload.svg");
+    let (code, _, err) = opspace(&[
+        "figure",
+        "preset:franka-panda",
+        "--view",
+        "payload",
+        "--q",
+        HOME,
+        "--masses",
+        "0:6:4",
+        "--keep-r0",
+        "4",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let eval = |mass: f64| {
+        let m = mass.to_string();
+        let (code, out, err) =
+            opspace(&["eval", "preset:franka-panda", "--q", HOME, "--payload", &m]);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str::<Value>(&out).unwrap()
+    };
+    for (series, key) in [
+        ("r0", "iso_accel_zero"),
+        ("rv", "iso_accel_max_speed"),
+        ("iso-force", "iso_force"),
+    ] {
+        let line = doc
+            .descendants()
+            .find(|n| n.attribute("data-series") == Some(series))
+            .unwrap();
+        let points: Vec<[f64; 2]> = line
+            .attribute("points")
+            .unwrap()
+            .split(' ')
+            .map(|p| {
+                let (a, b) = p.split_once(',').unwrap();
+                [a.parse().unwrap(), b.parse().unwrap()]
+            })
+            .collect();
+        assert_eq!(points.len(), 4);
+        for [m, v] in points {
+            let want = eval(m)[key].as_f64().unwrap();
+            assert!(
+                (v - want).abs() <= 1e-9 * want.abs().max(1.0),
+                "{series} at {m} kg: {v} vs {want}"
+            );
+        }
+    }
+    let largest: f64 = doc
+        .descendants()
+        .find_map(|n| n.attribute("data-largest-payload"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(eval(largest)["iso_accel_zero"].as_f64().unwrap() >= 4.0);
+    assert!(eval(largest + 1e-3)["iso_accel_zero"].as_f64().unwrap() < 4.0);
+    let (code, _, err) = opspace(&[
+        "figure",
+        "preset:ur5",
+        "--view",
+        "payload",
+        "--masses",
+        "3:1:4",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--masses"), "{err}");
+}

@@ -14,12 +14,14 @@
 
 mod capability;
 mod heatmap;
+mod payload;
 mod planar;
 mod spatial;
 mod svg;
 
 pub use capability::{capability_slice_csv, capability_slice_view};
 pub use heatmap::{heatmap_or_map, heatmap_view, map_csv, planar_axes, values_view, Grid, Shading};
+pub use payload::{payload_csv, payload_view};
 pub use planar::{arm_view, polytopes_view, workspace_view, ArmOptions};
 pub use spatial::{
     chain_arm_view, chain_polytopes_view, joint_unit, principal_ellipses, Reference, ViewDirection,

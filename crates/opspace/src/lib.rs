@@ -24,7 +24,7 @@ mod tests {
     /// `workspace` and `optimize`, each a folder whose modules are listed together. A
     /// folder's `mod.rs` is its hub (a use of `crate::model::X` where X is no module is a
     /// use of the hub): it sits above the modules it re-exports.
-    const STACK: [(&str, &str); 36] = [
+    const STACK: [(&str, &str); 37] = [
         ("error", include_str!("error.rs")),
         ("columns", include_str!("columns.rs")),
         ("algebra", include_str!("algebra.rs")),
@@ -65,6 +65,7 @@ mod tests {
         ("analysis::kernel", include_str!("analysis/kernel.rs")),
         ("analysis::planar", include_str!("analysis/planar.rs")),
         ("analysis::two_link", include_str!("analysis/two_link.rs")),
+        ("analysis::payload", include_str!("analysis/payload.rs")),
         ("workspace::sampling", include_str!("workspace/sampling.rs")),
         ("workspace::chain", include_str!("workspace/chain.rs")),
         ("workspace", include_str!("workspace/mod.rs")),

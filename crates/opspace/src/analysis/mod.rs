@@ -15,6 +15,7 @@
 //! | [`kernel`] | the same figures on the stack, for maps and summaries | — |
 //! | [`two_link`] | the two-link closed form, the fast path of 2R maps | eqs. 29–33 |
 //! | [`planar`] | a planar arm analysed as its chain | section 6 |
+//! | [`payload`] | r0, rv and the isotropic force against the payload mass; the largest payload for an r0 | — |
 
 pub mod available_torque;
 pub mod chain;
@@ -22,6 +23,7 @@ pub mod figure;
 pub mod kernel;
 pub mod measures;
 pub mod operational;
+pub mod payload;
 pub mod planar;
 pub mod polytope;
 pub mod transmission;
