@@ -917,3 +917,28 @@ fn a_planar_arm_off_two_links_takes_the_refining_heatmap_of_every_arm() {
     }
     h.get_by_label_contains("128 × 128 cells");
 }
+
+/// A planar arm's payload: its mass, centre of mass (x, y) and izz are fields; the
+/// two-link arm's r0 follows the core's for the design holding it.
+#[test]
+fn a_planar_payload_is_a_field_of_the_design() {
+    let mut h = harness();
+    let bare = h.state().analysis().unwrap().iso_accel_zero.radius;
+    h.get_by_label("Payload and tool point").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "payload mass (kg)")
+        .set_value_accesskit(5.0);
+    h.run_steps(3);
+    let design = h.state().design().unwrap().clone();
+    assert_eq!(design.payload.unwrap().mass, 5.0);
+    let arm = opspace::Arm::try_new(&design).unwrap();
+    let q = h.state().session().q().to_vec();
+    let want = opspace::analyze(&arm, &q, &[])
+        .unwrap()
+        .iso_accel_zero
+        .radius;
+    let now = h.state().analysis().unwrap().iso_accel_zero.radius;
+    assert!((now - want).abs() <= 1e-12 * want, "{now} vs {want}");
+    assert!(now < bare);
+    h.get_by_label("the tool point is the end of the last link");
+}

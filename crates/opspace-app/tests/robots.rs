@@ -805,3 +805,70 @@ fn a_wheel_turned_up_over_the_3d_view_brings_the_camera_closer() {
         "a scroll up brings the camera closer: {before} -> {after}"
     );
 }
+
+/// The payload and the tool point are fields of the design like any other: a payload
+/// lowers r0 to the core's figure for the design holding it, and undo takes it off; the
+/// largest payload for an r0 is the core's; a moved tool point moves the tool.
+#[test]
+fn a_payload_and_a_tool_point_are_edited_in_the_design_panel() {
+    let mut h = panda();
+    let bare = r0(&h);
+    let tool_before = h
+        .state()
+        .session()
+        .placed()
+        .analysis()
+        .unwrap()
+        .placement
+        .tool_in_base;
+    h.get_by_label("Payload and tool point").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "payload mass (kg)")
+        .set_value_accesskit(3.0);
+    h.run_steps(3);
+    let design = h.state().session().design().clone();
+    assert_eq!(design.joints().unwrap().payload.unwrap().mass, 3.0);
+    let q = h.state().session().q().to_vec();
+    let want = analyze_chain(&design.chain().unwrap(), &q, &[])
+        .unwrap()
+        .iso_accel_zero
+        .radius;
+    assert_eq!(r0(&h), want);
+    assert!(want < bare, "{want} vs {bare}");
+    // The largest payload that keeps r0 ≥ 5 m/s², as the core finds it.
+    h.get_by_label("largest payload that keeps r0 ≥").click();
+    h.run_steps(3);
+    let opspace::analysis::payload::LargestPayload::Mass(m) =
+        opspace::analysis::payload::largest_payload(&design, &q, 5.0).unwrap()
+    else {
+        panic!("a mass")
+    };
+    h.get_by_label(&format!("largest payload: {m:.3} kg"));
+    h.get_by_label("Undo").click();
+    h.run_steps(3);
+    assert!(h
+        .state()
+        .session()
+        .design()
+        .joints()
+        .unwrap()
+        .payload
+        .is_none());
+    assert_eq!(r0(&h), bare);
+    // The tool point 10 cm further along the last link's z.
+    h.get_by_role_and_label(Role::Slider, "tool point z (m)")
+        .set_value_accesskit(h.state().session().design().joints().unwrap().tool.xyz[2] + 0.1);
+    h.run_steps(3);
+    let moved = h
+        .state()
+        .session()
+        .placed()
+        .analysis()
+        .unwrap()
+        .placement
+        .tool_in_base;
+    assert!(
+        (moved - tool_before).length() > 0.09,
+        "{moved} vs {tool_before}"
+    );
+}

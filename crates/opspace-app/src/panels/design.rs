@@ -30,6 +30,8 @@ pub struct DesignPanel {
     /// from length and torque, Γ̄v = 0.7 Γ̄0). `None` until decided: on for the paper's
     /// designs, off for any other.
     follow_model: Option<bool>,
+    /// The payload and tool point section.
+    payload: crate::panels::payload::PayloadSection,
 }
 
 impl DesignPanel {
@@ -69,19 +71,28 @@ impl DesignPanel {
         let mut edited = session.edited().clone();
         self.name_ui(ui, edited.name_mut(), &mut out);
         self.error_line(ui, error);
+        let planar = matches!(edited, AnyDesign::Planar(_));
+        let refusal = error.map(|e| Refusal {
+            path: e.field().clone(),
+            message: if planar {
+                in_panel_words(e)
+            } else {
+                e.to_string()
+            },
+        });
+        self.payload.ui(
+            &mut self.fields,
+            ui,
+            session,
+            &mut edited,
+            refusal.as_ref(),
+            &mut out,
+        );
         match (&mut edited, session.original()) {
             (AnyDesign::Planar(d), _) => {
-                let refusal = error.map(|e| Refusal {
-                    path: e.field().clone(),
-                    message: in_panel_words(e),
-                });
                 self.planar_ui(ui, session, d, refusal.as_ref(), &mut out);
             }
             (AnyDesign::Chain(d), AnyDesign::Chain(original)) => {
-                let refusal = error.map(|e| Refusal {
-                    path: e.field().clone(),
-                    message: e.to_string(),
-                });
                 crate::panels::joints_fields::joints_ui(
                     &mut self.fields,
                     ui,

@@ -12,6 +12,7 @@ pub mod heatmap;
 pub mod joints_fields;
 pub mod metrics;
 pub mod optimize;
+pub mod payload;
 pub mod plane_view;
 pub mod robot;
 pub mod scaling;
