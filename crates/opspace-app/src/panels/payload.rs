@@ -21,8 +21,11 @@ pub struct PayloadSection {
     /// The r0 the designer asks the payload to keep (m/s²); `None` until given.
     keep_r0: Option<f64>,
     /// (revision, q, keep) → the curve up to its top mass, and the answer.
-    cache: Option<(Key, Result<(PayloadCurve, Option<LargestPayload>), String>)>,
+    cache: Option<(Key, Result<Answer, String>)>,
 }
+
+/// The curve and the largest payload (when asked for).
+type Answer = (PayloadCurve, Option<LargestPayload>);
 
 #[derive(Debug, Clone, PartialEq)]
 struct Key {
@@ -229,7 +232,7 @@ fn compute(
     design: &AnyDesign,
     q: &[f64],
     keep: Option<f64>,
-) -> Result<(PayloadCurve, Option<LargestPayload>), String> {
+) -> Result<Answer, String> {
     let answer = keep
         .map(|r| largest_payload(design, q, r))
         .transpose()
