@@ -344,6 +344,12 @@ impl ExplorerApp {
         &mut self.panels.capability.settings
     }
 
+    /// The 3-D view's rectangle and the box of the arm and polytopes it drew (points).
+    #[must_use]
+    pub fn drawn_bounds(&self) -> Option<[egui::Rect; 2]> {
+        self.panels.arm_view.space.drawn_bounds
+    }
+
     /// Where the 3-D view drew the tool (points).
     #[must_use]
     pub fn tool_on_screen(&self) -> Option<egui::Pos2> {

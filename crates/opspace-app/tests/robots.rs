@@ -872,3 +872,104 @@ fn a_payload_and_a_tool_point_are_edited_in_the_design_panel() {
         "{moved} vs {tool_before}"
     );
 }
+
+/// A robot loaded is framed: the UR5's arm and polytopes lie inside the 3-D view (its
+/// polytope used to run off the bottom); an orbit is kept through a design edit and an
+/// optimizer's Apply, and a double-click frames the arm again.
+#[test]
+fn a_loaded_robot_is_framed_and_edits_and_apply_keep_the_camera() {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 2400.0))
+        .build_eframe(|cc| ExplorerApp::new(cc));
+    h.run_steps(2);
+    for robot in ["ur5", "franka-panda", "puma-560"] {
+        h.get_by_label("Presets").click();
+        h.run_steps(2);
+        h.get_by_label(robot).click();
+        h.run_steps(3);
+        let [view, drawn] = h.state().drawn_bounds().unwrap();
+        assert!(
+            view.contains_rect(drawn),
+            "{robot}: drawn {drawn:?} outside the view {view:?}"
+        );
+        // Framed, not lost in it: the drawing spans a good part of the view.
+        assert!(
+            drawn.height() > 0.4 * view.height() || drawn.width() > 0.4 * view.width(),
+            "{robot}: {drawn:?} in {view:?}"
+        );
+    }
+    h.get_by_label("Presets").click();
+    h.run_steps(2);
+    h.get_by_label("ur5").click();
+    h.run_steps(3);
+    let framed = h.state().camera().unwrap();
+    let [view, _] = h.state().drawn_bounds().unwrap();
+    let (a, b) = (view.center(), view.center() + egui::vec2(110.0, 50.0));
+    h.hover_at(a);
+    h.run_steps(1);
+    h.drag_at(a);
+    h.run_steps(1);
+    for f in [0.3, 0.6, 1.0] {
+        h.hover_at(a + f * (b - a));
+        h.run_steps(1);
+    }
+    h.drop_at(b);
+    h.run_steps(2);
+    let turned = h.state().camera().unwrap();
+    assert!(
+        (turned.yaw - framed.yaw).abs() > 0.3,
+        "{framed:?} → {turned:?}"
+    );
+    // A design edit that changes the reach keeps it.
+    h.get_by_label("joint 2 shoulder_lift_joint").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "joint 2 length scale (× 0.136 m)")
+        .set_value_accesskit(1.5);
+    h.run_steps(3);
+    assert_eq!(
+        h.state().camera().unwrap(),
+        turned,
+        "an edit kept the orbit"
+    );
+    // So does an optimizer's Apply (torques only, one start).
+    h.get_by_label("link lengths").click();
+    h.run_steps(1);
+    h.get_by_label("Optimize").click();
+    h.run_steps(2);
+    h.state_mut().run_optimizer_to_end();
+    h.run_steps(2);
+    h.get_by_label("Apply").click();
+    h.run_steps(3);
+    assert_eq!(h.state().camera().unwrap(), turned, "Apply kept the orbit");
+}
+
+/// The arm is drawn over the translucent polytopes, the capability slice and the samples,
+/// so that they never hide it: its links come after the polytopes' mesh in what the frame
+/// paints.
+#[test]
+fn the_arm_is_drawn_over_the_polytopes() {
+    let mut h = panda();
+    h.run_steps(2);
+    let out = h.output();
+    let mut mesh_at = None;
+    let mut last_link = None;
+    for (i, c) in out.shapes.iter().enumerate() {
+        match &c.shape {
+            egui::Shape::Mesh(m) if m.vertices.len() > 30 && mesh_at.is_none() => {
+                mesh_at = Some(i);
+            }
+            egui::Shape::LineSegment { stroke, .. }
+                if stroke.color == opspace_app::panels::space_view::ARM_COLOUR
+                    && stroke.width == 5.0 =>
+            {
+                last_link = Some(i);
+            }
+            _ => {}
+        }
+    }
+    let (mesh_at, last_link) = (mesh_at.unwrap(), last_link.unwrap());
+    assert!(
+        last_link > mesh_at,
+        "links at {last_link}, polytopes at {mesh_at}"
+    );
+}

@@ -228,11 +228,7 @@ impl PayloadSection {
 
 /// The curve from 0 to twice the largest payload (or twice the held one, at least 10 kg),
 /// and the largest payload when `keep` is given.
-fn compute(
-    design: &AnyDesign,
-    q: &[f64],
-    keep: Option<f64>,
-) -> Result<Answer, String> {
+fn compute(design: &AnyDesign, q: &[f64], keep: Option<f64>) -> Result<Answer, String> {
     let answer = keep
         .map(|r| largest_payload(design, q, r))
         .transpose()

@@ -51,6 +51,51 @@ impl Camera {
         }
     }
 
+    /// The view from the default direction that frames `points` (m) and a ball of
+    /// `ball` m about `tool` (where the polytopes are drawn) in a view of `aspect`
+    /// (width / height): looking at the middle of their box, from the nearest distance at
+    /// which every point (and the ball's box) projects inside the view, with a margin of a
+    /// tenth.
+    #[must_use]
+    pub fn frame(points: &[DVec3], tool: DVec3, ball: f64, aspect: f64) -> Self {
+        let mut view = Self::framing(1.0);
+        let mut all = points.to_vec();
+        for corner in 0..8 {
+            let sign = |bit: usize| if corner & bit == 0 { -1.0 } else { 1.0 };
+            all.push(tool + ball * DVec3::new(sign(1), sign(2), sign(4)));
+        }
+        let (lo, hi) = all.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
+        let centre = 0.5 * (lo + hi);
+        if !centre.is_finite() {
+            return view;
+        }
+        view.target = centre;
+        let toward_eye = (view.eye() - centre).normalize_or_zero();
+        let right = (-toward_eye).cross(DVec3::Z).normalize_or_zero();
+        let up = right.cross(-toward_eye);
+        let tan_v = (0.5 * FIELD_OF_VIEW).tan();
+        let tan_h = if aspect.is_finite() && aspect > 0.0 {
+            aspect * tan_v
+        } else {
+            tan_v
+        };
+        let distance = all
+            .iter()
+            .map(|p| {
+                let v = *p - centre;
+                let lateral = (v.dot(right).abs() / tan_h).max(v.dot(up).abs() / tan_v);
+                v.dot(toward_eye) + 1.1 * lateral
+            })
+            .fold(0.0, f64::max);
+        if distance.is_finite() && distance > 0.0 {
+            view.distance = distance;
+        }
+        view
+    }
+
     /// The eye's position (m).
     #[must_use]
     pub fn eye(&self) -> DVec3 {
@@ -136,6 +181,8 @@ const ZERO_COLOUR: Color32 = Color32::from_rgb(70, 130, 220);
 const MAX_SPEED_COLOUR: Color32 = Color32::from_rgb(235, 140, 40);
 const GRAVITY_COLOUR: Color32 = Color32::from_rgb(60, 170, 90);
 const FORCE_COLOUR: Color32 = Color32::from_rgb(170, 90, 220);
+/// The arm's links.
+pub const ARM_COLOUR: Color32 = Color32::from_gray(150);
 /// The pinned reference: its ghost arm and its D_a0 outline.
 const REFERENCE_COLOUR: Color32 = Color32::from_rgb(240, 120, 190);
 
@@ -146,12 +193,13 @@ pub struct SpaceView {
     camera: Option<Camera>,
     /// ((design revision, reference revision), scale).
     scale: Option<((u64, u64), f64)>,
-    /// The chain's reach the camera was framed for.
-    framed_for: Option<(String, f64)>,
     /// While the tool is dragged: where the pointer wants it (m, root frame).
     tool_target: Option<DVec3>,
     /// Where the tool was drawn (points), for the tests.
     pub tool_on_screen: Option<Pos2>,
+    /// The view's rectangle and the box of what the last frame drew of the arm and its
+    /// polytopes (points), for the tests.
+    pub drawn_bounds: Option<[Rect; 2]>,
     /// What the last frame drew of the pinned reference, for the tests.
     pub reference_drawn: Option<ReferenceDrawn>,
     /// Draw Yoshikawa's manipulability ellipsoids of E0 and Ev (their principal ellipses).
@@ -194,16 +242,19 @@ impl SpaceView {
         let k = session.placed().kinematics();
         let n = k.dof;
         let reach = reach_of(session);
-        let key = (session.design().name().to_owned(), reach);
-        if self.framed_for.as_ref() != Some(&key) {
-            self.camera = Some(Camera::framing(reach));
-            self.framed_for = Some(key);
-        }
-        let mut camera = self.camera.unwrap_or_else(|| Camera::framing(reach));
         let width = ui.available_width().max(200.0);
         let size = egui::vec2(width, (0.75 * width).clamp(240.0, 620.0));
         let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
         let tool = k.tool_in_base;
+        // The arm as it stands, and the polytopes' ball at the tool (a fifth of the
+        // reach): what a new robot's first view, and a double-click, frame. Edits and an
+        // optimizer's Apply keep the camera; another arm starts a new view.
+        let mut arm_points: Vec<DVec3> = vec![DVec3::ZERO];
+        arm_points.extend(k.joint_origins[..n].iter().copied());
+        arm_points.push(tool);
+        let aspect = f64::from(rect.width() / rect.height().max(1.0));
+        let framed = || Camera::frame(&arm_points, tool, 0.2 * reach, aspect);
+        let mut camera = self.camera.unwrap_or_else(framed);
         if response.drag_started() {
             let on_tool = response.interact_pointer_pos().is_some_and(|p| {
                 camera
@@ -217,7 +268,7 @@ impl SpaceView {
             self.tool_target = None;
         }
         if response.double_clicked() {
-            camera = Camera::framing(reach);
+            camera = framed();
         } else if let (Some(target), true) = (self.tool_target, response.dragged()) {
             let d = response.drag_delta();
             let forward = (camera.target - camera.eye()).normalize_or_zero();
@@ -305,12 +356,16 @@ impl SpaceView {
         ] {
             proj.segment(&mut shapes, a, b, Stroke::new(2.0, visuals.text_color()));
         }
+        // The capability slice on the floor's lines; the arm is drawn last, over the slice,
+        // the samples and the translucent polytopes, which never hide it.
+        if let Some(slice) = slice {
+            painter.extend(std::mem::take(&mut shapes));
+            slice_ui(&painter, &proj, rect, slice, visuals);
+        }
+        painter.extend(std::mem::take(&mut shapes));
         // The links between joint origins, then to the tool; joint axes; the tool frame.
-        let link = Stroke::new(5.0, Color32::from_gray(150));
-        let mut points: Vec<DVec3> = vec![DVec3::ZERO];
-        points.extend(k.joint_origins[..n].iter().copied());
-        points.push(k.tool_in_base);
-        for w in points.windows(2) {
+        let link = Stroke::new(5.0, ARM_COLOUR);
+        for w in arm_points.windows(2) {
             proj.segment(&mut shapes, w[0], w[1], link);
         }
         // The pinned reference: a dashed ghost of its arm.
@@ -372,11 +427,7 @@ impl SpaceView {
                 Stroke::new(2.0, colour),
             );
         }
-        // The capability slice under the arm: the floor's lines and the arm drawn over it.
-        if let Some(slice) = slice {
-            slice_ui(&painter, &proj, rect, slice, visuals);
-        }
-        painter.extend(shapes);
+        let arm = shapes;
         if let Some((points, figure)) = cloud {
             // While the pointer is held (a drag) every fourth sample: the frame first.
             let stride = if ui.input(|i| i.pointer.any_down()) {
@@ -387,6 +438,7 @@ impl SpaceView {
             cloud_ui(&painter, &proj, rect, points, figure, visuals, stride);
         }
         let Some(a) = session.placed().analysis() else {
+            painter.extend(arm);
             let why = session
                 .placed()
                 .analysis_error()
@@ -496,6 +548,14 @@ impl SpaceView {
                 ));
             }
         }
+        let mut bounds = Rect::NOTHING;
+        for p in arm_points.iter().filter_map(|p| proj.point(*p)) {
+            bounds.extend_with(p);
+        }
+        for v in &mesh.vertices {
+            bounds.extend_with(v.pos);
+        }
+        self.drawn_bounds = Some([rect, bounds]);
         painter.add(Shape::mesh(mesh));
         painter.extend(edges);
         if self.show_ellipsoids {
@@ -570,6 +630,7 @@ impl SpaceView {
                 }
             }
         }
+        painter.extend(arm);
         let mut legend = format!(
             "D_a0 (blue), D_av (orange), gravity-biased set (green outline); 1 m/s² = {:.1} mm",
             1000.0 * scale
