@@ -42,6 +42,78 @@ pub struct Imported {
     pub locked: Vec<(String, f64)>,
     /// Links lumped into a chain link (by name, with that chain link's name).
     pub lumped: Vec<(String, String)>,
+    /// What the URDF draws of each body (`<visual>`), placed in the body's frame.
+    pub visuals: Vec<Visual>,
+    /// Its collision geometry (`<collision>`), the same way: smaller meshes, often.
+    pub collisions: Vec<Visual>,
+}
+
+/// A piece of geometry of the robot, fixed to one of its bodies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Visual {
+    /// The body it is fixed to: 0 for the base (the root and every link fixed to it),
+    /// i + 1 for the link joint i moves (links fixed to that one included).
+    pub body: usize,
+    /// The URDF link it belongs to.
+    pub link: String,
+    /// Where it sits in the body's frame.
+    pub origin: FrameSpec,
+    /// What it is.
+    pub geometry: Geometry,
+    /// Its material's colour (red, green, blue, alpha in [0, 1]), if the URDF gives one.
+    pub rgba: Option<[f64; 4]>,
+}
+
+/// A URDF geometry element (m).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Geometry {
+    /// A box of these side lengths, centred on its origin.
+    Box([f64; 3]),
+    /// A cylinder along z, centred on its origin.
+    Cylinder {
+        /// Radius.
+        radius: f64,
+        /// Length.
+        length: f64,
+    },
+    /// A capsule along z (a cylinder with hemispherical ends), centred on its origin.
+    Capsule {
+        /// Radius.
+        radius: f64,
+        /// Length of the cylinder part.
+        length: f64,
+    },
+    /// A sphere about its origin.
+    Sphere(f64),
+    /// A mesh file (`package://NAME/…`, `file://…` or a path relative to the URDF),
+    /// scaled along its axes.
+    Mesh {
+        /// The file name as written.
+        filename: String,
+        /// The scale along x, y, z.
+        scale: [f64; 3],
+    },
+}
+
+impl Geometry {
+    fn of(g: &urdf_rs::Geometry) -> Self {
+        match g {
+            urdf_rs::Geometry::Box { size } => Self::Box(size.0),
+            urdf_rs::Geometry::Cylinder { radius, length } => Self::Cylinder {
+                radius: *radius,
+                length: *length,
+            },
+            urdf_rs::Geometry::Capsule { radius, length } => Self::Capsule {
+                radius: *radius,
+                length: *length,
+            },
+            urdf_rs::Geometry::Sphere { radius } => Self::Sphere(*radius),
+            urdf_rs::Geometry::Mesh { filename, scale } => Self::Mesh {
+                filename: filename.clone(),
+                scale: scale.map_or([1.0; 3], |s| s.0),
+            },
+        }
+    }
 }
 
 fn invalid(field: FieldPath, reason: impl Into<String>) -> DesignError {
@@ -488,6 +560,56 @@ fn import_robot_with(
             lumped.push((link.name.clone(), chain_link.clone()));
         }
     }
+    // Every link's geometry, in the frame of the body it is part of. A geometry whose
+    // pose is not finite is left out (the dynamics never read it).
+    let (mut visuals, mut collisions) = (Vec::new(), Vec::new());
+    for (l, link) in robot.links.iter().enumerate() {
+        let Some((body, frame)) = owner[l] else {
+            continue;
+        };
+        let body = body.map_or(0, |b| b + 1);
+        let place = |origin: &urdf_rs::Pose| {
+            pose(&|| FieldPath::element("link", &link.name), origin)
+                .ok()
+                .map(|p| frame.then(p).to_spec())
+        };
+        for v in &link.visual {
+            if let Some(origin) = place(&v.origin) {
+                visuals.push(Visual {
+                    body,
+                    link: link.name.clone(),
+                    origin,
+                    geometry: Geometry::of(&v.geometry),
+                    rgba: v
+                        .material
+                        .as_ref()
+                        .and_then(|m| m.color.as_ref())
+                        .map(|c| c.rgba.0)
+                        .or_else(|| {
+                            // A material named here and defined at the robot's top level.
+                            let name = &v.material.as_ref()?.name;
+                            robot
+                                .materials
+                                .iter()
+                                .find(|m| &m.name == name)
+                                .and_then(|m| m.color.as_ref())
+                                .map(|c| c.rgba.0)
+                        }),
+                });
+            }
+        }
+        for c in &link.collision {
+            if let Some(origin) = place(&c.origin) {
+                collisions.push(Visual {
+                    body,
+                    link: link.name.clone(),
+                    origin,
+                    geometry: Geometry::of(&c.geometry),
+                    rgba: None,
+                });
+            }
+        }
+    }
     let mut joints = Vec::with_capacity(n);
     for (index, &j) in chain_joints.iter().enumerate() {
         let joint = &robot.joints[j];
@@ -580,6 +702,8 @@ fn import_robot_with(
         default_tip,
         locked,
         lumped,
+        visuals,
+        collisions,
     })
 }
 
@@ -626,6 +750,44 @@ mod tests {
         assert_eq!(got.design.joints[0].actuator.peak_torque, 87.0);
         assert_eq!(got.design.joints[6].actuator.max_speed, 2.61);
         eprintln!("{}", got.design.to_json());
+    }
+
+    #[test]
+    fn the_geometry_is_kept_per_body_with_the_lumped_links_in_their_body() {
+        let got = import(PANDA, None, ToolTask::position()).unwrap();
+        let bodies = |v: &[Visual]| {
+            let mut b: Vec<usize> = v.iter().map(|x| x.body).collect();
+            b.dedup();
+            b
+        };
+        // The base (link0) and the seven links, the hand and the fingers in link 7's body.
+        assert_eq!(bodies(&got.collisions), (0..=7).collect::<Vec<_>>());
+        assert_eq!(bodies(&got.visuals), (0..=7).collect::<Vec<_>>());
+        let in_seven: Vec<&str> = got
+            .collisions
+            .iter()
+            .filter(|c| c.body == 7)
+            .map(|c| c.link.as_str())
+            .collect();
+        assert!(
+            in_seven.contains(&"panda_hand") && in_seven.contains(&"panda_leftfinger"),
+            "{in_seven:?}"
+        );
+        let Geometry::Mesh { filename, scale } = &got.collisions[0].geometry else {
+            panic!("a mesh")
+        };
+        assert!(filename.ends_with("collision/link0.stl"), "{filename}");
+        assert_eq!(*scale, [1.0; 3]);
+        // The hand sits on link 7 at the flange, turned by −45° about z and 0.107 m out.
+        let hand = got
+            .collisions
+            .iter()
+            .find(|c| c.link == "panda_hand")
+            .unwrap();
+        assert!((hand.origin.xyz[2] - 0.107).abs() < 1e-9, "{:?}", hand.origin);
+        assert!((hand.origin.rpy[2] + std::f64::consts::FRAC_PI_4).abs() < 1e-9);
+        let ur5 = import(UR5, None, ToolTask::position()).unwrap();
+        assert_eq!(bodies(&ur5.collisions), (0..=6).collect::<Vec<_>>());
     }
 
     #[test]
