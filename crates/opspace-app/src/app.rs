@@ -350,6 +350,12 @@ impl ExplorerApp {
         self.panels.arm_view.space.drawn_bounds
     }
 
+    /// How many mesh triangles the 3-D view drew in the last frame (front faces).
+    #[must_use]
+    pub fn mesh_triangles(&self) -> usize {
+        self.panels.arm_view.space.mesh_triangles
+    }
+
     /// Where the 3-D view drew the tool (points).
     #[must_use]
     pub fn tool_on_screen(&self) -> Option<egui::Pos2> {
@@ -408,6 +414,15 @@ impl ExplorerApp {
                 self.restore_error = None;
             }
             Err(e) => self.panels.robot.error = Some(FileError::Design(e)),
+        }
+    }
+
+    /// Opens `text` (a URDF, or a design file of either form) as the file panel opens a
+    /// dropped file; `label` names it (a URDF's path, natively, is where its meshes are
+    /// looked for).
+    pub fn open_text(&mut self, text: &str, label: &str) {
+        if let Some(edit) = self.panels.file.import(text, label) {
+            self.apply_edit(edit);
         }
     }
 
@@ -621,6 +636,7 @@ impl ExplorerApp {
                 joints: session.chain().dof(),
                 task_dim: session.chain().task_dim(),
                 tip: session.tip().map(str::to_owned),
+                mesh_triangles: p.arm_view.space.mesh_triangles,
                 q: session.q().to_vec(),
                 iso_accel_zero: a.map(|a| a.iso_accel_zero.radius),
                 iso_accel_max_speed: a.map(|a| a.iso_accel_max_speed.radius),
@@ -982,27 +998,31 @@ impl eframe::App for ExplorerApp {
         // Files dropped on the window (native; the browser uses the Upload button).
         #[cfg(not(target_arch = "wasm32"))]
         {
-            let dropped: Vec<Vec<u8>> = ctx.input(|i| {
+            // A dropped file is named by its path where the system gives one (a URDF's
+            // meshes are looked for beside it).
+            let dropped: Vec<(Vec<u8>, String)> = ctx.input(|i| {
                 i.raw
                     .dropped_files
                     .iter()
-                    .filter_map(|f| match f.bytes() {
-                        Ok(b) => Some(b.to_vec()),
-                        Err(e) => {
-                            log::warn!("dropped file unreadable: {e}");
-                            None
+                    .filter_map(|f| {
+                        let path = f.path();
+                        let label = if path.as_os_str().is_empty() {
+                            "the dropped file".to_owned()
+                        } else {
+                            path.display().to_string()
+                        };
+                        match f.bytes() {
+                            Ok(b) => Some((b.to_vec(), label)),
+                            Err(e) => {
+                                log::warn!("dropped file unreadable: {e}");
+                                None
+                            }
                         }
                     })
                     .collect()
             });
-            for bytes in dropped {
-                if let Some(edit) = self
-                    .panels
-                    .file
-                    .import(&String::from_utf8_lossy(&bytes), "the dropped file")
-                {
-                    self.apply_edit(edit);
-                }
+            for (bytes, label) in dropped {
+                self.open_text(&String::from_utf8_lossy(&bytes), &label);
             }
         }
         #[cfg(target_arch = "wasm32")]

@@ -112,6 +112,9 @@ pub struct JointsSnapshot {
     pub task_dim: usize,
     /// The tip link of a URDF's chain.
     pub tip: Option<String>,
+    /// How many of the URDF's mesh triangles the 3-D view drew (front faces), 0 when the
+    /// links are drawn as lines.
+    pub mesh_triangles: usize,
     /// The configuration.
     pub q: Vec<f64>,
     /// r0 and rv at q.

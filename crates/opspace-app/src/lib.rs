@@ -10,6 +10,7 @@ mod draw;
 pub mod history;
 pub mod instrumentation;
 pub mod link;
+pub mod meshes;
 pub mod panels;
 pub mod placed;
 pub mod session;

@@ -5,15 +5,20 @@
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> eframe::Result {
     env_logger::init();
-    // `--preset NAME` opens on a built-in design instead of the last session's.
-    let args: Vec<String> = std::env::args().collect();
+    // `--preset NAME` opens on a built-in design instead of the last session's, a FILE on
+    // a URDF or a design file; `--package NAME=DIR` says where a URDF's package:// meshes
+    // are.
+    let args: Vec<String> = std::env::args().skip(1).collect();
     if args.iter().any(|a| a == "--help" || a == "-h") {
         print(&format!(
             "OpSpace Explorer {}: the dynamic performance of robot arms, planar and \
              spatial (Khatib & Burdick 1986)\n\n\
-             Usage: opspace-app [--preset NAME]\n\n\
-             Options:\n  --preset NAME  open on a built-in design ({}) instead of the last session\n  \
-             -h, --help     print this help\n  -V, --version  print the version\n\n\
+             Usage: opspace-app [--preset NAME] [--package NAME=DIR]... [FILE]\n\n\
+             Arguments:\n  FILE                a URDF or a design file to open\n\n\
+             Options:\n  --preset NAME       open on a built-in design ({}) instead of the last session\n  \
+             --package NAME=DIR  where a URDF's package://NAME/... meshes are (also searched: \
+             the folders above the URDF)\n  \
+             -h, --help          print this help\n  -V, --version       print the version\n\n\
              Press ? in the window for the keyboard shortcuts.",
             env!("CARGO_PKG_VERSION"),
             opspace::model::all_preset_names().join(", ")
@@ -24,37 +29,47 @@ fn main() -> eframe::Result {
         print(&format!("opspace-app {}", env!("CARGO_PKG_VERSION")));
         return Ok(());
     }
-    if let Some(unknown) = args
-        .iter()
-        .skip(1)
-        .enumerate()
-        .find(|(k, a)| {
-            a.starts_with('-') && *a != "--preset" && !(*k > 0 && args[*k] == "--preset")
-        })
-        .map(|(_, a)| a)
-    {
-        eprintln!("error: {unknown}: unexpected argument (opspace-app --help lists them)");
+    let fail = |message: String| -> ! {
+        eprintln!("error: {message}");
         std::process::exit(2);
+    };
+    let (mut preset, mut packages, mut file) = (None, Vec::new(), None);
+    let mut rest = args.iter();
+    while let Some(a) = rest.next() {
+        match a.as_str() {
+            "--preset" => preset = Some(rest.next().cloned().unwrap_or_default()),
+            "--package" => {
+                let v = rest.next().cloned().unwrap_or_default();
+                match v.split_once('=') {
+                    Some((name, dir)) if !name.is_empty() && std::path::Path::new(dir).is_dir() => {
+                        packages.push((name.to_owned(), std::path::PathBuf::from(dir)));
+                    }
+                    _ => fail(format!("--package: {v:?}: give NAME=DIR with DIR a folder")),
+                }
+            }
+            other if other.starts_with('-') => fail(format!(
+                "{other}: unexpected argument (opspace-app --help lists them)"
+            )),
+            path if file.is_none() => file = Some(path.to_owned()),
+            extra => fail(format!("{extra}: one FILE at most")),
+        }
     }
-    let preset = args
-        .iter()
-        .position(|a| a == "--preset")
-        .and_then(|i| args.get(i + 1))
-        .cloned();
+    let _ = opspace_app::meshes::PACKAGES.set(packages);
     let known = opspace::model::all_preset_names();
     let preset: Option<&'static str> = match preset {
         Some(name) => match known.iter().find(|p| **p == name) {
             Some(p) => Some(p),
-            None => {
-                eprintln!(
-                    "error: --preset: unknown name {name:?}; known: {}",
-                    known.join(", ")
-                );
-                std::process::exit(2);
-            }
+            None => fail(format!(
+                "--preset: unknown name {name:?}; known: {}",
+                known.join(", ")
+            )),
         },
         None => None,
     };
+    let file = file.map(|path| match std::fs::read_to_string(&path) {
+        Ok(text) => (path, text),
+        Err(e) => fail(format!("{path}: cannot be read ({e})")),
+    });
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1440.0, 900.0])
@@ -73,6 +88,10 @@ fn main() -> eframe::Result {
                 // Valid by construction (the core's tests); an error leaves the restored
                 // design in place, and says so in the panel.
                 app.start_on_preset(name);
+            }
+            if let Some((path, text)) = file {
+                // A file the core refuses leaves the design shown and says why.
+                app.open_text(&text, &path);
             }
             Ok(Box::new(app))
         }),

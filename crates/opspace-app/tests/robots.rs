@@ -950,6 +950,10 @@ fn a_loaded_robot_is_framed_and_edits_and_apply_keep_the_camera() {
 fn the_arm_is_drawn_over_the_polytopes() {
     let mut h = panda();
     h.run_steps(2);
+    // With its meshes, the arm is opaque under the translucent polytopes; as lines, the
+    // lines are drawn over them.
+    h.get_by_label("links as lines").click();
+    h.run_steps(2);
     let out = h.output();
     let mut mesh_at = None;
     let mut last_link = None;
@@ -972,4 +976,78 @@ fn the_arm_is_drawn_over_the_polytopes() {
         last_link > mesh_at,
         "links at {last_link}, polytopes at {mesh_at}"
     );
+}
+
+/// The presets are drawn with their built-in meshes, a toggle draws the links as lines; a
+/// URDF opened from a folder finds its `package://` meshes above it, and one whose mesh is
+/// nowhere is drawn as lines and says which file.
+#[test]
+fn the_urdfs_meshes_are_drawn_and_found_from_its_folder() {
+    let mut h = panda();
+    h.run_steps(2);
+    let drawn = h.state().mesh_triangles();
+    // Front faces of the 2 396 triangles: about half.
+    assert!((600..2396).contains(&drawn), "{drawn}");
+    h.get_by_label("links as lines").click();
+    h.run_steps(2);
+    assert_eq!(h.state().mesh_triangles(), 0);
+    h.get_by_label("links as lines").click();
+    h.run_steps(2);
+    assert_eq!(h.state().mesh_triangles(), drawn);
+    // A two-joint robot in a package folder: robots/my_arm/urdf/arm.urdf naming
+    // package://my_arm/meshes/link.stl (the UR5's wrist mesh).
+    let root = std::env::temp_dir().join(format!("opspace-urdf-{}", std::process::id()));
+    let package = root.join("my_arm");
+    std::fs::create_dir_all(package.join("urdf")).unwrap();
+    std::fs::create_dir_all(package.join("meshes")).unwrap();
+    std::fs::write(
+        package.join("meshes").join("link.stl"),
+        include_bytes!(
+            "../../../assets/robots/example-robot-data/robots/ur_description/meshes/ur5/collision/wrist3.stl"
+        ),
+    )
+    .unwrap();
+    let urdf = |mesh: &str| {
+        format!(
+            r#"<robot name="my_arm">
+  <link name="base"/>
+  <link name="upper">
+    <inertial><mass value="2"/><origin xyz="0 0 0.2"/><inertia ixx="0.02" iyy="0.02" izz="0.004" ixy="0" ixz="0" iyz="0"/></inertial>
+    <visual><geometry><mesh filename="{mesh}"/></geometry></visual>
+  </link>
+  <link name="fore">
+    <inertial><mass value="1"/><origin xyz="0 0 0.15"/><inertia ixx="0.01" iyy="0.01" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial>
+    <visual><geometry><box size="0.05 0.05 0.3"/></geometry></visual>
+  </link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="50" velocity="3"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0 0 0.4"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="30" velocity="3"/></joint>
+</robot>"#
+        )
+    };
+    let path = package.join("urdf").join("arm.urdf");
+    std::fs::write(&path, urdf("package://my_arm/meshes/link.stl")).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    h.state_mut().open_text(&text, &path.display().to_string());
+    h.run_steps(3);
+    assert_eq!(h.state().session().chain().dof(), 2);
+    // The wrist mesh's 447 triangles and the box's 12: about half of them face the eye.
+    let drawn = h.state().mesh_triangles();
+    assert!((150..459).contains(&drawn), "{drawn}");
+    // The same robot naming a mesh that is nowhere: its link as lines, the file named.
+    std::fs::write(&path, urdf("package://my_arm/meshes/gone.stl")).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    h.state_mut().open_text(&text, &path.display().to_string());
+    h.run_steps(3);
+    h.get_by_label_contains("package://my_arm/meshes/gone.stl");
+    assert!(h.state().mesh_triangles() <= 12, "only the box is drawn");
+    let links = h
+        .output()
+        .shapes
+        .iter()
+        .filter(|c| {
+            matches!(&c.shape, egui::Shape::LineSegment { stroke, .. }
+                if stroke.color == opspace_app::panels::space_view::ARM_COLOUR && stroke.width == 5.0)
+        })
+        .count();
+    assert!(links >= 1, "the link without its mesh is drawn as a line");
 }

@@ -12,9 +12,11 @@ use opspace::Figure;
 
 use crate::panels::export::{slug, Export, ARM_VIEW_ITEMS};
 
+use crate::meshes::RobotMeshes;
 use crate::panels::capability::SpatialSlice;
 use crate::panels::summary::CloudPoint;
 use crate::session::{Edit, Session};
+use opspace::dynamics::chain::Kinematics;
 
 /// An orbit camera about `target`, z up: yaw about z, pitch above the floor.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -208,6 +210,12 @@ pub struct SpaceView {
     pub show_force: bool,
     /// (design revision, metres of the drawing per newton).
     force_scale: Option<(u64, f64)>,
+    /// The arm's meshes, read once per arm (its id).
+    meshes: Option<(u64, std::sync::Arc<RobotMeshes>)>,
+    /// Draw the links as lines between the joints, not as the URDF's meshes.
+    pub links_as_lines: bool,
+    /// How many mesh triangles the last frame drew (after back faces were dropped).
+    pub mesh_triangles: usize,
     /// The Export menu: the arm view and the polytopes, from the camera's direction.
     pub export: Export,
     /// How far a Shift-drag moved the capability slice's plane this frame (m, along its
@@ -363,10 +371,31 @@ impl SpaceView {
             slice_ui(&painter, &proj, rect, slice, visuals);
         }
         painter.extend(std::mem::take(&mut shapes));
-        // The links between joint origins, then to the tool; joint axes; the tool frame.
-        let link = Stroke::new(5.0, ARM_COLOUR);
-        for w in arm_points.windows(2) {
-            proj.segment(&mut shapes, w[0], w[1], link);
+        // The links: the URDF's meshes, shaded and depth-sorted, or lines between the
+        // joint origins; then the joint axes and the tool frame over them.
+        let meshes = self.meshes_of(session);
+        self.mesh_triangles = 0;
+        if let Some(m) = meshes
+            .as_ref()
+            .filter(|m| !self.links_as_lines && m.triangles() > 0)
+        {
+            let (mesh, drawn) = mesh_shape(m, k, &proj);
+            self.mesh_triangles = drawn;
+            painter.add(Shape::mesh(mesh));
+            // A body without geometry (its mesh missing, or none given) keeps its line:
+            // segment j runs along body j (the base to joint 1, joint j to joint j + 1,
+            // the last joint to the tool).
+            let link = Stroke::new(5.0, ARM_COLOUR);
+            for (j, w) in arm_points.windows(2).enumerate() {
+                if m.bodies.get(j).is_none_or(Vec::is_empty) {
+                    proj.segment(&mut shapes, w[0], w[1], link);
+                }
+            }
+        } else {
+            let link = Stroke::new(5.0, ARM_COLOUR);
+            for w in arm_points.windows(2) {
+                proj.segment(&mut shapes, w[0], w[1], link);
+            }
         }
         // The pinned reference: a dashed ghost of its arm.
         let ghost = Stroke::new(2.0, REFERENCE_COLOUR);
@@ -667,6 +696,28 @@ impl SpaceView {
             galley,
             visuals.text_color(),
         );
+        match meshes.as_deref() {
+            Some(m) if m.triangles() > 0 => {
+                ui.horizontal(|ui| {
+                    ui.checkbox(&mut self.links_as_lines, "links as lines");
+                    if !m.missing.is_empty() {
+                        ui.weak(format!(
+                            "{} mesh files not found (their links drawn without them): {}",
+                            m.missing.len(),
+                            m.missing.join(", ")
+                        ));
+                    }
+                });
+            }
+            Some(m) if !m.missing.is_empty() => {
+                ui.weak(format!(
+                    "the links are drawn as lines: {} mesh files not found ({})",
+                    m.missing.len(),
+                    m.missing.join(", ")
+                ));
+            }
+            _ => {}
+        }
         ui.checkbox(&mut self.show_force, "force polytope (eq. 16)")
             .on_hover_text(
                 "the static tool forces the actuators hold against gravity, on its own scale",
@@ -838,6 +889,81 @@ fn legend_ui(
 
 /// The arm's reach at its zero configuration (the core's [`opspace::dynamics::ik::reach`]:
 /// the path from the base through the joint origins to the tool), at least 0.1 m.
+impl SpaceView {
+    /// The arm's meshes: the URDF's geometry of a robot from a URDF or a preset, read once
+    /// per arm; `None` for a chain written as a design file (it has no geometry).
+    fn meshes_of(&mut self, session: &Session) -> Option<std::sync::Arc<RobotMeshes>> {
+        let id = session.arm_id();
+        if let Some((at, m)) = &self.meshes {
+            if *at == id {
+                return Some(std::sync::Arc::clone(m));
+            }
+        }
+        let (text, label) = match session.source() {
+            crate::session::Source::Preset(name) => {
+                (opspace::model::presets::chain_preset_urdf(name)?, None)
+            }
+            crate::session::Source::Urdf { text, label } => (text.as_str(), Some(label.as_str())),
+            crate::session::Source::Document => return None,
+        };
+        let imported =
+            opspace::model::urdf::import(text, session.tip(), opspace::model::ToolTask::position())
+                .ok()?;
+        let files = crate::meshes::MeshFiles::for_urdf(label);
+        let m = std::sync::Arc::new(RobotMeshes::of(
+            &imported.visuals,
+            &imported.collisions,
+            session.chain().dof() + 1,
+            &files,
+        ));
+        if !m.missing.is_empty() {
+            log::warn!("mesh files not found: {}", m.missing.join(", "));
+        }
+        self.meshes = Some((id, std::sync::Arc::clone(&m)));
+        Some(m)
+    }
+}
+
+/// The meshes at the configuration `k`, seen through `proj`: front faces only, far to
+/// near, each lit by its facing to the eye; and how many triangles it holds.
+fn mesh_shape(m: &RobotMeshes, k: &Kinematics, proj: &Projector) -> (Mesh, usize) {
+    let mut faces: Vec<(f64, [Pos2; 3], Color32)> = Vec::with_capacity(m.triangles() / 2);
+    for (body, triangles) in m.bodies.iter().enumerate() {
+        let (r, o) = crate::meshes::body_frame(k, body);
+        for t in triangles {
+            let [a, b, c] = t.corners.map(|p| o + r * p);
+            let normal = (b - a).cross(c - a);
+            let centroid = (a + b + c) / 3.0;
+            let toward = proj.eye - centroid;
+            let facing = normal.dot(toward);
+            if facing <= 0.0 {
+                continue;
+            }
+            let (Some(pa), Some(pb), Some(pc)) = (proj.point(a), proj.point(b), proj.point(c))
+            else {
+                continue;
+            };
+            let cos = facing / (normal.length() * toward.length()).max(1e-300);
+            let light = 0.3 + 0.7 * cos;
+            let channel = |x: f32| (f64::from(x) * light * 255.0).clamp(0.0, 255.0) as u8;
+            let colour = Color32::from_rgb(channel(t.rgb[0]), channel(t.rgb[1]), channel(t.rgb[2]));
+            faces.push((toward.length_squared(), [pa, pb, pc], colour));
+        }
+    }
+    faces.sort_by(|x, y| y.0.total_cmp(&x.0));
+    let mut mesh = Mesh::default();
+    mesh.reserve_triangles(faces.len());
+    mesh.reserve_vertices(3 * faces.len());
+    for (_, corners, colour) in &faces {
+        let first = mesh.vertices.len() as u32;
+        for p in corners {
+            mesh.colored_vertex(*p, *colour);
+        }
+        mesh.add_triangle(first, first + 1, first + 2);
+    }
+    (mesh, faces.len())
+}
+
 fn reach_of(session: &Session) -> f64 {
     let chain = session.chain();
     opspace::dynamics::ik::reach(chain, &vec![0.0; chain.dof()]).max(0.1)

@@ -784,7 +784,11 @@ mod tests {
             .iter()
             .find(|c| c.link == "panda_hand")
             .unwrap();
-        assert!((hand.origin.xyz[2] - 0.107).abs() < 1e-9, "{:?}", hand.origin);
+        assert!(
+            (hand.origin.xyz[2] - 0.107).abs() < 1e-9,
+            "{:?}",
+            hand.origin
+        );
         assert!((hand.origin.rpy[2] + std::f64::consts::FRAC_PI_4).abs() < 1e-9);
         let ur5 = import(UR5, None, ToolTask::position()).unwrap();
         assert_eq!(bodies(&ur5.collisions), (0..=6).collect::<Vec<_>>());
