@@ -140,6 +140,15 @@ def samples_of(model, data, fid, rng, count):
     return samples
 
 
+def write_fixture(name, out):
+    """Writes `out` as crates/opspace/tests/fixtures/NAME; returns the path."""
+    path = os.path.join(ROOT, "crates", "opspace", "tests", "fixtures", name)
+    with open(path, "w") as f:
+        json.dump(out, f, indent=1)
+        f.write("\n")
+    return path
+
+
 def main():
     rng = np.random.default_rng(20261214)
     for name, urdf, tool, locked in ROBOTS:
@@ -159,10 +168,7 @@ def main():
             "angular_weight": 1.0,
             "samples": samples,
         }
-        path = os.path.join(ROOT, "crates", "opspace", "tests", "fixtures", f"pinocchio-{name}.json")
-        with open(path, "w") as f:
-            json.dump(out, f, indent=1)
-            f.write("\n")
+        path = write_fixture(f"pinocchio-{name}.json", out)
         print(f"{path}: {len(samples)} samples, n = {n}")
         payload_cases(name, urdf, tool, locked)
     planar_payload_cases()
@@ -214,10 +220,7 @@ def payload_cases(name, urdf, tool, locked):
         "locked": locked,
         "cases": cases,
     }
-    path = os.path.join(ROOT, "crates", "opspace", "tests", "fixtures", f"pinocchio-{name}-payload.json")
-    with open(path, "w") as f:
-        json.dump(out, f, indent=1)
-        f.write("\n")
+    path = write_fixture(f"pinocchio-{name}-payload.json", out)
     print(f"{path}: {len(cases)} cases of {PAYLOAD_SAMPLES} samples")
 
 
@@ -280,11 +283,9 @@ def planar_payload_cases():
                         "inertia": {"ixx": 0.0, "iyy": 0.0, "izz": PLANAR_PAYLOAD_IZZ_PER_KG * mass}},
             "samples": samples,
         })
-    path = os.path.join(ROOT, "crates", "opspace", "tests", "fixtures", "pinocchio-planar-payload.json")
-    with open(path, "w") as f:
-        json.dump({"generator": "scripts/pinocchio-fixtures.py", "pinocchio": pin.__version__,
-                   "design": "preset khatib-burdick-1986-initial", "cases": cases}, f, indent=1)
-        f.write("\n")
+    path = write_fixture("pinocchio-planar-payload.json", {
+        "generator": "scripts/pinocchio-fixtures.py", "pinocchio": pin.__version__,
+        "design": "preset khatib-burdick-1986-initial", "cases": cases})
     print(f"{path}: {len(cases)} cases of {PAYLOAD_SAMPLES} samples")
 
 

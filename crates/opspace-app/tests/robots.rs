@@ -37,6 +37,20 @@ fn drawn_vertices(h: &Harness<'static, ExplorerApp>) -> usize {
         .sum()
 }
 
+/// A pointer drag from `a` to `b` in three moves.
+fn drag(h: &mut Harness<'static, ExplorerApp>, a: egui::Pos2, b: egui::Pos2) {
+    h.hover_at(a);
+    h.run_steps(1);
+    h.drag_at(a);
+    h.run_steps(1);
+    for f in [0.3, 0.6, 1.0] {
+        h.hover_at(a + f * (b - a));
+        h.run_steps(1);
+    }
+    h.drop_at(b);
+    h.run_steps(2);
+}
+
 fn r0(h: &Harness<'static, ExplorerApp>) -> f64 {
     h.state()
         .session()
@@ -80,16 +94,7 @@ fn an_orbit_drag_turns_the_camera_and_leaves_the_design() {
     let design = h.state().session().design().joints().unwrap().clone();
     let q = h.state().session().q().to_vec();
     let (a, b) = (egui::pos2(900.0, 420.0), egui::pos2(1010.0, 470.0));
-    h.hover_at(a);
-    h.run_steps(1);
-    h.drag_at(a);
-    h.run_steps(1);
-    for f in [0.3, 0.6, 1.0] {
-        h.hover_at(a + f * (b - a));
-        h.run_steps(1);
-    }
-    h.drop_at(b);
-    h.run_steps(2);
+    drag(&mut h, a, b);
     let after = h.state().camera().unwrap();
     assert!(
         (after.yaw - before.yaw).abs() > 0.3,
@@ -904,17 +909,11 @@ fn a_loaded_robot_is_framed_and_edits_and_apply_keep_the_camera() {
     h.run_steps(3);
     let framed = h.state().camera().unwrap();
     let [view, _] = h.state().drawn_bounds().unwrap();
-    let (a, b) = (view.center(), view.center() + egui::vec2(110.0, 50.0));
-    h.hover_at(a);
-    h.run_steps(1);
-    h.drag_at(a);
-    h.run_steps(1);
-    for f in [0.3, 0.6, 1.0] {
-        h.hover_at(a + f * (b - a));
-        h.run_steps(1);
-    }
-    h.drop_at(b);
-    h.run_steps(2);
+    drag(
+        &mut h,
+        view.center(),
+        view.center() + egui::vec2(110.0, 50.0),
+    );
     let turned = h.state().camera().unwrap();
     assert!(
         (turned.yaw - framed.yaw).abs() > 0.3,

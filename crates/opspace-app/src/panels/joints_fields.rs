@@ -198,14 +198,6 @@ fn joint_ui(
     editor.fields_ui(ui, &grid, fields, refusal, out);
     if factor.to_bits() != factor0.to_bits() {
         link.mass = ol.mass * factor;
-        let oi = ol.inertia;
-        link.inertia = opspace::model::chain::InertiaSpec {
-            ixx: oi.ixx * factor,
-            ixy: oi.ixy * factor,
-            ixz: oi.ixz * factor,
-            iyy: oi.iyy * factor,
-            iyz: oi.iyz * factor,
-            izz: oi.izz * factor,
-        };
+        link.inertia = ol.inertia.scaled(factor);
     }
 }

@@ -28,18 +28,10 @@ pub fn payload_of_mass(design: &AnyDesign, mass: f64) -> PayloadSpec {
         };
     };
     let k = if p.mass > 0.0 { mass / p.mass } else { 0.0 };
-    let i = p.inertia;
     PayloadSpec {
         mass,
         com: p.com,
-        inertia: InertiaSpec {
-            ixx: i.ixx * k,
-            ixy: i.ixy * k,
-            ixz: i.ixz * k,
-            iyy: i.iyy * k,
-            iyz: i.iyz * k,
-            izz: i.izz * k,
-        },
+        inertia: p.inertia.scaled(k),
     }
 }
 

@@ -33,6 +33,19 @@ impl InertiaSpec {
         ])
     }
 
+    /// Every entry times `k` (a body of the same shape, `k` times as dense).
+    #[must_use]
+    pub fn scaled(&self, k: f64) -> Self {
+        Self {
+            ixx: self.ixx * k,
+            ixy: self.ixy * k,
+            ixz: self.ixz * k,
+            iyy: self.iyy * k,
+            iyz: self.iyz * k,
+            izz: self.izz * k,
+        }
+    }
+
     /// From a symmetric matrix (its upper triangle).
     #[must_use]
     pub fn from_matrix(m: DMat3) -> Self {
