@@ -51,6 +51,17 @@ fn drag(h: &mut Harness<'static, ExplorerApp>, a: egui::Pos2, b: egui::Pos2) {
     h.run_steps(2);
 }
 
+/// Where the analysis of the shown configuration puts the tool (m).
+fn tool_point(h: &Harness<'static, ExplorerApp>) -> glam::DVec3 {
+    h.state()
+        .session()
+        .placed()
+        .analysis()
+        .unwrap()
+        .placement
+        .tool_in_base
+}
+
 fn r0(h: &Harness<'static, ExplorerApp>) -> f64 {
     h.state()
         .session()
@@ -818,14 +829,7 @@ fn a_wheel_turned_up_over_the_3d_view_brings_the_camera_closer() {
 fn a_payload_and_a_tool_point_are_edited_in_the_design_panel() {
     let mut h = panda();
     let bare = r0(&h);
-    let tool_before = h
-        .state()
-        .session()
-        .placed()
-        .analysis()
-        .unwrap()
-        .placement
-        .tool_in_base;
+    let tool_before = tool_point(&h);
     h.get_by_label("Payload and tool point").click();
     h.run_steps(2);
     h.get_by_role_and_label(Role::Slider, "payload mass (kg)")
@@ -864,14 +868,7 @@ fn a_payload_and_a_tool_point_are_edited_in_the_design_panel() {
     h.get_by_role_and_label(Role::Slider, "tool point z (m)")
         .set_value_accesskit(h.state().session().design().joints().unwrap().tool.xyz[2] + 0.1);
     h.run_steps(3);
-    let moved = h
-        .state()
-        .session()
-        .placed()
-        .analysis()
-        .unwrap()
-        .placement
-        .tool_in_base;
+    let moved = tool_point(&h);
     assert!(
         (moved - tool_before).length() > 0.09,
         "{moved} vs {tool_before}"
