@@ -432,6 +432,63 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
   }
 });
 
+// A URDF uploaded with its mesh files (several files chosen at once) is drawn with them:
+// its package:// mesh is found among the uploaded files by name. The presets' meshes are
+// built in; a robot of the test's own writes a mesh no build holds.
+test('a URDF uploaded with its mesh files is drawn with its meshes', async () => {
+  const server = await serve();
+  const port = server.address().port;
+  const browser = await chromium.launch(launchOptions);
+  const dir = fs.mkdtempSync(path.join(process.env.TMPDIR || '/tmp', 'opspace-upload-'));
+  try {
+    const stl = path.join(dir, 'link.stl');
+    fs.copyFileSync(path.resolve(import.meta.dirname, '../../assets/robots/example-robot-data/robots/ur_description/meshes/ur5/collision/wrist3.stl'), stl);
+    const urdf = path.join(dir, 'arm.urdf');
+    fs.writeFileSync(urdf, `<robot name="my_arm">
+  <link name="base"/>
+  <link name="upper">
+    <inertial><mass value="2"/><origin xyz="0 0 0.2"/><inertia ixx="0.02" iyy="0.02" izz="0.004" ixy="0" ixz="0" iyz="0"/></inertial>
+    <visual><geometry><mesh filename="package://my_arm/meshes/link.stl"/></geometry></visual>
+  </link>
+  <link name="fore">
+    <inertial><mass value="1"/><origin xyz="0 0 0.15"/><inertia ixx="0.01" iyy="0.01" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial>
+    <visual><geometry><box size="0.05 0.05 0.3"/></geometry></visual>
+  </link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="50" velocity="3"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0 0 0.4"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="30" velocity="3"/></joint>
+</robot>`);
+    const { page, errors } = await openExplorer(browser, `http://127.0.0.1:${port}/#preset=franka-panda`, (s) => s.chain && s.chain.file_button);
+    const before = await state(page);
+    assert.ok(before.chain.mesh_triangles > 0, `the Panda is drawn with its built-in meshes: ${before.chain.mesh_triangles}`);
+    console.log(`browser, the Panda's meshes: ${before.chain.mesh_triangles} triangles drawn`);
+    const button = before.chain.file_button;
+    let chooser = null;
+    for (let clicks = 0; clicks < 4 && !chooser; clicks++) {
+      await page.waitForTimeout(500);
+      [chooser] = await Promise.all([
+        page.waitForEvent('filechooser', { timeout: 5_000 }).catch(() => null),
+        page.mouse.click(button[0], button[1]),
+      ]);
+    }
+    assert.ok(chooser, 'the upload button opened a file chooser');
+    assert.ok(chooser.isMultiple(), 'the chooser takes several files');
+    await chooser.setFiles([urdf, stl]);
+    await page.waitForFunction(() => { const c = JSON.parse(window.wasmBindings.opspace_state()).chain; return c && c.joints === 2 && c.mesh_triangles > 12; }, null, { timeout: 15_000, polling: 200 });
+    const after = await state(page);
+    assert.equal(after.chain.error, null);
+    // The wrist mesh's 446 triangles and the box's 12, about half of them facing the eye.
+    assert.ok(after.chain.mesh_triangles > 100 && after.chain.mesh_triangles < 458, `${after.chain.mesh_triangles}`);
+    console.log(`browser, an uploaded URDF with its mesh: ${after.chain.mesh_triangles} triangles drawn`);
+    const shot = path.join(shots, 'opspace-web-uploaded-meshes.png');
+    await page.screenshot({ path: shot });
+    assert.deepEqual(errors, [], 'no errors in the console');
+  } finally {
+    await browser.close();
+    server.close();
+    fs.rmSync(dir, { recursive: true, force: true });
+  }
+});
+
 // What this machine's headless Chromium does to any page, without egui: a fixed amount of
 // script work per animation frame, timed (wall clock, as eframe times a frame) while the
 // page's WebGL2 canvas is idle and while it presents a frame every time (a clear and as

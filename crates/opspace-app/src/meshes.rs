@@ -5,7 +5,8 @@
 //! among the presets' meshes built into the program, and natively by the search of
 //! [`MeshFiles`]: `package://NAME/…` in the folders given for NAME, then in every folder
 //! above the URDF's (as `NAME/…`, or as `…` in a folder called NAME); a relative or
-//! `file://` name from the URDF's folder.
+//! `file://` name from the URDF's folder; and among the files uploaded with the URDF (the
+//! browser), by file name.
 
 use std::path::{Path, PathBuf};
 
@@ -95,6 +96,23 @@ pub struct MeshFiles {
     pub packages: Vec<(String, PathBuf)>,
 }
 
+/// Mesh files the user uploaded with a URDF (the browser), by file name.
+static UPLOADED: std::sync::Mutex<Vec<(String, Vec<u8>)>> = std::sync::Mutex::new(Vec::new());
+
+/// Keeps `files` (name, bytes) as the uploaded mesh files, in place of the last ones.
+pub fn set_uploaded(files: Vec<(String, Vec<u8>)>) {
+    if let Ok(mut u) = UPLOADED.lock() {
+        *u = files;
+    }
+}
+
+/// The uploaded file whose name is the last part of `filename`.
+fn uploaded(filename: &str) -> Option<Vec<u8>> {
+    let name = filename.rsplit(['/', '\\']).next()?;
+    let u = UPLOADED.lock().ok()?;
+    u.iter().find(|(n, _)| n == name).map(|(_, b)| b.clone())
+}
+
 /// The folders given for packages on the command line (`opspace-app --package NAME=DIR`),
 /// set once at start.
 pub static PACKAGES: std::sync::OnceLock<Vec<(String, PathBuf)>> = std::sync::OnceLock::new();
@@ -124,6 +142,7 @@ impl MeshFiles {
         self.candidates(filename)
             .into_iter()
             .find_map(|p| read_file(&p))
+            .or_else(|| uploaded(filename))
     }
 
     /// The paths `filename` may be at, in the order they are tried.
@@ -258,6 +277,29 @@ impl RobotMeshes {
     #[must_use]
     pub fn triangles(&self) -> usize {
         self.bodies.iter().map(Vec::len).sum()
+    }
+
+    /// The corners of each body's box at the configuration `k` (m, root frame): what a
+    /// view that frames the robot must hold.
+    #[must_use]
+    pub fn corners(&self, k: &opspace::dynamics::chain::Kinematics) -> Vec<DVec3> {
+        let mut out = Vec::new();
+        for (body, triangles) in self.bodies.iter().enumerate() {
+            let Some((lo, hi)) = triangles.iter().flat_map(|t| t.corners).fold(
+                None,
+                |b: Option<(DVec3, DVec3)>, p| {
+                    Some(b.map_or((p, p), |(lo, hi)| (lo.min(p), hi.max(p))))
+                },
+            ) else {
+                continue;
+            };
+            let (r, o) = body_frame(k, body);
+            for c in 0..8 {
+                let pick = |bit: usize, axis: usize| if c & bit == 0 { lo[axis] } else { hi[axis] };
+                out.push(o + r * DVec3::new(pick(1, 0), pick(2, 1), pick(4, 2)));
+            }
+        }
+        out
     }
 }
 

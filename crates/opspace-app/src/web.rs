@@ -211,8 +211,10 @@ fn download_blob(name: &str, blob: &web_sys::Blob) {
     }
 }
 
-/// Opens a file chooser; the chosen file's text arrives through [`take_upload`], and a
-/// frame is asked of `ctx` to take it.
+/// Opens a file chooser for a design file or a URDF, with the URDF's mesh files beside it
+/// if the user picks them too (several files); the design's text arrives through
+/// [`take_upload`], the other files go to [`crate::meshes::uploaded`], and a frame is asked
+/// of `ctx` to take them.
 pub fn upload(ctx: &egui::Context) {
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
         return;
@@ -224,21 +226,39 @@ pub fn upload(ctx: &egui::Context) {
         return;
     };
     input.set_type("file");
-    input.set_accept(".json,.urdf,.xml,application/json");
+    input.set_multiple(true);
+    input.set_accept(".json,.urdf,.xml,.stl,.dae,.obj,application/json");
     let chooser = input.clone();
     let ctx = ctx.clone();
     let on_change = Closure::<dyn FnMut()>::new(move || {
-        let Some(file) = chooser.files().and_then(|f| f.get(0)) else {
+        let Some(list) = chooser.files() else {
             return;
         };
-        let promise = file.text();
+        let files: Vec<web_sys::File> = (0..list.length()).filter_map(|i| list.get(i)).collect();
         let ctx = ctx.clone();
         wasm_bindgen_futures::spawn_local(async move {
-            if let Ok(text) = wasm_bindgen_futures::JsFuture::from(promise).await {
-                UPLOADED.with(|u| *u.borrow_mut() = text.as_string());
-                // An idle page draws no frame by itself: ask for the one that takes it.
-                ctx.request_repaint();
+            // The meshes first, so that the design's frame finds them.
+            let mut design = None;
+            let mut meshes = Vec::new();
+            for file in files {
+                let name = file.name();
+                let lower = name.to_ascii_lowercase();
+                if [".stl", ".dae", ".obj"].iter().any(|e| lower.ends_with(e)) {
+                    if let Ok(buffer) =
+                        wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await
+                    {
+                        meshes.push((name, js_sys::Uint8Array::new(&buffer).to_vec()));
+                    }
+                } else if design.is_none() {
+                    if let Ok(text) = wasm_bindgen_futures::JsFuture::from(file.text()).await {
+                        design = text.as_string();
+                    }
+                }
             }
+            crate::meshes::set_uploaded(meshes);
+            UPLOADED.with(|u| *u.borrow_mut() = design);
+            // An idle page draws no frame by itself: ask for the one that takes it.
+            ctx.request_repaint();
         });
     });
     input.set_onchange(Some(on_change.as_ref().unchecked_ref()));

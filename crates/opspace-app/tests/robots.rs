@@ -1029,6 +1029,9 @@ fn the_urdfs_meshes_are_drawn_and_found_from_its_folder() {
     // The wrist mesh's 447 triangles and the box's 12: about half of them face the eye.
     let drawn = h.state().mesh_triangles();
     assert!((150..459).contains(&drawn), "{drawn}");
+    // Framed with its meshes (the box reaches above the last joint).
+    let [view, box_drawn] = h.state().drawn_bounds().unwrap();
+    assert!(view.contains_rect(box_drawn), "{box_drawn:?} in {view:?}");
     // The same robot naming a mesh that is nowhere: its link as lines, the file named.
     std::fs::write(&path, urdf("package://my_arm/meshes/gone.stl")).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();

@@ -261,7 +261,13 @@ impl SpaceView {
         arm_points.extend(k.joint_origins[..n].iter().copied());
         arm_points.push(tool);
         let aspect = f64::from(rect.width() / rect.height().max(1.0));
-        let framed = || Camera::frame(&arm_points, tool, 0.2 * reach, aspect);
+        let meshes = self.meshes_of(session);
+        // The meshes' boxes too, when they are drawn.
+        let mut framed_points = arm_points.clone();
+        if let Some(m) = meshes.as_ref().filter(|_| !self.links_as_lines) {
+            framed_points.extend(m.corners(k));
+        }
+        let framed = || Camera::frame(&framed_points, tool, 0.2 * reach, aspect);
         let mut camera = self.camera.unwrap_or_else(framed);
         if response.drag_started() {
             let on_tool = response.interact_pointer_pos().is_some_and(|p| {
@@ -373,14 +379,17 @@ impl SpaceView {
         painter.extend(std::mem::take(&mut shapes));
         // The links: the URDF's meshes, shaded and depth-sorted, or lines between the
         // joint origins; then the joint axes and the tool frame over them.
-        let meshes = self.meshes_of(session);
         self.mesh_triangles = 0;
+        let mut mesh_bounds = Rect::NOTHING;
         if let Some(m) = meshes
             .as_ref()
             .filter(|m| !self.links_as_lines && m.triangles() > 0)
         {
             let (mesh, drawn) = mesh_shape(m, k, &proj);
             self.mesh_triangles = drawn;
+            for v in &mesh.vertices {
+                mesh_bounds.extend_with(v.pos);
+            }
             painter.add(Shape::mesh(mesh));
             // A body without geometry (its mesh missing, or none given) keeps its line:
             // segment j runs along body j (the base to joint 1, joint j to joint j + 1,
@@ -577,7 +586,7 @@ impl SpaceView {
                 ));
             }
         }
-        let mut bounds = Rect::NOTHING;
+        let mut bounds = mesh_bounds;
         for p in arm_points.iter().filter_map(|p| proj.point(*p)) {
             bounds.extend_with(p);
         }
