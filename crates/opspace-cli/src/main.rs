@@ -721,19 +721,97 @@ fn map_command(
     w.flush().map_err(io)
 }
 
-/// The optimized design's destination, claimed before the run: a temporary file in the
-/// same folder (so that the final rename is atomic, and `--out` may name the input),
-/// created now so that an unwritable destination fails before any work.
+/// A file's destination, claimed before the work: a temporary file created exclusively
+/// (a name no other process can guess, never a link followed) in the same folder, so that
+/// an unwritable destination fails before any work and the final rename is atomic
+/// (`optimize`'s `--out` may name its input). A destination that is not a regular file (a
+/// device such as /dev/null, a FIFO, a socket, a symbolic link) or is read-only is
+/// refused: the rename would replace it. The temporary file goes when the destination is
+/// dropped, and on Ctrl-C or SIGTERM.
 pub(crate) struct Destination {
     path: PathBuf,
     temp: PathBuf,
+    file: Option<std::fs::File>,
+}
+
+/// The temporary files of the destinations claimed and not yet committed, for the
+/// Ctrl-C handler.
+static PENDING: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// Removes the pending temporary files on Ctrl-C and SIGTERM, then exits with 130.
+fn clean_up_on_interrupt() {
+    let installed = ctrlc::set_handler(|| {
+        if let Ok(p) = PENDING.lock() {
+            for t in p.iter() {
+                // Best effort: the process is ending.
+                let _ = std::fs::remove_file(t);
+            }
+        }
+        std::process::exit(130);
+    });
+    if let Err(e) = installed {
+        say(&format!(
+            "warning: temporary files may stay after Ctrl-C: {e}"
+        ));
+    }
+    // A write past `ulimit -f` raises SIGXFSZ, whose default ends the process with the
+    // temporary file in place; caught, the write fails with EFBIG and is said.
+    #[cfg(unix)]
+    {
+        let caught = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        if let Err(e) = signal_hook::flag::register(signal_hook::consts::SIGXFSZ, caught) {
+            say(&format!(
+                "warning: a write past the file-size limit ends the run: {e}"
+            ));
+        }
+    }
+}
+
+/// A name for a temporary file beside `name` that no other process can guess: the
+/// process id and 64 bits from the standard library's per-process random keys.
+fn unguessable(name: &std::ffi::OsStr, attempt: u32) -> String {
+    use std::hash::{BuildHasher, Hasher};
+    let mut h = std::collections::hash_map::RandomState::new().build_hasher();
+    h.write_u32(attempt);
+    h.write_u128(
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos()),
+    );
+    format!(
+        ".{}.{}.{:016x}.tmp",
+        name.to_string_lossy(),
+        std::process::id(),
+        h.finish()
+    )
 }
 
 impl Destination {
     pub(crate) fn claim(path: &Path) -> Result<Self, Failure> {
         let shown = path.display();
-        if path.is_dir() {
-            return Err(fail(format!("--out: {shown} is a folder, not a file")));
+        if let Ok(m) = std::fs::symlink_metadata(path) {
+            let t = m.file_type();
+            if t.is_dir() {
+                return Err(fail(format!("--out: {shown} is a folder, not a file")));
+            }
+            if t.is_symlink() {
+                let target = std::fs::read_link(path)
+                    .map_or_else(|_| "its target".to_owned(), |t| t.display().to_string());
+                return Err(fail(format!(
+                    "--out: {shown} is a symbolic link: name the file itself ({target})"
+                )));
+            }
+            if !t.is_file() {
+                return Err(fail(format!(
+                    "--out: {shown} is not a regular file (a device, a FIFO or a socket): \
+                     writing would replace it; name a file"
+                )));
+            }
+            if m.permissions().readonly() {
+                return Err(fail(format!(
+                    "--out: {shown} is read-only: make it writable, or name another file"
+                )));
+            }
         }
         let name = path
             .file_name()
@@ -742,27 +820,55 @@ impl Destination {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        let temp = folder.join(format!(
-            ".{}.{}.tmp",
-            name.to_string_lossy(),
-            std::process::id()
-        ));
-        std::fs::File::create(&temp)
-            .map_err(|e| fail(format!("--out: cannot write in {}: {e}", folder.display())))?;
-        Ok(Self {
-            path: path.to_path_buf(),
-            temp,
-        })
+        let mut last = None;
+        for attempt in 0..16 {
+            let temp = folder.join(unguessable(name, attempt));
+            // create_new: O_CREAT | O_EXCL, which fails on anything already there, a
+            // planted link included.
+            match std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&temp)
+            {
+                Ok(file) => {
+                    if let Ok(mut p) = PENDING.lock() {
+                        p.push(temp.clone());
+                    }
+                    return Ok(Self {
+                        path: path.to_path_buf(),
+                        temp,
+                        file: Some(file),
+                    });
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => last = Some(e),
+                Err(e) => {
+                    return Err(fail(format!(
+                        "--out: cannot write in {}: {e}",
+                        folder.display()
+                    )))
+                }
+            }
+        }
+        Err(fail(format!(
+            "--out: cannot create a temporary file in {}: {}",
+            folder.display(),
+            last.map_or_else(String::new, |e| e.to_string())
+        )))
     }
 
-    /// Writes `text` to the temporary file, syncs it and renames it over the destination:
-    /// the destination holds the old file or the whole new one, never a part.
-    pub(crate) fn commit(self, text: impl AsRef<[u8]>) -> Result<(), Failure> {
+    /// Writes `text` to the temporary file through the handle `claim` opened, syncs it
+    /// and renames it over the destination: the destination holds the old file or the
+    /// whole new one, never a part.
+    pub(crate) fn commit(mut self, text: impl AsRef<[u8]>) -> Result<(), Failure> {
         let shown = self.path.display().to_string();
         let result = (|| {
-            let mut f = std::fs::File::create(&self.temp)?;
+            let mut f = self
+                .file
+                .take()
+                .ok_or_else(|| std::io::Error::other("written already"))?;
             f.write_all(text.as_ref())?;
             f.sync_all()?;
+            drop(f);
             std::fs::rename(&self.temp, &self.path)
         })();
         result.map_err(|e| {
@@ -775,6 +881,10 @@ impl Destination {
 
 impl Drop for Destination {
     fn drop(&mut self) {
+        self.file = None;
+        if let Ok(mut p) = PENDING.lock() {
+            p.retain(|t| t != &self.temp);
+        }
         // After a commit the temporary file is gone; after a failure it must not stay.
         if self.temp.exists() {
             if let Err(e) = std::fs::remove_file(&self.temp) {
@@ -785,6 +895,22 @@ impl Drop for Destination {
             }
         }
     }
+}
+
+/// Refuses an `--out` that is the file `input` names (a figure written over the design
+/// it was drawn from).
+pub(crate) fn refuse_overwriting(out: &Path, input: &str, what: &str) -> Result<(), Failure> {
+    let same = match (std::fs::canonicalize(out), std::fs::canonicalize(input)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    if same {
+        return Err(fail(format!(
+            "--out: {} is the {what} ({input}): writing would replace it; name another file",
+            out.display()
+        )));
+    }
+    Ok(())
 }
 
 fn optimize_command(c: &OptimizeCmd<'_>) -> Result<Value, Failure> {
@@ -964,6 +1090,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 payload: &payload_view,
                 model: &model,
             })?;
+            refuse_overwriting(&path, &design, "design")?;
             let destination = Destination::claim(&path)?;
             destination.commit(&bytes)?;
             emit(
@@ -1126,6 +1253,7 @@ fn say(line: &str) {
 }
 
 fn main() -> ExitCode {
+    clean_up_on_interrupt();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

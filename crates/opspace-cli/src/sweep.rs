@@ -292,7 +292,8 @@ fn write_table(dir: &Path, rows: &[Row], mut about: Value, seconds: f64) -> Resu
     }))
 }
 
+/// Writes `text` to `path` as every `--out` is written ([`crate::Destination`]): the old
+/// file or the whole new one, never a part.
 fn write(path: &Path, text: &str) -> Result<(), Failure> {
-    std::fs::write(path, text)
-        .map_err(|e| fail(format!("--out: cannot write {}: {e}", path.display())))
+    crate::Destination::claim(path)?.commit(text)
 }

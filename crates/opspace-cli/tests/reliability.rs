@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
 use std::io::Read;
+use std::os::unix::fs::FileTypeExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -571,4 +572,106 @@ fn design_messages_put_the_field_first_and_the_file_after() {
         &cons,
     ]);
     assert_refused(&r, "constraints.structure");
+}
+
+/// The red team's data-loss findings (issue 24), each refused or survived now:
+/// `--out /dev/null` or a FIFO was replaced by a regular file; a symbolic link or a
+/// read-only file at `--out` was replaced; `figure` wrote over the design it drew; a
+/// write past `ulimit -f` cut `sweep.json` (SIGXFSZ killed the run); Ctrl-C left the
+/// temporary file behind.
+#[test]
+fn out_never_replaces_what_is_not_a_writable_regular_file_or_the_input() {
+    let p = format!("preset:{PAPER}");
+    let never = ["--max-iterations", "100000000"];
+    let refused = |out: &str, needle: &str| {
+        let mut args = vec!["optimize", p.as_str(), "--out", out];
+        args.extend_from_slice(&never);
+        assert_refused(&opspace(&args), needle);
+    };
+    // A device: refused before the run, and still a device.
+    refused("/dev/null", "not a regular file");
+    assert!(std::fs::metadata("/dev/null")
+        .unwrap()
+        .file_type()
+        .is_char_device());
+    // A FIFO.
+    let fifo = dir().join("out.fifo");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    refused(&fifo.display().to_string(), "not a regular file");
+    assert!(std::fs::symlink_metadata(&fifo)
+        .unwrap()
+        .file_type()
+        .is_fifo());
+    // A symbolic link: its target keeps its text.
+    let target = dir().join("link-target.json");
+    std::fs::write(&target, "keep").unwrap();
+    let link = dir().join("link.json");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    refused(&link.display().to_string(), "symbolic link");
+    assert_eq!(read(&target), "keep");
+    // A read-only file keeps its text and its mode.
+    let locked = dir().join("read-only.json");
+    let _ = std::fs::remove_file(&locked);
+    std::fs::write(&locked, "keep").unwrap();
+    let mut perms = std::fs::metadata(&locked).unwrap().permissions();
+    perms.set_readonly(true);
+    std::fs::set_permissions(&locked, perms).unwrap();
+    refused(&locked.display().to_string(), "read-only");
+    assert_eq!(read(&locked), "keep");
+    // figure over the design it draws (a design saved as design.csv).
+    let design = write("design.csv", &opspace(&["preset", PAPER]).out);
+    let before = read(Path::new(&design));
+    let r = opspace(&["figure", &design, "--view", "heatmap", "--out", &design]);
+    assert_refused(&r, "is the design");
+    assert_eq!(read(Path::new(&design)), before);
+    // A sweep past the file-size limit: the old sweep.json whole, no temporary file.
+    let sweep = dir().join("sweep-limit");
+    std::fs::create_dir_all(&sweep).unwrap();
+    std::fs::write(sweep.join("sweep.json"), "old").unwrap();
+    let r = shell(&format!(
+        "ulimit -f 1; \"$OPSPACE\" optimize 'preset:{PAPER}' --sweep-budget 700:800:2 --out '{}'",
+        sweep.display()
+    ));
+    assert_refused(&r, "--out");
+    assert_eq!(read(&sweep.join("sweep.json")), "old");
+    let temps = |d: &Path| -> Vec<String> {
+        std::fs::read_dir(d)
+            .unwrap()
+            .filter_map(Result::ok)
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".tmp"))
+            .collect()
+    };
+    assert!(temps(&sweep).is_empty(), "{:?}", temps(&sweep));
+    // Ctrl-C during a run: the temporary file goes, the exit status says so.
+    let out = dir().join("interrupted");
+    std::fs::create_dir_all(&out).unwrap();
+    let mut child = Command::new(BIN)
+        .args(["optimize", "preset:ur5", "--out"])
+        .arg(out.join("ur5.json"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    while temps(&out).is_empty() && started.elapsed() < HANG {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert_eq!(temps(&out).len(), 1, "the destination is claimed");
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap()
+        .success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert!(temps(&out).is_empty(), "{:?}", temps(&out));
+    assert!(!out.join("ur5.json").exists());
 }
