@@ -434,29 +434,15 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
 
 // A URDF uploaded with its mesh files (several files chosen at once) is drawn with them:
 // its package:// mesh is found among the uploaded files by name. The presets' meshes are
-// built in; a robot of the test's own writes a mesh no build holds.
+// built in; the test's robot (tests/fixtures/test_arm) has a mesh no build holds.
 test('a URDF uploaded with its mesh files is drawn with its meshes', async () => {
   const server = await serve();
   const port = server.address().port;
   const browser = await chromium.launch(launchOptions);
-  const dir = fs.mkdtempSync(path.join(process.env.TMPDIR || '/tmp', 'opspace-upload-'));
   try {
-    const stl = path.join(dir, 'link.stl');
-    fs.copyFileSync(path.resolve(import.meta.dirname, '../../assets/robots/example-robot-data/robots/ur_description/meshes/ur5/collision/wrist3.stl'), stl);
-    const urdf = path.join(dir, 'arm.urdf');
-    fs.writeFileSync(urdf, `<robot name="my_arm">
-  <link name="base"/>
-  <link name="upper">
-    <inertial><mass value="2"/><origin xyz="0 0 0.2"/><inertia ixx="0.02" iyy="0.02" izz="0.004" ixy="0" ixz="0" iyz="0"/></inertial>
-    <visual><geometry><mesh filename="package://my_arm/meshes/link.stl"/></geometry></visual>
-  </link>
-  <link name="fore">
-    <inertial><mass value="1"/><origin xyz="0 0 0.15"/><inertia ixx="0.01" iyy="0.01" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial>
-    <visual><geometry><box size="0.05 0.05 0.3"/></geometry></visual>
-  </link>
-  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="50" velocity="3"/></joint>
-  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0 0 0.4"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="30" velocity="3"/></joint>
-</robot>`);
+    const fixture = path.resolve(import.meta.dirname, '../fixtures/test_arm');
+    const urdf = path.join(fixture, 'urdf', 'arm.urdf');
+    const stl = path.join(fixture, 'meshes', 'link.stl');
     const { page, errors } = await openExplorer(browser, `http://127.0.0.1:${port}/#preset=franka-panda`, (s) => s.chain && s.chain.file_button);
     const before = await state(page);
     assert.ok(before.chain.mesh_triangles > 0, `the Panda is drawn with its built-in meshes: ${before.chain.mesh_triangles}`);
@@ -485,7 +471,6 @@ test('a URDF uploaded with its mesh files is drawn with its meshes', async () =>
   } finally {
     await browser.close();
     server.close();
-    fs.rmSync(dir, { recursive: true, force: true });
   }
 });
 

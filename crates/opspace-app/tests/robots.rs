@@ -990,38 +990,10 @@ fn the_urdfs_meshes_are_drawn_and_found_from_its_folder() {
     h.get_by_label("links as lines").click();
     h.run_steps(2);
     assert_eq!(h.state().mesh_triangles(), drawn);
-    // A two-joint robot in a package folder: robots/my_arm/urdf/arm.urdf naming
-    // package://my_arm/meshes/link.stl (the UR5's wrist mesh).
-    let root = std::env::temp_dir().join(format!("opspace-urdf-{}", std::process::id()));
-    let package = root.join("my_arm");
-    std::fs::create_dir_all(package.join("urdf")).unwrap();
-    std::fs::create_dir_all(package.join("meshes")).unwrap();
-    std::fs::write(
-        package.join("meshes").join("link.stl"),
-        include_bytes!(
-            "../../../assets/robots/example-robot-data/robots/ur_description/meshes/ur5/collision/wrist3.stl"
-        ),
-    )
-    .unwrap();
-    let urdf = |mesh: &str| {
-        format!(
-            r#"<robot name="my_arm">
-  <link name="base"/>
-  <link name="upper">
-    <inertial><mass value="2"/><origin xyz="0 0 0.2"/><inertia ixx="0.02" iyy="0.02" izz="0.004" ixy="0" ixz="0" iyz="0"/></inertial>
-    <visual><geometry><mesh filename="{mesh}"/></geometry></visual>
-  </link>
-  <link name="fore">
-    <inertial><mass value="1"/><origin xyz="0 0 0.15"/><inertia ixx="0.01" iyy="0.01" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial>
-    <visual><geometry><box size="0.05 0.05 0.3"/></geometry></visual>
-  </link>
-  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="50" velocity="3"/></joint>
-  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0 0 0.4"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="30" velocity="3"/></joint>
-</robot>"#
-        )
-    };
-    let path = package.join("urdf").join("arm.urdf");
-    std::fs::write(&path, urdf("package://my_arm/meshes/link.stl")).unwrap();
+    // A two-joint robot in its package folder, tests/fixtures/test_arm/urdf/arm.urdf naming
+    // package://test_arm/meshes/link.stl: found above the URDF's folder.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/fixtures/test_arm/urdf/arm.urdf");
     let text = std::fs::read_to_string(&path).unwrap();
     h.state_mut().open_text(&text, &path.display().to_string());
     h.run_steps(3);
@@ -1032,12 +1004,15 @@ fn the_urdfs_meshes_are_drawn_and_found_from_its_folder() {
     // Framed with its meshes (the box reaches above the last joint).
     let [view, box_drawn] = h.state().drawn_bounds().unwrap();
     assert!(view.contains_rect(box_drawn), "{box_drawn:?} in {view:?}");
-    // The same robot naming a mesh that is nowhere: its link as lines, the file named.
-    std::fs::write(&path, urdf("package://my_arm/meshes/gone.stl")).unwrap();
-    let text = std::fs::read_to_string(&path).unwrap();
-    h.state_mut().open_text(&text, &path.display().to_string());
+    // The same robot naming a mesh that is nowhere: its link as a line, the file named.
+    let root = std::env::temp_dir().join(format!("opspace-urdf-{}", std::process::id()));
+    std::fs::create_dir_all(&root).unwrap();
+    let gone = root.join("arm.urdf");
+    std::fs::write(&gone, text.replace("meshes/link.stl", "meshes/gone.stl")).unwrap();
+    let text = std::fs::read_to_string(&gone).unwrap();
+    h.state_mut().open_text(&text, &gone.display().to_string());
     h.run_steps(3);
-    h.get_by_label_contains("package://my_arm/meshes/gone.stl");
+    h.get_by_label_contains("package://test_arm/meshes/gone.stl");
     assert!(h.state().mesh_triangles() <= 12, "only the box is drawn");
     let links = h
         .output()
