@@ -292,14 +292,15 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
     console.log(`browser, Panda joint drag: main-thread CPU of each animation frame (trace, thread time) ${stats(frameCpu)}`);
 
     // A URDF uploaded through the page's file input is the design shown.
-    const button = during.chain.file_button;
-    assert.ok(button, 'the upload button is on screen');
     // The page opens the chooser from its next frame after the click; on a loaded machine
-    // a click can land while a frame is still being drawn, so try again if none came.
+    // a click can land while a frame is still being drawn, so try again if none came. The
+    // button is found anew before each click: the summary above it refines and can move it.
     let chooser = null;
     let clicks = 0;
-    for (; clicks < 4 && !chooser; clicks++) {
+    for (; clicks < 6 && !chooser; clicks++) {
       await page.waitForTimeout(500);
+      const button = (await state(page)).chain.file_button;
+      assert.ok(button, 'the upload button is on screen');
       [chooser] = await Promise.all([
         page.waitForEvent('filechooser', { timeout: 5_000 }).catch(() => null),
         page.mouse.click(button[0], button[1]),
@@ -447,10 +448,10 @@ test('a URDF uploaded with its mesh files is drawn with its meshes', async () =>
     const before = await state(page);
     assert.ok(before.chain.mesh_triangles > 0, `the Panda is drawn with its built-in meshes: ${before.chain.mesh_triangles}`);
     console.log(`browser, the Panda's meshes: ${before.chain.mesh_triangles} triangles drawn`);
-    const button = before.chain.file_button;
     let chooser = null;
-    for (let clicks = 0; clicks < 4 && !chooser; clicks++) {
+    for (let clicks = 0; clicks < 6 && !chooser; clicks++) {
       await page.waitForTimeout(500);
+      const button = (await state(page)).chain.file_button;
       [chooser] = await Promise.all([
         page.waitForEvent('filechooser', { timeout: 5_000 }).catch(() => null),
         page.mouse.click(button[0], button[1]),
