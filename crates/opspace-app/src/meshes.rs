@@ -207,6 +207,17 @@ pub struct RobotMeshes {
     pub missing: Vec<String>,
     /// Bodies drawn from their collision geometry.
     pub from_collision: usize,
+    /// Each body's box in its frame (lowest and highest corner), `None` without triangles.
+    pub boxes: Vec<Option<(DVec3, DVec3)>>,
+}
+
+/// The eight corners of the box from `lo` to `hi`.
+#[must_use]
+pub fn box_corners(lo: DVec3, hi: DVec3) -> [DVec3; 8] {
+    std::array::from_fn(|c| {
+        let pick = |bit: usize, axis: usize| if c & bit == 0 { lo[axis] } else { hi[axis] };
+        DVec3::new(pick(1, 0), pick(2, 1), pick(4, 2))
+    })
 }
 
 /// The colour of geometry the URDF gives none.
@@ -268,6 +279,10 @@ impl RobotMeshes {
                     out.missing.push(f);
                 }
             }
+            out.boxes
+                .push(drawn.iter().flat_map(|t| t.corners).fold(None, |b, p| {
+                    Some(b.map_or((p, p), |(lo, hi): (DVec3, DVec3)| (lo.min(p), hi.max(p))))
+                }));
             out.bodies[body] = drawn;
         }
         out
@@ -284,19 +299,10 @@ impl RobotMeshes {
     #[must_use]
     pub fn corners(&self, k: &opspace::dynamics::chain::Kinematics) -> Vec<DVec3> {
         let mut out = Vec::new();
-        for (body, triangles) in self.bodies.iter().enumerate() {
-            let Some((lo, hi)) = triangles.iter().flat_map(|t| t.corners).fold(
-                None,
-                |b: Option<(DVec3, DVec3)>, p| {
-                    Some(b.map_or((p, p), |(lo, hi)| (lo.min(p), hi.max(p))))
-                },
-            ) else {
-                continue;
-            };
-            let (r, o) = body_frame(k, body);
-            for c in 0..8 {
-                let pick = |bit: usize, axis: usize| if c & bit == 0 { lo[axis] } else { hi[axis] };
-                out.push(o + r * DVec3::new(pick(1, 0), pick(2, 1), pick(4, 2)));
+        for (body, b) in self.boxes.iter().enumerate() {
+            if let Some((lo, hi)) = b {
+                let (r, o) = body_frame(k, body);
+                out.extend(box_corners(*lo, *hi).map(|c| o + r * c));
             }
         }
         out

@@ -62,10 +62,10 @@ impl Camera {
     pub fn frame(points: &[DVec3], tool: DVec3, ball: f64, aspect: f64) -> Self {
         let mut view = Self::framing(1.0);
         let mut all = points.to_vec();
-        for corner in 0..8 {
-            let sign = |bit: usize| if corner & bit == 0 { -1.0 } else { 1.0 };
-            all.push(tool + ball * DVec3::new(sign(1), sign(2), sign(4)));
-        }
+        all.extend(crate::meshes::box_corners(
+            tool - DVec3::splat(ball),
+            tool + DVec3::splat(ball),
+        ));
         let (lo, hi) = all.iter().fold(
             (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
             |(lo, hi), p| (lo.min(*p), hi.max(*p)),
@@ -262,12 +262,14 @@ impl SpaceView {
         arm_points.push(tool);
         let aspect = f64::from(rect.width() / rect.height().max(1.0));
         let meshes = self.meshes_of(session);
-        // The meshes' boxes too, when they are drawn.
-        let mut framed_points = arm_points.clone();
-        if let Some(m) = meshes.as_ref().filter(|_| !self.links_as_lines) {
-            framed_points.extend(m.corners(k));
-        }
-        let framed = || Camera::frame(&framed_points, tool, 0.2 * reach, aspect);
+        // The meshes' boxes too, when they are drawn; worked out only when a view is framed.
+        let framed = || {
+            let mut points = arm_points.clone();
+            if let Some(m) = meshes.as_ref().filter(|_| !self.links_as_lines) {
+                points.extend(m.corners(k));
+            }
+            Camera::frame(&points, tool, 0.2 * reach, aspect)
+        };
         let mut camera = self.camera.unwrap_or_else(framed);
         if response.drag_started() {
             let on_tool = response.interact_pointer_pos().is_some_and(|p| {
