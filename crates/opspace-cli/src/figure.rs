@@ -74,7 +74,7 @@ pub struct SliceArgs {
 #[derive(Debug, Clone, clap::Args)]
 pub struct PayloadArgs {
     /// The payload view's masses: FROM:TO:COUNT in kg (COUNT masses evenly spaced).
-    #[arg(long, default_value = "0:10:21")]
+    #[arg(long, default_value = "0:10:21", allow_hyphen_values = true)]
     pub masses: String,
     /// The payload view: mark the largest payload that keeps r0 at or above this (m/s²).
     #[arg(long, allow_negative_numbers = true)]

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::error::{ContextKind, ContextValue, ErrorKind};
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use opspace::dynamics::kinematics::Elbow;
 use opspace::model::{all_preset_names, AnyDesign};
 use opspace::optimize::{self, Constraints, Objective, OptimizeOptions};
@@ -118,13 +118,13 @@ enum Command {
         #[arg(long, default_value = "r0")]
         figure: String,
         /// The heatmap's cells as NXxNY.
-        #[arg(long, default_value = "128x128")]
+        #[arg(long, default_value = "128x128", allow_hyphen_values = true)]
         grid: String,
         /// The planar heatmap's space: joint or cartesian.
         #[arg(long, default_value = "joint")]
         space: String,
         /// The heatmap's two joints (numbered from 1), comma-separated.
-        #[arg(long, default_value = "1,2")]
+        #[arg(long, default_value = "1,2", allow_hyphen_values = true)]
         joints: String,
         /// Draw the dynamic manipulability ellipsoids beside the polytopes.
         #[arg(long)]
@@ -257,7 +257,7 @@ enum Command {
         /// The torque–acceleration trade-off: optimize at each of COUNT budgets from LOW to
         /// HIGH N·m (`500:1200:15`); --out is then a folder, receiving each design and the
         /// table sweep.json and sweep.csv.
-        #[arg(long, value_name = "LOW:HIGH:COUNT")]
+        #[arg(long, value_name = "LOW:HIGH:COUNT", allow_hyphen_values = true)]
         sweep_budget: Option<String>,
         /// Designs to place on the sweep's table beside the curve (for example
         /// `preset:khatib-burdick-1986-optimized`, the paper's Fig. 6).
@@ -376,11 +376,33 @@ fn parse_grid(text: &str) -> Result<[usize; 2], Failure> {
     ])
 }
 
+/// `alias` if the command line used it (`--alias V` or `--alias=V`), else `name`: a
+/// message names an option as the user typed it.
+pub(crate) fn as_typed(name: &'static str, alias: &'static str) -> &'static str {
+    let used = std::env::args_os().any(|a| {
+        a.to_str().is_some_and(|a| {
+            a == alias || a.strip_prefix(alias).is_some_and(|r| r.starts_with('='))
+        })
+    });
+    if used {
+        alias
+    } else {
+        name
+    }
+}
+
+/// The option that gives a joint-space map's two joints (`--axes`, or its alias and the
+/// figure's `--joints`).
+pub(crate) fn axes_option() -> &'static str {
+    as_typed("--axes", "--joints")
+}
+
 /// Two joints as the user numbers them (from 1), as the core's indices (from 0).
 fn parse_axes(text: &str) -> Result<[usize; 2], Failure> {
     let bad = || {
         fail(format!(
-            "--axes: expected two joint numbers (counted from 1) such as 1,2, got {text:?}"
+            "{}: expected two joint numbers (counted from 1) such as 1,2, got {text:?}",
+            axes_option()
         ))
     };
     let (a, b) = text.split_once(',').ok_or_else(bad)?;
@@ -454,11 +476,11 @@ fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Va
 fn argument_error(e: &DesignError) -> Failure {
     let field = e.field();
     for (name, arg) in [
-        ("base_q", "--base-q"),
+        ("base_q", as_typed("--base-q", "--at")),
         ("qd", "--qd"),
         ("q", "--q"),
         ("grid", "--grid"),
-        ("axes", "--axes"),
+        ("axes", axes_option()),
     ] {
         if let Some(rest) = field.strip_prefix(&name.into()) {
             let detail = e.detail();
@@ -610,7 +632,7 @@ fn map_command(
         resolution,
         axes: parse_axes(axes)?,
         base_q: base_q
-            .map(|t| parse_list("--base-q", t))
+            .map(|t| parse_list(as_typed("--base-q", "--at"), t))
             .transpose()?
             .unwrap_or_default(),
         elbow: match elbow {
@@ -1181,6 +1203,47 @@ fn context(e: &clap::Error, kind: ContextKind) -> Option<String> {
 
 /// A usage error as one line `<argument>: <what is wrong>` (clap's own text spans 3 to 12
 /// lines with the usage and tips).
+/// The command line's parser, with two rules for every option of every command: a value
+/// may be a negative number (`--seed -1` is refused by `--seed`'s own check, not read as a
+/// flag), and a real number must be finite (`--yaw nan` is refused by name).
+fn command() -> clap::Command {
+    Cli::command().mut_subcommands(|sub| {
+        sub.mut_args(|a| {
+            if a.get_long().is_none() || !a.get_action().takes_values() {
+                return a;
+            }
+            let real =
+                a.get_value_parser().type_id() == clap::builder::ValueParser::new(finite).type_id();
+            let a = a.allow_negative_numbers(true);
+            if real {
+                a.value_parser(finite)
+            } else {
+                a
+            }
+        })
+    })
+}
+
+/// A real number that is finite.
+fn finite(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(v) => Err(format!("must be a finite number, got {v}")),
+        Err(e) => Err(format!("not a number ({e})")),
+    }
+}
+
+/// The commands, as `--help` lists them.
+fn command_names() -> String {
+    let cmd = Cli::command();
+    let names: Vec<&str> = cmd
+        .get_subcommands()
+        .map(clap::Command::get_name)
+        .filter(|n| *n != "help")
+        .collect();
+    names.join(", ")
+}
+
 fn usage_line(e: &clap::Error) -> String {
     // `--q <Q>` is shown as `--q`.
     let arg = context(e, ContextKind::InvalidArg)
@@ -1230,7 +1293,10 @@ fn usage_line(e: &clap::Error) -> String {
         (ErrorKind::ArgumentConflict, Some(a)) => format!("{a}: {fallback}"),
         (ErrorKind::UnknownArgument, Some(a)) => format!("{a}: unexpected argument{hint}"),
         (ErrorKind::InvalidSubcommand, Some(a)) => {
-            format!("{a}: unknown command{hint}; commands: presets, preset, import, eval, map, optimize")
+            format!(
+                "{a}: unknown command{hint}; the commands are {}",
+                command_names()
+            )
         }
         (
             ErrorKind::TooManyValues | ErrorKind::TooFewValues | ErrorKind::WrongNumberOfValues,
@@ -1254,7 +1320,10 @@ fn say(line: &str) {
 
 fn main() -> ExitCode {
     clean_up_on_interrupt();
-    let cli = match Cli::try_parse() {
+    let cli = match command()
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m))
+    {
         Ok(cli) => cli,
         Err(e) => {
             return match e.kind() {
@@ -1266,10 +1335,10 @@ fn main() -> ExitCode {
                     }
                 }
                 ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
-                    say(
-                        "error: command: none given; the commands are presets, preset, import, \
-                         eval, map, optimize (opspace --help describes them)",
-                    );
+                    say(&format!(
+                        "error: command: none given; the commands are {} (opspace --help describes them)",
+                        command_names()
+                    ));
                     ExitCode::from(2)
                 }
                 _ => {

@@ -223,14 +223,22 @@ fn is_urdf(path: &str, text: &str) -> bool {
 /// Reads `arg` (`preset:NAME`, a design file of either form or a URDF) with the model
 /// arguments applied.
 pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
+    let given = actuators(m)?;
+    let mut from_urdf = false;
     let design = if let Some(name) = arg.strip_prefix("preset:") {
+        if m.tip.is_some() {
+            return Err(fail(format!(
+                "--tip: applies to a URDF, and {arg} is a built-in design with its own tool frame (--tcp moves it)"
+            )));
+        }
         AnyDesign::preset(name).ok_or_else(|| crate::unknown_preset(name))?
     } else {
         let text = read_input("design", arg)?;
         if is_urdf(arg, &text) {
+            from_urdf = true;
             let task = m.task.map_or_else(ToolTask::position, task_spec);
-            let got = import_with_actuators(&text, m.tip.as_deref(), task, &actuators(m)?)
-                .map_err(|e| fail(format!("{e} (in {arg})")))?;
+            let got = import_with_actuators(&text, m.tip.as_deref(), task, &given)
+                .map_err(|e| fail(in_file(&e, arg, m)))?;
             if got.default_tip {
                 say(&format!(
                     "note: tip link {:?} (the deepest leaf; --tip chooses another), {} joints",
@@ -253,6 +261,9 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
     let tcp = tcp_option(m)?;
     match design {
         AnyDesign::Chain(mut d) => {
+            if !from_urdf {
+                set_actuators(&mut d, &given, m)?;
+            }
             if let Some(t) = m.task {
                 d.task.coordinates = task_spec(t).coordinates;
             }
@@ -276,6 +287,11 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
             Ok(AnyDesign::Chain(d))
         }
         AnyDesign::Planar(mut d) => {
+            if m.actuators.is_some() {
+                return Err(fail(
+                    "--actuators: applies to a spatial arm's named joints; a planar design gives each link's actuator in its file (\"links\"[i].actuator)",
+                ));
+            }
             if m.task.is_some() {
                 return Err(fail(
                     "--task: applies to a spatial arm; a planar design's task is (x, y), or (x, y, φ) with \"orientation\": true",
@@ -302,6 +318,38 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
     }
 }
 
+/// The actuators of `--actuators` set on a chain design's joints by name.
+fn set_actuators(d: &mut JointsDesign, given: &Actuators, m: &ModelArgs) -> Result<(), Failure> {
+    for (name, actuator) in given {
+        let Some(joint) = d.joints.iter_mut().find(|j| &j.name == name) else {
+            let names: Vec<&str> = d.joints.iter().map(|j| j.name.as_str()).collect();
+            return Err(fail(format!(
+                "--actuators: {name}: names no joint of the chain (its joints are {}) (in {})",
+                names.join(", "),
+                m.actuators.as_deref().unwrap_or_default()
+            )));
+        };
+        joint.actuator = *actuator;
+    }
+    if !given.is_empty() {
+        SerialChain::try_new(d).map_err(|e| fail(in_file(&e, "", m)))?;
+    }
+    Ok(())
+}
+
+/// A design error with the file it comes from: the `--actuators` file for an actuator it
+/// gave, else `file`.
+fn in_file(e: &DesignError, file: &str, m: &ModelArgs) -> String {
+    let field = e.field().to_string();
+    match &m.actuators {
+        Some(path) if field.starts_with("actuators") || field.contains(".actuator") => {
+            format!("{e} (in {path})")
+        }
+        _ if file.is_empty() => e.to_string(),
+        _ => format!("{e} (in {file})"),
+    }
+}
+
 /// An error about the task's angular weight as the option that set it names it.
 fn angular_weight_option(e: DesignError) -> DesignError {
     if e.field() == "task.angular_weight" {
@@ -319,7 +367,7 @@ pub fn import_command(urdf: &str, m: &ModelArgs) -> Result<String, Failure> {
         task.angular_weight = w;
     }
     let got = import_with_actuators(&text, m.tip.as_deref(), task, &actuators(m)?)
-        .map_err(|e| fail(format!("{} (in {urdf})", angular_weight_option(e))))?;
+        .map_err(|e| fail(in_file(&angular_weight_option(e), urdf, m)))?;
     let how = if got.default_tip {
         " (the deepest leaf; --tip chooses another)"
     } else {
@@ -483,21 +531,17 @@ pub fn map_chain(
             grid[0], grid[1]
         )));
     }
-    let joints = crate::parse_axes(a.joints).map_err(|_| {
-        fail(format!(
-            "--joints: expected two joint numbers (counted from 1) such as 1,2, got {:?}",
-            a.joints
-        ))
-    })?;
-    let at = a.at.map(|t| parse_list("--at", t)).transpose()?;
+    let joints = crate::parse_axes(a.joints)?;
+    let at_option = crate::as_typed("--base-q", "--at");
+    let at = a.at.map(|t| parse_list(at_option, t)).transpose()?;
     let m = chain_map(&chain, joints, at.as_deref(), grid).map_err(|e| {
         let field = e.field();
         if field == "joints" {
-            fail(e.with_field("--joints").to_string())
+            fail(e.with_field(crate::axes_option()).to_string())
         } else if field == "grid" {
             fail(e.with_field("--grid").to_string())
         } else if field.first_key() == Some("at") {
-            let option = field.clone().with_first_key("--at");
+            let option = field.clone().with_first_key(at_option);
             fail(e.with_field(option).to_string())
         } else {
             argument_error(&e)
@@ -576,6 +620,11 @@ pub fn optimize_chain_command(
     }
     let mut cons = match c.constraints {
         "paper" => ScalingConstraints::default(),
+        "paper-eq35" => {
+            return Err(fail(
+                "--constraints: paper-eq35 is the paper's structural model of a planar arm's links; a spatial arm's study takes paper (its default bounds) or a constraints file",
+            ))
+        }
         file => {
             let text = read_input("--constraints", file)?;
             ScalingConstraints::from_json(&text).map_err(|e| fail(format!("{e} (in {file})")))?

@@ -62,9 +62,36 @@ fn parse(text: &str) -> Result<(f64, f64, usize), Failure> {
     Ok((lo, hi, n))
 }
 
-fn budget_name(b: f64) -> String {
-    let s = format!("{b:.1}");
-    s.strip_suffix(".0").unwrap_or(&s).to_owned()
+/// The budgets' file names, `budget-B.json`, with as few decimals as keep them distinct
+/// (at most 6; budgets closer than that are numbered instead).
+fn budget_files(budgets: &[f64]) -> Vec<String> {
+    let name = |b: f64, decimals: usize| {
+        let s = format!("{b:.decimals$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        };
+        format!("budget-{s}.json")
+    };
+    for decimals in 1..=6 {
+        let names: Vec<String> = budgets.iter().map(|&b| name(b, decimals)).collect();
+        let distinct: std::collections::HashSet<&String> = names.iter().collect();
+        if distinct.len() == names.len() {
+            return names;
+        }
+    }
+    budgets
+        .iter()
+        .enumerate()
+        .map(|(i, &b)| {
+            format!(
+                "budget-{:03}-{}",
+                i + 1,
+                name(b, 6).trim_start_matches("budget-")
+            )
+        })
+        .collect()
 }
 
 /// Runs the sweep and writes the folder; the printed summary.
@@ -83,13 +110,7 @@ pub fn sweep_command(
             ..cons.clone()
         }
         .validate(start)
-        .map_err(|e| {
-            fail(format!(
-                "--sweep-budget: {} N·m: {}",
-                budget_name(b),
-                e.detail()
-            ))
-        })?;
+        .map_err(|e| fail(format!("--sweep-budget: {} N·m: {}", number(b), e.detail())))?;
     }
     let marks: Vec<Design> = c
         .mark
@@ -103,8 +124,7 @@ pub fn sweep_command(
     let seconds = t0.elapsed().as_secs_f64();
     let space = Space::default_for(&Arm::try_new(start)?);
     let mut rows = Vec::new();
-    for (b, r) in budgets.iter().zip(&reports) {
-        let file = format!("budget-{}.json", budget_name(*b));
+    for ((b, r), file) in budgets.iter().zip(&reports).zip(budget_files(&budgets)) {
         write(&dir.join(&file), &(r.design.to_json() + "\n"))?;
         // The report has the averages on this sampling and grid already, and the joint
         // grid's cost where the objective is eq. 27.
@@ -196,8 +216,11 @@ pub fn sweep_chain_command(
         iterations: None,
     };
     let mut rows = Vec::new();
-    for (b, r) in budgets.iter().zip(sweep.points()) {
-        let file = format!("budget-{}.json", budget_name(*b));
+    for ((b, r), file) in budgets
+        .iter()
+        .zip(sweep.points())
+        .zip(budget_files(&budgets))
+    {
         write(&dir.join(&file), &(r.design.to_json() + "\n"))?;
         rows.push(Row {
             budget: Some(*b),

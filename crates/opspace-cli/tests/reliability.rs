@@ -675,3 +675,267 @@ fn out_never_replaces_what_is_not_a_writable_regular_file_or_the_input() {
     assert!(temps(&out).is_empty(), "{:?}", temps(&out));
     assert!(!out.join("ur5.json").exists());
 }
+
+// Issue 24, second part: no option silently ignored, and the wrong answers.
+
+#[test]
+fn actuators_and_tip_apply_to_every_arm_they_name_or_are_refused() {
+    let q = ["--q", "0.1,-0.8,1.2,-0.4,0.3,0.2"];
+    let base = json(&opspace(&[&["eval", "preset:ur5"][..], &q].concat()));
+    // A file that does not exist is an error, not ignored.
+    let r = opspace(
+        &[
+            &["eval", "preset:ur5", "--actuators", "/nonexistent/a.json"][..],
+            &q,
+        ]
+        .concat(),
+    );
+    assert_refused(&r, "--actuators");
+    // Weaker wrist motors change the preset's figures, as they do a URDF's.
+    let weak = write(
+        "weak.json",
+        r#"{"elbow_joint": {"peak_torque": 15.0, "torque_at_max_speed": 10.0, "max_speed": 3.0}}"#,
+    );
+    let got = json(&opspace(
+        &[&["eval", "preset:ur5", "--actuators", &weak][..], &q].concat(),
+    ));
+    let (r0, r0_weak) = (
+        base["iso_accel_zero"].as_f64().unwrap(),
+        got["iso_accel_zero"].as_f64().unwrap(),
+    );
+    assert!(r0_weak < r0, "{r0_weak} < {r0}");
+    // The same through the chain design written to a file.
+    let file = save("ur5.json", &preset("ur5"));
+    let from_file = json(&opspace(
+        &[&["eval", &file, "--actuators", &weak][..], &q].concat(),
+    ));
+    assert_eq!(from_file["iso_accel_zero"], got["iso_accel_zero"]);
+    // A name that is no joint, and an actuator that is no actuator: the file is named.
+    let wrong = write(
+        "wrong.json",
+        r#"{"elbow": {"peak_torque": 15.0, "torque_at_max_speed": 10.0, "max_speed": 3.0}}"#,
+    );
+    let r = opspace(&[&["eval", "preset:ur5", "--actuators", &wrong][..], &q].concat());
+    assert_refused(
+        &r,
+        "--actuators: elbow: names no joint of the chain (its joints are shoulder_pan_joint,",
+    );
+    let bad = write(
+        "bad.json",
+        r#"{"elbow_joint": {"peak_torque": 5.0, "torque_at_max_speed": 10.0, "max_speed": 3.0}}"#,
+    );
+    let r = opspace(&[&["eval", "preset:ur5", "--actuators", &bad][..], &q].concat());
+    assert_refused(&r, "torque_at_max_speed");
+    assert!(r.err.trim_end().ends_with("bad.json)"), "{}", r.err);
+    // A planar design has no named joints; a preset has no URDF tip.
+    let r = opspace(&[
+        "eval",
+        "preset:khatib-burdick-1986-initial",
+        "--actuators",
+        &weak,
+        "--q",
+        "0.1,0.2",
+    ]);
+    assert_refused(&r, "--actuators: applies to a spatial arm's named joints");
+    let r = opspace(&[&["eval", "preset:ur5", "--tip", "nosuchlink"][..], &q].concat());
+    assert_refused(&r, "--tip: applies to a URDF");
+}
+
+/// A two-joint chain whose second link is a thin rod: at q2 = π/2 the first joint turns
+/// it about its own length and A(q) is numerically singular (at home it is not).
+fn rod_chain() -> Value {
+    let joint = |name: &str, axis: [f64; 3], link: Value| {
+        serde_json::json!({
+            "name": name, "type": "revolute", "origin": {"xyz": [0.0, 0.0, 0.1]}, "axis": axis,
+            "limits": [-3.0, 3.0],
+            "actuator": {"peak_torque": 10.0, "torque_at_max_speed": 7.0, "max_speed": 2.0},
+            "link": link
+        })
+    };
+    serde_json::json!({
+        "name": "rod", "gravity": [0.0, 0.0, -9.81],
+        "joints": [
+            joint("turn", [0.0, 0.0, 1.0], serde_json::json!({"mass": 0.0})),
+            joint("tilt", [1.0, 0.0, 0.0], serde_json::json!({
+                "mass": 1.0, "com": [0.0, 0.0, 0.0],
+                "inertia": {"ixx": 0.083, "iyy": 1e-12, "izz": 0.083}
+            })),
+        ],
+        "tool": {"xyz": [0.0, 0.3, 0.0]}
+    })
+}
+
+#[test]
+fn a_chains_messages_name_its_joints_and_the_options_as_typed() {
+    let rod = save("rod.json", &rod_chain());
+    let home = opspace(&["eval", &rod, "--q", "0,0"]);
+    assert_eq!(home.code, Some(0), "{}", home.err);
+    let r = opspace(&["eval", &rod, "--q", "0,1.5707963"]);
+    assert_refused(
+        &r,
+        "error: joints: the joint-space mass matrix A(q) is numerically singular",
+    );
+    // --joints and --at are aliases of the map's --axes and --base-q: named as typed.
+    let r = opspace(&["map", "preset:ur5", "--joints", "1", "--at", "0,0,0,0,0,0"]);
+    assert_refused(&r, "error: --joints: expected two joint numbers");
+    let r = opspace(&["map", "preset:ur5", "--axes", "1", "--at", "0,0,0,0,0,0"]);
+    assert_refused(&r, "error: --axes: expected two joint numbers");
+    let r = opspace(&["map", "preset:ur5", "--joints", "1,2", "--at", "0,x"]);
+    assert_refused(&r, "error: --at");
+    // A spatial study has no eq. 35; an unknown command lists every command.
+    let r = opspace(&[
+        "optimize",
+        "preset:ur5",
+        "--constraints",
+        "paper-eq35",
+        "--out",
+        &write("o.json", ""),
+    ]);
+    assert_refused(
+        &r,
+        "--constraints: paper-eq35 is the paper's structural model of a planar arm's links",
+    );
+    let r = opspace(&["frobnicate"]);
+    assert_refused(
+        &r,
+        "the commands are presets, preset, import, eval, figure, map, capability, optimize",
+    );
+}
+
+#[test]
+fn a_negative_or_non_finite_value_is_refused_by_its_option() {
+    let svg = dir().join("neg.svg").display().to_string();
+    let sweep = dir().join("neg-sweep").display().to_string();
+    let paper = format!("preset:{PAPER}");
+    for (args, option) in [
+        (
+            vec!["figure", "preset:ur5", "--width", "-1", "--out", &svg],
+            "--width",
+        ),
+        (
+            vec!["map", "preset:ur5", "--summary", "--samples", "-1"],
+            "--samples",
+        ),
+        (
+            vec!["map", "preset:ur5", "--summary", "--seed", "-1"],
+            "--seed",
+        ),
+        (
+            vec!["optimize", &paper, "--restarts", "-1", "--out", &svg],
+            "--restarts",
+        ),
+        (
+            vec![
+                "optimize",
+                &paper,
+                "--free-masses",
+                "--mass-factor-max",
+                "-1",
+                "--out",
+                &svg,
+            ],
+            "--mass-factor-max",
+        ),
+        (
+            vec![
+                "figure",
+                "preset:ur5",
+                "--view",
+                "heatmap",
+                "--joints",
+                "-1,0",
+                "--out",
+                &svg,
+            ],
+            "--joints",
+        ),
+        (
+            vec![
+                "optimize",
+                &paper,
+                "--sweep-budget",
+                "-500:100:3",
+                "--out",
+                &sweep,
+            ],
+            "--sweep-budget",
+        ),
+        (
+            vec!["figure", "preset:ur5", "--yaw", "nan", "--out", &svg],
+            "--yaw",
+        ),
+        (
+            vec!["figure", "preset:ur5", "--pitch", "inf", "--out", &svg],
+            "--pitch",
+        ),
+        (
+            vec!["capability", "preset:ur5", "--voxel", "nan", "--out", &svg],
+            "--voxel",
+        ),
+    ] {
+        let r = opspace(&args);
+        assert_refused(&r, &format!("error: {option}"));
+        assert!(
+            !std::path::Path::new(&svg).exists(),
+            "{args:?} wrote its output"
+        );
+    }
+}
+
+#[test]
+fn a_sweep_keeps_every_budgets_design_and_refuses_a_budget_no_arm_has() {
+    let out = dir().join("close-budgets");
+    let paper = format!("preset:{PAPER}");
+    let r = opspace(&[
+        "optimize",
+        &paper,
+        "--sweep-budget",
+        "700:700.04:3",
+        "--max-iterations",
+        "3",
+        "--restarts",
+        "0",
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert_eq!(r.code, Some(0), "{}", r.err);
+    let table: Value = serde_json::from_str(&read(&out.join("sweep.json"))).unwrap();
+    let files: Vec<&str> = table["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["file"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        files,
+        [
+            "budget-700.json",
+            "budget-700.02.json",
+            "budget-700.04.json"
+        ]
+    );
+    for f in files {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    // 1e300 N·m: refused before the run, in a short message.
+    let r = opspace(&[
+        "optimize",
+        &paper,
+        "--sweep-budget",
+        "1e300:1e308:2",
+        "--out",
+        &dir().join("huge").display().to_string(),
+    ]);
+    assert_refused(&r, "--sweep-budget: 1e308 N·m is more than 8e7 N·m");
+    let r = opspace(&[
+        "optimize",
+        &paper,
+        "--sweep-budget",
+        "1e5:1e300:2",
+        "--out",
+        &dir().join("huge").display().to_string(),
+    ]);
+    assert_refused(&r, "--sweep-budget: 1e300 N·m is more than 8e7 N·m");
+    assert!(r.err.len() < 200, "{}", r.err);
+    assert!(!dir().join("huge").exists());
+}

@@ -244,6 +244,15 @@ fn every_bad_urdf_is_one_line_naming_the_joint_or_link() {
         ("no limits", ARM.replace(r#"<limit lower="-2.5" upper="2.5" effort="20" velocity="4"/>"#, r#"<limit effort="20" velocity="4"/>"#), &[], "error: joint elbow: a revolute joint needs position limits"),
         ("singular", ARM.replace(r#"<mass value="1.0"/>"#, r#"<mass value="0"/>"#).replace(r#"ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002""#, r#"ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0""#), &[], "error: joints[1] (elbow): the joint moves no mass"),
         ("undefined child", ARM.replace(r#"<child link="fore"/>"#, r#"<child link="forearm"/>"#), &[], "error: joint elbow: its child link \"forearm\" is not defined"),
+        // Issue 24: what the importer used to accept without a word, and the parser's limits.
+        ("duplicate joint", ARM.replace("</robot>", r#"<link name="hand"/><joint name="elbow" type="fixed"><parent link="fore"/><child link="hand"/></joint></robot>"#), &[], "error: joint elbow: is defined twice"),
+        ("mimic on the chain", ARM.replace(r#"<limit lower="-2.5""#, r#"<mimic joint="shoulder"/><limit lower="-2.5""#), &[], "error: joint elbow: mimics joint \"shoulder\": a mimic joint on the chain is not an independent joint"),
+        ("NaN quaternion", ARM.replace(r#"<robot name="arm">"#, r#"<robot name="arm" version="1.1">"#).replace(r#"<origin xyz="0 0 0.4"/>"#, r#"<origin xyz="0 0 0.4" quat_xyzw="nan 0 0 1"/>"#), &[], "error: urdf: line 6, column 81: joint \"elbow\": <origin quat_xyzw="),
+        ("quaternion in 1.0", ARM.replace(r#"<origin xyz="0 0 0.4"/>"#, r#"<origin xyz="0 0 0.4" quat_xyzw="0 0 0 1"/>"#), &[], "error: urdf: line 6, column 81: joint \"elbow\": <origin quat_xyzw="),
+        ("text after the robot", format!("{ARM}\nstray"), &[], "error: urdf: line 8, column 1: text after the root element's end"),
+        ("deep nesting", ARM.replace("</robot>", &format!("{}{}</robot>", "<g>".repeat(13_500), "</g>".repeat(13_500))), &[], "error: urdf: line 7, column "),
+        ("many elements", ARM.replace("</robot>", &format!("{}</robot>", "<g/>".repeat(3_000_000))), &[], "error: urdf: line 7, column "),
+        ("unclosed elements", ARM.replace("</robot>", &"<g>".repeat(300_000)), &[], "error: urdf: line 7, column "),
     ];
     for (what, text, extra, want) in cases {
         let path = temp_file(&format!("bad-{}.urdf", what.replace(' ', "-")), &text);
@@ -261,6 +270,41 @@ fn every_bad_urdf_is_one_line_naming_the_joint_or_link() {
         assert_eq!(code, 2, "{what}");
         assert!(err.starts_with(want), "{what} (import): {err}");
     }
+}
+
+/// A chain of `revolute` revolute joints and then `fixed` fixed ones, each link 1 cm long.
+fn long_chain(revolute: usize, fixed: usize) -> String {
+    let mut text = String::from("<robot name=\"long\"><link name=\"l0\"/>\n");
+    let inertial = r#"<inertial><mass value="0.1"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>"#;
+    for i in 1..=revolute + fixed {
+        let kind = if i <= revolute { "revolute" } else { "fixed" };
+        let axis = if i % 2 == 0 { "0 1 0" } else { "0 0 1" };
+        text.push_str(&format!(
+            "<link name=\"l{i}\">{inertial}</link><joint name=\"j{i}\" type=\"{kind}\"><parent link=\"l{}\"/><child link=\"l{i}\"/><origin xyz=\"0 0 0.01\"/><axis xyz=\"{axis}\"/><limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/></joint>\n",
+            i - 1
+        ));
+    }
+    text.push_str("</robot>\n");
+    text
+}
+
+#[test]
+fn a_long_chain_is_imported_in_linear_time_and_a_chain_too_long_is_refused_by_its_tip() {
+    // Issue 24: 20 000 joints took 10 s to import (a path from the root for every link) and
+    // were refused only by the chain's own check at the end. One revolute joint and 19 999
+    // fixed ones: `eval` took 19 s.
+    let path = temp_file("long-fixed.urdf", &long_chain(1, 19_999));
+    let (code, out, err) = opspace(&["eval", &path, "--q", "0.1"]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["joints"], serde_json::json!(["j1"]));
+    let path = temp_file("long-revolute.urdf", &long_chain(20_000, 0));
+    let (code, _, err) = opspace(&["eval", &path, "--q", "0.1"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with("error: tip: the chain from the root \"l0\" to the tip \"l20000\" has 20000 revolute, continuous or prismatic joints; a chain has at most 8"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -24,13 +24,14 @@ mod tests {
     /// `workspace` and `optimize`, each a folder whose modules are listed together. A
     /// folder's `mod.rs` is its hub (a use of `crate::model::X` where X is no module is a
     /// use of the hub): it sits above the modules it re-exports.
-    const STACK: [(&str, &str); 37] = [
+    const STACK: [(&str, &str); 38] = [
         ("error", include_str!("error.rs")),
         ("columns", include_str!("columns.rs")),
         ("algebra", include_str!("algebra.rs")),
         ("model::body", include_str!("model/body.rs")),
         ("model::planar", include_str!("model/planar.rs")),
         ("model::chain", include_str!("model/chain.rs")),
+        ("model::xml", include_str!("model/xml.rs")),
         ("model::urdf", include_str!("model/urdf.rs")),
         ("model::presets", include_str!("model/presets.rs")),
         ("model::planar_chain", include_str!("model/planar_chain.rs")),

@@ -130,11 +130,11 @@ pub fn chain_figures_and_tool(
         }
         a[j][j] += joints[j].armature;
     }
-    let l = cholesky(&a, n).ok_or_else(mass_matrix_singular)?;
+    let l = cholesky(&a, n).ok_or_else(|| mass_matrix_singular("joints"))?;
     let a_inv = inverse_from_cholesky(&l, n);
     let trace = |x: &[[f64; N]; N]| (0..n).map(|i| x[i][i]).sum::<f64>();
     if !crate::error::at_most(trace(&a) * trace(&a_inv), MASS_CONDITION_LIMIT) {
-        return Err(mass_matrix_singular());
+        return Err(mass_matrix_singular("joints"));
     }
     // The task's rows of J, W, and E = J A⁻¹.
     let mut jt = [[0.0; N]; MAX_TASK];

@@ -23,11 +23,12 @@ pub const SINGULAR_ISOTROPY: f64 = 1e-9;
 /// paths refuse the same configurations.
 pub const MASS_CONDITION_LIMIT: f64 = 1e9;
 
-/// The error for an A(q) that fails [`MASS_CONDITION_LIMIT`] (both paths give this one).
+/// The error for an A(q) that fails [`MASS_CONDITION_LIMIT`] (both paths give this one),
+/// naming `field`: a planar design's `links`, a chain's `joints`.
 #[must_use]
-pub fn mass_matrix_singular() -> DesignError {
+pub fn mass_matrix_singular(field: &str) -> DesignError {
     DesignError::Unsupported {
-        field: "links".into(),
+        field: field.into(),
         reason: format!(
             "the joint-space mass matrix A(q) is numerically singular at this configuration \
              (tr(A)·tr(A⁻¹) above {MASS_CONDITION_LIMIT:e}): a link's inertia about its \
@@ -100,10 +101,10 @@ pub(crate) fn inverse_and_e(
     let a_inv = a
         .clone()
         .cholesky()
-        .ok_or_else(mass_matrix_singular)?
+        .ok_or_else(|| mass_matrix_singular(field))?
         .inverse();
     if !crate::error::at_most(a.trace() * a_inv.trace(), MASS_CONDITION_LIMIT) {
-        return Err(mass_matrix_singular());
+        return Err(mass_matrix_singular(field));
     }
     let e = j * &a_inv;
     if !e.iter().all(|v| v.is_finite()) {

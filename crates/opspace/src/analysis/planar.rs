@@ -25,7 +25,7 @@ use crate::Arm;
 /// assert!((a.iso_accel_zero.radius - 40.87983827957162).abs() < 1e-9);
 /// ```
 pub fn analyze(arm: &Arm, q: &[f64], qd: &[f64]) -> Result<Analysis<Kinematics>, DesignError> {
-    analyze_chain(&chain_of(arm)?, q, qd)
+    analyze_chain(&chain_of(arm)?, q, qd).map_err(crate::model::planar_chain::as_links)
 }
 
 #[cfg(test)]

@@ -76,7 +76,7 @@ impl Column {
     /// [`mass_matrix_singular`], naming `links`.
     pub fn check(&self) -> Result<(), DesignError> {
         if self.mass_singular {
-            Err(mass_matrix_singular())
+            Err(mass_matrix_singular("links"))
         } else {
             Ok(())
         }

@@ -8,6 +8,7 @@
 //! | [`planar`] | the planar design file ([`Design`]) and the validated planar [`Arm`] |
 //! | [`chain`] | the chain's `joints` form ([`JointsDesign`]) and the validated [`SerialChain`] |
 //! | [`planar_chain`] | a planar design written as a chain in the plane |
+//! | [`xml`] | a linear screen of the URDF's text before the parser: depth, size, nesting |
 //! | [`urdf`] | URDF import (urdf-rs) |
 //! | [`presets`] | the Franka Panda, the UR5 and the PUMA 560 |
 //! | [`document`] | one design file in either form ([`AnyDesign`]) |
@@ -19,6 +20,7 @@ pub mod planar;
 pub mod planar_chain;
 pub mod presets;
 pub mod urdf;
+pub mod xml;
 
 pub use chain::{
     Coordinate, FrameSpec, InertiaSpec, JointKind, JointsDesign, PayloadSpec, SerialChain, ToolTask,

@@ -90,3 +90,16 @@ pub fn chain_design_of(arm: &Arm, name: &str) -> JointsDesign {
 pub fn chain_of(arm: &Arm) -> Result<SerialChain, DesignError> {
     SerialChain::assemble(&chain_design_of(arm, ""))
 }
+
+/// An error about the chain of a planar arm, named as the planar design names it: the
+/// chain's `joints` are the design's `links`.
+#[must_use]
+pub fn as_links(e: DesignError) -> DesignError {
+    match e.field().strip_prefix(&"joints".into()) {
+        Some(rest) => {
+            let field = crate::error::FieldPath::from("links").join(&rest);
+            e.with_field(field)
+        }
+        None => e,
+    }
+}

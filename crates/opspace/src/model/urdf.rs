@@ -7,7 +7,11 @@
 //! limits: its inertial data are lumped into that chain link (the Panda's fingers into its
 //! hand). The root and what is fixed to it do not move and are dropped. Effort becomes the
 //! peak torque and the torque at maximum speed, velocity the maximum speed; gravity is
-//! 9.81 m/s² along −z of the root link; meshes are ignored.
+//! 9.81 m/s² along −z of the root link. Each link's visual and collision geometry is kept,
+//! placed in the frame of the body it moves with.
+//!
+//! The text is screened first ([`crate::model::xml`]), and the import is linear in the
+//! number of links and joints.
 //!
 //! The default tip is the deepest leaf: the leaf reached through the most revolute and
 //! continuous joints, then through the fewest prismatic joints (a gripper's fingers are
@@ -24,7 +28,7 @@ use crate::model::chain::{
     FrameSpec, InertiaSpec, JointKind, JointSpec, JointsDesign, SerialChain, ToolTask,
 };
 use crate::model::planar::limits;
-use crate::model::planar::ActuatorSpec;
+use crate::model::planar::{ActuatorSpec, MAX_JOINTS};
 
 /// Gravity of an imported robot (m/s²), along −z of the root link.
 pub const STANDARD_GRAVITY: f64 = 9.81;
@@ -285,10 +289,7 @@ pub fn import(text: &str, tip: Option<&str>, task: ToolTask) -> Result<Imported,
 /// # Errors
 /// [`DesignError::Parse`] (field `urdf`) for text that is not a URDF.
 pub fn link_names(text: &str) -> Result<Vec<String>, DesignError> {
-    let robot = urdf_rs::read_from_string(text).map_err(|e| DesignError::Parse {
-        field: "urdf".into(),
-        message: format!("not a readable URDF: {}", one_line(&e.to_string())),
-    })?;
+    let robot = parse(text)?;
     Ok(robot.links.into_iter().map(|l| l.name).collect())
 }
 
@@ -307,10 +308,7 @@ pub fn import_with_actuators(
     task: ToolTask,
     actuators: &Actuators,
 ) -> Result<Imported, DesignError> {
-    let robot = urdf_rs::read_from_string(text).map_err(|e| DesignError::Parse {
-        field: "urdf".into(),
-        message: format!("not a readable URDF: {}", one_line(&e.to_string())),
-    })?;
+    let robot = parse(text)?;
     let got = import_robot_with(&robot, tip, task, actuators)?;
     for name in actuators.keys() {
         if !got.design.joints.iter().any(|j| &j.name == name) {
@@ -321,6 +319,16 @@ pub fn import_with_actuators(
         }
     }
     Ok(got)
+}
+
+/// The text screened ([`crate::model::xml::screen`]: depth, size, nesting, quaternions),
+/// then parsed by urdf-rs.
+fn parse(text: &str) -> Result<urdf_rs::Robot, DesignError> {
+    crate::model::xml::screen(text)?;
+    urdf_rs::read_from_string(text).map_err(|e| DesignError::Parse {
+        field: "urdf".into(),
+        message: format!("not a readable URDF: {}", one_line(&e.to_string())),
+    })
 }
 
 fn one_line(text: &str) -> String {
@@ -362,6 +370,17 @@ fn import_robot_with(
     }
     if robot.links.is_empty() {
         return Err(invalid("urdf".into(), "the robot has no links"));
+    }
+    let mut joint_names = std::collections::HashSet::with_capacity(robot.joints.len());
+    if let Some(dup) = robot
+        .joints
+        .iter()
+        .find(|j| !joint_names.insert(j.name.as_str()))
+    {
+        return Err(invalid(
+            FieldPath::element("joint", &dup.name),
+            "is defined twice (a joint's name must be unique: actuators and locks find joints by name)",
+        ));
     }
     // parent_joint[link] = the joint whose child it is.
     let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
@@ -412,21 +431,53 @@ fn import_robot_with(
             ));
         }
     };
-    // The path of joints from the root to each link (and a cycle check: at most N steps).
-    let path_to = |mut link: usize| -> Result<Vec<usize>, DesignError> {
+    // Every link reached from the root, parents first (breadth first), with the revolute
+    // and prismatic joints on its path: one pass over the joints, however long the chain.
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
+    for (ji, j) in robot.joints.iter().enumerate() {
+        children[links[j.parent.link.as_str()]].push(ji);
+    }
+    let mut order = Vec::with_capacity(robot.links.len());
+    let mut turns = vec![(0usize, 0usize); robot.links.len()];
+    order.push(root);
+    let mut next = 0;
+    while let Some(&l) = order.get(next) {
+        next += 1;
+        for &ji in &children[l] {
+            let child = links[robot.joints[ji].child.link.as_str()];
+            let (revolute, prismatic) = turns[l];
+            turns[child] = match robot.joints[ji].joint_type {
+                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                    (revolute + 1, prismatic)
+                }
+                urdf_rs::JointType::Prismatic => (revolute, prismatic + 1),
+                _ => (revolute, prismatic),
+            };
+            order.push(child);
+        }
+    }
+    if order.len() < robot.links.len() {
+        // One root and one parent for every other link: what the root does not reach lies
+        // on a cycle.
+        let mut reached = vec![false; robot.links.len()];
+        for &l in &order {
+            reached[l] = true;
+        }
+        let l = reached.iter().position(|r| !r).unwrap_or(0);
+        return Err(invalid(
+            FieldPath::element("link", &robot.links[l].name),
+            "lies on a cycle of joints",
+        ));
+    }
+    // The path of joints from the root to a link (every link is reached: no cycle).
+    let path_to = |mut link: usize| -> Vec<usize> {
         let mut path = Vec::new();
         while let Some(j) = parent_joint[link] {
             path.push(j);
-            if path.len() > robot.joints.len() {
-                return Err(invalid(
-                    FieldPath::element("link", &robot.links[link].name),
-                    "lies on a cycle of joints",
-                ));
-            }
             link = links[robot.joints[j].parent.link.as_str()];
         }
         path.reverse();
-        Ok(path)
+        path
     };
     let (tip_link, default_tip) = match tip {
         Some(name) => {
@@ -441,26 +492,13 @@ fn import_robot_with(
             (l, false)
         }
         None => {
-            let has_children: std::collections::HashSet<&str> = robot
-                .joints
-                .iter()
-                .map(|j| j.parent.link.as_str())
-                .collect();
             let mut best: Option<((usize, isize), usize)> = None;
-            for (l, link) in robot.links.iter().enumerate() {
-                if has_children.contains(link.name.as_str()) {
+            for l in 0..robot.links.len() {
+                if !children[l].is_empty() {
                     continue;
                 }
-                let path = path_to(l)?;
-                let count = |kinds: &[urdf_rs::JointType]| {
-                    path.iter()
-                        .filter(|&&j| kinds.contains(&robot.joints[j].joint_type))
-                        .count()
-                };
-                let key = (
-                    count(&[urdf_rs::JointType::Revolute, urdf_rs::JointType::Continuous]),
-                    -(count(&[urdf_rs::JointType::Prismatic]) as isize),
-                );
+                let (revolute, prismatic) = turns[l];
+                let key = (revolute, -(prismatic as isize));
                 if best.is_none_or(|(k, _)| key > k) {
                     best = Some((key, l));
                 }
@@ -468,7 +506,7 @@ fn import_robot_with(
             (best.map_or(root, |(_, l)| l), true)
         }
     };
-    let path = path_to(tip_link)?;
+    let path = path_to(tip_link);
     let on_path: std::collections::HashSet<usize> = path.iter().copied().collect();
     // Joints of the chain, validated with their URDF names.
     let mut chain_joints: Vec<usize> = Vec::new();
@@ -487,8 +525,30 @@ fn import_robot_with(
                     ),
                 ));
             }
-            _ => chain_joints.push(j),
+            _ => {
+                if let Some(mimic) = &joint.mimic {
+                    return Err(invalid(
+                        FieldPath::element("joint", &joint.name),
+                        format!(
+                            "mimics joint {:?}: a mimic joint on the chain is not an independent joint, and coupled joints are not supported (choose a tip before it, or make it fixed)",
+                            mimic.joint
+                        ),
+                    ));
+                }
+                chain_joints.push(j);
+            }
         }
+    }
+    if chain_joints.len() > MAX_JOINTS {
+        return Err(invalid(
+            "tip".into(),
+            format!(
+                "the chain from the root {:?} to the tip {:?} has {} revolute, continuous or prismatic joints; a chain has at most {MAX_JOINTS} (choose a nearer tip)",
+                robot.links[root].name,
+                robot.links[tip_link].name,
+                chain_joints.len()
+            ),
+        ));
     }
     if chain_joints.is_empty() {
         return Err(invalid(
@@ -504,13 +564,7 @@ fn import_robot_with(
     let mut owner: Vec<Option<(Option<usize>, Frame)>> = vec![None; robot.links.len()];
     owner[root] = Some((None, Frame::IDENTITY));
     let mut locked = Vec::new();
-    // Visit links in an order where every parent comes first: by path length.
-    let mut order: Vec<(usize, usize)> = Vec::with_capacity(robot.links.len());
-    for l in 0..robot.links.len() {
-        order.push((path_to(l)?.len(), l));
-    }
-    order.sort_unstable();
-    for &(_, l) in &order {
+    for &l in &order {
         let Some(j) = parent_joint[l] else { continue };
         let joint = &robot.joints[j];
         let name = || FieldPath::element("joint", &joint.name);
@@ -563,6 +617,12 @@ fn import_robot_with(
     // Every link's geometry, in the frame of the body it is part of. A geometry whose
     // pose is not finite is left out (the dynamics never read it).
     let (mut visuals, mut collisions) = (Vec::new(), Vec::new());
+    let materials: HashMap<&str, [f64; 4]> = robot
+        .materials
+        .iter()
+        .rev()
+        .filter_map(|m| Some((m.name.as_str(), m.color.as_ref()?.rgba.0)))
+        .collect();
     for (l, link) in robot.links.iter().enumerate() {
         let Some((body, frame)) = owner[l] else {
             continue;
@@ -587,13 +647,7 @@ fn import_robot_with(
                         .map(|c| c.rgba.0)
                         .or_else(|| {
                             // A material named here and defined at the robot's top level.
-                            let name = &v.material.as_ref()?.name;
-                            robot
-                                .materials
-                                .iter()
-                                .find(|m| &m.name == name)
-                                .and_then(|m| m.color.as_ref())
-                                .map(|c| c.rgba.0)
+                            materials.get(v.material.as_ref()?.name.as_str()).copied()
                         }),
                 });
             }

@@ -19,7 +19,7 @@ pub mod scaling;
 
 pub use constraints::{Constraints, StructureModel};
 
-use crate::error::DesignError;
+use crate::error::{DesignError, Num};
 use crate::model::planar::Design;
 use crate::workspace::{summary, Space, Summary};
 use crate::Arm;
@@ -893,7 +893,19 @@ pub fn budgets(low: f64, high: f64, count: usize) -> Result<Vec<f64>, DesignErro
     }
     if !(low.is_finite() && high.is_finite() && low > 0.0 && (high > low || count == 1)) {
         return Err(bad(format!(
-            "{low} to {high} N·m: need 0 < low < high, finite"
+            "{} to {} N·m: need 0 < low < high, finite",
+            Num(low),
+            Num(high)
+        )));
+    }
+    // A budget is a sum of peak torques, each at most the actuator's limit.
+    let most = crate::model::planar::MAX_JOINTS as f64 * crate::model::planar::limits::TORQUE.max;
+    if high.max(low) > most {
+        return Err(bad(format!(
+            "{} N·m is more than {} N·m, {} joints at the largest peak torque a design may give",
+            Num(high.max(low)),
+            Num(most),
+            crate::model::planar::MAX_JOINTS
         )));
     }
     Ok((0..count)

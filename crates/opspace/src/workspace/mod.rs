@@ -264,7 +264,7 @@ pub fn sample(arm: &Arm, q: &[f64]) -> Result<Sample, DesignError> {
         arm.check_joint_vector("q", q, crate::model::planar::limits::ANGLE)?;
         return tl.sample_at([*q1, *q2], edge_weight(arm, q));
     }
-    chain_figures(&general_kernel(arm)?, q)
+    chain_figures(&general_kernel(arm)?, q).map_err(crate::model::planar_chain::as_links)
 }
 
 /// The chain the general kernel analyses a planar arm as: the same numbers as the planar
@@ -420,7 +420,10 @@ impl<'a> JointGrid<'a> {
             if q.len() > 1 {
                 q[self.ay] = self.y[iy];
             }
-            emit(chain_figures_in(chain, &q, &mut tables)?);
+            emit(
+                chain_figures_in(chain, &q, &mut tables)
+                    .map_err(crate::model::planar_chain::as_links)?,
+            );
         }
         Ok(())
     }
@@ -940,7 +943,10 @@ pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summar
                 arm.joint_ranges(),
                 cells,
                 BOX_SEED,
-                |q, tables| chain_figures_in(&chain, q, tables),
+                |q, tables| {
+                    chain_figures_in(&chain, q, tables)
+                        .map_err(crate::model::planar_chain::as_links)
+                },
             )?;
             Ok(Summary {
                 mean_iso_accel_zero: s.mean_iso_accel_zero,
