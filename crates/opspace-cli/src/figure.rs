@@ -219,13 +219,13 @@ const WORKSPACE_IS_PLANAR: &str = "--view: workspace draws planar designs (Figs.
 
 /// The written format.
 #[derive(Clone, Copy, PartialEq, Eq)]
-enum Format {
+pub(crate) enum Format {
     Svg,
     Png,
     Csv,
 }
 
-fn format_of(path: &Path) -> Result<Format, Failure> {
+pub(crate) fn format_of(path: &Path) -> Result<Format, Failure> {
     match path.extension().and_then(|e| e.to_str()) {
         Some("svg") => Ok(Format::Svg),
         Some("png") => Ok(Format::Png),
@@ -250,13 +250,42 @@ fn planar(design: Design, arg: &str, q: Option<&str>) -> Result<(String, Arm, Ve
     Ok((design.name, arm, q))
 }
 
+/// How a heatmap's CSV is written as `opspace map --format csv` writes it: the space, the
+/// elbow of a Cartesian map (the sign of q2) and the other joints (`--q`, or what the
+/// heatmap takes without it: a planar preset's home, 0.5 rad each otherwise; a chain's home).
+///
+/// # Errors
+/// A one-line message naming the argument at fault.
+pub(crate) fn heatmap_map_options(
+    design: &str,
+    space: &str,
+    q: Option<&str>,
+    model: &crate::spatial::ModelArgs,
+) -> Result<(crate::SpaceArg, crate::ElbowArg, Option<String>), Failure> {
+    let space = match space {
+        "joint" => crate::SpaceArg::Joint,
+        "cartesian" => crate::SpaceArg::Cartesian,
+        other => return Err(fail(format!("--space: {other:?}: joint or cartesian"))),
+    };
+    let q = match crate::spatial::load(design, model)? {
+        AnyDesign::Planar(d) => Some(planar(d, design, q)?.2),
+        AnyDesign::Chain(_) => q.map(|t| parse_list("--q", t)).transpose()?,
+    };
+    let elbow = if q.as_ref().and_then(|q| q.get(1)).is_some_and(|v| *v < 0.0) {
+        crate::ElbowArg::Negative
+    } else {
+        crate::ElbowArg::Positive
+    };
+    let text = q.map(|q| q.iter().map(f64::to_string).collect::<Vec<_>>().join(","));
+    Ok((space, elbow, text))
+}
+
 /// The figure's bytes.
 ///
 /// # Errors
 /// A one-line message naming the argument at fault.
 pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
     let format = format_of(a.out)?;
-    let csv = format == Format::Csv;
     if !matches!(
         a.view,
         "arm" | "polytopes" | "workspace" | "heatmap" | "capability" | "payload"
@@ -354,11 +383,8 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
                         names: [&names[0], &names[1]],
                         units: [unit, unit],
                     };
-                    let text = opspace_figures::heatmap_or_map(&grid, figure, &name, csv);
-                    if csv {
-                        return Ok(text.into_bytes());
-                    }
-                    text
+                    // (A heatmap's CSV is streamed by the caller, as `map` writes it.)
+                    opspace_figures::heatmap_or_map(&grid, figure, &name, false)
                 }
             }
         }
@@ -394,11 +420,8 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
                         names: [&names[0], &names[1]],
                         units,
                     };
-                    let text = opspace_figures::heatmap_or_map(&grid, figure, &name, csv);
-                    if csv {
-                        return Ok(text.into_bytes());
-                    }
-                    text
+                    // (A heatmap's CSV is streamed by the caller, as `map` writes it.)
+                    opspace_figures::heatmap_or_map(&grid, figure, &name, false)
                 }
             }
         }

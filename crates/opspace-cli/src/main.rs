@@ -40,7 +40,7 @@ struct Cli {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum SpaceArg {
+pub(crate) enum SpaceArg {
     Joint,
     Cartesian,
 }
@@ -52,7 +52,7 @@ enum FormatArg {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum ElbowArg {
+pub(crate) enum ElbowArg {
     Positive,
     Negative,
 }
@@ -697,7 +697,8 @@ fn map_command(
                             if i > 0 {
                                 w.write_all(b", ").map_err(io)?;
                             }
-                            put_number(&mut w, cell.map(|s| figure.of(&s)), b"null").map_err(io)?;
+                            put_number(&mut w, cell.and_then(|s| figure.defined(&s)), b"null")
+                                .map_err(io)?;
                         }
                         write!(w, "]").map_err(io)?;
                     }
@@ -726,11 +727,10 @@ fn map_command(
                     for (ix, cell) in row.iter().enumerate() {
                         let mut line =
                             format!("{ix},{iy},{},{}", csv_number(x[ix]), csv_number(y[iy]));
-                        let figures = cell.map(|s| s.figures());
-                        for j in 0..Figure::ALL.len() {
+                        for figure in Figure::ALL {
                             line.push(',');
-                            if let Some(f) = figures {
-                                line.push_str(&csv_number(f[j]));
+                            if let Some(v) = cell.and_then(|s| figure.defined(&s)) {
+                                line.push_str(&csv_number(v));
                             }
                         }
                         writeln!(w, "{line}").map_err(io)?;
@@ -881,23 +881,73 @@ impl Destination {
     /// Writes `text` to the temporary file through the handle `claim` opened, syncs it
     /// and renames it over the destination: the destination holds the old file or the
     /// whole new one, never a part.
-    pub(crate) fn commit(mut self, text: impl AsRef<[u8]>) -> Result<(), Failure> {
+    pub(crate) fn commit(self, text: impl AsRef<[u8]>) -> Result<(), Failure> {
+        self.commit_with(|w| w.write_all(text.as_ref()).map_err(|e| fail(e.to_string())))
+            .map(|_| ())
+    }
+
+    /// [`Self::commit`] of what `write` writes, streamed (a large CSV is never whole in
+    /// memory); the bytes written. A write error is reported as the destination's, whatever
+    /// `write` made of it.
+    pub(crate) fn commit_with(
+        mut self,
+        write: impl FnOnce(&mut dyn Write) -> Result<(), Failure>,
+    ) -> Result<u64, Failure> {
         let shown = self.path.display().to_string();
-        let result = (|| {
-            let mut f = self
-                .file
-                .take()
-                .ok_or_else(|| std::io::Error::other("written already"))?;
-            f.write_all(text.as_ref())?;
-            f.sync_all()?;
-            drop(f);
-            std::fs::rename(&self.temp, &self.path)
-        })();
-        result.map_err(|e| {
+        let cannot = |e: &dyn std::fmt::Display| {
             fail(format!(
                 "--out: cannot write {shown}: {e} (nothing was changed)"
             ))
+        };
+        let file = self.file.take().ok_or_else(|| cannot(&"written already"))?;
+        let mut w = Recorded {
+            inner: io::BufWriter::with_capacity(1 << 16, file),
+            error: None,
+        };
+        let produced = write(&mut w);
+        if let Some(e) = w.error.take() {
+            return Err(cannot(&e));
+        }
+        produced?;
+        let result = (|| {
+            let f = w
+                .inner
+                .into_inner()
+                .map_err(io::IntoInnerError::into_error)?;
+            f.sync_all()?;
+            let bytes = f.metadata()?.len();
+            drop(f);
+            std::fs::rename(&self.temp, &self.path)?;
+            Ok::<u64, io::Error>(bytes)
+        })();
+        result.map_err(|e| cannot(&e))
+    }
+}
+
+/// A writer that keeps its first error, so that the caller can name the file it failed on.
+struct Recorded<W> {
+    inner: W,
+    error: Option<io::Error>,
+}
+
+impl<W: Write> Recorded<W> {
+    fn keep<T>(&mut self, r: io::Result<T>) -> io::Result<T> {
+        r.map_err(|e| {
+            let copy = io::Error::new(e.kind(), e.to_string());
+            self.error.get_or_insert(e);
+            copy
         })
+    }
+}
+
+impl<W: Write> Write for Recorded<W> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let r = self.inner.write(buf);
+        self.keep(r)
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        let r = self.inner.flush();
+        self.keep(r)
     }
 }
 
@@ -1094,6 +1144,33 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             payload_view,
             model,
         } => {
+            if view == "heatmap" && figure::format_of(&path)? == figure::Format::Csv {
+                // The heatmap's map, streamed as `map --format csv` writes it.
+                refuse_overwriting(&path, &design, "design")?;
+                let destination = Destination::claim(&path)?;
+                let (space, elbow, q) =
+                    figure::heatmap_map_options(&design, &space, q.as_deref(), &model)?;
+                let bytes = destination.commit_with(|w| {
+                    map_command(
+                        w,
+                        &design,
+                        Some(&grid),
+                        Some(space),
+                        false,
+                        FormatArg::Csv,
+                        elbow,
+                        &joints,
+                        q.as_deref(),
+                        (None, 1, &model),
+                    )
+                })?;
+                return emit(
+                    out,
+                    &pretty(
+                        &json!({ "written": path.display().to_string(), "view": view, "bytes": bytes }),
+                    ),
+                );
+            }
             let bytes = figure::figure_command(&figure::FigureArgs {
                 design: &design,
                 view: &view,
@@ -1318,7 +1395,34 @@ fn say(line: &str) {
     }
 }
 
+/// A panic (a bug: user data gets an error line, never a panic) is said in one line, with
+/// where it happened and no backtrace whatever RUST_BACKTRACE says, and ends the run with
+/// status 101 as a panic does.
+fn one_line_panics() {
+    std::panic::set_hook(Box::new(|info| {
+        let what = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "a panic".to_owned());
+        let place = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        say(&format!(
+            "error: internal error{place}: {} (a bug: please report it with the command line)",
+            one_line(&what)
+        ));
+    }));
+}
+
+fn one_line(text: &str) -> String {
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
 fn main() -> ExitCode {
+    one_line_panics();
     clean_up_on_interrupt();
     let cli = match command()
         .try_get_matches()

@@ -225,6 +225,7 @@ fn is_urdf(path: &str, text: &str) -> bool {
 pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
     let given = actuators(m)?;
     let mut from_urdf = false;
+    let mut note = None;
     let design = if let Some(name) = arg.strip_prefix("preset:") {
         if m.tip.is_some() {
             return Err(fail(format!(
@@ -240,7 +241,8 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
             let got = import_with_actuators(&text, m.tip.as_deref(), task, &given)
                 .map_err(|e| fail(in_file(&e, arg, m)))?;
             if got.default_tip {
-                say(&format!(
+                // Said once the design is accepted whole: a refusal is one line.
+                note = Some(format!(
                     "note: tip link {:?} (the deepest leaf; --tip chooses another), {} joints",
                     got.tip,
                     got.design.joints.len()
@@ -284,6 +286,9 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
                     e.to_string()
                 })
             })?;
+            if let Some(note) = note {
+                say(&note);
+            }
             Ok(AnyDesign::Chain(d))
         }
         AnyDesign::Planar(mut d) => {
@@ -562,8 +567,8 @@ pub fn map_chain(
             let mut line = format!("{ix},{iy},{},{}", csv_number(m.x[ix]), csv_number(m.y[iy]));
             for f in Figure::ALL {
                 line.push(',');
-                if let Some(s) = cell {
-                    line.push_str(&csv_number(f.of(s)));
+                if let Some(v) = cell.and_then(|s| f.defined(&s)) {
+                    line.push_str(&csv_number(v));
                 }
             }
             writeln!(w, "{line}").map_err(io)?;
@@ -577,7 +582,7 @@ pub fn map_chain(
                 .map(|row| {
                     Value::Array(
                         row.iter()
-                            .map(|c| c.map_or(Value::Null, |s| number(f.of(&s))))
+                            .map(|c| c.and_then(|s| f.defined(&s)).map_or(Value::Null, number))
                             .collect(),
                     )
                 })

@@ -939,3 +939,187 @@ fn a_sweep_keeps_every_budgets_design_and_refuses_a_budget_no_arm_has() {
     assert!(r.err.len() < 200, "{}", r.err);
     assert!(!dir().join("huge").exists());
 }
+
+#[test]
+fn a_syntax_error_in_a_design_is_reported_as_itself_with_its_place() {
+    // Found: any syntax error in a chain JSON read as "unknown field `source`" (the
+    // planar parser's complaint about the chain's first key).
+    let ur5 = opspace(&["preset", "ur5"]).out;
+    for (what, text, want) in [
+        (
+            "trailing comma",
+            ur5.replacen("\"armature\": 0.0", "\"armature\": 0.0,", 1),
+            "error: joints[0]: key must be a string at line 39 column 23",
+        ),
+        (
+            "NaN",
+            ur5.replacen("\"armature\": 0.0", "\"armature\": NaN", 1),
+            "error: joints[0].armature: expected value at line 39",
+        ),
+        (
+            "1e999",
+            ur5.replacen("\"armature\": 0.0", "\"armature\": 1e999", 1),
+            "error: joints[0].armature: number out of range at line 39",
+        ),
+        (
+            "no form",
+            r#"{"name": "x", "joint": []}"#.to_owned(),
+            "error: design: neither \"links\" (a planar design) nor \"joints\"",
+        ),
+    ] {
+        let file = write(&format!("syntax-{}.json", what.replace(' ', "-")), &text);
+        let r = opspace(&["eval", &file, "--q", "0,0,0,0,0,0"]);
+        assert_refused(&r, want);
+        assert!(!r.err.contains("source"), "{what}: {}", r.err);
+        if what != "no form" {
+            assert!(r.err.contains("line"), "{what}: {}", r.err);
+        }
+    }
+}
+
+#[test]
+fn map_prints_what_eval_prints_where_ev_does_not_exist() {
+    // Found: at a singular configuration `map` printed norm_e_max_speed 0.0 where `eval`
+    // prints null, and the figure's heatmap CSV printed κ as `inf` where `map` leaves it
+    // empty.
+    let q = "0,0,0,0,0,0";
+    let e = json(&opspace(&[
+        "eval",
+        "preset:ur5",
+        "--task",
+        "pose",
+        "--q",
+        q,
+    ]));
+    assert_eq!(e["norm_e_max_speed"], Value::Null);
+    let m = json(&opspace(&[
+        "map",
+        "preset:ur5",
+        "--task",
+        "pose",
+        "--joints",
+        "1,2",
+        "--at",
+        q,
+        "--grid",
+        "2x2",
+    ]));
+    for figure in ["norm_e_max_speed", "cond_e_max_speed", "cond_e_zero"] {
+        assert_eq!(m["metrics"][figure][0][0], Value::Null, "{figure}");
+    }
+    let csv = opspace(&[
+        "map",
+        "preset:ur5",
+        "--task",
+        "pose",
+        "--joints",
+        "1,2",
+        "--at",
+        q,
+        "--grid",
+        "2x2",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(csv.code, Some(0), "{}", csv.err);
+    let header: Vec<&str> = csv.out.lines().next().unwrap().split(',').collect();
+    let first: Vec<&str> = csv.out.lines().nth(1).unwrap().split(',').collect();
+    let field = |name: &str| first[header.iter().position(|h| *h == name).unwrap()];
+    assert_eq!(field("norm_e_max_speed"), "");
+    assert_eq!(field("cond_e_zero"), "");
+    // The planar 3R's pose task at a stretched arm, through both.
+    let p = "preset:planar-3r-orientation";
+    let e = json(&opspace(&["eval", p, "--q", "0,0,0"]));
+    let m = json(&opspace(&[
+        "map", p, "--joints", "2,3", "--at", "0,0,0", "--grid", "1x1",
+    ]));
+    assert_eq!(e["norm_e_max_speed"], Value::Null);
+    assert_eq!(
+        m["metrics"]["norm_e_max_speed"][0][0],
+        e["norm_e_max_speed"]
+    );
+}
+
+#[test]
+fn a_heatmaps_csv_is_the_maps_csv_streamed() {
+    // Found: `figure --view heatmap --grid 3000x3000 --out big.csv` built the whole CSV in
+    // memory (1.9 GB) and aborted. Now it is `map --format csv`, streamed into --out.
+    let small = dir().join("heat.csv");
+    for design in [format!("preset:{PAPER}"), "preset:ur5".to_owned()] {
+        let r = opspace(&[
+            "figure",
+            &design,
+            "--view",
+            "heatmap",
+            "--grid",
+            "20x10",
+            "--out",
+            &small.display().to_string(),
+        ]);
+        assert_eq!(r.code, Some(0), "{}", r.err);
+        // The chain's heatmap is at its home, as `map`'s default is; the two-link arm's
+        // covers both of its joints.
+        let m = opspace(&["map", design.as_str(), "--grid", "20x10", "--format", "csv"]);
+        assert_eq!(m.code, Some(0), "{}", m.err);
+        let written = read(&small);
+        assert!(!written.contains("inf"), "{design}");
+        assert_eq!(written, m.out, "{design}");
+    }
+    // 1.2 million cells under a 100 MB address-space cap (the CSV alone is 240 MB).
+    let big = dir().join("big-heat.csv");
+    let r = shell(&format!(
+        "ulimit -v 100000; \"$OPSPACE\" figure preset:{PAPER} --view heatmap --grid 1100x1100 --out {}",
+        big.display()
+    ));
+    assert_eq!(r.code, Some(0), "{}", r.err);
+    let lines =
+        std::io::BufRead::lines(std::io::BufReader::new(std::fs::File::open(&big).unwrap()))
+            .count();
+    assert_eq!(lines, 1 + 1100 * 1100);
+    std::fs::remove_file(&big).unwrap();
+}
+
+const TWO_JOINTS: &str = r#"<robot name="arm">
+  <link name="base"/>
+  <link name="upper"><inertial><origin xyz="0 0 0.2"/><mass value="2.0"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.004"/></inertial></link>
+  <link name="fore"><inertial><origin xyz="0 0 0.15"/><mass value="1.0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><origin xyz="0 0 0.1"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="50" velocity="3"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0 0 0.4"/><axis xyz="0 1 0"/><limit lower="-2.5" upper="2.5" effort="20" velocity="4"/></joint>
+</robot>"#;
+
+#[test]
+fn a_refused_urdf_is_one_line_without_a_note_or_a_backtrace() {
+    // Found: a URDF refused after loading printed its `note:` line before the error; a
+    // URDF of 3 million empty elements needed over 2 GB and aborted under a cap with a
+    // backtrace.
+    let urdf = write("two.urdf", TWO_JOINTS);
+    assert_refused(
+        &opspace(&["eval", &urdf, "--q", "0,0", "--payload", "-1"]),
+        "--payload",
+    );
+    assert_refused(
+        &opspace(&[
+            "eval",
+            &urdf,
+            "--q",
+            "0,0",
+            "--task",
+            "pose",
+            "--angular-weight",
+            "0",
+        ]),
+        "--angular-weight",
+    );
+    let many = write(
+        "many.urdf",
+        &TWO_JOINTS.replace("</robot>", &format!("{}</robot>", "<g/>".repeat(3_000_000))),
+    );
+    let r = shell(&format!(
+        "ulimit -v 300000; RUST_BACKTRACE=1 \"$OPSPACE\" eval {many} --q 0,0"
+    ));
+    assert_refused(
+        &r,
+        "error: urdf: line 7, column 1999905: more than 500000 elements",
+    );
+    assert!(!r.err.contains("backtrace"), "{}", r.err);
+}

@@ -293,8 +293,8 @@ pub fn map_csv(grid: &Grid<'_>) -> String {
             let cell = grid.cell(ix, iy);
             for f in Figure::ALL {
                 s.push(',');
-                if let Some(c) = cell {
-                    s.push_str(&csv_number(f.of(c)));
+                if let Some(v) = cell.and_then(|c| f.defined(c)) {
+                    s.push_str(&csv_number(v));
                 }
             }
             s.push('\n');

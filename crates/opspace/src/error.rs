@@ -520,10 +520,11 @@ pub(crate) fn parse_error(
     for segment in segments {
         field = match segment {
             Segment::Seq { index } => field.index(*index),
-            // A path segment this version of the crate does not know yet.
             Segment::Map { key } => field.key(&one_line(key)),
             Segment::Enum { variant } => field.key(&one_line(variant)),
-            Segment::Unknown => field.key("?"),
+            // A key that could not be read (after a trailing comma, say): the message's
+            // line and column place it.
+            Segment::Unknown => field,
         };
     }
     if field.is_empty() {

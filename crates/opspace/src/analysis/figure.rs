@@ -150,6 +150,17 @@ impl Figure {
         }
     }
 
+    /// The figure's value in `s` where it is defined: `None` for an infinite condition
+    /// number (E rank-deficient) and for ‖Ev‖ at a singular configuration, where Ev does
+    /// not exist (the sample holds 0 there). What every table prints as empty or null, as
+    /// `opspace eval` does.
+    #[must_use]
+    pub fn defined(self, s: &Sample) -> Option<f64> {
+        let v = self.of(s);
+        let no_ev = self == Self::NormEMaxSpeed && v == 0.0 && s.cond_e_max_speed.is_infinite();
+        (v.is_finite() && !no_ev).then_some(v)
+    }
+
     /// Whether a larger value is the better one: accelerations, forces, norms and the
     /// weight; not the condition numbers and the cost, where smaller is better.
     #[must_use]

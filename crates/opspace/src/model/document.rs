@@ -2,7 +2,7 @@
 
 use serde_json::Value;
 
-use crate::error::DesignError;
+use crate::error::{parse_error, DesignError};
 use crate::model::chain::JointsDesign;
 use crate::model::planar::{preset, Design, PRESET_NAMES};
 use crate::model::presets::{chain_preset, CHAIN_PRESET_NAMES};
@@ -17,18 +17,42 @@ pub enum AnyDesign {
 }
 
 impl AnyDesign {
-    /// Reads either form: a document with a top-level `joints` key is a chain, any other a
-    /// planar design. Validates it.
+    /// Reads either form: a document with a top-level `joints` key is a chain, one with
+    /// `links` a planar design. Validates it.
     ///
     /// # Errors
-    /// The errors of [`Design::from_json`] or [`JointsDesign::from_json`].
+    /// [`DesignError::Parse`] (field `design`) for text that is not JSON, with the line
+    /// and column of the fault, or an object with neither key; the errors of
+    /// [`Design::from_json`] or [`JointsDesign::from_json`].
     pub fn from_json(text: &str) -> Result<Self, DesignError> {
-        let is_chain = serde_json::from_str::<serde_json::Map<String, Value>>(text)
-            .is_ok_and(|m| m.contains_key("joints"));
-        if is_chain {
+        // The syntax first, so that a fault anywhere is reported as itself and not as the
+        // first key one of the two forms does not know.
+        let mut de = serde_json::Deserializer::from_str(text);
+        let value: Value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().clone();
+            parse_error("design", false, Some(&path), &e.into_inner().to_string())
+        })?;
+        de.end()
+            .map_err(|e| parse_error("design", false, None, &e.to_string()))?;
+        let Value::Object(m) = &value else {
+            return Err(parse_error(
+                "design",
+                false,
+                None,
+                "expected a JSON object `{ … }`",
+            ));
+        };
+        if m.contains_key("joints") {
             JointsDesign::from_json(text).map(Self::Chain)
-        } else {
+        } else if m.contains_key("links") {
             Design::from_json(text).map(Self::Planar)
+        } else {
+            Err(parse_error(
+                "design",
+                false,
+                None,
+                "neither \"links\" (a planar design) nor \"joints\" (a serial chain) is given",
+            ))
         }
     }
 
