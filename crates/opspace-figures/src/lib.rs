@@ -59,6 +59,10 @@ pub fn colormap(t: f64) -> [u8; 3] {
     [c(0), c(1), c(2)]
 }
 
+/// DejaVu Sans ExtraLight cut down to the accelerations' letters (assets/fonts/README.md).
+#[cfg(feature = "png")]
+const ACCENTS: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans-ExtraLight-accents.ttf");
+
 /// The SVG `svg` as a PNG `width` pixels wide (the height in proportion). Feature `png`.
 ///
 /// # Errors
@@ -76,6 +80,8 @@ pub fn png(svg: &str, width: u32) -> Result<Vec<u8>, FigureError> {
         let fonts = options.fontdb_mut();
         fonts.load_font_data(epaint_default_fonts::UBUNTU_LIGHT.to_vec());
         fonts.load_font_data(epaint_default_fonts::HACK_REGULAR.to_vec());
+        // ẍ and the combining diaeresis of z̈, which Ubuntu Light lacks (assets/fonts).
+        fonts.load_font_data(ACCENTS.to_vec());
         fonts.set_sans_serif_family("Ubuntu");
         fonts.set_monospace_family("Hack");
     }
@@ -147,6 +153,23 @@ mod tests {
         assert!(png(svg, 0).is_err());
         assert!(png(svg, MAX_PNG_SIDE + 1).is_err());
         assert!(png("<svg", 100).is_err());
+    }
+
+    #[cfg(feature = "png")]
+    #[test]
+    fn the_accelerations_letters_are_drawn_not_boxes() {
+        // Found (issue 24): ẍ and z̈ drew as the font's empty box, the glyph it draws for a
+        // character it lacks (U+E000, a private-use character, draws that box).
+        let drawn = |text: &str| {
+            let svg = format!(
+                r#"<svg xmlns="http://www.w3.org/2000/svg" width="60" height="40"><rect width="100%" height="100%" fill="white"/><text x="10" y="30" font-family="sans-serif" font-size="20">{text}</text></svg>"#
+            );
+            png(&svg, 60).unwrap()
+        };
+        assert_ne!(drawn("\u{1e8d}"), drawn("\u{e000}"), "ẍ");
+        assert_ne!(drawn("z\u{308}"), drawn("z\u{e000}"), "z̈");
+        assert_ne!(drawn("z\u{308}"), drawn("z"), "z̈ has its dots");
+        assert_ne!(drawn("\u{ff}"), drawn("\u{e000}"), "ÿ");
     }
 
     #[test]

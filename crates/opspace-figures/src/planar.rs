@@ -13,6 +13,10 @@ pub(crate) const ZERO: &str = "#5078dc";
 pub(crate) const MAX_SPEED: &str = "#eb8c28";
 pub(crate) const BIASED: &str = "#444444";
 pub(crate) const TOUCH: &str = "#3cb45a";
+/// The legend's swatch of a dashed curve of [`ZERO`]'s colour (an ellipse of E0).
+pub(crate) const DASHED_ZERO: &str = "dashed #5078dc";
+/// The same of [`MAX_SPEED`]'s colour.
+pub(crate) const DASHED_MAX_SPEED: &str = "dashed #eb8c28";
 pub(crate) const FORCE: &str = "#aa5adc";
 
 /// What the arm and polytope views draw beyond the polytopes and their circles.
@@ -127,7 +131,7 @@ fn acceleration_legend(
     if let Some(m) = measures {
         if let Some(s) = m.sigma_min_zero() {
             entries.push((
-                ZERO,
+                DASHED_ZERO,
                 format!(
                     "dashed: ellipse of E0, σ_min = {s:.3} m/s² (r0/σ_min = {:.2})",
                     r0 / s
@@ -136,7 +140,7 @@ fn acceleration_legend(
         }
         if let Some(s) = m.sigma_min_max_speed() {
             entries.push((
-                MAX_SPEED,
+                DASHED_MAX_SPEED,
                 format!("dashed: ellipse of Ev, σ_min = {s:.3} m/s²"),
             ));
         }

@@ -637,8 +637,14 @@ pub fn chain_polytopes_view(
         ),
     ];
     if let Some(s) = measures.sigma_min_zero() {
+        // A dashed swatch where the ellipses are drawn; a figure alone otherwise.
+        let swatch = if options.ellipsoids {
+            crate::planar::DASHED_ZERO
+        } else {
+            ""
+        };
         entries.push((
-            ZERO,
+            swatch,
             format!("σ_min(E0) = {s:.3} m/s², r0/σ_min = {:.2}", r0 / s),
         ));
     }

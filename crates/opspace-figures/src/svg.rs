@@ -207,15 +207,29 @@ impl Frame {
     }
 }
 
-/// A legend: a swatch and a line of text each, from (x, y) down.
-pub(crate) fn legend(doc: &mut Doc, x: f64, y: f64, entries: &[(&str, String)]) {
+/// A legend: a swatch and a line of text each, from (x, y) down. A colour `dashed C`
+/// (such as [`crate::planar::DASHED_ZERO`]) is a dashed circle outline, for a curve drawn
+/// dashed; an empty one no swatch; a plain one a filled square.
+pub(crate) fn legend<C: AsRef<str>>(doc: &mut Doc, x: f64, y: f64, entries: &[(C, String)]) {
     doc.line(r#"<g id="legend">"#);
     for (i, (colour, text)) in entries.iter().enumerate() {
         let y = y + 16.0 * i as f64;
+        let swatch = match colour.as_ref().strip_prefix("dashed ") {
+            _ if colour.as_ref().is_empty() => String::new(),
+            Some(c) => format!(
+                r#"<circle cx="{}" cy="{}" r="4.5" fill="none" stroke="{c}" stroke-width="1.5" stroke-dasharray="2.5 1.5"/>"#,
+                num(x + 5.0),
+                num(y - 4.0)
+            ),
+            None => format!(
+                r#"<rect x="{}" y="{}" width="10" height="10" fill="{}"/>"#,
+                num(x),
+                num(y - 9.0),
+                colour.as_ref()
+            ),
+        };
         doc.line(format!(
-            r#"<rect x="{}" y="{}" width="10" height="10" fill="{colour}"/><text x="{}" y="{}">{}</text>"#,
-            num(x),
-            num(y - 9.0),
+            r#"{swatch}<text x="{}" y="{}">{}</text>"#,
             num(x + 16.0),
             num(y),
             esc(text)

@@ -106,12 +106,12 @@ impl Panelled for ScalingOptimizer {
         })
     }
 
-    /// The explorer's search: fewer samples than the CLI's (512 per evaluation, 4 096 for
-    /// the report), the panel's starts.
+    /// The explorer's search: fewer samples than the CLI's (512 per evaluation, a
+    /// summary's default count for the report), the panel's starts.
     fn options(s: &ScalingSettings) -> ScalingOptions {
         ScalingOptions {
             samples: 512,
-            report_samples: 4096,
+            report_samples: opspace::workspace::chain::DEFAULT_SAMPLES,
             restarts: s.starts.saturating_sub(1),
             max_iterations: 200 * s.starts.max(1),
             ..ScalingOptions::default()

@@ -19,14 +19,20 @@ use crate::dynamics::chain::ProductTables;
 use crate::error::DesignError;
 use crate::model::planar::JointRange;
 
-/// Independent randomisations of the point set, for the standard error.
-pub const REPLICATES: usize = 8;
+/// Independent randomisations of the point set, for the standard error: 32, so that the
+/// error itself is estimated with 31 degrees of freedom (with 8, two standard errors
+/// covered about 91 % of Student's t with 7, and fewer where the tails are heavy).
+pub const REPLICATES: usize = 32;
 
 /// Most configurations of one summary (a 4096 × 4096 grid's worth; it fits a 32-bit `usize`).
 pub const MAX_SAMPLES: usize = 1 << 24;
 
-/// The default number of configurations of a summary (all replicates together).
-pub const DEFAULT_SAMPLES: usize = 4096;
+/// The default number of configurations of a summary (all replicates together): the
+/// smallest power of two at which, over 50 seeds, the Panda's and the UR5's ā0, āv and
+/// global cost lie within two standard errors of a 2²⁰-sample reference in at least 90 %
+/// of seeds (`tests/error_bars.rs`; at 4 096 the Panda's cost did in 82 %: rare saturated
+/// regions dominate it, and 128 points a replicate miss them unevenly).
+pub const DEFAULT_SAMPLES: usize = 16_384;
 
 /// The first primes: Halton's bases, one per joint.
 const PRIMES: [u64; crate::model::planar::MAX_JOINTS] = [2, 3, 5, 7, 11, 13, 17, 19];
@@ -74,8 +80,8 @@ pub struct BoxSummary {
     pub mean_iso_accel_max_speed: f64,
     /// Σ C w / Σ w (s²/m); `None` when every sample has w = 0.
     pub global_cost: Option<f64>,
-    /// Standard errors of the three (same units); the cost's over the replicates that have
-    /// a weight.
+    /// Standard errors of the three (same units): of the means over the replicates, and
+    /// of the pooled cost by the ratio estimator's linearisation.
     pub standard_error: [f64; 3],
     /// The clamped share of the weighted workspace: Σ w over the samples whose cost is the
     /// κ clamp's ([`Sample::cost_clamped`]) over Σ w, all replicates pooled.
@@ -225,23 +231,34 @@ impl SequenceCursor<'_> {
     }
 }
 
+/// The global cost Σ C w / Σ w pooled over the replicates, and its standard error by the
+/// ratio estimator's linearisation over them: the replicates' residuals
+/// d_r = (Σ_r C w − R̂ Σ_r w) / mean_r(Σ_r w) have mean zero, and their standard error is
+/// R̂'s. A ratio of each replicate's sums averaged instead is biased by O(1/(N/R)) — at
+/// 4 096 samples the Panda's cost read 5 % low, several of its standard errors.
+fn ratio_and_error(all: &[Sums], cw: f64, w: f64) -> (f64, f64) {
+    if w.is_nan() || w <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let ratio = cw / w;
+    let mean_w = w / all.len() as f64;
+    let residuals: Vec<f64> = all.iter().map(|s| (s.cw - ratio * s.w) / mean_w).collect();
+    let (_, error) = mean_and_error(&residuals);
+    (ratio, error)
+}
+
 fn summary_of(all: &[Sums], per: usize, seed: u64) -> BoxSummary {
     let (r0, r0_err) = mean_and_error(&all.iter().map(|s| s.r0 / s.n).collect::<Vec<_>>());
     let (rv, rv_err) = mean_and_error(&all.iter().map(|s| s.rv / s.n).collect::<Vec<_>>());
-    let costs: Vec<f64> = all
-        .iter()
-        .filter(|s| s.w > 0.0)
-        .map(|s| s.cw / s.w)
-        .collect();
-    let (cost, cost_err) = mean_and_error(&costs);
     let total = |f: fn(&Sums) -> f64| all.iter().map(f).sum::<f64>();
     let (w, cw) = (total(|s| s.w), total(|s| s.cw));
+    let (cost, cost_err) = ratio_and_error(all, cw, w);
     BoxSummary {
         clamped_share: (w > 0.0).then(|| total(|s| s.w_clamped) / w),
         clamped_cost_share: (cw > 0.0).then(|| total(|s| s.cw_clamped) / cw),
         mean_iso_accel_zero: r0,
         mean_iso_accel_max_speed: rv,
-        global_cost: (!costs.is_empty()).then_some(cost),
+        global_cost: (w > 0.0).then_some(cost),
         standard_error: [r0_err, rv_err, cost_err],
         samples: per * REPLICATES,
         seed,
@@ -494,7 +511,7 @@ mod tests {
             .step(
                 || {
                     rounds += 1;
-                    rounds < 64
+                    rounds < 512 / REPLICATES
                 },
                 f,
             )
