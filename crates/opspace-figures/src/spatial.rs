@@ -261,8 +261,8 @@ fn triad(doc: &mut Doc, p: &Projection, fit: &Fit, origin: DVec3, length: f64, n
     doc.line("</g>");
 }
 
-/// A scale bar of `length` data units (`fit.k · world_per_unit` pixels per unit) at (x, y).
-fn scale_bar(doc: &mut Doc, (x, y): (f64, f64), pixels_per_unit: f64, unit: &str, id: &str) {
+/// A scale bar from (x, y) of a round length at `pixels_per_unit`; the x where it ends.
+fn scale_bar(doc: &mut Doc, (x, y): (f64, f64), pixels_per_unit: f64, unit: &str, id: &str) -> f64 {
     let length = crate::svg::tick_step(500.0 / pixels_per_unit);
     let w = length * pixels_per_unit;
     doc.line(format!(
@@ -276,6 +276,7 @@ fn scale_bar(doc: &mut Doc, (x, y): (f64, f64), pixels_per_unit: f64, unit: &str
         crate::svg::fmt_tick(length, length),
         crate::svg::esc(unit)
     ));
+    x + w
 }
 
 /// A design drawn beside the one shown, as the explorer's pinned reference: its chain at
@@ -370,8 +371,13 @@ pub fn chain_arm_view(
             flat.extend(f.iter().map(|v| p.flat(reference_at(ghost, v))));
         }
     }
+    // The world axes and their labels are inside the frame too, and the frame stops 40 px
+    // above the scale bars: neither the axes nor the drawing cross them or the legend.
+    for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
+        flat.push(p.flat(0.15 * 1.2 * reach * axis));
+    }
     let side = 560.0;
-    let fit = Fit::new(&flat, (24.0, 40.0, side));
+    let fit = Fit::new(&flat, (44.0, 40.0, side - 40.0));
     let height = 40.0 + side + 24.0 + 16.0 * 6.0;
     let mut doc = Doc::new(
         side + 48.0,
@@ -430,7 +436,7 @@ pub fn chain_arm_view(
     if options.ellipsoids {
         draw_ellipsoids(&mut doc, chain, &a, (tool, scale), &p, &fit);
     }
-    scale_bar(
+    let end = scale_bar(
         &mut doc,
         (32.0, 40.0 + side - 8.0),
         fit.k,
@@ -439,7 +445,7 @@ pub fn chain_arm_view(
     );
     scale_bar(
         &mut doc,
-        (32.0 + 200.0, 40.0 + side - 8.0),
+        ((32.0 + 200.0f64).max(end + 32.0), 40.0 + side - 8.0),
         fit.k * scale,
         "m/s²",
         "scale-acceleration",

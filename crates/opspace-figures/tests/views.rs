@@ -286,3 +286,48 @@ fn the_arm_view_draws_ellipses_only_when_asked() {
     }
     assert!(svg.contains("the reference's D_a0 (dotted)"));
 }
+
+#[test]
+fn the_arm_views_world_axes_and_scale_bars_keep_clear_of_each_other_and_the_legend() {
+    // Found (issue 24): the world axes crossed the legend and the scale bars, and the
+    // PUMA's two scale bars overlapped.
+    for robot in ["franka-panda", "ur5", "puma-560"] {
+        let chain = SerialChain::try_new(&chain_preset(robot).unwrap()).unwrap();
+        let q = chain.home().to_vec();
+        let svg = opspace_figures::chain_arm_view(
+            &chain,
+            robot,
+            &q,
+            ViewDirection::default(),
+            ArmOptions::default(),
+            None,
+        )
+        .unwrap();
+        let doc = roxmltree::Document::parse(&svg).expect("XML");
+        let bar = |id: &str| {
+            let line = by_id(&doc, id)
+                .children()
+                .find(|n| n.has_tag_name("line"))
+                .unwrap();
+            (attr(line, "x1"), attr(line, "x2"), attr(line, "y1"))
+        };
+        let (length, acceleration) = (bar("scale-length"), bar("scale-acceleration"));
+        assert!(
+            acceleration.0 > length.1,
+            "{robot}: the bars overlap: {length:?} {acceleration:?}"
+        );
+        // Every world axis and its label ends above the bars' labels (12 px above them).
+        for line in by_id(&doc, "triad")
+            .children()
+            .filter(|n| n.has_tag_name("line"))
+        {
+            for y in [attr(line, "y1"), attr(line, "y2")] {
+                assert!(
+                    y < length.2 - 18.0,
+                    "{robot}: a world axis reaches y = {y}, the bars are at {}",
+                    length.2
+                );
+            }
+        }
+    }
+}
