@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The one test command (the README's, and CI's through .ci/run): installs what is
-# missing, then fmt, clippy, every test, doc tests, a wasm32 check, the Trunk build, the
-# browser end-to-end test and the native smoke test under Xvfb.
+# missing, then fmt, clippy, every test, doc tests, the Python package's pytest suite, a
+# wasm32 check, the Trunk build, the browser end-to-end test and the native smoke test
+# under Xvfb.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -10,9 +11,17 @@ cd "$root"
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
 export CARGO_TERM_COLOR=never
 step() { printf '\n==> %s\n' "$*"; }
+# The Python package (crates/opspace-py) is a workspace member built as an extension
+# module everywhere, by cargo and by pip's maturin alike, for the venv's interpreter: the
+# same settings, so that neither rebuilds what the other built.
+venv="$CARGO_TARGET_DIR/py-venv"
+export PYO3_BUILD_EXTENSION_MODULE=1 PYO3_PYTHON="$venv/bin/python"
 
 step "install tools"
 bash scripts/install-tools.sh
+
+step "python venv (fresh)"
+python3 -m venv --clear "$venv"
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
@@ -20,6 +29,13 @@ cargo fmt --all -- --check
 step "cargo test (release: shares the build with the app and the benchmarks)"
 cargo test --workspace --release --all-targets
 cargo test --workspace --release --doc
+
+step "python package: pip install ./crates/opspace-py into the fresh venv, then pytest"
+start=$(date +%s)
+"$venv/bin/pip" install -q --disable-pip-version-check pytest pycapacity
+"$venv/bin/pip" install -q --disable-pip-version-check ./crates/opspace-py
+OPSPACE_CLI="$CARGO_TARGET_DIR/release/opspace" "$venv/bin/python" -m pytest -q crates/opspace-py/tests
+echo "python package: $(( $(date +%s) - start )) s"
 
 step "cargo clippy -D warnings (native and wasm32)"
 cargo clippy --workspace --all-targets --release -- -D warnings

@@ -23,6 +23,9 @@ command -v chromium >/dev/null || apt_packages+=(chromium)
 command -v Xvfb >/dev/null || apt_packages+=(xvfb)
 [ -x /usr/bin/import ] || apt_packages+=(imagemagick)
 command -v xdotool >/dev/null || apt_packages+=(xdotool)
+# The Python package's build and tests (a venv; pip fetches maturin and numpy).
+command -v python3 >/dev/null || apt_packages+=(python3 python3-venv python3-dev)
+python3 -c "import venv, ensurepip" 2>/dev/null || apt_packages+=(python3-venv)
 # OpenGL and X libraries for the native window under Xvfb (Mesa llvmpipe).
 for pkg in libgl1-mesa-dri libegl1 libxkbcommon-x11-0 libxcursor1 libxi6 libxrandr2; do
   dpkg -s "$pkg" >/dev/null 2>&1 || apt_packages+=("$pkg")

@@ -443,23 +443,25 @@ impl fmt::Display for FieldPath {
                     } else if k > 0 {
                         f.write_str(".")?;
                     }
-                    f.write_str(key)?;
+                    // Names come from user files: a control character in one (a CR
+                    // inside a URDF's name attribute) is escaped, so a message stays a line.
+                    f.write_str(&one_line(key))?;
                     if let Some(name) = name {
-                        write!(f, " ({name})")?;
+                        write!(f, " ({})", one_line(name))?;
                     }
                     after_element = false;
                 }
                 Step::Index { index, name } => {
                     write!(f, "[{index}]")?;
                     if let Some(name) = name {
-                        write!(f, " ({name})")?;
+                        write!(f, " ({})", one_line(name))?;
                     }
                 }
                 Step::Element { kind, name } => {
                     if k > 0 {
                         f.write_str(".")?;
                     }
-                    write!(f, "{kind} {name}")?;
+                    write!(f, "{kind} {}", one_line(name))?;
                     after_element = true;
                 }
             }

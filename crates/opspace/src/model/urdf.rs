@@ -402,7 +402,8 @@ fn import_robot_with(
                 FieldPath::element("link", &j.child.link),
                 format!(
                     "has two parents (joints {} and {}): a URDF is a tree",
-                    robot.joints[other].name, j.name
+                    robot.joints[other].name.escape_debug(),
+                    j.name.escape_debug()
                 ),
             ));
         }
@@ -420,7 +421,10 @@ fn import_robot_with(
             ))
         }
         many => {
-            let names: Vec<&str> = many.iter().map(|&l| robot.links[l].name.as_str()).collect();
+            let names: Vec<String> = many
+                .iter()
+                .map(|&l| robot.links[l].name.escape_debug().to_string())
+                .collect();
             return Err(invalid(
                 "urdf".into(),
                 format!(
@@ -482,8 +486,12 @@ fn import_robot_with(
     let (tip_link, default_tip) = match tip {
         Some(name) => {
             let Some(&l) = links.get(name) else {
-                let mut names: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
-                names.truncate(40);
+                let names: Vec<String> = robot
+                    .links
+                    .iter()
+                    .take(40)
+                    .map(|l| l.name.escape_debug().to_string())
+                    .collect();
                 return Err(invalid(
                     "tip".into(),
                     format!("unknown link {name:?}; the links are {}", names.join(", ")),

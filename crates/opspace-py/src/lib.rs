@@ -1,0 +1,552 @@
+//! `import opspace`: the core from Python, numpy in and out.
+//!
+//! One arm type for every design (planar or spatial, preset, design file or URDF), one
+//! analysis under the names `opspace eval` prints, the workspace figures of many
+//! configurations at once on every core without the GIL, and the joint-box summary. Every
+//! error the core reports is a `ValueError` with the CLI's one line (the field first).
+//!
+//! Every arm is analysed as the chain it is (a planar arm as a chain in the plane), the path
+//! the explorer and the CLI's spatial commands take: the tool point is 3-D for every arm.
+
+// pyo3 hands a function its arguments by value (it extracts them from Python objects).
+#![allow(clippy::needless_pass_by_value)]
+
+use numpy::ndarray::Array2;
+use numpy::{AllowTypeChange, IntoPyArray, PyArrayLike1, PyArrayLike2};
+use opspace::analysis::chain::analyze_chain;
+use opspace::analysis::kernel::chain_figures_in;
+use opspace::dynamics::chain::ProductTables;
+use opspace::model::urdf::import;
+use opspace::model::{AnyDesign, SerialChain, ToolTask};
+use opspace::nalgebra::{DMatrix, DVector};
+use opspace::workspace::chain::{chain_summary, DEFAULT_SAMPLES};
+use opspace::{DesignError, Figure};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+
+/// A core error as Python's `ValueError`, with the field first as the CLI writes it.
+fn value_error(e: &DesignError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+fn matrix<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyAny> {
+    Array2::from_shape_fn((m.nrows(), m.ncols()), |(r, c)| m[(r, c)])
+        .into_pyarray(py)
+        .into_any()
+}
+
+fn vector<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyAny> {
+    v.to_vec().into_pyarray(py).into_any()
+}
+
+fn dvector<'py>(py: Python<'py>, v: &DVector<f64>) -> Bound<'py, PyAny> {
+    vector(py, v.as_slice())
+}
+
+/// Points (k of m coordinates) as a (k, m) array; (0, m) for none.
+fn points<'py>(py: Python<'py>, p: &[Vec<f64>], m: usize) -> Bound<'py, PyAny> {
+    Array2::from_shape_fn((p.len(), m), |(r, c)| {
+        p[r].get(c).copied().unwrap_or(f64::NAN)
+    })
+    .into_pyarray(py)
+    .into_any()
+}
+
+/// An ellipsoid as `{"semi_axes": (m,), "axes": (m, m) rows}`, `None` for none.
+fn ellipsoid<'py>(
+    py: Python<'py>,
+    e: Option<&opspace::analysis::measures::Ellipsoid>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let Some(e) = e else {
+        return Ok(py.None().into_bound(py));
+    };
+    let d = PyDict::new(py);
+    d.set_item("semi_axes", vector(py, &e.semi_axes))?;
+    d.set_item("axes", points(py, &e.axes, e.semi_axes.len()))?;
+    Ok(d.into_any())
+}
+
+/// A number as Python gives it back: `None` where it is not finite (the CLI's `null`).
+fn number(py: Python<'_>, v: f64) -> Bound<'_, PyAny> {
+    if v.is_finite() {
+        v.into_pyobject(py)
+            .map_or_else(|_| py.None().into_bound(py), Bound::into_any)
+    } else {
+        py.None().into_bound(py)
+    }
+}
+
+fn task_of(task: &str) -> PyResult<ToolTask> {
+    match task {
+        "position" => Ok(ToolTask::position()),
+        "pose" => Ok(ToolTask::pose()),
+        other => Err(PyValueError::new_err(format!(
+            "task: {other:?}: \"position\" (x, y, z) or \"pose\" (x, y, z, rx, ry, rz)"
+        ))),
+    }
+}
+
+/// A robot arm: its design and the validated chain the analyses run on.
+#[pyclass(module = "opspace", frozen)]
+struct Arm {
+    design: AnyDesign,
+    chain: SerialChain,
+}
+
+impl Arm {
+    fn new(design: AnyDesign) -> PyResult<Self> {
+        let chain = design.chain().map_err(|e| value_error(&e))?;
+        Ok(Self { design, chain })
+    }
+
+    fn q_of(&self, q: &PyArrayLike1<'_, f64, AllowTypeChange>) -> Vec<f64> {
+        q.as_array().iter().copied().collect()
+    }
+}
+
+#[pymethods]
+impl Arm {
+    /// The design's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.design.name().to_owned()
+    }
+
+    /// The number of joints n.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.chain.dof()
+    }
+
+    /// The task's dimension m (2 or 3 for a planar arm, 3 or 6 for a spatial one).
+    #[getter]
+    fn task_dim(&self) -> usize {
+        self.chain.task_dim()
+    }
+
+    /// Whether the design is a planar arm (the `links` form).
+    #[getter]
+    fn planar(&self) -> bool {
+        matches!(self.design, AnyDesign::Planar(_))
+    }
+
+    /// The joints' names.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.chain.joints().iter().map(|j| j.name.clone()).collect()
+    }
+
+    /// The home configuration (rad; m for prismatic joints), shape (n,).
+    #[getter]
+    fn home<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        vector(py, self.chain.home())
+    }
+
+    /// The joint ranges, shape (n, 2): lower and upper bound of each joint.
+    #[getter]
+    fn joint_ranges<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        let r = self.chain.joint_ranges();
+        Array2::from_shape_fn(
+            (r.len(), 2),
+            |(i, k)| if k == 0 { r[i].min } else { r[i].max },
+        )
+        .into_pyarray(py)
+        .into_any()
+    }
+
+    /// The design as the project's JSON (the form it was read in).
+    fn to_json(&self) -> String {
+        self.design.to_json()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "opspace.Arm({:?}, {} joints, task of {})",
+            self.design.name(),
+            self.chain.dof(),
+            self.chain.task_dim()
+        )
+    }
+
+    /// The whole analysis of one configuration `q` (n,) at joint velocities `qd` (n,;
+    /// zero by default), under the names `opspace eval` prints.
+    ///
+    /// Raises `ValueError` naming `q` (or `qd`) for a vector of the wrong length or
+    /// outside the joint ranges' limits, and naming the design's field where the core
+    /// refuses the configuration (a numerically singular A(q)).
+    #[pyo3(signature = (q, qd = None))]
+    fn analyze<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLike1<'py, f64, AllowTypeChange>,
+        qd: Option<PyArrayLike1<'py, f64, AllowTypeChange>>,
+    ) -> PyResult<Analysis> {
+        let q = self.q_of(&q);
+        let qd = qd.map(|v| self.q_of(&v)).unwrap_or_default();
+        let a = analyze_chain(&self.chain, &q, &qd).map_err(|e| value_error(&e))?;
+        let m = self.chain.task_dim();
+        let d = PyDict::new(py);
+        let tv = a.transmission_max_speed;
+        let measures = a.measures();
+        let (s0, sv) = (measures.sigma_min_zero(), measures.sigma_min_max_speed());
+        let none = || py.None().into_bound(py);
+        let r = a.placement.tool_rotation;
+        let entries: Vec<(&str, Bound<'py, PyAny>)> = vec![
+            ("design", self.design.name().into_pyobject(py)?.into_any()),
+            ("q", vector(py, &a.q)),
+            ("qd", vector(py, &a.qd)),
+            ("joints", self.joint_names().into_pyobject(py)?.into_any()),
+            (
+                "tool_in_base",
+                vector(py, &a.placement.tool_in_base.to_array()),
+            ),
+            (
+                "tool_rotation",
+                points(
+                    py,
+                    &[
+                        r.row(0).to_array().to_vec(),
+                        r.row(1).to_array().to_vec(),
+                        r.row(2).to_array().to_vec(),
+                    ],
+                    3,
+                ),
+            ),
+            (
+                "singular",
+                a.model
+                    .lambda
+                    .is_none()
+                    .into_pyobject(py)?
+                    .to_owned()
+                    .into_any(),
+            ),
+            ("kinematic_isotropy", number(py, a.model.kinematic_isotropy)),
+            ("jacobian", matrix(py, &a.model.jacobian)),
+            ("mass_matrix", matrix(py, &a.model.mass_matrix)),
+            ("gravity_torque", dvector(py, &a.gravity_torque)),
+            (
+                "lam",
+                a.model.lambda.as_ref().map_or_else(none, |l| matrix(py, l)),
+            ),
+            ("jdot_qdot", dvector(py, &a.jdot_qdot)),
+            (
+                "b_tilde_coriolis",
+                a.coriolis_centrifugal
+                    .as_ref()
+                    .map_or_else(none, |c| matrix(py, &c.coriolis)),
+            ),
+            (
+                "c_tilde_centrifugal",
+                a.coriolis_centrifugal
+                    .as_ref()
+                    .map_or_else(none, |c| matrix(py, &c.centrifugal)),
+            ),
+            ("gamma_zero", vector(py, &a.gamma_zero.gamma)),
+            (
+                "saturated_zero",
+                a.gamma_zero.saturated.clone().into_pyobject(py)?.into_any(),
+            ),
+            (
+                "gamma_max_speed",
+                a.gamma_max_speed
+                    .as_ref()
+                    .map_or_else(none, |g| vector(py, &g.gamma)),
+            ),
+            (
+                "saturated_max_speed",
+                match &a.gamma_max_speed {
+                    Some(g) => g.saturated.clone().into_pyobject(py)?.into_any(),
+                    None => none(),
+                },
+            ),
+            ("e", matrix(py, &a.model.e)),
+            ("e_zero", matrix(py, &a.e_zero)),
+            (
+                "e_max_speed",
+                a.e_max_speed.as_ref().map_or_else(none, |e| matrix(py, e)),
+            ),
+            ("iso_accel_zero", number(py, a.iso_accel_zero.radius)),
+            (
+                "iso_accel_zero_direction",
+                vector(py, &a.iso_accel_zero.direction),
+            ),
+            (
+                "iso_accel_max_speed",
+                number(py, a.iso_accel_max_speed.radius),
+            ),
+            (
+                "iso_accel_max_speed_direction",
+                vector(py, &a.iso_accel_max_speed.direction),
+            ),
+            ("norm_e_zero", number(py, a.transmission_zero.norm)),
+            ("cond_e_zero", number(py, a.transmission_zero.condition)),
+            (
+                "norm_e_max_speed",
+                tv.map_or_else(none, |t| number(py, t.norm)),
+            ),
+            (
+                "cond_e_max_speed",
+                tv.map_or_else(none, |t| number(py, t.condition)),
+            ),
+            ("local_cost", number(py, a.local_cost)),
+            ("weight", number(py, a.weight)),
+            ("polytope_zero", points(py, &a.polytope_zero(), m)),
+            ("polytope_max_speed", points(py, &a.polytope_max_speed(), m)),
+            (
+                "polytope_gravity_biased",
+                points(py, &a.polytope_gravity_biased(), m),
+            ),
+            (
+                "manipulability_ellipsoid_zero",
+                ellipsoid(py, measures.manipulability_zero.as_ref())?,
+            ),
+            (
+                "manipulability_ellipsoid_max_speed",
+                ellipsoid(py, measures.manipulability_max_speed.as_ref())?,
+            ),
+            (
+                "inertia_ellipsoid",
+                ellipsoid(py, measures.inertia.as_ref())?,
+            ),
+            ("sigma_min_zero", s0.map_or_else(none, |s| number(py, s))),
+            (
+                "sigma_min_max_speed",
+                sv.map_or_else(none, |s| number(py, s)),
+            ),
+            ("force_polytope", points(py, &measures.force.vertices, m)),
+            ("iso_force", number(py, measures.force.iso_force)),
+            ("iso_force_direction", vector(py, &measures.force.direction)),
+        ];
+        for (k, v) in entries {
+            d.set_item(k, v)?;
+        }
+        Ok(Analysis { fields: d.unbind() })
+    }
+
+    /// The workspace figures of many configurations `Q` (N, n) at zero velocity, on every
+    /// core without the GIL: a dict of (N,) arrays named as `opspace map` names them
+    /// (`iso_accel_zero`, `iso_accel_max_speed`, `norm_e_zero`, `cond_e_zero`,
+    /// `norm_e_max_speed`, `cond_e_max_speed`, `local_cost`, `weight`, `iso_force`), and
+    /// `refused`, True where the core refused the configuration (its figures NaN). A
+    /// figure that is undefined there (κ of a rank-deficient E, ‖Ev‖ where Ev does not
+    /// exist) is NaN, as `eval` prints null.
+    ///
+    /// Raises `ValueError` for a Q whose rows are not n long.
+    fn figures<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLike2<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let view = q.as_array();
+        let (rows, n) = view.dim();
+        if n != self.chain.dof() {
+            return Err(PyValueError::new_err(format!(
+                "Q: each row is a configuration of {} joints, got shape ({rows}, {n})",
+                self.chain.dof()
+            )));
+        }
+        let flat: Vec<f64> = view.iter().copied().collect();
+        let chain = &self.chain;
+        let figures: Vec<Option<[f64; 9]>> = py.detach(|| {
+            let one = |tables: &mut ProductTables, q: &[f64]| {
+                chain_figures_in(chain, q, tables)
+                    .ok()
+                    .map(|s| Figure::ALL.map(|f| f.defined(&s).unwrap_or(f64::NAN)))
+            };
+            if rows < 256 {
+                let mut tables = ProductTables::default();
+                flat.chunks(n.max(1)).map(|q| one(&mut tables, q)).collect()
+            } else {
+                flat.par_chunks(n.max(1))
+                    .map_init(ProductTables::default, one)
+                    .collect()
+            }
+        });
+        let d = PyDict::new(py);
+        for (k, f) in Figure::ALL.iter().enumerate() {
+            let column: Vec<f64> = figures
+                .iter()
+                .map(|s| s.map_or(f64::NAN, |s| s[k]))
+                .collect();
+            d.set_item(f.name(), column.into_pyarray(py))?;
+        }
+        let refused: Vec<bool> = figures.iter().map(Option::is_none).collect();
+        d.set_item("refused", refused.into_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// The workspace summary over the joint box: ā0, āv and the global cost (eq. 27 over
+    /// ∫ w) by randomised quasi-Monte Carlo on `samples` configurations with the rotations
+    /// seeded by `seed`, with their standard errors: `opspace map --summary` of a chain.
+    #[pyo3(signature = (samples = DEFAULT_SAMPLES, seed = 1))]
+    fn summary<'py>(
+        &self,
+        py: Python<'py>,
+        samples: usize,
+        seed: u64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let chain = &self.chain;
+        let s = py
+            .detach(|| chain_summary(chain, samples, seed))
+            .map_err(|e| value_error(&e))?;
+        let d = PyDict::new(py);
+        d.set_item("mean_iso_accel_zero", s.mean_iso_accel_zero)?;
+        d.set_item("mean_iso_accel_max_speed", s.mean_iso_accel_max_speed)?;
+        d.set_item("global_cost", s.global_cost)?;
+        let se = PyDict::new(py);
+        se.set_item("mean_iso_accel_zero", s.standard_error[0])?;
+        se.set_item("mean_iso_accel_max_speed", s.standard_error[1])?;
+        se.set_item("global_cost", s.standard_error[2])?;
+        d.set_item("standard_error", se)?;
+        d.set_item("clamped_share", s.clamped_share)?;
+        d.set_item("clamped_cost_share", s.clamped_cost_share)?;
+        d.set_item("samples", s.samples)?;
+        d.set_item("seed", s.seed)?;
+        Ok(d)
+    }
+}
+
+/// One configuration's analysis: its entries are attributes (`a.iso_accel_zero`,
+/// `a.jacobian`) and `to_dict()` gives them all; matrices and vectors are numpy arrays,
+/// an undefined value is None (the CLI's null).
+#[pyclass(module = "opspace", frozen)]
+struct Analysis {
+    fields: Py<PyDict>,
+}
+
+#[pymethods]
+impl Analysis {
+    fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        self.fields.bind(py).get_item(name)?.ok_or_else(|| {
+            pyo3::exceptions::PyAttributeError::new_err(format!("Analysis has no {name:?}"))
+        })
+    }
+
+    fn __dir__(&self, py: Python<'_>) -> Vec<String> {
+        self.fields
+            .bind(py)
+            .keys()
+            .iter()
+            .filter_map(|k| k.extract::<String>().ok())
+            .collect()
+    }
+
+    /// Every entry, as a dict (a copy).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.fields.bind(py).copy()
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let d = self.fields.bind(py);
+        let get = |k: &str| {
+            d.get_item(k)
+                .ok()
+                .flatten()
+                .and_then(|v| v.extract::<f64>().ok())
+                .map_or_else(|| "None".to_owned(), |v| format!("{v:.4}"))
+        };
+        format!(
+            "opspace.Analysis(iso_accel_zero={}, iso_accel_max_speed={}, iso_force={})",
+            get("iso_accel_zero"),
+            get("iso_accel_max_speed"),
+            get("iso_force")
+        )
+    }
+}
+
+/// A built-in design by name (`opspace.preset_names()` lists them).
+#[pyfunction]
+fn preset(name: &str) -> PyResult<Arm> {
+    let design = AnyDesign::preset(name).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "preset: {name:?} is none of {}",
+            opspace::model::all_preset_names().join(", ")
+        ))
+    })?;
+    Arm::new(design)
+}
+
+/// The built-in designs' names: the planar arms, then the spatial robots.
+#[pyfunction]
+fn preset_names() -> Vec<&'static str> {
+    opspace::model::all_preset_names()
+}
+
+/// A design from its JSON text (either form: `links` or `joints`).
+#[pyfunction]
+fn from_json(text: &str) -> PyResult<Arm> {
+    Arm::new(AnyDesign::from_json(text).map_err(|e| value_error(&e))?)
+}
+
+/// A design file (`.json`, either form) or a URDF (`.urdf`, or text that opens with `<`):
+/// for a URDF its tip link (default: the deepest leaf), the task (`"position"` or
+/// `"pose"`) and the angular weight w of eq. 20 (m/rad) of a pose task.
+#[pyfunction]
+#[pyo3(signature = (path, tip = None, task = None, angular_weight = None))]
+fn load(
+    path: std::path::PathBuf,
+    tip: Option<&str>,
+    task: Option<&str>,
+    angular_weight: Option<f64>,
+) -> PyResult<Arm> {
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| PyValueError::new_err(format!("path: cannot read {}: {e}", path.display())))?;
+    let in_file = |e: DesignError| PyValueError::new_err(format!("{e} (in {})", path.display()));
+    let urdf = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+        || text.trim_start().starts_with('<');
+    let design = if urdf {
+        let mut task = task_of(task.unwrap_or("position"))?;
+        if let Some(w) = angular_weight {
+            task.angular_weight = w;
+        }
+        AnyDesign::Chain(import(&text, tip, task).map_err(in_file)?.design)
+    } else {
+        if tip.is_some() {
+            return Err(PyValueError::new_err(format!(
+                "tip: applies to a URDF, and {} is a design file",
+                path.display()
+            )));
+        }
+        let mut d = AnyDesign::from_json(&text).map_err(in_file)?;
+        match &mut d {
+            AnyDesign::Chain(c) => {
+                if let Some(task) = task {
+                    c.task.coordinates = task_of(task)?.coordinates;
+                }
+                if let Some(w) = angular_weight {
+                    c.task.angular_weight = w;
+                }
+            }
+            AnyDesign::Planar(p) => {
+                if task.is_some() {
+                    return Err(PyValueError::new_err(
+                        "task: applies to a spatial arm; a planar design's task is (x, y), or (x, y, φ) with \"orientation\": true",
+                    ));
+                }
+                if let Some(w) = angular_weight {
+                    p.task.angular_weight = w;
+                }
+            }
+        }
+        d
+    };
+    Arm::new(design).map_err(|e| PyValueError::new_err(format!("{e} (in {})", path.display())))
+}
+
+/// The module: `opspace.preset`, `opspace.load`, `opspace.from_json`, `opspace.Arm`.
+#[pymodule]
+fn _opspace(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Arm>()?;
+    m.add_class::<Analysis>()?;
+    m.add_function(wrap_pyfunction!(preset, m)?)?;
+    m.add_function(wrap_pyfunction!(preset_names, m)?)?;
+    m.add_function(wrap_pyfunction!(from_json, m)?)?;
+    m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add("DEFAULT_SAMPLES", DEFAULT_SAMPLES)?;
+    Ok(())
+}
