@@ -1,7 +1,6 @@
 //! `opspace capability`: the Cartesian capability map of a design, as CSV or JSON.
 
 use std::fmt::Write as _;
-use std::io::IsTerminal;
 use std::path::Path;
 
 use opspace::model::AnyDesign;
@@ -67,7 +66,7 @@ pub(crate) fn capability_command(a: &CapabilityArgs<'_>) -> Result<(), Failure> 
         AnyDesign::Planar(_) => {
             CapabilityMap::of_design(&design, &request).map_err(option_error)?
         }
-        AnyDesign::Chain(_) => sampled(&design, &request, started)?,
+        AnyDesign::Chain(_) => sampled(&design, &request)?,
     };
     let grid = map.grid;
     let how = if map.is_closed_form() {
@@ -90,15 +89,11 @@ pub(crate) fn capability_command(a: &CapabilityArgs<'_>) -> Result<(), Failure> 
 
 /// A chain's map by sampling, a few blocks at a time, saying how far it is on stderr when
 /// that is a terminal.
-fn sampled(
-    design: &AnyDesign,
-    request: &CapabilityRequest,
-    started: Instant,
-) -> Result<CapabilityMap, Failure> {
+fn sampled(design: &AnyDesign, request: &CapabilityRequest) -> Result<CapabilityMap, Failure> {
     let chain = design.chain().map_err(|e| fail(e.to_string()))?;
     let mut map = CapabilityMap::plan(&chain, request).map_err(option_error)?;
-    let progress = std::io::stderr().is_terminal();
     let samples = request.samples;
+    let bar = crate::progress::bar(samples as u64, "capability map", "configurations");
     // Whole blocks a step, so that the sums run in the map's one order.
     let step = 16 * BLOCK;
     let mut done = 0;
@@ -107,18 +102,9 @@ fn sampled(
         map.fill(&chain, done..end)
             .map_err(|e| fail(e.to_string()))?;
         done = end;
-        if progress {
-            let share = done as f64 / samples as f64;
-            let left = started.elapsed().as_secs_f64() * (1.0 - share) / share;
-            eprint!(
-                "\rcapability map: {:>3.0} % of {samples} configurations, {left:.0} s left   ",
-                100.0 * share
-            );
-        }
+        bar.set_position(done as u64);
     }
-    if progress {
-        eprintln!();
-    }
+    bar.finish_and_clear();
     Ok(map)
 }
 

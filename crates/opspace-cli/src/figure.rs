@@ -10,7 +10,7 @@ use opspace::{Arm, Design, MapRequest};
 use opspace_figures::{ArmOptions, Grid, ViewDirection};
 
 use crate::spatial::ModelArgs;
-use crate::{argument_error, fail, parse_axes, parse_grid, parse_list, Failure};
+use crate::{argument_error, fail, parse_axes, parse_grid, Failure};
 
 /// What `opspace figure` was asked for.
 pub struct FigureArgs<'a> {
@@ -118,12 +118,12 @@ fn payload_view(a: &FigureArgs<'_>, format: Format) -> Result<Vec<u8>, Failure> 
     let design = crate::spatial::load(a.design, a.model)?;
     let chain = design.chain().map_err(|e| fail(e.to_string()))?;
     let (q, at) = match a.q {
-        Some(text) => (parse_list("--q", text)?, format!("q = ({text})")),
+        Some(text) => (
+            crate::configuration(text, a.design, &chain)?,
+            format!("q = ({text})"),
+        ),
         None => (
-            a.design
-                .strip_prefix("preset:")
-                .and_then(opspace::model::any_preset_home)
-                .unwrap_or_else(|| chain.home().to_vec()),
+            crate::home_of(a.design, &chain),
             "the home configuration".to_owned(),
         ),
     };
@@ -241,7 +241,9 @@ pub(crate) fn format_of(path: &Path) -> Result<Format, Failure> {
 fn planar(design: Design, arg: &str, q: Option<&str>) -> Result<(String, Arm, Vec<f64>), Failure> {
     let arm = Arm::try_new(&design)?;
     let q = match q {
-        Some(text) => parse_list("--q", text)?,
+        Some(text) => {
+            crate::configuration(text, arg, &opspace::model::planar_chain::chain_of(&arm)?)?
+        }
         None => arg
             .strip_prefix("preset:")
             .and_then(opspace::preset_home)
@@ -269,7 +271,11 @@ pub(crate) fn heatmap_map_options(
     };
     let q = match crate::spatial::load(design, model)? {
         AnyDesign::Planar(d) => Some(planar(d, design, q)?.2),
-        AnyDesign::Chain(_) => q.map(|t| parse_list("--q", t)).transpose()?,
+        AnyDesign::Chain(c) => {
+            let chain = SerialChain::try_new(&c)?;
+            q.map(|t| crate::configuration(t, design, &chain))
+                .transpose()?
+        }
     };
     let elbow = if q.as_ref().and_then(|q| q.get(1)).is_some_and(|v| *v < 0.0) {
         crate::ElbowArg::Negative
@@ -391,8 +397,8 @@ pub fn figure_command(a: &FigureArgs<'_>) -> Result<Vec<u8>, Failure> {
         AnyDesign::Chain(design) => {
             let chain = SerialChain::try_new(&design)?;
             let q = match a.q {
-                Some(text) => parse_list("--q", text)?,
-                None => chain.home().to_vec(),
+                Some(text) => crate::configuration(text, a.design, &chain)?,
+                None => crate::home_of(a.design, &chain),
             };
             let name = design.name.clone();
             match a.view {

@@ -23,6 +23,7 @@ mod capability;
 mod figure;
 mod sweep;
 use sweep::sweep_command;
+mod progress;
 mod render;
 mod spatial;
 
@@ -49,6 +50,15 @@ pub(crate) enum SpaceArg {
 enum FormatArg {
     Json,
     Csv,
+}
+
+/// `eval`'s output.
+#[derive(Clone, Copy, ValueEnum)]
+enum EvalFormat {
+    /// Every quantity, as JSON.
+    Json,
+    /// The figures a designer reads, with their units, as a short table.
+    Text,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -84,12 +94,16 @@ enum Command {
     Eval {
         /// A design file, a URDF, or `preset:NAME`.
         design: String,
-        /// Joint angles (rad; m for prismatic joints), comma-separated, one per joint.
+        /// Joint angles (rad; m for prismatic joints), comma-separated, one per joint; or
+        /// `home` (the design's home configuration) or `mid` (the middle of each joint's range).
         #[arg(long, allow_hyphen_values = true)]
         q: String,
         /// Joint velocities for `jdot_qdot` (rad/s), comma-separated; zero if absent.
         #[arg(long, allow_hyphen_values = true)]
         qd: Option<String>,
+        /// `json` (every quantity) or `text` (the figures a designer reads, with units).
+        #[arg(long, value_enum, default_value = "json")]
+        format: EvalFormat,
         #[command(flatten)]
         model: ModelArgs,
     },
@@ -107,7 +121,8 @@ enum Command {
         /// `heatmap` (--figure over two joints, or for a planar arm over x, y).
         #[arg(long, default_value = "arm")]
         view: String,
-        /// Joint angles (rad), comma-separated, one per joint (the heatmap's other joints).
+        /// Joint angles (rad), comma-separated, one per joint (the heatmap's other joints);
+        /// or `home` or `mid` (the middle of each joint's range).
         #[arg(long, allow_hyphen_values = true)]
         q: Option<String>,
         /// More designs drawn beside the first on the same scale (workspace view):
@@ -376,6 +391,34 @@ fn parse_grid(text: &str) -> Result<[usize; 2], Failure> {
     ])
 }
 
+/// `--q` as a user gives it: joint values (rad; m for prismatic joints), comma-separated,
+/// or `home` (the design's home: a preset's, a chain design's `home`, each joint's 0
+/// clamped into its range otherwise) or `mid` (the middle of each joint's range).
+pub(crate) fn configuration(
+    text: &str,
+    design_arg: &str,
+    chain: &opspace::model::SerialChain,
+) -> Result<Vec<f64>, Failure> {
+    match text.trim() {
+        "home" => Ok(home_of(design_arg, chain)),
+        "mid" => Ok(chain
+            .joint_ranges()
+            .iter()
+            .map(|r| 0.5 * (r.min + r.max))
+            .collect()),
+        _ => parse_list("--q", text),
+    }
+}
+
+/// The home configuration of the design `design_arg` names (a preset's own, else the
+/// chain's).
+pub(crate) fn home_of(design_arg: &str, chain: &opspace::model::SerialChain) -> Vec<f64> {
+    design_arg
+        .strip_prefix("preset:")
+        .and_then(opspace::model::any_preset_home)
+        .unwrap_or_else(|| chain.home().to_vec())
+}
+
 /// `alias` if the command line used it (`--alias V` or `--alias=V`), else `name`: a
 /// message names an option as the user typed it.
 pub(crate) fn as_typed(name: &'static str, alias: &'static str) -> &'static str {
@@ -413,13 +456,17 @@ fn parse_axes(text: &str) -> Result<[usize; 2], Failure> {
     Ok([number(a)?, number(b)?])
 }
 
-fn eval(design: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Value, Failure> {
-    let design = match spatial::load(design, model)? {
+fn eval(design_arg: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Result<Value, Failure> {
+    let design = match spatial::load(design_arg, model)? {
         AnyDesign::Planar(d) => d,
-        AnyDesign::Chain(c) => return spatial::eval_chain(&c, q, qd),
+        AnyDesign::Chain(c) => return spatial::eval_chain(&c, design_arg, q, qd),
     };
     let arm = Arm::try_new(&design)?;
-    let q = parse_list("--q", q)?;
+    let q = configuration(
+        q,
+        design_arg,
+        &opspace::model::planar_chain::chain_of(&arm)?,
+    )?;
     let qd = qd
         .map(|t| parse_list("--qd", t))
         .transpose()?
@@ -654,6 +701,9 @@ fn map_command(
     } else {
         None
     };
+    // A map too large to keep is long to compute: say that it runs.
+    let _spinner =
+        (nx * ny > KEEP_CELLS).then(|| progress::spinner(&format!("map of {nx}×{ny} cells")));
     let mut w = io::BufWriter::with_capacity(1 << 16, out);
     let io = |e: io::Error| stdout_error(&e);
     let each_block = |f: &mut BlockSink<'_>| for_each_block(&stream, kept.as_deref(), f);
@@ -1042,7 +1092,10 @@ fn optimize_command(c: &OptimizeCmd<'_>) -> Result<Value, Failure> {
     // Everything that can be checked is checked before the run.
     let destination = Destination::claim(out)?;
     let t0 = std::time::Instant::now();
-    let report = optimize::optimize(&start, &cons, &options)?;
+    let spinner = progress::spinner(&format!("optimizing {}", start.name));
+    let report = optimize::optimize(&start, &cons, &options);
+    spinner.finish_and_clear();
+    let report = report?;
     let seconds = t0.elapsed().as_secs_f64();
     destination.commit(&(report.design.to_json() + "\n"))?;
     Ok(json!({
@@ -1107,8 +1160,15 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             design,
             q,
             qd,
+            format,
             model,
-        } => emit(out, &pretty(&eval(&design, &q, qd.as_deref(), &model)?)),
+        } => {
+            let v = eval(&design, &q, qd.as_deref(), &model)?;
+            match format {
+                EvalFormat::Json => emit(out, &pretty(&v)),
+                EvalFormat::Text => emit(out, &render::text_report(&v)),
+            }
+        }
         Command::Capability {
             design,
             voxel,

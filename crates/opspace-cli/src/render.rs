@@ -60,3 +60,78 @@ pub fn add_measures(
         o.extend(e);
     }
 }
+
+/// `eval --format text`: the figures a designer reads, with their units, from `eval`'s
+/// JSON (so that both forms say the same, for every arm). A figure `eval` leaves null (at
+/// a singular configuration) reads "undefined (singular)".
+#[must_use]
+pub fn text_report(v: &Value) -> String {
+    let num = |key: &str, digits: usize| match v[key].as_f64() {
+        Some(x) => format!("{x:.digits$}"),
+        None => "undefined (singular)".to_owned(),
+    };
+    let list = |key: &str, digits: usize| {
+        v[key].as_array().map_or_else(String::new, |a| {
+            a.iter()
+                .map(|x| {
+                    x.as_f64()
+                        .map_or_else(|| "-".to_owned(), |x| format!("{x:.digits$}"))
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+    };
+    let joints = |key: &str| match v[key].as_array() {
+        None => "all (singular)".to_owned(),
+        Some(a) if a.is_empty() => "none".to_owned(),
+        Some(a) => a
+            .iter()
+            .filter_map(Value::as_u64)
+            .map(|i| (i + 1).to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+    };
+    let rows = [
+        (
+            "design",
+            v["design"].as_str().unwrap_or_default().to_owned(),
+        ),
+        ("q (rad)", list("q", 4)),
+        ("tool point (m)", list("tool_in_base", 4)),
+        ("r0, zero velocity (m/s²)", num("iso_accel_zero", 3)),
+        (
+            "rv, maximum velocities (m/s²)",
+            num("iso_accel_max_speed", 3),
+        ),
+        ("isotropic force (N)", num("iso_force", 2)),
+        ("σ_min(E0) (m/s²)", num("sigma_min_zero", 3)),
+        ("‖E0‖ (m/s²)", num("norm_e_zero", 3)),
+        ("κ(E0)", num("cond_e_zero", 2)),
+        ("local cost C (s²/m)", num("local_cost", 5)),
+        ("available torque γ0 (N·m)", list("gamma_zero", 2)),
+        ("saturated at zero velocity", joints("saturated_zero")),
+        (
+            "saturated at maximum velocities",
+            joints("saturated_max_speed"),
+        ),
+        (
+            "singular",
+            if v["singular"].as_bool().unwrap_or(false) {
+                "yes"
+            } else {
+                "no"
+            }
+            .to_owned(),
+        ),
+    ];
+    let width = rows
+        .iter()
+        .map(|(k, _)| k.chars().count())
+        .max()
+        .unwrap_or(0);
+    rows.iter()
+        .map(|(k, val)| format!("{k:<width$}  {val}"))
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
+}

@@ -396,9 +396,14 @@ pub fn import_command(urdf: &str, m: &ModelArgs) -> Result<String, Failure> {
 
 /// `opspace eval` on a chain: the planar keys with the chain's shapes, and the task's
 /// coordinates.
-pub fn eval_chain(design: &JointsDesign, q: &str, qd: Option<&str>) -> Result<Value, Failure> {
+pub fn eval_chain(
+    design: &JointsDesign,
+    design_arg: &str,
+    q: &str,
+    qd: Option<&str>,
+) -> Result<Value, Failure> {
     let chain = SerialChain::try_new(design)?;
-    let q = parse_list("--q", q)?;
+    let q = crate::configuration(q, design_arg, &chain)?;
     let qd = qd
         .map(|t| parse_list("--qd", t))
         .transpose()?
@@ -652,7 +657,10 @@ pub fn optimize_chain_command(
     }
     let destination = crate::Destination::claim(c.out)?;
     let t0 = std::time::Instant::now();
-    let r = optimize_chain(start, &cons, &options).map_err(|e| {
+    let spinner = crate::progress::spinner(&format!("optimizing {}", start.name));
+    let r = optimize_chain(start, &cons, &options);
+    spinner.finish_and_clear();
+    let r = r.map_err(|e| {
         if e.field() == "constraints.torque_budget" && c.torque_budget.is_some() {
             fail(e.with_field("--torque-budget").to_string())
         } else {

@@ -120,7 +120,13 @@ pub fn sweep_command(
     std::fs::create_dir_all(dir)
         .map_err(|e| fail(format!("--out: cannot create {}: {e}", dir.display())))?;
     let t0 = std::time::Instant::now();
-    let reports: Vec<Report> = optimize::sweep_budgets(start, cons, options, &budgets)?;
+    let mut sweep = optimize::Sweep::new(start, cons, options, &budgets)?;
+    let bar = crate::progress::bar(budgets.len() as u64, "torque sweep", "budgets");
+    while sweep.step()? {
+        bar.set_position(sweep.points().len() as u64);
+    }
+    bar.finish_and_clear();
+    let reports: Vec<Report> = sweep.into_points();
     let seconds = t0.elapsed().as_secs_f64();
     let space = Space::default_for(&Arm::try_new(start)?);
     let mut rows = Vec::new();
@@ -202,7 +208,11 @@ pub fn sweep_chain_command(
     std::fs::create_dir_all(dir)
         .map_err(|e| fail(format!("--out: cannot create {}: {e}", dir.display())))?;
     let t0 = std::time::Instant::now();
-    while sweep.step()? {}
+    let bar = crate::progress::bar(budgets.len() as u64, "torque sweep", "budgets");
+    while sweep.step()? {
+        bar.set_position(sweep.points().len() as u64);
+    }
+    bar.finish_and_clear();
     let seconds = t0.elapsed().as_secs_f64();
     let row = |name: &str, s: &BoxSummary, sum: f64| Row {
         name: name.to_owned(),

@@ -666,3 +666,97 @@ fn optimize_sizes_a_spatial_arms_actuators_within_its_own_torque() {
         );
     }
 }
+
+#[test]
+fn q_home_and_mid_name_configurations_of_every_arm() {
+    for name in [
+        "khatib-burdick-1986-initial",
+        "planar-3r-orientation",
+        "ur5",
+        "franka-panda",
+    ] {
+        let design = format!("preset:{name}");
+        let (code, out, err) = opspace(&["eval", &design, "--q", "home"]);
+        assert_eq!(code, 0, "{name}: {err}");
+        let home: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let q: Vec<String> = home["q"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap().to_string())
+            .collect();
+        let (_, again, _) = opspace(&["eval", &design, "--q", &q.join(",")]);
+        assert_eq!(again, out, "{name}: --q home is the home configuration");
+        let (code, out, err) = opspace(&["eval", &design, "--q", "mid"]);
+        assert_eq!(code, 0, "{name}: {err}");
+        let mid: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(mid["q"].as_array().unwrap().len(), q.len());
+    }
+    // The UR5's joints run from −2π to 2π: the middle is 0.
+    let (_, out, _) = opspace(&["eval", "preset:ur5", "--q", "mid"]);
+    let mid: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(mid["q"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|v| v.as_f64().unwrap().abs() < 1e-12));
+}
+
+#[test]
+fn eval_as_text_is_a_short_table_of_the_jsons_figures_with_units() {
+    for design in ["preset:khatib-burdick-1986-initial", "preset:franka-panda"] {
+        let (_, json_out, _) = opspace(&["eval", design, "--q", "home"]);
+        let v: serde_json::Value = serde_json::from_str(&json_out).unwrap();
+        let (code, text, err) = opspace(&["eval", design, "--q", "home", "--format", "text"]);
+        assert_eq!(code, 0, "{err}");
+        assert!(text.lines().count() <= 20, "{text}");
+        let line = |start: &str| {
+            text.lines()
+                .find(|l| l.starts_with(start))
+                .unwrap_or_else(|| panic!("no {start} in {text}"))
+                .split_whitespace()
+                .last()
+                .unwrap()
+                .to_owned()
+        };
+        let r0 = v["iso_accel_zero"].as_f64().unwrap();
+        assert_eq!(line("r0, zero velocity (m/s²)"), format!("{r0:.3}"));
+        let f = v["iso_force"].as_f64().unwrap();
+        assert_eq!(line("isotropic force (N)"), format!("{f:.2}"));
+    }
+}
+
+#[test]
+fn long_runs_show_progress_on_a_terminal_and_nothing_otherwise() {
+    // Under a pseudo-terminal (util-linux `script`), a sweep draws its bar on stderr; into
+    // a pipe it says nothing.
+    let dir = std::env::temp_dir().join(format!("opspace-progress-{}", std::process::id()));
+    let args = format!(
+        "{} optimize preset:khatib-burdick-1986-initial --sweep-budget 600:900:3 --max-iterations 20 --out {}",
+        env!("CARGO_BIN_EXE_opspace"),
+        dir.join("tty").display()
+    );
+    let tty = std::process::Command::new("script")
+        .args(["-qec", &format!("{args} > /dev/null"), "/dev/null"])
+        .output()
+        .expect("script runs");
+    let seen = String::from_utf8_lossy(&tty.stdout);
+    assert!(tty.status.success(), "{seen}");
+    assert!(
+        seen.contains("torque sweep [") && seen.contains("budgets"),
+        "{seen:?}"
+    );
+    let piped = std::process::Command::new("bash")
+        .args([
+            "-c",
+            &format!("{args} > /dev/null").replace("/tty", "/pipe"),
+        ])
+        .output()
+        .unwrap();
+    assert!(piped.status.success());
+    assert!(
+        piped.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&piped.stderr)
+    );
+}
