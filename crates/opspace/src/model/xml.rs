@@ -249,6 +249,15 @@ pub fn screen(text: &str) -> Result<Screened, DesignError> {
                     version_1_0 = v.trim() == "1.0";
                 }
             }
+            if let Some((name, value)) = attrs.iter().find(|(a, v)| reserved_namespace(a, v)) {
+                return Err(refuse(
+                    text,
+                    i,
+                    format!(
+                        "{name}=\"{value}\" declares a reserved namespace (the prefix xmlns and the xmlns and xml namespaces cannot be bound)"
+                    ),
+                ));
+            }
             if let Some(quat) = attr("quat_xyzw") {
                 check_quaternion(text, i, &stack, name, quat, version_1_0)?;
             }
@@ -293,6 +302,18 @@ pub fn screen(text: &str) -> Result<Screened, DesignError> {
         return Err(refuse(text, text.len(), "no root element"));
     }
     Ok(Screened { elements, depth })
+}
+
+/// A namespace declaration the Namespaces in XML recommendation forbids (§3): the prefix
+/// `xmlns` declared, or a prefix bound to the `xmlns` or `xml` namespace's name. urdf-rs's
+/// XML layer (RustyXML) accepts `xmlns:xmlns` and then panics writing the element back.
+fn reserved_namespace(name: &str, value: &str) -> bool {
+    const XMLNS: &str = "http://www.w3.org/2000/xmlns/";
+    const XML: &str = "http://www.w3.org/XML/1998/namespace";
+    let Some(prefix) = name.strip_prefix("xmlns:") else {
+        return name == "xmlns" && (value == XMLNS || value == XML);
+    };
+    prefix == "xmlns" || value == XMLNS || (value == XML && prefix != "xml")
 }
 
 /// A `quat_xyzw` the parser would read wrongly: not four finite numbers of non-zero norm,
@@ -389,6 +410,26 @@ mod tests {
         assert!(message("<robot a=b/>").contains("not quoted"));
         assert!(message("<!-- open").contains("never closed"));
         assert!(message("").contains("no root element"));
+    }
+
+    #[test]
+    fn reserved_namespace_declarations_are_refused() {
+        // Found by the fuzzer: `xmlns:xmlns` made urdf-rs's XML layer panic.
+        for decl in [
+            r#"xmlns:xmlns="http://x""#,
+            r#"xmlns:a="http://www.w3.org/2000/xmlns/""#,
+            r#"xmlns:a="http://www.w3.org/XML/1998/namespace""#,
+            r#"xmlns="http://www.w3.org/2000/xmlns/""#,
+        ] {
+            let m = message(&format!(
+                "<robot name=\"r\" {decl}><link name=\"l\"/></robot>"
+            ));
+            assert!(m.contains("declares a reserved namespace"), "{decl}: {m}");
+        }
+        assert!(screen(
+            r#"<robot xmlns:xacro="http://wiki.ros.org/xacro"><link name="l"/></robot>"#
+        )
+        .is_ok());
     }
 
     #[test]
