@@ -992,7 +992,7 @@ fn map_prints_what_eval_prints_where_ev_does_not_exist() {
         q,
     ]));
     assert_eq!(e["norm_e_max_speed"], Value::Null);
-    let m = json(&opspace(&[
+    let map = [
         "map",
         "preset:ur5",
         "--task",
@@ -1003,24 +1003,12 @@ fn map_prints_what_eval_prints_where_ev_does_not_exist() {
         q,
         "--grid",
         "2x2",
-    ]));
+    ];
+    let m = json(&opspace(&map));
     for figure in ["norm_e_max_speed", "cond_e_max_speed", "cond_e_zero"] {
         assert_eq!(m["metrics"][figure][0][0], Value::Null, "{figure}");
     }
-    let csv = opspace(&[
-        "map",
-        "preset:ur5",
-        "--task",
-        "pose",
-        "--joints",
-        "1,2",
-        "--at",
-        q,
-        "--grid",
-        "2x2",
-        "--format",
-        "csv",
-    ]);
+    let csv = opspace(&[&map[..], &["--format", "csv"]].concat());
     assert_eq!(csv.code, Some(0), "{}", csv.err);
     let header: Vec<&str> = csv.out.lines().next().unwrap().split(',').collect();
     let first: Vec<&str> = csv.out.lines().nth(1).unwrap().split(',').collect();
@@ -1079,13 +1067,8 @@ fn a_heatmaps_csv_is_the_maps_csv_streamed() {
     std::fs::remove_file(&big).unwrap();
 }
 
-const TWO_JOINTS: &str = r#"<robot name="arm">
-  <link name="base"/>
-  <link name="upper"><inertial><origin xyz="0 0 0.2"/><mass value="2.0"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.004"/></inertial></link>
-  <link name="fore"><inertial><origin xyz="0 0 0.15"/><mass value="1.0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial></link>
-  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><origin xyz="0 0 0.1"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="50" velocity="3"/></joint>
-  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0 0 0.4"/><axis xyz="0 1 0"/><limit lower="-2.5" upper="2.5" effort="20" velocity="4"/></joint>
-</robot>"#;
+/// spatial.rs's two-joint arm.
+const TWO_JOINTS: &str = include_str!("fixtures/two-joint-arm.urdf");
 
 #[test]
 fn a_refused_urdf_is_one_line_without_a_note_or_a_backtrace() {

@@ -189,13 +189,8 @@ fn map_summarises_a_chain_over_its_box_and_maps_a_joint_pair() {
 }
 
 /// A two-joint arm; `edit` rewrites it into one bad URDF.
-const ARM: &str = r#"<robot name="arm">
-  <link name="base"/>
-  <link name="upper"><inertial><origin xyz="0 0 0.2"/><mass value="2.0"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.004"/></inertial></link>
-  <link name="fore"><inertial><origin xyz="0 0 0.15"/><mass value="1.0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial></link>
-  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><origin xyz="0 0 0.1"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="50" velocity="3"/></joint>
-  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0 0 0.4"/><axis xyz="0 1 0"/><limit lower="-2.5" upper="2.5" effort="20" velocity="4"/></joint>
-</robot>"#;
+/// A two-joint arm in the x-z plane, both joints about y (shared with reliability.rs).
+const ARM: &str = include_str!("fixtures/two-joint-arm.urdf");
 
 #[test]
 fn a_good_urdf_evaluates() {
