@@ -37,10 +37,28 @@ fn place(text: &str, at: usize) -> String {
     format!("line {line}, column {column}")
 }
 
+/// A parse error at `at`. The message quotes the document, so its control characters are
+/// escaped: a message is one line.
 fn refuse(text: &str, at: usize, message: impl std::fmt::Display) -> DesignError {
+    let mut line = String::new();
+    for c in message.to_string().chars() {
+        if c.is_control() {
+            line.extend(c.escape_default());
+        } else {
+            line.push(c);
+        }
+    }
     DesignError::Parse {
         field: "urdf".into(),
-        message: format!("{}: {message}", place(text, at)),
+        message: format!("{}: {line}", place(text, at)),
+    }
+}
+
+/// At most 60 characters of the document's `text`, for a message.
+fn short(text: &str) -> String {
+    match text.char_indices().nth(60) {
+        Some((end, _)) => format!("{}…", &text[..end]),
+        None => text.to_owned(),
     }
 }
 
@@ -254,7 +272,9 @@ pub fn screen(text: &str) -> Result<Screened, DesignError> {
                     text,
                     i,
                     format!(
-                        "{name}=\"{value}\" declares a reserved namespace (the prefix xmlns and the xmlns and xml namespaces cannot be bound)"
+                        "{}=\"{}\" declares a reserved namespace (the prefix xmlns and the xmlns and xml namespaces cannot be bound)",
+                        short(name),
+                        short(value)
                     ),
                 ));
             }
@@ -430,6 +450,12 @@ mod tests {
             r#"<robot xmlns:xacro="http://wiki.ros.org/xacro"><link name="l"/></robot>"#
         )
         .is_ok());
+        // Found by the fuzzer next: the value quoted as it was, newlines and all.
+        let m = message("<robot xmlns:xmlns=\"a\nb\rc\"/>");
+        assert!(
+            !m.contains('\n') && !m.contains('\r') && m.contains("a\\nb\\rc"),
+            "{m}"
+        );
     }
 
     #[test]
