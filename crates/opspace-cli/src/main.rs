@@ -1098,7 +1098,27 @@ fn optimize_command(c: &OptimizeCmd<'_>) -> Result<Value, Failure> {
     let report = report?;
     let seconds = t0.elapsed().as_secs_f64();
     destination.commit(&(report.design.to_json() + "\n"))?;
+    let words = render::in_words(
+        &render::Outcome {
+            mean_iso_accel_zero: [
+                report.before.summary.mean_iso_accel_zero,
+                report.after.summary.mean_iso_accel_zero,
+            ],
+            mean_iso_accel_max_speed: [
+                report.before.summary.mean_iso_accel_max_speed,
+                report.after.summary.mean_iso_accel_max_speed,
+            ],
+            global_cost: [
+                report.before.summary.global_cost,
+                report.after.summary.global_cost,
+            ],
+            sum_peak_torque: [start.sum_peak_torque(), report.design.sum_peak_torque()],
+            converged: report.converged,
+        },
+        &out.display().to_string(),
+    );
     Ok(json!({
+        "in_words": words,
         "out": out.display().to_string(),
         "iterations": report.iterations,
         "evaluations": report.evaluations,

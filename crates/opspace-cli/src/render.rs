@@ -135,3 +135,47 @@ pub fn text_report(v: &Value) -> String {
         .join("\n")
         + "\n"
 }
+
+/// The figures of a design before and after a study.
+pub struct Outcome {
+    /// ā0 before and after (m/s²).
+    pub mean_iso_accel_zero: [f64; 2],
+    /// āv before and after (m/s²).
+    pub mean_iso_accel_max_speed: [f64; 2],
+    /// The global cost before and after (s²/m), where defined.
+    pub global_cost: [Option<f64>; 2],
+    /// Σ Γ̄0 before and after (N·m).
+    pub sum_peak_torque: [f64; 2],
+    /// Whether the search converged.
+    pub converged: bool,
+}
+
+/// An optimizer's report in a designer's words: what changed, by how much, at what torque,
+/// and whether the search finished.
+#[must_use]
+pub fn in_words(o: &Outcome, out: &str) -> String {
+    let change = |[a, b]: [f64; 2], unit: &str| {
+        let pct = if a.abs() > 0.0 {
+            format!(" ({:+.0} %)", 100.0 * (b - a) / a)
+        } else {
+            String::new()
+        };
+        format!("{a:.1} → {b:.1} {unit}{pct}")
+    };
+    let cost = match o.global_cost {
+        [Some(a), Some(b)] => format!(", global cost {a:.3} → {b:.3} s²/m"),
+        _ => String::new(),
+    };
+    format!(
+        "ā0 {}, āv {}{cost}, Σ Γ̄0 {:.0} → {:.0} N·m; {}; the design is in {out}",
+        change(o.mean_iso_accel_zero, "m/s²"),
+        change(o.mean_iso_accel_max_speed, "m/s²"),
+        o.sum_peak_torque[0],
+        o.sum_peak_torque[1],
+        if o.converged {
+            "the search converged"
+        } else {
+            "the search stopped at its iteration limit (--max-iterations), not converged"
+        }
+    )
+}

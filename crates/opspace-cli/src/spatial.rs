@@ -681,7 +681,21 @@ pub fn optimize_chain_command(
             "samples": b.samples,
         })
     };
+    let words = crate::render::in_words(
+        &crate::render::Outcome {
+            mean_iso_accel_zero: [r.before.mean_iso_accel_zero, r.after.mean_iso_accel_zero],
+            mean_iso_accel_max_speed: [
+                r.before.mean_iso_accel_max_speed,
+                r.after.mean_iso_accel_max_speed,
+            ],
+            global_cost: [r.before.global_cost, r.after.global_cost],
+            sum_peak_torque: r.sum_peak_torque,
+            converged: r.converged,
+        },
+        &c.out.display().to_string(),
+    );
     Ok(json!({
+        "in_words": words,
         "out": c.out.display().to_string(),
         "objective": "iso-accel",
         "before": s(&r.before),

@@ -760,3 +760,42 @@ fn long_runs_show_progress_on_a_terminal_and_nothing_otherwise() {
         String::from_utf8_lossy(&piped.stderr)
     );
 }
+
+#[test]
+fn the_optimizers_report_says_what_changed_in_a_designers_words() {
+    let dir = std::env::temp_dir().join(format!("opspace-words-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for design in ["preset:khatib-burdick-1986-initial", "preset:ur5"] {
+        let out = dir.join("opt.json").display().to_string();
+        let (code, stdout, err) = opspace(&[
+            "optimize",
+            design,
+            "--max-iterations",
+            "4",
+            "--restarts",
+            "0",
+            "--out",
+            &out,
+        ]);
+        assert_eq!(code, 0, "{design}: {err}");
+        let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+        let words = v["in_words"].as_str().unwrap();
+        let (a0, a1) = match v.get("mean_iso_accel_zero_before") {
+            Some(b) => (
+                b.as_f64().unwrap(),
+                v["mean_iso_accel_zero_after"].as_f64().unwrap(),
+            ),
+            None => (
+                v["before"]["mean_iso_accel_zero"].as_f64().unwrap(),
+                v["after"]["mean_iso_accel_zero"].as_f64().unwrap(),
+            ),
+        };
+        assert!(
+            words.starts_with(&format!("ā0 {a0:.1} → {a1:.1} m/s²")),
+            "{words}"
+        );
+        assert!(words.contains("N·m") && words.ends_with(&out), "{words}");
+        // Four iterations do not converge: the report says so.
+        assert!(words.contains("not converged"), "{words}");
+    }
+}
