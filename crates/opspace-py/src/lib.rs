@@ -378,6 +378,51 @@ impl Arm {
         Ok(d)
     }
 
+    /// A map over two joints `joints` (numbered from 1, as the CLI numbers them) on a grid
+    /// of `grid` = (nx, ny) cell centres over their ranges, the other joints at `at` (the
+    /// home configuration by default): a dict with `x` (nx,), `y` (ny,) and each figure as
+    /// an (ny, nx) array (row iy, column ix; NaN where undefined or refused): `opspace map`
+    /// of a chain, for every arm.
+    #[pyo3(signature = (joints = (1, 2), grid = (64, 64), at = None))]
+    fn map<'py>(
+        &self,
+        py: Python<'py>,
+        joints: (usize, usize),
+        grid: (usize, usize),
+        at: Option<PyArrayLike1<'py, f64, AllowTypeChange>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let axes = [joints.0, joints.1].map(|j| j.wrapping_sub(1));
+        if axes.iter().any(|&j| j >= self.chain.dof()) {
+            return Err(PyValueError::new_err(format!(
+                "joints: ({}, {}): two joints numbered 1 to {}",
+                joints.0,
+                joints.1,
+                self.chain.dof()
+            )));
+        }
+        let at = at.map(|a| self.q_of(&a));
+        let chain = &self.chain;
+        let m = py
+            .detach(|| {
+                opspace::workspace::chain::chain_map(chain, axes, at.as_deref(), [grid.0, grid.1])
+            })
+            .map_err(|e| value_error(&e))?;
+        let (nx, ny) = (m.x.len(), m.y.len());
+        let d = PyDict::new(py);
+        d.set_item("x", vector(py, &m.x))?;
+        d.set_item("y", vector(py, &m.y))?;
+        d.set_item("at", vector(py, &m.at))?;
+        for f in Figure::ALL {
+            let a = Array2::from_shape_fn((ny, nx), |(iy, ix)| {
+                m.samples[iy * nx + ix]
+                    .and_then(|s| f.defined(&s))
+                    .unwrap_or(f64::NAN)
+            });
+            d.set_item(f.name(), a.into_pyarray(py))?;
+        }
+        Ok(d)
+    }
+
     /// The workspace summary over the joint box: ā0, āv and the global cost (eq. 27 over
     /// ∫ w) by randomised quasi-Monte Carlo on `samples` configurations with the rotations
     /// seeded by `seed`, with their standard errors: `opspace map --summary` of a chain.
@@ -538,6 +583,122 @@ fn load(
     Arm::new(design).map_err(|e| PyValueError::new_err(format!("{e} (in {})", path.display())))
 }
 
+/// The design study of `arm` (the paper's sections 5 and 6): for a planar arm its link
+/// lengths, masses and actuators under the paper's structural model and `torque_budget`
+/// (Σ Γ̄0, N·m; default none), maximising ā0 + āv (`objective="iso-accel"`) or minimising
+/// eq. 27's cost (`"paper-cost"`); for a spatial arm its actuators and link lengths under
+/// the budget (default its own Σ Γ̄0), maximising ā0 + āv. Returns the optimized arm and
+/// the report, as `opspace optimize` prints it in short (`in_words` among it). Releases
+/// the GIL while it runs.
+#[pyfunction]
+#[pyo3(signature = (arm, torque_budget = None, objective = "iso-accel", seed = 1, max_iterations = 400, restarts = 1))]
+fn optimize<'py>(
+    py: Python<'py>,
+    arm: &Arm,
+    torque_budget: Option<f64>,
+    objective: &str,
+    seed: u64,
+    max_iterations: usize,
+    restarts: usize,
+) -> PyResult<(Arm, Bound<'py, PyDict>)> {
+    use opspace::optimize::scaling::{optimize_chain, ScalingConstraints, ScalingOptions};
+    use opspace::optimize::{Constraints, Objective, OptimizeOptions};
+    let d = PyDict::new(py);
+    let budget = |e: DesignError| {
+        if e.field() == "constraints.torque_budget" {
+            value_error(&e.with_field("torque_budget"))
+        } else {
+            value_error(&e)
+        }
+    };
+    let (design, before, after, torque, converged) = match &arm.design {
+        AnyDesign::Planar(start) => {
+            let objective = match objective {
+                "iso-accel" => Objective::default_iso_accel(),
+                "paper-cost" => Objective::PaperCost,
+                other => {
+                    return Err(PyValueError::new_err(format!(
+                        "objective: {other:?}: \"iso-accel\" (ā0 + āv) or \"paper-cost\" (eq. 27)"
+                    )))
+                }
+            };
+            let mut cons = Constraints::paper(start).map_err(|e| value_error(&e))?;
+            cons.torque_budget = torque_budget;
+            cons.validate(start).map_err(budget)?;
+            let options = OptimizeOptions {
+                seed,
+                max_iterations,
+                restarts,
+                ..OptimizeOptions::for_objective(objective)
+            };
+            let r = py
+                .detach(|| opspace::optimize::optimize(start, &cons, &options))
+                .map_err(budget)?;
+            d.set_item("iterations", r.iterations)?;
+            d.set_item("evaluations", r.evaluations)?;
+            d.set_item("objective", r.objective_name)?;
+            d.set_item("cost_before", r.before.objective)?;
+            d.set_item("cost_after", r.after.objective)?;
+            let (b, a) = (r.before.summary, r.after.summary);
+            (
+                AnyDesign::Planar(r.design.clone()),
+                [b.mean_iso_accel_zero, b.mean_iso_accel_max_speed],
+                [a.mean_iso_accel_zero, a.mean_iso_accel_max_speed],
+                [start.sum_peak_torque(), r.design.sum_peak_torque()],
+                r.converged,
+            )
+        }
+        AnyDesign::Chain(start) => {
+            if objective != "iso-accel" {
+                return Err(PyValueError::new_err(
+                    "objective: a spatial arm's study maximises ā0 + āv (\"iso-accel\"); eq. 27's cost is for planar designs",
+                ));
+            }
+            let cons = ScalingConstraints {
+                torque_budget,
+                ..ScalingConstraints::default()
+            };
+            let options = ScalingOptions {
+                seed,
+                max_iterations,
+                restarts,
+                ..ScalingOptions::default()
+            };
+            let r = py
+                .detach(|| optimize_chain(start, &cons, &options))
+                .map_err(budget)?;
+            d.set_item("iterations", r.iterations)?;
+            d.set_item("evaluations", r.evaluations)?;
+            d.set_item("objective", "iso-accel")?;
+            d.set_item("cost_before", r.objective[0])?;
+            d.set_item("cost_after", r.objective[1])?;
+            d.set_item("torque_factors", r.torque_factors.clone())?;
+            d.set_item("length_scales", r.length_scales.clone())?;
+            (
+                AnyDesign::Chain(r.design.clone()),
+                [
+                    r.before.mean_iso_accel_zero,
+                    r.before.mean_iso_accel_max_speed,
+                ],
+                [
+                    r.after.mean_iso_accel_zero,
+                    r.after.mean_iso_accel_max_speed,
+                ],
+                r.sum_peak_torque,
+                r.converged,
+            )
+        }
+    };
+    d.set_item("mean_iso_accel_zero_before", before[0])?;
+    d.set_item("mean_iso_accel_zero_after", after[0])?;
+    d.set_item("mean_iso_accel_max_speed_before", before[1])?;
+    d.set_item("mean_iso_accel_max_speed_after", after[1])?;
+    d.set_item("sum_peak_torque_before", torque[0])?;
+    d.set_item("sum_peak_torque_after", torque[1])?;
+    d.set_item("converged", converged)?;
+    Ok((Arm::new(design)?, d))
+}
+
 /// The module: `opspace.preset`, `opspace.load`, `opspace.from_json`, `opspace.Arm`.
 #[pymodule]
 fn _opspace(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -547,6 +708,7 @@ fn _opspace(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(preset_names, m)?)?;
     m.add_function(wrap_pyfunction!(from_json, m)?)?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add_function(wrap_pyfunction!(optimize, m)?)?;
     m.add("DEFAULT_SAMPLES", DEFAULT_SAMPLES)?;
     Ok(())
 }

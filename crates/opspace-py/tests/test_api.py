@@ -96,3 +96,37 @@ def test_the_summary_is_the_clis_default():
     s = opspace.preset("franka-panda").summary()
     assert s["samples"] == opspace.DEFAULT_SAMPLES == 16384
     assert 0 < s["standard_error"]["mean_iso_accel_zero"] < 0.01 * s["mean_iso_accel_zero"]
+
+
+def test_a_map_is_the_figures_of_its_cells():
+    arm = opspace.preset("franka-panda")
+    m = arm.map(joints=(2, 4), grid=(7, 5))
+    assert m["x"].shape == (7,) and m["y"].shape == (5,)
+    assert m["iso_accel_zero"].shape == (5, 7)
+    for iy in [0, 4]:
+        for ix in [0, 3, 6]:
+            q = m["at"].copy()
+            q[1], q[3] = m["x"][ix], m["y"][iy]
+            want = arm.analyze(q).iso_accel_zero
+            assert m["iso_accel_zero"][iy, ix] == pytest.approx(want, rel=1e-9)
+    with pytest.raises(ValueError, match=r"^joints: \(1, 9\)"):
+        arm.map(joints=(1, 9))
+
+
+@pytest.mark.parametrize("name", ["khatib-burdick-1986-initial", "ur5"])
+def test_optimize_returns_a_better_arm_within_the_budget(name):
+    arm = opspace.preset(name)
+    budget = json_sum_peak(arm)
+    better, report = opspace.optimize(arm, torque_budget=budget, max_iterations=30, restarts=0)
+    assert isinstance(better, opspace.Arm) and better.dof == arm.dof
+    gain = lambda r, k: r[f"mean_iso_accel_zero_{k}"] + r[f"mean_iso_accel_max_speed_{k}"]
+    assert gain(report, "after") >= gain(report, "before")
+    assert json_sum_peak(better) <= budget * (1 + 1e-9)
+    with pytest.raises(ValueError, match=r"^objective"):
+        opspace.optimize(arm, objective="nope")
+
+
+def json_sum_peak(arm):
+    d = json.loads(arm.to_json())
+    parts = d["links"] if "links" in d else d["joints"]
+    return sum(p["actuator"]["peak_torque"] for p in parts)

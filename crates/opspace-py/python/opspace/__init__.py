@@ -2,11 +2,12 @@
 
 Load an arm (``preset``, ``load`` for a design file or a URDF, ``from_json``), then
 ``arm.analyze(q)`` for one configuration, ``arm.figures(Q)`` for many at once on every
-core, ``arm.summary()`` for the workspace averages. Every error is a ``ValueError`` whose
+core, ``arm.map()`` over two joints, ``arm.summary()`` for the workspace averages,
+``optimize(arm)`` for the design study. Every error is a ``ValueError`` whose
 message names the field, joint or link at fault, as the ``opspace`` command line does.
 """
 
-from ._opspace import DEFAULT_SAMPLES, Analysis, Arm, from_json, load, preset, preset_names
+from ._opspace import DEFAULT_SAMPLES, Analysis, Arm, from_json, load, optimize, preset, preset_names
 
 __all__ = [
     "DEFAULT_SAMPLES",
@@ -14,6 +15,7 @@ __all__ = [
     "Arm",
     "from_json",
     "load",
+    "optimize",
     "preset",
     "preset_names",
 ]

@@ -101,6 +101,13 @@ class Arm:
         """
     def figures(self, q: ArrayLike) -> dict[str, npt.NDArray[Any]]:
         """The figures of each row of Q (N, n): (N,) arrays, and ``refused`` (N,) bool."""
+    def map(
+        self,
+        joints: tuple[int, int] = (1, 2),
+        grid: tuple[int, int] = (64, 64),
+        at: Optional[ArrayLike] = None,
+    ) -> dict[str, npt.NDArray[np.float64]]:
+        """Each figure over two joints (numbered from 1): (ny, nx) arrays, and x, y, at."""
     def summary(self, samples: int = ..., seed: int = 1) -> dict[str, Any]:
         """ā0, āv and the global cost over the joint box, with standard errors."""
 
@@ -118,3 +125,13 @@ def load(
     angular_weight: Optional[float] = None,
 ) -> Arm:
     """A design file or a URDF (tip link, task "position" or "pose", angular weight)."""
+
+def optimize(
+    arm: Arm,
+    torque_budget: Optional[float] = None,
+    objective: str = "iso-accel",
+    seed: int = 1,
+    max_iterations: int = 400,
+    restarts: int = 1,
+) -> tuple[Arm, dict[str, Any]]:
+    """The design study: the optimized arm and its report (ā0, āv, Σ Γ̄0 before and after)."""
