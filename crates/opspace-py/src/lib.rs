@@ -423,6 +423,71 @@ impl Arm {
         Ok(d)
     }
 
+    /// Where in space the arm is strong: the Cartesian capability map of `samples`
+    /// configurations of the joint box (seeded by `seed`) binned into voxels of `voxel` m,
+    /// as `opspace capability` writes it. A dict of arrays over the reached voxels (k of
+    /// them, in voxel order): `centre` (k, 3), `count` (k,), `orientation_index` (k,),
+    /// `{best,mean,worst}_{figure}` (k,) for r0, rv, the isotropic force, ‖E0‖, κ(E0) and
+    /// the local cost, and `best_q` (k, n), the configuration of each voxel's best r0.
+    #[pyo3(signature = (voxel = 0.05, samples = 1 << 18, seed = 1))]
+    fn capability<'py>(
+        &self,
+        py: Python<'py>,
+        voxel: f64,
+        samples: usize,
+        seed: u64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        use opspace::workspace::capability::{
+            CapabilityMap, CapabilityRequest, Resolution, Statistic, CAPABILITY_FIGURES,
+        };
+        let request = CapabilityRequest {
+            resolution: Resolution::Edge(voxel),
+            samples,
+            seed,
+        };
+        let design = &self.design;
+        let map = py
+            .detach(|| CapabilityMap::of_design(design, &request))
+            .map_err(|e| value_error(&e))?;
+        let reached: Vec<usize> = (0..map.grid.len())
+            .filter(|&i| map.best_q(i).is_some())
+            .collect();
+        let n = self.chain.dof();
+        let d = PyDict::new(py);
+        let centres: Vec<Vec<f64>> = reached
+            .iter()
+            .map(|&i| map.grid.centre(map.grid.cell(i)).to_vec())
+            .collect();
+        d.set_item("centre", points(py, &centres, 3))?;
+        let column =
+            |f: &dyn Fn(usize) -> f64| -> Vec<f64> { reached.iter().map(|&i| f(i)).collect() };
+        d.set_item(
+            "count",
+            column(&|i| f64::from(map.count(i))).into_pyarray(py),
+        )?;
+        d.set_item(
+            "orientation_index",
+            column(&|i| {
+                map.value(i, Figure::IsoAccelZero, Statistic::Orientation)
+                    .unwrap_or(f64::NAN)
+            })
+            .into_pyarray(py),
+        )?;
+        for f in CAPABILITY_FIGURES {
+            for st in [Statistic::Best, Statistic::Mean, Statistic::Worst] {
+                d.set_item(
+                    format!("{}_{}", st.name(), f.name()),
+                    column(&|i| map.value(i, f, st).unwrap_or(f64::NAN)).into_pyarray(py),
+                )?;
+            }
+        }
+        let best: Vec<Vec<f64>> = reached.iter().filter_map(|&i| map.best_q(i)).collect();
+        d.set_item("best_q", points(py, &best, n))?;
+        d.set_item("voxel", voxel)?;
+        d.set_item("samples", samples)?;
+        Ok(d)
+    }
+
     /// The workspace summary over the joint box: ā0, āv and the global cost (eq. 27 over
     /// ∫ w) by randomised quasi-Monte Carlo on `samples` configurations with the rotations
     /// seeded by `seed`, with their standard errors: `opspace map --summary` of a chain.

@@ -105,3 +105,21 @@ def test_the_acceleration_polytope_is_pycapacitys_through_pinocchios_model():
         # r0 is the origin's distance to the nearest facet of the half-space form H x ≤ d.
         distance = np.min(sym.d.ravel() / np.linalg.norm(sym.H, axis=1))
         assert a.iso_accel_zero == pytest.approx(distance, rel=1e-6), i
+
+
+def test_the_capability_map_is_the_clis(cli, tmp_path):
+    arm = opspace.preset("franka-panda")
+    got = arm.capability(voxel=0.1, samples=1 << 14, seed=3)
+    out = tmp_path / "cap.csv"
+    subprocess.run(
+        [str(cli), "capability", "preset:franka-panda", "--voxel", "0.1", "--samples", str(1 << 14),
+         "--seed", "3", "--out", str(out)],
+        capture_output=True, text=True, check=True,
+    )
+    want = np.genfromtxt(out, delimiter=",", names=True)
+    assert len(want) == len(got["count"]) > 10
+    close(got["centre"], np.column_stack([want["x"], want["y"], want["z"]]), "centre")
+    close(got["count"], want["count"], "count")
+    for key in ["best_iso_accel_zero", "mean_iso_accel_max_speed", "worst_iso_force", "orientation_index"]:
+        close(got[key], want[key], key)
+    close(got["best_q"], np.column_stack([want[f"best_q{j}"] for j in range(1, 8)]), "best_q")

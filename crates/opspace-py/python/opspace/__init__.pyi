@@ -108,6 +108,11 @@ class Arm:
         at: Optional[ArrayLike] = None,
     ) -> dict[str, npt.NDArray[np.float64]]:
         """Each figure over two joints (numbered from 1): (ny, nx) arrays, and x, y, at."""
+    def capability(
+        self, voxel: float = 0.05, samples: int = 262144, seed: int = 1
+    ) -> dict[str, npt.NDArray[np.float64]]:
+        """The Cartesian capability map over the reached voxels: centre (k, 3), count, the
+        figures' best, mean and worst, best_q (k, n)."""
     def summary(self, samples: int = ..., seed: int = 1) -> dict[str, Any]:
         """ā0, āv and the global cost over the joint box, with standard errors."""
 
