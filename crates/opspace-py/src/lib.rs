@@ -648,6 +648,16 @@ fn load(
     Arm::new(design).map_err(|e| PyValueError::new_err(format!("{e} (in {})", path.display())))
 }
 
+/// A design file (JSON, either form: `links` or `joints`); a URDF is `load`'s.
+#[pyfunction]
+fn load_design(path: std::path::PathBuf) -> PyResult<Arm> {
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| PyValueError::new_err(format!("path: cannot read {}: {e}", path.display())))?;
+    let in_file = |e: DesignError| PyValueError::new_err(format!("{e} (in {})", path.display()));
+    let design = AnyDesign::from_json(&text).map_err(in_file)?;
+    Arm::new(design).map_err(|e| PyValueError::new_err(format!("{e} (in {})", path.display())))
+}
+
 /// The design study of `arm` (the paper's sections 5 and 6): for a planar arm its link
 /// lengths, masses and actuators under the paper's structural model and `torque_budget`
 /// (Σ Γ̄0, N·m; default none), maximising ā0 + āv (`objective="iso-accel"`) or minimising
@@ -774,6 +784,7 @@ fn _opspace(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(from_json, m)?)?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add_function(wrap_pyfunction!(optimize, m)?)?;
+    m.add_function(wrap_pyfunction!(load_design, m)?)?;
     m.add("DEFAULT_SAMPLES", DEFAULT_SAMPLES)?;
     Ok(())
 }

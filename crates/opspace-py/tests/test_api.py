@@ -60,6 +60,12 @@ def test_bad_files_are_value_errors_naming_the_field_and_the_file(tmp_path):
     bad.write_text(json.dumps(design))
     with pytest.raises(ValueError, match=r"^links\[0\]\.mass: .*\(in .*bad\.json\)$"):
         opspace.load(bad)
+    with pytest.raises(ValueError, match=r"^links\[0\]\.mass: .*\(in .*bad\.json\)$"):
+        opspace.load_design(bad)
+    good = tmp_path / "good.json"
+    design["links"][0]["mass"] = 12.5
+    good.write_text(json.dumps(design))
+    assert opspace.load_design(good).dof == 2
     with pytest.raises(ValueError, match=r"^tip: unknown link \"nohand\""):
         opspace.load(PANDA_URDF, tip="nohand")
     with pytest.raises(ValueError, match=r"^path: cannot read"):

@@ -7,7 +7,17 @@ core, ``arm.map()`` over two joints, ``arm.summary()`` for the workspace average
 message names the field, joint or link at fault, as the ``opspace`` command line does.
 """
 
-from ._opspace import DEFAULT_SAMPLES, Analysis, Arm, from_json, load, optimize, preset, preset_names
+from ._opspace import (
+    DEFAULT_SAMPLES,
+    Analysis,
+    Arm,
+    from_json,
+    load,
+    load_design,
+    optimize,
+    preset,
+    preset_names,
+)
 
 __all__ = [
     "DEFAULT_SAMPLES",
@@ -15,6 +25,7 @@ __all__ = [
     "Arm",
     "from_json",
     "load",
+    "load_design",
     "optimize",
     "preset",
     "preset_names",

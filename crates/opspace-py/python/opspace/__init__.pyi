@@ -123,6 +123,9 @@ def preset_names() -> list[str]: ...
 def from_json(text: str) -> Arm:
     """A design from its JSON text, either form."""
 
+def load_design(path: Union[str, PathLike[str]]) -> Arm:
+    """A design file (JSON, either form)."""
+
 def load(
     path: Union[str, PathLike[str]],
     tip: Optional[str] = None,
