@@ -188,15 +188,17 @@ impl FilePanel {
     }
 
     /// Open/save dialogs, and a typed path for scripted use.
+    ///
+    /// (See [`no_dialog_hint`] for what it says when no dialog comes back.)
     #[cfg(not(target_arch = "wasm32"))]
     fn native_ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Option<Edit> {
         let mut load: Option<std::path::PathBuf> = None;
         let mut save: Option<std::path::PathBuf> = None;
         ui.horizontal(|ui| {
-            // Without a desktop portal no dialog opens and nothing comes back: say what to
-            // do instead (a cancelled dialog reads the same, and the hint does no harm).
-            let nothing = "no file chosen: if no dialog opened, type a path below and press \
-                           Load or Save";
+            // Without a desktop portal no dialog opens and nothing comes back (rfd keeps
+            // its reason to stderr): say why where it can be told, and what to do instead
+            // (a cancelled dialog reads the same, and the hint does no harm).
+            let nothing = no_dialog_hint(std::env::var_os("DBUS_SESSION_BUS_ADDRESS").is_some());
             let open = ui.button("Open…");
             self.file_button = Some(open.rect.center());
             if open.clicked() {
@@ -204,6 +206,7 @@ impl FilePanel {
                     .add_filter("design or URDF", &["json", "urdf", "xml"])
                     .pick_file();
                 if load.is_none() {
+                    self.error = None;
                     self.done = Some(nothing.to_owned());
                 }
             }
@@ -213,6 +216,7 @@ impl FilePanel {
                     .set_file_name(file_name(session.design()))
                     .save_file();
                 if save.is_none() {
+                    self.error = None;
                     self.done = Some(nothing.to_owned());
                 }
             }
@@ -253,6 +257,34 @@ impl FilePanel {
                 self.failed(io(&path, e));
                 None
             }
+        }
+    }
+}
+
+/// What the panel says when the Open or Save dialog gives no file: with no D-Bus session
+/// bus (`session_bus` false) the desktop portal the dialog needs cannot be reached, so no
+/// dialog opened; otherwise it was cancelled or could not start.
+#[cfg(not(target_arch = "wasm32"))]
+fn no_dialog_hint(session_bus: bool) -> &'static str {
+    if session_bus {
+        "no file chosen: if no dialog opened (no desktop portal or zenity), type a path \
+         below and press Load or Save"
+    } else {
+        "no file dialog: this session has no D-Bus session bus (DBUS_SESSION_BUS_ADDRESS \
+         is unset), which the desktop's file dialog needs; type a path below and press Load \
+         or Save"
+    }
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod dialog_tests {
+    use super::no_dialog_hint;
+
+    #[test]
+    fn a_missing_dialog_is_explained_with_what_to_do() {
+        assert!(no_dialog_hint(false).contains("DBUS_SESSION_BUS_ADDRESS is unset"));
+        for hint in [no_dialog_hint(false), no_dialog_hint(true)] {
+            assert!(hint.contains("type a path below"), "{hint}");
         }
     }
 }
