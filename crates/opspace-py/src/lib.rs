@@ -658,12 +658,160 @@ fn load_design(path: std::path::PathBuf) -> PyResult<Arm> {
     Arm::new(design).map_err(|e| PyValueError::new_err(format!("{e} (in {})", path.display())))
 }
 
+/// The planar study's settings: its constraints (the paper's structural model under
+/// `torque_budget`) and options.
+fn planar_study(
+    start: &opspace::Design,
+    torque_budget: Option<f64>,
+    objective: &str,
+    search: (u64, usize, usize),
+) -> PyResult<(
+    opspace::optimize::Constraints,
+    opspace::optimize::OptimizeOptions,
+)> {
+    use opspace::optimize::{Constraints, Objective, OptimizeOptions};
+    let objective = match objective {
+        "iso-accel" => Objective::default_iso_accel(),
+        "paper-cost" => Objective::PaperCost,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "objective: {other:?}: \"iso-accel\" (ā0 + āv) or \"paper-cost\" (eq. 27)"
+            )))
+        }
+    };
+    let mut cons = Constraints::paper(start).map_err(|e| value_error(&e))?;
+    cons.torque_budget = torque_budget;
+    cons.validate(start).map_err(budget_error)?;
+    let (seed, max_iterations, restarts) = search;
+    let options = OptimizeOptions {
+        seed,
+        max_iterations,
+        restarts,
+        ..OptimizeOptions::for_objective(objective)
+    };
+    Ok((cons, options))
+}
+
+/// A spatial study's settings: its constraints and options.
+fn chain_study(
+    torque_budget: Option<f64>,
+    objective: &str,
+    search: (u64, usize, usize),
+) -> PyResult<(
+    opspace::optimize::scaling::ScalingConstraints,
+    opspace::optimize::scaling::ScalingOptions,
+)> {
+    use opspace::optimize::scaling::{ScalingConstraints, ScalingOptions};
+    if objective != "iso-accel" {
+        return Err(PyValueError::new_err(
+            "objective: a spatial arm's study maximises ā0 + āv (\"iso-accel\"); eq. 27's cost is for planar designs",
+        ));
+    }
+    let (seed, max_iterations, restarts) = search;
+    Ok((
+        ScalingConstraints {
+            torque_budget,
+            ..ScalingConstraints::default()
+        },
+        ScalingOptions {
+            seed,
+            max_iterations,
+            restarts,
+            ..ScalingOptions::default()
+        },
+    ))
+}
+
+/// A budget error named as the Python argument.
+fn budget_error(e: DesignError) -> PyErr {
+    if e.field() == "constraints.torque_budget" {
+        value_error(&e.with_field("torque_budget"))
+    } else {
+        value_error(&e)
+    }
+}
+
+/// A study's figures before and after, as the report dict has them.
+struct Figures {
+    before: [f64; 2],
+    after: [f64; 2],
+    torque: [f64; 2],
+    converged: bool,
+}
+
+fn report(d: &Bound<'_, PyDict>, f: &Figures) -> PyResult<()> {
+    d.set_item("mean_iso_accel_zero_before", f.before[0])?;
+    d.set_item("mean_iso_accel_zero_after", f.after[0])?;
+    d.set_item("mean_iso_accel_max_speed_before", f.before[1])?;
+    d.set_item("mean_iso_accel_max_speed_after", f.after[1])?;
+    d.set_item("sum_peak_torque_before", f.torque[0])?;
+    d.set_item("sum_peak_torque_after", f.torque[1])?;
+    d.set_item("converged", f.converged)?;
+    Ok(())
+}
+
+/// A planar study's report: the optimized arm and its dict.
+fn planar_report<'py>(
+    py: Python<'py>,
+    start: &opspace::Design,
+    r: &opspace::optimize::Report,
+) -> PyResult<(Arm, Bound<'py, PyDict>)> {
+    let d = PyDict::new(py);
+    d.set_item("iterations", r.iterations)?;
+    d.set_item("evaluations", r.evaluations)?;
+    d.set_item("objective", r.objective_name)?;
+    d.set_item("cost_before", r.before.objective)?;
+    d.set_item("cost_after", r.after.objective)?;
+    let (b, a) = (r.before.summary, r.after.summary);
+    report(
+        &d,
+        &Figures {
+            before: [b.mean_iso_accel_zero, b.mean_iso_accel_max_speed],
+            after: [a.mean_iso_accel_zero, a.mean_iso_accel_max_speed],
+            torque: [start.sum_peak_torque(), r.design.sum_peak_torque()],
+            converged: r.converged,
+        },
+    )?;
+    Ok((Arm::new(AnyDesign::Planar(r.design.clone()))?, d))
+}
+
+/// A spatial study's report: the optimized arm and its dict.
+fn chain_report<'py>(
+    py: Python<'py>,
+    r: &opspace::optimize::scaling::ScalingReport,
+) -> PyResult<(Arm, Bound<'py, PyDict>)> {
+    let d = PyDict::new(py);
+    d.set_item("iterations", r.iterations)?;
+    d.set_item("evaluations", r.evaluations)?;
+    d.set_item("objective", "iso-accel")?;
+    d.set_item("cost_before", r.objective[0])?;
+    d.set_item("cost_after", r.objective[1])?;
+    d.set_item("torque_factors", r.torque_factors.clone())?;
+    d.set_item("length_scales", r.length_scales.clone())?;
+    report(
+        &d,
+        &Figures {
+            before: [
+                r.before.mean_iso_accel_zero,
+                r.before.mean_iso_accel_max_speed,
+            ],
+            after: [
+                r.after.mean_iso_accel_zero,
+                r.after.mean_iso_accel_max_speed,
+            ],
+            torque: r.sum_peak_torque,
+            converged: r.converged,
+        },
+    )?;
+    Ok((Arm::new(AnyDesign::Chain(r.design.clone()))?, d))
+}
+
 /// The design study of `arm` (the paper's sections 5 and 6): for a planar arm its link
 /// lengths, masses and actuators under the paper's structural model and `torque_budget`
 /// (Σ Γ̄0, N·m; default none), maximising ā0 + āv (`objective="iso-accel"`) or minimising
 /// eq. 27's cost (`"paper-cost"`); for a spatial arm its actuators and link lengths under
 /// the budget (default its own Σ Γ̄0), maximising ā0 + āv. Returns the optimized arm and
-/// the report, as `opspace optimize` prints it in short (`in_words` among it). Releases
+/// the report (ā0, āv and Σ Γ̄0 before and after, the objective, the iterations). Releases
 /// the GIL while it runs.
 #[pyfunction]
 #[pyo3(signature = (arm, torque_budget = None, objective = "iso-accel", seed = 1, max_iterations = 400, restarts = 1))]
@@ -676,102 +824,76 @@ fn optimize<'py>(
     max_iterations: usize,
     restarts: usize,
 ) -> PyResult<(Arm, Bound<'py, PyDict>)> {
-    use opspace::optimize::scaling::{optimize_chain, ScalingConstraints, ScalingOptions};
-    use opspace::optimize::{Constraints, Objective, OptimizeOptions};
-    let d = PyDict::new(py);
-    let budget = |e: DesignError| {
-        if e.field() == "constraints.torque_budget" {
-            value_error(&e.with_field("torque_budget"))
-        } else {
-            value_error(&e)
-        }
-    };
-    let (design, before, after, torque, converged) = match &arm.design {
+    let search = (seed, max_iterations, restarts);
+    match &arm.design {
         AnyDesign::Planar(start) => {
-            let objective = match objective {
-                "iso-accel" => Objective::default_iso_accel(),
-                "paper-cost" => Objective::PaperCost,
-                other => {
-                    return Err(PyValueError::new_err(format!(
-                        "objective: {other:?}: \"iso-accel\" (ā0 + āv) or \"paper-cost\" (eq. 27)"
-                    )))
-                }
-            };
-            let mut cons = Constraints::paper(start).map_err(|e| value_error(&e))?;
-            cons.torque_budget = torque_budget;
-            cons.validate(start).map_err(budget)?;
-            let options = OptimizeOptions {
-                seed,
-                max_iterations,
-                restarts,
-                ..OptimizeOptions::for_objective(objective)
-            };
+            let (cons, options) = planar_study(start, torque_budget, objective, search)?;
             let r = py
                 .detach(|| opspace::optimize::optimize(start, &cons, &options))
-                .map_err(budget)?;
-            d.set_item("iterations", r.iterations)?;
-            d.set_item("evaluations", r.evaluations)?;
-            d.set_item("objective", r.objective_name)?;
-            d.set_item("cost_before", r.before.objective)?;
-            d.set_item("cost_after", r.after.objective)?;
-            let (b, a) = (r.before.summary, r.after.summary);
-            (
-                AnyDesign::Planar(r.design.clone()),
-                [b.mean_iso_accel_zero, b.mean_iso_accel_max_speed],
-                [a.mean_iso_accel_zero, a.mean_iso_accel_max_speed],
-                [start.sum_peak_torque(), r.design.sum_peak_torque()],
-                r.converged,
-            )
+                .map_err(budget_error)?;
+            planar_report(py, start, &r)
         }
         AnyDesign::Chain(start) => {
-            if objective != "iso-accel" {
-                return Err(PyValueError::new_err(
-                    "objective: a spatial arm's study maximises ā0 + āv (\"iso-accel\"); eq. 27's cost is for planar designs",
-                ));
-            }
-            let cons = ScalingConstraints {
-                torque_budget,
-                ..ScalingConstraints::default()
-            };
-            let options = ScalingOptions {
-                seed,
-                max_iterations,
-                restarts,
-                ..ScalingOptions::default()
-            };
+            let (cons, options) = chain_study(torque_budget, objective, search)?;
             let r = py
-                .detach(|| optimize_chain(start, &cons, &options))
-                .map_err(budget)?;
-            d.set_item("iterations", r.iterations)?;
-            d.set_item("evaluations", r.evaluations)?;
-            d.set_item("objective", "iso-accel")?;
-            d.set_item("cost_before", r.objective[0])?;
-            d.set_item("cost_after", r.objective[1])?;
-            d.set_item("torque_factors", r.torque_factors.clone())?;
-            d.set_item("length_scales", r.length_scales.clone())?;
-            (
-                AnyDesign::Chain(r.design.clone()),
-                [
-                    r.before.mean_iso_accel_zero,
-                    r.before.mean_iso_accel_max_speed,
-                ],
-                [
-                    r.after.mean_iso_accel_zero,
-                    r.after.mean_iso_accel_max_speed,
-                ],
-                r.sum_peak_torque,
-                r.converged,
-            )
+                .detach(|| opspace::optimize::scaling::optimize_chain(start, &cons, &options))
+                .map_err(budget_error)?;
+            chain_report(py, &r)
         }
-    };
-    d.set_item("mean_iso_accel_zero_before", before[0])?;
-    d.set_item("mean_iso_accel_zero_after", after[0])?;
-    d.set_item("mean_iso_accel_max_speed_before", before[1])?;
-    d.set_item("mean_iso_accel_max_speed_after", after[1])?;
-    d.set_item("sum_peak_torque_before", torque[0])?;
-    d.set_item("sum_peak_torque_after", torque[1])?;
-    d.set_item("converged", converged)?;
-    Ok((Arm::new(design)?, d))
+    }
+}
+
+/// The torque–acceleration trade-off: [`optimize`] at each of `count` torque budgets from
+/// `low` to `high` N·m (`opspace optimize --sweep-budget LOW:HIGH:COUNT`), each budget
+/// also started from the previous one's design. A list of (budget, arm, report).
+#[pyfunction]
+#[pyo3(signature = (arm, low, high, count, objective = "iso-accel", seed = 1, max_iterations = 400, restarts = 1))]
+#[allow(clippy::too_many_arguments)] // the study's knobs, as `optimize` takes them
+fn sweep<'py>(
+    py: Python<'py>,
+    arm: &Arm,
+    low: f64,
+    high: f64,
+    count: usize,
+    objective: &str,
+    seed: u64,
+    max_iterations: usize,
+    restarts: usize,
+) -> PyResult<Vec<(f64, Arm, Bound<'py, PyDict>)>> {
+    use opspace::optimize::scaling::ScalingOptimizer;
+    use opspace::optimize::BudgetSweep;
+    let budgets = opspace::optimize::budgets(low, high, count)
+        .map_err(|e| value_error(&e.with_field("low, high, count")))?;
+    let search = (seed, max_iterations, restarts);
+    let mut out = Vec::with_capacity(budgets.len());
+    match &arm.design {
+        AnyDesign::Planar(start) => {
+            let (cons, options) = planar_study(start, None, objective, search)?;
+            let points = py
+                .detach(|| opspace::optimize::sweep_budgets(start, &cons, &options, &budgets))
+                .map_err(budget_error)?;
+            for (b, r) in budgets.iter().zip(&points) {
+                let (a, d) = planar_report(py, start, r)?;
+                out.push((*b, a, d));
+            }
+        }
+        AnyDesign::Chain(start) => {
+            let (cons, options) = chain_study(None, objective, search)?;
+            let points = py
+                .detach(|| -> Result<_, DesignError> {
+                    let mut s =
+                        BudgetSweep::<ScalingOptimizer>::new(start, &cons, &options, &budgets)?;
+                    while s.step()? {}
+                    Ok(s.into_points())
+                })
+                .map_err(budget_error)?;
+            for (b, r) in budgets.iter().zip(&points) {
+                let (a, d) = chain_report(py, r)?;
+                out.push((*b, a, d));
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// The module: `opspace.preset`, `opspace.load`, `opspace.from_json`, `opspace.Arm`.
@@ -784,6 +906,7 @@ fn _opspace(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(from_json, m)?)?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add_function(wrap_pyfunction!(optimize, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(load_design, m)?)?;
     m.add("DEFAULT_SAMPLES", DEFAULT_SAMPLES)?;
     Ok(())

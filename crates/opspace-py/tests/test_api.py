@@ -136,3 +136,16 @@ def json_sum_peak(arm):
     d = json.loads(arm.to_json())
     parts = d["links"] if "links" in d else d["joints"]
     return sum(p["actuator"]["peak_torque"] for p in parts)
+
+
+@pytest.mark.parametrize("name", ["khatib-burdick-1986-initial", "ur5"])
+def test_a_sweep_optimizes_at_each_budget_within_it(name):
+    arm = opspace.preset(name)
+    own = json_sum_peak(arm)
+    points = opspace.sweep(arm, 0.8 * own, 1.2 * own, 3, max_iterations=20, restarts=0)
+    assert [round(b / own, 6) for b, _, _ in points] == [0.8, 1.0, 1.2]
+    for budget, better, report in points:
+        assert json_sum_peak(better) <= budget * (1 + 1e-9)
+        assert report["sum_peak_torque_after"] == pytest.approx(json_sum_peak(better))
+    with pytest.raises(ValueError, match=r"^low, high, count: 10 to 5 N·m: need 0 < low < high"):
+        opspace.sweep(arm, 10.0, 5.0, 3)

@@ -17,6 +17,7 @@ from ._opspace import (
     optimize,
     preset,
     preset_names,
+    sweep,
 )
 
 __all__ = [
@@ -29,4 +30,5 @@ __all__ = [
     "optimize",
     "preset",
     "preset_names",
+    "sweep",
 ]

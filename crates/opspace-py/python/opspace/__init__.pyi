@@ -143,3 +143,15 @@ def optimize(
     restarts: int = 1,
 ) -> tuple[Arm, dict[str, Any]]:
     """The design study: the optimized arm and its report (ā0, āv, Σ Γ̄0 before and after)."""
+
+def sweep(
+    arm: Arm,
+    low: float,
+    high: float,
+    count: int,
+    objective: str = "iso-accel",
+    seed: int = 1,
+    max_iterations: int = 400,
+    restarts: int = 1,
+) -> list[tuple[float, Arm, dict[str, Any]]]:
+    """The torque–acceleration trade-off: (budget, optimized arm, report) at each budget."""
