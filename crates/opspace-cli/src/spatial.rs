@@ -8,7 +8,8 @@ use opspace::analysis::chain::analyze_chain;
 use opspace::error::FieldPath;
 use opspace::model::urdf::{import_with_actuators, Actuators};
 use opspace::model::{
-    AnyDesign, FrameSpec, InertiaSpec, JointsDesign, PayloadSpec, SerialChain, ToolTask,
+    AnyDesign, FrameSpec, InertiaSpec, JointsDesign, PayloadSpec, ReadOptions, SerialChain,
+    ToolTask,
 };
 use opspace::workspace::chain::{chain_map, chain_summary, DEFAULT_SAMPLES};
 use opspace::{DesignError, Figure};
@@ -212,14 +213,6 @@ fn task_spec(t: TaskArg) -> ToolTask {
     }
 }
 
-/// Whether an input is a URDF: by its extension, or text that opens with `<`.
-fn is_urdf(path: &str, text: &str) -> bool {
-    std::path::Path::new(path)
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
-        || text.trim_start().starts_with('<')
-}
-
 /// Reads `arg` (`preset:NAME`, a design file of either form or a URDF) with the model
 /// arguments applied.
 pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
@@ -232,14 +225,22 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
                 "--tip: applies to a URDF, and {arg} is a built-in design with its own tool frame (--tcp moves it)"
             )));
         }
-        AnyDesign::preset(name).ok_or_else(|| crate::unknown_preset(name))?
+        AnyDesign::preset(name)
+            .ok_or_else(|| crate::unknown_preset(name))?
+            .with_task(m.task.map(task_spec), m.angular_weight)
+            .map_err(|e| fail(task_option(e).to_string()))?
     } else {
         let text = read_input("design", arg)?;
-        if is_urdf(arg, &text) {
+        let options = ReadOptions {
+            tip: m.tip.as_deref(),
+            task: m.task.map(task_spec),
+            angular_weight: m.angular_weight,
+            actuators: Some(&given),
+        };
+        let (design, got) = AnyDesign::read(arg, &text, &options)
+            .map_err(|e| fail(in_file(&task_option(e), arg, m)))?;
+        if let Some(got) = got {
             from_urdf = true;
-            let task = m.task.map_or_else(ToolTask::position, task_spec);
-            let got = import_with_actuators(&text, m.tip.as_deref(), task, &given)
-                .map_err(|e| fail(in_file(&e, arg, m)))?;
             if got.default_tip {
                 // Said once the design is accepted whole: a refusal is one line.
                 note = Some(format!(
@@ -248,15 +249,8 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
                     got.design.joints.len()
                 ));
             }
-            AnyDesign::Chain(got.design)
-        } else {
-            if m.tip.is_some() {
-                return Err(fail(format!(
-                    "--tip: applies to a URDF, and {arg} is a design file"
-                )));
-            }
-            AnyDesign::from_json(&text).map_err(|e| fail(format!("{e} (in {arg})")))?
         }
+        design
     };
     let planar = matches!(design, AnyDesign::Planar(_));
     let payload = payload_option(m, planar)?;
@@ -265,12 +259,6 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
         AnyDesign::Chain(mut d) => {
             if !from_urdf {
                 set_actuators(&mut d, &given, m)?;
-            }
-            if let Some(t) = m.task {
-                d.task.coordinates = task_spec(t).coordinates;
-            }
-            if let Some(w) = m.angular_weight {
-                d.task.angular_weight = w;
             }
             if let Some(tcp) = tcp {
                 d.tool = d.tool.then(&tcp);
@@ -297,18 +285,10 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
                     "--actuators: applies to a spatial arm's named joints; a planar design gives each link's actuator in its file (\"links\"[i].actuator)",
                 ));
             }
-            if m.task.is_some() {
-                return Err(fail(
-                    "--task: applies to a spatial arm; a planar design's task is (x, y), or (x, y, φ) with \"orientation\": true",
-                ));
-            }
             if m.tcp.is_some() {
                 return Err(fail(
                     "--tcp: applies to a spatial arm; a planar arm's tool point is the end of its last link",
                 ));
-            }
-            if let Some(w) = m.angular_weight {
-                d.task.angular_weight = w;
             }
             if payload.is_some() {
                 d.payload = payload;
@@ -345,13 +325,27 @@ fn set_actuators(d: &mut JointsDesign, given: &Actuators, m: &ModelArgs) -> Resu
 /// A design error with the file it comes from: the `--actuators` file for an actuator it
 /// gave, else `file`.
 fn in_file(e: &DesignError, file: &str, m: &ModelArgs) -> String {
-    let field = e.field().to_string();
+    // The actuators file's own entries, or a joint's actuator that it gave.
+    let from_actuators = e.field().first_key() == Some("actuators")
+        || e.field()
+            .steps()
+            .iter()
+            .any(|s| matches!(s, opspace::error::Step::Key { key, .. } if key == "actuator"));
     match &m.actuators {
-        Some(path) if field.starts_with("actuators") || field.contains(".actuator") => {
+        Some(path) if from_actuators => {
             format!("{e} (in {path})")
         }
         _ if file.is_empty() => e.to_string(),
         _ => format!("{e} (in {file})"),
+    }
+}
+
+/// A refused `--task` (a planar design's) named as the option.
+fn task_option(e: DesignError) -> DesignError {
+    if e.field() == "task" {
+        e.with_field("--task")
+    } else {
+        e
     }
 }
 

@@ -16,8 +16,7 @@ use numpy::{AllowTypeChange, IntoPyArray, PyArrayLike1, PyArrayLike2};
 use opspace::analysis::chain::analyze_chain;
 use opspace::analysis::kernel::chain_figures_in;
 use opspace::dynamics::chain::ProductTables;
-use opspace::model::urdf::import;
-use opspace::model::{AnyDesign, SerialChain, ToolTask};
+use opspace::model::{AnyDesign, ReadOptions, SerialChain, ToolTask};
 use opspace::nalgebra::{DMatrix, DVector};
 use opspace::workspace::chain::{chain_summary, DEFAULT_SAMPLES};
 use opspace::{DesignError, Figure};
@@ -602,60 +601,34 @@ fn load(
     task: Option<&str>,
     angular_weight: Option<f64>,
 ) -> PyResult<Arm> {
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| PyValueError::new_err(format!("path: cannot read {}: {e}", path.display())))?;
-    let in_file = |e: DesignError| PyValueError::new_err(format!("{e} (in {})", path.display()));
-    let urdf = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
-        || text.trim_start().starts_with('<');
-    let design = if urdf {
-        let mut task = task_of(task.unwrap_or("position"))?;
-        if let Some(w) = angular_weight {
-            task.angular_weight = w;
-        }
-        AnyDesign::Chain(import(&text, tip, task).map_err(in_file)?.design)
-    } else {
-        if tip.is_some() {
-            return Err(PyValueError::new_err(format!(
-                "tip: applies to a URDF, and {} is a design file",
-                path.display()
-            )));
-        }
-        let mut d = AnyDesign::from_json(&text).map_err(in_file)?;
-        match &mut d {
-            AnyDesign::Chain(c) => {
-                if let Some(task) = task {
-                    c.task.coordinates = task_of(task)?.coordinates;
-                }
-                if let Some(w) = angular_weight {
-                    c.task.angular_weight = w;
-                }
-            }
-            AnyDesign::Planar(p) => {
-                if task.is_some() {
-                    return Err(PyValueError::new_err(
-                        "task: applies to a spatial arm; a planar design's task is (x, y), or (x, y, φ) with \"orientation\": true",
-                    ));
-                }
-                if let Some(w) = angular_weight {
-                    p.task.angular_weight = w;
-                }
-            }
-        }
-        d
+    let text = read_text(&path)?;
+    let options = ReadOptions {
+        tip,
+        task: task.map(task_of).transpose()?,
+        angular_weight,
+        actuators: None,
     };
+    let (design, _) = AnyDesign::read(&path.to_string_lossy(), &text, &options)
+        .map_err(|e| in_file(&e, &path))?;
     Arm::new(design).map_err(|e| PyValueError::new_err(format!("{e} (in {})", path.display())))
 }
 
 /// A design file (JSON, either form: `links` or `joints`); a URDF is `load`'s.
 #[pyfunction]
 fn load_design(path: std::path::PathBuf) -> PyResult<Arm> {
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| PyValueError::new_err(format!("path: cannot read {}: {e}", path.display())))?;
-    let in_file = |e: DesignError| PyValueError::new_err(format!("{e} (in {})", path.display()));
-    let design = AnyDesign::from_json(&text).map_err(in_file)?;
+    let design = AnyDesign::from_json(&read_text(&path)?).map_err(|e| in_file(&e, &path))?;
     Arm::new(design).map_err(|e| PyValueError::new_err(format!("{e} (in {})", path.display())))
+}
+
+/// A file's text, or a `ValueError` naming `path`.
+fn read_text(path: &std::path::Path) -> PyResult<String> {
+    std::fs::read_to_string(path)
+        .map_err(|e| PyValueError::new_err(format!("path: cannot read {}: {e}", path.display())))
+}
+
+/// A design error with the file it comes from.
+fn in_file(e: &DesignError, path: &std::path::Path) -> PyErr {
+    PyValueError::new_err(format!("{e} (in {})", path.display()))
 }
 
 /// The planar study's settings: its constraints (the paper's structural model under

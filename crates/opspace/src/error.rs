@@ -490,7 +490,7 @@ impl std::fmt::Display for Num {
 }
 
 /// Text made one line: control characters (a newline inside an unknown key) escaped.
-fn one_line(text: &str) -> String {
+pub(crate) fn one_line(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         if c.is_control() {

@@ -107,7 +107,7 @@ impl FilePanel {
     /// The design in `text` (either form of the design file, or a URDF by its leading
     /// `<`; `label` names it), as an edit, or `None` with the error kept.
     pub fn import(&mut self, text: &str, label: &str) -> Option<Edit> {
-        if text.trim_start().starts_with('<') {
+        if opspace::model::is_urdf(label, text) {
             self.done = None;
             return Some(Edit::Urdf {
                 text: text.to_owned(),

@@ -3,9 +3,34 @@
 use serde_json::Value;
 
 use crate::error::{parse_error, DesignError};
-use crate::model::chain::JointsDesign;
+use crate::model::chain::{JointsDesign, ToolTask};
 use crate::model::planar::{preset, Design, PRESET_NAMES};
 use crate::model::presets::{chain_preset, CHAIN_PRESET_NAMES};
+use crate::model::urdf::{import_with_actuators, Actuators, Imported};
+
+/// How a design file or a URDF is read ([`AnyDesign::read`]): what a URDF needs beside its
+/// text, and the task settings that replace a design's.
+#[derive(Debug, Clone, Default)]
+pub struct ReadOptions<'a> {
+    /// A URDF's tip link (default: its deepest leaf); refused for a design file.
+    pub tip: Option<&'a str>,
+    /// The task's coordinates (a URDF's default: position); refused for a planar design.
+    pub task: Option<ToolTask>,
+    /// The angular weight w of eq. 20 (m/rad).
+    pub angular_weight: Option<f64>,
+    /// Actuators by joint name replacing a URDF's effort and velocity limits.
+    pub actuators: Option<&'a Actuators>,
+}
+
+/// Whether `text`, read from `path`, is a URDF: by its extension, or text that opens with
+/// `<` (a design file opens with `{`).
+#[must_use]
+pub fn is_urdf(path: &str, text: &str) -> bool {
+    std::path::Path::new(path)
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+        || text.trim_start().starts_with('<')
+}
 
 /// A design in either form.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,6 +79,71 @@ impl AnyDesign {
                 "neither \"links\" (a planar design) nor \"joints\" (a serial chain) is given",
             ))
         }
+    }
+
+    /// A design file of either form or a URDF ([`is_urdf`]), read from `text` (`path` names
+    /// it), with `options` applied; for a URDF also what the import chose. Not validated
+    /// beyond what reading checks: the caller builds the arm.
+    ///
+    /// # Errors
+    /// Those of [`Self::from_json`] and [`import_with_actuators`]; [`DesignError::Invalid`]
+    /// naming `tip` for a tip given with a design file, and those of [`Self::with_task`].
+    pub fn read(
+        path: &str,
+        text: &str,
+        options: &ReadOptions<'_>,
+    ) -> Result<(Self, Option<Imported>), DesignError> {
+        if is_urdf(path, text) {
+            let none = Actuators::new();
+            let task = options.task.clone().unwrap_or_else(ToolTask::position);
+            let got =
+                import_with_actuators(text, options.tip, task, options.actuators.unwrap_or(&none))?;
+            let design = Self::Chain(got.design.clone()).with_task(None, options.angular_weight)?;
+            return Ok((design, Some(got)));
+        }
+        if options.tip.is_some() {
+            return Err(DesignError::Invalid {
+                field: "tip".into(),
+                reason: "applies to a URDF, and this is a design file".to_owned(),
+            });
+        }
+        let design =
+            Self::from_json(text)?.with_task(options.task.clone(), options.angular_weight)?;
+        Ok((design, None))
+    }
+
+    /// The design with the task's coordinates `task` (a spatial arm's) and the angular
+    /// weight `angular_weight` set where given.
+    ///
+    /// # Errors
+    /// [`DesignError::Invalid`] naming `task` for coordinates given to a planar design.
+    pub fn with_task(
+        mut self,
+        task: Option<ToolTask>,
+        angular_weight: Option<f64>,
+    ) -> Result<Self, DesignError> {
+        match &mut self {
+            Self::Chain(c) => {
+                if let Some(t) = task {
+                    c.task.coordinates = t.coordinates;
+                }
+                if let Some(w) = angular_weight {
+                    c.task.angular_weight = w;
+                }
+            }
+            Self::Planar(p) => {
+                if task.is_some() {
+                    return Err(DesignError::Invalid {
+                        field: "task".into(),
+                        reason: "applies to a spatial arm; a planar design's task is (x, y), or (x, y, φ) with \"orientation\": true".to_owned(),
+                    });
+                }
+                if let Some(w) = angular_weight {
+                    p.task.angular_weight = w;
+                }
+            }
+        }
+        Ok(self)
     }
 
     /// The built-in design of that name (planar or spatial).

@@ -25,6 +25,6 @@ pub mod xml;
 pub use chain::{
     Coordinate, FrameSpec, InertiaSpec, JointKind, JointsDesign, PayloadSpec, SerialChain, ToolTask,
 };
-pub use document::{all_preset_names, any_preset_home, AnyDesign};
+pub use document::{all_preset_names, any_preset_home, is_urdf, AnyDesign, ReadOptions};
 pub use planar::{Arm, Design};
 pub use presets::{chain_preset, CHAIN_PRESET_NAMES};

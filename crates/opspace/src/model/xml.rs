@@ -40,17 +40,13 @@ fn place(text: &str, at: usize) -> String {
 /// A parse error at `at`. The message quotes the document, so its control characters are
 /// escaped: a message is one line.
 fn refuse(text: &str, at: usize, message: impl std::fmt::Display) -> DesignError {
-    let mut line = String::new();
-    for c in message.to_string().chars() {
-        if c.is_control() {
-            line.extend(c.escape_default());
-        } else {
-            line.push(c);
-        }
-    }
     DesignError::Parse {
         field: "urdf".into(),
-        message: format!("{}: {line}", place(text, at)),
+        message: format!(
+            "{}: {}",
+            place(text, at),
+            crate::error::one_line(&message.to_string())
+        ),
     }
 }
 
