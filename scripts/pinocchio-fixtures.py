@@ -172,6 +172,62 @@ def main():
         print(f"{path}: {len(samples)} samples, n = {n}")
         payload_cases(name, urdf, tool, locked)
     planar_payload_cases()
+    drive_cases()
+
+
+# A motor and a gear on every joint of the Panda (crates/opspace/tests/pinocchio.rs builds
+# the same drives): the rotor turns N times the joint, so Pinocchio's model.armature holds
+# N² (J_rotor + J_gear); the drive's mass is a point mass at the joint on the parent link
+# (appended to the parent joint at the joint's placement), or, for the joints listed in
+# DRIVE_AFTER, on the link the joint moves. The gear caps the torque at the URDF's effort
+# (the motor's line stays above it up to the URDF's velocity), so the limits are the
+# URDF's and only the dynamics change.
+DRIVE_RATIO = 100.0
+DRIVE_AFTER = [3]
+
+
+def drive_of(i):
+    return {
+        "rotor_inertia": 2e-5 + 1e-6 * i,
+        "gear_inertia": 5e-6,
+        "mass": 0.5 + 0.1 * i,
+        "gear_mass": 0.2,
+        "placement": "after" if i in DRIVE_AFTER else "before",
+    }
+
+
+def drive_cases():
+    name, urdf, tool, locked = ROBOTS[0]
+    full = pin.buildModelFromUrdf(os.path.join(ROOT, urdf))
+    lock_ids = [full.getJointId(j) for j in locked]
+    model = pin.buildReducedModel(full, lock_ids, pin.neutral(full)) if lock_ids else full
+    drives = [drive_of(i) for i in range(model.nv)]
+    armature = np.zeros(model.nv)
+    for i, d in enumerate(drives):
+        joint = i + 1
+        armature[i] = DRIVE_RATIO**2 * (d["rotor_inertia"] + d["gear_inertia"])
+        body = pin.Inertia(d["mass"] + d["gear_mass"], np.zeros(3), np.zeros((3, 3)))
+        if d["placement"] == "after":
+            model.appendBodyToJoint(joint, body, pin.SE3.Identity())
+        else:
+            model.appendBodyToJoint(model.parents[joint], body, model.jointPlacements[joint])
+    model.armature = armature
+    data = model.createData()
+    fid = model.getFrameId(tool)
+    rng = np.random.default_rng(20261221)
+    out = {
+        "generator": "scripts/pinocchio-fixtures.py",
+        "pinocchio": pin.__version__,
+        "urdf": urdf,
+        "tool_frame": tool,
+        "locked": locked,
+        "ratio": DRIVE_RATIO,
+        "drives": drives,
+        "armature": armature.tolist(),
+        "samples": samples_of(model, data, fid, rng, 6),
+    }
+    path = write_fixture(f"pinocchio-{name}-drives.json", out)
+    print(f"{path}: {len(out['samples'])} samples with drives")
 
 
 # The tool centre point moved from the tool frame (xyz, rpy) and what it holds: its centre

@@ -24,12 +24,14 @@ mod tests {
     /// `workspace` and `optimize`, each a folder whose modules are listed together. A
     /// folder's `mod.rs` is its hub (a use of `crate::model::X` where X is no module is a
     /// use of the hub): it sits above the modules it re-exports.
-    const STACK: [(&str, &str); 38] = [
+    const STACK: [(&str, &str); 41] = [
         ("error", include_str!("error.rs")),
         ("columns", include_str!("columns.rs")),
         ("algebra", include_str!("algebra.rs")),
+        ("model::actuator", include_str!("model/actuator.rs")),
         ("model::body", include_str!("model/body.rs")),
         ("model::planar", include_str!("model/planar.rs")),
+        ("model::catalogue", include_str!("model/catalogue.rs")),
         ("model::chain", include_str!("model/chain.rs")),
         ("model::xml", include_str!("model/xml.rs")),
         ("model::urdf", include_str!("model/urdf.rs")),
@@ -81,6 +83,7 @@ mod tests {
         ),
         ("optimize", include_str!("optimize/mod.rs")),
         ("optimize::scaling", include_str!("optimize/scaling.rs")),
+        ("optimize::drives", include_str!("optimize/drives.rs")),
     ];
 
     /// The layers, bottom up: a module of one may use its own layer's lower modules and

@@ -287,3 +287,68 @@ fn the_planar_arm_with_a_payload_matches_pinocchio() {
         }
     }
 }
+
+/// A motor and a gear on every joint of the Panda against Pinocchio's model with
+/// `model.armature` = N² (J_rotor + J_gear) and each drive's mass appended as a point mass
+/// at its joint (on the parent link, or on the moved link for the joints the fixture
+/// places `after`): A, g, b, E and the radii to 1e-9. The gear caps the torque at the
+/// URDF's effort, so the limits are the URDF's and the drive changes the dynamics only.
+#[test]
+fn the_panda_with_motors_and_gears_matches_pinocchios_armature_and_bodies() {
+    use opspace::model::actuator::{ActuatorSpec, Drive, GearSpec, MotorSpec, Placement};
+    let fixture: Value =
+        serde_json::from_str(include_str!("fixtures/pinocchio-panda-drives.json")).unwrap();
+    let ratio = fixture["ratio"].as_f64().unwrap();
+    let drives = fixture["drives"].as_array().unwrap().clone();
+    let armature = vector(&fixture["armature"]);
+    let edit = |d: &mut JointsDesign| {
+        for (j, spec) in d.joints.iter_mut().zip(&drives) {
+            let f = |k: &str| spec[k].as_f64().unwrap();
+            let drive = Drive {
+                motor: MotorSpec {
+                    name: "test motor".into(),
+                    source: String::new(),
+                    peak_torque: 10.0,
+                    stall_torque: None,
+                    rated_torque: None,
+                    no_load_speed: 600.0,
+                    rotor_inertia: f("rotor_inertia"),
+                    mass: f("mass"),
+                },
+                gear: GearSpec {
+                    name: "test gear".into(),
+                    source: String::new(),
+                    ratio,
+                    efficiency: 0.9,
+                    max_output_torque: Some(j.actuator.peak_torque),
+                    inertia: f("gear_inertia"),
+                    mass: f("gear_mass"),
+                },
+                placement: if spec["placement"] == "after" {
+                    Placement::After
+                } else {
+                    Placement::Before
+                },
+            };
+            let want = (j.actuator.peak_torque, j.actuator.peak_torque);
+            j.actuator = ActuatorSpec::driven(drive, j.actuator.max_speed);
+            assert_eq!((j.actuator.peak_torque, j.actuator.torque_at_max_speed), want);
+        }
+    };
+    let urdf = include_str!("../../../assets/robots/panda/panda.urdf");
+    let mut design = import(urdf, Some("panda_hand_tcp"), ToolTask::position())
+        .unwrap()
+        .design;
+    edit(&mut design);
+    let chain = SerialChain::try_new(&design).unwrap();
+    for (joint, want) in chain.joints().iter().zip(&armature) {
+        assert!((joint.armature - want).abs() <= 1e-15, "{} vs {want}", joint.armature);
+    }
+    check_samples(
+        urdf,
+        "panda_hand_tcp",
+        &fixture["samples"],
+        edit,
+        "panda with drives",
+    );
+}

@@ -446,11 +446,7 @@ fn next_link(last: Option<&LinkSpec>) -> LinkSpec {
                 mass: 9.5,
                 com: [0.25, 0.0],
                 inertia: 0.664,
-                actuator: opspace::model::planar::ActuatorSpec {
-                    peak_torque: 200.0,
-                    torque_at_max_speed: 140.0,
-                    max_speed: 2.0,
-                },
+                actuator: opspace::model::planar::ActuatorSpec::limits(200.0, 140.0, 2.0),
             })
     });
     l.length *= 0.7;

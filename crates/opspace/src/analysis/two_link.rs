@@ -23,9 +23,12 @@ pub struct TwoLink {
     m2: f64,
     r1: [f64; 2],
     r2: [f64; 2],
-    /// Ĩ_i = I_i + m_i (r_x² + r_y²), inertia about the joint (kg·m²).
+    /// Ĩ_i = I_i + m_i (r_x² + r_y²), inertia about the joint (kg·m²); Ĩ1 holds joint 1's
+    /// armature too (it is on A₁₁ only, as Ĩ1 is).
     i1_joint: f64,
     i2_joint: f64,
+    /// Joint 2's armature (kg·m²), on A₂₂ only.
+    armature2: f64,
     /// I₂ about link 2's centre of mass (kg·m²), for det A without cancellation.
     i2_com: f64,
     gravity: f64,
@@ -99,9 +102,12 @@ impl TwoLink {
             m2: b.mass,
             r1: a.com,
             r2: b.com,
-            i1_joint: a.inertia + a.mass * (a.com[0] * a.com[0] + a.com[1] * a.com[1]),
+            i1_joint: a.inertia
+                + a.mass * (a.com[0] * a.com[0] + a.com[1] * a.com[1])
+                + a.armature,
             i2_joint: b.inertia + b.mass * (b.com[0] * b.com[0] + b.com[1] * b.com[1]),
             i2_com: b.inertia,
+            armature2: b.armature,
             gravity: arm.gravity(),
             peak: [lim(a.limits_zero), lim(b.limits_zero)],
             at_speed: [lim(a.limits_max_speed), lim(b.limits_max_speed)],
@@ -126,13 +132,14 @@ impl TwoLink {
         )
     }
 
-    /// A(q2) = [[Ĩ1 + Ĩ2 + m2 l1² + 2k1, Ĩ2 + k1], [Ĩ2 + k1, Ĩ2]] (kg·m²).
+    /// A(q2) = [[Ĩ1 + Ĩ2 + m2 l1² + 2k1, Ĩ2 + k1], [Ĩ2 + k1, Ĩ2 + α2]] (kg·m²), with α2 joint
+    /// 2's armature (joint 1's is in Ĩ1).
     #[must_use]
     pub fn mass_matrix(&self, q2: f64) -> [[f64; 2]; 2] {
         let (k1, _) = self.k(q2.cos(), q2.sin());
         let a11 = self.i1_joint + self.i2_joint + self.m2 * self.l1 * self.l1 + 2.0 * k1;
         let a12 = self.i2_joint + k1;
-        [[a11, a12], [a12, self.i2_joint]]
+        [[a11, a12], [a12, self.i2_joint + self.armature2]]
     }
 
     /// b(q, q̇) = (−2k2 q̇1q̇2 − k2 q̇2², k2 q̇1²) (N·m).
@@ -162,11 +169,13 @@ impl TwoLink {
     }
 
     /// Λ by eq. 30 (kg), expressed in the frame of link 2 (x along the link; the paper's
-    /// printed form), or `None` where s2 = 0. In the base frame Λ = R(q1+q2) Λ₂ R(q1+q2)ᵀ.
+    /// printed form), or `None` where s2 = 0 or where joint 2 has an armature (which the
+    /// paper's arm has not, and eq. 30 leaves out). In the base frame
+    /// Λ = R(q1+q2) Λ₂ R(q1+q2)ᵀ.
     #[must_use]
     pub fn lambda(&self, q2: f64) -> Option<[[f64; 2]; 2]> {
         let (s2, c2) = q2.sin_cos();
-        if s2 == 0.0 {
+        if s2 == 0.0 || self.armature2 != 0.0 {
             return None;
         }
         let (k1, _) = self.k(c2, s2);
@@ -191,10 +200,13 @@ impl TwoLink {
         let (l1, l2) = (self.l1, self.l2);
         let a11 = self.i1_joint + self.i2_joint + self.m2 * l1 * l1 + 2.0 * k1;
         let a12 = self.i2_joint + k1;
-        let a22 = self.i2_joint;
-        // det A = A₁₁A₂₂ − A₁₂² = Ĩ1 Ĩ2 + m2 l1² I2 + k2² (with k1² + k2² = m2² l1² |r2|²):
-        // a sum of non-negative terms, exact where the difference cancels.
-        let det_a = self.i1_joint * self.i2_joint + self.m2 * l1 * l1 * self.i2_com + k2 * k2;
+        let a22 = self.i2_joint + self.armature2;
+        // det A = A₁₁A₂₂ − A₁₂² = Ĩ1 Ĩ2 + m2 l1² I2 + k2² + α2 A₁₁ (with k1² + k2² =
+        // m2² l1² |r2|²): a sum of non-negative terms, exact where the difference cancels.
+        let det_a = self.i1_joint * self.i2_joint
+            + self.m2 * l1 * l1 * self.i2_com
+            + k2 * k2
+            + self.armature2 * a11;
         // The general path's test: tr(A)·tr(A⁻¹) = (A₁₁ + A₂₂)²/det A.
         let trace = a11 + a22;
         let mass_singular = !crate::error::at_most(trace * trace, MASS_CONDITION_LIMIT * det_a);

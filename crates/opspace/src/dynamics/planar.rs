@@ -53,6 +53,7 @@ pub fn mass_matrix(arm: &Arm, chain: &PlanarPose) -> DMatrix<f64> {
             a[(i, k)] = v;
             a[(k, i)] = v;
         }
+        a[(k, k)] += link.armature;
     }
     a
 }
@@ -112,7 +113,8 @@ pub fn inverse_dynamics(
             + cross(com_arm[i], com_force[i])
             + cross(link_vec[i], f_next)
             + moment_next;
-        tau[i] = moment;
+        // The rotor's reflected inertia acts on this joint alone (its armature).
+        tau[i] = moment + link.armature * qdd.get(i).copied().unwrap_or(0.0);
         f_next = f;
         moment_next = moment;
     }

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::algebra::rotation_from_rpy;
 use crate::error::{within, DesignError, FieldPath};
+use crate::model::actuator::Placement;
 use crate::model::body::{check_inertia, check_payload, Lump};
 pub use crate::model::body::{
     BodySpec, InertiaSpec, PayloadSpec, CHAIN_MASS, INERTIA_ENTRY, INERTIA_SLACK, OFFSET,
@@ -328,6 +329,7 @@ impl SerialChain {
         }
         let gravity = vec3(&|| "gravity".into(), design.gravity, Bounds::new(-1e3, 1e3))?;
         let mut joints = Vec::with_capacity(n);
+        let mut drives = Vec::with_capacity(n);
         for (i, j) in design.joints.iter().enumerate() {
             let at = |name: &str| joint_field(i, &j.name, name);
             let (origin_rotation, origin_translation) = frame(&|| at("origin"), &j.origin)?;
@@ -371,27 +373,7 @@ impl SerialChain {
                     JointRange { min: lo, max: hi }
                 }
             };
-            let a = &j.actuator;
-            let peak = within(|| at("actuator.peak_torque"), a.peak_torque, limits::TORQUE)?;
-            if peak == 0.0 {
-                return Err(DesignError::NonPositive {
-                    field: at("actuator.peak_torque"),
-                    value: peak,
-                });
-            }
-            let at_speed = within(
-                || at("actuator.torque_at_max_speed"),
-                a.torque_at_max_speed,
-                limits::TORQUE,
-            )?;
-            if at_speed > peak {
-                return Err(DesignError::TorqueAboveStall {
-                    field: at("actuator.torque_at_max_speed"),
-                    torque_at_max_speed: at_speed,
-                    peak_torque: peak,
-                });
-            }
-            let max_speed = within(|| at("actuator.max_speed"), a.max_speed, limits::SPEED)?;
+            let a = j.actuator.check(&at("actuator"), true)?;
             let armature = within(|| at("armature"), j.armature, limits::INERTIA)?;
             let link_at = |name: &str| link_field(i, &j.name, &j.link.name, name);
             let mass = within(|| link_at("mass"), j.link.mass, CHAIN_MASS)?;
@@ -405,14 +387,36 @@ impl SerialChain {
                 origin_translation,
                 axis: axis / len,
                 range,
-                limits_zero: TorqueLimits::symmetric(peak),
-                limits_max_speed: TorqueLimits::symmetric(at_speed),
-                max_speed,
-                armature,
+                limits_zero: TorqueLimits::symmetric(a.peak_torque),
+                limits_max_speed: TorqueLimits::symmetric(a.torque_at_max_speed),
+                max_speed: a.max_speed,
+                armature: armature + a.armature,
                 mass,
                 com,
                 inertia,
             });
+            drives.push(a);
+        }
+        // A drive's mass is a point mass at its joint: on the parent link at the joint's
+        // origin (the root for the first joint, which moves nothing), or on the link the
+        // joint moves, at its frame's origin.
+        for (i, a) in drives.iter().enumerate() {
+            if a.mass == 0.0 {
+                continue;
+            }
+            let (k, at) = match a.placement {
+                Placement::Before if i == 0 => continue,
+                Placement::Before => (i - 1, joints[i].origin_translation),
+                Placement::After => (i, DVec3::ZERO),
+            };
+            let body = &mut joints[k];
+            let mut lump = Lump::ZERO;
+            lump.add(body.mass, body.com, body.inertia);
+            lump.add(a.mass, at, DMat3::ZERO);
+            let merged = lump.body("");
+            body.mass = merged.mass;
+            body.com = DVec3::from_array(merged.com);
+            body.inertia = merged.inertia.matrix();
         }
         let (tool_rotation, tool_translation) = frame(&|| "tool".into(), &design.tool)?;
         let payload = match &design.payload {

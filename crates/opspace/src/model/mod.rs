@@ -4,6 +4,8 @@
 //!
 //! | Module | What |
 //! |---|---|
+//! | [`actuator`] | a joint's actuator: the paper's limits, or a motor and a gear and what follows |
+//! | [`catalogue`] | motors and gears as data sheets give them, the built-in catalogue and the user's |
 //! | [`body`] | rigid bodies as a design writes them: inertia tensors, the payload, their checks |
 //! | [`planar`] | the planar design file ([`Design`]) and the validated planar [`Arm`] |
 //! | [`chain`] | the chain's `joints` form ([`JointsDesign`]) and the validated [`SerialChain`] |
@@ -13,7 +15,9 @@
 //! | [`presets`] | the Franka Panda, the UR5 and the PUMA 560 |
 //! | [`document`] | one design file in either form ([`AnyDesign`]) |
 
+pub mod actuator;
 pub mod body;
+pub mod catalogue;
 pub mod chain;
 pub mod document;
 pub mod planar;

@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{parse_error, within, DesignError, FieldPath, Num};
+use crate::model::actuator::Placement;
 
 /// Largest number of joints the analysis supports.
 pub const MAX_JOINTS: usize = 8;
@@ -96,17 +97,7 @@ pub struct LinkSpec {
     pub actuator: ActuatorSpec,
 }
 
-/// A joint actuator with symmetric torque limits (the paper's Γ̄ = −Γ̲).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ActuatorSpec {
-    /// Peak torque at zero speed, Γ̄0 (N·m).
-    pub peak_torque: f64,
-    /// Torque available at the maximum operating speed, Γ̄v (N·m).
-    pub torque_at_max_speed: f64,
-    /// Maximum operating joint speed q̇̄ (rad/s).
-    pub max_speed: f64,
-}
+pub use crate::model::actuator::ActuatorSpec;
 
 /// Which operational coordinates the end-effector task uses.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -272,6 +263,9 @@ pub struct Link {
     pub limits_max_speed: TorqueLimits,
     /// q̇̄ (rad/s).
     pub max_speed: f64,
+    /// The drive's reflected inertia N² (J_rotor + J_gear) on A's diagonal (kg·m²); 0
+    /// for an actuator known by its limits.
+    pub armature: f64,
 }
 
 /// A joint range and whether it wraps around.
@@ -323,6 +317,7 @@ impl Arm {
         }
         let gravity = within(|| "gravity".into(), design.gravity, limits::GRAVITY)?;
         let mut links = Vec::with_capacity(n);
+        let mut drives = Vec::with_capacity(n);
         for (i, l) in design.links.iter().enumerate() {
             let f = |name: &'static str| move || format!("links[{i}].{name}").into();
             let length = within(f("length"), l.length, limits::LENGTH)?;
@@ -330,21 +325,9 @@ impl Arm {
             let rx = within(f("com[0]"), l.com[0], limits::COM)?;
             let ry = within(f("com[1]"), l.com[1], limits::COM)?;
             let inertia = within(f("inertia"), l.inertia, limits::INERTIA)?;
-            let a = &l.actuator;
-            let peak = within(f("actuator.peak_torque"), a.peak_torque, limits::TORQUE)?;
-            let at_speed = within(
-                f("actuator.torque_at_max_speed"),
-                a.torque_at_max_speed,
-                limits::TORQUE,
-            )?;
-            if at_speed > peak {
-                return Err(DesignError::TorqueAboveStall {
-                    field: f("actuator.torque_at_max_speed")(),
-                    torque_at_max_speed: at_speed,
-                    peak_torque: peak,
-                });
-            }
-            let max_speed = within(f("actuator.max_speed"), a.max_speed, limits::SPEED)?;
+            let a = l
+                .actuator
+                .check(&FieldPath::from("links").index(i).key("actuator"), false)?;
             // A link with (almost) no inertia about its own joint makes A(q) (almost)
             // singular: the radius of gyration about the joint has a floor.
             let about_joint = inertia + mass * (rx * rx + ry * ry);
@@ -365,10 +348,26 @@ impl Arm {
                 mass,
                 com: [rx, ry],
                 inertia,
-                limits_zero: TorqueLimits::symmetric(peak),
-                limits_max_speed: TorqueLimits::symmetric(at_speed),
-                max_speed,
+                limits_zero: TorqueLimits::symmetric(a.peak_torque),
+                limits_max_speed: TorqueLimits::symmetric(a.torque_at_max_speed),
+                max_speed: a.max_speed,
+                armature: a.armature,
             });
+            drives.push(a);
+        }
+        // A drive's mass is a point mass at its joint: on the link before it (at that
+        // link's far end; nothing moves for the first joint, whose motor sits on the base)
+        // or on the link it moves (at its joint, where it adds no inertia about it).
+        for (i, a) in drives.iter().enumerate() {
+            if a.mass == 0.0 {
+                continue;
+            }
+            let (k, at) = match a.placement {
+                Placement::Before if i == 0 => continue,
+                Placement::Before => (i - 1, [links[i - 1].length, 0.0]),
+                Placement::After => (i, [0.0, 0.0]),
+            };
+            add_point_mass(&mut links[k], a.mass, at);
         }
         let angular_weight = within(
             || "task.angular_weight".into(),
@@ -446,16 +445,9 @@ impl Arm {
         };
         if let (Some(p), Some(last)) = (&payload, links.last_mut()) {
             if p.mass > 0.0 || p.inertia.izz > 0.0 {
-                // One rigid body with the last link: masses, centres of mass and the
-                // moments about z summed by the parallel-axis theorem.
+                // One rigid body with the last link.
                 let at = [last.length + p.com[0], p.com[1]];
-                let mass = last.mass + p.mass;
-                let com = [0, 1].map(|k| (last.mass * last.com[k] + p.mass * at[k]) / mass);
-                let d2 = |c: [f64; 2]| (c[0] - com[0]).powi(2) + (c[1] - com[1]).powi(2);
-                last.inertia =
-                    last.inertia + last.mass * d2(last.com) + p.inertia.izz + p.mass * d2(at);
-                last.mass = mass;
-                last.com = com;
+                add_body(last, p.mass, at, p.inertia.izz);
             }
         }
         Ok(Self {
@@ -580,6 +572,22 @@ impl Arm {
     }
 }
 
+/// Adds a body of `mass` (kg) at `at` (m, link frame) with inertia `izz` about its centre
+/// to `link`: one rigid body, masses, centres of mass and the moments about z summed by the
+/// parallel-axis theorem.
+fn add_body(link: &mut Link, mass: f64, at: [f64; 2], izz: f64) {
+    let total = link.mass + mass;
+    let com = [0, 1].map(|k| (link.mass * link.com[k] + mass * at[k]) / total);
+    let d2 = |c: [f64; 2]| (c[0] - com[0]).powi(2) + (c[1] - com[1]).powi(2);
+    link.inertia = link.inertia + link.mass * d2(link.com) + izz + mass * d2(at);
+    link.mass = total;
+    link.com = com;
+}
+
+fn add_point_mass(link: &mut Link, mass: f64, at: [f64; 2]) {
+    add_body(link, mass, at, 0.0);
+}
+
 /// Checks w(q)'s margins and eq. 28's weights (`workspace.edge_margin`,
 /// `workspace.singularity_margin`, `cost.*`), for planar arms and chains alike.
 pub(crate) fn check_margins_and_cost(
@@ -639,11 +647,7 @@ pub fn preset(name: &str) -> Option<Design> {
         mass,
         com: [rx, 0.0],
         inertia,
-        actuator: ActuatorSpec {
-            peak_torque: peak,
-            torque_at_max_speed: at_speed,
-            max_speed: 2.0,
-        },
+        actuator: ActuatorSpec::limits(peak, at_speed, 2.0),
     };
     // The paper's arms work in front of the shoulder on one elbow branch:
     // q1 ∈ [−90°, 90°], q2 ∈ [0, 180°] (the README's reproduction section says why).

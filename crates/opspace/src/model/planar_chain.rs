@@ -29,12 +29,8 @@ pub fn chain_design_of(arm: &Arm, name: &str) -> JointsDesign {
             },
             axis: [0.0, 0.0, 1.0],
             limits: None,
-            actuator: ActuatorSpec {
-                peak_torque: l.limits_zero.max,
-                torque_at_max_speed: l.limits_max_speed.max,
-                max_speed: l.max_speed,
-            },
-            armature: 0.0,
+            actuator: ActuatorSpec::limits(l.limits_zero.max, l.limits_max_speed.max, l.max_speed),
+            armature: l.armature,
             link: BodySpec {
                 name: format!("link{}", i + 1),
                 mass: l.mass,

@@ -192,11 +192,7 @@ pub fn puma_560() -> JointsDesign {
             origin: previous,
             axis: [0.0, 0.0, 1.0],
             limits: Some([lim[0] * deg, lim[1] * deg]),
-            actuator: ActuatorSpec {
-                peak_torque: peak,
-                torque_at_max_speed: peak,
-                max_speed: speed,
-            },
+            actuator: ActuatorSpec::limits(peak, peak, speed),
             armature: jm * g * g,
             link: BodySpec {
                 name: format!("link{}", i + 1),

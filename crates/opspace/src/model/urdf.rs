@@ -707,7 +707,7 @@ fn import_robot_with(
             }
         };
         let actuator = match actuators.get(&joint.name) {
-            Some(a) => *a,
+            Some(a) => a.clone(),
             None => {
                 if !(lim.effort.is_finite() && lim.effort > 0.0) {
                     return Err(invalid(
@@ -723,11 +723,7 @@ fn import_robot_with(
                     ));
                 }
                 within(|| field().key("velocity"), lim.velocity, limits::SPEED)?;
-                ActuatorSpec {
-                    peak_torque: lim.effort,
-                    torque_at_max_speed: lim.effort,
-                    max_speed: lim.velocity,
-                }
+                ActuatorSpec::limits(lim.effort, lim.effort, lim.velocity)
             }
         };
         let child = &joint.child.link;

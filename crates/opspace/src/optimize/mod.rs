@@ -15,6 +15,7 @@
 //! a few per frame. Multi-start from deterministic pseudo-random points (seeded).
 
 mod constraints;
+pub mod drives;
 pub mod scaling;
 
 pub use constraints::{Constraints, StructureModel};
