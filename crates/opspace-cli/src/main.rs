@@ -21,6 +21,7 @@ use serde_json::{json, Value};
 
 mod capability;
 mod figure;
+mod drives;
 mod sweep;
 use sweep::sweep_command;
 mod progress;
@@ -278,7 +279,39 @@ enum Command {
         /// `preset:khatib-burdick-1986-optimized`, the paper's Fig. 6).
         #[arg(long)]
         mark: Vec<String>,
+        /// Choose a motor and a gear ratio per joint from the catalogue (with a planar
+        /// arm's link lengths), maximising ā0 + āv, the drives weighing at most this
+        /// together, Σ (motor + gear) mass (kg). Each joint keeps its operating speed
+        /// (`max_speed`).
+        #[arg(long, value_name = "KG")]
+        mass_budget: Option<f64>,
+        /// The trade-off by mass: the drive study at each of COUNT budgets from LOW to HIGH
+        /// kg (`2:8:7`); --out is then a folder, receiving each design (mass-B.json) and
+        /// the table sweep.json and sweep.csv.
+        #[arg(long, value_name = "LOW:HIGH:COUNT", allow_hyphen_values = true)]
+        sweep_mass: Option<String>,
+        /// The motors and gears to choose from (a JSON file of the form of
+        /// assets/actuators/catalogue.json); default the built-in catalogue.
+        #[arg(long, value_name = "FILE")]
+        catalogue: Option<String>,
+        /// With --mass-budget or --sweep-mass: keep a planar arm's link lengths (by
+        /// default the study moves length between neighbouring links, the reach kept).
+        #[arg(long)]
+        keep_lengths: bool,
+        /// Which link carries a chosen drive's mass: `before` the joint (its parent, the
+        /// default) or `after` it (the link it moves).
+        #[arg(long, value_enum, default_value = "before")]
+        placement: PlacementArg,
     },
+}
+
+/// Which link carries a drive's mass.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub(crate) enum PlacementArg {
+    /// The link before the joint (the base for the first).
+    Before,
+    /// The link the joint moves.
+    After,
 }
 
 /// What `opspace optimize` was asked for.
@@ -297,6 +330,7 @@ pub(crate) struct OptimizeCmd<'a> {
     pub(crate) sweep_budget: Option<&'a str>,
     pub(crate) mark: &'a [String],
     pub(crate) model: &'a ModelArgs,
+    pub(crate) drives: drives::DriveCmd<'a>,
 }
 
 /// A failure to report: the message names the field or argument.
@@ -1036,6 +1070,23 @@ pub(crate) fn refuse_overwriting(out: &Path, input: &str, what: &str) -> Result<
 }
 
 fn optimize_command(c: &OptimizeCmd<'_>) -> Result<Value, Failure> {
+    if c.drives.mass_budget.is_some() || c.drives.sweep_mass.is_some() {
+        return drives::drives_command(c, &c.drives, &spatial::load(c.design, c.model)?);
+    }
+    for (given, name) in [
+        (c.drives.catalogue.is_some(), "--catalogue"),
+        (c.drives.keep_lengths, "--keep-lengths"),
+        (
+            matches!(c.drives.placement, opspace::model::actuator::Placement::After),
+            "--placement",
+        ),
+    ] {
+        if given {
+            return Err(fail(format!(
+                "{name}: goes with --mass-budget or --sweep-mass (the drive study)"
+            )));
+        }
+    }
     if let AnyDesign::Chain(d) = spatial::load(c.design, c.model)? {
         return spatial::optimize_chain_command(c, &d);
     }
@@ -1318,6 +1369,11 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             sweep_budget,
             mark,
             model,
+            mass_budget,
+            sweep_mass,
+            catalogue,
+            keep_lengths,
+            placement,
         } => {
             let v = optimize_command(&OptimizeCmd {
                 design: &design,
@@ -1334,6 +1390,16 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
                 sweep_budget: sweep_budget.as_deref(),
                 mark: &mark,
                 model: &model,
+                drives: drives::DriveCmd {
+                    mass_budget,
+                    sweep_mass: sweep_mass.as_deref(),
+                    catalogue: catalogue.as_deref(),
+                    keep_lengths,
+                    placement: match placement {
+                        PlacementArg::Before => opspace::model::actuator::Placement::Before,
+                        PlacementArg::After => opspace::model::actuator::Placement::After,
+                    },
+                },
             })?;
             emit(out, &pretty(&v))
         }

@@ -314,7 +314,7 @@ fn set_actuators(d: &mut JointsDesign, given: &Actuators, m: &ModelArgs) -> Resu
                 m.actuators.as_deref().unwrap_or_default()
             )));
         };
-        joint.actuator = *actuator;
+        joint.actuator = actuator.clone();
     }
     if !given.is_empty() {
         SerialChain::try_new(d).map_err(|e| fail(in_file(&e, "", m)))?;

@@ -47,9 +47,18 @@ fn figures(design: &Design, space: Space) -> Result<[Option<f64>; 4], Failure> {
 }
 
 fn parse(text: &str) -> Result<(f64, f64, usize), Failure> {
+    parse_range("--sweep-budget", text, "500:1200:15")
+}
+
+/// `LOW:HIGH:COUNT` of option `flag`; `example` goes into the error.
+pub(crate) fn parse_range(
+    flag: &str,
+    text: &str,
+    example: &str,
+) -> Result<(f64, f64, usize), Failure> {
     let bad = || {
         fail(format!(
-            "--sweep-budget: expected LOW:HIGH:COUNT such as 500:1200:15, got {text:?}"
+            "{flag}: expected LOW:HIGH:COUNT such as {example}, got {text:?}"
         ))
     };
     let parts: Vec<&str> = text.split(':').collect();
@@ -64,7 +73,7 @@ fn parse(text: &str) -> Result<(f64, f64, usize), Failure> {
 
 /// The budgets' file names, `budget-B.json`, with as few decimals as keep them distinct
 /// (at most 6; budgets closer than that are numbered instead).
-fn budget_files(budgets: &[f64]) -> Vec<String> {
+pub(crate) fn budget_files(budgets: &[f64]) -> Vec<String> {
     let name = |b: f64, decimals: usize| {
         let s = format!("{b:.decimals$}");
         let s = if s.contains('.') {

@@ -2,7 +2,8 @@
 
 use serde_json::Value;
 
-use crate::error::{parse_error, DesignError};
+use crate::error::{parse_error, DesignError, FieldPath};
+use crate::model::actuator::ActuatorSpec;
 use crate::model::chain::{JointsDesign, ToolTask};
 use crate::model::planar::{preset, Design, PRESET_NAMES};
 use crate::model::presets::{chain_preset, CHAIN_PRESET_NAMES};
@@ -205,6 +206,60 @@ impl AnyDesign {
             Self::Planar(d) => d.sum_peak_torque(),
             Self::Chain(d) => d.joints.iter().map(|j| j.actuator.peak_torque).sum(),
         }
+    }
+}
+
+impl AnyDesign {
+    /// Number of joints.
+    #[must_use]
+    pub fn dof(&self) -> usize {
+        match self {
+            Self::Planar(d) => d.links.len(),
+            Self::Chain(d) => d.joints.len(),
+        }
+    }
+
+    /// Each joint's actuator, base to tip.
+    #[must_use]
+    pub fn actuators(&self) -> Vec<&ActuatorSpec> {
+        match self {
+            Self::Planar(d) => d.links.iter().map(|l| &l.actuator).collect(),
+            Self::Chain(d) => d.joints.iter().map(|j| &j.actuator).collect(),
+        }
+    }
+
+    /// Joint `i`'s actuator, to edit.
+    pub fn actuator_mut(&mut self, i: usize) -> Option<&mut ActuatorSpec> {
+        match self {
+            Self::Planar(d) => d.links.get_mut(i).map(|l| &mut l.actuator),
+            Self::Chain(d) => d.joints.get_mut(i).map(|j| &mut j.actuator),
+        }
+    }
+
+    /// The path of joint `i`'s actuator as errors name it: `links[1].actuator` or
+    /// `joints[1] (elbow).actuator`.
+    #[must_use]
+    pub fn actuator_field(&self, i: usize) -> FieldPath {
+        match self {
+            Self::Planar(_) => FieldPath::from("links").index(i).key("actuator"),
+            Self::Chain(d) => crate::model::chain::joint_field(
+                i,
+                d.joints.get(i).map_or("", |j| j.name.as_str()),
+                "actuator",
+            ),
+        }
+    }
+
+    /// Σ (m_motor + m_gear) over the joints' drives (kg): the mass budget's sum.
+    #[must_use]
+    pub fn drive_mass(&self) -> f64 {
+        self.actuators().iter().map(|a| a.mass()).sum()
+    }
+
+    /// The first joint whose actuator is a motor and a gear, if any.
+    #[must_use]
+    pub fn first_drive(&self) -> Option<usize> {
+        self.actuators().iter().position(|a| a.drive.is_some())
     }
 }
 

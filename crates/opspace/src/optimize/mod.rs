@@ -25,6 +25,24 @@ use crate::model::planar::Design;
 use crate::workspace::{summary, Space, Summary};
 use crate::Arm;
 
+/// Refuses a design with a motor-and-gear actuator in a study that scales peak torques
+/// under a torque budget: such a joint's torque follows from its drive.
+///
+/// # Errors
+/// [`DesignError::Invalid`] naming the first such joint's actuator.
+pub(crate) fn refuse_drives(d: &crate::model::AnyDesign) -> Result<(), DesignError> {
+    match d.first_drive() {
+        Some(i) => Err(DesignError::Invalid {
+            field: d.actuator_field(i),
+            reason: "this joint's torque follows from its motor and gear, and the torque-budget \
+                     study scales peak torques: choose drives with a mass budget (--mass-budget) \
+                     instead, or give the actuator by its limits"
+                .to_owned(),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// What the optimizer minimises.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
@@ -232,6 +250,7 @@ struct Problem {
 
 impl Problem {
     fn new(start: &Design, c: &Constraints, opts: &OptimizeOptions) -> Result<Self, DesignError> {
+        refuse_drives(&start.clone().into())?;
         c.validate(start)?;
         Arm::try_new(start)?;
         let max = crate::workspace::MAX_RESOLUTION / 2;

@@ -185,6 +185,7 @@ impl ScalingProblem {
         options: &ScalingOptions,
     ) -> Result<Self, DesignError> {
         SerialChain::try_new(start)?;
+        super::refuse_drives(&start.clone().into())?;
         for (name, [lo, hi]) in [
             ("torque_factor_bounds", c.torque_factor_bounds),
             ("length_scale_bounds", c.length_scale_bounds),
