@@ -51,7 +51,10 @@ fn summary_json(s: &BoxSummary) -> Value {
 
 /// The drive study's constraints and options from the command line; refuses the options
 /// of the torque studies.
-fn setup(c: &OptimizeCmd<'_>, d: &DriveCmd<'_>) -> Result<(DriveConstraints, DriveOptions), Failure> {
+fn setup(
+    c: &OptimizeCmd<'_>,
+    d: &DriveCmd<'_>,
+) -> Result<(DriveConstraints, DriveOptions), Failure> {
     for (given, name) in [
         (c.torque_budget.is_some(), "--torque-budget"),
         (c.sweep_budget.is_some(), "--sweep-budget"),
@@ -59,7 +62,10 @@ fn setup(c: &OptimizeCmd<'_>, d: &DriveCmd<'_>) -> Result<(DriveConstraints, Dri
         (c.free_inertias, "--free-inertias"),
         (c.mass_factor_max.is_some(), "--mass-factor-max"),
         (c.constraints != "paper", "--constraints"),
-        (matches!(c.objective, crate::ObjectiveArg::PaperCost), "--objective paper-cost"),
+        (
+            matches!(c.objective, crate::ObjectiveArg::PaperCost),
+            "--objective paper-cost",
+        ),
     ] {
         if given {
             return Err(fail(format!(
@@ -71,7 +77,8 @@ fn setup(c: &OptimizeCmd<'_>, d: &DriveCmd<'_>) -> Result<(DriveConstraints, Dri
         None => Catalogue::builtin(),
         Some(file) => {
             let text = read_input("--catalogue", file)?;
-            Catalogue::from_json(&text).map_err(|e| fail(format!("--catalogue: {e} (in {file})")))?
+            Catalogue::from_json(&text)
+                .map_err(|e| fail(format!("--catalogue: {e} (in {file})")))?
         }
     };
     let mut cons = DriveConstraints::new(d.mass_budget.unwrap_or(f64::NAN));
@@ -105,7 +112,9 @@ pub(crate) fn drives_command(
     let (cons, options) = setup(c, d)?;
     if let Some(text) = d.sweep_mass {
         if d.mass_budget.is_some() {
-            return Err(fail("--mass-budget: give one budget or --sweep-mass, not both"));
+            return Err(fail(
+                "--mass-budget: give one budget or --sweep-mass, not both",
+            ));
         }
         return sweep_mass(c, start, &cons, &options, text);
     }

@@ -20,8 +20,8 @@ use render::{matrix, number, vector};
 use serde_json::{json, Value};
 
 mod capability;
-mod figure;
 mod drives;
+mod figure;
 mod sweep;
 use sweep::sweep_command;
 mod progress;
@@ -1077,7 +1077,10 @@ fn optimize_command(c: &OptimizeCmd<'_>) -> Result<Value, Failure> {
         (c.drives.catalogue.is_some(), "--catalogue"),
         (c.drives.keep_lengths, "--keep-lengths"),
         (
-            matches!(c.drives.placement, opspace::model::actuator::Placement::After),
+            matches!(
+                c.drives.placement,
+                opspace::model::actuator::Placement::After
+            ),
             "--placement",
         ),
     ] {

@@ -81,11 +81,16 @@ fn a_motor_with_the_papers_line_reproduces_todays_numbers_bit_for_bit() {
         let limits = preset(name).unwrap();
         let driven = with_paper_motors(&limits);
         assert!(driven.links.iter().all(|l| l.actuator.drive.is_some()));
-        let (a, b) = (Arm::try_new(&limits).unwrap(), Arm::try_new(&driven).unwrap());
+        let (a, b) = (
+            Arm::try_new(&limits).unwrap(),
+            Arm::try_new(&driven).unwrap(),
+        );
         assert_eq!(a.links(), b.links(), "{name}");
         let n = a.dof();
         for k in 0..5 {
-            let q: Vec<f64> = (0..n).map(|i| 0.3 + 0.4 * k as f64 - 0.2 * i as f64).collect();
+            let q: Vec<f64> = (0..n)
+                .map(|i| 0.3 + 0.4 * k as f64 - 0.2 * i as f64)
+                .collect();
             let (x, y) = (analyze(&a, &q, &[]).unwrap(), analyze(&b, &q, &[]).unwrap());
             assert_eq!(
                 x.iso_accel_zero.radius.to_bits(),
@@ -139,7 +144,10 @@ fn the_closed_form_and_the_general_path_agree_with_drives() {
                 (fast.norm_e_zero, general.norm_e_zero, "‖E0‖"),
                 (fast.iso_force, general.iso_force, "iso force"),
             ] {
-                assert!((x - y).abs() <= 1e-12 * y.abs().max(1e-9), "{what} at {q:?}: {x} vs {y}");
+                assert!(
+                    (x - y).abs() <= 1e-12 * y.abs().max(1e-9),
+                    "{what} at {q:?}: {x} vs {y}"
+                );
             }
         }
         // By hand: 2 kg at (l1, 0) on link 1 (before), or at link 2's joint (after).
@@ -194,8 +202,18 @@ fn a_heavier_actuator_lowers_r0() {
     let heavy = r0_planar(5.0, 3e-5);
     let big_rotor = r0_planar(0.5, 3e-4);
     for k in 0..light.len() {
-        assert!(heavy[k] < light[k], "mass, config {k}: {} vs {}", heavy[k], light[k]);
-        assert!(big_rotor[k] < light[k], "rotor, config {k}: {} vs {}", big_rotor[k], light[k]);
+        assert!(
+            heavy[k] < light[k],
+            "mass, config {k}: {} vs {}",
+            heavy[k],
+            light[k]
+        );
+        assert!(
+            big_rotor[k] < light[k],
+            "rotor, config {k}: {} vs {}",
+            big_rotor[k],
+            light[k]
+        );
     }
     let r0_panda = |mass: f64| {
         let mut d = chain_preset("franka-panda").unwrap();
@@ -224,7 +242,12 @@ fn a_heavier_actuator_lowers_r0() {
     };
     let (light, heavy) = (r0_panda(0.2), r0_panda(6.0));
     for k in 0..light.len() {
-        assert!(heavy[k] < light[k], "Panda config {k}: {} vs {}", heavy[k], light[k]);
+        assert!(
+            heavy[k] < light[k],
+            "Panda config {k}: {} vs {}",
+            heavy[k],
+            light[k]
+        );
     }
 }
 
@@ -235,7 +258,11 @@ fn drive_errors_name_the_field() {
     drive_on(&mut d, 1, 1.0, 400.0, Placement::Before);
     let e = Arm::try_new(&d).unwrap_err();
     assert_eq!(e.field().to_string(), "links[1].actuator.max_speed", "{e}");
-    let text = d.to_json().replacen("\"max_speed\": 2.0,", "\"max_speed\": 2.0, \"peak_torque\": 5,", 2);
+    let text = d.to_json().replacen(
+        "\"max_speed\": 2.0,",
+        "\"max_speed\": 2.0, \"peak_torque\": 5,",
+        2,
+    );
     let e = Design::from_json(&text).unwrap_err();
     assert!(e.to_string().contains("not both"), "{e}");
 }

@@ -332,7 +332,10 @@ fn the_panda_with_motors_and_gears_matches_pinocchios_armature_and_bodies() {
             };
             let want = (j.actuator.peak_torque, j.actuator.peak_torque);
             j.actuator = ActuatorSpec::driven(drive, j.actuator.max_speed);
-            assert_eq!((j.actuator.peak_torque, j.actuator.torque_at_max_speed), want);
+            assert_eq!(
+                (j.actuator.peak_torque, j.actuator.torque_at_max_speed),
+                want
+            );
         }
     };
     let urdf = include_str!("../../../assets/robots/panda/panda.urdf");
@@ -342,7 +345,11 @@ fn the_panda_with_motors_and_gears_matches_pinocchios_armature_and_bodies() {
     edit(&mut design);
     let chain = SerialChain::try_new(&design).unwrap();
     for (joint, want) in chain.joints().iter().zip(&armature) {
-        assert!((joint.armature - want).abs() <= 1e-15, "{} vs {want}", joint.armature);
+        assert!(
+            (joint.armature - want).abs() <= 1e-15,
+            "{} vs {want}",
+            joint.armature
+        );
     }
     check_samples(
         urdf,

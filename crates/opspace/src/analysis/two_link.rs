@@ -102,9 +102,7 @@ impl TwoLink {
             m2: b.mass,
             r1: a.com,
             r2: b.com,
-            i1_joint: a.inertia
-                + a.mass * (a.com[0] * a.com[0] + a.com[1] * a.com[1])
-                + a.armature,
+            i1_joint: a.inertia + a.mass * (a.com[0] * a.com[0] + a.com[1] * a.com[1]) + a.armature,
             i2_joint: b.inertia + b.mass * (b.com[0] * b.com[0] + b.com[1] * b.com[1]),
             i2_com: b.inertia,
             armature2: b.armature,

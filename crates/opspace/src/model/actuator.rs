@@ -175,11 +175,7 @@ impl Drive {
             if r > peak {
                 return Err(DesignError::Invalid {
                     field: motor("rated_torque"),
-                    reason: format!(
-                        "{} N·m is above the peak torque {} N·m",
-                        Num(r),
-                        Num(peak)
-                    ),
+                    reason: format!("{} N·m is above the peak torque {} N·m", Num(r), Num(peak)),
                 });
             }
         }
@@ -323,7 +319,9 @@ impl ActuatorSpec {
     /// The actuator's own mass, its drive's (kg); 0 for the limits form.
     #[must_use]
     pub fn mass(&self) -> f64 {
-        self.drive.as_ref().map_or(0.0, |d| d.motor.mass + d.gear.mass)
+        self.drive
+            .as_ref()
+            .map_or(0.0, |d| d.motor.mass + d.gear.mass)
     }
 }
 
@@ -369,9 +367,11 @@ impl TryFrom<ActuatorFile> for ActuatorSpec {
         match (f.motor, f.gear) {
             (Some(motor), Some(gear)) => {
                 if f.peak_torque.is_some() || f.torque_at_max_speed.is_some() {
-                    return Err("give either the limits (peak_torque, torque_at_max_speed) \
+                    return Err(
+                        "give either the limits (peak_torque, torque_at_max_speed) \
                                 or a motor and a gear, not both: the limits follow from the drive"
-                        .to_owned());
+                            .to_owned(),
+                    );
                 }
                 let drive = Drive {
                     motor,
@@ -399,8 +399,9 @@ impl TryFrom<ActuatorFile> for ActuatorSpec {
             (Some(_), None) => Err("a motor needs a gear (`gear`: ratio, efficiency, …; \
                                     ratio 1 for direct drive)"
                 .to_owned()),
-            (None, Some(_)) => Err("a gear needs a motor (`motor`: peak_torque, no_load_speed, …)"
-                .to_owned()),
+            (None, Some(_)) => {
+                Err("a gear needs a motor (`motor`: peak_torque, no_load_speed, …)".to_owned())
+            }
         }
     }
 }
@@ -470,7 +471,10 @@ mod tests {
         assert_eq!(o.top_speed, 8.0);
         assert!((o.armature - 2500.0 * 1.2e-5).abs() < 1e-15);
         assert_eq!(o.mass, 0.75);
-        assert_eq!(drive(50.0).output(&at, 6.0).unwrap().torque_at_max_speed, 20.0);
+        assert_eq!(
+            drive(50.0).output(&at, 6.0).unwrap().torque_at_max_speed,
+            20.0
+        );
         assert_eq!(drive(100.0).output(&at, 1.0).unwrap().peak_torque, 70.0);
     }
 

@@ -188,8 +188,7 @@ impl Catalogue {
                     }
                     let cap = g.max_output_torque.ok_or_else(|| DesignError::Invalid {
                         field: at("max_output_torque"),
-                        reason: "a ratio range needs the most output torque it carries"
-                            .to_owned(),
+                        reason: "a ratio range needs the most output torque it carries".to_owned(),
                     })?;
                     within(|| at("max_output_torque"), cap, TORQUE)?;
                 }
@@ -200,8 +199,7 @@ impl Catalogue {
                         if ratio <= last {
                             return Err(DesignError::Invalid {
                                 field: at("ratios").index(k).key("ratio"),
-                                reason: "list the ratios in increasing order, each once"
-                                    .to_owned(),
+                                reason: "list the ratios in increasing order, each once".to_owned(),
                             });
                         }
                         last = ratio;
@@ -259,14 +257,20 @@ mod tests {
         assert_eq!(g.at(2.0 * hi).ratio, hi);
         let r = g.ratios[1];
         let spec = g.at(r.ratio * 1.01);
-        assert_eq!((spec.ratio, spec.max_output_torque), (r.ratio, Some(r.max_output_torque)));
+        assert_eq!(
+            (spec.ratio, spec.max_output_torque),
+            (r.ratio, Some(r.max_output_torque))
+        );
     }
 
     #[test]
     fn a_bad_entry_is_named() {
         let text = BUILTIN.replacen("\"mass\": ", "\"mass\": -", 1);
         let e = Catalogue::from_json(&text).unwrap_err();
-        assert!(e.field().to_string().starts_with("catalogue.motors[0] ("), "{e}");
+        assert!(
+            e.field().to_string().starts_with("catalogue.motors[0] ("),
+            "{e}"
+        );
         assert!(e.field().to_string().ends_with(".mass"), "{e}");
     }
 }

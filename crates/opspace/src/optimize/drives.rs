@@ -192,7 +192,10 @@ fn chain_of_any(d: &AnyDesign) -> Result<SerialChain, DesignError> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Phase {
     /// Trying pair `pair` (motor-major) at `joint`.
-    Drives { joint: usize, pair: usize },
+    Drives {
+        joint: usize,
+        pair: usize,
+    },
     /// Trying the length moves.
     Lengths,
     Done,
@@ -273,13 +276,14 @@ impl DriveOptimizer {
         if !keep {
             for i in 0..start.dof() {
                 let speed = start.actuators()[i].max_speed;
-                let lightest = lightest_drive(&c.catalogue, speed, c.placement).ok_or_else(|| {
-                    infeasible(format!(
+                let lightest =
+                    lightest_drive(&c.catalogue, speed, c.placement).ok_or_else(|| {
+                        infeasible(format!(
                         "no motor and gear of the catalogue reach {}'s operating speed of {} rad/s",
                         start.actuator_field(i),
                         Num(speed)
                     ))
-                })?;
+                    })?;
                 if let Some(a) = first.actuator_mut(i) {
                     *a = ActuatorSpec::driven(lightest, speed);
                 }
@@ -322,8 +326,9 @@ impl DriveOptimizer {
     fn cost_of(&mut self, d: &AnyDesign) -> f64 {
         self.evaluations += 1;
         // A design the core refuses (A singular somewhere, say) is no candidate.
-        evaluate_summary(d, self.options.samples, self.options.seed)
-            .map_or(f64::INFINITY, |s| objective(&s, self.options.weight_max_speed))
+        evaluate_summary(d, self.options.samples, self.options.seed).map_or(f64::INFINITY, |s| {
+            objective(&s, self.options.weight_max_speed)
+        })
     }
 
     /// One step. Returns `Ok(true)` while there is more.
@@ -477,7 +482,10 @@ impl DriveOptimizer {
         for k in 0..p.links.len().saturating_sub(1) {
             for sign in [1.0, -1.0] {
                 let mut d = p.clone();
-                let (a, b) = (d.links[k].length + sign * delta, d.links[k + 1].length - sign * delta);
+                let (a, b) = (
+                    d.links[k].length + sign * delta,
+                    d.links[k + 1].length - sign * delta,
+                );
                 let ok = |x: f64, i: usize| {
                     let l0 = s.links[i].length;
                     x >= lo * l0 && x <= hi * l0
@@ -617,7 +625,11 @@ fn largest_ratio(g: &GearFamily, top: f64) -> Option<f64> {
 ///
 /// # Errors
 /// The core's errors for the design.
-pub fn evaluate_summary(d: &AnyDesign, samples: usize, seed: u64) -> Result<BoxSummary, DesignError> {
+pub fn evaluate_summary(
+    d: &AnyDesign,
+    samples: usize,
+    seed: u64,
+) -> Result<BoxSummary, DesignError> {
     let chain = chain_of_any(d)?;
     chain_summary(&chain, samples, seed)
 }
@@ -697,7 +709,8 @@ impl Study for DriveOptimizer {
     }
 
     fn better(cold: DriveReport, warm: DriveReport) -> DriveReport {
-        let score = |r: &DriveReport| r.after.mean_iso_accel_zero + r.after.mean_iso_accel_max_speed;
+        let score =
+            |r: &DriveReport| r.after.mean_iso_accel_zero + r.after.mean_iso_accel_max_speed;
         if score(&cold) >= score(&warm) {
             cold
         } else {
@@ -772,7 +785,12 @@ mod tests {
                 .map(|s| s.mean_iso_accel_zero + s.mean_iso_accel_max_speed)
                 .unwrap()
         };
-        assert!(score(&large) >= 0.97 * score(&small), "{} vs {}", score(&large), score(&small));
+        assert!(
+            score(&large) >= 0.97 * score(&small),
+            "{} vs {}",
+            score(&large),
+            score(&small)
+        );
     }
 
     #[test]

@@ -1,0 +1,174 @@
+//! `opspace optimize --mass-budget / --sweep-mass / --catalogue`: the drive study from the
+//! command line, on a small catalogue so that the debug binary runs it in seconds.
+#![allow(clippy::unwrap_used)] // tests unwrap what must be there
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn opspace(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_opspace"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("opspace-drives-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Two motors and two gear families of the built-in catalogue.
+fn small_catalogue(at: &std::path::Path) -> String {
+    let full: Value =
+        serde_json::from_str(include_str!("../../../assets/actuators/catalogue.json")).unwrap();
+    let pick = |list: &str, names: &[&str]| -> Vec<Value> {
+        full[list]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|e| names.contains(&e["name"].as_str().unwrap()))
+            .cloned()
+            .collect()
+    };
+    let small = serde_json::json!({
+        "note": "two of each, for tests",
+        "motors": pick("motors", &["maxon EC 60 flat 100 W", "maxon EC 90 flat 160 W"]),
+        "gears": pick("gears", &["Harmonic Drive CSG-25-2A", "belt stage, any ratio 2-10"]),
+    });
+    let path = at.join("catalogue.json");
+    std::fs::write(&path, small.to_string()).unwrap();
+    path.display().to_string()
+}
+
+#[test]
+fn a_mass_budget_chooses_catalogue_drives_within_it() {
+    let d = dir("budget");
+    let cat = small_catalogue(&d);
+    let out = d.join("kb.json").display().to_string();
+    let (code, stdout, err) = opspace(&[
+        "optimize",
+        "preset:khatib-burdick-1986-initial",
+        "--mass-budget",
+        "3.5",
+        "--catalogue",
+        &cat,
+        "--max-iterations",
+        "2",
+        "--out",
+        &out,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    assert!(v["drive_mass"].as_f64().unwrap() <= 3.5);
+    let design: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    for (link, chosen) in design["links"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(v["drives"].as_array().unwrap())
+    {
+        let a = &link["actuator"];
+        // The file holds the drive, not the limits that follow from it.
+        assert!(a.get("peak_torque").is_none(), "{a}");
+        assert_eq!(a["motor"]["name"], chosen["motor"]);
+        assert_eq!(a["gear"]["ratio"], chosen["ratio"]);
+        assert_eq!(a["max_speed"], 2.0);
+    }
+    assert!(v["in_words"]
+        .as_str()
+        .unwrap()
+        .contains("kg of a 3.50 kg budget"));
+    // The file evaluates as any design does.
+    let (code, _, err) = opspace(&["eval", &out, "--q", "0.3,1.2"]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn the_mass_sweep_writes_a_design_per_budget_and_the_table() {
+    let d = dir("sweep");
+    let cat = small_catalogue(&d);
+    let out = d.join("sweep");
+    let (code, _, err) = opspace(&[
+        "optimize",
+        "preset:khatib-burdick-1986-initial",
+        "--sweep-mass",
+        "1.5:3.5:2",
+        "--catalogue",
+        &cat,
+        "--keep-lengths",
+        "--max-iterations",
+        "1",
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), 3, "{csv}");
+    assert!(rows[0].starts_with("mass_budget,drive_mass,"));
+    for (row, budget) in rows[1..].iter().zip([1.5, 3.5]) {
+        let mass: f64 = row.split(',').nth(1).unwrap().parse().unwrap();
+        assert!(mass <= budget, "{row}");
+    }
+    assert!(out.join("mass-1.5.json").is_file() && out.join("mass-3.5.json").is_file());
+}
+
+#[test]
+fn drive_study_errors_name_the_option() {
+    let d = dir("errors");
+    let out = d.join("x.json").display().to_string();
+    let preset = "preset:khatib-burdick-1986-initial";
+    for (args, want) in [
+        (
+            vec!["--mass-budget", "0.2"],
+            "--mass-budget: infeasible: 0.2 kg: the lightest drives",
+        ),
+        (
+            vec!["--mass-budget", "3", "--torque-budget", "700"],
+            "--torque-budget: belongs to the torque-budget study",
+        ),
+        (
+            vec!["--catalogue", "x.json"],
+            "--catalogue: goes with --mass-budget",
+        ),
+        (
+            vec!["--mass-budget", "3", "--sweep-mass", "1:2:2"],
+            "--mass-budget: give one budget or --sweep-mass",
+        ),
+    ] {
+        let mut all = vec!["optimize", preset, "--out", &out];
+        all.extend(args);
+        let (code, _, err) = opspace(&all);
+        assert_eq!(code, 2, "{all:?}: {err}");
+        assert!(err.contains(want), "{all:?}: {err}");
+    }
+    let bad = d.join("bad.json");
+    let text = include_str!("../../../assets/actuators/catalogue.json").replacen(
+        "\"no_load_speed\": ",
+        "\"no_load_speed\": -",
+        1,
+    );
+    std::fs::write(&bad, text).unwrap();
+    let (code, _, err) = opspace(&[
+        "optimize",
+        preset,
+        "--mass-budget",
+        "3",
+        "--catalogue",
+        &bad.display().to_string(),
+        "--out",
+        &out,
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--catalogue: catalogue.motors[0] (maxon EC 45 flat 30 W).no_load_speed"),
+        "{err}"
+    );
+}
