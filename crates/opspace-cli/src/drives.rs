@@ -119,7 +119,7 @@ pub(crate) fn drives_command(
         return sweep_mass(c, start, &cons, &options, text);
     }
     if !c.mark.is_empty() {
-        return Err(fail("--mark: goes with a sweep"));
+        return Err(fail("--mark: goes with --sweep-mass"));
     }
     let destination = crate::Destination::claim(c.out)?;
     let t0 = std::time::Instant::now();
@@ -207,6 +207,11 @@ fn sweep_mass(
     }
     let mut sweep = BudgetSweep::<DriveOptimizer>::new(start, cons, options, &budgets)
         .map_err(|e| fail(format!("--sweep-mass: {}", e.detail())))?;
+    let marks: Vec<AnyDesign> = c
+        .mark
+        .iter()
+        .map(|m| crate::spatial::load(m, c.model))
+        .collect::<Result<_, _>>()?;
     std::fs::create_dir_all(dir)
         .map_err(|e| fail(format!("--out: cannot create {}: {e}", dir.display())))?;
     let t0 = std::time::Instant::now();
@@ -222,7 +227,7 @@ fn sweep_mass(
         .collect();
     let mut points = Vec::new();
     let mut csv = String::from(
-        "mass_budget,drive_mass,sum_peak_torque,mean_iso_accel_zero,mean_iso_accel_max_speed,motors,gears,ratios,file\n",
+        "kind,name,mass_budget,drive_mass,sum_peak_torque,mean_iso_accel_zero,mean_iso_accel_max_speed,motors,gears,ratios,file\n",
     );
     for ((b, r), file) in budgets.iter().zip(sweep.points()).zip(&files) {
         crate::Destination::claim(&dir.join(file))?.commit(r.design.to_json() + "\n")?;
@@ -230,7 +235,8 @@ fn sweep_mass(
             r.choices.iter().map(f).collect::<Vec<_>>().join(";")
         };
         csv.push_str(&format!(
-            "{},{},{},{},{},\"{}\",\"{}\",{},{}\n",
+            "point,\"{}\",{},{},{},{},{},\"{}\",\"{}\",{},{}\n",
+            r.design.name().replace('"', "\"\""),
             csv_number(*b),
             csv_number(r.drive_mass),
             csv_number(r.design.sum_peak_torque()),
@@ -250,6 +256,35 @@ fn sweep_mass(
             "file": file,
         }));
     }
+    let mut marked = Vec::new();
+    for m in &marks {
+        let s =
+            opspace::optimize::drives::evaluate_summary(m, options.report_samples, options.seed)?;
+        let drives: Vec<DriveChoice> = opspace::optimize::drives::choices(m)?
+            .into_iter()
+            .flatten()
+            .collect();
+        let join =
+            |f: &dyn Fn(&DriveChoice) -> String| drives.iter().map(f).collect::<Vec<_>>().join(";");
+        csv.push_str(&format!(
+            "mark,\"{}\",,{},{},{},{},\"{}\",\"{}\",{},\n",
+            m.name().replace('"', "\"\""),
+            csv_number(m.drive_mass()),
+            csv_number(m.sum_peak_torque()),
+            csv_number(s.mean_iso_accel_zero),
+            csv_number(s.mean_iso_accel_max_speed),
+            join(&|c| c.motor.clone()),
+            join(&|c| c.gear.clone()),
+            join(&|c| csv_number(c.ratio)),
+        ));
+        marked.push(json!({
+            "name": m.name(),
+            "drive_mass": number(m.drive_mass()),
+            "sum_peak_torque": number(m.sum_peak_torque()),
+            "summary": summary_json(&s),
+            "drives": drives.iter().map(choice_json).collect::<Vec<_>>(),
+        }));
+    }
     let before = sweep
         .points()
         .first()
@@ -263,6 +298,7 @@ fn sweep_mass(
         "start": start.name(),
         "start_summary": before,
         "points": points,
+        "marks": marked,
         "seconds": seconds,
     });
     crate::Destination::claim(&dir.join("sweep.json"))?
@@ -273,6 +309,7 @@ fn sweep_mass(
         "budgets": budgets.len(),
         "table": ["sweep.json", "sweep.csv"],
         "points": table["points"],
+        "marks": table["marks"],
         "seconds": seconds,
     }))
 }

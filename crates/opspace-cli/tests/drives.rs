@@ -103,6 +103,8 @@ fn the_mass_sweep_writes_a_design_per_budget_and_the_table() {
         "--catalogue",
         &cat,
         "--keep-lengths",
+        "--mark",
+        "preset:khatib-burdick-1986-initial",
         "--max-iterations",
         "1",
         "--out",
@@ -111,10 +113,17 @@ fn the_mass_sweep_writes_a_design_per_budget_and_the_table() {
     assert_eq!(code, 0, "{err}");
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
-    assert_eq!(rows.len(), 3, "{csv}");
-    assert!(rows[0].starts_with("mass_budget,drive_mass,"));
+    assert_eq!(rows.len(), 4, "{csv}");
+    // The mark: the paper's arm with its actuators known by their limits, no drive mass.
+    assert!(
+        rows[3].starts_with("mark,\"Khatib & Burdick 1986, initial design (Fig. 5)\",,0.0,700.0,"),
+        "{}",
+        rows[3]
+    );
+    assert!(rows[0].starts_with("kind,name,mass_budget,drive_mass,"));
     for (row, budget) in rows[1..].iter().zip([1.5, 3.5]) {
-        let mass: f64 = row.split(',').nth(1).unwrap().parse().unwrap();
+        assert!(row.starts_with("point,"), "{row}");
+        let mass: f64 = row.split(',').nth(3).unwrap().parse().unwrap();
         assert!(mass <= budget, "{row}");
     }
     assert!(out.join("mass-1.5.json").is_file() && out.join("mass-3.5.json").is_file());

@@ -218,6 +218,12 @@ impl DesignPanel {
                     let fields = link_fields(link, i);
                     self.fields
                         .fields_ui(ui, &format!("link {k}"), fields, refusal, out);
+                    crate::panels::drive::drive_ui(
+                        ui,
+                        &FieldPath::from("links").index(i).key("actuator"),
+                        &mut link.actuator,
+                        out,
+                    );
                     if n > 1 && ui.small_button(format!("Remove link {k}")).clicked() {
                         remove = Some(i);
                     }
@@ -235,7 +241,10 @@ impl DesignPanel {
                 let moved = link.length != before.length
                     || link.com[0] != before.com[0]
                     || link.actuator.peak_torque != before.actuator.peak_torque;
-                if moved {
+                // The structural model sizes a link's mass from its peak torque, its
+                // actuator included: a motor and a gear bring their own mass, which the
+                // model would count again.
+                if moved && link.actuator.drive.is_none() {
                     model.derive_link(link);
                 }
             }
@@ -408,31 +417,35 @@ fn link_fields(link: &mut LinkSpec, i: usize) -> Vec<Field<'_>> {
         value,
         range,
     };
-    vec![
+    let mut fields = vec![
         field("length", "length (m)", &mut link.length, 0.05..=2.0),
         field("mass", "mass (kg)", &mut link.mass, 0.1..=50.0),
         field("com[0]", "com x (m)", com_x, -1.0..=2.0),
         field("com[1]", "com y (m)", com_y, -0.5..=0.5),
         field("inertia", "inertia (kg·m²)", &mut link.inertia, 0.0..=5.0),
-        field(
+    ];
+    // A drive's torques follow from it (the drive editor below shows them).
+    if a.drive.is_none() {
+        fields.push(field(
             "actuator.peak_torque",
             "peak torque (N·m)",
             &mut a.peak_torque,
             0.0..=1500.0,
-        ),
-        field(
+        ));
+        fields.push(field(
             "actuator.torque_at_max_speed",
             "torque at max speed (N·m)",
             &mut a.torque_at_max_speed,
             0.0..=1500.0,
-        ),
-        field(
-            "actuator.max_speed",
-            "max speed (rad/s)",
-            &mut a.max_speed,
-            0.1..=10.0,
-        ),
-    ]
+        ));
+    }
+    fields.push(field(
+        "actuator.max_speed",
+        "max speed (rad/s)",
+        &mut a.max_speed,
+        0.1..=10.0,
+    ));
+    fields
 }
 
 /// The link "Add link" appends: a smaller copy of the last one (or of the paper's second

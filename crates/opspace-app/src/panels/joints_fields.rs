@@ -105,19 +105,24 @@ fn joint_ui(
     let (scale0, factor0, peak0) = (scale, factor, j.actuator.peak_torque);
     let a = &mut j.actuator;
     let oa = &o.actuator;
-    let mut fields = vec![
-        field(
+    let driven = a.drive.is_some();
+    let mut fields = Vec::new();
+    // A drive's torques follow from it (the drive editor below shows them).
+    if !driven {
+        fields.push(field(
             at("actuator.peak_torque"),
             "peak torque (N·m)",
             &mut a.peak_torque,
             up_to(oa.peak_torque, 1.0),
-        ),
-        field(
+        ));
+        fields.push(field(
             at("actuator.torque_at_max_speed"),
             "torque at max speed (N·m)",
             &mut a.torque_at_max_speed,
             up_to(oa.torque_at_max_speed, 1.0),
-        ),
+        ));
+    }
+    fields.extend([
         field(
             at("actuator.max_speed"),
             "max speed (rad/s)",
@@ -130,7 +135,7 @@ fn joint_ui(
             &mut j.armature,
             up_to(o.armature, 0.5),
         ),
-    ];
+    ]);
     if let Some([lo, hi]) = j.limits.as_mut() {
         let tau = std::f64::consts::TAU;
         fields.push(field(at("limits[0]"), "lower limit", lo, -tau..=tau));
@@ -149,6 +154,7 @@ fn joint_ui(
     if a.peak_torque.to_bits() != peak0.to_bits() {
         a.torque_at_max_speed = a.torque_at_max_speed.min(a.peak_torque);
     }
+    crate::panels::drive::drive_ui(ui, &at("actuator"), a, out);
     if scale.to_bits() != scale0.to_bits() {
         j.origin.xyz = o.origin.xyz.map(|x| x * scale);
     }

@@ -5,6 +5,7 @@ pub mod arm_view;
 pub mod capability;
 pub mod configuration;
 pub mod design;
+pub mod drive;
 pub mod export;
 pub mod fields;
 pub mod file;

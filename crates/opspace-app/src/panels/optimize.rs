@@ -514,20 +514,38 @@ where
 }
 
 /// The optimize panel of every arm: the paper's study for a planar arm, the scaling study
-/// for a robot; the one the arm shown takes is drawn and driven.
+/// for a robot, or, for either, the drive study (motors and gears under a mass budget);
+/// the one chosen for the arm shown is drawn and driven.
 #[derive(Default)]
 pub struct OptimizePanel {
+    /// Which study the panel shows.
+    pub study: StudyKind,
     /// The paper's study (section 6) of a planar arm.
     pub paper: StudyPanel<Optimizer>,
     /// The scaling study of a robot's torques and lengths.
     pub scaling: StudyPanel<opspace::optimize::scaling::ScalingOptimizer>,
+    /// The drive study of any arm.
+    pub drives: StudyPanel<opspace::optimize::drives::DriveOptimizer>,
+}
+
+/// The studies of the optimize panel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum StudyKind {
+    /// Sizes and torques under a torque budget: the paper's study of a planar arm, the
+    /// scaling study of a robot.
+    #[default]
+    Torques,
+    /// Motors and gear ratios from the catalogue under a mass budget.
+    Drives,
 }
 
 /// Calls `method` on the study panel of the arm `session` shows: the one place that says
 /// which study an arm takes.
 macro_rules! of_arm {
     ($panel:expr, $session:expr, $method:ident($($arg:expr),*)) => {
-        if $session.planar().is_some() {
+        if $panel.study == StudyKind::Drives {
+            $panel.drives.$method($($arg),*)
+        } else if $session.planar().is_some() {
             $panel.paper.$method($($arg),*)
         } else {
             $panel.scaling.$method($($arg),*)
@@ -576,15 +594,34 @@ impl OptimizePanel {
     /// A run or a sweep of the arm's study shows a new design each frame.
     #[must_use]
     pub fn is_stepping(&self) -> bool {
-        self.paper.is_stepping() || self.scaling.is_stepping()
+        self.paper.is_stepping() || self.scaling.is_stepping() || self.drives.is_stepping()
     }
 
     /// The study panel of the arm shown, drawn: the run, then (under `tradeoff`'s header)
     /// the sweep.
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Vec<Edit> {
         let mut edits = Vec::new();
+        ui.horizontal(|ui| {
+            ui.label("study");
+            ui.selectable_value(&mut self.study, StudyKind::Torques, "sizes and torques")
+                .on_hover_text("link sizes and peak torques under a torque budget");
+            ui.selectable_value(&mut self.study, StudyKind::Drives, "motors and gears")
+                .on_hover_text(
+                    "a motor and a gear ratio per joint from the catalogue (and a planar \
+                     arm's link lengths) under a mass budget",
+                );
+        });
         let tradeoff = "Torque–acceleration trade-off";
-        if session.planar().is_some() {
+        if self.study == StudyKind::Drives {
+            let p = &mut self.drives;
+            egui::CollapsingHeader::new("Choose motors and gears")
+                .default_open(true)
+                .show(ui, |ui| edits.extend(p.ui(ui, session)));
+            let header = egui::CollapsingHeader::new("Mass–acceleration trade-off")
+                .default_open(false)
+                .show(ui, |ui| edits.extend(p.sweep_ui(ui, session)));
+            p.buttons.tradeoff = Some(header.header_response.rect.center());
+        } else if session.planar().is_some() {
             ui.heading("Optimize the design (section 6)");
             edits.extend(self.paper.ui(ui, session));
             ui.separator();
@@ -613,6 +650,7 @@ impl OptimizePanel {
     pub fn record_update_ms(&mut self, ms: f32) {
         self.paper.record_update_ms(ms);
         self.scaling.record_update_ms(ms);
+        self.drives.record_update_ms(ms);
     }
 }
 
@@ -755,7 +793,7 @@ impl Panelled for Optimizer {
         let s = opspace::summary(&arm, Space::default_for(&arm), [REPORT_RESOLUTION; 2]).ok()?;
         Some(Mark {
             name: design.name.clone(),
-            sum_peak_torque: design.sum_peak_torque(),
+            budget_value: design.sum_peak_torque(),
             averages: [s.mean_iso_accel_zero, s.mean_iso_accel_max_speed],
         })
     }
@@ -801,8 +839,8 @@ impl Panelled for Optimizer {
 pub struct Mark {
     /// The design's name.
     pub name: String,
-    /// Its Σ Γ̄0 (N·m).
-    pub sum_peak_torque: f64,
+    /// Its value of the budget's quantity (Σ Γ̄0 in N·m, or Σ drive mass in kg).
+    pub budget_value: f64,
     /// Its ā0 and āv (m/s²).
     pub averages: [f64; 2],
 }
@@ -935,13 +973,14 @@ pub(crate) fn tradeoff_ui(
     id: u64,
     points: &[[f64; 3]],
     marks: &[Mark],
+    x_label: &str,
 ) -> Option<usize> {
     let series = |k: usize| -> Vec<[f64; 2]> { points.iter().map(|p| [p[0], p[k]]).collect() };
     // A plot of its own per sweep: a new sweep is framed anew, whatever the last view.
     let response = Plot::new(("trade-off", id))
         .grid_spacing(GRID_SPACING)
         .height(180.0)
-        .x_axis_label("Σ peak torque (N·m)")
+        .x_axis_label(x_label)
         .y_axis_label("ā0, āv (m/s²)")
         .legend(egui_plot::Legend::default())
         .show(ui, |plot| {
@@ -961,8 +1000,8 @@ pub(crate) fn tradeoff_ui(
                     egui_plot::Points::new(
                         m.name.clone(),
                         PlotPoints::from(vec![
-                            [m.sum_peak_torque, m.averages[0]],
-                            [m.sum_peak_torque, m.averages[1]],
+                            [m.budget_value, m.averages[0]],
+                            [m.budget_value, m.averages[1]],
                         ]),
                     )
                     .shape(egui_plot::MarkerShape::Diamond)
@@ -1031,12 +1070,13 @@ pub(crate) fn sweep_run_ui<S: Study>(
                 .text(format!("{} of {total} budgets{note}", points.len())),
         );
     }
-    let picked = tradeoff_ui(ui, run.id(), points, &run.marks);
+    let picked = tradeoff_ui(ui, run.id(), points, &run.marks, S::BUDGET_AXIS);
     if let Some(last) = points.last() {
         ui.label(format!(
-            "last: Σ {} N·m, ā0 {} m/s², āv {} m/s² (diamonds: the start and the reference); click \
+            "last: Σ {} {}, ā0 {} m/s², āv {} m/s² (diamonds: the start and the reference); click \
              a point to load its design",
             fmt(last[0]),
+            S::BUDGET_UNIT,
             fmt(last[1]),
             fmt(last[2])
         ));

@@ -151,7 +151,7 @@ impl Panelled for ScalingOptimizer {
             opspace::workspace::chain::chain_summary(&chain, o.report_samples, BOX_SEED).ok()?;
         Some(Mark {
             name: design.name.clone(),
-            sum_peak_torque: chain.sum_peak_torque(),
+            budget_value: chain.sum_peak_torque(),
             averages: [s.mean_iso_accel_zero, s.mean_iso_accel_max_speed],
         })
     }

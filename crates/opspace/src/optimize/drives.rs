@@ -656,6 +656,8 @@ impl Study for DriveOptimizer {
     type Constraints = DriveConstraints;
     type Options = DriveOptions;
     type Report = DriveReport;
+    const BUDGET_AXIS: &'static str = "Σ drive mass (kg)";
+    const BUDGET_UNIT: &'static str = "kg";
 
     fn prepare(
         start: &AnyDesign,
@@ -740,7 +742,7 @@ impl Study for DriveOptimizer {
             history: &r.history,
             starts: &r.starts,
             point: [
-                r.design.sum_peak_torque(),
+                r.drive_mass,
                 r.after.mean_iso_accel_zero,
                 r.after.mean_iso_accel_max_speed,
             ],

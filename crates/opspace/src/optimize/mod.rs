@@ -963,6 +963,11 @@ pub fn sweep_budgets(
 /// A design study that runs in steps, as a torque sweep drives it: the planar study
 /// ([`Optimizer`]) and a spatial arm's ([`scaling::ScalingOptimizer`]).
 pub trait Study: Sized {
+    /// The quantity a budget bounds, as a plot's axis names it (the first of
+    /// [`Outcome::point`]).
+    const BUDGET_AXIS: &'static str = "Σ peak torque (N·m)";
+    /// Its unit.
+    const BUDGET_UNIT: &'static str = "N·m";
     /// The design it varies.
     type Design: Clone;
     /// What it holds fixed and bounds, the torque budget among them.
@@ -1033,7 +1038,9 @@ pub struct Outcome<'a, D> {
     pub history: &'a [f64],
     /// Each start's steps and best objective.
     pub starts: &'a [StartReport],
-    /// Σ Γ̄0 (N·m), ā0 and āv (m/s²) of the design found.
+    /// The budget's quantity ([`Study::BUDGET_AXIS`]: Σ Γ̄0 in N·m for the torque
+    /// studies, Σ drive mass in kg for the drive study), ā0 and āv (m/s²) of the design
+    /// found.
     pub point: [f64; 3],
 }
 
