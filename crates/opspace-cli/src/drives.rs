@@ -288,8 +288,7 @@ fn sweep_mass(
     let before = sweep
         .points()
         .first()
-        .map(|r| summary_json(&r.before))
-        .unwrap_or(Value::Null);
+        .map_or(Value::Null, |r| summary_json(&r.before));
     let table = json!({
         "study": "drives",
         "objective": "iso-accel",

@@ -458,7 +458,7 @@ impl DriveOptimizer {
             }
         }
         for (d, f) in tried {
-            let better = self.candidate.as_ref().map_or(true, |(_, c)| f < *c);
+            let better = self.candidate.as_ref().is_none_or(|(_, c)| f < *c);
             if f.is_finite() && better {
                 self.candidate = Some((d, f));
             }
@@ -497,7 +497,7 @@ impl DriveOptimizer {
                 scale_link(&mut d.links[k + 1], b);
                 let any = AnyDesign::Planar(d);
                 let f = self.cost_of(&any);
-                if f.is_finite() && best.as_ref().map_or(true, |(_, c)| f < *c) {
+                if f.is_finite() && best.as_ref().is_none_or(|(_, c)| f < *c) {
                     best = Some((any, f));
                 }
             }
@@ -593,7 +593,7 @@ fn lightest_drive(catalogue: &Catalogue, speed: f64, placement: Placement) -> Op
                 continue;
             };
             let mass = m.mass + g.mass;
-            if best.as_ref().map_or(true, |(b, _)| mass < *b) {
+            if best.as_ref().is_none_or(|(b, _)| mass < *b) {
                 best = Some((
                     mass,
                     Drive {
@@ -617,7 +617,7 @@ fn largest_ratio(g: &GearFamily, top: f64) -> Option<f64> {
         let hi = hi.min(top * (1.0 - 1e-6));
         (hi >= lo).then(|| (lo * hi).sqrt())
     } else {
-        g.ratios.iter().map(|r| r.ratio).filter(|&r| r < top).last()
+        g.ratios.iter().map(|r| r.ratio).rfind(|&r| r < top)
     }
 }
 
