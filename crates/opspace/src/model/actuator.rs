@@ -342,6 +342,23 @@ pub struct Checked {
     pub placement: Placement,
 }
 
+/// Where the drives' masses go, for both forms of the design: for each drive with a mass,
+/// the link that carries it, the joint it sits at and the mass (kg). The link is the one
+/// before the joint (`carrier = joint − 1`, at the joint's origin in that link's frame) or
+/// the one it moves (`carrier = joint`, at that link's origin); a first joint's drive placed
+/// before sits on the base and moves nothing, and is left out.
+pub(crate) fn carried_masses(drives: &[Checked]) -> Vec<(usize, usize, f64)> {
+    drives
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| a.mass > 0.0)
+        .filter_map(|(joint, a)| match a.placement {
+            Placement::Before => joint.checked_sub(1).map(|k| (k, joint, a.mass)),
+            Placement::After => Some((joint, joint, a.mass)),
+        })
+        .collect()
+}
+
 /// The actuator as a file holds it: every field optional, one of the two forms checked on
 /// reading.
 #[derive(Debug, Clone, Serialize, Deserialize)]

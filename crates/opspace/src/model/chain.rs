@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::algebra::rotation_from_rpy;
 use crate::error::{within, DesignError, FieldPath};
-use crate::model::actuator::Placement;
+use crate::model::actuator::carried_masses;
 use crate::model::body::{check_inertia, check_payload, Lump};
 pub use crate::model::body::{
     BodySpec, InertiaSpec, PayloadSpec, CHAIN_MASS, INERTIA_ENTRY, INERTIA_SLACK, OFFSET,
@@ -398,21 +398,17 @@ impl SerialChain {
             drives.push(a);
         }
         // A drive's mass is a point mass at its joint: on the parent link at the joint's
-        // origin (the root for the first joint, which moves nothing), or on the link the
-        // joint moves, at its frame's origin.
-        for (i, a) in drives.iter().enumerate() {
-            if a.mass == 0.0 {
-                continue;
-            }
-            let (k, at) = match a.placement {
-                Placement::Before if i == 0 => continue,
-                Placement::Before => (i - 1, joints[i].origin_translation),
-                Placement::After => (i, DVec3::ZERO),
+        // origin, or on the link the joint moves, at its frame's origin.
+        for (k, joint, mass) in carried_masses(&drives) {
+            let at = if k == joint {
+                DVec3::ZERO
+            } else {
+                joints[joint].origin_translation
             };
             let body = &mut joints[k];
             let mut lump = Lump::ZERO;
             lump.add(body.mass, body.com, body.inertia);
-            lump.add(a.mass, at, DMat3::ZERO);
+            lump.add(mass, at, DMat3::ZERO);
             let merged = lump.body("");
             body.mass = merged.mass;
             body.com = DVec3::from_array(merged.com);

@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{parse_error, within, DesignError, FieldPath, Num};
-use crate::model::actuator::Placement;
+use crate::model::actuator::carried_masses;
 
 /// Largest number of joints the analysis supports.
 pub const MAX_JOINTS: usize = 8;
@@ -355,19 +355,16 @@ impl Arm {
             });
             drives.push(a);
         }
-        // A drive's mass is a point mass at its joint: on the link before it (at that
-        // link's far end; nothing moves for the first joint, whose motor sits on the base)
-        // or on the link it moves (at its joint, where it adds no inertia about it).
-        for (i, a) in drives.iter().enumerate() {
-            if a.mass == 0.0 {
-                continue;
-            }
-            let (k, at) = match a.placement {
-                Placement::Before if i == 0 => continue,
-                Placement::Before => (i - 1, [links[i - 1].length, 0.0]),
-                Placement::After => (i, [0.0, 0.0]),
+        // A drive's mass is a point mass at its joint: at the far end of the link before
+        // it, or at the near end of the link it moves (where it adds no inertia about
+        // that joint).
+        for (k, joint, mass) in carried_masses(&drives) {
+            let at = if k == joint {
+                [0.0, 0.0]
+            } else {
+                [links[k].length, 0.0]
             };
-            add_point_mass(&mut links[k], a.mass, at);
+            add_point_mass(&mut links[k], mass, at);
         }
         let angular_weight = within(
             || "task.angular_weight".into(),
