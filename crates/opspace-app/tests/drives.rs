@@ -20,7 +20,8 @@ fn harness() -> Harness<'static, ExplorerApp> {
 #[test]
 fn a_link_driven_by_a_catalogue_motor_shows_what_follows_and_is_analysed_as_the_core_does() {
     let mut h = harness();
-    h.get_all_by_label("by its limits").next().unwrap().click();
+    // Link 1's actuator combo (labelled "actuator", as link 2's).
+    h.get_all_by_label("actuator").next().unwrap().click();
     h.run_steps(2);
     h.get_by_label("motor and gear").click();
     h.run_steps(4);
@@ -43,7 +44,7 @@ fn a_link_driven_by_a_catalogue_motor_shows_what_follows_and_is_analysed_as_the_
     let shown = h.state().summary().unwrap();
     assert!((shown.mean_iso_accel_zero - want.mean_iso_accel_zero).abs() < 1e-9);
     // Back to the limits: the drive's torques stay, its mass and rotor go.
-    h.get_by_label("motor and gear").click();
+    h.get_all_by_label("actuator").next().unwrap().click();
     h.run_steps(2);
     h.get_by_label("by its limits").click();
     h.run_steps(3);

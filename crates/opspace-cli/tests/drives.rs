@@ -181,3 +181,51 @@ fn drive_study_errors_name_the_option() {
         "{err}"
     );
 }
+
+/// A URDF's joint given a motor and a gear by `--actuators`: A's diagonal gains N² J_rotor
+/// there and nowhere else on it, and the joint's peak torque is the drive's (N η τ = 50 N·m
+/// for the URDF's 87).
+#[test]
+fn a_urdf_joint_driven_through_actuators_gains_the_armature() {
+    let d = dir("urdf");
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/robots/panda/panda.urdf"
+    );
+    let given = d.join("actuators.json");
+    std::fs::write(
+        &given,
+        r#"{"panda_joint4": {"max_speed": 2.175,
+            "motor": {"name": "m", "peak_torque": 1.0, "no_load_speed": 600.0, "rotor_inertia": 2e-5},
+            "gear": {"name": "g", "ratio": 100.0, "efficiency": 0.5}}}"#,
+    )
+    .unwrap();
+    let q = "0,-0.785,0,-2.356,0,1.571,0.785";
+    let eval = |extra: &[&str]| -> Value {
+        let mut args = vec!["eval", urdf, "--q", q];
+        args.extend(extra);
+        let (code, out, err) = opspace(&args);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let plain = eval(&[]);
+    let driven = eval(&["--actuators", &given.display().to_string()]);
+    let a = |v: &Value, i: usize, j: usize| v["mass_matrix"][i][j].as_f64().unwrap();
+    for i in 0..7 {
+        for j in 0..7 {
+            let want = if i == 3 && j == 3 {
+                100.0 * 100.0 * 2e-5
+            } else {
+                0.0
+            };
+            let got = a(&driven, i, j) - a(&plain, i, j);
+            assert!(
+                (got - want).abs() < 1e-12,
+                "A[{i}][{j}] gained {got}, want {want}"
+            );
+        }
+    }
+    // γ0 = Γ̄0 − |g|, the same g: the difference is the peak's.
+    let gamma = |v: &Value| v["gamma_zero"][3].as_f64().unwrap();
+    assert!((gamma(&driven) - gamma(&plain) - (50.0 - 87.0)).abs() < 1e-9);
+}

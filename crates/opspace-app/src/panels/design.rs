@@ -223,10 +223,12 @@ impl DesignPanel {
                         &FieldPath::from("links").index(i).key("actuator"),
                         &mut link.actuator,
                         out,
+                        |ui| {
+                            if n > 1 && ui.small_button(format!("Remove link {k}")).clicked() {
+                                remove = Some(i);
+                            }
+                        },
                     );
-                    if n > 1 && ui.small_button(format!("Remove link {k}")).clicked() {
-                        remove = Some(i);
-                    }
                 });
         }
         self.workspace_ui(ui, d, refusal, out);

@@ -61,19 +61,20 @@ fn nearest_drive(peak: f64, speed: f64) -> Option<Drive> {
 /// from the catalogue; for a drive, the motor, the gear family, the ratio and where its
 /// mass sits, then Γ̄0, Γ̄v, the top speed, the armature and the mass that follow (or why
 /// the drive cannot move the joint at its operating speed). `at` is the actuator's path
-/// in the design file (`links[1].actuator`). Sets `out.changed` when it changes the
-/// actuator.
+/// in the design file (`links[1].actuator`); `same_row` draws the panel's own widgets after
+/// the choice, on its row. Sets `out.changed` when it changes the actuator.
 pub(crate) fn drive_ui(
     ui: &mut egui::Ui,
     at: &FieldPath,
     a: &mut ActuatorSpec,
     out: &mut FieldsOutcome,
+    same_row: impl FnOnce(&mut egui::Ui),
 ) {
     let id = at.to_string();
     let speed = a.max_speed;
     let mut driven = a.drive.is_some();
     ui.horizontal(|ui| {
-        ui.label("actuator");
+        let label = ui.label("actuator");
         egui::ComboBox::from_id_salt(("actuator kind", &id))
             .selected_text(if driven {
                 "motor and gear"
@@ -88,7 +89,10 @@ pub(crate) fn drive_ui(
                         "a motor and a gear from the catalogue: the torques, the top speed, \
                          the armature and the mass the arm carries follow",
                     );
-            });
+            })
+            .response
+            .labelled_by(label.id);
+        same_row(ui);
     });
     if driven != a.drive.is_some() {
         if driven {
@@ -109,7 +113,7 @@ pub(crate) fn drive_ui(
     egui::Grid::new(("drive", &id))
         .num_columns(2)
         .show(ui, |ui| {
-            ui.label("motor");
+            let label = ui.label("motor");
             egui::ComboBox::from_id_salt(("motor", &id))
                 .selected_text(&drive.motor.name)
                 .width(190.0)
@@ -125,9 +129,11 @@ pub(crate) fn drive_ui(
                             changed = true;
                         }
                     }
-                });
+                })
+                .response
+                .labelled_by(label.id);
             ui.end_row();
-            ui.label("gear");
+            let label = ui.label("gear");
             egui::ComboBox::from_id_salt(("gear", &id))
                 .selected_text(&drive.gear.name)
                 .width(190.0)
@@ -143,9 +149,11 @@ pub(crate) fn drive_ui(
                             changed = true;
                         }
                     }
-                });
+                })
+                .response
+                .labelled_by(label.id);
             ui.end_row();
-            ui.label("ratio N");
+            let label = ui.label("ratio N");
             match c.gear(&drive.gear.name) {
                 Some(family) if !family.is_continuous() => {
                     egui::ComboBox::from_id_salt(("ratio", &id))
@@ -165,13 +173,16 @@ pub(crate) fn drive_ui(
                                     changed = true;
                                 }
                             }
-                        });
+                        })
+                        .response
+                        .labelled_by(label.id);
                 }
                 Some(family) => {
                     let [lo, hi] = family.ratio_bounds();
                     let mut r = drive.gear.ratio;
                     if ui
                         .add(egui::Slider::new(&mut r, lo..=hi).logarithmic(true))
+                        .labelled_by(label.id)
                         .changed()
                     {
                         drive.gear = family.at(r);
@@ -183,6 +194,7 @@ pub(crate) fn drive_ui(
                     let mut r = drive.gear.ratio;
                     if ui
                         .add(egui::DragValue::new(&mut r).range(1.0..=1000.0))
+                        .labelled_by(label.id)
                         .changed()
                     {
                         drive.gear.ratio = r;
@@ -191,7 +203,7 @@ pub(crate) fn drive_ui(
                 }
             }
             ui.end_row();
-            ui.label("mass on");
+            let label = ui.label("mass on");
             egui::ComboBox::from_id_salt(("placement", &id))
                 .selected_text(match drive.placement {
                     Placement::Before => "the link before",
@@ -212,7 +224,9 @@ pub(crate) fn drive_ui(
                             "the link it moves",
                         )
                         .changed();
-                });
+                })
+                .response
+                .labelled_by(label.id);
             ui.end_row();
         });
     match drive.output(at, speed) {

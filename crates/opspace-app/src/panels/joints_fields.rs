@@ -154,7 +154,7 @@ fn joint_ui(
     if a.peak_torque.to_bits() != peak0.to_bits() {
         a.torque_at_max_speed = a.torque_at_max_speed.min(a.peak_torque);
     }
-    crate::panels::drive::drive_ui(ui, &at("actuator"), a, out);
+    crate::panels::drive::drive_ui(ui, &at("actuator"), a, out, |_| {});
     if scale.to_bits() != scale0.to_bits() {
         j.origin.xyz = o.origin.xyz.map(|x| x * scale);
     }

@@ -602,6 +602,12 @@ impl OptimizePanel {
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) -> Vec<Edit> {
         let mut edits = Vec::new();
         ui.horizontal(|ui| {
+            // The planar study's heading shares the study's row: the panel keeps its
+            // height at 1440 × 900.
+            if session.planar().is_some() && self.study == StudyKind::Torques {
+                ui.heading("Optimize (section 6)")
+                    .on_hover_text("the paper's design study, sections 5 and 6");
+            }
             ui.label("study");
             ui.selectable_value(&mut self.study, StudyKind::Torques, "sizes and torques")
                 .on_hover_text("link sizes and peak torques under a torque budget");
@@ -622,7 +628,6 @@ impl OptimizePanel {
                 .show(ui, |ui| edits.extend(p.sweep_ui(ui, session)));
             p.buttons.tradeoff = Some(header.header_response.rect.center());
         } else if session.planar().is_some() {
-            ui.heading("Optimize the design (section 6)");
             edits.extend(self.paper.ui(ui, session));
             ui.separator();
             ui.heading(tradeoff);
