@@ -816,6 +816,100 @@ fn optimize<'py>(
     }
 }
 
+/// The drive study (`opspace optimize --mass-budget`): per joint a motor and a gear ratio
+/// from the catalogue (the built-in one, or the file at `catalogue`), and for a planar arm
+/// with `lengths` its link lengths (the reach kept), maximising ā0 + āv with the drives
+/// weighing at most `mass_budget` kg together; each joint keeps its operating speed. The
+/// drives' mass rides on the link before each joint (`placement="before"`) or on the link
+/// it moves (`"after"`). Returns the arm with its drives and the report: ā0, āv before and
+/// after, the drive mass, and per joint the motor, gear, ratio, peak torque, torque at
+/// speed, top speed, armature and mass. Releases the GIL while it runs.
+#[pyfunction]
+#[pyo3(signature = (arm, mass_budget, catalogue = None, lengths = true, placement = "before", seed = 1, max_rounds = 6))]
+#[allow(clippy::too_many_arguments)] // the study's knobs, as the command line takes them
+fn choose_drives<'py>(
+    py: Python<'py>,
+    arm: &Arm,
+    mass_budget: f64,
+    catalogue: Option<std::path::PathBuf>,
+    lengths: bool,
+    placement: &str,
+    seed: u64,
+    max_rounds: usize,
+) -> PyResult<(Arm, Bound<'py, PyDict>)> {
+    use opspace::model::actuator::Placement;
+    use opspace::optimize::drives::{optimize_drives, DriveConstraints, DriveOptions};
+    let mut cons = DriveConstraints::new(mass_budget);
+    if let Some(path) = catalogue {
+        let text = read_text(&path)?;
+        cons.catalogue = opspace::model::catalogue::Catalogue::from_json(&text)
+            .map_err(|e| in_file(&e, &path))?;
+    }
+    cons.lengths = lengths;
+    cons.placement = match placement {
+        "before" => Placement::Before,
+        "after" => Placement::After,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "placement: {other:?}: \"before\" (the link before the joint) or \"after\" (the link it moves)"
+            )))
+        }
+    };
+    let options = DriveOptions {
+        seed,
+        max_rounds: max_rounds.max(1),
+        ..DriveOptions::default()
+    };
+    let r = py
+        .detach(|| optimize_drives(&arm.design, &cons, &options))
+        .map_err(|e| {
+            if e.field() == "constraints.mass_budget" {
+                value_error(&e.with_field("mass_budget"))
+            } else {
+                value_error(&e)
+            }
+        })?;
+    let d = PyDict::new(py);
+    d.set_item("steps", r.steps)?;
+    d.set_item("evaluations", r.evaluations)?;
+    d.set_item("objective", "iso-accel")?;
+    d.set_item("mass_budget", r.mass_budget)?;
+    d.set_item("drive_mass", r.drive_mass)?;
+    let drives = r
+        .choices
+        .iter()
+        .map(|c| -> PyResult<Bound<'py, PyDict>> {
+            let x = PyDict::new(py);
+            x.set_item("motor", &c.motor)?;
+            x.set_item("gear", &c.gear)?;
+            x.set_item("ratio", c.ratio)?;
+            x.set_item("peak_torque", c.peak_torque)?;
+            x.set_item("torque_at_max_speed", c.torque_at_max_speed)?;
+            x.set_item("top_speed", c.top_speed)?;
+            x.set_item("armature", c.armature)?;
+            x.set_item("mass", c.mass)?;
+            Ok(x)
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    d.set_item("drives", drives)?;
+    report(
+        &d,
+        &Figures {
+            before: [
+                r.before.mean_iso_accel_zero,
+                r.before.mean_iso_accel_max_speed,
+            ],
+            after: [
+                r.after.mean_iso_accel_zero,
+                r.after.mean_iso_accel_max_speed,
+            ],
+            torque: [arm.design.sum_peak_torque(), r.design.sum_peak_torque()],
+            converged: r.converged,
+        },
+    )?;
+    Ok((Arm::new(r.design)?, d))
+}
+
 /// The torque–acceleration trade-off: [`optimize`] at each of `count` torque budgets from
 /// `low` to `high` N·m (`opspace optimize --sweep-budget LOW:HIGH:COUNT`), each budget
 /// also started from the previous one's design. A list of (budget, arm, report).
@@ -880,6 +974,7 @@ fn _opspace(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add_function(wrap_pyfunction!(optimize, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(choose_drives, m)?)?;
     m.add_function(wrap_pyfunction!(load_design, m)?)?;
     m.add("DEFAULT_SAMPLES", DEFAULT_SAMPLES)?;
     Ok(())

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import opspace
-from conftest import PANDA_URDF
+from conftest import PANDA_URDF, ROOT
 
 
 def test_every_preset_loads_and_round_trips_through_json():
@@ -149,3 +149,37 @@ def test_a_sweep_optimizes_at_each_budget_within_it(name):
         assert report["sum_peak_torque_after"] == pytest.approx(json_sum_peak(better))
     with pytest.raises(ValueError, match=r"^low, high, count: 10 to 5 N·m: need 0 < low < high"):
         opspace.sweep(arm, 10.0, 5.0, 3)
+
+
+def small_catalogue(tmp_path):
+    """Two motors and two gear families of the built-in catalogue, for a quick study."""
+    full = json.loads((ROOT / "assets" / "actuators" / "catalogue.json").read_text())
+    keep = lambda entries, names: [e for e in entries if e["name"] in names]
+    small = {
+        "motors": keep(full["motors"], {"maxon EC 60 flat 100 W", "maxon EC 90 flat 160 W"}),
+        "gears": keep(full["gears"], {"Harmonic Drive CSG-25-2A", "Harmonic Drive CSG-32-2A"}),
+    }
+    path = tmp_path / "catalogue.json"
+    path.write_text(json.dumps(small))
+    return path
+
+
+@pytest.mark.parametrize("name", ["khatib-burdick-1986-initial", "ur5"])
+def test_choose_drives_picks_catalogue_drives_within_the_mass_budget(name, tmp_path):
+    arm = opspace.preset(name)
+    cat = small_catalogue(tmp_path)
+    driven, report = opspace.choose_drives(arm, 12.0, catalogue=cat, max_rounds=1)
+    assert report["drive_mass"] <= 12.0
+    assert len(report["drives"]) == arm.dof
+    d = json.loads(driven.to_json())
+    parts = d["links"] if "links" in d else d["joints"]
+    for part, chosen in zip(parts, report["drives"]):
+        assert part["actuator"]["motor"]["name"] == chosen["motor"]
+        assert part["actuator"]["gear"]["ratio"] == chosen["ratio"]
+        assert chosen["top_speed"] > part["actuator"]["max_speed"]
+    # The arm it returns is analysed with its drives: r0 where the report's design is.
+    assert driven.summary()["mean_iso_accel_zero"] > 0.0
+    with pytest.raises(ValueError, match=r"^mass_budget: infeasible: 0\.1 kg"):
+        opspace.choose_drives(arm, 0.1, catalogue=cat)
+    with pytest.raises(ValueError, match=r"^placement"):
+        opspace.choose_drives(arm, 12.0, catalogue=cat, placement="beside")

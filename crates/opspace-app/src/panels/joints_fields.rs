@@ -131,7 +131,11 @@ fn joint_ui(
         ),
         field(
             at("armature"),
-            "armature (kg·m²)",
+            if driven {
+                "armature besides the drive's (kg·m²)"
+            } else {
+                "armature (kg·m²)"
+            },
             &mut j.armature,
             up_to(o.armature, 0.5),
         ),

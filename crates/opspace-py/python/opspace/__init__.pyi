@@ -144,6 +144,18 @@ def optimize(
 ) -> tuple[Arm, dict[str, Any]]:
     """The design study: the optimized arm and its report (ā0, āv, Σ Γ̄0 before and after)."""
 
+def choose_drives(
+    arm: Arm,
+    mass_budget: float,
+    catalogue: Optional[Union[str, PathLike[str]]] = None,
+    lengths: bool = True,
+    placement: str = "before",
+    seed: int = 1,
+    max_rounds: int = 6,
+) -> tuple[Arm, dict[str, Any]]:
+    """Motors and gear ratios from a catalogue under a mass budget (kg): the arm with its
+    drives and the report (ā0, āv before and after, the drive mass, each joint's drive)."""
+
 def sweep(
     arm: Arm,
     low: float,
