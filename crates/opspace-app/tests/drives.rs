@@ -36,6 +36,8 @@ fn a_link_driven_by_a_catalogue_motor_shows_what_follows_and_is_analysed_as_the_
     assert!((peak - drive.torque_at(0.0)).abs() < 1e-12);
     assert!(design.links[1].actuator.drive.is_none());
     h.get_by_label_contains("top speed");
+    // The torque study, shown by default, says why it will refuse this design.
+    h.get_by_label_contains("Joint 1's actuator is a motor and a gear");
     // The torque fields of a driven link are gone (they follow from the drive).
     assert_eq!(h.query_all_by_label("peak torque (N·m)").count(), 1);
     // What the summary shows is the core's for this design.

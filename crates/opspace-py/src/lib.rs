@@ -712,6 +712,23 @@ struct Figures {
     converged: bool,
 }
 
+impl Figures {
+    /// From the box summaries before and after.
+    fn of_boxes(
+        before: &opspace::workspace::sampling::BoxSummary,
+        after: &opspace::workspace::sampling::BoxSummary,
+        torque: [f64; 2],
+        converged: bool,
+    ) -> Self {
+        Self {
+            before: [before.mean_iso_accel_zero, before.mean_iso_accel_max_speed],
+            after: [after.mean_iso_accel_zero, after.mean_iso_accel_max_speed],
+            torque,
+            converged,
+        }
+    }
+}
+
 fn report(d: &Bound<'_, PyDict>, f: &Figures) -> PyResult<()> {
     d.set_item("mean_iso_accel_zero_before", f.before[0])?;
     d.set_item("mean_iso_accel_zero_after", f.after[0])?;
@@ -763,18 +780,7 @@ fn chain_report<'py>(
     d.set_item("length_scales", r.length_scales.clone())?;
     report(
         &d,
-        &Figures {
-            before: [
-                r.before.mean_iso_accel_zero,
-                r.before.mean_iso_accel_max_speed,
-            ],
-            after: [
-                r.after.mean_iso_accel_zero,
-                r.after.mean_iso_accel_max_speed,
-            ],
-            torque: r.sum_peak_torque,
-            converged: r.converged,
-        },
+        &Figures::of_boxes(&r.before, &r.after, r.sum_peak_torque, r.converged),
     )?;
     Ok((Arm::new(AnyDesign::Chain(r.design.clone()))?, d))
 }
@@ -894,18 +900,12 @@ fn choose_drives<'py>(
     d.set_item("drives", drives)?;
     report(
         &d,
-        &Figures {
-            before: [
-                r.before.mean_iso_accel_zero,
-                r.before.mean_iso_accel_max_speed,
-            ],
-            after: [
-                r.after.mean_iso_accel_zero,
-                r.after.mean_iso_accel_max_speed,
-            ],
-            torque: [arm.design.sum_peak_torque(), r.design.sum_peak_torque()],
-            converged: r.converged,
-        },
+        &Figures::of_boxes(
+            &r.before,
+            &r.after,
+            [arm.design.sum_peak_torque(), r.design.sum_peak_torque()],
+            r.converged,
+        ),
     )?;
     Ok((Arm::new(r.design)?, d))
 }

@@ -617,6 +617,15 @@ impl OptimizePanel {
                      arm's link lengths) under a mass budget",
                 );
         });
+        if self.study == StudyKind::Torques {
+            if let Some(i) = session.design().first_drive() {
+                ui.label(format!(
+                    "Joint {}'s actuator is a motor and a gear: this study scales peak torques \
+                     and refuses it. \"motors and gears\" chooses drives.",
+                    i + 1
+                ));
+            }
+        }
         let tradeoff = "Torque–acceleration trade-off";
         if self.study == StudyKind::Drives {
             let p = &mut self.drives;
