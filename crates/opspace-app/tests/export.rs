@@ -23,13 +23,6 @@ fn app_exporting_to() -> (Harness<'static, ExplorerApp>, std::path::PathBuf) {
 fn export(h: &mut Harness<'static, ExplorerApp>, menu: &str, item: &str) {
     h.get_by_label(menu).click();
     h.run_steps(2);
-    // TODO(flaky in one CI run of ten, not reproduced locally): a menu opened right after
-    // another's item was chosen sometimes stays shut, as if the click closed the last
-    // one; a second click opens it, as a user would click again.
-    if h.query_by_label(item).is_none() {
-        h.get_by_label(menu).click();
-        h.run_steps(2);
-    }
     h.get_by_label(item).click();
     h.run_steps(2);
 }

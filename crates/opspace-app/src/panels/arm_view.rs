@@ -37,12 +37,12 @@ impl ArmView {
             self.plane.ui(ui, session)
         } else {
             ui.heading("Arm and acceleration polytopes (3-D)");
-            let moves = "drag to turn, scroll to zoom, double-click to reset the view";
-            if slice.is_some() {
-                ui.label(format!("{moves}, Shift-drag to move the capability slice"));
-            } else {
-                ui.label(moves);
-            }
+            // One text whether or not a capability slice is drawn: a line that wrapped only
+            // once the map's first grid arrived moved the view under the pointer.
+            ui.label(
+                "drag to turn, drag the tool to move the arm, scroll to zoom, double-click \
+                 to reset the view, Shift-drag to move the capability slice",
+            );
             self.space.ui(ui, session, cloud, slice)
         }
     }
