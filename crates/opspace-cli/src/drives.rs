@@ -10,7 +10,7 @@ use opspace::model::AnyDesign;
 use opspace::optimize::drives::{
     DriveChoice, DriveConstraints, DriveOptimizer, DriveOptions, DriveReport,
 };
-use opspace::optimize::{self, BudgetSweep};
+use opspace::optimize::BudgetSweep;
 use opspace::workspace::sampling::BoxSummary;
 use serde_json::{json, Value};
 
@@ -195,16 +195,7 @@ fn sweep_mass(
     options: &DriveOptions,
     text: &str,
 ) -> Result<Value, Failure> {
-    let (lo, hi, n) = crate::sweep::parse_range("--sweep-mass", text, "2:8:7")?;
-    let budgets =
-        optimize::budgets(lo, hi, n).map_err(|e| fail(e.with_field("--sweep-mass").to_string()))?;
-    let dir = c.out;
-    if dir.is_file() {
-        return Err(fail(format!(
-            "--out: {} is a file; a sweep writes a folder",
-            dir.display()
-        )));
-    }
+    let (budgets, dir) = crate::sweep::range_and_folder("--sweep-mass", text, "2:8:7", c.out)?;
     let mut sweep = BudgetSweep::<DriveOptimizer>::new(start, cons, options, &budgets)
         .map_err(|e| fail(format!("--sweep-mass: {}", e.detail())))?;
     let marks: Vec<AnyDesign> = c

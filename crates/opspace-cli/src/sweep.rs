@@ -46,10 +46,6 @@ fn figures(design: &Design, space: Space) -> Result<[Option<f64>; 4], Failure> {
     ])
 }
 
-fn parse(text: &str) -> Result<(f64, f64, usize), Failure> {
-    parse_range("--sweep-budget", text, "500:1200:15")
-}
-
 /// `LOW:HIGH:COUNT` of option `flag`; `example` goes into the error.
 pub(crate) fn parse_range(
     flag: &str,
@@ -111,7 +107,7 @@ pub fn sweep_command(
     options: &OptimizeOptions,
     text: &str,
 ) -> Result<Value, Failure> {
-    let (budgets, dir) = budgets_and_folder(text, c.out)?;
+    let (budgets, dir) = range_and_folder("--sweep-budget", text, "500:1200:15", c.out)?;
     // Every budget is checked before any run, and the folder made.
     for &b in &budgets {
         Constraints {
@@ -200,7 +196,7 @@ pub fn sweep_chain_command(
     options: &ScalingOptions,
     text: &str,
 ) -> Result<Value, Failure> {
-    let (budgets, dir) = budgets_and_folder(text, c.out)?;
+    let (budgets, dir) = range_and_folder("--sweep-budget", text, "500:1200:15", c.out)?;
     // Every budget is checked before any run (the sweep's own check), then the folder made.
     let mut sweep = BudgetSweep::<ScalingOptimizer>::new(start, cons, options, &budgets)
         .map_err(|e| fail(format!("--sweep-budget: {}", e.detail())))?;
@@ -263,12 +259,16 @@ pub fn sweep_chain_command(
     write_table(dir, &rows, about, seconds)
 }
 
-/// The budgets `--sweep-budget` asks for, and `--out` as the sweep's folder (refused
-/// where it is a file).
-fn budgets_and_folder<'a>(text: &str, dir: &'a Path) -> Result<(Vec<f64>, &'a Path), Failure> {
-    let (lo, hi, n) = parse(text)?;
-    let budgets = optimize::budgets(lo, hi, n)
-        .map_err(|e| fail(e.with_field("--sweep-budget").to_string()))?;
+/// The budgets option `flag` asks for (`LOW:HIGH:COUNT`, `example` in its error), and
+/// `--out` as the sweep's folder (refused where it is a file).
+pub(crate) fn range_and_folder<'a>(
+    flag: &str,
+    text: &str,
+    example: &str,
+    dir: &'a Path,
+) -> Result<(Vec<f64>, &'a Path), Failure> {
+    let (lo, hi, n) = parse_range(flag, text, example)?;
+    let budgets = optimize::budgets(lo, hi, n).map_err(|e| fail(e.with_field(flag).to_string()))?;
     if dir.is_file() {
         return Err(fail(format!(
             "--out: {} is a file; a sweep writes a folder",
