@@ -16,7 +16,7 @@ use opspace::optimize::{self, Constraints, Objective, OptimizeOptions};
 use opspace::{
     analyze, summary, Arm, Design, DesignError, Figure, MapRequest, MapRows, Sample, Space,
 };
-use render::{matrix, number, vector};
+use render::number;
 use serde_json::{json, Value};
 
 mod capability;
@@ -506,49 +506,8 @@ fn eval(design_arg: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Resul
         .transpose()?
         .unwrap_or_default();
     let a = analyze(&arm, &q, &qd).map_err(|e| argument_error(&e))?;
-    let gamma_v = a.gamma_max_speed.as_ref();
-    let tv = a.transmission_max_speed;
-    let mut out = json!({
-        "design": design.name,
-        "payload": design.payload,
-        "q": a.q,
-        "qd": a.qd,
-        "tool_in_base": a.placement.tool_in_plane(),
-        "singular": a.model.lambda.is_none(),
-        "kinematic_isotropy": number(a.model.kinematic_isotropy),
-        "jacobian": matrix(&a.model.jacobian),
-        "mass_matrix": matrix(&a.model.mass_matrix),
-        "gravity_torque": vector(a.gravity_torque.iter()),
-        "lambda": a.model.lambda.as_ref().map(matrix),
-        "jdot_qdot": vector(a.jdot_qdot.iter()),
-        "b_tilde_coriolis": a.coriolis_centrifugal.as_ref().map(|c| matrix(&c.coriolis)),
-        "c_tilde_centrifugal": a.coriolis_centrifugal.as_ref().map(|c| matrix(&c.centrifugal)),
-        "gamma_zero": vector(a.gamma_zero.gamma.iter()),
-        "saturated_zero": a.gamma_zero.saturated,
-        "gamma_max_speed": gamma_v.map(|g| vector(g.gamma.iter())),
-        "saturated_max_speed": gamma_v.map(|g| g.saturated.clone()),
-        "e": matrix(&a.model.e),
-        "e_zero": matrix(&a.e_zero),
-        "e_max_speed": a.e_max_speed.as_ref().map(matrix),
-        "iso_accel_zero": number(a.iso_accel_zero.radius),
-        "iso_accel_zero_direction": vector(a.iso_accel_zero.direction.iter()),
-        "iso_accel_max_speed": number(a.iso_accel_max_speed.radius),
-        "iso_accel_max_speed_direction": vector(a.iso_accel_max_speed.direction.iter()),
-        "norm_e_zero": number(a.transmission_zero.norm),
-        "cond_e_zero": number(a.transmission_zero.condition),
-        "norm_e_max_speed": tv.map(|t| number(t.norm)),
-        "cond_e_max_speed": tv.map(|t| number(t.condition)),
-        "local_cost": number(a.local_cost),
-        "weight": number(a.weight),
-        "polytope_zero": a.polytope_zero().iter().map(|p| vector(p.iter())).collect::<Vec<_>>(),
-        "polytope_max_speed": a.polytope_max_speed().iter().map(|p| vector(p.iter())).collect::<Vec<_>>(),
-        "polytope_gravity_biased": a.polytope_gravity_biased().iter().map(|p| vector(p.iter())).collect::<Vec<_>>(),
-    });
-    render::add_measures(
-        &mut out,
-        &a.measures(),
-        [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius],
-    );
+    let mut out = render::analysis_keys(&a, &design.name, json!(design.payload));
+    out["tool_in_base"] = json!(a.placement.tool_in_plane());
     Ok(out)
 }
 

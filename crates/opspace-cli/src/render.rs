@@ -32,9 +32,63 @@ fn ellipsoid(e: Option<opspace::analysis::measures::Ellipsoid>) -> Value {
     })
 }
 
+/// `eval`'s keys for every arm, planar and spatial: the analysis at `a.q`, the ellipsoid
+/// measures and the force polytope, under `design`'s name and `payload`. The caller adds
+/// what differs (the tool's place as a 2- or 3-vector, a chain's joint names and faces).
+pub fn analysis_keys(
+    a: &opspace::analysis::Analysis<opspace::dynamics::chain::Kinematics>,
+    design: &str,
+    payload: Value,
+) -> Value {
+    let gamma_v = a.gamma_max_speed.as_ref();
+    let tv = a.transmission_max_speed;
+    let rows = |m: &[Vec<f64>]| m.iter().map(|p| vector(p.iter())).collect::<Vec<_>>();
+    let mut out = serde_json::json!({
+        "design": design,
+        "payload": payload,
+        "q": a.q,
+        "qd": a.qd,
+        "singular": a.model.lambda.is_none(),
+        "kinematic_isotropy": number(a.model.kinematic_isotropy),
+        "jacobian": matrix(&a.model.jacobian),
+        "mass_matrix": matrix(&a.model.mass_matrix),
+        "gravity_torque": vector(a.gravity_torque.iter()),
+        "lambda": a.model.lambda.as_ref().map(matrix),
+        "jdot_qdot": vector(a.jdot_qdot.iter()),
+        "b_tilde_coriolis": a.coriolis_centrifugal.as_ref().map(|c| matrix(&c.coriolis)),
+        "c_tilde_centrifugal": a.coriolis_centrifugal.as_ref().map(|c| matrix(&c.centrifugal)),
+        "gamma_zero": vector(a.gamma_zero.gamma.iter()),
+        "saturated_zero": a.gamma_zero.saturated,
+        "gamma_max_speed": gamma_v.map(|g| vector(g.gamma.iter())),
+        "saturated_max_speed": gamma_v.map(|g| g.saturated.clone()),
+        "e": matrix(&a.model.e),
+        "e_zero": matrix(&a.e_zero),
+        "e_max_speed": a.e_max_speed.as_ref().map(matrix),
+        "iso_accel_zero": number(a.iso_accel_zero.radius),
+        "iso_accel_zero_direction": vector(a.iso_accel_zero.direction.iter()),
+        "iso_accel_max_speed": number(a.iso_accel_max_speed.radius),
+        "iso_accel_max_speed_direction": vector(a.iso_accel_max_speed.direction.iter()),
+        "norm_e_zero": number(a.transmission_zero.norm),
+        "cond_e_zero": number(a.transmission_zero.condition),
+        "norm_e_max_speed": tv.map(|t| number(t.norm)),
+        "cond_e_max_speed": tv.map(|t| number(t.condition)),
+        "local_cost": number(a.local_cost),
+        "weight": number(a.weight),
+        "polytope_zero": rows(&a.polytope_zero()),
+        "polytope_max_speed": rows(&a.polytope_max_speed()),
+        "polytope_gravity_biased": rows(&a.polytope_gravity_biased()),
+    });
+    add_measures(
+        &mut out,
+        &a.measures(),
+        [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius],
+    );
+    out
+}
+
 /// Adds the ellipsoid measures, σ_min beside r (`radii`: r0, rv), and the force polytope to
-/// `out` (an object), for `eval` of planar and spatial arms alike.
-pub fn add_measures(
+/// `out` (an object).
+fn add_measures(
     out: &mut Value,
     measures: &opspace::analysis::measures::Measures,
     radii: [f64; 2],

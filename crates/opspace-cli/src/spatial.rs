@@ -15,7 +15,7 @@ use opspace::workspace::chain::{chain_map, chain_summary, DEFAULT_SAMPLES};
 use opspace::{DesignError, Figure};
 use serde_json::{json, Value};
 
-use crate::render::{matrix, number, vector};
+use crate::render::{number, vector};
 use crate::{
     argument_error, csv_number, fail, parse_list, pretty, read_input, say, stdout_error, Failure,
 };
@@ -403,65 +403,28 @@ pub fn eval_chain(
         .transpose()?
         .unwrap_or_default();
     let a = analyze_chain(&chain, &q, &qd).map_err(|e| argument_error(&e))?;
-    let gamma_v = a.gamma_max_speed.as_ref();
-    let tv = a.transmission_max_speed;
-    let rows = |m: &[Vec<f64>]| m.iter().map(|p| vector(p.iter())).collect::<Vec<_>>();
     let r = a.placement.tool_rotation;
     let names: Vec<Value> = chain
         .coordinates()
         .iter()
         .map(|c| serde_json::to_value(c).unwrap_or(Value::Null))
         .collect();
-    let mut out = json!({
-        "design": design.name,
-        "payload": design.payload,
-        "q": a.q,
-        "qd": a.qd,
+    let mut out = crate::render::analysis_keys(&a, &design.name, json!(design.payload));
+    let extra = json!({
         "joints": chain.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
         "coordinates": names,
         "tool_in_base": a.placement.tool_in_base.to_array(),
         "tool_rotation": [r.row(0).to_array(), r.row(1).to_array(), r.row(2).to_array()],
-        "singular": a.model.lambda.is_none(),
-        "kinematic_isotropy": number(a.model.kinematic_isotropy),
-        "jacobian": matrix(&a.model.jacobian),
-        "mass_matrix": matrix(&a.model.mass_matrix),
-        "gravity_torque": vector(a.gravity_torque.iter()),
-        "lambda": a.model.lambda.as_ref().map(matrix),
-        "jdot_qdot": vector(a.jdot_qdot.iter()),
-        "b_tilde_coriolis": a.coriolis_centrifugal.as_ref().map(|c| matrix(&c.coriolis)),
-        "c_tilde_centrifugal": a.coriolis_centrifugal.as_ref().map(|c| matrix(&c.centrifugal)),
-        "gamma_zero": vector(a.gamma_zero.gamma.iter()),
-        "saturated_zero": a.gamma_zero.saturated,
-        "gamma_max_speed": gamma_v.map(|g| vector(g.gamma.iter())),
-        "saturated_max_speed": gamma_v.map(|g| g.saturated.clone()),
-        "e": matrix(&a.model.e),
-        "e_zero": matrix(&a.e_zero),
-        "e_max_speed": a.e_max_speed.as_ref().map(matrix),
-        "iso_accel_zero": number(a.iso_accel_zero.radius),
-        "iso_accel_zero_direction": vector(a.iso_accel_zero.direction.iter()),
-        "iso_accel_max_speed": number(a.iso_accel_max_speed.radius),
-        "iso_accel_max_speed_direction": vector(a.iso_accel_max_speed.direction.iter()),
-        "norm_e_zero": number(a.transmission_zero.norm),
-        "cond_e_zero": number(a.transmission_zero.condition),
-        "norm_e_max_speed": tv.map(|t| number(t.norm)),
-        "cond_e_max_speed": tv.map(|t| number(t.condition)),
-        "local_cost": number(a.local_cost),
-        "weight": number(a.weight),
-        "polytope_zero": rows(&a.polytope_zero()),
         // For drawing (m = 3): each face of D_a0 as its vertices, counter-clockwise from outside.
         "polytope_zero_faces": a
             .polytope_zero_faces()
             .iter()
             .map(|f| f.iter().map(|p| vector(p.iter())).collect::<Vec<_>>())
             .collect::<Vec<_>>(),
-        "polytope_max_speed": rows(&a.polytope_max_speed()),
-        "polytope_gravity_biased": rows(&a.polytope_gravity_biased()),
     });
-    crate::render::add_measures(
-        &mut out,
-        &a.measures(),
-        [a.iso_accel_zero.radius, a.iso_accel_max_speed.radius],
-    );
+    if let (Value::Object(o), Value::Object(e)) = (&mut out, extra) {
+        o.extend(e);
+    }
     Ok(out)
 }
 
