@@ -506,7 +506,7 @@ fn eval(design_arg: &str, q: &str, qd: Option<&str>, model: &ModelArgs) -> Resul
         .transpose()?
         .unwrap_or_default();
     let a = analyze(&arm, &q, &qd).map_err(|e| argument_error(&e))?;
-    let mut out = render::analysis_keys(&a, &design.name, json!(design.payload));
+    let mut out = render::analysis_keys(&a, &design.name, &json!(design.payload));
     out["tool_in_base"] = json!(a.placement.tool_in_plane());
     Ok(out)
 }

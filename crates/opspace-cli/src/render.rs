@@ -38,7 +38,7 @@ fn ellipsoid(e: Option<opspace::analysis::measures::Ellipsoid>) -> Value {
 pub fn analysis_keys(
     a: &opspace::analysis::Analysis<opspace::dynamics::chain::Kinematics>,
     design: &str,
-    payload: Value,
+    payload: &Value,
 ) -> Value {
     let gamma_v = a.gamma_max_speed.as_ref();
     let tv = a.transmission_max_speed;

@@ -285,15 +285,15 @@ pub fn load(arg: &str, m: &ModelArgs) -> Result<AnyDesign, Failure> {
                     "--actuators: applies to a spatial arm's named joints; a planar design gives each link's actuator in its file (\"links\"[i].actuator)",
                 ));
             }
-            if m.tcp.is_some() {
-                return Err(fail(
-                    "--tcp: applies to a spatial arm; a planar arm's tool point is the end of its last link",
-                ));
+            if let Some(tcp) = tcp {
+                // In the plane: the design's tool frame (the end of the last link by
+                // default) followed by the option's; `Arm::try_new` refuses z, roll, pitch.
+                d.tool = Some(d.tool.unwrap_or_default().then(&tcp));
             }
             if payload.is_some() {
                 d.payload = payload;
             }
-            if m.angular_weight.is_some() || m.payload.is_some() {
+            if m.angular_weight.is_some() || m.payload.is_some() || m.tcp.is_some() {
                 opspace::Arm::try_new(&d).map_err(|e| {
                     fail(payload_option_error(angular_weight_option(e)).to_string())
                 })?;
@@ -409,7 +409,7 @@ pub fn eval_chain(
         .iter()
         .map(|c| serde_json::to_value(c).unwrap_or(Value::Null))
         .collect();
-    let mut out = crate::render::analysis_keys(&a, &design.name, json!(design.payload));
+    let mut out = crate::render::analysis_keys(&a, &design.name, &json!(design.payload));
     let extra = json!({
         "joints": chain.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
         "coordinates": names,

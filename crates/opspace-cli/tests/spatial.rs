@@ -793,16 +793,43 @@ fn a_payload_from_the_command_line_adds_j_transpose_m_g() {
         assert_ne!(code, 0);
         assert!(err.contains(want), "{args:?}: {err}");
     }
-    let (code, _, err) = opspace(&[
-        "eval",
-        "preset:khatib-burdick-1986-initial",
-        "--q",
-        "0.3,1.2",
-        "--tcp",
-        "0,0,0.1",
-    ]);
+    // A planar arm's tool point moves in its plane: 0.1 m further along the last link.
+    let planar = |extra: &[&str]| {
+        let mut args = vec![
+            "eval",
+            "preset:khatib-burdick-1986-initial",
+            "--q",
+            "0.3,1.2",
+        ];
+        args.extend_from_slice(extra);
+        opspace(&args)
+    };
+    let (code, out, err) = planar(&[]);
+    assert_eq!(code, 0, "{err}");
+    let bare: Value = serde_json::from_str(&out).unwrap();
+    let (code, out, err) = planar(&["--tcp", "0.1,0,0"]);
+    assert_eq!(code, 0, "{err}");
+    let moved: Value = serde_json::from_str(&out).unwrap();
+    let (p0, p1) = (
+        vector(&bare["tool_in_base"]),
+        vector(&moved["tool_in_base"]),
+    );
+    let theta: f64 = 0.3 + 1.2;
+    assert!(
+        (p1[0] - (p0[0] + 0.1 * theta.cos())).abs() < 1e-12,
+        "{p0:?} {p1:?}"
+    );
+    assert!(
+        (p1[1] - (p0[1] + 0.1 * theta.sin())).abs() < 1e-12,
+        "{p0:?} {p1:?}"
+    );
+    // Out of the plane: refused, naming the option and the entry.
+    let (code, _, err) = planar(&["--tcp", "0,0,0.1"]);
     assert_ne!(code, 0);
-    assert!(err.contains("--tcp: applies to a spatial arm"), "{err}");
+    assert!(
+        err.contains("--tcp") && err.contains("leaves the plane"),
+        "{err}"
+    );
 }
 
 /// `--view payload`: each series' points are (kg, value) pairs that `eval --payload` gives

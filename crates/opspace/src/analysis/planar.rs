@@ -186,6 +186,8 @@ mod tests {
             n in 1usize..=5,
             seed in proptest::collection::vec(0.05f64..1.0, 40),
             orientation in proptest::bool::ANY,
+            tool in proptest::option::of((-0.3f64..0.3, -0.3f64..0.3, -3.0f64..3.0)),
+            payload in proptest::option::of((0.0f64..5.0, -0.1f64..0.1, -0.1f64..0.1)),
         ) {
             let mut d = preset("planar-3r-orientation").unwrap();
             let template = d.links[0].clone();
@@ -201,6 +203,17 @@ mod tests {
             }).collect();
             d.task.orientation = orientation && n >= 3;
             d.workspace = None;
+            // A tool point off the link's end and a payload held there (its centre of mass
+            // in the tool's frame), on both paths.
+            d.tool = tool.map(|(x, y, turn)| crate::model::body::FrameSpec {
+                xyz: [x, y, 0.0],
+                rpy: [0.0, 0.0, turn],
+            });
+            d.payload = payload.map(|(mass, x, y)| crate::model::body::PayloadSpec {
+                mass,
+                com: [x, y, 0.0],
+                inertia: crate::model::body::InertiaSpec { izz: 0.01, ..Default::default() },
+            });
             let arm = Arm::try_new(&d).unwrap();
             let q: Vec<f64> = (0..n).map(|i| 6.0 * seed[i + 35 - n.min(5)] - 3.0).collect();
             let qd: Vec<f64> = (0..n).map(|i| 2.0 - seed[i + 1] * 4.0).collect();

@@ -40,6 +40,10 @@ pub struct TwoLink {
     singularity_margin: f64,
     /// g(q) = (g2 + c c1 + d s1, g2) with g2 = a c12 + b s12 (N·m): eq. 33's constants.
     gravity_coeff: [f64; 4],
+    /// The angle of the segment from joint 2 to the tool point to link 2 (rad; 0 without
+    /// a tool offset): link 2 is that segment here (`l2` its length, `r2` in its frame),
+    /// so that the closed form's q2 is the configuration's q2 plus this angle.
+    turn: f64,
 }
 
 /// The per-q2 constants of the kernel.
@@ -93,11 +97,19 @@ impl TwoLink {
         if !arm.is_two_link() {
             return None;
         }
-        let [a, b] = [arm.links()[0], arm.links()[1]];
+        let [a, mut b] = [arm.links()[0], arm.links()[1]];
+        // With a tool offset link 2 is the segment to the tool point: its centre of mass
+        // turned into the segment's frame (moments about the joint are unchanged).
+        let (l2, turn) = arm.last_segment();
+        if turn != 0.0 {
+            let (s, c) = turn.sin_cos();
+            b.com = [c * b.com[0] + s * b.com[1], c * b.com[1] - s * b.com[0]];
+        }
         let lim = |l: crate::model::planar::TorqueLimits| [l.min, l.max];
         Some(Self {
+            turn,
             l1: a.length,
-            l2: b.length,
+            l2,
             m1: a.mass,
             m2: b.mass,
             r1: a.com,
@@ -121,6 +133,35 @@ impl TwoLink {
         })
     }
 
+    /// The closed form's q2 of a configuration's q2: the segment to the tool point's angle
+    /// to link 1 ([`crate::model::planar::Arm::last_segment`]).
+    #[must_use]
+    pub fn segment_angle(&self, q2: f64) -> f64 {
+        if self.turn == 0.0 {
+            q2
+        } else {
+            q2 + self.turn
+        }
+    }
+
+    /// A configuration's q2 of the closed form's (the inverse of
+    /// [`TwoLink::segment_angle`], wrapped to (−π, π] where a tool offset turns it).
+    #[must_use]
+    pub fn joint_angle(&self, segment: f64) -> f64 {
+        if self.turn == 0.0 {
+            segment
+        } else {
+            crate::dynamics::kinematics::wrap_angle(segment - self.turn)
+        }
+    }
+
+    /// The per-q2 constants of a configuration's q2 (rad).
+    #[must_use]
+    pub fn column_at(&self, q2: f64) -> Column {
+        let (s2, c2) = self.segment_angle(q2).sin_cos();
+        self.column(c2, s2)
+    }
+
     /// k1 = m2 l1 (r_x2 c2 − r_y2 s2) and k2 = m2 l1 (r_x2 s2 + r_y2 c2) of eqs. 30 and 31.
     fn k(&self, c2: f64, s2: f64) -> (f64, f64) {
         let ml = self.m2 * self.l1;
@@ -134,6 +175,7 @@ impl TwoLink {
     /// 2's armature (joint 1's is in Ĩ1).
     #[must_use]
     pub fn mass_matrix(&self, q2: f64) -> [[f64; 2]; 2] {
+        let q2 = self.segment_angle(q2);
         let (k1, _) = self.k(q2.cos(), q2.sin());
         let a11 = self.i1_joint + self.i2_joint + self.m2 * self.l1 * self.l1 + 2.0 * k1;
         let a12 = self.i2_joint + k1;
@@ -143,6 +185,7 @@ impl TwoLink {
     /// b(q, q̇) = (−2k2 q̇1q̇2 − k2 q̇2², k2 q̇1²) (N·m).
     #[must_use]
     pub fn coriolis_torque(&self, q2: f64, qd: [f64; 2]) -> [f64; 2] {
+        let q2 = self.segment_angle(q2);
         let (_, k2) = self.k(q2.cos(), q2.sin());
         [
             -2.0 * k2 * qd[0] * qd[1] - k2 * qd[1] * qd[1],
@@ -154,7 +197,7 @@ impl TwoLink {
     #[must_use]
     pub fn gravity_torque(&self, q: [f64; 2]) -> [f64; 2] {
         let (s1, c1) = q[0].sin_cos();
-        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        let (s12, c12) = (q[0] + self.segment_angle(q[1])).sin_cos();
         self.gravity_from_trig(c1, s1, c12, s12)
     }
 
@@ -167,12 +210,12 @@ impl TwoLink {
     }
 
     /// Λ by eq. 30 (kg), expressed in the frame of link 2 (x along the link; the paper's
-    /// printed form), or `None` where s2 = 0 or where joint 2 has an armature (which the
-    /// paper's arm has not, and eq. 30 leaves out). In the base frame
-    /// Λ = R(q1+q2) Λ₂ R(q1+q2)ᵀ.
+    /// printed form; with a tool offset, of the segment to the tool point), or `None` where
+    /// s2 = 0 or where joint 2 has an armature (which the paper's arm has not, and eq. 30
+    /// leaves out). In the base frame Λ = R(q1+q2) Λ₂ R(q1+q2)ᵀ.
     #[must_use]
     pub fn lambda(&self, q2: f64) -> Option<[[f64; 2]; 2]> {
-        let (s2, c2) = q2.sin_cos();
+        let (s2, c2) = self.segment_angle(q2).sin_cos();
         if s2 == 0.0 || self.armature2 != 0.0 {
             return None;
         }
@@ -191,7 +234,8 @@ impl TwoLink {
         Some([[l11, l12], [l12, l22]])
     }
 
-    /// The per-q2 constants; `c2`, `s2` are cos q2 and sin q2.
+    /// The per-q2 constants; `c2`, `s2` are cos q2 and sin q2 of the closed form's q2
+    /// ([`TwoLink::segment_angle`]: the configuration's q2 without a tool offset).
     #[must_use]
     pub fn column(&self, c2: f64, s2: f64) -> Column {
         let (k1, k2) = self.k(c2, s2);
@@ -489,9 +533,8 @@ impl TwoLink {
     /// # Errors
     /// As [`Column::check`].
     pub fn sample_at(&self, q: [f64; 2], edge_weight: f64) -> Result<Sample, DesignError> {
-        let (s2, c2) = q[1].sin_cos();
         let (s1, c1) = q[0].sin_cos();
-        let col = self.column(c2, s2);
+        let col = self.column_at(q[1]);
         col.check()?;
         Ok(self.sample(&col, c1, s1, edge_weight))
     }
@@ -539,35 +582,39 @@ mod tests {
             "khatib-burdick-1986-initial",
             "khatib-burdick-1986-optimized",
         ] {
-            let mut d = preset(name).unwrap();
-            d.links[1].com[1] = 0.03; // exercise the r_y terms too
-            let arm = Arm::try_new(&d).unwrap();
-            let tl = TwoLink::new(&arm).unwrap();
-            for &(q1, q2) in &[
-                (0.3, 1.2),
-                (-2.1, -0.7),
-                (1.0, 2.9),
-                (3.0, 0.05),
-                (-0.4, -2.6),
-            ] {
-                let chain = forward(&arm, &[q1, q2]);
-                let a = mass_matrix(&arm, &chain);
-                let a_cf = tl.mass_matrix(q2);
-                let b = coriolis_torque(&arm, &chain, &[1.3, -0.8]);
-                let b_cf = tl.coriolis_torque(q2, [1.3, -0.8]);
-                let g = gravity_torque(&arm, &chain);
-                let g_cf = tl.gravity_torque([q1, q2]);
-                for i in 0..2 {
-                    for j in 0..2 {
-                        assert!((a[(i, j)] - a_cf[i][j]).abs() < 1e-12);
+            for tool in [None, Some(([0.12, -0.07, 0.0], [0.0, 0.0, 0.4]))] {
+                let mut d = preset(name).unwrap();
+                d.links[1].com[1] = 0.03; // exercise the r_y terms too
+                                          // A tool point off the link's end: link 2 becomes the segment to it.
+                d.tool = tool.map(|(xyz, rpy)| crate::model::body::FrameSpec { xyz, rpy });
+                let arm = Arm::try_new(&d).unwrap();
+                let tl = TwoLink::new(&arm).unwrap();
+                for &(q1, q2) in &[
+                    (0.3, 1.2),
+                    (-2.1, -0.7),
+                    (1.0, 2.9),
+                    (3.0, 0.05),
+                    (-0.4, -2.6),
+                ] {
+                    let chain = forward(&arm, &[q1, q2]);
+                    let a = mass_matrix(&arm, &chain);
+                    let a_cf = tl.mass_matrix(q2);
+                    let b = coriolis_torque(&arm, &chain, &[1.3, -0.8]);
+                    let b_cf = tl.coriolis_torque(q2, [1.3, -0.8]);
+                    let g = gravity_torque(&arm, &chain);
+                    let g_cf = tl.gravity_torque([q1, q2]);
+                    for i in 0..2 {
+                        for j in 0..2 {
+                            assert!((a[(i, j)] - a_cf[i][j]).abs() < 1e-12);
+                        }
+                        assert!((b[i] - b_cf[i]).abs() < 1e-12);
+                        assert!((g[i] - g_cf[i]).abs() < 1e-12);
                     }
-                    assert!((b[i] - b_cf[i]).abs() < 1e-12);
-                    assert!((g[i] - g_cf[i]).abs() < 1e-12);
+                    let full = analyze(&arm, &[q1, q2], &[]).unwrap();
+                    let ew = edge_weight(&arm, &[q1, q2]);
+                    let fast = tl.sample_at([q1, q2], ew).unwrap();
+                    assert_samples_agree(&fast, &Sample::from(&full), 1e-12);
                 }
-                let full = analyze(&arm, &[q1, q2], &[]).unwrap();
-                let ew = edge_weight(&arm, &[q1, q2]);
-                let fast = tl.sample_at([q1, q2], ew).unwrap();
-                assert_samples_agree(&fast, &Sample::from(&full), 1e-12);
             }
         }
     }

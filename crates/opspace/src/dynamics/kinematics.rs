@@ -30,7 +30,8 @@ impl PlanarPose {
     }
 }
 
-/// Forward kinematics: p_0 = 0, p_{i+1} = p_i + l_i (cos θ_i, sin θ_i).
+/// Forward kinematics: p_0 = 0, p_{i+1} = p_i + l_i (cos θ_i, sin θ_i); with a tool offset
+/// (d_x, d_y) the last point is the tool point p_n + R(θ_n) (l_n + d_x, d_y) instead.
 ///
 /// `q` must hold one angle per joint (rad); extra entries are ignored, missing ones read 0.
 #[must_use]
@@ -41,11 +42,18 @@ pub fn forward(arm: &Arm, q: &[f64]) -> PlanarPose {
     let mut sin_cos = Vec::with_capacity(n);
     let (mut x, mut y, mut theta) = (0.0, 0.0, 0.0);
     points.push([x, y]);
+    let [dx, dy, _] = arm.tool_offset();
     for (i, link) in arm.links().iter().enumerate() {
         theta += q.get(i).copied().unwrap_or(0.0);
         let (s, c) = theta.sin_cos();
-        x += link.length * c;
-        y += link.length * s;
+        if i + 1 == n && arm.tool().is_some() {
+            let along = link.length + dx;
+            x += along * c - dy * s;
+            y += along * s + dy * c;
+        } else {
+            x += link.length * c;
+            y += link.length * s;
+        }
         angles.push(theta);
         sin_cos.push((s, c));
         points.push([x, y]);
@@ -77,17 +85,26 @@ pub fn jacobian(arm: &Arm, chain: &PlanarPose) -> DMatrix<f64> {
 }
 
 /// h = J̇q̇ (eq. 10), the tool acceleration at q̈ = 0 (m/s², and rad/s² for φ):
-/// h = −Σ_i l_i θ̇_i² (cos θ_i, sin θ_i), and 0 for φ.
+/// h = −Σ_i l_i θ̇_i² (cos θ_i, sin θ_i), and 0 for φ; with a tool offset the last term is
+/// −θ̇_n² R(θ_n) (l_n + d_x, d_y).
 #[must_use]
 pub fn jdot_qdot(arm: &Arm, chain: &PlanarPose, qd: &[f64]) -> DVector<f64> {
     let m = arm.task_dim();
+    let n = arm.dof();
+    let [dx, dy, _] = arm.tool_offset();
     let mut h = DVector::zeros(m);
     let mut omega = 0.0;
     for (i, link) in arm.links().iter().enumerate() {
         omega += qd.get(i).copied().unwrap_or(0.0);
         let (s, c) = chain.sin_cos[i];
-        h[0] -= link.length * omega * omega * c;
-        h[1] -= link.length * omega * omega * s;
+        if i + 1 == n && arm.tool().is_some() {
+            let along = link.length + dx;
+            h[0] -= omega * omega * (along * c - dy * s);
+            h[1] -= omega * omega * (along * s + dy * c);
+        } else {
+            h[0] -= link.length * omega * omega * c;
+            h[1] -= link.length * omega * omega * s;
+        }
     }
     h
 }
@@ -150,13 +167,7 @@ pub fn inverse_position(arm: &Arm, q: &[f64], target_in_base: [f64; 2]) -> Optio
         return None;
     }
     if links.len() == 2 {
-        return inverse_two_link(
-            links[0].length,
-            links[1].length,
-            target_in_base,
-            Elbow::of(q),
-        )
-        .map(|q| q.to_vec());
+        return inverse_tool_two_link(arm, target_in_base, arm_elbow(arm, q)).map(|q| q.to_vec());
     }
     let mut q = q.to_vec();
     for _ in 0..IK_ITERATIONS {
@@ -178,6 +189,32 @@ pub fn inverse_position(arm: &Arm, q: &[f64], target_in_base: [f64; 2]) -> Optio
         }
     }
     q.iter().all(|v| v.is_finite()).then_some(q)
+}
+
+/// The elbow of a two-link arm's configuration `q`: the sign of the angle between link 1
+/// and the segment from joint 2 to the tool point (q2 itself without a tool offset).
+#[must_use]
+pub fn arm_elbow(arm: &Arm, q: &[f64]) -> Elbow {
+    let (_, turn) = arm.last_segment();
+    if turn == 0.0 {
+        return Elbow::of(q);
+    }
+    Elbow::of(&[0.0, wrap_angle(q.get(1).copied().unwrap_or(0.0) + turn)])
+}
+
+/// The configuration (rad) of two-link `arm` that puts its tool point at `tool_in_base`
+/// with `elbow`: [`inverse_two_link`] of link 1 and the segment to the tool point
+/// ([`Arm::last_segment`]), q2 less the segment's angle; `None` out of reach.
+#[must_use]
+pub fn inverse_tool_two_link(arm: &Arm, tool_in_base: [f64; 2], elbow: Elbow) -> Option<[f64; 2]> {
+    let l1 = arm.links().first()?.length;
+    let (l2, turn) = arm.last_segment();
+    let q = inverse_two_link(l1, l2, tool_in_base, elbow)?;
+    Some(if turn == 0.0 {
+        q
+    } else {
+        [q[0], wrap_angle(q[1] - turn)]
+    })
 }
 
 /// Inverse kinematics of a two-link arm with lengths `l1`, `l2` (m): the joint angles

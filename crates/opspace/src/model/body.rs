@@ -118,6 +118,32 @@ pub struct PayloadSpec {
     pub inertia: InertiaSpec,
 }
 
+/// A rigid transform as URDF writes it: translation (m), then roll, pitch, yaw (rad).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameSpec {
+    /// Translation (m).
+    #[serde(default)]
+    pub xyz: [f64; 3],
+    /// Roll, pitch, yaw about the fixed x, y, z axes (rad).
+    #[serde(default)]
+    pub rpy: [f64; 3],
+}
+
+impl FrameSpec {
+    /// This frame followed by `o` (given in this frame): where `o` is in this frame's
+    /// parent.
+    #[must_use]
+    pub fn then(&self, o: &Self) -> Self {
+        let r = crate::algebra::rotation_from_rpy(self.rpy);
+        let xyz = DVec3::from_array(self.xyz) + r * DVec3::from_array(o.xyz);
+        Self {
+            xyz: xyz.to_array(),
+            rpy: crate::algebra::rpy_from_rotation(r * crate::algebra::rotation_from_rpy(o.rpy)),
+        }
+    }
+}
+
 /// Largest |xyz| of a frame offset or centre of mass (m) and |rpy| (rad).
 pub const OFFSET: Bounds = Bounds::new(-1e3, 1e3);
 

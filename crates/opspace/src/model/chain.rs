@@ -15,7 +15,7 @@ use crate::error::{within, DesignError, FieldPath};
 use crate::model::actuator::carried_masses;
 use crate::model::body::{check_inertia, check_payload, Lump};
 pub use crate::model::body::{
-    BodySpec, InertiaSpec, PayloadSpec, CHAIN_MASS, INERTIA_ENTRY, INERTIA_SLACK, OFFSET,
+    BodySpec, FrameSpec, InertiaSpec, PayloadSpec, CHAIN_MASS, INERTIA_ENTRY, INERTIA_SLACK, OFFSET,
 };
 use crate::model::planar::limits::{self, Bounds};
 use crate::model::planar::{
@@ -32,32 +32,6 @@ pub enum JointKind {
     Continuous,
     /// Slides along its axis within position limits (m).
     Prismatic,
-}
-
-/// A rigid transform as URDF writes it: translation (m), then roll, pitch, yaw (rad).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FrameSpec {
-    /// Translation (m).
-    #[serde(default)]
-    pub xyz: [f64; 3],
-    /// Roll, pitch, yaw about the fixed x, y, z axes (rad).
-    #[serde(default)]
-    pub rpy: [f64; 3],
-}
-
-impl FrameSpec {
-    /// This frame followed by `o` (given in this frame): where `o` is in this frame's
-    /// parent.
-    #[must_use]
-    pub fn then(&self, o: &Self) -> Self {
-        let r = crate::algebra::rotation_from_rpy(self.rpy);
-        let xyz = DVec3::from_array(self.xyz) + r * DVec3::from_array(o.xyz);
-        Self {
-            xyz: xyz.to_array(),
-            rpy: crate::algebra::rpy_from_rotation(r * crate::algebra::rotation_from_rpy(o.rpy)),
-        }
-    }
 }
 
 /// One joint of the chain and its actuator.

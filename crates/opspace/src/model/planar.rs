@@ -79,6 +79,12 @@ pub struct Design {
     /// never excites). Default nothing.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub payload: Option<crate::model::body::PayloadSpec>,
+    /// The tool centre point, from the end of the last link in the last link's frame: an
+    /// offset in the plane (`xyz[0]` along the link, `xyz[1]` across it, `xyz[2]` 0) and a
+    /// turn about z (`rpy[2]`; roll and pitch 0). The payload's centre of mass is given
+    /// from this point, in its frame. Default the end of the last link.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tool: Option<crate::model::body::FrameSpec>,
 }
 
 /// One link and the actuator that drives its joint.
@@ -285,11 +291,38 @@ impl JointRange {
     }
 }
 
+/// A planar tool frame's offset and turn, `[x, y, angle]`: in the plane, each entry within
+/// [`crate::model::body::OFFSET`].
+fn check_planar_tool(t: &crate::model::body::FrameSpec) -> Result<[f64; 3], DesignError> {
+    let field = |key: &'static str, k: usize| move || FieldPath::from("tool").key(key).index(k);
+    for (key, v) in [("xyz", t.xyz), ("rpy", t.rpy)] {
+        for (k, x) in v.iter().enumerate() {
+            within(field(key, k), *x, crate::model::body::OFFSET)?;
+        }
+    }
+    for (key, k) in [("xyz", 2), ("rpy", 0), ("rpy", 1)] {
+        let v = if key == "xyz" { t.xyz[k] } else { t.rpy[k] };
+        if v != 0.0 {
+            return Err(DesignError::Invalid {
+                field: field(key, k)(),
+                reason: format!(
+                    "{v} leaves the plane: a planar arm's tool point is offset in x and y and \
+                     turned about z only (z, roll and pitch must be 0)"
+                ),
+            });
+        }
+    }
+    Ok([t.xyz[0], t.xyz[1], t.rpy[2]])
+}
+
 /// A validated arm, ready for analysis. Built only by [`Arm::try_new`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Arm {
     links: Vec<Link>,
     payload: Option<crate::model::body::PayloadSpec>,
+    tool: Option<crate::model::body::FrameSpec>,
+    /// The tool point's offset (x, y) from the last link's end and its turn (m, m, rad).
+    tool_offset: [f64; 3],
     gravity: f64,
     orientation: bool,
     angular_weight: f64,
@@ -440,15 +473,31 @@ impl Arm {
             }
             None => None,
         };
+        let tool_offset = match &design.tool {
+            Some(t) => check_planar_tool(t)?,
+            None => [0.0; 3],
+        };
         if let (Some(p), Some(last)) = (&payload, links.last_mut()) {
             if p.mass > 0.0 || p.inertia.izz > 0.0 {
-                // One rigid body with the last link.
-                let at = [last.length + p.com[0], p.com[1]];
+                // One rigid body with the last link, its centre of mass given in the
+                // tool's frame.
+                let [dx, dy, turn] = tool_offset;
+                let at = if design.tool.is_some() {
+                    let (s, c) = turn.sin_cos();
+                    [
+                        last.length + dx + c * p.com[0] - s * p.com[1],
+                        dy + s * p.com[0] + c * p.com[1],
+                    ]
+                } else {
+                    [last.length + p.com[0], p.com[1]]
+                };
                 add_body(last, p.mass, at, p.inertia.izz);
             }
         }
         Ok(Self {
             payload,
+            tool: design.tool,
+            tool_offset,
             links,
             gravity,
             orientation: design.task.orientation,
@@ -486,6 +535,34 @@ impl Arm {
     #[must_use]
     pub fn payload(&self) -> Option<&crate::model::body::PayloadSpec> {
         self.payload.as_ref()
+    }
+
+    /// The tool centre point as the design gives it (`None`: the end of the last link).
+    #[must_use]
+    pub fn tool(&self) -> Option<&crate::model::body::FrameSpec> {
+        self.tool.as_ref()
+    }
+
+    /// The tool point's offset from the end of the last link in that link's frame and its
+    /// turn about z: (x, y, angle) (m, m, rad), zeros without a tool.
+    #[must_use]
+    pub fn tool_offset(&self) -> [f64; 3] {
+        self.tool_offset
+    }
+
+    /// The segment from the last joint to the tool point in the last link's frame: its
+    /// length (m) and its angle to the link (rad); (l_n, 0) without a tool offset. A
+    /// two-link arm's tool point is that of a two-link arm whose second link is this
+    /// segment, its joint angle q2 + the angle.
+    #[must_use]
+    pub fn last_segment(&self) -> (f64, f64) {
+        let l = self.links.last().map_or(0.0, |l| l.length);
+        let [dx, dy, _] = self.tool_offset;
+        if self.tool.is_none() || (dx == 0.0 && dy == 0.0) {
+            (l, 0.0)
+        } else {
+            ((l + dx).hypot(dy), dy.atan2(l + dx))
+        }
     }
 
     /// Gravity magnitude along −y (m/s²).
@@ -537,10 +614,15 @@ impl Arm {
         self.cost
     }
 
-    /// Full reach Σ l_i (m).
+    /// Full reach Σ l_i (m), the last link's to the tool point.
     #[must_use]
     pub fn reach(&self) -> f64 {
-        self.links.iter().map(|l| l.length).sum()
+        let n = self.links.len();
+        self.links[..n.saturating_sub(1)]
+            .iter()
+            .map(|l| l.length)
+            .sum::<f64>()
+            + self.last_segment().0
     }
 
     /// Checks that `q` has one finite value per joint, each within `range`
@@ -663,6 +745,7 @@ pub fn preset(name: &str) -> Option<Design> {
         workspace: Some(paper_box.clone()),
         cost: None,
         payload: None,
+        tool: None,
     };
     match name {
         "khatib-burdick-1986-initial" => Some(planar(

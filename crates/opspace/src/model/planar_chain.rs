@@ -3,7 +3,8 @@
 //!
 //! Link i becomes a continuous joint about z at (l_{i−1}, 0, 0) in the previous link's
 //! frame, its centre of mass (r_x, r_y, 0) and its inertia I about z (a lamina: ixx = iyy =
-//! I/2, which planar motion never excites); the tool sits at (l_n, 0, 0) in the last link.
+//! I/2, which planar motion never excites); the tool sits at (l_n, 0, 0) in the last link, or at (l_n + d_x, d_y, 0)
+//! turned by the tool's angle about z.
 //! The workspace box, margins and cost weights are carried over.
 
 use crate::error::DesignError;
@@ -55,9 +56,12 @@ pub fn chain_design_of(arm: &Arm, name: &str) -> JointsDesign {
         source: "planar design".to_owned(),
         gravity: [0.0, -arm.gravity(), 0.0],
         joints,
-        tool: FrameSpec {
-            xyz: [links.last().map_or(0.0, |l| l.length), 0.0, 0.0],
-            rpy: [0.0; 3],
+        tool: {
+            let [dx, dy, turn] = arm.tool_offset();
+            FrameSpec {
+                xyz: [links.last().map_or(0.0, |l| l.length) + dx, dy, 0.0],
+                rpy: [0.0, 0.0, turn],
+            }
         },
         // The planar arm's payload is in its last link already (`Arm::try_new`).
         payload: None,

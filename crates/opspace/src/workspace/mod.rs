@@ -21,7 +21,9 @@ use crate::analysis::kernel::{chain_figures, chain_figures_in};
 use crate::analysis::two_link::TwoLink;
 use crate::analysis::weights::{edge_weight, range_weight};
 use crate::dynamics::chain::ProductTables;
-use crate::dynamics::kinematics::{forward, inverse_two_link, inverse_two_link_with_trig, Elbow};
+use crate::dynamics::kinematics::{
+    arm_elbow, forward, inverse_tool_two_link, inverse_two_link_with_trig, Elbow,
+};
 use crate::error::DesignError;
 use crate::model::chain::SerialChain;
 use crate::model::planar::Arm;
@@ -394,10 +396,9 @@ impl<'a> JointGrid<'a> {
     /// The two-link kernel's constants of row `iy`, and the q2 part of its edge weight.
     fn column(&self, tl: &TwoLink, iy: usize) -> (crate::analysis::two_link::Column, f64) {
         let q2 = self.y[iy];
-        let (s2, c2) = q2.sin_cos();
         let range = &self.arm.joint_ranges()[1];
         (
-            tl.column(c2, s2),
+            tl.column_at(q2),
             range_weight(range, q2, self.arm.edge_margin()),
         )
     }
@@ -576,7 +577,9 @@ fn require_two_link(arm: &Arm) -> Result<(TwoLink, f64, f64), DesignError> {
         field: "space".into(),
         reason: "Cartesian sampling needs a two-link arm with an (x, y) task".to_owned(),
     })?;
-    Ok((tl, arm.links()[0].length, arm.links()[1].length))
+    // Link 2 as the segment to the tool point (its length; the closed form's q2 is that
+    // segment's angle).
+    Ok((tl, arm.links()[0].length, arm.last_segment().0))
 }
 
 fn inside_box(arm: &Arm, q: &[f64]) -> bool {
@@ -597,7 +600,7 @@ fn cartesian_cell(
     elbow: Elbow,
 ) -> Option<(Result<Sample, DesignError>, [f64; 2])> {
     let sol = inverse_two_link_with_trig(l1, l2, p, elbow)?;
-    let q = sol.q;
+    let q = [sol.q[0], tl.joint_angle(sol.q[1])];
     inside_box(arm, &q).then(|| {
         let col = tl.column(sol.c2_s2.0, sol.c2_s2.1);
         let (c1, s1) = sol.c1_s1;
@@ -1003,7 +1006,7 @@ pub fn cartesian_summary_by_joint_quadrature(
 pub fn overview_configurations(arm: &Arm, k: usize, q: &[f64]) -> Vec<Vec<f64>> {
     let reach = arm.reach();
     let links = arm.links();
-    let elbow = Elbow::of(q);
+    let elbow = arm_elbow(arm, q);
     let centre = |i: usize, min: f64, span: f64| min + (i as f64 + 0.5) * span / k as f64;
     let mut configs = Vec::new();
     for iy in 0..k {
@@ -1017,10 +1020,9 @@ pub fn overview_configurations(arm: &Arm, k: usize, q: &[f64]) -> Vec<Vec<f64>> 
                     Elbow::Positive => Elbow::Negative,
                     Elbow::Negative => Elbow::Positive,
                 };
-                let inside = [elbow, other].into_iter().find_map(|e| {
-                    inverse_two_link(links[0].length, links[1].length, p, e)
-                        .filter(|q| inside_box(arm, q))
-                });
+                let inside = [elbow, other]
+                    .into_iter()
+                    .find_map(|e| inverse_tool_two_link(arm, p, e).filter(|q| inside_box(arm, q)));
                 if let Some(q) = inside {
                     configs.push(q.to_vec());
                 }
