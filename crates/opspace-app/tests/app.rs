@@ -940,5 +940,30 @@ fn a_planar_payload_is_a_field_of_the_design() {
     let now = h.state().analysis().unwrap().iso_accel_zero.radius;
     assert!((now - want).abs() <= 1e-12 * want, "{now} vs {want}");
     assert!(now < bare);
-    h.get_by_label("the tool point is the end of the last link");
+    // The tool point 0.1 m beyond the last link's end: the analysis is there, as the
+    // core's for the design with that tool, and the payload moves with it.
+    let tool_before = h.state().analysis().unwrap().placement.tool_in_plane();
+    h.get_by_label("tool point from the last link's end, in its frame");
+    assert!(
+        h.query_by_label("tool point z (m)").is_none(),
+        "in the plane only"
+    );
+    h.get_by_role_and_label(Role::Slider, "tool point x (m)")
+        .set_value_accesskit(0.1);
+    h.run_steps(3);
+    let design = h.state().design().unwrap().clone();
+    assert_eq!(design.tool.unwrap().xyz, [0.1, 0.0, 0.0]);
+    let q = h.state().session().q().to_vec();
+    let theta: f64 = q.iter().sum();
+    let tool = h.state().analysis().unwrap().placement.tool_in_plane();
+    assert!((tool[0] - tool_before[0] - 0.1 * theta.cos()).abs() < 1e-12);
+    assert!((tool[1] - tool_before[1] - 0.1 * theta.sin()).abs() < 1e-12);
+    let arm = opspace::Arm::try_new(&design).unwrap();
+    let want = opspace::analyze(&arm, &q, &[]).unwrap();
+    let now = h.state().analysis().unwrap();
+    assert_eq!(now.iso_accel_zero.radius, want.iso_accel_zero.radius);
+    // Undo takes the tool point back to the link's end (no "tool" in the file).
+    h.get_by_label("Undo").click();
+    h.run_steps(3);
+    assert!(h.state().design().unwrap().tool.is_none());
 }

@@ -8,7 +8,6 @@
 use egui::{Color32, TextureHandle, TextureOptions};
 use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
 use opspace::dynamics::chain::ProductTables;
-use opspace::dynamics::kinematics::Elbow;
 use opspace::workspace::chain::{cell_centres, chain_sample_in};
 use opspace::workspace::map_into;
 use opspace::{Arm, Design, DesignError, Figure, Map, MapRequest, Space};
@@ -260,7 +259,7 @@ impl HeatmapPanel {
             resolution: [key.resolution, key.resolution],
             axes: key.axes,
             base_q: key.base.clone(),
-            elbow: Elbow::of(session.q()),
+            elbow: opspace::dynamics::kinematics::arm_elbow(arm, session.q()),
         };
         // Redraw into last frame's storage: a dragged slider recomputes the map every frame.
         let mut previous = self.cached.take();

@@ -1,12 +1,12 @@
 //! The payload and the tool point of every arm, in the design panel: what the tool holds
-//! (its mass, centre of mass and inertia in the tool frame), a chain's tool point (its
-//! offset and rotation in the last link), and what the arm can still do with it: r0 and
-//! rv at the current configuration against the payload's mass, and the largest payload
-//! that keeps r0 at a value the designer gives.
+//! (its mass, centre of mass and inertia in the tool frame), the tool point (a chain's
+//! offset and rotation in its last link, a planar arm's offset and turn in the plane), and
+//! what the arm can still do with it: r0 and rv at the current configuration against the
+//! payload's mass, and the largest payload that keeps r0 at a value the designer gives.
 
 use egui_plot::{Line, Plot, PlotPoints, VLine};
 use opspace::analysis::payload::{largest_payload, payload_curve, LargestPayload, PayloadCurve};
-use opspace::model::{AnyDesign, PayloadSpec};
+use opspace::model::{AnyDesign, FrameSpec, PayloadSpec};
 
 use crate::panels::fields::{Field, FieldEditor, FieldsOutcome, Refusal};
 use crate::session::Session;
@@ -122,11 +122,27 @@ impl PayloadSection {
                         AnyDesign::Chain(x) => x.payload = p,
                     }
                 }
-                if let AnyDesign::Chain(c) = d {
-                    ui.label("tool point in the last link's frame");
-                    let t = &mut c.tool;
-                    let mut fields = Vec::new();
-                    for (k, v) in t.xyz.iter_mut().enumerate() {
+                // The tool point: a chain's in its tip link's frame; a planar arm's from its
+                // last link's end, in the plane (x, y and the turn about z).
+                let (mut t, label, xyz, rpy) = match &*d {
+                    AnyDesign::Planar(p) => (
+                        p.tool.unwrap_or_default(),
+                        "tool point from the last link's end, in its frame",
+                        &[0, 1][..],
+                        &[2][..],
+                    ),
+                    AnyDesign::Chain(c) => (
+                        c.tool,
+                        "tool point in the last link's frame",
+                        &[0, 1, 2][..],
+                        &[0, 1, 2][..],
+                    ),
+                };
+                let before = t;
+                ui.label(label);
+                let mut fields = Vec::new();
+                for (k, v) in t.xyz.iter_mut().enumerate() {
+                    if xyz.contains(&k) {
                         fields.push(field(
                             &format!("tool.xyz[{k}]"),
                             &format!("tool point {} (m)", ["x", "y", "z"][k]),
@@ -134,7 +150,9 @@ impl PayloadSection {
                             -0.5..=0.5,
                         ));
                     }
-                    for (k, v) in t.rpy.iter_mut().enumerate() {
+                }
+                for (k, v) in t.rpy.iter_mut().enumerate() {
+                    if rpy.contains(&k) {
                         fields.push(field(
                             &format!("tool.rpy[{k}]"),
                             &format!("tool {} (rad)", ["roll", "pitch", "yaw"][k]),
@@ -142,9 +160,13 @@ impl PayloadSection {
                             -std::f64::consts::PI..=std::f64::consts::PI,
                         ));
                     }
-                    editor.fields_ui(ui, "tool", fields, refusal, out);
-                } else {
-                    ui.weak("the tool point is the end of the last link");
+                }
+                editor.fields_ui(ui, "tool", fields, refusal, out);
+                if t != before {
+                    match d {
+                        AnyDesign::Planar(p) => p.tool = (t != FrameSpec::default()).then_some(t),
+                        AnyDesign::Chain(c) => c.tool = t,
+                    }
                 }
                 self.plot_ui(ui, session);
             });

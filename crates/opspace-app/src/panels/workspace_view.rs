@@ -88,7 +88,10 @@ impl WorkspaceView {
             return false;
         };
         let key = if arm.dof() == 2 {
-            OverviewKey::Elbow(session.revision(), Elbow::of(session.q()))
+            OverviewKey::Elbow(
+                session.revision(),
+                opspace::dynamics::kinematics::arm_elbow(arm, session.q()),
+            )
         } else {
             OverviewKey::About(session.revision(), session.q().to_vec())
         };
