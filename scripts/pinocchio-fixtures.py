@@ -288,13 +288,20 @@ PLANAR_PAYLOAD_COM = [0.05, 0.02]
 PLANAR_PAYLOAD_IZZ_PER_KG = 0.01
 
 
+# A planar tool point off the end of the last link: (x, y) in the link's frame and a turn
+# about z (the design file's "tool": {"xyz": [x, y, 0], "rpy": [0, 0, turn]}).
+PLANAR_TOOL = (0.1, -0.05, 0.4)
+PLANAR_TOOL_MASS = 3.0
+
+
 def planar_payload_cases():
     """The Fig. 5 arm built in Pinocchio (revolute z joints, laminas), with 0, 1 and 5 kg
-    appended at the tool point plus PLANAR_PAYLOAD_COM: M, g, b, J's x and y rows, and the
-    (x, y) task's gamma and radii."""
+    appended at the tool point plus PLANAR_PAYLOAD_COM, and PLANAR_TOOL_MASS at the offset
+    tool point PLANAR_TOOL (its centre of mass in the tool's frame): M, g, b, J's x and y
+    rows, and the (x, y) task's gamma and radii."""
     rng = np.random.default_rng(20261219)
     cases = []
-    for mass in PAYLOAD_MASSES:
+    for mass, offset in [(m, None) for m in PAYLOAD_MASSES] + [(PLANAR_TOOL_MASS, PLANAR_TOOL)]:
         model = pin.Model()
         model.gravity.linear = np.array([0.0, -9.81, 0.0])
         parent, at = 0, 0.0
@@ -303,7 +310,11 @@ def planar_payload_cases():
                                  np.array([peak]), np.array([2.0]), np.array([-np.pi]), np.array([np.pi]))
             model.appendBodyToJoint(jid, pin.Inertia(m, np.array([rx, 0.0, 0.0]), np.diag([inertia / 2, inertia / 2, inertia])), pin.SE3.Identity())
             parent, at = jid, length
-        tool = pin.SE3(np.eye(3), np.array([at, 0.0, 0.0]))
+        if offset is None:
+            tool = pin.SE3(np.eye(3), np.array([at, 0.0, 0.0]))
+        else:
+            dx, dy, turn = offset
+            tool = pin.SE3(pin.utils.rotate("z", turn), np.array([at + dx, dy, 0.0]))
         if mass > 0.0:
             com = np.array([PLANAR_PAYLOAD_COM[0], PLANAR_PAYLOAD_COM[1], 0.0])
             izz = PLANAR_PAYLOAD_IZZ_PER_KG * mass
@@ -334,11 +345,14 @@ def planar_payload_cases():
                 "gamma_zero": g0,
                 "iso_accel_zero": inscribed_radius(e * np.array(g0)),
             })
-        cases.append({
+        case = {
             "payload": {"mass": mass, "com": PLANAR_PAYLOAD_COM + [0.0],
                         "inertia": {"ixx": 0.0, "iyy": 0.0, "izz": PLANAR_PAYLOAD_IZZ_PER_KG * mass}},
             "samples": samples,
-        })
+        }
+        if offset is not None:
+            case["tool"] = {"xyz": [offset[0], offset[1], 0.0], "rpy": [0.0, 0.0, offset[2]]}
+        cases.append(case)
     path = write_fixture("pinocchio-planar-payload.json", {
         "generator": "scripts/pinocchio-fixtures.py", "pinocchio": pin.__version__,
         "design": "preset khatib-burdick-1986-initial", "cases": cases})

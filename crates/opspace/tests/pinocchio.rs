@@ -212,7 +212,8 @@ fn the_ur5_with_a_payload_at_an_offset_tool_point_matches_pinocchio() {
     );
 }
 
-/// The paper's Fig. 5 arm with 0, 1 and 5 kg at its tool point plus an offset, against
+/// The paper's Fig. 5 arm with 0, 1 and 5 kg at its tool point plus an offset, and 3 kg at
+/// a tool point off the last link's end (turned about z), against
 /// Pinocchio's model of the same arm with the payload appended (revolute z joints,
 /// laminas): through the chain, through the planar closed forms and through the two-link
 /// fast path of maps and summaries, which all take the payload from the one `Arm`.
@@ -221,10 +222,12 @@ fn the_planar_arm_with_a_payload_matches_pinocchio() {
     let fixture: Value =
         serde_json::from_str(include_str!("fixtures/pinocchio-planar-payload.json")).unwrap();
     let cases = fixture["cases"].as_array().unwrap();
-    assert_eq!(cases.len(), 3);
+    assert_eq!(cases.len(), 4);
     for case in cases {
         let mut design = opspace::preset("khatib-burdick-1986-initial").unwrap();
         design.payload = Some(serde_json::from_value(case["payload"].clone()).unwrap());
+        // The last case's tool point is off the link's end (and turned).
+        design.tool = serde_json::from_value(case["tool"].clone()).unwrap();
         let arm = opspace::Arm::try_new(&design).unwrap();
         let mass = case["payload"]["mass"].as_f64().unwrap();
         for (s, sample) in case["samples"].as_array().unwrap().iter().enumerate() {
