@@ -192,9 +192,7 @@ pub fn arm_view(
         &format!("{name}: arm and acceleration polytopes at q = {q:?}"),
     );
     frame.axes(&mut doc, "x (m)", "y (m)");
-    let arm_points = a
-        .placement
-        .points_in_plane()
+    let arm_points = opspace::dynamics::kinematics::drawn_points(arm, q)
         .into_iter()
         .map(|p| [frame.sx(p[0]), frame.sy(p[1])]);
     doc.line(format!(

@@ -37,6 +37,11 @@ fn the_tool_point_is_the_links_end_plus_the_offset_turned_with_the_last_link() {
     let got = a.placement.tool_in_plane();
     assert!((got[0] - want[0]).abs() < 1e-14 && (got[1] - want[1]).abs() < 1e-14);
     let pose = forward(&arm, &q).tool_in_base();
+    // Drawn: the link's end, then the tool point.
+    let drawn = opspace::dynamics::kinematics::drawn_points(&arm, &q);
+    assert_eq!(drawn.len(), 5);
+    assert!((drawn[3][0] - x).abs() < 1e-14 && (drawn[3][1] - y).abs() < 1e-14);
+    assert_eq!(drawn[4], pose);
     assert!((pose[0] - want[0]).abs() < 1e-14 && (pose[1] - want[1]).abs() < 1e-14);
     // J of the tool point by central differences of the written-out point.
     let point = |q: &[f64]| forward(&arm, q).tool_in_base();

@@ -96,7 +96,7 @@ impl PlaneView {
             .include_y(-reach * 1.05)
             .include_y(reach * 1.05)
             .show(ui, |plot| {
-                let pts: Vec<[f64; 2]> = a.placement.points_in_plane();
+                let pts = opspace::dynamics::kinematics::drawn_points(arm, session.q());
                 plot.line(
                     Line::new("arm", PlotPoints::from(pts.clone()))
                         .width(4.0)

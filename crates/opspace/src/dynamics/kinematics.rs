@@ -65,6 +65,22 @@ pub fn forward(arm: &Arm, q: &[f64]) -> PlanarPose {
     }
 }
 
+/// The arm as drawn, in the base frame (m): the base, each joint, the last link's end
+/// where a tool offset moves the tool point off it, and the tool point.
+#[must_use]
+pub fn drawn_points(arm: &Arm, q: &[f64]) -> Vec<[f64; 2]> {
+    let pose = forward(arm, q);
+    let mut points = pose.points_in_base;
+    let n = arm.dof();
+    if let (Some(_), Some(last), Some(&(s, c))) =
+        (arm.tool(), arm.links().last(), pose.sin_cos.last())
+    {
+        let j = points[n - 1];
+        points.insert(n, [j[0] + last.length * c, j[1] + last.length * s]);
+    }
+    points
+}
+
 /// The Jacobian J = ∂x/∂q (m × n, unweighted): column j is (−(y_t − y_j), x_t − x_j)
 /// for the position rows and 1 for the φ row. For n = 2 this is eq. 29.
 #[must_use]
