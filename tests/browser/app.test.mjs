@@ -84,6 +84,27 @@ function frameCpuOf(trace) {
 }
 
 // A page of the explorer at `url`, loaded and drawing; `errors` collects console errors.
+// The file chooser the button at the snapshot's `chain[key]` opens. The page opens it from
+// its next frame after the click; on a loaded machine a click can land while a frame is
+// still being drawn, so try again if none came. The button is found anew before each
+// click: the summary above it refines and can move it.
+async function chooserFrom(page, key) {
+  let chooser = null;
+  let clicks = 0;
+  for (; clicks < 6 && !chooser; clicks++) {
+    await page.waitForTimeout(500);
+    const button = (await state(page)).chain[key];
+    assert.ok(button, `the ${key} is on screen`);
+    [chooser] = await Promise.all([
+      page.waitForEvent('filechooser', { timeout: 5_000 }).catch(() => null),
+      page.mouse.click(button[0], button[1]),
+    ]);
+  }
+  assert.ok(chooser, `the ${key} opened a file chooser`);
+  console.log(`browser, upload: the file chooser of ${key} opened after ${clicks} click(s)`);
+  return chooser;
+}
+
 async function openExplorer(browser, url, ready = () => true) {
   const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
   const errors = [];
@@ -292,22 +313,7 @@ test('the Panda opens in 3-D from #preset=franka-panda, follows a joint drag and
     console.log(`browser, Panda joint drag: main-thread CPU of each animation frame (trace, thread time) ${stats(frameCpu)}`);
 
     // A URDF uploaded through the page's file input is the design shown.
-    // The page opens the chooser from its next frame after the click; on a loaded machine
-    // a click can land while a frame is still being drawn, so try again if none came. The
-    // button is found anew before each click: the summary above it refines and can move it.
-    let chooser = null;
-    let clicks = 0;
-    for (; clicks < 6 && !chooser; clicks++) {
-      await page.waitForTimeout(500);
-      const button = (await state(page)).chain.file_button;
-      assert.ok(button, 'the upload button is on screen');
-      [chooser] = await Promise.all([
-        page.waitForEvent('filechooser', { timeout: 5_000 }).catch(() => null),
-        page.mouse.click(button[0], button[1]),
-      ]);
-    }
-    assert.ok(chooser, 'the upload button opened a file chooser');
-    console.log(`browser, upload: the file chooser opened after ${clicks} click(s)`);
+    const chooser = await chooserFrom(page, 'file_button');
     await chooser.setFiles(path.resolve(import.meta.dirname, '../../assets/robots/ur5/ur5_robot.urdf'));
     // The frame that opens the UR5 draws the panels of the robot before it: wait for one
     // that drew the UR5's (its gravity slider placed).
@@ -448,19 +454,12 @@ test('a URDF uploaded with its mesh files is drawn with its meshes', async () =>
     const before = await state(page);
     assert.ok(before.chain.mesh_triangles > 0, `the Panda is drawn with its built-in meshes: ${before.chain.mesh_triangles}`);
     console.log(`browser, the Panda's meshes: ${before.chain.mesh_triangles} triangles drawn`);
-    let chooser = null;
-    for (let clicks = 0; clicks < 6 && !chooser; clicks++) {
-      await page.waitForTimeout(500);
-      const button = (await state(page)).chain.file_button;
-      [chooser] = await Promise.all([
-        page.waitForEvent('filechooser', { timeout: 5_000 }).catch(() => null),
-        page.mouse.click(button[0], button[1]),
-      ]);
-    }
-    assert.ok(chooser, 'the upload button opened a file chooser');
+    const chooser = await chooserFrom(page, 'file_button');
     assert.ok(chooser.isMultiple(), 'the chooser takes several files');
+    // Waited for in full: the snapshot's joints follow the session at once, its triangles
+    // the last frame drawn, which may still be the Panda's.
     await chooser.setFiles([urdf, stl]);
-    await page.waitForFunction(() => { const c = JSON.parse(window.wasmBindings.opspace_state()).chain; return c && c.joints === 2 && c.mesh_triangles > 12; }, null, { timeout: 15_000, polling: 200 });
+    await page.waitForFunction(() => { const c = JSON.parse(window.wasmBindings.opspace_state()).chain; return c && c.joints === 2 && c.mesh_triangles > 100 && c.mesh_triangles < 458; }, null, { timeout: 15_000, polling: 200 });
     const after = await state(page);
     assert.equal(after.chain.error, null);
     // The wrist mesh's 446 triangles and the box's 12, about half of them facing the eye.
@@ -468,6 +467,30 @@ test('a URDF uploaded with its mesh files is drawn with its meshes', async () =>
     console.log(`browser, an uploaded URDF with its mesh: ${after.chain.mesh_triangles} triangles drawn`);
     const shot = path.join(shots, 'opspace-web-uploaded-meshes.png');
     await page.screenshot({ path: shot });
+    assert.deepEqual(errors, [], 'no errors in the console');
+  } finally {
+    await browser.close();
+    server.close();
+  }
+});
+
+// A robot's whole folder uploaded (a folder chooser): its URDF is the one .urdf in it, and
+// its package:// mesh is the file at that path in the folder, not the decoy of the same
+// name elsewhere in it (tests/fixtures/test_arm/other/link.stl, one triangle).
+test('a robot folder uploaded whole is drawn with the mesh at its path', async () => {
+  const server = await serve();
+  const port = server.address().port;
+  const browser = await chromium.launch(launchOptions);
+  try {
+    const fixture = path.resolve(import.meta.dirname, '../fixtures/test_arm');
+    const { page, errors } = await openExplorer(browser, `http://127.0.0.1:${port}/#preset=franka-panda`, (s) => s.chain && s.chain.folder_button);
+    const chooser = await chooserFrom(page, 'folder_button');
+    await chooser.setFiles(fixture);
+    await page.waitForFunction(() => { const c = JSON.parse(window.wasmBindings.opspace_state()).chain; return c && c.joints === 2 && c.mesh_triangles > 100 && c.mesh_triangles < 458; }, null, { timeout: 15_000, polling: 200 });
+    const after = await state(page);
+    assert.equal(after.chain.error, null);
+    assert.ok(after.chain.mesh_triangles > 100 && after.chain.mesh_triangles < 458, `${after.chain.mesh_triangles}`);
+    console.log(`browser, an uploaded robot folder: ${after.chain.mesh_triangles} triangles drawn`);
     assert.deepEqual(errors, [], 'no errors in the console');
   } finally {
     await browser.close();

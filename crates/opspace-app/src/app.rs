@@ -644,6 +644,7 @@ impl ExplorerApp {
                 status: p.file.done.clone(),
                 joint_slider: at(p.configuration.joint_slider),
                 file_button: at(p.file.file_button),
+                folder_button: at(p.file.folder_button),
                 summary: self.box_summary(),
                 gravity_slider: at(p.design.fields.gravity_slider),
                 gravity: d.gravity,

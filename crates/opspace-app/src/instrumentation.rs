@@ -129,6 +129,8 @@ pub struct JointsSnapshot {
     pub joint_slider: Option<[f32; 2]>,
     /// Where the robot panel's open or upload button is (points).
     pub file_button: Option<[f32; 2]>,
+    /// Where the folder upload button is (points; the browser's).
+    pub folder_button: Option<[f32; 2]>,
     /// The workspace summary so far (its `samples` say how far it has refined).
     pub summary: Option<opspace::workspace::chain::BoxSummary>,
     /// Where the design panel's gravity slider is (points).

@@ -6,7 +6,7 @@
 //! [`MeshFiles`]: `package://NAME/…` in the folders given for NAME, then in every folder
 //! above the URDF's (as `NAME/…`, or as `…` in a folder called NAME); a relative or
 //! `file://` name from the URDF's folder; and among the files uploaded with the URDF (the
-//! browser), by file name.
+//! browser), by the most path parts their paths share with the URDF's name.
 
 use std::path::{Path, PathBuf};
 
@@ -96,21 +96,49 @@ pub struct MeshFiles {
     pub packages: Vec<(String, PathBuf)>,
 }
 
-/// Mesh files the user uploaded with a URDF (the browser), by file name.
+/// Mesh files the user uploaded with a URDF (the browser), by their path in the upload: a
+/// file name, or its path from the chosen folder (`arm/meshes/link.stl`).
 static UPLOADED: std::sync::Mutex<Vec<(String, Vec<u8>)>> = std::sync::Mutex::new(Vec::new());
 
-/// Keeps `files` (name, bytes) as the uploaded mesh files, in place of the last ones.
+/// Keeps `files` (path, bytes) as the uploaded mesh files, in place of the last ones.
 pub fn set_uploaded(files: Vec<(String, Vec<u8>)>) {
     if let Ok(mut u) = UPLOADED.lock() {
         *u = files;
     }
 }
 
-/// The uploaded file whose name is the last part of `filename`.
+/// The uploaded file for `filename` ([`best_upload`]).
 fn uploaded(filename: &str) -> Option<Vec<u8>> {
-    let name = filename.rsplit(['/', '\\']).next()?;
     let u = UPLOADED.lock().ok()?;
-    u.iter().find(|(n, _)| n == name).map(|(_, b)| b.clone())
+    best_upload(&u, filename).map(|i| u[i].1.clone())
+}
+
+/// Which of `files` (path, bytes) is `filename` as a URDF names it: the one whose path
+/// ends in the most of its parts (at least its file name; the first of equals). An uploaded
+/// folder holds `arm/meshes/visual/link.dae` and `arm/meshes/collision/link.dae`: the URDF's
+/// `package://arm/meshes/collision/link.dae` is the second.
+fn best_upload(files: &[(String, Vec<u8>)], filename: &str) -> Option<usize> {
+    let parts = |p: &str| -> Vec<String> {
+        p.split(['/', '\\'])
+            .filter(|s| !s.is_empty())
+            .map(str::to_owned)
+            .collect()
+    };
+    let want = parts(filename);
+    let mut best: Option<(usize, usize)> = None;
+    for (i, (path, _)) in files.iter().enumerate() {
+        let have = parts(path);
+        let common = want
+            .iter()
+            .rev()
+            .zip(have.iter().rev())
+            .take_while(|(a, b)| a == b)
+            .count();
+        if common > 0 && best.is_none_or(|(c, _)| common > c) {
+            best = Some((common, i));
+        }
+    }
+    best.map(|(_, i)| i)
 }
 
 /// The folders given for packages on the command line (`opspace-app --package NAME=DIR`),
@@ -464,6 +492,40 @@ mod tests {
     use opspace::model::ToolTask;
 
     const PANDA: &str = include_str!("../../../assets/robots/panda/panda.urdf");
+
+    #[test]
+    fn an_uploaded_folders_mesh_is_the_one_whose_path_ends_as_the_urdf_names_it() {
+        let files: Vec<(String, Vec<u8>)> = [
+            "arm/meshes/visual/link.dae",
+            "arm/meshes/collision/link.dae",
+            "arm/other/link.stl",
+            "arm/meshes/link.stl",
+            "base.stl",
+        ]
+        .iter()
+        .map(|p| ((*p).to_owned(), Vec::new()))
+        .collect();
+        let pick = |name: &str| best_upload(&files, name).map(|i| files[i].0.as_str());
+        assert_eq!(
+            pick("package://arm/meshes/collision/link.dae"),
+            Some("arm/meshes/collision/link.dae")
+        );
+        assert_eq!(
+            pick("package://arm/meshes/visual/link.dae"),
+            Some("arm/meshes/visual/link.dae")
+        );
+        assert_eq!(
+            pick("package://arm/meshes/link.stl"),
+            Some("arm/meshes/link.stl")
+        );
+        // Files chosen one by one have no folder: the name alone, the first of equals.
+        assert_eq!(pick("package://robot/meshes/base.stl"), Some("base.stl"));
+        assert_eq!(
+            pick("file:///x/y/link.dae"),
+            Some("arm/meshes/visual/link.dae")
+        );
+        assert_eq!(pick("package://arm/meshes/gone.stl"), None);
+    }
 
     #[test]
     fn the_panda_is_drawn_from_its_built_in_collision_meshes() {

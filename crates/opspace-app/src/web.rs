@@ -6,7 +6,8 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
 thread_local! {
-    static UPLOADED: RefCell<Option<String>> = const { RefCell::new(None) };
+    /// A finished upload: the design's text and where it came from, or why there is none.
+    static UPLOADED: RefCell<Option<Result<(String, String), String>>> = const { RefCell::new(None) };
     /// The fragment a `hashchange` brought (a link pasted into the address bar).
     static NEW_HASH: RefCell<Option<String>> = const { RefCell::new(None) };
 }
@@ -212,10 +213,11 @@ fn download_blob(name: &str, blob: &web_sys::Blob) {
 }
 
 /// Opens a file chooser for a design file or a URDF, with the URDF's mesh files beside it
-/// if the user picks them too (several files); the design's text arrives through
-/// [`take_upload`], the other files go to [`crate::meshes::uploaded`], and a frame is asked
-/// of `ctx` to take them.
-pub fn upload(ctx: &egui::Context) {
+/// if the user picks them too (several files), or with `folder` for a robot's whole folder
+/// (its URDF, the shallowest `.urdf` in it, and its meshes with their paths in the folder);
+/// the design's text arrives through [`take_upload`], the meshes go to
+/// [`crate::meshes::set_uploaded`], and a frame is asked of `ctx` to take them.
+pub fn upload(ctx: &egui::Context, folder: bool) {
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
         return;
     };
@@ -227,7 +229,13 @@ pub fn upload(ctx: &egui::Context) {
     };
     input.set_type("file");
     input.set_multiple(true);
-    input.set_accept(".json,.urdf,.xml,.stl,.dae,.obj,application/json");
+    if folder {
+        if let Err(e) = input.set_attribute("webkitdirectory", "") {
+            log::warn!("no folder chooser: {e:?}");
+        }
+    } else {
+        input.set_accept(".json,.urdf,.xml,.stl,.dae,.obj,application/json");
+    }
     let chooser = input.clone();
     let ctx = ctx.clone();
     let on_change = Closure::<dyn FnMut()>::new(move || {
@@ -238,25 +246,50 @@ pub fn upload(ctx: &egui::Context) {
         let ctx = ctx.clone();
         wasm_bindgen_futures::spawn_local(async move {
             // The meshes first, so that the design's frame finds them.
-            let mut design = None;
+            let mut design: Option<(String, web_sys::File)> = None;
             let mut meshes = Vec::new();
             for file in files {
-                let name = file.name();
-                let lower = name.to_ascii_lowercase();
+                // In a folder, the path from the chosen folder ("arm/meshes/link.stl").
+                let path = js_sys::Reflect::get(&file, &JsValue::from_str("webkitRelativePath"))
+                    .ok()
+                    .and_then(|v| v.as_string())
+                    .filter(|p| !p.is_empty())
+                    .unwrap_or_else(|| file.name());
+                let lower = path.to_ascii_lowercase();
                 if [".stl", ".dae", ".obj"].iter().any(|e| lower.ends_with(e)) {
                     if let Ok(buffer) =
                         wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await
                     {
-                        meshes.push((name, js_sys::Uint8Array::new(&buffer).to_vec()));
+                        meshes.push((path, js_sys::Uint8Array::new(&buffer).to_vec()));
+                    }
+                } else if folder {
+                    let depth = |p: &str| p.matches('/').count();
+                    let better = design.as_ref().is_none_or(|(d, _)| depth(&path) < depth(d));
+                    if lower.ends_with(".urdf") && better {
+                        design = Some((path, file));
                     }
                 } else if design.is_none() {
-                    if let Ok(text) = wasm_bindgen_futures::JsFuture::from(file.text()).await {
-                        design = text.as_string();
-                    }
+                    design = Some((path, file));
                 }
             }
+            let got = match design {
+                Some((path, file)) => {
+                    match wasm_bindgen_futures::JsFuture::from(file.text()).await {
+                        Ok(text) => Ok((
+                            text.as_string().unwrap_or_default(),
+                            if folder {
+                                path
+                            } else {
+                                "the uploaded file".to_owned()
+                            },
+                        )),
+                        Err(e) => Err(format!("{path} could not be read: {e:?}")),
+                    }
+                }
+                None => Err("the chosen folder holds no .urdf file".to_owned()),
+            };
             crate::meshes::set_uploaded(meshes);
-            UPLOADED.with(|u| *u.borrow_mut() = design);
+            UPLOADED.with(|u| *u.borrow_mut() = Some(got));
             // An idle page draws no frame by itself: ask for the one that takes it.
             ctx.request_repaint();
         });
@@ -266,8 +299,8 @@ pub fn upload(ctx: &egui::Context) {
     input.click();
 }
 
-/// The text of a finished upload, once.
+/// A finished upload, once: the design's text and where it came from, or why none came.
 #[must_use]
-pub fn take_upload() -> Option<String> {
+pub fn take_upload() -> Option<Result<(String, String), String>> {
     UPLOADED.with(|u| u.borrow_mut().take())
 }

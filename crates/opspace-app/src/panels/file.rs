@@ -74,6 +74,8 @@ pub struct FilePanel {
     pub share_button: Option<egui::Pos2>,
     /// The centre of the open (native) or upload (browser) button, for the tests.
     pub file_button: Option<egui::Pos2>,
+    /// The centre of the folder upload button (browser), for the tests.
+    pub folder_button: Option<egui::Pos2>,
     #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     path: String,
 }
@@ -86,6 +88,7 @@ impl Default for FilePanel {
             done: None,
             share_button: None,
             file_button: None,
+            folder_button: None,
             path: "design.json".into(),
         }
     }
@@ -174,7 +177,14 @@ impl FilePanel {
             let upload = ui.button("Upload JSON or URDF");
             self.file_button = Some(upload.rect.center());
             if upload.clicked() {
-                crate::web::upload(ui.ctx());
+                crate::web::upload(ui.ctx(), false);
+            }
+            let folder = ui
+                .button("Upload a robot's folder")
+                .on_hover_text("its URDF and its meshes, found by their paths in the folder");
+            self.folder_button = Some(folder.rect.center());
+            if folder.clicked() {
+                crate::web::upload(ui.ctx(), true);
             }
             let share = ui.button("Copy share link");
             self.share_button = Some(share.rect.center());
@@ -183,8 +193,16 @@ impl FilePanel {
                 self.succeeded(done);
             }
         });
-        let text = crate::web::take_upload()?;
-        self.import(&text, "the uploaded file")
+        match crate::web::take_upload()? {
+            Ok((text, source)) => self.import(&text, &source),
+            Err(message) => {
+                self.failed(FileError::Io {
+                    path: "upload".to_owned(),
+                    message,
+                });
+                None
+            }
+        }
     }
 
     /// Open/save dialogs, and a typed path for scripted use.
