@@ -476,7 +476,8 @@ test('a URDF uploaded with its mesh files is drawn with its meshes', async () =>
 
 // A robot's whole folder uploaded (a folder chooser): its URDF is the one .urdf in it, and
 // its package:// mesh is the file at that path in the folder, not the decoy of the same
-// name elsewhere in it (tests/fixtures/test_arm/other/link.stl, one triangle).
+// name elsewhere in it (tests/fixtures/test_arm/other/link.stl, one triangle); a reload
+// keeps both.
 test('a robot folder uploaded whole is drawn with the mesh at its path', async () => {
   const server = await serve();
   const port = server.address().port;
@@ -491,6 +492,14 @@ test('a robot folder uploaded whole is drawn with the mesh at its path', async (
     assert.equal(after.chain.error, null);
     assert.ok(after.chain.mesh_triangles > 100 && after.chain.mesh_triangles < 458, `${after.chain.mesh_triangles}`);
     console.log(`browser, an uploaded robot folder: ${after.chain.mesh_triangles} triangles drawn`);
+    // A reload keeps the robot and its uploaded meshes (the page's storage holds them).
+    await page.waitForTimeout(2500);
+    await page.reload();
+    await page.waitForSelector('#loading_text', { state: 'detached', timeout: 60_000 });
+    await page.waitForFunction(() => { const t = window.wasmBindings && window.wasmBindings.opspace_state(); const c = t && JSON.parse(t).chain; return c && c.joints === 2 && c.mesh_triangles > 100 && c.mesh_triangles < 458; }, null, { timeout: 30_000, polling: 200 });
+    const reloaded = await state(page);
+    assert.equal(reloaded.chain.mesh_triangles, after.chain.mesh_triangles, 'the same mesh after a reload');
+    console.log(`browser, the robot folder after a reload: ${reloaded.chain.mesh_triangles} triangles drawn`);
     assert.deepEqual(errors, [], 'no errors in the console');
   } finally {
     await browser.close();

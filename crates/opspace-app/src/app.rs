@@ -234,6 +234,9 @@ impl ExplorerApp {
             .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
             .unwrap_or_default();
         apply_style(&cc.egui_ctx);
+        // The meshes uploaded with a kept robot, before its session draws it.
+        #[cfg(target_arch = "wasm32")]
+        crate::web::restore_uploads();
         #[allow(unused_mut)]
         let mut app = Self::with_state(state);
         #[cfg(target_arch = "wasm32")]

@@ -36,9 +36,29 @@ pub fn fragment_of(json: &str) -> String {
     if compact.len() <= PLAIN_LIMIT {
         format!("#design={}", utf8_percent_encode(&compact, COMPONENT))
     } else {
-        let deflated = miniz_oxide::deflate::compress_to_vec(compact.as_bytes(), 9);
-        format!("#z={}", URL_SAFE_NO_PAD.encode(deflated))
+        format!("#z={}", pack(compact.as_bytes()))
     }
+}
+
+/// `bytes` deflated and written in base64url: what a `#z=` link holds, and how the browser
+/// keeps uploaded meshes in its storage.
+#[must_use]
+pub fn pack(bytes: &[u8]) -> String {
+    URL_SAFE_NO_PAD.encode(miniz_oxide::deflate::compress_to_vec(bytes, 9))
+}
+
+/// The bytes [`pack`] wrote, at most `limit` of them.
+///
+/// # Errors
+/// Bad base64url, or a deflate stream that is broken or inflates past `limit`.
+pub fn unpack(text: &str, limit: usize) -> Result<Vec<u8>, String> {
+    let bytes = URL_SAFE_NO_PAD
+        .decode(text.trim_end_matches('='))
+        .map_err(|e| format!("is not base64url: {e}"))?;
+    miniz_oxide::inflate::decompress_to_vec_with_limit(&bytes, limit).map_err(|e| {
+        let mib = limit as f64 / f64::from(1u32 << 20);
+        format!("does not inflate (cut short or over {mib} MiB): {e}")
+    })
 }
 
 /// The design JSON a fragment holds: `None` for a fragment that holds none (empty,
@@ -62,12 +82,7 @@ pub fn design_of_fragment(hash: &str) -> Option<Result<String, String>> {
 }
 
 fn inflate(encoded: &str) -> Result<String, String> {
-    let bytes = URL_SAFE_NO_PAD
-        .decode(encoded.trim_end_matches('='))
-        .map_err(|e| format!("the link's design is not base64url: {e}"))?;
-    let json = miniz_oxide::inflate::decompress_to_vec_with_limit(&bytes, INFLATED_LIMIT).map_err(
-        |e| format!("the link's design does not inflate (cut short or over 4 MiB): {e}"),
-    )?;
+    let json = unpack(encoded, INFLATED_LIMIT).map_err(|e| format!("the link's design {e}"))?;
     String::from_utf8(json).map_err(|_| "the link's design is not UTF-8 text".to_owned())
 }
 

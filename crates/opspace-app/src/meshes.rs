@@ -107,6 +107,52 @@ pub fn set_uploaded(files: Vec<(String, Vec<u8>)>) {
     }
 }
 
+/// The most characters the kept uploads may take in the browser's storage: an origin's
+/// storage holds about 5 M characters, and the session is kept there too.
+pub const KEPT_LIMIT: usize = 2 << 20;
+
+/// The most bytes one kept mesh may inflate to when it is read back (storage is user data).
+const KEPT_MESH_LIMIT: usize = 64 << 20;
+
+/// The uploaded meshes as one text to keep across a reload: a JSON list of [path, the
+/// bytes deflated in base64url]; an empty list when none were uploaded.
+///
+/// # Errors
+/// The text's length (characters) when it is over [`KEPT_LIMIT`].
+pub fn kept_uploads() -> Result<String, usize> {
+    let u = UPLOADED.lock().map_err(|_| 0usize)?;
+    let list: Vec<[String; 2]> = u
+        .iter()
+        .map(|(path, bytes)| [path.clone(), crate::link::pack(bytes)])
+        .collect();
+    let text = serde_json::to_string(&list).unwrap_or_default();
+    if text.len() > KEPT_LIMIT {
+        Err(text.len())
+    } else {
+        Ok(text)
+    }
+}
+
+/// Puts back the uploads [`kept_uploads`] wrote; how many meshes.
+///
+/// # Errors
+/// Text that is not such a list, or a mesh that does not read back (nothing is restored).
+pub fn restore_uploads(text: &str) -> Result<usize, String> {
+    let list: Vec<[String; 2]> =
+        serde_json::from_str(text).map_err(|e| format!("kept meshes: {e}"))?;
+    let files = list
+        .into_iter()
+        .map(|[path, packed]| {
+            crate::link::unpack(&packed, KEPT_MESH_LIMIT)
+                .map(|bytes| (path.clone(), bytes))
+                .map_err(|e| format!("kept mesh {path} {e}"))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let n = files.len();
+    set_uploaded(files);
+    Ok(n)
+}
+
 /// The uploaded file for `filename` ([`best_upload`]).
 fn uploaded(filename: &str) -> Option<Vec<u8>> {
     let u = UPLOADED.lock().ok()?;
@@ -492,6 +538,27 @@ mod tests {
     use opspace::model::ToolTask;
 
     const PANDA: &str = include_str!("../../../assets/robots/panda/panda.urdf");
+
+    #[test]
+    fn kept_uploads_read_back_as_they_were_and_a_broken_text_restores_nothing() {
+        let stl = include_bytes!("../../../tests/fixtures/test_arm/meshes/link.stl").to_vec();
+        set_uploaded(vec![("test_arm/meshes/link.stl".to_owned(), stl.clone())]);
+        let text = kept_uploads().unwrap();
+        // The binary STL deflates: the kept text is smaller than the file.
+        assert!(text.len() < stl.len(), "{} of {}", text.len(), stl.len());
+        set_uploaded(Vec::new());
+        assert_eq!(restore_uploads(&text), Ok(1));
+        assert_eq!(
+            uploaded("package://test_arm/meshes/link.stl"),
+            Some(stl.clone())
+        );
+        for broken in ["", "[[\"a.stl\", \"!!\"]]", "{\"x\": 1}"] {
+            assert!(restore_uploads(broken).is_err(), "{broken}");
+        }
+        // What was there stays.
+        assert_eq!(uploaded("package://test_arm/meshes/link.stl"), Some(stl));
+        set_uploaded(Vec::new());
+    }
 
     #[test]
     fn an_uploaded_folders_mesh_is_the_one_whose_path_ends_as_the_urdf_names_it() {

@@ -6,8 +6,9 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
 thread_local! {
-    /// A finished upload: the design's text and where it came from, or why there is none.
-    static UPLOADED: RefCell<Option<Result<(String, String), String>>> = const { RefCell::new(None) };
+    /// A finished upload: the design's text, where it came from and what keeping its meshes
+    /// for a reload said, or why there is none.
+    static UPLOADED: RefCell<Option<Upload>> = const { RefCell::new(None) };
     /// The fragment a `hashchange` brought (a link pasted into the address bar).
     static NEW_HASH: RefCell<Option<String>> = const { RefCell::new(None) };
 }
@@ -289,6 +290,7 @@ pub fn upload(ctx: &egui::Context, folder: bool) {
                 None => Err("the chosen folder holds no .urdf file".to_owned()),
             };
             crate::meshes::set_uploaded(meshes);
+            let got = got.map(|(text, source)| (text, source, keep_uploads()));
             UPLOADED.with(|u| *u.borrow_mut() = Some(got));
             // An idle page draws no frame by itself: ask for the one that takes it.
             ctx.request_repaint();
@@ -299,8 +301,57 @@ pub fn upload(ctx: &egui::Context, folder: bool) {
     input.click();
 }
 
-/// A finished upload, once: the design's text and where it came from, or why none came.
+/// A finished upload: the design's text, where it came from and a note on its meshes (`None`
+/// when they are kept for a reload), or why none came.
+pub type Upload = Result<(String, String, Option<String>), String>;
+
+/// The storage key of the uploaded meshes.
+const KEPT_MESHES: &str = "opspace.uploaded_meshes";
+
+/// Keeps the uploaded meshes in the page's storage for the next load; a note when they
+/// cannot be kept (over [`crate::meshes::KEPT_LIMIT`], or no storage).
+fn keep_uploads() -> Option<String> {
+    let storage = web_sys::window().and_then(|w| w.local_storage().ok().flatten());
+    let Some(storage) = storage else {
+        return Some("the page has no storage: uploaded meshes are not kept for a reload".into());
+    };
+    match crate::meshes::kept_uploads() {
+        Ok(text) => match storage.set_item(KEPT_MESHES, &text) {
+            Ok(()) => None,
+            Err(e) => {
+                let _ = storage.remove_item(KEPT_MESHES);
+                Some(format!(
+                    "the uploaded meshes are not kept for a reload: {e:?}"
+                ))
+            }
+        },
+        Err(chars) => {
+            let _ = storage.remove_item(KEPT_MESHES);
+            Some(format!(
+                "the uploaded meshes ({:.1} M characters packed) are over the {} M the page \
+                 keeps: after a reload their links are drawn without them",
+                chars as f64 / 1e6,
+                crate::meshes::KEPT_LIMIT / 1_000_000
+            ))
+        }
+    }
+}
+
+/// Puts back the meshes the last upload kept (before the kept session draws its robot).
+pub fn restore_uploads() {
+    let text = web_sys::window()
+        .and_then(|w| w.local_storage().ok().flatten())
+        .and_then(|s| s.get_item(KEPT_MESHES).ok().flatten());
+    if let Some(text) = text {
+        match crate::meshes::restore_uploads(&text) {
+            Ok(n) => log::info!("{n} uploaded meshes restored"),
+            Err(e) => log::warn!("{e}; the kept meshes are not used"),
+        }
+    }
+}
+
+/// A finished upload, once.
 #[must_use]
-pub fn take_upload() -> Option<Result<(String, String), String>> {
+pub fn take_upload() -> Option<Upload> {
     UPLOADED.with(|u| u.borrow_mut().take())
 }

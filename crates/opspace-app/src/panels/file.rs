@@ -194,7 +194,13 @@ impl FilePanel {
             }
         });
         match crate::web::take_upload()? {
-            Ok((text, source)) => self.import(&text, &source),
+            Ok((text, source, note)) => {
+                let edit = self.import(&text, &source);
+                if let Some(note) = note {
+                    self.done = Some(note);
+                }
+                edit
+            }
             Err(message) => {
                 self.failed(FileError::Io {
                     path: "upload".to_owned(),
