@@ -28,6 +28,7 @@ use crate::error::DesignError;
 use crate::model::chain::SerialChain;
 use crate::model::planar::Arm;
 use crate::model::planar_chain::chain_of;
+use crate::workspace::sampling::Sums;
 
 /// Where a map samples the arm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
@@ -692,65 +693,16 @@ pub struct Summary {
     pub samples: usize,
 }
 
-/// Running sums of a summary: plain (or area-weighted) sums of r0 and rv, the w-weighted
-/// sum of C.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-struct Sums {
-    n: usize,
-    /// Σ da: the count for a plain summary, the area for the joint-grid quadrature.
-    area: f64,
-    r0: f64,
-    rv: f64,
-    cw: f64,
-    w: f64,
-    /// Σ C w and Σ w of the samples whose cost is the clamp's.
-    cw_clamped: f64,
-    w_clamped: f64,
-}
-
-impl Sums {
-    fn add(&mut self, s: &Sample) {
-        self.add_weighted(s, 1.0);
-    }
-
-    /// Adds `s` as a cell of area `da` (1 for a plain mean; `x · 1.0` is `x` exactly).
-    fn add_weighted(&mut self, s: &Sample, da: f64) {
-        self.n += 1;
-        self.area += da;
-        self.r0 += s.iso_accel_zero * da;
-        self.rv += s.iso_accel_max_speed * da;
-        if s.weight > 0.0 {
-            let (cw, w) = (s.local_cost * s.weight * da, s.weight * da);
-            self.cw += cw;
-            self.w += w;
-            if s.cost_clamped() {
-                self.cw_clamped += cw;
-                self.w_clamped += w;
-            }
-        }
-    }
-
-    fn merge(&mut self, other: &Self) {
-        self.n += other.n;
-        self.area += other.area;
-        self.r0 += other.r0;
-        self.rv += other.rv;
-        self.cw += other.cw;
-        self.w += other.w;
-        self.cw_clamped += other.cw_clamped;
-        self.w_clamped += other.w_clamped;
-    }
-
-    fn summary(&self) -> Summary {
-        let area = if self.area > 0.0 { self.area } else { 1.0 };
-        Summary {
-            mean_iso_accel_zero: self.r0 / area,
-            mean_iso_accel_max_speed: self.rv / area,
-            global_cost: (self.w > 0.0).then(|| self.cw / self.w),
-            clamped_share: (self.w > 0.0).then(|| self.w_clamped / self.w),
-            clamped_cost_share: (self.cw > 0.0).then(|| self.cw_clamped / self.cw),
-            samples: self.n,
-        }
+/// The summary of running sums.
+fn summary_of_sums(sums: &Sums) -> Summary {
+    let area = if sums.area > 0.0 { sums.area } else { 1.0 };
+    Summary {
+        mean_iso_accel_zero: sums.r0 / area,
+        mean_iso_accel_max_speed: sums.rv / area,
+        global_cost: (sums.w > 0.0).then(|| sums.cw / sums.w),
+        clamped_share: (sums.w > 0.0).then(|| sums.w_clamped / sums.w),
+        clamped_cost_share: (sums.cw > 0.0).then(|| sums.cw_clamped / sums.cw),
+        samples: sums.n,
     }
 }
 
@@ -761,7 +713,7 @@ pub fn summarize<'a>(samples: impl IntoIterator<Item = &'a Sample>) -> Summary {
     for s in samples {
         sums.add(s);
     }
-    sums.summary()
+    summary_of_sums(&sums)
 }
 
 /// Grid rows per block of a streaming summary. Each block is summed row by row, cell by
@@ -914,7 +866,7 @@ impl CartesianSummary {
     /// The summary, once complete.
     #[must_use]
     pub fn summary(&self) -> Option<Summary> {
-        self.is_complete().then(|| self.total.summary())
+        self.is_complete().then(|| summary_of_sums(&self.total))
     }
 }
 
@@ -965,11 +917,13 @@ pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summar
             let sums = reduce_rows(grid.y.len(), |iy, sums| {
                 grid.visit_row(iy, |s| sums.add(&s))
             })?;
-            Ok(sums.summary())
+            Ok(summary_of_sums(&sums))
         }
         Space::Cartesian => {
             let grid = CartesianGrid::new(arm, resolution)?;
-            Ok(reduce_rows(grid.rows(), |r, sums| grid.add_row(arm, r, sums))?.summary())
+            Ok(summary_of_sums(&reduce_rows(grid.rows(), |r, sums| {
+                grid.add_row(arm, r, sums)
+            })?))
         }
     }
 }
@@ -993,7 +947,7 @@ pub fn cartesian_summary_by_joint_quadrature(
         let da = grid.y[iy].sin().abs();
         grid.visit_row(iy, |s| sums.add_weighted(&s, da))
     })?;
-    Ok(sums.summary())
+    Ok(summary_of_sums(&sums))
 }
 
 /// The configurations of a k × k overview of the workspace (the explorer's polytopes over

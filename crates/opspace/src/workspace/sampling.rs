@@ -94,24 +94,35 @@ pub struct BoxSummary {
     pub seed: u64,
 }
 
-#[derive(Debug, Clone, Copy, Default)]
-struct Sums {
-    n: f64,
-    r0: f64,
-    rv: f64,
-    cw: f64,
-    w: f64,
-    cw_clamped: f64,
-    w_clamped: f64,
+/// Running sums of a summary: plain (or area-weighted) sums of r0 and rv, the w-weighted
+/// sum of C: of a replicate of the box summaries, of a block of a grid's rows.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Sums {
+    pub(crate) n: usize,
+    /// Σ da: the count for a plain summary, the area for the joint-grid quadrature.
+    pub(crate) area: f64,
+    pub(crate) r0: f64,
+    pub(crate) rv: f64,
+    pub(crate) cw: f64,
+    pub(crate) w: f64,
+    /// Σ C w and Σ w of the samples whose cost is the clamp's.
+    pub(crate) cw_clamped: f64,
+    pub(crate) w_clamped: f64,
 }
 
 impl Sums {
-    fn add(&mut self, s: &Sample) {
-        self.n += 1.0;
-        self.r0 += s.iso_accel_zero;
-        self.rv += s.iso_accel_max_speed;
+    pub(crate) fn add(&mut self, s: &Sample) {
+        self.add_weighted(s, 1.0);
+    }
+
+    /// Adds `s` as a cell of area `da` (1 for a plain mean; `x · 1.0` is `x` exactly).
+    pub(crate) fn add_weighted(&mut self, s: &Sample, da: f64) {
+        self.n += 1;
+        self.area += da;
+        self.r0 += s.iso_accel_zero * da;
+        self.rv += s.iso_accel_max_speed * da;
         if s.weight > 0.0 {
-            let (cw, w) = (s.local_cost * s.weight, s.weight);
+            let (cw, w) = (s.local_cost * s.weight * da, s.weight * da);
             self.cw += cw;
             self.w += w;
             if s.cost_clamped() {
@@ -119,6 +130,17 @@ impl Sums {
                 self.w_clamped += w;
             }
         }
+    }
+
+    pub(crate) fn merge(&mut self, other: &Self) {
+        self.n += other.n;
+        self.area += other.area;
+        self.r0 += other.r0;
+        self.rv += other.rv;
+        self.cw += other.cw;
+        self.w += other.w;
+        self.cw_clamped += other.cw_clamped;
+        self.w_clamped += other.w_clamped;
     }
 }
 
@@ -248,8 +270,8 @@ fn ratio_and_error(all: &[Sums], cw: f64, w: f64) -> (f64, f64) {
 }
 
 fn summary_of(all: &[Sums], per: usize, seed: u64) -> BoxSummary {
-    let (r0, r0_err) = mean_and_error(&all.iter().map(|s| s.r0 / s.n).collect::<Vec<_>>());
-    let (rv, rv_err) = mean_and_error(&all.iter().map(|s| s.rv / s.n).collect::<Vec<_>>());
+    let (r0, r0_err) = mean_and_error(&all.iter().map(|s| s.r0 / s.area).collect::<Vec<_>>());
+    let (rv, rv_err) = mean_and_error(&all.iter().map(|s| s.rv / s.area).collect::<Vec<_>>());
     let total = |f: fn(&Sums) -> f64| all.iter().map(f).sum::<f64>();
     let (w, cw) = (total(|s| s.w), total(|s| s.cw));
     let (cost, cost_err) = ratio_and_error(all, cw, w);
