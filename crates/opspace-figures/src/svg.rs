@@ -38,6 +38,18 @@ impl Doc {
         ));
     }
 
+    /// `text` centred at (x, y), turned to read upwards: an axis or colour bar label.
+    pub(crate) fn upright_text(&mut self, x: f64, y: f64, text: &str) {
+        self.line(format!(
+            r#"<text x="{}" y="{}" text-anchor="middle" transform="rotate(-90 {} {})">{}</text>"#,
+            num(x),
+            num(y),
+            num(x),
+            num(y),
+            esc(text)
+        ));
+    }
+
     /// The finished document.
     pub(crate) fn finish(mut self) -> String {
         self.line("</svg>");
@@ -195,15 +207,7 @@ impl Frame {
             "middle",
             x_label,
         );
-        let (x, y) = (self.left - 44.0, self.top + self.height / 2.0);
-        doc.line(format!(
-            r#"<text x="{}" y="{}" text-anchor="middle" transform="rotate(-90 {} {})">{}</text>"#,
-            num(x),
-            num(y),
-            num(x),
-            num(y),
-            esc(y_label)
-        ));
+        doc.upright_text(self.left - 44.0, self.top + self.height / 2.0, y_label);
     }
 }
 
@@ -286,15 +290,7 @@ pub(crate) fn colour_bar(
         );
     }
     doc.line("</g>");
-    let (x, y) = (left + 84.0, top + height / 2.0);
-    doc.line(format!(
-        r#"<text x="{}" y="{}" text-anchor="middle" transform="rotate(-90 {} {})">{}</text>"#,
-        num(x),
-        num(y),
-        num(x),
-        num(y),
-        esc(label)
-    ));
+    doc.upright_text(left + 84.0, top + height / 2.0, label);
 }
 
 /// A value as a label: four significant figures.
