@@ -1,18 +1,13 @@
 //! egui_kittest tests of the real explorer: no GPU, no display.
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
+mod common;
+use common::harness;
+
 use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 use opspace_app::ExplorerApp;
-
-fn harness() -> Harness<'static, ExplorerApp> {
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1440.0, 900.0))
-        .build_eframe(|cc| ExplorerApp::new(cc));
-    h.run_steps(3);
-    h
-}
 
 #[test]
 fn opens_on_the_paper_design_with_its_reference_numbers() {

@@ -3,19 +3,12 @@
 //! optimize panel's drive study under a mass budget, applied.
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
+mod common;
+use common::harness;
+
 use egui_kittest::kittest::Queryable;
-use egui_kittest::Harness;
 use opspace::workspace::{summary, Space};
 use opspace::Arm;
-use opspace_app::ExplorerApp;
-
-fn harness() -> Harness<'static, ExplorerApp> {
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1440.0, 900.0))
-        .build_eframe(|cc| ExplorerApp::new(cc));
-    h.run_steps(3);
-    h
-}
 
 #[test]
 fn a_link_driven_by_a_catalogue_motor_shows_what_follows_and_is_analysed_as_the_core_does() {

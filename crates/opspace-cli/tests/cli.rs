@@ -1,21 +1,11 @@
 //! End-to-end tests of the `opspace` binary: JSON out, clear errors in.
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
-use std::process::Command;
+mod common;
+use common::opspace;
+
 
 use serde_json::Value;
-
-fn opspace(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_opspace"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn ok_json(args: &[&str]) -> Value {
     let (code, out, err) = opspace(args);

@@ -2,21 +2,10 @@
 //! command line, on a small catalogue so that the debug binary runs it in seconds.
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
-use std::process::Command;
+mod common;
+use common::opspace;
 
 use serde_json::Value;
-
-fn opspace(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_opspace"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn dir(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("opspace-drives-{}-{name}", std::process::id()));

@@ -2,21 +2,10 @@
 //! refused with one line naming the joint or link.
 #![allow(clippy::unwrap_used)] // tests unwrap what must be there
 
-use std::process::Command;
+mod common;
+use common::opspace;
 
 use serde_json::Value;
-
-fn opspace(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_opspace"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
 
 fn temp_file(name: &str, text: &str) -> String {
     let dir = std::env::temp_dir().join(format!("opspace-spatial-{}", std::process::id()));
