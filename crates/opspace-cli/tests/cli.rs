@@ -4,7 +4,6 @@
 mod common;
 use common::opspace;
 
-
 use serde_json::Value;
 
 fn ok_json(args: &[&str]) -> Value {
@@ -228,46 +227,40 @@ fn bad_input_exits_nonzero_with_one_message_naming_the_field() {
         );
         assert!(!err.contains("panicked"), "case {i}: {err}");
     }
-    let (code, _, err) = opspace(&["eval", "preset:khatib-burdick-1986-initial", "--q", "0.3"]);
-    assert_ne!(code, 0);
-    assert!(err.contains("--q") && err.contains("expected 2"), "{err}");
-    let (code, _, err) = opspace(&[
-        "eval",
-        "preset:khatib-burdick-1986-initial",
-        "--q",
-        "0.3,abc",
-    ]);
-    assert_ne!(code, 0);
-    assert!(err.contains("--q"), "{err}");
-    let (code, _, err) = opspace(&["map", "preset:khatib-burdick-1986-initial", "--grid", "0x5"]);
-    assert_ne!(code, 0);
-    assert!(err.contains("--grid"), "{err}");
-    let (code, _, err) = opspace(&[
-        "map",
-        "preset:planar-3r-orientation",
-        "--space",
-        "cartesian",
-        "--grid",
-        "4x4",
-    ]);
-    assert_ne!(code, 0);
-    assert!(err.contains("space"), "{err}");
-    let (code, _, err) = opspace(&["preset", "nope"]);
-    assert_ne!(code, 0);
-    assert!(err.contains("khatib-burdick-1986-initial"), "{err}");
-    let (code, _, err) = opspace(&[
-        "optimize",
-        "preset:khatib-burdick-1986-initial",
-        "--out",
-        "/tmp/x.json",
-        "--torque-budget",
-        "10",
-    ]);
-    assert_ne!(code, 0);
-    assert!(
-        err.contains("--torque-budget") && err.contains("infeasible"),
-        "{err}"
-    );
+    // Each refused, the message naming what to fix.
+    let paper = "preset:khatib-burdick-1986-initial";
+    for (args, needles) in [
+        (vec!["eval", paper, "--q", "0.3"], vec!["--q", "expected 2"]),
+        (vec!["eval", paper, "--q", "0.3,abc"], vec!["--q"]),
+        (vec!["map", paper, "--grid", "0x5"], vec!["--grid"]),
+        (
+            vec![
+                "map",
+                "preset:planar-3r-orientation",
+                "--space",
+                "cartesian",
+                "--grid",
+                "4x4",
+            ],
+            vec!["space"],
+        ),
+        (vec!["preset", "nope"], vec!["khatib-burdick-1986-initial"]),
+        (
+            vec![
+                "optimize",
+                paper,
+                "--out",
+                "/tmp/x.json",
+                "--torque-budget",
+                "10",
+            ],
+            vec!["--torque-budget", "infeasible"],
+        ),
+    ] {
+        let (code, _, err) = opspace(&args);
+        assert_ne!(code, 0, "{args:?}");
+        assert!(needles.iter().all(|n| err.contains(n)), "{args:?}: {err}");
+    }
 }
 
 #[test]
