@@ -385,18 +385,7 @@ fn eval_gives_the_ellipsoids_beside_the_polytope_and_the_force_polytope() {
             "‖E0‖ is the largest"
         );
         // The isotropic force by the closed form from eval's own J and g.
-        let rows: Vec<Vec<f64>> = v["jacobian"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|r| {
-                r.as_array()
-                    .unwrap()
-                    .iter()
-                    .map(|x| x.as_f64().unwrap())
-                    .collect()
-            })
-            .collect();
+        let rows: Vec<Vec<f64>> = serde_json::from_value(v["jacobian"].clone()).unwrap();
         let g: Vec<f64> = v["gravity_torque"]
             .as_array()
             .unwrap()
