@@ -79,7 +79,7 @@ wait "$app" 2>/dev/null || true
 rm -f "$snapshot"
 out_panda="${out%.png}-panda.png"
 HOME="$home" XDG_DATA_HOME="$home" DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 OPSPACE_SNAPSHOT="$snapshot" \
-  "$bin" --preset franka-panda >"$home/app-panda.log" 2>&1 &
+  OPSPACE_GL_MESHES=0 "$bin" --preset franka-panda >"$home/app-panda.log" 2>&1 &
 app=$!
 for _ in $(seq 1 30); do [ -s "$snapshot" ] && break; sleep 0.5; done
 kill -0 "$app" || { echo "native app exited early on the Panda:"; cat "$home/app-panda.log"; exit 1; }
@@ -109,3 +109,29 @@ report "Panda gravity drag (summary and heatmap refining)" "$frames_before" "$up
 g_after=$(chain gravity)
 echo "native smoke: Panda gravity $g_before -> $g_after after the drag"
 [ "$g_before" != "$g_after" ] || { echo "the drag did not change the Panda's gravity"; exit 1; }
+
+# The same joint drag with the meshes drawn through the GPU's depth buffer (the 3-D view's
+# "depth buffer (GPU)" toggle) instead of sorted on the CPU: a fresh window, the figures of
+# both renderers side by side.
+kill "$app" 2>/dev/null || true
+wait "$app" 2>/dev/null || true
+rm -rf "$snapshot" "$home/.local" "$home/.config"
+out_gl="${out%.png}-panda-gl.png"
+HOME="$home" XDG_DATA_HOME="$home" DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 OPSPACE_SNAPSHOT="$snapshot" \
+  OPSPACE_GL_MESHES=1 "$bin" --preset franka-panda >"$home/app-gl.log" 2>&1 &
+app=$!
+for _ in $(seq 1 30); do [ -s "$snapshot" ] && break; sleep 0.5; done
+kill -0 "$app" || { echo "native app exited early with the depth buffer:"; cat "$home/app-gl.log"; exit 1; }
+sleep 2
+DISPLAY="$display" import -window root "$out_gl"
+colours=$(convert "$out_gl" -colors 16 -format '%k' info:)
+echo "native smoke: Panda (depth buffer) screenshot $out_gl with $colours colours"
+[ "$colours" -gt 4 ] || { echo "native window looks blank with the depth buffer"; exit 1; }
+[ "$(chain mesh_triangles)" -gt 0 ] || { echo "no mesh triangles drawn with the depth buffer"; exit 1; }
+if grep -q "GPU mesh renderer could not be made" "$home/app-gl.log"; then
+  cat "$home/app-gl.log"; exit 1
+fi
+frames_before=$(field frames_measured)
+updates_before=$(field updates)
+drag chain.joint_slider 2
+report "Panda joint drag, meshes through the depth buffer" "$frames_before" "$updates_before"

@@ -255,6 +255,12 @@ impl ExplorerApp {
         app
     }
 
+    /// Draws the robot's meshes through the GPU's depth buffer (or, `false`, sorted on the
+    /// CPU, the default): the 3-D view's "depth buffer (GPU)" toggle.
+    pub fn set_depth_buffer(&mut self, on: bool) {
+        self.panels.arm_view.space.depth_buffer = on;
+    }
+
     /// The persisted state of the session and the panels.
     #[must_use]
     pub fn state(&self) -> State {

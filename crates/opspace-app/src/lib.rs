@@ -7,6 +7,7 @@
 
 mod app;
 mod draw;
+pub mod gl_meshes;
 pub mod history;
 pub mod instrumentation;
 pub mod link;

@@ -74,6 +74,8 @@ fn main() -> eframe::Result {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1440.0, 900.0])
             .with_title("OpSpace Explorer"),
+        // For the meshes' "depth buffer (GPU)" renderer.
+        depth_buffer: 24,
         ..Default::default()
     };
     eframe::run_native(
@@ -81,6 +83,11 @@ fn main() -> eframe::Result {
         options,
         Box::new(move |cc| {
             let mut app = opspace_app::ExplorerApp::new(cc);
+            // The meshes through the depth buffer from the start (for measuring the two
+            // renderers, `scripts/native-smoke.sh`).
+            if std::env::var_os("OPSPACE_GL_MESHES").is_some_and(|v| v == "1") {
+                app.set_depth_buffer(true);
+            }
             if let Some(path) = std::env::var_os("OPSPACE_SNAPSHOT") {
                 app.write_snapshots_to(path.into());
             }

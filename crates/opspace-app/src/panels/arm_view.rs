@@ -49,6 +49,6 @@ impl ArmView {
 
     /// Another arm is shown: the 3-D camera frames it afresh.
     pub fn reframe(&mut self) {
-        self.space = SpaceView::default();
+        self.space.reset();
     }
 }

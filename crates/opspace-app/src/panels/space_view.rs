@@ -214,6 +214,11 @@ pub struct SpaceView {
     meshes: Option<(u64, std::sync::Arc<RobotMeshes>)>,
     /// Draw the links as lines between the joints, not as the URDF's meshes.
     pub links_as_lines: bool,
+    /// Draw the meshes through the GPU's depth buffer ([`crate::gl_meshes`]) instead of
+    /// sorted on the CPU.
+    pub depth_buffer: bool,
+    /// The GPU renderer of the meshes, once made.
+    gl_meshes: crate::gl_meshes::Store,
     /// How many mesh triangles the last frame drew (after back faces were dropped).
     pub mesh_triangles: usize,
     /// The Export menu: the arm view and the polytopes, from the camera's direction.
@@ -230,9 +235,14 @@ impl SpaceView {
         self.camera
     }
 
-    /// Forgets the camera and the scale (a new robot).
+    /// Forgets the camera and the scale (a new robot); keeps the renderer chosen for the
+    /// meshes, and the renderer itself.
     pub fn reset(&mut self) {
-        *self = Self::default();
+        *self = Self {
+            depth_buffer: self.depth_buffer,
+            gl_meshes: self.gl_meshes.clone(),
+            ..Self::default()
+        };
     }
 
     /// Draws the view, with the workspace samples `cloud` (tool positions coloured by a
@@ -387,12 +397,23 @@ impl SpaceView {
             .as_ref()
             .filter(|m| !self.links_as_lines && m.triangles() > 0)
         {
-            let (mesh, drawn) = mesh_shape(m, k, &proj);
-            self.mesh_triangles = drawn;
-            for v in &mesh.vertices {
-                mesh_bounds.extend_with(v.pos);
+            if self.depth_buffer {
+                let (vertices, bounds, drawn) = mesh_vertices(m, k, &proj);
+                self.mesh_triangles = drawn;
+                mesh_bounds = bounds;
+                painter.add(crate::gl_meshes::callback(
+                    rect,
+                    self.gl_meshes.clone(),
+                    vertices,
+                ));
+            } else {
+                let (mesh, drawn) = mesh_shape(m, k, &proj);
+                self.mesh_triangles = drawn;
+                for v in &mesh.vertices {
+                    mesh_bounds.extend_with(v.pos);
+                }
+                painter.add(Shape::mesh(mesh));
             }
-            painter.add(Shape::mesh(mesh));
             // A body without geometry (its mesh missing, or none given) keeps its line:
             // segment j runs along body j (the base to joint 1, joint j to joint j + 1,
             // the last joint to the tool).
@@ -711,6 +732,13 @@ impl SpaceView {
             Some(m) if m.triangles() > 0 => {
                 ui.horizontal(|ui| {
                     ui.checkbox(&mut self.links_as_lines, "links as lines");
+                    // Native only: the browser's WebGL path is not measured or tested.
+                    #[cfg(not(target_arch = "wasm32"))]
+                    ui.checkbox(&mut self.depth_buffer, "depth buffer (GPU)")
+                        .on_hover_text(
+                            "draw the meshes with the renderer's depth buffer instead of \
+                             sorting their triangles on the CPU",
+                        );
                     if !m.missing.is_empty() {
                         ui.weak(format!(
                             "{} mesh files not found (their links drawn without them): {}",
@@ -935,10 +963,18 @@ impl SpaceView {
     }
 }
 
-/// The meshes at the configuration `k`, seen through `proj`: front faces only, far to
-/// near, each lit by its facing to the eye; and how many triangles it holds.
-fn mesh_shape(m: &RobotMeshes, k: &Kinematics, proj: &Projector) -> (Mesh, usize) {
-    let mut faces: Vec<(f64, [Pos2; 3], Color32)> = Vec::with_capacity(m.triangles() / 2);
+/// One triangle of the meshes as drawn: its squared distance to the eye, its corners in the
+/// world and on the screen, and its colour lit by its facing to the eye.
+struct LitFace {
+    depth: f64,
+    world: [DVec3; 3],
+    screen: [Pos2; 3],
+    colour: Color32,
+}
+
+/// The meshes' front faces at the configuration `k`, seen through `proj`, lit.
+fn lit_faces(m: &RobotMeshes, k: &Kinematics, proj: &Projector) -> Vec<LitFace> {
+    let mut faces = Vec::with_capacity(m.triangles() / 2);
     for (body, triangles) in m.bodies.iter().enumerate() {
         let (r, o) = crate::meshes::body_frame(k, body);
         for t in triangles {
@@ -958,21 +994,58 @@ fn mesh_shape(m: &RobotMeshes, k: &Kinematics, proj: &Projector) -> (Mesh, usize
             let light = 0.3 + 0.7 * cos;
             let channel = |x: f32| (f64::from(x) * light * 255.0).clamp(0.0, 255.0) as u8;
             let colour = Color32::from_rgb(channel(t.rgb[0]), channel(t.rgb[1]), channel(t.rgb[2]));
-            faces.push((toward.length_squared(), [pa, pb, pc], colour));
+            faces.push(LitFace {
+                depth: toward.length_squared(),
+                world: [a, b, c],
+                screen: [pa, pb, pc],
+                colour,
+            });
         }
     }
-    faces.sort_by(|x, y| y.0.total_cmp(&x.0));
+    faces
+}
+
+/// The meshes as one egui mesh: front faces only, far to near (the painter's order); and
+/// how many triangles it holds.
+fn mesh_shape(m: &RobotMeshes, k: &Kinematics, proj: &Projector) -> (Mesh, usize) {
+    let mut faces = lit_faces(m, k, proj);
+    faces.sort_by(|x, y| y.depth.total_cmp(&x.depth));
     let mut mesh = Mesh::default();
     mesh.reserve_triangles(faces.len());
     mesh.reserve_vertices(3 * faces.len());
-    for (_, corners, colour) in &faces {
+    for f in &faces {
         let first = mesh.vertices.len() as u32;
-        for p in corners {
-            mesh.colored_vertex(*p, *colour);
+        for p in f.screen {
+            mesh.colored_vertex(p, f.colour);
         }
         mesh.add_triangle(first, first + 1, first + 2);
     }
     (mesh, faces.len())
+}
+
+/// The meshes for the GPU's depth buffer ([`crate::gl_meshes`]): the same front faces,
+/// in no order, as vertices in normalised device coordinates; the box they cover on the
+/// screen; and how many triangles.
+fn mesh_vertices(m: &RobotMeshes, k: &Kinematics, proj: &Projector) -> (Vec<f32>, Rect, usize) {
+    let faces = lit_faces(m, k, proj);
+    let mut out = Vec::with_capacity(faces.len() * 3 * crate::gl_meshes::FLOATS);
+    let mut bounds = Rect::NOTHING;
+    for f in &faces {
+        for (w, p) in f.world.iter().zip(f.screen) {
+            bounds.extend_with(p);
+            let c: DVec4 = proj.view_projection * w.extend(1.0);
+            let [r, g, b, _] = f.colour.to_normalized_gamma_f32();
+            out.extend_from_slice(&[
+                (c.x / c.w) as f32,
+                (c.y / c.w) as f32,
+                (c.z / c.w) as f32,
+                r,
+                g,
+                b,
+            ]);
+        }
+    }
+    (out, bounds, faces.len())
 }
 
 fn reach_of(session: &Session) -> f64 {
