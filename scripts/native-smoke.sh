@@ -73,21 +73,27 @@ report "drag with a 128x128 heatmap" "$frames_before" "$updates_before"
 echo "native smoke: gravity $before -> $after m/s^2 after the drag"
 [ "$before" != "$after" ] || { echo "the drag did not change the design"; exit 1; }
 
+# A fresh window on the Franka Panda, its meshes drawn with OPSPACE_GL_MESHES=$1 (0: sorted
+# on the CPU, 1: through the depth buffer), its log in $2, its screenshot in $3 checked for
+# more than flat colour ($4 names the run in the messages).
+open_panda() {
+  kill "$app" 2>/dev/null || true
+  wait "$app" 2>/dev/null || true
+  rm -rf "$snapshot" "$home/.local" "$home/.config"
+  HOME="$home" XDG_DATA_HOME="$home" DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 OPSPACE_SNAPSHOT="$snapshot" \
+    OPSPACE_GL_MESHES="$1" "$bin" --preset franka-panda >"$2" 2>&1 &
+  app=$!
+  for _ in $(seq 1 30); do [ -s "$snapshot" ] && break; sleep 0.5; done
+  kill -0 "$app" || { echo "native app exited early on the Panda ($4):"; cat "$2"; exit 1; }
+  sleep 2
+  DISPLAY="$display" import -window root "$3"
+  colours=$(convert "$3" -colors 16 -format '%k' info:)
+  echo "native smoke: Panda ($4) screenshot $3 with $colours colours"
+  [ "$colours" -gt 4 ] || { echo "native window looks blank on the Panda ($4)"; exit 1; }
+}
+
 # The Franka Panda in 3-D: a fresh window on the preset, a drag of joint 1's slider.
-kill "$app" 2>/dev/null || true
-wait "$app" 2>/dev/null || true
-rm -f "$snapshot"
-out_panda="${out%.png}-panda.png"
-HOME="$home" XDG_DATA_HOME="$home" DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 OPSPACE_SNAPSHOT="$snapshot" \
-  OPSPACE_GL_MESHES=0 "$bin" --preset franka-panda >"$home/app-panda.log" 2>&1 &
-app=$!
-for _ in $(seq 1 30); do [ -s "$snapshot" ] && break; sleep 0.5; done
-kill -0 "$app" || { echo "native app exited early on the Panda:"; cat "$home/app-panda.log"; exit 1; }
-sleep 2
-DISPLAY="$display" import -window root "$out_panda"
-colours=$(convert "$out_panda" -colors 16 -format '%k' info:)
-echo "native smoke: Panda screenshot $out_panda with $colours colours"
-[ "$colours" -gt 4 ] || { echo "native window looks blank on the Panda"; exit 1; }
+open_panda 0 "$home/app-panda.log" "${out%.png}-panda.png" "meshes sorted on the CPU"
 chain() { python3 -c 'import json,sys; c=json.load(open(sys.argv[1]))["chain"]; print(json.dumps(c[sys.argv[2]]))' "$snapshot" "$1"; }
 [ "$(chain joints)" = 7 ] || { echo "the Panda preset shows $(chain joints) joints"; exit 1; }
 q_before=$(chain q)
@@ -113,20 +119,7 @@ echo "native smoke: Panda gravity $g_before -> $g_after after the drag"
 # The same joint drag with the meshes drawn through the GPU's depth buffer (the 3-D view's
 # "depth buffer (GPU)" toggle) instead of sorted on the CPU: a fresh window, the figures of
 # both renderers side by side.
-kill "$app" 2>/dev/null || true
-wait "$app" 2>/dev/null || true
-rm -rf "$snapshot" "$home/.local" "$home/.config"
-out_gl="${out%.png}-panda-gl.png"
-HOME="$home" XDG_DATA_HOME="$home" DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 OPSPACE_SNAPSHOT="$snapshot" \
-  OPSPACE_GL_MESHES=1 "$bin" --preset franka-panda >"$home/app-gl.log" 2>&1 &
-app=$!
-for _ in $(seq 1 30); do [ -s "$snapshot" ] && break; sleep 0.5; done
-kill -0 "$app" || { echo "native app exited early with the depth buffer:"; cat "$home/app-gl.log"; exit 1; }
-sleep 2
-DISPLAY="$display" import -window root "$out_gl"
-colours=$(convert "$out_gl" -colors 16 -format '%k' info:)
-echo "native smoke: Panda (depth buffer) screenshot $out_gl with $colours colours"
-[ "$colours" -gt 4 ] || { echo "native window looks blank with the depth buffer"; exit 1; }
+open_panda 1 "$home/app-gl.log" "${out%.png}-panda-gl.png" "depth buffer"
 [ "$(chain mesh_triangles)" -gt 0 ] || { echo "no mesh triangles drawn with the depth buffer"; exit 1; }
 if grep -q "GPU mesh renderer could not be made" "$home/app-gl.log"; then
   cat "$home/app-gl.log"; exit 1
