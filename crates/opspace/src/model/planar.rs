@@ -291,9 +291,14 @@ impl JointRange {
     }
 }
 
-/// A planar tool frame's offset and turn, `[x, y, angle]`: in the plane, each entry within
+/// A planar tool frame's offset and turn, `[x, y, angle]` (zeros without one).
+fn planar_offset(t: Option<&crate::model::body::FrameSpec>) -> [f64; 3] {
+    t.map_or([0.0; 3], |t| [t.xyz[0], t.xyz[1], t.rpy[2]])
+}
+
+/// Checks a planar tool frame: in the plane, each entry within
 /// [`crate::model::body::OFFSET`].
-fn check_planar_tool(t: &crate::model::body::FrameSpec) -> Result<[f64; 3], DesignError> {
+fn check_planar_tool(t: &crate::model::body::FrameSpec) -> Result<(), DesignError> {
     let field = |key: &'static str, k: usize| move || FieldPath::from("tool").key(key).index(k);
     for (key, v) in [("xyz", t.xyz), ("rpy", t.rpy)] {
         for (k, x) in v.iter().enumerate() {
@@ -312,7 +317,7 @@ fn check_planar_tool(t: &crate::model::body::FrameSpec) -> Result<[f64; 3], Desi
             });
         }
     }
-    Ok([t.xyz[0], t.xyz[1], t.rpy[2]])
+    Ok(())
 }
 
 /// A validated arm, ready for analysis. Built only by [`Arm::try_new`].
@@ -321,8 +326,6 @@ pub struct Arm {
     links: Vec<Link>,
     payload: Option<crate::model::body::PayloadSpec>,
     tool: Option<crate::model::body::FrameSpec>,
-    /// The tool point's offset (x, y) from the last link's end and its turn (m, m, rad).
-    tool_offset: [f64; 3],
     gravity: f64,
     orientation: bool,
     angular_weight: f64,
@@ -473,10 +476,10 @@ impl Arm {
             }
             None => None,
         };
-        let tool_offset = match &design.tool {
-            Some(t) => check_planar_tool(t)?,
-            None => [0.0; 3],
-        };
+        if let Some(t) = &design.tool {
+            check_planar_tool(t)?;
+        }
+        let tool_offset = planar_offset(design.tool.as_ref());
         if let (Some(p), Some(last)) = (&payload, links.last_mut()) {
             if p.mass > 0.0 || p.inertia.izz > 0.0 {
                 // One rigid body with the last link, its centre of mass given in the
@@ -497,7 +500,6 @@ impl Arm {
         Ok(Self {
             payload,
             tool: design.tool,
-            tool_offset,
             links,
             gravity,
             orientation: design.task.orientation,
@@ -547,7 +549,7 @@ impl Arm {
     /// turn about z: (x, y, angle) (m, m, rad), zeros without a tool.
     #[must_use]
     pub fn tool_offset(&self) -> [f64; 3] {
-        self.tool_offset
+        planar_offset(self.tool.as_ref())
     }
 
     /// The segment from the last joint to the tool point in the last link's frame: its
@@ -557,7 +559,7 @@ impl Arm {
     #[must_use]
     pub fn last_segment(&self) -> (f64, f64) {
         let l = self.links.last().map_or(0.0, |l| l.length);
-        let [dx, dy, _] = self.tool_offset;
+        let [dx, dy, _] = self.tool_offset();
         if self.tool.is_none() || (dx == 0.0 && dy == 0.0) {
             (l, 0.0)
         } else {
