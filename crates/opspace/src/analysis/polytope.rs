@@ -385,21 +385,37 @@ fn scaled_minima_3d(m: &Columns<'_>, scalings: [&[f64]; 2]) -> [(f64, [f64; MAX_
 /// matrix and the Cauchy–Binet invariants), from one set of pair cross products
 /// c = m_i × m_j and minors cᵀm_k: the radii's facet normals and the Gram invariants are the
 /// same numbers, scaled by products of γ.
+///
+/// A minor is a determinant det(m_i, m_j, m_k), the same up to sign for every order of its
+/// three columns, so it is computed once per triple i < j < k and lent to its three pairs'
+/// support sums (each pair's sum still runs over k in increasing order): 35 dot products for
+/// seven columns instead of the 147 of one per pair and column.
 #[must_use]
 pub fn three_row_scaled(m: &Columns<'_>, scalings: [&[f64]; 2]) -> ThreeRowScaled {
+    const N: usize = crate::model::planar::MAX_JOINTS;
     debug_assert_eq!(m.nrows(), 3);
-    let n = m.ncols();
+    let n = m.ncols().min(N);
     let len = column_lengths(m);
-    let [g0, g1] = scalings;
+    let mut cols = [[0.0; 3]; N];
+    let mut g = [[0.0; N]; 2];
+    for i in 0..n {
+        cols[i].copy_from_slice(column(m, i));
+        g[0][i] = scalings[0][i];
+        g[1][i] = scalings[1][i];
+    }
+    let [g0, g1] = &g;
     let mut out = ThreeRowScaled {
         radii: [f64::INFINITY; 2],
         gram: [[0.0; 6]; 2],
         pair_minors: [0.0; 2],
         det: [0.0; 2],
     };
-    let mut t = [0.0; crate::model::planar::MAX_JOINTS];
+    // Per pair i < j: the cross product, its length and the two support sums.
+    let mut pair_cross = [[[0.0; 3]; N]; N];
+    let mut pair_len = [[0.0; N]; N];
+    let mut support = [[[0.0; 2]; N]; N];
     for i in 0..n {
-        let a = column(m, i);
+        let a = cols[i];
         let outer = [
             a[0] * a[0],
             a[0] * a[1],
@@ -415,34 +431,46 @@ pub fn three_row_scaled(m: &Columns<'_>, scalings: [&[f64]; 2]) -> ThreeRowScale
             }
         }
         for j in i + 1..n {
-            let c = cross(a, column(m, j));
+            let c = cross(&a, &cols[j]);
             let c2 = dot(&c, &c);
-            let c_len = c2.sqrt();
             let (s0, s1) = (g0[i] * g0[j], g1[i] * g1[j]);
             out.pair_minors[0] += c2 * s0 * s0;
             out.pair_minors[1] += c2 * s1 * s1;
-            let (mut h0, mut h1) = (0.0, 0.0);
-            for (k, tk) in t.iter_mut().enumerate().take(n) {
-                let v = dot(&c, column(m, k));
-                *tk = v;
-                let abs = v.abs();
-                if abs > TINY * c_len * len[k] {
-                    h0 += g0[k] * abs;
-                    h1 += g1[k] * abs;
-                }
-            }
-            for (k, tk) in t.iter().enumerate().take(n).skip(j + 1) {
-                let (v0, v1) = (tk * s0 * g0[k], tk * s1 * g1[k]);
+            pair_cross[i][j] = c;
+            pair_len[i][j] = c2.sqrt();
+        }
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            let (s0, s1) = (g0[i] * g0[j], g1[i] * g1[j]);
+            for k in j + 1..n {
+                let v = dot(&pair_cross[i][j], &cols[k]);
+                let (v0, v1) = (v * s0 * g0[k], v * s1 * g1[k]);
                 out.det[0] += v0 * v0;
                 out.det[1] += v1 * v1;
+                // The minor bounds each of its pairs' facets by the third column.
+                let abs = v.abs();
+                for (p, q, r) in [(i, j, k), (i, k, j), (j, k, i)] {
+                    if abs > TINY * pair_len[p][q] * len[r] {
+                        support[p][q][0] += g0[r] * abs;
+                        support[p][q][1] += g1[r] * abs;
+                    }
+                }
             }
+        }
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            let c_len = pair_len[i][j];
             if c_len <= TINY * len[i] * len[j] {
                 continue;
             }
-            for (r, (h, g)) in out.radii.iter_mut().zip([(h0, g0), (h1, g1)]) {
+            for (s, r) in out.radii.iter_mut().enumerate() {
                 // A pair with a zero-scaled generator spans no facet of that zonotope.
-                if g[i] > 0.0 && g[j] > 0.0 && h / c_len < *r {
-                    *r = h / c_len;
+                // (h/|c| < r as h < r·|c|: a division only where the radius shrinks.)
+                let h = support[i][j][s];
+                if g[s][i] > 0.0 && g[s][j] > 0.0 && h < *r * c_len {
+                    *r = (h / c_len).min(*r);
                 }
             }
         }
