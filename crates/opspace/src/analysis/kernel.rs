@@ -36,12 +36,14 @@ fn cholesky<const K: usize>(a: &[[f64; K]; K], k: usize) -> Option<[[f64; K]; K]
         }
         let ljj = d.sqrt();
         l[j][j] = ljj;
+        // One division per column: the column's entries are scaled by its reciprocal.
+        let inv = 1.0 / ljj;
         for i in j + 1..k {
             let mut v = a[i][j];
             for p in 0..j {
                 v -= l[i][p] * l[j][p];
             }
-            l[i][j] = v / ljj;
+            l[i][j] = v * inv;
         }
     }
     Some(l)
@@ -57,7 +59,7 @@ fn inverse_from_cholesky<const K: usize>(l: &[[f64; K]; K], k: usize) -> [[f64; 
             for p in j..i {
                 v += l[i][p] * li[p][j];
             }
-            li[i][j] = -v / l[i][i];
+            li[i][j] = -v * li[i][i];
         }
     }
     let mut inv = [[0.0; K]; K];
@@ -241,11 +243,15 @@ pub fn chain_figures_and_tool(
         };
         // The centrifugal load is linear in the columns: Σ_k s_k² (β_k − JᵀΛη_k) is
         // (Σ s_k² β_k) − JᵀΛ (Σ s_k² η_k), one projection instead of n.
+        let mut speed = [0.0; N];
+        for (s, j) in speed.iter_mut().zip(joints) {
+            *s = j.max_speed;
+        }
         let (mut beta_squares, mut eta_squares) = ([0.0; N], [0.0; 6]);
         let mut nu = [0.0; N];
         visit_velocity_products(&k, tables, |product, beta, eta| match product {
             Product::Square(kk) => {
-                let s2 = joints[kk].max_speed * joints[kk].max_speed;
+                let s2 = speed[kk] * speed[kk];
                 for (x, b) in beta_squares.iter_mut().zip(beta) {
                     *x += b * s2;
                 }
@@ -254,7 +260,7 @@ pub fn chain_figures_and_tool(
                 }
             }
             Product::Pair(aa, bb) => {
-                let s = joints[aa].max_speed * joints[bb].max_speed;
+                let s = speed[aa] * speed[bb];
                 for (x, vi) in nu.iter_mut().zip(tilde(beta, eta)) {
                     *x += vi.abs() * s;
                 }

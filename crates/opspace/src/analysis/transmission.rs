@@ -228,14 +228,15 @@ pub fn three_row_extremes_from(g: &[f64; 6], e2: f64, det: f64) -> (f64, f64) {
     } else {
         let p2 = (g[0] - q).powi(2) + (g[3] - q).powi(2) + (g[5] - q).powi(2) + 2.0 * p1;
         let p = (p2 / 6.0).sqrt();
-        // B = (G − q I)/p; r = det(B)/2.
+        // B = (G − q I)/p; r = det(B)/2 (one division: B's entries times 1/p).
+        let inv_p = 1.0 / p;
         let b = [
-            (g[0] - q) / p,
-            g[1] / p,
-            g[2] / p,
-            (g[3] - q) / p,
-            g[4] / p,
-            (g[5] - q) / p,
+            (g[0] - q) * inv_p,
+            g[1] * inv_p,
+            g[2] * inv_p,
+            (g[3] - q) * inv_p,
+            g[4] * inv_p,
+            (g[5] - q) * inv_p,
         ];
         let det_b = b[0] * (b[3] * b[5] - b[4] * b[4]) - b[1] * (b[1] * b[5] - b[4] * b[2])
             + b[2] * (b[1] * b[4] - b[3] * b[2]);
