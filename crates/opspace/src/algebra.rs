@@ -82,7 +82,12 @@ impl Force {
     #[must_use]
     #[inline]
     pub fn dot(self, m: Motion) -> f64 {
-        self.moment.dot(m.angular) + self.force.dot(m.linear)
+        // Two partial sums over alternate entries of the six (moment then force, as stored),
+        // so that the compiler pairs the products in two-wide vector registers.
+        let (n, f, w, v) = (self.moment, self.force, m.angular, m.linear);
+        let even = n.x * w.x + n.z * w.z + f.y * v.y;
+        let odd = n.y * w.y + f.x * v.x + f.z * v.z;
+        even + odd
     }
 }
 

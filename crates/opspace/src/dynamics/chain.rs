@@ -100,7 +100,7 @@ impl Kinematics {
             match j.kind {
                 JointKind::Revolute | JointKind::Continuous => {
                     k.axes[i] = Motion::revolute(axis, pos);
-                    rot *= DMat3::from_axis_angle(j.axis, qi);
+                    rot = turned(rot, j.axis, qi);
                 }
                 JointKind::Prismatic => {
                     k.axes[i] = Motion::prismatic(axis);
@@ -135,7 +135,7 @@ impl Kinematics {
             rot *= j.origin_rotation;
             match j.kind {
                 JointKind::Revolute | JointKind::Continuous => {
-                    rot *= DMat3::from_axis_angle(j.axis, qi);
+                    rot = turned(rot, j.axis, qi);
                 }
                 JointKind::Prismatic => pos += rot * j.axis * qi,
             }
@@ -155,6 +155,34 @@ impl Kinematics {
     pub fn tool_column(&self, j: usize) -> (DVec3, DVec3) {
         let s = self.axes[j];
         (s.at_point(self.tool_in_base), s.angular)
+    }
+}
+
+/// `rot` · R(`axis`, `angle`): a frame turned about a unit axis of its own. About a
+/// coordinate axis (what most URDFs give, z most often) two of its columns change, by four
+/// products each, instead of a Rodrigues matrix and a matrix product. [`Kinematics::of`]
+/// and [`Kinematics::tool_point`] both turn through here, so that their tool points agree
+/// bit for bit.
+#[inline]
+fn turned(rot: DMat3, axis: DVec3, angle: f64) -> DMat3 {
+    let (x, y, z) = (rot.x_axis, rot.y_axis, rot.z_axis);
+    // The pair of columns that turns, and the sine's sign (a negative axis turns back).
+    let (s, c) = angle.sin_cos();
+    let along = |a: f64| if a > 0.0 { s } else { -s };
+    match axis.to_array() {
+        [0.0, 0.0, a] if a.abs() == 1.0 => {
+            let s = along(a);
+            DMat3::from_cols(x * c + y * s, y * c - x * s, z)
+        }
+        [0.0, a, 0.0] if a.abs() == 1.0 => {
+            let s = along(a);
+            DMat3::from_cols(x * c - z * s, y, x * s + z * c)
+        }
+        [a, 0.0, 0.0] if a.abs() == 1.0 => {
+            let s = along(a);
+            DMat3::from_cols(x, y * c + z * s, z * c - y * s)
+        }
+        _ => rot * DMat3::from_axis_angle(axis, angle),
     }
 }
 
@@ -317,25 +345,17 @@ pub fn visit_velocity_products(
     // with joint k), f[k][j]·X[i][k] + f[k][i]·X[j][k] for j < k (only I^c_k of I^c_j
     // turns). Stored once as d[k][i][j] = ∂A_ij/∂q_k for i ≤ j and k > i; the other
     // entries are never read (they are zero, or left from an earlier configuration).
+    // (Two loops over k, split where the formula changes: no branch in the innermost one.)
     for i in 0..n {
         for j in i..n {
-            for kk in i + 1..n {
-                d[kk][i][j] = if kk <= j {
-                    f[j][j].dot(x[i][kk])
-                } else {
-                    f[kk][j].dot(x[i][kk]) + f[kk][i].dot(x[j][kk])
-                };
+            for kk in i + 1..=j {
+                d[kk][i][j] = f[j][j].dot(x[i][kk]);
+            }
+            for kk in j + 1..n {
+                d[kk][i][j] = f[kk][j].dot(x[i][kk]) + f[kk][i].dot(x[j][kk]);
             }
         }
     }
-    // ∂A_ly/∂q_k for any l, y (A is symmetric).
-    let da = |kk: usize, l: usize, y: usize| {
-        if l <= y {
-            d[kk][l][y]
-        } else {
-            d[kk][y][l]
-        }
-    };
     let p = k.tool_in_base;
     let mut cols = [(DVec3::ZERO, DVec3::ZERO); MAX_JOINTS];
     for (c, col) in cols.iter_mut().enumerate().take(n) {
@@ -363,12 +383,13 @@ pub fn visit_velocity_products(
                 let xab = x[a][b];
                 // 2Γ_l,ab = ∂A_la/∂q_b + ∂A_lb/∂q_a − ∂A_ab/∂q_l: the second term is zero
                 // unless l < a, the third unless l > a.
+                // (∂A_la/∂q_b is d[b][l][a] for l ≤ a, d[b][a][l] above: A is symmetric.)
                 for l in 0..a {
-                    beta[l] = da(b, l, a) + d[a][l][b];
+                    beta[l] = d[b][l][a] + d[a][l][b];
                 }
-                beta[a] = da(b, a, a);
+                beta[a] = d[b][a][a];
                 for l in a + 1..n {
-                    beta[l] = da(b, l, a) - d[l][a][b];
+                    beta[l] = d[b][a][l] - d[l][a][b];
                 }
                 let lin = xab.at_point(p) + cols[a].1.cross(cols[b].0) + cols[b].1.cross(cols[a].0);
                 eta[..3].copy_from_slice(&lin.to_array());
@@ -523,6 +544,32 @@ impl AnyDesign {
 mod tests {
     use super::*;
     use crate::model::chain::JointsDesign;
+
+    #[test]
+    fn a_turn_about_a_coordinate_axis_is_the_rodrigues_turn() {
+        let rot = crate::algebra::rotation_from_rpy([0.3, -1.1, 2.0]);
+        let axes = [
+            DVec3::X,
+            DVec3::NEG_X,
+            DVec3::Y,
+            DVec3::NEG_Y,
+            DVec3::Z,
+            DVec3::NEG_Z,
+            DVec3::new(0.3, 1.0, 0.2).normalize(),
+        ];
+        for axis in axes {
+            for angle in [0.0, 0.7, -2.9, 3.1] {
+                let want = rot * DMat3::from_axis_angle(axis, angle);
+                let got = turned(rot, axis, angle);
+                for (a, b) in got.to_cols_array().iter().zip(want.to_cols_array()) {
+                    assert!(
+                        (a - b).abs() <= 4.0 * f64::EPSILON,
+                        "{axis} {angle}: {a} vs {b}"
+                    );
+                }
+            }
+        }
+    }
 
     /// A 5-joint chain with skewed axes, offsets, a prismatic joint and full inertia tensors.
     pub(crate) fn skewed() -> SerialChain {
