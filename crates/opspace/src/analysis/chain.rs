@@ -4,9 +4,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::analysis::available_torque::{gamma_max_speed_from, gamma_zero_from};
-use crate::analysis::operational::{
-    inverse_and_e, lambda_of, CoriolisCentrifugal, OperationalModel,
-};
+use crate::analysis::operational::{CoriolisCentrifugal, OperationalModel};
 use crate::analysis::polytope::zonotope_faces_3d;
 use crate::analysis::transmission::gram_extreme_singular_values;
 use crate::analysis::weights::{range_weight, smoothstep};
@@ -59,25 +57,17 @@ pub fn chain_operational_model(
 ) -> Result<OperationalModel, DesignError> {
     let j = task_rows(chain, jacobian_full);
     let a = mass_matrix(chain, k);
-    let (a_inv, e) = inverse_and_e(&a, &j, "joints")?;
-    let w = task_weights(chain);
-    let wj = DMatrix::from_fn(j.nrows(), j.ncols(), |r, c| w[r] * j[(r, c)]);
-    let (max, min) = gram_extreme_singular_values(&wj)
-        .ok_or_else(|| overflow("the singular values of the weighted Jacobian WJ"))?;
-    // A task with more coordinates than joints is singular everywhere.
-    let kinematic_isotropy = if max > 0.0 && j.nrows() <= j.ncols() {
-        min / max
-    } else {
-        0.0
-    };
-    let lambda = lambda_of(&e, &j, kinematic_isotropy);
-    Ok(OperationalModel {
-        jacobian: j,
-        mass_matrix: a,
-        mass_matrix_inverse: a_inv,
-        e,
-        lambda,
-        kinematic_isotropy,
+    OperationalModel::of(j, a, "joints", |j| {
+        let w = task_weights(chain);
+        let wj = DMatrix::from_fn(j.nrows(), j.ncols(), |r, c| w[r] * j[(r, c)]);
+        let (max, min) = gram_extreme_singular_values(&wj)
+            .ok_or_else(|| overflow("the singular values of the weighted Jacobian WJ"))?;
+        // A task with more coordinates than joints is singular everywhere.
+        Ok(if max > 0.0 && j.nrows() <= j.ncols() {
+            min / max
+        } else {
+            0.0
+        })
     })
 }
 

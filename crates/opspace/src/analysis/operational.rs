@@ -93,7 +93,7 @@ fn isotropy(m: &DMatrix<f64>) -> Result<f64, DesignError> {
 /// A⁻¹ and E = J A⁻¹ with the checks the planar and spatial models share: A positive
 /// definite and within [`MASS_CONDITION_LIMIT`] ([`mass_matrix_singular`] otherwise), E finite
 /// ([`DesignError::Overflow`] naming `field`, the design's links or joints).
-pub(crate) fn inverse_and_e(
+fn inverse_and_e(
     a: &DMatrix<f64>,
     j: &DMatrix<f64>,
     field: &str,
@@ -116,12 +116,31 @@ pub(crate) fn inverse_and_e(
     Ok((a_inv, e))
 }
 
+impl OperationalModel {
+    /// The model of J and A: A⁻¹ and E (an overflow names `field`), ι(WJ) as `isotropy`
+    /// gives it of J, and Λ where ι is above [`SINGULAR_ISOTROPY`].
+    pub(crate) fn of(
+        j: DMatrix<f64>,
+        a: DMatrix<f64>,
+        field: &str,
+        isotropy: impl FnOnce(&DMatrix<f64>) -> Result<f64, DesignError>,
+    ) -> Result<Self, DesignError> {
+        let (a_inv, e) = inverse_and_e(&a, &j, field)?;
+        let kinematic_isotropy = isotropy(&j)?;
+        let lambda = lambda_of(&e, &j, kinematic_isotropy);
+        Ok(Self {
+            jacobian: j,
+            mass_matrix: a,
+            mass_matrix_inverse: a_inv,
+            e,
+            lambda,
+            kinematic_isotropy,
+        })
+    }
+}
+
 /// Λ = (E Jᵀ)⁻¹ (eq. 3) where the kinematic isotropy is above [`SINGULAR_ISOTROPY`].
-pub(crate) fn lambda_of(
-    e: &DMatrix<f64>,
-    j: &DMatrix<f64>,
-    kinematic_isotropy: f64,
-) -> Option<DMatrix<f64>> {
+fn lambda_of(e: &DMatrix<f64>, j: &DMatrix<f64>, kinematic_isotropy: f64) -> Option<DMatrix<f64>> {
     (kinematic_isotropy > SINGULAR_ISOTROPY)
         .then(|| (e * j.transpose()).cholesky().map(|c| c.inverse()))
         .flatten()
@@ -136,23 +155,15 @@ pub(crate) fn lambda_of(
 pub fn operational_model(arm: &Arm, chain: &PlanarPose) -> Result<OperationalModel, DesignError> {
     let j = jacobian(arm, chain);
     let a = mass_matrix(arm, chain);
-    let (a_inv, e) = inverse_and_e(&a, &j, "links")?;
-    let kinematic_isotropy = if arm.has_orientation() {
-        let w = weights(arm);
-        isotropy(&DMatrix::from_fn(j.nrows(), j.ncols(), |r, c| {
-            w[r] * j[(r, c)]
-        }))?
-    } else {
-        isotropy(&j)?
-    };
-    let lambda = lambda_of(&e, &j, kinematic_isotropy);
-    Ok(OperationalModel {
-        jacobian: j,
-        mass_matrix: a,
-        mass_matrix_inverse: a_inv,
-        e,
-        lambda,
-        kinematic_isotropy,
+    OperationalModel::of(j, a, "links", |j| {
+        if arm.has_orientation() {
+            let w = weights(arm);
+            isotropy(&DMatrix::from_fn(j.nrows(), j.ncols(), |r, c| {
+                w[r] * j[(r, c)]
+            }))
+        } else {
+            isotropy(j)
+        }
     })
 }
 
