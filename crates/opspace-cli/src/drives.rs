@@ -18,12 +18,31 @@ use crate::render::number;
 use crate::{csv_number, fail, read_input, Failure, OptimizeCmd};
 
 /// What the drive study was asked for beside the common options.
-pub(crate) struct DriveCmd<'a> {
+#[derive(clap::Args)]
+pub(crate) struct DriveCmd {
+    /// Choose a motor and a gear ratio per joint from the catalogue (with a planar
+    /// arm's link lengths), maximising ā0 + āv, the drives weighing at most this
+    /// together, Σ (motor + gear) mass (kg). Each joint keeps its operating speed
+    /// (`max_speed`).
+    #[arg(long, value_name = "KG")]
     pub(crate) mass_budget: Option<f64>,
-    pub(crate) sweep_mass: Option<&'a str>,
-    pub(crate) catalogue: Option<&'a str>,
+    /// The trade-off by mass: the drive study at each of COUNT budgets from LOW to HIGH
+    /// kg (`2:8:7`); --out is then a folder, receiving each design (mass-B.json) and
+    /// the table sweep.json and sweep.csv.
+    #[arg(long, value_name = "LOW:HIGH:COUNT", allow_hyphen_values = true)]
+    pub(crate) sweep_mass: Option<String>,
+    /// The motors and gears to choose from (a JSON file of the form of
+    /// assets/actuators/catalogue.json); default the built-in catalogue.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) catalogue: Option<String>,
+    /// With --mass-budget or --sweep-mass: keep a planar arm's link lengths (by
+    /// default the study moves length between neighbouring links, the reach kept).
+    #[arg(long)]
     pub(crate) keep_lengths: bool,
-    pub(crate) placement: opspace::model::actuator::Placement,
+    /// Which link carries a chosen drive's mass: `before` the joint (its parent, the
+    /// default) or `after` it (the link it moves).
+    #[arg(long, value_enum, default_value = "before")]
+    pub(crate) placement: crate::PlacementArg,
 }
 
 fn choice_json(c: &DriveChoice) -> Value {
@@ -51,10 +70,7 @@ fn summary_json(s: &BoxSummary) -> Value {
 
 /// The drive study's constraints and options from the command line; refuses the options
 /// of the torque studies.
-fn setup(
-    c: &OptimizeCmd<'_>,
-    d: &DriveCmd<'_>,
-) -> Result<(DriveConstraints, DriveOptions), Failure> {
+fn setup(c: &OptimizeCmd, d: &DriveCmd) -> Result<(DriveConstraints, DriveOptions), Failure> {
     for (given, name) in [
         (c.torque_budget.is_some(), "--torque-budget"),
         (c.sweep_budget.is_some(), "--sweep-budget"),
@@ -73,7 +89,7 @@ fn setup(
             )));
         }
     }
-    let catalogue = match d.catalogue {
+    let catalogue = match d.catalogue.as_deref() {
         None => Catalogue::builtin(),
         Some(file) => {
             let text = read_input("--catalogue", file)?;
@@ -84,7 +100,7 @@ fn setup(
     let mut cons = DriveConstraints::new(d.mass_budget.unwrap_or(f64::NAN));
     cons.catalogue = catalogue;
     cons.lengths = !d.keep_lengths;
-    cons.placement = d.placement;
+    cons.placement = d.placement.core();
     let options = DriveOptions {
         seed: c.seed,
         max_rounds: c.max_iterations.clamp(1, 50),
@@ -105,12 +121,12 @@ fn budget_error(flag: &str) -> impl Fn(opspace::DesignError) -> Failure + '_ {
 
 /// Runs the study (or the sweep) and writes `--out`; what the command prints.
 pub(crate) fn drives_command(
-    c: &OptimizeCmd<'_>,
-    d: &DriveCmd<'_>,
+    c: &OptimizeCmd,
+    d: &DriveCmd,
     start: &AnyDesign,
 ) -> Result<Value, Failure> {
     let (cons, options) = setup(c, d)?;
-    if let Some(text) = d.sweep_mass {
+    if let Some(text) = d.sweep_mass.as_deref() {
         if d.mass_budget.is_some() {
             return Err(fail(
                 "--mass-budget: give one budget or --sweep-mass, not both",
@@ -121,7 +137,7 @@ pub(crate) fn drives_command(
     if !c.mark.is_empty() {
         return Err(fail("--mark: goes with --sweep-mass"));
     }
-    let destination = crate::Destination::claim(c.out)?;
+    let destination = crate::Destination::claim(&c.out)?;
     let t0 = std::time::Instant::now();
     let mut run =
         DriveOptimizer::new(start, &cons, &options).map_err(budget_error("--mass-budget"))?;
@@ -133,7 +149,7 @@ pub(crate) fn drives_command(
     let r = run.finish()?;
     let seconds = t0.elapsed().as_secs_f64();
     destination.commit(r.design.to_json() + "\n")?;
-    Ok(report_json(&r, c.out, seconds))
+    Ok(report_json(&r, &c.out, seconds))
 }
 
 fn report_json(r: &DriveReport, out: &Path, seconds: f64) -> Value {
@@ -189,19 +205,19 @@ fn report_json(r: &DriveReport, out: &Path, seconds: f64) -> Value {
 /// The mass sweep: each budget's design to `DIR/mass-B.json`, the table to
 /// `DIR/sweep.json` and `DIR/sweep.csv`.
 fn sweep_mass(
-    c: &OptimizeCmd<'_>,
+    c: &OptimizeCmd,
     start: &AnyDesign,
     cons: &DriveConstraints,
     options: &DriveOptions,
     text: &str,
 ) -> Result<Value, Failure> {
-    let (budgets, dir) = crate::sweep::range_and_folder("--sweep-mass", text, "2:8:7", c.out)?;
+    let (budgets, dir) = crate::sweep::range_and_folder("--sweep-mass", text, "2:8:7", &c.out)?;
     let mut sweep = BudgetSweep::<DriveOptimizer>::new(start, cons, options, &budgets)
         .map_err(|e| fail(format!("--sweep-mass: {}", e.detail())))?;
     let marks: Vec<AnyDesign> = c
         .mark
         .iter()
-        .map(|m| crate::spatial::load(m, c.model))
+        .map(|m| crate::spatial::load(m, &c.model))
         .collect::<Result<_, _>>()?;
     std::fs::create_dir_all(dir)
         .map_err(|e| fail(format!("--out: cannot create {}: {e}", dir.display())))?;

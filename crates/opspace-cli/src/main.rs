@@ -235,78 +235,11 @@ enum Command {
         model: ModelArgs,
     },
     /// Optimize a design (paper section 5 and 6) and write it to --out.
-    Optimize {
-        /// The starting design file, or `preset:NAME`.
-        design: String,
-        #[command(flatten)]
-        model: ModelArgs,
-        /// Where to write the optimized design.
-        #[arg(long)]
-        out: PathBuf,
-        /// `paper` (fitted structural model), `paper-eq35` (eq. 35 literally) or a constraints file.
-        #[arg(long, default_value = "paper")]
-        constraints: String,
-        /// The objective.
-        #[arg(long, value_enum, default_value = "iso-accel")]
-        objective: ObjectiveArg,
-        /// Upper bound on the sum of peak torques (N·m).
-        #[arg(long, allow_negative_numbers = true)]
-        torque_budget: Option<f64>,
-        /// Seed of the multi-start.
-        #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
-        seed: u64,
-        /// Iteration limit.
-        #[arg(long, default_value_t = 400, allow_negative_numbers = true)]
-        max_iterations: usize,
-        /// Extra starts from seeded points after the given design.
-        #[arg(long, default_value_t = 1)]
-        restarts: usize,
-        /// Free the link masses between the structural bound and --mass-factor-max times it.
-        #[arg(long)]
-        free_masses: bool,
-        /// Free the link inertias likewise.
-        #[arg(long)]
-        free_inertias: bool,
-        /// The upper end of a free mass or inertia, as a multiple of its structural bound.
-        #[arg(long)]
-        mass_factor_max: Option<f64>,
-        /// The torque–acceleration trade-off: optimize at each of COUNT budgets from LOW to
-        /// HIGH N·m (`500:1200:15`); --out is then a folder, receiving each design and the
-        /// table sweep.json and sweep.csv.
-        #[arg(long, value_name = "LOW:HIGH:COUNT", allow_hyphen_values = true)]
-        sweep_budget: Option<String>,
-        /// Designs to place on the sweep's table beside the curve (for example
-        /// `preset:khatib-burdick-1986-optimized`, the paper's Fig. 6).
-        #[arg(long)]
-        mark: Vec<String>,
-        /// Choose a motor and a gear ratio per joint from the catalogue (with a planar
-        /// arm's link lengths), maximising ā0 + āv, the drives weighing at most this
-        /// together, Σ (motor + gear) mass (kg). Each joint keeps its operating speed
-        /// (`max_speed`).
-        #[arg(long, value_name = "KG")]
-        mass_budget: Option<f64>,
-        /// The trade-off by mass: the drive study at each of COUNT budgets from LOW to HIGH
-        /// kg (`2:8:7`); --out is then a folder, receiving each design (mass-B.json) and
-        /// the table sweep.json and sweep.csv.
-        #[arg(long, value_name = "LOW:HIGH:COUNT", allow_hyphen_values = true)]
-        sweep_mass: Option<String>,
-        /// The motors and gears to choose from (a JSON file of the form of
-        /// assets/actuators/catalogue.json); default the built-in catalogue.
-        #[arg(long, value_name = "FILE")]
-        catalogue: Option<String>,
-        /// With --mass-budget or --sweep-mass: keep a planar arm's link lengths (by
-        /// default the study moves length between neighbouring links, the reach kept).
-        #[arg(long)]
-        keep_lengths: bool,
-        /// Which link carries a chosen drive's mass: `before` the joint (its parent, the
-        /// default) or `after` it (the link it moves).
-        #[arg(long, value_enum, default_value = "before")]
-        placement: PlacementArg,
-    },
+    Optimize(OptimizeCmd),
 }
 
 /// Which link carries a drive's mass.
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub(crate) enum PlacementArg {
     /// The link before the joint (the base for the first).
     Before,
@@ -314,23 +247,64 @@ pub(crate) enum PlacementArg {
     After,
 }
 
+impl PlacementArg {
+    /// The core's placement.
+    pub(crate) fn core(self) -> opspace::model::actuator::Placement {
+        match self {
+            Self::Before => opspace::model::actuator::Placement::Before,
+            Self::After => opspace::model::actuator::Placement::After,
+        }
+    }
+}
+
 /// What `opspace optimize` was asked for.
-pub(crate) struct OptimizeCmd<'a> {
-    pub(crate) design: &'a str,
-    pub(crate) out: &'a Path,
-    pub(crate) constraints: &'a str,
+#[derive(clap::Args)]
+pub(crate) struct OptimizeCmd {
+    /// The starting design file, or `preset:NAME`.
+    pub(crate) design: String,
+    #[command(flatten)]
+    pub(crate) model: ModelArgs,
+    /// Where to write the optimized design.
+    #[arg(long)]
+    pub(crate) out: PathBuf,
+    /// `paper` (fitted structural model), `paper-eq35` (eq. 35 literally) or a constraints file.
+    #[arg(long, default_value = "paper")]
+    pub(crate) constraints: String,
+    /// The objective.
+    #[arg(long, value_enum, default_value = "iso-accel")]
     pub(crate) objective: ObjectiveArg,
+    /// Upper bound on the sum of peak torques (N·m).
+    #[arg(long, allow_negative_numbers = true)]
     pub(crate) torque_budget: Option<f64>,
+    /// Seed of the multi-start.
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub(crate) seed: u64,
+    /// Iteration limit.
+    #[arg(long, default_value_t = 400, allow_negative_numbers = true)]
     pub(crate) max_iterations: usize,
+    /// Extra starts from seeded points after the given design.
+    #[arg(long, default_value_t = 1)]
     pub(crate) restarts: usize,
+    /// Free the link masses between the structural bound and --mass-factor-max times it.
+    #[arg(long)]
     pub(crate) free_masses: bool,
+    /// Free the link inertias likewise.
+    #[arg(long)]
     pub(crate) free_inertias: bool,
+    /// The upper end of a free mass or inertia, as a multiple of its structural bound.
+    #[arg(long)]
     pub(crate) mass_factor_max: Option<f64>,
-    pub(crate) sweep_budget: Option<&'a str>,
-    pub(crate) mark: &'a [String],
-    pub(crate) model: &'a ModelArgs,
-    pub(crate) drives: drives::DriveCmd<'a>,
+    /// The torque–acceleration trade-off: optimize at each of COUNT budgets from LOW to
+    /// HIGH N·m (`500:1200:15`); --out is then a folder, receiving each design and the
+    /// table sweep.json and sweep.csv.
+    #[arg(long, value_name = "LOW:HIGH:COUNT", allow_hyphen_values = true)]
+    pub(crate) sweep_budget: Option<String>,
+    /// Designs to place on the sweep's table beside the curve (for example
+    /// `preset:khatib-burdick-1986-optimized`, the paper's Fig. 6).
+    #[arg(long)]
+    pub(crate) mark: Vec<String>,
+    #[command(flatten)]
+    pub(crate) drives: drives::DriveCmd,
 }
 
 /// A failure to report: the message names the field or argument.
@@ -1028,18 +1002,15 @@ pub(crate) fn refuse_overwriting(out: &Path, input: &str, what: &str) -> Result<
     Ok(())
 }
 
-fn optimize_command(c: &OptimizeCmd<'_>) -> Result<Value, Failure> {
+fn optimize_command(c: &OptimizeCmd) -> Result<Value, Failure> {
     if c.drives.mass_budget.is_some() || c.drives.sweep_mass.is_some() {
-        return drives::drives_command(c, &c.drives, &spatial::load(c.design, c.model)?);
+        return drives::drives_command(c, &c.drives, &spatial::load(&c.design, &c.model)?);
     }
     for (given, name) in [
         (c.drives.catalogue.is_some(), "--catalogue"),
         (c.drives.keep_lengths, "--keep-lengths"),
         (
-            matches!(
-                c.drives.placement,
-                opspace::model::actuator::Placement::After
-            ),
+            matches!(c.drives.placement, PlacementArg::After),
             "--placement",
         ),
     ] {
@@ -1049,11 +1020,11 @@ fn optimize_command(c: &OptimizeCmd<'_>) -> Result<Value, Failure> {
             )));
         }
     }
-    if let AnyDesign::Chain(d) = spatial::load(c.design, c.model)? {
+    if let AnyDesign::Chain(d) = spatial::load(&c.design, &c.model)? {
         return spatial::optimize_chain_command(c, &d);
     }
-    let start = read_design(c.design, c.model)?;
-    let mut cons = match c.constraints {
+    let start = read_design(&c.design, &c.model)?;
+    let mut cons = match c.constraints.as_str() {
         "paper" => Constraints::paper(&start)?,
         "paper-eq35" => Constraints::paper_eq35(&start)?,
         file => {
@@ -1098,10 +1069,10 @@ fn optimize_command(c: &OptimizeCmd<'_>) -> Result<Value, Failure> {
             ObjectiveArg::IsoAccel => Objective::default_iso_accel(),
         })
     };
-    if let Some(text) = c.sweep_budget {
+    if let Some(text) = c.sweep_budget.as_deref() {
         return sweep_command(c, &start, &cons, &options, text);
     }
-    let out = c.out;
+    let out = &c.out;
     // Everything that can be checked is checked before the run.
     let destination = Destination::claim(out)?;
     let t0 = std::time::Instant::now();
@@ -1316,53 +1287,8 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Failure> {
             base_q.as_deref(),
             (samples, seed, &model),
         ),
-        Command::Optimize {
-            design,
-            out: path,
-            constraints,
-            objective,
-            torque_budget,
-            seed,
-            max_iterations,
-            restarts,
-            free_masses,
-            free_inertias,
-            mass_factor_max,
-            sweep_budget,
-            mark,
-            model,
-            mass_budget,
-            sweep_mass,
-            catalogue,
-            keep_lengths,
-            placement,
-        } => {
-            let v = optimize_command(&OptimizeCmd {
-                design: &design,
-                out: &path,
-                constraints: &constraints,
-                objective,
-                torque_budget,
-                seed,
-                max_iterations,
-                restarts,
-                free_masses,
-                free_inertias,
-                mass_factor_max,
-                sweep_budget: sweep_budget.as_deref(),
-                mark: &mark,
-                model: &model,
-                drives: drives::DriveCmd {
-                    mass_budget,
-                    sweep_mass: sweep_mass.as_deref(),
-                    catalogue: catalogue.as_deref(),
-                    keep_lengths,
-                    placement: match placement {
-                        PlacementArg::Before => opspace::model::actuator::Placement::Before,
-                        PlacementArg::After => opspace::model::actuator::Placement::After,
-                    },
-                },
-            })?;
+        Command::Optimize(c) => {
+            let v = optimize_command(&c)?;
             emit(out, &pretty(&v))
         }
     }

@@ -571,7 +571,7 @@ pub fn map_chain(
 /// `opspace optimize` on a spatial arm: actuator sizing and link-length scales under a
 /// torque budget (default: the design's own Σ), maximising ā0 + āv over the joint box.
 pub fn optimize_chain_command(
-    c: &crate::OptimizeCmd<'_>,
+    c: &crate::OptimizeCmd,
     start: &JointsDesign,
 ) -> Result<Value, Failure> {
     use opspace::optimize::scaling::{optimize_chain, ScalingConstraints, ScalingOptions};
@@ -585,7 +585,7 @@ pub fn optimize_chain_command(
             "--objective: a spatial arm's study maximises ā0 + āv (iso-accel); eq. 27's cost is for planar designs",
         ));
     }
-    let mut cons = match c.constraints {
+    let mut cons = match c.constraints.as_str() {
         "paper" => ScalingConstraints::default(),
         "paper-eq35" => {
             return Err(fail(
@@ -606,13 +606,13 @@ pub fn optimize_chain_command(
         restarts: c.restarts,
         ..ScalingOptions::default()
     };
-    if let Some(text) = c.sweep_budget {
+    if let Some(text) = c.sweep_budget.as_deref() {
         return crate::sweep::sweep_chain_command(c, start, &cons, &options, text);
     }
     if !c.mark.is_empty() {
         return Err(fail("--mark: goes with --sweep-budget"));
     }
-    let destination = crate::Destination::claim(c.out)?;
+    let destination = crate::Destination::claim(&c.out)?;
     let t0 = std::time::Instant::now();
     let spinner = crate::progress::spinner(&format!("optimizing {}", start.name));
     let r = optimize_chain(start, &cons, &options);

@@ -101,13 +101,13 @@ pub(crate) fn budget_files(budgets: &[f64]) -> Vec<String> {
 
 /// Runs the sweep and writes the folder; the printed summary.
 pub fn sweep_command(
-    c: &OptimizeCmd<'_>,
+    c: &OptimizeCmd,
     start: &Design,
     cons: &Constraints,
     options: &OptimizeOptions,
     text: &str,
 ) -> Result<Value, Failure> {
-    let (budgets, dir) = range_and_folder("--sweep-budget", text, "500:1200:15", c.out)?;
+    let (budgets, dir) = range_and_folder("--sweep-budget", text, "500:1200:15", &c.out)?;
     // Every budget is checked before any run, and the folder made.
     for &b in &budgets {
         Constraints {
@@ -120,7 +120,7 @@ pub fn sweep_command(
     let marks: Vec<Design> = c
         .mark
         .iter()
-        .map(|m| read_design(m, c.model))
+        .map(|m| read_design(m, &c.model))
         .collect::<Result<_, _>>()?;
     std::fs::create_dir_all(dir)
         .map_err(|e| fail(format!("--out: cannot create {}: {e}", dir.display())))?;
@@ -190,20 +190,20 @@ pub fn sweep_command(
 /// `sweep.csv`, with the `--mark` robots beside the curve. The averages are the report's:
 /// the whole joint box on `options.report_samples` randomised Halton samples.
 pub fn sweep_chain_command(
-    c: &OptimizeCmd<'_>,
+    c: &OptimizeCmd,
     start: &JointsDesign,
     cons: &ScalingConstraints,
     options: &ScalingOptions,
     text: &str,
 ) -> Result<Value, Failure> {
-    let (budgets, dir) = range_and_folder("--sweep-budget", text, "500:1200:15", c.out)?;
+    let (budgets, dir) = range_and_folder("--sweep-budget", text, "500:1200:15", &c.out)?;
     // Every budget is checked before any run (the sweep's own check), then the folder made.
     let mut sweep = BudgetSweep::<ScalingOptimizer>::new(start, cons, options, &budgets)
         .map_err(|e| fail(format!("--sweep-budget: {}", e.detail())))?;
     let marks: Vec<JointsDesign> = c
         .mark
         .iter()
-        .map(|m| match crate::spatial::load(m, c.model)? {
+        .map(|m| match crate::spatial::load(m, &c.model)? {
             AnyDesign::Chain(d) => Ok(d),
             AnyDesign::Planar(_) => Err(fail(format!(
                 "--mark: {m} is a planar design; a spatial arm's sweep marks spatial arms"
