@@ -18,7 +18,7 @@ use opspace::DesignError;
 use crate::draw::fmt;
 use crate::draw::palette::ERROR as ERROR_COLOUR;
 use crate::panels::fields::FieldsOutcome;
-use crate::panels::optimize::{Mark, Panelled};
+use crate::panels::optimize::{run_words, Mark, Panelled};
 use crate::session::Session;
 
 /// The built-in catalogue (`assets/actuators/catalogue.json`), read once.
@@ -405,14 +405,8 @@ impl Panelled for DriveOptimizer {
             .collect::<Vec<_>>()
             .join("; ");
         let words = format!(
-            "{} steps: ā0 {} -> {} m/s², āv {} -> {} m/s² ({} samples of the joint box), \
-             drives {} of {} kg: {drives}",
-            r.steps,
-            fmt(r.before.mean_iso_accel_zero),
-            fmt(r.after.mean_iso_accel_zero),
-            fmt(r.before.mean_iso_accel_max_speed),
-            fmt(r.after.mean_iso_accel_max_speed),
-            r.after.samples,
+            "{}, drives {} of {} kg: {drives}",
+            run_words(r.steps, &r.before, &r.after),
             fmt(r.drive_mass),
             fmt(r.mass_budget),
         );

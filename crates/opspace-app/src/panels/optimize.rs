@@ -1103,6 +1103,23 @@ fn near_bound(x: f64, bound: f64) -> bool {
     (x - bound).abs() <= 1e-6 * bound.abs().max(1.0)
 }
 
+/// A study's run in words, for the reports of the joint-box studies: "58 steps: ā0 4.1 ->
+/// 5.3 m/s², āv 2.0 -> 2.6 m/s² (4096 samples of the joint box)".
+pub(crate) fn run_words(
+    steps: usize,
+    before: &opspace::workspace::sampling::BoxSummary,
+    after: &opspace::workspace::sampling::BoxSummary,
+) -> String {
+    format!(
+        "{steps} steps: ā0 {} -> {} m/s², āv {} -> {} m/s² ({} samples of the joint box)",
+        fmt(before.mean_iso_accel_zero),
+        fmt(after.mean_iso_accel_zero),
+        fmt(before.mean_iso_accel_max_speed),
+        fmt(after.mean_iso_accel_max_speed),
+        after.samples,
+    )
+}
+
 /// A parameter at one end of `[lo, hi]` in words, for every arm's report: "link 2 length
 /// at its upper bound, 0.6 m", "joint 3 length scale at its lower bound, × 0.8".
 pub(crate) fn at_bound(

@@ -11,7 +11,7 @@ use opspace::workspace::BOX_SEED;
 use opspace::DesignError;
 
 use crate::draw::fmt;
-use crate::panels::optimize::{at_bound, Mark, Panelled};
+use crate::panels::optimize::{at_bound, run_words, Mark, Panelled};
 use crate::session::Session;
 
 /// What the designer sets of a scaling study.
@@ -168,14 +168,8 @@ impl Panelled for ScalingOptimizer {
                 .join(", ")
         };
         let words = format!(
-            "{} steps: ā0 {} -> {} m/s², āv {} -> {} m/s² ({} samples of the joint box), Σ \
-             torque {} -> {} N·m (budget {}); torque factors {}; length scales {}",
-            r.iterations,
-            fmt(r.before.mean_iso_accel_zero),
-            fmt(r.after.mean_iso_accel_zero),
-            fmt(r.before.mean_iso_accel_max_speed),
-            fmt(r.after.mean_iso_accel_max_speed),
-            r.after.samples,
+            "{}, Σ torque {} -> {} N·m (budget {}); torque factors {}; length scales {}",
+            run_words(r.iterations, &r.before, &r.after),
             fmt(r.sum_peak_torque[0]),
             fmt(r.sum_peak_torque[1]),
             fmt(r.torque_budget),
