@@ -239,7 +239,7 @@ enum Command {
 }
 
 /// Which link carries a drive's mass.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
 pub(crate) enum PlacementArg {
     /// The link before the joint (the base for the first).
     Before,
