@@ -70,7 +70,8 @@ fn summary_json(s: &BoxSummary) -> Value {
 
 /// The drive study's constraints and options from the command line; refuses the options
 /// of the torque studies.
-fn setup(c: &OptimizeCmd, d: &DriveCmd) -> Result<(DriveConstraints, DriveOptions), Failure> {
+fn setup(c: &OptimizeCmd) -> Result<(DriveConstraints, DriveOptions), Failure> {
+    let d = &c.drives;
     for (given, name) in [
         (c.torque_budget.is_some(), "--torque-budget"),
         (c.sweep_budget.is_some(), "--sweep-budget"),
@@ -120,12 +121,9 @@ fn budget_error(flag: &str) -> impl Fn(opspace::DesignError) -> Failure + '_ {
 }
 
 /// Runs the study (or the sweep) and writes `--out`; what the command prints.
-pub(crate) fn drives_command(
-    c: &OptimizeCmd,
-    d: &DriveCmd,
-    start: &AnyDesign,
-) -> Result<Value, Failure> {
-    let (cons, options) = setup(c, d)?;
+pub(crate) fn drives_command(c: &OptimizeCmd, start: &AnyDesign) -> Result<Value, Failure> {
+    let d = &c.drives;
+    let (cons, options) = setup(c)?;
     if let Some(text) = d.sweep_mass.as_deref() {
         if d.mass_budget.is_some() {
             return Err(fail(

@@ -1004,7 +1004,7 @@ pub(crate) fn refuse_overwriting(out: &Path, input: &str, what: &str) -> Result<
 
 fn optimize_command(c: &OptimizeCmd) -> Result<Value, Failure> {
     if c.drives.mass_budget.is_some() || c.drives.sweep_mass.is_some() {
-        return drives::drives_command(c, &c.drives, &spatial::load(&c.design, &c.model)?);
+        return drives::drives_command(c, &spatial::load(&c.design, &c.model)?);
     }
     for (given, name) in [
         (c.drives.catalogue.is_some(), "--catalogue"),
