@@ -380,6 +380,27 @@ fn scaled_minima_3d(m: &Columns<'_>, scalings: [&[f64]; 2]) -> [(f64, [f64; MAX_
     })
 }
 
+/// The number of column pairs i < j of at most [`crate::model::planar::MAX_JOINTS`] columns.
+const PAIR_COUNT: usize =
+    crate::model::planar::MAX_JOINTS * (crate::model::planar::MAX_JOINTS - 1) / 2;
+
+/// `PAIRS[i][j]` for i < j: the pair's place in lexicographic order (0 for i ≥ j, unused).
+const PAIRS: [[usize; crate::model::planar::MAX_JOINTS]; crate::model::planar::MAX_JOINTS] = {
+    const N: usize = crate::model::planar::MAX_JOINTS;
+    let mut t = [[0; N]; N];
+    let (mut i, mut p) = (0, 0);
+    while i < N {
+        let mut j = i + 1;
+        while j < N {
+            t[i][j] = p;
+            p += 1;
+            j += 1;
+        }
+        i += 1;
+    }
+    t
+};
+
 /// For a three-row M and two scalings γ: the inscribed radii of M N_γ ([`inscribed_radii_scaled`])
 /// and what [`crate::analysis::transmission::three_row_extremes_from`] needs of each M N_γ (its Gram
 /// matrix and the Cauchy–Binet invariants), from one set of pair cross products
@@ -410,10 +431,12 @@ pub fn three_row_scaled(m: &Columns<'_>, scalings: [&[f64]; 2]) -> ThreeRowScale
         pair_minors: [0.0; 2],
         det: [0.0; 2],
     };
-    // Per pair i < j: the cross product, its length and the two support sums.
-    let mut pair_cross = [[[0.0; 3]; N]; N];
-    let mut pair_len = [[0.0; N]; N];
-    let mut support = [[[0.0; 2]; N]; N];
+    // Per pair i < j (packed, `PAIRS[i][j]`): the cross product, its length and the two
+    // support sums. Packed, they take 1.3 KB of the stack instead of 3: two threads on the
+    // two hyperthreads of one core share its 32 KB first-level cache.
+    let mut pair_cross = [[0.0; 3]; PAIR_COUNT];
+    let mut pair_len = [0.0; PAIR_COUNT];
+    let mut support = [[0.0; 2]; PAIR_COUNT];
     for i in 0..n {
         let a = cols[i];
         let outer = [
@@ -436,24 +459,24 @@ pub fn three_row_scaled(m: &Columns<'_>, scalings: [&[f64]; 2]) -> ThreeRowScale
             let (s0, s1) = (g0[i] * g0[j], g1[i] * g1[j]);
             out.pair_minors[0] += c2 * s0 * s0;
             out.pair_minors[1] += c2 * s1 * s1;
-            pair_cross[i][j] = c;
-            pair_len[i][j] = c2.sqrt();
+            pair_cross[PAIRS[i][j]] = c;
+            pair_len[PAIRS[i][j]] = c2.sqrt();
         }
     }
     for i in 0..n {
         for j in i + 1..n {
             let (s0, s1) = (g0[i] * g0[j], g1[i] * g1[j]);
             for k in j + 1..n {
-                let v = dot(&pair_cross[i][j], &cols[k]);
+                let v = dot(&pair_cross[PAIRS[i][j]], &cols[k]);
                 let (v0, v1) = (v * s0 * g0[k], v * s1 * g1[k]);
                 out.det[0] += v0 * v0;
                 out.det[1] += v1 * v1;
                 // The minor bounds each of its pairs' facets by the third column.
                 let abs = v.abs();
-                for (p, q, r) in [(i, j, k), (i, k, j), (j, k, i)] {
-                    if abs > TINY * pair_len[p][q] * len[r] {
-                        support[p][q][0] += g0[r] * abs;
-                        support[p][q][1] += g1[r] * abs;
+                for (p, r) in [(PAIRS[i][j], k), (PAIRS[i][k], j), (PAIRS[j][k], i)] {
+                    if abs > TINY * pair_len[p] * len[r] {
+                        support[p][0] += g0[r] * abs;
+                        support[p][1] += g1[r] * abs;
                     }
                 }
             }
@@ -461,14 +484,14 @@ pub fn three_row_scaled(m: &Columns<'_>, scalings: [&[f64]; 2]) -> ThreeRowScale
     }
     for i in 0..n {
         for j in i + 1..n {
-            let c_len = pair_len[i][j];
+            let c_len = pair_len[PAIRS[i][j]];
             if c_len <= TINY * len[i] * len[j] {
                 continue;
             }
             for (s, r) in out.radii.iter_mut().enumerate() {
                 // A pair with a zero-scaled generator spans no facet of that zonotope.
                 // (h/|c| < r as h < r·|c|: a division only where the radius shrinks.)
-                let h = support[i][j][s];
+                let h = support[PAIRS[i][j]][s];
                 if g[s][i] > 0.0 && g[s][j] > 0.0 && h < *r * c_len {
                     *r = (h / c_len).min(*r);
                 }
