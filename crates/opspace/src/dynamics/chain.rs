@@ -163,7 +163,7 @@ impl Kinematics {
 /// products each, instead of a Rodrigues matrix and a matrix product. [`Kinematics::of`]
 /// and [`Kinematics::tool_point`] both turn through here, so that their tool points agree
 /// bit for bit.
-#[inline]
+#[inline(always)]
 fn turned(rot: DMat3, axis: DVec3, angle: f64) -> DMat3 {
     let (x, y, z) = (rot.x_axis, rot.y_axis, rot.z_axis);
     // The pair of columns that turns, and the sine's sign (a negative axis turns back).
