@@ -71,8 +71,9 @@ pub struct Column {
     /// g2 = g2c c1 + g2s s1 at this q2 (N·m).
     g2c: f64,
     g2s: f64,
-    /// |J_1| and |J_2|, the lengths of J's columns (m): the isotropic force's divisors.
-    j_len: [f64; 2],
+    /// 1/|J_1| and 1/|J_2| (1/m), the reciprocal lengths of J's columns (0 for a column of
+    /// length 0): the isotropic force's factors, one division per row, not per cell.
+    inv_j_len: [f64; 2],
 }
 
 impl Column {
@@ -317,7 +318,8 @@ impl TwoLink {
             ),
             g2c: ga * c2 + gb * s2,
             g2s: gb * c2 - ga * s2,
-            j_len: [j11.hypot(j21), j12.hypot(j22)],
+            inv_j_len: [j11.hypot(j21), j12.hypot(j22)]
+                .map(|l| if l > 0.0 { 1.0 / l } else { 0.0 }),
             e11,
             e22,
             e1_len: e11.sqrt(),
@@ -411,8 +413,8 @@ impl TwoLink {
     fn iso_force(col: &Column, gamma0: [f64; 2], saturated_zero: u16) -> f64 {
         let mut iso = f64::INFINITY;
         for i in 0..2 {
-            if col.j_len[i] > 0.0 {
-                iso = iso.min(gamma0[i] / col.j_len[i]);
+            if col.inv_j_len[i] > 0.0 {
+                iso = iso.min(gamma0[i] * col.inv_j_len[i]);
             }
         }
         if saturated_zero != 0 || !iso.is_finite() {
