@@ -123,7 +123,7 @@ fn for_each_subset_normal(
             for (r, &col) in idx[..k].iter().enumerate() {
                 rows_of[r][..rows].copy_from_slice(column(m, col));
             }
-            if let Some((mut u, cofactor_norm)) = null_vector(&mut rows_of, k, rows) {
+            if let Some((mut u, cofactor_norm)) = null_vector(&mut rows_of, k) {
                 if cofactor_norm > TINY * volume {
                     let norm = dot(&u[..rows], &u[..rows]).sqrt();
                     for v in &mut u[..rows] {
@@ -156,21 +156,34 @@ fn for_each_subset_normal(
 /// elimination with complete pivoting: the unpivoted column is free (set to 1) and the
 /// others follow by back-substitution. Returns the vector and the norm of the generalised
 /// cross product (the cofactor vector, |Π pivots|·|u|, the (k)-volume the generators span);
-/// `None` when a pivot is exactly 0 (rank below k). `a` is overwritten.
-fn null_vector(
+/// `None` when a pivot is exactly 0 (rank below k), or k is not 3, 4 or 5 (m = 4, 5, 6).
+/// `a` is overwritten.
+fn null_vector(a: &mut [[f64; MAX_TASK]; MAX_TASK], k: usize) -> Option<([f64; MAX_TASK], f64)> {
+    // One copy per size, so that every loop has a constant length the compiler unrolls:
+    // the generic loops spent more instructions on their ranges than on the arithmetic.
+    match k {
+        3 => null_vector_of::<3>(a),
+        4 => null_vector_of::<4>(a),
+        5 => null_vector_of::<5>(a),
+        _ => None,
+    }
+}
+
+/// [`null_vector`] of a K × (K + 1) matrix.
+fn null_vector_of<const K: usize>(
     a: &mut [[f64; MAX_TASK]; MAX_TASK],
-    k: usize,
-    cols: usize,
 ) -> Option<([f64; MAX_TASK], f64)> {
+    let cols = K + 1;
     let mut perm: [usize; MAX_TASK] = [0, 1, 2, 3, 4, 5];
     let mut pivots = 1.0;
-    for step in 0..k {
+    for step in 0..K {
         // The largest entry of the remaining block.
         let (mut pr, mut pc, mut best) = (step, step, 0.0);
-        for (r, row) in a.iter().enumerate().take(k).skip(step) {
-            for (c, v) in row.iter().enumerate().take(cols).skip(step) {
-                if v.abs() > best {
-                    (pr, pc, best) = (r, c, v.abs());
+        for r in step..K {
+            for c in step..cols {
+                let v = a[r][c].abs();
+                if v > best {
+                    (pr, pc, best) = (r, c, v);
                 }
             }
         }
@@ -179,14 +192,14 @@ fn null_vector(
         }
         a.swap(step, pr);
         if pc != step {
-            for row in a.iter_mut().take(k) {
+            for row in a.iter_mut().take(K) {
                 row.swap(step, pc);
             }
             perm.swap(step, pc);
         }
         let p = a[step][step];
         pivots *= p;
-        for r in step + 1..k {
+        for r in step + 1..K {
             let factor = a[r][step] / p;
             if factor != 0.0 {
                 for c in step..cols {
@@ -197,10 +210,10 @@ fn null_vector(
     }
     // Columns 0..k pivoted, column k free: x_k = 1, back-substitute.
     let mut x = [0.0; MAX_TASK];
-    x[k] = 1.0;
-    for r in (0..k).rev() {
-        let mut sum = a[r][k];
-        for c in r + 1..k {
+    x[K] = 1.0;
+    for r in (0..K).rev() {
+        let mut sum = a[r][K];
+        for c in r + 1..K {
             sum += a[r][c] * x[c];
         }
         x[r] = -sum / a[r][r];
