@@ -165,7 +165,11 @@ impl<D> Pinned<D> {
 /// where the user put it, for the views to say so.
 pub(crate) fn fit_q(chain: &SerialChain, mut q: Vec<f64>) -> Vec<f64> {
     q.resize(chain.dof(), f64::NAN);
-    for ((x, r), joint) in q.iter_mut().zip(chain.joint_ranges()).zip(chain.joints()) {
+    for ((x, r), joint) in q
+        .iter_mut()
+        .zip(chain.workspace().joint_ranges())
+        .zip(chain.joints())
+    {
         let mid = 0.5 * (r.min + r.max);
         let whole_turn = r.max - r.min >= std::f64::consts::TAU - 1e-9;
         if !x.is_finite() {

@@ -464,7 +464,7 @@ fn the_heatmap_refines_to_the_cores_map_and_a_click_moves_the_arm_there() {
     h.drop_at(at);
     h.run_steps(2);
     let moved = h.state().session().q().to_vec();
-    let ranges = chain.joint_ranges();
+    let ranges = chain.workspace().joint_ranges();
     let frac = |j: usize| (moved[j] - ranges[j].min) / (ranges[j].max - ranges[j].min);
     assert!((frac(1) - 0.25).abs() < 0.05, "{moved:?}");
     assert!((frac(2) - 0.75).abs() < 0.05, "{moved:?}");

@@ -410,6 +410,7 @@ pub(crate) fn configuration(
     match text.trim() {
         "home" => Ok(home_of(design_arg, chain)),
         "mid" => Ok(chain
+            .workspace()
             .joint_ranges()
             .iter()
             .map(|r| 0.5 * (r.min + r.max))

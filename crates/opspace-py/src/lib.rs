@@ -146,7 +146,7 @@ impl Arm {
     /// The joint ranges, shape (n, 2): lower and upper bound of each joint.
     #[getter]
     fn joint_ranges<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        let r = self.chain.joint_ranges();
+        let r = self.chain.workspace().joint_ranges();
         Array2::from_shape_fn(
             (r.len(), 2),
             |(i, k)| if k == 0 { r[i].min } else { r[i].max },

@@ -232,7 +232,7 @@ fn a_heavier_actuator_lowers_r0() {
             .map(|k| {
                 let q: Vec<f64> = (0..7)
                     .map(|i| {
-                        let r = chain.joint_ranges()[i];
+                        let r = chain.workspace().joint_ranges()[i];
                         r.min + (r.max - r.min) * (0.2 + 0.1 * k as f64 + 0.05 * i as f64) % 1.0
                     })
                     .collect();

@@ -43,7 +43,7 @@ impl ConfigurationPanel {
         let outside: Vec<String> = session
             .q()
             .iter()
-            .zip(chain.joint_ranges())
+            .zip(chain.workspace().joint_ranges())
             .enumerate()
             .filter(|(_, (v, r))| !r.is_periodic() && !(r.min..=r.max).contains(*v))
             .map(|(i, (_, r))| format!("joint {} outside [{}, {}]", i + 1, fmt(r.min), fmt(r.max)))

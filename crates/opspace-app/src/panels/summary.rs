@@ -150,14 +150,14 @@ impl Refining {
                 // The design's own error: said, and nothing sampled.
                 Some(Err(e)) => (
                     Job::Box(Box::new(BoxSampler::new(
-                        subject.chain.joint_ranges(),
+                        subject.chain.workspace().joint_ranges(),
                         SEED,
                     ))),
                     Some(e),
                 ),
                 None => (
                     Job::Box(Box::new(BoxSampler::new(
-                        subject.chain.joint_ranges(),
+                        subject.chain.workspace().joint_ranges(),
                         SEED,
                     ))),
                     None,

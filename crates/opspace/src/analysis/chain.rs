@@ -3,11 +3,9 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::analysis::available_torque::{gamma_max_speed_from, gamma_zero_from};
 use crate::analysis::operational::{CoriolisCentrifugal, OperationalModel};
 use crate::analysis::polytope::zonotope_faces_3d;
 use crate::analysis::transmission::gram_extreme_singular_values;
-use crate::analysis::weights::{range_weight, smoothstep};
 use crate::analysis::{complete, Analysis, Dynamics, Task};
 use crate::dynamics::chain::{
     gravity_torque, jacobian, mass_matrix, velocity_products, Kinematics, VelocityProducts,
@@ -15,7 +13,6 @@ use crate::dynamics::chain::{
 use crate::error::DesignError;
 use crate::model::chain::SerialChain;
 use crate::model::planar::limits;
-use crate::model::planar::{TorqueLimits, MAX_JOINTS};
 
 /// The diagonal of W (eq. 20) for the chain's task: 1 on linear, w on angular coordinates.
 #[must_use]
@@ -91,19 +88,6 @@ pub fn chain_coriolis_centrifugal(
     })
 }
 
-/// w(q) of eq. 27 for a chain, given ι(q).
-#[must_use]
-pub fn chain_weight(chain: &SerialChain, q: &[f64], kinematic_isotropy: f64) -> f64 {
-    let delta = chain.edge_margin();
-    let edges: f64 = chain
-        .joint_ranges()
-        .iter()
-        .zip(q)
-        .map(|(r, &qi)| range_weight(r, qi, delta))
-        .product();
-    edges * smoothstep(kinematic_isotropy / chain.singularity_margin())
-}
-
 /// Analyses one configuration `q` of `chain`; `qd` (may be empty for zero) only enters
 /// `jdot_qdot`. The max-speed quantities use the actuators' maximum speeds.
 ///
@@ -141,32 +125,19 @@ pub fn analyze_chain(
         }
         h[r] = sum;
     }
-    let cc = chain_coriolis_centrifugal(chain, &model, &vp);
-    let joints = chain.joints();
-    let gamma0 = gamma_zero_from(joints.iter().map(|j| j.limits_zero), &g);
-    let mut limits_v = [TorqueLimits::symmetric(0.0); MAX_JOINTS];
-    let mut speeds = [0.0; MAX_JOINTS];
-    for (i, j) in joints.iter().enumerate() {
-        limits_v[i] = j.limits_max_speed;
-        speeds[i] = j.max_speed;
-    }
-    let gammav = cc
-        .as_ref()
-        .map(|cc| gamma_max_speed_from(&limits_v[..n], &speeds[..n], &g, cc));
-    let weight = |iota| chain_weight(chain, q, iota);
     let dynamics = Dynamics {
+        coriolis_centrifugal: chain_coriolis_centrifugal(chain, &model, &vp),
         model,
         gravity_torque: g,
         jdot_qdot: h,
-        coriolis_centrifugal: cc,
-        gamma_zero: gamma0,
-        gamma_max_speed: gammav,
     };
+    let drives = chain.joints().iter();
     let task = Task {
         weights: task_weights(chain),
-        limits_zero: joints.iter().map(|j| j.limits_zero).collect(),
-        cost: chain.cost_weights(),
-        weight: &weight,
+        drives: drives
+            .map(|j| (j.limits_zero, j.limits_max_speed, j.max_speed))
+            .collect(),
+        workspace: chain.workspace(),
         field: "joints",
     };
     complete(q, qd, k, dynamics, task)

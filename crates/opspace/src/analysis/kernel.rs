@@ -6,7 +6,6 @@
 
 use std::cmp::Ordering;
 
-use crate::analysis::chain::chain_weight;
 use crate::analysis::figure::Sample;
 use crate::analysis::operational::{mass_matrix_singular, MASS_CONDITION_LIMIT, SINGULAR_ISOTROPY};
 use crate::analysis::polytope::{inscribed_radii_scaled, three_row_scaled, MAX_TASK};
@@ -14,6 +13,7 @@ use crate::analysis::sample_of;
 use crate::analysis::transmission::{
     gram_extremes_of, local_cost, three_row_extremes_from, Transmission,
 };
+use crate::analysis::weights::relaxation_weight;
 use crate::columns::Columns;
 use crate::dynamics::chain::{visit_velocity_products, Kinematics, Product, ProductTables};
 use crate::error::DesignError;
@@ -307,8 +307,8 @@ pub fn chain_figures_and_tool(
         };
         (r0, rv, t0, tv)
     };
-    let cost = local_cost(&chain.cost_weights(), &t0, tv.as_ref());
-    let weight = chain_weight(chain, q, isotropy);
+    let cost = local_cost(&chain.workspace().cost_weights(), &t0, tv.as_ref());
+    let weight = relaxation_weight(chain.workspace(), q, isotropy);
     let norms = [t0.norm, tv.as_ref().map_or(0.0, |t| t.norm)];
     if !(r0.is_finite()
         && rv.is_finite()
@@ -372,6 +372,7 @@ mod tests {
         for chain in &chains {
             for _ in 0..40 {
                 let q: Vec<f64> = chain
+                    .workspace()
                     .joint_ranges()
                     .iter()
                     .map(|r| r.min + rand() * (r.max - r.min))

@@ -32,7 +32,7 @@ pub mod weights;
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::analysis::available_torque::{gamma_max_speed, gamma_zero, AvailableTorque};
+use crate::analysis::available_torque::{gamma_max_speed_from, gamma_zero_from, AvailableTorque};
 use crate::analysis::figure::Sample;
 use crate::analysis::operational::{
     coriolis_centrifugal, operational_model, weights, CoriolisCentrifugal, OperationalModel,
@@ -46,7 +46,7 @@ use crate::analysis::weights::relaxation_weight;
 use crate::dynamics::kinematics::{forward, jdot_qdot, PlanarPose};
 use crate::dynamics::planar::gravity_torque;
 use crate::error::DesignError;
-use crate::model::planar::{Arm, CostWeights, TorqueLimits, MAX_JOINTS};
+use crate::model::planar::{Arm, TorqueLimits, Workspace, MAX_JOINTS};
 
 /// The full analysis of one configuration of an arm. `P` is where the arm is at q: a planar
 /// arm's joint points ([`PlanarPose`]) or a chain's frames (`dynamics::chain::Kinematics`);
@@ -107,20 +107,19 @@ pub(crate) struct Dynamics {
     pub gravity_torque: DVector<f64>,
     pub jdot_qdot: DVector<f64>,
     pub coriolis_centrifugal: Option<CoriolisCentrifugal>,
-    pub gamma_zero: AvailableTorque,
-    pub gamma_max_speed: Option<AvailableTorque>,
 }
+
+/// One joint's actuator as the figures see it: [Γ̲0, Γ̄0], [Γ̲v, Γ̄v] (N·m) and q̇̄ (rad/s).
+pub(crate) type Drive = (TorqueLimits, TorqueLimits, f64);
 
 /// What the figures need of the arm beyond its dynamics.
 pub(crate) struct Task<'a> {
     /// W's diagonal.
     pub weights: DVector<f64>,
-    /// [Γ̲0, Γ̄0] per joint.
-    pub limits_zero: Vec<TorqueLimits>,
-    /// α and η of eq. 28.
-    pub cost: CostWeights,
-    /// w(q) of eq. 27 given ι(WJ).
-    pub weight: &'a dyn Fn(f64) -> f64,
+    /// Each joint's actuator.
+    pub drives: Vec<Drive>,
+    /// The workspace box and eq. 28's weights, for w(q) and C(q, η).
+    pub workspace: &'a Workspace,
     /// The design field an overflow is reported against.
     pub field: &'a str,
 }
@@ -145,20 +144,30 @@ pub(crate) fn complete<P>(
     let model = d.model;
     let n = model.e.ncols();
     let w = &task.weights;
-    let e_zero = weighted_scaled(&model.e, w, &d.gamma_zero.gamma);
-    let e_max_speed = d
-        .gamma_max_speed
+    let limits_zero: Vec<TorqueLimits> = task.drives.iter().map(|d| d.0).collect();
+    let gamma_zero = gamma_zero_from(limits_zero.iter().copied(), &d.gravity_torque);
+    let mut limits_v = [TorqueLimits::symmetric(0.0); MAX_JOINTS];
+    let mut speeds = [0.0; MAX_JOINTS];
+    for (i, &(_, v, speed)) in task.drives.iter().enumerate() {
+        limits_v[i] = v;
+        speeds[i] = speed;
+    }
+    let gamma_max_speed = d
+        .coriolis_centrifugal
+        .as_ref()
+        .map(|cc| gamma_max_speed_from(&limits_v[..n], &speeds[..n], &d.gravity_torque, cc));
+    let e_zero = weighted_scaled(&model.e, w, &gamma_zero.gamma);
+    let e_max_speed = gamma_max_speed
         .as_ref()
         .map(|gv| weighted_scaled(&model.e, w, &gv.gamma));
     // D_a0 and D_av share W E: their facet normals are found once.
     let we = DMatrix::from_fn(model.e.nrows(), n, |r, c| w[r] * model.e[(r, c)]);
     let zero_gamma = [0.0; MAX_JOINTS];
-    let gv: &[f64] = d
-        .gamma_max_speed
+    let gv: &[f64] = gamma_max_speed
         .as_ref()
         .map_or(&zero_gamma[..n], |g| &g.gamma);
     let [iso_accel_zero, iso_accel_max_speed] =
-        inscribed_balls_scaled(&we, [&d.gamma_zero.gamma, gv]);
+        inscribed_balls_scaled(&we, [&gamma_zero.gamma, gv]);
     let transmission_zero =
         Transmission::of_fast(&e_zero).ok_or_else(|| overflow("E0 = W E N0"))?;
     let transmission_max_speed = match &e_max_speed {
@@ -166,11 +175,11 @@ pub(crate) fn complete<P>(
         None => None,
     };
     let local_cost = local_cost(
-        &task.cost,
+        &task.workspace.cost_weights(),
         &transmission_zero,
         transmission_max_speed.as_ref(),
     );
-    let weight = (task.weight)(model.kinematic_isotropy);
+    let weight = relaxation_weight(task.workspace, q, model.kinematic_isotropy);
     let all_finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
     if !all_finite(d.gravity_torque.as_slice()) {
         return Err(overflow("the gravity torque g(q)"));
@@ -191,7 +200,7 @@ pub(crate) fn complete<P>(
     let iso_force = crate::analysis::measures::iso_force(
         &crate::analysis::measures::column_lengths(&model.jacobian),
         d.gravity_torque.as_slice(),
-        &task.limits_zero,
+        &limits_zero,
     );
     if !(iso_accel_zero.radius.is_finite()
         && iso_accel_max_speed.radius.is_finite()
@@ -208,8 +217,8 @@ pub(crate) fn complete<P>(
         gravity_torque: d.gravity_torque,
         jdot_qdot: d.jdot_qdot,
         coriolis_centrifugal: d.coriolis_centrifugal,
-        gamma_zero: d.gamma_zero,
-        gamma_max_speed: d.gamma_max_speed,
+        gamma_zero,
+        gamma_max_speed,
         e_zero,
         e_max_speed,
         iso_accel_zero,
@@ -220,7 +229,7 @@ pub(crate) fn complete<P>(
         weight,
         iso_force,
         task_weights: task.weights,
-        limits_zero: task.limits_zero,
+        limits_zero,
     })
 }
 
@@ -254,25 +263,20 @@ pub fn analyze_closed_form(
     };
     let pose = forward(arm, q);
     let model = operational_model(arm, &pose)?;
-    let g = gravity_torque(arm, &pose);
-    let h = jdot_qdot(arm, &pose, &qd);
-    let cc = coriolis_centrifugal(arm, &pose, &model);
-    let gamma0 = gamma_zero(arm, &g);
-    let gammav = cc.as_ref().map(|cc| gamma_max_speed(arm, &g, cc));
-    let weight = |iota| relaxation_weight(arm, q, iota);
+    let coriolis_centrifugal = coriolis_centrifugal(arm, &pose, &model);
     let dynamics = Dynamics {
+        gravity_torque: gravity_torque(arm, &pose),
+        jdot_qdot: jdot_qdot(arm, &pose, &qd),
         model,
-        gravity_torque: g,
-        jdot_qdot: h,
-        coriolis_centrifugal: cc,
-        gamma_zero: gamma0,
-        gamma_max_speed: gammav,
+        coriolis_centrifugal,
     };
+    let drives = arm.links().iter();
     let task = Task {
         weights: weights(arm),
-        limits_zero: arm.links().iter().map(|l| l.limits_zero).collect(),
-        cost: arm.cost_weights(),
-        weight: &weight,
+        drives: drives
+            .map(|l| (l.limits_zero, l.limits_max_speed, l.max_speed))
+            .collect(),
+        workspace: arm.workspace(),
         field: "links",
     };
     complete(q, qd, pose, dynamics, task)

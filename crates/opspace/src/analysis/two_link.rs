@@ -123,8 +123,8 @@ impl TwoLink {
             peak: [lim(a.limits_zero), lim(b.limits_zero)],
             at_speed: [lim(a.limits_max_speed), lim(b.limits_max_speed)],
             speed: [a.max_speed, b.max_speed],
-            cost: arm.cost_weights(),
-            singularity_margin: arm.singularity_margin(),
+            cost: arm.workspace().cost_weights(),
+            singularity_margin: arm.workspace().singularity_margin(),
             gravity_coeff: [
                 b.mass * b.com[0] * arm.gravity(),
                 -b.mass * b.com[1] * arm.gravity(),
@@ -613,7 +613,7 @@ mod tests {
                         assert!((g[i] - g_cf[i]).abs() < 1e-12);
                     }
                     let full = analyze(&arm, &[q1, q2], &[]).unwrap();
-                    let ew = edge_weight(&arm, &[q1, q2]);
+                    let ew = edge_weight(arm.workspace(), &[q1, q2]);
                     let fast = tl.sample_at([q1, q2], ew).unwrap();
                     assert_samples_agree(&fast, &Sample::from(&full), 1e-12);
                 }

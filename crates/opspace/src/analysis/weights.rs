@@ -10,7 +10,7 @@
 //! ranges (a full turn) have no edge factor.
 //!
 
-use crate::model::planar::{Arm, JointRange};
+use crate::model::planar::{JointRange, Workspace};
 
 /// The C¹ smoothstep S(t) = 3t² − 2t³ clamped to [0, 1].
 #[must_use]
@@ -26,9 +26,10 @@ pub fn smoothstep(t: f64) -> f64 {
 
 /// The joint-range part of w(q): Π_i S((q_i − min_i)/δ) S((max_i − q_i)/δ).
 #[must_use]
-pub fn edge_weight(arm: &Arm, q: &[f64]) -> f64 {
-    let delta = arm.edge_margin();
-    arm.joint_ranges()
+pub fn edge_weight(workspace: &Workspace, q: &[f64]) -> f64 {
+    let delta = workspace.edge_margin();
+    workspace
+        .joint_ranges()
         .iter()
         .zip(q)
         .map(|(r, &qi)| range_weight(r, qi, delta))
@@ -50,6 +51,6 @@ pub(crate) fn range_weight(r: &JointRange, q: f64, delta: f64) -> f64 {
 
 /// w(q) of eq. 27, given the kinematic isotropy ι(q) at q.
 #[must_use]
-pub fn relaxation_weight(arm: &Arm, q: &[f64], kinematic_isotropy: f64) -> f64 {
-    edge_weight(arm, q) * smoothstep(kinematic_isotropy / arm.singularity_margin())
+pub fn relaxation_weight(workspace: &Workspace, q: &[f64], kinematic_isotropy: f64) -> f64 {
+    edge_weight(workspace, q) * smoothstep(kinematic_isotropy / workspace.singularity_margin())
 }

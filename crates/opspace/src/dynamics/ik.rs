@@ -58,7 +58,7 @@ pub fn reach_position(chain: &SerialChain, q: &[f64], target: DVec3) -> Option<R
     if q.len() != chain.dof() || !target.is_finite() || !q.iter().all(|v| v.is_finite()) {
         return None;
     }
-    let ranges = chain.joint_ranges();
+    let ranges = chain.workspace().joint_ranges();
     let mut q: Vec<f64> = q
         .iter()
         .zip(ranges)
@@ -126,7 +126,7 @@ mod tests {
         for name in CHAIN_PRESET_NAMES {
             let chain = SerialChain::try_new(&chain_preset(name).unwrap()).unwrap();
             let home = chain.home().to_vec();
-            let ranges = chain.joint_ranges().to_vec();
+            let ranges = chain.workspace().joint_ranges().to_vec();
             let mut reached = 0;
             for _ in 0..20 {
                 // A target a small move away: where the tool is at a nearby configuration.

@@ -19,7 +19,7 @@ pub use crate::model::body::{
 };
 use crate::model::planar::limits::{self, Bounds};
 use crate::model::planar::{
-    ActuatorSpec, CostWeights, JointRange, TorqueLimits, WorkspaceSpec, MAX_JOINTS,
+    ActuatorSpec, CostWeights, JointRange, TorqueLimits, Workspace, WorkspaceSpec, MAX_JOINTS,
 };
 
 /// How a joint moves.
@@ -249,10 +249,7 @@ pub struct SerialChain {
     coordinates: Vec<Coordinate>,
     angular_weight: f64,
     home: Vec<f64>,
-    ranges: Vec<JointRange>,
-    edge_margin: f64,
-    singularity_margin: f64,
-    cost: CostWeights,
+    workspace: Workspace,
 }
 
 fn vec3(field: &dyn Fn() -> FieldPath, v: [f64; 3], bounds: Bounds) -> Result<DVec3, DesignError> {
@@ -431,38 +428,11 @@ impl SerialChain {
             design.task.angular_weight,
             limits::ANGULAR_WEIGHT,
         )?;
-        let ws = design.workspace.clone().unwrap_or_default();
-        let ranges = if ws.joint_ranges.is_empty() {
-            joints.iter().map(|j| j.range).collect()
-        } else {
-            if ws.joint_ranges.len() != n {
-                return Err(DesignError::Length {
-                    field: "workspace.joint_ranges".into(),
-                    expected: n,
-                    found: ws.joint_ranges.len(),
-                });
-            }
-            let mut out = Vec::with_capacity(n);
-            for (i, r) in ws.joint_ranges.iter().enumerate() {
-                let field = || format!("workspace.joint_ranges[{i}]").into();
-                let min = within(field, r[0], limits::JOINT_BOUND)?;
-                let max = within(field, r[1], limits::JOINT_BOUND)?;
-                if min >= max {
-                    return Err(DesignError::EmptyRange {
-                        field: field(),
-                        min,
-                        max,
-                    });
-                }
-                out.push(JointRange { min, max });
-            }
-            out
-        };
-        let (edge_margin, singularity_margin, cost) = crate::model::planar::check_margins_and_cost(
-            ws.edge_margin,
-            ws.singularity_margin,
-            design.cost,
-        )?;
+        let turns: Vec<_> = joints
+            .iter()
+            .map(|j| (j.range, j.kind != JointKind::Prismatic))
+            .collect();
+        let workspace = Workspace::try_new(design.workspace.as_ref(), design.cost, &turns)?;
         let home = match &design.home {
             Some(h) => {
                 if h.len() != n {
@@ -492,10 +462,7 @@ impl SerialChain {
             coordinates: coordinates.clone(),
             angular_weight,
             home,
-            ranges,
-            edge_margin,
-            singularity_margin,
-            cost,
+            workspace,
         };
         Ok(chain)
     }
@@ -561,28 +528,10 @@ impl SerialChain {
         &self.home
     }
 
-    /// The workspace box.
+    /// The workspace box, w(q)'s margins and eq. 28's weights.
     #[must_use]
-    pub fn joint_ranges(&self) -> &[JointRange] {
-        &self.ranges
-    }
-
-    /// w(q)'s edge margin (rad).
-    #[must_use]
-    pub fn edge_margin(&self) -> f64 {
-        self.edge_margin
-    }
-
-    /// w(q)'s singularity margin.
-    #[must_use]
-    pub fn singularity_margin(&self) -> f64 {
-        self.singularity_margin
-    }
-
-    /// The weights of eq. 28.
-    #[must_use]
-    pub fn cost_weights(&self) -> CostWeights {
-        self.cost
+    pub fn workspace(&self) -> &Workspace {
+        &self.workspace
     }
 
     /// Σ Γ̄0 (N·m).
@@ -602,16 +551,6 @@ impl SerialChain {
         q: &[f64],
         range: Bounds,
     ) -> Result<(), DesignError> {
-        if q.len() != self.dof() {
-            return Err(DesignError::Length {
-                field: field.into(),
-                expected: self.dof(),
-                found: q.len(),
-            });
-        }
-        for (i, &v) in q.iter().enumerate() {
-            within(|| format!("{field}[{i}]").into(), v, range)?;
-        }
-        Ok(())
+        crate::model::planar::check_joint_vector(self.dof(), field, q, range)
     }
 }

@@ -30,5 +30,5 @@ pub use chain::{
     Coordinate, FrameSpec, InertiaSpec, JointKind, JointsDesign, PayloadSpec, SerialChain, ToolTask,
 };
 pub use document::{all_preset_names, any_preset_home, is_urdf, AnyDesign, ReadOptions};
-pub use planar::{Arm, Design};
+pub use planar::{Arm, Design, Workspace};
 pub use presets::{chain_preset, CHAIN_PRESET_NAMES};

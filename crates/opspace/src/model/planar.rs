@@ -329,10 +329,7 @@ pub struct Arm {
     gravity: f64,
     orientation: bool,
     angular_weight: f64,
-    ranges: Vec<JointRange>,
-    edge_margin: f64,
-    singularity_margin: f64,
-    cost: CostWeights,
+    workspace: Workspace,
 }
 
 impl Arm {
@@ -407,53 +404,11 @@ impl Arm {
             design.task.angular_weight,
             limits::ANGULAR_WEIGHT,
         )?;
-        let ws = design.workspace.clone().unwrap_or_default();
-        let ranges = if ws.joint_ranges.is_empty() {
-            vec![
-                JointRange {
-                    min: -std::f64::consts::PI,
-                    max: std::f64::consts::PI,
-                };
-                n
-            ]
-        } else {
-            if ws.joint_ranges.len() != n {
-                return Err(DesignError::Length {
-                    field: "workspace.joint_ranges".into(),
-                    expected: n,
-                    found: ws.joint_ranges.len(),
-                });
-            }
-            let mut out = Vec::with_capacity(n);
-            for (i, r) in ws.joint_ranges.iter().enumerate() {
-                let field = || format!("workspace.joint_ranges[{i}]").into();
-                let min = within(field, r[0], limits::JOINT_BOUND)?;
-                let max = within(field, r[1], limits::JOINT_BOUND)?;
-                if min >= max {
-                    return Err(DesignError::EmptyRange {
-                        field: field(),
-                        min,
-                        max,
-                    });
-                }
-                if max - min > std::f64::consts::TAU + 1e-9 {
-                    return Err(DesignError::Invalid {
-                        field: field(),
-                        reason: format!(
-                            "[{}, {}] spans {} rad, more than a full turn (2π): \
-                             a range of a full turn already covers every angle",
-                            Num(min),
-                            Num(max),
-                            Num(max - min)
-                        ),
-                    });
-                }
-                out.push(JointRange { min, max });
-            }
-            out
-        };
-        let (edge_margin, singularity_margin, cost) =
-            check_margins_and_cost(ws.edge_margin, ws.singularity_margin, design.cost)?;
+        let workspace = Workspace::try_new(
+            design.workspace.as_ref(),
+            design.cost,
+            &vec![(WHOLE_TURN, true); n],
+        )?;
         let payload = match &design.payload {
             Some(p) => {
                 // In the plane only the mass, the centre of mass's x, y and the moment
@@ -504,10 +459,7 @@ impl Arm {
             gravity,
             orientation: design.task.orientation,
             angular_weight,
-            ranges,
-            edge_margin,
-            singularity_margin,
-            cost,
+            workspace,
         })
     }
 
@@ -592,28 +544,10 @@ impl Arm {
         self.angular_weight
     }
 
-    /// The joint ranges of the workspace box.
+    /// The workspace box, w(q)'s margins and eq. 28's weights.
     #[must_use]
-    pub fn joint_ranges(&self) -> &[JointRange] {
-        &self.ranges
-    }
-
-    /// Band width at range edges for w(q) (rad).
-    #[must_use]
-    pub fn edge_margin(&self) -> f64 {
-        self.edge_margin
-    }
-
-    /// Kinematic isotropy below which w(q) falls to 0.
-    #[must_use]
-    pub fn singularity_margin(&self) -> f64 {
-        self.singularity_margin
-    }
-
-    /// The weights of eq. 28.
-    #[must_use]
-    pub fn cost_weights(&self) -> CostWeights {
-        self.cost
+    pub fn workspace(&self) -> &Workspace {
+        &self.workspace
     }
 
     /// Full reach Σ l_i (m), the last link's to the tool point.
@@ -639,17 +573,7 @@ impl Arm {
         q: &[f64],
         range: limits::Bounds,
     ) -> Result<(), DesignError> {
-        if q.len() != self.dof() {
-            return Err(DesignError::Length {
-                field: field.into(),
-                expected: self.dof(),
-                found: q.len(),
-            });
-        }
-        for (i, &v) in q.iter().enumerate() {
-            within(|| format!("{field}[{i}]").into(), v, range)?;
-        }
-        Ok(())
+        check_joint_vector(self.dof(), field, q, range)
     }
 }
 
@@ -669,32 +593,143 @@ fn add_point_mass(link: &mut Link, mass: f64, at: [f64; 2]) {
     add_body(link, mass, at, 0.0);
 }
 
-/// Checks w(q)'s margins and eq. 28's weights (`workspace.edge_margin`,
-/// `workspace.singularity_margin`, `cost.*`), for planar arms and chains alike.
-pub(crate) fn check_margins_and_cost(
+/// Checks that `q` holds `dof` finite values, each within `range`, for planar arms and
+/// chains alike.
+pub(crate) fn check_joint_vector(
+    dof: usize,
+    field: &str,
+    q: &[f64],
+    range: limits::Bounds,
+) -> Result<(), DesignError> {
+    if q.len() != dof {
+        return Err(DesignError::Length {
+            field: field.into(),
+            expected: dof,
+            found: q.len(),
+        });
+    }
+    for (i, &v) in q.iter().enumerate() {
+        within(|| format!("{field}[{i}]").into(), v, range)?;
+    }
+    Ok(())
+}
+
+/// A full turn, `[−π, π]`: a planar joint's range, and a continuous joint's.
+pub(crate) const WHOLE_TURN: JointRange = JointRange {
+    min: -std::f64::consts::PI,
+    max: std::f64::consts::PI,
+};
+
+/// A design's validated `workspace` and `cost`, for planar arms and chains alike: the
+/// joint-space box the workspace figures are taken over, the margins over which eq. 27's
+/// weight w(q) relaxes near the box's edges and near singularities, and eq. 28's weights.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Workspace {
+    ranges: Vec<JointRange>,
     edge_margin: f64,
     singularity_margin: f64,
-    cost: Option<CostWeights>,
-) -> Result<(f64, f64, CostWeights), DesignError> {
-    let edge_margin = within(
-        || "workspace.edge_margin".into(),
-        edge_margin,
-        limits::EDGE_MARGIN,
-    )?;
-    let singularity_margin = within(
-        || "workspace.singularity_margin".into(),
-        singularity_margin,
-        limits::SINGULARITY_MARGIN,
-    )?;
-    let cost = cost.unwrap_or_default();
-    for (name, v) in [
-        ("alpha_zero", cost.alpha_zero),
-        ("alpha_max_speed", cost.alpha_max_speed),
-        ("weight_max_speed", cost.weight_max_speed),
-    ] {
-        within(|| format!("cost.{name}").into(), v, limits::COST_WEIGHT)?;
+    cost: CostWeights,
+}
+
+impl Workspace {
+    /// Checks `spec` (`workspace`, the defaults without one) and `cost` for an arm whose
+    /// joints have the ranges `joints` (each with whether it turns: a turning joint's
+    /// range may span at most a full turn). An empty `spec.joint_ranges` means `joints`.
+    pub(crate) fn try_new(
+        spec: Option<&WorkspaceSpec>,
+        cost: Option<CostWeights>,
+        joints: &[(JointRange, bool)],
+    ) -> Result<Self, DesignError> {
+        let default = WorkspaceSpec::default();
+        let ws = spec.unwrap_or(&default);
+        let n = joints.len();
+        let ranges = if ws.joint_ranges.is_empty() {
+            joints.iter().map(|(r, _)| *r).collect()
+        } else {
+            if ws.joint_ranges.len() != n {
+                return Err(DesignError::Length {
+                    field: "workspace.joint_ranges".into(),
+                    expected: n,
+                    found: ws.joint_ranges.len(),
+                });
+            }
+            let mut out = Vec::with_capacity(n);
+            for (i, (r, &(_, turns))) in ws.joint_ranges.iter().zip(joints).enumerate() {
+                let field = || format!("workspace.joint_ranges[{i}]").into();
+                let min = within(field, r[0], limits::JOINT_BOUND)?;
+                let max = within(field, r[1], limits::JOINT_BOUND)?;
+                if min >= max {
+                    return Err(DesignError::EmptyRange {
+                        field: field(),
+                        min,
+                        max,
+                    });
+                }
+                if turns && max - min > std::f64::consts::TAU + 1e-9 {
+                    return Err(DesignError::Invalid {
+                        field: field(),
+                        reason: format!(
+                            "[{}, {}] spans {} rad, more than a full turn (2π): \
+                             a range of a full turn already covers every angle",
+                            Num(min),
+                            Num(max),
+                            Num(max - min)
+                        ),
+                    });
+                }
+                out.push(JointRange { min, max });
+            }
+            out
+        };
+        let edge_margin = within(
+            || "workspace.edge_margin".into(),
+            ws.edge_margin,
+            limits::EDGE_MARGIN,
+        )?;
+        let singularity_margin = within(
+            || "workspace.singularity_margin".into(),
+            ws.singularity_margin,
+            limits::SINGULARITY_MARGIN,
+        )?;
+        let cost = cost.unwrap_or_default();
+        for (name, v) in [
+            ("alpha_zero", cost.alpha_zero),
+            ("alpha_max_speed", cost.alpha_max_speed),
+            ("weight_max_speed", cost.weight_max_speed),
+        ] {
+            within(|| format!("cost.{name}").into(), v, limits::COST_WEIGHT)?;
+        }
+        Ok(Self {
+            ranges,
+            edge_margin,
+            singularity_margin,
+            cost,
+        })
     }
-    Ok((edge_margin, singularity_margin, cost))
+
+    /// The joint ranges of the box, one per joint.
+    #[must_use]
+    pub fn joint_ranges(&self) -> &[JointRange] {
+        &self.ranges
+    }
+
+    /// Band width at range edges for w(q) (rad).
+    #[must_use]
+    pub fn edge_margin(&self) -> f64 {
+        self.edge_margin
+    }
+
+    /// Kinematic isotropy below which w(q) falls to 0.
+    #[must_use]
+    pub fn singularity_margin(&self) -> f64 {
+        self.singularity_margin
+    }
+
+    /// The weights of eq. 28.
+    #[must_use]
+    pub fn cost_weights(&self) -> CostWeights {
+        self.cost
+    }
 }
 
 /// The names of the built-in designs.
@@ -789,6 +824,44 @@ mod tests {
     use super::*;
 
     #[test]
+    fn every_arm_checks_its_workspace_box_the_same_way() {
+        use crate::model::chain::{JointKind, SerialChain};
+        let wide = [-4.0, 4.0];
+        let refused = |e: DesignError, i: usize| {
+            let text = e.to_string();
+            assert!(
+                text.starts_with(&format!("workspace.joint_ranges[{i}]"))
+                    && text.contains("full turn"),
+                "{text}"
+            );
+        };
+        // A planar arm's joints all turn: a range over a full turn is refused.
+        let mut d = preset("khatib-burdick-1986-optimized").unwrap();
+        d.workspace
+            .get_or_insert_with(Default::default)
+            .joint_ranges = vec![[-1.0, 1.0], wide];
+        refused(Arm::try_new(&d).unwrap_err(), 1);
+        // So is a chain's turning joint; a prismatic joint's range is a length.
+        let mut c = crate::model::presets::chain_preset("puma-560").unwrap();
+        let n = c.joints.len();
+        let mut ranges = vec![[-1.0, 1.0]; n];
+        ranges[n - 1] = wide;
+        c.workspace = Some(WorkspaceSpec {
+            joint_ranges: ranges.clone(),
+            ..WorkspaceSpec::default()
+        });
+        refused(SerialChain::try_new(&c).unwrap_err(), n - 1);
+        c.joints[n - 1].kind = JointKind::Prismatic;
+        c.joints[n - 1].limits = Some([-4.0, 4.0]);
+        let chain = SerialChain::try_new(&c).unwrap();
+        assert_eq!(chain.workspace().joint_ranges()[n - 1].max, 4.0);
+        // Without ranges the box is each joint's whole range.
+        c.workspace = None;
+        let chain = SerialChain::try_new(&c).unwrap();
+        assert_eq!(chain.workspace().joint_ranges()[n - 1].min, -4.0);
+    }
+
+    #[test]
     fn presets_are_valid_and_round_trip() {
         for name in PRESET_NAMES {
             let d = preset(name).expect("preset exists");
@@ -804,7 +877,7 @@ mod tests {
             let arm = Arm::try_new(&preset(name).unwrap()).unwrap();
             let q = preset_home(name).expect("a home for every preset");
             arm.check_joint_vector("q", &q, limits::ANGLE).unwrap();
-            for (r, v) in arm.joint_ranges().iter().zip(&q) {
+            for (r, v) in arm.workspace().joint_ranges().iter().zip(&q) {
                 assert!(
                     r.min < *v && *v < r.max,
                     "{name}: {v} outside [{}, {}]",

@@ -71,11 +71,16 @@ pub fn chain_design_of(arm: &Arm, name: &str) -> JointsDesign {
         },
         home: None,
         workspace: Some(WorkspaceSpec {
-            joint_ranges: arm.joint_ranges().iter().map(|r| [r.min, r.max]).collect(),
-            edge_margin: arm.edge_margin(),
-            singularity_margin: arm.singularity_margin(),
+            joint_ranges: arm
+                .workspace()
+                .joint_ranges()
+                .iter()
+                .map(|r| [r.min, r.max])
+                .collect(),
+            edge_margin: arm.workspace().edge_margin(),
+            singularity_margin: arm.workspace().singularity_margin(),
         }),
-        cost: Some(arm.cost_weights()),
+        cost: Some(arm.workspace().cost_weights()),
     }
 }
 

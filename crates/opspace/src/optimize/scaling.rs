@@ -417,7 +417,7 @@ impl ScalingProblem {
 
     fn summary(&self, chain: &SerialChain, samples: usize) -> Result<BoxSummary, DesignError> {
         box_summary(
-            chain.joint_ranges(),
+            chain.workspace().joint_ranges(),
             samples,
             self.options.seed,
             |q, tables| crate::workspace::chain::chain_sample_in(chain, q, tables),
@@ -944,9 +944,12 @@ mod tests {
         assert!((reach(&r.design) - reach(&start)).abs() < 1e-9 * reach(&start));
         // The report's figures are the summary of the written design.
         let chain = SerialChain::try_new(&r.design).unwrap();
-        let s = box_summary(chain.joint_ranges(), 256, quick().seed, |q, tables| {
-            crate::workspace::chain::chain_sample_in(&chain, q, tables)
-        })
+        let s = box_summary(
+            chain.workspace().joint_ranges(),
+            256,
+            quick().seed,
+            |q, tables| crate::workspace::chain::chain_sample_in(&chain, q, tables),
+        )
         .unwrap();
         assert_eq!(s, r.after);
     }

@@ -394,7 +394,11 @@ pub fn tool_bounds_of(
     seed: u64,
     range: std::ops::Range<usize>,
 ) -> (DVec3, DVec3) {
-    tool_bounds(chain, &BoxSequence::new(chain.joint_ranges(), seed), range)
+    tool_bounds(
+        chain,
+        &BoxSequence::new(chain.workspace().joint_ranges(), seed),
+        range,
+    )
 }
 
 /// The bounding box (m) of the tool positions of configurations `range` of `sequence`.
@@ -548,7 +552,7 @@ impl CapabilityMap {
             grid,
             samples: 0,
             refused: 0,
-            source: Source::Sequence(BoxSequence::new(chain.joint_ranges(), seed)),
+            source: Source::Sequence(BoxSequence::new(chain.workspace().joint_ranges(), seed)),
             dof: chain.dof(),
             voxels: vec![Voxel::EMPTY; grid.len()],
         }
@@ -582,7 +586,7 @@ impl CapabilityMap {
                 reason: format!("must be between 1 and {MAX_SAMPLES}, got {samples}"),
             });
         }
-        let sequence = BoxSequence::new(chain.joint_ranges(), request.seed);
+        let sequence = BoxSequence::new(chain.workspace().joint_ranges(), request.seed);
         let blocks = samples.div_ceil(BLOCK);
         let bounds =
             |b: usize| tool_bounds(chain, &sequence, b * BLOCK..((b + 1) * BLOCK).min(samples));
@@ -809,7 +813,7 @@ impl CapabilityMap {
         seed: u64,
         range: std::ops::Range<usize>,
     ) -> Result<Vec<u8>, DesignError> {
-        let sequence = BoxSequence::new(chain.joint_ranges(), seed);
+        let sequence = BoxSequence::new(chain.workspace().joint_ranges(), seed);
         let mut voxels: std::collections::BTreeMap<usize, Voxel> = Default::default();
         let mut refused = 0;
         let first = range.start / BLOCK;
@@ -964,7 +968,7 @@ mod tests {
             seed: 7,
         };
         let map = CapabilityMap::build(&chain, &request).unwrap();
-        let sequence = BoxSequence::new(chain.joint_ranges(), 7);
+        let sequence = BoxSequence::new(chain.workspace().joint_ranges(), 7);
         let mut q = vec![0.0; 7];
         let mut bins: std::collections::BTreeMap<usize, Vec<(usize, Sample)>> = Default::default();
         let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));

@@ -41,9 +41,12 @@ pub fn chain_summary(
     samples: usize,
     seed: u64,
 ) -> Result<BoxSummary, DesignError> {
-    box_summary(chain.joint_ranges(), samples, seed, |q, tables| {
-        chain_sample_in(chain, q, tables)
-    })
+    box_summary(
+        chain.workspace().joint_ranges(),
+        samples,
+        seed,
+        |q, tables| chain_sample_in(chain, q, tables),
+    )
 }
 
 /// A map of a chain over joints `joints` (0-based, distinct) on an `nx × ny` grid of cell
@@ -70,7 +73,7 @@ pub const MAX_MAP_CELLS: usize = 1 << 22;
 /// [`JointMap`]. Empty for a joint out of range.
 #[must_use]
 pub fn cell_centres(chain: &SerialChain, joint: usize, cells: usize) -> Vec<f64> {
-    let Some(r) = chain.joint_ranges().get(joint) else {
+    let Some(r) = chain.workspace().joint_ranges().get(joint) else {
         return Vec::new();
     };
     (0..cells)

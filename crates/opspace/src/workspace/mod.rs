@@ -265,7 +265,7 @@ fn fill_rows<T: Send>(out: &mut [T], nx: usize, f: impl Fn(usize, &mut [T]) + Sy
 pub fn sample(arm: &Arm, q: &[f64]) -> Result<Sample, DesignError> {
     if let (Some(tl), [q1, q2]) = (TwoLink::new(arm), q) {
         arm.check_joint_vector("q", q, crate::model::planar::limits::ANGLE)?;
-        return tl.sample_at([*q1, *q2], edge_weight(arm, q));
+        return tl.sample_at([*q1, *q2], edge_weight(arm.workspace(), q));
     }
     chain_figures(&general_kernel(arm)?, q).map_err(crate::model::planar_chain::as_links)
 }
@@ -362,7 +362,7 @@ impl<'a> JointGrid<'a> {
                 reason: "the two map axes must be different joints".to_owned(),
             });
         }
-        let ranges = arm.joint_ranges();
+        let ranges = arm.workspace().joint_ranges();
         let x = midpoints(ranges[ax].min, ranges[ax].max, nx);
         let y = if n == 1 {
             vec![base[0]]
@@ -373,7 +373,11 @@ impl<'a> JointGrid<'a> {
             .iter()
             .map(|&q1| {
                 let (s1, c1) = q1.sin_cos();
-                (c1, s1, range_weight(&ranges[ax], q1, arm.edge_margin()))
+                (
+                    c1,
+                    s1,
+                    range_weight(&ranges[ax], q1, arm.workspace().edge_margin()),
+                )
             })
             .collect();
         let fast = TwoLink::new(arm).filter(|_| ax == 0 && ay == 1);
@@ -397,10 +401,10 @@ impl<'a> JointGrid<'a> {
     /// The two-link kernel's constants of row `iy`, and the q2 part of its edge weight.
     fn column(&self, tl: &TwoLink, iy: usize) -> (crate::analysis::two_link::Column, f64) {
         let q2 = self.y[iy];
-        let range = &self.arm.joint_ranges()[1];
+        let range = &self.arm.workspace().joint_ranges()[1];
         (
             tl.column_at(q2),
-            range_weight(range, q2, self.arm.edge_margin()),
+            range_weight(range, q2, self.arm.workspace().edge_margin()),
         )
     }
 
@@ -584,7 +588,8 @@ fn require_two_link(arm: &Arm) -> Result<(TwoLink, f64, f64), DesignError> {
 }
 
 fn inside_box(arm: &Arm, q: &[f64]) -> bool {
-    arm.joint_ranges()
+    arm.workspace()
+        .joint_ranges()
         .iter()
         .zip(q)
         .all(|(r, &v)| r.is_periodic() || (v >= r.min && v <= r.max))
@@ -607,7 +612,7 @@ fn cartesian_cell(
         let (c1, s1) = sol.c1_s1;
         let sample = col
             .check()
-            .map(|()| tl.sample(&col, c1, s1, edge_weight(arm, &q)));
+            .map(|()| tl.sample(&col, c1, s1, edge_weight(arm.workspace(), &q)));
         (sample, q)
     })
 }
@@ -895,7 +900,7 @@ pub fn summary(arm: &Arm, space: Space, resolution: [usize; 2]) -> Result<Summar
                 })?;
             let chain = general_kernel(arm)?;
             let s = crate::workspace::sampling::box_summary(
-                arm.joint_ranges(),
+                arm.workspace().joint_ranges(),
                 cells,
                 BOX_SEED,
                 |q, tables| {
@@ -984,7 +989,7 @@ pub fn overview_configurations(arm: &Arm, k: usize, q: &[f64]) -> Vec<Vec<f64>> 
             }
             let mut c = q.to_vec();
             c.resize(links.len(), 0.0);
-            let ranges = arm.joint_ranges();
+            let ranges = arm.workspace().joint_ranges();
             let over = |i, r: &crate::model::planar::JointRange| centre(i, r.min, r.max - r.min);
             c[0] = over(ix, &ranges[0]);
             if let Some(q2) = c.get_mut(1) {
@@ -1007,7 +1012,7 @@ pub fn box_outline(arm: &Arm, samples: usize) -> Vec<Vec<[f64; 2]>> {
     if arm.dof() != 2 || samples < 2 {
         return Vec::new();
     }
-    let r = arm.joint_ranges();
+    let r = arm.workspace().joint_ranges();
     let along = |range: &crate::model::planar::JointRange, k: usize| {
         range.min + (range.max - range.min) * k as f64 / (samples - 1) as f64
     };
@@ -1275,7 +1280,7 @@ mod tests {
         assert_eq!(s.samples, 4096);
         let k = 16;
         let (mut r0, mut rv, mut count) = (0.0, 0.0, 0.0);
-        let r = a.joint_ranges();
+        let r = a.workspace().joint_ranges();
         let mid =
             |j: usize, i: usize| r[j].min + (i as f64 + 0.5) * (r[j].max - r[j].min) / k as f64;
         for i in 0..k {
