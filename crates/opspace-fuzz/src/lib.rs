@@ -257,32 +257,50 @@ pub fn chain_json(data: &[u8]) {
     }
 }
 
+/// The model behind a parsed `design`, which must pass validation and read back from its
+/// own JSON unchanged: for planar designs and chains alike.
+fn validated<D: PartialEq + std::fmt::Debug, M>(
+    design: &D,
+    validate: impl Fn(&D) -> Result<M, DesignError>,
+    to_json: impl Fn(&D) -> String,
+    from_json: impl Fn(&str) -> Result<D, DesignError>,
+) -> M {
+    let model = match validate(design) {
+        Ok(m) => m,
+        Err(e) => panic!("accepted by the parser, refused by validation: {e}"),
+    };
+    match from_json(&to_json(design)) {
+        Ok(back) => assert_eq!(&back, design, "the design does not round-trip"),
+        Err(e) => panic!("a valid design does not read back: {e}"),
+    }
+    model
+}
+
+/// The middle of each joint's range in the workspace box.
+fn mid_range(workspace: &opspace::model::Workspace) -> Vec<f64> {
+    workspace
+        .joint_ranges()
+        .iter()
+        .map(|r| 0.5 * (r.min + r.max))
+        .collect()
+}
+
 /// Everything behind a valid chain: it round-trips through JSON; at a handful of
 /// configurations (home, mid-range, two steered by the input) the analysis of the position
 /// and pose tasks answers with finite figures or refuses a singular A(q) by name; a small
 /// summary and map are finite.
 fn check_chain_design(design: &JointsDesign, salt: &[u8]) {
-    let chain = match SerialChain::try_new(design) {
-        Ok(c) => c,
-        Err(e) => panic!("an imported or parsed chain refused by validation: {e}"),
-    };
-    match JointsDesign::from_json(&design.to_json()) {
-        Ok(back) => assert_eq!(&back, design, "the chain does not round-trip"),
-        Err(e) => panic!("a valid chain does not read back: {e}"),
-    }
+    let chain = validated(design, SerialChain::try_new, JointsDesign::to_json, |t| {
+        JointsDesign::from_json(t)
+    });
     let n = chain.dof();
     let byte = |k: usize| f64::from(salt.get(k % salt.len().max(1)).copied().unwrap_or(0)) / 255.0;
     let mut configurations = vec![chain.home().to_vec()];
-    configurations.push(
-        chain
-            .joint_ranges()
-            .iter()
-            .map(|r| 0.5 * (r.min + r.max))
-            .collect(),
-    );
+    configurations.push(mid_range(chain.workspace()));
     for k in 0..2 {
         configurations.push(
             chain
+                .workspace()
                 .joint_ranges()
                 .iter()
                 .enumerate()
@@ -355,22 +373,12 @@ fn check_error(e: &DesignError) {
 /// configurations both evaluation paths answer (finite figures) or refuse alike; the
 /// summaries and maps are finite.
 fn check_design(design: &Design, salt: &[u8]) {
-    let arm = match Arm::try_new(design) {
-        Ok(arm) => arm,
-        Err(e) => panic!("accepted by the parser, refused by validation: {e}"),
-    };
-    match Design::from_json(&design.to_json()) {
-        Ok(back) => assert_eq!(&back, design, "the design does not round-trip"),
-        Err(e) => panic!("a valid design does not read back: {e}"),
-    }
+    let arm = validated(design, Arm::try_new, Design::to_json, |t| {
+        Design::from_json(t)
+    });
     let n = arm.dof();
     let mut configurations = vec![vec![0.0; n]];
-    configurations.push(
-        arm.joint_ranges()
-            .iter()
-            .map(|r| 0.5 * (r.min + r.max))
-            .collect(),
-    );
+    configurations.push(mid_range(arm.workspace()));
     // Two more from the input's bytes, so that the fuzzer steers them.
     for k in 0..2 {
         configurations.push(
