@@ -71,6 +71,25 @@ def gamma_max_speed(peak_v, speed, g, b_pairs, b_squares):
     return out
 
 
+def reduced_model(urdf, locked):
+    """The model of the committed `urdf` with the joints `locked` fixed at 0."""
+    full = pin.buildModelFromUrdf(os.path.join(ROOT, urdf))
+    lock_ids = [full.getJointId(j) for j in locked]
+    return pin.buildReducedModel(full, lock_ids, pin.neutral(full)) if lock_ids else full
+
+
+def blocks(model, data, fid, q, qd):
+    """Pinocchio's blocks at q, q̇: M (symmetrised), g, b = C(q, q̇)q̇ and the frame's J
+    (LOCAL_WORLD_ALIGNED)."""
+    zero = np.zeros(model.nv)
+    m = pin.crba(model, data, q)
+    m = np.triu(m) + np.triu(m, 1).T
+    g = pin.computeGeneralizedGravity(model, data, q).copy()
+    b = pin.rnea(model, data, q, qd, zero) - g
+    j = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED).copy()
+    return m, g, b, j
+
+
 def samples_of(model, data, fid, rng, count):
     """Every block at `count` random configurations and rates of `model`, the tool at frame `fid`."""
     n = model.nv
@@ -82,11 +101,7 @@ def samples_of(model, data, fid, rng, count):
         q = lower + (upper - lower) * rng.random(n)
         qd = (rng.random(n) * 2.0 - 1.0) * model.velocityLimit
         zero = np.zeros(n)
-        m = pin.crba(model, data, q)
-        m = np.triu(m) + np.triu(m, 1).T
-        g = pin.computeGeneralizedGravity(model, data, q).copy()
-        b = pin.rnea(model, data, q, qd, zero) - g
-        j = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED).copy()
+        m, g, b, j = blocks(model, data, fid, q, qd)
         pin.forwardKinematics(model, data, q, qd, zero)
         pin.updateFramePlacements(model, data)
         acc = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
@@ -152,9 +167,7 @@ def write_fixture(name, out):
 def main():
     rng = np.random.default_rng(20261214)
     for name, urdf, tool, locked in ROBOTS:
-        full = pin.buildModelFromUrdf(os.path.join(ROOT, urdf))
-        lock_ids = [full.getJointId(j) for j in locked]
-        model = pin.buildReducedModel(full, lock_ids, pin.neutral(full)) if lock_ids else full
+        model = reduced_model(urdf, locked)
         data = model.createData()
         fid = model.getFrameId(tool)
         n = model.nv
@@ -198,9 +211,7 @@ def drive_of(i):
 
 def drive_cases():
     name, urdf, tool, locked = ROBOTS[0]
-    full = pin.buildModelFromUrdf(os.path.join(ROOT, urdf))
-    lock_ids = [full.getJointId(j) for j in locked]
-    model = pin.buildReducedModel(full, lock_ids, pin.neutral(full)) if lock_ids else full
+    model = reduced_model(urdf, locked)
     drives = [drive_of(i) for i in range(model.nv)]
     armature = np.zeros(model.nv)
     for i, d in enumerate(drives):
@@ -246,9 +257,7 @@ def payload_cases(name, urdf, tool, locked):
     rng = np.random.default_rng(20261218)
     cases = []
     for mass in PAYLOAD_MASSES:
-        full = pin.buildModelFromUrdf(os.path.join(ROOT, urdf))
-        lock_ids = [full.getJointId(j) for j in locked]
-        model = pin.buildReducedModel(full, lock_ids, pin.neutral(full)) if lock_ids else full
+        model = reduced_model(urdf, locked)
         frame = model.frames[model.getFrameId(tool)]
         tcp = pin.SE3(pin.rpy.rpyToMatrix(*TCP["rpy"]), np.array(TCP["xyz"]))
         placement = frame.placement * tcp
@@ -326,12 +335,7 @@ def planar_payload_cases():
         for _ in range(PAYLOAD_SAMPLES):
             q = -np.pi + 2 * np.pi * rng.random(n)
             qd = (rng.random(n) * 2.0 - 1.0) * 2.0
-            zero = np.zeros(n)
-            mm = pin.crba(model, data, q)
-            mm = np.triu(mm) + np.triu(mm, 1).T
-            g = pin.computeGeneralizedGravity(model, data, q).copy()
-            b = pin.rnea(model, data, q, qd, zero) - g
-            j = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED).copy()
+            mm, g, b, j = blocks(model, data, fid, q, qd)
             e = j[[0, 1], :] @ np.linalg.inv(mm)
             peak = [l[4] for l in FIG5]
             g0 = gamma_zero(peak, g)
