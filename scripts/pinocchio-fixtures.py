@@ -155,6 +155,17 @@ def samples_of(model, data, fid, rng, count):
     return samples
 
 
+def header(urdf, tool, locked):
+    """What every URDF fixture says first: its generator, Pinocchio's version, the robot."""
+    return {
+        "generator": "scripts/pinocchio-fixtures.py",
+        "pinocchio": pin.__version__,
+        "urdf": urdf,
+        "tool_frame": tool,
+        "locked": locked,
+    }
+
+
 def write_fixture(name, out):
     """Writes `out` as crates/opspace/tests/fixtures/NAME; returns the path."""
     path = os.path.join(ROOT, "crates", "opspace", "tests", "fixtures", name)
@@ -173,11 +184,7 @@ def main():
         n = model.nv
         samples = samples_of(model, data, fid, rng, SAMPLES)
         out = {
-            "generator": "scripts/pinocchio-fixtures.py",
-            "pinocchio": pin.__version__,
-            "urdf": urdf,
-            "tool_frame": tool,
-            "locked": locked,
+            **header(urdf, tool, locked),
             "angular_weight": 1.0,
             "samples": samples,
         }
@@ -227,11 +234,7 @@ def drive_cases():
     fid = model.getFrameId(tool)
     rng = np.random.default_rng(20261221)
     out = {
-        "generator": "scripts/pinocchio-fixtures.py",
-        "pinocchio": pin.__version__,
-        "urdf": urdf,
-        "tool_frame": tool,
-        "locked": locked,
+        **header(urdf, tool, locked),
         "ratio": DRIVE_RATIO,
         "drives": drives,
         "armature": armature.tolist(),
@@ -278,11 +281,7 @@ def payload_cases(name, urdf, tool, locked):
             "samples": samples_of(model, data, fid, rng, PAYLOAD_SAMPLES),
         })
     out = {
-        "generator": "scripts/pinocchio-fixtures.py",
-        "pinocchio": pin.__version__,
-        "urdf": urdf,
-        "tool_frame": tool,
-        "locked": locked,
+        **header(urdf, tool, locked),
         "cases": cases,
     }
     path = write_fixture(f"pinocchio-{name}-payload.json", out)
