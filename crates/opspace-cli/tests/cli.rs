@@ -13,8 +13,7 @@ fn ok_json(args: &[&str]) -> Value {
 }
 
 fn temp_file(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("opspace-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("cli");
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path.display().to_string()
@@ -321,8 +320,7 @@ fn every_workspace_average_uses_one_sampling_and_says_which() {
 
 #[test]
 fn figure_writes_the_arm_view_as_svg_holding_evals_polytope() {
-    let dir = std::env::temp_dir().join(format!("opspace-figure-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("figure");
     let path = dir.join("arm.svg");
     let shown = path.display().to_string();
     let design = "preset:khatib-burdick-1986-initial";
@@ -345,9 +343,7 @@ fn figure_writes_the_arm_view_as_svg_holding_evals_polytope() {
             [x.parse().unwrap(), y.parse().unwrap()]
         })
         .collect();
-    let (code, out, err) = run(&["eval", design, "--q", "0.3,1.2"]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let v = ok_json(&["eval", design, "--q", "0.3,1.2"]);
     let want: Vec<[f64; 2]> = v["polytope_zero"]
         .as_array()
         .unwrap()
@@ -397,8 +393,7 @@ fn figure_writes_the_arm_view_as_svg_holding_evals_polytope() {
 
 #[test]
 fn figure_draws_the_papers_figs_5_and_6_side_by_side_on_one_scale() {
-    let dir = std::env::temp_dir().join(format!("opspace-figs56-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("figs56");
     let path = dir.join("figs.svg");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_opspace"))
         .args([
@@ -462,9 +457,19 @@ fn figure_draws_the_papers_figs_5_and_6_side_by_side_on_one_scale() {
 
 #[test]
 fn figure_writes_every_view_of_a_spatial_arm_and_a_heatmaps_map_as_csv() {
-    let dir = std::env::temp_dir().join(format!("opspace-views-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let run = opspace;
+    let dir = common::scratch("views");
+    let figure = |view: &str, path: &str, extra: &[&str]| {
+        let mut args = vec![
+            "figure",
+            "preset:franka-panda",
+            "--view",
+            view,
+            "--out",
+            path,
+        ];
+        args.extend(extra);
+        opspace(&args)
+    };
     for (view, extra, file) in [
         ("arm", vec!["--ellipsoids"], "panda-arm.svg"),
         ("polytopes", vec![], "panda-polytopes.png"),
@@ -487,16 +492,7 @@ fn figure_writes_every_view_of_a_spatial_arm_and_a_heatmaps_map_as_csv() {
         ),
     ] {
         let path = dir.join(file).display().to_string();
-        let mut args = vec![
-            "figure",
-            "preset:franka-panda",
-            "--view",
-            view,
-            "--out",
-            &path,
-        ];
-        args.extend(extra);
-        let (code, _, err) = run(&args);
+        let (code, _, err) = figure(view, &path, &extra);
         assert_eq!(code, 0, "{view}: {err}");
         let bytes = std::fs::read(&path).unwrap();
         if file.ends_with(".svg") {
@@ -533,14 +529,7 @@ fn figure_writes_every_view_of_a_spatial_arm_and_a_heatmaps_map_as_csv() {
     // The workspace view is for planar designs; CSV for a heatmap only: one line each.
     for (view, file) in [("workspace", "w.svg"), ("arm", "a.csv")] {
         let path = dir.join(file).display().to_string();
-        let (code, _, err) = run(&[
-            "figure",
-            "preset:franka-panda",
-            "--view",
-            view,
-            "--out",
-            &path,
-        ]);
+        let (code, _, err) = figure(view, &path, &[]);
         assert_ne!(code, 0);
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
@@ -551,7 +540,7 @@ fn optimize_sweeps_the_torque_budget_into_a_folder_with_the_table_and_the_marks(
     let dir = std::env::temp_dir().join(format!("opspace-sweep-{}", std::process::id()));
     let shown = dir.display().to_string();
     let run = opspace;
-    let (code, out, err) = run(&[
+    let printed = ok_json(&[
         "optimize",
         "preset:khatib-burdick-1986-initial",
         "--sweep-budget",
@@ -561,8 +550,6 @@ fn optimize_sweeps_the_torque_budget_into_a_folder_with_the_table_and_the_marks(
         "--mark",
         "preset:khatib-burdick-1986-optimized",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let printed: serde_json::Value = serde_json::from_str(&out).unwrap();
     let table: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap();
     assert_eq!(printed["points"], table["points"]);
@@ -610,12 +597,11 @@ fn optimize_sweeps_the_torque_budget_into_a_folder_with_the_table_and_the_marks(
 
 #[test]
 fn optimize_sizes_a_spatial_arms_actuators_within_its_own_torque() {
-    let dir = std::env::temp_dir().join(format!("opspace-chain-opt-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("chain-opt");
     let path = dir.join("ur5.json");
     let shown = path.display().to_string();
     let run = opspace;
-    let (code, out, err) = run(&[
+    let v = ok_json(&[
         "optimize",
         "preset:ur5",
         "--out",
@@ -623,8 +609,6 @@ fn optimize_sizes_a_spatial_arms_actuators_within_its_own_torque() {
         "--max-iterations",
         "4",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let (before, after) = (
         v["before"]["mean_iso_accel_zero"].as_f64().unwrap()
             + v["before"]["mean_iso_accel_max_speed"].as_f64().unwrap(),
@@ -746,8 +730,7 @@ fn long_runs_show_progress_on_a_terminal_and_nothing_otherwise() {
 
 #[test]
 fn the_optimizers_report_says_what_changed_in_a_designers_words() {
-    let dir = std::env::temp_dir().join(format!("opspace-words-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("words");
     for design in ["preset:khatib-burdick-1986-initial", "preset:ur5"] {
         let out = dir.join("opt.json").display().to_string();
         let (code, stdout, err) = opspace(&[

@@ -8,9 +8,7 @@ use common::opspace;
 use serde_json::Value;
 
 fn dir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("opspace-drives-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch(&format!("drives-{name}"))
 }
 
 /// Two motors and two gear families of the built-in catalogue.

@@ -8,8 +8,7 @@ use common::opspace;
 use serde_json::Value;
 
 fn temp_file(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("opspace-spatial-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("spatial");
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path.display().to_string()
@@ -815,8 +814,7 @@ fn a_payload_from_the_command_line_adds_j_transpose_m_g() {
 /// does not.
 #[test]
 fn the_payload_view_reads_back_as_eval_gives_it() {
-    let dir = std::env::temp_dir().join(format!("opspace-payload-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("payload");
     let svg = dir.join("payload.svg");
     let (code, _, err) = opspace(&[
         "figure",
