@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use web_time::Instant;
 
 use crate::instrumentation::{Instrumentation, Snapshot};
+use crate::panels::space_view::Overlays;
 use crate::panels::summary::{PinRequest, Reference, Shown, Subject};
 use crate::panels::{
     ArmView, CapabilityPanel, ConfigurationPanel, DesignPanel, FileError, FilePanel, HeatmapPanel,
@@ -841,7 +842,11 @@ impl ExplorerApp {
                 if !planar {
                     // The 3-D view wants the width; the heatmap goes below it.
                     let slice = p.capability.spatial_slice(session);
-                    edits.extend(p.arm_view.ui(ui, session, cloud, slice.as_ref()));
+                    let extra = Overlays {
+                        cloud,
+                        slice: slice.as_ref(),
+                    };
+                    edits.extend(p.arm_view.ui(ui, session, extra));
                     if let Some(metres) = p.arm_view.space.slice_moved.take() {
                         p.capability.move_plane(session, metres);
                     }
@@ -856,7 +861,7 @@ impl ExplorerApp {
                 ui.horizontal_top(|ui| {
                     ui.vertical(|ui| {
                         ui.set_width(column);
-                        edits.extend(p.arm_view.ui(ui, session, cloud, None));
+                        edits.extend(p.arm_view.ui(ui, session, Overlays::default()));
                     });
                     ui.vertical(|ui| {
                         ui.set_width(column);

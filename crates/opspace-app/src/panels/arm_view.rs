@@ -5,10 +5,7 @@
 //! gravity-biased set, the force polytope and the ellipsoids on request, and the pinned
 //! reference on the same acceleration scale; both export what they draw.
 
-use opspace::Figure;
-
-use crate::panels::capability::SpatialSlice;
-use crate::panels::summary::CloudPoint;
+use crate::panels::space_view::Overlays;
 use crate::panels::{PlaneView, SpaceView};
 use crate::session::{Edit, Session};
 
@@ -23,15 +20,8 @@ pub struct ArmView {
 
 impl ArmView {
     /// Draws the arm shown, with its heading; returns the configuration a drag of the tool
-    /// asks for. `cloud` is the workspace summary's samples and `slice` the capability
-    /// map's slice (both drawn in 3-D only).
-    pub fn ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        session: &Session,
-        cloud: Option<(&[CloudPoint], Figure)>,
-        slice: Option<&SpatialSlice>,
-    ) -> Option<Edit> {
+    /// asks for. The overlays `more` are drawn in 3-D only.
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session, more: Overlays<'_>) -> Option<Edit> {
         if session.planar().is_some() {
             ui.heading("Arm and acceleration polytopes");
             self.plane.ui(ui, session)
@@ -43,7 +33,7 @@ impl ArmView {
                 "drag to turn, drag the tool to move the arm, scroll to zoom, double-click \
                  to reset the view, Shift-drag to move the capability slice",
             );
-            self.space.ui(ui, session, cloud, slice)
+            self.space.ui(ui, session, more)
         }
     }
 

@@ -188,6 +188,16 @@ pub const ARM_COLOUR: Color32 = Color32::from_gray(150);
 /// The pinned reference: its ghost arm and its D_a0 outline.
 const REFERENCE_COLOUR: Color32 = Color32::from_rgb(240, 120, 190);
 
+/// What the 3-D view draws besides the arm and its polytopes, when given: the workspace
+/// summary's samples (tool positions coloured by a figure) and the capability map's slice.
+#[derive(Clone, Copy, Default)]
+pub struct Overlays<'a> {
+    /// The samples and the figure that colours them.
+    pub cloud: Option<(&'a [CloudPoint], Figure)>,
+    /// The capability map's slice.
+    pub slice: Option<&'a SpatialSlice>,
+}
+
 /// The 3-D view: its camera, and the acceleration scale (metres of the drawing per m/s²),
 /// fixed per design so that polytopes compare across configurations.
 #[derive(Debug, Clone, Default)]
@@ -245,17 +255,11 @@ impl SpaceView {
         };
     }
 
-    /// Draws the view, with the workspace samples `cloud` (tool positions coloured by a
-    /// figure) if given; returns the configuration that puts the tool where the user dragged
-    /// it (damped least squares from the core). A drag that starts on the tool moves it in
+    /// Draws the view, with the overlays `more`; returns the configuration that puts the tool
+    /// where the user dragged it (damped least squares from the core). A drag that starts on the tool moves it in
     /// the plane facing the camera; any other drag turns the camera.
-    pub fn ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        session: &Session,
-        cloud: Option<(&[CloudPoint], Figure)>,
-        slice: Option<&SpatialSlice>,
-    ) -> Option<Edit> {
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session, more: Overlays<'_>) -> Option<Edit> {
+        let Overlays { cloud, slice } = more;
         let mut edit = None;
         let k = session.placed().kinematics();
         let n = k.dof;
