@@ -10,7 +10,7 @@ use crate::session::{Edit, Session};
 /// The configuration panel. It keeps where its first slider is, for the smoke tests.
 #[derive(Debug, Default)]
 pub struct ConfigurationPanel {
-    /// The centre of joint 1's slider (points).
+    /// The middle of joint 1's slider rail (points).
     pub joint_slider: Option<egui::Pos2>,
 }
 
@@ -36,7 +36,11 @@ impl ConfigurationPanel {
             };
             let response = ui.add(egui::Slider::new(&mut q[i], range).text(label));
             if i == 0 {
-                self.joint_slider = Some(response.rect.center());
+                // The middle of the rail: the response spans the rail, the number box and
+                // the label, whose middle is at the box's edge.
+                let rect = response.rect;
+                let rail = rect.left() + 0.5 * ui.spacing().slider_width.min(rect.width());
+                self.joint_slider = Some(egui::pos2(rail, rect.center().y));
             }
             moved |= response.changed();
         }
