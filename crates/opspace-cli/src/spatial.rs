@@ -113,16 +113,8 @@ fn payload_option(m: &ModelArgs, planar: bool) -> Result<Option<PayloadSpec>, Fa
         Some(text) => {
             let v = parse_list("--payload-inertia", text)?;
             match (v.as_slice(), planar) {
-                (&[izz], true) => InertiaSpec {
-                    izz,
-                    ..InertiaSpec::default()
-                },
-                (&[ixx, iyy, izz], _) => InertiaSpec {
-                    ixx,
-                    iyy,
-                    izz,
-                    ..InertiaSpec::default()
-                },
+                (&[izz], true) => InertiaSpec::principal(0.0, 0.0, izz),
+                (&[ixx, iyy, izz], _) => InertiaSpec::principal(ixx, iyy, izz),
                 (&[ixx, iyy, izz, ixy, ixz, iyz], _) => InertiaSpec {
                     ixx,
                     ixy,

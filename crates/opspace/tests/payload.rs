@@ -85,12 +85,7 @@ fn a_bad_payload_is_refused_naming_its_field() {
     d.payload = Some(PayloadSpec {
         mass: 1.0,
         com: [0.0; 3],
-        inertia: InertiaSpec {
-            ixx: 1.0,
-            iyy: 0.1,
-            izz: 0.1,
-            ..InertiaSpec::default()
-        },
+        inertia: InertiaSpec::principal(1.0, 0.1, 0.1),
     });
     let e = SerialChain::try_new(&d).unwrap_err();
     assert_eq!(e.field(), "payload.inertia", "{e}");
@@ -109,12 +104,7 @@ fn a_design_with_a_payload_reads_back_as_written() {
     d.payload = Some(PayloadSpec {
         mass: 2.5,
         com: [0.0, 0.01, 0.05],
-        inertia: InertiaSpec {
-            ixx: 0.004,
-            iyy: 0.004,
-            izz: 0.002,
-            ..InertiaSpec::default()
-        },
+        inertia: InertiaSpec::principal(0.004, 0.004, 0.002),
     });
     let back = opspace::model::JointsDesign::from_json(&d.to_json()).unwrap();
     assert_eq!(back, d);

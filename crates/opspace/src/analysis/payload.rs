@@ -188,12 +188,7 @@ mod tests {
         d.payload = Some(PayloadSpec {
             mass: 2.0,
             com: [0.0, 0.0, 0.05],
-            inertia: InertiaSpec {
-                ixx: 0.02,
-                iyy: 0.02,
-                izz: 0.01,
-                ..InertiaSpec::default()
-            },
+            inertia: InertiaSpec::principal(0.02, 0.02, 0.01),
         });
         let design = AnyDesign::Chain(d);
         let p = payload_of_mass(&design, 4.0);

@@ -24,6 +24,18 @@ pub struct InertiaSpec {
 }
 
 impl InertiaSpec {
+    /// The inertia of a body whose principal axes are the frame's: the moments `ixx`, `iyy`,
+    /// `izz` (kg·m²) and no products.
+    #[must_use]
+    pub fn principal(ixx: f64, iyy: f64, izz: f64) -> Self {
+        Self {
+            ixx,
+            iyy,
+            izz,
+            ..Self::default()
+        }
+    }
+
     /// The symmetric 3 × 3 matrix.
     #[must_use]
     pub fn matrix(&self) -> DMat3 {

@@ -36,14 +36,13 @@ pub fn chain_design_of(arm: &Arm, name: &str) -> JointsDesign {
                 name: format!("link{}", i + 1),
                 mass: l.mass,
                 com: [l.com[0], l.com[1], 0.0],
-                inertia: InertiaSpec {
-                    // The two halves sum to I exactly, a subnormal I included (where
-                    // I/2 rounds to 0), so that the moments keep the triangle inequality.
-                    ixx: l.inertia - 0.5 * l.inertia,
-                    iyy: 0.5 * l.inertia,
-                    izz: l.inertia,
-                    ..InertiaSpec::default()
-                },
+                // The two halves sum to I exactly, a subnormal I included (where I/2
+                // rounds to 0), so that the moments keep the triangle inequality.
+                inertia: InertiaSpec::principal(
+                    l.inertia - 0.5 * l.inertia,
+                    0.5 * l.inertia,
+                    l.inertia,
+                ),
             },
         })
         .collect();
