@@ -544,14 +544,6 @@ impl ExplorerApp {
         }
     }
 
-    /// Replaces the design of the arm shown (an undoable step).
-    ///
-    /// # Errors
-    /// The design's [`DesignError`]; the shown design is then unchanged.
-    pub fn set_design(&mut self, design: impl Into<AnyDesign>) -> Result<(), DesignError> {
-        self.apply(Edit::replace(design))
-    }
-
     /// Imports a design from JSON text (either form) or a URDF (by its leading `<`); on
     /// error keeps the design and says why in the file panel.
     pub fn import(&mut self, text: &str) {
@@ -616,12 +608,6 @@ impl ExplorerApp {
         if let Some(edit) = self.panels.optimize.pick_sweep_point(&self.session, k) {
             self.apply_edit(edit);
         }
-    }
-
-    /// Drops the run and returns to the start.
-    pub fn discard_run(&mut self) {
-        let edits = self.panels.optimize.discard(&self.session);
-        self.apply_all(edits);
     }
 
     fn apply_all(&mut self, edits: Vec<Edit>) {

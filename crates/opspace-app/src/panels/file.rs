@@ -45,21 +45,6 @@ impl std::fmt::Display for FileError {
     }
 }
 
-impl FileError {
-    /// The same error, said to come from `source` (an error already naming a path keeps
-    /// it).
-    #[must_use]
-    pub fn from_input(self, source: &str) -> Self {
-        match self {
-            Self::Design(error) => Self::In {
-                source: source.to_owned(),
-                error,
-            },
-            other => other,
-        }
-    }
-}
-
 /// The file panel: the paste box, the typed path, the last error and the last success.
 #[derive(Debug)]
 pub struct FilePanel {
