@@ -142,16 +142,6 @@ impl Inertia {
             force: m.linear * self.mass + m.angular.cross(self.first_moment),
         }
     }
-
-    /// The centre of mass (m); the origin for a massless body.
-    #[must_use]
-    pub fn centre_of_mass(&self) -> DVec3 {
-        if self.mass > 0.0 {
-            self.first_moment / self.mass
-        } else {
-            DVec3::ZERO
-        }
-    }
 }
 
 impl std::ops::Add for Inertia {

@@ -57,17 +57,6 @@ pub struct Kinematics {
 }
 
 impl Kinematics {
-    /// The joint origins and the tool point projected on the base's x, y plane (m): a planar
-    /// arm's drawing, n + 1 points from the base.
-    #[must_use]
-    pub fn points_in_plane(&self) -> Vec<[f64; 2]> {
-        self.joint_origins[..self.dof]
-            .iter()
-            .chain(std::iter::once(&self.tool_in_base))
-            .map(|p| [p.x, p.y])
-            .collect()
-    }
-
     /// The tool point projected on the base's x, y plane (m).
     #[must_use]
     pub fn tool_in_plane(&self) -> [f64; 2] {

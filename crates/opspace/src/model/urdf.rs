@@ -335,18 +335,6 @@ fn one_line(text: &str) -> String {
     text.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
-/// [`import`] of a parsed robot.
-///
-/// # Errors
-/// As [`import`].
-pub fn import_robot(
-    robot: &urdf_rs::Robot,
-    tip: Option<&str>,
-    task: ToolTask,
-) -> Result<Imported, DesignError> {
-    import_robot_with(robot, tip, task, &Actuators::new())
-}
-
 fn import_robot_with(
     robot: &urdf_rs::Robot,
     tip: Option<&str>,
