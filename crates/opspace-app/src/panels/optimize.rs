@@ -574,11 +574,6 @@ impl OptimizePanel {
         of_arm!(self, session, apply())
     }
 
-    /// Drops the arm's run (see [`StudyPanel::discard`]).
-    pub fn discard(&mut self, session: &Session) -> Vec<Edit> {
-        of_arm!(self, session, discard())
-    }
-
     /// The arm's sweep points so far (see [`StudyPanel::sweep_points`]).
     #[must_use]
     pub fn sweep_points(&self, session: &Session) -> Vec<[f64; 3]> {
