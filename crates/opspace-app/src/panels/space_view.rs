@@ -912,22 +912,35 @@ fn legend_ui(
     (lo, hi): (f64, f64),
     visuals: &egui::Visuals,
 ) {
+    let text = format!(
+        "{label}: {} … {}",
+        crate::draw::fmt(lo),
+        crate::draw::fmt(hi)
+    );
+    let font = egui::FontId::proportional(12.0);
+    let galley = painter.layout_no_wrap(text.clone(), font.clone(), visuals.text_color());
+    // The bar gives way to the text (down to a quarter of its width), and the text wraps
+    // only where even then it would run past the view's edge.
+    let (margin, gap) = (8.0, 6.0);
+    let room = rect.width() - 2.0 * margin - gap;
+    let width = (room - galley.size().x).clamp(40.0, 160.0);
     let bar = Rect::from_min_size(
-        rect.left_bottom() + egui::vec2(8.0, -26.0 - 20.0 * row as f32),
-        egui::vec2(160.0, 10.0),
+        rect.left_bottom() + egui::vec2(margin, -26.0 - 20.0 * row as f32),
+        egui::vec2(width, 10.0),
     );
+    let galley = if galley.size().x > room - width {
+        painter.layout(text, font, visuals.text_color(), (room - width).max(40.0))
+    } else {
+        galley
+    };
+    let at = bar.right_center() + egui::vec2(gap, -0.5 * galley.size().y);
+    // On the panel's colour, so that it reads over the slice's colours and the meshes.
+    let behind = bar
+        .union(Rect::from_min_size(at, galley.size()))
+        .expand(3.0);
+    painter.rect_filled(behind, 3.0, visuals.panel_fill.gamma_multiply(0.85));
     crate::draw::colour_bar(painter, bar);
-    painter.text(
-        bar.right_center() + egui::vec2(6.0, 0.0),
-        egui::Align2::LEFT_CENTER,
-        format!(
-            "{label}: {} … {}",
-            crate::draw::fmt(lo),
-            crate::draw::fmt(hi)
-        ),
-        egui::FontId::proportional(12.0),
-        visuals.text_color(),
-    );
+    painter.galley(at, galley, visuals.text_color());
 }
 
 /// The arm's reach at its zero configuration (the core's [`opspace::dynamics::ik::reach`]:
