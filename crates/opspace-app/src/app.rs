@@ -706,8 +706,14 @@ impl ExplorerApp {
         use crate::panels::{heatmap, summary};
         let t0 = Instant::now();
         let p = &mut self.panels;
+        let opened = std::mem::take(&mut p.file.opened);
         if p.arm != self.session.arm_id() {
             p.arm = self.session.arm_id();
+            // The file panel's "opened …" or "saved …" spoke of the arm before, unless the
+            // panel opened this one.
+            if !opened {
+                p.file.done = None;
+            }
             // Another arm: its own camera, fields and optimizer.
             p.design = DesignPanel::default();
             p.arm_view.reframe();

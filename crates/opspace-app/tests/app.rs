@@ -569,6 +569,18 @@ fn the_name_is_editable_and_errors_and_successes_are_said_in_the_panels_words() 
         "the error replaced the success"
     );
     assert!(h.state().import_error().is_some());
+    // "opened …" stays while its design is shown, and goes with another arm.
+    let paper = opspace::model::planar::preset("khatib-burdick-1986-optimized").unwrap();
+    h.state_mut().import(&paper.to_json());
+    h.run_steps(3);
+    assert!(h
+        .state()
+        .file_status()
+        .unwrap_or_default()
+        .starts_with("opened"));
+    h.state_mut().open_preset_named("ur5");
+    h.run_steps(3);
+    assert_eq!(h.state().file_status(), None, "it spoke of the arm before");
 }
 
 #[test]

@@ -53,8 +53,11 @@ pub struct FilePanel {
     /// Why the last import, load or save failed.
     pub error: Option<FileError>,
     /// What the last action that worked did ("saved design.json"); an error clears it,
-    /// and the next success replaces it.
+    /// the next success replaces it, and another arm shown by other means than this panel
+    /// (a preset, an undo) clears it.
     pub done: Option<String>,
+    /// The last import gave a design to open: the next change of the arm shown is its own.
+    pub opened: bool,
     /// Where the "Copy share link" button is (points), for the browser test.
     pub share_button: Option<egui::Pos2>,
     /// The centre of the open (native) or upload (browser) button, for the tests.
@@ -71,6 +74,7 @@ impl Default for FilePanel {
             import_text: String::new(),
             error: None,
             done: None,
+            opened: false,
             share_button: None,
             file_button: None,
             folder_button: None,
@@ -97,6 +101,7 @@ impl FilePanel {
     pub fn import(&mut self, text: &str, label: &str) -> Option<Edit> {
         if opspace::model::is_urdf(label, text) {
             self.done = None;
+            self.opened = true;
             return Some(Edit::Urdf {
                 text: text.to_owned(),
                 label: label.to_owned(),
@@ -105,6 +110,7 @@ impl FilePanel {
         match AnyDesign::from_json(text) {
             Ok(d) => {
                 self.succeeded(format!("opened {:?}", d.name()));
+                self.opened = true;
                 Some(Edit::Open(Box::new(d)))
             }
             Err(e) => {
