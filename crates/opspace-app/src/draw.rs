@@ -204,10 +204,25 @@ pub(crate) fn colour_bar(painter: &egui::Painter, bar: egui::Rect) {
     painter.add(egui::Shape::mesh(legend));
 }
 
+/// A colour bar from `lo` to `hi` between its labels, as a row: the bar takes what the labels
+/// leave of the width (40 to 160 points) and the row wraps rather than widen its panel (a
+/// wider row widened the planar heatmap's column past the window's edge, cutting off the
+/// bar's top value and the map's right side).
 pub(crate) fn colour_bar_ui(ui: &mut egui::Ui, label: &str, lo: f64, hi: f64) {
-    ui.horizontal(|ui| {
-        ui.label(format!("{label} {}", fmt(lo)));
-        let (rect, _) = ui.allocate_exact_size(egui::vec2(160.0, 12.0), egui::Sense::hover());
+    let (left, right) = (format!("{label} {}", fmt(lo)), fmt(hi));
+    let font = egui::TextStyle::Body.resolve(ui.style());
+    let colour = ui.visuals().text_color();
+    let width_of = |text: &str| {
+        ui.painter()
+            .layout_no_wrap(text.to_owned(), font.clone(), colour)
+            .size()
+            .x
+    };
+    let labels = width_of(&left) + width_of(&right) + 2.0 * ui.spacing().item_spacing.x;
+    let bar = (ui.available_width() - labels).clamp(40.0, 160.0);
+    ui.horizontal_wrapped(|ui| {
+        ui.label(left);
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(bar, 12.0), egui::Sense::hover());
         for k in 0..32 {
             let t = k as f32 / 32.0;
             let r = egui::Rect::from_min_max(
@@ -216,7 +231,7 @@ pub(crate) fn colour_bar_ui(ui: &mut egui::Ui, label: &str, lo: f64, hi: f64) {
             );
             ui.painter().rect_filled(r, 0.0, colormap(f64::from(t)));
         }
-        ui.label(fmt(hi));
+        ui.label(right);
     });
 }
 
