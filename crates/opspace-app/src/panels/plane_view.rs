@@ -194,11 +194,21 @@ impl PlaneView {
             });
         // The legend below the plot, where it covers nothing.
         ui.horizontal_wrapped(|ui| {
+            // A key is one piece, its square and its words: it moves to the next row whole
+            // (a square at the end of a row and its words on the next read as another key's).
             let key = |ui: &mut egui::Ui, c: Color32, text: &str| {
-                let (rect, _) =
-                    ui.allocate_exact_size(egui::vec2(10.0, 10.0), egui::Sense::hover());
-                ui.painter().rect_filled(rect, 0.0, c);
-                ui.label(text);
+                let colour = ui.visuals().text_color();
+                let font = egui::TextStyle::Body.resolve(ui.style());
+                let width = ui.available_width().max(40.0) - 14.0;
+                let galley = ui.painter().layout(text.to_owned(), font, colour, width);
+                let size = egui::vec2(14.0 + galley.size().x, galley.size().y.max(10.0));
+                let (rect, response) = ui.allocate_exact_size(size, egui::Sense::hover());
+                response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, text));
+                let first_row = rect.left_top() + egui::vec2(5.0, 0.5 * galley.rows[0].height());
+                let square = egui::Rect::from_center_size(first_row, egui::vec2(10.0, 10.0));
+                ui.painter().rect_filled(square, 0.0, c);
+                ui.painter()
+                    .galley(rect.left_top() + egui::vec2(14.0, 0.0), galley, colour);
             };
             key(ui, palette::ZERO, "D_a0 and r0 (zero velocity)");
             key(ui, palette::MAX_SPEED, "D_av and rv (max velocity)");
