@@ -974,3 +974,30 @@ fn a_planar_payload_is_a_field_of_the_design() {
     h.run_steps(3);
     assert!(h.state().design().unwrap().tool.is_none());
 }
+
+/// At 1440 × 900 on the paper's arm, no text of the central panel runs into the right-hand
+/// panel, where it would be cut off (a row wider than its column once widened the planar
+/// heatmap's column past the window's edge).
+#[test]
+fn at_1440_by_900_the_central_views_stay_left_of_the_right_panel() {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .build_eframe(|cc| ExplorerApp::new(cc));
+    h.run_steps(5);
+    let border = h.get_by_label("Workspace summary").rect().left();
+    let mut checked = 0;
+    for node in h.query_all_by_role(Role::Label) {
+        let r = node.rect();
+        if r.left() < border - 1.0 {
+            checked += 1;
+            assert!(
+                r.right() <= border + 1.0,
+                "{node:?} at {r:?} runs past the right panel's edge {border}"
+            );
+        }
+    }
+    assert!(
+        checked > 20,
+        "only {checked} labels left of the right panel"
+    );
+}
