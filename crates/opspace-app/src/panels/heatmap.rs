@@ -502,8 +502,13 @@ impl HeatmapPanel {
                 );
             }
         });
-        ui.horizontal(|ui| {
-            ui.add(egui::Slider::new(&mut s.resolution, 16..=256).text("cells per axis"));
+        // The slider and its words apart, so that in a narrow column the words go below it
+        // whole rather than widen it.
+        ui.horizontal_wrapped(|ui| {
+            let slider = ui.add(egui::Slider::new(&mut s.resolution, 16..=256));
+            let words =
+                ui.add(egui::Label::new("cells per axis").wrap_mode(egui::TextWrapMode::Extend));
+            slider.labelled_by(words.id);
             // Off the fast path (each cell a full analysis) the map refines up to 128: say
             // what is drawn.
             if let Some(h) = &self.cached {
