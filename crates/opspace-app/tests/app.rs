@@ -975,29 +975,40 @@ fn a_planar_payload_is_a_field_of_the_design() {
     assert!(h.state().design().unwrap().tool.is_none());
 }
 
-/// At 1440 × 900 on the paper's arm, no text of the central panel runs into the right-hand
-/// panel, where it would be cut off (a row wider than its column once widened the planar
-/// heatmap's column past the window's edge).
+/// At 1440 × 900 and 1280 × 800, on the paper's arm and on the Panda, no text of the central
+/// panel runs into the right-hand panel, where it would be cut off (a row wider than its
+/// column once widened the planar heatmap's column past the window's edge).
 #[test]
-fn at_1440_by_900_the_central_views_stay_left_of_the_right_panel() {
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1440.0, 900.0))
-        .build_eframe(|cc| ExplorerApp::new(cc));
-    h.run_steps(5);
-    let border = h.get_by_label("Workspace summary").rect().left();
-    let mut checked = 0;
-    for node in h.query_all_by_role(Role::Label) {
-        let r = node.rect();
-        if r.left() < border - 1.0 {
-            checked += 1;
-            assert!(
-                r.right() <= border + 1.0,
-                "{node:?} at {r:?} runs past the right panel's edge {border}"
-            );
+fn the_central_views_stay_left_of_the_right_panel() {
+    for (size, preset) in [
+        ([1440.0, 900.0], None),
+        ([1280.0, 800.0], None),
+        ([1440.0, 900.0], Some("franka-panda")),
+        ([1280.0, 800.0], Some("franka-panda")),
+    ] {
+        let mut h = Harness::builder()
+            .with_size(egui::Vec2::from(size))
+            .build_eframe(|cc| ExplorerApp::new(cc));
+        if let Some(name) = preset {
+            h.state_mut().open_preset_named(name);
         }
+        h.run_steps(5);
+        let border = h.get_by_label("Workspace summary").rect().left();
+        let mut checked = 0;
+        for node in h.query_all_by_role(Role::Label) {
+            let r = node.rect();
+            if r.left() < border - 1.0 {
+                checked += 1;
+                assert!(
+                    r.right() <= border + 1.0,
+                    "{size:?} {preset:?}: {node:?} at {r:?} runs past the right panel's edge \
+                     {border}"
+                );
+            }
+        }
+        assert!(
+            checked > 20,
+            "only {checked} labels left of the right panel"
+        );
     }
-    assert!(
-        checked > 20,
-        "only {checked} labels left of the right panel"
-    );
 }
