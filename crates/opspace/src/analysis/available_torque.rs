@@ -5,7 +5,7 @@ use nalgebra::DVector;
 use serde::Serialize;
 
 use crate::analysis::operational::{velocity_pairs, CoriolisCentrifugal};
-use crate::model::planar::{Arm, TorqueLimits, MAX_JOINTS};
+use crate::model::planar::TorqueLimits;
 
 /// The torque each joint has left to accelerate the end-effector, in both directions.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -54,14 +54,8 @@ fn collect(margins: impl Iterator<Item = Option<f64>>) -> AvailableTorque {
     AvailableTorque { gamma, saturated }
 }
 
-/// γ0 (eq. 17): γ0_i = min(|Γ̲0_i − g_i|, |Γ̄0_i − g_i|), and 0 (saturated) when g_i lies
-/// outside [Γ̲0_i, Γ̄0_i].
-#[must_use]
-pub fn gamma_zero(arm: &Arm, gravity_torque: &DVector<f64>) -> AvailableTorque {
-    gamma_zero_from(arm.links().iter().map(|l| l.limits_zero), gravity_torque)
-}
-
-/// [`gamma_zero`] for any actuators: one zero-speed torque range per joint (N·m).
+/// γ0 (eq. 17) from each joint's zero-speed torque range [Γ̲0_i, Γ̄0_i] (N·m):
+/// γ0_i = min(|Γ̲0_i − g_i|, |Γ̄0_i − g_i|), and 0 (saturated) when g_i lies outside it.
 #[must_use]
 pub fn gamma_zero_from(
     limits: impl IntoIterator<Item = TorqueLimits>,
@@ -75,27 +69,11 @@ pub fn gamma_zero_from(
     )
 }
 
-/// γv (eqs. 23, 24): with σ̲ = Γ̲v − g − C̃[q̇̄²], σ̄ = Γ̄v − g − C̃[q̇̄²] and the worst-case
-/// Coriolis torque ν = |B̃| [q̇̄q̇̄], γv_i = min(|σ̲_i − sign(σ̲_i)ν_i|, |σ̄_i − sign(σ̄_i)ν_i|),
-/// and 0 (saturated) when σ̲_i + ν_i ≥ 0 or σ̄_i − ν_i ≤ 0.
-#[must_use]
-pub fn gamma_max_speed(
-    arm: &Arm,
-    gravity_torque: &DVector<f64>,
-    cc: &CoriolisCentrifugal,
-) -> AvailableTorque {
-    let mut limits = [TorqueLimits::symmetric(0.0); MAX_JOINTS];
-    let mut speeds = [0.0; MAX_JOINTS];
-    let n = arm.dof();
-    for (i, l) in arm.links().iter().enumerate() {
-        limits[i] = l.limits_max_speed;
-        speeds[i] = l.max_speed;
-    }
-    gamma_max_speed_from(&limits[..n], &speeds[..n], gravity_torque, cc)
-}
-
-/// [`gamma_max_speed`] for any actuators: per joint the torque range at maximum speed (N·m)
-/// and the maximum speed q̇̄ (rad/s).
+/// γv (eqs. 23, 24) from each joint's torque range at maximum speed [Γ̲v_i, Γ̄v_i] (N·m) and
+/// its maximum speed q̇̄_i (rad/s): with σ̲ = Γ̲v − g − C̃[q̇̄²], σ̄ = Γ̄v − g − C̃[q̇̄²] and
+/// the worst-case Coriolis torque ν = |B̃| [q̇̄q̇̄],
+/// γv_i = min(|σ̲_i − sign(σ̲_i)ν_i|, |σ̄_i − sign(σ̄_i)ν_i|), and 0 (saturated) when
+/// σ̲_i + ν_i ≥ 0 or σ̄_i − ν_i ≤ 0.
 #[must_use]
 pub fn gamma_max_speed_from(
     limits_max_speed: &[TorqueLimits],
@@ -122,6 +100,7 @@ pub fn gamma_max_speed_from(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::planar::Arm;
 
     fn limits_of(arm: &Arm) -> Vec<TorqueLimits> {
         arm.links().iter().map(|l| l.limits_zero).collect()
