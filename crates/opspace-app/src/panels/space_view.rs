@@ -256,8 +256,8 @@ impl SpaceView {
     }
 
     /// Draws the view, with the overlays `more`; returns the configuration that puts the tool
-    /// where the user dragged it (damped least squares from the core). A drag that starts on the tool moves it in
-    /// the plane facing the camera; any other drag turns the camera.
+    /// where the user dragged it (damped least squares from the core). A drag that starts on
+    /// the tool moves it in the plane facing the camera; any other drag turns the camera.
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session, more: Overlays<'_>) -> Option<Edit> {
         let Overlays { cloud, slice } = more;
         let mut edit = None;
