@@ -320,6 +320,9 @@ pub(crate) fn planar(vertices: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
 pub(crate) fn fmt(v: f64) -> String {
     if v.is_finite() {
         format!("{v:.2}")
+    } else if v.is_nan() {
+        // No value (a share of no weight), not an infinite one.
+        "–".to_owned()
     } else {
         "inf".to_owned()
     }
@@ -336,6 +339,13 @@ pub(crate) fn pct(new: f64, old: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_number_is_two_decimals_an_infinity_inf_and_no_number_a_dash() {
+        assert_eq!(fmt(1.234), "1.23");
+        assert_eq!(fmt(f64::INFINITY), "inf");
+        assert_eq!(fmt(f64::NAN), "–");
+    }
 
     #[test]
     fn outlines_keep_area_and_flatten_singular_polytopes() {

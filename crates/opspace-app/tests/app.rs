@@ -1012,3 +1012,20 @@ fn the_central_views_stay_left_of_the_right_panel() {
         );
     }
 }
+
+/// An arm with no weight anywhere (two joints for the three rows of a position task: every
+/// configuration singular) has no global cost and no κ-clamped shares: the summary says
+/// so in words, not as a number.
+#[test]
+fn a_summary_without_weight_says_so_in_every_weighted_row() {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .build_eframe(|cc| ExplorerApp::new(cc));
+    let mut d = opspace::model::chain_preset("ur5").unwrap();
+    d.joints.truncate(2);
+    d.home = None;
+    h.state_mut().import(&d.to_json());
+    h.run_steps(8);
+    let said = h.query_all_by_label("no weight anywhere").count();
+    assert_eq!(said, 3, "the global cost and both κ-clamped shares");
+}

@@ -487,12 +487,16 @@ impl SummaryPanel {
             );
             // Where a joint saturates at speed, eq. 28's κ is the clamp's: how much of the
             // weighted workspace that is, and how much of the global cost it makes.
+            // Without weight anywhere there is no share to give, as there is no cost.
             let percent = |v: Option<f64>| v.map_or(f64::NAN, |v| 100.0 * v);
+            let share_text = |v: Option<f64>| {
+                v.map_or_else(|| "no weight anywhere".to_owned(), |v| fmt(100.0 * v))
+            };
             let area = percent(mine.clamped_share);
             row(
                 ui,
                 "κ clamped, of the workspace (%)",
-                fmt(area),
+                share_text(mine.clamped_share),
                 area,
                 theirs.map(|r| percent(r.clamped_share)),
                 fmt,
@@ -501,7 +505,7 @@ impl SummaryPanel {
             row(
                 ui,
                 "κ clamped, of the cost (%)",
-                fmt(share),
+                share_text(mine.clamped_cost_share),
                 share,
                 theirs.map(|r| percent(r.clamped_cost_share)),
                 fmt,
