@@ -1018,9 +1018,7 @@ fn the_central_views_stay_left_of_the_right_panel() {
 /// so in words, not as a number.
 #[test]
 fn a_summary_without_weight_says_so_in_every_weighted_row() {
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1440.0, 900.0))
-        .build_eframe(|cc| ExplorerApp::new(cc));
+    let mut h = harness();
     let mut d = opspace::model::chain_preset("ur5").unwrap();
     d.joints.truncate(2);
     d.home = None;
